@@ -1,0 +1,271 @@
+//! Controller 1: the paper's back-stepping controller augmented with reduced-order ESOs
+//! and Han's NTD, Eq. (20), discretised as SPEC §5.
+//!
+//! q_d = c_c ṡ + v̇_LOS + d̂_v − k1(v_e − v_LOS)                 (Eq. 12)
+//! F_q = m33[−k4(q − q_c) + q̇_c − d̂_q − F13] + B L sinθ        (Eq. 17)
+//! F_u = m11[−k3(u − u_d) − d̂_u − F11]                          (Eq. 19)
+//!
+//! NOTE: the paper prints "ḋ_v" in Eq. (12) and (20); it means the estimate d̂_v.
+
+use super::{CommonParams, Controller, Measurement, ObserverTelemetry, Telemetry, Command};
+use crate::differentiator::Ntd;
+use crate::error::ParamError;
+use crate::guidance::Guidance;
+use crate::observer::ReducedOrderEso;
+use crate::path::Path;
+
+/// Bandwidths of the four ESOs (Eq. 6a–d), rad/s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EsoParams {
+    /// ω1 (surge, d_u), rad/s.
+    pub omega1: f64,
+    /// ω2 (heave, d_w), rad/s.
+    pub omega2: f64,
+    /// ω3 (pitch, d_q), rad/s.
+    pub omega3: f64,
+    /// ω4 (attack-angle rate, d_v), rad/s.
+    pub omega4: f64,
+}
+
+/// NTD parameters (Eq. 15).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NtdParams {
+    /// Acceleration bound r, rad/s³ (tracking q_d in rad/s).
+    pub r: f64,
+    /// Filter factor h, s.
+    pub h: f64,
+}
+
+/// All parameters of Controller 1.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EsoNtdParams {
+    /// Shared gains, model and limits.
+    pub common: CommonParams,
+    /// ESO bandwidths.
+    pub eso: EsoParams,
+    /// NTD parameters.
+    pub ntd: NtdParams,
+}
+
+impl EsoNtdParams {
+    /// Table 3 (§5.1, nominal).
+    pub const fn table3() -> Self {
+        Self {
+            common: CommonParams::table3(),
+            eso: EsoParams { omega1: 20.0, omega2: 20.0, omega3: 20.0, omega4: 5.0 },
+            ntd: NtdParams { r: 100.0, h: 0.01 },
+        }
+    }
+
+    /// Table 4 (§5.2–5.3).
+    pub const fn table4() -> Self {
+        Self {
+            common: CommonParams::table4(),
+            eso: EsoParams { omega1: 20.0, omega2: 20.0, omega3: 20.0, omega4: 0.5 },
+            ntd: NtdParams { r: 100.0, h: 0.01 },
+        }
+    }
+}
+
+/// The four observers of Eq. (6a–d).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Observers {
+    u: ReducedOrderEso,
+    w: ReducedOrderEso,
+    q: ReducedOrderEso,
+    v: ReducedOrderEso,
+}
+
+/// Controller 1 (Eq. 20) over any [`Path`].
+#[derive(Debug, Clone)]
+pub struct EsoNtdBackstepping<P> {
+    params: EsoNtdParams,
+    path: P,
+    guidance: Guidance,
+    eso: Observers,
+    ntd: Ntd,
+    omega0: f64,
+    initialised: bool,
+    telemetry: Telemetry,
+}
+
+impl<P: Path> EsoNtdBackstepping<P> {
+    /// Validates `params` and starts the virtual target at ω = `omega0`.
+    pub fn new(params: EsoNtdParams, path: P, omega0: f64) -> Result<Self, ParamError> {
+        params.common.validate()?;
+        let t_s = params.common.sample_time;
+        let e = &params.eso;
+        let eso = Observers {
+            u: ReducedOrderEso::new("omega1", e.omega1, t_s)?,
+            w: ReducedOrderEso::new("omega2", e.omega2, t_s)?,
+            q: ReducedOrderEso::new("omega3", e.omega3, t_s)?,
+            v: ReducedOrderEso::new("omega4", e.omega4, t_s)?,
+        };
+        Ok(Self {
+            guidance: params.common.guidance(omega0)?,
+            ntd: Ntd::new(params.ntd.r, params.ntd.h, t_s)?,
+            params,
+            path,
+            eso,
+            omega0,
+            initialised: false,
+            telemetry: Telemetry::default(),
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &EsoNtdParams {
+        &self.params
+    }
+
+    /// The path being followed.
+    pub fn path(&self) -> &P {
+        &self.path
+    }
+}
+
+impl<P: Path> Controller for EsoNtdBackstepping<P> {
+    fn step(&mut self, m: &Measurement) -> Command {
+        if !m.is_finite() {
+            return Command::default();
+        }
+        let c = &self.params.common;
+        let v = &c.vehicle;
+        let body = m.body();
+        let g = self.guidance.evaluate(&self.path, m);
+        let e = g.errors;
+        if !self.initialised {
+            self.eso.u.initialise(m.u);
+            self.eso.w.initialise(m.w);
+            self.eso.q.initialise(m.q);
+            self.eso.v.initialise(e.v_e);
+        }
+        let d_u_hat = self.eso.u.estimate(m.u);
+        let d_w_hat = self.eso.w.estimate(m.w);
+        let d_q_hat = self.eso.q.estimate(m.q);
+        let d_v_hat = -self.eso.v.estimate(e.v_e);
+        let c_c_s_dot = g.geometry.c_c * g.s_dot;
+        let q_d = c_c_s_dot + g.v_los_dot + d_v_hat - c.k1 * g.v_e_tilde;
+        if !self.initialised {
+            self.ntd.initialise(q_d);
+            self.initialised = true;
+        }
+        let (q_c, q_c_dot) = (self.ntd.value(), self.ntd.rate());
+        let f_u_cmd = c.surge_force(&body, d_u_hat);
+        let f_q_cmd = c.pitch_torque(&body, -c.k4 * (m.q - q_c) + q_c_dot - d_q_hat);
+        let (f_u, f_q) = c.limits.apply(f_u_cmd, f_q_cmd);
+
+        let nominal = v.accel(&body, f_u, f_q);
+        self.eso.u.advance(m.u, nominal.u);
+        self.eso.w.advance(m.w, nominal.w);
+        self.eso.q.advance(m.q, nominal.q);
+        self.eso.v.advance(e.v_e, m.q - c_c_s_dot);
+        self.ntd.advance(q_d);
+        let omega = self.guidance.target.omega;
+        self.guidance.target.advance(g.s_dot, g.geometry.domega_ds, c.sample_time);
+
+        self.telemetry = Telemetry {
+            x_f: g.geometry.x_f,
+            z_f: g.geometry.z_f,
+            x_e: e.x_e,
+            z_e: e.z_e,
+            v_e: e.v_e,
+            v_los: g.v_los,
+            f_u_cmd,
+            f_q_cmd,
+            f_u,
+            f_q,
+            q_d,
+            omega,
+            observer: Some(ObserverTelemetry { d_u_hat, d_w_hat, d_q_hat, d_v_hat, q_c, q_c_dot }),
+        };
+        Command { f_u, f_q }
+    }
+
+    fn telemetry(&self) -> &Telemetry {
+        &self.telemetry
+    }
+
+    fn reset(&mut self, omega0: f64) {
+        self.omega0 = omega0;
+        self.guidance.target.omega = omega0;
+        self.initialised = false;
+        self.telemetry = Telemetry::default();
+    }
+
+    fn name(&self) -> &'static str {
+        "eso-ntd-backstepping"
+    }
+
+    fn has_observer(&self) -> bool {
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::path::{SinePath, StepPath};
+
+    #[test]
+    fn first_step_hand_computed() {
+        // Table 3, step path, vehicle at (1, 45), θ = 0.05, at rest: the nominal start.
+        let p = EsoNtdParams::table3();
+        let mut ctrl = EsoNtdBackstepping::new(p, StepPath::paper(), 0.0).unwrap();
+        let m = Measurement { x: 1.0, z: 45.0, theta: 0.05, u: 0.0, w: 0.0, q: 0.0 };
+        let cmd = ctrl.step(&m);
+        // U = 0 ⇒ α = 0, v = θ = 0.05, v_F = 0 ⇒ v_e = 0.05; x_e = 1, z_e = −5.
+        // ṡ = 0·cos + 10·1 = 10; c_c = 0; ż_e = 0 ⇒ v̇_LOS = 0; d̂ = 0.
+        // v_LOS = atan(−5/11.12); q_d = −1·(0.05 − v_LOS); q_c = q_d, q̇_c = 0.
+        let v_los = libm::atan(-5.0 / 11.12);
+        let q_d = -(0.05 - v_los);
+        let t = ctrl.telemetry();
+        assert!((t.v_los - v_los).abs() < 1e-15 && (t.q_d - q_d).abs() < 1e-15);
+        assert_eq!((t.x_e, t.z_e, t.v_e), (1.0, -5.0, 0.05));
+        // F_u = 1116·(−1·(0 − 2)) = 2232 → saturated to 2000.
+        assert_eq!(t.f_u_cmd, 2232.0);
+        assert_eq!(cmd.f_u, 2000.0);
+        // F_q = 4061·(−1·(0 − q_d) + 0 − 0 − 0) + 10690.9·0.0065·sin 0.05.
+        let f_q = 4061.0 * q_d + 10690.9 * 0.0065 * libm::sin(0.05);
+        assert!((t.f_q_cmd - f_q).abs() < 1e-9, "{} vs {f_q}", t.f_q_cmd);
+        assert_eq!(cmd.f_q, f_q.clamp(-2000.0, 2000.0));
+        assert_eq!(t.omega, 0.0);
+        // ω advanced by T ṡ dω/ds = 0.001·10·1.
+        ctrl.step(&m);
+        assert!((ctrl.telemetry().omega - 0.01).abs() < 1e-15);
+    }
+
+    #[test]
+    fn second_step_uses_advanced_observer_states() {
+        let p = EsoNtdParams::table4();
+        let mut ctrl = EsoNtdBackstepping::new(p, SinePath::paper(), 0.0).unwrap();
+        let m = Measurement { x: 2.0, z: 11.0, theta: 0.0, u: 1.5, w: 0.0, q: 0.0 };
+        let c1 = ctrl.step(&m);
+        // Vehicle did not move as the model predicts (same measurement again): the
+        // surge ESO sees u̇ = 0 while the model predicted F11 + F_u/m11.
+        ctrl.step(&m);
+        let o = ctrl.telemetry().observer.unwrap();
+        let pred = -25.5 / 1116.0 * 1.5 + c1.f_u / 1116.0;
+        // p1 ← p1 + T(−ω p1 − ω² u − ω b) with p1 = −ω u ⇒ p1' = p1 − Tω b; d̂_u = −Tω b.
+        assert!((o.d_u_hat - (-0.001 * 20.0 * pred)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn non_finite_measurement_gives_zero_and_keeps_state() {
+        let mut ctrl = EsoNtdBackstepping::new(EsoNtdParams::table4(), SinePath::paper(), 0.0).unwrap();
+        let m = Measurement { x: f64::NAN, ..Measurement::default() };
+        assert_eq!(ctrl.step(&m), Command::default());
+        assert_eq!(ctrl.telemetry().omega, 0.0);
+    }
+
+    #[test]
+    fn construction_refuses_bad_parameters() {
+        let mut p = EsoNtdParams::table4();
+        p.eso.omega2 = 2500.0;
+        let e = EsoNtdBackstepping::new(p, SinePath::paper(), 0.0).unwrap_err();
+        assert_eq!(e.name, "omega2");
+        let mut p = EsoNtdParams::table4();
+        p.common.delta = -1.0;
+        assert_eq!(EsoNtdBackstepping::new(p, SinePath::paper(), 0.0).unwrap_err().name, "delta");
+    }
+}

@@ -1,0 +1,227 @@
+//! Discrete-time path-following controllers with one interface.
+//!
+//! Every controller is sampled every T seconds: `step(&Measurement) -> Command`, then
+//! read-only [`Telemetry`] describing that sample. All share [`Guidance`](crate::guidance::Guidance),
+//! the saturation and the telemetry shape.
+//!
+//! - [`EsoNtdBackstepping`]: Controller 1, the paper's controller (Eq. 20).
+
+mod eso_ntd;
+
+pub use eso_ntd::{EsoNtdBackstepping, EsoNtdParams, EsoParams, NtdParams};
+
+use crate::error::{finite, positive, ParamError};
+use crate::guidance::{Guidance, Los, VirtualTarget};
+use crate::model::{BodyState, VehicleParams};
+use crate::saturation::Limits;
+
+/// What the vehicle measures at one sample (Assumption 4, Remark 8).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Measurement {
+    /// x, m (INS).
+    pub x: f64,
+    /// Depth z, m (depth sensor), positive down.
+    pub z: f64,
+    /// Pitch θ, rad, nose-up positive (AHRS).
+    pub theta: f64,
+    /// Surge velocity u, m/s (DVL).
+    pub u: f64,
+    /// Heave velocity w, m/s (DVL).
+    pub w: f64,
+    /// Pitch rate q, rad/s (AHRS).
+    pub q: f64,
+}
+
+impl Measurement {
+    /// The body part (θ, u, w, q) the dynamics depend on.
+    pub fn body(&self) -> BodyState {
+        BodyState { theta: self.theta, u: self.u, w: self.w, q: self.q }
+    }
+
+    fn is_finite(&self) -> bool {
+        [self.x, self.z, self.theta, self.u, self.w, self.q].iter().all(|v| v.is_finite())
+    }
+}
+
+/// Applied (saturated) actuator inputs for the coming sample period.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Command {
+    /// Surge force F_u, N.
+    pub f_u: f64,
+    /// Pitch torque F_q, N·m.
+    pub f_q: f64,
+}
+
+/// Observer and differentiator signals (Controller 1 only).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ObserverTelemetry {
+    /// d̂_u, m/s².
+    pub d_u_hat: f64,
+    /// d̂_w, m/s².
+    pub d_w_hat: f64,
+    /// d̂_q, rad/s².
+    pub d_q_hat: f64,
+    /// d̂_v, rad/s.
+    pub d_v_hat: f64,
+    /// NTD output q_c, rad/s.
+    pub q_c: f64,
+    /// NTD output q̇_c, rad/s².
+    pub q_c_dot: f64,
+}
+
+impl ObserverTelemetry {
+    /// Column names (SPEC §8), in the order of [`ObserverTelemetry::values`].
+    pub const COLUMNS: [&'static str; 6] = ["d_u_hat", "d_w_hat", "d_q_hat", "d_v_hat", "q_c", "q_c_dot"];
+
+    /// Values in the order of [`ObserverTelemetry::COLUMNS`].
+    pub fn values(&self) -> [f64; 6] {
+        [self.d_u_hat, self.d_w_hat, self.d_q_hat, self.d_v_hat, self.q_c, self.q_c_dot]
+    }
+}
+
+/// What a controller reports about its last sample; every field is at t_k.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Telemetry {
+    /// Virtual target x_F, m.
+    pub x_f: f64,
+    /// Virtual target z_F, m.
+    pub z_f: f64,
+    /// Along-track error x_e, m.
+    pub x_e: f64,
+    /// Cross-track error z_e, m.
+    pub z_e: f64,
+    /// Course error v_e, rad.
+    pub v_e: f64,
+    /// LOS angle v_LOS, rad.
+    pub v_los: f64,
+    /// Commanded F_u before saturation, N.
+    pub f_u_cmd: f64,
+    /// Commanded F_q before saturation, N·m.
+    pub f_q_cmd: f64,
+    /// Applied F_u, N.
+    pub f_u: f64,
+    /// Applied F_q, N·m.
+    pub f_q: f64,
+    /// Desired pitch rate q_d, rad/s.
+    pub q_d: f64,
+    /// Path parameter ω_k.
+    pub omega: f64,
+    /// ESO estimates and NTD outputs, for controllers that have them.
+    pub observer: Option<ObserverTelemetry>,
+}
+
+impl Telemetry {
+    /// Column names (SPEC §8), in the order of [`Telemetry::values`].
+    pub const COLUMNS: [&'static str; 12] = [
+        "x_F", "z_F", "x_e", "z_e", "v_e", "v_los", "F_u_cmd", "F_q_cmd", "F_u", "F_q", "q_d", "omega",
+    ];
+
+    /// Values in the order of [`Telemetry::COLUMNS`].
+    pub fn values(&self) -> [f64; 12] {
+        [
+            self.x_f, self.z_f, self.x_e, self.z_e, self.v_e, self.v_los, self.f_u_cmd, self.f_q_cmd,
+            self.f_u, self.f_q, self.q_d, self.omega,
+        ]
+    }
+}
+
+/// A discrete-time path-following controller.
+pub trait Controller {
+    /// One sample: read `m` at t_k, return the saturated inputs held until t_{k+1}.
+    /// A non-finite measurement yields zero inputs and leaves the internal state as it was.
+    fn step(&mut self, m: &Measurement) -> Command;
+
+    /// Telemetry of the last [`Controller::step`].
+    fn telemetry(&self) -> &Telemetry;
+
+    /// Forgets all internal state; the next step initialises again at ω = `omega0`.
+    fn reset(&mut self, omega0: f64);
+
+    /// Short machine name (`eso-ntd-backstepping`, …).
+    fn name(&self) -> &'static str;
+
+    /// Whether [`Telemetry::observer`] is filled.
+    fn has_observer(&self) -> bool;
+}
+
+/// Parameters every controller shares.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CommonParams {
+    /// The controller's nominal model (Table 2).
+    pub vehicle: VehicleParams,
+    /// Actuator limits.
+    pub limits: Limits,
+    /// Sample period T, s.
+    pub sample_time: f64,
+    /// Desired surge speed u_d, m/s.
+    pub u_d: f64,
+    /// LOS look-ahead Δ, m.
+    pub delta: f64,
+    /// Course gain k1, 1/s (stability needs k1 > 1/2).
+    pub k1: f64,
+    /// Virtual-target gain k2, 1/s.
+    pub k2: f64,
+    /// Surge gain k3, 1/s.
+    pub k3: f64,
+    /// Pitch-rate gain k4, 1/s (stability needs k4 > 1/2).
+    pub k4: f64,
+}
+
+impl CommonParams {
+    /// Table 3 (nominal working condition).
+    pub const fn table3() -> Self {
+        Self { k1: 1.0, k2: 10.0, ..Self::table4() }
+    }
+
+    /// Table 4 (multiple uncertainties, §5.2–5.3).
+    pub const fn table4() -> Self {
+        Self {
+            vehicle: VehicleParams::table2(),
+            limits: Limits { f_u: 2000.0, f_q: 2000.0 },
+            sample_time: 0.001,
+            u_d: 2.0,
+            delta: Los::DEFAULT_DELTA,
+            k1: 5.0,
+            k2: 5.0,
+            k3: 1.0,
+            k4: 1.0,
+        }
+    }
+
+    /// Validates everything that would make the law meaningless. k1, k4 ≤ 1/2 are
+    /// allowed (the Lyapunov proof needs > 1/2, but the law still runs); see
+    /// [`CommonParams::stability_warnings`].
+    pub fn validate(&self) -> Result<(), ParamError> {
+        self.vehicle.validate()?;
+        self.limits.validate()?;
+        positive("sample_time", self.sample_time)?;
+        finite("u_d", self.u_d)?;
+        positive("delta", self.delta)?;
+        for (name, v) in [("k1", self.k1), ("k2", self.k2), ("k3", self.k3), ("k4", self.k4)] {
+            finite(name, v)?;
+        }
+        Ok(())
+    }
+
+    /// Gains that violate the paper's sufficient stability conditions (k1, k4 > 1/2).
+    pub fn stability_warnings(&self) -> impl Iterator<Item = (&'static str, f64)> {
+        [("k1", self.k1), ("k4", self.k4)].into_iter().filter(|(_, v)| *v <= 0.5)
+    }
+
+    pub(crate) fn guidance(&self, omega0: f64) -> Result<Guidance, ParamError> {
+        Ok(Guidance { los: Los::new(self.delta)?, target: VirtualTarget::new(self.k2, omega0)? })
+    }
+
+    /// Eq. (19) with a disturbance estimate: F_u = m11[−k3(u − u_d) − d̂_u − F11], N.
+    pub(crate) fn surge_force(&self, body: &BodyState, d_u_hat: f64) -> f64 {
+        let v = &self.vehicle;
+        v.m11 * (-self.k3 * (body.u - self.u_d) - d_u_hat - v.f11(body))
+    }
+
+    /// Eq. (17) shape: F_q = m33[a_q − F13] + B L sinθ, N·m, for a desired pitch
+    /// acceleration `a_q` (rad/s²) that the caller builds from its own law.
+    pub(crate) fn pitch_torque(&self, body: &BodyState, a_q: f64) -> f64 {
+        let v = &self.vehicle;
+        v.m33 * (a_q - v.f13(body)) + v.restoring_moment(body.theta)
+    }
+}

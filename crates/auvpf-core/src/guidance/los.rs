@@ -1,0 +1,51 @@
+use crate::error::{positive, ParamError};
+
+/// Eq. (8): line-of-sight law v_LOS = atan(z_e/Δ).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Los {
+    /// Look-ahead distance Δ, m (> 0; the paper recommends 1.5–2.5 vehicle lengths).
+    pub delta: f64,
+}
+
+impl Los {
+    /// Default Δ = 2 × 5.56 m vehicle length.
+    pub const DEFAULT_DELTA: f64 = 11.12;
+
+    /// Validates Δ > 0.
+    pub fn new(delta: f64) -> Result<Self, ParamError> {
+        positive("delta", delta)?;
+        Ok(Self { delta })
+    }
+
+    /// v_LOS = atan(z_e/Δ), rad.
+    pub fn angle(&self, z_e: f64) -> f64 {
+        libm::atan(z_e / self.delta)
+    }
+
+    /// v̇_LOS = Δ ż_e/(Δ² + z_e²), rad/s: the exact derivative of [`Los::angle`].
+    pub fn rate(&self, z_e: f64, z_e_dot: f64) -> f64 {
+        self.delta * z_e_dot / (self.delta * self.delta + z_e * z_e)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rate_is_derivative_of_angle() {
+        let los = Los::new(11.12).unwrap();
+        for z in [-20.0, -1.0, 0.0, 0.3, 5.0] {
+            let h = 1e-6;
+            let fd = (los.angle(z + h) - los.angle(z - h)) / (2.0 * h);
+            assert!((los.rate(z, 1.0) - fd).abs() < 1e-8);
+        }
+        assert!((los.angle(11.12) - core::f64::consts::FRAC_PI_4).abs() < 1e-15);
+    }
+
+    #[test]
+    fn refuses_non_positive_delta() {
+        assert_eq!(Los::new(0.0).unwrap_err().name, "delta");
+        assert!(Los::new(f64::NAN).is_err());
+    }
+}

@@ -1,0 +1,30 @@
+use crate::error::{finite, ParamError};
+use crate::frenet::FrenetErrors;
+
+/// Eq. (9): virtual-target law ṡ = U cos v_e + k2 x_e, with ω̇ = ṡ·dω/ds (Eq. 34).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VirtualTarget {
+    /// Along-track gain k2, 1/s.
+    pub k2: f64,
+    /// Path parameter ω of the target (m for the built-in paths).
+    pub omega: f64,
+}
+
+impl VirtualTarget {
+    /// A target at ω = `omega0` with gain k2.
+    pub fn new(k2: f64, omega0: f64) -> Result<Self, ParamError> {
+        finite("k2", k2)?;
+        finite("omega", omega0)?;
+        Ok(Self { k2, omega: omega0 })
+    }
+
+    /// ṡ = U cos v_e + k2 x_e, m/s.
+    pub fn s_dot(&self, speed: f64, e: &FrenetErrors) -> f64 {
+        speed * libm::cos(e.v_e) + self.k2 * e.x_e
+    }
+
+    /// Forward Euler ω ← ω + T ṡ dω/ds (SPEC §5 step 5).
+    pub fn advance(&mut self, s_dot: f64, domega_ds: f64, sample_time: f64) {
+        self.omega += sample_time * s_dot * domega_ds;
+    }
+}

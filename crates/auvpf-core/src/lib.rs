@@ -1,0 +1,59 @@
+//! # auvpf-core
+//!
+//! Discrete-time path-following controllers for underactuated AUVs in the vertical
+//! plane, after *"Robust Path-Following Control of Underactuated AUVs with Multiple
+//! Uncertainties in the Vertical Plane"* (J. Mar. Sci. Eng. 2022, 10(2), 238).
+//! Equation numbers `Eq. (N)` refer to that paper.
+//!
+//! The crate is `#![no_std]`, uses `libm` for its math, never allocates, performs no
+//! I/O and does not panic on finite input. It never knows whether it is simulated.
+//!
+//! ## Conventions
+//! - Earth frame {I}: `x` forward (m), `z` **down** (depth, m).
+//! - Pitch `θ` positive nose-up (rad); body velocities `u` surge, `w` heave (m/s),
+//!   `q` pitch rate (rad/s).
+//! - Only the surge force `F_u` (N) and pitch torque `F_q` (N·m) are actuated.
+//! - Attack angle `α = atan2(w, u)` (0 at rest), speed `U = √(u² + w²)`, course angle
+//!   `v = θ − α`. Every angle difference is wrapped into (−π, π].
+//! - Path elevation `v_F = −atan2(z_F′, x_F′)`: a path that rises (z decreasing)
+//!   has positive elevation, like a nose-up pitch.
+//!
+//! ## Layout
+//! | module | concept | equations |
+//! |---|---|---|
+//! | [`model`] | 3-DOF vertical-plane model | Eq. (1), (2) |
+//! | [`path`] | parametric paths and their curvature | Eq. (33), (34), (36), Remark 9 |
+//! | [`frenet`] | Serret–Frenet path-following errors | Eq. (3), (4) |
+//! | [`guidance`] | LOS angle and virtual target | Eq. (8), (9) |
+//! | [`observer`] | reduced-order ESO | Eq. (6a–d), (7) |
+//! | [`differentiator`] | Han's `fhan` and the NTD | Eq. (15) |
+//! | [`controller`] | Controller 1 and the baselines | Eq. (12), (17), (19), (20) |
+//!
+//! ## Example: one step of Controller 1
+//! ```
+//! use auvpf_core::controller::{Controller, EsoNtdBackstepping, EsoNtdParams, Measurement};
+//! use auvpf_core::path::TanhPath;
+//!
+//! let params = EsoNtdParams::table4();
+//! let mut ctrl = EsoNtdBackstepping::new(params, TanhPath::paper(), 0.0).unwrap();
+//! let m = Measurement { x: 2.0, z: 11.0, theta: 0.0, u: 1.5, w: 0.0, q: 0.0 };
+//! let cmd = ctrl.step(&m);
+//! // Surge: F_u = m11[-k3(u - u_d) - d̂_u - F11] = 1116·0.5 + 25.5·1.5 = 596.25 N.
+//! assert!((cmd.f_u - 596.25).abs() < 1e-9);
+//! assert!(cmd.f_q.abs() <= params.common.limits.f_q);
+//! ```
+#![no_std]
+#![deny(missing_docs)]
+
+pub mod controller;
+pub mod differentiator;
+pub mod frenet;
+pub mod guidance;
+pub mod math;
+pub mod model;
+pub mod observer;
+pub mod path;
+pub mod saturation;
+
+mod error;
+pub use error::ParamError;

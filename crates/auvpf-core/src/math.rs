@@ -1,0 +1,75 @@
+//! Small numeric helpers shared by every law.
+
+use core::f64::consts::PI;
+
+/// Wraps an angle into (−π, π], rad.
+pub fn wrap_angle(a: f64) -> f64 {
+    if a > -PI && a <= PI {
+        return a;
+    }
+    let two_pi = 2.0 * PI;
+    let mut r = libm::fmod(a + PI, two_pi);
+    if r <= 0.0 {
+        r += two_pi;
+    }
+    r - PI
+}
+
+/// Sign with `sign(0) = 0`, as Han's synthesis function requires.
+pub fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// Lower bound applied wherever U² divides (SPEC §5), m²/s².
+pub const MIN_SPEED_SQ: f64 = 1e-9;
+
+/// Attack angle α = atan2(w, u), rad; 0 at rest.
+pub fn attack_angle(u: f64, w: f64) -> f64 {
+    if u == 0.0 && w == 0.0 {
+        0.0
+    } else {
+        libm::atan2(w, u)
+    }
+}
+
+/// Attack-angle rate α̇ = (u ẇ − w u̇)/max(U², 1e-9), rad/s (Remark 2).
+pub fn attack_rate(u: f64, w: f64, u_dot: f64, w_dot: f64) -> f64 {
+    (u * w_dot - w * u_dot) / (u * u + w * w).max(MIN_SPEED_SQ)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wrap_keeps_half_open_interval() {
+        assert_eq!(wrap_angle(PI), PI);
+        assert!((wrap_angle(-PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle(3.0 * PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle(2.0 * PI + 0.1) - 0.1).abs() < 1e-12);
+        assert!((wrap_angle(-2.0 * PI - 0.1) + 0.1).abs() < 1e-12);
+        assert_eq!(wrap_angle(0.3), 0.3);
+    }
+
+    #[test]
+    fn sign_of_zero_is_zero() {
+        assert_eq!(sign(0.0), 0.0);
+        assert_eq!(sign(-0.0), 0.0);
+        assert_eq!(sign(2.0), 1.0);
+        assert_eq!(sign(-1e-300), -1.0);
+    }
+
+    #[test]
+    fn attack_angle_at_rest_is_zero() {
+        assert_eq!(attack_angle(0.0, 0.0), 0.0);
+        assert!((attack_angle(1.0, 1.0) - PI / 4.0).abs() < 1e-15);
+        // Pure heave down at rest: α̇ is finite thanks to the U² floor.
+        assert!(attack_rate(0.0, 0.0, 1.0, 1.0).is_finite());
+    }
+}

@@ -1,0 +1,196 @@
+//! The 3-DOF vertical-plane AUV model, Eq. (1) and (2), with the parameters of Table 2.
+//!
+//! NOTE: the paper prints `d_w3/m_23` in F12; `m_23` is a typo for `m_22` (SPEC §2).
+
+use crate::error::{non_negative, positive, ParamError};
+
+/// Rigid-body and hydrodynamic parameters (Table 2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VehicleParams {
+    /// Surge mass incl. added mass m11, kg.
+    pub m11: f64,
+    /// Heave mass incl. added mass m22, kg.
+    pub m22: f64,
+    /// Pitch inertia incl. added inertia m33, kg·m².
+    pub m33: f64,
+    /// Linear surge damping d11, kg/s.
+    pub d11: f64,
+    /// Linear heave damping d22, kg/s.
+    pub d22: f64,
+    /// Linear pitch damping d33, kg·m²/s.
+    pub d33: f64,
+    /// Quadratic surge damping du2, kg/m.
+    pub du2: f64,
+    /// Cubic surge damping du3, kg·s/m².
+    pub du3: f64,
+    /// Quadratic heave damping dw2, kg/m.
+    pub dw2: f64,
+    /// Cubic heave damping dw3, kg·s/m².
+    pub dw3: f64,
+    /// Quadratic pitch damping dq2, kg·m².
+    pub dq2: f64,
+    /// Cubic pitch damping dq3, kg·m²·s.
+    pub dq3: f64,
+    /// Buoyancy B, N.
+    pub b: f64,
+    /// Metacentric height L, m.
+    pub l: f64,
+}
+
+impl Default for VehicleParams {
+    fn default() -> Self {
+        Self::table2()
+    }
+}
+
+/// Body-fixed velocities and pitch: what the dynamics depend on.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BodyState {
+    /// Pitch θ, rad (nose-up positive).
+    pub theta: f64,
+    /// Surge velocity u, m/s.
+    pub u: f64,
+    /// Heave velocity w, m/s (positive down in body frame).
+    pub w: f64,
+    /// Pitch rate q, rad/s.
+    pub q: f64,
+}
+
+/// Body accelerations (u̇, ẇ, q̇) in m/s², m/s², rad/s².
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Accel {
+    /// u̇, m/s².
+    pub u: f64,
+    /// ẇ, m/s².
+    pub w: f64,
+    /// q̇, rad/s².
+    pub q: f64,
+}
+
+impl VehicleParams {
+    /// Table 2 of the paper (length 5.56 m, mass 1089.8 kg).
+    pub const fn table2() -> Self {
+        Self {
+            m11: 1116.0,
+            m22: 2133.0,
+            m33: 4061.0,
+            d11: 25.5,
+            d22: 138.0,
+            d33: 490.0,
+            du2: 0.0,
+            du3: 0.0,
+            dw2: 920.1,
+            dw3: 750.0,
+            dq2: 0.0,
+            dq3: 0.0,
+            b: 10690.9,
+            l: 0.0065,
+        }
+    }
+
+    /// Checks masses/inertias > 0, damping ≥ 0, B and L finite.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        positive("m11", self.m11)?;
+        positive("m22", self.m22)?;
+        positive("m33", self.m33)?;
+        for (name, v) in [
+            ("d11", self.d11),
+            ("d22", self.d22),
+            ("d33", self.d33),
+            ("du2", self.du2),
+            ("du3", self.du3),
+            ("dw2", self.dw2),
+            ("dw3", self.dw3),
+            ("dq2", self.dq2),
+            ("dq3", self.dq3),
+        ] {
+            non_negative(name, v)?;
+        }
+        crate::error::finite("B", self.b)?;
+        crate::error::finite("L", self.l)
+    }
+
+    /// F11(u, w, q), m/s²: the surge terms of Eq. (2) without input.
+    pub fn f11(&self, s: &BodyState) -> f64 {
+        let BodyState { u, w, q, .. } = *s;
+        -(self.m22 / self.m11) * w * q
+            - (self.d11 / self.m11) * u
+            - (self.du2 / self.m11) * u * u.abs()
+            - (self.du3 / self.m11) * u * u * u
+    }
+
+    /// F12(u, w, q), m/s²: the (unactuated) heave dynamics of Eq. (2).
+    pub fn f12(&self, s: &BodyState) -> f64 {
+        let BodyState { u, w, q, .. } = *s;
+        (self.m11 / self.m22) * u * q
+            - (self.d22 / self.m22) * w
+            - (self.dw2 / self.m22) * w * w.abs()
+            - (self.dw3 / self.m22) * w * w * w
+    }
+
+    /// F13(u, w, q), rad/s²: the pitch terms of Eq. (2) without restoring moment and input.
+    pub fn f13(&self, s: &BodyState) -> f64 {
+        let BodyState { u, w, q, .. } = *s;
+        ((self.m22 - self.m11) / self.m33) * u * w
+            - (self.d33 / self.m33) * q
+            - (self.dq2 / self.m33) * q * q.abs()
+            - (self.dq3 / self.m33) * q * q * q
+    }
+
+    /// Restoring moment B·L·sin θ, N·m.
+    pub fn restoring_moment(&self, theta: f64) -> f64 {
+        self.b * self.l * libm::sin(theta)
+    }
+
+    /// Eq. (2) with d_i = 0: the accelerations this model predicts for inputs (F_u N, F_q N·m).
+    pub fn accel(&self, s: &BodyState, f_u: f64, f_q: f64) -> Accel {
+        Accel {
+            u: self.f11(s) + f_u / self.m11,
+            w: self.f12(s),
+            q: self.f13(s) + (f_q - self.restoring_moment(s.theta)) / self.m33,
+        }
+    }
+}
+
+/// Eq. (1): earth-frame rates (ẋ, ż) in m/s for pitch θ and body velocities (u, w).
+pub fn kinematics(theta: f64, u: f64, w: f64) -> (f64, f64) {
+    let (s, c) = (libm::sin(theta), libm::cos(theta));
+    (u * c + w * s, -u * s + w * c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hand_computed_dynamics() {
+        let p = VehicleParams::table2();
+        let s = BodyState { theta: 0.1, u: 2.0, w: 0.1, q: 0.05 };
+        // F11 = -(2133/1116)(0.1)(0.05) - (25.5/1116)(2)
+        let f11 = -(2133.0 / 1116.0) * 0.005 - 51.0 / 1116.0;
+        assert!((p.f11(&s) - f11).abs() < 1e-15);
+        // F12 = (1116/2133)(2)(0.05) - 138/2133·0.1 - 920.1/2133·0.01 - 750/2133·0.001
+        let f12 = (1116.0 / 2133.0) * 0.1 - 13.8 / 2133.0 - 9.201 / 2133.0 - 0.75 / 2133.0;
+        assert!((p.f12(&s) - f12).abs() < 1e-15);
+        let f13 = (1017.0 / 4061.0) * 0.2 - 490.0 / 4061.0 * 0.05;
+        assert!((p.f13(&s) - f13).abs() < 1e-15);
+        let a = p.accel(&s, 100.0, 50.0);
+        assert!((a.q - (f13 + (50.0 - 10690.9 * 0.0065 * libm::sin(0.1)) / 4061.0)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn kinematics_z_down_nose_up_climbs() {
+        let (xd, zd) = kinematics(0.1, 2.0, 0.0);
+        assert!(xd > 0.0 && zd < 0.0, "nose-up surge must reduce depth");
+    }
+
+    #[test]
+    fn validation_names_parameter() {
+        let mut p = VehicleParams::table2();
+        p.m33 = 0.0;
+        assert_eq!(p.validate().unwrap_err().name, "m33");
+        p = VehicleParams::table2();
+        p.dw2 = -1.0;
+        assert_eq!(p.validate().unwrap_err().name, "dw2");
+    }
+}
