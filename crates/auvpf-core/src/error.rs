@@ -18,7 +18,11 @@ pub(crate) fn positive(name: &'static str, value: f64) -> Result<(), ParamError>
     if value > 0.0 {
         Ok(())
     } else {
-        Err(ParamError { name, value, reason: "must be > 0" })
+        Err(ParamError {
+            name,
+            value,
+            reason: "must be > 0",
+        })
     }
 }
 
@@ -28,7 +32,11 @@ pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<(), ParamEr
     if value >= 0.0 {
         Ok(())
     } else {
-        Err(ParamError { name, value, reason: "must be >= 0" })
+        Err(ParamError {
+            name,
+            value,
+            reason: "must be >= 0",
+        })
     }
 }
 
@@ -37,6 +45,10 @@ pub(crate) fn finite(name: &'static str, value: f64) -> Result<(), ParamError> {
     if value.is_finite() {
         Ok(())
     } else {
-        Err(ParamError { name, value, reason: "must be a finite number" })
+        Err(ParamError {
+            name,
+            value,
+            reason: "must be a finite number",
+        })
     }
 }

@@ -39,11 +39,20 @@ mod tests {
     #[test]
     fn hand_computed_errors() {
         // Horizontal path at depth 10: x_e, z_e are plain differences.
-        let g = PathGeometry { x_f: 5.0, z_f: 10.0, v_f: 0.0, domega_ds: 1.0, c_c: 0.0 };
+        let g = PathGeometry {
+            x_f: 5.0,
+            z_f: 10.0,
+            v_f: 0.0,
+            domega_ds: 1.0,
+            c_c: 0.0,
+        };
         let e = FrenetErrors::new(7.0, 11.0, 0.1, &g);
         assert_eq!((e.x_e, e.z_e, e.v_e), (2.0, 1.0, 0.1));
         // Path climbing at 30°: a vehicle 1 m straight below P.
-        let g = PathGeometry { v_f: core::f64::consts::FRAC_PI_6, ..g };
+        let g = PathGeometry {
+            v_f: core::f64::consts::FRAC_PI_6,
+            ..g
+        };
         let e = FrenetErrors::new(5.0, 11.0, 0.0, &g);
         assert!((e.x_e - (-0.5)).abs() < 1e-15);
         assert!((e.z_e - 3f64.sqrt() / 2.0).abs() < 1e-15);
@@ -54,7 +63,10 @@ mod tests {
 
     #[test]
     fn course_error_is_wrapped() {
-        let g = PathGeometry { v_f: 3.0, ..PathGeometry::default() };
+        let g = PathGeometry {
+            v_f: 3.0,
+            ..PathGeometry::default()
+        };
         let e = FrenetErrors::new(0.0, 0.0, -3.0, &g);
         assert!((e.v_e - (2.0 * core::f64::consts::PI - 6.0)).abs() < 1e-12);
     }

@@ -165,7 +165,12 @@ mod tests {
     #[test]
     fn hand_computed_dynamics() {
         let p = VehicleParams::table2();
-        let s = BodyState { theta: 0.1, u: 2.0, w: 0.1, q: 0.05 };
+        let s = BodyState {
+            theta: 0.1,
+            u: 2.0,
+            w: 0.1,
+            q: 0.05,
+        };
         // F11 = -(2133/1116)(0.1)(0.05) - (25.5/1116)(2)
         let f11 = -(2133.0 / 1116.0) * 0.005 - 51.0 / 1116.0;
         assert!((p.f11(&s) - f11).abs() < 1e-15);

@@ -92,14 +92,27 @@ pub struct StepPath {
 impl StepPath {
     /// The paper's path: 50 m, then 45 m after x = 150 m.
     pub const fn paper() -> Self {
-        Self { z_before: 50.0, z_after: 45.0, omega_step: 150.0 }
+        Self {
+            z_before: 50.0,
+            z_after: 45.0,
+            omega_step: 150.0,
+        }
     }
 }
 
 impl Path for StepPath {
     fn point(&self, omega: f64) -> PathPoint {
-        let z = if omega <= self.omega_step { self.z_before } else { self.z_after };
-        PathPoint { x: omega, z, dx: 1.0, ..PathPoint::default() }
+        let z = if omega <= self.omega_step {
+            self.z_before
+        } else {
+            self.z_after
+        };
+        PathPoint {
+            x: omega,
+            z,
+            dx: 1.0,
+            ..PathPoint::default()
+        }
     }
 }
 
@@ -119,7 +132,12 @@ pub struct TanhPath {
 impl TanhPath {
     /// The paper's path: z0 = 10 m, a = 0.25, c = 75 m, w = 15 m.
     pub const fn paper() -> Self {
-        Self { z0: 10.0, amplitude: 0.25, center: 75.0, width: 15.0 }
+        Self {
+            z0: 10.0,
+            amplitude: 0.25,
+            center: 75.0,
+            width: 15.0,
+        }
     }
 
     /// Checks the width is positive.
@@ -158,13 +176,20 @@ pub struct SinePath {
 impl SinePath {
     /// The paper's path: z0 = 10 m, A = 1 m, k = 0.1 rad/m.
     pub const fn paper() -> Self {
-        Self { z0: 10.0, amplitude: 1.0, wavenumber: 0.1 }
+        Self {
+            z0: 10.0,
+            amplitude: 1.0,
+            wavenumber: 0.1,
+        }
     }
 }
 
 impl Path for SinePath {
     fn point(&self, omega: f64) -> PathPoint {
-        let (s, c) = (libm::sin(self.wavenumber * omega), libm::cos(self.wavenumber * omega));
+        let (s, c) = (
+            libm::sin(self.wavenumber * omega),
+            libm::cos(self.wavenumber * omega),
+        );
         let k = self.wavenumber;
         PathPoint {
             x: omega,
@@ -228,7 +253,14 @@ impl CubicSegment {
         };
         let (x, dx, ddx) = poly(&self.x);
         let (z, dz, ddz) = poly(&self.z);
-        PathPoint { x, z, dx, dz, ddx, ddz }
+        PathPoint {
+            x,
+            z,
+            dx,
+            dz,
+            ddx,
+            ddz,
+        }
     }
 }
 
@@ -302,7 +334,9 @@ impl<S: AsRef<[CubicSegment]>> Path for SplinePath<S> {
         if omega > end {
             return along_tangent(last.eval(last.length), omega - end);
         }
-        let i = segs.partition_point(|s| s.omega0 <= omega).saturating_sub(1);
+        let i = segs
+            .partition_point(|s| s.omega0 <= omega)
+            .saturating_sub(1);
         segs[i].eval(omega - segs[i].omega0)
     }
 }
@@ -423,7 +457,14 @@ mod tests {
         fn point(&self, w: f64) -> PathPoint {
             let r = self.0;
             let (s, c) = (libm::sin(w / r), libm::cos(w / r));
-            PathPoint { x: r * s, z: r * c, dx: c, dz: -s, ddx: -s / r, ddz: -c / r }
+            PathPoint {
+                x: r * s,
+                z: r * c,
+                dx: c,
+                dz: -s,
+                ddx: -s / r,
+                ddz: -c / r,
+            }
         }
     }
 
@@ -432,7 +473,14 @@ mod tests {
         let ws = [-3.0, 0.0, 10.0, 60.0, 74.9, 75.0, 90.0, 149.0];
         check_derivatives(&TanhPath::paper(), &ws);
         check_derivatives(&SinePath::paper(), &ws);
-        check_derivatives(&LinePath { x0: 1.0, z0: 2.0, gamma: 0.3 }, &ws);
+        check_derivatives(
+            &LinePath {
+                x0: 1.0,
+                z0: 2.0,
+                gamma: 0.3,
+            },
+            &ws,
+        );
         check_derivatives(&Circle(7.0), &ws);
     }
 
@@ -450,7 +498,12 @@ mod tests {
     #[test]
     fn elevation_sign_convention() {
         // A climbing line (depth decreasing) has positive elevation equal to γ.
-        let g = LinePath { x0: 0.0, z0: 10.0, gamma: 0.2 }.geometry(5.0);
+        let g = LinePath {
+            x0: 0.0,
+            z0: 10.0,
+            gamma: 0.2,
+        }
+        .geometry(5.0);
         assert!((g.v_f - 0.2).abs() < 1e-15);
         // The tanh path dives (z increasing) around its centre: v_F < 0.
         let g = TanhPath::paper().geometry(75.0);
@@ -475,7 +528,13 @@ mod tests {
 
     #[test]
     fn spline_interpolates_waypoints_with_continuous_curvature() {
-        let pts = [(0.0, 10.0), (20.0, 12.0), (45.0, 9.0), (70.0, 11.0), (90.0, 10.0)];
+        let pts = [
+            (0.0, 10.0),
+            (20.0, 12.0),
+            (45.0, 9.0),
+            (70.0, 11.0),
+            (90.0, 10.0),
+        ];
         let mut segs = [CubicSegment::default(); 4];
         let mut work = [0.0; 15];
         let n = fit_waypoints(&pts, true, &mut segs, &mut work).unwrap();
@@ -488,7 +547,10 @@ mod tests {
         assert!((end.x - 90.0).abs() < 1e-9 && (end.z - 10.0).abs() < 1e-9);
         // Curvature continuous across every interior knot; zero at the ends (natural).
         for s in &segs[1..] {
-            let (a, b) = (path.geometry(s.omega0 - 1e-9), path.geometry(s.omega0 + 1e-9));
+            let (a, b) = (
+                path.geometry(s.omega0 - 1e-9),
+                path.geometry(s.omega0 + 1e-9),
+            );
             assert!((a.c_c - b.c_c).abs() < 1e-6);
         }
         assert!(path.geometry(0.0).c_c.abs() < 1e-12);
@@ -505,7 +567,13 @@ mod tests {
         assert!((p.x - 1.5).abs() < 1e-12 && (p.z - 2.0).abs() < 1e-12);
         assert_eq!(path.geometry(2.5).c_c, 0.0);
         let bad = [(0.0, 0.0), (0.0, 0.0)];
-        assert_eq!(fit_waypoints(&bad, false, &mut segs, &mut []), Err(WaypointError::Coincident(0, 1)));
-        assert_eq!(fit_waypoints(&bad[..1], false, &mut segs, &mut []), Err(WaypointError::TooFew(1)));
+        assert_eq!(
+            fit_waypoints(&bad, false, &mut segs, &mut []),
+            Err(WaypointError::Coincident(0, 1))
+        );
+        assert_eq!(
+            fit_waypoints(&bad[..1], false, &mut segs, &mut []),
+            Err(WaypointError::TooFew(1))
+        );
     }
 }

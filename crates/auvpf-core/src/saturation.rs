@@ -14,7 +14,10 @@ pub struct Limits {
 impl Default for Limits {
     /// 2000 N and 2000 N·m: not printed in the paper, our defaults (SPEC §2).
     fn default() -> Self {
-        Self { f_u: 2000.0, f_q: 2000.0 }
+        Self {
+            f_u: 2000.0,
+            f_q: 2000.0,
+        }
     }
 }
 

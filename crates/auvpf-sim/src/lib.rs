@@ -1,1 +1,31 @@
-//! stub
+//! # auvpf-sim
+//!
+//! Simulation layer of auvpf: the true plant (RK4, zero-order hold), the paper's
+//! disturbances, scenario files, the closed-loop run, recording and metrics.
+//!
+//! ```
+//! use auvpf_sim::{builtin, recorder::MemorySink, run, Scenario};
+//!
+//! let source = builtin::resolve("uncertain").unwrap();
+//! let (scenario, _warnings) = Scenario::load(&source, &["duration=2".into()]).unwrap();
+//! let mut sink = MemorySink::default();
+//! let out = run::simulate(&scenario, 100, &mut sink).unwrap();
+//! assert_eq!(out.samples, 2001);
+//! assert_eq!(sink.len(), 21); // t = 0, 0.1, …, 2.0
+//! ```
+
+pub mod build;
+pub mod builtin;
+pub mod disturbance;
+pub mod error;
+pub mod metrics;
+pub mod output;
+pub mod plant;
+pub mod recorder;
+pub mod rng;
+pub mod run;
+pub mod scenario;
+mod validate;
+
+pub use error::ScenarioError;
+pub use scenario::Scenario;

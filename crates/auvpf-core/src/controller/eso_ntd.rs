@@ -7,7 +7,7 @@
 //!
 //! NOTE: the paper prints "ḋ_v" in Eq. (12) and (20); it means the estimate d̂_v.
 
-use super::{CommonParams, Controller, Measurement, ObserverTelemetry, Telemetry, Command};
+use super::{Command, CommonParams, Controller, Measurement, ObserverTelemetry, Telemetry};
 use crate::differentiator::Ntd;
 use crate::error::ParamError;
 use crate::guidance::Guidance;
@@ -52,7 +52,12 @@ impl EsoNtdParams {
     pub const fn table3() -> Self {
         Self {
             common: CommonParams::table3(),
-            eso: EsoParams { omega1: 20.0, omega2: 20.0, omega3: 20.0, omega4: 5.0 },
+            eso: EsoParams {
+                omega1: 20.0,
+                omega2: 20.0,
+                omega3: 20.0,
+                omega4: 5.0,
+            },
             ntd: NtdParams { r: 100.0, h: 0.01 },
         }
     }
@@ -61,7 +66,12 @@ impl EsoNtdParams {
     pub const fn table4() -> Self {
         Self {
             common: CommonParams::table4(),
-            eso: EsoParams { omega1: 20.0, omega2: 20.0, omega3: 20.0, omega4: 0.5 },
+            eso: EsoParams {
+                omega1: 20.0,
+                omega2: 20.0,
+                omega3: 20.0,
+                omega4: 0.5,
+            },
             ntd: NtdParams { r: 100.0, h: 0.01 },
         }
     }
@@ -162,7 +172,9 @@ impl<P: Path> Controller for EsoNtdBackstepping<P> {
         self.eso.v.advance(e.v_e, m.q - c_c_s_dot);
         self.ntd.advance(q_d);
         let omega = self.guidance.target.omega;
-        self.guidance.target.advance(g.s_dot, g.geometry.domega_ds, c.sample_time);
+        self.guidance
+            .target
+            .advance(g.s_dot, g.geometry.domega_ds, c.sample_time);
 
         self.telemetry = Telemetry {
             x_f: g.geometry.x_f,
@@ -177,7 +189,14 @@ impl<P: Path> Controller for EsoNtdBackstepping<P> {
             f_q,
             q_d,
             omega,
-            observer: Some(ObserverTelemetry { d_u_hat, d_w_hat, d_q_hat, d_v_hat, q_c, q_c_dot }),
+            observer: Some(ObserverTelemetry {
+                d_u_hat,
+                d_w_hat,
+                d_q_hat,
+                d_v_hat,
+                q_c,
+                q_c_dot,
+            }),
         };
         Command { f_u, f_q }
     }
@@ -212,7 +231,14 @@ mod tests {
         // Table 3, step path, vehicle at (1, 45), θ = 0.05, at rest: the nominal start.
         let p = EsoNtdParams::table3();
         let mut ctrl = EsoNtdBackstepping::new(p, StepPath::paper(), 0.0).unwrap();
-        let m = Measurement { x: 1.0, z: 45.0, theta: 0.05, u: 0.0, w: 0.0, q: 0.0 };
+        let m = Measurement {
+            x: 1.0,
+            z: 45.0,
+            theta: 0.05,
+            u: 0.0,
+            w: 0.0,
+            q: 0.0,
+        };
         let cmd = ctrl.step(&m);
         // U = 0 ⇒ α = 0, v = θ = 0.05, v_F = 0 ⇒ v_e = 0.05; x_e = 1, z_e = −5.
         // ṡ = 0·cos + 10·1 = 10; c_c = 0; ż_e = 0 ⇒ v̇_LOS = 0; d̂ = 0.
@@ -239,7 +265,14 @@ mod tests {
     fn second_step_uses_advanced_observer_states() {
         let p = EsoNtdParams::table4();
         let mut ctrl = EsoNtdBackstepping::new(p, SinePath::paper(), 0.0).unwrap();
-        let m = Measurement { x: 2.0, z: 11.0, theta: 0.0, u: 1.5, w: 0.0, q: 0.0 };
+        let m = Measurement {
+            x: 2.0,
+            z: 11.0,
+            theta: 0.0,
+            u: 1.5,
+            w: 0.0,
+            q: 0.0,
+        };
         let c1 = ctrl.step(&m);
         // Vehicle did not move as the model predicts (same measurement again): the
         // surge ESO sees u̇ = 0 while the model predicted F11 + F_u/m11.
@@ -252,8 +285,12 @@ mod tests {
 
     #[test]
     fn non_finite_measurement_gives_zero_and_keeps_state() {
-        let mut ctrl = EsoNtdBackstepping::new(EsoNtdParams::table4(), SinePath::paper(), 0.0).unwrap();
-        let m = Measurement { x: f64::NAN, ..Measurement::default() };
+        let mut ctrl =
+            EsoNtdBackstepping::new(EsoNtdParams::table4(), SinePath::paper(), 0.0).unwrap();
+        let m = Measurement {
+            x: f64::NAN,
+            ..Measurement::default()
+        };
         assert_eq!(ctrl.step(&m), Command::default());
         assert_eq!(ctrl.telemetry().omega, 0.0);
     }
@@ -266,6 +303,11 @@ mod tests {
         assert_eq!(e.name, "omega2");
         let mut p = EsoNtdParams::table4();
         p.common.delta = -1.0;
-        assert_eq!(EsoNtdBackstepping::new(p, SinePath::paper(), 0.0).unwrap_err().name, "delta");
+        assert_eq!(
+            EsoNtdBackstepping::new(p, SinePath::paper(), 0.0)
+                .unwrap_err()
+                .name,
+            "delta"
+        );
     }
 }

@@ -5,10 +5,20 @@
 //! the saturation and the telemetry shape.
 //!
 //! - [`EsoNtdBackstepping`]: Controller 1, the paper's controller (Eq. 20).
+//! - [`Backstepping`]: Controller 2, a reconstruction of the paper's back-stepping baseline (SPEC §6).
+//! - [`FuzzySmc`]: Controller 3, a reconstruction of the paper's fuzzy sliding-mode baseline (SPEC §6).
+//! - [`fuzzy_switch`]: the fuzzy switching function Φ(a, b) used by [`FuzzySmc`].
 
+mod backstepping;
+mod baseline;
 mod eso_ntd;
+mod fuzzy;
+mod fuzzy_smc;
 
+pub use backstepping::{Backstepping, BacksteppingParams};
 pub use eso_ntd::{EsoNtdBackstepping, EsoNtdParams, EsoParams, NtdParams};
+pub use fuzzy::fuzzy_switch;
+pub use fuzzy_smc::{FuzzySmc, FuzzySmcParams, SmcParams};
 
 use crate::error::{finite, positive, ParamError};
 use crate::guidance::{Guidance, Los, VirtualTarget};
@@ -35,11 +45,18 @@ pub struct Measurement {
 impl Measurement {
     /// The body part (θ, u, w, q) the dynamics depend on.
     pub fn body(&self) -> BodyState {
-        BodyState { theta: self.theta, u: self.u, w: self.w, q: self.q }
+        BodyState {
+            theta: self.theta,
+            u: self.u,
+            w: self.w,
+            q: self.q,
+        }
     }
 
     fn is_finite(&self) -> bool {
-        [self.x, self.z, self.theta, self.u, self.w, self.q].iter().all(|v| v.is_finite())
+        [self.x, self.z, self.theta, self.u, self.w, self.q]
+            .iter()
+            .all(|v| v.is_finite())
     }
 }
 
@@ -71,11 +88,19 @@ pub struct ObserverTelemetry {
 
 impl ObserverTelemetry {
     /// Column names (SPEC §8), in the order of [`ObserverTelemetry::values`].
-    pub const COLUMNS: [&'static str; 6] = ["d_u_hat", "d_w_hat", "d_q_hat", "d_v_hat", "q_c", "q_c_dot"];
+    pub const COLUMNS: [&'static str; 6] =
+        ["d_u_hat", "d_w_hat", "d_q_hat", "d_v_hat", "q_c", "q_c_dot"];
 
     /// Values in the order of [`ObserverTelemetry::COLUMNS`].
     pub fn values(&self) -> [f64; 6] {
-        [self.d_u_hat, self.d_w_hat, self.d_q_hat, self.d_v_hat, self.q_c, self.q_c_dot]
+        [
+            self.d_u_hat,
+            self.d_w_hat,
+            self.d_q_hat,
+            self.d_v_hat,
+            self.q_c,
+            self.q_c_dot,
+        ]
     }
 }
 
@@ -113,14 +138,25 @@ pub struct Telemetry {
 impl Telemetry {
     /// Column names (SPEC §8), in the order of [`Telemetry::values`].
     pub const COLUMNS: [&'static str; 12] = [
-        "x_F", "z_F", "x_e", "z_e", "v_e", "v_los", "F_u_cmd", "F_q_cmd", "F_u", "F_q", "q_d", "omega",
+        "x_F", "z_F", "x_e", "z_e", "v_e", "v_los", "F_u_cmd", "F_q_cmd", "F_u", "F_q", "q_d",
+        "omega",
     ];
 
     /// Values in the order of [`Telemetry::COLUMNS`].
     pub fn values(&self) -> [f64; 12] {
         [
-            self.x_f, self.z_f, self.x_e, self.z_e, self.v_e, self.v_los, self.f_u_cmd, self.f_q_cmd,
-            self.f_u, self.f_q, self.q_d, self.omega,
+            self.x_f,
+            self.z_f,
+            self.x_e,
+            self.z_e,
+            self.v_e,
+            self.v_los,
+            self.f_u_cmd,
+            self.f_q_cmd,
+            self.f_u,
+            self.f_q,
+            self.q_d,
+            self.omega,
         ]
     }
 }
@@ -170,14 +206,21 @@ pub struct CommonParams {
 impl CommonParams {
     /// Table 3 (nominal working condition).
     pub const fn table3() -> Self {
-        Self { k1: 1.0, k2: 10.0, ..Self::table4() }
+        Self {
+            k1: 1.0,
+            k2: 10.0,
+            ..Self::table4()
+        }
     }
 
     /// Table 4 (multiple uncertainties, §5.2–5.3).
     pub const fn table4() -> Self {
         Self {
             vehicle: VehicleParams::table2(),
-            limits: Limits { f_u: 2000.0, f_q: 2000.0 },
+            limits: Limits {
+                f_u: 2000.0,
+                f_q: 2000.0,
+            },
             sample_time: 0.001,
             u_d: 2.0,
             delta: Los::DEFAULT_DELTA,
@@ -197,7 +240,12 @@ impl CommonParams {
         positive("sample_time", self.sample_time)?;
         finite("u_d", self.u_d)?;
         positive("delta", self.delta)?;
-        for (name, v) in [("k1", self.k1), ("k2", self.k2), ("k3", self.k3), ("k4", self.k4)] {
+        for (name, v) in [
+            ("k1", self.k1),
+            ("k2", self.k2),
+            ("k3", self.k3),
+            ("k4", self.k4),
+        ] {
             finite(name, v)?;
         }
         Ok(())
@@ -205,11 +253,16 @@ impl CommonParams {
 
     /// Gains that violate the paper's sufficient stability conditions (k1, k4 > 1/2).
     pub fn stability_warnings(&self) -> impl Iterator<Item = (&'static str, f64)> {
-        [("k1", self.k1), ("k4", self.k4)].into_iter().filter(|(_, v)| *v <= 0.5)
+        [("k1", self.k1), ("k4", self.k4)]
+            .into_iter()
+            .filter(|(_, v)| *v <= 0.5)
     }
 
     pub(crate) fn guidance(&self, omega0: f64) -> Result<Guidance, ParamError> {
-        Ok(Guidance { los: Los::new(self.delta)?, target: VirtualTarget::new(self.k2, omega0)? })
+        Ok(Guidance {
+            los: Los::new(self.delta)?,
+            target: VirtualTarget::new(self.k2, omega0)?,
+        })
     }
 
     /// Eq. (19) with a disturbance estimate: F_u = m11[−k3(u − u_d) − d̂_u − F11], N.

@@ -44,7 +44,13 @@ impl Ntd {
         positive("ntd.r", r)?;
         positive("ntd.h", h)?;
         positive("sample_time", sample_time)?;
-        Ok(Self { r, h, sample_time, q_c: 0.0, q_c_dot: 0.0 })
+        Ok(Self {
+            r,
+            h,
+            sample_time,
+            q_c: 0.0,
+            q_c_dot: 0.0,
+        })
     }
 
     /// q_c ← input, q̇_c ← 0 (SPEC §5 step 3).
@@ -82,7 +88,11 @@ mod tests {
         let d0 = h * d;
         let y = x1 + h * x2;
         let a0 = libm::sqrt(d * d + 8.0 * r * y.abs());
-        let a = if y.abs() > d0 { x2 + (a0 - d) / 2.0 * sign(y) } else { x2 + y / h };
+        let a = if y.abs() > d0 {
+            x2 + (a0 - d) / 2.0 * sign(y)
+        } else {
+            x2 + y / h
+        };
         if a.abs() > d {
             -r * sign(a)
         } else {

@@ -33,7 +33,11 @@ impl ReducedOrderEso {
                 reason: "omega * sample_time must be < 2, or the forward-Euler ESO diverges",
             });
         }
-        Ok(Self { omega, sample_time, p: 0.0 })
+        Ok(Self {
+            omega,
+            sample_time,
+            p: 0.0,
+        })
     }
 
     /// Bandwidth ω_i, rad/s.
@@ -92,7 +96,10 @@ mod tests {
         // holds b(t_k) over a period while the plant sees b(t) = cos t, an apparent extra
         // disturbance of at most T·max|ḃ|/2 = 5e-4.
         assert!(worst < 5e-4, "{worst}");
-        assert!(worst > 1e-4, "{worst}: sampling error vanished, the test lost its teeth");
+        assert!(
+            worst > 1e-4,
+            "{worst}: sampling error vanished, the test lost its teeth"
+        );
         assert!(last.abs() < 5e-4);
     }
 
@@ -106,7 +113,10 @@ mod tests {
             // The exact steady amplitude is A ν/√(ω² + ν²) < bound.
             let exact = a * nu / libm::sqrt(omega * omega + nu * nu);
             assert!(worst <= bound, "ω={omega}: {worst} > {bound}");
-            assert!(worst > 0.9 * exact, "ω={omega}: {worst} ≪ {exact}; the test lost its teeth");
+            assert!(
+                worst > 0.9 * exact,
+                "ω={omega}: {worst} ≪ {exact}; the test lost its teeth"
+            );
         }
     }
 

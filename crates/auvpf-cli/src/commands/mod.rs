@@ -1,0 +1,36 @@
+//! One module per subcommand.
+
+mod run;
+mod scenarios;
+pub mod sweep;
+mod table;
+
+use crate::cli::{Cli, Command, ScenarioArgs};
+use crate::report::Report;
+use auvpf_sim::scenario::ControllerKind;
+use auvpf_sim::{builtin, Scenario};
+use std::process::ExitCode;
+
+pub fn dispatch(cli: Cli) -> Result<ExitCode, Report> {
+    match cli.command {
+        Command::Run(a) => run::run(a),
+        Command::Scenarios(a) => scenarios::scenarios(a),
+        Command::Sweep(a) => sweep::sweep(a),
+        Command::Merge(a) => sweep::merge(a),
+    }
+}
+
+/// Loads, overrides and validates a scenario; prints warnings to stderr.
+pub fn load(args: &ScenarioArgs, controller: Option<&str>) -> Result<Scenario, Report> {
+    let source = builtin::resolve(&args.scenario)?;
+    let mut overrides = args.set.clone();
+    if let Some(name) = controller {
+        ControllerKind::parse(name).map_err(|e| Report::input(format!("--controller: {e}")))?;
+        overrides.push(format!("controller.kind=\"{name}\""));
+    }
+    let (scenario, warnings) = Scenario::load(&source, &overrides)?;
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok(scenario)
+}

@@ -1,0 +1,27 @@
+use crate::cli::{ScenariosAction, ScenariosArgs};
+use crate::report::Report;
+use auvpf_sim::{builtin, ScenarioError};
+use std::process::ExitCode;
+
+pub fn scenarios(a: ScenariosArgs) -> Result<ExitCode, Report> {
+    match a.action {
+        None => {
+            for (name, text) in builtin::BUILTIN {
+                let description = text
+                    .lines()
+                    .find_map(|l| l.strip_prefix("description = "))
+                    .map(|d| d.trim_matches('"'))
+                    .unwrap_or("");
+                println!("{name:<15} {description}");
+            }
+        }
+        Some(ScenariosAction::Show { name }) => {
+            let text = builtin::builtin(&name).ok_or_else(|| ScenarioError::UnknownScenario {
+                name,
+                known: builtin::names(),
+            })?;
+            print!("{text}");
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,250 @@
+//! Controller 2: plain back-stepping, a *reconstruction* of the paper's Controller 2
+//! (back-stepping after its ref. \[39\]). The paper does not print the law; this follows
+//! SPEC §6. It shares Controller 1's LOS guidance and virtual target and has no ESO and
+//! no NTD: the attack-angle rate comes from the nominal, disturbance-free model.
+//!
+//! α̇_m = (u ẇ_m − w u̇_m)/max(U², 1e-9), u̇_m = F11 + F_u,prev/m11, ẇ_m = F12
+//! q_d = c_c ṡ + v̇_LOS + α̇_m − k1 ṽ_e                       (ṽ_e = v_e − v_LOS)
+//! q̇_d = (q_d,k − q_d,k−1)/T, 0 on the first sample
+//! F_q = m33[−k4(q − q_d) − ṽ_e + q̇_d − F13] + B L sinθ
+//! F_u = m11[−k3(u − u_d) − F11]
+
+use super::baseline::Baseline;
+use super::{Command, CommonParams, Controller, Measurement, Telemetry};
+use crate::error::ParamError;
+use crate::path::Path;
+
+/// All parameters of Controller 2: only the shared ones.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BacksteppingParams {
+    /// Shared gains (k1, k2, k3, k4 in 1/s), model, limits, T (s), u_d (m/s), Δ (m).
+    pub common: CommonParams,
+}
+
+impl BacksteppingParams {
+    /// Table 3 gains (§5.1, nominal).
+    pub const fn table3() -> Self {
+        Self {
+            common: CommonParams::table3(),
+        }
+    }
+
+    /// Table 4 gains (§5.2–5.3).
+    pub const fn table4() -> Self {
+        Self {
+            common: CommonParams::table4(),
+        }
+    }
+}
+
+/// Controller 2 (reconstruction, SPEC §6) over any [`Path`].
+#[derive(Debug, Clone)]
+pub struct Backstepping<P> {
+    params: BacksteppingParams,
+    base: Baseline<P>,
+}
+
+impl<P: Path> Backstepping<P> {
+    /// Validates `params` and starts the virtual target at ω = `omega0`.
+    pub fn new(params: BacksteppingParams, path: P, omega0: f64) -> Result<Self, ParamError> {
+        Ok(Self {
+            base: Baseline::new(&params.common, path, omega0)?,
+            params,
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &BacksteppingParams {
+        &self.params
+    }
+
+    /// The path being followed.
+    pub fn path(&self) -> &P {
+        self.base.path()
+    }
+}
+
+impl<P: Path> Controller for Backstepping<P> {
+    fn step(&mut self, m: &Measurement) -> Command {
+        let c = &self.params.common;
+        let Some(s) = self.base.sample(c, m) else {
+            return Command::default();
+        };
+        let (body, d) = (&s.body, &s.demand);
+        let f_u_cmd = c.surge_force(body, 0.0);
+        let f_q_cmd = c.pitch_torque(body, -c.k4 * (body.q - d.q_d) - s.g.v_e_tilde + d.q_d_dot);
+        self.base.finish(c, &s, f_u_cmd, f_q_cmd)
+    }
+
+    fn telemetry(&self) -> &Telemetry {
+        self.base.telemetry()
+    }
+
+    fn reset(&mut self, omega0: f64) {
+        self.base.reset(omega0);
+    }
+
+    fn name(&self) -> &'static str {
+        "backstepping"
+    }
+
+    fn has_observer(&self) -> bool {
+        false
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::path::{SinePath, StepPath};
+
+    const T: f64 = 0.001;
+    const DELTA: f64 = 11.12;
+    const BL: f64 = 10690.9 * 0.0065;
+
+    /// Moving vehicle 1 m above the flat part of the step path (v_F = c_c = 0).
+    fn moving() -> Measurement {
+        Measurement {
+            x: 1.0,
+            z: 49.0,
+            theta: 0.05,
+            u: 1.5,
+            w: 0.1,
+            q: 0.02,
+        }
+    }
+
+    /// Table 2 model terms at `moving()`.
+    fn f11() -> f64 {
+        -(2133.0 / 1116.0) * 0.1 * 0.02 - (25.5 / 1116.0) * 1.5
+    }
+
+    fn f12() -> f64 {
+        (1116.0 / 2133.0) * 1.5 * 0.02
+            - (138.0 / 2133.0) * 0.1
+            - (920.1 / 2133.0) * 0.01
+            - (750.0 / 2133.0) * 0.001
+    }
+
+    fn f13() -> f64 {
+        (1017.0 / 4061.0) * 1.5 * 0.1 - (490.0 / 4061.0) * 0.02
+    }
+
+    #[test]
+    fn first_step_hand_computed() {
+        let p = BacksteppingParams::table3();
+        let mut ctrl = Backstepping::new(p, StepPath::paper(), 0.0).unwrap();
+        let cmd = ctrl.step(&moving());
+        // α = atan2(0.1, 1.5), U² = 2.26, v_e = θ − α (v_F = 0); x_e = 1, z_e = −1.
+        let u2: f64 = 2.26;
+        let v_e = 0.05 - libm::atan2(0.1, 1.5);
+        let v_los = libm::atan(-1.0 / DELTA);
+        // ż_e = −U sin v_e (c_c = 0); v̇_LOS = Δ ż_e/(Δ² + z_e²).
+        let v_los_dot = DELTA * (-libm::sqrt(u2) * libm::sin(v_e)) / (DELTA * DELTA + 1.0);
+        // F_u,prev = 0 ⇒ u̇_m = F11; α̇_m = (u F12 − w F11)/U².
+        let alpha_dot_m = (1.5 * f12() - 0.1 * f11()) / u2;
+        let v_e_tilde = v_e - v_los;
+        let q_d = v_los_dot + alpha_dot_m - 1.0 * v_e_tilde;
+        let t = *ctrl.telemetry();
+        assert!((t.q_d - q_d).abs() < 1e-14, "{} vs {q_d}", t.q_d);
+        assert_eq!(t.observer, None);
+        // F_u = 1116[−1·(1.5 − 2) − F11] = 558 + 2133·0.002 + 25.5·1.5 = 600.516 N.
+        assert!((t.f_u_cmd - 600.516).abs() < 1e-9);
+        assert_eq!(cmd.f_u, t.f_u_cmd);
+        // q̇_d = 0 on the first sample.
+        let f_q = 4061.0 * (-(0.02 - q_d) - v_e_tilde + 0.0 - f13()) + BL * libm::sin(0.05);
+        assert!((t.f_q_cmd - f_q).abs() < 1e-9, "{} vs {f_q}", t.f_q_cmd);
+        assert!(f_q.abs() < 2000.0 && cmd.f_q == t.f_q_cmd);
+        assert_eq!(t.omega, 0.0);
+    }
+
+    #[test]
+    fn second_step_backward_difference() {
+        let mut ctrl =
+            Backstepping::new(BacksteppingParams::table3(), StepPath::paper(), 0.0).unwrap();
+        let first = ctrl.step(&moving());
+        let q_d1 = ctrl.telemetry().q_d;
+        ctrl.step(&moving());
+        let t = *ctrl.telemetry();
+        // On the flat path, z_e, v_e, v_LOS, v̇_LOS are unchanged; only u̇_m now holds
+        // F_u,prev/m11, so q_d moves by −w (F_u,prev/m11)/U².
+        let change = -0.1 * (first.f_u / 1116.0) / 2.26;
+        assert!((t.q_d - q_d1 - change).abs() < 1e-14);
+        let q_d_dot = (t.q_d - q_d1) / T;
+        let v_e_tilde = t.v_e - t.v_los;
+        let f_q = 4061.0 * (-(0.02 - t.q_d) - v_e_tilde + q_d_dot - f13()) + BL * libm::sin(0.05);
+        assert!((t.f_q_cmd - f_q).abs() < 1e-8, "{} vs {f_q}", t.f_q_cmd);
+        assert_eq!(t.f_q, f_q.clamp(-2000.0, 2000.0));
+        // ω advanced by T ṡ dω/ds with ṡ = U cos v_e + k2 x_e.
+        let s_dot = libm::sqrt(2.26) * libm::cos(0.05 - libm::atan2(0.1, 1.5)) + 10.0;
+        assert!((t.omega - T * s_dot).abs() < 1e-15);
+    }
+
+    #[test]
+    fn reset_forgets_previous_sample() {
+        let mut ctrl =
+            Backstepping::new(BacksteppingParams::table3(), StepPath::paper(), 0.0).unwrap();
+        let first = ctrl.step(&moving());
+        let t1 = *ctrl.telemetry();
+        ctrl.step(&moving());
+        ctrl.reset(0.0);
+        assert_eq!(ctrl.step(&moving()), first);
+        assert_eq!(*ctrl.telemetry(), t1);
+    }
+
+    #[test]
+    fn non_finite_measurement_gives_zero_and_keeps_state() {
+        let mut ctrl =
+            Backstepping::new(BacksteppingParams::table4(), SinePath::paper(), 0.0).unwrap();
+        let m = Measurement {
+            q: f64::INFINITY,
+            ..Measurement::default()
+        };
+        assert_eq!(ctrl.step(&m), Command::default());
+        assert_eq!(ctrl.telemetry().omega, 0.0);
+        // The first finite sample still sees q̇_d = 0 and F_u,prev = 0.
+        let mut fresh =
+            Backstepping::new(BacksteppingParams::table4(), SinePath::paper(), 0.0).unwrap();
+        assert_eq!(ctrl.step(&moving()), fresh.step(&moving()));
+    }
+
+    #[test]
+    fn construction_refuses_bad_parameters() {
+        let mut p = BacksteppingParams::table4();
+        p.common.sample_time = 0.0;
+        assert_eq!(
+            Backstepping::new(p, SinePath::paper(), 0.0)
+                .unwrap_err()
+                .name,
+            "sample_time"
+        );
+        let mut p = BacksteppingParams::table4();
+        p.common.k1 = f64::NAN;
+        assert_eq!(
+            Backstepping::new(p, SinePath::paper(), 0.0)
+                .unwrap_err()
+                .name,
+            "k1"
+        );
+        assert_eq!(
+            Backstepping::new(p, SinePath::paper(), f64::NAN)
+                .unwrap_err()
+                .name,
+            "k1"
+        );
+        let p = BacksteppingParams::table4();
+        assert_eq!(
+            Backstepping::new(p, SinePath::paper(), f64::NAN)
+                .unwrap_err()
+                .name,
+            "omega"
+        );
+    }
+
+    #[test]
+    fn identity() {
+        let ctrl = Backstepping::new(BacksteppingParams::table4(), SinePath::paper(), 0.0).unwrap();
+        assert_eq!(ctrl.name(), "backstepping");
+        assert!(!ctrl.has_observer());
+    }
+}

@@ -1,0 +1,364 @@
+//! Controller 3: fuzzy sliding-mode control, a *reconstruction* of the paper's
+//! Controller 3 (fuzzy SMC after its ref. \[17\]). The paper does not print the law; this
+//! follows SPEC §6. Guidance, virtual target and q_d, q̇_d are those of Controller 2
+//! ([`Backstepping`](super::Backstepping)); there is no ESO and no NTD.
+//!
+//! σ_u = u − u_d,  σ_q = (q − q_d) + λ ṽ_e,  σ̇ by backward difference (0 on the first sample)
+//! F_u = m11[−F11 − k3 σ_u + η_u Φ(σ_u/φ_u, σ̇_u/φ̇_u)]
+//! F_q = m33[−F13 + q̇_d − k4 σ_q + η_q Φ(σ_q/φ_q, σ̇_q/φ̇_q)] + B L sinθ
+//! with Φ = [`fuzzy_switch`], the rule table of SPEC §6 taken literally.
+//!
+//! NOTE (sign): SPEC §6 prints "− η Φ", reading Φ as a smooth sign(σ). But the rule
+//! table it prescribes (output index −(i + j)) makes Φ(a, b) ≈ −sat(a + b), i.e.
+//! **−sign(σ)**: it is the classic fuzzy-SMC table whose output is already the corrective
+//! action. Taken together, "− η Φ" would push σ *away* from 0. Inside the boundary layer
+//! (Φ ≈ −σ/φ − σ̇/φ̇, nominal plant) the literal reading gives, with the defaults and
+//! k3 = k4 = 1 (Tables 3–4), (1 − η_u/φ̇_u) σ̇_u = −(k3 − η_u/φ_u) σ_u = 0: a surge
+//! loop with no restoring action; and
+//! (1 − η_q/φ̇_q) σ̇_q = (λ − k4 + η_q/φ_q) σ_q − λ(λ + k1) ṽ_e with
+//! d(ṽ_e)/dt = σ_q − (λ + k1) ṽ_e: a saddle (determinant −3(1 + k1) < 0).
+//! We therefore keep Φ exactly as SPEC defines it and **add + η Φ**, so the switching term
+//! is −η·(smooth sign σ) and drives σ toward 0 (the loops above become
+//! 1.2 σ̇_u = −2 σ_u and 1.5 σ̇_q = −2.5 σ_q − λ(λ + k1) ṽ_e, both stable). This is the
+//! same command as SPEC's "− η Φ′" with the mirrored table Φ′ = −Φ (index i + j).
+
+use super::baseline::{BackwardDifference, Baseline, Sample};
+use super::fuzzy::fuzzy_switch;
+use super::{Command, CommonParams, Controller, Measurement, Telemetry};
+use crate::error::{finite, non_negative, positive, ParamError};
+use crate::path::Path;
+
+/// Sliding-mode parameters (SPEC §6).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SmcParams {
+    /// Surge switching gain η_u, m/s² (≥ 0).
+    pub eta_u: f64,
+    /// Pitch switching gain η_q, rad/s² (≥ 0).
+    pub eta_q: f64,
+    /// Surge boundary layer φ_u, m/s (> 0): σ_u/φ_u is Φ's first input.
+    pub phi_u: f64,
+    /// Pitch boundary layer φ_q, rad/s (> 0).
+    pub phi_q: f64,
+    /// Surge rate scale φ̇_u, m/s² (> 0): σ̇_u/φ̇_u is Φ's second input.
+    pub phi_dot_u: f64,
+    /// Pitch rate scale φ̇_q, rad/s² (> 0).
+    pub phi_dot_q: f64,
+    /// Weight λ of ṽ_e in σ_q, 1/s.
+    pub lambda: f64,
+}
+
+impl SmcParams {
+    /// SPEC §6 defaults: η_u = 0.5, η_q = 0.5, φ_u = 0.5, φ_q = 0.2, φ̇_u = 2.5, φ̇_q = 1, λ = 1.
+    pub const DEFAULT: Self = Self {
+        eta_u: 0.5,
+        eta_q: 0.5,
+        phi_u: 0.5,
+        phi_q: 0.2,
+        phi_dot_u: 2.5,
+        phi_dot_q: 1.0,
+        lambda: 1.0,
+    };
+
+    /// Checks φ's > 0, η's ≥ 0, λ finite; errors name the key (`smc.phi_u`, …).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        non_negative("smc.eta_u", self.eta_u)?;
+        non_negative("smc.eta_q", self.eta_q)?;
+        positive("smc.phi_u", self.phi_u)?;
+        positive("smc.phi_q", self.phi_q)?;
+        positive("smc.phi_dot_u", self.phi_dot_u)?;
+        positive("smc.phi_dot_q", self.phi_dot_q)?;
+        finite("smc.lambda", self.lambda)
+    }
+}
+
+impl Default for SmcParams {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// All parameters of Controller 3.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FuzzySmcParams {
+    /// Shared gains (k1, k2, k3, k4 in 1/s), model, limits, T (s), u_d (m/s), Δ (m).
+    pub common: CommonParams,
+    /// Sliding-mode parameters.
+    pub smc: SmcParams,
+}
+
+impl FuzzySmcParams {
+    /// Table 3 gains with the SPEC §6 SMC defaults.
+    pub const fn table3() -> Self {
+        Self {
+            common: CommonParams::table3(),
+            smc: SmcParams::DEFAULT,
+        }
+    }
+
+    /// Table 4 gains with the SPEC §6 SMC defaults.
+    pub const fn table4() -> Self {
+        Self {
+            common: CommonParams::table4(),
+            smc: SmcParams::DEFAULT,
+        }
+    }
+}
+
+/// Sliding variables (σ_u m/s, σ_q rad/s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Surfaces {
+    u: f64,
+    q: f64,
+}
+
+/// Controller 3 (reconstruction, SPEC §6) over any [`Path`].
+#[derive(Debug, Clone)]
+pub struct FuzzySmc<P> {
+    params: FuzzySmcParams,
+    base: Baseline<P>,
+    sigma_u: BackwardDifference,
+    sigma_q: BackwardDifference,
+}
+
+impl<P: Path> FuzzySmc<P> {
+    /// Validates `params` and starts the virtual target at ω = `omega0`.
+    pub fn new(params: FuzzySmcParams, path: P, omega0: f64) -> Result<Self, ParamError> {
+        let base = Baseline::new(&params.common, path, omega0)?;
+        params.smc.validate()?;
+        Ok(Self {
+            params,
+            base,
+            sigma_u: BackwardDifference::default(),
+            sigma_q: BackwardDifference::default(),
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &FuzzySmcParams {
+        &self.params
+    }
+
+    /// The path being followed.
+    pub fn path(&self) -> &P {
+        self.base.path()
+    }
+
+    /// σ_u = u − u_d, σ_q = (q − q_d) + λ ṽ_e.
+    fn surfaces(&self, s: &Sample) -> Surfaces {
+        let c = &self.params.common;
+        Surfaces {
+            u: s.body.u - c.u_d,
+            q: (s.body.q - s.demand.q_d) + self.params.smc.lambda * s.g.v_e_tilde,
+        }
+    }
+}
+
+impl<P: Path> Controller for FuzzySmc<P> {
+    fn step(&mut self, m: &Measurement) -> Command {
+        let (c, smc) = (&self.params.common, &self.params.smc);
+        let Some(s) = self.base.sample(c, m) else {
+            return Command::default();
+        };
+        let sigma = self.surfaces(&s);
+        let sigma_dot_u = self.sigma_u.rate(sigma.u, c.sample_time);
+        let sigma_dot_q = self.sigma_q.rate(sigma.q, c.sample_time);
+        let phi_u = fuzzy_switch(sigma.u / smc.phi_u, sigma_dot_u / smc.phi_dot_u);
+        let phi_q = fuzzy_switch(sigma.q / smc.phi_q, sigma_dot_q / smc.phi_dot_q);
+        // surge_force subtracts its last argument: −(−η_u Φ) = +η_u Φ (see NOTE (sign)).
+        let f_u_cmd = c.surge_force(&s.body, -smc.eta_u * phi_u);
+        let f_q_cmd = c.pitch_torque(
+            &s.body,
+            s.demand.q_d_dot - c.k4 * sigma.q + smc.eta_q * phi_q,
+        );
+        self.sigma_u.advance(sigma.u);
+        self.sigma_q.advance(sigma.q);
+        self.base.finish(c, &s, f_u_cmd, f_q_cmd)
+    }
+
+    fn telemetry(&self) -> &Telemetry {
+        self.base.telemetry()
+    }
+
+    fn reset(&mut self, omega0: f64) {
+        self.base.reset(omega0);
+        self.sigma_u = BackwardDifference::default();
+        self.sigma_q = BackwardDifference::default();
+    }
+
+    fn name(&self) -> &'static str {
+        "fuzzy-smc"
+    }
+
+    fn has_observer(&self) -> bool {
+        false
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::path::{SinePath, StepPath};
+
+    const T: f64 = 0.001;
+    const DELTA: f64 = 11.12;
+    const BL: f64 = 10690.9 * 0.0065;
+
+    /// Moving vehicle 1 m above the flat part of the step path (v_F = c_c = 0).
+    fn moving(u: f64) -> Measurement {
+        Measurement {
+            x: 1.0,
+            z: 49.0,
+            theta: 0.05,
+            u,
+            w: 0.1,
+            q: 0.02,
+        }
+    }
+
+    /// F11 at `moving(u)`, m/s².
+    fn f11(u: f64) -> f64 {
+        -(2133.0 / 1116.0) * 0.1 * 0.02 - (25.5 / 1116.0) * u
+    }
+
+    fn f13(u: f64) -> f64 {
+        (1017.0 / 4061.0) * u * 0.1 - (490.0 / 4061.0) * 0.02
+    }
+
+    fn ctrl() -> FuzzySmc<StepPath> {
+        FuzzySmc::new(FuzzySmcParams::table3(), StepPath::paper(), 0.0).unwrap()
+    }
+
+    #[test]
+    fn first_step_hand_computed() {
+        let mut ctrl = ctrl();
+        let cmd = ctrl.step(&moving(1.5));
+        let t = *ctrl.telemetry();
+        // q_d as Controller 2 (hand-checked there); ṽ_e = v_e − v_LOS with v_F = 0.
+        let v_e_tilde = (0.05 - libm::atan2(0.1, 1.5)) - libm::atan(-1.0 / DELTA);
+        assert!((t.v_e - t.v_los - v_e_tilde).abs() < 1e-15);
+        // σ_u = −0.5, σ̇_u = 0 ⇒ Φ(−1, 0) = +1 (rule NB, ZE → index 3 = PB → 1).
+        // F_u = 1116[−F11 + 0.5 + 0.5·1] = 1116 − 1116 F11.
+        assert!(
+            (t.f_u_cmd - 1116.0 * (1.0 - f11(1.5))).abs() < 1e-9,
+            "{}",
+            t.f_u_cmd
+        );
+        assert!((t.f_u_cmd - 1158.516).abs() < 1e-9);
+        assert_eq!(cmd.f_u, t.f_u_cmd);
+        // σ_q = (q − q_d) + ṽ_e; σ̇_q = 0; |σ_q/φ_q| ≤ 1 with b = 0 lies where no rule is
+        // clipped, so Φ = −σ_q/φ_q.
+        let sigma_q = (0.02 - t.q_d) + v_e_tilde;
+        assert!((sigma_q / 0.2).abs() <= 1.0);
+        let phi = -sigma_q / 0.2;
+        let f_q = 4061.0 * (-f13(1.5) + 0.0 - sigma_q + 0.5 * phi) + BL * libm::sin(0.05);
+        assert!((t.f_q_cmd - f_q).abs() < 1e-9, "{} vs {f_q}", t.f_q_cmd);
+        assert_eq!(cmd.f_q, f_q.clamp(-2000.0, 2000.0));
+        assert_eq!(t.observer, None);
+    }
+
+    #[test]
+    fn second_step_backward_difference() {
+        let mut ctrl = ctrl();
+        ctrl.step(&moving(1.5));
+        let t1 = *ctrl.telemetry();
+        ctrl.step(&moving(1.6));
+        let t = *ctrl.telemetry();
+        // σ_u: −0.5 → −0.4 ⇒ σ̇_u = 100 m/s², b = 40 → clipped to 1 (PB);
+        // a = −0.8: μ_NB = 0.4 (rule → 0), μ_NM = 0.6 (rule → −1/3) ⇒ Φ = −0.2.
+        let f_u = 1116.0 * (-f11(1.6) + 0.4 + 0.5 * -0.2);
+        assert!((t.f_u_cmd - f_u).abs() < 1e-9, "{} vs {f_u}", t.f_u_cmd);
+        // Pitch: q̇_d and σ̇_q from the two samples' q_d and ṽ_e.
+        let sigma = |tel: &Telemetry| (0.02 - tel.q_d) + (tel.v_e - tel.v_los);
+        let (s1, s2) = (sigma(&t1), sigma(&t));
+        let phi = fuzzy_switch(s2 / 0.2, (s2 - s1) / T / 1.0);
+        let q_d_dot = (t.q_d - t1.q_d) / T;
+        let f_q = 4061.0 * (-f13(1.6) + q_d_dot - s2 + 0.5 * phi) + BL * libm::sin(0.05);
+        assert!((t.f_q_cmd - f_q).abs() < 1e-8, "{} vs {f_q}", t.f_q_cmd);
+    }
+
+    #[test]
+    fn switching_term_drives_sigma_to_zero() {
+        // Above u_d (σ_u > 0) the switching part of F_u must brake, below it push.
+        let p = FuzzySmcParams::table3();
+        let m = |u: f64| Measurement { u, ..moving(0.0) };
+        for (u, sign) in [(2.2, -1.0), (1.8, 1.0)] {
+            let mut with = FuzzySmc::new(p, StepPath::paper(), 0.0).unwrap();
+            let mut without = FuzzySmc::new(
+                FuzzySmcParams {
+                    smc: SmcParams {
+                        eta_u: 0.0,
+                        ..p.smc
+                    },
+                    ..p
+                },
+                StepPath::paper(),
+                0.0,
+            )
+            .unwrap();
+            let delta = with.step(&m(u)).f_u - without.step(&m(u)).f_u;
+            assert!(sign * delta > 0.0, "u = {u}: ΔF_u = {delta}");
+        }
+    }
+
+    #[test]
+    fn reset_forgets_previous_sample() {
+        let mut ctrl = ctrl();
+        let first = ctrl.step(&moving(1.5));
+        ctrl.step(&moving(1.7));
+        ctrl.reset(0.0);
+        assert_eq!(ctrl.step(&moving(1.5)), first);
+    }
+
+    #[test]
+    fn non_finite_measurement_gives_zero_and_keeps_state() {
+        let mut c = ctrl();
+        let first = c.step(&moving(1.5));
+        let m = Measurement {
+            z: f64::NAN,
+            ..moving(1.5)
+        };
+        assert_eq!(c.step(&m), Command::default());
+        // The rejected sample left σ, q_d and ω as they were: the next one is the
+        // genuine second sample.
+        let mut reference = ctrl();
+        assert_eq!(reference.step(&moving(1.5)), first);
+        assert_eq!(c.step(&moving(1.6)), reference.step(&moving(1.6)));
+    }
+
+    #[test]
+    fn parameter_errors_name_the_field() {
+        let with = |f: fn(&mut SmcParams)| {
+            let mut p = FuzzySmcParams::table4();
+            f(&mut p.smc);
+            FuzzySmc::new(p, SinePath::paper(), 0.0).unwrap_err().name
+        };
+        assert_eq!(with(|s| s.phi_u = 0.0), "smc.phi_u");
+        assert_eq!(with(|s| s.phi_q = -1.0), "smc.phi_q");
+        assert_eq!(with(|s| s.phi_dot_u = f64::NAN), "smc.phi_dot_u");
+        assert_eq!(with(|s| s.phi_dot_q = 0.0), "smc.phi_dot_q");
+        assert_eq!(with(|s| s.eta_u = -0.1), "smc.eta_u");
+        assert_eq!(with(|s| s.eta_q = f64::INFINITY), "smc.eta_q");
+        assert_eq!(with(|s| s.lambda = f64::NAN), "smc.lambda");
+        let mut p = FuzzySmcParams::table4();
+        p.common.k4 = f64::NAN;
+        assert_eq!(
+            FuzzySmc::new(p, SinePath::paper(), 0.0).unwrap_err().name,
+            "k4"
+        );
+        // η = 0 is allowed (no switching term).
+        let mut p = FuzzySmcParams::table4();
+        (p.smc.eta_u, p.smc.eta_q) = (0.0, 0.0);
+        assert!(FuzzySmc::new(p, SinePath::paper(), 0.0).is_ok());
+    }
+
+    #[test]
+    fn identity_and_defaults() {
+        let c = FuzzySmc::new(FuzzySmcParams::table4(), SinePath::paper(), 0.0).unwrap();
+        assert_eq!(c.name(), "fuzzy-smc");
+        assert!(!c.has_observer());
+        let d = SmcParams::default();
+        assert_eq!((d.eta_u, d.eta_q, d.phi_u, d.phi_q), (0.5, 0.5, 0.5, 0.2));
+        assert_eq!((d.phi_dot_u, d.phi_dot_q, d.lambda), (2.5, 1.0, 1.0));
+        assert!(d.validate().is_ok());
+    }
+}

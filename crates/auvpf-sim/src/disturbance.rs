@@ -1,0 +1,182 @@
+//! Disturbance models of the paper's scenarios (SPEC §7): Eq. (35) forces and the
+//! segmented accelerations of §5.3, Case 1 and Case 2 (with seeded noise).
+
+use crate::plant::State;
+use crate::rng::Rng;
+use auvpf_core::model::{Accel, VehicleParams};
+
+/// Time at which the §5.3 disturbances switch segment, s.
+pub const CASE_SWITCH_TIME: f64 = 75.0;
+/// Standard deviation of `normrnd(0, 0.01)` in Case 2.
+pub const CASE2_SIGMA: f64 = 0.01;
+
+/// The noise of one sample: Case 2's `normrnd(0, 0.01)` draws, in the fixed order
+/// [u amplitude, u phase, w amplitude, w phase, q amplitude, q phase]. After t = 75 s
+/// the u, w, q formulas use the amplitude draws (indices 0, 2, 4).
+pub type SampleNoise = [f64; 6];
+
+/// External disturbance applied to the plant as extra body accelerations.
+#[derive(Debug, Clone)]
+pub enum Disturbance {
+    /// No disturbance.
+    None,
+    /// Eq. (35): forces computed with the nominal masses, divided by the true masses.
+    Eq35 {
+        /// The controller's nominal model (the forces use its m11, m22, m33).
+        nominal: VehicleParams,
+        /// The true plant (its masses turn forces into accelerations).
+        plant: VehicleParams,
+    },
+    /// §5.3 Case 1: segmented accelerations.
+    Case1,
+    /// §5.3 Case 2: Case 1's shape with Gaussian noise drawn every sample.
+    Case2 {
+        /// Seeded generator, advanced once per sample.
+        rng: Rng,
+    },
+}
+
+impl Disturbance {
+    /// Draws this sample's noise (a no-op for noiseless kinds), SPEC §5.
+    pub fn draw_noise(&mut self) -> SampleNoise {
+        match self {
+            Disturbance::Case2 { rng } => core::array::from_fn(|_| rng.normal(0.0, CASE2_SIGMA)),
+            _ => [0.0; 6],
+        }
+    }
+
+    /// Extra accelerations (u̇, ẇ, q̇) at time `t` s and state `s`, with this sample's noise.
+    pub fn accel(&self, t: f64, s: &State, n: &SampleNoise) -> Accel {
+        match self {
+            Disturbance::None => Accel::default(),
+            Disturbance::Eq35 { nominal, plant } => eq35(t, s.theta, nominal, plant),
+            Disturbance::Case1 => case1(t, s),
+            Disturbance::Case2 { .. } => case2(t, s, n),
+        }
+    }
+}
+
+/// f(t) = 1 + 0.1 sin 2t of Eq. (35).
+fn eq35_profile(t: f64) -> f64 {
+    1.0 + 0.1 * (2.0 * t).sin()
+}
+
+/// Eq. (35): ΔF_u, ΔF_w, ΔF_q with nominal masses, as accelerations of the true plant.
+fn eq35(t: f64, theta: f64, nom: &VehicleParams, plant: &VehicleParams) -> Accel {
+    let f = eq35_profile(t);
+    let (s, c) = theta.sin_cos();
+    let df_u = (-0.2 * nom.m11 * c - 0.1 * nom.m22 * s) * f;
+    let df_w = (-0.2 * nom.m11 * s + 0.1 * nom.m22 * c) * f;
+    let df_q = -0.1 * nom.m33 * f;
+    Accel {
+        u: df_u / plant.m11,
+        w: df_w / plant.m22,
+        q: df_q / plant.m33,
+    }
+}
+
+/// §5.3 Case 1.
+fn case1(t: f64, s: &State) -> Accel {
+    if t < CASE_SWITCH_TIME {
+        Accel {
+            u: 0.03 * (0.1 * t - 0.1).sin(),
+            w: 0.03 * (0.1 * t - 0.2).sin(),
+            q: 0.03 * (0.1 * t + 0.1).cos(),
+        }
+    } else {
+        let (u, w, q) = (s.u, s.w, s.q);
+        Accel {
+            u: 0.03 * u * (0.1 * t).cos() + 0.04 * (0.2 * t).sin() + 0.03 * u * u - 0.03,
+            w: 0.04 * w * (0.1 * t).sin() + 0.03 * (0.1 * t).cos() - 0.03 * w * w - 0.03,
+            q: 0.03 * q * (0.1 * t).cos() + 0.04 * (0.2 * t).sin() - 0.03 * q * q + 0.03,
+        }
+    }
+}
+
+/// §5.3 Case 2, as printed: noisy amplitude and phase before 75 s, additive noise after.
+fn case2(t: f64, s: &State, n: &SampleNoise) -> Accel {
+    if t < CASE_SWITCH_TIME {
+        Accel {
+            u: (0.03 + n[0]) * (0.1 * t - 0.1 + n[1]).sin(),
+            w: (0.03 + n[2]) * (0.1 * t - 0.2 + n[3]).sin(),
+            q: (0.03 + n[4]) * (0.1 * t + 0.1 + n[5]).cos(),
+        }
+    } else {
+        let (u, w, q) = (s.u, s.w, s.q);
+        Accel {
+            u: 0.03 * u * (0.1 * t).cos() + 0.04 * (0.2 * t).sin() + 0.03 * u * u - n[0],
+            w: 0.04 * w * (0.1 * t).sin() + 0.03 * (0.1 * t).cos() - 0.03 * w * w - n[2],
+            q: 0.03 * q * (0.1 * t).cos() + 0.04 * (0.2 * t).sin() - 0.03 * q * q + n[4],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn state(u: f64, w: f64, q: f64) -> State {
+        State {
+            x: 0.0,
+            z: 0.0,
+            theta: 0.0,
+            u,
+            w,
+            q,
+        }
+    }
+
+    #[test]
+    fn case1_hand_values() {
+        let a = Disturbance::Case1.accel(10.0, &state(2.0, 0.1, 0.01), &[0.0; 6]);
+        assert!((a.u - 0.03 * 0.9f64.sin()).abs() < 1e-15);
+        assert!((a.q - 0.03 * 1.1f64.cos()).abs() < 1e-15);
+        let a = Disturbance::Case1.accel(80.0, &state(2.0, 0.1, 0.01), &[0.0; 6]);
+        let u = 0.06 * 8f64.cos() + 0.04 * 16f64.sin() + 0.12 - 0.03;
+        assert!((a.u - u).abs() < 1e-15);
+    }
+
+    #[test]
+    fn case2_without_noise_matches_case1_before_switch() {
+        let s = state(1.0, 0.2, 0.0);
+        for t in [0.0, 30.0, 74.9] {
+            let (a, b) = (
+                Disturbance::Case1.accel(t, &s, &[0.0; 6]),
+                case2(t, &s, &[0.0; 6]),
+            );
+            assert_eq!(a, b);
+        }
+    }
+
+    #[test]
+    fn case2_noise_is_seeded_and_scaled() {
+        let mut d = Disturbance::Case2 { rng: Rng::seed(3) };
+        let mut e = Disturbance::Case2 { rng: Rng::seed(3) };
+        let draws: Vec<SampleNoise> = (0..5000).map(|_| d.draw_noise()).collect();
+        assert_eq!(draws[17], {
+            for _ in 0..17 {
+                e.draw_noise();
+            }
+            e.draw_noise()
+        });
+        let all: Vec<f64> = draws.iter().flatten().copied().collect();
+        let sd = (all.iter().map(|x| x * x).sum::<f64>() / all.len() as f64).sqrt();
+        assert!((sd - CASE2_SIGMA).abs() < 0.0005, "{sd}");
+        assert_eq!(Disturbance::Case1.draw_noise(), [0.0; 6]);
+    }
+
+    #[test]
+    fn eq35_uses_nominal_forces_over_true_masses() {
+        let nom = VehicleParams::table2();
+        let mut plant = nom;
+        plant.m11 *= 0.8;
+        let d = Disturbance::Eq35 {
+            nominal: nom,
+            plant,
+        };
+        let a = d.accel(0.0, &state(0.0, 0.0, 0.0), &[0.0; 6]);
+        assert!((a.u - (-0.2 * 1116.0) / (0.8 * 1116.0)).abs() < 1e-15);
+        assert!((a.w - 0.1).abs() < 1e-15);
+        assert!((a.q + 0.1).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,55 @@
+//! Errors of the simulation layer.
+
+/// A scenario that cannot be run. Every variant names where the problem is.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ScenarioError {
+    /// Malformed TOML (the message carries line and column).
+    #[error("{origin}: {message}")]
+    Syntax {
+        /// File or built-in name.
+        origin: String,
+        /// Parser message with line and column.
+        message: String,
+    },
+    /// A key with a wrong type, an unknown key, or an impossible value.
+    #[error("{}{reason}", if key.is_empty() { String::new() } else { format!("`{key}`: ") })]
+    Invalid {
+        /// Dotted key (`controller.eso.omega1`), empty for the top level.
+        key: String,
+        /// Why it is refused.
+        reason: String,
+    },
+    /// A `--set` argument that is not `KEY=VALUE`.
+    #[error("--set {assignment}: {reason}")]
+    Override {
+        /// The argument as given.
+        assignment: String,
+        /// Why it is refused.
+        reason: String,
+    },
+    /// No built-in scenario of that name.
+    #[error("unknown scenario `{name}`; built-in scenarios are: {known} (or give a path to a .toml file)")]
+    UnknownScenario {
+        /// The name asked for.
+        name: String,
+        /// Comma-separated valid names.
+        known: String,
+    },
+    /// A scenario file that cannot be read.
+    #[error("cannot read {path}: {reason}")]
+    Io {
+        /// Path.
+        path: String,
+        /// OS error.
+        reason: String,
+    },
+}
+
+impl ScenarioError {
+    pub(crate) fn invalid(key: impl Into<String>, reason: impl Into<String>) -> Self {
+        ScenarioError::Invalid {
+            key: key.into(),
+            reason: reason.into(),
+        }
+    }
+}

@@ -1,0 +1,401 @@
+//! Run metrics, accumulated from every sample (not only the recorded ones).
+
+use serde::{Deserialize, Serialize};
+
+/// Half-width of the band used for settling times, m.
+pub const SETTLING_BAND: f64 = 0.05;
+/// Start of the window for the ESO estimation RMS, s.
+pub const ESO_WINDOW_START: f64 = 5.0;
+
+/// Statistics of one error signal.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SignalMetrics {
+    /// ∫|e| dt over the run (rectangle rule, unit·s).
+    pub iae: f64,
+    /// RMS over the run.
+    pub rms: f64,
+    /// max |e| over the run.
+    pub max_abs: f64,
+    /// RMS for t ≥ `steady_after` (None if the window is empty).
+    pub steady_rms: Option<f64>,
+    /// max |e| for t ≥ `steady_after`.
+    pub steady_max_abs: Option<f64>,
+}
+
+/// RMS of true − estimated uncertainty for t ≥ 5 s.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct EsoRms {
+    /// d_u − d̂_u, m/s².
+    pub d_u: f64,
+    /// d_w − d̂_w, m/s².
+    pub d_w: f64,
+    /// d_q − d̂_q, rad/s².
+    pub d_q: f64,
+    /// d_v − d̂_v, rad/s.
+    pub d_v: f64,
+}
+
+/// All metrics of a run (`summary.json` → `metrics`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Metrics {
+    /// Cross-track error z_e, m.
+    pub z_e: SignalMetrics,
+    /// Along-track error x_e, m.
+    pub x_e: SignalMetrics,
+    /// v_e − v_LOS, rad.
+    pub v_e_los: SignalMetrics,
+    /// u − u_d, m/s.
+    pub u_err: SignalMetrics,
+    /// Time from which |z_e| ≤ 0.05 m until the end, s (None: never settles).
+    pub settling_time_z_e: Option<f64>,
+    /// Step path only: settling time of z_e before the step is reached, s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settling_time_z_e_pre_step: Option<f64>,
+    /// Step path only: settling time of z_e after the target passes the step, s from the step.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settling_time_z_e_post_step: Option<f64>,
+    /// ∫|F_u| dt of the applied input, N·s.
+    #[serde(rename = "effort_F_u")]
+    pub effort_f_u: f64,
+    /// ∫|F_q| dt of the applied input, N·m·s.
+    #[serde(rename = "effort_F_q")]
+    pub effort_f_q: f64,
+    /// Share of samples whose |F_u_cmd| exceeded the limit.
+    #[serde(rename = "saturation_F_u")]
+    pub saturation_f_u: f64,
+    /// Share of samples whose |F_q_cmd| exceeded the limit.
+    #[serde(rename = "saturation_F_q")]
+    pub saturation_f_q: f64,
+    /// Σ|ΔF_u| of the applied input, N.
+    #[serde(rename = "tv_F_u")]
+    pub tv_f_u: f64,
+    /// Σ|ΔF_q| of the applied input, N·m.
+    #[serde(rename = "tv_F_q")]
+    pub tv_f_q: f64,
+    /// ESO estimation RMS (controllers with observers only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub eso_rms: Option<EsoRms>,
+}
+
+impl Metrics {
+    /// Flat `(name, value)` list of every scalar metric, `z_e.rms` style; None as NaN.
+    pub fn scalars(&self) -> Vec<(String, f64)> {
+        let mut out = Vec::new();
+        let opt = |v: Option<f64>| v.unwrap_or(f64::NAN);
+        for (name, m) in [
+            ("z_e", &self.z_e),
+            ("x_e", &self.x_e),
+            ("v_e_los", &self.v_e_los),
+            ("u_err", &self.u_err),
+        ] {
+            out.push((format!("{name}.iae"), m.iae));
+            out.push((format!("{name}.rms"), m.rms));
+            out.push((format!("{name}.max_abs"), m.max_abs));
+            out.push((format!("{name}.steady_rms"), opt(m.steady_rms)));
+            out.push((format!("{name}.steady_max_abs"), opt(m.steady_max_abs)));
+        }
+        out.push(("settling_time_z_e".into(), opt(self.settling_time_z_e)));
+        if self.settling_time_z_e_pre_step.is_some() || self.settling_time_z_e_post_step.is_some() {
+            out.push((
+                "settling_time_z_e_pre_step".into(),
+                opt(self.settling_time_z_e_pre_step),
+            ));
+            out.push((
+                "settling_time_z_e_post_step".into(),
+                opt(self.settling_time_z_e_post_step),
+            ));
+        }
+        for (k, v) in [
+            ("effort_F_u", self.effort_f_u),
+            ("effort_F_q", self.effort_f_q),
+            ("saturation_F_u", self.saturation_f_u),
+            ("saturation_F_q", self.saturation_f_q),
+            ("tv_F_u", self.tv_f_u),
+            ("tv_F_q", self.tv_f_q),
+        ] {
+            out.push((k.into(), v));
+        }
+        if let Some(e) = &self.eso_rms {
+            for (k, v) in [
+                ("d_u", e.d_u),
+                ("d_w", e.d_w),
+                ("d_q", e.d_q),
+                ("d_v", e.d_v),
+            ] {
+                out.push((format!("eso_rms.{k}"), v));
+            }
+        }
+        out
+    }
+}
+
+#[derive(Debug, Clone, Default)]
+struct SignalAcc {
+    n: u64,
+    sum_abs: f64,
+    sum_sq: f64,
+    max_abs: f64,
+    steady_n: u64,
+    steady_sum_sq: f64,
+    steady_max_abs: f64,
+}
+
+impl SignalAcc {
+    fn push(&mut self, e: f64, steady: bool) {
+        let a = e.abs();
+        self.n += 1;
+        self.sum_abs += a;
+        self.sum_sq += e * e;
+        self.max_abs = self.max_abs.max(a);
+        if steady {
+            self.steady_n += 1;
+            self.steady_sum_sq += e * e;
+            self.steady_max_abs = self.steady_max_abs.max(a);
+        }
+    }
+
+    fn finish(&self, dt: f64) -> SignalMetrics {
+        let rms = |s: f64, n: u64| (s / n.max(1) as f64).sqrt();
+        let steady = self.steady_n > 0;
+        SignalMetrics {
+            iae: self.sum_abs * dt,
+            rms: rms(self.sum_sq, self.n),
+            max_abs: self.max_abs,
+            steady_rms: steady.then(|| rms(self.steady_sum_sq, self.steady_n)),
+            steady_max_abs: steady.then_some(self.steady_max_abs),
+        }
+    }
+}
+
+/// Settling time within a window: the first sample time after the last one outside
+/// the band (the window start if never outside, None if the last sample is outside).
+#[derive(Debug, Clone, Default)]
+struct Settling {
+    start: f64,
+    last_outside: Option<f64>,
+    last_inside: bool,
+    seen: bool,
+}
+
+impl Settling {
+    fn push(&mut self, t: f64, e: f64) {
+        if !self.seen {
+            self.start = t;
+            self.seen = true;
+        }
+        let inside = e.abs() <= SETTLING_BAND;
+        if !inside {
+            self.last_outside = Some(t);
+        }
+        self.last_inside = inside;
+    }
+
+    fn finish(&self, dt: f64) -> Option<f64> {
+        if !self.seen || !self.last_inside {
+            return None;
+        }
+        Some(self.last_outside.map_or(self.start, |t| t + dt))
+    }
+}
+
+/// One sample, as the metrics see it.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct MetricSample {
+    /// t_k, s.
+    pub t: f64,
+    /// z_e, m.
+    pub z_e: f64,
+    /// x_e, m.
+    pub x_e: f64,
+    /// v_e − v_LOS (wrapped), rad.
+    pub v_e_los: f64,
+    /// u − u_d, m/s.
+    pub u_err: f64,
+    /// Commanded inputs (N, N·m).
+    pub cmd: (f64, f64),
+    /// Applied inputs (N, N·m).
+    pub applied: (f64, f64),
+    /// True − estimated (d_u, d_w, d_q, d_v), if the controller estimates them.
+    pub eso_error: Option<[f64; 4]>,
+    /// Whether the virtual target has passed the step of a step path.
+    pub past_step: Option<bool>,
+}
+
+/// Streaming metrics accumulator.
+#[derive(Debug, Clone)]
+pub struct MetricsAccumulator {
+    dt: f64,
+    steady_after: f64,
+    limits: (f64, f64),
+    z_e: SignalAcc,
+    x_e: SignalAcc,
+    v_e_los: SignalAcc,
+    u_err: SignalAcc,
+    settling: Settling,
+    pre_step: Settling,
+    post_step: Settling,
+    step_time: Option<f64>,
+    n: u64,
+    effort: (f64, f64),
+    saturated: (u64, u64),
+    tv: (f64, f64),
+    last_applied: Option<(f64, f64)>,
+    eso_n: u64,
+    eso_sq: [f64; 4],
+    has_eso: bool,
+}
+
+impl MetricsAccumulator {
+    /// For sample period `dt` s, steady window from `steady_after` s, limits (N, N·m).
+    pub fn new(dt: f64, steady_after: f64, limits: (f64, f64), has_eso: bool) -> Self {
+        Self {
+            dt,
+            steady_after,
+            limits,
+            z_e: SignalAcc::default(),
+            x_e: SignalAcc::default(),
+            v_e_los: SignalAcc::default(),
+            u_err: SignalAcc::default(),
+            settling: Settling::default(),
+            pre_step: Settling::default(),
+            post_step: Settling::default(),
+            step_time: None,
+            n: 0,
+            effort: (0.0, 0.0),
+            saturated: (0, 0),
+            tv: (0.0, 0.0),
+            last_applied: None,
+            eso_n: 0,
+            eso_sq: [0.0; 4],
+            has_eso,
+        }
+    }
+
+    /// Adds one sample.
+    pub fn push(&mut self, s: &MetricSample) {
+        let steady = s.t >= self.steady_after;
+        self.z_e.push(s.z_e, steady);
+        self.x_e.push(s.x_e, steady);
+        self.v_e_los.push(s.v_e_los, steady);
+        self.u_err.push(s.u_err, steady);
+        self.settling.push(s.t, s.z_e);
+        match s.past_step {
+            Some(false) => self.pre_step.push(s.t, s.z_e),
+            Some(true) => {
+                self.step_time.get_or_insert(s.t);
+                self.post_step.push(s.t, s.z_e);
+            }
+            None => {}
+        }
+        self.n += 1;
+        self.effort.0 += s.applied.0.abs() * self.dt;
+        self.effort.1 += s.applied.1.abs() * self.dt;
+        self.saturated.0 += u64::from(s.cmd.0.abs() > self.limits.0);
+        self.saturated.1 += u64::from(s.cmd.1.abs() > self.limits.1);
+        if let Some(prev) = self.last_applied {
+            self.tv.0 += (s.applied.0 - prev.0).abs();
+            self.tv.1 += (s.applied.1 - prev.1).abs();
+        }
+        self.last_applied = Some(s.applied);
+        if let (Some(e), true) = (s.eso_error, s.t >= ESO_WINDOW_START) {
+            self.eso_n += 1;
+            for (acc, x) in self.eso_sq.iter_mut().zip(e) {
+                *acc += x * x;
+            }
+        }
+    }
+
+    /// The metrics so far.
+    pub fn finish(&self) -> Metrics {
+        let n = self.n.max(1) as f64;
+        let eso = |i: usize| (self.eso_sq[i] / self.eso_n.max(1) as f64).sqrt();
+        let has_step = self.pre_step.seen || self.post_step.seen;
+        Metrics {
+            z_e: self.z_e.finish(self.dt),
+            x_e: self.x_e.finish(self.dt),
+            v_e_los: self.v_e_los.finish(self.dt),
+            u_err: self.u_err.finish(self.dt),
+            settling_time_z_e: self.settling.finish(self.dt),
+            settling_time_z_e_pre_step: if has_step {
+                self.pre_step.finish(self.dt)
+            } else {
+                None
+            },
+            settling_time_z_e_post_step: match (self.post_step.finish(self.dt), self.step_time) {
+                (Some(t), Some(t0)) => Some(t - t0),
+                _ => None,
+            },
+            effort_f_u: self.effort.0,
+            effort_f_q: self.effort.1,
+            saturation_f_u: self.saturated.0 as f64 / n,
+            saturation_f_q: self.saturated.1 as f64 / n,
+            tv_f_u: self.tv.0,
+            tv_f_q: self.tv.1,
+            eso_rms: (self.has_eso && self.eso_n > 0).then(|| EsoRms {
+                d_u: eso(0),
+                d_w: eso(1),
+                d_q: eso(2),
+                d_v: eso(3),
+            }),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample(t: f64, z_e: f64) -> MetricSample {
+        MetricSample {
+            t,
+            z_e,
+            ..MetricSample::default()
+        }
+    }
+
+    #[test]
+    fn signal_statistics_hand_computed() {
+        let mut m = MetricsAccumulator::new(0.5, 1.0, (10.0, 10.0), false);
+        for (t, z) in [(0.0, 3.0), (0.5, -4.0), (1.0, 1.0), (1.5, -1.0)] {
+            m.push(&sample(t, z));
+        }
+        let r = m.finish();
+        assert_eq!(r.z_e.iae, 9.0 * 0.5);
+        assert_eq!(r.z_e.rms, (27.0f64 / 4.0).sqrt());
+        assert_eq!(r.z_e.max_abs, 4.0);
+        assert_eq!(r.z_e.steady_rms, Some(1.0));
+        assert_eq!(r.z_e.steady_max_abs, Some(1.0));
+        // Outside at 1.5 s (the last sample): never settles.
+        assert_eq!(r.settling_time_z_e, None);
+    }
+
+    #[test]
+    fn settling_is_first_sample_after_last_exit() {
+        let mut m = MetricsAccumulator::new(0.1, 0.0, (1.0, 1.0), false);
+        for (k, z) in [1.0, 0.5, 0.01, 0.2, 0.04, 0.0, 0.03].iter().enumerate() {
+            m.push(&sample(k as f64 * 0.1, *z));
+        }
+        let t = m.finish().settling_time_z_e.unwrap();
+        assert!((t - 0.4).abs() < 1e-12, "{t}");
+    }
+
+    #[test]
+    fn inputs_effort_saturation_total_variation() {
+        let mut m = MetricsAccumulator::new(0.1, 0.0, (1.0, 2.0), false);
+        for (cmd, app) in [
+            ((2.0, 0.0), (1.0, 0.0)),
+            ((-0.5, 3.0), (-0.5, 2.0)),
+            ((0.0, -1.0), (0.0, -1.0)),
+        ] {
+            m.push(&MetricSample {
+                cmd,
+                applied: app,
+                ..MetricSample::default()
+            });
+        }
+        let r = m.finish();
+        assert!((r.effort_f_u - 0.15).abs() < 1e-12 && (r.effort_f_q - 0.3).abs() < 1e-12);
+        assert_eq!((r.saturation_f_u, r.saturation_f_q), (1.0 / 3.0, 1.0 / 3.0));
+        assert_eq!((r.tv_f_u, r.tv_f_q), (2.0, 5.0));
+    }
+}
