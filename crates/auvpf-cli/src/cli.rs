@@ -15,6 +15,8 @@ pub struct Cli {
 pub enum Command {
     /// Run one scenario and write trajectory.csv, summary.json and scenario.toml.
     Run(RunArgs),
+    /// Run one scenario once per controller (same seed and disturbances) and tabulate the metrics.
+    Compare(CompareArgs),
     /// List the built-in scenarios, or print one (`scenarios show NAME`).
     Scenarios(ScenariosArgs),
     /// Monte Carlo / grid campaign over perturbed parameters, seeds and gains.
@@ -49,6 +51,21 @@ pub struct RunArgs {
     /// Do not print the metrics table.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Comma-separated controllers [default: all three: eso-ntd-backstepping,backstepping,fuzzy-smc].
+    #[arg(long, value_delimiter = ',')]
+    pub controllers: Vec<String>,
+    /// Output directory [default: runs/<scenario name>-compare].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Record every N-th sample in each controller's trajectory.csv.
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..))]
+    pub every: u64,
 }
 
 #[derive(Debug, Args)]

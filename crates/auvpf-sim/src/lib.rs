@@ -15,6 +15,7 @@
 //! ```
 
 pub mod build;
+pub mod compare;
 pub mod builtin;
 pub mod disturbance;
 pub mod error;

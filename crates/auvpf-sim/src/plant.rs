@@ -43,13 +43,11 @@ impl State {
         }
     }
 
-    /// The first variable that is not finite, if any.
-    pub fn first_non_finite(&self) -> Option<&'static str> {
-        Self::NAMES
-            .iter()
-            .zip(self.values())
-            .find(|(_, v)| !v.is_finite())
-            .map(|(n, _)| *n)
+    /// The variables that are not finite, comma-separated (None if all are finite).
+    pub fn non_finite(&self) -> Option<String> {
+        let names = Self::NAMES.iter().zip(self.values());
+        let bad: Vec<&str> = names.filter(|(_, v)| !v.is_finite()).map(|(n, _)| *n).collect();
+        (!bad.is_empty()).then(|| bad.join(", "))
     }
 
     /// A perfect measurement of this state.

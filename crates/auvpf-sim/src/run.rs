@@ -14,15 +14,15 @@ use serde::Serialize;
 pub struct Failure {
     /// Time at which the bad value appeared, s.
     pub t: f64,
-    /// Which variable (`w`, `F_q_cmd`, …).
-    pub variable: &'static str,
+    /// Which variables (`w`, `F_q_cmd`, …), comma-separated.
+    pub variable: String,
 }
 
 impl std::fmt::Display for Failure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "simulation diverged: `{}` became non-finite at t = {} s",
+            "simulation diverged: {} became non-finite at t = {} s",
             self.variable, self.t
         )
     }
@@ -141,14 +141,14 @@ pub fn simulate_with<C: Controller, S: Sink>(
             sink.row(&row[..len])?;
         }
         if let Some((variable, _)) = bad_command {
-            failure = Some(Failure { t, variable });
+            failure = Some(Failure { t, variable: variable.to_string() });
             break;
         }
         if k == n {
             break;
         }
         let next = plant.integrate(t, &state, applied, &noise, dt, s.rk4_substeps);
-        if let Some(variable) = next.first_non_finite() {
+        if let Some(variable) = next.non_finite() {
             failure = Some(Failure {
                 t: t + dt,
                 variable,

@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+mod compare;
 mod run;
 mod scenarios;
 pub mod sweep;
@@ -14,6 +15,7 @@ use std::process::ExitCode;
 pub fn dispatch(cli: Cli) -> Result<ExitCode, Report> {
     match cli.command {
         Command::Run(a) => run::run(a),
+        Command::Compare(a) => compare::compare(a),
         Command::Scenarios(a) => scenarios::scenarios(a),
         Command::Sweep(a) => sweep::sweep(a),
         Command::Merge(a) => sweep::merge(a),

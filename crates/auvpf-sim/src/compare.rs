@@ -1,0 +1,168 @@
+//! Runs one scenario once per controller (same seed, same disturbances) and tabulates
+//! the metrics: `comparison.json`, `comparison.csv`, `comparison.md`.
+
+use crate::metrics::Metrics;
+use crate::output::{run_to_dir, write_atomic, OutputError, RunDirError, Summary};
+use crate::scenario::{ControllerKind, Scenario};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// One controller's entry in `comparison.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Entry {
+    /// Controller machine name.
+    pub name: String,
+    /// `"ok"` or `"failed"`.
+    pub status: String,
+    /// Failure reason, if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+    /// Metrics as in `summary.json`.
+    pub metrics: Metrics,
+}
+
+/// `comparison.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Comparison {
+    /// Scenario name.
+    pub scenario: String,
+    /// One entry per controller, in the order asked for.
+    pub controllers: Vec<Entry>,
+}
+
+/// Runs `base` once per controller in parallel, writing `dir/<controller>/` run directories
+/// and the comparison files. The controllers differ only in `controller.kind`.
+pub fn compare(
+    base: &Scenario,
+    kinds: &[ControllerKind],
+    dir: &Path,
+    every: u64,
+) -> Result<Comparison, RunDirError> {
+    let results: Vec<Result<Summary, RunDirError>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = kinds
+            .iter()
+            .map(|&kind| {
+                let mut s = base.clone();
+                s.controller.kind = kind;
+                let sub = dir.join(kind.name());
+                scope.spawn(move || run_to_dir(&s, &sub, every).map(|o| Summary::from_outcome(&o)))
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().expect("a run thread panicked")).collect()
+    });
+    let mut controllers = Vec::with_capacity(kinds.len());
+    for r in results {
+        let s = r?;
+        controllers.push(Entry { name: s.controller, status: s.status, error: s.error, metrics: s.metrics });
+    }
+    let cmp = Comparison { scenario: base.name.clone(), controllers };
+    write_files(&cmp, dir)?;
+    Ok(cmp)
+}
+
+fn write_files(cmp: &Comparison, dir: &Path) -> Result<(), OutputError> {
+    let mut json = serde_json::to_string_pretty(cmp).expect("comparison serializes");
+    json.push('\n');
+    write_atomic(&dir.join("comparison.json"), json.as_bytes())?;
+    write_atomic(&dir.join("comparison.csv"), cmp.to_csv().as_bytes())?;
+    write_atomic(&dir.join("comparison.md"), cmp.to_markdown().as_bytes())
+}
+
+impl Comparison {
+    /// Metric names, in a stable order: the union over all controllers.
+    fn metric_names(&self) -> Vec<String> {
+        let mut names: Vec<String> = Vec::new();
+        for e in &self.controllers {
+            for (n, _) in e.metrics.scalars() {
+                if !names.contains(&n) {
+                    names.push(n);
+                }
+            }
+        }
+        names
+    }
+
+    fn value(e: &Entry, name: &str) -> Option<f64> {
+        e.metrics.scalars().into_iter().find(|(n, _)| n == name).map(|(_, v)| v).filter(|v| v.is_finite())
+    }
+
+    /// One row per controller, one column per scalar metric; empty cell where undefined.
+    pub fn to_csv(&self) -> String {
+        let names = self.metric_names();
+        let mut out = format!("controller,status,{}\n", names.join(","));
+        let mut buf = ryu::Buffer::new();
+        for e in &self.controllers {
+            out += &format!("{},{}", e.name, e.status);
+            for n in &names {
+                out.push(',');
+                if let Some(v) = Self::value(e, n) {
+                    out += buf.format(v);
+                }
+            }
+            out.push('\n');
+        }
+        out
+    }
+
+    /// Markdown table, metrics as rows and controllers as columns; the best (smallest)
+    /// value of each row in bold. Every metric here is "lower is better".
+    pub fn to_markdown(&self) -> String {
+        let mut out = format!("Scenario `{}`. Best (lowest) value per row in **bold**.\n\n", self.scenario);
+        out += "| metric |";
+        for e in &self.controllers {
+            out += &format!(" {} |", e.name);
+        }
+        out += "\n|---|";
+        out += &"---:|".repeat(self.controllers.len());
+        out.push('\n');
+        out += "| status |";
+        for e in &self.controllers {
+            out += &format!(" {} |", e.status);
+        }
+        out.push('\n');
+        for n in self.metric_names() {
+            let vals: Vec<Option<f64>> = self.controllers.iter().map(|e| Self::value(e, &n)).collect();
+            let best = vals.iter().flatten().copied().fold(f64::INFINITY, f64::min);
+            let present = vals.iter().flatten().count();
+            let marked = vals.iter().flatten().filter(|v| **v == best).count();
+            // Bold only a real winner: not a lone value, not a tie across every column.
+            let mark = present > 1 && marked < present;
+            out += &format!("| {n} |");
+            for v in vals {
+                out += &match v {
+                    Some(x) if mark && x == best => format!(" **{}** |", fmt(x)),
+                    Some(x) => format!(" {} |", fmt(x)),
+                    None => " – |".into(),
+                };
+            }
+            out.push('\n');
+        }
+        out
+    }
+}
+
+/// Four significant digits, scientific outside [1e-3, 1e4).
+fn fmt(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else if (1e-3..1e4).contains(&x.abs()) {
+        let digits = (3 - x.abs().log10().floor() as i32).max(0) as usize;
+        format!("{x:.digits$}")
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fmt;
+
+    #[test]
+    fn four_significant_digits() {
+        assert_eq!(fmt(0.0023720), "0.002372");
+        assert_eq!(fmt(28.3231), "28.32");
+        assert_eq!(fmt(45473.2), "4.547e4");
+        assert_eq!(fmt(3.0e-7), "3.000e-7");
+        assert_eq!(fmt(1.0), "1.000");
+    }
+}
