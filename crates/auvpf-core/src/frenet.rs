@@ -16,8 +16,9 @@ pub struct FrenetErrors {
 
 impl FrenetErrors {
     /// Eq. (3) for a vehicle at (x, z) m with course angle `course` = θ − α, rad.
+    #[inline]
     pub fn new(x: f64, z: f64, course: f64, g: &PathGeometry) -> Self {
-        let (s, c) = (libm::sin(g.v_f), libm::cos(g.v_f));
+        let (s, c) = crate::fmath::sin_cos(g.v_f);
         let (dx, dz) = (x - g.x_f, z - g.z_f);
         Self {
             x_e: dx * c - dz * s,
@@ -27,8 +28,9 @@ impl FrenetErrors {
     }
 
     /// Eq. (4), second row: ż_e = c_c ṡ x_e − U sin v_e, m/s.
+    #[inline]
     pub fn z_e_rate(&self, c_c: f64, s_dot: f64, speed: f64) -> f64 {
-        c_c * s_dot * self.x_e - speed * libm::sin(self.v_e)
+        c_c * s_dot * self.x_e - speed * crate::fmath::sin(self.v_e)
     }
 }
 

@@ -7,6 +7,9 @@
 //!
 //! The crate is `#![no_std]`, uses `libm` for its math, never allocates, performs no
 //! I/O and does not panic on finite input. It never knows whether it is simulated.
+//! The optional `std` feature (off by default) takes sin, cos, tanh, atan, atan2, … from
+//! the standard library (the platform's C libm) instead; results may differ in the last
+//! bit.
 //!
 //! ## Conventions
 //! - Earth frame {I}: `x` forward (m), `z` **down** (depth, m).
@@ -45,8 +48,12 @@
 #![no_std]
 #![deny(missing_docs)]
 
+#[cfg(feature = "std")]
+extern crate std;
+
 pub mod controller;
 pub mod differentiator;
+mod fmath;
 pub mod frenet;
 pub mod guidance;
 pub mod math;

@@ -3,12 +3,13 @@
 use core::f64::consts::PI;
 
 /// Wraps an angle into (−π, π], rad.
+#[inline]
 pub fn wrap_angle(a: f64) -> f64 {
     if a > -PI && a <= PI {
         return a;
     }
     let two_pi = 2.0 * PI;
-    let mut r = libm::fmod(a + PI, two_pi);
+    let mut r = crate::fmath::fmod(a + PI, two_pi);
     if r <= 0.0 {
         r += two_pi;
     }
@@ -16,6 +17,7 @@ pub fn wrap_angle(a: f64) -> f64 {
 }
 
 /// Sign with `sign(0) = 0`, as Han's synthesis function requires.
+#[inline]
 pub fn sign(x: f64) -> f64 {
     if x > 0.0 {
         1.0
@@ -26,19 +28,29 @@ pub fn sign(x: f64) -> f64 {
     }
 }
 
+/// (sin x, cos x) from the same elementary functions as every law (`libm`, or the
+/// standard library's with the `std` feature): for a caller, such as a simulator, that
+/// wants its trigonometry to agree with the controllers'.
+#[inline]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    crate::fmath::sin_cos(x)
+}
+
 /// Lower bound applied wherever U² divides (SPEC §5), m²/s².
 pub const MIN_SPEED_SQ: f64 = 1e-9;
 
 /// Attack angle α = atan2(w, u), rad; 0 at rest.
+#[inline]
 pub fn attack_angle(u: f64, w: f64) -> f64 {
     if u == 0.0 && w == 0.0 {
         0.0
     } else {
-        libm::atan2(w, u)
+        crate::fmath::atan2(w, u)
     }
 }
 
 /// Attack-angle rate α̇ = (u ẇ − w u̇)/max(U², 1e-9), rad/s (Remark 2).
+#[inline]
 pub fn attack_rate(u: f64, w: f64, u_dot: f64, w_dot: f64) -> f64 {
     (u * w_dot - w * u_dot) / (u * u + w * w).max(MIN_SPEED_SQ)
 }
@@ -55,6 +67,20 @@ mod tests {
         assert!((wrap_angle(2.0 * PI + 0.1) - 0.1).abs() < 1e-12);
         assert!((wrap_angle(-2.0 * PI - 0.1) + 0.1).abs() < 1e-12);
         assert_eq!(wrap_angle(0.3), 0.3);
+    }
+
+    #[test]
+    fn sin_cos_is_sin_and_cos() {
+        let mut x = -40.0;
+        while x < 40.0 {
+            let (s, c) = sin_cos(x);
+            assert_eq!(s.to_bits(), crate::fmath::sin(x).to_bits(), "sin {x}");
+            assert_eq!(c.to_bits(), crate::fmath::cos(x).to_bits(), "cos {x}");
+            x += 0.000_731;
+        }
+        for x in [0.0, -0.0, 1e-300, 1e-9, -1e-9, 1e6, 1e300] {
+            assert_eq!(sin_cos(x), (crate::fmath::sin(x), crate::fmath::cos(x)));
+        }
     }
 
     #[test]

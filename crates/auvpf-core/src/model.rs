@@ -110,51 +110,145 @@ impl VehicleParams {
         crate::error::finite("L", self.l)
     }
 
+    /// Eq. (2) prepared for many evaluations (see [`Dynamics`]).
+    #[inline]
+    pub fn dynamics(&self) -> Dynamics {
+        Dynamics {
+            f11: [
+                self.m22 / self.m11,
+                self.d11 / self.m11,
+                self.du2 / self.m11,
+                self.du3 / self.m11,
+            ],
+            f12: [
+                self.m11 / self.m22,
+                self.d22 / self.m22,
+                self.dw2 / self.m22,
+                self.dw3 / self.m22,
+            ],
+            f13: [
+                (self.m22 - self.m11) / self.m33,
+                self.d33 / self.m33,
+                self.dq2 / self.m33,
+                self.dq3 / self.m33,
+            ],
+            m11: self.m11,
+            m33: self.m33,
+            bl: self.b * self.l,
+        }
+    }
+
     /// F11(u, w, q), m/s²: the surge terms of Eq. (2) without input.
+    #[inline]
     pub fn f11(&self, s: &BodyState) -> f64 {
-        let BodyState { u, w, q, .. } = *s;
-        -(self.m22 / self.m11) * w * q
-            - (self.d11 / self.m11) * u
-            - (self.du2 / self.m11) * u * u.abs()
-            - (self.du3 / self.m11) * u * u * u
+        self.dynamics().f11(s)
     }
 
     /// F12(u, w, q), m/s²: the (unactuated) heave dynamics of Eq. (2).
+    #[inline]
     pub fn f12(&self, s: &BodyState) -> f64 {
-        let BodyState { u, w, q, .. } = *s;
-        (self.m11 / self.m22) * u * q
-            - (self.d22 / self.m22) * w
-            - (self.dw2 / self.m22) * w * w.abs()
-            - (self.dw3 / self.m22) * w * w * w
+        self.dynamics().f12(s)
     }
 
     /// F13(u, w, q), rad/s²: the pitch terms of Eq. (2) without restoring moment and input.
+    #[inline]
     pub fn f13(&self, s: &BodyState) -> f64 {
-        let BodyState { u, w, q, .. } = *s;
-        ((self.m22 - self.m11) / self.m33) * u * w
-            - (self.d33 / self.m33) * q
-            - (self.dq2 / self.m33) * q * q.abs()
-            - (self.dq3 / self.m33) * q * q * q
+        self.dynamics().f13(s)
     }
 
     /// Restoring moment B·L·sin θ, N·m.
+    #[inline]
     pub fn restoring_moment(&self, theta: f64) -> f64 {
-        self.b * self.l * libm::sin(theta)
+        self.dynamics().restoring_moment(theta)
     }
 
     /// Eq. (2) with d_i = 0: the accelerations this model predicts for inputs (F_u N, F_q N·m).
+    #[inline]
     pub fn accel(&self, s: &BodyState, f_u: f64, f_q: f64) -> Accel {
+        self.dynamics().accel(s, f_u, f_q)
+    }
+}
+
+/// Eq. (2) ready to be evaluated many times: every coefficient of F11, F12 and F13
+/// divided by its mass once, and B·L. [`VehicleParams::dynamics`] makes it; its methods
+/// give bit for bit what the same methods of [`VehicleParams`] give (which use it), only
+/// without repeating twelve divisions per evaluation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dynamics {
+    /// m22/m11, d11/m11, du2/m11, du3/m11.
+    f11: [f64; 4],
+    /// m11/m22, d22/m22, dw2/m22, dw3/m22.
+    f12: [f64; 4],
+    /// (m22 − m11)/m33, d33/m33, dq2/m33, dq3/m33.
+    f13: [f64; 4],
+    /// m11, kg.
+    m11: f64,
+    /// m33, kg·m².
+    m33: f64,
+    /// B·L, N·m.
+    bl: f64,
+}
+
+impl Dynamics {
+    /// F11 = −(m22/m11) w q − (d11/m11) u − (du2/m11) u|u| − (du3/m11) u³, m/s².
+    #[inline]
+    pub fn f11(&self, s: &BodyState) -> f64 {
+        let BodyState { u, w, q, .. } = *s;
+        let [m22, d11, du2, du3] = self.f11; // each over m11
+        -m22 * w * q - d11 * u - du2 * u * u.abs() - du3 * u * u * u
+    }
+
+    /// F12 = (m11/m22) u q − (d22/m22) w − (dw2/m22) w|w| − (dw3/m22) w³, m/s².
+    #[inline]
+    pub fn f12(&self, s: &BodyState) -> f64 {
+        let BodyState { u, w, q, .. } = *s;
+        let [m11, d22, dw2, dw3] = self.f12; // each over m22
+        m11 * u * q - d22 * w - dw2 * w * w.abs() - dw3 * w * w * w
+    }
+
+    /// F13 = ((m22 − m11)/m33) u w − (d33/m33) q − (dq2/m33) q|q| − (dq3/m33) q³, rad/s².
+    #[inline]
+    pub fn f13(&self, s: &BodyState) -> f64 {
+        let BodyState { u, w, q, .. } = *s;
+        let [m22_m11, d33, dq2, dq3] = self.f13; // each over m33
+        m22_m11 * u * w - d33 * q - dq2 * q * q.abs() - dq3 * q * q * q
+    }
+
+    /// Restoring moment B·L·sin θ, N·m.
+    #[inline]
+    pub fn restoring_moment(&self, theta: f64) -> f64 {
+        self.bl * crate::fmath::sin(theta)
+    }
+
+    /// Eq. (2) with d_i = 0: the accelerations this model predicts for inputs (F_u N, F_q N·m).
+    #[inline]
+    pub fn accel(&self, s: &BodyState, f_u: f64, f_q: f64) -> Accel {
+        self.accel_with_sin(s, crate::fmath::sin(s.theta), f_u, f_q)
+    }
+
+    /// [`Dynamics::accel`] for a caller that already has `sin_theta` = sin θ
+    /// (θ enters Eq. 2 only through the restoring moment B·L·sin θ).
+    #[inline]
+    pub fn accel_with_sin(&self, s: &BodyState, sin_theta: f64, f_u: f64, f_q: f64) -> Accel {
         Accel {
             u: self.f11(s) + f_u / self.m11,
             w: self.f12(s),
-            q: self.f13(s) + (f_q - self.restoring_moment(s.theta)) / self.m33,
+            q: self.f13(s) + (f_q - self.bl * sin_theta) / self.m33,
         }
     }
 }
 
 /// Eq. (1): earth-frame rates (ẋ, ż) in m/s for pitch θ and body velocities (u, w).
+#[inline]
 pub fn kinematics(theta: f64, u: f64, w: f64) -> (f64, f64) {
-    let (s, c) = (libm::sin(theta), libm::cos(theta));
+    let (s, c) = crate::fmath::sin_cos(theta);
+    kinematics_with(s, c, u, w)
+}
+
+/// [`kinematics`] for a caller that already has sin θ and cos θ.
+#[inline]
+pub fn kinematics_with(sin_theta: f64, cos_theta: f64, u: f64, w: f64) -> (f64, f64) {
+    let (s, c) = (sin_theta, cos_theta);
     (u * c + w * s, -u * s + w * c)
 }
 
@@ -181,6 +275,40 @@ mod tests {
         assert!((p.f13(&s) - f13).abs() < 1e-15);
         let a = p.accel(&s, 100.0, 50.0);
         assert!((a.q - (f13 + (50.0 - 10690.9 * 0.0065 * libm::sin(0.1)) / 4061.0)).abs() < 1e-15);
+    }
+
+    proptest::proptest! {
+        /// The prepared model gives bit for bit the printed equations (divisions inline).
+        #[test]
+        fn dynamics_is_the_printed_equations(
+            theta in -3.0f64..3.0, u in -3.0f64..3.0, w in -1.0f64..1.0, q in -1.0f64..1.0,
+            f_u in -2e3f64..2e3, f_q in -2e3f64..2e3, scale in 0.5f64..1.5,
+        ) {
+            let mut p = VehicleParams::table2();
+            (p.m11, p.d33, p.du2, p.dw3, p.dq3) = (p.m11 * scale, 400.0, 3.0, 700.0, 9.0);
+            let s = BodyState { theta, u, w, q };
+            let f11 = -(p.m22 / p.m11) * w * q
+                - (p.d11 / p.m11) * u
+                - (p.du2 / p.m11) * u * u.abs()
+                - (p.du3 / p.m11) * u * u * u;
+            let f12 = (p.m11 / p.m22) * u * q
+                - (p.d22 / p.m22) * w
+                - (p.dw2 / p.m22) * w * w.abs()
+                - (p.dw3 / p.m22) * w * w * w;
+            let f13 = ((p.m22 - p.m11) / p.m33) * u * w
+                - (p.d33 / p.m33) * q
+                - (p.dq2 / p.m33) * q * q.abs()
+                - (p.dq3 / p.m33) * q * q * q;
+            let restoring = p.b * p.l * crate::fmath::sin(theta);
+            let a = p.dynamics().accel(&s, f_u, f_q);
+            proptest::prop_assert_eq!(p.f11(&s).to_bits(), f11.to_bits());
+            proptest::prop_assert_eq!(p.f12(&s).to_bits(), f12.to_bits());
+            proptest::prop_assert_eq!(p.f13(&s).to_bits(), f13.to_bits());
+            proptest::prop_assert_eq!(p.restoring_moment(theta).to_bits(), restoring.to_bits());
+            proptest::prop_assert_eq!(a.u.to_bits(), (f11 + f_u / p.m11).to_bits());
+            proptest::prop_assert_eq!(a.w.to_bits(), f12.to_bits());
+            proptest::prop_assert_eq!(a.q.to_bits(), (f13 + (f_q - restoring) / p.m33).to_bits());
+        }
     }
 
     #[test]

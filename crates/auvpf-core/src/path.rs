@@ -29,12 +29,14 @@ pub trait Path {
     fn point(&self, omega: f64) -> PathPoint;
 
     /// Geometry (elevation, dω/ds, curvature) at ω.
+    #[inline]
     fn geometry(&self, omega: f64) -> PathGeometry {
         PathGeometry::from_point(&self.point(omega))
     }
 }
 
 impl<P: Path + ?Sized> Path for &P {
+    #[inline]
     fn point(&self, omega: f64) -> PathPoint {
         (**self).point(omega)
     }
@@ -58,11 +60,12 @@ pub struct PathGeometry {
 impl PathGeometry {
     /// Derives the geometry from a point and its derivatives. A degenerate tangent
     /// (x_F′ = z_F′ = 0) gives dω/ds = 0 and c_c = 0 rather than a division by zero.
+    #[inline]
     pub fn from_point(p: &PathPoint) -> Self {
         let n2 = p.dx * p.dx + p.dz * p.dz;
         let (domega_ds, c_c) = if n2 > 0.0 {
             let dvf_domega = -(p.dx * p.ddz - p.dz * p.ddx) / n2;
-            let domega_ds = 1.0 / libm::sqrt(n2);
+            let domega_ds = 1.0 / crate::fmath::sqrt(n2);
             (domega_ds, dvf_domega * domega_ds)
         } else {
             (0.0, 0.0)
@@ -70,7 +73,7 @@ impl PathGeometry {
         Self {
             x_f: p.x,
             z_f: p.z,
-            v_f: -libm::atan2(p.dz, p.dx),
+            v_f: -crate::fmath::atan2(p.dz, p.dx),
             domega_ds,
             c_c,
         }
@@ -101,6 +104,7 @@ impl StepPath {
 }
 
 impl Path for StepPath {
+    #[inline]
     fn point(&self, omega: f64) -> PathPoint {
         let z = if omega <= self.omega_step {
             self.z_before
@@ -147,8 +151,9 @@ impl TanhPath {
 }
 
 impl Path for TanhPath {
+    #[inline]
     fn point(&self, omega: f64) -> PathPoint {
-        let th = libm::tanh((omega - self.center) / self.width);
+        let th = crate::fmath::tanh((omega - self.center) / self.width);
         let sech2 = 1.0 - th * th;
         let k = self.z0 * self.amplitude / self.width;
         PathPoint {
@@ -185,11 +190,9 @@ impl SinePath {
 }
 
 impl Path for SinePath {
+    #[inline]
     fn point(&self, omega: f64) -> PathPoint {
-        let (s, c) = (
-            libm::sin(self.wavenumber * omega),
-            libm::cos(self.wavenumber * omega),
-        );
+        let (s, c) = crate::fmath::sin_cos(self.wavenumber * omega);
         let k = self.wavenumber;
         PathPoint {
             x: omega,
@@ -215,8 +218,9 @@ pub struct LinePath {
 }
 
 impl Path for LinePath {
+    #[inline]
     fn point(&self, omega: f64) -> PathPoint {
-        let (s, c) = (libm::sin(self.gamma), libm::cos(self.gamma));
+        let (s, c) = crate::fmath::sin_cos(self.gamma);
         PathPoint {
             x: self.x0 + omega * c,
             z: self.z0 - omega * s,
@@ -229,7 +233,7 @@ impl Path for LinePath {
 }
 
 /// One cubic piece of a [`SplinePath`]: for τ = ω − `omega0` ∈ [0, `length`],
-/// x = x[0] + x[1]τ + x[2]τ² + x[3]τ³ and likewise z.
+/// `x = x[0] + x[1]·τ + x[2]·τ² + x[3]·τ³` and likewise z.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct CubicSegment {
     /// ω at the segment start (chord length from the first waypoint), m.
@@ -243,6 +247,7 @@ pub struct CubicSegment {
 }
 
 impl CubicSegment {
+    #[inline]
     fn eval(&self, tau: f64) -> PathPoint {
         let poly = |c: &[f64; 4]| {
             (
@@ -316,6 +321,7 @@ impl<S: AsRef<[CubicSegment]>> SplinePath<S> {
 }
 
 impl<S: AsRef<[CubicSegment]>> Path for SplinePath<S> {
+    #[inline]
     fn point(&self, omega: f64) -> PathPoint {
         let segs = self.segments.as_ref();
         let first = segs[0];
@@ -372,7 +378,7 @@ pub fn fit_waypoints(
         if !(b.0.is_finite() && b.1.is_finite()) {
             return Err(WaypointError::NotFinite(i + 1));
         }
-        let h = libm::hypot(b.0 - a.0, b.1 - a.1);
+        let h = crate::fmath::hypot(b.0 - a.0, b.1 - a.1);
         if h <= 0.0 {
             return Err(WaypointError::Coincident(i, i + 1));
         }

@@ -29,12 +29,14 @@ impl Limits {
     }
 
     /// Clips a commanded (F_u, F_q) to the limits.
+    #[inline]
     pub fn apply(&self, f_u: f64, f_q: f64) -> (f64, f64) {
         (clip(f_u, self.f_u), clip(f_q, self.f_q))
     }
 }
 
 /// Clips `x` into [−bound, bound]; a NaN command becomes 0 so the plant never sees it.
+#[inline]
 pub fn clip(x: f64, bound: f64) -> f64 {
     if x.is_nan() {
         0.0

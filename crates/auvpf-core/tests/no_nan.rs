@@ -1,15 +1,29 @@
 //! Property tests: finite input never produces NaN commands, and commands respect limits.
 
 use auvpf_core::controller::{
-    Backstepping, BacksteppingParams, Controller, EsoNtdBackstepping, EsoNtdParams, FuzzySmc, FuzzySmcParams,
-    Measurement,
+    Backstepping, BacksteppingParams, Controller, EsoNtdBackstepping, EsoNtdParams, FuzzySmc,
+    FuzzySmcParams, Measurement,
 };
 use auvpf_core::path::TanhPath;
 use proptest::prelude::*;
 
 fn measurement() -> impl Strategy<Value = Measurement> {
-    (-1e3f64..1e3, -1e3f64..1e3, -10.0f64..10.0, -20.0f64..20.0, -20.0f64..20.0, -5.0f64..5.0)
-        .prop_map(|(x, z, theta, u, w, q)| Measurement { x, z, theta, u, w, q })
+    (
+        -1e3f64..1e3,
+        -1e3f64..1e3,
+        -10.0f64..10.0,
+        -20.0f64..20.0,
+        -20.0f64..20.0,
+        -5.0f64..5.0,
+    )
+        .prop_map(|(x, z, theta, u, w, q)| Measurement {
+            x,
+            z,
+            theta,
+            u,
+            w,
+            q,
+        })
 }
 
 fn check(ctrl: &mut impl Controller, ms: &[Measurement]) -> Result<(), TestCaseError> {

@@ -98,10 +98,7 @@ pub fn plant(s: &Scenario) -> Plant {
             rng: Rng::seed(s.disturbance.seed),
         },
     };
-    Plant {
-        params,
-        disturbance,
-    }
+    Plant::new(params, disturbance)
 }
 
 /// Initial plant state.

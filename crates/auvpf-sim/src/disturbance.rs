@@ -47,24 +47,61 @@ impl Disturbance {
 
     /// Extra accelerations (u̇, ẇ, q̇) at time `t` s and state `s`, with this sample's noise.
     pub fn accel(&self, t: f64, s: &State, n: &SampleNoise) -> Accel {
+        self.accel_at(&self.at(t), s, auvpf_core::math::sin_cos(s.theta), n)
+    }
+
+    /// What the disturbance needs of the time `t` s, to be given to
+    /// [`Disturbance::accel_at`] for any state at that time.
+    #[inline]
+    pub fn at(&self, t: f64) -> DisturbanceTime {
+        let eq35_f = match self {
+            Disturbance::Eq35 { .. } => eq35_profile(t),
+            _ => 0.0,
+        };
+        DisturbanceTime { t, eq35_f }
+    }
+
+    /// [`Disturbance::accel`] at `time` = [`Disturbance::at`]`(t)`, for a caller that
+    /// already has (sin θ, cos θ) of `s.theta`.
+    #[inline]
+    pub fn accel_at(
+        &self,
+        time: &DisturbanceTime,
+        s: &State,
+        sin_cos_theta: (f64, f64),
+        n: &SampleNoise,
+    ) -> Accel {
         match self {
             Disturbance::None => Accel::default(),
-            Disturbance::Eq35 { nominal, plant } => eq35(t, s.theta, nominal, plant),
-            Disturbance::Case1 => case1(t, s),
-            Disturbance::Case2 { .. } => case2(t, s, n),
+            Disturbance::Eq35 { nominal, plant } => {
+                eq35(time.eq35_f, sin_cos_theta, nominal, plant)
+            }
+            Disturbance::Case1 => case1(time.t, s),
+            Disturbance::Case2 { .. } => case2(time.t, s, n),
         }
     }
 }
 
+/// The time-only part of a disturbance at one instant, evaluated once and shared by
+/// every evaluation at that time (RK4's second and third stages are both at t + h/2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DisturbanceTime {
+    /// t, s.
+    pub t: f64,
+    /// Eq. (35)'s f(t) = 1 + 0.1 sin 2t (0 for the other kinds).
+    eq35_f: f64,
+}
+
 /// f(t) = 1 + 0.1 sin 2t of Eq. (35).
+#[inline]
 fn eq35_profile(t: f64) -> f64 {
     1.0 + 0.1 * (2.0 * t).sin()
 }
 
-/// Eq. (35): ΔF_u, ΔF_w, ΔF_q with nominal masses, as accelerations of the true plant.
-fn eq35(t: f64, theta: f64, nom: &VehicleParams, plant: &VehicleParams) -> Accel {
-    let f = eq35_profile(t);
-    let (s, c) = theta.sin_cos();
+/// Eq. (35): ΔF_u, ΔF_w, ΔF_q with nominal masses, as accelerations of the true plant,
+/// for f = f(t) ([`eq35_profile`]) and (sin θ, cos θ).
+#[inline]
+fn eq35(f: f64, (s, c): (f64, f64), nom: &VehicleParams, plant: &VehicleParams) -> Accel {
     let df_u = (-0.2 * nom.m11 * c - 0.1 * nom.m22 * s) * f;
     let df_w = (-0.2 * nom.m11 * s + 0.1 * nom.m22 * c) * f;
     let df_q = -0.1 * nom.m33 * f;

@@ -92,7 +92,7 @@ pub fn simulate_with<C: Controller, S: Sink>(
 ) -> Result<RunOutcome, RunError> {
     let every = every.max(1);
     let mut plant = build::plant(s);
-    let nominal = s.vehicle.params();
+    let nominal = s.vehicle.params().dynamics();
     let mut state = build::initial_state(s);
     let (dt, n) = (s.sample_time, s.steps());
     let has_obs = ctrl.has_observer();
@@ -111,9 +111,10 @@ pub fn simulate_with<C: Controller, S: Sink>(
         let t = k as f64 * dt;
         let noise = plant.disturbance.draw_noise();
         let cmd = ctrl.step(&state.measure());
-        let tel = *ctrl.telemetry();
+        let tel = ctrl.telemetry();
         let applied = (cmd.f_u, cmd.f_q);
-        let d = plant.uncertainty(&nominal, t, &state, applied, &noise);
+        // The plant's rates at t_k give the true uncertainties and RK4's first stage.
+        let (rates, d) = plant.rates_and_uncertainty(&nominal, t, &state, applied, &noise);
         samples += 1;
         metrics.push(&MetricSample {
             t,
@@ -137,17 +138,20 @@ pub fn simulate_with<C: Controller, S: Sink>(
             .into_iter()
             .find(|(_, v)| !v.is_finite());
         if k % every == 0 || bad_command.is_some() {
-            let len = fill_row(&mut row, t, &state, &tel, [d.d_u, d.d_w, d.d_q, d.d_v]);
+            let len = fill_row(&mut row, t, &state, tel, [d.d_u, d.d_w, d.d_q, d.d_v]);
             sink.row(&row[..len])?;
         }
         if let Some((variable, _)) = bad_command {
-            failure = Some(Failure { t, variable: variable.to_string() });
+            failure = Some(Failure {
+                t,
+                variable: variable.to_string(),
+            });
             break;
         }
         if k == n {
             break;
         }
-        let next = plant.integrate(t, &state, applied, &noise, dt, s.rk4_substeps);
+        let next = plant.integrate_from(t, &state, &rates, applied, &noise, dt, s.rk4_substeps);
         if let Some(variable) = next.non_finite() {
             failure = Some(Failure {
                 t: t + dt,

@@ -70,9 +70,13 @@ impl<P: Path> Controller for Backstepping<P> {
         let Some(s) = self.base.sample(c, m) else {
             return Command::default();
         };
-        let (body, d) = (&s.body, &s.demand);
-        let f_u_cmd = c.surge_force(body, 0.0);
-        let f_q_cmd = c.pitch_torque(body, -c.k4 * (body.q - d.q_d) - s.g.v_e_tilde + d.q_d_dot);
+        let (body, d, model) = (&s.body, &s.demand, self.base.model());
+        let f_u_cmd = c.surge_force(model, body, 0.0);
+        let f_q_cmd = c.pitch_torque(
+            model,
+            body,
+            -c.k4 * (body.q - d.q_d) - s.g.v_e_tilde + d.q_d_dot,
+        );
         self.base.finish(c, &s, f_u_cmd, f_q_cmd)
     }
 

@@ -11,7 +11,7 @@ use super::{Command, CommonParams, Measurement, Telemetry};
 use crate::error::ParamError;
 use crate::guidance::{Guidance, GuidanceState};
 use crate::math::attack_rate;
-use crate::model::BodyState;
+use crate::model::{BodyState, Dynamics};
 use crate::path::Path;
 
 /// Backward difference ẋ_k ≈ (x_k − x_{k−1})/T, 0 on the first sample.
@@ -53,15 +53,16 @@ pub(crate) struct NominalRate {
 
 impl NominalRate {
     /// α̇_m, q_d and q̇_d for the body state and guidance of this sample.
+    /// `model` is `c.vehicle.dynamics()`.
     pub(crate) fn demand(
         &self,
         c: &CommonParams,
+        model: &Dynamics,
         body: &BodyState,
         g: &GuidanceState,
     ) -> PitchRateDemand {
-        let v = &c.vehicle;
-        let u_dot_m = v.f11(body) + self.f_u_prev / v.m11;
-        let alpha_dot_m = attack_rate(body.u, body.w, u_dot_m, v.f12(body));
+        let u_dot_m = model.f11(body) + self.f_u_prev / c.vehicle.m11;
+        let alpha_dot_m = attack_rate(body.u, body.w, u_dot_m, model.f12(body));
         let q_d = g.geometry.c_c * g.s_dot + g.v_los_dot + alpha_dot_m - c.k1 * g.v_e_tilde;
         PitchRateDemand {
             alpha_dot_m,
@@ -91,6 +92,8 @@ pub(crate) struct Sample {
 /// The sampling frame of a baseline: SPEC §5 steps 1–2 and 4–5 around its law.
 #[derive(Debug, Clone)]
 pub(crate) struct Baseline<P> {
+    /// The nominal model, `vehicle.dynamics()` of the parameters given to `new`.
+    model: Dynamics,
     path: P,
     guidance: Guidance,
     rate: NominalRate,
@@ -102,6 +105,7 @@ impl<P: Path> Baseline<P> {
     pub(crate) fn new(c: &CommonParams, path: P, omega0: f64) -> Result<Self, ParamError> {
         c.validate()?;
         Ok(Self {
+            model: c.vehicle.dynamics(),
             path,
             guidance: c.guidance(omega0)?,
             rate: NominalRate::default(),
@@ -119,7 +123,7 @@ impl<P: Path> Baseline<P> {
         Some(Sample {
             body,
             g,
-            demand: self.rate.demand(c, &body, &g),
+            demand: self.rate.demand(c, &self.model, &body, &g),
         })
     }
 
@@ -155,6 +159,11 @@ impl<P: Path> Baseline<P> {
             observer: None,
         };
         Command { f_u, f_q }
+    }
+
+    /// The nominal model (Eq. 2 prepared for evaluation).
+    pub(crate) fn model(&self) -> &Dynamics {
+        &self.model
     }
 
     /// Telemetry of the last finished sample.
@@ -198,9 +207,10 @@ mod tests {
         };
         let g = GuidanceState::default();
         let mut rate = NominalRate::default();
-        let first = rate.demand(&c, &body, &g);
+        let model = c.vehicle.dynamics();
+        let first = rate.demand(&c, &model, &body, &g);
         rate.advance(&first, 1116.0);
-        let second = rate.demand(&c, &body, &g);
+        let second = rate.demand(&c, &model, &body, &g);
         // u̇_m grows by F_u,prev/m11 = 1 m/s² ⇒ α̇_m changes by −w·1/U².
         let change = -0.1 / (1.5 * 1.5 + 0.1 * 0.1);
         assert!((second.alpha_dot_m - first.alpha_dot_m - change).abs() < 1e-12);

@@ -11,6 +11,7 @@ use super::{Command, CommonParams, Controller, Measurement, ObserverTelemetry, T
 use crate::differentiator::Ntd;
 use crate::error::ParamError;
 use crate::guidance::Guidance;
+use crate::model::Dynamics;
 use crate::observer::ReducedOrderEso;
 use crate::path::Path;
 
@@ -90,6 +91,8 @@ struct Observers {
 #[derive(Debug, Clone)]
 pub struct EsoNtdBackstepping<P> {
     params: EsoNtdParams,
+    /// `params.common.vehicle.dynamics()`.
+    model: Dynamics,
     path: P,
     guidance: Guidance,
     eso: Observers,
@@ -114,6 +117,7 @@ impl<P: Path> EsoNtdBackstepping<P> {
         Ok(Self {
             guidance: params.common.guidance(omega0)?,
             ntd: Ntd::new(params.ntd.r, params.ntd.h, t_s)?,
+            model: params.common.vehicle.dynamics(),
             params,
             path,
             eso,
@@ -140,7 +144,7 @@ impl<P: Path> Controller for EsoNtdBackstepping<P> {
             return Command::default();
         }
         let c = &self.params.common;
-        let v = &c.vehicle;
+        let model = &self.model;
         let body = m.body();
         let g = self.guidance.evaluate(&self.path, m);
         let e = g.errors;
@@ -161,11 +165,11 @@ impl<P: Path> Controller for EsoNtdBackstepping<P> {
             self.initialised = true;
         }
         let (q_c, q_c_dot) = (self.ntd.value(), self.ntd.rate());
-        let f_u_cmd = c.surge_force(&body, d_u_hat);
-        let f_q_cmd = c.pitch_torque(&body, -c.k4 * (m.q - q_c) + q_c_dot - d_q_hat);
+        let f_u_cmd = c.surge_force(model, &body, d_u_hat);
+        let f_q_cmd = c.pitch_torque(model, &body, -c.k4 * (m.q - q_c) + q_c_dot - d_q_hat);
         let (f_u, f_q) = c.limits.apply(f_u_cmd, f_q_cmd);
 
-        let nominal = v.accel(&body, f_u, f_q);
+        let nominal = model.accel(&body, f_u, f_q);
         self.eso.u.advance(m.u, nominal.u);
         self.eso.w.advance(m.w, nominal.w);
         self.eso.q.advance(m.q, nominal.q);

@@ -165,8 +165,10 @@ impl<P: Path> Controller for FuzzySmc<P> {
         let phi_u = fuzzy_switch(sigma.u / smc.phi_u, sigma_dot_u / smc.phi_dot_u);
         let phi_q = fuzzy_switch(sigma.q / smc.phi_q, sigma_dot_q / smc.phi_dot_q);
         // surge_force subtracts its last argument: −(−η_u Φ) = +η_u Φ (see NOTE (sign)).
-        let f_u_cmd = c.surge_force(&s.body, -smc.eta_u * phi_u);
+        let model = self.base.model();
+        let f_u_cmd = c.surge_force(model, &s.body, -smc.eta_u * phi_u);
         let f_q_cmd = c.pitch_torque(
+            model,
             &s.body,
             s.demand.q_d_dot - c.k4 * sigma.q + smc.eta_q * phi_q,
         );

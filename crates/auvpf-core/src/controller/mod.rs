@@ -1,7 +1,7 @@
 //! Discrete-time path-following controllers with one interface.
 //!
 //! Every controller is sampled every T seconds: `step(&Measurement) -> Command`, then
-//! read-only [`Telemetry`] describing that sample. All share [`Guidance`](crate::guidance::Guidance),
+//! read-only [`Telemetry`] describing that sample. All share [`Guidance`],
 //! the saturation and the telemetry shape.
 //!
 //! - [`EsoNtdBackstepping`]: Controller 1, the paper's controller (Eq. 20).
@@ -22,7 +22,7 @@ pub use fuzzy_smc::{FuzzySmc, FuzzySmcParams, SmcParams};
 
 use crate::error::{finite, positive, ParamError};
 use crate::guidance::{Guidance, Los, VirtualTarget};
-use crate::model::{BodyState, VehicleParams};
+use crate::model::{BodyState, Dynamics, VehicleParams};
 use crate::saturation::Limits;
 
 /// What the vehicle measures at one sample (Assumption 4, Remark 8).
@@ -53,6 +53,7 @@ impl Measurement {
         }
     }
 
+    #[inline]
     fn is_finite(&self) -> bool {
         [self.x, self.z, self.theta, self.u, self.w, self.q]
             .iter()
@@ -266,15 +267,19 @@ impl CommonParams {
     }
 
     /// Eq. (19) with a disturbance estimate: F_u = m11[−k3(u − u_d) − d̂_u − F11], N.
-    pub(crate) fn surge_force(&self, body: &BodyState, d_u_hat: f64) -> f64 {
+    /// `model` is `self.vehicle.dynamics()`, made once by the controller.
+    #[inline]
+    pub(crate) fn surge_force(&self, model: &Dynamics, body: &BodyState, d_u_hat: f64) -> f64 {
         let v = &self.vehicle;
-        v.m11 * (-self.k3 * (body.u - self.u_d) - d_u_hat - v.f11(body))
+        v.m11 * (-self.k3 * (body.u - self.u_d) - d_u_hat - model.f11(body))
     }
 
     /// Eq. (17) shape: F_q = m33[a_q − F13] + B L sinθ, N·m, for a desired pitch
-    /// acceleration `a_q` (rad/s²) that the caller builds from its own law.
-    pub(crate) fn pitch_torque(&self, body: &BodyState, a_q: f64) -> f64 {
+    /// acceleration `a_q` (rad/s²) that the caller builds from its own law; `model` as
+    /// for [`CommonParams::surge_force`].
+    #[inline]
+    pub(crate) fn pitch_torque(&self, model: &Dynamics, body: &BodyState, a_q: f64) -> f64 {
         let v = &self.vehicle;
-        v.m33 * (a_q - v.f13(body)) + v.restoring_moment(body.theta)
+        v.m33 * (a_q - model.f13(body)) + model.restoring_moment(body.theta)
     }
 }

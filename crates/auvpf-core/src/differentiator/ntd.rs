@@ -2,6 +2,7 @@ use crate::error::{positive, ParamError};
 use crate::math::sign;
 
 /// fsg(x, d) = (sign(x + d) − sign(x − d))/2: 1 inside (−d, d), 0 outside.
+#[inline]
 fn fsg(x: f64, d: f64) -> f64 {
     (sign(x + d) - sign(x - d)) / 2.0
 }
@@ -10,11 +11,12 @@ fn fsg(x: f64, d: f64) -> f64 {
 ///
 /// `x1` is the tracking error, `x2` its rate, `r` the acceleration bound and `h` the
 /// filter factor. Returns an acceleration in [−r, r].
+#[inline]
 pub fn fhan(x1: f64, x2: f64, r: f64, h: f64) -> f64 {
     let d = r * h * h;
     let a0 = h * x2;
     let y = x1 + a0;
-    let a1 = libm::sqrt(d * (d + 8.0 * y.abs()));
+    let a1 = crate::fmath::sqrt(d * (d + 8.0 * y.abs()));
     let a2 = a0 + sign(y) * (a1 - d) / 2.0;
     let a = (a0 + y - a2) * fsg(y, d) + a2;
     -r * (a / d - sign(a)) * fsg(a, d) - r * sign(a)
@@ -54,22 +56,26 @@ impl Ntd {
     }
 
     /// q_c ← input, q̇_c ← 0 (SPEC §5 step 3).
+    #[inline]
     pub fn initialise(&mut self, input: f64) {
         self.q_c = input;
         self.q_c_dot = 0.0;
     }
 
     /// Current q_c.
+    #[inline]
     pub fn value(&self) -> f64 {
         self.q_c
     }
 
     /// Current q̇_c.
+    #[inline]
     pub fn rate(&self) -> f64 {
         self.q_c_dot
     }
 
     /// One sample of Eq. (15) towards `input`.
+    #[inline]
     pub fn advance(&mut self, input: f64) {
         let fh = fhan(self.q_c - input, self.q_c_dot, self.r, self.h);
         self.q_c += self.sample_time * self.q_c_dot;

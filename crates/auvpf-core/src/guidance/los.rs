@@ -18,11 +18,13 @@ impl Los {
     }
 
     /// v_LOS = atan(z_e/Δ), rad.
+    #[inline]
     pub fn angle(&self, z_e: f64) -> f64 {
-        libm::atan(z_e / self.delta)
+        crate::fmath::atan(z_e / self.delta)
     }
 
     /// v̇_LOS = Δ ż_e/(Δ² + z_e²), rad/s: the exact derivative of [`Los::angle`].
+    #[inline]
     pub fn rate(&self, z_e: f64, z_e_dot: f64) -> f64 {
         self.delta * z_e_dot / (self.delta * self.delta + z_e * z_e)
     }

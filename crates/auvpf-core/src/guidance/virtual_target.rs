@@ -19,11 +19,13 @@ impl VirtualTarget {
     }
 
     /// ṡ = U cos v_e + k2 x_e, m/s.
+    #[inline]
     pub fn s_dot(&self, speed: f64, e: &FrenetErrors) -> f64 {
-        speed * libm::cos(e.v_e) + self.k2 * e.x_e
+        speed * crate::fmath::cos(e.v_e) + self.k2 * e.x_e
     }
 
     /// Forward Euler ω ← ω + T ṡ dω/ds (SPEC §5 step 5).
+    #[inline]
     pub fn advance(&mut self, s_dot: f64, domega_ds: f64, sample_time: f64) {
         self.omega += sample_time * s_dot * domega_ds;
     }

@@ -46,16 +46,19 @@ impl ReducedOrderEso {
     }
 
     /// Sets p so that the estimate is 0 for the current measurement y.
+    #[inline]
     pub fn initialise(&mut self, y: f64) {
         self.p = -self.omega * y;
     }
 
     /// f̂ = ω y + p.
+    #[inline]
     pub fn estimate(&self, y: f64) -> f64 {
         self.omega * y + self.p
     }
 
     /// Forward Euler p ← p + T(−ω p − ω² y − ω b).
+    #[inline]
     pub fn advance(&mut self, y: f64, b: f64) {
         let w = self.omega;
         self.p += self.sample_time * (-w * self.p - w * w * y - w * b);

@@ -1,0 +1,120 @@
+//! Closed-loop benchmarks of the `uncertain` scenario (§5.2: Controller 1, tanh path,
+//! perturbed plant, Eq. 35 disturbance, T = 1 ms, 150 000 samples).
+//!
+//! - `closed_loop_step`: one sample as `run::simulate_with` does it (controller step,
+//!   plant rates and true uncertainties at t_k, one RK4 step), without metrics/recording.
+//! - `uncertain_null_sink`: the whole scenario through `run::simulate`, nothing recorded.
+//! - `uncertain_csv_every_1000`: the same, CSV (every 1000th sample) into `io::sink()`:
+//!   `auvpf run uncertain --every 1000` without the file system.
+//! - `uncertain_fused`: the same arithmetic as one flat loop (`support/fused.rs`), the
+//!   yardstick for the abstraction overhead.
+//!
+//! `cargo bench -p auvpf-sim --bench closed_loop`
+
+#[path = "support/fused.rs"]
+mod fused;
+
+use auvpf_core::controller::Controller;
+use auvpf_core::model::Dynamics;
+use auvpf_sim::build::{self, AnyController};
+use auvpf_sim::plant::{Plant, State};
+use auvpf_sim::recorder::{CsvSink, NullSink};
+use auvpf_sim::{builtin, run, Scenario};
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::hint::black_box;
+use std::time::Duration;
+
+fn uncertain() -> Scenario {
+    let source = builtin::resolve("uncertain").unwrap();
+    Scenario::load(&source, &[]).unwrap().0
+}
+
+/// The per-sample work of `run::simulate_with`, restarted after the last sample.
+struct ClosedLoop {
+    scenario: Scenario,
+    nominal: Dynamics,
+    fresh: (AnyController, Plant, State),
+    ctrl: AnyController,
+    plant: Plant,
+    state: State,
+    k: u64,
+}
+
+impl ClosedLoop {
+    fn new(s: &Scenario) -> Self {
+        let fresh = (
+            build::controller(s).unwrap(),
+            build::plant(s),
+            build::initial_state(s),
+        );
+        Self {
+            scenario: s.clone(),
+            nominal: s.vehicle.params().dynamics(),
+            ctrl: fresh.0.clone(),
+            plant: fresh.1.clone(),
+            state: fresh.2,
+            fresh,
+            k: 0,
+        }
+    }
+
+    fn step(&mut self) -> f64 {
+        let s = &self.scenario;
+        let dt = s.sample_time;
+        let t = self.k as f64 * dt;
+        let noise = self.plant.disturbance.draw_noise();
+        let cmd = self.ctrl.step(&self.state.measure());
+        let tel = *self.ctrl.telemetry();
+        let applied = (cmd.f_u, cmd.f_q);
+        let (rates, d) =
+            self.plant
+                .rates_and_uncertainty(&self.nominal, t, &self.state, applied, &noise);
+        self.state =
+            self.plant
+                .integrate_from(t, &self.state, &rates, applied, &noise, dt, s.rk4_substeps);
+        self.k += 1;
+        if self.k == s.steps() {
+            self.k = 0;
+            self.ctrl = self.fresh.0.clone();
+            self.plant = self.fresh.1.clone();
+            self.state = self.fresh.2;
+        }
+        tel.z_e + d.d_u
+    }
+}
+
+fn closed_loop(c: &mut Criterion) {
+    let s = uncertain();
+    let mut cl = ClosedLoop::new(&s);
+    c.bench_function("closed_loop_step", |b| b.iter(|| cl.step()));
+
+    let mut g = c.benchmark_group("uncertain_150k_steps");
+    g.sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(4));
+    g.bench_function("simulate_null_sink", |b| {
+        b.iter(|| run::simulate(black_box(&s), 1000, &mut NullSink).unwrap())
+    });
+    g.bench_function("simulate_csv_every_1000", |b| {
+        b.iter(|| {
+            let mut sink = CsvSink::new(std::io::sink());
+            run::simulate(black_box(&s), 1000, &mut sink).unwrap()
+        })
+    });
+    // Same arithmetic, checked here (and in tests/fused_loop.rs) against `simulate`.
+    let reference = run::simulate(&s, 1000, &mut NullSink).unwrap().metrics;
+    let f = fused::run(&s);
+    let rel = (f.z_e_iae - reference.z_e.iae).abs() / reference.z_e.iae;
+    assert!(rel <= 1e-9, "fused loop disagrees with simulate: {rel:e}");
+    g.bench_function("fused_loop", |b| b.iter(|| fused::run(black_box(&s))));
+    g.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default()
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(2));
+    targets = closed_loop
+}
+criterion_main!(benches);
