@@ -17,6 +17,10 @@ pub enum Command {
     Run(RunArgs),
     /// Run one scenario once per controller (same seed and disturbances) and tabulate the metrics.
     Compare(CompareArgs),
+    /// Draw the paper's figures (path, errors, velocities, inputs, uncertainties, NTD, attack angle).
+    Plot(PlotArgs),
+    /// Write DIR/report.html: one self-contained page with parameters, metrics and all figures.
+    Report(ReportArgs),
     /// List the built-in scenarios, or print one (`scenarios show NAME`).
     Scenarios(ScenariosArgs),
     /// Monte Carlo / grid campaign over perturbed parameters, seeds and gains.
@@ -51,21 +55,71 @@ pub struct RunArgs {
     /// Do not print the metrics table.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Also draw the figures into DIR/plots/.
+    #[arg(long)]
+    pub plot: bool,
 }
 
 #[derive(Debug, Args)]
 pub struct CompareArgs {
-    #[command(flatten)]
-    pub scenario: ScenarioArgs,
-    /// Comma-separated controllers [default: all three: eso-ntd-backstepping,backstepping,fuzzy-smc].
+    /// One scenario (compared across controllers) or several (compared with each other,
+    /// e.g. `case2 high-bandwidth` for Fig. 22): built-in names or .toml paths.
+    #[arg(required = true, num_args = 1..)]
+    pub scenarios: Vec<String>,
+    /// Override a key in every scenario, dotted as in the file (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Comma-separated controllers [default: all three for one scenario; each scenario's own for several].
     #[arg(long, value_delimiter = ',')]
     pub controllers: Vec<String>,
-    /// Output directory [default: runs/<scenario name>-compare].
+    /// Output directory [default: runs/<scenario>-compare].
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Record every N-th sample in each controller's trajectory.csv.
+    /// Record every N-th sample in each run's trajectory.csv.
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..))]
     pub every: u64,
+    /// Also draw the figures into DIR/plots/.
+    #[arg(long)]
+    pub plot: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// A directory written by `auvpf run`, `auvpf compare` or `auvpf sweep`.
+    pub dir: PathBuf,
+    /// Image format.
+    #[arg(long, default_value = "png")]
+    pub format: String,
+    /// Where to write the figures [default: DIR/plots].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Image width in pixels.
+    #[arg(long, default_value_t = 1200)]
+    pub width: u32,
+    /// Image height in pixels.
+    #[arg(long, default_value_t = 800)]
+    pub height: u32,
+    /// Show only T0 <= t <= T1 (seconds) in the time plots and the path, e.g. `--window 70:85`.
+    #[arg(long, value_name = "T0:T1", value_parser = parse_window)]
+    pub window: Option<(f64, f64)>,
+}
+
+fn parse_window(s: &str) -> Result<(f64, f64), String> {
+    let (a, b) = s
+        .split_once(':')
+        .ok_or("expected T0:T1 in seconds, e.g. 70:85")?;
+    let parse = |v: &str| v.trim().parse::<f64>().map_err(|e| format!("`{v}`: {e}"));
+    let (t0, t1) = (parse(a)?, parse(b)?);
+    if !(t0.is_finite() && t1.is_finite() && t0 < t1) {
+        return Err(format!("need finite T0 < T1, got {t0}:{t1}"));
+    }
+    Ok((t0, t1))
+}
+
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// A directory written by `auvpf run`, `auvpf compare` or `auvpf sweep`.
+    pub dir: PathBuf,
 }
 
 #[derive(Debug, Args)]

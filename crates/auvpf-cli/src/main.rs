@@ -1,5 +1,9 @@
 //! `auvpf`: run, compare, plot and sweep the paper's path-following scenarios.
 
+// The doc comments of the clap structs are `--help` text (`<scenario name>`,
+// `seq:START[:STEP]`), not rustdoc markup.
+#![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
+
 mod cli;
 mod commands;
 mod report;

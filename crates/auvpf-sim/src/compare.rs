@@ -38,24 +38,53 @@ pub fn compare(
     dir: &Path,
     every: u64,
 ) -> Result<Comparison, RunDirError> {
+    let variants = kinds
+        .iter()
+        .map(|&kind| {
+            let mut s = base.clone();
+            s.controller.kind = kind;
+            (kind.name().to_string(), s)
+        })
+        .collect::<Vec<_>>();
+    compare_variants(&base.name, &variants, dir, every)
+}
+
+/// Runs labelled scenarios in parallel (e.g. one scenario per controller, or two
+/// scenarios that differ in observer bandwidth), writing `dir/<label>/` run directories
+/// and the comparison files. Labels must be distinct and usable as directory names.
+pub fn compare_variants(
+    title: &str,
+    variants: &[(String, Scenario)],
+    dir: &Path,
+    every: u64,
+) -> Result<Comparison, RunDirError> {
     let results: Vec<Result<Summary, RunDirError>> = std::thread::scope(|scope| {
-        let handles: Vec<_> = kinds
+        let handles: Vec<_> = variants
             .iter()
-            .map(|&kind| {
-                let mut s = base.clone();
-                s.controller.kind = kind;
-                let sub = dir.join(kind.name());
-                scope.spawn(move || run_to_dir(&s, &sub, every).map(|o| Summary::from_outcome(&o)))
+            .map(|(label, s)| {
+                let sub = dir.join(label);
+                scope.spawn(move || run_to_dir(s, &sub, every).map(|o| Summary::from_outcome(&o)))
             })
             .collect();
-        handles.into_iter().map(|h| h.join().expect("a run thread panicked")).collect()
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("a run thread panicked"))
+            .collect()
     });
-    let mut controllers = Vec::with_capacity(kinds.len());
-    for r in results {
+    let mut controllers = Vec::with_capacity(variants.len());
+    for ((label, _), r) in variants.iter().zip(results) {
         let s = r?;
-        controllers.push(Entry { name: s.controller, status: s.status, error: s.error, metrics: s.metrics });
+        controllers.push(Entry {
+            name: label.clone(),
+            status: s.status,
+            error: s.error,
+            metrics: s.metrics,
+        });
     }
-    let cmp = Comparison { scenario: base.name.clone(), controllers };
+    let cmp = Comparison {
+        scenario: title.to_string(),
+        controllers,
+    };
     write_files(&cmp, dir)?;
     Ok(cmp)
 }
@@ -83,7 +112,12 @@ impl Comparison {
     }
 
     fn value(e: &Entry, name: &str) -> Option<f64> {
-        e.metrics.scalars().into_iter().find(|(n, _)| n == name).map(|(_, v)| v).filter(|v| v.is_finite())
+        e.metrics
+            .scalars()
+            .into_iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v)
+            .filter(|v| v.is_finite())
     }
 
     /// One row per controller, one column per scalar metric; empty cell where undefined.
@@ -107,7 +141,10 @@ impl Comparison {
     /// Markdown table, metrics as rows and controllers as columns; the best (smallest)
     /// value of each row in bold. Every metric here is "lower is better".
     pub fn to_markdown(&self) -> String {
-        let mut out = format!("Scenario `{}`. Best (lowest) value per row in **bold**.\n\n", self.scenario);
+        let mut out = format!(
+            "Scenario `{}`. Best (lowest) value per row in **bold**.\n\n",
+            self.scenario
+        );
         out += "| metric |";
         for e in &self.controllers {
             out += &format!(" {} |", e.name);
@@ -121,7 +158,11 @@ impl Comparison {
         }
         out.push('\n');
         for n in self.metric_names() {
-            let vals: Vec<Option<f64>> = self.controllers.iter().map(|e| Self::value(e, &n)).collect();
+            let vals: Vec<Option<f64>> = self
+                .controllers
+                .iter()
+                .map(|e| Self::value(e, &n))
+                .collect();
             let best = vals.iter().flatten().copied().fold(f64::INFINITY, f64::min);
             let present = vals.iter().flatten().count();
             let marked = vals.iter().flatten().filter(|v| **v == best).count();

@@ -1,34 +1,105 @@
-use super::load;
-use crate::cli::CompareArgs;
+use super::{load, plot::plot_after_run};
+use crate::cli::{CompareArgs, ScenarioArgs};
 use crate::report::{Report, EXIT_FAILED};
-use auvpf_sim::compare::compare as run_compare;
+use auvpf_sim::compare::compare_variants;
 use auvpf_sim::scenario::ControllerKind;
+use auvpf_sim::Scenario;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-pub fn compare(a: CompareArgs) -> Result<ExitCode, Report> {
-    let kinds = if a.controllers.is_empty() {
-        ControllerKind::ALL.to_vec()
-    } else {
-        let mut kinds = Vec::new();
-        for name in &a.controllers {
-            let k = ControllerKind::parse(name.trim()).map_err(|e| Report::input(format!("--controllers: {e}")))?;
-            if kinds.contains(&k) {
-                return Err(Report::input(format!("--controllers: `{name}` is listed twice")));
-            }
-            kinds.push(k);
+fn parse_controllers(names: &[String]) -> Result<Vec<ControllerKind>, Report> {
+    let mut kinds = Vec::new();
+    for name in names {
+        let k = ControllerKind::parse(name.trim())
+            .map_err(|e| Report::input(format!("--controllers: {e}")))?;
+        if kinds.contains(&k) {
+            return Err(Report::input(format!(
+                "--controllers: `{name}` is listed twice"
+            )));
         }
-        kinds
-    };
-    let scenario = load(&a.scenario, None)?;
-    let dir = a.out.clone().unwrap_or_else(|| PathBuf::from("runs").join(format!("{}-compare", scenario.name)));
-    let cmp = run_compare(&scenario, &kinds, &dir, a.every).map_err(Report::failed)?;
-    print!("{}", cmp.to_markdown());
-    println!(
-        "\nwrote {}/{{comparison.json, comparison.csv, comparison.md}} and one run directory per controller",
-        dir.display()
+        kinds.push(k);
+    }
+    Ok(kinds)
+}
+
+/// Labelled runs: controllers of one scenario, or scenarios (× controllers).
+fn variants(
+    scenarios: &[Scenario],
+    kinds: &[ControllerKind],
+) -> Result<Vec<(String, Scenario)>, Report> {
+    let mut out = Vec::new();
+    for s in scenarios {
+        if scenarios.iter().filter(|o| o.name == s.name).count() > 1 {
+            return Err(Report::input(format!(
+                "scenario name `{}` appears twice; give the files distinct `name`s",
+                s.name
+            )));
+        }
+        if kinds.is_empty() {
+            out.push((s.name.clone(), s.clone()));
+        }
+        for &k in kinds {
+            let mut v = s.clone();
+            v.controller.kind = k;
+            let label = if scenarios.len() == 1 {
+                k.name().to_string()
+            } else {
+                format!("{}-{}", s.name, k.name())
+            };
+            out.push((label, v));
+        }
+    }
+    Ok(out)
+}
+
+pub fn compare(a: CompareArgs) -> Result<ExitCode, Report> {
+    let mut kinds = parse_controllers(&a.controllers)?;
+    if kinds.is_empty() && a.scenarios.len() == 1 {
+        kinds = ControllerKind::ALL.to_vec();
+    }
+    let scenarios = a
+        .scenarios
+        .iter()
+        .map(|name| {
+            load(
+                &ScenarioArgs {
+                    scenario: name.clone(),
+                    set: a.set.clone(),
+                },
+                None,
+            )
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let runs = variants(&scenarios, &kinds)?;
+    let title = scenarios
+        .iter()
+        .map(|s| s.name.as_str())
+        .collect::<Vec<_>>()
+        .join(" vs ");
+    let default_dir = format!(
+        "{}-compare",
+        scenarios
+            .iter()
+            .map(|s| s.name.as_str())
+            .collect::<Vec<_>>()
+            .join("-vs-")
     );
-    let failed: Vec<&str> = cmp.controllers.iter().filter(|e| e.status != "ok").map(|e| e.name.as_str()).collect();
+    let dir = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("runs").join(default_dir));
+    let cmp = compare_variants(&title, &runs, &dir, a.every).map_err(Report::failed)?;
+    print!("{}", cmp.to_markdown());
+    println!("\nwrote {}/{{comparison.json, comparison.csv, comparison.md}} and one run directory per entry", dir.display());
+    if a.plot {
+        plot_after_run(&dir)?;
+    }
+    let failed: Vec<&str> = cmp
+        .controllers
+        .iter()
+        .filter(|e| e.status != "ok")
+        .map(|e| e.name.as_str())
+        .collect();
     if failed.is_empty() {
         Ok(ExitCode::SUCCESS)
     } else {

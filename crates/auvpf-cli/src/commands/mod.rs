@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 mod compare;
+mod plot;
 mod run;
 mod scenarios;
 pub mod sweep;
@@ -16,6 +17,8 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, Report> {
     match cli.command {
         Command::Run(a) => run::run(a),
         Command::Compare(a) => compare::compare(a),
+        Command::Plot(a) => plot::plot(a),
+        Command::Report(a) => plot::report(a),
         Command::Scenarios(a) => scenarios::scenarios(a),
         Command::Sweep(a) => sweep::sweep(a),
         Command::Merge(a) => sweep::merge(a),

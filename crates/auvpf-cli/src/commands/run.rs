@@ -1,4 +1,4 @@
-use super::{load, table::metrics_table};
+use super::{load, plot::plot_after_run, table::metrics_table};
 use crate::cli::RunArgs;
 use crate::report::{Report, EXIT_FAILED};
 use auvpf_sim::output::run_to_dir;
@@ -29,6 +29,9 @@ pub fn run(a: RunArgs) -> Result<ExitCode, Report> {
             "wrote {}/{{trajectory.csv, summary.json, scenario.toml}}",
             dir.display()
         );
+    }
+    if a.plot {
+        plot_after_run(&dir)?;
     }
     match &outcome.failure {
         Some(f) => {

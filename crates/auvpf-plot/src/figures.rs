@@ -1,0 +1,655 @@
+//! Figures of run and compare directories: which signals go in which panel.
+
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+
+use crate::data::{Run, Trajectory};
+use crate::decimate::decimate;
+use crate::model::{run_style, Figure, Panel, Series, Style, Tone, GREY};
+use crate::render::tick;
+
+/// What the figure titles name, which samples are drawn and how many points a series may have.
+pub(crate) struct Ctx<'a> {
+    /// Scenario name.
+    pub scenario: &'a str,
+    /// Controller name, or `"comparison"`.
+    pub who: &'a str,
+    /// Decimation bound per series.
+    pub max_points: usize,
+    /// Only samples with t0 ≤ t ≤ t1 are drawn (all when `None`).
+    pub window: Option<(f64, f64)>,
+}
+
+impl Ctx<'_> {
+    /// `"<scenario> — <who>: <what>"`, plus `" (t = t0–t1 s)"` with a time window.
+    fn title(&self, what: &str) -> String {
+        format!(
+            "{} — {}: {what}{}",
+            self.scenario,
+            self.who,
+            self.window_note()
+        )
+    }
+
+    /// `" (t = t0–t1 s)"` with a time window, else empty.
+    fn window_note(&self) -> String {
+        self.window
+            .map(|w| format!(" ({})", window_text(w)))
+            .unwrap_or_default()
+    }
+
+    /// The samples (xs[i], ys[i]) whose time t[i] lies in the window (all without one).
+    fn windowed<'s>(
+        &self,
+        t: &'s [f64],
+        xs: &'s [f64],
+        ys: &'s [f64],
+    ) -> impl Iterator<Item = (f64, f64)> + 's {
+        let window = self.window;
+        t.iter()
+            .zip(xs.iter().zip(ys))
+            .filter(move |(t, _)| window.is_none_or(|(t0, t1)| (t0..=t1).contains(*t)))
+            .map(|(_, (&x, &y))| (x, y))
+    }
+
+    /// The windowed samples (see [`Ctx::windowed`]), decimated to at most `max_points`.
+    fn points(&self, t: &[f64], xs: &[f64], ys: &[f64]) -> Vec<(f64, f64)> {
+        if self.window.is_none() {
+            return decimate(xs, ys, self.max_points);
+        }
+        let (wx, wy): (Vec<f64>, Vec<f64>) = self.windowed(t, xs, ys).unzip();
+        decimate(&wx, &wy, self.max_points)
+    }
+
+    /// The first windowed sample with finite coordinates.
+    fn first_point(&self, t: &[f64], xs: &[f64], ys: &[f64]) -> Option<(f64, f64)> {
+        self.windowed(t, xs, ys)
+            .find(|(x, y)| x.is_finite() && y.is_finite())
+    }
+}
+
+/// `"t = t0–t1 s"`.
+pub(crate) fn window_text((t0, t1): (f64, f64)) -> String {
+    format!("t = {}–{} s", tick(t0), tick(t1))
+}
+
+/// Whether some sample time lies in the window.
+pub(crate) fn has_sample_in(t: &[f64], (t0, t1): (f64, f64)) -> bool {
+    t.iter().any(|t| (t0..=t1).contains(t))
+}
+
+/// A plotted quantity, computed from trajectory columns.
+enum Signal {
+    /// A column as is.
+    Col(&'static str),
+    /// α = atan2(w, u).
+    Alpha,
+    /// a − b wrapped into (−π, π].
+    WrapDiff(&'static str, &'static str),
+}
+
+impl Signal {
+    /// The columns this signal reads.
+    fn columns(&self) -> Vec<&'static str> {
+        match self {
+            Self::Col(c) => vec![c],
+            Self::Alpha => vec!["w", "u"],
+            Self::WrapDiff(a, b) => vec![a, b],
+        }
+    }
+
+    /// The values, or None if a column is missing.
+    fn eval(&self, t: &Trajectory) -> Option<Vec<f64>> {
+        match self {
+            Self::Col(c) => t.col(c).map(<[f64]>::to_vec),
+            Self::Alpha => zip_with(t.col("w")?, t.col("u")?, f64::atan2),
+            Self::WrapDiff(a, b) => zip_with(t.col(a)?, t.col(b)?, |a, b| wrap_pi(a - b)),
+        }
+    }
+}
+
+/// Element-wise `f(a[i], b[i])`.
+fn zip_with(a: &[f64], b: &[f64], f: impl Fn(f64, f64) -> f64) -> Option<Vec<f64>> {
+    Some(a.iter().zip(b).map(|(&a, &b)| f(a, b)).collect())
+}
+
+/// Wraps an angle into (−π, π].
+pub(crate) fn wrap_pi(a: f64) -> f64 {
+    let r = a.rem_euclid(2.0 * PI);
+    if r > PI {
+        r - 2.0 * PI
+    } else {
+        r
+    }
+}
+
+/// A signal with its legend text, variant (palette index in a single run) and tone.
+struct Sig {
+    label: &'static str,
+    signal: Signal,
+    variant: usize,
+    tone: Tone,
+}
+
+/// Shorthand for a column signal: variant 0 is primary, others secondary (commands,
+/// filtered values).
+fn col(label: &'static str, name: &'static str, variant: usize) -> Sig {
+    let tone = if variant == 0 {
+        Tone::Primary
+    } else {
+        Tone::Secondary
+    };
+    Sig {
+        label,
+        signal: Signal::Col(name),
+        variant,
+        tone,
+    }
+}
+
+/// A dashed reference value drawn across a panel.
+#[derive(Clone, Copy)]
+enum RefLine {
+    /// `[controller] u_d`.
+    Ud,
+    /// ± `[vehicle.limits] F_u`.
+    LimitFu,
+    /// ± `[vehicle.limits] F_q`.
+    LimitFq,
+}
+
+impl RefLine {
+    /// Values drawn for one run.
+    fn values(self, run: &Run) -> Vec<f64> {
+        let s = &run.scenario;
+        match self {
+            Self::Ud => vec![s.u_d],
+            Self::LimitFu => vec![s.limit_f_u, -s.limit_f_u],
+            Self::LimitFq => vec![s.limit_f_q, -s.limit_f_q],
+        }
+    }
+
+    /// Legend text for the value `v`.
+    fn label(self, v: f64) -> String {
+        match self {
+            Self::Ud => format!("u_d = {v} m/s"),
+            Self::LimitFu => format!("limit ±{} N", v.abs()),
+            Self::LimitFq => format!("limit ±{} N·m", v.abs()),
+        }
+    }
+}
+
+/// One panel of a time-series figure.
+struct PanelSpec {
+    caption: &'static str,
+    y_label: &'static str,
+    sigs: Vec<Sig>,
+    refs: Vec<RefLine>,
+}
+
+/// Shorthand for a panel without reference lines.
+fn panel(caption: &'static str, y_label: &'static str, sigs: Vec<Sig>) -> PanelSpec {
+    PanelSpec {
+        caption,
+        y_label,
+        sigs,
+        refs: Vec::new(),
+    }
+}
+
+/// A time-series figure.
+struct FigSpec {
+    stem: &'static str,
+    title: &'static str,
+    caption: &'static str,
+    /// Skip the whole figure unless some run has this column.
+    requires: Option<&'static str>,
+    panels: Vec<PanelSpec>,
+}
+
+/// All time-series figures, in report order.
+fn specs() -> Vec<FigSpec> {
+    vec![
+        errors(),
+        velocities(),
+        inputs(),
+        uncertainties(),
+        ntd(),
+        attack(),
+    ]
+}
+
+/// `errors`: x_e, z_e, wrapped v_e − v_LOS.
+fn errors() -> FigSpec {
+    let course = Sig {
+        label: "v_e − v_LOS",
+        signal: Signal::WrapDiff("v_e", "v_los"),
+        variant: 0,
+        tone: Tone::Primary,
+    };
+    FigSpec {
+        stem: "errors",
+        title: "path-following errors",
+        caption: "Serret–Frenet errors x_e, z_e and the course error relative to the LOS \
+                  angle, v_e − v_LOS, wrapped to (−π, π].",
+        requires: None,
+        panels: vec![
+            panel(
+                "along-track error x_e",
+                "x_e (m)",
+                vec![col("x_e", "x_e", 0)],
+            ),
+            panel(
+                "cross-track error z_e",
+                "z_e (m)",
+                vec![col("z_e", "z_e", 0)],
+            ),
+            panel(
+                "course error vs LOS, wrapped to (−π, π]",
+                "v_e − v_LOS (rad)",
+                vec![course],
+            ),
+        ],
+    }
+}
+
+/// `velocities`: u (with u_d), w, q.
+fn velocities() -> FigSpec {
+    let mut surge = panel("surge speed u", "u (m/s)", vec![col("u", "u", 0)]);
+    surge.refs.push(RefLine::Ud);
+    FigSpec {
+        stem: "velocities",
+        title: "body velocities",
+        caption: "Surge speed u with the desired speed u_d (dashed), heave speed w and pitch \
+                  rate q.",
+        requires: None,
+        panels: vec![
+            surge,
+            panel("heave speed w", "w (m/s)", vec![col("w", "w", 0)]),
+            panel("pitch rate q", "q (rad/s)", vec![col("q", "q", 0)]),
+        ],
+    }
+}
+
+/// `inputs`: F_u and F_q, applied and commanded, with limits. The command is drawn first, so
+/// it shows only where it differs from the applied (saturated) input.
+fn inputs() -> FigSpec {
+    let mut fu = panel(
+        "surge force F_u",
+        "F_u (N)",
+        vec![col("commanded", "F_u_cmd", 1), col("applied", "F_u", 0)],
+    );
+    fu.refs.push(RefLine::LimitFu);
+    let mut fq = panel(
+        "pitch moment F_q",
+        "F_q (N·m)",
+        vec![col("commanded", "F_q_cmd", 1), col("applied", "F_q", 0)],
+    );
+    fq.refs.push(RefLine::LimitFq);
+    FigSpec {
+        stem: "inputs",
+        title: "control inputs",
+        caption: "Applied (saturated) and commanded surge force F_u and pitch moment F_q; \
+                  dashed lines are the actuator limits.",
+        requires: None,
+        panels: vec![fu, fq],
+    }
+}
+
+/// `uncertainties`: true lumped uncertainties and their ESO estimates. The (often noisy) true
+/// signals are drawn first, lighter and thinner, so that the estimates stay visible on top.
+fn uncertainties() -> FigSpec {
+    let pair = |c, y, t, e| {
+        let truth = Sig {
+            tone: Tone::Background,
+            ..col("true", t, 0)
+        };
+        let estimate = Sig {
+            tone: Tone::Primary,
+            ..col("estimate", e, 1)
+        };
+        panel(c, y, vec![truth, estimate])
+    };
+    FigSpec {
+        stem: "uncertainties",
+        title: "lumped uncertainties and ESO estimates",
+        caption: "True lumped uncertainties d_u, d_w, d_q, d_v (d_v = dα/dt; thin, light) and \
+                  the reduced-order ESO estimates (bold, on top) where the controller has them.",
+        requires: None,
+        panels: vec![
+            pair("surge uncertainty d_u", "d_u (m/s²)", "d_u", "d_u_hat"),
+            pair("heave uncertainty d_w", "d_w (m/s²)", "d_w", "d_w_hat"),
+            pair("pitch uncertainty d_q", "d_q (rad/s²)", "d_q", "d_q_hat"),
+            pair(
+                "attack-angle rate d_v = dα/dt",
+                "d_v (rad/s)",
+                "d_v",
+                "d_v_hat",
+            ),
+        ],
+    }
+}
+
+/// `ntd`: q_d, q_c and q_c_dot.
+fn ntd() -> FigSpec {
+    FigSpec {
+        stem: "ntd",
+        title: "nonlinear tracking differentiator",
+        caption: "Desired pitch rate q_d, its NTD-filtered version q_c and the NTD's \
+                  derivative output q_c_dot.",
+        requires: Some("q_c"),
+        panels: vec![
+            panel(
+                "desired and filtered pitch rate",
+                "pitch rate (rad/s)",
+                vec![col("q_d", "q_d", 0), col("q_c (NTD)", "q_c", 1)],
+            ),
+            panel(
+                "NTD derivative dq_c/dt",
+                "q_c_dot (rad/s²)",
+                vec![col("q_c_dot", "q_c_dot", 0)],
+            ),
+        ],
+    }
+}
+
+/// `attack`: α and α̇.
+fn attack() -> FigSpec {
+    let alpha = Sig {
+        label: "α",
+        signal: Signal::Alpha,
+        variant: 0,
+        tone: Tone::Primary,
+    };
+    FigSpec {
+        stem: "attack",
+        title: "attack angle",
+        caption: "Attack angle α = atan2(w, u) and its rate dα/dt = d_v.",
+        requires: None,
+        panels: vec![
+            panel("attack angle α = atan2(w, u)", "α (rad)", vec![alpha]),
+            panel(
+                "attack-angle rate dα/dt = d_v",
+                "d_v (rad/s)",
+                vec![col("dα/dt", "d_v", 0)],
+            ),
+        ],
+    }
+}
+
+/// All figures of a run (one element in `runs`) or a comparison (several).
+pub(crate) fn run_figures(ctx: &Ctx, runs: &[Run], notes: &mut Vec<String>) -> Vec<Figure> {
+    if runs.is_empty() {
+        notes.push("no run with a trajectory.csv; no figures".to_owned());
+        return Vec::new();
+    }
+    if let Some(w) = ctx.window {
+        for run in runs {
+            let t = run.traj.col("t").unwrap_or_default();
+            if !has_sample_in(t, w) {
+                notes.push(format!(
+                    "{}: no samples in the window {}; not drawn",
+                    run.controller,
+                    window_text(w)
+                ));
+            }
+        }
+    }
+    let mut figs: Vec<Figure> = path_figure(ctx, runs, notes).into_iter().collect();
+    for spec in specs() {
+        figs.extend(time_figure(ctx, &spec, runs, notes));
+    }
+    figs
+}
+
+/// Builds one time-series figure, or None (with a notice) when nothing can be drawn.
+fn time_figure(ctx: &Ctx, spec: &FigSpec, runs: &[Run], notes: &mut Vec<String>) -> Option<Figure> {
+    if let Some(c) = spec
+        .requires
+        .filter(|c| !runs.iter().any(|r| r.traj.has(c)))
+    {
+        notes.push(format!("{}: skipped, no run has a {c} column", spec.stem));
+        return None;
+    }
+    let mut missing: BTreeMap<usize, Vec<&str>> = BTreeMap::new();
+    let mut panels = Vec::new();
+    for ps in &spec.panels {
+        let p = time_panel(ctx, ps, runs, &mut missing);
+        if p.series.iter().any(|s| s.style != Style::Dashed) {
+            panels.push(p);
+        } else {
+            notes.push(format!(
+                "{}: panel \"{}\" skipped, no data",
+                spec.stem, ps.caption
+            ));
+        }
+    }
+    for (ri, cols) in missing {
+        notes.push(format!(
+            "{}: {} has no {}; not drawn",
+            spec.stem,
+            runs[ri].controller,
+            cols.join(", ")
+        ));
+    }
+    if panels.is_empty() {
+        notes.push(format!("{}: skipped, no data", spec.stem));
+        return None;
+    }
+    Some(Figure {
+        stem: spec.stem.to_owned(),
+        title: ctx.title(spec.title),
+        caption: spec.caption.to_owned(),
+        panels,
+    })
+}
+
+/// One time-series panel; records missing columns per run in `missing`.
+///
+/// The legend lists the series run by run; the k-th signal of every run is drawn in layer
+/// k + 1 (reference lines are layer 0), so that a later signal (an estimate, an applied
+/// input) is never hidden under an earlier one of another run. Series without a sample to
+/// draw are left out.
+fn time_panel(
+    ctx: &Ctx,
+    ps: &PanelSpec,
+    runs: &[Run],
+    missing: &mut BTreeMap<usize, Vec<&'static str>>,
+) -> Panel {
+    let mut p = Panel::time(ps.caption, ps.y_label);
+    let single = runs.len() == 1;
+    for (ri, run) in runs.iter().enumerate() {
+        let t = run.traj.col("t").unwrap_or_default();
+        for (k, sig) in ps.sigs.iter().enumerate() {
+            let Some(y) = sig.signal.eval(&run.traj) else {
+                let cols = sig.signal.columns().into_iter();
+                missing
+                    .entry(ri)
+                    .or_default()
+                    .extend(cols.filter(|c| !run.traj.has(c)));
+                continue;
+            };
+            let label = match (single, ps.sigs.len()) {
+                (true, _) => sig.label.to_owned(),
+                (false, 1) => run.controller.clone(),
+                (false, _) => format!("{} {}", run.controller, sig.label),
+            };
+            let points = ctx.points(t, t, &y);
+            if points.is_empty() {
+                continue;
+            }
+            let (color, width) = run_style(ri, runs.len(), sig.variant, sig.tone);
+            p.series.push(Series {
+                label: Some(label),
+                color,
+                width,
+                style: Style::Line,
+                points,
+                layer: u8::try_from(k + 1).unwrap_or(u8::MAX),
+            });
+        }
+    }
+    add_refs(&mut p, &ps.refs, runs);
+    p
+}
+
+/// Adds dashed reference lines that are on-scale (|value| ≤ 3 × the data's max |y|), drawn
+/// first so that the data stays on top; the others are named in the caption as off-scale.
+fn add_refs(p: &mut Panel, refs: &[RefLine], runs: &[Run]) {
+    let data = p.series.iter().flat_map(|s| s.points.iter());
+    let (t0, t1, m) = data.fold((f64::INFINITY, f64::NEG_INFINITY, 0.0f64), |a, q| {
+        (a.0.min(q.0), a.1.max(q.0), a.2.max(q.1.abs()))
+    });
+    if t0 > t1 {
+        return;
+    }
+    let mut lines: Vec<Series> = Vec::new();
+    for &r in refs {
+        let mut values: Vec<f64> = runs.iter().flat_map(|run| r.values(run)).collect();
+        values.sort_by(f64::total_cmp);
+        values.dedup();
+        for v in values.into_iter().rev() {
+            if m > 0.0 && v.abs() > 3.0 * m {
+                let note = format!(" — {} off-scale", r.label(v));
+                if !p.caption.contains(&note) {
+                    p.caption.push_str(&note);
+                }
+                continue;
+            }
+            let label = r.label(v);
+            let first = !lines.iter().any(|s| s.label.as_deref() == Some(&label));
+            lines.push(Series {
+                label: first.then_some(label),
+                color: GREY,
+                width: 2,
+                style: Style::Dashed,
+                points: vec![(t0, v), (t1, v)],
+                layer: 0,
+            });
+        }
+    }
+    p.series.splice(0..0, lines);
+}
+
+/// `path`: the reference path and each vehicle track in the x–z plane, depth downward.
+fn path_figure(ctx: &Ctx, runs: &[Run], notes: &mut Vec<String>) -> Option<Figure> {
+    let mut p = Panel {
+        caption: "reference path and vehicle track".to_owned(),
+        x_label: "x (m)".to_owned(),
+        y_label: "depth z (m), down".to_owned(),
+        series: Vec::new(),
+        y_down: true,
+        tight_x: false,
+        max_exaggeration: Some(10.0),
+    };
+    let reference = runs.iter().find_map(|r| {
+        let pts = ctx.points(r.traj.col("t")?, r.traj.col("x_F")?, r.traj.col("z_F")?);
+        Some(pts).filter(|p| !p.is_empty())
+    });
+    if let Some(points) = reference {
+        p.series.push(Series {
+            label: Some("reference path".to_owned()),
+            color: GREY,
+            width: 2,
+            style: Style::Line,
+            points,
+            layer: 0,
+        });
+    } else if ctx.window.is_some() {
+        notes.push(
+            "path: no run has x_F and z_F samples in the window; reference path not drawn"
+                .to_owned(),
+        );
+    } else {
+        notes.push("path: no run has x_F and z_F columns; reference path not drawn".to_owned());
+    }
+    let starts: Vec<Series> = (0..runs.len())
+        .filter_map(|ri| track(ctx, &mut p, ri, runs, notes))
+        .collect();
+    p.series.extend(starts);
+    if !p.series.iter().any(|s| s.style == Style::Line) {
+        notes.push("path: skipped, no data".to_owned());
+        return None;
+    }
+    let (portion, start) = match ctx.window {
+        Some(w) => (format!(" within {}", window_text(w)), "the window's start"),
+        None => (String::new(), "the start"),
+    };
+    Some(Figure {
+        stem: "path".to_owned(),
+        title: ctx.title("path"),
+        caption: format!(
+            "Reference path (x_F, z_F) and vehicle track (x, z){portion} in the vertical \
+             plane, depth increasing downward; circles mark {start}."
+        ),
+        panels: vec![p],
+    })
+}
+
+/// Adds run `ri`'s track to the path panel and returns its start marker (drawn after all
+/// tracks, so that it stays visible and the legend lists it last).
+fn track(
+    ctx: &Ctx,
+    p: &mut Panel,
+    ri: usize,
+    runs: &[Run],
+    notes: &mut Vec<String>,
+) -> Option<Series> {
+    let run = &runs[ri];
+    let (Some(x), Some(z)) = (run.traj.col("x"), run.traj.col("z")) else {
+        notes.push(format!(
+            "path: {} has no x or z column; track not drawn",
+            run.controller
+        ));
+        return None;
+    };
+    let t = run.traj.col("t").unwrap_or_default();
+    let points = ctx.points(t, x, z);
+    if points.is_empty() {
+        return None;
+    }
+    // Decimation keeps a bucket's first point only if it is an extreme, so the start is
+    // looked up in the samples themselves.
+    let start = ctx.first_point(t, x, z);
+    let (color, width) = run_style(ri, runs.len(), 0, Tone::Primary);
+    let label = if runs.len() == 1 {
+        "vehicle track".to_owned()
+    } else {
+        run.controller.clone()
+    };
+    p.series.push(Series {
+        label: Some(label),
+        color,
+        width,
+        style: Style::Line,
+        points,
+        layer: 1,
+    });
+    let start_label = if ctx.window.is_some() {
+        "window start"
+    } else {
+        "start"
+    };
+    Some(Series {
+        label: (ri == 0).then(|| start_label.to_owned()),
+        color,
+        width: 1,
+        style: Style::Markers(7),
+        points: vec![start?],
+        layer: 2,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::wrap_pi;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn wrap_into_half_open_interval() {
+        assert_eq!(wrap_pi(PI), PI);
+        assert!((wrap_pi(-PI) - PI).abs() < 1e-12);
+        assert!((wrap_pi(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-12);
+        assert_eq!(wrap_pi(0.25), 0.25);
+    }
+}

@@ -1,0 +1,139 @@
+//! Backend-independent description of a figure: panels stacked vertically, each with series.
+//! Figure builders produce these; `render` draws them on PNG or SVG backends.
+
+use plotters::style::RGBColor;
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Style {
+    /// A solid polyline.
+    Line,
+    /// A dashed polyline (reference values such as limits and set-points).
+    Dashed,
+    /// Filled circles of the given radius in pixels.
+    Markers(u32),
+    /// Vertical bars from 0 to y, centred on x, of the given width in data units.
+    Bars(f64),
+}
+
+/// One drawn series.
+#[derive(Debug, Clone)]
+pub(crate) struct Series {
+    /// Legend text; `None` keeps the series out of the legend.
+    pub label: Option<String>,
+    /// Stroke (and fill) colour.
+    pub color: RGBColor,
+    /// Stroke width in pixels.
+    pub width: u32,
+    /// Line, dashes, markers or bars.
+    pub style: Style,
+    /// Data points (already decimated).
+    pub points: Vec<(f64, f64)>,
+    /// Drawing layer: lower layers are drawn first (underneath). Within a layer, rougher
+    /// (noisier) lines are drawn first, so that smooth curves stay visible on top of noise
+    /// bands. The legend lists the series in their order in [`Panel::series`], whatever the
+    /// layer.
+    pub layer: u8,
+}
+
+/// One chart (axes, series, legend).
+#[derive(Debug, Clone)]
+pub(crate) struct Panel {
+    /// Text above the chart.
+    pub caption: String,
+    /// x-axis label with unit.
+    pub x_label: String,
+    /// y-axis label with unit.
+    pub y_label: String,
+    /// The series, drawn in order.
+    pub series: Vec<Series>,
+    /// Draw y increasing downward (depth).
+    pub y_down: bool,
+    /// x range exactly spans the data (time axes) instead of being padded.
+    pub tight_x: bool,
+    /// For maps: aim at equal scales, with a vertical exaggeration of at most this factor.
+    pub max_exaggeration: Option<f64>,
+}
+
+impl Panel {
+    /// An empty time-series panel (x = t in s).
+    pub(crate) fn time(caption: impl Into<String>, y_label: impl Into<String>) -> Self {
+        Self {
+            caption: caption.into(),
+            x_label: "t (s)".to_owned(),
+            y_label: y_label.into(),
+            series: Vec::new(),
+            y_down: false,
+            tight_x: true,
+            max_exaggeration: None,
+        }
+    }
+}
+
+/// A whole image: a title and panels stacked top to bottom.
+#[derive(Debug, Clone)]
+pub(crate) struct Figure {
+    /// File name without extension (`path`, `errors`, `hist_z_e_rms`, …).
+    pub stem: String,
+    /// Title drawn at the top of the image.
+    pub title: String,
+    /// One-sentence caption for the HTML report.
+    pub caption: String,
+    /// The panels.
+    pub panels: Vec<Panel>,
+}
+
+/// Colour-blind-friendly palette (Okabe–Ito, black last).
+const PALETTE: [RGBColor; 8] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(230, 159, 0),
+    RGBColor(86, 180, 233),
+    RGBColor(240, 228, 66),
+    RGBColor(0, 0, 0),
+];
+
+/// Grey used for reference paths and limit lines.
+pub(crate) const GREY: RGBColor = RGBColor(90, 90, 90);
+
+/// The i-th palette colour (cycling).
+pub(crate) fn palette(i: usize) -> RGBColor {
+    PALETTE[i % PALETTE.len()]
+}
+
+/// `c` blended toward white by `amount` in [0, 1].
+pub(crate) fn lighten(c: RGBColor, amount: f64) -> RGBColor {
+    let mix = |v: u8| (f64::from(v) + (255.0 - f64::from(v)) * amount).round() as u8;
+    RGBColor(mix(c.0), mix(c.1), mix(c.2))
+}
+
+/// How prominently a signal is drawn (see [`run_style`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Tone {
+    /// The main signal (measured value, estimate): full colour, 2 px.
+    Primary,
+    /// A secondary signal (command, filtered value): its own full palette colour in a single
+    /// run; in a comparison the controller's colour, lighter and 1 px.
+    Secondary,
+    /// A background signal drawn under the others (a noisy true value): always lighter and
+    /// 1 px, so that the signals drawn on top stay visible.
+    Background,
+}
+
+/// Colour and width of variant `variant` of a signal for controller `ctrl`: in a single run
+/// each variant gets its own palette colour; in a comparison the controller fixes the hue.
+/// [`Tone::Secondary`] variants (commands) are lighter and thinner in comparisons,
+/// [`Tone::Background`] ones (noisy true values under their estimates) always.
+pub(crate) fn run_style(ctrl: usize, n_ctrl: usize, variant: usize, tone: Tone) -> (RGBColor, u32) {
+    let base = if n_ctrl == 1 {
+        palette(variant)
+    } else {
+        palette(ctrl)
+    };
+    match (tone, n_ctrl) {
+        (Tone::Primary, _) | (Tone::Secondary, 1) => (base, 2),
+        (Tone::Secondary | Tone::Background, _) => (lighten(base, 0.5), 1),
+    }
+}

@@ -1,0 +1,904 @@
+//! Drawing [`Figure`]s with plotters on a bitmap (encoded as PNG with the `png` crate) or an
+//! SVG string. All text uses the embedded font (see `font`).
+
+use plotters::coord::types::RangedCoordf64;
+use plotters::coord::Shift;
+use plotters::element::{DynElement, IntoDynElement};
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use crate::font::{self, FAMILY};
+use crate::model::{Figure, Panel, Series, Style};
+
+/// A chart with f64 axes.
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Width of the y tick-label area, px (scaled).
+const Y_AREA: f64 = 90.0;
+/// Height of the x tick-label area, px (scaled).
+const X_AREA: f64 = 48.0;
+/// Margin around each chart, px (scaled).
+const MARGIN: f64 = 10.0;
+/// Gap between the plot area and a legend placed outside it, px (scaled).
+const LEGEND_GAP: f64 = 12.0;
+/// Width of the legend's symbol column, px.
+const LEGEND_SYMBOL: f64 = 32.0;
+/// Padding inside the legend box, px.
+const LEGEND_PAD: f64 = 8.0;
+/// Legend line height, in units of the legend font size.
+const LEGEND_LINE: f64 = 1.3;
+/// Distance of a legend box in a plot corner from the plot's edges, px.
+const LEGEND_INSET: f64 = 5.0;
+/// The most of the image width a legend column outside the plots may take.
+const MAX_LEGEND_COLUMN: f64 = 0.3;
+
+/// Renders `fig` into an RGB bitmap of `w`×`h` px and encodes it as PNG.
+pub(crate) fn png_bytes(fig: &Figure, w: u32, h: u32) -> Result<Vec<u8>, String> {
+    let mut buf = vec![255u8; w as usize * h as usize * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        draw_figure(&root, fig, true)?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    encode_png(&buf, w, h)
+}
+
+/// Renders `fig` as an SVG document of `w`×`h` px (text as `<text>` elements).
+pub(crate) fn svg_string(fig: &Figure, w: u32, h: u32) -> Result<String, String> {
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (w, h)).into_drawing_area();
+        draw_figure(&root, fig, false)?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(out)
+}
+
+/// Encodes 8-bit RGB pixels as PNG.
+fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>, String> {
+    let mut out = Vec::new();
+    let mut enc = png::Encoder::new(&mut out, w, h);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.set_compression(png::Compression::Fast);
+    let mut writer = enc.write_header().map_err(|e| e.to_string())?;
+    writer.write_image_data(rgb).map_err(|e| e.to_string())?;
+    writer.finish().map_err(|e| e.to_string())?;
+    Ok(out)
+}
+
+/// Font sizes, px, for an image of the given height.
+struct Fonts {
+    title: f64,
+    caption: f64,
+    desc: f64,
+    tick: f64,
+    legend: f64,
+    scale: f64,
+}
+
+impl Fonts {
+    /// Sizes for an image `h` px high with `n` stacked panels.
+    fn new(h: u32, n: usize) -> Self {
+        let s = (f64::from(h) / 800.0).max(0.5);
+        let dense = if n > 2 { 0.9 } else { 1.0 };
+        Self {
+            title: 30.0 * s,
+            caption: 21.0 * s * dense,
+            desc: 19.0 * s * dense,
+            tick: 16.0 * s * dense,
+            legend: 16.0 * s * dense,
+            scale: s,
+        }
+    }
+}
+
+/// Text style of the embedded font at `size` px.
+fn text(size: f64) -> TextStyle<'static> {
+    (FAMILY, size).into_font().into()
+}
+
+/// Draws the title and the stacked panels; `raster` selects the bitmap line workaround.
+fn draw_figure<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    fig: &Figure,
+    raster: bool,
+) -> Result<(), String> {
+    font::ensure().map_err(|e| e.to_string())?;
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(err)?;
+    let fonts = Fonts::new(root.dim_in_pixel().1, fig.panels.len());
+    let title = title_font(&fig.title, fonts.title, root.dim_in_pixel().0);
+    let body = root.titled(&fig.title, title).map_err(err)?;
+    let areas = body.split_evenly((fig.panels.len().max(1), 1));
+    let last = fig.panels.len().saturating_sub(1);
+    let dims: Vec<(u32, u32)> = areas.iter().map(DrawingArea::dim_in_pixel).collect();
+    let column = legend_column(fig, &dims, &fonts, root.dim_in_pixel().0);
+    for (i, (area, panel)) in areas.iter().zip(&fig.panels).enumerate() {
+        draw_panel(area, panel, &fonts, (i == last, raster), column)?;
+    }
+    Ok(())
+}
+
+/// Width, px, of a legend column right of the plots, or 0 to keep legends inside.
+///
+/// A legend goes into the plot corner where it covers the fewest data points. When in some
+/// panel every corner covers data, all the figure's legends move into one column right of
+/// the plots (the same width for every panel, so that stacked time axes stay aligned),
+/// unless that column would take more than [`MAX_LEGEND_COLUMN`] of the image width.
+fn legend_column(fig: &Figure, dims: &[(u32, u32)], f: &Fonts, width: u32) -> f64 {
+    let last = fig.panels.len().saturating_sub(1);
+    let crowded = fig.panels.iter().zip(dims).enumerate().any(|(i, (p, &d))| {
+        if !has_legend(p) {
+            return false;
+        }
+        let frame = Frame::new(p, d, f, i == last, 0.0);
+        let r = ranges(p, frame.plot_px);
+        legend_corner(p, &r, frame.plot_px, f.legend).1 > 0
+    });
+    if !crowded {
+        return 0.0;
+    }
+    let widest = fig
+        .panels
+        .iter()
+        .filter(|p| has_legend(p))
+        .map(|p| legend_box(p, f.legend).0)
+        .fold(0.0, f64::max);
+    let column = widest + LEGEND_GAP * f.scale;
+    if column > MAX_LEGEND_COLUMN * f64::from(width) {
+        0.0
+    } else {
+        column
+    }
+}
+
+/// Whether a panel has legend entries.
+fn has_legend(p: &Panel) -> bool {
+    p.series.iter().any(|s| s.label.is_some())
+}
+
+/// A panel's layout: the x-axis description, the height of the x label area and the size of
+/// the plot area, px.
+struct Frame<'p> {
+    x_desc: &'p str,
+    x_area: f64,
+    plot_px: (f64, f64),
+}
+
+impl<'p> Frame<'p> {
+    /// The layout of panel `p` in an area of `(w, h)` px with `column` px reserved at the
+    /// right for the legend. Stacked time panels share the time axis, so only the bottom one
+    /// (`last`) carries its description.
+    fn new(p: &'p Panel, (w, h): (u32, u32), f: &Fonts, last: bool, column: f64) -> Self {
+        let x_desc = if p.tight_x && !last {
+            ""
+        } else {
+            p.x_label.as_str()
+        };
+        let x_area = if x_desc.is_empty() {
+            0.6 * X_AREA
+        } else {
+            X_AREA
+        } * f.scale;
+        let plot_px = (
+            f64::from(w) - (Y_AREA + 2.0 * MARGIN) * f.scale - column,
+            f64::from(h) - x_area - 2.0 * MARGIN * f.scale - 1.6 * f.caption,
+        );
+        Self {
+            x_desc,
+            x_area,
+            plot_px,
+        }
+    }
+}
+
+/// The bold title font at `size` px, shrunk (down to half) so that `title` fits in 96 % of
+/// the image width.
+fn title_font(title: &str, size: f64, width: u32) -> FontDesc<'static> {
+    let font = (FAMILY, size, FontStyle::Bold).into_font();
+    let measured = font.box_size(title).map_or(0, |b| b.0);
+    let room = 0.96 * f64::from(width);
+    if f64::from(measured) <= room {
+        return font;
+    }
+    font.resize((size * room / f64::from(measured)).max(0.5 * size))
+}
+
+/// Draws one panel: axes, mesh, series and legend (in the least-covered corner, or in the
+/// `column` px reserved right of the plot when that is not 0).
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    p: &Panel,
+    f: &Fonts,
+    (last, raster): (bool, bool),
+    column: f64,
+) -> Result<(), String> {
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let frame = Frame::new(p, area.dim_in_pixel(), f, last, column);
+    let plot_px = frame.plot_px;
+    let r = ranges(p, plot_px);
+    let mut caption = p.caption.clone();
+    if let Some(e) = r.exaggeration {
+        caption.push_str(&exaggeration_note(e));
+    }
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, text(f.caption))
+        .margin((MARGIN * f.scale) as i32)
+        .margin_right((MARGIN * f.scale + column) as i32)
+        .x_label_area_size(frame.x_area as i32)
+        .y_label_area_size((Y_AREA * f.scale) as i32)
+        .build_cartesian_2d(r.x.0..r.x.1, r.y.0..r.y.1)
+        .map_err(err)?;
+    let flip = if p.y_down { -1.0 } else { 1.0 };
+    draw_mesh(&mut chart, (frame.x_desc, &p.y_label), flip, f)?;
+    let (pw, ph) = chart.plotting_area().dim_in_pixel();
+    let px = raster.then(|| {
+        let per = |span: f64, n: u32| span / f64::from(n.max(1));
+        (per(r.x.1 - r.x.0, pw), per(r.y.1 - r.y.0, ph))
+    });
+    for i in draw_order(&p.series) {
+        draw_series(&mut chart, &p.series[i], flip, px)?;
+    }
+    if !has_legend(p) {
+        return Ok(());
+    }
+    // The legend is drawn on the panel's area, in pixels relative to it.
+    let (ax, ay) = area.get_base_pixel();
+    let (cx, cy) = chart.plotting_area().get_base_pixel();
+    let (ox, oy) = (cx - ax, cy - ay);
+    let (pw, ph) = (f64::from(pw), f64::from(ph));
+    let (size, at) = if column > 0.0 {
+        // Right of the plot, from its top; the box may reach down alongside the x tick
+        // labels, and the font shrinks (to 70 % at most) if even that is not enough room.
+        let room = ph + frame.x_area;
+        let fit = (room / legend_box(p, f.legend).1).clamp(0.7, 1.0);
+        (f.legend * fit, (pw + LEGEND_GAP * f.scale, 0.0))
+    } else {
+        let (bw, bh) = legend_box(p, f.legend);
+        let (left, top) = (LEGEND_INSET, LEGEND_INSET);
+        let (right, bottom) = (pw - bw - LEGEND_INSET, ph - bh - LEGEND_INSET);
+        let at = match legend_corner(p, &r, plot_px, f.legend).0 {
+            Corner::UpperRight => (right, top),
+            Corner::UpperLeft => (left, top),
+            Corner::LowerRight => (right, bottom),
+            Corner::LowerLeft => (left, bottom),
+        };
+        (f.legend, at)
+    };
+    let at = (ox + at.0.round() as i32, oy + at.1.round() as i32);
+    draw_legend(area, p, at, size).map_err(err)
+}
+
+/// Series indices in drawing order: by layer, and within a layer rougher lines first (see
+/// [`Series::layer`]); otherwise in their order.
+fn draw_order(series: &[Series]) -> Vec<usize> {
+    let rough: Vec<f64> = series.iter().map(roughness).collect();
+    let mut order: Vec<usize> = (0..series.len()).collect();
+    order.sort_by(|&a, &b| {
+        series[a]
+            .layer
+            .cmp(&series[b].layer)
+            .then(rough[b].total_cmp(&rough[a]))
+    });
+    order
+}
+
+/// How many times a line's y goes through its range: Σ|Δy| / (max y − min y); 0 for other
+/// styles and for flat or short lines. Noise bands score high, smooth curves low.
+fn roughness(s: &Series) -> f64 {
+    if s.style != Style::Line || s.points.len() < 3 {
+        return 0.0;
+    }
+    let (lo, hi) = s
+        .points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+            (a.0.min(p.1), a.1.max(p.1))
+        });
+    let travel: f64 = s.points.windows(2).map(|w| (w[1].1 - w[0].1).abs()).sum();
+    if hi > lo {
+        travel / (hi - lo)
+    } else {
+        0.0
+    }
+}
+
+/// Draws a panel's legend box with its top-left corner at `at` (px in `area`), the labels in
+/// the embedded font at `size` px.
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    p: &Panel,
+    at: (i32, i32),
+    size: f64,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let (bw, bh) = legend_box(p, size);
+    let corners = [at, (at.0 + bw.round() as i32, at.1 + bh.round() as i32)];
+    area.draw(&Rectangle::new(corners, WHITE.mix(0.85).filled()))?;
+    area.draw(&Rectangle::new(corners, BLACK.mix(0.4).stroke_width(1)))?;
+    let style = text(size).pos(Pos::new(HPos::Left, VPos::Center));
+    let labelled = p
+        .series
+        .iter()
+        .filter_map(|s| Some((s, s.label.as_deref()?)));
+    for (i, (s, label)) in labelled.enumerate() {
+        let y = at.1 + (LEGEND_PAD + (i as f64 + 0.5) * LEGEND_LINE * size).round() as i32;
+        area.draw(&symbol(s, (at.0 + LEGEND_PAD as i32, y)))?;
+        let x = at.0 + (LEGEND_PAD + LEGEND_SYMBOL) as i32;
+        area.draw(&Text::new(label.to_owned(), (x, y), style.clone()))?;
+    }
+    Ok(())
+}
+
+/// The small symbol in front of a legend entry, 24 px wide, left end at `(x, y)`.
+fn symbol<'a, DB: DrawingBackend + 'a>(
+    s: &Series,
+    (x, y): (i32, i32),
+) -> DynElement<'a, DB, (i32, i32)> {
+    let color = s.color;
+    let line = ShapeStyle {
+        color: color.to_rgba(),
+        filled: false,
+        stroke_width: s.width.max(2),
+    };
+    match s.style {
+        Style::Line => PathElement::new(vec![(x, y), (x + 24, y)], line).into_dyn(),
+        Style::Dashed => (EmptyElement::at((x, y))
+            + PathElement::new(vec![(0, 0), (9, 0)], line)
+            + PathElement::new(vec![(15, 0), (24, 0)], line))
+        .into_dyn(),
+        Style::Markers(_) => Circle::new((x + 12, y), 6, color.filled()).into_dyn(),
+        Style::Bars(_) => {
+            Rectangle::new([(x + 4, y - 6), (x + 20, y + 6)], color.mix(0.75).filled()).into_dyn()
+        }
+    }
+}
+
+/// Grid, ticks and axis descriptions; y tick labels are negated back for depth axes.
+fn draw_mesh<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    (x_desc, y_desc): (&str, &str),
+    flip: f64,
+    f: &Fonts,
+) -> Result<(), String> {
+    chart
+        .configure_mesh()
+        .x_labels(10)
+        .y_labels(8)
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(flip * *v))
+        .label_style(text(f.tick))
+        .axis_desc_style(text(f.desc))
+        .light_line_style(RGBColor(238, 238, 238))
+        .bold_line_style(RGBColor(215, 215, 215))
+        .draw()
+        .map_err(|e| e.to_string())
+}
+
+/// Width and height, px, of a panel's legend box with labels at `size` px: the widest label
+/// as measured in the embedded font, the symbol column and padding.
+fn legend_box(p: &Panel, size: f64) -> (f64, f64) {
+    let font = (FAMILY, size).into_font();
+    let labels: Vec<&str> = p.series.iter().filter_map(|s| s.label.as_deref()).collect();
+    let text_w = labels
+        .iter()
+        .map(|l| {
+            font.box_size(l).map_or_else(
+                |_| 0.6 * size * l.chars().count() as f64,
+                |b| f64::from(b.0),
+            )
+        })
+        .fold(0.0, f64::max);
+    let text_h = labels.len() as f64 * LEGEND_LINE * size;
+    (
+        text_w + LEGEND_SYMBOL + 2.0 * LEGEND_PAD,
+        text_h + 2.0 * LEGEND_PAD,
+    )
+}
+
+/// A corner of the plot area.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Corner {
+    UpperRight,
+    UpperLeft,
+    LowerRight,
+    LowerLeft,
+}
+
+/// The plot corner where the legend box (labels at `size` px) covers the fewest data points
+/// (ties: upper right, upper left, lower right, lower left), and that number of points.
+fn legend_corner(p: &Panel, r: &Ranges, plot_px: (f64, f64), size: f64) -> (Corner, usize) {
+    let (bw, bh) = legend_box(p, size);
+    let bw = ((bw + LEGEND_INSET) / plot_px.0.max(1.0)).min(1.0);
+    let bh = ((bh + LEGEND_INSET) / plot_px.1.max(1.0)).min(1.0);
+    let flip = if p.y_down { -1.0 } else { 1.0 };
+    let norm = |(x, y): (f64, f64)| {
+        (
+            (x - r.x.0) / (r.x.1 - r.x.0),
+            (flip * y - r.y.0) / (r.y.1 - r.y.0),
+        )
+    };
+    let pts: Vec<(f64, f64)> = p
+        .series
+        .iter()
+        .flat_map(|s| densify(&s.points))
+        .map(norm)
+        .collect();
+    let corners = [
+        (Corner::UpperRight, 1.0 - bw, 1.0 - bh),
+        (Corner::UpperLeft, 0.0, 1.0 - bh),
+        (Corner::LowerRight, 1.0 - bw, 0.0),
+        (Corner::LowerLeft, 0.0, 0.0),
+    ];
+    let covered = |x0: f64, y0: f64| {
+        pts.iter()
+            .filter(|(x, y)| (x0..=x0 + bw).contains(x) && (y0..=y0 + bh).contains(y))
+            .count()
+    };
+    let mut best = (Corner::UpperRight, usize::MAX);
+    for (pos, x0, y0) in corners {
+        let n = covered(x0, y0);
+        if n < best.1 {
+            best = (pos, n);
+        }
+    }
+    best
+}
+
+/// The points of a short series with 20 interpolated points per segment (so that a 2-point
+/// reference line counts along its length); long series as they are.
+fn densify(pts: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    if pts.len() >= 200 {
+        return pts.to_vec();
+    }
+    let mut out: Vec<(f64, f64)> = pts.first().copied().into_iter().collect();
+    for w in pts.windows(2) {
+        let ((x0, y0), (x1, y1)) = (w[0], w[1]);
+        out.extend((1..=20).map(|i| {
+            let a = f64::from(i) / 20.0;
+            (x0 + a * (x1 - x0), y0 + a * (y1 - y0))
+        }));
+    }
+    out
+}
+
+/// Caption suffix stating the vertical exaggeration of a map.
+fn exaggeration_note(e: f64) -> String {
+    if e > 1.05 {
+        format!(" (vertical exaggeration ×{e:.1})")
+    } else {
+        " (equal scales)".to_owned()
+    }
+}
+
+/// Draws one series.
+///
+/// On bitmaps (`px` = data units per pixel in x and y), a line wider than 1 px is drawn as
+/// width × width one-pixel polylines shifted by whole pixels: plotters fills wide bitmap
+/// paths as one polygon, which leaves long miter spikes on noisy, zig-zagging signals.
+fn draw_series<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    s: &Series,
+    flip: f64,
+    px: Option<(f64, f64)>,
+) -> Result<(), String> {
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let pts: Vec<(f64, f64)> = s.points.iter().map(|&(x, y)| (x, flip * y)).collect();
+    let line = ShapeStyle {
+        color: s.color.to_rgba(),
+        filled: false,
+        stroke_width: s.width,
+    };
+    match (s.style, px) {
+        (Style::Line, Some(unit)) if s.width > 1 => {
+            let thin = ShapeStyle {
+                stroke_width: 1,
+                ..line
+            };
+            for (i, j) in (0..s.width * s.width)
+                .skip(1)
+                .map(|k| (k % s.width, k / s.width))
+            {
+                let (dx, dy) = (f64::from(i) * unit.0, f64::from(j) * unit.1);
+                let shifted = pts.iter().map(|&(x, y)| (x + dx, y - dy));
+                chart
+                    .draw_series(LineSeries::new(shifted, thin))
+                    .map_err(err)?;
+            }
+            chart.draw_series(LineSeries::new(pts, thin))
+        }
+        (Style::Line, _) => chart.draw_series(LineSeries::new(pts, line)),
+        (Style::Dashed, _) => chart.draw_series(DashedLineSeries::new(pts, 12, 7, line)),
+        (Style::Markers(r), _) => {
+            chart.draw_series(pts.into_iter().map(|p| Circle::new(p, r, s.color.filled())))
+        }
+        (Style::Bars(bw), _) => chart.draw_series(pts.into_iter().map(|(x, y)| {
+            let corners = [(x - 0.46 * bw, 0.0), (x + 0.46 * bw, y)];
+            Rectangle::new(corners, s.color.mix(0.75).filled())
+        })),
+    }
+    .map_err(err)?;
+    Ok(())
+}
+
+/// Axis ranges of a panel (y already flipped for depth axes) and, for maps, the vertical
+/// exaggeration finally used.
+struct Ranges {
+    x: (f64, f64),
+    y: (f64, f64),
+    exaggeration: Option<f64>,
+}
+
+/// Data extents padded (5 % in y, 3 % in x, 0.1 % if `tight_x`); maps are then fitted to
+/// the plot's aspect ratio by [`fit_aspect`].
+fn ranges(p: &Panel, plot_px: (f64, f64)) -> Ranges {
+    let flip = if p.y_down { -1.0 } else { 1.0 };
+    let (x_data, y_data) = extents(p, flip);
+    // A tight axis still gets 0.1 % so that a tick at the very first sample (t = 0) is not
+    // dropped by plotters as lying a rounding error outside the axis.
+    let mut x = pad(x_data, if p.tight_x { 0.001 } else { 0.03 });
+    let mut y = pad(y_data, 0.05);
+    let mut exaggeration = None;
+    if let Some(e_max) = p.max_exaggeration {
+        let (e, nx, ny) = fit_aspect(x, (y, y_data), plot_px, e_max);
+        (x, y, exaggeration) = (nx, ny, Some(e));
+    }
+    Ranges { x, y, exaggeration }
+}
+
+/// Min/max of all finite series coordinates (bars include y = 0 and their widths).
+fn extents(p: &Panel, flip: f64) -> ((f64, f64), (f64, f64)) {
+    let mut x = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut y = x;
+    let grow = |r: &mut (f64, f64), v: f64| {
+        if v.is_finite() {
+            *r = (r.0.min(v), r.1.max(v));
+        }
+    };
+    for s in &p.series {
+        let half = if let Style::Bars(w) = s.style {
+            w / 2.0
+        } else {
+            0.0
+        };
+        for &(px, py) in &s.points {
+            grow(&mut x, px - half);
+            grow(&mut x, px + half);
+            grow(&mut y, flip * py);
+            if half > 0.0 {
+                grow(&mut y, 0.0);
+            }
+        }
+    }
+    (x, y)
+}
+
+/// Widens a range by `frac` of its span each side; empty or zero-width ranges become usable.
+fn pad(r: (f64, f64), frac: f64) -> (f64, f64) {
+    if r.0 > r.1 {
+        return (0.0, 1.0);
+    }
+    let span = r.1 - r.0;
+    if span <= f64::EPSILON * r.0.abs().max(r.1.abs()).max(1e-300) {
+        let half = if r.0 == 0.0 { 1.0 } else { 0.1 * r.0.abs() };
+        return (r.0 - half, r.1 + half);
+    }
+    (r.0 - frac * span, r.1 + frac * span)
+}
+
+/// Fits a map's padded ranges `x` and `y` (`y_data`: the unpadded y extent) to the plot so
+/// that the vertical exaggeration e = (m per px in x) / (m per px in y) is equal-ish, and
+/// returns e with the new ranges:
+///
+/// * e < 1 (a tall, narrow map): x is widened to equal scales (e = 1);
+/// * e > e_max (a long, flat map): y is widened toward e = e_max, but never beyond the data
+///   padded by 10 % of its span (at least 0.5 m) on each side, so that a flat track is not
+///   lost in empty depth range; e is then the exaggeration actually used (above e_max);
+/// * otherwise the ranges stay as they are.
+fn fit_aspect(
+    x: (f64, f64),
+    (y, y_data): ((f64, f64), (f64, f64)),
+    plot_px: (f64, f64),
+    e_max: f64,
+) -> (f64, (f64, f64), (f64, f64)) {
+    let (pw, ph) = (plot_px.0.max(1.0), plot_px.1.max(1.0));
+    let (sx, sy) = ((x.1 - x.0) / pw, (y.1 - y.0) / ph);
+    let widen = |r: (f64, f64), span: f64| {
+        let c = 0.5 * (r.0 + r.1);
+        (c - 0.5 * span, c + 0.5 * span)
+    };
+    let e = sx / sy;
+    if e > e_max {
+        let capped = sx / e_max * ph;
+        let data_span = (y_data.1 - y_data.0).max(0.0);
+        let padded = data_span + 2.0 * (0.1 * data_span).max(0.5);
+        let span = capped.min(padded).max(y.1 - y.0);
+        (sx / (span / ph), x, widen(y, span))
+    } else if e < 1.0 {
+        (1.0, widen(x, sy * pw), y)
+    } else {
+        (e, x, y)
+    }
+}
+
+/// Tick label: up to 4 decimals without trailing zeros, scientific outside [1e-3, 1e5).
+pub(crate) fn tick(v: f64) -> String {
+    let a = v.abs();
+    if a < 1e-12 {
+        return "0".to_owned();
+    }
+    if !(1e-3..1e5).contains(&a) {
+        return format!("{v:.1e}");
+    }
+    let s = format!("{v:.4}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    s.to_owned()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Decodes an RGB PNG into (width, height, pixels).
+    fn decode(bytes: &[u8]) -> (u32, u32, Vec<u8>) {
+        let mut reader = png::Decoder::new(std::io::Cursor::new(bytes))
+            .read_info()
+            .unwrap();
+        let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+        let info = reader.next_frame(&mut buf).unwrap();
+        buf.truncate(info.buffer_size());
+        (info.width, info.height, buf)
+    }
+
+    #[test]
+    fn title_text_produces_glyph_pixels() {
+        let fig = Figure {
+            stem: "font".to_owned(),
+            title: "Font check: depth z (m), α = atan2(w, u)".to_owned(),
+            caption: String::new(),
+            panels: Vec::new(),
+        };
+        let (w, h, px) = decode(&png_bytes(&fig, 800, 200).unwrap());
+        assert_eq!((w, h), (800, 200));
+        let dark_in_rows = |rows: std::ops::Range<usize>| {
+            rows.flat_map(|y| (0..w as usize).map(move |x| (y * w as usize + x) * 3))
+                .filter(|&i| px[i..i + 3].iter().all(|&c| c < 128))
+                .count()
+        };
+        assert!(dark_in_rows(0..60) > 300, "title glyphs missing");
+        assert_eq!(dark_in_rows(80..200), 0, "nothing but the title is drawn");
+    }
+
+    #[test]
+    fn tick_labels() {
+        assert_eq!(tick(0.30000000000000004), "0.3");
+        assert_eq!(tick(-0.0), "0");
+        assert_eq!(tick(150.0), "150");
+        assert_eq!(tick(2e5), "2.0e5");
+    }
+
+    /// `(lo, hi)` and its 5 % padding, as `ranges` passes them.
+    fn padded(lo: f64, hi: f64) -> ((f64, f64), (f64, f64)) {
+        (pad((lo, hi), 0.05), (lo, hi))
+    }
+
+    #[test]
+    fn aspect_is_capped_without_padding_depth_far_beyond_the_data() {
+        let near = |a: (f64, f64), b: (f64, f64)| (a.0 - b.0).abs() + (a.1 - b.1).abs() < 1e-9;
+        // Long flat track: capping at ×10 would need an 18 m depth range for 8 m of data;
+        // the range is the data ± 10 % of its span instead (×18.75).
+        let (e, x, y) = fit_aspect((0.0, 300.0), padded(-54.0, -46.0), (1000.0, 600.0), 10.0);
+        assert!((e - 18.75).abs() < 1e-9, "{e}");
+        assert_eq!(x, (0.0, 300.0));
+        assert!(near(y, (-54.8, -45.2)), "{y:?}");
+        // A 1 m span gets at least 0.5 m each side, but no more than the cap needs.
+        let (e, _, y) = fit_aspect((0.0, 60.0), padded(-50.5, -49.5), (1000.0, 600.0), 10.0);
+        assert!(near(y, (-51.0, -49.0)), "{y:?}");
+        assert!((e - 0.06 / (2.0 / 600.0)).abs() < 1e-9, "{e}");
+        let (e, _, y) = fit_aspect((0.0, 20.0), padded(-50.5, -49.5), (1000.0, 600.0), 10.0);
+        assert!(
+            (e - 10.0).abs() < 1e-9 && near(y, (-50.6, -49.4)),
+            "{e} {y:?}"
+        );
+        // Tall narrow map: x widened to equal scales.
+        let (e, x, _) = fit_aspect(
+            (0.0, 10.0),
+            ((0.0, 100.0), (0.0, 100.0)),
+            (1000.0, 500.0),
+            10.0,
+        );
+        assert_eq!(e, 1.0);
+        assert!((x.1 - x.0 - 200.0).abs() < 1e-9);
+    }
+
+    use crate::data::{parse_scenario, parse_trajectory, Run};
+    use crate::figures::{run_figures, Ctx};
+    use crate::model::{Series, GREY};
+    use std::fmt::Write as _;
+    use std::path::Path;
+
+    /// A run of 10 s at 100 Hz: x = 30 t, z = z_F = 10 + sin(2πt/10), z_e = 10 − t.
+    fn run() -> Run {
+        let mut csv = String::from("t,x,z,x_F,z_F,x_e,z_e,v_e,v_los,u,w,q\n");
+        for i in 0..=1000 {
+            let t = f64::from(i) * 0.01;
+            let z = 10.0 + (std::f64::consts::TAU * t / 10.0).sin();
+            let _ = writeln!(
+                csv,
+                "{t},{},{z},{},{z},0.1,{},0,0,2,0,0",
+                30.0 * t,
+                30.0 * t,
+                10.0 - t
+            );
+        }
+        Run {
+            controller: "c".to_owned(),
+            traj: parse_trajectory(Path::new("t.csv"), &csv).unwrap(),
+            summary: None,
+            scenario: parse_scenario(Path::new("s.toml"), "name = \"s\"".to_owned()).unwrap(),
+        }
+    }
+
+    /// The figures of [`run`] with an optional window.
+    fn figures(window: Option<(f64, f64)>) -> Vec<Figure> {
+        let ctx = Ctx {
+            scenario: "s",
+            who: "c",
+            max_points: 2000,
+            window,
+        };
+        run_figures(&ctx, &[run()], &mut Vec::new())
+    }
+
+    #[test]
+    fn windowed_ranges_fit_the_visible_data() {
+        let figs = figures(Some((6.0, 8.0)));
+        let errors = figs.iter().find(|f| f.stem == "errors").unwrap();
+        assert!(errors.title.ends_with("(t = 6–8 s)"), "{}", errors.title);
+        let z_e = &errors.panels[1];
+        let pts = &z_e.series[0].points;
+        assert_eq!(pts.len(), 201);
+        assert!(pts.iter().all(|p| (6.0..=8.0).contains(&p.0)));
+        let r = ranges(z_e, (1000.0, 500.0));
+        // z_e = 10 − t is 2…4 in the window (0…10 over the run): y fits it with 5 % padding.
+        assert!(
+            r.y.0 >= 1.89 && r.y.0 < 2.0 && r.y.1 > 4.0 && r.y.1 <= 4.11,
+            "{:?}",
+            r.y
+        );
+        assert!(r.x.0 > 5.99 && r.x.1 < 8.01, "{:?}", r.x);
+        // The path shows the track and the reference within the window only.
+        let path = figs.iter().find(|f| f.stem == "path").unwrap();
+        let p = &path.panels[0];
+        for s in p.series.iter().filter(|s| s.style == Style::Line) {
+            assert!(s.points.iter().all(|q| (180.0..=240.0).contains(&q.0)));
+        }
+        let start = p.series.iter().find(|s| s.style != Style::Line).unwrap();
+        assert!((start.points[0].0 - 180.0).abs() < 1e-9);
+        assert_eq!(start.label.as_deref(), Some("window start"));
+    }
+
+    #[test]
+    fn path_depth_range_is_the_data_plus_half_a_metre() {
+        let figs = figures(None);
+        let path = figs.iter().find(|f| f.stem == "path").unwrap();
+        let p = &path.panels[0];
+        assert!(p.y_down);
+        let z = p.series.iter().flat_map(|s| s.points.iter().map(|q| q.1));
+        let (lo, hi) = z.fold((f64::INFINITY, f64::NEG_INFINITY), |a, v| {
+            (a.0.min(v), a.1.max(v))
+        });
+        assert!(lo < 9.01 && hi > 10.99);
+        // 300 m by 2 m: the ×10 cap would show ~19 m of depth; 10 % of 2 m < 0.5 m.
+        let r = ranges(p, (1090.0, 660.0));
+        let want = (-(hi + 0.5), -(lo - 0.5));
+        assert!(
+            (r.y.0 - want.0).abs() < 1e-9 && (r.y.1 - want.1).abs() < 1e-9,
+            "{:?}",
+            r.y
+        );
+        assert!(r.exaggeration.unwrap() > 10.0);
+    }
+
+    /// A one-panel figure with one labelled line through `pts`.
+    fn line_figure(label: &str, pts: Vec<(f64, f64)>) -> Figure {
+        let mut p = Panel::time("caption", "y");
+        p.series.push(Series {
+            label: Some(label.to_owned()),
+            color: GREY,
+            width: 2,
+            style: Style::Line,
+            points: pts,
+            layer: 0,
+        });
+        Figure {
+            stem: "f".to_owned(),
+            title: "t".to_owned(),
+            caption: String::new(),
+            panels: vec![p],
+        }
+    }
+
+    #[test]
+    fn legend_moves_right_of_the_plot_when_every_corner_has_data() {
+        let (w, h) = (1200, 800);
+        let fonts = Fonts::new(h, 1);
+        let dims = [(w, h - 40)];
+        let decay = line_figure(
+            "decay",
+            (0..2000)
+                .map(|i| (f64::from(i), (-f64::from(i) / 50.0).exp()))
+                .collect(),
+        );
+        assert_eq!(
+            legend_column(&decay, &dims, &fonts, w),
+            0.0,
+            "upper right is free"
+        );
+        let noise = line_figure(
+            "noise",
+            (0..2000)
+                .map(|i| (f64::from(i), f64::from(i % 2)))
+                .collect(),
+        );
+        let column = legend_column(&noise, &dims, &fonts, w);
+        assert!(column > 50.0 && column < 0.3 * f64::from(w), "{column}");
+        // SVG: the label sits right of the plot area.
+        let svg = svg_string(&noise, w, h).unwrap();
+        let tag = svg
+            .split("<text")
+            .find(|t| t.contains(">\nnoise\n") || t.contains(">noise<"));
+        let tag = tag.expect("legend label");
+        let x: f64 = tag
+            .split("x=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(
+            x > f64::from(w) - column,
+            "label at x = {x}, column {column}"
+        );
+        // PNG: the box and label are drawn in the column, not clipped.
+        let (_, _, px) = decode(&png_bytes(&noise, w, h).unwrap());
+        let x0 = (f64::from(w) - column + LEGEND_GAP) as usize;
+        let ink = (60..200usize)
+            .flat_map(|y| (x0..w as usize).map(move |x| (y * w as usize + x) * 3))
+            .filter(|&i| px[i..i + 3].iter().any(|&c| c < 200))
+            .count();
+        assert!(ink > 100, "legend ink in the column: {ink}");
+    }
+
+    #[test]
+    fn layers_first_then_rougher_lines_first() {
+        let line = |layer, pts: Vec<(f64, f64)>, style| Series {
+            label: None,
+            color: GREY,
+            width: 1,
+            style,
+            points: pts,
+            layer,
+        };
+        let smooth: Vec<(f64, f64)> = (0..100).map(|i| (f64::from(i), f64::from(i))).collect();
+        let noisy: Vec<(f64, f64)> = (0..100).map(|i| (f64::from(i), f64::from(i % 2))).collect();
+        let series = [
+            line(1, smooth.clone(), Style::Line),
+            line(1, noisy, Style::Line),
+            line(0, smooth.clone(), Style::Dashed),
+            line(2, smooth, Style::Markers(3)),
+        ];
+        assert_eq!(draw_order(&series), [2, 1, 0, 3]);
+    }
+
+    #[test]
+    fn degenerate_ranges_are_widened() {
+        assert_eq!(pad((2.0, 2.0), 0.05), (1.8, 2.2));
+        assert_eq!(pad((0.0, 0.0), 0.05), (-1.0, 1.0));
+        assert_eq!(pad((f64::INFINITY, f64::NEG_INFINITY), 0.05), (0.0, 1.0));
+    }
+}
