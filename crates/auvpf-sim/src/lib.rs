@@ -15,8 +15,8 @@
 //! ```
 
 pub mod build;
-pub mod compare;
 pub mod builtin;
+pub mod compare;
 pub mod disturbance;
 pub mod error;
 pub mod metrics;
@@ -26,6 +26,7 @@ pub mod recorder;
 pub mod rng;
 pub mod run;
 pub mod scenario;
+pub mod sweep;
 mod validate;
 
 pub use error::ScenarioError;

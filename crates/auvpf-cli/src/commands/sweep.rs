@@ -1,27 +1,224 @@
-//! `auvpf sweep` and `auvpf merge` (robustness campaigns).
+//! `auvpf sweep` and `auvpf merge` (robustness campaigns; library: `auvpf_sim::sweep`).
 
 use crate::cli::ScenarioArgs;
 use crate::report::Report;
+use auvpf_sim::sweep::{self, Plan, RunRecord, Shard, SweepError, SweepOptions, SweepSpec};
 use clap::Args;
-use std::path::PathBuf;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
 
 #[derive(Debug, Args)]
 pub struct SweepArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
+    /// Replicates per grid point (random keys are drawn afresh for each); total runs =
+    /// RUNS × (product of the grid/list sizes) × (number of --controllers).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    pub runs: u64,
+    /// Vary a scenario key (dotted, as --set): uniform:LO:HI, normal:MEAN:SD,
+    /// scale-uniform:LO:HI, choice:A,B,..., grid:LO:HI:STEPS, list:A,B,..., seq:START[:STEP]
+    /// (repeatable).
+    #[arg(long = "vary", value_name = "KEY=DIST")]
+    pub vary: Vec<String>,
+    /// Seed of the random draws: run parameters depend only on the seed and the run index.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Run every parameter set once per controller (comma-separated machine names).
+    #[arg(long, value_delimiter = ',', value_name = "A,B")]
+    pub controllers: Vec<String>,
+    /// Output directory [default: runs/<scenario name>-sweep, or
+    /// runs/<name>-sweep-shard-K-of-M with --shard].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Run only shard K of M (runs with index ≡ K−1 mod M); combine with `auvpf merge`.
+    #[arg(long, value_name = "K/M")]
+    pub shard: Option<String>,
+    /// Also write a run directory (trajectory.csv, summary.json, scenario.toml) per run
+    /// under OUT/runs/<index>/.
+    #[arg(long)]
+    pub keep_trajectories: bool,
+    /// With --keep-trajectories: record every N-th sample.
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..))]
+    pub every: u64,
+    /// Worker threads [default: RAYON_NUM_THREADS or one per CPU].
+    #[arg(long, short = 'j', value_parser = clap::value_parser!(u64).range(1..1025))]
+    pub threads: Option<u64>,
+    /// Print only errors and warnings.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 #[derive(Debug, Args)]
 pub struct MergeArgs {
-    /// Shard directories.
+    /// Shard directories of one sweep (every shard exactly once).
+    #[arg(required = true)]
     pub dirs: Vec<PathBuf>,
+    /// Output directory [default: runs/<scenario name>-sweep].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print only errors.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
-pub fn sweep(_a: SweepArgs) -> Result<ExitCode, Report> {
-    Err(Report::input("sweep is not implemented yet"))
+fn report(e: SweepError) -> Report {
+    if e.is_input() {
+        Report::input(e)
+    } else {
+        Report::failed(e)
+    }
 }
 
-pub fn merge(_a: MergeArgs) -> Result<ExitCode, Report> {
-    Err(Report::input("merge is not implemented yet"))
+fn spec(a: &SweepArgs) -> Result<SweepSpec, Report> {
+    let shard = a
+        .shard
+        .as_deref()
+        .map(Shard::parse)
+        .transpose()
+        .map_err(report)?;
+    Ok(SweepSpec {
+        scenario: a.scenario.scenario.clone(),
+        set: a.scenario.set.clone(),
+        runs: a.runs,
+        seed: a.seed,
+        vary: a.vary.clone(),
+        controllers: a.controllers.clone(),
+        shard,
+    })
+}
+
+fn default_out(plan: &Plan) -> PathBuf {
+    let def = plan.def();
+    let name = match def.shard {
+        None => format!("{}-sweep", def.name),
+        Some(s) => format!("{}-sweep-shard-{}-of-{}", def.name, s.index, s.count),
+    };
+    PathBuf::from("runs").join(name)
+}
+
+fn progress_bar(len: u64, quiet: bool) -> ProgressBar {
+    // `stderr()` draws nothing when stderr is not a terminal (or TERM is dumb).
+    let target = if quiet {
+        ProgressDrawTarget::hidden()
+    } else {
+        ProgressDrawTarget::stderr()
+    };
+    let bar = ProgressBar::with_draw_target(Some(len), target);
+    let style =
+        ProgressStyle::with_template("{bar:30} {pos}/{len} runs, {msg}{per_sec:.dim}, ETA {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar());
+    bar.set_style(style);
+    bar
+}
+
+fn execute(plan: &Plan, opts: &SweepOptions, quiet: bool) -> Result<sweep::SweepReport, Report> {
+    let bar = progress_bar(plan.shard_len(), quiet);
+    let failed = AtomicU64::new(0);
+    let on_done = |rec: &RunRecord| {
+        if !rec.ok() {
+            let n = failed.fetch_add(1, Ordering::Relaxed) + 1;
+            bar.set_message(format!("{n} failed, "));
+        }
+        bar.inc(1);
+    };
+    let result = sweep::run_sweep(plan, opts, &on_done);
+    bar.finish_and_clear();
+    result.map_err(report)
+}
+
+pub fn sweep(a: SweepArgs) -> Result<ExitCode, Report> {
+    let (plan, warnings) = spec(&a)?.resolve().map_err(report)?;
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+    let out = a.out.clone().unwrap_or_else(|| default_out(&plan));
+    let mut opts = SweepOptions::new(&out);
+    opts.trajectories = a.keep_trajectories.then_some(a.every);
+    let threads = a.threads.map_or(0, |t| t as usize);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Report::failed(format!("cannot start worker threads: {e}")))?;
+    if !a.quiet {
+        let shard = plan
+            .def()
+            .shard
+            .map_or(String::new(), |s| format!(" (shard {s})"));
+        eprintln!(
+            "sweep of {}: {} of {} runs{shard} on {} threads",
+            plan.def().name,
+            plan.shard_len(),
+            plan.total(),
+            pool.current_num_threads()
+        );
+    }
+    let start = Instant::now();
+    let done = pool.install(|| {
+        opts.chunk = (32 * rayon::current_num_threads()).max(256);
+        execute(&plan, &opts, a.quiet)
+    })?;
+    if !a.quiet {
+        print_done(&done, start, &out);
+    } else if done.stats.failed > 0 {
+        eprintln!(
+            "warning: {} of {} runs failed (see {}/runs.csv)",
+            done.stats.failed,
+            done.stats.runs,
+            out.display()
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn print_done(done: &sweep::SweepReport, start: Instant, out: &Path) {
+    let s = &done.stats;
+    println!(
+        "{} runs: {} ok, {} failed in {:.1} s",
+        s.runs,
+        s.ok,
+        s.failed,
+        start.elapsed().as_secs_f64()
+    );
+    for g in &s.groups {
+        if let Some(w) = &g.worst {
+            let who = g
+                .controller
+                .as_deref()
+                .map_or(String::new(), |c| format!(" ({c})"));
+            println!("worst run{who}: index {}; re-run: {}", w.index, w.command);
+        }
+    }
+    println!(
+        "wrote {}/{{runs.csv, stats.json, stats.md, sweep.toml}}",
+        out.display()
+    );
+}
+
+pub fn merge(a: MergeArgs) -> Result<ExitCode, Report> {
+    let out = match &a.out {
+        Some(o) => o.clone(),
+        None => {
+            let def = sweep::read_def(&a.dirs[0]).map_err(report)?;
+            PathBuf::from("runs").join(format!("{}-sweep", def.name))
+        }
+    };
+    let done = sweep::merge(&a.dirs, &out).map_err(report)?;
+    if !a.quiet {
+        let s = &done.stats;
+        println!(
+            "merged {} shards: {} runs, {} ok, {} failed",
+            a.dirs.len(),
+            s.runs,
+            s.ok,
+            s.failed
+        );
+        println!(
+            "wrote {}/{{runs.csv, stats.json, stats.md, sweep.toml}}",
+            out.display()
+        );
+    }
+    Ok(ExitCode::SUCCESS)
 }

@@ -1,0 +1,195 @@
+//! `auvpf sweep` and `auvpf merge` end to end: exit codes, refusals without output,
+//! sharding through the command line, failed runs counted.
+
+use std::fs;
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn auvpf(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_auvpf"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+const BASE: [&str; 6] = ["sweep", "nominal", "--set", "duration=0.5", "--runs", "5"];
+
+#[test]
+fn bad_vary_exits_2_and_writes_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (vary, needle) in [
+        ("plant.scale.m33=uniform:1.3:0.7", "LO > HI"),
+        (
+            "plant.scale.m99=uniform:0.7:1.3",
+            "unknown key `plant.scale.m99`",
+        ),
+        ("controller.k1=normal:1:-2", "SD < 0"),
+        ("controller.k1=grid:0:1:1", "STEPS >= 2"),
+        ("controller.k1=poisson:3", "unknown distribution"),
+        ("controller.k1", "expected KEY=DIST"),
+    ] {
+        let mut args = BASE.to_vec();
+        args.extend(["--vary", vary, "--out", "out"]);
+        let o = auvpf(&args, tmp.path());
+        assert_eq!(o.status.code(), Some(2), "{vary}: {}", stderr(&o));
+        assert!(stderr(&o).contains(needle), "{vary}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains(vary.split('=').next().unwrap()),
+            "names the key"
+        );
+        assert!(!tmp.path().join("out").exists(), "{vary}: output written");
+        assert!(!tmp.path().join("runs").exists());
+    }
+    for bad in [
+        ["--shard", "4/3"],
+        ["--controllers", "pid"],
+        ["--runs", "0"],
+    ] {
+        let mut args = BASE.to_vec();
+        args.extend(bad);
+        let o = auvpf(&args, tmp.path());
+        assert_eq!(o.status.code(), Some(2), "{bad:?}: {}", stderr(&o));
+        assert!(!tmp.path().join("runs").exists());
+    }
+}
+
+#[test]
+fn shards_merge_to_the_unsharded_sweep() {
+    let tmp = tempfile::tempdir().unwrap();
+    let common = [
+        "--vary",
+        "controller.k1=uniform:0.5:2",
+        "--vary",
+        "controller.k2=list:5,10",
+        "--controllers",
+        "eso-ntd-backstepping,fuzzy-smc",
+        "--seed",
+        "3",
+        "-q",
+    ];
+    let mut whole = BASE.to_vec();
+    whole.extend(common);
+    whole.extend(["--out", "whole", "-j", "2"]);
+    let o = auvpf(&whole, tmp.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    for k in 1..=2 {
+        let shard = format!("{k}/2");
+        let out = format!("shards/{k}");
+        let mut args = BASE.to_vec();
+        args.extend(common);
+        args.extend(["--shard", shard.as_str(), "--out", out.as_str(), "-j", "1"]);
+        let o = auvpf(&args, tmp.path());
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    }
+    let o = auvpf(
+        &["merge", "shards/1", "shards/2", "--out", "merged"],
+        tmp.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).contains("20 runs"), "{}", stdout(&o));
+    for f in ["runs.csv", "stats.json", "stats.md", "sweep.toml"] {
+        let a = fs::read(tmp.path().join("whole").join(f)).unwrap();
+        let b = fs::read(tmp.path().join("merged").join(f)).unwrap();
+        assert!(a == b, "{f} differs");
+    }
+    let header = fs::read_to_string(tmp.path().join("whole/runs.csv")).unwrap();
+    assert!(
+        header.starts_with("index,controller,controller.k1,controller.k2,status,error,z_e.iae,")
+    );
+
+    // One shard missing; a directory that is not a shard.
+    let o = auvpf(&["merge", "shards/1", "--out", "m2"], tmp.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("missing 1 of 2 shards: 2/2"),
+        "{}",
+        stderr(&o)
+    );
+    let o = auvpf(&["merge", "shards/1", "whole", "--out", "m2"], tmp.path());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let o = auvpf(&["merge", "nope", "--out", "m2"], tmp.path());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(!tmp.path().join("m2").exists());
+}
+
+#[test]
+fn failed_runs_are_counted_and_the_sweep_exits_0() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut args = BASE[..4].to_vec();
+    args.extend([
+        "--vary",
+        "vehicle.m11=normal:1116:1500",
+        "--runs",
+        "12",
+        "--out",
+        "f",
+    ]);
+    let o = auvpf(&args, tmp.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let csv = fs::read_to_string(tmp.path().join("f/runs.csv")).unwrap();
+    let failed = csv.lines().filter(|l| l.contains(",failed,")).count();
+    let ok = csv.lines().filter(|l| l.contains(",ok,")).count();
+    assert!(failed > 0 && ok > 0, "{csv}");
+    assert!(
+        stdout(&o).contains(&format!("12 runs: {ok} ok, {failed} failed")),
+        "{}",
+        stdout(&o)
+    );
+    assert!(stdout(&o).contains("re-run: auvpf run nominal --set duration=0.5 --set vehicle.m11="));
+    // The printed re-run command works on its own.
+    let md = fs::read_to_string(tmp.path().join("f/stats.md")).unwrap();
+    let cmd = md.split("```sh\n").nth(1).unwrap().lines().next().unwrap();
+    let mut words: Vec<&str> = cmd.split(' ').skip(1).collect();
+    words.extend(["--out", "rerun", "-q"]);
+    let o = auvpf(&words, tmp.path());
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "the worst run is the first invalid one"
+    );
+    assert!(stderr(&o).contains("vehicle.m11"), "{}", stderr(&o));
+}
+
+#[test]
+fn keep_trajectories_and_default_output_directory() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = auvpf(
+        &[
+            "sweep",
+            "case2",
+            "--set",
+            "duration=0.2",
+            "--runs",
+            "2",
+            "--vary",
+            "disturbance.seed=seq:1",
+            "--keep-trajectories",
+            "--every",
+            "100",
+            "-q",
+        ],
+        tmp.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let dir = tmp.path().join("runs/case2-sweep");
+    let csv = fs::read_to_string(dir.join("runs.csv")).unwrap();
+    let seeds: Vec<&str> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap())
+        .collect();
+    assert_eq!(seeds, ["1", "2"]);
+    for i in 0..2 {
+        let traj = dir.join(format!("runs/{i}/trajectory.csv"));
+        assert_eq!(fs::read_to_string(traj).unwrap().lines().count(), 1 + 3);
+    }
+}

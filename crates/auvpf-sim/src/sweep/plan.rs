@@ -1,0 +1,775 @@
+//! The plan of a sweep: which parameter values and controller each run index gets.
+//!
+//! Run indices are laid out as `index = (point·N + replicate)·C + c`, where `point`
+//! enumerates the Cartesian product of the axes (`grid`, `list`; the first `--vary` axis
+//! varies slowest), `replicate` = 0 … N−1 (`--runs N`) and `c` the controller (`C` = number
+//! of `--controllers`, 1 without). Random keys are drawn from
+//! `Rng::seed(splitmix64_r(seed))`, the `r`-th SplitMix64 output from the sweep seed, so a
+//! replicate sees the same random draws at every grid point and with every controller
+//! (common random numbers: differences between controllers or grid points are not masked by
+//! different disturbances). Every value depends only on the definition and the index.
+
+use super::dist::{Distribution, VarySpec};
+use super::{Shard, SweepError};
+use crate::metrics::Metrics;
+use crate::output::{run_to_dir, OutputError, RunDirError};
+use crate::recorder::NullSink;
+use crate::rng::{Rng, SplitMix64};
+use crate::run::simulate;
+use crate::scenario::{ControllerKind, Scenario};
+use crate::ScenarioError;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Largest number of runs (all shards together) a sweep may have.
+pub const MAX_RUNS: u64 = 100_000_000;
+
+/// SplitMix64's increment (the golden-ratio constant).
+const GAMMA: u64 = 0x9E37_79B9_7F4A_7C15;
+
+/// The resolved definition of a sweep, as written to `sweep.toml`. Two shards belong to the
+/// same sweep exactly when their definitions are equal apart from `shard`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepDef {
+    /// The scenario argument as given (built-in name or path).
+    pub scenario: String,
+    /// Where the scenario text came from (`builtin:case2` or the path).
+    pub origin: String,
+    /// Scenario name.
+    pub name: String,
+    /// Base `--set KEY=VALUE` overrides, applied before any variation.
+    pub set: Vec<String>,
+    /// `--runs N`: replicates per grid point.
+    pub runs: u64,
+    /// `--seed S` of the per-replicate RNGs.
+    pub seed: u64,
+    /// `--vary KEY=DIST` arguments as given.
+    pub vary: Vec<String>,
+    /// `--controllers` (machine names); empty = the scenario's own controller.
+    pub controllers: Vec<String>,
+    /// Total runs of the whole (unsharded) sweep: N × grid points × controllers.
+    pub total_runs: u64,
+    /// This directory's shard, if sharded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<Shard>,
+    /// The base scenario: the file with `set` applied, every default written out.
+    pub base: Scenario,
+}
+
+/// The type of a scenario key, as its resolved value shows it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum KeyType {
+    Float,
+    Integer,
+    Other(&'static str),
+}
+
+fn key_type(v: &toml::Value) -> KeyType {
+    match v {
+        toml::Value::Float(_) => KeyType::Float,
+        toml::Value::Integer(_) => KeyType::Integer,
+        other => KeyType::Other(other.type_str()),
+    }
+}
+
+/// A number as a value of the key's type (integer keys round to nearest).
+fn typed(x: f64, ty: KeyType) -> toml::Value {
+    match ty {
+        KeyType::Integer => toml::Value::Integer(x.round() as i64),
+        _ => toml::Value::Float(x),
+    }
+}
+
+/// How one key gets its value in a run.
+#[derive(Debug, Clone)]
+enum Sampler {
+    Uniform {
+        lo: f64,
+        hi: f64,
+        ty: KeyType,
+    },
+    UniformInt {
+        lo: i64,
+        hi: i64,
+    },
+    Normal {
+        mean: f64,
+        sd: f64,
+        ty: KeyType,
+    },
+    ScaleUniform {
+        base: f64,
+        lo: f64,
+        hi: f64,
+        ty: KeyType,
+    },
+    Choice(Vec<toml::Value>),
+    Grid {
+        lo: f64,
+        hi: f64,
+        steps: u64,
+        ty: KeyType,
+    },
+    List(Vec<toml::Value>),
+    SeqInt {
+        start: i64,
+        step: i64,
+    },
+    SeqFloat {
+        start: f64,
+        step: f64,
+    },
+}
+
+impl Sampler {
+    fn value(&self, rng: &mut Rng, coord: u64, replicate: u64) -> toml::Value {
+        match self {
+            Sampler::Uniform { lo, hi, ty } => typed(lo + (hi - lo) * rng.uniform(), *ty),
+            Sampler::UniformInt { lo, hi } => {
+                let width = (*hi as f64 - *lo as f64) + 1.0;
+                let k = (rng.uniform() * width).floor() as i64;
+                toml::Value::Integer(lo.saturating_add(k).min(*hi))
+            }
+            Sampler::Normal { mean, sd, ty } => typed(rng.normal(*mean, *sd), *ty),
+            Sampler::ScaleUniform { base, lo, hi, ty } => {
+                typed(base * (lo + (hi - lo) * rng.uniform()), *ty)
+            }
+            Sampler::Choice(v) => {
+                let k = ((rng.uniform() * v.len() as f64) as usize).min(v.len() - 1);
+                v[k].clone()
+            }
+            Sampler::Grid { lo, hi, steps, ty } => typed(grid_point(*lo, *hi, *steps, coord), *ty),
+            Sampler::List(v) => v[coord as usize].clone(),
+            Sampler::SeqInt { start, step } => {
+                toml::Value::Integer(start.wrapping_add(step.wrapping_mul(replicate as i64)))
+            }
+            Sampler::SeqFloat { start, step } => {
+                toml::Value::Float(start + step * replicate as f64)
+            }
+        }
+    }
+
+    fn axis_len(&self) -> Option<u64> {
+        match self {
+            Sampler::Grid { steps, .. } => Some(*steps),
+            Sampler::List(v) => Some(v.len() as u64),
+            _ => None,
+        }
+    }
+}
+
+/// The parameters of one run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunParams {
+    /// Run index, 0-based, over the whole sweep.
+    pub index: u64,
+    /// Grid point (index into the Cartesian product of the axes).
+    pub point: u64,
+    /// Replicate r = 0 … N−1 at this grid point.
+    pub replicate: u64,
+    /// The controller of this run, when `--controllers` was given.
+    pub controller: Option<ControllerKind>,
+    /// One value per varied key, in [`Plan::keys`] order.
+    pub values: Vec<toml::Value>,
+}
+
+/// What happened in one run.
+#[derive(Debug, Clone)]
+pub struct RunRecord {
+    /// Its parameters.
+    pub params: RunParams,
+    /// Why it failed (invalid drawn scenario, divergence); None when ok.
+    pub error: Option<String>,
+    /// Metrics of a successful run; None when failed.
+    pub metrics: Option<Metrics>,
+}
+
+impl RunRecord {
+    /// Whether the run succeeded.
+    pub fn ok(&self) -> bool {
+        self.error.is_none()
+    }
+}
+
+/// The compiled sweep: validated keys and distributions, ready to produce any run.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    def: SweepDef,
+    keys: Vec<String>,
+    samplers: Vec<Sampler>,
+    points: u64,
+    controllers: Vec<ControllerKind>,
+    base: toml::Table,
+}
+
+/// The value at a dotted key of a table.
+fn lookup<'a>(table: &'a toml::Table, key: &str) -> Option<&'a toml::Value> {
+    let mut parts = key.split('.');
+    let mut v = table.get(parts.next()?)?;
+    for p in parts {
+        v = v.as_table()?.get(p)?;
+    }
+    Some(v)
+}
+
+/// Sets a dotted key, creating tables on the way (keys are validated beforehand).
+fn set_key(table: &mut toml::Table, key: &str, value: toml::Value) {
+    let mut t = table;
+    let mut parts: Vec<&str> = key.split('.').collect();
+    let last = parts.pop().unwrap_or_default();
+    for p in parts {
+        let entry = t
+            .entry(p.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        if !entry.is_table() {
+            *entry = toml::Value::Table(toml::Table::new());
+        }
+        let toml::Value::Table(next) = entry else {
+            return;
+        };
+        t = next;
+    }
+    t.insert(last.to_string(), value);
+}
+
+/// `--vary` error for `spec`.
+fn vary_err(spec: &VarySpec, reason: impl Into<String>) -> SweepError {
+    SweepError::Vary {
+        arg: spec.to_string(),
+        reason: reason.into(),
+    }
+}
+
+impl Plan {
+    /// Compiles a definition: checks every key, distribution and controller, computes the
+    /// run count (and stores it in the definition's `total_runs`).
+    pub fn new(def: SweepDef) -> Result<Self, SweepError> {
+        def.base.validate()?;
+        let base = match toml::Value::try_from(&def.base) {
+            Ok(toml::Value::Table(t)) => t,
+            _ => return Err(ScenarioError::invalid("", "scenario does not serialize").into()),
+        };
+        if def.runs == 0 {
+            return Err(SweepError::option("--runs", "must be >= 1"));
+        }
+        let controllers = parse_controllers(&def.controllers)?;
+        let mut plan = Plan {
+            def,
+            keys: Vec::new(),
+            samplers: Vec::new(),
+            points: 1,
+            controllers,
+            base,
+        };
+        for arg in plan.def.vary.clone() {
+            plan.add(&arg)?;
+        }
+        plan.def.total_runs = plan.count_runs()?;
+        if let Some(s) = plan.def.shard {
+            s.check()?;
+        }
+        Ok(plan)
+    }
+
+    fn count_runs(&self) -> Result<u64, SweepError> {
+        let c = self.controllers.len().max(1) as u64;
+        self.points
+            .checked_mul(self.def.runs)
+            .and_then(|n| n.checked_mul(c))
+            .filter(|n| *n <= MAX_RUNS)
+            .ok_or_else(|| {
+                SweepError::option(
+                    "--runs",
+                    format!(
+                        "{} runs x {} grid points x {c} controllers exceeds the limit of {MAX_RUNS} runs",
+                        self.def.runs, self.points
+                    ),
+                )
+            })
+    }
+
+    fn add(&mut self, arg: &str) -> Result<(), SweepError> {
+        let spec = VarySpec::parse(arg).map_err(|e| SweepError::Vary {
+            arg: arg.to_string(),
+            reason: e.0,
+        })?;
+        if self.keys.contains(&spec.key) {
+            return Err(vary_err(&spec, "this key is varied twice"));
+        }
+        if spec.key == "controller.kind" && !self.controllers.is_empty() {
+            return Err(vary_err(
+                &spec,
+                "cannot vary controller.kind together with --controllers",
+            ));
+        }
+        // Name the argument as the user wrote it.
+        let sampler = self.compile(&spec).map_err(|e| match e {
+            SweepError::Vary { reason, .. } => SweepError::Vary {
+                arg: arg.to_string(),
+                reason,
+            },
+            other => other,
+        })?;
+        if let Some(n) = sampler.axis_len() {
+            self.points = self
+                .points
+                .checked_mul(n)
+                .filter(|p| *p <= MAX_RUNS)
+                .ok_or_else(|| vary_err(&spec, "too many grid points"))?;
+        }
+        self.keys.push(spec.key);
+        self.samplers.push(sampler);
+        Ok(())
+    }
+
+    /// The base value of the key, or an error that names the key (serde's own message,
+    /// listing the valid fields, when the key does not exist).
+    fn base_value(&self, spec: &VarySpec) -> Result<&toml::Value, SweepError> {
+        match lookup(&self.base, &spec.key) {
+            Some(toml::Value::Table(_)) => Err(vary_err(
+                spec,
+                format!("`{}` is a table, not a scalar key", spec.key),
+            )),
+            Some(v) => Ok(v),
+            None => {
+                let mut t = self.base.clone();
+                set_key(&mut t, &spec.key, toml::Value::Float(0.0));
+                let reason = match Scenario::from_table(t) {
+                    Err(ScenarioError::Invalid { reason, .. }) => first_line(&reason),
+                    _ => "not a key of this scenario".into(),
+                };
+                Err(vary_err(
+                    spec,
+                    format!("unknown key `{}`: {reason}", spec.key),
+                ))
+            }
+        }
+    }
+
+    /// Applies one value to the base scenario and deserializes (and, if `full`, validates).
+    fn check_value(&self, key: &str, value: toml::Value, full: bool) -> Result<(), String> {
+        let mut t = self.base.clone();
+        set_key(&mut t, key, value);
+        let s = Scenario::from_table(t).map_err(|e| first_line(&e.to_string()))?;
+        if full {
+            s.validate().map_err(|e| first_line(&e.to_string()))?;
+        }
+        Ok(())
+    }
+
+    fn check_values(
+        &self,
+        spec: &VarySpec,
+        vals: &[toml::Value],
+        full: bool,
+    ) -> Result<(), SweepError> {
+        for v in vals {
+            self.check_value(&spec.key, v.clone(), full)
+                .map_err(|r| vary_err(spec, format!("value {v}: {r}")))?;
+        }
+        Ok(())
+    }
+
+    fn compile(&self, spec: &VarySpec) -> Result<Sampler, SweepError> {
+        let base = self.base_value(spec)?;
+        let ty = key_type(base);
+        let numeric = || match ty {
+            KeyType::Other(t) => Err(vary_err(
+                spec,
+                format!(
+                    "`{}` is a {t} key; only choice and list apply to it",
+                    spec.key
+                ),
+            )),
+            _ => Ok(()),
+        };
+        let sampler = match &spec.dist {
+            Distribution::Uniform { lo, hi } => {
+                numeric()?;
+                uniform(spec, *lo, *hi, ty)?
+            }
+            Distribution::Normal { mean, sd } => {
+                numeric()?;
+                Sampler::Normal {
+                    mean: *mean,
+                    sd: *sd,
+                    ty,
+                }
+            }
+            Distribution::ScaleUniform { lo, hi } => {
+                numeric()?;
+                let b = base
+                    .as_float()
+                    .or(base.as_integer().map(|i| i as f64))
+                    .unwrap_or(0.0);
+                Sampler::ScaleUniform {
+                    base: b,
+                    lo: *lo,
+                    hi: *hi,
+                    ty,
+                }
+            }
+            Distribution::Grid { lo, hi, steps } => {
+                numeric()?;
+                if *steps > MAX_RUNS {
+                    return Err(vary_err(spec, format!("more than {MAX_RUNS} grid points")));
+                }
+                Sampler::Grid {
+                    lo: *lo,
+                    hi: *hi,
+                    steps: *steps,
+                    ty,
+                }
+            }
+            Distribution::Choice(v) => Sampler::Choice(coerce(v, ty)),
+            Distribution::List(v) => Sampler::List(coerce(v, ty)),
+            Distribution::Seq { start, step } => {
+                numeric()?;
+                self.seq(spec, start, step, ty)?
+            }
+        };
+        self.precheck(spec, &sampler)?;
+        Ok(sampler)
+    }
+
+    fn seq(
+        &self,
+        spec: &VarySpec,
+        start: &toml::Value,
+        step: &toml::Value,
+        ty: KeyType,
+    ) -> Result<Sampler, SweepError> {
+        let as_f = |v: &toml::Value| {
+            v.as_float()
+                .or(v.as_integer().map(|i| i as f64))
+                .unwrap_or(0.0)
+        };
+        if ty != KeyType::Integer {
+            return Ok(Sampler::SeqFloat {
+                start: as_f(start),
+                step: as_f(step),
+            });
+        }
+        let (Some(a), Some(b)) = (start.as_integer(), step.as_integer()) else {
+            return Err(vary_err(
+                spec,
+                format!(
+                    "`{}` is an integer key; START and STEP must be integers",
+                    spec.key
+                ),
+            ));
+        };
+        let last = (self.def.runs - 1)
+            .try_into()
+            .ok()
+            .and_then(|n: i64| b.checked_mul(n))
+            .and_then(|d| a.checked_add(d));
+        if last.is_none() {
+            return Err(vary_err(spec, "the sequence overflows a 64-bit integer"));
+        }
+        Ok(Sampler::SeqInt { start: a, step: b })
+    }
+
+    /// Refuses up front what can be known to be wrong: every value of a finite set must
+    /// give a valid scenario; random and sequence values must at least have the right type.
+    fn precheck(&self, spec: &VarySpec, s: &Sampler) -> Result<(), SweepError> {
+        let mut rng = Rng::seed(0);
+        match s {
+            Sampler::Choice(v) => self.check_values(spec, v, true),
+            Sampler::List(v) => self.check_values(spec, v, true),
+            Sampler::Grid { steps, .. } => {
+                let ends = [s.value(&mut rng, 0, 0), s.value(&mut rng, steps - 1, 0)];
+                self.check_values(spec, &ends, true)
+            }
+            Sampler::SeqInt { .. } | Sampler::SeqFloat { .. } => {
+                let first = s.value(&mut rng, 0, 0);
+                let last = s.value(&mut rng, 0, self.def.runs - 1);
+                self.check_values(spec, &[first, last], false)
+            }
+            _ => {
+                let sample = s.value(&mut rng, 0, 0);
+                self.check_values(spec, &[sample], false)
+            }
+        }
+    }
+
+    /// The definition (with `total_runs` filled in).
+    pub fn def(&self) -> &SweepDef {
+        &self.def
+    }
+
+    /// The varied keys, in `--vary` order.
+    pub fn keys(&self) -> &[String] {
+        &self.keys
+    }
+
+    /// The `--controllers`, in order (empty: the scenario's own).
+    pub fn controllers(&self) -> &[ControllerKind] {
+        &self.controllers
+    }
+
+    /// Whether replicates differ (some key is random or a `seq`).
+    pub fn has_replicate_variation(&self) -> bool {
+        self.samplers.iter().any(|s| s.axis_len().is_none())
+    }
+
+    /// Number of grid points (1 without axes).
+    pub fn points(&self) -> u64 {
+        self.points
+    }
+
+    /// Total runs of the whole sweep.
+    pub fn total(&self) -> u64 {
+        self.def.total_runs
+    }
+
+    /// The run indices of this plan's shard (all of them when unsharded), ascending.
+    pub fn indices(&self) -> impl Iterator<Item = u64> + '_ {
+        let (first, stride) = self.def.shard.map_or((0, 1), |s| (s.index - 1, s.count));
+        let total = self.total();
+        std::iter::successors(Some(first), move |i| i.checked_add(stride))
+            .take_while(move |i| *i < total)
+    }
+
+    /// Number of runs in this plan's shard.
+    pub fn shard_len(&self) -> u64 {
+        match self.def.shard {
+            None => self.total(),
+            Some(s) => {
+                let total = self.total();
+                let first = s.index - 1;
+                if first >= total {
+                    0
+                } else {
+                    (total - first - 1) / s.count + 1
+                }
+            }
+        }
+    }
+
+    /// The parameters of run `index` (any index below [`Plan::total`]).
+    pub fn params(&self, index: u64) -> RunParams {
+        let c = self.controllers.len().max(1) as u64;
+        let rest = index / c;
+        let (point, replicate) = (rest / self.def.runs, rest % self.def.runs);
+        let mut coords = vec![0; self.samplers.len()];
+        let mut p = point;
+        for (i, s) in self.samplers.iter().enumerate().rev() {
+            if let Some(n) = s.axis_len() {
+                coords[i] = p % n;
+                p /= n;
+            }
+        }
+        let mut rng = Rng::seed(replicate_seed(self.def.seed, replicate));
+        let values = self
+            .samplers
+            .iter()
+            .zip(coords)
+            .map(|(s, coord)| s.value(&mut rng, coord, replicate))
+            .collect();
+        RunParams {
+            index,
+            point,
+            replicate,
+            controller: self.controllers.get((index % c) as usize).copied(),
+            values,
+        }
+    }
+
+    /// The scenario of a run: the base with the run's values (and controller) applied,
+    /// deserialized and validated.
+    pub fn scenario(&self, p: &RunParams) -> Result<Scenario, ScenarioError> {
+        let mut t = self.base.clone();
+        for (k, v) in self.keys.iter().zip(&p.values) {
+            set_key(&mut t, k, v.clone());
+        }
+        if let Some(c) = p.controller {
+            set_key(
+                &mut t,
+                "controller.kind",
+                toml::Value::String(c.name().into()),
+            );
+        }
+        let s = Scenario::from_table(t)?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Runs one index. With `trajectories = Some((dir, every))` the run directory
+    /// `dir/<index>/` is written; otherwise nothing is recorded. A run that cannot be built
+    /// or diverges is a failed record; only an I/O error is an `Err`.
+    pub fn run(
+        &self,
+        index: u64,
+        trajectories: Option<(&Path, u64)>,
+    ) -> Result<RunRecord, OutputError> {
+        let params = self.params(index);
+        let outcome = match self.scenario(&params) {
+            Err(e) => Err(format!("invalid parameters: {e}")),
+            Ok(s) => match trajectories {
+                None => simulate(&s, u64::MAX, &mut NullSink).map_err(|e| e.to_string()),
+                Some((dir, every)) => match run_to_dir(&s, &dir.join(index.to_string()), every) {
+                    Err(RunDirError::Output(e)) => return Err(e),
+                    other => other.map_err(|e| e.to_string()),
+                },
+            },
+        };
+        let (error, metrics) = match outcome {
+            Err(e) => (Some(e), None),
+            Ok(o) => match o.failure {
+                Some(f) => (Some(f.to_string()), None),
+                None => (None, Some(o.metrics)),
+            },
+        };
+        Ok(RunRecord {
+            params,
+            error,
+            metrics,
+        })
+    }
+
+    /// A shell command that re-runs `p` alone with `auvpf run`.
+    pub fn command(&self, p: &RunParams) -> String {
+        let mut args = vec!["auvpf".to_string(), "run".into(), self.def.scenario.clone()];
+        for s in &self.def.set {
+            args.extend(["--set".into(), s.clone()]);
+        }
+        for (k, v) in self.keys.iter().zip(&p.values) {
+            args.extend(["--set".into(), format!("{k}={}", literal(v))]);
+        }
+        if let Some(c) = p.controller {
+            args.extend(["--controller".into(), c.name().into()]);
+        }
+        args.iter()
+            .map(|a| shell_quote(a))
+            .collect::<Vec<_>>()
+            .join(" ")
+    }
+
+    /// Where the run directories of `--keep-trajectories` go.
+    pub fn trajectories_dir(out: &Path) -> PathBuf {
+        out.join("runs")
+    }
+}
+
+/// The first line of a message (serde appends "in `table`" lines).
+fn first_line(msg: &str) -> String {
+    msg.lines().next().unwrap_or_default().trim().to_string()
+}
+
+fn parse_controllers(names: &[String]) -> Result<Vec<ControllerKind>, SweepError> {
+    let mut out = Vec::new();
+    for n in names {
+        let k = ControllerKind::parse(n.trim())
+            .map_err(|e| SweepError::option("--controllers", e.to_string()))?;
+        if out.contains(&k) {
+            return Err(SweepError::option(
+                "--controllers",
+                format!("`{}` is listed twice", k.name()),
+            ));
+        }
+        out.push(k);
+    }
+    Ok(out)
+}
+
+fn uniform(spec: &VarySpec, lo: f64, hi: f64, ty: KeyType) -> Result<Sampler, SweepError> {
+    if ty != KeyType::Integer {
+        return Ok(Sampler::Uniform { lo, hi, ty });
+    }
+    let (a, b) = (lo.ceil(), hi.floor());
+    if a > b {
+        return Err(vary_err(
+            spec,
+            format!(
+                "`{}` is an integer key and [{lo}, {hi}] holds no integer",
+                spec.key
+            ),
+        ));
+    }
+    Ok(Sampler::UniformInt {
+        lo: a as i64,
+        hi: b as i64,
+    })
+}
+
+/// Point `j` of `steps` evenly spaced points from `lo` to `hi` (both ends exact).
+fn grid_point(lo: f64, hi: f64, steps: u64, j: u64) -> f64 {
+    if j + 1 >= steps {
+        hi
+    } else {
+        lo + (hi - lo) * (j as f64 / (steps - 1) as f64)
+    }
+}
+
+/// Integers given for a float key become floats (so the CSV shows one type per column).
+fn coerce(vals: &[toml::Value], ty: KeyType) -> Vec<toml::Value> {
+    vals.iter()
+        .map(|v| match (v, ty) {
+            (toml::Value::Integer(i), KeyType::Float) => toml::Value::Float(*i as f64),
+            _ => v.clone(),
+        })
+        .collect()
+}
+
+/// The RNG seed of replicate `r`: the `r`-th output of SplitMix64 started at `seed`.
+pub fn replicate_seed(seed: u64, r: u64) -> u64 {
+    SplitMix64::new(seed.wrapping_add(r.wrapping_mul(GAMMA))).next_u64()
+}
+
+/// A value as `--set` reads it back exactly (floats in shortest round-trip form).
+pub fn literal(v: &toml::Value) -> String {
+    match v {
+        toml::Value::Float(f) => ryu::Buffer::new().format(*f).to_string(),
+        toml::Value::String(s) if super::dist::parse_literal(s) == *v => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+/// Quotes a shell word unless it is made of safe characters only.
+pub fn shell_quote(word: &str) -> String {
+    let safe = |c: char| c.is_ascii_alphanumeric() || "_-./:=+,@%".contains(c);
+    if !word.is_empty() && word.chars().all(safe) {
+        word.to_string()
+    } else {
+        format!("'{}'", word.replace('\'', r"'\''"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn replicate_seed_is_the_rth_splitmix_output() {
+        let mut sm = SplitMix64::new(7);
+        for r in 0..5 {
+            assert_eq!(replicate_seed(7, r), sm.next_u64());
+        }
+    }
+
+    #[test]
+    fn grid_has_exact_ends() {
+        assert_eq!(grid_point(0.7, 1.3, 4, 0), 0.7);
+        assert_eq!(grid_point(0.7, 1.3, 4, 3), 1.3);
+        assert_eq!(grid_point(1.0, 3.0, 3, 1), 2.0);
+        assert_eq!(typed(2.5, KeyType::Integer), toml::Value::Integer(3));
+    }
+
+    #[test]
+    fn literals_and_quoting() {
+        assert_eq!(
+            literal(&toml::Value::Float(0.1 + 0.2)),
+            "0.30000000000000004"
+        );
+        assert_eq!(
+            literal(&toml::Value::String("backstepping".into())),
+            "backstepping"
+        );
+        assert_eq!(literal(&toml::Value::String("true".into())), "\"true\"");
+        assert_eq!(shell_quote("a=b"), "a=b");
+        assert_eq!(shell_quote("a b"), "'a b'");
+        assert_eq!(shell_quote("it's"), r"'it'\''s'");
+    }
+}
