@@ -5,7 +5,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn auvpf(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_auvpf")).args(args).output().expect("binary runs")
+    Command::new(env!("CARGO_BIN_EXE_auvpf"))
+        .args(args)
+        .output()
+        .expect("binary runs")
 }
 
 /// A fresh directory under the target dir, removed first if a previous run left it.
@@ -29,9 +32,17 @@ fn refused(name: &str, args: &[&str], needles: &[&str]) {
     all.extend_from_slice(&["--out", out.to_str().unwrap()]);
     let o = auvpf(&all);
     let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{name}: expected exit 2, got {:?}; stderr: {err}", o.status);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{name}: expected exit 2, got {:?}; stderr: {err}",
+        o.status
+    );
     for n in needles {
-        assert!(err.contains(n), "{name}: stderr does not mention `{n}`:\n{err}");
+        assert!(
+            err.contains(n),
+            "{name}: stderr does not mention `{n}`:\n{err}"
+        );
     }
     assert!(!err.contains("panicked"), "{name} panicked: {err}");
     assert!(!out.exists(), "{name}: output directory was created");
@@ -52,17 +63,45 @@ fn unknown_table_is_refused() {
 
 #[test]
 fn unknown_keys_are_refused() {
-    refused("unknown-key", &["uncertain", "--set", "controller.k5=1"], &["k5", "controller"]);
-    refused("unknown-nested", &["uncertain", "--set", "controller.eso.omega9=1"], &["omega9"]);
-    refused("unknown-path-param", &["uncertain", "--set", "path.radius=3"], &["radius"]);
+    refused(
+        "unknown-key",
+        &["uncertain", "--set", "controller.k5=1"],
+        &["k5", "controller"],
+    );
+    refused(
+        "unknown-nested",
+        &["uncertain", "--set", "controller.eso.omega9=1"],
+        &["omega9"],
+    );
+    refused(
+        "unknown-path-param",
+        &["uncertain", "--set", "path.radius=3"],
+        &["radius"],
+    );
 }
 
 #[test]
 fn wrong_types_are_refused() {
-    refused("type-float", &["uncertain", "--set", "duration=abc"], &["duration", "invalid type"]);
-    refused("type-table", &["uncertain", "--set", "controller=3"], &["controller"]);
-    refused("type-kind", &["uncertain", "--set", "disturbance.kind=storm"], &["disturbance.kind", "storm"]);
-    refused("type-int", &["uncertain", "--set", "rk4_substeps=1.5"], &["rk4_substeps"]);
+    refused(
+        "type-float",
+        &["uncertain", "--set", "duration=abc"],
+        &["duration", "invalid type"],
+    );
+    refused(
+        "type-table",
+        &["uncertain", "--set", "controller=3"],
+        &["controller"],
+    );
+    refused(
+        "type-kind",
+        &["uncertain", "--set", "disturbance.kind=storm"],
+        &["disturbance.kind", "storm"],
+    );
+    refused(
+        "type-int",
+        &["uncertain", "--set", "rk4_substeps=1.5"],
+        &["rk4_substeps"],
+    );
 }
 
 #[test]
@@ -74,14 +113,37 @@ fn malformed_toml_reports_line_and_column() {
 
 #[test]
 fn unknown_scenario_lists_the_valid_ones() {
-    refused("unknown-scenario", &["nominl"], &["nominl", "nominal", "uncertain", "case1", "case2", "high-bandwidth"]);
-    refused("missing-file", &["does/not/exist.toml"], &["does/not/exist.toml"]);
+    refused(
+        "unknown-scenario",
+        &["nominl"],
+        &[
+            "nominl",
+            "nominal",
+            "uncertain",
+            "case1",
+            "case2",
+            "high-bandwidth",
+        ],
+    );
+    refused(
+        "missing-file",
+        &["does/not/exist.toml"],
+        &["does/not/exist.toml"],
+    );
 }
 
 #[test]
 fn non_finite_numbers_are_refused() {
-    refused("nan", &["uncertain", "--set", "controller.k1=nan"], &["controller.k1", "finite"]);
-    refused("inf", &["uncertain", "--set", "initial.z=inf"], &["initial.z", "finite"]);
+    refused(
+        "nan",
+        &["uncertain", "--set", "controller.k1=nan"],
+        &["controller.k1", "finite"],
+    );
+    refused(
+        "inf",
+        &["uncertain", "--set", "initial.z=inf"],
+        &["initial.z", "finite"],
+    );
     let d = scratch("inf-input");
     let f = write(&d, "s.toml", "[vehicle]\nm22 = -inf\n");
     refused("inf-file", &[&f], &["vehicle.m22", "finite"]);
@@ -107,13 +169,21 @@ fn physically_impossible_values_are_refused() {
         ("rk4_substeps=0", &["rk4_substeps"]),
     ];
     for (i, (set, needles)) in cases.iter().enumerate() {
-        refused(&format!("impossible-{i}"), &["uncertain", "--set", set], needles);
+        refused(
+            &format!("impossible-{i}"),
+            &["uncertain", "--set", set],
+            needles,
+        );
     }
 }
 
 #[test]
 fn unstable_forward_euler_observer_is_refused_with_the_reason() {
-    refused("eso-diverge", &["uncertain", "--set", "controller.eso.omega1=2000"], &["controller.eso.omega1", "diverge"]);
+    refused(
+        "eso-diverge",
+        &["uncertain", "--set", "controller.eso.omega1=2000"],
+        &["controller.eso.omega1", "diverge"],
+    );
     // At a coarser sample period the same bandwidth becomes unstable.
     refused(
         "eso-diverge-T",
@@ -125,17 +195,39 @@ fn unstable_forward_euler_observer_is_refused_with_the_reason() {
 #[test]
 fn bad_flags_are_refused() {
     refused("every-zero", &["uncertain", "--every", "0"], &["--every"]);
-    refused("bad-controller", &["uncertain", "--controller", "pid"], &["pid", "eso-ntd-backstepping", "fuzzy-smc"]);
-    refused("bad-set", &["uncertain", "--set", "novalue"], &["novalue", "KEY=VALUE"]);
+    refused(
+        "bad-controller",
+        &["uncertain", "--controller", "pid"],
+        &["pid", "eso-ntd-backstepping", "fuzzy-smc"],
+    );
+    refused(
+        "bad-set",
+        &["uncertain", "--set", "novalue"],
+        &["novalue", "KEY=VALUE"],
+    );
 }
 
 #[test]
 fn stability_violations_are_warned_but_run() {
     let d = scratch("warn");
     let out = d.join("out");
-    let o = auvpf(&["run", "uncertain", "--set", "controller.k1=0.3", "--set", "duration=1", "-q", "--out", out.to_str().unwrap()]);
+    let o = auvpf(&[
+        "run",
+        "uncertain",
+        "--set",
+        "controller.k1=0.3",
+        "--set",
+        "duration=1",
+        "-q",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stderr(&o).contains("controller.k1") && stderr(&o).contains("1/2"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("controller.k1") && stderr(&o).contains("1/2"),
+        "{}",
+        stderr(&o)
+    );
     assert!(out.join("summary.json").exists());
 }
 
@@ -143,13 +235,26 @@ fn stability_violations_are_warned_but_run() {
 fn divergence_stops_writes_failed_summary_and_exits_1() {
     let d = scratch("diverge");
     let out = d.join("out");
-    let o = auvpf(&["run", "uncertain", "--set", "plant.scale.m11=1e-12", "--set", "duration=5", "--out", out.to_str().unwrap()]);
+    let o = auvpf(&[
+        "run",
+        "uncertain",
+        "--set",
+        "plant.scale.m11=1e-12",
+        "--set",
+        "duration=5",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("non-finite at t ="), "{}", stderr(&o));
-    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["status"], "failed");
     let error = summary["error"].as_str().unwrap();
-    assert!(error.contains("u") && error.contains("t = 0.002"), "{error}");
+    assert!(
+        error.contains("u") && error.contains("t = 0.002"),
+        "{error}"
+    );
     // What it had is written, complete and parseable.
     let traj = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
     assert!(traj.starts_with("t,x,z,theta"));
@@ -160,10 +265,22 @@ fn divergence_stops_writes_failed_summary_and_exits_1() {
 fn run_writes_complete_outputs_and_round_trips() {
     let d = scratch("roundtrip");
     let (a, b) = (d.join("a"), d.join("b"));
-    let o = auvpf(&["run", "case2", "--set", "duration=3", "--every", "7", "--out", a.to_str().unwrap()]);
+    let o = auvpf(&[
+        "run",
+        "case2",
+        "--set",
+        "duration=3",
+        "--every",
+        "7",
+        "--out",
+        a.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let stdout = String::from_utf8_lossy(&o.stdout);
-    assert!(stdout.contains("z_e [m]") && stdout.contains("settling time"), "{stdout}");
+    assert!(
+        stdout.contains("z_e [m]") && stdout.contains("settling time"),
+        "{stdout}"
+    );
     let traj = std::fs::read_to_string(a.join("trajectory.csv")).unwrap();
     let mut lines = traj.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
@@ -171,7 +288,9 @@ fn run_writes_complete_outputs_and_round_trips() {
                     d_u_hat,d_w_hat,d_q_hat,d_v_hat,q_c,q_c_dot,d_u,d_w,d_q,d_v";
     assert_eq!(header.join(","), expected);
     // 3001 samples, every 7th: k = 0, 7, …, 2996 → 429 rows.
-    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
     assert_eq!(rows.len(), 429);
     assert!(rows.iter().all(|r| r.len() == header.len()));
     assert!((rows[1][0] - 0.007).abs() < 1e-12);
@@ -182,12 +301,31 @@ fn run_writes_complete_outputs_and_round_trips() {
     }
     // The resolved scenario reproduces the run exactly.
     let resolved = a.join("scenario.toml");
-    let o = auvpf(&["run", resolved.to_str().unwrap(), "--every", "7", "--out", b.to_str().unwrap()]);
+    let o = auvpf(&[
+        "run",
+        resolved.to_str().unwrap(),
+        "--every",
+        "7",
+        "--out",
+        b.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(std::fs::read(a.join("trajectory.csv")).unwrap(), std::fs::read(b.join("trajectory.csv")).unwrap());
-    assert_eq!(std::fs::read(a.join("summary.json")).unwrap(), std::fs::read(b.join("summary.json")).unwrap());
+    assert_eq!(
+        std::fs::read(a.join("trajectory.csv")).unwrap(),
+        std::fs::read(b.join("trajectory.csv")).unwrap()
+    );
+    assert_eq!(
+        std::fs::read(a.join("summary.json")).unwrap(),
+        std::fs::read(b.join("summary.json")).unwrap()
+    );
     let text = std::fs::read_to_string(&resolved).unwrap();
-    for key in ["rk4_substeps", "[vehicle.limits]", "[plant.scale]", "[controller.smc]", "seed = 1"] {
+    for key in [
+        "rk4_substeps",
+        "[vehicle.limits]",
+        "[plant.scale]",
+        "[controller.smc]",
+        "seed = 1",
+    ] {
         assert!(text.contains(key), "resolved scenario lacks {key}");
     }
 }
@@ -196,7 +334,17 @@ fn run_writes_complete_outputs_and_round_trips() {
 fn baseline_trajectory_has_no_observer_columns() {
     let d = scratch("baseline");
     let out = d.join("out");
-    let o = auvpf(&["run", "nominal", "--controller", "backstepping", "--set", "duration=1", "-q", "--out", out.to_str().unwrap()]);
+    let o = auvpf(&[
+        "run",
+        "nominal",
+        "--controller",
+        "backstepping",
+        "--set",
+        "duration=1",
+        "-q",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let traj = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
     let header = traj.lines().next().unwrap();
@@ -224,7 +372,15 @@ fn scenarios_lists_and_shows_editable_files() {
         // A user can save it and run it as a file.
         let d = scratch(&format!("show-{name}"));
         let f = write(&d, "copy.toml", &text);
-        let o = auvpf(&["run", &f, "--set", "duration=0.5", "-q", "--out", d.join("out").to_str().unwrap()]);
+        let o = auvpf(&[
+            "run",
+            &f,
+            "--set",
+            "duration=0.5",
+            "-q",
+            "--out",
+            d.join("out").to_str().unwrap(),
+        ]);
         assert!(o.status.success(), "{}", stderr(&o));
     }
     let o = auvpf(&["scenarios", "show", "nope"]);

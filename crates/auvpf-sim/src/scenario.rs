@@ -604,7 +604,7 @@ impl Scenario {
             let key = if path == "." { String::new() } else { path };
             ScenarioError::Invalid {
                 key,
-                reason: e.into_inner().to_string(),
+                reason: first_line(&e.into_inner().to_string()),
             }
         })
     }
@@ -642,6 +642,9 @@ pub fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<(), S
         });
     }
     let value = parse_value(raw.trim());
+    if parts == ["path", "kind"] {
+        forget_other_kind(table, &value);
+    }
     let mut t = table;
     for (i, part) in parts[..parts.len() - 1].iter().enumerate() {
         let entry = t
@@ -656,6 +659,26 @@ pub fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<(), S
     Ok(())
 }
 
+/// The message without toml's trailing "in `key`" lines (the key is named already).
+fn first_line(message: &str) -> String {
+    message
+        .lines()
+        .next()
+        .unwrap_or_default()
+        .trim()
+        .to_string()
+}
+
+/// `--set path.kind=…` to another kind drops the old kind's parameters: they belong to
+/// a different path and would otherwise be refused as unknown keys of the new one.
+fn forget_other_kind(table: &mut toml::Table, new_kind: &toml::Value) {
+    if let Some(toml::Value::Table(path)) = table.get_mut("path") {
+        if path.get("kind") != Some(new_kind) {
+            path.clear();
+        }
+    }
+}
+
 /// TOML literal if it parses as one (`1.5`, `true`, `[1, 2]`, `"x"`), else a bare string.
 fn parse_value(raw: &str) -> toml::Value {
     format!("v = {raw}")
@@ -663,4 +686,118 @@ fn parse_value(raw: &str) -> toml::Value {
         .ok()
         .and_then(|mut t| t.remove("v"))
         .unwrap_or_else(|| toml::Value::String(raw.to_string()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn load(text: &str, overrides: &[&str]) -> Result<Scenario, ScenarioError> {
+        let src = Source {
+            origin: "test".into(),
+            text: text.into(),
+        };
+        let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+        Scenario::load(&src, &o).map(|(s, _)| s)
+    }
+
+    #[test]
+    fn empty_file_is_the_papers_defaults() {
+        let s = load("", &[]).unwrap();
+        assert_eq!(s, Scenario::default());
+        assert_eq!(
+            (s.controller.k1, s.controller.eso.omega4, s.vehicle.m33),
+            (5.0, 0.5, 4061.0)
+        );
+        assert_eq!(s.path, PathConfig::Tanh(TanhConfig::default()));
+    }
+
+    #[test]
+    fn overrides_parse_toml_values_and_bare_strings() {
+        let s = load(
+            "",
+            &[
+                "controller.k1=2",
+                "controller.kind=fuzzy-smc",
+                "path.kind=\"sine\"",
+                "path.amplitude=3",
+            ],
+        )
+        .unwrap();
+        assert_eq!(s.controller.k1, 2.0);
+        assert_eq!(s.controller.kind, ControllerKind::FuzzySmc);
+        assert_eq!(
+            s.path,
+            PathConfig::Sine(SineConfig {
+                amplitude: 3.0,
+                ..SineConfig::default()
+            })
+        );
+    }
+
+    #[test]
+    fn switching_path_kind_drops_the_old_parameters() {
+        let text = "[path]\nkind = \"tanh\"\ncenter = 60.0\n";
+        let s = load(text, &["path.kind=line", "path.gamma=0.1"]).unwrap();
+        assert_eq!(
+            s.path,
+            PathConfig::Line(LineConfig {
+                gamma: 0.1,
+                ..LineConfig::default()
+            })
+        );
+        // Same kind: the parameters stay.
+        let s = load(text, &["path.kind=tanh"]).unwrap();
+        assert_eq!(
+            s.path,
+            PathConfig::Tanh(TanhConfig {
+                center: 60.0,
+                ..TanhConfig::default()
+            })
+        );
+    }
+
+    #[test]
+    fn errors_name_the_dotted_key() {
+        let e = load("[controller.eso]\nomega5 = 1.0\n", &[])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("controller.eso") && e.contains("omega5"), "{e}");
+        let e = load("", &["vehicle.limits.F_q=\"big\""])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("vehicle.limits.F_q"), "{e}");
+        let e = load("", &["duration.x=1"]).unwrap_err().to_string();
+        assert_eq!(e, "`duration`: invalid type: map, expected f64");
+        let e = load("duration = 3.0\n", &["duration.x=1"])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`duration`") && e.contains("not a table"), "{e}");
+    }
+
+    #[test]
+    fn resolved_toml_round_trips() {
+        let s = load(
+            "[path]\nkind = \"waypoints\"\npoints = [[0.0, 5.0], [10.0, 6.0], [30.0, 4.0]]\n",
+            &[],
+        )
+        .unwrap();
+        let back = load(&s.to_toml(), &[]).unwrap();
+        assert_eq!(s, back);
+    }
+
+    #[test]
+    fn bad_waypoints_are_refused_with_the_key() {
+        let e = load(
+            "[path]\nkind = \"waypoints\"\npoints = [[0.0, 5.0], [0.0, 5.0]]\n",
+            &[],
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string().contains("path.points") && e.to_string().contains("coincide"),
+            "{e}"
+        );
+        let e = load("[path]\nkind = \"waypoints\"\npoints = [[0.0, 5.0]]\n", &[]).unwrap_err();
+        assert!(e.to_string().contains("at least 2"), "{e}");
+    }
 }

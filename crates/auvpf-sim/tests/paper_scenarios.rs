@@ -12,7 +12,12 @@ fn uncertain_holds_depth_and_speed_after_50s() {
     assert!(z < 0.01, "max |z_e| for t >= 50 s = {z}");
     let u = sink.column("u").unwrap();
     let t = sink.column("t").unwrap();
-    let du = t.iter().zip(&u).filter(|(t, _)| **t >= 50.0).map(|(_, u)| (u - 2.0).abs()).fold(0.0, f64::max);
+    let du = t
+        .iter()
+        .zip(&u)
+        .filter(|(t, _)| **t >= 50.0)
+        .map(|(_, u)| (u - 2.0).abs())
+        .fold(0.0, f64::max);
     assert!(du < 0.01, "max |u - u_d| for t >= 50 s = {du}");
     // The streaming metrics agree with the recorded samples (every sample recorded here).
     assert_eq!(out.metrics.z_e.steady_max_abs, Some(z));
@@ -45,7 +50,10 @@ fn nominal_settles_before_and_after_the_depth_step() {
     let omega = sink.column("omega").unwrap();
     let t = sink.column("t").unwrap();
     let z_e = sink.column("z_e").unwrap();
-    let k_step = omega.iter().position(|w| *w > 150.0).expect("target never reached the step");
+    let k_step = omega
+        .iter()
+        .position(|w| *w > 150.0)
+        .expect("target never reached the step");
     let t_step = t[k_step];
     let settled = |range: std::ops::Range<usize>| {
         let last_out = range.clone().rev().find(|&k| z_e[k].abs() > 0.05)?;
@@ -79,7 +87,10 @@ fn applied_inputs_never_exceed_limits_in_any_paper_scenario() {
 fn estimates_track_true_uncertainties_in_uncertain() {
     // Fig. 12: after the transient the ESOs track d_u, d_w, d_q, d_v closely.
     let (out, _) = run(&scenario("uncertain", &[]), 1000);
-    let e = out.metrics.eso_rms.expect("Controller 1 reports estimation errors");
+    let e = out
+        .metrics
+        .eso_rms
+        .expect("Controller 1 reports estimation errors");
     assert!(e.d_u < 0.01 && e.d_w < 0.01 && e.d_q < 0.01, "{e:?}");
     assert!(e.d_v < 0.02, "{e:?}");
 }
@@ -88,14 +99,26 @@ fn estimates_track_true_uncertainties_in_uncertain() {
 fn higher_observer_bandwidth_is_more_accurate_but_passes_more_noise() {
     // Remark 10 / Fig. 22. Accuracy: without noise (Case 1) ω1..ω3 = 500 tracks the
     // disturbances more closely than 20 (error ~ |ḋ|/ω, Eq. 7).
-    let fast = ["controller.eso.omega1=500", "controller.eso.omega2=500", "controller.eso.omega3=500"];
+    let fast = [
+        "controller.eso.omega1=500",
+        "controller.eso.omega2=500",
+        "controller.eso.omega3=500",
+    ];
     let (low, _) = run(&scenario("case1", &[]), 1000);
     let (high, _) = run(&scenario("case1", &fast), 1000);
     let (l, h) = (low.metrics.eso_rms.unwrap(), high.metrics.eso_rms.unwrap());
-    assert!(h.d_u < l.d_u && h.d_w < l.d_w && h.d_q < l.d_q, "low {l:?} high {h:?}");
+    assert!(
+        h.d_u < l.d_u && h.d_w < l.d_w && h.d_q < l.d_q,
+        "low {l:?} high {h:?}"
+    );
     // Noise: with Case 2's sample-rate noise the wide observer passes more of it into
     // the commands, visible as a larger total variation of F_u.
     let (low, _) = run(&scenario("case2", &[]), 1000);
     let (high, _) = run(&scenario("high-bandwidth", &[]), 1000);
-    assert!(high.metrics.tv_f_u > 1.5 * low.metrics.tv_f_u, "{} vs {}", high.metrics.tv_f_u, low.metrics.tv_f_u);
+    assert!(
+        high.metrics.tv_f_u > 1.5 * low.metrics.tv_f_u,
+        "{} vs {}",
+        high.metrics.tv_f_u,
+        low.metrics.tv_f_u
+    );
 }

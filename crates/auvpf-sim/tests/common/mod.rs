@@ -24,5 +24,9 @@ pub fn run(s: &Scenario, every: u64) -> (RunOutcome, MemorySink) {
 pub fn max_abs_after(sink: &MemorySink, column: &str, from: f64) -> f64 {
     let t = sink.column("t").unwrap();
     let v = sink.column(column).unwrap();
-    t.iter().zip(v).filter(|(t, _)| **t >= from).map(|(_, v)| v.abs()).fold(0.0, f64::max)
+    t.iter()
+        .zip(v)
+        .filter(|(t, _)| **t >= from)
+        .map(|(_, v)| v.abs())
+        .fold(0.0, f64::max)
 }
