@@ -98,39 +98,44 @@ fn write_files(cmp: &Comparison, dir: &Path) -> Result<(), OutputError> {
 }
 
 impl Comparison {
-    /// Metric names, in a stable order: the union over all controllers.
-    fn metric_names(&self) -> Vec<String> {
+    /// Metric names (the union over all entries, in first-seen order) and, per entry,
+    /// each metric's value (None where undefined or missing).
+    fn table(&self) -> (Vec<String>, Vec<Vec<Option<f64>>>) {
+        let scalars: Vec<Vec<(String, f64)>> = self
+            .controllers
+            .iter()
+            .map(|e| e.metrics.scalars())
+            .collect();
         let mut names: Vec<String> = Vec::new();
-        for e in &self.controllers {
-            for (n, _) in e.metrics.scalars() {
-                if !names.contains(&n) {
-                    names.push(n);
-                }
+        for (n, _) in scalars.iter().flatten() {
+            if !names.contains(n) {
+                names.push(n.clone());
             }
         }
-        names
-    }
-
-    fn value(e: &Entry, name: &str) -> Option<f64> {
-        e.metrics
-            .scalars()
-            .into_iter()
-            .find(|(n, _)| n == name)
-            .map(|(_, v)| v)
-            .filter(|v| v.is_finite())
+        let values = scalars
+            .iter()
+            .map(|row| {
+                let value = |name: &String| row.iter().find(|(n, _)| n == name).map(|(_, v)| *v);
+                names
+                    .iter()
+                    .map(|n| value(n).filter(|v| v.is_finite()))
+                    .collect()
+            })
+            .collect();
+        (names, values)
     }
 
     /// One row per controller, one column per scalar metric; empty cell where undefined.
     pub fn to_csv(&self) -> String {
-        let names = self.metric_names();
+        let (names, values) = self.table();
         let mut out = format!("controller,status,{}\n", names.join(","));
         let mut buf = ryu::Buffer::new();
-        for e in &self.controllers {
+        for (e, row) in self.controllers.iter().zip(&values) {
             out += &format!("{},{}", e.name, e.status);
-            for n in &names {
+            for v in row {
                 out.push(',');
-                if let Some(v) = Self::value(e, n) {
-                    out += buf.format(v);
+                if let Some(v) = v {
+                    out += buf.format(*v);
                 }
             }
             out.push('\n');
@@ -157,12 +162,9 @@ impl Comparison {
             out += &format!(" {} |", e.status);
         }
         out.push('\n');
-        for n in self.metric_names() {
-            let vals: Vec<Option<f64>> = self
-                .controllers
-                .iter()
-                .map(|e| Self::value(e, &n))
-                .collect();
+        let (names, values) = self.table();
+        for (i, n) in names.iter().enumerate() {
+            let vals: Vec<Option<f64>> = values.iter().map(|row| row[i]).collect();
             let best = vals.iter().flatten().copied().fold(f64::INFINITY, f64::min);
             let present = vals.iter().flatten().count();
             let marked = vals.iter().flatten().filter(|v| **v == best).count();

@@ -471,12 +471,14 @@ pub struct EsoConfig {
 }
 
 impl Default for EsoConfig {
+    /// Table 4.
     fn default() -> Self {
+        let e = auvpf_core::controller::EsoNtdParams::table4().eso;
         Self {
-            omega1: 20.0,
-            omega2: 20.0,
-            omega3: 20.0,
-            omega4: 0.5,
+            omega1: e.omega1,
+            omega2: e.omega2,
+            omega3: e.omega3,
+            omega4: e.omega4,
         }
     }
 }
@@ -491,8 +493,10 @@ pub struct NtdConfig {
 }
 
 impl Default for NtdConfig {
+    /// Table 4.
     fn default() -> Self {
-        Self { r: 100.0, h: 0.01 }
+        let n = auvpf_core::controller::EsoNtdParams::table4().ntd;
+        Self { r: n.r, h: n.h }
     }
 }
 
@@ -517,15 +521,17 @@ pub struct SmcConfig {
 }
 
 impl Default for SmcConfig {
+    /// SPEC §6.
     fn default() -> Self {
+        let m = auvpf_core::controller::SmcParams::DEFAULT;
         Self {
-            eta_u: 0.5,
-            eta_q: 0.5,
-            phi_u: 0.5,
-            phi_q: 0.2,
-            phi_dot_u: 2.5,
-            phi_dot_q: 1.0,
-            lambda: 1.0,
+            eta_u: m.eta_u,
+            eta_q: m.eta_q,
+            phi_u: m.phi_u,
+            phi_q: m.phi_q,
+            phi_dot_u: m.phi_dot_u,
+            phi_dot_q: m.phi_dot_q,
+            lambda: m.lambda,
         }
     }
 }
