@@ -399,6 +399,20 @@ impl ControllerKind {
         }
     }
 
+    /// Parses a list of machine names (as given to `--controllers`), refusing unknown
+    /// and repeated ones; the error is the reason, for the caller to attribute.
+    pub fn parse_list(names: &[String]) -> Result<Vec<Self>, String> {
+        let mut kinds = Vec::with_capacity(names.len());
+        for name in names {
+            let k = Self::parse(name.trim()).map_err(|e| e.to_string())?;
+            if kinds.contains(&k) {
+                return Err(format!("`{}` is listed twice", k.name()));
+            }
+            kinds.push(k);
+        }
+        Ok(kinds)
+    }
+
     /// Parses a machine name.
     pub fn parse(s: &str) -> Result<Self, ScenarioError> {
         Self::ALL
@@ -666,7 +680,7 @@ pub fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<(), S
 }
 
 /// The message without toml's trailing "in `key`" lines (the key is named already).
-fn first_line(message: &str) -> String {
+pub(crate) fn first_line(message: &str) -> String {
     message
         .lines()
         .next()
@@ -705,6 +719,19 @@ mod tests {
         };
         let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
         Scenario::load(&src, &o).map(|(s, _)| s)
+    }
+
+    #[test]
+    fn controller_lists_refuse_unknown_and_repeated_names() {
+        let names = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        assert_eq!(
+            ControllerKind::parse_list(&names(&["fuzzy-smc", " backstepping"])),
+            Ok(vec![ControllerKind::FuzzySmc, ControllerKind::Backstepping])
+        );
+        let e = ControllerKind::parse_list(&names(&["backstepping", "backstepping"])).unwrap_err();
+        assert_eq!(e, "`backstepping` is listed twice");
+        let e = ControllerKind::parse_list(&names(&["pid"])).unwrap_err();
+        assert!(e.contains("pid") && e.contains("fuzzy-smc"), "{e}");
     }
 
     #[test]

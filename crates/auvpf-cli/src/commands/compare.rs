@@ -7,21 +7,6 @@ use auvpf_sim::Scenario;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-fn parse_controllers(names: &[String]) -> Result<Vec<ControllerKind>, Report> {
-    let mut kinds = Vec::new();
-    for name in names {
-        let k = ControllerKind::parse(name.trim())
-            .map_err(|e| Report::input(format!("--controllers: {e}")))?;
-        if kinds.contains(&k) {
-            return Err(Report::input(format!(
-                "--controllers: `{name}` is listed twice"
-            )));
-        }
-        kinds.push(k);
-    }
-    Ok(kinds)
-}
-
 /// Labelled runs: controllers of one scenario, or scenarios (× controllers).
 fn variants(
     scenarios: &[Scenario],
@@ -53,7 +38,8 @@ fn variants(
 }
 
 pub fn compare(a: CompareArgs) -> Result<ExitCode, Report> {
-    let mut kinds = parse_controllers(&a.controllers)?;
+    let mut kinds = ControllerKind::parse_list(&a.controllers)
+        .map_err(|reason| Report::input(format!("--controllers: {reason}")))?;
     if kinds.is_empty() && a.scenarios.len() == 1 {
         kinds = ControllerKind::ALL.to_vec();
     }

@@ -16,7 +16,7 @@ use crate::output::{run_to_dir, OutputError, RunDirError};
 use crate::recorder::NullSink;
 use crate::rng::{Rng, SplitMix64};
 use crate::run::simulate;
-use crate::scenario::{ControllerKind, Scenario};
+use crate::scenario::{first_line, ControllerKind, Scenario};
 use crate::ScenarioError;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -253,7 +253,8 @@ impl Plan {
         if def.runs == 0 {
             return Err(SweepError::option("--runs", "must be >= 1"));
         }
-        let controllers = parse_controllers(&def.controllers)?;
+        let controllers = ControllerKind::parse_list(&def.controllers)
+            .map_err(|reason| SweepError::option("--controllers", reason))?;
         let mut plan = Plan {
             def,
             keys: Vec::new(),
@@ -651,27 +652,6 @@ impl Plan {
     pub fn trajectories_dir(out: &Path) -> PathBuf {
         out.join("runs")
     }
-}
-
-/// The first line of a message (serde appends "in `table`" lines).
-fn first_line(msg: &str) -> String {
-    msg.lines().next().unwrap_or_default().trim().to_string()
-}
-
-fn parse_controllers(names: &[String]) -> Result<Vec<ControllerKind>, SweepError> {
-    let mut out = Vec::new();
-    for n in names {
-        let k = ControllerKind::parse(n.trim())
-            .map_err(|e| SweepError::option("--controllers", e.to_string()))?;
-        if out.contains(&k) {
-            return Err(SweepError::option(
-                "--controllers",
-                format!("`{}` is listed twice", k.name()),
-            ));
-        }
-        out.push(k);
-    }
-    Ok(out)
 }
 
 fn uniform(spec: &VarySpec, lo: f64, hi: f64, ty: KeyType) -> Result<Sampler, SweepError> {
