@@ -36,7 +36,7 @@ fn clean_up_on_signals() {
     };
     std::thread::spawn(move || {
         if let Some(sig) = signals.forever().next() {
-            let removed = auvpf_sim::integrity::interrupt();
+            let removed = auvpf_campaign::integrity::interrupt();
             let name = if sig == SIGINT { "SIGINT" } else { "SIGTERM" };
             eprintln!(
                 "interrupted by {name}: removed {removed} temporary file(s); the output \

@@ -496,7 +496,7 @@ fn kill_budget() -> Duration {
 #[test]
 #[ignore = "stress test: run by scripts/kill-stress.sh"]
 fn random_kills_never_leave_a_mixed_directory() {
-    use auvpf_sim::integrity::{verify_dir, DirState, IntegrityError};
+    use auvpf_campaign::integrity::{verify_dir, DirState, IntegrityError};
     let kills: u64 = std::env::var("KILLS")
         .ok()
         .and_then(|k| k.parse().ok())

@@ -138,8 +138,8 @@ pub(crate) fn load(dir: &Path, notes: &mut Vec<String>) -> Result<Dataset, PlotE
             std::io::Error::new(std::io::ErrorKind::NotFound, "not a directory"),
         ));
     }
-    // An incomplete or mixed directory is refused (auvpf_sim::integrity).
-    auvpf_sim::integrity::verify_dir(dir).map_err(|e| PlotError::Content {
+    // An incomplete or mixed directory is refused (auvpf_campaign::integrity).
+    auvpf_campaign::integrity::verify_dir(dir).map_err(|e| PlotError::Content {
         path: dir.to_path_buf(),
         reason: e.to_string(),
     })?;

@@ -88,7 +88,7 @@ pub(crate) fn unit(key: &str) -> Option<&'static str> {
 
 /// A value as `comparison.md` prints it: four significant digits, scientific outside
 /// [1e-3, 1e4), `0` for zero.
-pub(crate) use auvpf_sim::compare::format_value;
+pub(crate) use auvpf_campaign::compare::format_value;
 
 /// The entry whose value is the single lowest of a row at the printed precision
 /// ([`format_value`]) among the entries with `ok[i]` and a finite value; None for ties and

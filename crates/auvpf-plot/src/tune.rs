@@ -5,7 +5,7 @@
 
 use crate::data::Tune;
 use crate::model::{palette, Figure, Note, Panel, Scale, Series, Style};
-use auvpf_sim::tune::ParamSpec;
+use auvpf_campaign::tune::ParamSpec;
 
 /// Colour of the +∞ markers and of the best point.
 const FAILED: plotters::style::RGBColor = plotters::style::RGBColor(200, 30, 30);

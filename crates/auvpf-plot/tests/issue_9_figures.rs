@@ -187,7 +187,7 @@ fn remus_runs_draw_their_actuators_with_their_limits() {
     let dir = tmp.path().join("remus");
     let source = auvpf_sim::builtin::resolve("remus-tanh").unwrap();
     let (s, _) = auvpf_sim::Scenario::load(&source, &["duration=20".into()]).unwrap();
-    auvpf_sim::output::run_to_dir(&s, &dir, 10).unwrap();
+    auvpf_campaign::output::run_to_dir(&s, &dir, 10).unwrap();
     plot_dir(&dir, &svg()).unwrap();
     let inputs = fs::read_to_string(dir.join("plots/inputs.svg")).unwrap();
     let texts = common::texts(&inputs);

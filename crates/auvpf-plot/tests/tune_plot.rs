@@ -4,8 +4,8 @@
 
 mod common;
 
+use auvpf_campaign::tune::{run_tune, TuneSpec};
 use auvpf_plot::{plot_dir, write_report, Format, PlotOptions};
-use auvpf_sim::tune::{run_tune, TuneSpec};
 use std::fs;
 use std::path::Path;
 

@@ -7,7 +7,7 @@
 //! tied to one key (malformed TOML, an unknown scenario name). Warnings of a legal but
 //! doubtful scenario (k1 ≤ 1/2, …) are `ScenarioWarning`s through Python's `warnings`.
 
-use auvpf_sim::sweep::SweepError;
+use auvpf_campaign::sweep::SweepError;
 use pyo3::exceptions::{PyOSError, PyUserWarning, PyValueError};
 use pyo3::prelude::*;
 

@@ -4,8 +4,8 @@
 use crate::convert;
 use crate::errors::{from_scenario, scenario_error};
 use crate::scenario::PyScenario;
-use auvpf_sim::compare::{Comparison, Entry};
-use auvpf_sim::output::Summary;
+use auvpf_campaign::compare::{Comparison, Entry};
+use auvpf_campaign::output::Summary;
 use auvpf_sim::recorder::{MemorySink, Sink};
 use auvpf_sim::run::{simulate, RunError, RunOutcome};
 use auvpf_sim::scenario::ControllerKind;
@@ -328,5 +328,5 @@ pub fn _rust_reference_seconds<'py>(
 /// outside [1e-3, 1e4) (``0.002372``, ``28.32``, ``4.547e4``).
 #[pyfunction]
 pub fn format_value(x: f64) -> String {
-    auvpf_sim::compare::format_value(x)
+    auvpf_campaign::compare::format_value(x)
 }

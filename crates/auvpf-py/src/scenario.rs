@@ -239,8 +239,11 @@ impl PyScenario {
     /// Writes :meth:`to_toml` to ``path`` (atomically: a temporary file renamed into place).
     fn write(&self, path: &Bound<'_, PyAny>) -> PyResult<()> {
         let p = fspath(path)?;
-        auvpf_sim::output::write_atomic(std::path::Path::new(&p), self.inner.to_toml().as_bytes())
-            .map_err(|e| PyOSError::new_err(e.to_string()))
+        auvpf_campaign::output::write_atomic(
+            std::path::Path::new(&p),
+            self.inner.to_toml().as_bytes(),
+        )
+        .map_err(|e| PyOSError::new_err(e.to_string()))
     }
 
     /// The resolved scenario as nested dicts (the tables of :meth:`to_toml`).

@@ -9,9 +9,9 @@
 use crate::convert;
 use crate::errors::{from_sweep, scenario_error, warn_all};
 use crate::scenario::{fspath, PyScenario};
-use auvpf_sim::sweep::csv::Layout;
-use auvpf_sim::sweep::plan::ColumnType;
-use auvpf_sim::sweep::{run_sweep, Plan, Shard, SweepError, SweepOptions, SweepSpec};
+use auvpf_campaign::sweep::csv::Layout;
+use auvpf_campaign::sweep::plan::ColumnType;
+use auvpf_campaign::sweep::{run_sweep, Plan, Shard, SweepError, SweepOptions, SweepSpec};
 use numpy::PyArray1;
 use pyo3::exceptions::{PyMemoryError, PyOSError, PyTypeError, PyValueError};
 use pyo3::prelude::*;

@@ -49,7 +49,7 @@ pub enum ScenarioError {
 
 /// The first line of a message, trimmed (serde and toml append context lines that
 /// repeat the key already named).
-pub(crate) fn first_line(message: &str) -> String {
+pub fn first_line(message: &str) -> String {
     message
         .lines()
         .next()
@@ -59,7 +59,8 @@ pub(crate) fn first_line(message: &str) -> String {
 }
 
 impl ScenarioError {
-    pub(crate) fn invalid(key: impl Into<String>, reason: impl Into<String>) -> Self {
+    /// An invalid value at the dotted `key`, for `reason`.
+    pub fn invalid(key: impl Into<String>, reason: impl Into<String>) -> Self {
         ScenarioError::Invalid {
             key: key.into(),
             reason: reason.into(),

@@ -17,17 +17,14 @@
 pub mod actuators;
 pub mod build;
 pub mod builtin;
-pub mod compare;
 pub mod disturbance;
 pub mod error;
 pub mod gauss_markov;
-pub mod integrity;
 pub mod keys;
 pub mod load;
 pub mod metrics;
 pub mod named;
 pub mod ocean;
-pub mod output;
 pub mod plant;
 pub mod recorder;
 pub mod rk4;
@@ -35,8 +32,6 @@ pub mod rng;
 pub mod run;
 pub mod scenario;
 pub mod sensors;
-pub mod sweep;
-pub mod tune;
 
 pub use error::ScenarioError;
 pub use scenario::Scenario;

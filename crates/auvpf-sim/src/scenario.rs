@@ -6,7 +6,7 @@
 //! validation is building the simulation ([`crate::build`]).
 
 use crate::actuators::ActuatorsConfig;
-pub(crate) use crate::error::first_line;
+pub use crate::error::first_line;
 use crate::named::{self, Named};
 use crate::ocean::{HullGeometry, OceanConfig};
 use crate::sensors::SensorsConfig;

@@ -144,6 +144,15 @@ fn sim_modules_import_without_cycles() {
 }
 
 #[test]
+fn campaign_modules_import_without_cycles() {
+    let g = check("auvpf-campaign");
+    assert!(
+        g["sweep"].contains("integrity") && !g["integrity"].contains("sweep"),
+        "the graph reader lost its teeth"
+    );
+}
+
+#[test]
 fn the_cycle_finder_finds_cycles() {
     let mut g: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
     g.entry("a".into()).or_default().insert("b".into());

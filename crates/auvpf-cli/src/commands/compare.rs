@@ -1,10 +1,10 @@
 use super::{load, plot::plot_after_run};
 use crate::cli::{CompareArgs, ScenarioArgs};
 use crate::report::{Report, EXIT_FAILED};
-use auvpf_sim::compare::compare_variants;
-use auvpf_sim::integrity::{self, DirState};
+use auvpf_campaign::compare::compare_variants;
+use auvpf_campaign::integrity::{self, DirState};
+use auvpf_campaign::tune::{self, TuneDef};
 use auvpf_sim::scenario::ControllerKind;
-use auvpf_sim::tune::{self, TuneDef};
 use auvpf_sim::Scenario;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -226,7 +226,7 @@ fn compare_tuned(a: &CompareArgs) -> Result<ExitCode, Report> {
     for ((label, _), def) in runs.iter().zip(&defs) {
         let values: Vec<String> = tune::tuned_values(def)
             .iter()
-            .map(|(k, v)| format!("{k} = {}", auvpf_sim::compare::format_value(*v)))
+            .map(|(k, v)| format!("{k} = {}", auvpf_campaign::compare::format_value(*v)))
             .collect();
         outln!("  {label}: {}", values.join(", "));
     }

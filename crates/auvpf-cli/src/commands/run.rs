@@ -1,8 +1,8 @@
 use super::{load, plot::plot_after_run, table::metrics_table};
 use crate::cli::RunArgs;
 use crate::report::{Report, EXIT_FAILED};
-use auvpf_sim::integrity;
-use auvpf_sim::output::run_to_dir_observed;
+use auvpf_campaign::integrity;
+use auvpf_campaign::output::run_to_dir_observed;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};

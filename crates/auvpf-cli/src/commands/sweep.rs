@@ -1,8 +1,8 @@
-//! `auvpf sweep` and `auvpf merge` (robustness campaigns; library: `auvpf_sim::sweep`).
+//! `auvpf sweep` and `auvpf merge` (robustness campaigns; library: `auvpf_campaign::sweep`).
 
 use crate::cli::{MergeArgs, SweepArgs};
 use crate::report::Report;
-use auvpf_sim::sweep::{self, Plan, RunRecord, Shard, SweepError, SweepOptions, SweepSpec};
+use auvpf_campaign::sweep::{self, Plan, RunRecord, Shard, SweepError, SweepOptions, SweepSpec};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;

@@ -1,9 +1,9 @@
-//! `auvpf tune` (library: `auvpf_sim::tune`).
+//! `auvpf tune` (library: `auvpf_campaign::tune`).
 
 use crate::cli::TuneArgs;
 use crate::report::{Report, EXIT_FAILED};
-use auvpf_sim::compare::format_value;
-use auvpf_sim::tune::{self, Event, TuneError, TuneSpec};
+use auvpf_campaign::compare::format_value;
+use auvpf_campaign::tune::{self, Event, TuneError, TuneSpec};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::PathBuf;
 use std::process::ExitCode;

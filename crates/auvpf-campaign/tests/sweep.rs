@@ -1,7 +1,7 @@
 //! Robustness campaigns (issue 5): determinism across thread counts, shard + merge equality,
 //! distribution parsing, statistics consistent with runs.csv, failed runs recorded.
 
-use auvpf_sim::sweep::{
+use auvpf_campaign::sweep::{
     self, merge, run_sweep, Plan, Shard, Stats, SweepError, SweepOptions, SweepSpec,
 };
 use std::fs;
@@ -497,7 +497,7 @@ fn keep_trajectories_writes_run_directories() {
 /// synthetic rows with ties, signs, zeros of both signs, subnormals and wide ranges.
 #[test]
 fn streamed_stats_equal_in_memory_stats_bit_for_bit() {
-    use auvpf_sim::sweep::csv::Layout;
+    use auvpf_campaign::sweep::csv::Layout;
     let compare = |plan: &Plan, path: &Path| {
         let text = fs::read(path).unwrap();
         let in_memory = Stats::from_csv(plan, &text[..]).unwrap();

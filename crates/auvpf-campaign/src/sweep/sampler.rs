@@ -4,7 +4,7 @@
 use super::dist::VarySpec;
 use super::plan::vary_err;
 use super::SweepError;
-use crate::rng::Rng;
+use auvpf_sim::rng::Rng;
 
 /// The type of a scenario key, as its resolved value shows it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

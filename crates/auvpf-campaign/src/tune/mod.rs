@@ -39,14 +39,14 @@ pub use objective::{default_objective, Aggregate, Objective};
 pub use param::ParamSpec;
 
 use crate::integrity::{io_err, DirWriter, OutputError};
-use crate::keys;
-use crate::metrics::Metrics;
-use crate::recorder::NullSink;
-use crate::run::simulate;
-use crate::scenario::{first_line, ControllerKind, PathConfig, Scenario};
 use crate::sweep::{SweepError, SweepSpec};
-use crate::{builtin, ScenarioError};
 use auvpf_core::controller::Controller;
+use auvpf_sim::keys;
+use auvpf_sim::metrics::Metrics;
+use auvpf_sim::recorder::NullSink;
+use auvpf_sim::run::simulate;
+use auvpf_sim::scenario::{first_line, ControllerKind, PathConfig, Scenario};
+use auvpf_sim::{builtin, ScenarioError};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::io::Write;
@@ -316,7 +316,7 @@ impl TuneSpec {
             None => default_objective(&base),
         };
         let objective = Objective::parse(&text).map_err(|e| TuneError::Objective(e.0))?;
-        let has_observer = crate::build::controller(&base)?.has_observer();
+        let has_observer = auvpf_sim::build::controller(&base)?.has_observer();
         let step_path = matches!(base.path, PathConfig::Step(_));
         objective
             .check_defined(has_observer, step_path)

@@ -2,9 +2,9 @@
 //! mode's objective is the aggregate of its runs and those runs are the sweep's, candidates
 //! that cannot run score +∞ without stopping the tune.
 
-use auvpf_sim::sweep::csv::value_cell;
-use auvpf_sim::sweep::SweepSpec;
-use auvpf_sim::tune::{run_tune, Objective, TuneReport, TuneSpec};
+use auvpf_campaign::sweep::csv::value_cell;
+use auvpf_campaign::sweep::SweepSpec;
+use auvpf_campaign::tune::{run_tune, Objective, TuneReport, TuneSpec};
 use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};

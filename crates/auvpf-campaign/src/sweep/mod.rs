@@ -9,7 +9,7 @@
 //! files on any number of threads, and the [`merge()`] of its shards equals the unsharded run.
 //!
 //! ```no_run
-//! use auvpf_sim::sweep::{run_sweep, SweepOptions, SweepSpec};
+//! use auvpf_campaign::sweep::{run_sweep, SweepOptions, SweepSpec};
 //!
 //! let spec = SweepSpec {
 //!     scenario: "uncertain".into(),
@@ -49,7 +49,7 @@ pub use stats::Stats;
 
 use crate::integrity::{io_err, kill_point, verify_dir, DirState, DirWriter};
 use crate::output::{write_atomic, OutputError};
-use crate::{builtin, Scenario, ScenarioError};
+use auvpf_sim::{builtin, Scenario, ScenarioError};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::fs;

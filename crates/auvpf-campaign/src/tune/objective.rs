@@ -8,10 +8,10 @@
 //! Metric names are the flat names of `summary.json` (and of `runs.csv`): `z_e.iae`,
 //! `u_err.steady_rms`, `settling_time_z_e`, `effort_F_q`, `eso_rms.d_v`, …
 
-use crate::metrics::Metrics;
-use crate::scenario::{Scenario, VehicleConfig};
 use crate::sweep::csv::metric_names;
 use auvpf_core::remus100::Remus100;
+use auvpf_sim::metrics::Metrics;
+use auvpf_sim::scenario::{Scenario, VehicleConfig};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -146,7 +146,7 @@ impl Objective {
                         if !known.iter().any(|k| k == n) {
                             return Err(ObjectiveError(format!(
                                 "unknown metric `{n}`{}; the metrics are those of summary.json: {}",
-                                crate::named::did_you_mean(n, known.iter().map(String::as_str)),
+                                auvpf_sim::named::did_you_mean(n, known.iter().map(String::as_str)),
                                 known.join(", ")
                             )));
                         }

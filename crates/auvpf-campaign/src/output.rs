@@ -3,10 +3,10 @@
 
 use crate::integrity::{io_err, DirWriter};
 pub use crate::integrity::{write_atomic, OutputError};
-use crate::metrics::Metrics;
-use crate::recorder::CsvSink;
-use crate::run::{self, RunError, RunOutcome};
-use crate::scenario::Scenario;
+use auvpf_sim::metrics::Metrics;
+use auvpf_sim::recorder::CsvSink;
+use auvpf_sim::run::{self, RunError, RunOutcome};
+use auvpf_sim::scenario::Scenario;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -64,10 +64,10 @@ pub fn run_to_dir_observed(
     on_row: impl FnMut(f64),
 ) -> Result<RunOutcome, RunDirError> {
     // A scenario that cannot be built is refused before the directory is touched.
-    let mut ctrl = crate::build::controller(s).map_err(RunError::from)?;
+    let mut ctrl = auvpf_sim::build::controller(s).map_err(RunError::from)?;
     let mut w = DirWriter::begin(dir, "run")?;
     let mut traj = w.create("trajectory.csv")?;
-    let mut sink = crate::recorder::Observed {
+    let mut sink = auvpf_sim::recorder::Observed {
         inner: CsvSink::new(&mut traj),
         on_row,
     };

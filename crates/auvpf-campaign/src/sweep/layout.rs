@@ -2,7 +2,7 @@
 //! coordinates of a point, the replicate's RNG seed and the indices of a shard.
 
 use super::Shard;
-use crate::rng::SplitMix64;
+use auvpf_sim::rng::SplitMix64;
 
 /// SplitMix64's increment (the golden-ratio constant).
 const GAMMA: u64 = 0x9E37_79B9_7F4A_7C15;

@@ -8,7 +8,7 @@
 //! row splits on `,`. Floats are written in shortest round-trip form.
 
 use super::plan::{Plan, RunRecord};
-use crate::metrics::{EsoRms, Metrics, SignalMetrics};
+use auvpf_sim::metrics::{EsoRms, Metrics, SignalMetrics};
 
 /// Every metric column name, in [`Metrics::scalars`] order, with all optional ones; the
 /// stern-plane metrics only `with_fins` (a sweep whose vehicle may have stern planes).

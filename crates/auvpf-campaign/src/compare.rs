@@ -2,9 +2,9 @@
 //! the metrics: `comparison.json`, `comparison.csv`, `comparison.md`.
 
 use crate::integrity::DirWriter;
-use crate::metrics::Metrics;
 use crate::output::{run_to_dir, OutputError, RunDirError, Summary};
-use crate::scenario::{ControllerKind, Scenario};
+use auvpf_sim::metrics::Metrics;
+use auvpf_sim::scenario::{ControllerKind, Scenario};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -345,7 +345,7 @@ mod tests {
     }
 
     fn entry(name: &str, status: &str, z_e_rms: f64) -> Entry {
-        let s = crate::metrics::SignalMetrics {
+        let s = auvpf_sim::metrics::SignalMetrics {
             iae: z_e_rms,
             rms: z_e_rms,
             max_abs: z_e_rms,

@@ -22,7 +22,7 @@
 //! depends on the number of threads.
 
 use super::TuneError;
-use crate::rng::Rng;
+use auvpf_sim::rng::Rng;
 use cmaes::{CMAESOptions, DVector};
 use std::cell::{Cell, RefCell};
 

@@ -3,9 +3,9 @@
 //! runs them (`Plan::run` on a rayon pool). Criterion reports runs/s; multiply by 150 001
 //! for closed-loop steps/s.
 //!
-//! `cargo bench -p auvpf-sim --bench sweep`
+//! `cargo bench -p auvpf-campaign --bench sweep`
 
-use auvpf_sim::sweep::SweepSpec;
+use auvpf_campaign::sweep::SweepSpec;
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rayon::prelude::*;
 use std::hint::black_box;

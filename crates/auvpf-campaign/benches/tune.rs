@@ -10,10 +10,10 @@
 //! back to back (alternating which goes first) and adds tune time / sweep time; criterion's
 //! "time" is then that ratio in seconds (1.04 s = the tune costs 1.04 × the sweep).
 //!
-//! `cargo bench -p auvpf-sim --bench tune`
+//! `cargo bench -p auvpf-campaign --bench tune`
 
-use auvpf_sim::sweep::{run_sweep, SweepOptions, SweepSpec};
-use auvpf_sim::tune::{run_tune, TuneSpec};
+use auvpf_campaign::sweep::{run_sweep, SweepOptions, SweepSpec};
+use auvpf_campaign::tune::{run_tune, TuneSpec};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::hint::black_box;
 use std::path::PathBuf;
