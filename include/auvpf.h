@@ -53,6 +53,12 @@ typedef enum AuvpfStatus {
      * panicked refuses every further step (same status) until it is reset or freed.
      */
     AUVPF_STATUS_PANIC = 5,
+    /**
+     * A finite measurement the controller cannot use: it would make a command or an
+     * internal state non-finite (the key names the signal, `F_u_cmd`, `d_u_hat`). The
+     * command is zero and the controller's state is unchanged.
+     */
+    AUVPF_STATUS_UNUSABLE_MEASUREMENT = 6,
 } AuvpfStatus;
 
 /**
@@ -1041,8 +1047,12 @@ void auvpf_controller_free(struct AuvpfController *controller);
  *
  * On any failure `*command` (if not NULL) is zero. A NaN or infinite measurement
  * field returns `AUVPF_STATUS_NON_FINITE_MEASUREMENT` naming it
- * (`measurement.theta`) and leaves the controller as it was, so the next good sample
- * continues where it left off.
+ * (`measurement.theta`); a finite measurement that would make a command or an internal
+ * state non-finite (u = 1e308) returns `AUVPF_STATUS_UNUSABLE_MEASUREMENT` naming the
+ * signal (`F_u_cmd`, `d_u_hat`). Either way the controller is exactly as it was before
+ * the call (observers, NTD, guidance, virtual target, telemetry), so the next good
+ * sample continues as if the refused one never came; what to apply meanwhile (the
+ * last command, zero) is yours to decide.
  *
  * # Safety
  * `controller` is NULL or a live handle not used by another thread during the call;

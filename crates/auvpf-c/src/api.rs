@@ -83,9 +83,21 @@ fn check_size<T: Versioned>(size: usize) -> Result<usize, Failure<'static>> {
 }
 
 /// For an output struct: a caller compiled against a newer, longer header gets this
-/// version's part.
-fn output_size<T: Versioned>(size: usize) -> usize {
-    size.min(size_of::<T>())
+/// version's part. A size no header can produce is refused (issue 20, item 8:
+/// `SIZE_MAX` was taken for a newer header): a struct's size is a multiple of its
+/// alignment and, being its `struct_size`, fits a `uint32_t`.
+fn output_size<T: Versioned>(size: usize) -> Result<usize, Failure<'static>> {
+    let possible = size % align_of::<T>() == 0 && u32::try_from(size).is_ok();
+    if size > size_of::<T>() && !possible {
+        return Err(Failure::Unknown {
+            key: T::KEY,
+            field: "size",
+            value: size as u64,
+            expected: "no version of the struct has this size (a struct's size is a \
+                       multiple of its alignment and fits a uint32_t): pass its sizeof",
+        });
+    }
+    Ok(size.min(size_of::<T>()))
 }
 
 /// Reads the caller's `T`: its first `struct_size` bytes, and `default` for the members
@@ -152,6 +164,7 @@ pub extern "C" fn auvpf_status_name(status: u32) -> *const c_char {
             3 => c"AUVPF_STATUS_UNSUPPORTED",
             4 => c"AUVPF_STATUS_NON_FINITE_MEASUREMENT",
             5 => c"AUVPF_STATUS_PANIC",
+            6 => c"AUVPF_STATUS_UNUSABLE_MEASUREMENT",
             _ => c"AUVPF_STATUS_UNKNOWN",
         };
         name.as_ptr()
@@ -336,8 +349,12 @@ pub unsafe extern "C" fn auvpf_controller_free(controller: *mut AuvpfController)
 ///
 /// On any failure `*command` (if not NULL) is zero. A NaN or infinite measurement
 /// field returns `AUVPF_STATUS_NON_FINITE_MEASUREMENT` naming it
-/// (`measurement.theta`) and leaves the controller as it was, so the next good sample
-/// continues where it left off.
+/// (`measurement.theta`); a finite measurement that would make a command or an internal
+/// state non-finite (u = 1e308) returns `AUVPF_STATUS_UNUSABLE_MEASUREMENT` naming the
+/// signal (`F_u_cmd`, `d_u_hat`). Either way the controller is exactly as it was before
+/// the call (observers, NTD, guidance, virtual target, telemetry), so the next good
+/// sample continues as if the refused one never came; what to apply meanwhile (the
+/// last command, zero) is yours to decide.
 ///
 /// # Safety
 /// `controller` is NULL or a live handle not used by another thread during the call;
@@ -383,7 +400,7 @@ pub unsafe extern "C" fn auvpf_controller_step2(
     size: usize,
 ) -> AuvpfStatus {
     guard(|| {
-        let size = output_size::<AuvpfCommand2>(size);
+        let size = output_size::<AuvpfCommand2>(size)?;
         let zero = AuvpfCommand2::default();
         // SAFETY: forwarded from the caller (and size ≤ the caller's size).
         unsafe { write_sized(command, size, "command", &zero) }?;
@@ -411,29 +428,11 @@ unsafe fn step(
         return Err(Failure::Poisoned);
     }
     let m = Measurement::from(*m);
-    const KEYS: [&str; 6] = [
-        "measurement.x",
-        "measurement.z",
-        "measurement.theta",
-        "measurement.u",
-        "measurement.w",
-        "measurement.q",
-    ];
-    if let Some((key, v)) = KEYS
-        .into_iter()
-        .zip(m.values())
-        .find(|(_, v)| !v.is_finite())
-    {
-        return Err(Failure::Measurement(ParamError::new(
-            key,
-            v,
-            Violation::NotFinite,
-        )));
-    }
     // Stays set if the core panics: the handle then refuses to step until reset.
     c.poisoned = true;
     let cmd = c.inner.get_mut().step(&m);
     c.poisoned = false;
+    let cmd = cmd.map_err(Failure::Measurement)?;
     c.actuators = cmd.actuators;
     Ok(cmd)
 }
@@ -459,7 +458,7 @@ pub unsafe extern "C" fn auvpf_controller_telemetry(
         // SAFETY: a live handle if non-NULL.
         let c = unsafe { controller.as_ref() }.ok_or(Failure::Null("controller"))?;
         let t = AuvpfTelemetry::new(c.inner.get().telemetry(), c.actuators);
-        let size = output_size::<AuvpfTelemetry>(size);
+        let size = output_size::<AuvpfTelemetry>(size)?;
         // SAFETY: forwarded from the caller (and size ≤ the caller's size).
         unsafe { write_sized(telemetry, size, "telemetry", &t) }
     })

@@ -5,6 +5,7 @@
 //! fixed, thread-local buffer (truncated at a character boundary if it is too long).
 
 use crate::types::AuvpfStatus;
+use auvpf_core::controller::Rejected;
 use auvpf_core::path::WaypointError;
 use auvpf_core::ParamError;
 use core::fmt::{self, Write};
@@ -53,8 +54,8 @@ pub(crate) enum Failure<'a> {
     Waypoints(WaypointError),
     /// More waypoints than [`crate::handle::AUVPF_MAX_WAYPOINTS`].
     TooManyWaypoints(usize),
-    /// A measurement field is not finite.
-    Measurement(ParamError),
+    /// The core refused the measurement (a field not finite, or unusable).
+    Measurement(Rejected),
     /// The controller panicked in an earlier call.
     Poisoned,
     /// A panic caught at the boundary, with its message.
@@ -75,7 +76,8 @@ impl Failure<'_> {
             }
             Failure::StructSize { .. } => AuvpfStatus::InvalidArgument,
             Failure::Unsupported { .. } => AuvpfStatus::Unsupported,
-            Failure::Measurement(_) => AuvpfStatus::NonFiniteMeasurement,
+            Failure::Measurement(Rejected::NonFinite { .. }) => AuvpfStatus::NonFiniteMeasurement,
+            Failure::Measurement(Rejected::Unusable { .. }) => AuvpfStatus::UnusableMeasurement,
             Failure::Poisoned | Failure::Panic(_) => AuvpfStatus::Panic,
         }
     }
@@ -86,7 +88,8 @@ impl Failure<'_> {
     pub(crate) fn key(&self) -> &str {
         match self {
             Failure::Null(arg) => arg,
-            Failure::Param(e, _) | Failure::Measurement(e) => e.key,
+            Failure::Param(e, _) => e.key,
+            Failure::Measurement(r) => r.key(),
             Failure::Unknown { key, .. }
             | Failure::Unsupported { key, .. }
             | Failure::StructSize { key, .. } => key,

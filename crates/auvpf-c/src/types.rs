@@ -42,6 +42,10 @@ pub enum AuvpfStatus {
     /// The library panicked; the panic was caught at the boundary. A controller that
     /// panicked refuses every further step (same status) until it is reset or freed.
     Panic = 5,
+    /// A finite measurement the controller cannot use: it would make a command or an
+    /// internal state non-finite (the key names the signal, `F_u_cmd`, `d_u_hat`). The
+    /// command is zero and the controller's state is unchanged.
+    UnusableMeasurement = 6,
 }
 
 /// `AuvpfConfig.controller`: which control law runs (SPEC §4, §6).

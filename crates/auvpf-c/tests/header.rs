@@ -255,6 +255,10 @@ fn layout_checks() -> String {
             AuvpfStatus::NonFiniteMeasurement as u32,
         ),
         ("AUVPF_STATUS_PANIC", AuvpfStatus::Panic as u32),
+        (
+            "AUVPF_STATUS_UNUSABLE_MEASUREMENT",
+            AuvpfStatus::UnusableMeasurement as u32,
+        ),
         ("AUVPF_CONTROLLER_KIND_ESO_NTD_BACKSTEPPING", 0),
         ("AUVPF_CONTROLLER_KIND_BACKSTEPPING", 1),
         ("AUVPF_CONTROLLER_KIND_FUZZY_SMC", 2),

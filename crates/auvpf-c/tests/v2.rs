@@ -79,7 +79,10 @@ fn core_controller<'p>(
 struct Boxed<'p>(Box<dyn Controller + 'p>);
 
 impl Controller for Boxed<'_> {
-    fn step(&mut self, m: &auvpf_core::controller::Measurement) -> auvpf_core::controller::Command {
+    fn step(
+        &mut self,
+        m: &auvpf_core::controller::Measurement,
+    ) -> Result<auvpf_core::controller::Command, auvpf_core::controller::Rejected> {
         self.0.step(m)
     }
     fn telemetry(&self) -> &auvpf_core::controller::Telemetry {

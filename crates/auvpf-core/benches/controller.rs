@@ -40,7 +40,7 @@ fn trajectory() -> Vec<Measurement> {
     let mut out = Vec::with_capacity(SAMPLES);
     for _ in 0..SAMPLES {
         out.push(m);
-        let cmd = ctrl.step(&m);
+        let cmd = ctrl.step(&m).expect("a usable measurement");
         let a = v.accel(&m.body(), cmd.f_u, cmd.f_q);
         let (xd, zd) = kinematics(m.theta, m.u, m.w);
         m = Measurement {

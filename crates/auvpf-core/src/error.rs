@@ -39,6 +39,19 @@ pub enum Violation {
         /// The largest usable bandwidth 2/T, rad/s.
         limit: f64,
     },
+    /// A gain k whose sampled loop diverges: the error dynamics ė = −k e that the
+    /// back-stepping and LOS designs leave, with the command held over T (zero-order
+    /// hold on an integrator: e_{k+1} = (1 − kT) e_k), need |k|·T < 2.
+    #[error(
+        "|gain| * sample_time = {product} >= 2: the sampled loop e(k+1) = (1 - k T) e(k) \
+         would diverge; use |gain| below {limit} 1/s or a shorter sample time"
+    )]
+    SampledLoopDiverges {
+        /// |k|·T, dimensionless.
+        product: f64,
+        /// The largest usable gain 2/T, 1/s.
+        limit: f64,
+    },
     /// Any other condition, stated in words.
     #[error("{0}")]
     Other(&'static str),
@@ -72,6 +85,23 @@ pub(crate) fn non_negative(key: &'static str, value: f64) -> Result<(), ParamErr
         Ok(())
     } else {
         Err(ParamError::new(key, value, Violation::Negative))
+    }
+}
+
+/// Checks that the gain `k` (1/s) is finite and that its sampled loop converges at
+/// sample time `t` s: |k|·T < 2 ([`Violation::SampledLoopDiverges`]).
+pub(crate) fn sampled_gain(key: &'static str, k: f64, t: f64) -> Result<(), ParamError> {
+    finite(key, k)?;
+    let product = k.abs() * t;
+    if product < 2.0 {
+        Ok(())
+    } else {
+        let limit = 2.0 / t;
+        Err(ParamError::new(
+            key,
+            k,
+            Violation::SampledLoopDiverges { product, limit },
+        ))
     }
 }
 

@@ -54,10 +54,35 @@
 //! let params = EsoNtdParams::table4();
 //! let mut ctrl = EsoNtdBackstepping::new(params, TanhPath::paper(), 0.0).unwrap();
 //! let m = Measurement { x: 2.0, z: 11.0, theta: 0.0, u: 1.5, w: 0.0, q: 0.0 };
-//! let cmd = ctrl.step(&m);
+//! let cmd = ctrl.step(&m).expect("a usable measurement");
 //! // Surge: F_u = m11[-k3(u - u_d) - d̂_u - F11] = 1116·0.5 + 25.5·1.5 = 596.25 N.
 //! assert!((cmd.f_u - 596.25).abs() < 1e-9);
 //! assert!(cmd.f_q.abs() <= params.common.limits.f_q);
+//! ```
+//!
+//! ## Measurements the controller cannot use
+//! [`Controller::step`](controller::Controller::step) returns
+//! `Result<Command, Rejected>`. A measurement is refused ([`controller::Rejected`]) when
+//! a field is NaN or ±∞ (`Rejected::NonFinite`, naming `measurement.u` …) or when it is
+//! finite but would make a command or an internal state non-finite
+//! (`Rejected::Unusable`, naming the signal: `F_u_cmd`, `d_u_hat`, `omega`, …). A
+//! refused step changes nothing: the law, the guidance, the virtual target and the
+//! telemetry are exactly as before the call, so the next usable measurement continues
+//! as if the refused one never came. What to apply meanwhile is the caller's choice.
+//! A finite outlier that keeps every signal finite is used (gate outliers upstream).
+//! The check costs no allocation and under 2 % of a step.
+//! ```
+//! # use auvpf_core::controller::{Controller, EsoNtdBackstepping, EsoNtdParams, Measurement, Rejected};
+//! # use auvpf_core::path::TanhPath;
+//! let mut ctrl = EsoNtdBackstepping::new(EsoNtdParams::table4(), TanhPath::paper(), 0.0).unwrap();
+//! let good = Measurement { x: 2.0, z: 11.0, theta: 0.0, u: 1.5, w: 0.0, q: 0.0 };
+//! ctrl.step(&good).unwrap();
+//! let before = *ctrl.telemetry();
+//! let huge = Measurement { u: 1e308, ..good };   // u|u| overflows in the surge damping
+//! let r = ctrl.step(&huge).unwrap_err();
+//! assert!(matches!(r, Rejected::Unusable { signal: "F_u_cmd", .. }), "{r}");
+//! assert_eq!(*ctrl.telemetry(), before);         // nothing changed
+//! assert!(ctrl.step(&good).unwrap().f_u.is_finite());
 //! ```
 #![no_std]
 #![deny(missing_docs)]

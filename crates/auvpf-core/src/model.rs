@@ -5,7 +5,7 @@
 //!
 //! NOTE: the paper prints `d_w3/m_23` in F12; `m_23` is a typo for `m_22` (SPEC §2).
 
-use crate::error::{finite, non_negative, positive, ParamError};
+use crate::error::{finite, non_negative, positive, ParamError, Violation};
 pub use crate::state::BodyState;
 
 /// Rigid-body and hydrodynamic parameters (Table 2); the `[vehicle]` keys of a scenario
@@ -107,7 +107,41 @@ impl VehicleParams {
             non_negative(key, v)?;
         }
         finite("vehicle.B", self.b)?;
-        finite("vehicle.L", self.l)
+        finite("vehicle.L", self.l)?;
+        self.coefficients_are_finite()
+    }
+
+    /// Every coefficient of [`Dynamics`] (a mass ratio, a damping over its mass, B·L)
+    /// must be finite (issue 20, item 4: m11 = 5e-324 passed and made m22/m11 = ∞, so
+    /// the command at t = 0 was not finite). A ratio overflows only when its divisor is
+    /// below 1, so the divisor is named.
+    fn coefficients_are_finite(&self) -> Result<(), ParamError> {
+        let d = self.dynamics();
+        let masses = [
+            ("vehicle.m11", self.m11, d.f11),
+            ("vehicle.m22", self.m22, d.f12),
+            ("vehicle.m33", self.m33, d.f13),
+        ];
+        for (key, mass, ratios) in masses {
+            if !ratios.iter().all(|r| r.is_finite()) {
+                return Err(ParamError::new(
+                    key,
+                    mass,
+                    Violation::Other(
+                        "is too small: the nominal model's mass ratios and damping \
+                         coefficients divided by it are not finite",
+                    ),
+                ));
+            }
+        }
+        if !d.bl.is_finite() {
+            return Err(ParamError::new(
+                "vehicle.B",
+                self.b,
+                Violation::Other("B·L, the restoring moment's coefficient, is not finite"),
+            ));
+        }
+        Ok(())
     }
 
     /// Eq. (2) prepared for many evaluations (see [`Dynamics`]).

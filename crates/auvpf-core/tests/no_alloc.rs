@@ -57,7 +57,7 @@ fn allocations_during(ctrl: &mut impl Controller) -> usize {
     };
     let before = thread_allocations();
     for k in 0..10_000 {
-        let cmd = ctrl.step(&m);
+        let cmd = ctrl.step(&m).expect("a usable measurement");
         // Move the "vehicle" a little so every branch of the laws is exercised.
         m.x += 0.002;
         m.z += 1e-4 * (k as f64 * 1e-3).sin();

@@ -28,7 +28,10 @@ fn measurement() -> impl Strategy<Value = Measurement> {
 
 fn check(ctrl: &mut impl Controller, ms: &[Measurement]) -> Result<(), TestCaseError> {
     for m in ms {
+        // Moderate finite input is always usable: never refused.
         let c = ctrl.step(m);
+        prop_assert!(c.is_ok(), "{:?} -> {:?}", m, c);
+        let c = c.unwrap();
         prop_assert!(c.f_u.is_finite() && c.f_q.is_finite(), "{:?} -> {:?}", m, c);
         prop_assert!(c.f_u.abs() <= 2000.0 && c.f_q.abs() <= 2000.0);
         let t = ctrl.telemetry();

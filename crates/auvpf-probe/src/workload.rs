@@ -60,7 +60,8 @@ pub fn closed_loop(mut stamp: impl FnMut() -> u32, mask: u32) -> Option<Outcome>
     };
     for _ in 0..STEPS {
         let t0 = stamp();
-        let cmd = ctrl.step(&s);
+        // A refused sample (none on this trajectory) would count as a zero command.
+        let cmd = ctrl.step(&s).unwrap_or_default();
         let t1 = stamp();
         let dt = t1.wrapping_sub(t0) & mask;
         out.ticks += u64::from(dt);

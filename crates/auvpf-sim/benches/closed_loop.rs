@@ -72,7 +72,8 @@ impl ClosedLoop {
         let cmd = match &mut self.sensors {
             Some(m) => self.ctrl.step(&m.measure(self.k, &self.state.vehicle)),
             None => self.ctrl.step(&self.state.vehicle),
-        };
+        }
+        .unwrap_or_default();
         let tel = *self.ctrl.telemetry();
         let step = self.plant.step(self.k, &self.state, &cmd, &self.nominal);
         let d = step.uncertainty;

@@ -18,7 +18,7 @@ use auvpf_core::allocation::FinPropeller;
 use auvpf_core::controller::{
     Backstepping, BacksteppingParams, Command, CommonParams, Controller, EsoNtdBackstepping,
     EsoNtdParams, FuzzySmc, FuzzySmcParams, Measurement, OpenLoop, OpenLoopParams, PidDepth,
-    PidDepthParams, Schedule, ScheduleRow, Telemetry,
+    PidDepthParams, Rejected, Schedule, ScheduleRow, Telemetry,
 };
 use auvpf_core::model::VehicleParams;
 use auvpf_core::path::{
@@ -282,7 +282,7 @@ macro_rules! each {
 
 impl Controller for AnyController {
     #[inline]
-    fn step(&mut self, m: &Measurement) -> Command {
+    fn step(&mut self, m: &Measurement) -> Result<Command, Rejected> {
         each!(self, c => c.step(m))
     }
 

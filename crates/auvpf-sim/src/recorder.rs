@@ -6,7 +6,9 @@ use std::io::{self, Write};
 pub trait Sink {
     /// Called once with the column names before any row.
     fn begin(&mut self, columns: &[&'static str]) -> io::Result<()>;
-    /// One recorded sample, in column order.
+    /// One recorded sample, in column order. A row whose cell count differs from the
+    /// header's is refused with [`io::ErrorKind::InvalidData`] by the sinks that keep
+    /// rows ([`CsvSink`], [`MemorySink`]): nothing of it is written.
     fn row(&mut self, values: &[f64]) -> io::Result<()>;
     /// Called once after the last row.
     fn finish(&mut self) -> io::Result<()> {
@@ -53,6 +55,24 @@ impl Sink for NullSink {
 pub struct CsvSink<W: Write> {
     out: W,
     buf: ryu::Buffer,
+    /// The header's column count (None before [`Sink::begin`]).
+    columns: Option<usize>,
+}
+
+/// Checks that a row of `cells` values fits a header of `columns` (issue 20, item 1: a
+/// row short of its header shifted every later column for every reader).
+fn check_row(columns: Option<usize>, cells: usize) -> io::Result<()> {
+    match columns {
+        Some(n) if n == cells => Ok(()),
+        Some(n) => Err(io::Error::new(
+            io::ErrorKind::InvalidData,
+            format!("a row of {cells} cells under a header of {n} columns (a bug: nothing of the row was written)"),
+        )),
+        None => Err(io::Error::new(
+            io::ErrorKind::InvalidData,
+            "a row before the header (a bug: nothing of the row was written)",
+        )),
+    }
 }
 
 impl<W: Write> CsvSink<W> {
@@ -61,6 +81,7 @@ impl<W: Write> CsvSink<W> {
         Self {
             out,
             buf: ryu::Buffer::new(),
+            columns: None,
         }
     }
 
@@ -72,10 +93,12 @@ impl<W: Write> CsvSink<W> {
 
 impl<W: Write> Sink for CsvSink<W> {
     fn begin(&mut self, columns: &[&'static str]) -> io::Result<()> {
+        self.columns = Some(columns.len());
         writeln!(self.out, "{}", columns.join(","))
     }
 
     fn row(&mut self, values: &[f64]) -> io::Result<()> {
+        check_row(self.columns, values.len())?;
         for (i, v) in values.iter().enumerate() {
             if i > 0 {
                 self.out.write_all(b",")?;
@@ -127,6 +150,7 @@ impl Sink for MemorySink {
         Ok(())
     }
     fn row(&mut self, values: &[f64]) -> io::Result<()> {
+        check_row(Some(self.columns.len()), values.len())?;
         self.data.extend_from_slice(values);
         Ok(())
     }
@@ -156,5 +180,29 @@ mod tests {
             text.lines().nth(1),
             Some("0.30000000000000004,-0.3333333333333333")
         );
+    }
+
+    /// Issue 20, item 1: every row of `trajectory.csv` had 29 cells under a 35-column
+    /// header and the run said ok. A sink now refuses such a row and writes none of it.
+    #[test]
+    fn a_row_of_another_length_than_the_header_is_refused() {
+        let mut s = CsvSink::new(Vec::new());
+        assert!(s.row(&[1.0]).is_err(), "a row before the header");
+        s.begin(&["a", "b", "c"]).unwrap();
+        for bad in [&[1.0, 2.0][..], &[1.0, 2.0, 3.0, 4.0], &[]] {
+            let e = s.row(bad).unwrap_err();
+            assert_eq!(e.kind(), io::ErrorKind::InvalidData);
+            assert!(e.to_string().contains("under a header of 3 columns"), "{e}");
+        }
+        s.row(&[1.0, 2.0, 3.0]).unwrap();
+        assert_eq!(
+            String::from_utf8(s.into_inner()).unwrap(),
+            "a,b,c\n1.0,2.0,3.0\n"
+        );
+        let mut m = MemorySink::default();
+        m.begin(&["a", "b"]).unwrap();
+        assert!(m.row(&[1.0]).is_err());
+        m.row(&[1.0, 2.0]).unwrap();
+        assert_eq!(m.len(), 1);
     }
 }

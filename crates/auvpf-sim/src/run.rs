@@ -7,7 +7,7 @@ use crate::plant::{Actuators, Forces, PlantState, SeaSample, State, TrueUncertai
 use crate::recorder::Sink;
 use crate::scenario::{PathConfig, Scenario};
 use auvpf_core::controller::{Command, Measurement};
-use auvpf_core::controller::{Controller, ObserverTelemetry, Telemetry};
+use auvpf_core::controller::{Controller, ObserverTelemetry, Rejected, Telemetry};
 use auvpf_core::frenet::FrenetErrors;
 use auvpf_core::math::wrap_angle;
 use auvpf_core::model::attack_angle;
@@ -19,17 +19,55 @@ use serde::Serialize;
 pub struct Failure {
     /// Time at which the bad value appeared, s.
     pub t: f64,
-    /// Which variables (`w`, `F_q_cmd`, …), comma-separated.
+    /// Which variables (`w`, `F_q_cmd`, …), comma-separated; for a refused
+    /// measurement the field (`measurement.z`) or the signal it would have broken.
     pub variable: String,
+    /// What happened.
+    #[serde(skip)]
+    pub cause: Cause,
+}
+
+/// What stopped a run.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Cause {
+    /// The plant's state or a command became non-finite.
+    #[default]
+    Diverged,
+    /// The controller refused its measurement (issue 20, item 3): the run cannot go on
+    /// as the scenario describes it. `sensors` is whether the measurement came from
+    /// sensors other than ideal (then a non-finite field is the sensor model's output).
+    Refused {
+        /// The controller's reason.
+        rejected: Rejected,
+        /// The measurement came from the `[sensors]` models, not the true state.
+        sensors: bool,
+    },
 }
 
 impl std::fmt::Display for Failure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "simulation diverged: {} became non-finite at t = {} s",
-            self.variable, self.t
-        )
+        match self.cause {
+            Cause::Diverged => write!(
+                f,
+                "simulation diverged: {} became non-finite at t = {} s",
+                self.variable, self.t
+            ),
+            Cause::Refused {
+                rejected: r @ Rejected::NonFinite { key, .. },
+                sensors: true,
+            } => write!(
+                f,
+                "the sensors gave a measurement the controller refused at t = {} s: {r} \
+                 (check sensors.{}.*)",
+                self.t,
+                key.trim_start_matches("measurement.")
+            ),
+            Cause::Refused { rejected, .. } => write!(
+                f,
+                "the controller refused its measurement at t = {} s: {rejected}",
+                self.t
+            ),
+        }
     }
 }
 
@@ -181,7 +219,21 @@ pub fn simulate_with<C: Controller, S: Sink>(
         } else {
             &state.vehicle
         };
-        let cmd = ctrl.step(measured);
+        let cmd = match ctrl.step(measured) {
+            Ok(cmd) => cmd,
+            Err(rejected) => {
+                // Nothing of this sample is recorded: the controller produced no command.
+                failure = Some(Failure {
+                    t,
+                    variable: rejected.key().to_string(),
+                    cause: Cause::Refused {
+                        rejected,
+                        sensors: layout.sensors,
+                    },
+                });
+                break;
+            }
+        };
         let tel = ctrl.telemetry();
         // Metrics and the error columns are the truth: with real sensors the controller's
         // own errors (from its measurements) are not; measure the true state against the
@@ -245,6 +297,7 @@ pub fn simulate_with<C: Controller, S: Sink>(
             failure = Some(Failure {
                 t,
                 variable: variable.to_string(),
+                cause: Cause::Diverged,
             });
             break;
         }
@@ -255,6 +308,7 @@ pub fn simulate_with<C: Controller, S: Sink>(
             failure = Some(Failure {
                 t: t + dt,
                 variable,
+                cause: Cause::Diverged,
             });
             break;
         }
@@ -310,12 +364,14 @@ impl Row<'_> {
         if layout.guidance_state.is_some() {
             put(&[tel.guidance_state.unwrap_or(f64::NAN)]);
         }
-        if let Some(o) = &tel.observer {
-            put(&o.values());
+        // Each group follows the layout, never what the sample happens to carry, so a
+        // row always has the header's cell count.
+        if layout.observer {
+            put(&tel.observer.map_or([f64::NAN; 6], |o| o.values()));
         }
         put(&self.uncertainty.values());
-        if let Some(a) = &self.state.fins() {
-            put(&a.values());
+        if layout.actuators {
+            put(&self.state.fins().map_or([f64::NAN; 2], |a| a.values()));
             let c = self.command.actuators.unwrap_or_default();
             put(&[c.n, c.delta]);
         }

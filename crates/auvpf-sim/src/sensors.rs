@@ -324,6 +324,16 @@ impl SensorsConfig {
         }
         for (name, c) in CHANNELS.iter().zip(self.channels()) {
             c.validate(name, t)?;
+            let sd = c.noise_sd * self.noise_scale;
+            if !sd.is_finite() {
+                return Err(ScenarioError::invalid(
+                    "sensors.noise_scale",
+                    format!(
+                        "{} x sensors.{name}.noise_sd = {} gives a noise standard deviation of {sd}",
+                        self.noise_scale, c.noise_sd
+                    ),
+                ));
+            }
         }
         Ok(())
     }
@@ -392,6 +402,20 @@ impl From<RawSensors> for SensorsConfig {
 impl<'de> Deserialize<'de> for ChannelParams {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         Ok(RawChannel::deserialize(d)?.over(ChannelParams::IDEAL))
+    }
+}
+
+/// `y` rounded to the nearest multiple of `quantum` (> 0). A grid finer than the
+/// doubles near `y` (|y/quantum| overflows, as with quantum = 1e-320: issue 20, item
+/// 1) leaves `y` as it is, which is what rounding to that grid means; before, it gave
+/// ±∞ and a measurement the controller could not use.
+#[inline]
+fn quantise(y: f64, quantum: f64) -> f64 {
+    let q = quantum * (y / quantum).round();
+    if q.is_finite() {
+        q
+    } else {
+        y
     }
 }
 
@@ -496,7 +520,7 @@ impl Channel {
             y += self.p.noise_sd * self.noise.standard_normal();
         }
         if self.p.quantum > 0.0 {
-            y = self.p.quantum * (y / self.p.quantum).round();
+            y = quantise(y, self.p.quantum);
         }
         self.last_update = k;
         y

@@ -194,7 +194,9 @@ pub fn same_as_core<C: Controller>(mut h: Handle, core: &mut C, steps: usize, wh
     let mut actuated = 0;
     for k in 0..steps {
         let m = measurement(k);
-        let want = core.step(&Measurement::from(m));
+        let want = core
+            .step(&Measurement::from(m))
+            .expect("a usable measurement");
         let at = format!("{what}, step {k}");
         if k % 2 == 0 {
             let (s, cmd) = h.step(&m);

@@ -11,7 +11,7 @@
 
 use super::frame::{Demand, Law, PathFollower, Sample};
 use super::nominal_rate::NominalRate;
-use super::{Command, CommonParams};
+use super::{Command, CommonParams, Rejected};
 use crate::error::ParamError;
 use crate::model::Dynamics;
 use crate::path::Path;
@@ -93,6 +93,10 @@ impl Law for BacksteppingLaw {
         self.rate.advance(d.q_d, applied.f_u);
     }
 
+    fn unusable_state(&self) -> Option<Rejected> {
+        self.rate.unusable()
+    }
+
     fn reset(&mut self) {
         *self = Self::default();
     }
@@ -140,7 +144,7 @@ mod tests {
     fn first_step_hand_computed() {
         let p = BacksteppingParams::table3();
         let mut ctrl = Backstepping::new(p, StepPath::paper(), 0.0).unwrap();
-        let cmd = ctrl.step(&moving());
+        let cmd = ctrl.step(&moving()).unwrap();
         // α = atan2(0.1, 1.5), U² = 2.26, v_e = θ − α (v_F = 0); x_e = 1, z_e = −1.
         let u2: f64 = 2.26;
         let v_e = 0.05 - libm::atan2(0.1, 1.5);
@@ -168,9 +172,9 @@ mod tests {
     fn second_step_backward_difference() {
         let mut ctrl =
             Backstepping::new(BacksteppingParams::table3(), StepPath::paper(), 0.0).unwrap();
-        let first = ctrl.step(&moving());
+        let first = ctrl.step(&moving()).unwrap();
         let q_d1 = ctrl.telemetry().q_d;
-        ctrl.step(&moving());
+        ctrl.step(&moving()).unwrap();
         let t = *ctrl.telemetry();
         // On the flat path, z_e, v_e, v_LOS, v̇_LOS are unchanged; only u̇_m now holds
         // F_u,prev/m11, so q_d moves by −w (F_u,prev/m11)/U².
@@ -190,11 +194,11 @@ mod tests {
     fn reset_forgets_previous_sample() {
         let mut ctrl =
             Backstepping::new(BacksteppingParams::table3(), StepPath::paper(), 0.0).unwrap();
-        let first = ctrl.step(&moving());
+        let first = ctrl.step(&moving()).unwrap();
         let t1 = *ctrl.telemetry();
-        ctrl.step(&moving());
+        ctrl.step(&moving()).unwrap();
         ctrl.reset(0.0);
-        assert_eq!(ctrl.step(&moving()), first);
+        assert_eq!(ctrl.step(&moving()).unwrap(), first);
         assert_eq!(*ctrl.telemetry(), t1);
     }
 
@@ -206,12 +210,15 @@ mod tests {
             q: f64::INFINITY,
             ..Measurement::default()
         };
-        assert_eq!(ctrl.step(&m), Command::default());
+        assert!(matches!(ctrl.step(&m), Err(Rejected::NonFinite { .. })));
         assert_eq!(ctrl.telemetry().omega, 0.0);
         // The first finite sample still sees q̇_d = 0 and F_u,prev = 0.
         let mut fresh =
             Backstepping::new(BacksteppingParams::table4(), SinePath::paper(), 0.0).unwrap();
-        assert_eq!(ctrl.step(&moving()), fresh.step(&moving()));
+        assert_eq!(
+            ctrl.step(&moving()).unwrap(),
+            fresh.step(&moving()).unwrap()
+        );
     }
 
     #[test]

@@ -8,7 +8,7 @@
 //! NOTE: the paper prints "ḋ_v" in Eq. (12) and (20); it means the estimate d̂_v.
 
 use super::frame::{Demand, Law, PathFollower, Sample};
-use super::{Command, CommonParams, ObserverTelemetry};
+use super::{Command, CommonParams, ObserverTelemetry, Rejected};
 use crate::differentiator::Ntd;
 use crate::error::ParamError;
 use crate::model::Dynamics;
@@ -218,6 +218,18 @@ impl Law for EsoNtdLaw {
         self.ntd.advance(demand.q_d);
     }
 
+    fn unusable_state(&self) -> Option<Rejected> {
+        let o = &self.eso;
+        Rejected::first_unusable(&[
+            ("d_u_hat", o.u.state()),
+            ("d_w_hat", o.w.state()),
+            ("d_q_hat", o.q.state()),
+            ("d_v_hat", o.v.state()),
+            ("q_c", self.ntd.value()),
+            ("q_c_dot", self.ntd.rate()),
+        ])
+    }
+
     fn reset(&mut self) {
         self.initialised = false;
     }
@@ -242,7 +254,7 @@ mod tests {
             w: 0.0,
             q: 0.0,
         };
-        let cmd = ctrl.step(&m);
+        let cmd = ctrl.step(&m).unwrap();
         // U = 0 ⇒ α = 0, v = θ = 0.05, v_F = 0 ⇒ v_e = 0.05; x_e = 1, z_e = −5.
         // ṡ = 0·cos + 10·1 = 10; c_c = 0; ż_e = 0 ⇒ v̇_LOS = 0; d̂ = 0.
         // v_LOS = atan(−5/11.12); q_d = −1·(0.05 − v_LOS); q_c = q_d, q̇_c = 0.
@@ -260,7 +272,7 @@ mod tests {
         assert_eq!(cmd.f_q, f_q.clamp(-2000.0, 2000.0));
         assert_eq!(t.omega, 0.0);
         // ω advanced by T ṡ dω/ds = 0.001·10·1.
-        ctrl.step(&m);
+        ctrl.step(&m).unwrap();
         assert!((ctrl.telemetry().omega - 0.01).abs() < 1e-15);
     }
 
@@ -276,10 +288,10 @@ mod tests {
             w: 0.0,
             q: 0.0,
         };
-        let c1 = ctrl.step(&m);
+        let c1 = ctrl.step(&m).unwrap();
         // Vehicle did not move as the model predicts (same measurement again): the
         // surge ESO sees u̇ = 0 while the model predicted F11 + F_u/m11.
-        ctrl.step(&m);
+        ctrl.step(&m).unwrap();
         let o = ctrl.telemetry().observer.unwrap();
         let pred = -25.5 / 1116.0 * 1.5 + c1.f_u / 1116.0;
         // p1 ← p1 + T(−ω p1 − ω² u − ω b) with p1 = −ω u ⇒ p1' = p1 − Tω b; d̂_u = −Tω b.
@@ -294,7 +306,7 @@ mod tests {
             x: f64::NAN,
             ..Measurement::default()
         };
-        assert_eq!(ctrl.step(&m), Command::default());
+        assert!(matches!(ctrl.step(&m), Err(Rejected::NonFinite { .. })));
         assert_eq!(ctrl.telemetry().omega, 0.0);
     }
 

@@ -1,18 +1,21 @@
 //! The sampling frame every controller shares (SPEC §5) and the [`Law`] each supplies.
 //!
 //! At sample k the frame
-//! 1. refuses a non-finite measurement (zero inputs, state untouched);
+//! 1. refuses a non-finite measurement ([`Rejected::NonFinite`], state untouched);
 //! 2. evaluates the path at ω_k and the guidance: Serret–Frenet errors (Eq. 3), ṡ (Eq. 9),
 //!    v_LOS and its analytic rate (Eq. 8);
 //! 3. asks the law for its commands ([`Law::command`], which also initialises the law's
 //!    state on the first sample);
 //! 4. saturates them (and, on a vehicle with actuators, allocates them);
 //! 5. lets the law advance its state with the applied inputs ([`Law::advance`]), then
-//!    advances the virtual target ω by forward Euler with ṡ_k, and records the telemetry.
+//!    advances the virtual target ω by forward Euler with ṡ_k, and records the telemetry;
+//! 6. unless a command, a guidance output or a state it made is non-finite: then the law
+//!    and the guidance are put back as they were and the sample is refused
+//!    ([`Rejected::Unusable`], see [`super::rejected`]).
 //!
 //! A new controller is one file: its parameters and a [`Law`].
 
-use super::{Command, CommonParams, Controller, ObserverTelemetry, Telemetry};
+use super::{Command, CommonParams, Controller, ObserverTelemetry, Rejected, Telemetry};
 use crate::error::ParamError;
 use crate::guidance::{Guidance, GuidanceState};
 use crate::model::Dynamics;
@@ -64,8 +67,9 @@ impl Demand {
 /// A control law: the only part of a controller that is not the shared frame.
 ///
 /// The frame calls [`Law::command`] then, with the saturated inputs, [`Law::advance`],
-/// exactly once each per finite sample.
-pub trait Law: Sized {
+/// exactly once each per finite sample. A law is `Copy`: the frame keeps its state from
+/// before the sample to put back if the sample is refused.
+pub trait Law: Sized + Copy {
     /// The controller's parameters (containing the [`CommonParams`]).
     type Params;
     /// Machine name (`eso-ntd-backstepping`, …), used in files and on the command line.
@@ -100,6 +104,11 @@ pub trait Law: Sized {
         demand: &Demand,
         applied: &Command,
     );
+
+    /// The first of the law's state variables (after [`Law::advance`]) that is not
+    /// finite, named by the signal it carries (`d_u_hat`, `q_c`, `i_z`, …), as
+    /// [`Rejected::Unusable`]; `None` when all are ([`Rejected::first_unusable`]).
+    fn unusable_state(&self) -> Option<Rejected>;
 
     /// Forgets all state.
     fn reset(&mut self);
@@ -145,13 +154,56 @@ impl<L: Law, P: Path> PathFollower<L, P> {
     }
 }
 
+/// The first signal of this sample that is not finite: the path point and errors, the
+/// LOS angle, the commands before and after saturation, the observer outputs, and the
+/// guidance state after its advance (ω_{k+1}, the ILOS/ALOS state). q_d is not among
+/// them: every law that has one keeps it in its state ([`Law::unusable_state`]).
+#[inline(always)]
+fn unusable(
+    s: &Sample,
+    d: &Demand,
+    applied: &Command,
+    next: &Guidance,
+    state_name: Option<&'static str>,
+) -> Option<Rejected> {
+    let (g, e) = (&s.g.geometry, &s.g.errors);
+    let a = applied.actuators.unwrap_or_default();
+    let o = d.observer.unwrap_or_default();
+    let direct = d.actuators.unwrap_or_default();
+    Rejected::first_unusable(&[
+        ("x_F", g.x_f),
+        ("z_F", g.z_f),
+        ("x_e", e.x_e),
+        ("z_e", e.z_e),
+        ("v_e", e.v_e),
+        ("v_los", s.g.v_los),
+        ("F_u_cmd", d.f_u),
+        ("F_q_cmd", d.f_q),
+        ("n_cmd", direct.n),
+        ("delta_cmd", direct.delta),
+        ("F_u", applied.f_u),
+        ("F_q", applied.f_q),
+        ("n_cmd", a.n),
+        ("delta_cmd", a.delta),
+        ("d_u_hat", o.d_u_hat),
+        ("d_w_hat", o.d_w_hat),
+        ("d_q_hat", o.d_q_hat),
+        ("d_v_hat", o.d_v_hat),
+        ("q_c", o.q_c),
+        ("q_c_dot", o.q_c_dot),
+        ("omega", next.target.omega),
+        (state_name.unwrap_or("guidance state"), next.state()),
+    ])
+}
+
 impl<L: Law, P: Path> Controller for PathFollower<L, P> {
     #[inline]
-    fn step(&mut self, m: &Measurement) -> Command {
-        if !m.is_finite() {
-            return Command::default();
+    fn step(&mut self, m: &Measurement) -> Result<Command, Rejected> {
+        if let Some(r) = Rejected::non_finite(m) {
+            return Err(r);
         }
         let c = L::common(&self.params);
+        let (law_before, guidance_before) = (self.law, self.guidance);
         let s = Sample {
             m: *m,
             body: m.body(),
@@ -164,6 +216,18 @@ impl<L: Law, P: Path> Controller for PathFollower<L, P> {
         let omega = self.guidance.target.omega;
         let guidance_state = c.guidance.state_name().map(|_| self.guidance.state());
         self.guidance.advance(&s.g, c.sample_time);
+        if let Some(r) = unusable(
+            &s,
+            &demand,
+            &applied,
+            &self.guidance,
+            c.guidance.state_name(),
+        )
+        .or_else(|| self.law.unusable_state())
+        {
+            (self.law, self.guidance) = (law_before, guidance_before);
+            return Err(r);
+        }
         let e = s.g.errors;
         self.telemetry = Telemetry {
             x_f: s.g.geometry.x_f,
@@ -190,7 +254,7 @@ impl<L: Law, P: Path> Controller for PathFollower<L, P> {
             observer: demand.observer,
             guidance_state,
         };
-        applied
+        Ok(applied)
     }
 
     fn telemetry(&self) -> &Telemetry {

@@ -25,7 +25,7 @@
 use super::frame::{Demand, Law, PathFollower, Sample};
 use super::fuzzy::fuzzy_switch;
 use super::nominal_rate::{BackwardDifference, NominalRate};
-use super::{Command, CommonParams};
+use super::{Command, CommonParams, Rejected};
 use crate::error::{finite, non_negative, positive, ParamError};
 use crate::model::Dynamics;
 use crate::path::Path;
@@ -194,6 +194,15 @@ impl Law for FuzzySmcLaw {
         self.rate.advance(d.q_d, applied.f_u);
     }
 
+    fn unusable_state(&self) -> Option<Rejected> {
+        self.rate.unusable().or_else(|| {
+            Rejected::first_unusable(&[
+                ("sigma_u", self.sigma_u.last()),
+                ("sigma_q", self.sigma_q.last()),
+            ])
+        })
+    }
+
     fn reset(&mut self) {
         *self = Self::default();
     }
@@ -237,7 +246,7 @@ mod tests {
     #[test]
     fn first_step_hand_computed() {
         let mut ctrl = ctrl();
-        let cmd = ctrl.step(&moving(1.5));
+        let cmd = ctrl.step(&moving(1.5)).unwrap();
         let t = *ctrl.telemetry();
         // q_d as Controller 2 (hand-checked there); ṽ_e = v_e − v_LOS with v_F = 0.
         let v_e_tilde = (0.05 - libm::atan2(0.1, 1.5)) - libm::atan(-1.0 / DELTA);
@@ -265,9 +274,9 @@ mod tests {
     #[test]
     fn second_step_backward_difference() {
         let mut ctrl = ctrl();
-        ctrl.step(&moving(1.5));
+        ctrl.step(&moving(1.5)).unwrap();
         let t1 = *ctrl.telemetry();
-        ctrl.step(&moving(1.6));
+        ctrl.step(&moving(1.6)).unwrap();
         let t = *ctrl.telemetry();
         // σ_u: −0.5 → −0.4 ⇒ σ̇_u = 100 m/s², b = 40 → clipped to 1 (PB);
         // a = −0.8: μ_NB = 0.4 (rule → 0), μ_NM = 0.6 (rule → −1/3) ⇒ Φ = −0.2.
@@ -301,7 +310,7 @@ mod tests {
                 0.0,
             )
             .unwrap();
-            let delta = with.step(&m(u)).f_u - without.step(&m(u)).f_u;
+            let delta = with.step(&m(u)).unwrap().f_u - without.step(&m(u)).unwrap().f_u;
             assert!(sign * delta > 0.0, "u = {u}: ΔF_u = {delta}");
         }
     }
@@ -309,26 +318,29 @@ mod tests {
     #[test]
     fn reset_forgets_previous_sample() {
         let mut ctrl = ctrl();
-        let first = ctrl.step(&moving(1.5));
-        ctrl.step(&moving(1.7));
+        let first = ctrl.step(&moving(1.5)).unwrap();
+        ctrl.step(&moving(1.7)).unwrap();
         ctrl.reset(0.0);
-        assert_eq!(ctrl.step(&moving(1.5)), first);
+        assert_eq!(ctrl.step(&moving(1.5)).unwrap(), first);
     }
 
     #[test]
     fn non_finite_measurement_gives_zero_and_keeps_state() {
         let mut c = ctrl();
-        let first = c.step(&moving(1.5));
+        let first = c.step(&moving(1.5)).unwrap();
         let m = Measurement {
             z: f64::NAN,
             ..moving(1.5)
         };
-        assert_eq!(c.step(&m), Command::default());
+        assert!(matches!(c.step(&m), Err(Rejected::NonFinite { .. })));
         // The rejected sample left σ, q_d and ω as they were: the next one is the
         // genuine second sample.
         let mut reference = ctrl();
-        assert_eq!(reference.step(&moving(1.5)), first);
-        assert_eq!(c.step(&moving(1.6)), reference.step(&moving(1.6)));
+        assert_eq!(reference.step(&moving(1.5)).unwrap(), first);
+        assert_eq!(
+            c.step(&moving(1.6)).unwrap(),
+            reference.step(&moving(1.6)).unwrap()
+        );
     }
 
     #[test]

@@ -4,7 +4,9 @@
 //! the frame does what all of them share (SPEC §5: finiteness check, guidance and
 //! Serret–Frenet errors, saturation, the virtual-target advance, telemetry) and the law
 //! only its own equations. Each is sampled every T seconds:
-//! `step(&Measurement) -> Command`, then read-only [`Telemetry`] describing that sample.
+//! `step(&Measurement) -> Result<Command, Rejected>`, then read-only [`Telemetry`]
+//! describing that sample. A refused sample ([`Rejected`]) leaves the controller exactly
+//! as it was (see [`rejected`]).
 //!
 //! - [`EsoNtdBackstepping`]: Controller 1, the paper's controller (Eq. 20).
 //! - [`Backstepping`]: Controller 2, a reconstruction of the paper's back-stepping baseline (SPEC §6).
@@ -21,6 +23,7 @@ mod fuzzy_smc;
 mod nominal_rate;
 mod open_loop;
 mod pid_depth;
+pub mod rejected;
 
 pub use crate::state::{ActuatorCommand, Command, Measurement};
 pub use backstepping::{Backstepping, BacksteppingLaw, BacksteppingParams};
@@ -30,9 +33,10 @@ pub use fuzzy::fuzzy_switch;
 pub use fuzzy_smc::{FuzzySmc, FuzzySmcLaw, FuzzySmcParams, SmcParams};
 pub use open_loop::{OpenLoop, OpenLoopLaw, OpenLoopParams, Schedule, ScheduleRow};
 pub use pid_depth::{PidDepth, PidDepthLaw, PidDepthParams, PidGains};
+pub use rejected::Rejected;
 
 use crate::allocation::FinPropeller;
-use crate::error::{finite, positive, ParamError};
+use crate::error::{finite, positive, sampled_gain, ParamError, Violation};
 use crate::guidance::{Guidance, GuidanceParams, Los, VirtualTarget};
 use crate::model::{Dynamics, VehicleParams};
 use crate::saturation::Limits;
@@ -135,8 +139,15 @@ impl Telemetry {
 /// A discrete-time path-following controller.
 pub trait Controller {
     /// One sample: read `m` at t_k, return the saturated inputs held until t_{k+1}.
-    /// A non-finite measurement yields zero inputs and leaves the internal state as it was.
-    fn step(&mut self, m: &Measurement) -> Command;
+    ///
+    /// A measurement the controller cannot use is refused: a field that is NaN or ±∞
+    /// ([`Rejected::NonFinite`], naming `measurement.u` …), or a finite one that would
+    /// make a command or an internal state non-finite ([`Rejected::Unusable`], naming
+    /// the signal). Then the controller's whole state (law, guidance, virtual target,
+    /// telemetry) is exactly as before the call, so the next usable measurement
+    /// continues as if the refused one never came; what to apply meanwhile is the
+    /// caller's decision (holding the last command, or zero).
+    fn step(&mut self, m: &Measurement) -> Result<Command, Rejected>;
 
     /// Telemetry of the last [`Controller::step`].
     fn telemetry(&self) -> &Telemetry;
@@ -289,17 +300,29 @@ impl CommonParams {
     }
 
     /// Everything the guidance does not check itself (see [`CommonParams::guidance`]):
-    /// the model, the limits, T > 0, u_d, k1, k3, k4 finite. k1, k4 ≤ 1/2 are allowed
-    /// (see [`Gains::stability_warnings`]).
+    /// the model, the limits, T > 0, u_d finite, and every gain k1 … k4 within the
+    /// sampled-loop bound |k|·T < 2 (issue 20, item 4: k = 1e300 passed and gave a
+    /// non-finite command at t = 0). k1, k4 ≤ 1/2 are allowed (see
+    /// [`Gains::stability_warnings`]). The surge command at rest, m11·k3·u_d, must be
+    /// finite.
     fn validate(&self) -> Result<(), ParamError> {
         self.vehicle.validate()?;
         self.limits.validate()?;
         positive("sample_time", self.sample_time)?;
-        let g = &self.gains;
+        let (g, t) = (&self.gains, self.sample_time);
         finite("controller.u_d", g.u_d)?;
-        finite("controller.k1", g.k1)?;
-        finite("controller.k3", g.k3)?;
-        finite("controller.k4", g.k4)
+        sampled_gain("controller.k1", g.k1, t)?;
+        sampled_gain("controller.k2", g.k2, t)?;
+        sampled_gain("controller.k3", g.k3, t)?;
+        sampled_gain("controller.k4", g.k4, t)?;
+        if !(self.vehicle.m11 * g.k3 * g.u_d).is_finite() {
+            return Err(ParamError::new(
+                "controller.u_d",
+                g.u_d,
+                Violation::Other("makes the surge command at rest, m11·k3·u_d, non-finite"),
+            ));
+        }
+        Ok(())
     }
 
     /// The inputs `d` produces at surge speed `u`: the limited forces, and on a vehicle

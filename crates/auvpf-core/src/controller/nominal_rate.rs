@@ -6,7 +6,7 @@
 //!
 //! F_u,prev is the applied (saturated) F_u of the previous sample, 0 on the first.
 
-use super::CommonParams;
+use super::{CommonParams, Rejected};
 use crate::guidance::GuidanceState;
 use crate::model::{attack_rate, BodyState, Dynamics};
 
@@ -20,6 +20,11 @@ impl BackwardDifference {
     /// The rate at sample k for the value `x` = x_k, sample period `t_s` (s).
     pub(crate) fn rate(&self, x: f64, t_s: f64) -> f64 {
         self.previous.map_or(0.0, |prev| (x - prev) / t_s)
+    }
+
+    /// The remembered x_{k−1} (0 before the first sample).
+    pub(crate) fn last(&self) -> f64 {
+        self.previous.unwrap_or(0.0)
     }
 
     /// Remembers x_k for the next sample.
@@ -65,6 +70,11 @@ impl NominalRate {
             q_d,
             q_d_dot: self.q_d.rate(q_d, c.sample_time),
         }
+    }
+
+    /// The remembered q_d or F_u if it is not finite.
+    pub(crate) fn unusable(&self) -> Option<Rejected> {
+        Rejected::first_unusable(&[("q_d", self.q_d.last()), ("F_u", self.f_u_prev)])
     }
 
     /// Remembers q_d,k (rad/s) and the applied F_u (N) of this sample.

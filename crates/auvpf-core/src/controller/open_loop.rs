@@ -7,7 +7,7 @@
 //! the guidance, so the path errors are recorded; q_d is NaN.
 
 use super::frame::{Demand, Law, PathFollower, Sample};
-use super::{Command, CommonParams};
+use super::{Command, CommonParams, Rejected};
 use crate::error::{ParamError, Violation};
 use crate::model::Dynamics;
 use crate::path::Path;
@@ -57,12 +57,21 @@ pub struct OpenLoopParams<S> {
 }
 
 /// The driver's state: the sample count and the current row.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub struct OpenLoopLaw<S> {
     k: u64,
     row: usize,
     storage: core::marker::PhantomData<S>,
 }
+
+// By hand: derived, they would ask S (the rows' storage, not held here) to be Copy.
+impl<S> Clone for OpenLoopLaw<S> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<S> Copy for OpenLoopLaw<S> {}
 
 impl<S> Default for OpenLoopLaw<S> {
     fn default() -> Self {
@@ -150,6 +159,10 @@ impl<S: AsRef<[ScheduleRow]>> Law for OpenLoopLaw<S> {
         self.k += 1;
     }
 
+    fn unusable_state(&self) -> Option<Rejected> {
+        None
+    }
+
     fn reset(&mut self) {
         *self = Self::default();
     }
@@ -194,7 +207,10 @@ mod tests {
             u: 1.5,
             ..Measurement::default()
         };
-        let f: std::vec::Vec<_> = (0..5).map(|_| c.step(&m)).map(|c| (c.f_u, c.f_q)).collect();
+        let f: std::vec::Vec<_> = (0..5)
+            .map(|_| c.step(&m).unwrap())
+            .map(|c| (c.f_u, c.f_q))
+            .collect();
         // t = 0, 1, 2 ms: row 0, 0, 1; t = 3 ms ≥ 2.5 ms: row 2, clipped to 2000 N·m.
         assert_eq!(
             f,

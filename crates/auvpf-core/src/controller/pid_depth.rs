@@ -32,7 +32,7 @@
 //! [`PidGains::paper_vehicle`]).
 
 use super::frame::{Demand, Law, PathFollower, Sample};
-use super::{Command, CommonParams};
+use super::{Command, CommonParams, Rejected};
 use crate::error::{finite, non_negative, positive, ParamError};
 use crate::math::wrap_angle;
 use crate::model::Dynamics;
@@ -260,6 +260,16 @@ impl Law for PidDepthLaw {
         };
     }
 
+    fn unusable_state(&self) -> Option<Rejected> {
+        Rejected::first_unusable(&[
+            ("z_d", self.z_d),
+            ("i_z", self.i_z),
+            ("i_theta", self.i_theta),
+            ("i_u", self.i_u),
+            ("omega_below", self.omega_below),
+        ])
+    }
+
     fn reset(&mut self) {
         *self = Self::default();
     }
@@ -301,12 +311,12 @@ mod tests {
         // 1 m above the 50 m step path: z_d starts at z = 49, so e_z = 0, θ_d = 0, and
         // the first fin command is 0; the surge PI asks for nothing at u = u_d.
         let mut c = PidDepth::new(remus_params(), StepPath::paper(), 0.0).unwrap();
-        let cmd = c.step(&level(49.0));
+        let cmd = c.step(&level(49.0)).unwrap();
         assert_eq!(cmd.f_q, 0.0);
         assert_eq!(cmd.f_u, 0.0);
         assert!(c.telemetry().q_d.is_nan(), "pid-depth has no q_d");
         // Second step: z_d moved towards 50 by (1 − e^{−0.02·0.001})·1 m; e_z = 49 − z_d.
-        c.step(&level(49.0));
+        c.step(&level(49.0)).unwrap();
         let z_d = 49.0 + (1.0 - libm::exp(-0.02 * 0.001));
         let theta_d = 0.1 * (49.0 - z_d);
         let fin = 5.0 * (0.0 - theta_d); // above the reference θ_d < 0 (nose down)
@@ -327,7 +337,7 @@ mod tests {
         let mut m = level(49.0);
         m.theta = 0.02;
         m.q = 0.01;
-        let cmd = c.step(&m);
+        let cmd = c.step(&m).unwrap();
         let fin = 5.0 * 0.02 + 2.0 * 0.01;
         let delta = cmd.actuators.unwrap().delta;
         assert!((delta - fin).abs() < 1e-15, "{delta} vs {fin}");
@@ -340,10 +350,10 @@ mod tests {
         let mut c = PidDepth::new(p, StepPath::paper(), 0.0).unwrap();
         let mut m = level(49.0);
         m.u = 1.4;
-        c.step(&m);
+        c.step(&m).unwrap();
         m.z = 49.5; // 0.5 m below z_d now
         for _ in 0..1000 {
-            c.step(&m);
+            c.step(&m).unwrap();
         }
         // After 1000 samples with e_z = 0.5: I_z = 0.5 s·m (the first sample's e_z was 0).
         let t = c.telemetry();
@@ -356,7 +366,7 @@ mod tests {
             t.f_u_cmd
         );
         // Below the (held) reference the autopilot pitches nose up: fin < 0, torque > 0.
-        assert!(t.f_q_cmd > 0.0 && c.step(&m).actuators.unwrap().delta < 0.0);
+        assert!(t.f_q_cmd > 0.0 && c.step(&m).unwrap().actuators.unwrap().delta < 0.0);
     }
 
     #[test]

@@ -1,4 +1,7 @@
-use crate::error::{positive, ParamError};
+use crate::error::{positive, ParamError, Violation};
+
+/// √(f64::MAX): the largest d whose square is finite.
+const SQRT_MAX: f64 = 1.3407807929942596e154;
 use crate::math::sign;
 
 /// fsg(x, d) = (sign(x + d) − sign(x − d))/2: 1 inside (−d, d), 0 outside.
@@ -41,11 +44,46 @@ pub struct Ntd {
 }
 
 impl Ntd {
-    /// Refuses r ≤ 0, h ≤ 0, T ≤ 0.
+    /// Refuses r ≤ 0, h ≤ 0, T ≤ 0, and (issue 20, item 4) what makes the NTD unusable
+    /// at T:
+    /// - h ≤ T/2: near its target fhan is the linear law −x1/h² − 2x2/h, a double
+    ///   pole at −1/h, which forward Euler at T keeps stable only for T/h < 2 (beyond,
+    ///   the NTD chatters at ±r instead of settling);
+    /// - d = r·h² outside [2.2e-308, 1.3e154]: fhan divides by d and squares it, so a d
+    ///   that underflows (h = 1e-300) or whose square overflows (r = 1e300) makes q̇_c
+    ///   non-finite from the first sample.
     pub fn new(r: f64, h: f64, sample_time: f64) -> Result<Self, ParamError> {
         positive("controller.ntd.r", r)?;
         positive("controller.ntd.h", h)?;
         positive("sample_time", sample_time)?;
+        if h <= sample_time / 2.0 {
+            return Err(ParamError::new(
+                "controller.ntd.h",
+                h,
+                Violation::Other(
+                    "must exceed sample_time/2: fhan's linear zone (a double pole at -1/h) \
+                     is unstable under forward Euler when h <= T/2",
+                ),
+            ));
+        }
+        let d = r * h * h;
+        if !(f64::MIN_POSITIVE..=SQRT_MAX).contains(&d) {
+            // Name the one further (in decades of r·h²) from Tables 3–4's r = 100, h = 0.01.
+            let decades =
+                |x: f64, usual: f64, power: f64| power * libm::fabs(libm::log10(x / usual));
+            let (key, value) = if decades(h, 0.01, 2.0) > decades(r, 100.0, 1.0) {
+                ("controller.ntd.h", h)
+            } else {
+                ("controller.ntd.r", r)
+            };
+            return Err(ParamError::new(
+                key,
+                value,
+                Violation::Other(
+                    "makes r·h² leave [2.2e-308, 1.3e154]: fhan divides by r·h² and squares it",
+                ),
+            ));
+        }
         Ok(Self {
             r,
             h,

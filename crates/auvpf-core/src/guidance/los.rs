@@ -1,4 +1,4 @@
-use crate::error::{positive, ParamError};
+use crate::error::{positive, ParamError, Violation};
 
 /// Eq. (8): line-of-sight law v_LOS = atan(z_e/Δ).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -11,9 +11,23 @@ impl Los {
     /// Default Δ = 2 × 5.56 m vehicle length.
     pub const DEFAULT_DELTA: f64 = 11.12;
 
-    /// Validates Δ > 0.
+    /// The usable look-ahead distances, m: Δ² must be a positive normal number, since
+    /// v̇_LOS = Δ ż_e/(Δ² + z_e²) is 0/0 at z_e = 0 when Δ² underflows and ∞/∞ when it
+    /// overflows.
+    pub const RANGE: (f64, f64) = (1.4916681462400413e-154, 1.3407807929942596e154);
+
+    /// Validates Δ within [`Los::RANGE`].
     pub fn new(delta: f64) -> Result<Self, ParamError> {
         positive("controller.delta", delta)?;
+        if !(Self::RANGE.0..=Self::RANGE.1).contains(&delta) {
+            return Err(ParamError::new(
+                "controller.delta",
+                delta,
+                Violation::Other(
+                    "must lie within [1.5e-154, 1.3e154] m: v_LOS's rate divides by the square of it",
+                ),
+            ));
+        }
         Ok(Self { delta })
     }
 

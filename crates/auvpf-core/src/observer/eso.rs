@@ -47,6 +47,12 @@ impl ReducedOrderEso {
         self.omega
     }
 
+    /// The auxiliary state p (unit of f).
+    #[inline]
+    pub fn state(&self) -> f64 {
+        self.p
+    }
+
     /// Sets p so that the estimate is 0 for the current measurement y.
     #[inline]
     pub fn initialise(&mut self, y: f64) {
