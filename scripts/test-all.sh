@@ -17,7 +17,9 @@
 #   6. the Python package: a fresh venv, `pip install ./python`, pytest python/tests.
 # Any failing step stops the script with a non-zero exit. A step whose tool is missing
 # (a C compiler, QEMU, root for Slurm) fails under CI=true; elsewhere it is skipped with
-# a SKIPPED line and counted in the last line, so a skip is never silent.
+# a SKIPPED line and counted in the last line, so a skip is never silent. The tests of
+# step 2 follow the same policy (auvpf_testkit::require_tool!): their `SKIPPED: ...`
+# lines are counted in the last line too.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -47,7 +49,14 @@ RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
 
 step "cargo test --workspace"
 cargo build --workspace --profile test --all-targets --quiet
-cargo test --workspace
+TEST_LOG=$(mktemp)
+trap 'rm -f "$TEST_LOG"' EXIT
+cargo test --workspace 2>&1 | tee "$TEST_LOG"
+# A test whose tool is missing passes with a `SKIPPED: <what> (needs <tool>)` line on
+# its stderr (auvpf_testkit::tool): count each here, so the last line says so.
+while IFS= read -r line; do
+  SKIPPED+=("test ${line#SKIPPED: }")
+done < <(grep -a '^SKIPPED: ' "$TEST_LOG" || true)
 
 TARGET_DIR=$(cargo metadata --format-version 1 --no-deps --offline \
   | python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
@@ -85,8 +94,10 @@ step "runs.parquet read by pandas and polars (scripts/parquet-python-check.sh)"
 scripts/parquet-python-check.sh
 
 step "a real single-node Slurm (scripts/slurm-local-test.sh)"
-if have "the Slurm test" "root and Debian's slurm-wlm and munge (.ci/run installs them)" \
-  sh -c '[ "$(id -u)" = 0 ] && command -v slurmctld && command -v munged'; then
+# The script installs slurm-wlm and munge itself when they are missing (as the README
+# says): it needs root, and apt-get unless they are installed already.
+if have "the Slurm test" "root, and apt-get or Debian's slurm-wlm and munge" \
+  sh -c '[ "$(id -u)" = 0 ] && { command -v apt-get || { command -v slurmctld && command -v munged; }; }'; then
   scripts/slurm-local-test.sh
 fi
 

@@ -38,7 +38,15 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _native
-from ._native import Command, Controller, Scenario, ScenarioError, ScenarioWarning, format_value
+from ._native import (
+    Command,
+    Controller,
+    MeasurementError,
+    Scenario,
+    ScenarioError,
+    ScenarioWarning,
+    format_value,
+)
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas  # type: ignore[import-untyped, unused-ignore]
@@ -51,6 +59,7 @@ __all__ = [
     "Controller",
     "Run",
     "Scenario",
+    "MeasurementError",
     "ScenarioError",
     "ScenarioWarning",
     "Sweep",

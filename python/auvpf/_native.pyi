@@ -17,6 +17,7 @@ __all__ = [
     "Command",
     "Controller",
     "Scenario",
+    "MeasurementError",
     "ScenarioError",
     "ScenarioWarning",
     "compare",
@@ -41,6 +42,16 @@ class ScenarioError(ValueError):
     key: Optional[str]
     #: The message without the key.
     reason: str
+
+class MeasurementError(ValueError):
+    """A measurement the controller cannot use; the controller's state is as before the
+    call, so the next good measurement continues as if the refused one never came."""
+
+    #: ``"measurement.u"`` … when a field is NaN or infinite; else the signal a finite
+    #: measurement would have made non-finite (``"F_u_cmd"``, ``"d_u_hat"``).
+    key: str
+    #: The offending value.
+    value: float
 
 class ScenarioWarning(UserWarning):
     """A legal but doubtful scenario value (a gain outside the paper's stability
@@ -161,7 +172,9 @@ class Controller:
         (``[vehicle]``), ``sample_time`` (s), ``omega0`` (initial path parameter)."""
     def step(self, x: float, z: float, theta: float, u: float, w: float, q: float) -> Tuple[float, float]:
         """One sample: x, z (m, z down), θ (rad, nose-up), u, w (m/s), q (rad/s) in;
-        saturated ``(F_u, F_q)`` (N, N·m) out. A non-finite measurement gives (0, 0)."""
+        saturated ``(F_u, F_q)`` (N, N·m) out. A measurement the controller cannot use
+        (a NaN or infinite field, or a finite one that would make a command or a state
+        non-finite) raises :class:`MeasurementError` and leaves the state as it was."""
     def step_full(self, x: float, z: float, theta: float, u: float, w: float, q: float) -> Command:
         """Like :meth:`step`, also returning the propeller and stern-plane commands."""
     @property

@@ -135,12 +135,44 @@ def test_values_python_cannot_express_in_a_scenario_are_type_errors():
     assert info.value.key == "controller.k1=3"
 
 
-def test_non_finite_measurements_never_crash_the_controller():
+def test_unusable_measurements_raise_and_leave_the_controller_as_it_was():
     c = auvpf.Controller("uncertain")
-    assert c.step(math.nan, 11.0, 0.0, 1.5, 0.0, 0.0) == (0.0, 0.0)
-    assert c.step(2.0, math.inf, 0.0, 1.5, 0.0, 0.0) == (0.0, 0.0)
+    with pytest.raises(auvpf.MeasurementError) as info:
+        c.step(math.nan, 11.0, 0.0, 1.5, 0.0, 0.0)
+    assert info.value.key == "measurement.x" and math.isnan(info.value.value)
+    with pytest.raises(auvpf.MeasurementError) as info:
+        c.step(2.0, math.inf, 0.0, 1.5, 0.0, 0.0)
+    assert info.value.key == "measurement.z"
     f_u, f_q = c.step(2.0, 11.0, 0.0, 1.5, 0.0, 0.0)
     assert f_u == 596.25  # still the first sample: the bad ones left the state as it was
+
+
+def test_a_huge_finite_measurement_is_refused_and_the_next_good_ones_continue():
+    # Issue 20, item 3: five good steps, u = 1e308, then good steps gave (0, 0) and NaN
+    # telemetry for good. Now: refused, and a twin that never saw it agrees bit for bit.
+    a, b = auvpf.Controller("uncertain"), auvpf.Controller("uncertain")
+    good = [(2.0 + 0.002 * k, 11.0, 0.0, 1.5, 0.0, 0.0) for k in range(1005)]
+    for m in good[:5]:
+        assert a.step(*m) == b.step(*m)
+    before = a.telemetry
+    with pytest.raises(auvpf.MeasurementError) as info:
+        a.step(2.0, 11.0, 0.0, 1e308, 0.0, 0.0)
+    assert info.value.key == "F_u_cmd" and "unchanged" in str(info.value)
+    assert a.telemetry == before
+    for m in good[5:]:
+        assert a.step(*m) == b.step(*m)
+    assert all(math.isfinite(v) for v in a.telemetry.values())
+
+
+def test_every_beyond_an_int64_is_accepted_and_beyond_uint64_refused_by_key():
+    r = auvpf.run("uncertain", every=2**63, set={"duration": 1.0})
+    assert len(r.trajectory["t"]) == 1  # the first sample only
+    with pytest.raises(auvpf.ScenarioError) as info:
+        auvpf.run("uncertain", every=2**64, set={"duration": 1.0})
+    assert info.value.key == "every"
+    with pytest.raises(auvpf.ScenarioError) as info:
+        auvpf.run("uncertain", every=0)
+    assert info.value.key == "every"
 
 
 def test_runs_a_drawn_value_makes_invalid_are_failed_rows_not_exceptions(cli, tmp_path):

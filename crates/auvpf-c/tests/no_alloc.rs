@@ -1,50 +1,15 @@
 //! Only `auvpf_controller_new` allocates (the handle, a waypoint path's segments, also
 //! when it then fails): stepping, telemetry, reset and their failures (whose message
 //! goes into a fixed thread-local buffer) allocate nothing.
-#![allow(unsafe_code)] // GlobalAlloc is an unsafe trait, and these tests call the C entry points.
+#![allow(unsafe_code)] // These tests call the C entry points.
 
 use auvpf_c::*;
 use core::mem::size_of;
 use core::ptr;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
-/// Counts the current thread's allocations only (the harness allocates on others).
-struct Counting;
-
-thread_local! {
-    // `const`, no destructor: touching it never allocates.
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count_one() {
-    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-}
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
-
-// SAFETY: forwards every call to System unchanged.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count_one();
-        // SAFETY: forwarded.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: forwarded.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count_one();
-        // SAFETY: forwarded.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: auvpf_testkit::alloc::Counting = auvpf_testkit::alloc::Counting;
+
+use auvpf_testkit::alloc::thread_allocations as allocations;
 
 #[test]
 fn only_creation_allocates() {

@@ -23,6 +23,20 @@
 //! A manifest entry `SUB/manifest.json` (a comparison's run directories) makes
 //! [`verify_dir`] check that directory too.
 //!
+//! # What readers trust (issue 20, items 6 and 7)
+//! Only the files a complete manifest lists: [`is_listed`] tells a reader whether a file
+//! it found is one of them, and [`verify_dir`] refuses a complete manifest that lists no
+//! file or not its kind's main file ([`REQUIRED`]), and any listed path that is not a
+//! regular file (a symlink to `/dev/zero`, a FIFO), reading each at most one byte past
+//! its listed length. A writer removes, on [`DirWriter::commit`], the files of the kinds
+//! it owns ([`OWNED`]) that its new manifest does not list, and the figures and report of
+//! the data it replaced (`plots/`, `report.html`), so no reader meets an old file beside
+//! a new manifest.
+//!
+//! # One writer at a time
+//! [`DirWriter::begin`] takes the directory's lock ([`crate::lock`]) and holds it until
+//! the writer is dropped: a second writer is refused at once.
+//!
 //! # Temporary files
 //! Temporary files are registered while they exist; [`interrupt`] (called by the CLI on
 //! SIGINT/SIGTERM) removes them all. Files of a process killed with SIGKILL are removed by
@@ -35,7 +49,7 @@ use std::collections::BTreeSet;
 use std::fs;
 use std::io::{self, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Mutex, OnceLock};
 
 /// The manifest's file name.
@@ -43,8 +57,45 @@ pub const MANIFEST: &str = "manifest.json";
 /// The manifest format tag.
 pub const FORMAT: &str = "auvpf-manifest/1";
 /// Environment variable of the test-only kill points: the process kills itself with
-/// SIGKILL when it reaches the named point (see [`kill_point`]).
+/// SIGKILL when it reaches the named point (see [`kill_point`]; only in builds with the
+/// `test-kill-points` feature).
 pub const KILL_AT_ENV: &str = "AUVPF_TEST_KILL_AT";
+
+/// The main file of each kind of directory: a complete manifest of that kind must list
+/// it (a manifest with `"files": []` or without it was accepted: issue 20, item 6).
+pub const REQUIRED: [(&str, &str); 4] = [
+    ("run", "summary.json"),
+    ("compare", "comparison.json"),
+    ("sweep", "runs.csv"),
+    ("tune", "tune.csv"),
+];
+
+/// The files writers of this crate own at the top of an output directory. On commit, a
+/// writer removes those its new manifest does not list (a `merge --out` into an old run
+/// directory left its `trajectory.csv`, which `plot` then drew under the sweep's
+/// manifest).
+pub const OWNED: [&str; 16] = [
+    "trajectory.csv",
+    "summary.json",
+    "scenario.toml",
+    "comparison.json",
+    "comparison.csv",
+    "comparison.md",
+    "runs.csv",
+    "runs.parquet",
+    "stats.json",
+    "stats.md",
+    "sweep.toml",
+    "tune.csv",
+    "tune.md",
+    "tune.toml",
+    "best.toml",
+    "report.html",
+];
+
+/// The figures' directory (`auvpf plot`'s default output): figures drawn from a
+/// directory's data, removed when a writer replaces the data (issue 30, item 2).
+pub const FIGURES: &str = "plots";
 
 /// I/O failure naming the file.
 #[derive(Debug, thiserror::Error)]
@@ -159,7 +210,27 @@ fn hex(bytes: &[u8]) -> String {
 
 /// Length and SHA-256 of a file's contents.
 pub fn hash_file(path: &Path) -> io::Result<(u64, String)> {
-    let mut f = fs::File::open(path)?;
+    hash_file_bounded(path, u64::MAX)
+}
+
+/// Opens `path` for reading only if it is a regular file itself (not a symlink, FIFO,
+/// device or directory: issue 20, item 7, a `trajectory.csv` linked to `/dev/zero` read
+/// forever).
+pub fn open_regular(path: &Path) -> io::Result<fs::File> {
+    let meta = fs::symlink_metadata(path)?;
+    if !meta.file_type().is_file() {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidData,
+            "not a regular file (a symlink, FIFO, device or directory)",
+        ));
+    }
+    fs::File::open(path)
+}
+
+/// [`hash_file`] of a regular file, reading at most `limit + 1` bytes (so a file longer
+/// than its manifest says is told apart without reading it all).
+pub fn hash_file_bounded(path: &Path, limit: u64) -> io::Result<(u64, String)> {
+    let mut f = open_regular(path)?.take(limit.saturating_add(1));
     let mut h = Sha256::new();
     let mut buf = vec![0u8; 1 << 16];
     let mut n = 0u64;
@@ -179,7 +250,10 @@ pub fn hash_file(path: &Path) -> io::Result<(u64, String)> {
 
 /// Test-only hook: if [`KILL_AT_ENV`] names `point` (exactly, or `point#N` for its N-th
 /// occurrence, 1-based), the process kills itself with SIGKILL here, as `kill -9` would at
-/// that moment. Without the variable this is one relaxed load.
+/// that moment. Without the variable this is one relaxed load. Compiled only with the
+/// `test-kill-points` feature (the CLI's tests and `scripts/kill-stress.sh` enable it);
+/// elsewhere, release builds included, it is empty.
+#[cfg(feature = "test-kill-points")]
 pub fn kill_point(point: &str) {
     static TARGET: OnceLock<Option<(String, u64)>> = OnceLock::new();
     static SEEN: AtomicU64 = AtomicU64::new(0);
@@ -197,6 +271,11 @@ pub fn kill_point(point: &str) {
     }
 }
 
+/// Without the `test-kill-points` feature: nothing.
+#[cfg(not(feature = "test-kill-points"))]
+#[inline(always)]
+pub fn kill_point(_point: &str) {}
+
 // ---------------------------------------------------------------------------------------
 // Temporary files
 
@@ -206,6 +285,15 @@ fn live() -> &'static Mutex<BTreeSet<PathBuf>> {
 }
 
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// [`DirWriter`]s between [`DirWriter::begin`] and their end (commit or drop).
+static WRITING: AtomicUsize = AtomicUsize::new(0);
+
+/// Whether this process is writing an output directory now (one whose manifest says
+/// `"writing"`): what a signal handler may tell the user it left incomplete.
+pub fn writing() -> bool {
+    WRITING.load(Ordering::SeqCst) > 0
+}
 
 /// Registers a temporary file that [`interrupt`] must remove (files not made by
 /// [`DirWriter`]); pair with [`unregister_temporary`].
@@ -392,6 +480,12 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     result.map_err(io_err(path))
 }
 
+impl Drop for DirWriter {
+    fn drop(&mut self) {
+        WRITING.fetch_sub(1, Ordering::SeqCst);
+    }
+}
+
 /// Writes one output directory as a unit (see the module documentation).
 #[derive(Debug)]
 pub struct DirWriter {
@@ -399,19 +493,23 @@ pub struct DirWriter {
     kind: String,
     run_id: String,
     files: Vec<FileEntry>,
+    /// The directory's lock, held until the writer is dropped.
+    _lock: crate::lock::DirLock,
 }
 
 impl DirWriter {
     /// Creates `dir` if needed, removes stale temporary files and marks the directory as
     /// being written (from here until [`DirWriter::commit`] readers refuse it).
     pub fn begin(dir: &Path, kind: &str) -> Result<Self, OutputError> {
-        fs::create_dir_all(dir).map_err(io_err(dir))?;
+        let lock = crate::lock::lock(dir).map_err(|e| io_err(dir)(e.into_io()))?;
         remove_stale_temporaries(dir);
+        WRITING.fetch_add(1, Ordering::SeqCst);
         let w = Self {
             dir: dir.to_path_buf(),
             kind: kind.to_string(),
             run_id: new_run_id(),
             files: Vec::new(),
+            _lock: lock,
         };
         w.write_manifest(State::Writing)?;
         sync_dir(dir);
@@ -533,15 +631,48 @@ impl DirWriter {
         self.write_manifest(State::Complete)?;
         sync_dir(&self.dir);
         kill_point("committed");
+        self.remove_unlisted();
         Ok(())
+    }
+
+    /// After the complete manifest is in place: removes the [`OWNED`] files it does not
+    /// list and the figures drawn from the replaced data ([`FIGURES`]), so nothing old
+    /// stays beside the new set. Best effort: what cannot be removed is still not
+    /// trusted by any reader (they read listed files only).
+    fn remove_unlisted(&self) {
+        let listed = |name: &str| self.files.iter().any(|f| f.path == name);
+        for name in OWNED.iter().filter(|n| !listed(n)) {
+            let path = self.dir.join(name);
+            if fs::symlink_metadata(&path).is_ok_and(|m| !m.is_dir()) {
+                let _ = fs::remove_file(&path);
+            }
+        }
+        let figures = self.dir.join(FIGURES);
+        if let Ok(entries) = fs::read_dir(&figures) {
+            for e in entries.flatten() {
+                let name = e.file_name().to_string_lossy().into_owned();
+                let figure = name.ends_with(".png") || name.ends_with(".svg");
+                if figure && !listed(&format!("{FIGURES}/{name}")) {
+                    let _ = fs::remove_file(e.path());
+                }
+            }
+            let _ = fs::remove_dir(&figures); // only if now empty
+        }
     }
 }
 
 // ---------------------------------------------------------------------------------------
 // Reading a directory
 
+/// The most bytes a manifest may have (one entry per file: a sweep with kept
+/// trajectories of 10⁶ runs stays far below).
+const MAX_MANIFEST_BYTES: u64 = 1 << 30;
+
 fn read_manifest(path: &Path) -> Result<Manifest, String> {
-    let text = fs::read_to_string(path).map_err(|e| e.to_string())?;
+    let mut text = String::new();
+    open_regular(path)
+        .and_then(|f| f.take(MAX_MANIFEST_BYTES).read_to_string(&mut text))
+        .map_err(|e| e.to_string())?;
     let m: Manifest = serde_json::from_str(&text).map_err(|e| e.to_string())?;
     if m.format != FORMAT {
         return Err(format!("format `{}`, expected `{FORMAT}`", m.format));
@@ -568,6 +699,18 @@ pub fn verify_dir(dir: &Path) -> Result<DirState, IntegrityError> {
             pid: m.pid,
         });
     }
+    let required = REQUIRED.iter().find(|(k, _)| *k == m.kind).map(|(_, f)| *f);
+    let missing = match required {
+        Some(f) if !m.files.iter().any(|e| e.path == f) => Some(f),
+        _ if m.files.is_empty() => Some("any file"),
+        _ => None,
+    };
+    if let Some(file) = missing {
+        return Err(IntegrityError::BadManifest {
+            path: path.clone(),
+            reason: format!("a complete `{}` manifest that does not list {file}", m.kind),
+        });
+    }
     for f in &m.files {
         let mismatch = |reason: String| IntegrityError::Mismatch {
             dir: dir.to_path_buf(),
@@ -579,8 +722,14 @@ pub fn verify_dir(dir: &Path) -> Result<DirState, IntegrityError> {
             return Err(mismatch("is not a path inside the directory".into()));
         }
         let file = dir.join(&f.path);
-        let (bytes, sha) =
-            hash_file(&file).map_err(|e| mismatch(format!("cannot be read ({e})")))?;
+        let (bytes, sha) = hash_file_bounded(&file, f.bytes)
+            .map_err(|e| mismatch(format!("cannot be read ({e})")))?;
+        if bytes > f.bytes {
+            return Err(mismatch(format!(
+                "is longer than the {} bytes the manifest says",
+                f.bytes
+            )));
+        }
         if bytes != f.bytes {
             return Err(mismatch(format!(
                 "has {bytes} bytes, the manifest says {}",
@@ -597,6 +746,34 @@ pub fn verify_dir(dir: &Path) -> Result<DirState, IntegrityError> {
         }
     }
     Ok(DirState::Complete(m))
+}
+
+/// Whether a reader may trust the file at `path`: it is listed by the complete manifest
+/// of its own directory, or that directory has no manifest (made by hand: read as it
+/// is). An incomplete, unreadable or other manifest lists nothing. Call after
+/// [`verify_dir`] of the directory (which checks the listed files' contents).
+pub fn is_listed(path: &Path) -> bool {
+    let (Some(dir), Some(name)) = (path.parent(), path.file_name()) else {
+        return false;
+    };
+    let lists = |manifest: &Path, entry: &str| {
+        read_manifest(manifest)
+            .is_ok_and(|m| m.state == State::Complete && m.files.iter().any(|f| f.path == entry))
+    };
+    let name = name.to_string_lossy();
+    let own = dir.join(MANIFEST);
+    if own.exists() {
+        return lists(&own, &name);
+    }
+    // A sub-directory without its own manifest belongs to its parent's (a sweep's kept
+    // `trajectories/`): the parent must list `SUB/NAME`.
+    let parent = dir.parent().map(|up| up.join(MANIFEST));
+    match (parent, dir.file_name()) {
+        (Some(up), Some(sub)) if up.exists() => {
+            lists(&up, &format!("{}/{name}", sub.to_string_lossy()))
+        }
+        _ => true,
+    }
 }
 
 /// [`verify_dir`] and, for a complete directory, that `name` is one of its files.

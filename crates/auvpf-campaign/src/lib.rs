@@ -21,6 +21,7 @@
 
 pub mod compare;
 pub mod integrity;
+pub mod lock;
 pub mod output;
 pub mod sweep;
 pub mod tune;

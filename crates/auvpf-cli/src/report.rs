@@ -20,6 +20,27 @@ pub fn write_stdout(args: std::fmt::Arguments<'_>) {
     }
 }
 
+/// Writes to stderr, ignoring a failed write (`2>/dev/full`, a closed pipe): a
+/// diagnostic never changes what the command does or its exit code.
+pub fn write_stderr(args: std::fmt::Arguments<'_>) {
+    let mut err = std::io::stderr().lock();
+    let _ = err.write_fmt(args).and_then(|_| err.flush());
+}
+
+/// Takes the lock of the output directory `dir` before any work (issue 20, item 5): a
+/// second writer is refused at once (exit 1), and an `--out` that names an existing
+/// file is bad input (exit 2) before anything runs. Keep the guard until the command
+/// has written its files.
+pub fn lock_out(dir: &std::path::Path) -> Result<auvpf_campaign::lock::DirLock, Report> {
+    use auvpf_campaign::lock::{lock, LockError};
+    lock(dir).map_err(|e| match &e {
+        LockError::Io { source, .. } if source.kind() == std::io::ErrorKind::AlreadyExists => {
+            Report::input(format!("--out {e}"))
+        }
+        _ => Report::failed(e),
+    })
+}
+
 /// Exit code for bad input (config, flags): nothing was run, nothing written.
 pub const EXIT_INPUT: u8 = 2;
 /// Exit code for a run that failed or an I/O error while writing.

@@ -1,15 +1,9 @@
 //! `auvpf run` and `auvpf scenarios` end to end: outputs, round trips, and every class
 //! of bad input refused with the key named, exit code 2 and no files.
 
+use auvpf_testkit::auvpf;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn auvpf(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_auvpf"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
+use std::process::Output;
 
 /// A fresh directory under the target dir, removed first if a previous run left it.
 fn scratch(name: &str) -> PathBuf {
@@ -30,7 +24,7 @@ fn refused(name: &str, args: &[&str], needles: &[&str]) {
     let mut all = vec!["run"];
     all.extend_from_slice(args);
     all.extend_from_slice(&["--out", out.to_str().unwrap()]);
-    let o = auvpf(&all);
+    let o = auvpf!(&all);
     let err = stderr(&o);
     assert_eq!(
         o.status.code(),
@@ -211,7 +205,7 @@ fn bad_flags_are_refused() {
 fn stability_violations_are_warned_but_run() {
     let d = scratch("warn");
     let out = d.join("out");
-    let o = auvpf(&[
+    let o = auvpf!(&[
         "run",
         "uncertain",
         "--set",
@@ -235,7 +229,7 @@ fn stability_violations_are_warned_but_run() {
 fn divergence_stops_writes_failed_summary_and_exits_1() {
     let d = scratch("diverge");
     let out = d.join("out");
-    let o = auvpf(&[
+    let o = auvpf!(&[
         "run",
         "uncertain",
         "--set",
@@ -265,7 +259,7 @@ fn divergence_stops_writes_failed_summary_and_exits_1() {
 fn run_writes_complete_outputs_and_round_trips() {
     let d = scratch("roundtrip");
     let (a, b) = (d.join("a"), d.join("b"));
-    let o = auvpf(&[
+    let o = auvpf!(&[
         "run",
         "case2",
         "--set",
@@ -301,7 +295,7 @@ fn run_writes_complete_outputs_and_round_trips() {
     }
     // The resolved scenario reproduces the run exactly.
     let resolved = a.join("scenario.toml");
-    let o = auvpf(&[
+    let o = auvpf!(&[
         "run",
         resolved.to_str().unwrap(),
         "--every",
@@ -334,7 +328,7 @@ fn run_writes_complete_outputs_and_round_trips() {
 fn baseline_trajectory_has_no_observer_columns() {
     let d = scratch("baseline");
     let out = d.join("out");
-    let o = auvpf(&[
+    let o = auvpf!(&[
         "run",
         "nominal",
         "--controller",
@@ -359,7 +353,7 @@ fn baseline_trajectory_has_no_observer_columns() {
 
 #[test]
 fn scenarios_lists_and_shows_editable_files() {
-    let o = auvpf(&["scenarios"]);
+    let o = auvpf!(&["scenarios"]);
     assert!(o.status.success());
     let list = String::from_utf8_lossy(&o.stdout);
     let names = [
@@ -379,14 +373,14 @@ fn scenarios_lists_and_shows_editable_files() {
     assert_eq!(list.lines().count(), names.len(), "{list}");
     for name in names {
         assert!(list.lines().any(|l| l.starts_with(name)), "{name} missing");
-        let shown = auvpf(&["scenarios", "show", name]);
+        let shown = auvpf!(&["scenarios", "show", name]);
         assert!(shown.status.success());
         let text = String::from_utf8_lossy(&shown.stdout);
         assert!(text.contains(&format!("name = \"{name}\"")));
         // A user can save it and run it as a file.
         let d = scratch(&format!("show-{name}"));
         let f = write(&d, "copy.toml", &text);
-        let o = auvpf(&[
+        let o = auvpf!(&[
             "run",
             &f,
             "--set",
@@ -397,11 +391,11 @@ fn scenarios_lists_and_shows_editable_files() {
         ]);
         assert!(o.status.success(), "{}", stderr(&o));
         // And `scenarios show` takes the saved file's path as well as the name.
-        let again = auvpf(&["scenarios", "show", &f]);
+        let again = auvpf!(&["scenarios", "show", &f]);
         assert!(again.status.success(), "{}", stderr(&again));
         assert_eq!(again.stdout, shown.stdout);
     }
-    let o = auvpf(&["scenarios", "show", "nope"]);
+    let o = auvpf!(&["scenarios", "show", "nope"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("nominal"));
 }

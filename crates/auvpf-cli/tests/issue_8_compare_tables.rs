@@ -7,15 +7,8 @@
 //! Issue 9, item 5: the report's comparison table lists the rows of `comparison.md` in the
 //! same order and number format, with a unit column, and the ESO errors in their own table.
 
+use auvpf_testkit::auvpf;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn auvpf(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_auvpf"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
 
 fn scratch(name: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("issue_8_tables-{name}"));
@@ -68,11 +61,11 @@ fn html_rows(html: &str, class: &str) -> Vec<(String, Vec<String>, Vec<bool>)> {
 fn a_diverged_controller_is_never_bold_and_the_report_matches_comparison_md() {
     let dir = scratch("h");
     let d = dir.to_str().unwrap();
-    let out = auvpf(&[
+    let out = auvpf!(&[
         "compare",
         "uncertain",
         "--set",
-        "controller.ntd.h=1e-300",
+        "controller.ntd.r=1.3e158",
         "--out",
         d,
     ]);
@@ -88,7 +81,7 @@ fn a_diverged_controller_is_never_bold_and_the_report_matches_comparison_md() {
     let z = rows.iter().find(|r| r.0 == "z_e.steady_rms").unwrap();
     assert_eq!(z.2, [false, false, true], "{z:?}");
 
-    assert!(auvpf(&["report", d]).status.success());
+    assert!(auvpf!(&["report", d]).status.success());
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
     let main = html_rows(&html, "comparison");
     for (name, _, bold) in &main {
@@ -105,7 +98,7 @@ fn a_diverged_controller_is_never_bold_and_the_report_matches_comparison_md() {
 fn ties_at_the_printed_precision_are_not_bold_and_eso_errors_have_their_own_table() {
     let dir = scratch("case1");
     let d = dir.to_str().unwrap();
-    let out = auvpf(&["compare", "case1", "--set", "duration=20", "--out", d]);
+    let out = auvpf!(&["compare", "case1", "--set", "duration=20", "--out", d]);
     assert!(
         out.status.success(),
         "{}",
@@ -129,7 +122,7 @@ fn ties_at_the_printed_precision_are_not_bold_and_eso_errors_have_their_own_tabl
             }
         }
     }
-    assert!(auvpf(&["report", d]).status.success());
+    assert!(auvpf!(&["report", d]).status.success());
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
     let (eso_md, main_md): (Vec<_>, Vec<_>) =
         rows.into_iter().partition(|r| r.0.starts_with("eso_rms."));

@@ -2,15 +2,8 @@
 //! figures differ from those `auvpf plot` draws from the 100 Hz trajectory.csv of the same
 //! run), and says so in the footer line of each image.
 
+use auvpf_testkit::auvpf;
 use std::path::Path;
-use std::process::Command;
-
-fn auvpf(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_auvpf"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
 
 /// Width, height (from the IHDR chunk) and bytes of a PNG file. The CLI has no PNG
 /// decoder among its dependencies, so images are compared as encoded bytes (the encoder is
@@ -27,7 +20,7 @@ fn run_plot_draws_every_sample_and_plot_draws_the_csv() {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("issue_9_full_rate");
     let _ = std::fs::remove_dir_all(&dir);
     let d = dir.to_str().unwrap();
-    let out = auvpf(&[
+    let out = auvpf!(&[
         "run",
         "case2",
         "--controller",
@@ -47,7 +40,7 @@ fn run_plot_draws_every_sample_and_plot_draws_the_csv() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!stderr.contains("did not reproduce"), "{stderr}");
     let csv_dir = dir.join("from-csv");
-    let out = auvpf(&["plot", d, "--out", csv_dir.to_str().unwrap()]);
+    let out = auvpf!(&["plot", d, "--out", csv_dir.to_str().unwrap()]);
     assert!(out.status.success());
     for f in ["inputs.png", "errors.png", "velocities.png"] {
         let (w1, h1, full) = png(&dir.join("plots").join(f));
@@ -58,7 +51,7 @@ fn run_plot_draws_every_sample_and_plot_draws_the_csv() {
     // The same directory plotted twice from the CSV gives the same bytes: the difference
     // above is the data drawn, not chance.
     let again = dir.join("again");
-    assert!(auvpf(&["plot", d, "--out", again.to_str().unwrap()])
+    assert!(auvpf!(&["plot", d, "--out", again.to_str().unwrap()])
         .status
         .success());
     assert_eq!(

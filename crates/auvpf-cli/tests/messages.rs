@@ -2,14 +2,8 @@
 //! flags are refused naming both, `--help` explains the tool with examples, and a long
 //! run shows its progress on a terminal only.
 
+use auvpf_testkit::auvpf;
 use std::process::{Command, Output};
-
-fn auvpf(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_auvpf"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
@@ -22,7 +16,7 @@ fn refused_with(args: &[&str], needles: &[&str]) {
     if args[0] == "run" {
         all.extend(["--out", out.to_str().unwrap()]);
     }
-    let o = auvpf(&all);
+    let o = auvpf!(&all);
     assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
     for n in needles {
         assert!(
@@ -85,7 +79,7 @@ fn a_controller_given_twice_is_refused_naming_both() {
     );
     // The same controller both ways is no conflict.
     let tmp = tempfile::tempdir().unwrap();
-    let o = auvpf(&[
+    let o = auvpf!(&[
         "run",
         "uncertain",
         "-q",
@@ -103,7 +97,7 @@ fn a_controller_given_twice_is_refused_naming_both() {
 
 #[test]
 fn help_explains_the_tool_with_an_example_per_command() {
-    let o = auvpf(&["--help"]);
+    let o = auvpf!(&["--help"]);
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(
         text.contains("path-following control of underactuated AUVs"),
@@ -141,7 +135,7 @@ fn help_explains_the_tool_with_an_example_per_command() {
             "no example of `{command}` in\n{text}"
         );
     }
-    let plot = String::from_utf8_lossy(&auvpf(&["plot", "--help"]).stdout).into_owned();
+    let plot = String::from_utf8_lossy(&auvpf!(&["plot", "--help"]).stdout).into_owned();
     assert!(plot.contains("[possible values: png, svg]"), "{plot}");
     refused_with(
         &["run", "uncertain", "--every", "0"],
@@ -156,7 +150,7 @@ fn help_explains_the_tool_with_an_example_per_command() {
 /// A run of at least 10⁴ simulated seconds shows a bar on a terminal, and nothing when
 /// stderr is not a terminal or with -q. The terminal is a pseudo-terminal made by
 /// Python's `pty` (python3 runs the reference tests too; without it the test fails under
-/// CI and says so elsewhere).
+/// `CI=true` and skips visibly elsewhere: `auvpf_testkit::require_tool!`).
 #[test]
 fn long_runs_show_progress_on_a_terminal_only() {
     let tmp = tempfile::tempdir().unwrap();
@@ -173,7 +167,7 @@ fn long_runs_show_progress_on_a_terminal_only() {
         "--out",
         out.to_str().unwrap(),
     ];
-    let piped = auvpf(&args);
+    let piped = auvpf!(&args);
     assert!(piped.status.success(), "{}", stderr(&piped));
     assert!(
         !stderr(&piped).contains("simulated"),
@@ -186,17 +180,13 @@ fn long_runs_show_progress_on_a_terminal_only() {
             .chain(args)
             .collect::<Vec<_>>()
     );
-    let Ok(tty) = Command::new("python3").args(["-c", &script]).output() else {
-        if std::env::var_os("CI").is_some() {
-            panic!("python3 is missing: apt-get install -y python3");
-        }
-        use std::io::Write;
-        let _ = writeln!(
-            std::io::stderr(),
-            "SKIPPED long_runs_show_progress_on_a_terminal_only: no python3"
-        );
-        return;
-    };
+    let tty = Command::new("python3").args(["-c", &script]).output();
+    auvpf_testkit::require_tool!(
+        "long_runs_show_progress_on_a_terminal_only",
+        "python3 (apt-get install -y python3)",
+        tty.is_ok()
+    );
+    let tty = tty.unwrap();
     let seen = String::from_utf8_lossy(&tty.stdout);
     assert!(tty.status.success(), "{seen}");
     assert!(

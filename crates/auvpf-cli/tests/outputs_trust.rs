@@ -348,11 +348,11 @@ impl Tmpfs {
         if ok {
             return Some(Tmpfs(at.to_path_buf()));
         }
-        let msg = "cannot mount a tmpfs here (needs root): the disk-full tests did NOT run";
-        if std::env::var("CI").as_deref() == Ok("true") {
-            panic!("{msg}");
-        }
-        eprintln!("\n!!!!! {msg} !!!!!\n");
+        auvpf_testkit::tool(
+            &format!("the disk-full test in {}", at.display()),
+            "root to mount a tmpfs",
+            false,
+        );
         None
     }
 

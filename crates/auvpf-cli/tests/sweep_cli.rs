@@ -6,11 +6,7 @@ use std::path::Path;
 use std::process::{Command, Output};
 
 fn auvpf(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_auvpf"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .unwrap()
+    auvpf_testkit::auvpf!(args, cwd)
 }
 
 fn stderr(o: &Output) -> String {

@@ -1,50 +1,14 @@
 //! A controller step performs zero heap allocations: checked with a counting allocator.
-#![allow(unsafe_code)] // GlobalAlloc is an unsafe trait; this file only forwards to System.
 
 use auvpf_core::controller::{
     Backstepping, BacksteppingParams, Controller, EsoNtdBackstepping, EsoNtdParams, FuzzySmc,
     FuzzySmcParams, Measurement,
 };
 use auvpf_core::path::{CubicSegment, SinePath, SplinePath};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
-/// Counts the allocations of the current thread only. The test harness runs other
-/// threads (its own bookkeeping, output capture, other tests) whose allocations must
-/// not be blamed on the controller: a process-wide counter made this test flaky.
-struct Counting;
-
-thread_local! {
-    // `const` initialisation and no destructor: touching these never allocates, so the
-    // allocator may use them.
-    static THREAD_ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count_one() {
-    // `try_with` fails only while the thread is being torn down; nothing is measured then.
-    let _ = THREAD_ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-}
-
-fn thread_allocations() -> usize {
-    THREAD_ALLOCATIONS.with(Cell::get)
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count_one();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count_one();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: auvpf_testkit::alloc::Counting = auvpf_testkit::alloc::Counting;
+
+use auvpf_testkit::alloc::thread_allocations;
 
 fn allocations_during(ctrl: &mut impl Controller) -> usize {
     let mut m = Measurement {

@@ -143,13 +143,13 @@ pub(crate) fn load(dir: &Path, notes: &mut Vec<String>) -> Result<Dataset, PlotE
         path: dir.to_path_buf(),
         reason: e.to_string(),
     })?;
-    if dir.join("comparison.json").is_file() {
+    if present(&dir.join("comparison.json")) {
         load_compare(dir, notes)
-    } else if dir.join("trajectory.csv").is_file() {
+    } else if present(&dir.join("trajectory.csv")) {
         load_run(dir, notes).map(Dataset::Run)
-    } else if dir.join("tune.csv").is_file() {
+    } else if present(&dir.join("tune.csv")) {
         load_tune(dir, notes).map(Dataset::Tune)
-    } else if dir.join("runs.csv").is_file() {
+    } else if present(&dir.join("runs.csv")) {
         load_sweep(dir, notes).map(Dataset::Sweep)
     } else {
         Err(PlotError::UnknownDir {
@@ -158,9 +158,33 @@ pub(crate) fn load(dir: &Path, notes: &mut Vec<String>) -> Result<Dataset, PlotE
     }
 }
 
-/// Reads a whole file as UTF-8 text.
+/// Whether a reader may use the file at `path`: a regular file that its directory's
+/// complete manifest lists, or in a directory without a manifest (issue 20, item 6: an
+/// old `trajectory.csv` beside a sweep's manifest was drawn as the run).
+pub(crate) fn present(path: &Path) -> bool {
+    fs::symlink_metadata(path).is_ok_and(|m| m.is_file())
+        && auvpf_campaign::integrity::is_listed(path)
+}
+
+/// Reads a whole file as UTF-8 text: a regular file only (a symlink to `/dev/zero` or
+/// a FIFO read forever: issue 20, item 7), at most its length at opening, and only if
+/// its manifest lists it ([`present`]).
 pub(crate) fn read_text(path: &Path) -> Result<String, PlotError> {
-    fs::read_to_string(path).map_err(|e| PlotError::io(path, e))
+    use std::io::Read;
+    if !auvpf_campaign::integrity::is_listed(path) {
+        return Err(PlotError::content(
+            path,
+            "is not one of the files of manifest.json",
+        ));
+    }
+    let mut text = String::new();
+    auvpf_campaign::integrity::open_regular(path)
+        .and_then(|f| {
+            let len = f.metadata()?.len();
+            f.take(len).read_to_string(&mut text)
+        })
+        .map_err(|e| PlotError::io(path, e))?;
+    Ok(text)
 }
 
 /// Reads and parses a JSON file.
@@ -179,7 +203,7 @@ pub(crate) fn load_run(dir: &Path, notes: &mut Vec<String>) -> Result<Run, PlotE
         return Err(PlotError::content(&csv, "no column named t"));
     }
     let summary_path = dir.join("summary.json");
-    let summary = if summary_path.is_file() {
+    let summary = if present(&summary_path) {
         Some(read_json(&summary_path)?)
     } else {
         notes.push(format!("{}: no summary.json", dir.display()));
@@ -210,7 +234,7 @@ fn dir_name(dir: &Path) -> String {
 /// Reads `dir/scenario.toml`, falling back to defaults (with a notice) when absent.
 fn load_scenario(dir: &Path, notes: &mut Vec<String>) -> Result<Scenario, PlotError> {
     let path = dir.join("scenario.toml");
-    if !path.is_file() {
+    if !present(&path) {
         notes.push(format!(
             "{}: no scenario.toml; using default limits (F_u = F_q = 2000) and u_d = 2 m/s",
             dir.display()
@@ -275,11 +299,11 @@ fn scenario_from(path: &Path, table: &toml::Table, text: String) -> Scenario {
 /// whole `sweep.toml` text is then what the report shows).
 fn sweep_scenario(dir: &Path) -> Result<Option<Scenario>, PlotError> {
     let scen_path = dir.join("scenario.toml");
-    if scen_path.is_file() {
+    if present(&scen_path) {
         return parse_scenario(&scen_path, read_text(&scen_path)?).map(Some);
     }
     let sweep_path = dir.join("sweep.toml");
-    if !sweep_path.is_file() {
+    if !present(&sweep_path) {
         return Ok(None);
     }
     let text = read_text(&sweep_path)?;
@@ -365,7 +389,7 @@ fn load_compare(dir: &Path, notes: &mut Vec<String>) -> Result<Dataset, PlotErro
     let mut runs = Vec::new();
     for e in &entries {
         let sub: PathBuf = dir.join(&e.name);
-        if sub.join("trajectory.csv").is_file() {
+        if present(&sub.join("trajectory.csv")) {
             let mut run = load_run(&sub, notes)?;
             run.controller.clone_from(&e.name);
             runs.push(run);
@@ -442,7 +466,7 @@ fn load_sweep(dir: &Path, notes: &mut Vec<String>) -> Result<Sweep, PlotError> {
     let path = dir.join("runs.csv");
     let (header, records) = read_table(&path)?;
     let stats_path = dir.join("stats.json");
-    let stats = if stats_path.is_file() {
+    let stats = if present(&stats_path) {
         Some(read_json(&stats_path)?)
     } else {
         notes.push(format!("{}: no stats.json", dir.display()));
@@ -467,14 +491,14 @@ fn load_tune(dir: &Path, notes: &mut Vec<String>) -> Result<Tune, PlotError> {
         }
     }
     let def_path = dir.join("tune.toml");
-    let def = if def_path.is_file() {
+    let def = if present(&def_path) {
         Some(parse_toml(&def_path, &read_text(&def_path)?)?)
     } else {
         notes.push(format!("{}: no tune.toml", dir.display()));
         None
     };
     let best_path = dir.join("best.toml");
-    let best = if best_path.is_file() {
+    let best = if present(&best_path) {
         Some(parse_scenario(&best_path, read_text(&best_path)?)?)
     } else {
         None

@@ -1,9 +1,9 @@
 //! Loads `report.html` in headless Chromium: the rendered DOM must hold every figure, the
 //! screenshot must not be blank, and the browser console must stay silent.
 //!
-//! Without Chromium the test **fails** when `CI` is set (CI installs Debian's `chromium`,
+//! Without Chromium the test **fails** when `CI=true` (CI installs Debian's `chromium`,
 //! see `.ci/run`), with a message saying how to install it; elsewhere it is skipped with a
-//! notice that plain `cargo test` shows (see [`missing_browser`]). `AUVPF_CHROMIUM=PATH`
+//! notice that plain `cargo test` shows (`auvpf_testkit::require_tool!`). `AUVPF_CHROMIUM=PATH`
 //! names the browser to use instead of looking for one.
 //!
 //! Console messages are detected from Chromium's own log (`--enable-logging=stderr --v=0`
@@ -13,7 +13,7 @@
 
 mod common;
 
-use std::io::{Read, Write as _};
+use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::thread;
@@ -107,36 +107,15 @@ fn url(p: &Path) -> String {
     format!("file://{}", p.canonicalize().unwrap().display())
 }
 
-/// Whether `CI` is set to something other than empty, `0` or `false`.
-fn under_ci() -> bool {
-    std::env::var("CI").is_ok_and(|v| !matches!(v.trim(), "" | "0" | "false"))
-}
-
-/// Handles a missing browser: under CI a failure that says how to install it; elsewhere a
-/// skip notice written straight to the process's standard error. libtest captures only the
-/// `print!`/`eprint!` macros of a test thread, not writes to the `io::stderr()` handle,
-/// so the notice appears in plain `cargo test` output (no `--nocapture` needed), right
-/// above the test's `ok` line.
-fn missing_browser(test: &str) {
-    let why = "chromium not found (looked for $AUVPF_CHROMIUM, /usr/bin/chromium, chromium and \
-               chromium-browser on PATH)";
-    assert!(
-        !under_ci(),
-        "{test}: {why}; CI=true requires it. Install it with `{INSTALL}`."
-    );
-    let _ = writeln!(
-        std::io::stderr(),
-        "\nSKIPPED {test}: {why}; install it with `{INSTALL}` to run this test \
-         (it fails instead of skipping when CI=true)"
-    );
-}
-
 #[test]
 fn report_renders_in_headless_chromium() {
-    let Some(bin) = find_chromium() else {
-        missing_browser("report_renders_in_headless_chromium");
-        return;
-    };
+    let bin = find_chromium();
+    auvpf_testkit::require_tool!(
+        "report_renders_in_headless_chromium",
+        &format!("chromium ({INSTALL}, or AUVPF_CHROMIUM=PATH)"),
+        bin.is_some()
+    );
+    let bin = bin.unwrap();
     let tmp = tempfile::tempdir().unwrap();
 
     // Positive control: the detector must see a thrown error.
@@ -237,8 +216,13 @@ fn missing_browser_fails_under_ci_and_skips_visibly_elsewhere() {
         String::from_utf8_lossy(&dev.stdout)
     );
     assert!(
-        err.contains("SKIPPED report_renders_in_headless_chromium") && err.contains(INSTALL),
+        err.contains("SKIPPED: report_renders_in_headless_chromium (needs chromium")
+            && err.contains(INSTALL),
         "skip notice not visible without --nocapture:\n{err}"
     );
     assert!(run_without_browser(Some("false")).status.success());
+    assert!(
+        run_without_browser(Some("1")).status.success(),
+        "only CI=true fails"
+    );
 }

@@ -9,7 +9,7 @@
 
 use crate::errors::from_scenario;
 use crate::scenario::PyScenario;
-use auvpf_core::controller::{Controller, Measurement, ObserverTelemetry, Telemetry};
+use auvpf_core::controller::{Command, Controller, Measurement, ObserverTelemetry, Telemetry};
 use auvpf_sim::build::{self, AnyController};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -58,6 +58,15 @@ pub struct PyController {
     omega0: f64,
     sample_time: f64,
     has_actuators: bool,
+}
+
+impl PyController {
+    /// The core's step, a refusal as a `MeasurementError`.
+    fn step_core(&mut self, py: Python<'_>, m: Measurement) -> PyResult<Command> {
+        self.inner
+            .step(&m)
+            .map_err(|r| crate::errors::measurement_error(py, &r))
+    }
 }
 
 #[pymethods]
@@ -138,36 +147,59 @@ impl PyController {
 
     /// One sample: the measurement at t_k (x, z in m, θ in rad, u, w in m/s, q in rad/s)
     /// in, the saturated ``(F_u, F_q)`` in N and N·m out, to hold until the next sample.
-    /// A non-finite measurement gives ``(0.0, 0.0)`` and leaves the state as it was.
-    fn step(&mut self, x: f64, z: f64, theta: f64, u: f64, w: f64, q: f64) -> (f64, f64) {
-        let c = self.inner.step(&Measurement {
+    ///
+    /// A measurement the controller cannot use raises :class:`MeasurementError`: a field
+    /// that is NaN or infinite (``e.key`` = ``"measurement.u"``), or a finite one that
+    /// would make a command or an internal state non-finite (``e.key`` names the signal,
+    /// ``"F_u_cmd"``). The controller is then exactly as before the call, so the next
+    /// good measurement continues as if the refused one never came.
+    fn step(
+        &mut self,
+        py: Python<'_>,
+        x: f64,
+        z: f64,
+        theta: f64,
+        u: f64,
+        w: f64,
+        q: f64,
+    ) -> PyResult<(f64, f64)> {
+        let c = self.step_core(py, Measurement {
             x,
             z,
             theta,
             u,
             w,
             q,
-        });
-        (c.f_u, c.f_q)
+        })?;
+        Ok((c.f_u, c.f_q))
     }
 
     /// Like :meth:`step`, returning a :class:`Command` that also holds the propeller and
     /// stern-plane commands on a vehicle with actuators.
-    fn step_full(&mut self, x: f64, z: f64, theta: f64, u: f64, w: f64, q: f64) -> PyCommand {
-        let c = self.inner.step(&Measurement {
+    fn step_full(
+        &mut self,
+        py: Python<'_>,
+        x: f64,
+        z: f64,
+        theta: f64,
+        u: f64,
+        w: f64,
+        q: f64,
+    ) -> PyResult<PyCommand> {
+        let c = self.step_core(py, Measurement {
             x,
             z,
             theta,
             u,
             w,
             q,
-        });
-        PyCommand {
+        })?;
+        Ok(PyCommand {
             f_u: c.f_u,
             f_q: c.f_q,
             n: c.actuators.map(|a| a.n),
             delta: c.actuators.map(|a| a.delta),
-        }
+        })
     }
 
     /// Telemetry of the last step as a dict, named as the trajectory columns: ``x_F``,

@@ -28,6 +28,28 @@ pyo3::create_exception!(
     "A legal but doubtful scenario value (e.g. a gain outside the paper's stability conditions)."
 );
 
+pyo3::create_exception!(
+    auvpf,
+    MeasurementError,
+    PyValueError,
+    "A measurement the controller cannot use; the controller's state is as before the call.\n\n\
+     ``e.key`` is the measurement field (``\"measurement.u\"``) when a field is NaN or\n\
+     infinite, or the signal a finite measurement would have made non-finite (``\"F_u_cmd\"``,\n\
+     ``\"d_u_hat\"``); ``e.value`` the offending value."
+);
+
+/// The `MeasurementError` of a refused step.
+pub fn measurement_error(py: Python<'_>, r: &auvpf_core::controller::Rejected) -> PyErr {
+    let err = MeasurementError::new_err(format!(
+        "{r}; the controller's state is unchanged"
+    ));
+    let value = err.value(py);
+    // Setting attributes on a fresh exception instance cannot fail.
+    let _ = value.setattr("key", r.key());
+    let _ = value.setattr("value", r.value());
+    err
+}
+
 /// A `ScenarioError` with the given message, `key` and `reason` attributes.
 pub fn scenario_error(
     py: Python<'_>,

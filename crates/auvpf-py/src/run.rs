@@ -73,6 +73,17 @@ impl Sink for ColumnSink {
     }
 
     fn row(&mut self, values: &[f64]) -> std::io::Result<()> {
+        // Issue 20, item 1: a short row shifted every later array (q_c held x_meas).
+        if values.len() != self.columns.len() {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                format!(
+                    "a row of {} cells under {} columns (a bug: nothing of it was kept)",
+                    values.len(),
+                    self.columns.len()
+                ),
+            ));
+        }
         for (c, v) in self.columns.iter_mut().zip(values) {
             c.push(*v);
         }
@@ -90,12 +101,28 @@ pub struct RunData {
     pub outcome: RunOutcome,
 }
 
-/// The `every=` argument: an integer ≥ 1.
-pub fn check_every(every: i64) -> PyResult<u64> {
-    u64::try_from(every)
-        .ok()
-        .filter(|e| *e >= 1)
-        .ok_or_else(|| PyValueError::new_err(format!("every: must be >= 1 (got {every})")))
+/// The `every=` argument: an integer from 1 to 2^64 − 1, as the CLI's `--every`
+/// (issue 20, item 8: `every=2**63` raised OverflowError). Anything else is a
+/// `ScenarioError` with key `every`; a value that is not an integer a `TypeError`.
+/// `None` (the argument left out) is the default, 10.
+pub fn check_every(py: Python<'_>, every: Option<&Bound<'_, PyAny>>) -> PyResult<u64> {
+    let Some(every) = every else {
+        return Ok(10);
+    };
+    let refuse = |shown: String| {
+        let reason = format!("must be an integer from 1 to 2^64 - 1 (got {shown})");
+        scenario_error(py, format!("every: {reason}"), Some("every".into()), reason)
+    };
+    if !every.is_instance_of::<pyo3::types::PyInt>() {
+        return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+            "every: must be an integer (got {})",
+            every.get_type().name()?
+        )));
+    }
+    match every.extract::<u64>() {
+        Ok(e) if e >= 1 => Ok(e),
+        _ => Err(refuse(every.str()?.to_string())),
+    }
 }
 
 fn run_error(py: Python<'_>, e: RunError) -> PyErr {
@@ -137,14 +164,14 @@ impl RunData {
 
 /// Runs one scenario; see `auvpf.run`.
 #[pyfunction]
-#[pyo3(signature = (scenario, *, every=10, set=None))]
+#[pyo3(signature = (scenario, *, every=None, set=None), text_signature = "(scenario, *, every=10, set=None)")]
 pub fn run<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
-    every: i64,
+    every: Option<&Bound<'py, PyAny>>,
     set: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyTuple>> {
-    let every = check_every(every)?;
+    let every = check_every(py, every)?;
     let scenario = PyScenario::from_arg(py, scenario, set, 2)?;
     let s = &scenario.inner;
     check_memory(s, every)?;
@@ -218,15 +245,15 @@ fn variants(
 
 /// Runs scenarios against each other; see `auvpf.compare`.
 #[pyfunction]
-#[pyo3(signature = (scenarios, *, controllers=None, every=10, set=None))]
+#[pyo3(signature = (scenarios, *, controllers=None, every=None, set=None), text_signature = "(scenarios, *, controllers=None, every=10, set=None)")]
 pub fn compare<'py>(
     py: Python<'py>,
     scenarios: &Bound<'py, PyAny>,
     controllers: Option<&Bound<'py, PyAny>>,
-    every: i64,
+    every: Option<&Bound<'py, PyAny>>,
     set: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyTuple>> {
-    let every = check_every(every)?;
+    let every = check_every(py, every)?;
     let names = convert::names("controllers", controllers)?;
     let mut kinds = ControllerKind::parse_list(&names).map_err(|reason| {
         scenario_error(
@@ -298,15 +325,15 @@ pub fn compare<'py>(
 /// `run::simulate` into the simulator's `MemorySink`, `repeats` times with the GIL
 /// released; returns each repeat's wall time in seconds.
 #[pyfunction]
-#[pyo3(signature = (scenario, *, every=10, repeats=5, set=None))]
+#[pyo3(signature = (scenario, *, every=None, repeats=5, set=None), text_signature = "(scenario, *, every=10, repeats=5, set=None)")]
 pub fn _rust_reference_seconds<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
-    every: i64,
+    every: Option<&Bound<'py, PyAny>>,
     repeats: usize,
     set: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Vec<f64>> {
-    let every = check_every(every)?;
+    let every = check_every(py, every)?;
     let s = PyScenario::from_arg(py, scenario, set, 1)?;
     let (source, overrides) = (s.source, s.overrides);
     py.detach(|| {

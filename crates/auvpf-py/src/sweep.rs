@@ -155,7 +155,7 @@ fn shard_arg(py: Python<'_>, shard: Option<&Bound<'_, PyAny>>) -> PyResult<Optio
 #[pyfunction]
 #[pyo3(signature = (scenario, *, runs=1, vary=None, seed=1, controllers=None, set=None,
                     shard=None, out=None, threads=None, resume=false, keep_trajectories=false,
-                    every=10))]
+                    every=None), text_signature = "(scenario, *, runs=1, vary=None, seed=1, controllers=None, set=None, shard=None, out=None, threads=None, resume=False, keep_trajectories=False, every=10)")]
 #[allow(clippy::too_many_arguments)]
 pub fn sweep<'py>(
     py: Python<'py>,
@@ -170,9 +170,9 @@ pub fn sweep<'py>(
     threads: Option<i64>,
     resume: bool,
     keep_trajectories: bool,
-    every: i64,
+    every: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyTuple>> {
-    let every = crate::run::check_every(every)?;
+    let every = crate::run::check_every(py, every)?;
     let (scenario, set) = scenario_spec(py, scenario, set)?;
     let spec = SweepSpec {
         scenario,

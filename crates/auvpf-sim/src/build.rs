@@ -396,6 +396,7 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
     }
     plant(s)?;
     sensors(s)?;
+    crate::admissible::check_start(s)?;
     let mut warnings: Vec<String> = s
         .controller
         .gains

@@ -81,6 +81,13 @@ pub fn resolve(arg: &str) -> Result<Source, ScenarioError> {
         path: arg.into(),
         reason,
     };
+    // A FIFO or a device would be read forever (issue 20, item 7): regular files only
+    // (a symlink to one is fine).
+    if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
+        return Err(io(
+            "not a regular file (a FIFO, device or directory); give a TOML file".into(),
+        ));
+    }
     let mut bytes = Vec::new();
     std::fs::File::open(path)
         .and_then(|f| f.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes))

@@ -15,6 +15,7 @@
 //! ```
 
 pub mod actuators;
+pub mod admissible;
 pub mod build;
 pub mod builtin;
 pub mod disturbance;

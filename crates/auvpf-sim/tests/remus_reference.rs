@@ -96,13 +96,13 @@ fn compare(name: &str, python: &str, tmp: &Path) -> (f64, String) {
 
 #[test]
 fn remus_matches_the_independent_reference() {
-    let Some(python) = python3() else {
-        if std::env::var_os("CI").is_some() {
-            panic!("python3 is missing: install it (apt-get install -y python3) to run the REMUS reference check");
-        }
-        eprintln!("SKIPPED remus_matches_the_independent_reference: python3 is not installed");
-        return;
-    };
+    let python = python3();
+    auvpf_testkit::require_tool!(
+        "remus_matches_the_independent_reference",
+        "python3 (apt-get install -y python3)",
+        python.is_some()
+    );
+    let python = python.unwrap();
     let tmp = std::env::temp_dir().join(format!("auvpf-remus-reference-{}", std::process::id()));
     std::fs::create_dir_all(&tmp).unwrap();
     let mut failures = Vec::new();

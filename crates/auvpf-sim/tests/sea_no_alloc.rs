@@ -1,47 +1,15 @@
 //! The per-sample calls of the Part II models (current, waves, sensors, actuators)
 //! perform zero heap allocations: checked with a counting allocator, as the core's
 //! `tests/no_alloc.rs` does for a controller step.
-#![allow(unsafe_code)] // GlobalAlloc is an unsafe trait; this file only forwards to System.
 
 use auvpf_core::state::{Command, State};
 use auvpf_sim::actuators::{ActuatorLag, Actuators, ActuatorsConfig};
 use auvpf_sim::ocean::{Current, CurrentParams, HullGeometry, WaveField, WaveParams};
 use auvpf_sim::sensors::{SensorPreset, Sensors, SensorsConfig};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
-/// Counts the allocations of the current thread only (the harness's own threads
-/// allocate too).
-struct Counting;
-
-thread_local! {
-    static THREAD_ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count_one() {
-    let _ = THREAD_ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-}
-
-fn thread_allocations() -> usize {
-    THREAD_ALLOCATIONS.with(Cell::get)
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count_one();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count_one();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: auvpf_testkit::alloc::Counting = auvpf_testkit::alloc::Counting;
+
+use auvpf_testkit::alloc::thread_allocations;
 
 #[test]
 fn per_sample_calls_do_not_allocate() {

@@ -15,10 +15,10 @@
 //!
 //! Without `python3` the test **fails** when `CI` is set (`.ci/run` installs it), with a
 //! message saying how to install it; elsewhere it is skipped with a notice that plain
-//! `cargo test` shows (see [`missing_python`]). `AUVPF_PYTHON=PATH` names the interpreter.
+//! `cargo test` shows (`auvpf_testkit::require_tool!`). `AUVPF_PYTHON=PATH` names the interpreter.
 
 use std::collections::BTreeMap;
-use std::io::Write as _;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
@@ -169,34 +169,13 @@ fn compare(name: &str, tmp: &Path) -> (BTreeMap<String, f64>, Worst) {
     (per_column, worst)
 }
 
-/// Whether `CI` is set to something other than empty, `0` or `false`.
-fn under_ci() -> bool {
-    std::env::var("CI").is_ok_and(|v| !matches!(v.trim(), "" | "0" | "false"))
-}
-
-/// Handles a missing interpreter: under CI a failure that says how to install it;
-/// elsewhere a skip notice written straight to the process's standard error. libtest
-/// captures only the `print!`/`eprint!` macros of a test thread, not writes to the
-/// `io::stderr()` handle, so plain `cargo test` shows the notice (no `--nocapture`).
-fn missing_python(test: &str) {
-    let why = "python3 not available (or $AUVPF_PYTHON does not run)";
-    assert!(
-        !under_ci(),
-        "{test}: {why}; CI=true requires it. Install it with `{INSTALL}`."
-    );
-    let _ = writeln!(
-        std::io::stderr(),
-        "\nSKIPPED {test}: {why}; install it with `{INSTALL}` to run this test \
-         (it fails instead of skipping when CI=true)"
-    );
-}
-
 #[test]
 fn rust_simulator_matches_python_reference() {
-    if !python_available() {
-        missing_python("rust_simulator_matches_python_reference");
-        return;
-    }
+    auvpf_testkit::require_tool!(
+        "rust_simulator_matches_python_reference",
+        &format!("python3 ({INSTALL})"),
+        python_available()
+    );
     let tmp = std::env::temp_dir().join(format!("auvpf-spec-reference-{}", std::process::id()));
     std::fs::create_dir_all(&tmp).expect("temp dir");
 
@@ -253,6 +232,8 @@ fn missing_python_fails_under_ci_and_skips_visibly_elsewhere() {
         "CI=true without python3 passed:\n{text}"
     );
     assert!(text.contains(INSTALL), "no install hint:\n{text}");
+    // One meaning of CI: only CI=true fails.
+    assert!(run_without_python(Some("1")).status.success());
     let dev = run_without_python(None);
     let err = String::from_utf8_lossy(&dev.stderr);
     assert!(
@@ -261,7 +242,8 @@ fn missing_python_fails_under_ci_and_skips_visibly_elsewhere() {
         String::from_utf8_lossy(&dev.stdout)
     );
     assert!(
-        err.contains("SKIPPED rust_simulator_matches_python_reference") && err.contains(INSTALL),
+        err.contains("SKIPPED: rust_simulator_matches_python_reference (needs python3")
+            && err.contains(INSTALL),
         "skip notice not visible without --nocapture:\n{err}"
     );
 }

@@ -89,6 +89,7 @@ fn finish(
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("runs").join(default_dir));
+    let _lock = crate::report::lock_out(&dir)?;
     let cmp = compare_variants(title, runs, &dir, a.every).map_err(Report::failed)?;
     out!("{}", cmp.to_markdown());
     outln!("\nwrote {}/{{comparison.json, comparison.csv, comparison.md}} and one run directory per entry", dir.display());
@@ -109,7 +110,7 @@ fn finish(
     if failed.is_empty() {
         Ok(ExitCode::SUCCESS)
     } else {
-        eprintln!("error: failed runs: {}", failed.join(", "));
+        errln!("error: failed runs: {}", failed.join(", "));
         Ok(ExitCode::from(EXIT_FAILED))
     }
 }

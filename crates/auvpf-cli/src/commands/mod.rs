@@ -47,7 +47,7 @@ pub fn load(args: &ScenarioArgs, controller: Option<&str>) -> Result<Scenario, R
     }
     let (scenario, warnings) = Scenario::load(&source, &overrides)?;
     for w in warnings {
-        eprintln!("warning: {w}");
+        errln!("warning: {w}");
     }
     Ok(scenario)
 }

@@ -13,7 +13,7 @@ use std::str::FromStr;
 
 fn print_result(r: &auvpf_plot::PlotReport) {
     for note in &r.skipped {
-        eprintln!("note: {note}");
+        errln!("note: {note}");
     }
     for p in &r.written {
         outln!("wrote {}", p.display());
@@ -82,7 +82,7 @@ pub fn plot_after_run(dir: &Path, runs: &[(String, &Scenario, &Metrics)]) -> Res
     for (label, env) in envelopes {
         match env {
             Some(e) => full.insert(label, e),
-            None => eprintln!(
+            None => errln!(
                 "note: {label}: the full-rate re-run did not reproduce the run; its figures \
                  are drawn from trajectory.csv"
             ),

@@ -52,6 +52,7 @@ pub fn run(a: RunArgs) -> Result<ExitCode, Report> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("runs").join(&scenario.name));
+    let _lock = crate::report::lock_out(&dir)?;
     let start = Instant::now();
     let bar = progress_bar(scenario.duration, a.quiet);
     let outcome = run_to_dir_observed(&scenario, &dir, a.every, |t| {
@@ -85,7 +86,7 @@ pub fn run(a: RunArgs) -> Result<ExitCode, Report> {
     }
     match &outcome.failure {
         Some(f) => {
-            eprintln!("error: {f}; wrote the samples up to then with \"status\": \"failed\"");
+            errln!("error: {f}; wrote the samples up to then with \"status\": \"failed\"");
             Ok(ExitCode::from(EXIT_FAILED))
         }
         None => Ok(ExitCode::SUCCESS),

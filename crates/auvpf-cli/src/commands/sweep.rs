@@ -105,9 +105,10 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode, Report> {
     let parquet = parquet(&a.format)?;
     let (plan, warnings) = spec(&a)?.resolve().map_err(report)?;
     for w in warnings {
-        eprintln!("warning: {w}");
+        errln!("warning: {w}");
     }
     let out = a.out.clone().unwrap_or_else(|| default_out(&plan));
+    let _lock = crate::report::lock_out(&out)?;
     let mut opts = SweepOptions::new(&out);
     opts.trajectories = a.keep_trajectories.then_some(a.every);
     opts.resume = a.resume;
@@ -122,7 +123,7 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode, Report> {
             .def()
             .shard
             .map_or(String::new(), |s| format!(" (shard {s})"));
-        eprintln!(
+        errln!(
             "sweep of {}: {} of {} runs{shard} on {} threads",
             plan.def().name,
             plan.shard_len(),
@@ -144,7 +145,7 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode, Report> {
     })?;
     if !a.quiet {
         if done.resumed > 0 {
-            eprintln!(
+            errln!(
                 "resumed: {} of {} runs were already done",
                 done.resumed,
                 plan.shard_len()
@@ -152,7 +153,7 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode, Report> {
         }
         print_done(&done, start, &out, parquet);
     } else if done.stats.failed > 0 {
-        eprintln!(
+        errln!(
             "warning: {} of {} runs failed (see {}/runs.csv)",
             done.stats.failed,
             done.stats.runs,
@@ -201,6 +202,7 @@ pub fn merge(a: MergeArgs) -> Result<ExitCode, Report> {
             PathBuf::from("runs").join(format!("{}-sweep", def.name))
         }
     };
+    let _lock = crate::report::lock_out(&out)?;
     let done = sweep::merge_with(&a.dirs, &out, parquet).map_err(report)?;
     if !a.quiet {
         let s = &done.stats;

@@ -55,18 +55,19 @@ pub fn tune(a: TuneArgs) -> Result<ExitCode, Report> {
     };
     let (plan, warnings) = spec.resolve().map_err(report)?;
     for w in warnings {
-        eprintln!("warning: {w}");
+        errln!("warning: {w}");
     }
     let def = plan.def();
     let out = a.out.clone().unwrap_or_else(|| {
         PathBuf::from("runs").join(format!("{}-{}-tune", def.name, def.controller))
     });
+    let _lock = crate::report::lock_out(&out)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(a.threads.map_or(0, |t| t as usize))
         .build()
         .map_err(|e| Report::failed(format!("cannot start worker threads: {e}")))?;
     if !a.quiet {
-        eprintln!(
+        errln!(
             "tune of {} with {}: {} evaluations x {} run(s), population {}, on {} threads; objective {}",
             def.name,
             def.controller,
@@ -118,7 +119,7 @@ pub fn tune(a: TuneArgs) -> Result<ExitCode, Report> {
         );
     }
     if r.best_objective == f64::INFINITY {
-        eprintln!(
+        errln!(
             "error: every evaluation scored +inf (see {}/tune.csv for the errors)",
             out.display()
         );
