@@ -93,6 +93,7 @@ impl Law for BacksteppingLaw {
         self.rate.advance(d.q_d, applied.f_u);
     }
 
+    #[inline]
     fn unusable_state(&self) -> Option<Rejected> {
         self.rate.unusable()
     }

@@ -218,16 +218,19 @@ impl Law for EsoNtdLaw {
         self.ntd.advance(demand.q_d);
     }
 
+    #[inline]
     fn unusable_state(&self) -> Option<Rejected> {
         let o = &self.eso;
-        Rejected::first_unusable(&[
-            ("d_u_hat", o.u.state()),
-            ("d_w_hat", o.w.state()),
-            ("d_q_hat", o.q.state()),
-            ("d_v_hat", o.v.state()),
-            ("q_c", self.ntd.value()),
-            ("q_c_dot", self.ntd.rate()),
-        ])
+        const NAMES: [&str; 6] = ["d_u_hat", "d_w_hat", "d_q_hat", "d_v_hat", "q_c", "q_c_dot"];
+        let values = [
+            o.u.state(),
+            o.w.state(),
+            o.q.state(),
+            o.v.state(),
+            self.ntd.value(),
+            self.ntd.rate(),
+        ];
+        Rejected::first_unusable(&NAMES, &values)
     }
 
     fn reset(&mut self) {

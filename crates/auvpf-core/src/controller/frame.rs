@@ -108,6 +108,7 @@ pub trait Law: Sized + Copy {
     /// The first of the law's state variables (after [`Law::advance`]) that is not
     /// finite, named by the signal it carries (`d_u_hat`, `q_c`, `i_z`, …), as
     /// [`Rejected::Unusable`]; `None` when all are ([`Rejected::first_unusable`]).
+    #[inline]
     fn unusable_state(&self) -> Option<Rejected>;
 
     /// Forgets all state.
@@ -154,10 +155,37 @@ impl<L: Law, P: Path> PathFollower<L, P> {
     }
 }
 
-/// The first signal of this sample that is not finite: the path point and errors, the
-/// LOS angle, the commands before and after saturation, the observer outputs, and the
-/// guidance state after its advance (ω_{k+1}, the ILOS/ALOS state). q_d is not among
-/// them: every law that has one keeps it in its state ([`Law::unusable_state`]).
+/// The signals of one sample the frame checks, in the order of [`unusable`]'s values.
+const SIGNALS: [&str; 16] = [
+    "x_e",
+    "z_e",
+    "v_e",
+    "v_los",
+    "F_u_cmd",
+    "F_q_cmd",
+    "F_u",
+    "F_q",
+    "n_cmd",
+    "delta_cmd",
+    "d_u_hat",
+    "d_w_hat",
+    "d_q_hat",
+    "d_v_hat",
+    "omega",
+    GUIDANCE_STATE,
+];
+
+/// [`SIGNALS`]' name of the guidance state, replaced by the law's own (`z_int`,
+/// `alpha_hat`) in a rejection.
+const GUIDANCE_STATE: &str = "guidance state";
+
+/// The first signal of this sample that is not finite: the errors and the LOS angle,
+/// the commands before and after saturation (and the actuator commands), the observer
+/// outputs, and the guidance state after its advance (ω_{k+1}, the ILOS/ALOS state).
+/// Each other signal of the telemetry is either made from these (x_F, z_F are the path
+/// at ω_k, checked finite a sample before, and a non-finite one makes x_e, z_e so) or is
+/// a law's state, which [`Law::unusable_state`] checks (q_c, q̇_c, and q_d, which every
+/// law that has one keeps).
 #[inline(always)]
 fn unusable(
     s: &Sample,
@@ -166,34 +194,40 @@ fn unusable(
     next: &Guidance,
     state_name: Option<&'static str>,
 ) -> Option<Rejected> {
-    let (g, e) = (&s.g.geometry, &s.g.errors);
+    let e = &s.g.errors;
     let a = applied.actuators.unwrap_or_default();
     let o = d.observer.unwrap_or_default();
-    let direct = d.actuators.unwrap_or_default();
-    Rejected::first_unusable(&[
-        ("x_F", g.x_f),
-        ("z_F", g.z_f),
-        ("x_e", e.x_e),
-        ("z_e", e.z_e),
-        ("v_e", e.v_e),
-        ("v_los", s.g.v_los),
-        ("F_u_cmd", d.f_u),
-        ("F_q_cmd", d.f_q),
-        ("n_cmd", direct.n),
-        ("delta_cmd", direct.delta),
-        ("F_u", applied.f_u),
-        ("F_q", applied.f_q),
-        ("n_cmd", a.n),
-        ("delta_cmd", a.delta),
-        ("d_u_hat", o.d_u_hat),
-        ("d_w_hat", o.d_w_hat),
-        ("d_q_hat", o.d_q_hat),
-        ("d_v_hat", o.d_v_hat),
-        ("q_c", o.q_c),
-        ("q_c_dot", o.q_c_dot),
-        ("omega", next.target.omega),
-        (state_name.unwrap_or("guidance state"), next.state()),
-    ])
+    let values = [
+        e.x_e,
+        e.z_e,
+        e.v_e,
+        s.g.v_los,
+        d.f_u,
+        d.f_q,
+        applied.f_u,
+        applied.f_q,
+        a.n,
+        a.delta,
+        o.d_u_hat,
+        o.d_w_hat,
+        o.d_q_hat,
+        o.d_v_hat,
+        next.target.omega,
+        next.state(),
+    ];
+    Rejected::first_unusable(&SIGNALS, &values).map(|r| match (r, state_name) {
+        (
+            Rejected::Unusable {
+                signal: GUIDANCE_STATE,
+                value,
+            },
+            Some(name),
+        ) => Rejected::Unusable {
+            signal: name,
+            value,
+        },
+        _ => r,
+    })
 }
 
 impl<L: Law, P: Path> Controller for PathFollower<L, P> {
@@ -203,7 +237,10 @@ impl<L: Law, P: Path> Controller for PathFollower<L, P> {
             return Err(r);
         }
         let c = L::common(&self.params);
-        let (law_before, guidance_before) = (self.law, self.guidance);
+        // What a refusal puts back: the law's state, ω and the guidance law's state
+        // (the rest of the guidance is its parameters).
+        let law_before = self.law;
+        let guidance_before = self.guidance.snapshot();
         let s = Sample {
             m: *m,
             body: m.body(),
@@ -225,7 +262,8 @@ impl<L: Law, P: Path> Controller for PathFollower<L, P> {
         )
         .or_else(|| self.law.unusable_state())
         {
-            (self.law, self.guidance) = (law_before, guidance_before);
+            self.law = law_before;
+            self.guidance.restore(guidance_before);
             return Err(r);
         }
         let e = s.g.errors;

@@ -194,13 +194,13 @@ impl Law for FuzzySmcLaw {
         self.rate.advance(d.q_d, applied.f_u);
     }
 
+    #[inline]
     fn unusable_state(&self) -> Option<Rejected> {
-        self.rate.unusable().or_else(|| {
-            Rejected::first_unusable(&[
-                ("sigma_u", self.sigma_u.last()),
-                ("sigma_q", self.sigma_q.last()),
-            ])
-        })
+        const NAMES: [&str; 2] = ["sigma_u", "sigma_q"];
+        let values = [self.sigma_u.last(), self.sigma_q.last()];
+        self.rate
+            .unusable()
+            .or_else(|| Rejected::first_unusable(&NAMES, &values))
     }
 
     fn reset(&mut self) {

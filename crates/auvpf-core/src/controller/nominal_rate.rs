@@ -23,6 +23,7 @@ impl BackwardDifference {
     }
 
     /// The remembered x_{k−1} (0 before the first sample).
+    #[inline]
     pub(crate) fn last(&self) -> f64 {
         self.previous.unwrap_or(0.0)
     }
@@ -73,8 +74,10 @@ impl NominalRate {
     }
 
     /// The remembered q_d or F_u if it is not finite.
+    #[inline]
     pub(crate) fn unusable(&self) -> Option<Rejected> {
-        Rejected::first_unusable(&[("q_d", self.q_d.last()), ("F_u", self.f_u_prev)])
+        const NAMES: [&str; 2] = ["q_d", "F_u"];
+        Rejected::first_unusable(&NAMES, &[self.q_d.last(), self.f_u_prev])
     }
 
     /// Remembers q_d,k (rad/s) and the applied F_u (N) of this sample.

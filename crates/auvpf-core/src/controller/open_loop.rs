@@ -159,6 +159,7 @@ impl<S: AsRef<[ScheduleRow]>> Law for OpenLoopLaw<S> {
         self.k += 1;
     }
 
+    #[inline]
     fn unusable_state(&self) -> Option<Rejected> {
         None
     }

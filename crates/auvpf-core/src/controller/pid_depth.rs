@@ -260,14 +260,11 @@ impl Law for PidDepthLaw {
         };
     }
 
+    #[inline]
     fn unusable_state(&self) -> Option<Rejected> {
-        Rejected::first_unusable(&[
-            ("z_d", self.z_d),
-            ("i_z", self.i_z),
-            ("i_theta", self.i_theta),
-            ("i_u", self.i_u),
-            ("omega_below", self.omega_below),
-        ])
+        const NAMES: [&str; 5] = ["z_d", "i_z", "i_theta", "i_u", "omega_below"];
+        let values = [self.z_d, self.i_z, self.i_theta, self.i_u, self.omega_below];
+        Rejected::first_unusable(&NAMES, &values)
     }
 
     fn reset(&mut self) {

@@ -54,9 +54,9 @@ impl Rejected {
     }
 
     /// The first field of `m` that is not finite, as a rejection.
-    #[inline]
+    #[inline(always)]
     pub fn non_finite(m: &Measurement) -> Option<Self> {
-        if m.is_finite() {
+        if all_finite(&m.values()) {
             return None;
         }
         MEASUREMENT_KEYS
@@ -66,18 +66,42 @@ impl Rejected {
             .map(|(key, value)| Rejected::NonFinite { key, value })
     }
 
-    /// The first of `signals` that is not finite, as a rejection; `None` when all are.
-    /// Fast when all are (one pass without branches), which is every usable sample.
-    #[inline]
-    pub fn first_unusable(signals: &[(&'static str, f64)]) -> Option<Self> {
-        if signals.iter().fold(true, |ok, (_, v)| ok & v.is_finite()) {
-            return None;
+    /// The first of `values` that is not finite, named by `names`, as a rejection;
+    /// `None` when all are. Fast when all are (two instructions per value, no branch
+    /// but one), which is every usable sample: the names are looked up only then.
+    #[inline(always)]
+    pub fn first_unusable<const N: usize>(
+        names: &'static [&'static str; N],
+        values: &[f64; N],
+    ) -> Option<Self> {
+        if all_finite(values) {
+            None
+        } else {
+            Self::name_first(names, values)
         }
-        signals
-            .iter()
-            .find(|(_, v)| !v.is_finite())
-            .map(|&(signal, value)| Rejected::Unusable { signal, value })
     }
+
+    #[cold]
+    #[inline(never)]
+    fn name_first(names: &'static [&'static str], values: &[f64]) -> Option<Self> {
+        names
+            .iter()
+            .zip(values)
+            .find(|(_, v)| !v.is_finite())
+            .map(|(&signal, &value)| Rejected::Unusable { signal, value })
+    }
+}
+
+/// Whether every value is finite: its exponent bits are not all ones. Integer ANDs of
+/// one-cycle latency, with no branch but the caller's (a sum of x·0 over the values,
+/// which would also do, is a chain of dependent floating-point adds that cost a sixth of
+/// a step).
+#[inline(always)]
+pub fn all_finite<const N: usize>(values: &[f64; N]) -> bool {
+    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+    values
+        .iter()
+        .fold(true, |ok, x| ok & (x.to_bits() & EXPONENT != EXPONENT))
 }
 
 /// The keys of the measurement's fields, in [`Measurement::values`] order.

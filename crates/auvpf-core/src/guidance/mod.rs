@@ -245,6 +245,18 @@ impl Guidance {
         };
     }
 
+    /// What [`Guidance::advance`] changes: ω and the law's state.
+    #[inline(always)]
+    pub fn snapshot(&self) -> (f64, f64) {
+        (self.target.omega, self.state.0)
+    }
+
+    /// Puts back a [`Guidance::snapshot`] (a refused sample: the controller is as before).
+    #[inline(always)]
+    pub fn restore(&mut self, snapshot: (f64, f64)) {
+        (self.target.omega, self.state.0) = snapshot;
+    }
+
     /// Back to the initial state, the target at ω = `omega0`.
     pub fn reset(&mut self, omega0: f64) {
         self.target.omega = omega0;
