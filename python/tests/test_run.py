@@ -110,8 +110,9 @@ def test_run_accepts_a_scenario_object_and_a_path(tmp_path):
 
 @pytest.mark.parametrize("every", [0, -3])
 def test_every_must_be_positive(every):
-    with pytest.raises(ValueError, match="every: must be >= 1"):
+    with pytest.raises(auvpf.ScenarioError, match="every: must be an integer from 1") as info:
         auvpf.run("uncertain", every=every)
+    assert info.value.key == "every"
 
 
 def test_arrays_are_independent_numpy_arrays():

@@ -31,6 +31,11 @@
 //!   panic into `AUVPF_STATUS_PANIC` (the core does not panic on finite input; this
 //!   is the last line of defence).
 //! - NULL pointers and non-finite numbers are refused, naming the argument or field.
+//! - A measurement the controller cannot use is refused and changes nothing: a NaN or
+//!   infinite field (`AUVPF_STATUS_NON_FINITE_MEASUREMENT`, key `measurement.u`), or a
+//!   finite one that would make a command or an internal state non-finite
+//!   (`AUVPF_STATUS_UNUSABLE_MEASUREMENT`, key the signal: `F_u_cmd`, `d_u_hat`); the
+//!   command is zero and the controller is exactly as before the call.
 //! - Allocation: `auvpf_controller_new` allocates the handle (and, for waypoints, the
 //!   fitted spline segments); step, telemetry and reset never allocate.
 //! - Extensible without breaking: `AuvpfConfig`, `AuvpfPath`, `AuvpfTelemetry` and

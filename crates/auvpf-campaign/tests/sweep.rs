@@ -420,7 +420,9 @@ fn invalid_draws_and_divergence_fail_their_runs_only() {
         8,
         &[
             "plant.scale.m33=uniform:-0.5:1.5",
-            "controller.k4=list:1,1e305",
+            // k4 = 1e305 is refused by its domain now (|k|·T < 2, issue 20, item 4); a
+            // negative gain at the edge diverges within the run instead.
+            "controller.k4=list:1,-1999",
         ],
     ));
     let out = scratch("failing");
@@ -449,7 +451,12 @@ fn invalid_draws_and_divergence_fail_their_runs_only() {
             }
             (false, true) => {
                 assert_eq!(r[st], "failed");
-                assert!(r[er].contains("diverged"), "{}", r[er]);
+                // The plant diverged, or the controller refused what it measured.
+                assert!(
+                    r[er].contains("diverged") || r[er].contains("refused"),
+                    "{}",
+                    r[er]
+                );
                 assert!(r[er + 1].is_empty(), "no metrics for a failed run");
                 kinds.1 += 1;
             }

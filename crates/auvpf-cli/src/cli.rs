@@ -258,7 +258,7 @@ pub struct SweepArgs {
     #[arg(long)]
     pub keep_trajectories: bool,
     /// With --keep-trajectories: record every N-th sample.
-    #[arg(long, default_value_t = 10, value_parser = at_least_one)]
+    #[arg(long, default_value_t = 10, value_parser = at_least_one, requires = "keep_trajectories")]
     pub every: u64,
     /// Worker threads [default: RAYON_NUM_THREADS or one per CPU].
     #[arg(long, short = 'j', value_parser = clap::value_parser!(u64).range(1..1025))]

@@ -322,6 +322,8 @@ fn sweep_shard(d: &Path, name: &str) -> PathBuf {
         "3",
         "--set",
         "duration=0.2",
+        "--shard",
+        "1/1",
         "--out",
         out.to_str().unwrap(),
         "-q",

@@ -65,33 +65,40 @@ fn a_diverged_controller_is_never_bold_and_the_report_matches_comparison_md() {
         "compare",
         "uncertain",
         "--set",
-        "controller.ntd.r=1.3e158",
+        // Controller 3's sliding surface λ ṽ_e makes its F_q command non-finite at
+        // t = 0: its run fails (the controller refuses the measurement), the others run.
+        // (It was controller.ntd.h = 1e-300 for Controller 1, refused before any run now:
+        // issue 20, item 4.)
+        "controller.smc.lambda=1e306",
         "--out",
         d,
     ]);
     assert_eq!(out.status.code(), Some(1), "a failed run exits 1");
     let md = std::fs::read_to_string(dir.join("comparison.md")).unwrap();
-    assert!(md.contains("| status | failed | ok | ok |"), "{md}");
+    assert!(md.contains("| status | ok | ok | failed |"), "{md}");
     let rows = md_rows(&md);
     assert!(rows.len() > 20);
     for (name, _, bold) in &rows {
-        assert!(!bold[0], "{name}: the failed run is bold in comparison.md");
+        assert!(!bold[2], "{name}: the failed run is bold in comparison.md");
     }
-    // The finished runs still compete: fuzzy-smc has the lower z_e.steady_rms.
+    // The finished runs still compete: one of them is bold for z_e.steady_rms.
     let z = rows.iter().find(|r| r.0 == "z_e.steady_rms").unwrap();
-    assert_eq!(z.2, [false, false, true], "{z:?}");
+    assert!(!z.2[2] && z.2[..2].contains(&true), "{z:?}");
 
     assert!(auvpf!(&["report", d]).status.success());
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
     let main = html_rows(&html, "comparison");
     for (name, _, bold) in &main {
-        assert!(!bold[0], "{name}: the failed run is bold in report.html");
+        assert!(!bold[2], "{name}: the failed run is bold in report.html");
     }
     // Same rows, same order, same printed numbers, same bold cells (ESO rows apart).
     let (eso_md, main_md): (Vec<_>, Vec<_>) =
         rows.into_iter().partition(|r| r.0.starts_with("eso_rms."));
     assert_eq!(main, main_md);
-    assert!(eso_md.is_empty(), "the diverged ESO run has no eso_rms");
+    assert!(
+        !eso_md.is_empty(),
+        "Controller 1 finished: it has eso_rms rows"
+    );
 }
 
 #[test]

@@ -38,13 +38,16 @@ fn plotting_a_run_that_reached_1e308_finishes() {
         "run",
         "uncertain",
         "--set",
-        "initial.z=1e308",
+        // 1e308 is now refused before the run (issue 20, item 4: the controller cannot
+        // use it at t = 0); 1e150 m below the path is a start it can use, and the run's
+        // values (z, z_e ~ 1e150) are as extreme for the figures.
+        "initial.z=1e150",
         "--plot",
         "-q",
         "--out",
         d,
     ];
-    assert_eq!(auvpf_within(&run, limit), Some(1), "a diverged run exits 1");
+    assert_eq!(auvpf_within(&run, limit), Some(0), "the run finishes");
     assert!(dir.join("plots/errors.png").is_file());
     assert_eq!(
         auvpf_within(&["plot", d, "--format", "svg"], limit),

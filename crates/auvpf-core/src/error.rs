@@ -6,7 +6,7 @@
 /// `--set` override, the Python package and the C API use (`controller.eso.omega1`,
 /// `vehicle.m33`, `sample_time`), so every layer can report it without translating.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[error("`{key}` = {value}: {violation}")]
+#[error("`{key}` = {}: {violation}", Shown(*.value))]
 pub struct ParamError {
     /// Dotted configuration key, e.g. `"controller.eso.omega1"`.
     pub key: &'static str,
@@ -14,6 +14,22 @@ pub struct ParamError {
     pub value: f64,
     /// The condition it violates.
     pub violation: Violation,
+}
+
+/// A number as a message shows it: plain between 1e-5 and 1e16, else in exponent form
+/// (`1e308`, not 309 digits: issue 20, item 8); both forms read back exactly.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shown(pub f64);
+
+impl core::fmt::Display for Shown {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let a = libm::fabs(self.0);
+        if a.is_finite() && a != 0.0 && !(1e-5..1e16).contains(&a) {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
+        }
+    }
 }
 
 /// The condition a refused parameter violates; its `Display` is the reason in words.
@@ -30,8 +46,8 @@ pub enum Violation {
     Negative,
     /// A reduced-order ESO whose forward-Euler discretisation diverges: ω·T ≥ 2.
     #[error(
-        "omega * sample_time = {product} >= 2: the forward-Euler ESO would diverge; \
-         use a bandwidth below {limit} rad/s or a shorter sample time"
+        "omega * sample_time = {} >= 2: the forward-Euler ESO would diverge; \
+         use a bandwidth below {limit} rad/s or a shorter sample time", Shown(*product)
     )]
     EsoDiverges {
         /// ω·T, dimensionless.
@@ -43,8 +59,8 @@ pub enum Violation {
     /// back-stepping and LOS designs leave, with the command held over T (zero-order
     /// hold on an integrator: e_{k+1} = (1 − kT) e_k), need |k|·T < 2.
     #[error(
-        "|gain| * sample_time = {product} >= 2: the sampled loop e(k+1) = (1 - k T) e(k) \
-         would diverge; use |gain| below {limit} 1/s or a shorter sample time"
+        "|gain| * sample_time = {} >= 2: the sampled loop e(k+1) = (1 - k T) e(k) \
+         would diverge; use |gain| below {limit} 1/s or a shorter sample time", Shown(*product)
     )]
     SampledLoopDiverges {
         /// |k|·T, dimensionless.

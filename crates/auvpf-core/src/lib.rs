@@ -105,4 +105,4 @@ pub mod saturation;
 pub mod state;
 
 mod error;
-pub use error::{ParamError, Violation};
+pub use error::{ParamError, Shown, Violation};

@@ -113,9 +113,19 @@ fn outliers_among_zeros_are_clipped_marked_and_counted() {
     // 198 in-range markers + the legend's circle; one triangle (+ its legend symbol).
     assert_eq!(scatter.matches("<circle").count(), 198 + 1);
     assert_eq!(scatter.matches("<polygon").count(), 1 + 1);
-    // The y ticks stay near the bulk (≤ 0.02), not up to 50.
+    // The y ticks stay near the bulk (≤ 0.02), not up to 50: every number drawn is an
+    // x tick (m11 in [0.7, 1.297]) or a y tick ≤ 0.02, and there are y ticks. (It said
+    // `≤ 1.3 || == 0`, which a y axis up to 1.3 also passed: issue 20, item 9.)
     let numbers: Vec<f64> = texts.iter().filter_map(|t| t.parse().ok()).collect();
-    assert!(numbers.iter().all(|&v| v <= 1.3 || v == 0.0), "{numbers:?}");
+    let x_tick = |v: f64| (0.7..=1.3).contains(&v);
+    assert!(
+        numbers.iter().all(|&v| x_tick(v) || v <= 0.02),
+        "{numbers:?}"
+    );
+    assert!(
+        numbers.iter().any(|&v| v > 0.0 && v <= 0.02),
+        "no y ticks: {numbers:?}"
+    );
     let hist = common::texts(&read("hist_u_err_rms.svg"));
     assert!(hist.iter().any(|t| t == "1 above"), "{hist:?}");
     // The report's captions count outliers and failed runs.

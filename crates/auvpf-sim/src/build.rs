@@ -37,7 +37,10 @@ pub const MAX_WAYPOINTS: usize = 100_000;
 
 impl From<ParamError> for ScenarioError {
     fn from(e: ParamError) -> Self {
-        ScenarioError::invalid(e.key, format!("{} (got {})", e.violation, e.value))
+        ScenarioError::invalid(
+            e.key,
+            format!("{} (got {})", e.violation, auvpf_core::Shown(e.value)),
+        )
     }
 }
 
@@ -396,13 +399,22 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
     }
     plant(s)?;
     sensors(s)?;
-    crate::admissible::check_start(s)?;
     let mut warnings: Vec<String> = s
         .controller
         .gains
         .stability_warnings()
         .map(|w| w.to_string())
         .collect();
+    if c.kind != ControllerKind::OpenLoop
+        && (!c.forces.is_empty() || c.actuators.as_ref().is_some_and(|a| !a.is_empty()))
+    {
+        // Issue 20, item 8: silently ignored before.
+        warnings.push(format!(
+            "controller.forces / controller.actuators: a schedule for the open-loop driver; \
+             {} ignores it",
+            c.kind.name()
+        ));
+    }
     if s.steady_after >= s.duration {
         warnings.push(format!(
             "steady_after = {} >= duration = {}: steady-state metrics will be empty",

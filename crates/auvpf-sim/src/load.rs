@@ -73,7 +73,9 @@ impl Scenario {
     /// Checks every physical and numerical constraint by building the simulation;
     /// returns warnings for legal but doubtful values.
     pub fn validate(&self) -> Result<Vec<String>, ScenarioError> {
-        crate::build::check(self)
+        let warnings = crate::build::check(self)?;
+        crate::admissible::check_start(self)?;
+        Ok(warnings)
     }
 }
 

@@ -80,9 +80,7 @@ fn uncertain_all_three_stable_and_within_limits() {
         // Bounded errors: the path stays within a few metres and the speed near u_d.
         assert!(out.metrics.z_e.steady_max_abs.unwrap() < 1.0, "{kind}");
         assert!(out.metrics.u_err.steady_max_abs.unwrap() < 0.5, "{kind}");
-        for col in ["F_u", "F_q"] {
-            let m = common::max_abs_after(&sink, col, 0.0);
-            assert!(m <= 2000.0, "{kind}: |{col}| = {m}");
-        }
+        let (_, q) = common::check_saturation(&out, &sink, 2000.0);
+        assert!(q > 0, "{kind}: the 3.5 m start never saturated F_q");
     }
 }

@@ -69,18 +69,24 @@ fn nominal_settles_before_and_after_the_depth_step() {
     assert!((out.metrics.settling_time_z_e_post_step.unwrap() - (after - t_step)).abs() < 1e-9);
 }
 
+/// Saturation binds exactly where the command exceeds the limit, and only there, in
+/// every paper scenario; and it does bind somewhere (the 3.5 m initial offset of
+/// `uncertain` asks for more than 2000 N·m), so the check is not vacuous.
 #[test]
-fn applied_inputs_never_exceed_limits_in_any_paper_scenario() {
+fn saturation_binds_where_the_command_exceeds_the_limit_and_only_there() {
+    let mut clipped_anywhere = 0;
     for name in ["nominal", "uncertain", "case1", "case2", "high-bandwidth"] {
         for kind in ["eso-ntd-backstepping", "backstepping", "fuzzy-smc"] {
             let kind_set = format!("controller.kind=\"{kind}\"");
-            let (_, sink) = run(&scenario(name, &[&kind_set]), 1);
-            for (col, limit) in [("F_u", 2000.0), ("F_q", 2000.0)] {
-                let m = max_abs_after(&sink, col, 0.0);
-                assert!(m <= limit, "{name}/{kind}: max |{col}| = {m}");
-            }
+            let (out, sink) = run(&scenario(name, &[&kind_set]), 1);
+            let (u, q) = common::check_saturation(&out, &sink, 2000.0);
+            clipped_anywhere += u + q;
         }
     }
+    assert!(
+        clipped_anywhere > 0,
+        "no command ever exceeded the limit: the test would be vacuous"
+    );
 }
 
 #[test]

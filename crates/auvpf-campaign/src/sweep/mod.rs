@@ -36,7 +36,7 @@ pub mod dist;
 pub mod layout;
 pub mod merge;
 pub mod plan;
-mod sampler;
+pub(crate) mod sampler;
 pub mod stats;
 
 pub use dist::{DistError, Distribution, VarySpec};

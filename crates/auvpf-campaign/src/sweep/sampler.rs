@@ -174,7 +174,7 @@ impl Sampler {
 
     pub(crate) fn value(&self, rng: &mut Rng, coord: u64, replicate: u64) -> toml::Value {
         match self {
-            Sampler::Uniform { lo, hi, ty } => typed(lo + (hi - lo) * rng.uniform(), *ty),
+            Sampler::Uniform { lo, hi, ty } => typed(lerp(*lo, *hi, rng.uniform()), *ty),
             Sampler::UniformInt { lo, hi } => {
                 let width = (*hi as f64 - *lo as f64) + 1.0;
                 let k = (rng.uniform() * width).floor() as i64;
@@ -182,7 +182,7 @@ impl Sampler {
             }
             Sampler::Normal { mean, sd, ty } => typed(rng.normal(*mean, *sd), *ty),
             Sampler::ScaleUniform { base, lo, hi, ty } => {
-                typed(base * (lo + (hi - lo) * rng.uniform()), *ty)
+                typed(base * lerp(*lo, *hi, rng.uniform()), *ty)
             }
             Sampler::Choice(v) => {
                 let k = ((rng.uniform() * v.len() as f64) as usize).min(v.len() - 1);
@@ -241,7 +241,20 @@ pub(crate) fn grid_point(lo: f64, hi: f64, steps: u64, j: u64) -> f64 {
     if j + 1 >= steps {
         hi
     } else {
-        lo + (hi - lo) * (j as f64 / (steps - 1) as f64)
+        lerp(lo, hi, j as f64 / (steps - 1) as f64)
+    }
+}
+
+/// lo + (hi − lo)·u, the point at fraction `u` ∈ [0, 1] of [lo, hi]. When hi − lo
+/// overflows (uniform:-1.7e308:1.7e308 drew ±∞: issue 20, item 8) the same point is
+/// lo·(1 − u) + hi·u, which cannot; the first form otherwise, so every draw of a
+/// representable width keeps its bits.
+pub(crate) fn lerp(lo: f64, hi: f64, u: f64) -> f64 {
+    let width = hi - lo;
+    if width.is_finite() {
+        lo + width * u
+    } else {
+        lo * (1.0 - u) + hi * u
     }
 }
 

@@ -405,8 +405,16 @@ impl TuneSpec {
             }
             Some(p) => p,
             None => cma::default_population(params.len()),
+        };
+        if population > self.budget {
+            // Issue 20, item 8: capped without a word, and the repeat command said the
+            // capped number.
+            warnings.push(format!(
+                "--population {population} exceeds --budget {}: one generation of {} evaluations is all the budget allows",
+                self.budget, self.budget
+            ));
         }
-        .min(self.budget);
+        let population = population.min(self.budget);
         let def = TuneDef {
             scenario: self.scenario.clone(),
             origin: source.origin,

@@ -93,7 +93,7 @@ impl ParamSpec {
         let v = if self.log {
             (self.lo.ln() + (self.hi.ln() - self.lo.ln()) * u).exp()
         } else {
-            self.lo + (self.hi - self.lo) * u
+            crate::sweep::sampler::lerp(self.lo, self.hi, u)
         };
         v.clamp(self.lo, self.hi)
     }

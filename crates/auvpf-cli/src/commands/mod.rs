@@ -28,7 +28,31 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, Report> {
 }
 
 /// Loads, overrides and validates a scenario; prints warnings to stderr.
+/// Warns of a key set twice (issue 20, item 8: the later `--set` silently won; it still
+/// does, as scripts that append an override rely on), and refuses a key both set and
+/// varied (`--set` and `--vary` on one key: the draw silently won).
+pub fn check_keys(sets: &[String], varied: &[String]) -> Result<(), Report> {
+    let key = |a: &String| {
+        a.split_once('=')
+            .map_or(a.trim(), |(k, _)| k.trim())
+            .to_string()
+    };
+    let mut seen = std::collections::BTreeSet::new();
+    for k in sets.iter().map(key) {
+        if !seen.insert(k.clone()) {
+            errln!("warning: --set {k} is given more than once: the last one is used");
+        }
+    }
+    if let Some(k) = varied.iter().map(key).find(|k| seen.contains(k)) {
+        return Err(Report::input(format!(
+            "--vary {k}: also given by --set; a key is either set or varied"
+        )));
+    }
+    Ok(())
+}
+
 pub fn load(args: &ScenarioArgs, controller: Option<&str>) -> Result<Scenario, Report> {
+    check_keys(&args.set, &[])?;
     let source = builtin::resolve(&args.scenario)?;
     let mut overrides = args.set.clone();
     if let Some(name) = controller {

@@ -44,6 +44,7 @@ fn stopped(e: SweepError, a: &SweepArgs) -> Report {
 }
 
 fn spec(a: &SweepArgs) -> Result<SweepSpec, Report> {
+    super::check_keys(&a.scenario.set, &a.vary)?;
     let shard = a
         .shard
         .as_deref()

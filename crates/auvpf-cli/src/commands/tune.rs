@@ -40,6 +40,7 @@ fn objective_text(j: f64) -> String {
 }
 
 pub fn tune(a: TuneArgs) -> Result<ExitCode, Report> {
+    super::check_keys(&a.scenario.set, &a.robust)?;
     let spec = TuneSpec {
         scenario: a.scenario.scenario.clone(),
         set: a.scenario.set.clone(),

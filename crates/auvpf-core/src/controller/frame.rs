@@ -108,7 +108,6 @@ pub trait Law: Sized + Copy {
     /// The first of the law's state variables (after [`Law::advance`]) that is not
     /// finite, named by the signal it carries (`d_u_hat`, `q_c`, `i_z`, …), as
     /// [`Rejected::Unusable`]; `None` when all are ([`Rejected::first_unusable`]).
-    #[inline]
     fn unusable_state(&self) -> Option<Rejected>;
 
     /// Forgets all state.

@@ -114,7 +114,9 @@ impl CurrentParams {
                 "ocean.current.speed",
                 format!(
                     "{} is outside [min, max] = [{}, {}]; widen ocean.current.min/max",
-                    self.speed, self.min, self.max
+                    auvpf_core::Shown(self.speed),
+                    auvpf_core::Shown(self.min),
+                    auvpf_core::Shown(self.max)
                 ),
             ));
         }
