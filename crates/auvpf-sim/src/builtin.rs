@@ -118,13 +118,20 @@ mod tests {
         );
     }
 
-    /// Issue 8, item 12: `auvpf run /dev/zero` read until memory ran out.
+    /// Issue 8, item 12: `auvpf run /dev/zero` read until memory ran out; issue 20,
+    /// item 7: a FIFO read forever. Non-regular files are refused before reading, and a
+    /// regular file only up to the size limit.
     #[test]
     fn endless_files_are_refused_after_the_size_limit() {
         let e = resolve("/dev/zero").unwrap_err().to_string();
         assert!(
-            e.contains("/dev/zero") && e.contains("larger than 1024 KiB"),
+            e.contains("/dev/zero") && e.contains("not a regular file"),
             "{e}"
         );
+        let big = std::env::temp_dir().join(format!("auvpf-big-{}.toml", std::process::id()));
+        std::fs::write(&big, vec![b'#'; (MAX_FILE_BYTES + 1) as usize]).unwrap();
+        let e = resolve(big.to_str().unwrap()).unwrap_err().to_string();
+        std::fs::remove_file(&big).unwrap();
+        assert!(e.contains("larger than 1024 KiB"), "{e}");
     }
 }

@@ -203,7 +203,8 @@ pub fn merge(a: MergeArgs) -> Result<ExitCode, Report> {
             PathBuf::from("runs").join(format!("{}-sweep", def.name))
         }
     };
-    let _lock = crate::report::lock_out(&out)?;
+    // The lock is taken by the merge's writer once the shards are checked (a refused
+    // merge must leave no directory behind); merging does no simulation to wait for.
     let done = sweep::merge_with(&a.dirs, &out, parquet).map_err(report)?;
     if !a.quiet {
         let s = &done.stats;
