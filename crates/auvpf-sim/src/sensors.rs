@@ -406,9 +406,9 @@ impl<'de> Deserialize<'de> for ChannelParams {
 }
 
 /// `y` rounded to the nearest multiple of `quantum` (> 0). A grid finer than the
-/// doubles near `y` (|y/quantum| overflows, as with quantum = 1e-320: issue 20, item
-/// 1) leaves `y` as it is, which is what rounding to that grid means; before, it gave
-/// ±∞ and a measurement the controller could not use.
+/// doubles near `y` (|y/quantum| overflows, as with quantum = 1e-320 in issue 20)
+/// leaves `y` as it is, which is what rounding to that grid means; before, it gave ±∞
+/// and a measurement the controller could not use.
 #[inline]
 fn quantise(y: f64, quantum: f64) -> f64 {
     let q = quantum * (y / quantum).round();
