@@ -71,7 +71,8 @@ fn a_huge_measurement_is_refused_and_leaves_no_trace() {
 #[test]
 fn parameters_that_give_a_non_finite_command_are_refused_naming_the_key() {
     let p = path(AuvpfPathKind::Tanh);
-    let cases: [(&str, fn(&mut AuvpfConfig)); 5] = [
+    type Set = fn(&mut AuvpfConfig);
+    let cases: [(&str, Set); 5] = [
         ("vehicle.m11", |c| c.vehicle.m11 = 5e-324),
         ("controller.k1", |c| c.gains.k1 = 1e300),
         ("controller.k3", |c| c.gains.k3 = 1e300),

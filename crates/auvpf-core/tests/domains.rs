@@ -41,7 +41,8 @@ fn first_command_is_finite(mut c: EsoNtdBackstepping<TanhPath>) {
 
 #[test]
 fn the_issues_parameters_are_refused_naming_the_key() {
-    let cases: [(&str, fn(&mut EsoNtdParams)); 8] = [
+    type Set = fn(&mut EsoNtdParams);
+    let cases: [(&str, Set); 8] = [
         ("vehicle.m11", |p| p.common.vehicle.m11 = 5e-324),
         ("vehicle.m33", |p| p.common.vehicle.m33 = 1e-310),
         ("controller.k1", |p| p.common.gains.k1 = 1e300),
