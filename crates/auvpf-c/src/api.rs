@@ -87,7 +87,7 @@ fn check_size<T: Versioned>(size: usize) -> Result<usize, Failure<'static>> {
 /// `SIZE_MAX` was taken for a newer header): a struct's size is a multiple of its
 /// alignment and, being its `struct_size`, fits a `uint32_t`.
 fn output_size<T: Versioned>(size: usize) -> Result<usize, Failure<'static>> {
-    let possible = size % align_of::<T>() == 0 && u32::try_from(size).is_ok();
+    let possible = size.is_multiple_of(align_of::<T>()) && u32::try_from(size).is_ok();
     if size > size_of::<T>() && !possible {
         return Err(Failure::Unknown {
             key: T::KEY,
