@@ -163,14 +163,17 @@ impl PyController {
         w: f64,
         q: f64,
     ) -> PyResult<(f64, f64)> {
-        let c = self.step_core(py, Measurement {
-            x,
-            z,
-            theta,
-            u,
-            w,
-            q,
-        })?;
+        let c = self.step_core(
+            py,
+            Measurement {
+                x,
+                z,
+                theta,
+                u,
+                w,
+                q,
+            },
+        )?;
         Ok((c.f_u, c.f_q))
     }
 
@@ -186,14 +189,17 @@ impl PyController {
         w: f64,
         q: f64,
     ) -> PyResult<PyCommand> {
-        let c = self.step_core(py, Measurement {
-            x,
-            z,
-            theta,
-            u,
-            w,
-            q,
-        })?;
+        let c = self.step_core(
+            py,
+            Measurement {
+                x,
+                z,
+                theta,
+                u,
+                w,
+                q,
+            },
+        )?;
         Ok(PyCommand {
             f_u: c.f_u,
             f_q: c.f_q,

@@ -40,9 +40,7 @@ pyo3::create_exception!(
 
 /// The `MeasurementError` of a refused step.
 pub fn measurement_error(py: Python<'_>, r: &auvpf_core::controller::Rejected) -> PyErr {
-    let err = MeasurementError::new_err(format!(
-        "{r}; the controller's state is unchanged"
-    ));
+    let err = MeasurementError::new_err(format!("{r}; the controller's state is unchanged"));
     let value = err.value(py);
     // Setting attributes on a fresh exception instance cannot fail.
     let _ = value.setattr("key", r.key());

@@ -85,7 +85,10 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<controller::PyCommand>()?;
     m.add("ScenarioError", py.get_type::<errors::ScenarioError>())?;
     m.add("ScenarioWarning", py.get_type::<errors::ScenarioWarning>())?;
-    m.add("MeasurementError", py.get_type::<errors::MeasurementError>())?;
+    m.add(
+        "MeasurementError",
+        py.get_type::<errors::MeasurementError>(),
+    )?;
     m.add_function(wrap_pyfunction!(scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(run::compare, m)?)?;
