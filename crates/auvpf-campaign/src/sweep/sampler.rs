@@ -270,6 +270,26 @@ pub(crate) fn coerce(vals: &[toml::Value], ty: KeyType) -> Vec<toml::Value> {
 
 #[cfg(test)]
 mod tests {
+
+    /// Issue 20, item 8: `uniform:-1.7e308:1.7e308` drew ±∞ (hi − lo overflows). Every
+    /// fraction now gives a finite point inside the range, and a representable width
+    /// keeps the old bits.
+    #[test]
+    fn a_range_wider_than_the_doubles_draws_finite_points() {
+        for k in 0..=1000 {
+            let u = f64::from(k) / 1000.0;
+            let v = lerp(-1.7e308, 1.7e308, u);
+            assert!(
+                v.is_finite() && (-1.7e308..=1.7e308).contains(&v),
+                "{u}: {v}"
+            );
+            assert_eq!(
+                lerp(0.7, 1.3, u).to_bits(),
+                (0.7 + (1.3 - 0.7) * u).to_bits()
+            );
+        }
+        assert_eq!(lerp(-1.7e308, 1.7e308, 0.5), 0.0);
+    }
     use super::*;
 
     #[test]
