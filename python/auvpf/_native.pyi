@@ -171,6 +171,9 @@ class Controller:
     @property
     def telemetry_names(self) -> List[str]:
         """The keys of :attr:`telemetry`, in order."""
+    @property
+    def telemetry_units(self) -> List[Tuple[str, str]]:
+        """``(name, unit)`` of every telemetry value, in order (the declared signals)."""
     def reset(self, omega0: Optional[float] = None) -> None:
         """Forgets all internal state; the next step starts again at ``omega0``."""
     @property

@@ -306,6 +306,7 @@ pub unsafe extern "C" fn auvpf_controller_new(
             inner,
             poisoned: false,
             actuators: None,
+            stepped: false,
         });
         // SAFETY: as above.
         unsafe { out.write(Box::into_raw(handle)) };
@@ -435,6 +436,7 @@ unsafe fn step(
     let cmd = c.inner.get_mut().step(&m);
     c.poisoned = false;
     c.actuators = cmd.actuators;
+    c.stepped = true;
     Ok(cmd)
 }
 
@@ -458,7 +460,7 @@ pub unsafe extern "C" fn auvpf_controller_telemetry(
     guard(|| {
         // SAFETY: a live handle if non-NULL.
         let c = unsafe { controller.as_ref() }.ok_or(Failure::Null("controller"))?;
-        let t = AuvpfTelemetry::new(c.inner.get().telemetry(), c.actuators);
+        let t = AuvpfTelemetry::new(c.inner.get(), c.actuators, c.stepped);
         let size = output_size::<AuvpfTelemetry>(size);
         // SAFETY: forwarded from the caller (and size ≤ the caller's size).
         unsafe { write_sized(telemetry, size, "telemetry", &t) }
@@ -488,6 +490,7 @@ pub unsafe extern "C" fn auvpf_controller_reset(
         c.inner.get_mut().reset(omega0);
         c.poisoned = false;
         c.actuators = None;
+        c.stepped = false;
         Ok(())
     })
 }

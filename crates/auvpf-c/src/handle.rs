@@ -331,4 +331,7 @@ pub struct AuvpfController {
     /// The actuator commands of the last step (a vehicle with actuators), for the
     /// telemetry; None before the first step and after a reset.
     pub(crate) actuators: Option<ActuatorCommand>,
+    /// Whether the controller has stepped since it was made or reset (the telemetry's
+    /// `has_*` flags are 0 before).
+    pub(crate) stepped: bool,
 }

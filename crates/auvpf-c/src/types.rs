@@ -11,7 +11,7 @@
 
 use auvpf_core::allocation::FinPropellerParams;
 use auvpf_core::controller::{
-    CommonParams, EsoParams, Gains, NtdParams, ObserverTelemetry, PidGains, SmcParams, Telemetry,
+    CommonParams, Controller, EsoParams, Gains, NtdParams, PidGains, SmcParams,
 };
 use auvpf_core::guidance::{GuidanceKind, GuidanceParams};
 use auvpf_core::model::VehicleParams;
@@ -1193,55 +1193,48 @@ pub(crate) const AUVPF_TELEMETRY_SIZE_V2: u32 =
     (core::mem::offset_of!(AuvpfTelemetry, delta_cmd) + core::mem::size_of::<f64>()) as u32;
 
 impl AuvpfTelemetry {
-    /// The core's telemetry `t` of a step that commanded `actuators`.
-    pub(crate) fn new(t: &Telemetry, actuators: Option<ActuatorCommand>) -> Self {
-        let o = t.observer.unwrap_or_default();
-        let ObserverTelemetry {
-            d_u_hat,
-            d_w_hat,
-            d_q_hat,
-            d_v_hat,
-            q_c,
-            q_c_dot,
-        } = o;
-        let Telemetry {
-            x_f,
-            z_f,
-            x_e,
-            z_e,
-            v_e,
-            v_los,
-            f_u_cmd,
-            f_q_cmd,
-            f_u,
-            f_q,
-            q_d,
-            omega,
-            observer,
-            guidance_state,
-        } = *t;
+    /// The frozen struct filled from `ctrl`'s last step, which commanded `actuators`:
+    /// the frame's telemetry, and the declared signals it has members for, by name
+    /// (`d_u_hat` … `q_c_dot`, the guidance state `z_int` / `alpha_hat`). Signals without
+    /// a member here are read with `auvpf_controller_signal*`.
+    pub(crate) fn new(
+        ctrl: &dyn Controller,
+        actuators: Option<ActuatorCommand>,
+        stepped: bool,
+    ) -> Self {
+        let t = ctrl.telemetry();
+        let signals = ctrl.signals();
+        let mut values = [0.0; 64];
+        let n = ctrl.write_signals(&mut values);
+        let value = |name: &str| signals.position(name).filter(|&i| i < n).map(|i| values[i]);
+        let observer = stepped && value("d_u_hat").is_some();
+        let guidance_state = signals
+            .guidance
+            .first()
+            .and_then(|s| value(s.name))
+            .filter(|_| stepped);
         let a = actuators.unwrap_or_default();
         Self {
             struct_size: core::mem::size_of::<Self>() as u32,
-            has_observer: u32::from(observer.is_some()),
-            x_f,
-            z_f,
-            x_e,
-            z_e,
-            v_e,
-            v_los,
-            f_u_cmd,
-            f_q_cmd,
-            f_u,
-            f_q,
-            q_d,
-            omega,
-            d_u_hat,
-            d_w_hat,
-            d_q_hat,
-            d_v_hat,
-            q_c,
-            q_c_dot,
+            has_observer: u32::from(observer),
+            x_f: t.x_f,
+            z_f: t.z_f,
+            x_e: t.x_e,
+            z_e: t.z_e,
+            v_e: t.v_e,
+            v_los: t.v_los,
+            f_u_cmd: t.f_u_cmd,
+            f_q_cmd: t.f_q_cmd,
+            f_u: t.f_u,
+            f_q: t.f_q,
+            q_d: t.q_d,
+            omega: t.omega,
+            d_u_hat: value("d_u_hat").unwrap_or(0.0),
+            d_w_hat: value("d_w_hat").unwrap_or(0.0),
+            d_q_hat: value("d_q_hat").unwrap_or(0.0),
+            d_v_hat: value("d_v_hat").unwrap_or(0.0),
+            q_c: value("q_c").unwrap_or(0.0),
+            q_c_dot: value("q_c_dot").unwrap_or(0.0),
             has_guidance_state: u32::from(guidance_state.is_some()),
             has_actuators: u32::from(actuators.is_some()),
             guidance_state: guidance_state.unwrap_or(0.0),

@@ -91,11 +91,11 @@ impl Controller for Boxed<'_> {
     fn name(&self) -> &'static str {
         self.0.name()
     }
-    fn has_observer(&self) -> bool {
-        self.0.has_observer()
+    fn signals(&self) -> auvpf_core::controller::Signals {
+        self.0.signals()
     }
-    fn guidance_state_name(&self) -> Option<&'static str> {
-        self.0.guidance_state_name()
+    fn write_signals(&self, out: &mut [f64]) -> usize {
+        self.0.write_signals(out)
     }
 }
 
@@ -299,7 +299,9 @@ fn guidance_laws_are_the_core_bit_for_bit() {
                 same_as_core(h, &mut c, STEPS, &what);
                 // The comparison saw a state that moved away from its initial value (the
                 // telemetry reports the state used at t_k: at k = 0, `initial`).
-                let last = c.telemetry().guidance_state;
+                let mut values = [0.0; 16];
+                let n = c.write_signals(&mut values);
+                let last = (!c.signals().guidance.is_empty()).then(|| values[..n][0]);
                 assert_eq!(last.is_some(), initial.is_some(), "{what}");
                 if initial.is_some() {
                     assert_ne!(last, initial, "{what}: the state does not move");

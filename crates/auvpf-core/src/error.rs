@@ -6,7 +6,7 @@
 /// `--set` override, the Python package and the C API use (`controller.eso.omega1`,
 /// `vehicle.m33`, `sample_time`), so every layer can report it without translating.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[error("`{key}` = {value}: {violation}")]
+#[error("{}", Shown(self))]
 pub struct ParamError {
     /// Dotted configuration key, e.g. `"controller.eso.omega1"`.
     pub key: &'static str,
@@ -42,6 +42,23 @@ pub enum Violation {
     /// Any other condition, stated in words.
     #[error("{0}")]
     Other(&'static str),
+    /// A key that is missing, doubled or contradicts another; no single value is at fault
+    /// (the message shows no value).
+    #[error("{0}")]
+    Structure(&'static str),
+}
+
+/// `` `key` = value: violation ``, or `` `key`: violation `` when no value is at fault.
+struct Shown<'a>(&'a ParamError);
+
+impl core::fmt::Display for Shown<'_> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let e = self.0;
+        match e.violation {
+            Violation::Structure(_) => write!(f, "`{}`: {}", e.key, e.violation),
+            _ => write!(f, "`{}` = {}: {}", e.key, e.value, e.violation),
+        }
+    }
 }
 
 impl ParamError {

@@ -77,6 +77,7 @@ pub mod observer;
 pub mod path;
 pub mod remus100;
 pub mod saturation;
+pub mod signal;
 pub mod state;
 
 mod error;

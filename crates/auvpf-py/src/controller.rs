@@ -9,7 +9,8 @@
 
 use crate::errors::from_scenario;
 use crate::scenario::PyScenario;
-use auvpf_core::controller::{Controller, Measurement, ObserverTelemetry, Telemetry};
+use auvpf_core::controller::{Controller, Measurement, Telemetry};
+use auvpf_core::signal::Signals;
 use auvpf_sim::build::{self, AnyController};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -170,27 +171,18 @@ impl PyController {
         }
     }
 
-    /// Telemetry of the last step as a dict, named as the trajectory columns: ``x_F``,
-    /// ``z_F``, ``x_e``, ``z_e``, ``v_e``, ``v_los``, ``F_u_cmd``, ``F_q_cmd``, ``F_u``,
-    /// ``F_q``, ``q_d``, ``omega``; the guidance state (``z_int``, ``alpha_hat``) where the
-    /// guidance law has one; and for Controller 1 ``d_u_hat``, ``d_w_hat``, ``d_q_hat``,
-    /// ``d_v_hat``, ``q_c``, ``q_c_dot``.
+    /// Telemetry of the last step as a dict, named as the trajectory columns: the
+    /// frame's ``x_F``, ``z_F``, ``x_e``, ``z_e``, ``v_e``, ``v_los``, ``F_u_cmd``,
+    /// ``F_q_cmd``, ``F_u``, ``F_q``, ``q_d``, ``omega``, then the signals the guidance law
+    /// and the control law declare (``z_int`` or ``alpha_hat`` for ILOS/ALOS; for
+    /// Controller 1 ``d_u_hat``, ``d_w_hat``, ``d_q_hat``, ``d_v_hat``, ``q_c``,
+    /// ``q_c_dot``). Every value is 0 before the first step.
     #[getter]
     fn telemetry<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let t = self.inner.telemetry();
         let d = PyDict::new(py);
-        for (k, v) in Telemetry::COLUMNS.iter().zip(t.values()) {
+        let (names, values) = self.signal_values();
+        for (k, v) in names.iter().zip(values) {
             d.set_item(k, v)?;
-        }
-        if let Some(name) = self.inner.guidance_state_name() {
-            // Zero before the first step, like every other field.
-            d.set_item(name, t.guidance_state.unwrap_or_default())?;
-        }
-        if self.inner.has_observer() {
-            let o = t.observer.unwrap_or_default();
-            for (k, v) in ObserverTelemetry::COLUMNS.iter().zip(o.values()) {
-                d.set_item(k, v)?;
-            }
         }
         Ok(d)
     }
@@ -198,12 +190,17 @@ impl PyController {
     /// The keys of :attr:`telemetry`, in order.
     #[getter]
     fn telemetry_names(&self) -> Vec<&'static str> {
-        let mut names: Vec<&'static str> = Telemetry::COLUMNS.to_vec();
-        names.extend(self.inner.guidance_state_name());
-        if self.inner.has_observer() {
-            names.extend(ObserverTelemetry::COLUMNS);
-        }
-        names
+        self.signal_values().0
+    }
+
+    /// The units of :attr:`telemetry`'s values, by key (SI: ``m``, ``rad/s``, ``N·m``).
+    #[getter]
+    fn telemetry_units(&self) -> Vec<(&'static str, &'static str)> {
+        Telemetry::SIGNALS
+            .iter()
+            .chain(self.inner.signals().iter())
+            .map(|s| (s.name, s.unit))
+            .collect()
     }
 
     /// Forgets all internal state (observers, differentiator, virtual target); the next
@@ -227,10 +224,11 @@ impl PyController {
         self.sample_time
     }
 
-    /// Whether the telemetry has the ESO estimates and NTD outputs (Controller 1).
+    /// Whether the telemetry has the ESO estimates of the true uncertainties
+    /// (``d_u_hat`` … ``d_v_hat``: Controller 1).
     #[getter]
     fn has_observer(&self) -> bool {
-        self.inner.has_observer()
+        auvpf_sim::run::estimates_uncertainties(&self.inner)
     }
 
     /// Whether the vehicle has a propeller and stern planes (:meth:`step_full` fills
@@ -253,5 +251,25 @@ impl PyController {
             self.scenario.get().inner.name,
             self.sample_time
         )
+    }
+}
+
+impl PyController {
+    /// Every telemetry name with its value at the last step: the frame's, then the
+    /// controller's declared signals.
+    fn signal_values(&self) -> (Vec<&'static str>, Vec<f64>) {
+        let mut values = vec![0.0; Telemetry::SIGNALS.len()];
+        self.inner.telemetry().write(&mut values);
+        let signals = self.inner.signals();
+        let start = values.len();
+        values.resize(start + signals.len(), 0.0);
+        let n = self.inner.write_signals(&mut values[start..]);
+        values.truncate(start + n);
+        let names = Telemetry::SIGNALS
+            .iter()
+            .chain(signals.iter())
+            .map(|s| s.name)
+            .collect();
+        (names, values)
     }
 }

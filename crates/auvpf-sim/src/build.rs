@@ -10,16 +10,11 @@ use crate::ocean::{Current, WaveField};
 use crate::plant::{ActuatorState, Actuators, Forces, Plant, PlantState, Sea, State};
 use crate::rng::Rng;
 use crate::scenario::{
-    ControllerConfig, ControllerKind, DisturbanceKind, PathConfig, Scenario, VehicleConfig,
-    WaypointsConfig,
+    ControllerKind, DisturbanceKind, PathConfig, Scenario, VehicleConfig, WaypointsConfig,
 };
 use crate::sensors::Sensors;
 use auvpf_core::allocation::FinPropeller;
-use auvpf_core::controller::{
-    Backstepping, BacksteppingParams, Command, CommonParams, Controller, EsoNtdBackstepping,
-    EsoNtdParams, FuzzySmc, FuzzySmcParams, Measurement, OpenLoop, OpenLoopParams, PidDepth,
-    PidDepthParams, Schedule, ScheduleRow, Telemetry,
-};
+use auvpf_core::controller::CommonParams;
 use auvpf_core::model::VehicleParams;
 use auvpf_core::path::{
     fit_waypoints, CubicSegment, LinePath, Path, PathPoint, SinePath, SplinePath, StepPath,
@@ -253,130 +248,27 @@ pub fn common_params(s: &Scenario) -> Result<CommonParams, ScenarioError> {
     })
 }
 
-/// Any controller over [`AnyPath`] (enum dispatch: no virtual call per step).
-#[derive(Debug, Clone)]
-pub enum AnyController {
-    /// Controller 1, the paper's.
-    EsoNtd(EsoNtdBackstepping<AnyPath>),
-    /// Controller 2 (reconstruction).
-    Backstepping(Backstepping<AnyPath>),
-    /// Controller 3 (reconstruction).
-    FuzzySmc(FuzzySmc<AnyPath>),
-    /// MSS's successive-loop depth autopilot.
-    PidDepth(PidDepth<AnyPath>),
-    /// A schedule of forces or actuator commands.
-    OpenLoop(OpenLoop<Vec<ScheduleRow>, AnyPath>),
-}
-
-macro_rules! each {
-    ($self:expr, $c:ident => $e:expr) => {
-        match $self {
-            AnyController::EsoNtd($c) => $e,
-            AnyController::Backstepping($c) => $e,
-            AnyController::FuzzySmc($c) => $e,
-            AnyController::PidDepth($c) => $e,
-            AnyController::OpenLoop($c) => $e,
-        }
-    };
-}
-
-impl Controller for AnyController {
-    #[inline]
-    fn step(&mut self, m: &Measurement) -> Command {
-        each!(self, c => c.step(m))
-    }
-
-    fn telemetry(&self) -> &Telemetry {
-        each!(self, c => c.telemetry())
-    }
-
-    fn reset(&mut self, omega0: f64) {
-        each!(self, c => c.reset(omega0))
-    }
-
-    fn name(&self) -> &'static str {
-        each!(self, c => c.name())
-    }
-
-    fn has_observer(&self) -> bool {
-        each!(self, c => c.has_observer())
-    }
-
-    fn guidance_state_name(&self) -> Option<&'static str> {
-        each!(self, c => c.guidance_state_name())
-    }
-}
+/// Any registered controller over [`AnyPath`] (enum dispatch: no virtual call per step).
+pub type AnyController = crate::registry::controllers::AnyController<AnyPath>;
 
 /// The scenario's controller.
 pub fn controller(s: &Scenario) -> Result<AnyController, ScenarioError> {
     controller_of_kind(s, s.controller.kind)
 }
 
-/// The controller of `kind` with the scenario's parameters.
-fn controller_of_kind(s: &Scenario, kind: ControllerKind) -> Result<AnyController, ScenarioError> {
+/// The controller of `kind` with the scenario's parameters (only `kind`'s own groups are
+/// read, and so validated).
+pub fn controller_of_kind(
+    s: &Scenario,
+    kind: ControllerKind,
+) -> Result<AnyController, ScenarioError> {
     let path = path(s)?;
-    let omega0 = s.initial.omega;
-    let common = common_params(s)?;
-    let c = &s.controller;
-    Ok(match kind {
-        ControllerKind::EsoNtdBackstepping => {
-            let p = EsoNtdParams {
-                common,
-                eso: c.eso,
-                ntd: c.ntd,
-            };
-            AnyController::EsoNtd(EsoNtdBackstepping::new(p, path, omega0)?)
-        }
-        ControllerKind::Backstepping => AnyController::Backstepping(Backstepping::new(
-            BacksteppingParams { common },
-            path,
-            omega0,
-        )?),
-        ControllerKind::FuzzySmc => {
-            let p = FuzzySmcParams { common, smc: c.smc };
-            AnyController::FuzzySmc(FuzzySmc::new(p, path, omega0)?)
-        }
-        ControllerKind::PidDepth => {
-            let p = PidDepthParams { common, pid: c.pid };
-            AnyController::PidDepth(PidDepth::new(p, path, omega0)?)
-        }
-        ControllerKind::OpenLoop => {
-            let (schedule, rows) = open_loop_schedule(c)?;
-            let p = OpenLoopParams {
-                common,
-                schedule,
-                rows: ControllerConfig::rows(rows),
-            };
-            AnyController::OpenLoop(OpenLoop::new(p, path, omega0)?)
-        }
-    })
+    Ok(kind.build(common_params(s)?, &s.controller, path, s.initial.omega)?)
 }
 
-/// Which schedule the open-loop driver follows: `controller.forces`, or on a vehicle
-/// with actuators `controller.actuators`; exactly one may have rows.
-fn open_loop_schedule(c: &ControllerConfig) -> Result<(Schedule, &[[f64; 3]]), ScenarioError> {
-    let actuators = c.actuators.as_deref().unwrap_or_default();
-    match (c.forces.is_empty(), actuators.is_empty()) {
-        (false, true) => Ok((Schedule::Forces, &c.forces)),
-        (true, false) => Ok((Schedule::Actuators, actuators)),
-        (false, false) => Err(ScenarioError::invalid(
-            "controller.forces",
-            "give either controller.forces or controller.actuators, not both",
-        )),
-        (true, true) => Err(ScenarioError::invalid(
-            "controller.forces",
-            if c.actuators.is_some() {
-                "open-loop needs a schedule: controller.forces = [[t, F_u, F_q], ...] or controller.actuators = [[t, n, delta], ...]"
-            } else {
-                "open-loop needs a schedule: controller.forces = [[t, F_u, F_q], ...]"
-            },
-        )),
-    }
-}
-
-/// Validates `s` by building it, every controller included (so `compare` and sweeps
-/// over controllers are refused before anything runs); returns warnings for legal but
-/// doubtful values.
+/// Validates `s` by building it (its own controller kind; `compare` and sweeps build each
+/// kind they will run before anything runs); returns warnings for legal but doubtful
+/// values.
 pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
     all_finite(
         "",
@@ -384,16 +276,7 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
     )?;
     check_name(&s.name)?;
     check_run_length(s)?;
-    for &kind in ControllerKind::CLOSED_LOOP {
-        controller_of_kind(s, kind)?;
-    }
-    let c = &s.controller;
-    if c.kind == ControllerKind::OpenLoop
-        || !c.forces.is_empty()
-        || c.actuators.as_ref().is_some_and(|a| !a.is_empty())
-    {
-        controller_of_kind(s, ControllerKind::OpenLoop)?;
-    }
+    controller(s)?;
     plant(s)?;
     sensors(s)?;
     let mut warnings: Vec<String> = s
@@ -575,9 +458,13 @@ mod tests {
             key_of(with(|s| s.vehicle.limits_mut().f_q = 0.0)),
             "vehicle.limits.F_q"
         );
-        // Controller 3's parameters are checked whichever controller runs.
+        // Controller 3's parameters are checked when Controller 3 runs, and only then.
+        assert!(with(|s| s.controller.smc.phi_q = 0.0).is_ok());
         assert_eq!(
-            key_of(with(|s| s.controller.smc.phi_q = 0.0)),
+            key_of(with(|s| {
+                s.controller.kind = ControllerKind::FuzzySmc;
+                s.controller.smc.phi_q = 0.0
+            })),
             "controller.smc.phi_q"
         );
         let e = with(|s| s.controller.eso.omega1 = 2000.0)

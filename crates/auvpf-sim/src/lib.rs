@@ -27,6 +27,7 @@ pub mod named;
 pub mod ocean;
 pub mod plant;
 pub mod recorder;
+pub mod registry;
 pub mod rk4;
 pub mod rng;
 pub mod run;

@@ -7,11 +7,12 @@ use crate::plant::{Actuators, Forces, PlantState, SeaSample, State, TrueUncertai
 use crate::recorder::Sink;
 use crate::scenario::{PathConfig, Scenario};
 use auvpf_core::controller::{Command, Measurement};
-use auvpf_core::controller::{Controller, ObserverTelemetry, Telemetry};
+use auvpf_core::controller::{Controller, Telemetry};
 use auvpf_core::frenet::FrenetErrors;
 use auvpf_core::math::wrap_angle;
 use auvpf_core::model::attack_angle;
 use auvpf_core::path::Path;
+use auvpf_core::signal::Signals;
 use serde::Serialize;
 
 /// Why a run stopped early.
@@ -74,10 +75,6 @@ pub enum RunError {
 /// it applies, so the paper's scenarios keep exactly SPEC §8's columns).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Layout {
-    /// The ESO and NTD columns (Controller 1).
-    pub observer: bool,
-    /// The guidance law's state column (`z_int`, `alpha_hat`).
-    pub guidance_state: Option<&'static str>,
     /// `n`, `delta`, `n_cmd`, `delta_cmd` (a vehicle with actuators).
     pub actuators: bool,
     /// `F_u_act`, `F_q_act` (force-level actuators on).
@@ -99,37 +96,6 @@ pub const MEASURED_COLUMNS: [&str; 6] = [
     "w_meas",
     "q_meas",
 ];
-
-impl Layout {
-    /// Column names in order (SPEC §8 first).
-    pub fn columns(&self) -> Vec<&'static str> {
-        let mut c = vec!["t"];
-        c.extend(State::NAMES);
-        c.extend(Telemetry::COLUMNS);
-        c.extend(self.guidance_state);
-        if self.observer {
-            c.extend(ObserverTelemetry::COLUMNS);
-        }
-        c.extend(TrueUncertainty::COLUMNS);
-        if self.actuators {
-            c.extend(Actuators::COLUMNS);
-            c.extend(Actuators::COMMAND_COLUMNS);
-        }
-        if self.force_lags {
-            c.extend(Forces::COLUMNS);
-        }
-        if self.current {
-            c.extend(SeaSample::CURRENT_COLUMNS);
-        }
-        if self.waves {
-            c.extend(SeaSample::WAVE_COLUMNS);
-        }
-        if self.sensors {
-            c.extend(MEASURED_COLUMNS);
-        }
-        c
-    }
-}
 
 /// Runs a validated scenario with its own controller, recording every `every`-th sample.
 pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOutcome, RunError> {
@@ -153,23 +119,23 @@ pub fn simulate_with<C: Controller, S: Sink>(
     let (dt, n) = (s.sample_time, s.steps());
     let (current, waves) = plant.sea_parts();
     let layout = Layout {
-        observer: ctrl.has_observer(),
-        guidance_state: ctrl.guidance_state_name(),
         actuators: plant.has_actuators(),
         force_lags: plant.has_force_lags(),
         current,
         waves,
         sensors: !sensors.is_ideal(),
     };
-    sink.begin(&layout.columns())?;
+    let signals = ctrl.signals();
+    let estimates = Estimates::of(&signals);
     let limits = (s.vehicle.limits().f_u, s.vehicle.limits().f_q);
-    let mut metrics = MetricsAccumulator::new(dt, s.steady_after, limits, layout.observer);
+    let mut metrics = MetricsAccumulator::new(dt, s.steady_after, limits, estimates.is_some());
     let step_at = match &s.path {
         PathConfig::Step(c) => Some(c.omega_step),
         _ => None,
     };
     let fins = s.vehicle.actuators().copied();
-    let mut row = [0.0; ROW];
+    let mut row = Values::default();
+    let mut law_values = [0.0; ROW];
     let mut failure = None;
     let mut samples = 0;
     for k in 0..=n {
@@ -198,6 +164,8 @@ pub fn simulate_with<C: Controller, S: Sink>(
         let step = plant.step(k, &state, &cmd, &nominal);
         let d = step.uncertainty;
         samples += 1;
+        let n_signals = ctrl.write_signals(&mut law_values);
+        let law_values = &law_values[..n_signals];
         metrics.push(&MetricSample {
             t,
             z_e: truth.z_e,
@@ -206,14 +174,7 @@ pub fn simulate_with<C: Controller, S: Sink>(
             u_err: state.vehicle.u - s.controller.gains.u_d,
             cmd: (tel.f_u_cmd, tel.f_q_cmd),
             applied: (cmd.f_u, cmd.f_q),
-            eso_error: tel.observer.map(|o| {
-                [
-                    d.d_u - o.d_u_hat,
-                    d.d_w - o.d_w_hat,
-                    d.d_q - o.d_q_hat,
-                    d.d_v - o.d_v_hat,
-                ]
-            }),
+            eso_error: estimates.map(|e| e.errors(&d, law_values)),
             past_step: step_at.map(|w| tel.omega > w),
             actuators: fins.and_then(|limits| {
                 let (c, a) = (cmd.actuators?, state.fins()?);
@@ -233,13 +194,21 @@ pub fn simulate_with<C: Controller, S: Sink>(
                 state: &state,
                 telemetry: tel,
                 errors: &truth,
+                signals: &signals,
+                signal_values: law_values,
                 uncertainty: &d,
                 command: &cmd,
                 sea: plant.sea_sample(),
                 measured,
             };
-            let len = r.fill(&layout, &mut row);
-            sink.row(&row[..len])?;
+            if k == 0 {
+                let mut header = Header::default();
+                r.columns(&layout, &mut header);
+                sink.begin(&header.0)?;
+            }
+            row.0.clear();
+            r.columns(&layout, &mut row);
+            sink.row(&row.0)?;
         }
         if let Some((variable, _)) = bad_command {
             failure = Some(Failure {
@@ -270,8 +239,66 @@ pub fn simulate_with<C: Controller, S: Sink>(
     })
 }
 
-/// The most values a row can hold (every column group on).
+/// The most signals a controller can report beyond the frame's telemetry.
 const ROW: usize = 64;
+
+/// Whether `ctrl` estimates every true uncertainty (`d_u_hat` … `d_v_hat`), so that its
+/// runs have the `eso_rms` metrics.
+pub fn estimates_uncertainties<C: Controller + ?Sized>(ctrl: &C) -> bool {
+    Estimates::of(&ctrl.signals()).is_some()
+}
+
+/// Where a controller's estimates of the true uncertainties sit among its signals: the
+/// `d_u_hat` … `d_v_hat` of Controller 1, found by name (`<column>_hat` for each column
+/// of [`TrueUncertainty`]), so any law that declares them gets the `eso_rms` metrics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Estimates([usize; 4]);
+
+impl Estimates {
+    /// The positions, if the controller estimates every channel.
+    fn of(signals: &auvpf_core::controller::Signals) -> Option<Self> {
+        let mut at = [0; 4];
+        for (slot, column) in at.iter_mut().zip(TrueUncertainty::COLUMNS) {
+            let hat = format!("{column}_hat");
+            *slot = signals.position(&hat)?;
+        }
+        Some(Self(at))
+    }
+
+    /// True − estimate per channel, from this sample's signal `values`.
+    #[inline]
+    fn errors(self, d: &TrueUncertainty, values: &[f64]) -> [f64; 4] {
+        let truth = d.values();
+        core::array::from_fn(|i| truth[i] - values[self.0[i]])
+    }
+}
+
+/// Where the column groups of one row go: [`Row::columns`] is the one list of groups,
+/// written once for the header (names) and once per recorded row (values).
+trait Columns {
+    /// One group: its names and its values, in one order.
+    fn group<'a>(&mut self, names: impl IntoIterator<Item = &'a &'static str>, values: &[f64]);
+}
+
+/// The header: names only.
+#[derive(Default)]
+struct Header(Vec<&'static str>);
+
+impl Columns for Header {
+    fn group<'a>(&mut self, names: impl IntoIterator<Item = &'a &'static str>, _: &[f64]) {
+        self.0.extend(names.into_iter().copied());
+    }
+}
+
+/// A row: values only (the buffer is reused from row to row).
+#[derive(Default)]
+struct Values(Vec<f64>);
+
+impl Columns for Values {
+    fn group<'a>(&mut self, _: impl IntoIterator<Item = &'a &'static str>, values: &[f64]) {
+        self.0.extend_from_slice(values);
+    }
+}
 
 /// The Serret–Frenet errors of the true state `v` against the virtual target at `omega`.
 fn true_errors<P: Path>(v: &State, path: &P, omega: f64) -> FrenetErrors {
@@ -286,6 +313,9 @@ struct Row<'a> {
     telemetry: &'a Telemetry,
     /// The true errors (the telemetry's own when the sensors are ideal).
     errors: &'a FrenetErrors,
+    /// The controller's declared signals and their values at this sample.
+    signals: &'a auvpf_core::controller::Signals,
+    signal_values: &'a [f64],
     uncertainty: &'a TrueUncertainty,
     command: &'a Command,
     sea: &'a SeaSample,
@@ -293,46 +323,43 @@ struct Row<'a> {
 }
 
 impl Row<'_> {
-    /// Writes the row in the order of [`Layout::columns`]; returns its length.
-    fn fill(&self, layout: &Layout, row: &mut [f64; ROW]) -> usize {
-        let mut len = 0;
-        let mut put = |vals: &[f64]| {
-            row[len..len + vals.len()].copy_from_slice(vals);
-            len += vals.len();
+    /// Every column group of a trajectory row, in order (SPEC §8 first), each with its
+    /// names and values side by side.
+    fn columns(&self, layout: &Layout, out: &mut impl Columns) {
+        out.group(&["t"], &[self.t]);
+        out.group(&State::NAMES, &self.state.vehicle.values());
+        // The recorded errors are the truth's, whatever the controller measured.
+        let telemetry = Telemetry {
+            x_e: self.errors.x_e,
+            z_e: self.errors.z_e,
+            v_e: self.errors.v_e,
+            ..*self.telemetry
         };
-        let tel = self.telemetry;
-        put(&[self.t]);
-        put(&self.state.vehicle.values());
-        let mut telemetry = tel.values();
-        // x_e, z_e, v_e (Telemetry::COLUMNS[2..5]) are the true errors.
-        telemetry[2..5].copy_from_slice(&[self.errors.x_e, self.errors.z_e, self.errors.v_e]);
-        put(&telemetry);
-        if layout.guidance_state.is_some() {
-            put(&[tel.guidance_state.unwrap_or(f64::NAN)]);
-        }
-        if let Some(o) = &tel.observer {
-            put(&o.values());
-        }
-        put(&self.uncertainty.values());
-        if let Some(a) = &self.state.fins() {
-            put(&a.values());
+        let mut frame = [0.0; 16];
+        let n = telemetry.write(&mut frame);
+        out.group(Telemetry::SIGNALS.iter().map(|s| &s.name), &frame[..n]);
+        out.group(self.signals.iter().map(|s| &s.name), self.signal_values);
+        out.group(&TrueUncertainty::COLUMNS, &self.uncertainty.values());
+        if layout.actuators {
+            let a = self.state.fins().unwrap_or_default();
+            out.group(&Actuators::COLUMNS, &a.values());
             let c = self.command.actuators.unwrap_or_default();
-            put(&[c.n, c.delta]);
+            out.group(&Actuators::COMMAND_COLUMNS, &[c.n, c.delta]);
         }
         if layout.force_lags {
-            put(&self.state.forces().unwrap_or_default().values());
+            let f = self.state.forces().unwrap_or_default();
+            out.group(&Forces::COLUMNS, &f.values());
         }
         if layout.current {
             let c = self.sea.current.unwrap_or_default();
-            put(&[c.vx, c.vz]);
+            out.group(&SeaSample::CURRENT_COLUMNS, &[c.vx, c.vz]);
         }
         if layout.waves {
             let w = self.sea.waves.unwrap_or_default();
-            put(&[w.x, w.z, w.m]);
+            out.group(&SeaSample::WAVE_COLUMNS, &[w.x, w.z, w.m]);
         }
         if layout.sensors {
-            put(&self.measured.values());
+            out.group(&MEASURED_COLUMNS, &self.measured.values());
         }
-        len
     }
 }

@@ -9,13 +9,10 @@ use crate::actuators::ActuatorsConfig;
 pub use crate::error::first_line;
 use crate::named::{self, Named};
 use crate::ocean::{HullGeometry, OceanConfig};
+pub use crate::registry::controllers::{ControllerConfig, ControllerKind};
 use crate::sensors::SensorsConfig;
 use auvpf_core::allocation::FinPropellerParams;
-use auvpf_core::controller::{
-    BacksteppingLaw, EsoNtdLaw, EsoParams, FuzzySmcLaw, Gains, Law, NtdParams, OpenLoopLaw,
-    PidDepthLaw, PidGains, ScheduleRow, SmcParams,
-};
-use auvpf_core::guidance::GuidanceParams;
+use auvpf_core::controller::PidGains;
 use auvpf_core::model::VehicleParams;
 use auvpf_core::path::{LinePath, SinePath, StepPath, TanhPath};
 use auvpf_core::remus100::Remus100;
@@ -103,7 +100,7 @@ impl Scenario {
             c.guidance.delta_min = Remus100::LENGTH;
             c.guidance.delta_max = 4.0 * Remus100::LENGTH;
             c.pid = PidGains::MSS_REMUS100;
-            c.actuators = Some(Vec::new());
+            c.schedules.actuators = Some(Vec::new());
             s.actuators = None;
         }
         s.vehicle = vehicle;
@@ -437,157 +434,15 @@ impl Default for WaypointsConfig {
     }
 }
 
-/// Which controller runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum ControllerKind {
-    /// Controller 1: the paper's ESO + NTD + back-stepping.
-    #[default]
-    EsoNtdBackstepping,
-    /// Controller 2 (reconstruction): plain back-stepping.
-    Backstepping,
-    /// Controller 3 (reconstruction): fuzzy sliding mode.
-    FuzzySmc,
-    /// The successive-loop depth autopilot of MSS's REMUS 100 example (SPEC §13).
-    PidDepth,
-    /// A schedule of forces or actuator commands (SPEC §10).
-    OpenLoop,
-}
-
-impl Named for ControllerKind {
-    const WHAT: &'static str = "controller";
-    const ALL: &'static [Self] = &[
-        ControllerKind::EsoNtdBackstepping,
-        ControllerKind::Backstepping,
-        ControllerKind::FuzzySmc,
-        ControllerKind::PidDepth,
-        ControllerKind::OpenLoop,
-    ];
-
-    /// The law's own name (`auvpf_core::controller::Law::NAME`): one source for files,
-    /// the command line and telemetry.
-    fn name(&self) -> &'static str {
-        match self {
-            ControllerKind::EsoNtdBackstepping => EsoNtdLaw::NAME,
-            ControllerKind::Backstepping => BacksteppingLaw::NAME,
-            ControllerKind::FuzzySmc => FuzzySmcLaw::NAME,
-            ControllerKind::PidDepth => PidDepthLaw::NAME,
-            ControllerKind::OpenLoop => OpenLoopLaw::<[ScheduleRow; 0]>::NAME,
-        }
-    }
-}
-
-named::serde_by_name!(ControllerKind);
-
 impl ControllerKind {
-    /// All kinds: the paper's three in its numbering, then pid-depth and open-loop.
-    pub const ALL: &'static [ControllerKind] = <Self as Named>::ALL;
-
-    /// The paper's three controllers.
-    pub const PAPER: &'static [ControllerKind] = &[
-        ControllerKind::EsoNtdBackstepping,
-        ControllerKind::Backstepping,
-        ControllerKind::FuzzySmc,
-    ];
-
-    /// Every path-following controller (not the open-loop driver).
-    pub const CLOSED_LOOP: &'static [ControllerKind] = &[
-        ControllerKind::EsoNtdBackstepping,
-        ControllerKind::Backstepping,
-        ControllerKind::FuzzySmc,
-        ControllerKind::PidDepth,
-    ];
-
     /// The controllers `compare` runs when none are named: on the paper's vehicle the
-    /// paper's three (so the paper's tables stay as they are), elsewhere all four.
-    pub fn compared_on(vehicle: &VehicleConfig) -> &'static [ControllerKind] {
+    /// paper's three (so the paper's tables stay as they are), elsewhere every
+    /// path-following controller.
+    pub fn compared_on(vehicle: &VehicleConfig) -> Vec<ControllerKind> {
         match vehicle {
-            VehicleConfig::Paper(_) => Self::PAPER,
-            _ => Self::CLOSED_LOOP,
+            VehicleConfig::Paper(_) => Self::paper(),
+            _ => Self::all_closed_loop(),
         }
-    }
-
-    /// Machine name as used in files and on the command line.
-    pub fn name(self) -> &'static str {
-        Named::name(&self)
-    }
-
-    /// Parses a list of machine names (as given to `--controllers`), refusing unknown
-    /// and repeated ones; the error is the reason, for the caller to attribute.
-    pub fn parse_list(names: &[String]) -> Result<Vec<Self>, String> {
-        let mut kinds = Vec::with_capacity(names.len());
-        for name in names {
-            let k = named::parse::<Self>(name.trim())?;
-            if kinds.contains(&k) {
-                return Err(format!("`{}` is listed twice", k.name()));
-            }
-            kinds.push(k);
-        }
-        Ok(kinds)
-    }
-
-    /// Parses a machine name; the error names `controller.kind`.
-    pub fn parse(s: &str) -> Result<Self, crate::ScenarioError> {
-        named::parse::<Self>(s).map_err(|reason| crate::ScenarioError::Invalid {
-            key: "controller.kind".into(),
-            reason,
-        })
-    }
-}
-
-/// `[controller]`: every controller's parameters; each uses the ones it needs.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ControllerConfig {
-    /// Controller kind.
-    pub kind: ControllerKind,
-    /// u_d, Δ and k1 … k4, flattened into `[controller]`.
-    #[serde(flatten)]
-    pub gains: Gains,
-    /// ESO bandwidths.
-    pub eso: EsoParams,
-    /// NTD parameters.
-    pub ntd: NtdParams,
-    /// Fuzzy sliding-mode parameters (Controller 3).
-    pub smc: SmcParams,
-    /// The guidance law every path-following controller uses (LOS by default).
-    pub guidance: GuidanceParams,
-    /// `pid-depth` gains.
-    pub pid: PidGains,
-    /// The open-loop driver's force schedule `[[t, F_u, F_q], …]` (s, N, N·m).
-    pub forces: Vec<[f64; 3]>,
-    /// On a vehicle with actuators, the open-loop driver's actuator schedule
-    /// `[[t, n, delta], …]` (s, rad/s, rad); used when `forces` is empty.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub actuators: Option<Vec<[f64; 3]>>,
-}
-
-impl Default for ControllerConfig {
-    /// Table 4 and the SPEC §6 SMC defaults; `pid-depth` scaled to the paper vehicle.
-    fn default() -> Self {
-        Self {
-            kind: ControllerKind::default(),
-            gains: Gains::default(),
-            eso: EsoParams::default(),
-            ntd: NtdParams::default(),
-            smc: SmcParams::default(),
-            guidance: GuidanceParams::default(),
-            pid: PidGains::paper_vehicle(),
-            forces: Vec::new(),
-            actuators: None,
-        }
-    }
-}
-
-impl ControllerConfig {
-    /// The rows of an open-loop schedule.
-    pub fn rows(schedule: &[[f64; 3]]) -> Vec<ScheduleRow> {
-        schedule
-            .iter()
-            .map(|r| ScheduleRow {
-                t: r[0],
-                a: r[1],
-                b: r[2],
-            })
-            .collect()
     }
 }
 

@@ -6,6 +6,7 @@
 
 use auvpf_c::*;
 use auvpf_core::controller::{Controller, Measurement, Telemetry};
+use auvpf_core::signal::Signals;
 use core::mem::size_of;
 use core::ptr;
 use std::ffi::CStr;
@@ -156,31 +157,40 @@ fn bits(v: f64) -> u64 {
     v.to_bits()
 }
 
-/// Compares the C telemetry `t` with the core's `c` (and the core's command `cmd`),
-/// every value bit for bit.
-pub fn same_telemetry(t: &AuvpfTelemetry, c: &Telemetry, cmd_actuators: bool, at: &str) {
+/// Compares the C telemetry `t` with the core controller `core`'s (and the core's command
+/// `cmd`), every value bit for bit: the frame's telemetry, and the declared signals the
+/// frozen struct has members for.
+pub fn same_telemetry(t: &AuvpfTelemetry, core: &dyn Controller, cmd_actuators: bool, at: &str) {
+    let c = core.telemetry();
+    let signals = core.signals();
+    let mut values = [0.0; 64];
+    let n = core.write_signals(&mut values);
+    let signal = |name: &str| signals.position(name).map(|i| values[..n][i]);
     assert_eq!(t.struct_size as usize, size_of::<AuvpfTelemetry>());
-    assert_eq!(t.has_observer, u32::from(c.observer.is_some()), "{at}");
+    assert_eq!(
+        t.has_observer,
+        u32::from(signal("d_u_hat").is_some()),
+        "{at}"
+    );
     let ours = [
         t.x_f, t.z_f, t.x_e, t.z_e, t.v_e, t.v_los, t.f_u_cmd, t.f_q_cmd, t.f_u, t.f_q, t.q_d,
         t.omega,
     ];
-    for ((a, b), col) in ours.iter().zip(c.values()).zip(Telemetry::COLUMNS) {
-        assert_eq!(bits(*a), bits(b), "{at}, {col}");
+    let mut frame = [0.0; 12];
+    c.write(&mut frame);
+    for ((a, b), col) in ours.iter().zip(frame).zip(Telemetry::SIGNALS) {
+        assert_eq!(bits(*a), bits(b), "{at}, {}", col.name);
     }
     let obs = [t.d_u_hat, t.d_w_hat, t.d_q_hat, t.d_v_hat, t.q_c, t.q_c_dot];
-    let want = c.observer.map_or([0.0; 6], |o| o.values());
-    for (a, b) in obs.iter().zip(want) {
-        assert_eq!(bits(*a), bits(b), "{at}, observer");
+    let names = ["d_u_hat", "d_w_hat", "d_q_hat", "d_v_hat", "q_c", "q_c_dot"];
+    for (a, name) in obs.iter().zip(names) {
+        assert_eq!(bits(*a), bits(signal(name).unwrap_or(0.0)), "{at}, {name}");
     }
-    assert_eq!(
-        t.has_guidance_state,
-        u32::from(c.guidance_state.is_some()),
-        "{at}"
-    );
+    let guidance = signals.guidance.first().and_then(|s| signal(s.name));
+    assert_eq!(t.has_guidance_state, u32::from(guidance.is_some()), "{at}");
     assert_eq!(
         bits(t.guidance_state),
-        bits(c.guidance_state.unwrap_or(0.0)),
+        bits(guidance.unwrap_or(0.0)),
         "{at}, guidance state"
     );
     assert_eq!(t.has_actuators, u32::from(cmd_actuators), "{at}");
@@ -221,7 +231,7 @@ pub fn same_as_core<C: Controller>(mut h: Handle, core: &mut C, steps: usize, wh
             );
         }
         let t = h.telemetry();
-        same_telemetry(&t, core.telemetry(), want.actuators.is_some(), &at);
+        same_telemetry(&t, core, want.actuators.is_some(), &at);
         let a = want.actuators.unwrap_or_default();
         assert_eq!(
             [t.n_cmd, t.delta_cmd].map(bits),

@@ -40,7 +40,6 @@ pub use param::ParamSpec;
 
 use crate::integrity::{io_err, DirWriter, OutputError};
 use crate::sweep::{SweepError, SweepSpec};
-use auvpf_core::controller::Controller;
 use auvpf_sim::keys;
 use auvpf_sim::metrics::Metrics;
 use auvpf_sim::recorder::NullSink;
@@ -316,7 +315,8 @@ impl TuneSpec {
             None => default_objective(&base),
         };
         let objective = Objective::parse(&text).map_err(|e| TuneError::Objective(e.0))?;
-        let has_observer = auvpf_sim::build::controller(&base)?.has_observer();
+        let has_observer =
+            auvpf_sim::run::estimates_uncertainties(&auvpf_sim::build::controller(&base)?);
         let step_path = matches!(base.path, PathConfig::Step(_));
         objective
             .check_defined(has_observer, step_path)

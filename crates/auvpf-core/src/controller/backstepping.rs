@@ -9,12 +9,14 @@
 //! F_q = m33[−k4(q − q_d) − ṽ_e + q̇_d − F13] + B L sinθ
 //! F_u = m11[−k3(u − u_d) − F11]
 
+use super::common::{CommonParams, Gains};
 use super::frame::{Demand, Law, PathFollower, Sample};
 use super::nominal_rate::NominalRate;
-use super::{Command, CommonParams};
 use crate::error::ParamError;
 use crate::model::Dynamics;
 use crate::path::Path;
+use crate::signal::NoSignals;
+use crate::state::Command;
 
 /// All parameters of Controller 2: only the shared ones.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -50,8 +52,15 @@ pub type Backstepping<P> = PathFollower<BacksteppingLaw, P>;
 
 impl Law for BacksteppingLaw {
     type Params = BacksteppingParams;
+    type Groups = ();
+    type Signals = NoSignals;
     const NAME: &'static str = "backstepping";
-    const HAS_OBSERVER: bool = false;
+    const GAINS: Gains<bool> = Gains::ALL;
+    const PAPER_NUMBER: Option<u8> = Some(2);
+
+    fn params(common: CommonParams, (): ()) -> BacksteppingParams {
+        BacksteppingParams { common }
+    }
 
     fn common(params: &BacksteppingParams) -> &CommonParams {
         &params.common
@@ -68,7 +77,7 @@ impl Law for BacksteppingLaw {
         model: &Dynamics,
         s: &Sample,
         _: &P,
-    ) -> Demand {
+    ) -> Demand<NoSignals> {
         let c = &params.common;
         let d = self.rate.demand(c, model, &s.body, &s.g);
         let a_q = -c.gains.k4 * (s.body.q - d.q_d) - s.g.v_e_tilde + d.q_d_dot;
@@ -76,7 +85,7 @@ impl Law for BacksteppingLaw {
             f_u: c.surge_force(model, &s.body, 0.0),
             f_q: c.pitch_torque(model, &s.body, a_q),
             q_d: d.q_d,
-            observer: None,
+            signals: NoSignals,
             actuators: None,
         }
     }
@@ -87,7 +96,7 @@ impl Law for BacksteppingLaw {
         _: &BacksteppingParams,
         _: &Dynamics,
         _: &Sample,
-        d: &Demand,
+        d: &Demand<NoSignals>,
         applied: &Command,
     ) {
         self.rate.advance(d.q_d, applied.f_u);
@@ -153,7 +162,7 @@ mod tests {
         let q_d = v_los_dot + alpha_dot_m - 1.0 * v_e_tilde;
         let t = *ctrl.telemetry();
         assert!((t.q_d - q_d).abs() < 1e-14, "{} vs {q_d}", t.q_d);
-        assert_eq!(t.observer, None);
+        assert!(ctrl.signals().is_empty());
         // F_u = 1116[−1·(1.5 − 2) − F11] = 558 + 2133·0.002 + 25.5·1.5 = 600.516 N.
         assert!((t.f_u_cmd - 600.516).abs() < 1e-9);
         assert_eq!(cmd.f_u, t.f_u_cmd);
@@ -251,6 +260,6 @@ mod tests {
     fn identity() {
         let ctrl = Backstepping::new(BacksteppingParams::table4(), SinePath::paper(), 0.0).unwrap();
         assert_eq!(ctrl.name(), "backstepping");
-        assert!(!ctrl.has_observer());
+        assert!(ctrl.signals().is_empty());
     }
 }

@@ -7,13 +7,14 @@
 //!
 //! NOTE: the paper prints "ḋ_v" in Eq. (12) and (20); it means the estimate d̂_v.
 
+use super::common::{CommonParams, Gains};
 use super::frame::{Demand, Law, PathFollower, Sample};
-use super::{Command, CommonParams, ObserverTelemetry};
 use crate::differentiator::Ntd;
 use crate::error::ParamError;
 use crate::model::Dynamics;
 use crate::observer::ReducedOrderEso;
 use crate::path::Path;
+use crate::state::Command;
 
 /// Bandwidths of the four ESOs (Eq. 6a–d), rad/s: the `controller.eso.*` keys.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -110,6 +111,24 @@ impl EsoNtdParams {
     }
 }
 
+crate::signals! {
+    /// Controller 1's estimates and differentiator outputs at t_k (SPEC §8).
+    pub struct EsoNtdSignals {
+        /// ESO estimate d̂_u of the surge uncertainty, m/s².
+        d_u_hat: "m/s²",
+        /// ESO estimate d̂_w of the heave uncertainty, m/s².
+        d_w_hat: "m/s²",
+        /// ESO estimate d̂_q of the pitch uncertainty, rad/s².
+        d_q_hat: "rad/s²",
+        /// ESO estimate d̂_v of the attack-angle rate, rad/s.
+        d_v_hat: "rad/s",
+        /// NTD output q_c used at t_k, rad/s.
+        q_c: "rad/s",
+        /// NTD output q̇_c used at t_k, rad/s².
+        q_c_dot: "rad/s²",
+    }
+}
+
 /// The four observers of Eq. (6a–d).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Observers {
@@ -132,8 +151,15 @@ pub type EsoNtdBackstepping<P> = PathFollower<EsoNtdLaw, P>;
 
 impl Law for EsoNtdLaw {
     type Params = EsoNtdParams;
+    type Groups = (EsoParams, NtdParams);
+    type Signals = EsoNtdSignals;
     const NAME: &'static str = "eso-ntd-backstepping";
-    const HAS_OBSERVER: bool = true;
+    const GAINS: Gains<bool> = Gains::ALL;
+    const PAPER_NUMBER: Option<u8> = Some(1);
+
+    fn params(common: CommonParams, (eso, ntd): (EsoParams, NtdParams)) -> EsoNtdParams {
+        EsoNtdParams { common, eso, ntd }
+    }
 
     fn common(params: &EsoNtdParams) -> &CommonParams {
         &params.common
@@ -161,7 +187,7 @@ impl Law for EsoNtdLaw {
         model: &Dynamics,
         s: &Sample,
         _: &P,
-    ) -> Demand {
+    ) -> Demand<EsoNtdSignals> {
         let c = &params.common;
         let (m, e, g) = (&s.m, &s.g.errors, &s.g);
         if !self.initialised {
@@ -185,14 +211,14 @@ impl Law for EsoNtdLaw {
             f_u: c.surge_force(model, &s.body, d_u_hat),
             f_q: c.pitch_torque(model, &s.body, a_q),
             q_d,
-            observer: Some(ObserverTelemetry {
+            signals: EsoNtdSignals {
                 d_u_hat,
                 d_w_hat,
                 d_q_hat,
                 d_v_hat,
                 q_c,
                 q_c_dot,
-            }),
+            },
             actuators: None,
         }
     }
@@ -203,7 +229,7 @@ impl Law for EsoNtdLaw {
         _: &EsoNtdParams,
         model: &Dynamics,
         s: &Sample,
-        demand: &Demand,
+        demand: &Demand<EsoNtdSignals>,
         applied: &Command,
     ) {
         // The ESOs' known parts b_i use the applied (saturated) inputs (SPEC §4).
@@ -280,7 +306,12 @@ mod tests {
         // Vehicle did not move as the model predicts (same measurement again): the
         // surge ESO sees u̇ = 0 while the model predicted F11 + F_u/m11.
         ctrl.step(&m);
-        let o = ctrl.telemetry().observer.unwrap();
+        let mut o = [0.0; 6];
+        assert_eq!(ctrl.write_signals(&mut o), 6);
+        let o = EsoNtdSignals {
+            d_u_hat: o[0],
+            ..EsoNtdSignals::default()
+        };
         let pred = -25.5 / 1116.0 * 1.5 + c1.f_u / 1116.0;
         // p1 ← p1 + T(−ω p1 − ω² u − ω b) with p1 = −ω u ⇒ p1' = p1 − Tω b; d̂_u = −Tω b.
         assert!((o.d_u_hat - (-0.001 * 20.0 * pred)).abs() < 1e-12);

@@ -10,14 +10,17 @@
 //! 5. lets the law advance its state with the applied inputs ([`Law::advance`]), then
 //!    advances the virtual target ω by forward Euler with ṡ_k, and records the telemetry.
 //!
-//! A new controller is one file: its parameters and a [`Law`].
+//! A new controller is one file: its parameters, its signals and a [`Law`].
 
-use super::{Command, CommonParams, Controller, ObserverTelemetry, Telemetry};
+use super::common::{CommonParams, Gains};
+use super::interface::{Controller, Signals as DeclaredSignals};
+use super::telemetry::Telemetry;
 use crate::error::ParamError;
 use crate::guidance::{Guidance, GuidanceState};
 use crate::model::Dynamics;
 use crate::path::Path;
-use crate::state::ActuatorCommand;
+use crate::signal::{NoSignals, Signals};
+use crate::state::{ActuatorCommand, Command};
 use crate::state::{BodyState, Measurement};
 
 /// Everything a law sees at one sample.
@@ -31,32 +34,49 @@ pub struct Sample {
     pub g: GuidanceState,
 }
 
-/// What a law commands at one sample, before saturation.
+/// What a law commands at one sample, before saturation, with its own signals `S`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Demand {
+pub struct Demand<S = NoSignals> {
     /// Commanded surge force F_u, N.
     pub f_u: f64,
     /// Commanded pitch torque F_q, N·m.
     pub f_q: f64,
     /// Desired pitch rate q_d, rad/s (telemetry; NaN for laws without one).
     pub q_d: f64,
-    /// Observer and differentiator signals, for laws that have them.
-    pub observer: Option<ObserverTelemetry>,
+    /// The law's own signals at this sample ([`Law::Signals`]).
+    pub signals: S,
     /// Actuator commands given directly instead of forces (an open-loop schedule on a
     /// vehicle with actuators); the forces are then what they produce.
     pub actuators: Option<ActuatorCommand>,
 }
 
-impl Demand {
-    /// A force and torque demand with a desired pitch rate and nothing else.
+impl<S: Default> Demand<S> {
+    /// A force and torque demand with a desired pitch rate and default signals.
     #[inline]
-    pub const fn forces(f_u: f64, f_q: f64, q_d: f64) -> Self {
+    pub fn forces(f_u: f64, f_q: f64, q_d: f64) -> Self {
         Self {
             f_u,
             f_q,
             q_d,
-            observer: None,
+            signals: S::default(),
             actuators: None,
+        }
+    }
+}
+
+/// The inputs `d` produces at surge speed `u` under `c`: the limited forces, and on a
+/// vehicle with actuators the allocation (or `d`'s own actuator commands) mapped back.
+#[inline(always)]
+fn actuate<S>(c: &CommonParams, d: &Demand<S>, u: f64) -> Command {
+    match (&c.allocation, d.actuators) {
+        (Some(a), Some(direct)) => a.direct(direct, u),
+        (Some(a), None) => {
+            let (f_u, f_q) = c.limits.apply(d.f_u, d.f_q);
+            a.allocate(f_u, f_q, u)
+        }
+        (None, _) => {
+            let (f_u, f_q) = c.limits.apply(d.f_u, d.f_q);
+            Command::forces(f_u, f_q)
         }
     }
 }
@@ -68,10 +88,26 @@ impl Demand {
 pub trait Law: Sized {
     /// The controller's parameters (containing the [`CommonParams`]).
     type Params;
+    /// The parameter groups the law reads besides the [`CommonParams`], as a tuple of
+    /// their types (`(EsoParams, NtdParams)` for Controller 1, `()` for none): what a
+    /// scenario file must hold for this law, and so which of its keys the law reads.
+    type Groups;
+    /// The signals the law reports each sample beyond the frame's [`Telemetry`].
+    type Signals: Signals;
     /// Machine name (`eso-ntd-backstepping`, …), used in files and on the command line.
     const NAME: &'static str;
-    /// Whether [`Demand::observer`] is filled.
-    const HAS_OBSERVER: bool;
+    /// Which of the shared [`Gains`] the law's commands depend on.
+    const GAINS: Gains<bool>;
+    /// Whether the law's commands depend on the guidance law (v_LOS and its rate); a law
+    /// that tracks the path another way (`pid-depth`) does not read `controller.guidance`.
+    const GUIDED: bool = true;
+    /// Whether the law follows the path (false for an open-loop schedule).
+    const CLOSED_LOOP: bool = true;
+    /// The law's number in the paper (Controller 1, 2 or 3), if it is one of its three.
+    const PAPER_NUMBER: Option<u8> = None;
+
+    /// The law's parameters from the shared ones and its groups.
+    fn params(common: CommonParams, groups: Self::Groups) -> Self::Params;
 
     /// The shared parameters inside `params`.
     fn common(params: &Self::Params) -> &CommonParams;
@@ -89,7 +125,7 @@ pub trait Law: Sized {
         model: &Dynamics,
         s: &Sample,
         path: &P,
-    ) -> Demand;
+    ) -> Demand<Self::Signals>;
 
     /// SPEC §5 step 5: advances the state with `demand` and the `applied` inputs.
     fn advance(
@@ -97,7 +133,7 @@ pub trait Law: Sized {
         params: &Self::Params,
         model: &Dynamics,
         s: &Sample,
-        demand: &Demand,
+        demand: &Demand<Self::Signals>,
         applied: &Command,
     );
 
@@ -116,6 +152,10 @@ pub struct PathFollower<L: Law, P> {
     guidance: Guidance,
     law: L,
     telemetry: Telemetry,
+    /// The law's signals at the last step.
+    signals: L::Signals,
+    /// The guidance law's state at the last step (ILOS z_i m, ALOS α̂ rad; 0 for LOS).
+    guidance_state: f64,
 }
 
 impl<L: Law, P: Path> PathFollower<L, P> {
@@ -131,6 +171,8 @@ impl<L: Law, P: Path> PathFollower<L, P> {
             params,
             path,
             telemetry: Telemetry::default(),
+            signals: L::Signals::default(),
+            guidance_state: 0.0,
         })
     }
 
@@ -158,11 +200,11 @@ impl<L: Law, P: Path> Controller for PathFollower<L, P> {
             g: self.guidance.evaluate(&self.path, m),
         };
         let demand = self.law.command(&self.params, &self.model, &s, &self.path);
-        let applied = c.actuate(&demand, m.u);
+        let applied = actuate(c, &demand, m.u);
         self.law
             .advance(&self.params, &self.model, &s, &demand, &applied);
         let omega = self.guidance.target.omega;
-        let guidance_state = c.guidance.state_name().map(|_| self.guidance.state());
+        self.guidance_state = self.guidance.state();
         self.guidance.advance(&s.g, c.sample_time);
         let e = s.g.errors;
         self.telemetry = Telemetry {
@@ -187,9 +229,8 @@ impl<L: Law, P: Path> Controller for PathFollower<L, P> {
             f_q: applied.f_q,
             q_d: demand.q_d,
             omega,
-            observer: demand.observer,
-            guidance_state,
         };
+        self.signals = demand.signals;
         applied
     }
 
@@ -197,21 +238,28 @@ impl<L: Law, P: Path> Controller for PathFollower<L, P> {
         &self.telemetry
     }
 
+    fn signals(&self) -> DeclaredSignals {
+        DeclaredSignals {
+            guidance: self.guidance.signals(),
+            law: L::Signals::SIGNALS,
+        }
+    }
+
+    #[inline]
+    fn write_signals(&self, out: &mut [f64]) -> usize {
+        let n = self.guidance.write_state(self.guidance_state, out);
+        n + self.signals.write(&mut out[n..])
+    }
+
     fn reset(&mut self, omega0: f64) {
         self.guidance.reset(omega0);
         self.law.reset();
         self.telemetry = Telemetry::default();
+        self.signals = L::Signals::default();
+        self.guidance_state = 0.0;
     }
 
     fn name(&self) -> &'static str {
         L::NAME
-    }
-
-    fn has_observer(&self) -> bool {
-        L::HAS_OBSERVER
-    }
-
-    fn guidance_state_name(&self) -> Option<&'static str> {
-        L::common(&self.params).guidance.state_name()
     }
 }

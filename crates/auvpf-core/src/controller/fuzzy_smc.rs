@@ -22,13 +22,15 @@
 //! 1.2 σ̇_u = −2 σ_u and 1.5 σ̇_q = −2.5 σ_q − λ(λ + k1) ṽ_e, both stable). This is the
 //! same command as SPEC's "− η Φ′" with the mirrored table Φ′ = −Φ (index i + j).
 
+use super::common::{CommonParams, Gains};
 use super::frame::{Demand, Law, PathFollower, Sample};
 use super::fuzzy::fuzzy_switch;
 use super::nominal_rate::{BackwardDifference, NominalRate};
-use super::{Command, CommonParams};
 use crate::error::{finite, non_negative, positive, ParamError};
 use crate::model::Dynamics;
 use crate::path::Path;
+use crate::signal::NoSignals;
+use crate::state::Command;
 
 /// Sliding-mode parameters (SPEC §6): the `controller.smc.*` keys.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -141,8 +143,15 @@ pub type FuzzySmc<P> = PathFollower<FuzzySmcLaw, P>;
 
 impl Law for FuzzySmcLaw {
     type Params = FuzzySmcParams;
+    type Groups = (SmcParams,);
+    type Signals = NoSignals;
     const NAME: &'static str = "fuzzy-smc";
-    const HAS_OBSERVER: bool = false;
+    const GAINS: Gains<bool> = Gains::ALL;
+    const PAPER_NUMBER: Option<u8> = Some(3);
+
+    fn params(common: CommonParams, (smc,): (SmcParams,)) -> FuzzySmcParams {
+        FuzzySmcParams { common, smc }
+    }
 
     fn common(params: &FuzzySmcParams) -> &CommonParams {
         &params.common
@@ -160,7 +169,7 @@ impl Law for FuzzySmcLaw {
         model: &Dynamics,
         s: &Sample,
         _: &P,
-    ) -> Demand {
+    ) -> Demand<NoSignals> {
         let (c, smc) = (&params.common, &params.smc);
         let d = self.rate.demand(c, model, &s.body, &s.g);
         let sigma = Surfaces::at(params, s, d.q_d);
@@ -177,7 +186,7 @@ impl Law for FuzzySmcLaw {
             f_u: c.surge_force(model, &s.body, -smc.eta_u * phi_u),
             f_q: c.pitch_torque(model, &s.body, a_q),
             q_d: d.q_d,
-            observer: None,
+            signals: NoSignals,
             actuators: None,
         }
     }
@@ -188,7 +197,7 @@ impl Law for FuzzySmcLaw {
         _: &FuzzySmcParams,
         _: &Dynamics,
         _: &Sample,
-        d: &Demand,
+        d: &Demand<NoSignals>,
         applied: &Command,
     ) {
         self.rate.advance(d.q_d, applied.f_u);
@@ -259,7 +268,7 @@ mod tests {
         let f_q = 4061.0 * (-f13(1.5) + 0.0 - sigma_q + 0.5 * phi) + BL * libm::sin(0.05);
         assert!((t.f_q_cmd - f_q).abs() < 1e-9, "{} vs {f_q}", t.f_q_cmd);
         assert_eq!(cmd.f_q, f_q.clamp(-2000.0, 2000.0));
-        assert_eq!(t.observer, None);
+        assert!(ctrl.signals().is_empty());
     }
 
     #[test]
@@ -361,7 +370,7 @@ mod tests {
     fn identity_and_defaults() {
         let c = FuzzySmc::new(FuzzySmcParams::table4(), SinePath::paper(), 0.0).unwrap();
         assert_eq!(c.name(), "fuzzy-smc");
-        assert!(!c.has_observer());
+        assert!(c.signals().is_empty());
         let d = SmcParams::default();
         assert_eq!((d.eta_u, d.eta_q, d.phi_u, d.phi_q), (0.5, 0.5, 0.5, 0.2));
         assert_eq!((d.phi_dot_u, d.phi_dot_q, d.lambda), (2.5, 1.0, 1.0));

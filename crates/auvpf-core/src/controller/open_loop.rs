@@ -6,16 +6,22 @@
 //! a row takes effect at the first sample with t_k = k·T ≥ t. The frame still evaluates
 //! the guidance, so the path errors are recorded; q_d is NaN.
 
+use super::common::{CommonParams, Gains};
 use super::frame::{Demand, Law, PathFollower, Sample};
-use super::{Command, CommonParams};
 use crate::error::{ParamError, Violation};
 use crate::model::Dynamics;
 use crate::path::Path;
-use crate::state::ActuatorCommand;
+use crate::signal::NoSignals;
+use crate::state::{ActuatorCommand, Command};
 
 /// One row of a schedule: from time `t` (s) on, `a` and `b` (F_u N and F_q N·m, or
-/// n rad/s and δ rad).
+/// n rad/s and δ rad); `[t, a, b]` in a scenario file.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(from = "[f64; 3]", into = "[f64; 3]")
+)]
 pub struct ScheduleRow {
     /// Start time, s.
     pub t: f64,
@@ -23,6 +29,35 @@ pub struct ScheduleRow {
     pub a: f64,
     /// F_q (N·m) or δ (rad).
     pub b: f64,
+}
+
+impl From<[f64; 3]> for ScheduleRow {
+    fn from([t, a, b]: [f64; 3]) -> Self {
+        Self { t, a, b }
+    }
+}
+
+impl From<ScheduleRow> for [f64; 3] {
+    fn from(r: ScheduleRow) -> Self {
+        [r.t, r.a, r.b]
+    }
+}
+
+/// The driver's two schedules, over any storage of rows `S`: the `controller.forces`
+/// and `controller.actuators` keys. Exactly one must have rows; `actuators` exists only
+/// on a vehicle with actuators (`None` elsewhere).
+#[derive(Debug, Clone, PartialEq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(default)
+)]
+pub struct Schedules<S> {
+    /// `[[t, F_u, F_q], …]` (s, N, N·m).
+    pub forces: S,
+    /// On a vehicle with actuators, `[[t, n, delta], …]` (s, rad/s, rad).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub actuators: Option<S>,
 }
 
 /// What a schedule's rows hold.
@@ -50,15 +85,43 @@ impl Schedule {
 pub struct OpenLoopParams<S> {
     /// Shared parameters (limits, T, allocation; the gains only move the virtual target).
     pub common: CommonParams,
-    /// What the rows hold.
-    pub schedule: Schedule,
-    /// The rows.
-    pub rows: S,
+    /// The schedules; exactly one has rows.
+    pub schedules: Schedules<S>,
 }
 
-/// The driver's state: the sample count and the current row.
+impl<S: AsRef<[ScheduleRow]>> OpenLoopParams<S> {
+    /// The schedule that has rows, and its rows; the error says which key to give.
+    pub fn schedule(&self) -> Result<(Schedule, &[ScheduleRow]), ParamError> {
+        let forces = self.schedules.forces.as_ref();
+        let actuators = self.schedules.actuators.as_ref().map(|a| a.as_ref());
+        let refuse = |why| {
+            Err(ParamError::new(
+                Schedule::Forces.key(),
+                0.0,
+                Violation::Structure(why),
+            ))
+        };
+        match (forces.is_empty(), actuators.unwrap_or_default().is_empty()) {
+            (false, true) => Ok((Schedule::Forces, forces)),
+            (true, false) => Ok((Schedule::Actuators, actuators.unwrap_or_default())),
+            (false, false) => {
+                refuse("give either controller.forces or controller.actuators, not both")
+            }
+            (true, true) if actuators.is_some() => refuse(
+                "open-loop needs a schedule: controller.forces = [[t, F_u, F_q], ...] or \
+                 controller.actuators = [[t, n, delta], ...]",
+            ),
+            (true, true) => {
+                refuse("open-loop needs a schedule: controller.forces = [[t, F_u, F_q], ...]")
+            }
+        }
+    }
+}
+
+/// The driver's state: which schedule, the sample count and the current row.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OpenLoopLaw<S> {
+    schedule: Schedule,
     k: u64,
     row: usize,
     storage: core::marker::PhantomData<S>,
@@ -67,6 +130,7 @@ pub struct OpenLoopLaw<S> {
 impl<S> Default for OpenLoopLaw<S> {
     fn default() -> Self {
         Self {
+            schedule: Schedule::Forces,
             k: 0,
             row: 0,
             storage: core::marker::PhantomData,
@@ -79,8 +143,24 @@ pub type OpenLoop<S, P> = PathFollower<OpenLoopLaw<S>, P>;
 
 impl<S: AsRef<[ScheduleRow]>> Law for OpenLoopLaw<S> {
     type Params = OpenLoopParams<S>;
+    type Groups = (Schedules<S>,);
+    type Signals = NoSignals;
     const NAME: &'static str = "open-loop";
-    const HAS_OBSERVER: bool = false;
+    /// None: the commands are the schedule's.
+    const GAINS: Gains<bool> = Gains {
+        u_d: false,
+        delta: false,
+        k1: false,
+        k2: false,
+        k3: false,
+        k4: false,
+    };
+    const GUIDED: bool = false;
+    const CLOSED_LOOP: bool = false;
+
+    fn params(common: CommonParams, (schedules,): (Schedules<S>,)) -> OpenLoopParams<S> {
+        OpenLoopParams { common, schedules }
+    }
 
     fn common(params: &OpenLoopParams<S>) -> &CommonParams {
         &params.common
@@ -89,8 +169,8 @@ impl<S: AsRef<[ScheduleRow]>> Law for OpenLoopLaw<S> {
     /// Refuses an empty schedule, non-finite values, a first row not at t = 0, rows out
     /// of order, and an actuator schedule on a vehicle without actuators.
     fn new(params: &OpenLoopParams<S>) -> Result<Self, ParamError> {
-        let key = params.schedule.key();
-        let rows = params.rows.as_ref();
+        let (schedule, rows) = params.schedule()?;
+        let key = schedule.key();
         let refuse = |value, why| Err(ParamError::new(key, value, Violation::Other(why)));
         let Some(first) = rows.first() else {
             return refuse(0.0, "needs at least one row [t, a, b]");
@@ -106,13 +186,16 @@ impl<S: AsRef<[ScheduleRow]>> Law for OpenLoopLaw<S> {
                 return refuse(r.t, "rows must be sorted by time");
             }
         }
-        if params.schedule == Schedule::Actuators && params.common.allocation.is_none() {
+        if schedule == Schedule::Actuators && params.common.allocation.is_none() {
             return refuse(
                 0.0,
                 "this vehicle has no actuator model: give controller.forces",
             );
         }
-        Ok(Self::default())
+        Ok(Self {
+            schedule,
+            ..Self::default()
+        })
     }
 
     #[inline]
@@ -122,14 +205,21 @@ impl<S: AsRef<[ScheduleRow]>> Law for OpenLoopLaw<S> {
         _: &Dynamics,
         _: &Sample,
         _: &P,
-    ) -> Demand {
-        let rows = params.rows.as_ref();
+    ) -> Demand<NoSignals> {
+        let rows = match self.schedule {
+            Schedule::Forces => params.schedules.forces.as_ref(),
+            Schedule::Actuators => params
+                .schedules
+                .actuators
+                .as_ref()
+                .map_or(&[][..], |a| a.as_ref()),
+        };
         let t = self.k as f64 * params.common.sample_time;
         while self.row + 1 < rows.len() && rows[self.row + 1].t <= t {
             self.row += 1;
         }
         let r = rows[self.row];
-        match params.schedule {
+        match self.schedule {
             Schedule::Forces => Demand::forces(r.a, r.b, f64::NAN),
             Schedule::Actuators => Demand {
                 actuators: Some(ActuatorCommand { n: r.a, delta: r.b }),
@@ -144,14 +234,14 @@ impl<S: AsRef<[ScheduleRow]>> Law for OpenLoopLaw<S> {
         _: &OpenLoopParams<S>,
         _: &Dynamics,
         _: &Sample,
-        _: &Demand,
+        _: &Demand<NoSignals>,
         _: &Command,
     ) {
         self.k += 1;
     }
 
     fn reset(&mut self) {
-        *self = Self::default();
+        (self.k, self.row) = (0, 0);
     }
 }
 
@@ -186,8 +276,10 @@ mod tests {
     fn rows_take_effect_at_the_first_sample_at_or_after_their_time() {
         let p = OpenLoopParams {
             common: CommonParams::table4(),
-            schedule: Schedule::Forces,
-            rows: rows(),
+            schedules: Schedules {
+                forces: rows(),
+                actuators: None,
+            },
         };
         let mut c = OpenLoop::new(p, TanhPath::paper(), 0.0).unwrap();
         let m = Measurement {
@@ -213,10 +305,19 @@ mod tests {
     #[test]
     fn bad_schedules_are_refused_by_key() {
         let with = |schedule, rows: &[ScheduleRow]| {
+            let schedules = match schedule {
+                Schedule::Forces => Schedules {
+                    forces: rows,
+                    actuators: None,
+                },
+                Schedule::Actuators => Schedules {
+                    forces: &[][..],
+                    actuators: Some(rows),
+                },
+            };
             let p = OpenLoopParams {
                 common: CommonParams::table4(),
-                schedule,
-                rows,
+                schedules,
             };
             OpenLoop::new(p, TanhPath::paper(), 0.0)
                 .map(|_| ())
@@ -224,6 +325,7 @@ mod tests {
         };
         let e = with(Schedule::Forces, &[]);
         assert_eq!(e.key, "controller.forces");
+        assert!(e.violation.to_string().contains("needs a schedule"), "{e}");
         let late = [ScheduleRow {
             t: 1.0,
             ..ScheduleRow::default()

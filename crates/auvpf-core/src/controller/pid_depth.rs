@@ -31,12 +31,14 @@
 //! radian b ([`PidGains::fin_effectiveness`]), scaled from REMUS (see
 //! [`PidGains::paper_vehicle`]).
 
+use super::common::{CommonParams, Gains};
 use super::frame::{Demand, Law, PathFollower, Sample};
-use super::{Command, CommonParams};
 use crate::error::{finite, non_negative, positive, ParamError};
 use crate::math::wrap_angle;
 use crate::model::Dynamics;
 use crate::path::Path;
+use crate::signal::NoSignals;
+use crate::state::Command;
 
 /// The autopilot's gains: the `controller.pid.*` keys.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -177,8 +179,24 @@ fn parameter_below<P: Path>(path: &P, x: f64, guess: f64) -> f64 {
 
 impl Law for PidDepthLaw {
     type Params = PidDepthParams;
+    type Groups = (PidGains,);
+    type Signals = NoSignals;
     const NAME: &'static str = "pid-depth";
-    const HAS_OBSERVER: bool = false;
+    /// The surge PI's u_d only: depth is tracked below the vehicle, not through the
+    /// back-stepping gains or the virtual target.
+    const GAINS: Gains<bool> = Gains {
+        u_d: true,
+        delta: false,
+        k1: false,
+        k2: false,
+        k3: false,
+        k4: false,
+    };
+    const GUIDED: bool = false;
+
+    fn params(common: CommonParams, (pid,): (PidGains,)) -> PidDepthParams {
+        PidDepthParams { common, pid }
+    }
 
     fn common(params: &PidDepthParams) -> &CommonParams {
         &params.common
@@ -196,7 +214,7 @@ impl Law for PidDepthLaw {
         _: &Dynamics,
         s: &Sample,
         path: &P,
-    ) -> Demand {
+    ) -> Demand<NoSignals> {
         let (c, g) = (&params.common, &params.pid);
         let m = &s.m;
         if !self.initialised {
@@ -232,7 +250,7 @@ impl Law for PidDepthLaw {
         params: &PidDepthParams,
         _: &Dynamics,
         s: &Sample,
-        d: &Demand,
+        d: &Demand<NoSignals>,
         applied: &Command,
     ) {
         let (c, g) = (&params.common, &params.pid);

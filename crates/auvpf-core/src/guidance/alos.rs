@@ -44,3 +44,11 @@ impl Alos {
         (alpha_hat + sample_time * rate).clamp(-self.bound, self.bound)
     }
 }
+
+crate::signals! {
+    /// The ALOS law's state, recorded after `omega`.
+    pub struct AlosSignals {
+        /// ALOS estimate α̂ used at t_k, rad.
+        alpha_hat: "rad",
+    }
+}

@@ -43,3 +43,11 @@ impl Ilos {
         }
     }
 }
+
+crate::signals! {
+    /// The ILOS law's state, recorded after `omega`.
+    pub struct IlosSignals {
+        /// ILOS integral z_i used at t_k, m.
+        z_int: "m",
+    }
+}

@@ -9,8 +9,8 @@ mod lookahead;
 mod los;
 mod virtual_target;
 
-pub use alos::Alos;
-pub use ilos::{Ilos, LineOfSight};
+pub use alos::{Alos, AlosSignals};
+pub use ilos::{Ilos, IlosSignals, LineOfSight};
 pub use lookahead::LookAhead;
 pub use los::Los;
 pub use virtual_target::VirtualTarget;
@@ -21,6 +21,7 @@ use crate::frenet::FrenetErrors;
 use crate::math::wrap_angle;
 use crate::model::attack_angle;
 use crate::path::{Path, PathGeometry};
+use crate::signal::{Signal, Signals};
 use crate::state::Measurement;
 
 /// Everything the guidance layer knows at one sample.
@@ -111,13 +112,12 @@ impl GuidanceParams {
         delta_max: 22.24,
     };
 
-    /// The name of the law's state in telemetry and trajectory columns (`z_int`,
-    /// `alpha_hat`), or None for plain LOS.
-    pub const fn state_name(&self) -> Option<&'static str> {
+    /// The law's declared state signals (`z_int`, `alpha_hat`; none for plain LOS).
+    pub const fn signals(&self) -> &'static [Signal] {
         match self.kind {
-            GuidanceKind::Los => None,
-            GuidanceKind::Ilos => Some("z_int"),
-            GuidanceKind::Alos => Some("alpha_hat"),
+            GuidanceKind::Los => &[],
+            GuidanceKind::Ilos => IlosSignals::SIGNALS,
+            GuidanceKind::Alos => AlosSignals::SIGNALS,
         }
     }
 
@@ -206,6 +206,26 @@ impl Guidance {
     /// The law's state at this sample (ILOS z_i m, ALOS α̂ rad; 0 for LOS).
     pub fn state(&self) -> f64 {
         self.state.0
+    }
+
+    /// The law's declared state signals ([`GuidanceParams::signals`]).
+    pub fn signals(&self) -> &'static [Signal] {
+        match self.law {
+            LosLaw::Los => &[],
+            LosLaw::Ilos(_) => IlosSignals::SIGNALS,
+            LosLaw::Alos(_) => AlosSignals::SIGNALS,
+        }
+    }
+
+    /// Writes `state` (a value of [`Guidance::state`]) as the law's signals into the
+    /// start of `out`; returns how many (0 for plain LOS).
+    #[inline]
+    pub fn write_state(&self, state: f64, out: &mut [f64]) -> usize {
+        match self.law {
+            LosLaw::Los => 0,
+            LosLaw::Ilos(_) => IlosSignals { z_int: state }.write(out),
+            LosLaw::Alos(_) => AlosSignals { alpha_hat: state }.write(out),
+        }
     }
 
     /// v_LOS, its analytic rate and the law's state rate, for cross-track error `z_e`

@@ -1,0 +1,139 @@
+//! Named signals: what a controller, a guidance law or an estimator reports each sample.
+//!
+//! A set of signals is declared once with [`signals!`]: one struct of `f64` fields whose
+//! declaration gives each signal its name (the trajectory column, the Python telemetry
+//! key, the C signal name), its unit and its description, in one order. Everything that
+//! shows signals — the recorder's CSV header and rows, Python's `telemetry`, the C
+//! signal accessors, the figures — reads that declaration ([`Signals::SIGNALS`] and
+//! [`Signals::write`]), so a name and its value can never fall out of step.
+//!
+//! ```
+//! use auvpf_core::signal::Signals;
+//! auvpf_core::signals! {
+//!     /// A toy law's signals.
+//!     pub struct Toy {
+//!         /// Desired rate, rad/s.
+//!         rate: "rad/s",
+//!         /// Surge force, N.
+//!         f_u as "F_u": "N",
+//!     }
+//! }
+//! let t = Toy { rate: 0.5, f_u: 10.0 };
+//! assert_eq!(Toy::SIGNALS[1].name, "F_u");
+//! assert_eq!(Toy::SIGNALS[1].unit, "N");
+//! let mut out = [0.0; 2];
+//! assert_eq!(t.write(&mut out), 2);
+//! assert_eq!(out, [0.5, 10.0]);
+//! ```
+
+/// One signal: its name, unit and meaning.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Signal {
+    /// Machine name: the trajectory column (`d_u_hat`, `F_u_cmd`).
+    pub name: &'static str,
+    /// SI unit (`m/s²`, `rad`, `N·m`; `1` for dimensionless).
+    pub unit: &'static str,
+    /// One line on what it is (the field's doc comment).
+    pub description: &'static str,
+}
+
+/// A fixed set of named `f64` signals, declared with [`signals!`].
+pub trait Signals: Copy + Default + PartialEq + core::fmt::Debug {
+    /// Every signal, in the order of [`Signals::write`].
+    const SIGNALS: &'static [Signal];
+
+    /// Writes the values in the order of [`Signals::SIGNALS`] into the start of `out`
+    /// and returns how many were written (`SIGNALS.len()`). `out` must be at least that
+    /// long.
+    fn write(&self, out: &mut [f64]) -> usize;
+
+    /// The value of the signal called `name`, if this set has one.
+    fn get(&self, name: &str) -> Option<f64> {
+        let i = Self::SIGNALS.iter().position(|s| s.name == name)?;
+        let mut out = [0.0; 32];
+        self.write(&mut out);
+        out.get(i).copied()
+    }
+}
+
+/// The empty set: a law that reports nothing beyond the frame's signals.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct NoSignals;
+
+impl Signals for NoSignals {
+    const SIGNALS: &'static [Signal] = &[];
+
+    #[inline(always)]
+    fn write(&self, _: &mut [f64]) -> usize {
+        0
+    }
+}
+
+/// Declares a [`Signals`] struct: each field is an `f64` named as the signal (or `field
+/// as "Name"` when the signal's name is not a Rust field name), with its unit after the
+/// colon and its doc comment as its description.
+#[macro_export]
+macro_rules! signals {
+    (
+        $(#[$meta:meta])*
+        $vis:vis struct $name:ident {
+            $( $(#[doc = $doc:literal])* $field:ident $(as $column:literal)? : $unit:literal ),* $(,)?
+        }
+    ) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, Copy, PartialEq, Default)]
+        $vis struct $name {
+            $( $(#[doc = $doc])* pub $field: f64, )*
+        }
+
+        impl $crate::signal::Signals for $name {
+            const SIGNALS: &'static [$crate::signal::Signal] = &[
+                $( $crate::signal::Signal {
+                    name: $crate::signals!(@name $field $($column)?),
+                    unit: $unit,
+                    description: $crate::signals!(@doc $($doc)*),
+                }, )*
+            ];
+
+            #[inline(always)]
+            fn write(&self, out: &mut [f64]) -> usize {
+                let values = [$( self.$field ),*];
+                out[..values.len()].copy_from_slice(&values);
+                values.len()
+            }
+        }
+    };
+    (@name $field:ident $column:literal) => { $column };
+    (@name $field:ident) => { stringify!($field) };
+    (@doc $first:literal $($rest:literal)*) => { $first };
+    (@doc) => { "" };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    crate::signals! {
+        /// Test signals.
+        struct Two {
+            /// The first, m.
+            a: "m",
+            /// The second, N.
+            b as "B_x": "N",
+        }
+    }
+
+    #[test]
+    fn one_declaration_gives_names_units_and_values_in_one_order() {
+        let names: [&str; 2] = [Two::SIGNALS[0].name, Two::SIGNALS[1].name];
+        assert_eq!(names, ["a", "B_x"]);
+        assert_eq!(Two::SIGNALS[0].unit, "m");
+        assert_eq!(Two::SIGNALS[1].description.trim(), "The second, N.");
+        let mut out = [9.0; 3];
+        assert_eq!(Two { a: 1.0, b: 2.0 }.write(&mut out), 2);
+        assert_eq!(out, [1.0, 2.0, 9.0]);
+        assert_eq!(Two { a: 1.0, b: 2.0 }.get("B_x"), Some(2.0));
+        assert_eq!(Two::default().get("c"), None);
+        assert_eq!(NoSignals.write(&mut out), 0);
+    }
+}

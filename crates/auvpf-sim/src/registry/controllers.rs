@@ -1,0 +1,329 @@
+//! The controller registry: `[controller]`'s parameter groups and every control law, each
+//! declared once. Adding a controller is its law file in `auvpf_core::controller` plus
+//! one line in [`controllers!`]'s list below; a new parameter group (a new
+//! `[controller.xyz]` table) is one more line in the table's list.
+//!
+//! A group marked `(flatten)` has its keys directly in `[controller]` (`u_d`, `forces`).
+//! From these two lists the macro makes: [`ControllerConfig`] (the `[controller]` table:
+//! `kind`, then every group, in this order, which is the order of a resolved
+//! `scenario.toml`), [`ControllerKind`] (the names, with did-you-mean, from each law's
+//! `NAME`), [`AnyController`] (enum dispatch: no virtual call per step) and
+//! [`ControllerKind::build`], which builds a kind from its own groups only, so a kind's
+//! parameters are validated when that kind is built, never another's.
+
+use super::groups::{GroupsOf, Has, KeyPattern};
+use crate::named::{self, Named};
+use auvpf_core::controller::{
+    BacksteppingLaw, CommonParams, Controller, EsoNtdLaw, EsoParams, FuzzySmcLaw, Gains, Law,
+    Measurement, NtdParams, OpenLoopLaw, PathFollower, PidDepthLaw, PidGains, ScheduleRow,
+    Schedules, Signals, SmcParams, Telemetry,
+};
+use auvpf_core::guidance::GuidanceParams;
+use auvpf_core::path::Path;
+use auvpf_core::state::Command;
+use auvpf_core::ParamError;
+use serde::{Deserialize, Serialize};
+
+macro_rules! controllers {
+    (
+        $(#[$cmeta:meta])*
+        pub struct $config:ident {
+            $( $(#[doc = $fdoc:literal])* $(($flat:ident))? $field:ident : $fty:ty ),* $(,)?
+        }
+        $(#[$kmeta:meta])*
+        pub enum $kind:ident {
+            $( $(#[doc = $vdoc:literal])* $variant:ident => $law:ty ),* $(,)?
+        }
+    ) => {
+        $(#[$cmeta])*
+        #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+        pub struct $config {
+            /// Which controller runs.
+            pub kind: $kind,
+            $( $(#[doc = $fdoc])* $(#[serde($flat)])? pub $field: $fty, )*
+        }
+
+        $(
+            impl Has<$fty> for $config {
+                const KEY: &'static str = controllers!(@key $field $($flat)?);
+                fn group(&self) -> &$fty {
+                    &self.$field
+                }
+            }
+        )*
+
+        $(#[$kmeta])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        pub enum $kind {
+            $( $(#[doc = $vdoc])* $variant, )*
+        }
+
+        impl Default for $kind {
+            /// The first registered kind.
+            fn default() -> Self {
+                <Self as Named>::ALL[0]
+            }
+        }
+
+        impl Named for $kind {
+            const WHAT: &'static str = "controller";
+            const ALL: &'static [Self] = &[$($kind::$variant),*];
+
+            fn name(&self) -> &'static str {
+                match self {
+                    $( $kind::$variant => <$law as Law>::NAME, )*
+                }
+            }
+        }
+
+        /// Any registered controller over the path `P` (enum dispatch).
+        #[derive(Debug, Clone)]
+        #[allow(clippy::large_enum_variant)]
+        pub enum AnyController<P> {
+            $( $(#[doc = $vdoc])* $variant(PathFollower<$law, P>), )*
+        }
+
+        macro_rules! each {
+            ($self_:expr, $c:ident => $e:expr) => {
+                match $self_ {
+                    $( AnyController::$variant($c) => $e, )*
+                }
+            };
+        }
+
+        impl $kind {
+            /// The controller of this kind over `path` from ω = `omega0`, with the shared
+            /// parameters `common` and this kind's own groups of `config`; the core
+            /// validates them, naming each key.
+            pub fn build<P: Path>(
+                self,
+                common: CommonParams,
+                config: &$config,
+                path: P,
+                omega0: f64,
+            ) -> Result<AnyController<P>, ParamError> {
+                Ok(match self {
+                    $( $kind::$variant => {
+                        let groups = <<$law as Law>::Groups as GroupsOf<$config>>::from_table(config);
+                        AnyController::$variant(PathFollower::new(
+                            <$law as Law>::params(common, groups),
+                            path,
+                            omega0,
+                        )?)
+                    } )*
+                })
+            }
+
+            /// What this kind's law reads of `[controller]`.
+            pub fn reads(self) -> Reads {
+                match self {
+                    $( $kind::$variant => Reads::of::<$law, $config>(), )*
+                }
+            }
+
+            /// Whether the law is a path-following controller (not the open-loop driver).
+            pub fn closed_loop(self) -> bool {
+                match self {
+                    $( $kind::$variant => <$law as Law>::CLOSED_LOOP, )*
+                }
+            }
+
+            /// The law's number in the paper (Controller 1, 2, 3), if it is one of them.
+            pub fn paper_number(self) -> Option<u8> {
+                match self {
+                    $( $kind::$variant => <$law as Law>::PAPER_NUMBER, )*
+                }
+            }
+        }
+    };
+    (@key $field:ident flatten) => { "" };
+    (@key $field:ident) => { stringify!($field) };
+}
+
+controllers! {
+    /// `[controller]`: the kind and every registered law's parameter groups (each kind
+    /// reads its own; the others stay in the file so that `compare` and `--set
+    /// controller.kind=…` can run any kind on the same scenario).
+    pub struct ControllerConfig {
+        /// u_d, Δ and k1 … k4, flattened into `[controller]`.
+        (flatten) gains: Gains,
+        /// ESO bandwidths (Controller 1).
+        eso: EsoParams,
+        /// NTD parameters (Controller 1).
+        ntd: NtdParams,
+        /// Fuzzy sliding-mode parameters (Controller 3).
+        smc: SmcParams,
+        /// The guidance law every path-following controller uses (LOS by default).
+        guidance: GuidanceParams,
+        /// `pid-depth` gains.
+        pid: PidGains,
+        /// The open-loop driver's schedules `controller.forces = [[t, F_u, F_q], …]` (s, N,
+        /// N·m) and, on a vehicle with actuators, `controller.actuators = [[t, n, delta],
+        /// …]` (s, rad/s, rad).
+        (flatten) schedules: Schedules<Vec<ScheduleRow>>,
+    }
+
+    /// Which controller runs (`controller.kind`).
+    pub enum ControllerKind {
+        /// Controller 1: the paper's ESO + NTD + back-stepping.
+        EsoNtdBackstepping => EsoNtdLaw,
+        /// Controller 2 (reconstruction): plain back-stepping.
+        Backstepping => BacksteppingLaw,
+        /// Controller 3 (reconstruction): fuzzy sliding mode.
+        FuzzySmc => FuzzySmcLaw,
+        /// The successive-loop depth autopilot of MSS's REMUS 100 example (SPEC §13).
+        PidDepth => PidDepthLaw,
+        /// A schedule of forces or actuator commands (SPEC §10).
+        OpenLoop => OpenLoopLaw<Vec<ScheduleRow>>,
+    }
+}
+
+named::serde_by_name!(ControllerKind);
+
+impl<P: Path> Controller for AnyController<P> {
+    #[inline]
+    fn step(&mut self, m: &Measurement) -> Command {
+        each!(self, c => c.step(m))
+    }
+
+    fn telemetry(&self) -> &Telemetry {
+        each!(self, c => c.telemetry())
+    }
+
+    fn signals(&self) -> Signals {
+        each!(self, c => c.signals())
+    }
+
+    #[inline]
+    fn write_signals(&self, out: &mut [f64]) -> usize {
+        each!(self, c => c.write_signals(out))
+    }
+
+    fn reset(&mut self, omega0: f64) {
+        each!(self, c => c.reset(omega0))
+    }
+
+    fn name(&self) -> &'static str {
+        each!(self, c => c.name())
+    }
+}
+
+/// The keys of `[controller]` a law reads (relative to `[controller]`): `kind`, the
+/// gains its commands depend on, `guidance.*` if it is guided, and its own groups.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Reads(Vec<KeyPattern>);
+
+impl Reads {
+    fn of<L: Law, C>() -> Self
+    where
+        L::Groups: GroupsOf<C>,
+        C: Has<GuidanceParams>,
+    {
+        let mut keys = vec![KeyPattern::Key("kind".into())];
+        if let Ok(toml::Value::Table(gains)) = toml::Value::try_from(L::GAINS) {
+            keys.extend(
+                gains
+                    .into_iter()
+                    .filter(|(_, read)| read.as_bool() == Some(true))
+                    .map(|(k, _)| KeyPattern::Key(k)),
+            );
+        }
+        if L::GUIDED {
+            keys.push(KeyPattern::Table(<C as Has<GuidanceParams>>::KEY.into()));
+        }
+        keys.extend(<L::Groups as GroupsOf<C>>::keys());
+        Self(keys)
+    }
+
+    /// Whether the law reads `key` (relative to `[controller]`: `eso.omega1`, `k1`).
+    pub fn contains(&self, key: &str) -> bool {
+        self.0.iter().any(|p| p.matches(key))
+    }
+}
+
+impl ControllerKind {
+    /// All kinds: the paper's three in its numbering, then pid-depth and open-loop.
+    pub const ALL: &'static [ControllerKind] = <Self as Named>::ALL;
+
+    /// The paper's three controllers, in its numbering.
+    pub fn paper() -> Vec<ControllerKind> {
+        let mut kinds: Vec<_> = Self::ALL
+            .iter()
+            .copied()
+            .filter(|k| k.paper_number().is_some())
+            .collect();
+        kinds.sort_by_key(|k| k.paper_number());
+        kinds
+    }
+
+    /// Every path-following controller (not the open-loop driver).
+    pub fn all_closed_loop() -> Vec<ControllerKind> {
+        Self::ALL
+            .iter()
+            .copied()
+            .filter(|k| k.closed_loop())
+            .collect()
+    }
+
+    /// Machine name as used in files and on the command line.
+    pub fn name(self) -> &'static str {
+        Named::name(&self)
+    }
+
+    /// Parses a list of machine names (as given to `--controllers`), refusing unknown
+    /// and repeated ones; the error is the reason, for the caller to attribute.
+    pub fn parse_list(names: &[String]) -> Result<Vec<Self>, String> {
+        let mut kinds = Vec::with_capacity(names.len());
+        for name in names {
+            let k = named::parse::<Self>(name.trim())?;
+            if kinds.contains(&k) {
+                return Err(format!("`{}` is listed twice", k.name()));
+            }
+            kinds.push(k);
+        }
+        Ok(kinds)
+    }
+
+    /// Parses a machine name; the error names `controller.kind`.
+    pub fn parse(s: &str) -> Result<Self, crate::ScenarioError> {
+        named::parse::<Self>(s).map_err(|reason| crate::ScenarioError::Invalid {
+            key: "controller.kind".into(),
+            reason,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_kind_reads_its_own_groups_and_gains() {
+        let c1 = ControllerKind::EsoNtdBackstepping.reads();
+        for key in ["kind", "k1", "k4", "eso.omega1", "ntd.r", "guidance.kind"] {
+            assert!(c1.contains(key), "Controller 1 must read {key}");
+        }
+        assert!(!c1.contains("smc.eta_u") && !c1.contains("pid.k_pz") && !c1.contains("forces"));
+        let pid = ControllerKind::PidDepth.reads();
+        assert!(pid.contains("pid.k_pz") && pid.contains("u_d"));
+        for key in ["k1", "k3", "k4", "delta", "eso.omega1", "guidance.kind"] {
+            assert!(!pid.contains(key), "pid-depth does not read {key}");
+        }
+        let open = ControllerKind::OpenLoop.reads();
+        assert!(open.contains("forces") && open.contains("actuators") && !open.contains("u_d"));
+        assert!(ControllerKind::FuzzySmc.reads().contains("smc.lambda"));
+    }
+
+    #[test]
+    fn the_paper_kinds_are_numbered_by_their_laws() {
+        assert_eq!(
+            ControllerKind::paper(),
+            [
+                ControllerKind::EsoNtdBackstepping,
+                ControllerKind::Backstepping,
+                ControllerKind::FuzzySmc
+            ]
+        );
+        assert!(!ControllerKind::all_closed_loop().contains(&ControllerKind::OpenLoop));
+    }
+}
