@@ -15,7 +15,8 @@
 #include <stdint.h>
 
 /**
- * The most waypoints a path may have (as in the simulator).
+ * The most waypoints a path may have: the simulator's limit (a frozen constant of the
+ * header; `tests/api.rs` checks it is the simulator's).
  */
 #define AUVPF_MAX_WAYPOINTS 100000
 
@@ -189,334 +190,153 @@ typedef uint32_t AuvpfGuidanceKind;
 #endif // __cplusplus
 
 /**
- * An opaque controller: create it with `auvpf_controller_new`, call
- * `auvpf_controller_step` every sample period, free it with `auvpf_controller_free`.
- * One handle must not be used from two threads at once; separate handles are
- * independent.
+ * An opaque controller: create it with `auvpf_controller_new` (from the frozen structs)
+ * or `auvpf_controller_from_scenario` / `auvpf_controller_from_toml` (from scenario
+ * keys), call `auvpf_controller_step` every sample period, free it with
+ * `auvpf_controller_free`. One handle must not be used from two threads at once;
+ * separate handles are independent.
  */
 typedef struct AuvpfController AuvpfController;
 
 /**
- * The controller's nominal vehicle model (Table 2, SPEC §2); keys `vehicle.*`.
+ * An opaque scenario: the keys set so far (a built-in scenario's, a TOML text's, or
+ * none), every other key at its default. Make it with `auvpf_scenario_new` or
+ * `auvpf_scenario_from_toml`, free it with `auvpf_scenario_free`.
+ */
+typedef struct AuvpfScenario AuvpfScenario;
+
+/**
+ * The controller's nominal vehicle model (Table 2, SPEC §2): each member is the key
+ * `vehicle.<member>` (`b` is `vehicle.B`, `l` is `vehicle.L`), SI units.
  */
 typedef struct AuvpfVehicle {
-    /**
-     * Surge mass incl. added mass m11, kg.
-     */
     double m11;
-    /**
-     * Heave mass incl. added mass m22, kg.
-     */
     double m22;
-    /**
-     * Pitch inertia incl. added inertia m33, kg·m².
-     */
     double m33;
-    /**
-     * Linear surge damping d11, kg/s.
-     */
     double d11;
-    /**
-     * Linear heave damping d22, kg/s.
-     */
     double d22;
-    /**
-     * Linear pitch damping d33, kg·m²/s.
-     */
     double d33;
-    /**
-     * Quadratic surge damping du2, kg/m.
-     */
     double du2;
-    /**
-     * Cubic surge damping du3, kg·s/m².
-     */
     double du3;
-    /**
-     * Quadratic heave damping dw2, kg/m.
-     */
     double dw2;
-    /**
-     * Cubic heave damping dw3, kg·s/m².
-     */
     double dw3;
-    /**
-     * Quadratic pitch damping dq2, kg·m².
-     */
     double dq2;
-    /**
-     * Cubic pitch damping dq3, kg·m²·s.
-     */
     double dq3;
-    /**
-     * Buoyancy B, N (key `vehicle.B`).
-     */
     double b;
-    /**
-     * Metacentric height L, m (key `vehicle.L`).
-     */
     double l;
 } AuvpfVehicle;
 
 /**
- * Symmetric actuator limits (SPEC §2); keys `vehicle.limits.F_u`, `vehicle.limits.F_q`.
+ * Force and torque limits: `f_u` is `vehicle.limits.F_u` (N), `f_q` is
+ * `vehicle.limits.F_q` (N·m).
  */
 typedef struct AuvpfLimits {
-    /**
-     * |F_u| ≤ f_u, N (> 0).
-     */
     double f_u;
-    /**
-     * |F_q| ≤ f_q, N·m (> 0).
-     */
     double f_q;
 } AuvpfLimits;
 
 /**
- * Guidance and back-stepping gains (Tables 3, 4); keys `controller.u_d`,
- * `controller.delta`, `controller.k1` … `controller.k4`.
+ * The gains every controller shares (Tables 3 and 4): each member is
+ * `controller.<member>`: u_d (m/s), delta (m), k1 … k4 (1/s).
  */
 typedef struct AuvpfGains {
-    /**
-     * Desired surge speed u_d, m/s.
-     */
     double u_d;
-    /**
-     * LOS look-ahead Δ, m (> 0).
-     */
     double delta;
-    /**
-     * Course gain k1, 1/s (the paper's stability condition: > 1/2).
-     */
     double k1;
-    /**
-     * Virtual-target gain k2, 1/s.
-     */
     double k2;
-    /**
-     * Surge gain k3, 1/s.
-     */
     double k3;
-    /**
-     * Pitch-rate gain k4, 1/s (the paper's stability condition: > 1/2).
-     */
     double k4;
 } AuvpfGains;
 
 /**
- * ESO bandwidths (Eq. 6a–d), Controller 1 only; keys `controller.eso.omega1` … `omega4`.
+ * ESO bandwidths (Eq. 6), rad/s: `controller.eso.omega1` … `omega4` (Controller 1).
  */
 typedef struct AuvpfEso {
-    /**
-     * ω1 (surge), rad/s; ω·T < 2.
-     */
     double omega1;
-    /**
-     * ω2 (heave), rad/s; ω·T < 2.
-     */
     double omega2;
-    /**
-     * ω3 (pitch), rad/s; ω·T < 2.
-     */
     double omega3;
-    /**
-     * ω4 (attack-angle rate), rad/s; ω·T < 2.
-     */
     double omega4;
 } AuvpfEso;
 
 /**
- * Han's tracking differentiator (Eq. 15), Controller 1 only; keys `controller.ntd.r`,
- * `controller.ntd.h`.
+ * NTD parameters (Eq. 15): `controller.ntd.r` (rad/s³), `controller.ntd.h` (s).
  */
 typedef struct AuvpfNtd {
-    /**
-     * Acceleration bound r, rad/s³ (> 0).
-     */
     double r;
-    /**
-     * Filter factor h, s (> 0).
-     */
     double h;
 } AuvpfNtd;
 
 /**
- * Sliding-mode parameters (SPEC §6), Controller 3 only; keys `controller.smc.*`.
+ * Fuzzy sliding-mode parameters (SPEC §6, Controller 3): each member is
+ * `controller.smc.<member>`.
  */
 typedef struct AuvpfSmc {
-    /**
-     * Surge switching gain η_u, m/s² (≥ 0).
-     */
     double eta_u;
-    /**
-     * Pitch switching gain η_q, rad/s² (≥ 0).
-     */
     double eta_q;
-    /**
-     * Surge boundary layer φ_u, m/s (> 0).
-     */
     double phi_u;
-    /**
-     * Pitch boundary layer φ_q, rad/s (> 0).
-     */
     double phi_q;
-    /**
-     * Surge rate scale φ̇_u, m/s² (> 0).
-     */
     double phi_dot_u;
-    /**
-     * Pitch rate scale φ̇_q, rad/s² (> 0).
-     */
     double phi_dot_q;
-    /**
-     * Weight λ of ṽ_e in σ_q, 1/s.
-     */
     double lambda;
 } AuvpfSmc;
 
 /**
- * The propeller's and stern planes' dynamics and limits (SPEC §10), read on a vehicle
- * with actuators (`AUVPF_VEHICLE_KIND_REMUS100`) only; keys `vehicle.actuators.*`. The
- * controller uses the limits in its allocation (n_cmd within ±`n_max`, δ_cmd within
- * ±`delta_max`); the time constants and the rate limit are the vehicle's, checked here
- * so a C program describes its vehicle as a scenario file does.
+ * Propeller and stern-plane dynamics and limits (SPEC §10), a vehicle with actuators
+ * only: `t_n` is `vehicle.actuators.T_n` (s), `t_delta` is `vehicle.actuators.T_delta`
+ * (s), the others `vehicle.actuators.<member>` (rad, rad/s, rad/s).
  */
 typedef struct AuvpfActuators {
-    /**
-     * Propeller time constant T_n, s (> 0; key `vehicle.actuators.T_n`).
-     */
     double t_n;
-    /**
-     * Stern-plane time constant T_δ, s (> 0; key `vehicle.actuators.T_delta`).
-     */
     double t_delta;
-    /**
-     * Stern-plane angle limit δ_max, rad (0 < δ_max < π/2).
-     */
     double delta_max;
-    /**
-     * Stern-plane rate limit δ̇_max, rad/s (> 0).
-     */
     double delta_rate_max;
-    /**
-     * Propeller speed limit n_max, rad/s (> 0).
-     */
     double n_max;
 } AuvpfActuators;
 
 /**
- * The guidance law (SPEC §12), used by every controller; keys `controller.guidance.*`
- * (the fixed look-ahead Δ is `gains.delta`). Only the members the chosen law uses are
- * read and checked: `kappa`, `z_int0` for ILOS; `gamma`, `bound`, `alpha_hat0` for
- * ALOS; `delta_min`, `delta_max` when `gamma_delta` > 0.
+ * The guidance law (SPEC §12): `kind` is an `AuvpfGuidanceKind`
+ * (`controller.guidance.kind`), `reserved` must be 0, every number is
+ * `controller.guidance.<member>`. Only the chosen law's members are read and checked.
  */
 typedef struct AuvpfGuidance {
-    /**
-     * An `AuvpfGuidanceKind` (key `controller.guidance.kind`); 0 is plain LOS.
-     */
     uint32_t kind;
-    /**
-     * Reserved; must be 0.
-     */
     uint32_t reserved;
-    /**
-     * ILOS integral gain κ (≥ 0).
-     */
     double kappa;
-    /**
-     * ILOS initial integral z_i(0), m.
-     */
     double z_int0;
-    /**
-     * ALOS adaptation gain γ, rad/(m·s) (≥ 0).
-     */
     double gamma;
-    /**
-     * ALOS projection bound M, rad (> 0).
-     */
     double bound;
-    /**
-     * ALOS initial estimate α̂(0), rad (|α̂(0)| ≤ M).
-     */
     double alpha_hat0;
-    /**
-     * Rate γ_Δ of the error-dependent look-ahead Δ(z_e) = (Δ_max − Δ_min) e^{−γ_Δ z_e²}
-     * + Δ_min, 1/m² (≥ 0); 0 keeps the fixed Δ = `gains.delta`.
-     */
     double gamma_delta;
-    /**
-     * Δ_min of the error-dependent look-ahead, m (> 0).
-     */
     double delta_min;
-    /**
-     * Δ_max of the error-dependent look-ahead, m (≥ Δ_min).
-     */
     double delta_max;
 } AuvpfGuidance;
 
 /**
- * `pid-depth` gains (SPEC §13, MSS `SIMremus100.m`), read by that controller only;
- * keys `controller.pid.*`.
+ * `pid-depth` gains (SPEC §13): `reference_filter` (non-zero: true) is
+ * `controller.pid.reference_filter`, `reserved` must be 0, every number is
+ * `controller.pid.<member>`.
  */
 typedef struct AuvpfPid {
-    /**
-     * Non-zero: the depth reference goes through MSS's first-order filter (as
-     * published; meant for depth steps, it lags a path by about 1/ω_ref); 0: the
-     * reference is the path's depth below the vehicle itself.
-     */
     uint32_t reference_filter;
-    /**
-     * Reserved; must be 0.
-     */
     uint32_t reserved;
-    /**
-     * Depth reference filter bandwidth ω_ref, rad/s (≥ 0; halved below 1 m/s).
-     */
     double omega_ref;
-    /**
-     * Depth PI proportional gain K_pz, rad/m.
-     */
     double k_pz;
-    /**
-     * Depth PI integral time T_z, s (> 0).
-     */
     double t_z;
-    /**
-     * Pitch PID proportional gain K_pθ, rad of fin per rad.
-     */
     double k_ptheta;
-    /**
-     * Pitch PID derivative gain K_dθ (on the measured q), s.
-     */
     double k_dtheta;
-    /**
-     * Pitch PID integral gain K_iθ, 1/s.
-     */
     double k_itheta;
-    /**
-     * The autopilot's fin command clip, rad (> 0; the actuator has its own).
-     */
     double delta_max;
-    /**
-     * Surge PI proportional gain K_pu, 1/s (mass-normalised).
-     */
     double k_pu;
-    /**
-     * Surge PI integral gain K_iu, 1/s² (mass-normalised).
-     */
     double k_iu;
-    /**
-     * Pitch torque per radian of the virtual fin on the force-actuated paper vehicle,
-     * N·m/rad (negative: a positive fin angle pitches the nose down); on a vehicle with
-     * stern planes the allocation's M_uuδ u² is used instead (still checked finite).
-     */
     double fin_effectiveness;
 } AuvpfPid;
 
 /**
  * Everything a controller is made of except its path. Fill it with
  * `auvpf_config_default()` (the paper's vehicle) or
- * `auvpf_config_default_for_vehicle()`, then change what differs.
+ * `auvpf_config_default_for_vehicle()`, then change what differs. For parameters this
+ * struct has no member for, build from a scenario instead (`auvpf_scenario_new`,
+ * `auvpf_config_set`, `auvpf_controller_from_scenario`).
  *
  * `struct_size` makes the struct extensible: fields are only ever appended, the
  * library reads `struct_size` bytes and takes the defaults for the rest, so a program
@@ -524,255 +344,126 @@ typedef struct AuvpfPid {
  * header's struct ended with `smc` (312 bytes); `actuators`, `guidance` and `pid` were
  * appended in the second (512 bytes): an older program gets those of
  * `auvpf_config_default`, so plain LOS guidance on the paper's vehicle.
+ *
+ * `controller` is an `AuvpfControllerKind` (key `controller.kind`), `vehicle_kind` an
+ * `AuvpfVehicleKind` (`vehicle.preset`), `reserved` must be 0, `sample_time` is the
+ * sample period T (s), `omega0` the path parameter at the first sample
+ * (`initial.omega`). `eso` and `ntd` are read by Controller 1 only, `smc` by
+ * Controller 3, `pid` by `pid-depth`, `actuators` on a vehicle with actuators only;
+ * `limits` saturate every command (before the allocation on a vehicle with actuators).
  */
 typedef struct AuvpfConfig {
-    /**
-     * `sizeof(AuvpfConfig)` as the caller compiled it (`auvpf_config_default` sets it).
-     */
     uint32_t struct_size;
-    /**
-     * An `AuvpfControllerKind` (key `controller.kind`).
-     */
     uint32_t controller;
-    /**
-     * An `AuvpfVehicleKind` (key `vehicle.preset`); 0 is the paper's vehicle.
-     */
     uint32_t vehicle_kind;
-    /**
-     * Reserved for flags; must be 0.
-     */
     uint32_t reserved;
-    /**
-     * Sample period T, s (> 0): call `auvpf_controller_step` every T.
-     */
     double sample_time;
-    /**
-     * Path parameter ω at the first sample (key `initial.omega`); 0 starts at the
-     * path's beginning.
-     */
     double omega0;
-    /**
-     * The controller's nominal model (on the REMUS 100 by default the paper-form model
-     * derived from Prestero's coefficients at 1.5 m/s).
-     */
     struct AuvpfVehicle vehicle;
-    /**
-     * Force and torque limits; commands are saturated to them (on a vehicle with
-     * actuators, before the allocation, whose own limits are `actuators`).
-     */
     struct AuvpfLimits limits;
-    /**
-     * Gains shared by every controller.
-     */
     struct AuvpfGains gains;
-    /**
-     * Controller 1 only (ignored by the others).
-     */
     struct AuvpfEso eso;
-    /**
-     * Controller 1 only (ignored by the others).
-     */
     struct AuvpfNtd ntd;
-    /**
-     * Controller 3 only (ignored by the others).
-     */
     struct AuvpfSmc smc;
     /**
-     * Second header version. A vehicle with actuators only (ignored on the paper's).
+     * Second header version.
      */
     struct AuvpfActuators actuators;
     /**
-     * Second header version. The guidance law, for every controller.
+     * Second header version.
      */
     struct AuvpfGuidance guidance;
     /**
-     * Second header version. `pid-depth` only (ignored by the others).
+     * Second header version.
      */
     struct AuvpfPid pid;
 } AuvpfConfig;
 
 /**
- * Eq. (33): x_F = ω, z_F = `z_before` for ω ≤ `omega_step`, else `z_after`; keys
- * `path.z_before`, `path.z_after`, `path.omega_step`.
+ * Eq. (33): `z_before`, `z_after`, `omega_step` (m), keys `path.<member>`.
  */
 typedef struct AuvpfStepPath {
-    /**
-     * Depth before the step, m.
-     */
     double z_before;
-    /**
-     * Depth after the step, m.
-     */
     double z_after;
-    /**
-     * Path parameter (= x) of the step, m.
-     */
     double omega_step;
 } AuvpfStepPath;
 
 /**
- * Eq. (36): x_F = ω, z_F = z0[1 + amplitude·tanh((ω − center)/width)]; keys
- * `path.z0`, `path.amplitude`, `path.center`, `path.width`.
+ * Eq. (36): z_F = z0[1 + amplitude·tanh((ω − center)/width)]; keys `path.<member>`.
  */
 typedef struct AuvpfTanhPath {
-    /**
-     * Base depth z0, m.
-     */
     double z0;
-    /**
-     * Relative amplitude (dimensionless).
-     */
     double amplitude;
-    /**
-     * Centre, m.
-     */
     double center;
-    /**
-     * Width, m (> 0).
-     */
     double width;
 } AuvpfTanhPath;
 
 /**
- * §5.3: x_F = ω, z_F = z0 + amplitude·sin(wavenumber·ω); keys `path.z0`,
- * `path.amplitude`, `path.wavenumber`.
+ * §5.3: z_F = z0 + amplitude·sin(wavenumber·ω); keys `path.<member>`.
  */
 typedef struct AuvpfSinePath {
-    /**
-     * Mean depth z0, m.
-     */
     double z0;
-    /**
-     * Amplitude, m.
-     */
     double amplitude;
-    /**
-     * Wavenumber, rad/m.
-     */
     double wavenumber;
 } AuvpfSinePath;
 
 /**
- * A straight line through (x0, z0) with elevation γ (positive climbing), ω = arc
- * length; keys `path.x0`, `path.z0`, `path.gamma`.
+ * A straight line through (x0, z0) m with elevation γ rad (positive climbing); keys
+ * `path.<member>`.
  */
 typedef struct AuvpfLinePath {
-    /**
-     * Start x, m.
-     */
     double x0;
-    /**
-     * Start depth, m.
-     */
     double z0;
-    /**
-     * Elevation γ, rad.
-     */
     double gamma;
 } AuvpfLinePath;
 
 /**
- * One waypoint (earth frame, z down), m.
+ * One waypoint (earth frame, z down), m: an element `[x, z]` of `path.points`.
  */
 typedef struct AuvpfWaypoint {
-    /**
-     * x, m.
-     */
     double x;
-    /**
-     * Depth z, m.
-     */
     double z;
 } AuvpfWaypoint;
 
 /**
- * A path through waypoints, parameterised by chord length (key `path.points`). The
- * library copies and fits the points when the controller is created; the array may be
- * freed afterwards.
+ * A path through `count` waypoints at `points` (key `path.points`; at least 2,
+ * consecutive ones distinct, at most `AUVPF_MAX_WAYPOINTS`), parameterised by chord
+ * length; `smooth` non-zero fits a natural cubic spline, 0 joins straight legs
+ * (`path.smooth`); `reserved` must be 0. The library copies the points when the
+ * controller is created; the array may be freed afterwards.
  */
 typedef struct AuvpfWaypoints {
-    /**
-     * `count` waypoints (at least 2, consecutive ones distinct).
-     */
     const struct AuvpfWaypoint *points;
-    /**
-     * Number of waypoints (at most `AUVPF_MAX_WAYPOINTS`).
-     */
     size_t count;
-    /**
-     * Non-zero: a natural cubic spline (curvature-continuous); 0: straight legs
-     * (key `path.smooth`).
-     */
     uint32_t smooth;
-    /**
-     * Reserved; must be 0.
-     */
     uint32_t reserved;
 } AuvpfWaypoints;
 
 /**
- * A path description: `kind` says which member is read; the others are ignored.
- * Fill it with `auvpf_path_default()` (the paper's parameters), then change what
- * differs. `struct_size` works as in `AuvpfConfig`.
+ * A path description: `kind` (an `AuvpfPathKind`, key `path.kind`) says which member
+ * is read; the others are ignored. Fill it with `auvpf_path_default()` (the paper's
+ * parameters), then change what differs. `struct_size` works as in `AuvpfConfig`.
  */
 typedef struct AuvpfPath {
-    /**
-     * `sizeof(AuvpfPath)` as the caller compiled it (`auvpf_path_default` sets it).
-     */
     uint32_t struct_size;
-    /**
-     * An `AuvpfPathKind` (key `path.kind`).
-     */
     uint32_t kind;
-    /**
-     * Read when `kind` is `AUVPF_PATH_KIND_STEP`.
-     */
     struct AuvpfStepPath step;
-    /**
-     * Read when `kind` is `AUVPF_PATH_KIND_TANH`.
-     */
     struct AuvpfTanhPath tanh;
-    /**
-     * Read when `kind` is `AUVPF_PATH_KIND_SINE`.
-     */
     struct AuvpfSinePath sine;
-    /**
-     * Read when `kind` is `AUVPF_PATH_KIND_LINE`.
-     */
     struct AuvpfLinePath line;
-    /**
-     * Read when `kind` is `AUVPF_PATH_KIND_WAYPOINTS`.
-     */
     struct AuvpfWaypoints waypoints;
 } AuvpfPath;
 
 /**
- * What the vehicle measures at one sample (SPEC §1 conventions: z down, θ nose-up).
+ * What the vehicle measures at one sample (SPEC §1 conventions): x (m, forward), z
+ * (m, depth, positive down), theta (rad, nose-up), u, w (m/s, body), q (rad/s).
  */
 typedef struct AuvpfMeasurement {
-    /**
-     * x, m (earth frame, forward).
-     */
     double x;
-    /**
-     * Depth z, m, positive down.
-     */
     double z;
-    /**
-     * Pitch θ, rad, nose-up positive.
-     */
     double theta;
-    /**
-     * Surge velocity u, m/s.
-     */
     double u;
-    /**
-     * Heave velocity w, m/s.
-     */
     double w;
-    /**
-     * Pitch rate q, rad/s.
-     */
     double q;
 } AuvpfMeasurement;
 
@@ -1011,9 +702,11 @@ enum AuvpfStatus auvpf_path_default(struct AuvpfPath *path, size_t size, uint32_
 
 /**
  * Creates a controller from `*config` and `*path` and stores it in `*out` (NULL on
- * failure). Every parameter is validated here; a refused one is named by
- * `auvpf_last_error()`. Waypoints are copied: the array may be freed afterwards.
- * This is the only call that allocates (the handle, and a waypoint path's segments).
+ * failure): the scenario they describe (the registry's defaults for the vehicle, the
+ * members written over them) is checked as a scenario file is, and a refused
+ * parameter is named by `auvpf_last_error()` with its member and key. Waypoints are
+ * copied: the array may be freed afterwards. Making a controller allocates; step,
+ * telemetry and reset never do.
  *
  * # Safety
  * `config` and `path` are NULL or point to structs filled as documented (for a
@@ -1101,13 +794,158 @@ enum AuvpfStatus auvpf_controller_reset(struct AuvpfController *controller, doub
 
 /**
  * The controller's machine name (`"eso-ntd-backstepping"`, `"backstepping"`,
- * `"fuzzy-smc"`, `"pid-depth"`), static storage; NULL (and a recorded error) for a
- * NULL handle.
+ * `"fuzzy-smc"`, `"pid-depth"`, or any other registered kind), valid while the handle
+ * lives; NULL (and a recorded error) for a NULL handle.
  *
  * # Safety
  * `controller` is NULL or a live handle.
  */
 const char *auvpf_controller_name(const struct AuvpfController *controller);
+
+/**
+ * Makes a scenario and stores it in `*out` (NULL on failure): the built-in scenario or
+ * `.toml` file `name` (`"uncertain"`, `"remus-tanh"`, `"my-dive.toml"`), or, for NULL
+ * or `""`, every key at its default (the paper's vehicle, Table 4, the tanh path).
+ *
+ * # Safety
+ * `name` is NULL or a NUL-terminated string; `out` is NULL or writable.
+ */
+enum AuvpfStatus auvpf_scenario_new(const char *name, struct AuvpfScenario **out);
+
+/**
+ * Makes a scenario from TOML text (the format of a scenario file: only the keys that
+ * differ from the defaults need be stated) and stores it in `*out` (NULL on failure).
+ *
+ * # Safety
+ * `toml` is NULL or a NUL-terminated string; `out` is NULL or writable.
+ */
+enum AuvpfStatus auvpf_scenario_from_toml(const char *toml, struct AuvpfScenario **out);
+
+/**
+ * Frees a scenario. NULL is allowed and does nothing.
+ *
+ * # Safety
+ * `scenario` is NULL or was made by `auvpf_scenario_new`/`auvpf_scenario_from_toml` and
+ * not freed yet.
+ */
+void auvpf_scenario_free(struct AuvpfScenario *scenario);
+
+/**
+ * Sets the number at dotted `key` (`"controller.eso.omega1"`, `"vehicle.limits.F_q"`,
+ * `"sample_time"`) to `value`, as `--set key=value` does: an unknown key (with the
+ * closest valid one suggested), a key that is not a number, or a non-integral value for
+ * an integer key (`rk4_substeps`, a seed) is refused and the scenario is unchanged.
+ * Values are checked when a controller is made from the scenario.
+ *
+ * # Safety
+ * `scenario` is NULL or a live scenario; `key` is NULL or a NUL-terminated string.
+ */
+enum AuvpfStatus auvpf_config_set(struct AuvpfScenario *scenario, const char *key, double value);
+
+/**
+ * Sets dotted `key` to `value`, a TOML literal (`"[[0, 10], [50, 12]]"`, `"true"`,
+ * `"1.5"`) or else a bare string (`"pid-depth"`, `"remus100"`), exactly as `--set
+ * key=value` does: `controller.kind`, `vehicle.preset`, `path.kind` (which drops the
+ * old kind's keys), `path.points`, `controller.guidance.kind`, … The scenario is
+ * unchanged if the result is refused.
+ *
+ * # Safety
+ * `scenario` is NULL or a live scenario; `key` and `value` are NULL or NUL-terminated.
+ */
+enum AuvpfStatus auvpf_config_set_text(struct AuvpfScenario *scenario,
+                                       const char *key,
+                                       const char *value);
+
+/**
+ * Writes the number at dotted `key` of the scenario (every default filled in) to
+ * `*value`: a float, an integer (as a double) or a boolean (0 or 1). A key that does
+ * not exist or is not a number is refused, naming it.
+ *
+ * # Safety
+ * `scenario` is NULL or a live scenario; `key` is NULL or NUL-terminated; `value` is
+ * NULL or writable.
+ */
+enum AuvpfStatus auvpf_config_get(const struct AuvpfScenario *scenario,
+                                  const char *key,
+                                  double *value);
+
+/**
+ * Writes the scenario as a complete TOML file (every default written out, as a run's
+ * `scenario.toml`: `auvpf run` of it runs the same controller) into `buffer`, NUL
+ * included, and its length with the NUL to `*needed`. If `buffer` is NULL or `size` is
+ * less than `*needed`, nothing is written to it and the status is
+ * `AUVPF_STATUS_INVALID_ARGUMENT`: call again with a buffer of `*needed` bytes.
+ *
+ * # Safety
+ * `scenario` is NULL or a live scenario; `buffer` is NULL or `size` writable bytes;
+ * `needed` is NULL or writable.
+ */
+enum AuvpfStatus auvpf_scenario_to_toml(const struct AuvpfScenario *scenario,
+                                        char *buffer,
+                                        size_t size,
+                                        size_t *needed);
+
+/**
+ * Makes the controller of the scenario (its `controller.kind`, path, vehicle, sample
+ * time and `initial.omega`), checked as a scenario file is, and stores it in `*out`
+ * (NULL on failure).
+ *
+ * # Safety
+ * `scenario` is NULL or a live scenario; `out` is NULL or writable.
+ */
+enum AuvpfStatus auvpf_controller_from_scenario(const struct AuvpfScenario *scenario,
+                                                struct AuvpfController **out);
+
+/**
+ * `auvpf_controller_from_scenario` of the scenario TOML text `toml` (a scenario file's
+ * contents).
+ *
+ * # Safety
+ * `toml` is NULL or a NUL-terminated string; `out` is NULL or writable.
+ */
+enum AuvpfStatus auvpf_controller_from_toml(const char *toml, struct AuvpfController **out);
+
+/**
+ * Writes to `*count` how many signals the controller reports: the frame's telemetry
+ * (`x_F` … `omega`), then its guidance law's and control law's declared signals
+ * (`z_int`, `d_u_hat`, …), in the order of `auvpf_controller_signals`.
+ *
+ * # Safety
+ * `controller` is NULL or a live handle; `count` is NULL or writable.
+ */
+enum AuvpfStatus auvpf_controller_signal_count(const struct AuvpfController *controller,
+                                               size_t *count);
+
+/**
+ * The name of signal `index` (the trajectory column: `"z_e"`, `"d_u_hat"`), valid while
+ * the handle lives; NULL (and a recorded error) for a NULL handle or an index out of
+ * range.
+ *
+ * # Safety
+ * `controller` is NULL or a live handle.
+ */
+const char *auvpf_controller_signal_name(const struct AuvpfController *controller, size_t index);
+
+/**
+ * The SI unit of signal `index` (`"m"`, `"rad/s²"`, `"N·m"`, UTF-8), as
+ * `auvpf_controller_signal_name`.
+ *
+ * # Safety
+ * `controller` is NULL or a live handle.
+ */
+const char *auvpf_controller_signal_unit(const struct AuvpfController *controller, size_t index);
+
+/**
+ * Writes every signal's value at the last step (0 before the first) to `values`, in
+ * the order of `auvpf_controller_signal_name`; `count` is the array's length and must
+ * be at least `auvpf_controller_signal_count()`. Never allocates.
+ *
+ * # Safety
+ * `controller` is NULL or a live handle; `values` is NULL or `count` writable doubles.
+ */
+enum AuvpfStatus auvpf_controller_signals(const struct AuvpfController *controller,
+                                          double *values,
+                                          size_t count);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -17,8 +17,14 @@
  * Controller 1 on the tanh path of Eq. 36, through auvpf_controller_step;
  * `remus-tanh` is Controller 1 on the REMUS 100, with Prestero's nominal model and the
  * propeller/fin allocation, through auvpf_controller_step2. This program sets both up
- * through the C structs. The floats in the trace are in shortest round-trip form, so
- * strtod gives back the exact doubles.
+ * through the C structs; given the run's scenario.toml as a third argument, it makes the
+ * controller from that file's keys instead (auvpf_scenario_from_toml,
+ * auvpf_controller_from_scenario), the interface every parameter is reachable through:
+ *
+ *   replay uncertain DIR/trajectory.csv DIR/scenario.toml
+ *
+ * The floats in the trace are in shortest round-trip form, so strtod gives back the
+ * exact doubles.
  *
  * Build (see examples/c/run.sh):
  *   cc -std=c99 -O2 -Iinclude examples/c/replay.c target/release/libauvpf_c.a \
@@ -75,6 +81,30 @@ static int same(long row, const char *column, double recorded, double computed) 
             row, column, recorded, (unsigned long long)bits(recorded), computed,
             (unsigned long long)bits(computed));
     return 0;
+}
+
+/* The controller of the scenario file `toml_path` (a run's scenario.toml), and its
+ * sample time, through the keys interface. */
+static AuvpfStatus setup_from_file(const char *toml_path, AuvpfController **ctrl,
+                                   double *sample_time) {
+    static char text[1 << 20];
+    AuvpfScenario *scenario = NULL;
+    AuvpfStatus s;
+    size_t n;
+    FILE *f = fopen(toml_path, "r");
+    if (f == NULL) {
+        perror(toml_path);
+        exit(2);
+    }
+    n = fread(text, 1, sizeof text - 1, f);
+    fclose(f);
+    text[n] = '\0';
+    s = auvpf_scenario_from_toml(text, &scenario);
+    if (s != AUVPF_STATUS_OK) return s;
+    s = auvpf_config_get(scenario, "sample_time", sample_time);
+    if (s == AUVPF_STATUS_OK) s = auvpf_controller_from_scenario(scenario, ctrl);
+    auvpf_scenario_free(scenario);
+    return s;
 }
 
 /* Controller 1 with the `uncertain` scenario's controller parameters: the defaults are
@@ -150,20 +180,25 @@ int main(int argc, char **argv) {
     AuvpfController *ctrl = NULL;
     AuvpfStatus s;
 
-    if (argc != 3 ||
+    if ((argc != 3 && argc != 4) ||
         (strcmp(argv[1], "uncertain") != 0 && strcmp(argv[1], "remus-tanh") != 0)) {
         fprintf(stderr,
-                "usage: %s uncertain|remus-tanh TRAJECTORY.csv (from `auvpf run SCENARIO "
-                "--every 1`)\n",
+                "usage: %s uncertain|remus-tanh TRAJECTORY.csv [SCENARIO.toml] (from "
+                "`auvpf run SCENARIO --every 1`)\n",
                 argv[0]);
         return 2;
     }
     remus = strcmp(argv[1], "remus-tanh") == 0;
     needed = remus ? COLUMNS : N_CMD; /* the actuator columns only on the REMUS */
-    s = remus ? setup_remus_tanh(&cfg, &path) : setup_uncertain(&cfg, &path);
-    if (s != AUVPF_STATUS_OK) return fail_api("the set-up", s);
-    s = auvpf_controller_new(&cfg, &path, &ctrl);
-    if (s != AUVPF_STATUS_OK) return fail_api("auvpf_controller_new", s);
+    if (argc == 4) {
+        s = setup_from_file(argv[3], &ctrl, &cfg.sample_time);
+        if (s != AUVPF_STATUS_OK) return fail_api("the controller of the scenario file", s);
+    } else {
+        s = remus ? setup_remus_tanh(&cfg, &path) : setup_uncertain(&cfg, &path);
+        if (s != AUVPF_STATUS_OK) return fail_api("the set-up", s);
+        s = auvpf_controller_new(&cfg, &path, &ctrl);
+        if (s != AUVPF_STATUS_OK) return fail_api("auvpf_controller_new", s);
+    }
 
     f = fopen(argv[2], "r");
     if (f == NULL) {

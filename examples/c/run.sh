@@ -6,6 +6,8 @@
 #             F_u, F_q) bit for bit; then the same on the REMUS 100 over
 #             `auvpf run remus-tanh --every 1` (100 s), with the propeller and
 #             stern-plane commands n_cmd, delta_cmd through the allocation;
+#             Both again with the controller made from the run's scenario.toml through
+#             the keys interface (auvpf_scenario_from_toml, auvpf_controller_from_scenario);
 #   errors.c  checks the statuses and messages a C caller gets for bad input.
 # From a fresh clone: `examples/c/run.sh` (it builds what is missing itself). CC selects the compiler (default cc).
 set -euo pipefail
@@ -51,6 +53,10 @@ for variant in static shared; do
   "$work/replay-$variant" uncertain "$work/trace/trajectory.csv"
   "$work/replay-$variant" remus-tanh "$work/remus/trajectory.csv"
 done
+# The same controllers made from each run's scenario.toml through the keys interface.
+echo "== replay, the controller made from the run's scenario.toml"
+"$work/replay-static" uncertain "$work/trace/trajectory.csv" "$work/trace/scenario.toml"
+"$work/replay-shared" remus-tanh "$work/remus/trajectory.csv" "$work/remus/scenario.toml"
 # The comparisons have teeth: a trace whose controller had k1 = 4.999 instead of 5, or
 # on the REMUS a stern plane limited to 14.9° instead of 15°, fails.
 "$lib/auvpf" run uncertain --every 1 --set duration=0.5 --set steady_after=0 \

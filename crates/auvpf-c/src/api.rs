@@ -2,14 +2,15 @@
 //! [`guard_value`]), which catches any panic and records every failure, so nothing but
 //! a status, a value or a NULL comes back to C (`tests/boundary.rs` checks this).
 
-use crate::error::{guard, guard_value, last, record, Failure, Field};
-use crate::handle::{self, AnyController, AuvpfController};
-use crate::types::{
-    AuvpfCommand, AuvpfCommand2, AuvpfConfig, AuvpfMeasurement, AuvpfPath, AuvpfPathKind,
-    AuvpfStatus, AuvpfTelemetry, AuvpfVehicleKind, AUVPF_COMMAND2_SIZE_V1, AUVPF_CONFIG_SIZE_V1,
-    AUVPF_CONFIG_SIZE_V2, AUVPF_PATH_SIZE_V1, AUVPF_TELEMETRY_SIZE_V1, AUVPF_TELEMETRY_SIZE_V2,
+use crate::error::{guard, guard_value, last, record, Failure};
+use crate::frozen::{
+    self, AuvpfCommand, AuvpfCommand2, AuvpfConfig, AuvpfMeasurement, AuvpfPath, AuvpfPathKind,
+    AuvpfStatus, AuvpfTelemetry, AuvpfVehicleKind, AuvpfWaypoint, AUVPF_COMMAND2_SIZE_V1,
+    AUVPF_CONFIG_SIZE_V1, AUVPF_CONFIG_SIZE_V2, AUVPF_PATH_SIZE_V1, AUVPF_TELEMETRY_SIZE_V1,
+    AUVPF_TELEMETRY_SIZE_V2,
 };
-use auvpf_core::controller::{Command, Measurement};
+use crate::handle::{AuvpfController, AUVPF_MAX_WAYPOINTS};
+use auvpf_core::controller::{Command, Controller, Measurement};
 use auvpf_core::{ParamError, Violation};
 use core::mem::size_of;
 use core::ptr;
@@ -230,7 +231,7 @@ unsafe fn config_default(
     controller: u32,
     vehicle: u32,
 ) -> Result<(), Failure<'static>> {
-    let kind = handle::controller_kind(controller, "controller")?;
+    let kind = frozen::controller_kind(controller, "controller")?;
     let Some(vehicle) = AuvpfVehicleKind::from_u32(vehicle) else {
         return Err(Failure::Unsupported {
             key: "vehicle.preset",
@@ -258,23 +259,18 @@ pub unsafe extern "C" fn auvpf_path_default(
     kind: u32,
 ) -> AuvpfStatus {
     guard(|| {
-        let Some(kind) = AuvpfPathKind::from_u32(kind) else {
-            return Err(Failure::Unknown {
-                key: "path.kind",
-                field: "kind",
-                value: kind.into(),
-                expected: "not an AuvpfPathKind (0 step, 1 tanh, 2 sine, 3 line, 4 waypoints)",
-            });
-        };
+        let kind = frozen::path_kind(kind, "kind")?;
         // SAFETY: forwarded from the caller.
         unsafe { write_sized(path, size, "path", &AuvpfPath::default_for(kind)) }
     })
 }
 
 /// Creates a controller from `*config` and `*path` and stores it in `*out` (NULL on
-/// failure). Every parameter is validated here; a refused one is named by
-/// `auvpf_last_error()`. Waypoints are copied: the array may be freed afterwards.
-/// This is the only call that allocates (the handle, and a waypoint path's segments).
+/// failure): the scenario they describe (the registry's defaults for the vehicle, the
+/// members written over them) is checked as a scenario file is, and a refused
+/// parameter is named by `auvpf_last_error()` with its member and key. Waypoints are
+/// copied: the array may be freed afterwards. Making a controller allocates; step,
+/// telemetry and reset never do.
 ///
 /// # Safety
 /// `config` and `path` are NULL or point to structs filled as documented (for a
@@ -300,18 +296,42 @@ pub unsafe extern "C" fn auvpf_controller_new(
         // SAFETY: forwarded from the caller.
         let path = unsafe { read_sized(path, "path", AuvpfPath::default()) }?;
         // SAFETY: the caller guarantees the waypoint array.
-        let path = unsafe { handle::path(&path) }?;
-        let inner = AnyController::new(&cfg, path)?;
-        let handle = Box::new(AuvpfController {
-            inner,
-            poisoned: false,
-            actuators: None,
-            stepped: false,
-        });
+        let points = unsafe { waypoints(&path) }?;
+        let scenario = frozen::to_scenario(&cfg, &path, points)?;
+        let kind = frozen::path_kind(path.kind, "AuvpfPath.kind")?;
+        scenario
+            .validate()
+            .map_err(|e| Failure::scenario(e, Some(kind)))?;
+        let inner = auvpf_sim::build::controller(&scenario)
+            .map_err(|e| Failure::scenario(e, Some(kind)))?;
         // SAFETY: as above.
-        unsafe { out.write(Box::into_raw(handle)) };
+        unsafe { out.write(Box::into_raw(Box::new(AuvpfController::new(inner)))) };
         Ok(())
     })
+}
+
+/// The waypoints of a waypoint path (none for any other kind).
+///
+/// # Safety
+/// For `AUVPF_PATH_KIND_WAYPOINTS`, `p.waypoints.points` points to `p.waypoints.count`
+/// readable waypoints (or is NULL with a count of 0).
+unsafe fn waypoints(p: &AuvpfPath) -> Result<&[AuvpfWaypoint], Failure<'static>> {
+    if p.kind != AuvpfPathKind::Waypoints as u32 {
+        return Ok(&[]);
+    }
+    let w = &p.waypoints;
+    if w.count > AUVPF_MAX_WAYPOINTS {
+        return Err(Failure::TooManyWaypoints(w.count));
+    }
+    if w.count == 0 {
+        Ok(&[])
+    } else if w.points.is_null() {
+        Err(Failure::Null("path->waypoints.points"))
+    } else {
+        // SAFETY: the caller guarantees `count` readable waypoints at `points`; count ≤
+        // AUVPF_MAX_WAYPOINTS keeps the byte length far from isize::MAX.
+        Ok(unsafe { core::slice::from_raw_parts(w.points, w.count) })
+    }
 }
 
 /// Frees a controller. NULL is allowed and does nothing.
@@ -433,7 +453,7 @@ unsafe fn step(
     }
     // Stays set if the core panics: the handle then refuses to step until reset.
     c.poisoned = true;
-    let cmd = c.inner.get_mut().step(&m);
+    let cmd = c.inner.step(&m);
     c.poisoned = false;
     c.actuators = cmd.actuators;
     c.stepped = true;
@@ -460,7 +480,7 @@ pub unsafe extern "C" fn auvpf_controller_telemetry(
     guard(|| {
         // SAFETY: a live handle if non-NULL.
         let c = unsafe { controller.as_ref() }.ok_or(Failure::Null("controller"))?;
-        let t = AuvpfTelemetry::new(c.inner.get(), c.actuators, c.stepped);
+        let t = AuvpfTelemetry::new(&c.inner, c.actuators, c.stepped);
         let size = output_size::<AuvpfTelemetry>(size);
         // SAFETY: forwarded from the caller (and size ≤ the caller's size).
         unsafe { write_sized(telemetry, size, "telemetry", &t) }
@@ -484,10 +504,10 @@ pub unsafe extern "C" fn auvpf_controller_reset(
         if !omega0.is_finite() {
             return Err(Failure::Param(
                 ParamError::new("initial.omega", omega0, Violation::NotFinite),
-                Field::Named("omega0"),
+                "omega0",
             ));
         }
-        c.inner.get_mut().reset(omega0);
+        c.inner.reset(omega0);
         c.poisoned = false;
         c.actuators = None;
         c.stepped = false;
@@ -496,8 +516,8 @@ pub unsafe extern "C" fn auvpf_controller_reset(
 }
 
 /// The controller's machine name (`"eso-ntd-backstepping"`, `"backstepping"`,
-/// `"fuzzy-smc"`, `"pid-depth"`), static storage; NULL (and a recorded error) for a
-/// NULL handle.
+/// `"fuzzy-smc"`, `"pid-depth"`, or any other registered kind), valid while the handle
+/// lives; NULL (and a recorded error) for a NULL handle.
 ///
 /// # Safety
 /// `controller` is NULL or a live handle.
@@ -508,7 +528,7 @@ pub unsafe extern "C" fn auvpf_controller_name(
     guard_value(ptr::null(), || {
         // SAFETY: a live handle if non-NULL.
         match unsafe { controller.as_ref() } {
-            Some(c) => c.inner.name().as_ptr(),
+            Some(c) => c.names.controller.as_ptr(),
             None => {
                 record(&Failure::Null("controller"));
                 ptr::null()

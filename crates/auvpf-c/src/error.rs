@@ -4,30 +4,28 @@
 //! Recording an error allocates nothing: the message is formatted straight into a
 //! fixed, thread-local buffer (truncated at a character boundary if it is too long).
 
-use crate::types::AuvpfStatus;
-use auvpf_core::path::WaypointError;
+use crate::frozen::{self, AuvpfPathKind, AuvpfStatus};
 use auvpf_core::ParamError;
+use auvpf_sim::ScenarioError;
 use core::fmt::{self, Write};
 use std::cell::RefCell;
 use std::ffi::c_char;
 use std::panic::{self, AssertUnwindSafe};
 
-/// Where a refused parameter lives on the C side.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Field {
-    /// A member of `AuvpfConfig`, named after the core's key (see [`config_field`]).
-    Config,
-    /// This C expression (`AuvpfPath.tanh.z0`, the `omega0` argument).
-    Named(&'static str),
-}
-
 /// Why a call failed.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub(crate) enum Failure<'a> {
     /// A required pointer argument is NULL.
     Null(&'static str),
-    /// The core (or this crate, for a path member) refused a parameter.
-    Param(ParamError, Field),
+    /// The core refused a parameter given as this C expression (the `omega0` argument).
+    Param(ParamError, &'static str),
+    /// The scenario the call describes was refused, at `key`, for `reason`; `member` is
+    /// the struct member that holds the key (`AuvpfConfig.gains.delta`), if any.
+    Scenario {
+        key: String,
+        reason: String,
+        member: Option<String>,
+    },
     /// A kind number that names nothing, or a reserved field that is not 0.
     Unknown {
         key: &'static str,
@@ -49,10 +47,13 @@ pub(crate) enum Failure<'a> {
         value: u32,
         sizes: &'static [u32],
     },
-    /// The waypoints cannot make a path.
-    Waypoints(WaypointError),
     /// More waypoints than [`crate::handle::AUVPF_MAX_WAYPOINTS`].
     TooManyWaypoints(usize),
+    /// A C string argument that is not UTF-8, or a buffer too small.
+    Text {
+        arg: &'static str,
+        reason: &'static str,
+    },
     /// A measurement field is not finite.
     Measurement(ParamError),
     /// The controller panicked in an earlier call.
@@ -62,13 +63,41 @@ pub(crate) enum Failure<'a> {
 }
 
 impl Failure<'_> {
+    /// A refused scenario, attributed to the struct member that holds its key: one of
+    /// `AuvpfConfig`'s, or of `AuvpfPath`'s for a path of kind `path`.
+    pub(crate) fn scenario(e: ScenarioError, path: Option<AuvpfPathKind>) -> Self {
+        let (key, reason) = match e {
+            ScenarioError::Invalid { key, reason } => (key, reason),
+            other => (String::new(), other.to_string()),
+        };
+        let member = frozen::config_member(&key)
+            .map(|m| format!("AuvpfConfig.{m}"))
+            .or_else(|| {
+                let kind = path?;
+                match key.as_str() {
+                    k if k.starts_with("path.points") => Some("AuvpfPath.waypoints".to_string()),
+                    "path.smooth" => Some("AuvpfPath.waypoints.smooth".to_string()),
+                    _ => frozen::path_members(kind)
+                        .into_iter()
+                        .find(|m| m.key == key)
+                        .map(|m| format!("AuvpfPath.{}", m.member)),
+                }
+            });
+        Failure::Scenario {
+            key,
+            reason,
+            member,
+        }
+    }
+
     /// The status code C sees.
     pub(crate) fn status(&self) -> AuvpfStatus {
         match self {
             Failure::Null(_) => AuvpfStatus::NullPointer,
             Failure::Param(..)
+            | Failure::Scenario { .. }
             | Failure::Unknown { .. }
-            | Failure::Waypoints(_)
+            | Failure::Text { .. }
             | Failure::TooManyWaypoints(_) => AuvpfStatus::InvalidArgument,
             Failure::StructSize { value, sizes, .. } if sizes.iter().all(|s| value > s) => {
                 AuvpfStatus::Unsupported
@@ -85,12 +114,13 @@ impl Failure<'_> {
     /// for a NULL pointer, empty for a panic.
     pub(crate) fn key(&self) -> &str {
         match self {
-            Failure::Null(arg) => arg,
+            Failure::Null(arg) | Failure::Text { arg, .. } => arg,
             Failure::Param(e, _) | Failure::Measurement(e) => e.key,
+            Failure::Scenario { key, .. } => key,
             Failure::Unknown { key, .. }
             | Failure::Unsupported { key, .. }
             | Failure::StructSize { key, .. } => key,
-            Failure::Waypoints(_) | Failure::TooManyWaypoints(_) => "path.points",
+            Failure::TooManyWaypoints(_) => "path.points",
             Failure::Poisoned | Failure::Panic(_) => "",
         }
     }
@@ -100,12 +130,22 @@ impl fmt::Display for Failure<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
             Failure::Null(arg) => write!(f, "`{arg}` is NULL"),
-            Failure::Param(e, Field::Config) => {
-                f.write_str("AuvpfConfig.")?;
-                config_field(e.key, f)?;
-                write!(f, ": {e}")
+            Failure::Param(e, name) => write!(f, "{name}: {e}"),
+            Failure::Scenario {
+                ref key,
+                ref reason,
+                ref member,
+            } => {
+                if let Some(m) = member {
+                    write!(f, "{m}: ")?;
+                }
+                if key.is_empty() {
+                    f.write_str(reason)
+                } else {
+                    write!(f, "`{key}`: {reason}")
+                }
             }
-            Failure::Param(e, Field::Named(name)) => write!(f, "{name}: {e}"),
+            Failure::Text { arg, reason } => write!(f, "`{arg}`: {reason}"),
             Failure::Unknown {
                 key,
                 field,
@@ -158,7 +198,6 @@ impl fmt::Display for Failure<'_> {
                     )
                 }
             }
-            Failure::Waypoints(e) => write!(f, "AuvpfPath.waypoints (`path.points`): {e}"),
             Failure::TooManyWaypoints(n) => write!(
                 f,
                 "AuvpfPath.waypoints.count (`path.points`) = {n}: at most {} waypoints \
@@ -180,38 +219,6 @@ impl fmt::Display for Failure<'_> {
                 )
             }
         }
-    }
-}
-
-/// Writes the `AuvpfConfig` member that holds the core's configuration `key`
-/// (`controller.eso.omega1` → `eso.omega1`, `controller.k1` → `gains.k1`,
-/// `vehicle.limits.F_u` → `limits.f_u`, `vehicle.actuators.T_n` → `actuators.t_n`,
-/// `vehicle.B` → `vehicle.b`, `controller.guidance.kappa` → `guidance.kappa`,
-/// `controller.pid.k_pz` → `pid.k_pz`, `initial.omega` → `omega0`).
-pub(crate) fn config_field(key: &str, f: &mut impl Write) -> fmt::Result {
-    const GAINS: [&str; 6] = ["u_d", "delta", "k1", "k2", "k3", "k4"];
-    let lower = |s: &str, f: &mut dyn Write| -> fmt::Result {
-        s.chars()
-            .try_for_each(|c| f.write_char(c.to_ascii_lowercase()))
-    };
-    if key == "initial.omega" {
-        f.write_str("omega0")
-    } else if let Some(rest) = key.strip_prefix("vehicle.limits.") {
-        f.write_str("limits.")?;
-        lower(rest, f)
-    } else if let Some(rest) = key.strip_prefix("vehicle.actuators.") {
-        f.write_str("actuators.")?;
-        lower(rest, f)
-    } else if let Some(rest) = key.strip_prefix("vehicle.") {
-        f.write_str("vehicle.")?;
-        lower(rest, f)
-    } else if let Some(rest) = key.strip_prefix("controller.") {
-        if GAINS.contains(&rest) {
-            f.write_str("gains.")?;
-        }
-        f.write_str(rest)
-    } else {
-        f.write_str(key)
     }
 }
 
@@ -312,7 +319,6 @@ pub(crate) fn guard_value<T>(fallback: T, body: impl FnOnce() -> T) -> T {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use auvpf_core::Violation;
     use std::ffi::CStr;
 
     fn last_message() -> String {
@@ -343,35 +349,58 @@ mod tests {
     }
 
     #[test]
-    fn config_errors_name_the_key_and_the_c_member() {
-        let e = ParamError::new("controller.k1", f64::NAN, Violation::NotFinite);
+    fn scenario_errors_name_the_key_and_the_c_member() {
+        let e = ScenarioError::invalid("controller.k1", "must be a finite number (got NaN)");
         assert_eq!(
-            guard(|| Err(Failure::Param(e, Field::Config))),
+            guard(|| Err(Failure::scenario(e, None))),
             AuvpfStatus::InvalidArgument
         );
         assert_eq!(
             last_message(),
-            "AuvpfConfig.gains.k1: `controller.k1` = NaN: must be a finite number"
+            "AuvpfConfig.gains.k1: `controller.k1`: must be a finite number (got NaN)"
         );
         assert_eq!(last_key(), "controller.k1");
-        let field = |k: &str| {
-            let mut s = String::new();
-            config_field(k, &mut s).unwrap();
-            s
+        let member = |k: &str, path| match Failure::scenario(ScenarioError::invalid(k, "x"), path) {
+            Failure::Scenario { member, .. } => member.unwrap_or_default(),
+            _ => unreachable!(),
         };
-        assert_eq!(field("vehicle.limits.F_q"), "limits.f_q");
-        assert_eq!(field("vehicle.B"), "vehicle.b");
-        assert_eq!(field("controller.eso.omega4"), "eso.omega4");
-        assert_eq!(field("controller.smc.phi_dot_u"), "smc.phi_dot_u");
-        assert_eq!(field("vehicle.actuators.T_delta"), "actuators.t_delta");
-        assert_eq!(field("vehicle.actuators.n_max"), "actuators.n_max");
+        assert_eq!(member("vehicle.limits.F_q", None), "AuvpfConfig.limits.f_q");
+        assert_eq!(member("vehicle.B", None), "AuvpfConfig.vehicle.b");
         assert_eq!(
-            field("controller.guidance.alpha_hat0"),
-            "guidance.alpha_hat0"
+            member("controller.eso.omega4", None),
+            "AuvpfConfig.eso.omega4"
         );
-        assert_eq!(field("controller.pid.k_ptheta"), "pid.k_ptheta");
-        assert_eq!(field("initial.omega"), "omega0");
-        assert_eq!(field("sample_time"), "sample_time");
+        assert_eq!(
+            member("controller.smc.phi_dot_u", None),
+            "AuvpfConfig.smc.phi_dot_u"
+        );
+        assert_eq!(
+            member("vehicle.actuators.T_delta", None),
+            "AuvpfConfig.actuators.t_delta"
+        );
+        assert_eq!(
+            member("controller.guidance.alpha_hat0", None),
+            "AuvpfConfig.guidance.alpha_hat0"
+        );
+        assert_eq!(
+            member("controller.pid.k_ptheta", None),
+            "AuvpfConfig.pid.k_ptheta"
+        );
+        assert_eq!(member("initial.omega", None), "AuvpfConfig.omega0");
+        assert_eq!(member("sample_time", None), "AuvpfConfig.sample_time");
+        assert_eq!(
+            member("path.width", Some(AuvpfPathKind::Tanh)),
+            "AuvpfPath.tanh.width"
+        );
+        assert_eq!(
+            member("path.z0", Some(AuvpfPathKind::Sine)),
+            "AuvpfPath.sine.z0"
+        );
+        assert_eq!(
+            member("path.points", Some(AuvpfPathKind::Waypoints)),
+            "AuvpfPath.waypoints"
+        );
+        assert_eq!(member("ocean.waves.hs", None), "");
     }
 
     #[test]

@@ -126,9 +126,11 @@
 
 mod api;
 mod error;
+pub mod frozen;
 mod handle;
-pub mod types;
+mod keys;
 
 pub use api::*;
+pub use frozen::*;
 pub use handle::{AuvpfController, AUVPF_MAX_WAYPOINTS};
-pub use types::*;
+pub use keys::*;

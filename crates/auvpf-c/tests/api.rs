@@ -202,15 +202,28 @@ fn every_config_member_that_a_controller_reads_is_checked_and_named() {
                         let mut cfg = base;
                         *at(&mut cfg) = bad;
                         let what = format!("{kind:?} on {vehicle:?}, {variant}, {member}");
+                        // A member the kind does not read is ignored, whatever its
+                        // value, unless it is not a number at all: the scenario the
+                        // struct describes refuses every non-finite number, as a
+                        // scenario file does (a member the vehicle has no key for, the
+                        // paper's `actuators`, is not part of it).
                         if !reads {
-                            assert!(Handle::new(&cfg, &p).is_ok(), "{what} is ignored");
+                            let mut finite = base;
+                            *at(&mut finite) = -1e9;
+                            assert!(Handle::new(&finite, &p).is_ok(), "{what} is ignored");
+                        }
+                        if !reads
+                            && vehicle == AuvpfVehicleKind::Paper
+                            && member.starts_with("actuators.")
+                        {
+                            assert!(Handle::new(&cfg, &p).is_ok(), "{what} is not a key");
                             continue;
                         }
                         let (status, k, msg) = refused(&cfg, &p);
                         assert_eq!(status, AuvpfStatus::InvalidArgument, "{what}");
                         assert_eq!(k, key, "{what}: {msg}");
                         assert!(
-                            msg.starts_with(&format!("AuvpfConfig.{member}: `{key}` = ")),
+                            msg.starts_with(&format!("AuvpfConfig.{member}: `{key}`: ")),
                             "{what}: {msg}"
                         );
                         assert!(msg.contains("must be a finite number"), "{msg}");
@@ -557,7 +570,9 @@ fn path_members_are_checked_and_named() {
             "{msg}"
         );
         assert!(
-            msg.starts_with(&format!("AuvpfPath.{member}: `{key}` = NaN")),
+            msg.starts_with(&format!(
+                "AuvpfPath.{member}: `{key}`: must be a finite number"
+            )),
             "{msg}"
         );
         // Another kind's members are not read.
@@ -577,6 +592,11 @@ fn path_members_are_checked_and_named() {
     let (_, k, msg) = refused(&cfg, &p);
     assert_eq!(k, "path.width");
     assert!(msg.contains("must be > 0"), "{msg}");
+}
+
+#[test]
+fn the_headers_waypoint_limit_is_the_simulators() {
+    assert_eq!(AUVPF_MAX_WAYPOINTS, auvpf_sim::build::MAX_WAYPOINTS);
 }
 
 #[test]
@@ -606,9 +626,12 @@ fn bad_waypoints_are_refused_naming_path_points() {
         .2
         .contains("waypoints 0 and 1 coincide"));
     let nan = [w(0.0, 10.0), w(5.0, 10.0), w(f64::NAN, 1.0)];
-    assert!(refused(&cfg, &with(&nan, 3))
-        .2
-        .contains("waypoint 2 is not finite"));
+    let (_, k, msg) = refused(&cfg, &with(&nan, 3));
+    assert_eq!(k, "path.points[2][0]", "{msg}");
+    assert!(
+        msg.starts_with("AuvpfPath.waypoints: `path.points[2][0]`: must be a finite number"),
+        "{msg}"
+    );
     let (s, k, _) = refused(&cfg, &with(&[], 3));
     assert_eq!(
         (s, k.as_str()),

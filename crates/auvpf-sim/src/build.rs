@@ -9,26 +9,17 @@ use crate::error::ScenarioError;
 use crate::ocean::{Current, WaveField};
 use crate::plant::{ActuatorState, Actuators, Forces, Plant, PlantState, Sea, State};
 use crate::rng::Rng;
-use crate::scenario::{
-    ControllerKind, DisturbanceKind, PathConfig, Scenario, VehicleConfig, WaypointsConfig,
-};
+use crate::scenario::{ControllerKind, DisturbanceKind, Scenario};
 use crate::sensors::Sensors;
-use auvpf_core::allocation::FinPropeller;
 use auvpf_core::controller::CommonParams;
 use auvpf_core::model::VehicleParams;
-use auvpf_core::path::{
-    fit_waypoints, CubicSegment, LinePath, Path, PathPoint, SinePath, SplinePath, StepPath,
-    TanhPath,
-};
-use auvpf_core::remus100::Remus100;
 use auvpf_core::ParamError;
 
 /// The most RK4 steps (samples × `rk4_substeps`) one run may take: about five minutes
 /// of one core. More is refused before anything runs.
 pub const MAX_RK4_STEPS: f64 = 1e9;
 
-/// The most waypoints a path may have.
-pub const MAX_WAYPOINTS: usize = 100_000;
+pub use crate::registry::paths::{AnyPath, MAX_WAYPOINTS};
 
 impl From<ParamError> for ScenarioError {
     fn from(e: ParamError) -> Self {
@@ -36,104 +27,20 @@ impl From<ParamError> for ScenarioError {
     }
 }
 
-/// Any built-in path (enum dispatch: no allocation or virtual call per step).
-#[derive(Debug, Clone)]
-pub enum AnyPath {
-    /// Eq. (33).
-    Step(StepPath),
-    /// Eq. (36).
-    Tanh(TanhPath),
-    /// §5.3.
-    Sine(SinePath),
-    /// Straight line.
-    Line(LinePath),
-    /// Waypoints.
-    Spline(SplinePath<Vec<CubicSegment>>),
-}
-
-impl Path for AnyPath {
-    #[inline(always)]
-    fn point(&self, omega: f64) -> PathPoint {
-        match self {
-            AnyPath::Step(p) => p.point(omega),
-            AnyPath::Tanh(p) => p.point(omega),
-            AnyPath::Sine(p) => p.point(omega),
-            AnyPath::Line(p) => p.point(omega),
-            AnyPath::Spline(p) => p.point(omega),
-        }
-    }
-}
-
-/// Fits the waypoint path, naming `path.points` on error.
-pub fn spline_from(w: &WaypointsConfig) -> Result<SplinePath<Vec<CubicSegment>>, ScenarioError> {
-    if w.points.len() > MAX_WAYPOINTS {
-        return Err(ScenarioError::invalid(
-            "path.points",
-            format!(
-                "{} waypoints; at most {MAX_WAYPOINTS} are accepted",
-                w.points.len()
-            ),
-        ));
-    }
-    let pts: Vec<(f64, f64)> = w.points.iter().map(|p| (p[0], p[1])).collect();
-    let mut segs = vec![CubicSegment::default(); pts.len().saturating_sub(1).max(1)];
-    let mut work = vec![0.0; 3 * pts.len()];
-    let n = fit_waypoints(&pts, w.smooth, &mut segs, &mut work)
-        .map_err(|e| ScenarioError::invalid("path.points", e.to_string()))?;
-    segs.truncate(n);
-    SplinePath::new(segs).map_err(|e| ScenarioError::invalid("path.points", e.to_string()))
-}
-
 /// The path of a scenario.
 pub fn path(s: &Scenario) -> Result<AnyPath, ScenarioError> {
-    Ok(match &s.path {
-        PathConfig::Step(p) => AnyPath::Step(*p),
-        PathConfig::Tanh(p) => {
-            p.validate()?;
-            AnyPath::Tanh(*p)
-        }
-        PathConfig::Sine(p) => AnyPath::Sine(*p),
-        PathConfig::Line(p) => AnyPath::Line(*p),
-        PathConfig::Waypoints(w) => AnyPath::Spline(spline_from(w)?),
-    })
-}
-
-/// A core error about a coefficient of the true plant, reported under its
-/// `plant.scale.*` multiplier.
-fn scale_error(e: ParamError) -> ScenarioError {
-    let name = e
-        .key
-        .strip_prefix("vehicle.")
-        .or_else(|| e.key.strip_prefix("remus100."))
-        .unwrap_or(e.key);
-    ScenarioError::invalid(
-        format!("plant.scale.{name}"),
-        format!(
-            "makes the true plant's {name} = {}, which {}",
-            e.value, e.violation
-        ),
-    )
-}
-
-/// `model` × `plant.scale`.
-fn scaled<T: serde::Serialize + serde::de::DeserializeOwned>(
-    s: &Scenario,
-    model: &T,
-) -> Result<T, ScenarioError> {
-    s.plant.scale.apply(model).map_err(|key| {
-        ScenarioError::invalid(
-            format!("plant.scale.{key}"),
-            "not a coefficient of this vehicle",
-        )
-    })
+    s.path.build()
 }
 
 /// The paper vehicle's true parameters: the nominal model × `plant.scale`. A multiplier
 /// that makes a parameter impossible is refused under its `plant.scale.*` key.
 pub fn true_params(s: &Scenario) -> Result<VehicleParams, ScenarioError> {
-    let truth = scaled(s, s.vehicle.model())?;
-    truth.validate().map_err(scale_error)?;
-    Ok(truth)
+    s.vehicle.true_model(&s.plant.scale)?.ok_or_else(|| {
+        ScenarioError::invalid(
+            "plant.scale",
+            "this vehicle's true plant is not in the paper's form",
+        )
+    })
 }
 
 /// The true plant with its disturbance, at sea if the scenario says so.
@@ -171,33 +78,27 @@ pub fn sensors(s: &Scenario) -> Result<Sensors, ScenarioError> {
 
 /// The true plant with its disturbance, in a calm sea.
 fn calm_plant(s: &Scenario) -> Result<Plant, ScenarioError> {
-    let nominal = *s.vehicle.model();
-    let disturbance = |plant: VehicleParams| match s.disturbance.kind {
+    let disturbance = match s.disturbance.kind {
         DisturbanceKind::None => Disturbance::None,
-        DisturbanceKind::Eq35 => Disturbance::Eq35 { nominal, plant },
+        DisturbanceKind::Eq35 => Disturbance::Eq35 {
+            nominal: *s.vehicle.model(),
+            plant: s.vehicle.true_model(&s.plant.scale)?.ok_or_else(|| {
+                ScenarioError::invalid(
+                    "disturbance.kind",
+                    format!(
+                        "eq35 is defined by the paper vehicle's masses; on {} use none, case1 or case2",
+                        s.vehicle.preset()
+                    ),
+                )
+            })?,
+        },
         DisturbanceKind::Case1 => Disturbance::Case1,
         DisturbanceKind::Case2 => Disturbance::Case2 {
             rng: Rng::seed(s.disturbance.seed),
         },
     };
-    let (t_s, substeps) = (s.sample_time, s.rk4_substeps);
-    Ok(match &s.vehicle {
-        VehicleConfig::Paper(_) => {
-            let params = true_params(s)?;
-            Plant::new(params, disturbance(params), t_s, substeps)
-        }
-        VehicleConfig::Remus100(v) => {
-            if s.disturbance.kind == DisturbanceKind::Eq35 {
-                return Err(ScenarioError::invalid(
-                    "disturbance.kind",
-                    "eq35 is defined by the paper vehicle's masses; on remus100 use none, case1 or case2",
-                ));
-            }
-            let coefficients: Remus100 = scaled(s, &Remus100::PRESTERO)?;
-            let dynamics = coefficients.dynamics().map_err(scale_error)?;
-            Plant::remus100(dynamics, v.actuators, disturbance(nominal), t_s, substeps)
-        }
-    })
+    s.vehicle
+        .plant(&s.plant.scale, disturbance, s.sample_time, s.rk4_substeps)
 }
 
 /// Initial plant state: `initial.*`, and on a vehicle with actuators `initial.n` and
@@ -227,21 +128,12 @@ pub fn initial_state(s: &Scenario) -> PlantState {
     }
 }
 
-/// The controller's allocation on a vehicle with actuators: the nominal (Prestero)
-/// thrust and fin coefficients and the actuator limits.
-fn allocation(s: &Scenario) -> Result<Option<FinPropeller>, ScenarioError> {
-    s.vehicle
-        .actuators()
-        .map(|a| FinPropeller::new(&Remus100::PRESTERO, a).map_err(ScenarioError::from))
-        .transpose()
-}
-
 /// Parameters shared by all controllers.
 pub fn common_params(s: &Scenario) -> Result<CommonParams, ScenarioError> {
     Ok(CommonParams {
         vehicle: *s.vehicle.model(),
         limits: *s.vehicle.limits(),
-        allocation: allocation(s)?,
+        allocation: s.vehicle.allocation()?,
         sample_time: s.sample_time,
         gains: s.controller.gains,
         guidance: s.controller.guidance,
@@ -487,21 +379,6 @@ mod tests {
         let e = check(&s).unwrap_err().to_string();
         assert!(
             e.starts_with("`plant.scale.m22`") && e.contains("must be > 0"),
-            "{e}"
-        );
-    }
-
-    #[test]
-    fn waypoint_count_is_bounded() {
-        let points: Vec<[f64; 2]> = (0..=MAX_WAYPOINTS).map(|i| [i as f64, 10.0]).collect();
-        let e = spline_from(&WaypointsConfig {
-            points,
-            smooth: false,
-        })
-        .unwrap_err()
-        .to_string();
-        assert!(
-            e.starts_with("`path.points`") && e.contains("at most 100000"),
             "{e}"
         );
     }

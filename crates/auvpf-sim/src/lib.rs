@@ -31,8 +31,10 @@ pub mod registry;
 pub mod rk4;
 pub mod rng;
 pub mod run;
+pub mod scale;
 pub mod scenario;
 pub mod sensors;
+pub mod vehicles;
 
 pub use error::ScenarioError;
 pub use scenario::Scenario;

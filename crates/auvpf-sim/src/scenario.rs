@@ -8,15 +8,13 @@
 use crate::actuators::ActuatorsConfig;
 pub use crate::error::first_line;
 use crate::named::{self, Named};
-use crate::ocean::{HullGeometry, OceanConfig};
+use crate::ocean::OceanConfig;
 pub use crate::registry::controllers::{ControllerConfig, ControllerKind};
+pub use crate::registry::paths::{PathConfig, WaypointsConfig};
+pub use crate::registry::vehicles::VehicleConfig;
+pub use crate::scale::Scale;
 use crate::sensors::SensorsConfig;
-use auvpf_core::allocation::FinPropellerParams;
-use auvpf_core::controller::PidGains;
-use auvpf_core::model::VehicleParams;
-use auvpf_core::path::{LinePath, SinePath, StepPath, TanhPath};
-use auvpf_core::remus100::Remus100;
-use auvpf_core::saturation::Limits;
+pub use crate::vehicles::{paper::PaperVehicle, remus100::Remus100Vehicle};
 use serde::{Deserialize, Serialize};
 
 /// A complete scenario. Loading fills every field the file does not state with its
@@ -83,153 +81,24 @@ impl Default for Scenario {
 }
 
 impl Scenario {
-    /// The defaults of a scenario on `vehicle`: the paper's, with, on a vehicle with
-    /// actuators, the coefficients to scale, the actuators' initial state, u_d = 1.5 m/s,
-    /// Δ = 2 hull lengths, the published `pid-depth` gains and an actuator schedule.
+    /// The defaults of a scenario on `vehicle`: the paper's, with the vehicle's
+    /// coefficients to scale and its `[controller]` defaults, and, on a vehicle with
+    /// actuators, the actuators' initial state and an actuator schedule (and no
+    /// force-level lags, which its own actuators replace).
     pub fn on_vehicle(vehicle: VehicleConfig) -> Self {
         let mut s = Scenario {
             plant: PlantConfig::for_vehicle(&vehicle),
             ..Scenario::default()
         };
-        if let VehicleConfig::Remus100(_) = vehicle {
+        vehicle.controller_defaults(&mut s.controller);
+        if vehicle.actuators().is_some() {
             s.initial.n = Some(0.0);
             s.initial.delta = Some(0.0);
-            let c = &mut s.controller;
-            c.gains.u_d = Remus100::NOMINAL_SPEED;
-            c.gains.delta = 2.0 * Remus100::LENGTH;
-            c.guidance.delta_min = Remus100::LENGTH;
-            c.guidance.delta_max = 4.0 * Remus100::LENGTH;
-            c.pid = PidGains::MSS_REMUS100;
-            c.schedules.actuators = Some(Vec::new());
+            s.controller.schedules.actuators = Some(Vec::new());
             s.actuators = None;
         }
         s.vehicle = vehicle;
         s
-    }
-}
-
-/// `[vehicle]`, tagged by `preset`: the controller's nominal model (`vehicle.m11` …
-/// `vehicle.L`, the paper's form of Eq. 2), the force limits (`[vehicle.limits]`) and,
-/// on a vehicle with a propeller and stern planes, their dynamics and limits
-/// (`[vehicle.actuators]`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "preset", rename_all = "lowercase")]
-pub enum VehicleConfig {
-    /// The paper's vehicle (Table 2): forces act directly, within the limits.
-    Paper(PaperVehicle),
-    /// The REMUS 100 (Prestero 2001, SPEC §10): propeller and stern planes with lag, rate
-    /// and angle limits, a force→actuator allocation in the controller.
-    Remus100(Remus100Vehicle),
-}
-
-impl VehicleConfig {
-    /// Every preset with its defaults; the first is the scenario default.
-    pub fn presets() -> [VehicleConfig; 2] {
-        [
-            VehicleConfig::Paper(PaperVehicle::default()),
-            VehicleConfig::Remus100(Remus100Vehicle::default()),
-        ]
-    }
-
-    /// The `preset` key's value.
-    pub fn preset(&self) -> &'static str {
-        match self {
-            VehicleConfig::Paper(_) => "paper",
-            VehicleConfig::Remus100(_) => "remus100",
-        }
-    }
-
-    /// The controller's nominal model.
-    pub fn model(&self) -> &VehicleParams {
-        match self {
-            VehicleConfig::Paper(v) => &v.model,
-            VehicleConfig::Remus100(v) => &v.model,
-        }
-    }
-
-    /// The controller's nominal model, to change it.
-    pub fn model_mut(&mut self) -> &mut VehicleParams {
-        match self {
-            VehicleConfig::Paper(v) => &mut v.model,
-            VehicleConfig::Remus100(v) => &mut v.model,
-        }
-    }
-
-    /// The force limits, to change them.
-    pub fn limits_mut(&mut self) -> &mut Limits {
-        match self {
-            VehicleConfig::Paper(v) => &mut v.limits,
-            VehicleConfig::Remus100(v) => &mut v.limits,
-        }
-    }
-
-    /// The force limits.
-    pub fn limits(&self) -> &Limits {
-        match self {
-            VehicleConfig::Paper(v) => &v.limits,
-            VehicleConfig::Remus100(v) => &v.limits,
-        }
-    }
-
-    /// The hull's length and diameter (for the wave loads).
-    pub fn geometry(&self) -> &HullGeometry {
-        match self {
-            VehicleConfig::Paper(v) => &v.geometry,
-            VehicleConfig::Remus100(v) => &v.geometry,
-        }
-    }
-
-    /// The propeller and stern planes, on a vehicle that has them.
-    pub fn actuators(&self) -> Option<&FinPropellerParams> {
-        match self {
-            VehicleConfig::Paper(_) => None,
-            VehicleConfig::Remus100(v) => Some(&v.actuators),
-        }
-    }
-}
-
-impl Default for VehicleConfig {
-    fn default() -> Self {
-        VehicleConfig::Paper(PaperVehicle::default())
-    }
-}
-
-/// `preset = "paper"`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-pub struct PaperVehicle {
-    /// The nominal model, flattened into `[vehicle]` (Table 2).
-    #[serde(flatten)]
-    pub model: VehicleParams,
-    /// Force limits.
-    pub limits: Limits,
-    /// Hull length and diameter (`[vehicle.geometry]`; 5.56 m × 0.604 m).
-    pub geometry: HullGeometry,
-}
-
-/// `preset = "remus100"`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Remus100Vehicle {
-    /// The controller's nominal model, flattened into `[vehicle]`; by default the paper
-    /// form derived from Prestero's coefficients at 1.5 m/s (SPEC §10).
-    #[serde(flatten)]
-    pub model: VehicleParams,
-    /// A clip on the force commands before the allocation (2000 N and 2000 N·m by
-    /// default, so it never binds: the propeller and fin limits do).
-    pub limits: Limits,
-    /// Propeller and stern-plane dynamics and limits.
-    pub actuators: FinPropellerParams,
-    /// Hull length and diameter (`[vehicle.geometry]`; 1.6 m × 0.19 m).
-    pub geometry: HullGeometry,
-}
-
-impl Default for Remus100Vehicle {
-    fn default() -> Self {
-        Self {
-            model: Remus100::PRESTERO.nominal_model(Remus100::NOMINAL_SPEED),
-            limits: Limits::DEFAULT,
-            actuators: FinPropellerParams::REMUS100,
-            geometry: HullGeometry::remus100(),
-        }
     }
 }
 
@@ -248,86 +117,8 @@ impl PlantConfig {
     /// Multiplier 1 for every coefficient of the true model of `vehicle`.
     pub fn for_vehicle(vehicle: &VehicleConfig) -> Self {
         Self {
-            scale: match vehicle {
-                VehicleConfig::Paper(v) => Scale::ones(&v.model),
-                VehicleConfig::Remus100(_) => Scale::ones(&Remus100::PRESTERO),
-            },
+            scale: vehicle.scale(),
         }
-    }
-}
-
-/// Multipliers of named model coefficients, in the model's own key order: the true
-/// plant's coefficient = nominal × multiplier. The keys are those of the model
-/// ([`Scale::ones`]), so a coefficient added to the model is scalable with no second
-/// declaration.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Scale(pub Vec<(String, f64)>);
-
-impl Scale {
-    /// Multiplier 1 for every key of `model`'s serialization.
-    pub fn ones<T: Serialize>(model: &T) -> Self {
-        let table = match toml::Value::try_from(model) {
-            Ok(toml::Value::Table(t)) => t,
-            _ => toml::Table::new(),
-        };
-        Self(table.keys().map(|k| (k.clone(), 1.0)).collect())
-    }
-
-    /// `model` with each named coefficient multiplied; the error is the first key that
-    /// is not a numeric field of `model`.
-    pub fn apply<T: Serialize + serde::de::DeserializeOwned>(
-        &self,
-        model: &T,
-    ) -> Result<T, String> {
-        let Ok(toml::Value::Table(mut table)) = toml::Value::try_from(model) else {
-            return Err("the model does not serialize to a table".into());
-        };
-        for (key, factor) in &self.0 {
-            match table.get_mut(key) {
-                Some(toml::Value::Float(x)) => *x *= factor,
-                _ => return Err(key.clone()),
-            }
-        }
-        toml::Value::Table(table)
-            .try_into()
-            .map_err(|e: toml::de::Error| e.to_string())
-    }
-}
-
-impl Default for Scale {
-    fn default() -> Self {
-        Self::ones(&VehicleParams::table2())
-    }
-}
-
-impl Serialize for Scale {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::SerializeMap;
-        let mut map = s.serialize_map(Some(self.0.len()))?;
-        for (k, v) in &self.0 {
-            map.serialize_entry(k, v)?;
-        }
-        map.end()
-    }
-}
-
-impl<'de> Deserialize<'de> for Scale {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct Visitor;
-        impl<'de> serde::de::Visitor<'de> for Visitor {
-            type Value = Scale;
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("a table of multipliers")
-            }
-            fn visit_map<A: serde::de::MapAccess<'de>>(self, mut a: A) -> Result<Scale, A::Error> {
-                let mut entries = Vec::new();
-                while let Some((k, v)) = a.next_entry::<String, f64>()? {
-                    entries.push((k, v));
-                }
-                Ok(Scale(entries))
-            }
-        }
-        d.deserialize_map(Visitor)
     }
 }
 
@@ -364,72 +155,6 @@ impl Default for InitialConfig {
             omega: 0.0,
             n: None,
             delta: None,
-        }
-    }
-}
-
-/// `[path]`, tagged by `kind`; each kind's keys are its core type's fields.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "lowercase")]
-pub enum PathConfig {
-    /// Eq. (33): `z_before`, `z_after`, `omega_step`.
-    Step(StepPath),
-    /// Eq. (36): `z0`, `amplitude`, `center`, `width`.
-    Tanh(TanhPath),
-    /// §5.3: `z0`, `amplitude`, `wavenumber`.
-    Sine(SinePath),
-    /// A straight line: `x0`, `z0`, `gamma`.
-    Line(LinePath),
-    /// Through waypoints: `points`, `smooth`.
-    Waypoints(WaypointsConfig),
-}
-
-impl PathConfig {
-    /// Every kind with its default parameters; the first is the scenario default.
-    pub fn kinds() -> [PathConfig; 5] {
-        [
-            PathConfig::Tanh(TanhPath::default()),
-            PathConfig::Step(StepPath::default()),
-            PathConfig::Sine(SinePath::default()),
-            PathConfig::Line(LinePath::default()),
-            PathConfig::Waypoints(WaypointsConfig::default()),
-        ]
-    }
-
-    /// The `kind` key's value.
-    pub fn kind(&self) -> &'static str {
-        match self {
-            PathConfig::Step(_) => "step",
-            PathConfig::Tanh(_) => "tanh",
-            PathConfig::Sine(_) => "sine",
-            PathConfig::Line(_) => "line",
-            PathConfig::Waypoints(_) => "waypoints",
-        }
-    }
-}
-
-impl Default for PathConfig {
-    fn default() -> Self {
-        PathConfig::Tanh(TanhPath::default())
-    }
-}
-
-/// `kind = "waypoints"`: `points = [[x, z], …]` m; `smooth = true` fits a natural
-/// cubic spline (curvature-continuous), `false` joins straight legs. Kept here, not in
-/// the core, because it owns a growable list (the core never allocates).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-#[allow(missing_docs)]
-pub struct WaypointsConfig {
-    pub points: Vec<[f64; 2]>,
-    pub smooth: bool,
-}
-
-impl Default for WaypointsConfig {
-    fn default() -> Self {
-        Self {
-            points: vec![[0.0, 10.0], [50.0, 12.0], [100.0, 9.0], [150.0, 10.0]],
-            smooth: true,
         }
     }
 }

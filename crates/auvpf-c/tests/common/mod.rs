@@ -69,6 +69,7 @@ pub fn last_key() -> String {
 }
 
 /// An owned handle that frees itself.
+#[derive(Debug)]
 pub struct Handle(pub *mut AuvpfController);
 
 impl Handle {

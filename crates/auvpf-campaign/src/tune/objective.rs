@@ -9,9 +9,8 @@
 //! `u_err.steady_rms`, `settling_time_z_e`, `effort_F_q`, `eso_rms.d_v`, …
 
 use crate::sweep::csv::metric_names;
-use auvpf_core::remus100::Remus100;
 use auvpf_sim::metrics::Metrics;
-use auvpf_sim::scenario::{Scenario, VehicleConfig};
+use auvpf_sim::scenario::Scenario;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -259,15 +258,7 @@ impl fmt::Display for Objective {
 /// on a force-actuated vehicle; on one with stern planes also at most the fins' torque at
 /// the desired speed, |M_uuδ| u_d² δ_max (what the allocation can command).
 pub fn pitch_authority(s: &Scenario) -> f64 {
-    let limit = s.vehicle.limits().f_q;
-    match &s.vehicle {
-        VehicleConfig::Paper(_) => limit,
-        VehicleConfig::Remus100(v) => {
-            let u = s.controller.gains.u_d.max(0.5);
-            let fins = Remus100::PRESTERO.M_uudelta.abs() * u * u * v.actuators.delta_max;
-            fins.min(limit)
-        }
-    }
+    s.vehicle.pitch_authority(s.controller.gains.u_d)
 }
 
 /// Four significant digits.
@@ -439,7 +430,9 @@ mod tests {
         let paper = Scenario::default();
         assert_eq!(pitch_authority(&paper), 2000.0);
         assert_eq!(default_objective(&paper), "z_e.iae + 0.00025*tv_F_q");
-        let remus = Scenario::on_vehicle(VehicleConfig::Remus100(Default::default()));
+        let remus = Scenario::on_vehicle(auvpf_sim::scenario::VehicleConfig::Remus100(
+            Default::default(),
+        ));
         // |M_uuδ| u_d² δ_max = 6.15 · 1.5² · 15° = 3.6224 N·m.
         let a = pitch_authority(&remus);
         assert!((a - 6.15 * 2.25 * 15f64.to_radians()).abs() < 1e-12, "{a}");

@@ -5,3 +5,5 @@
 
 pub mod controllers;
 pub mod groups;
+pub mod paths;
+pub mod vehicles;
