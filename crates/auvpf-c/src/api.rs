@@ -241,6 +241,12 @@ unsafe fn config_default(
                   AUVPF_VEHICLE_KIND_REMUS100 (1)",
         });
     };
+    // Refused calls allocate nothing: the defaults are made only for a struct that can
+    // take them.
+    if config.is_null() {
+        return Err(Failure::Null("config"));
+    }
+    check_size::<AuvpfConfig>(size)?;
     let value = AuvpfConfig::default_for_vehicle(kind, vehicle);
     // SAFETY: forwarded from the caller.
     unsafe { write_sized(config, size, "config", &value) }

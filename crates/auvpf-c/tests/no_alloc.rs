@@ -75,6 +75,9 @@ fn only_creation_allocates() {
             // The counter has teeth: creating the handle does allocate.
             assert!(allocations() > before, "creation allocated nothing?");
 
+            // Rust's `AuvpfConfig::default()` builds the registry's defaults (a C caller
+            // never calls it): made before the counted part.
+            let mut small = AuvpfConfig::default();
             let before = allocations();
             let mut cmd = AuvpfCommand::default();
             let mut cmd2 = AuvpfCommand2::default();
@@ -128,7 +131,6 @@ fn only_creation_allocates() {
                     AuvpfStatus::InvalidArgument
                 );
                 assert_eq!(auvpf_controller_reset(h, 0.0), AuvpfStatus::Ok);
-                let mut small = AuvpfConfig::default();
                 assert_eq!(
                     auvpf_config_default(&mut small, 4, kind),
                     AuvpfStatus::InvalidArgument
