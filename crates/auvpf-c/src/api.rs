@@ -4,12 +4,13 @@
 
 use crate::error::{guard, guard_value, last, record, Failure};
 use crate::frozen::{
-    self, AuvpfCommand, AuvpfCommand2, AuvpfConfig, AuvpfMeasurement, AuvpfPath, AuvpfPathKind,
+    AuvpfCommand, AuvpfCommand2, AuvpfConfig, AuvpfMeasurement, AuvpfPath, AuvpfPathKind,
     AuvpfStatus, AuvpfTelemetry, AuvpfVehicleKind, AuvpfWaypoint, AUVPF_COMMAND2_SIZE_V1,
     AUVPF_CONFIG_SIZE_V1, AUVPF_CONFIG_SIZE_V2, AUVPF_PATH_SIZE_V1, AUVPF_TELEMETRY_SIZE_V1,
     AUVPF_TELEMETRY_SIZE_V2,
 };
 use crate::handle::{AuvpfController, AUVPF_MAX_WAYPOINTS};
+use crate::shim;
 use auvpf_core::controller::{Command, Controller, Measurement};
 use auvpf_core::{ParamError, Violation};
 use core::mem::size_of;
@@ -231,7 +232,7 @@ unsafe fn config_default(
     controller: u32,
     vehicle: u32,
 ) -> Result<(), Failure<'static>> {
-    let kind = frozen::controller_kind(controller, "controller")?;
+    let kind = shim::controller_kind(controller, "controller")?;
     let Some(vehicle) = AuvpfVehicleKind::from_u32(vehicle) else {
         return Err(Failure::Unsupported {
             key: "vehicle.preset",
@@ -265,7 +266,7 @@ pub unsafe extern "C" fn auvpf_path_default(
     kind: u32,
 ) -> AuvpfStatus {
     guard(|| {
-        let kind = frozen::path_kind(kind, "kind")?;
+        let kind = shim::path_kind(kind, "kind")?;
         // SAFETY: forwarded from the caller.
         unsafe { write_sized(path, size, "path", &AuvpfPath::default_for(kind)) }
     })
@@ -303,8 +304,8 @@ pub unsafe extern "C" fn auvpf_controller_new(
         let path = unsafe { read_sized(path, "path", AuvpfPath::default()) }?;
         // SAFETY: the caller guarantees the waypoint array.
         let points = unsafe { waypoints(&path) }?;
-        let scenario = frozen::to_scenario(&cfg, &path, points)?;
-        let kind = frozen::path_kind(path.kind, "AuvpfPath.kind")?;
+        let scenario = shim::to_scenario(&cfg, &path, points)?;
+        let kind = shim::path_kind(path.kind, "AuvpfPath.kind")?;
         scenario
             .validate()
             .map_err(|e| Failure::scenario(e, Some(kind)))?;

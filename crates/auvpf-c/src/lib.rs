@@ -129,6 +129,7 @@ mod error;
 pub mod frozen;
 mod handle;
 mod keys;
+mod shim;
 
 pub use api::*;
 pub use frozen::*;

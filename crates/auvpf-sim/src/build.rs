@@ -19,7 +19,7 @@ use auvpf_core::ParamError;
 /// of one core. More is refused before anything runs.
 pub const MAX_RK4_STEPS: f64 = 1e9;
 
-pub use crate::registry::paths::{AnyPath, MAX_WAYPOINTS};
+pub use crate::paths::{AnyPath, MAX_WAYPOINTS};
 
 impl From<ParamError> for ScenarioError {
     fn from(e: ParamError) -> Self {
@@ -141,7 +141,7 @@ pub fn common_params(s: &Scenario) -> Result<CommonParams, ScenarioError> {
 }
 
 /// Any registered controller over [`AnyPath`] (enum dispatch: no virtual call per step).
-pub type AnyController = crate::registry::controllers::AnyController<AnyPath>;
+pub type AnyController = crate::controllers::AnyController<AnyPath>;
 
 /// The scenario's controller.
 pub fn controller(s: &Scenario) -> Result<AnyController, ScenarioError> {

@@ -6,14 +6,14 @@
 //! validation is building the simulation ([`crate::build`]).
 
 use crate::actuators::ActuatorsConfig;
+pub use crate::controllers::{ControllerConfig, ControllerKind};
 pub use crate::error::first_line;
 use crate::named::{self, Named};
 use crate::ocean::OceanConfig;
-pub use crate::registry::controllers::{ControllerConfig, ControllerKind};
-pub use crate::registry::paths::{PathConfig, WaypointsConfig};
-pub use crate::registry::vehicles::VehicleConfig;
+pub use crate::paths::{PathConfig, WaypointsConfig};
 pub use crate::scale::Scale;
 use crate::sensors::SensorsConfig;
+pub use crate::vehicles::registry::VehicleConfig;
 pub use crate::vehicles::{paper::PaperVehicle, remus100::Remus100Vehicle};
 use serde::{Deserialize, Serialize};
 

@@ -6,7 +6,7 @@
 //!
 //! F_u,prev is the applied (saturated) F_u of the previous sample, 0 on the first.
 
-use super::CommonParams;
+use super::common::CommonParams;
 use crate::guidance::GuidanceState;
 use crate::model::{attack_rate, BodyState, Dynamics};
 

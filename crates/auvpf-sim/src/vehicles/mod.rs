@@ -2,16 +2,17 @@
 //! `[vehicle]` keys: the controller's nominal model, limits, hull, actuators) and what
 //! it gives the rest of the simulation through [`VehicleSpec`]: the true plant, the
 //! controller's allocation, its defaults for `[controller]`. The list of presets is
-//! [`crate::registry::vehicles`].
+//! [`registry`].
 
 pub mod paper;
+pub mod registry;
 pub mod remus100;
 
+use crate::controllers::ControllerConfig;
 use crate::disturbance::Disturbance;
 use crate::error::ScenarioError;
 use crate::ocean::HullGeometry;
 use crate::plant::Plant;
-use crate::registry::controllers::ControllerConfig;
 use crate::scale::Scale;
 use auvpf_core::allocation::{FinPropeller, FinPropellerParams};
 use auvpf_core::model::VehicleParams;

@@ -2,11 +2,11 @@
 //! SPEC §10), with a propeller and stern planes behind their lags and limits.
 
 use super::VehicleSpec;
+use crate::controllers::ControllerConfig;
 use crate::disturbance::Disturbance;
 use crate::error::ScenarioError;
 use crate::ocean::HullGeometry;
 use crate::plant::Plant;
-use crate::registry::controllers::ControllerConfig;
 use crate::scale::{scale_error, Scale};
 use auvpf_core::allocation::{FinPropeller, FinPropellerParams};
 use auvpf_core::controller::PidGains;
