@@ -3,29 +3,12 @@
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
-/// What `auvpf --help` says after the command list: one example per command.
-const EXAMPLES: &str = "\
-Examples:
-  auvpf scenarios                                  list the built-in scenarios
-  auvpf scenarios show uncertain > my.toml         save one as an editable file
-  auvpf run uncertain --plot                       the paper's §5.2 run, figures in runs/uncertain/plots
-  auvpf run my.toml --set controller.k1=2          your file, one key overridden
-  auvpf compare remus-tanh                         every controller on the same scenario
-  auvpf plot runs/uncertain-compare --window 70:85 the figures of a run, comparison or sweep
-  auvpf report runs/uncertain-compare              one self-contained report.html
-  auvpf sweep uncertain --runs 100 --vary plant.scale.m11=uniform:0.7:1.3
-                                                   a seeded Monte Carlo campaign
-  auvpf merge shards/* --out sweep                 join the shards of a cluster sweep
-  auvpf tune remus-tanh --param controller.k1=0.2:20:log
-                                                   gains for your vehicle (seeded CMA-ES)
-
-Keys are those of the scenario files (auvpf scenarios show NAME); every command refuses
-bad input before running anything, naming the key (exit 2).";
+use crate::examples;
 
 /// Robust path-following control of underactuated AUVs in the vertical plane: the
 /// paper's ESO + NTD + back-stepping controller, baselines, a REMUS 100, the sea.
 #[derive(Debug, Parser)]
-#[command(name = "auvpf", version, after_help = EXAMPLES)]
+#[command(name = "auvpf", version, after_help = examples::TOP)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -34,21 +17,29 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Run one scenario and write trajectory.csv, summary.json and scenario.toml.
+    #[command(after_help = examples::RUN)]
     Run(RunArgs),
     /// Run one scenario once per controller (same seed and disturbances) and tabulate the metrics.
+    #[command(after_help = examples::COMPARE)]
     Compare(CompareArgs),
-    /// Draw the paper's figures (path, errors, velocities, inputs, uncertainties, NTD, attack angle).
+    /// Draw the figures of a run, comparison, sweep or tune directory (a run's as the paper's).
+    #[command(after_help = examples::PLOT)]
     Plot(PlotArgs),
     /// Write DIR/report.html: one self-contained page with parameters, metrics and all figures.
+    #[command(after_help = examples::REPORT)]
     Report(ReportArgs),
     /// List the built-in scenarios, or print one (`scenarios show NAME`).
+    #[command(after_help = examples::SCENARIOS)]
     Scenarios(ScenariosArgs),
     /// Monte Carlo / grid campaign over perturbed parameters, seeds and gains.
+    #[command(after_help = examples::SWEEP)]
     Sweep(SweepArgs),
     /// Merge shard directories of one sweep into the unsharded result.
+    #[command(after_help = examples::MERGE)]
     Merge(MergeArgs),
     /// Find gains: minimise an objective over scenario keys (CMA-ES, seeded,
     /// parallel), nominal or robust over perturbed plants.
+    #[command(after_help = examples::TUNE)]
     Tune(TuneArgs),
 }
 
@@ -159,7 +150,7 @@ pub struct TuneArgs {
 
 #[derive(Debug, Args)]
 pub struct PlotArgs {
-    /// A directory written by `auvpf run`, `auvpf compare` or `auvpf sweep`.
+    /// A directory written by `auvpf run`, `compare`, `sweep`, `merge` or `tune`.
     pub dir: PathBuf,
     /// Image format.
     #[arg(long, default_value = "png", value_parser = ["png", "svg"])]
@@ -208,7 +199,7 @@ fn parse_window(s: &str) -> Result<(f64, f64), String> {
 
 #[derive(Debug, Args)]
 pub struct ReportArgs {
-    /// A directory written by `auvpf run`, `auvpf compare` or `auvpf sweep`.
+    /// A directory written by `auvpf run`, `compare`, `sweep`, `merge` or `tune`.
     pub dir: PathBuf,
 }
 
@@ -221,6 +212,7 @@ pub struct ScenariosArgs {
 #[derive(Debug, Subcommand)]
 pub enum ScenariosAction {
     /// Print a scenario file: a built-in one (by name) or one of yours (by path).
+    #[command(after_help = examples::SCENARIOS_SHOW)]
     Show {
         /// A built-in scenario name or a path to a .toml file.
         name: String,

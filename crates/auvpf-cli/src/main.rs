@@ -21,6 +21,7 @@ macro_rules! out {
 
 mod cli;
 mod commands;
+mod examples;
 mod report;
 
 use clap::Parser;

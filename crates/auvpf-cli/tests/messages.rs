@@ -101,6 +101,72 @@ fn a_controller_given_twice_is_refused_naming_both() {
     assert!(o.status.success(), "{}", stderr(&o));
 }
 
+/// The command names a help text lists under "Commands:" (but `help`).
+fn commands_of(help: &str) -> Vec<String> {
+    let Some(list) = help.split("Commands:\n").nth(1) else {
+        return Vec::new();
+    };
+    list.lines()
+        .take_while(|l| !l.trim().is_empty())
+        .filter_map(|l| l.split_whitespace().next())
+        .filter(|c| *c != "help")
+        .map(str::to_owned)
+        .collect()
+}
+
+/// The commands of a help text's "Examples" section, as `src/examples.rs` writes them: a
+/// command starts with `auvpf `, ends at two spaces (its description) or at the end of the
+/// line, and a trailing ` \` continues it on the next line.
+fn examples_of(help: &str) -> Vec<String> {
+    let Some(section) = help.split("\nExamples").nth(1) else {
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    let mut open: Option<String> = None;
+    for line in section.lines().skip(1) {
+        let text = line.trim_start();
+        let command = text.split("  ").next().unwrap_or("").trim_end();
+        let part = match open.take() {
+            Some(start) => format!("{start} {command}"),
+            None if command.starts_with("auvpf ") => command.to_owned(),
+            None => continue,
+        };
+        match part.strip_suffix('\\') {
+            Some(head) => open = Some(head.trim_end().to_owned()),
+            None => out.push(part),
+        }
+    }
+    assert!(open.is_none(), "an example ends in a continuation:\n{help}");
+    out
+}
+
+/// `auvpf <path> --help`.
+fn help_of(path: &[String]) -> String {
+    let mut args: Vec<&str> = path.iter().map(String::as_str).collect();
+    args.push("--help");
+    let o = auvpf(&args);
+    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// Every help text in the order of the sequence: `auvpf --help`, then each command it lists,
+/// a command's own subcommands right after it. Each with its command path.
+fn every_help() -> Vec<(Vec<String>, String)> {
+    fn walk(path: Vec<String>, out: &mut Vec<(Vec<String>, String)>) {
+        let help = help_of(&path);
+        let commands = commands_of(&help);
+        out.push((path.clone(), help));
+        for c in commands {
+            let mut sub = path.clone();
+            sub.push(c);
+            walk(sub, out);
+        }
+    }
+    let mut out = Vec::new();
+    walk(Vec::new(), &mut out);
+    out
+}
+
 #[test]
 fn help_explains_the_tool_with_an_example_per_command() {
     let o = auvpf(&["--help"]);
@@ -111,15 +177,7 @@ fn help_explains_the_tool_with_an_example_per_command() {
     );
     // Every command the help lists (but `help`) has an example, so a new command cannot
     // ship without one.
-    let commands: Vec<&str> = text
-        .split("Commands:\n")
-        .nth(1)
-        .expect("a command list")
-        .lines()
-        .take_while(|l| !l.trim().is_empty())
-        .filter_map(|l| l.split_whitespace().next())
-        .filter(|c| *c != "help")
-        .collect();
+    let commands = commands_of(&text);
     assert_eq!(
         commands,
         [
@@ -134,12 +192,27 @@ fn help_explains_the_tool_with_an_example_per_command() {
         ],
         "{text}"
     );
-    for command in commands {
-        let example = format!("  auvpf {command} ");
+    let top = examples_of(&text);
+    for command in &commands {
         assert!(
-            text.contains(&example),
+            top.iter()
+                .any(|e| e.starts_with(&format!("auvpf {command} "))),
             "no example of `{command}` in\n{text}"
         );
+    }
+    // So does every command's own help, and every subcommand's (`scenarios show`).
+    for (path, help) in every_help().into_iter().skip(1) {
+        let prefix = format!("auvpf {} ", path.join(" "));
+        assert!(
+            examples_of(&help).iter().any(|e| e.starts_with(&prefix)),
+            "no example of `{}` in its --help:\n{help}",
+            prefix.trim_end()
+        );
+    }
+    // plot and report say which directories they take.
+    for command in ["plot", "report"] {
+        let help = help_of(&[command.to_owned()]);
+        assert!(help.contains("`sweep`, `merge` or `tune`"), "{help}");
     }
     let plot = String::from_utf8_lossy(&auvpf(&["plot", "--help"]).stdout).into_owned();
     assert!(plot.contains("[possible values: png, svg]"), "{plot}");
@@ -151,6 +224,56 @@ fn help_explains_the_tool_with_an_example_per_command() {
         &["plot", "somewhere", "--format", "jpg"],
         &["jpg", "png", "svg"],
     );
+}
+
+/// Issue 30, item 1: the examples of every help text, in the order of the help, run in an
+/// empty directory as a newcomer would type them (in a shell: globs, redirections): each
+/// exits 0, using only what the examples before it wrote.
+#[test]
+fn the_help_examples_work_top_to_bottom() {
+    let tmp = tempfile::tempdir().unwrap();
+    let bin = std::path::Path::new(env!("CARGO_BIN_EXE_auvpf"));
+    let path = std::env::join_paths(std::iter::once(bin.parent().unwrap().to_path_buf()).chain(
+        std::env::split_paths(&std::env::var_os("PATH").unwrap_or_default()),
+    ))
+    .unwrap();
+    let mut ran = 0;
+    for (_, help) in every_help() {
+        for example in examples_of(&help) {
+            let o = Command::new("sh")
+                .args(["-c", &example])
+                .current_dir(tmp.path())
+                .env("PATH", &path)
+                .output()
+                .expect("sh runs");
+            assert!(
+                o.status.success(),
+                "`{example}` failed ({}):\n{}",
+                o.status,
+                stderr(&o)
+            );
+            ran += 1;
+        }
+    }
+    assert!(ran >= 30, "only {ran} examples");
+}
+
+/// `plot` and `report` of a directory that is not there say so, not "not a directory".
+#[test]
+fn plot_and_report_name_a_missing_directory_as_missing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let missing = tmp.path().join("runs/nothing");
+    let file = tmp.path().join("file");
+    std::fs::write(&file, "x").unwrap();
+    for command in ["plot", "report"] {
+        let o = auvpf(&[command, missing.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(stderr(&o).contains("no such directory"), "{}", stderr(&o));
+        let o = auvpf(&[command, file.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(stderr(&o).contains("not a directory"), "{}", stderr(&o));
+    }
+    assert!(!missing.exists());
 }
 
 /// A run of at least 10⁴ simulated seconds shows a bar on a terminal, and nothing when

@@ -133,10 +133,12 @@ pub(crate) enum Dataset {
 /// optional files are appended to `notes`.
 pub(crate) fn load(dir: &Path, notes: &mut Vec<String>) -> Result<Dataset, PlotError> {
     if !dir.is_dir() {
-        return Err(PlotError::io(
-            dir,
-            std::io::Error::new(std::io::ErrorKind::NotFound, "not a directory"),
-        ));
+        let (kind, what) = if dir.exists() {
+            (std::io::ErrorKind::NotADirectory, "not a directory")
+        } else {
+            (std::io::ErrorKind::NotFound, "no such directory")
+        };
+        return Err(PlotError::io(dir, std::io::Error::new(kind, what)));
     }
     // An incomplete or mixed directory is refused (auvpf_campaign::integrity).
     auvpf_campaign::integrity::verify_dir(dir).map_err(|e| PlotError::Content {

@@ -93,15 +93,23 @@ pub fn plot_after_run(dir: &Path, runs: &[(String, &Scenario, &Metrics)]) -> Res
     Ok(())
 }
 
+/// Refuses a DIR argument that does not exist or is not a directory, saying which.
+fn check_dir(dir: &Path) -> Result<(), Report> {
+    let reason = match std::fs::metadata(dir) {
+        Ok(m) if m.is_dir() => return Ok(()),
+        Ok(_) => "not a directory".to_owned(),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            "no such directory (auvpf run, compare, sweep, merge or tune writes one)".to_owned()
+        }
+        Err(e) => format!("cannot be read: {e}"),
+    };
+    Err(Report::input(format!("{}: {reason}", dir.display())))
+}
+
 pub fn plot(a: PlotArgs) -> Result<ExitCode, Report> {
     let format =
         Format::from_str(&a.format).map_err(|e| Report::input(format!("--format: {e}")))?;
-    if !a.dir.is_dir() {
-        return Err(Report::input(format!(
-            "{}: not a directory",
-            a.dir.display()
-        )));
-    }
+    check_dir(&a.dir)?;
     let opts = PlotOptions {
         format,
         out_dir: a.out,
@@ -125,12 +133,7 @@ pub fn plot(a: PlotArgs) -> Result<ExitCode, Report> {
 }
 
 pub fn report(a: ReportArgs) -> Result<ExitCode, Report> {
-    if !a.dir.is_dir() {
-        return Err(Report::input(format!(
-            "{}: not a directory",
-            a.dir.display()
-        )));
-    }
+    check_dir(&a.dir)?;
     let path = write_report(&a.dir).map_err(|e| match e {
         auvpf_plot::PlotError::UnknownDir { .. } => Report::input(e),
         other => Report::failed(other),
