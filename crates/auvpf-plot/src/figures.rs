@@ -7,7 +7,7 @@ use crate::data::{Run, Trajectory};
 use crate::decimate::decimate;
 use crate::fullrate::{Envelope, FullRate, ENVELOPE_BUCKETS};
 use crate::model::{
-    run_style, Figure, Note, Panel, Series, Style, Tone, GREY, REFERENCE, REFERENCE_LAYER,
+    run_style, Figure, Note, Panel, Scale, Series, Style, Tone, GREY, REFERENCE, REFERENCE_LAYER,
 };
 use plotters::style::RGBColor;
 
@@ -120,6 +120,8 @@ pub(crate) enum Signal {
     WrapDiff(&'static str, &'static str),
     /// a − b (estimation errors: true − estimate).
     Diff(&'static str, &'static str),
+    /// |a| (error magnitudes on a log axis).
+    Abs(&'static str),
 }
 
 impl Signal {
@@ -130,13 +132,14 @@ impl Signal {
             Self::Alpha => "atan2(w,u)".to_owned(),
             Self::WrapDiff(a, b) => format!("wrap({a}-{b})"),
             Self::Diff(a, b) => format!("{a}-{b}"),
+            Self::Abs(a) => format!("|{a}|"),
         }
     }
 
     /// The columns this signal reads.
     fn columns(&self) -> Vec<&'static str> {
         match self {
-            Self::Col(c) => vec![c],
+            Self::Col(c) | Self::Abs(c) => vec![c],
             Self::Alpha => vec!["w", "u"],
             Self::WrapDiff(a, b) | Self::Diff(a, b) => vec![a, b],
         }
@@ -149,6 +152,7 @@ impl Signal {
             Self::Alpha => zip_with(t.col("w")?, t.col("u")?, f64::atan2),
             Self::WrapDiff(a, b) => zip_with(t.col(a)?, t.col(b)?, |a, b| wrap_pi(a - b)),
             Self::Diff(a, b) => zip_with(t.col(a)?, t.col(b)?, |a, b| a - b),
+            Self::Abs(a) => Some(t.col(a)?.iter().map(|v| v.abs()).collect()),
         }
     }
 }
@@ -230,19 +234,35 @@ impl RefLine {
         }
     }
 
-    /// Legend text for the value `v`.
-    fn label(self, v: f64) -> String {
-        match self {
-            Self::Ud => format!("u_d = {v} m/s"),
-            Self::LimitFu => format!("limit ±{} N", v.abs()),
-            Self::LimitFq => format!("limit ±{} N·m", v.abs()),
-            Self::LimitN => format!("limit ±{} rad/s", crate::metric::format_value(v.abs())),
-            Self::LimitDelta => format!(
-                "limit ±{} rad ({}°)",
-                crate::metric::format_value(v.abs()),
-                crate::metric::format_value(v.abs().to_degrees())
-            ),
+    /// Legend (or off-scale) texts for `values`, each with the values it names: a limit
+    /// and its negative together as `limit ±2000 N`, a limit alone with its sign
+    /// (`limit −261.8 rad/s`).
+    fn labelled(self, values: &[f64]) -> Vec<(String, Vec<f64>)> {
+        let fv = crate::metric::format_value;
+        let text = |sign: &str, a: f64| match self {
+            Self::Ud => format!("u_d = {a} m/s"),
+            Self::LimitFu => format!("limit {sign}{a} N"),
+            Self::LimitFq => format!("limit {sign}{a} N·m"),
+            Self::LimitN => format!("limit {sign}{} rad/s", fv(a)),
+            Self::LimitDelta => {
+                format!("limit {sign}{} rad ({sign}{}°)", fv(a), fv(a.to_degrees()))
+            }
+        };
+        let mut out: Vec<(String, Vec<f64>)> = Vec::new();
+        for &v in values {
+            if out.iter().any(|(_, vs)| vs.contains(&v)) {
+                continue;
+            }
+            if matches!(self, Self::Ud) {
+                out.push((text("", v), vec![v]));
+            } else if v != 0.0 && values.contains(&-v) {
+                out.push((text("±", v.abs()), vec![v, -v]));
+            } else {
+                let sign = if v < 0.0 { "−" } else { "+" };
+                out.push((text(sign, v.abs()), vec![v]));
+            }
         }
+        out
     }
 }
 
@@ -256,8 +276,17 @@ struct PanelSpec {
     /// inputs and the limits); reference signals beyond it (commands) are marked at the
     /// edge with their peak values.
     fit_to_applied: bool,
-    /// Append each run's `eso_rms.<channel>` from summary.json to its legend entry.
-    eso_rms: Option<&'static str>,
+    /// Append each run's value of a summary.json metric to its legend entry: the
+    /// `metrics` path (`["eso_rms", "d_u"]`) and the text before the value (`"RMS"`); the
+    /// unit is the y axis's.
+    legend_metric: Option<([&'static str; 2], &'static str)>,
+    /// y-axis scale.
+    y_scale: Scale,
+    /// Draw each signal's upper envelope (its largest value per time column), as on a
+    /// log axis of a magnitude: the dips to 0 at sign changes say nothing there.
+    upper_envelope: bool,
+    /// A second y axis on the right: its description and the factor to its unit.
+    y2: Option<(&'static str, f64)>,
 }
 
 /// Shorthand for a panel without reference lines.
@@ -268,7 +297,10 @@ fn panel(caption: &'static str, y_label: &'static str, sigs: Vec<Sig>) -> PanelS
         sigs,
         refs: Vec::new(),
         fit_to_applied: false,
-        eso_rms: None,
+        legend_metric: None,
+        y_scale: Scale::Linear,
+        upper_envelope: false,
+        y2: None,
     }
 }
 
@@ -330,8 +362,10 @@ fn errors() -> FigSpec {
     FigSpec {
         stem: "errors",
         title: "path-following errors",
-        caption: "Serret–Frenet errors x_e, z_e and the course error relative to the LOS \
-                  angle, v_e − v_LOS, wrapped to (−π, π].",
+        caption: "Serret–Frenet errors x_e, z_e, the magnitude |z_e| on a log axis (its \
+                  upper envelope, so that millimetres of steady error show beside metres \
+                  of transient; the legend gives each run's steady max |z_e|) and the \
+                  course error relative to the LOS angle, v_e − v_LOS, wrapped to (−π, π].",
         requires: None,
         vehicle_has: None,
         panels: vec![
@@ -345,12 +379,35 @@ fn errors() -> FigSpec {
                 "z_e (m)",
                 vec![col("z_e", "z_e", 0)],
             ),
+            z_e_magnitude(),
             panel(
                 "course error vs LOS, wrapped to (−π, π]",
                 "v_e − v_LOS (rad)",
                 vec![course],
             ),
         ],
+    }
+}
+
+/// The `errors` figure's |z_e| panel: on a log axis, the largest |z_e| of each time column,
+/// and each run's `z_e.steady_max_abs` in the legend, which the envelope's level in the
+/// steady window shows.
+fn z_e_magnitude() -> PanelSpec {
+    let abs = Sig {
+        label: "|z_e|",
+        signal: Signal::Abs("z_e"),
+        variant: 0,
+        tone: Tone::Primary,
+    };
+    PanelSpec {
+        legend_metric: Some((["z_e", "steady_max_abs"], "steady max")),
+        y_scale: Scale::Log,
+        upper_envelope: true,
+        ..panel(
+            "cross-track error magnitude |z_e|, log scale (upper envelope)",
+            "|z_e| (m)",
+            vec![abs],
+        )
     }
 }
 
@@ -424,6 +481,7 @@ fn actuators() -> FigSpec {
     );
     delta.refs.push(RefLine::LimitDelta);
     delta.fit_to_applied = true;
+    delta.y2 = Some(("δ (°)", 180.0 / PI));
     FigSpec {
         stem: "actuators",
         title: "propeller and stern planes",
@@ -444,8 +502,11 @@ fn uncertainties() -> FigSpec {
         stem: "uncertainties",
         title: "lumped uncertainties and ESO estimates",
         caption: "True lumped uncertainties d_u, d_w, d_q, d_v (d_v = dα/dt; dashed, darker, \
-                  drawn on top) and the reduced-order ESO estimates (solid) where the \
-                  controller has them; the estimation errors are in the next figure.",
+                  drawn on top, or translucent under smooth estimates when they are noise at \
+                  the sample rate; drawn once when every run's differs from the first's by \
+                  less than 0.5 % of its range) and the reduced-order ESO estimates (solid) \
+                  where the controller has them; the estimation errors are in the next \
+                  figure.",
         requires: None,
         vehicle_has: None,
         panels: vec![
@@ -472,7 +533,7 @@ fn estimation_errors() -> FigSpec {
             tone: Tone::Primary,
         };
         PanelSpec {
-            eso_rms: Some(ch),
+            legend_metric: Some((["eso_rms", ch], "RMS")),
             ..panel(c, y, vec![sig])
         }
     };
@@ -702,8 +763,10 @@ fn time_figure(ctx: &Ctx, spec: &FigSpec, runs: &[Run], notes: &mut Vec<String>)
 /// The legend lists the series run by run; the k-th signal of every run is drawn in layer
 /// k + 1, references (reference signals and lines) in [`REFERENCE_LAYER`], so that a
 /// reference is never hidden under the signal that follows it, and a later signal (an
-/// estimate) never under an earlier one of another run. Series without a sample to draw are
-/// left out.
+/// estimate) never under an earlier one of another run. A reference that is the same in
+/// every run of a comparison (Fig. 22's true uncertainty, with only the observer changed)
+/// is drawn once, near-black, as the reference path is. Series without a sample to draw
+/// are left out.
 fn time_panel(
     ctx: &Ctx,
     ps: &PanelSpec,
@@ -711,7 +774,10 @@ fn time_panel(
     missing: &mut BTreeMap<usize, Vec<&'static str>>,
 ) -> (Panel, bool) {
     let mut p = Panel::time(ps.caption, ps.y_label);
+    p.y_scale = ps.y_scale;
+    p.y2 = ps.y2.map(|(desc, factor)| (desc.to_owned(), factor));
     let single = runs.len() == 1;
+    let unit = unit_of(ps.y_label);
     for (ri, run) in runs.iter().enumerate() {
         let t = run.traj.col("t").unwrap_or_default();
         for (k, sig) in ps.sigs.iter().enumerate() {
@@ -723,20 +789,35 @@ fn time_panel(
                     .extend(cols.filter(|c| !run.traj.has(c)));
                 continue;
             };
+            let common = !single && sig.tone == Tone::Reference && same_in_every_run(sig, runs);
+            if common && ri > 0 {
+                continue;
+            }
             let mut label = match (single, ps.sigs.len()) {
                 (true, _) => sig.label.to_owned(),
+                _ if common && runs.len() == 2 => format!("{} (both runs)", sig.label),
+                _ if common => format!("{} (every run)", sig.label),
                 (false, 1) => run.controller.clone(),
                 (false, _) => format!("{} {}", run.controller, sig.label),
             };
-            if let Some(rms) = ps.eso_rms.and_then(|ch| eso_rms(run, ch)) {
-                label.push_str(&format!(" (RMS {})", crate::metric::format_value(rms)));
+            if let Some((path, text)) = ps.legend_metric {
+                if let Some(v) = summary_metric(run, path) {
+                    let v = crate::metric::format_value(v);
+                    label.push_str(&format!(" ({text} {v}{})", spaced(unit)));
+                }
             }
             let pair = (Signal::Col("t"), sig.signal);
-            let points = ctx.run_points(run, single, pair, || ctx.points(t, t, &y));
+            let mut points = ctx.run_points(run, single, pair, || ctx.points(t, t, &y));
+            if ps.upper_envelope {
+                points = upper_envelope(&points, ENVELOPE_BUCKETS / 2);
+            }
             if points.is_empty() {
                 continue;
             }
-            let (color, width) = run_style(ri, runs.len(), sig.variant, sig.tone);
+            let (mut color, width) = run_style(ri, runs.len(), sig.variant, sig.tone);
+            if common {
+                color = REFERENCE;
+            }
             let (style, layer) = if sig.tone == Tone::Reference {
                 (Style::Dashed, REFERENCE_LAYER)
             } else {
@@ -753,28 +834,128 @@ fn time_panel(
         }
     }
     let has_data = !p.series.is_empty();
-    add_refs(&mut p, &ps.refs, runs);
+    add_refs(&mut p, &ps.refs, runs, ps.fit_to_applied);
     if ps.fit_to_applied {
-        fit_to_applied(&mut p);
+        fit_to_applied(&mut p, unit);
     }
     (p, has_data)
 }
 
-/// `metrics.eso_rms.<channel>` of a run's summary.json.
-fn eso_rms(run: &Run, channel: &str) -> Option<f64> {
+/// The unit in a label's last parentheses: `"F_q (N·m)"` → `"N·m"`; empty without one.
+fn unit_of(label: &str) -> &str {
+    match (label.rfind('('), label.rfind(')')) {
+        (Some(a), Some(b)) if a < b => &label[a + 1..b],
+        _ => "",
+    }
+}
+
+/// `" unit"`, or nothing for no unit.
+fn spaced(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    }
+}
+
+/// How much a reference may differ between runs, as a share of its range, and still be
+/// drawn once: half a pixel of a 100 px panel.
+const SAME_REFERENCE: f64 = 5e-3;
+
+/// Whether a reference signal is the same in every run: the runs sample the same times and
+/// its values differ nowhere by more than [`SAME_REFERENCE`] of its range in the first run,
+/// so drawing it once shows all of them.
+fn same_in_every_run(sig: &Sig, runs: &[Run]) -> bool {
+    let first = (runs[0].traj.col("t"), sig.signal.eval(&runs[0].traj));
+    let (Some(t0), Some(y0)) = first else {
+        return false;
+    };
+    let (lo, hi) = y0
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, &v| {
+            (a.0.min(v), a.1.max(v))
+        });
+    let tol = SAME_REFERENCE * (hi - lo).max(0.0);
+    runs[1..].iter().all(|r| {
+        let (Some(t), Some(y)) = (r.traj.col("t"), sig.signal.eval(&r.traj)) else {
+            return false;
+        };
+        t == t0
+            && y.len() == y0.len()
+            && y.iter()
+                .zip(&y0)
+                .all(|(a, b)| (a - b).abs() <= tol || a.to_bits() == b.to_bits())
+    })
+}
+
+/// The largest-y point of each of `columns` equal time columns over the points' span, in
+/// time order: the upper envelope of a magnitude.
+fn upper_envelope(points: &[(f64, f64)], columns: usize) -> Vec<(f64, f64)> {
+    let (t0, t1) = points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+            (a.0.min(p.0), a.1.max(p.0))
+        });
+    if t1.partial_cmp(&t0) != Some(std::cmp::Ordering::Greater) || columns == 0 {
+        return points.to_vec();
+    }
+    let mut best: Vec<Option<(f64, f64)>> = vec![None; columns];
+    for &(t, y) in points {
+        let c = (((t - t0) / (t1 - t0) * columns as f64) as usize).min(columns - 1);
+        if best[c].is_none_or(|b| y > b.1) {
+            best[c] = Some((t, y));
+        }
+    }
+    best.into_iter().flatten().collect()
+}
+
+/// A number at `metrics.<path[0]>.<path[1]>` of a run's summary.json.
+fn summary_metric(run: &Run, path: [&str; 2]) -> Option<f64> {
     run.summary
         .as_ref()?
         .get("metrics")?
-        .get("eso_rms")?
-        .get(channel)?
+        .get(path[0])?
+        .get(path[1])?
         .as_f64()
+}
+
+/// Labels of the peaks beyond an axis, all in one notation: three significant digits, in
+/// kilo (mega) units when the largest is at least 10⁴ (10⁷): `peak 8.01 kN·m`,
+/// `peak 12.0 kN·m`; `peak -60.2 rad/s`.
+fn peak_labels(peaks: &[f64], unit: &str) -> Vec<String> {
+    let largest = peaks.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let (scale, prefix) = match largest {
+        m if m >= 1e7 => (1e6, "M"),
+        m if m >= 1e4 => (1e3, "k"),
+        _ => (1.0, ""),
+    };
+    peaks
+        .iter()
+        .map(|&v| {
+            let m = v / scale;
+            let digits = if m == 0.0 {
+                0
+            } else {
+                (2 - m.abs().log10().floor() as i32).max(0) as usize
+            };
+            // ASCII '-', as the tick labels beside it.
+            let number = format!("{m:.digits$}");
+            let unit = if unit.is_empty() {
+                String::new()
+            } else {
+                format!(" {prefix}{unit}")
+            };
+            format!("peak {number}{unit}")
+        })
+        .collect()
 }
 
 /// Fixes the y axis of an inputs panel to the solid series (applied inputs) and the limit
 /// lines, padded by 8 %, and marks the dashed series (commands) beyond it: one triangle per
 /// excursion at the axis edge (excursions less than 1 % of the time span apart merge), the
-/// largest four labelled with their peak values.
-fn fit_to_applied(p: &mut Panel) {
+/// largest four labelled with their peak values (in `unit`) in the row along that edge.
+fn fit_to_applied(p: &mut Panel, unit: &str) {
     let kept = p
         .series
         .iter()
@@ -832,20 +1013,25 @@ fn fit_to_applied(p: &mut Panel) {
     let mut by_size: Vec<usize> = (0..marks.len()).collect();
     by_size.sort_by(|&a, &b| marks[b].1 .1.abs().total_cmp(&marks[a].1 .1.abs()));
     let labelled: Vec<usize> = by_size.iter().copied().take(4).collect();
-    let mut placed: Vec<(f64, bool)> = Vec::new();
+    let texts = peak_labels(
+        &labelled.iter().map(|&i| marks[i].1 .1).collect::<Vec<_>>(),
+        unit,
+    );
     let mut beyond: Vec<Series> = Vec::new();
     for (i, &(si, (t, y))) in marks.iter().enumerate() {
-        let edge = if y > hi { hi } else { lo };
+        // ±∞: at the axis edge, in the band the renderer keeps there for these marks.
+        let edge = if y > hi {
+            f64::INFINITY
+        } else {
+            f64::NEG_INFINITY
+        };
         let color = p.series[si].color;
-        if labelled.contains(&i) {
-            let near = |&&(tp, top): &&(f64, bool)| top == (y > hi) && (tp - t).abs() < 15.0 * gap;
-            let row = placed.iter().filter(near).count() as u32;
-            placed.push((t, y > hi));
+        if let Some(k) = labelled.iter().position(|&l| l == i) {
             p.notes.push(Note {
                 at: (t, edge),
-                text: format!("peak {}", crate::metric::format_value(y)),
+                text: texts[k].clone(),
                 color,
-                row,
+                row: 0,
             });
         }
         match beyond.iter_mut().find(|b| b.color == color) {
@@ -866,10 +1052,17 @@ fn fit_to_applied(p: &mut Panel) {
     p.series.extend(beyond);
 }
 
+/// How near its applied input a limit must be to be drawn, in spans of the input's range.
+const LIMIT_REACH: f64 = 0.25;
+
 /// Adds the reference lines (u_d dashed near-black, limits dotted grey), drawn on top, that
-/// are on-scale (|value| ≤ 3 × the data's max |y| for u_d, 20 × for a limit); the others are named in
-/// the caption as off-scale.
-fn add_refs(p: &mut Panel, refs: &[RefLine], runs: &[Run]) {
+/// are on-scale; the others are named in the caption as off-scale. u_d is on-scale within
+/// 3 × the data's max |y|. A limit of a panel fitted to its applied input
+/// (`fit_to_applied`) is on-scale where the input binds on it or nearly: within a quarter
+/// of the input's own range beyond it ([`LIMIT_REACH`]; a limit far from the signal would
+/// squeeze it: the REMUS 100's −n_max when the propeller never reverses, the paper
+/// vehicle's ±2000 N when F_u stays near 300 N); else within 20 × the data's max |y|.
+fn add_refs(p: &mut Panel, refs: &[RefLine], runs: &[Run], fit_to_applied: bool) {
     let data = p.series.iter().flat_map(|s| s.points.iter());
     let (t0, t1, m) = data.fold((f64::INFINITY, f64::NEG_INFINITY, 0.0f64), |a, q| {
         (a.0.min(q.0), a.1.max(q.0), a.2.max(q.1.abs()))
@@ -877,32 +1070,52 @@ fn add_refs(p: &mut Panel, refs: &[RefLine], runs: &[Run]) {
     if t0 > t1 {
         return;
     }
+    let applied = p
+        .series
+        .iter()
+        .filter(|s| s.style == Style::Line)
+        .flat_map(|s| s.points.iter().map(|q| q.1))
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, v| {
+            (a.0.min(v), a.1.max(v))
+        });
+    let span = applied.1 - applied.0;
+    let on_scale = |r: RefLine, v: f64| match r {
+        RefLine::Ud => m <= 0.0 || v.abs() <= 3.0 * m,
+        _ if fit_to_applied && span > 0.0 => {
+            (applied.0 - LIMIT_REACH * span..=applied.1 + LIMIT_REACH * span).contains(&v)
+        }
+        _ => m <= 0.0 || v.abs() <= 20.0 * m,
+    };
     let mut lines: Vec<Series> = Vec::new();
     for &r in refs {
         let mut values: Vec<f64> = runs.iter().flat_map(|run| r.values(run)).collect();
         values.sort_by(f64::total_cmp);
         values.dedup();
-        for v in values.into_iter().rev() {
-            let limit = !matches!(r, RefLine::Ud);
-            // A limit is drawn while it can bind; one 20× beyond the data (the paper
-            // vehicle's ±2000 on the REMUS 100's forces of a few N) would flatten them.
-            let off_scale = if limit { 20.0 } else { 3.0 };
-            if m > 0.0 && v.abs() > off_scale * m {
-                let note = format!(" — {} off-scale", r.label(v));
-                if !p.caption.contains(&note) {
-                    p.caption.push_str(&note);
-                }
-                continue;
+        let (shown, off): (Vec<f64>, Vec<f64>) =
+            values.into_iter().rev().partition(|&v| on_scale(r, v));
+        for (note, _) in r.labelled(&off) {
+            let note = format!(" — {note} off-scale");
+            if !p.caption.contains(&note) {
+                p.caption.push_str(&note);
             }
-            let label = r.label(v);
-            let first = !lines.iter().any(|s| s.label.as_deref() == Some(&label));
-            let (color, style, width) = if limit {
-                (GREY, Style::Dotted, 2)
-            } else {
+        }
+        let labels = r.labelled(&shown);
+        for v in shown {
+            let (color, style, width) = if matches!(r, RefLine::Ud) {
                 (REFERENCE, Style::Dashed, 1)
+            } else {
+                (GREY, Style::Dotted, 2)
             };
+            let label = labels
+                .iter()
+                .find(|(_, vs)| vs.contains(&v))
+                .map(|(l, _)| l.clone());
+            let first = label
+                .as_ref()
+                .is_some_and(|l| !lines.iter().any(|s| s.label.as_ref() == Some(l)));
             lines.push(Series {
-                label: first.then_some(label),
+                label: label.filter(|_| first),
                 color,
                 width,
                 style,
@@ -928,6 +1141,7 @@ fn path_figure(ctx: &Ctx, runs: &[Run], notes: &mut Vec<String>) -> Option<Figur
         x_scale: crate::model::Scale::Linear,
         y_scale: crate::model::Scale::Linear,
         notes: Vec::new(),
+        y2: None,
     };
     let single = runs.len() == 1;
     let reference = runs.iter().find_map(|r| {
@@ -1040,8 +1254,35 @@ fn track(
 
 #[cfg(test)]
 mod tests {
-    use super::wrap_pi;
+    use super::{peak_labels, upper_envelope, wrap_pi};
     use std::f64::consts::PI;
+
+    #[test]
+    fn peak_labels_share_one_notation_and_carry_the_unit() {
+        assert_eq!(
+            peak_labels(&[8008.0, 9952.0, 11960.0], "N·m"),
+            ["peak 8.01 kN·m", "peak 9.95 kN·m", "peak 12.0 kN·m"]
+        );
+        assert_eq!(
+            peak_labels(&[-60.24, 228.1], "rad/s"),
+            ["peak -60.2 rad/s", "peak 228 rad/s"]
+        );
+        assert_eq!(
+            peak_labels(&[0.3, -0.0571], "rad"),
+            ["peak 0.300 rad", "peak -0.0571 rad"]
+        );
+    }
+
+    #[test]
+    fn the_upper_envelope_keeps_each_columns_largest_point() {
+        let pts: Vec<(f64, f64)> = (0..100)
+            .map(|i| (f64::from(i), f64::from(i % 10)))
+            .collect();
+        let env = upper_envelope(&pts, 10);
+        assert_eq!(env.len(), 10);
+        assert!(env.iter().all(|p| p.1 == 9.0), "{env:?}");
+        assert!(env.windows(2).all(|w| w[0].0 < w[1].0));
+    }
 
     #[test]
     fn wrap_into_half_open_interval() {

@@ -9,7 +9,7 @@
 //! | compare | `comparison.json` (+ `DIR/<controller>/trajectory.csv`) | as a run, controllers overlaid |
 //! | run | `trajectory.csv` (+ `summary.json`, `scenario.toml`) | `path`, `errors`, `velocities`, `inputs`, `uncertainties`, `estimation_errors`, `ntd`, `attack` |
 //! | sweep | `runs.csv` (+ `stats.json`) | `hist_<metric>`, `scatter_<metric>_vs_<parameter>` |
-//! | tune | `tune.csv` (+ `tune.toml`, `best.toml`) | `objective` (vs evaluation, best so far), `parameters` |
+//! | tune | `tune.csv` (+ `tune.toml`, `best.toml`) | `objective` (vs evaluation, best so far, zoomed on it when the bulk would flatten it), `parameters` |
 //!
 //! Columns are looked up by name. A figure or panel whose columns are missing (e.g. the ESO
 //! estimates `*_hat` of a baseline controller) is left out and reported as a one-line notice
@@ -23,11 +23,15 @@
 //! `trajectory.csv`; each figure's footer says which it is.
 //!
 //! What the figures guarantee: references (reference path, true uncertainties, q_d,
-//! commands, u_d) are dashed, darker and drawn after the signal that follows them; the
-//! inputs axis spans the applied inputs and the limits, with commands beyond it marked at
-//! the edge; every axis range is finite and bounded before it reaches plotters (data
-//! beyond ±1e300 is clipped and noted), so any finite, NaN or infinite cell plots; sweep
-//! metric axes are logarithmic or clipped per metric ([`AxisChoice`]).
+//! commands, u_d) are dashed, darker and drawn after the signal that follows them (a noisy
+//! one translucent, under smooth signals; one common to every run of a comparison once);
+//! the inputs axis spans the applied inputs and the limits they reach, with commands beyond
+//! it marked at the edge and their peaks labelled in a row, with units, in one notation;
+//! time axes end on a tick at the data's end, a map's depth axis has a tick beyond each end
+//! of the data; `errors` shows |z_e| on a log axis beside the linear errors; every axis
+//! range is finite and bounded before it reaches plotters (data beyond ±1e300 is clipped
+//! and noted), so any finite, NaN or infinite cell plots; sweep metric axes (and a tune's
+//! objective axis) are logarithmic or clipped per metric ([`AxisChoice`]).
 //!
 //! Text is rendered with DejaVu Sans embedded in the binary (crate `dejavu`) through plotters'
 //! `ab_glyph` renderer, so PNGs look the same on a machine without any system fonts: plotters
@@ -58,6 +62,7 @@ mod model;
 mod render;
 mod report;
 mod sweep;
+mod ticks;
 mod tune;
 
 use std::fs;

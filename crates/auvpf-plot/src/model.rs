@@ -15,7 +15,8 @@ pub(crate) enum Style {
     /// Filled circles of the given radius in pixels.
     Markers(u32),
     /// Filled triangles of the given size in pixels pointing up (y > 0) or down (y ≤ 0):
-    /// values beyond the axis, drawn at its edge.
+    /// values beyond the axis, drawn at its edge. A point with y = ±∞ is drawn at the top
+    /// (bottom) edge of the axis, in a band the renderer reserves there (see [`Note`]).
     Beyond(u32),
     /// Vertical bars from 0 to y, centred on x, of the given width in axis units (decades
     /// on a log axis).
@@ -32,10 +33,14 @@ pub(crate) enum Scale {
     Log,
 }
 
-/// A text label at a data point (e.g. the peak of a clipped command).
+/// A text label at a data point (e.g. the best evaluation of a tune), or in the row along
+/// an edge of the axis (the peaks of commands beyond it).
 #[derive(Debug, Clone)]
 pub(crate) struct Note {
-    /// Position in data coordinates; the label is kept inside the plot area.
+    /// Position in data coordinates; the label is kept inside the plot area. With y = +∞
+    /// (−∞) the label goes into a band the renderer reserves along the top (bottom) edge,
+    /// beside the `Beyond` triangles there: in one row, left to right from x, each label
+    /// after the one before it, so that none covers another or a signal.
     pub at: (f64, f64),
     /// The text.
     pub text: String,
@@ -90,6 +95,9 @@ pub(crate) struct Panel {
     pub y_scale: Scale,
     /// Text labels drawn on top of the series.
     pub notes: Vec<Note>,
+    /// A second y axis on the right showing the same values in another unit: its
+    /// description and the factor from the left axis's unit to it (δ in degrees beside rad).
+    pub y2: Option<(String, f64)>,
 }
 
 impl Panel {
@@ -107,6 +115,7 @@ impl Panel {
             x_scale: Scale::Linear,
             y_scale: Scale::Linear,
             notes: Vec::new(),
+            y2: None,
         }
     }
 }
@@ -145,6 +154,10 @@ pub(crate) const GREY: RGBColor = RGBColor(90, 90, 90);
 /// reference path, u_d). Slightly blue, so that no anti-aliased black text has this colour
 /// and a test can find the references' pixels.
 pub(crate) const REFERENCE: RGBColor = RGBColor(25, 25, 45);
+/// How far a comparison's references (commands, true values) are darkened from their
+/// controller's colour: enough to tell them from the signal, little enough that four
+/// controllers' references keep four hues (at 0.55 they were all near-black).
+pub(crate) const REFERENCE_SHADE: f64 = 0.35;
 /// Drawing layer of references: above every measured or estimated signal.
 pub(crate) const REFERENCE_LAYER: u8 = 200;
 
@@ -193,6 +206,6 @@ pub(crate) fn run_style(ctrl: usize, n_ctrl: usize, variant: usize, tone: Tone) 
         (Tone::Primary, _) | (Tone::Secondary, 1) => (base, 2),
         (Tone::Secondary, _) => (lighten(base, 0.5), 1),
         (Tone::Reference, 1) => (REFERENCE, 1),
-        (Tone::Reference, _) => (darken(base, 0.55), 1),
+        (Tone::Reference, _) => (darken(base, REFERENCE_SHADE), 1),
     }
 }

@@ -1,6 +1,7 @@
 //! Drawing [`Figure`]s with plotters on a bitmap (encoded as PNG with the `png` crate) or an
 //! SVG string. All text uses the embedded font (see `font`).
 
+use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::element::{DynElement, IntoDynElement};
@@ -9,9 +10,39 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::font::{self, FAMILY};
 use crate::model::{Figure, Note, Panel, Scale, Series, Style, REFERENCE_LAYER};
+use crate::ticks;
 
 /// A chart with f64 axes.
-type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<Axis, Axis>>;
+
+/// An f64 axis whose grid lines and labels are at the positions of [`ticks`] (plotters'
+/// own `with_key_points` keeps f64's formatting option, which its mesh does not take).
+struct Axis {
+    range: RangedCoordf64,
+    bold: Vec<f64>,
+    light: Vec<f64>,
+}
+
+impl Ranged for Axis {
+    type FormatOption = DefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        self.range.map(value, limit)
+    }
+
+    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        if hint.weight().allow_light_points() {
+            self.light.clone()
+        } else {
+            self.bold.clone()
+        }
+    }
+
+    fn range(&self) -> std::ops::Range<f64> {
+        self.range.range()
+    }
+}
 
 /// Width of the y tick-label area, px (scaled).
 const Y_AREA: f64 = 90.0;
@@ -124,9 +155,16 @@ fn draw_figure<DB: DrawingBackend>(
     let areas = body.split_evenly((panels.len().max(1), 1));
     let last = panels.len().saturating_sub(1);
     let dims: Vec<(u32, u32)> = areas.iter().map(DrawingArea::dim_in_pixel).collect();
-    let column = legend_column(&panels, &dims, &fonts, root.dim_in_pixel().0);
+    // A second y axis in one panel takes the same room on the right of every panel, so
+    // that stacked time axes stay aligned.
+    let right = if panels.iter().any(|p| p.y2.is_some()) {
+        Y_AREA * fonts.scale
+    } else {
+        0.0
+    };
+    let column = legend_column(&panels, &dims, &fonts, (root.dim_in_pixel().0, right));
     for (i, (area, panel)) in areas.iter().zip(&panels).enumerate() {
-        draw_panel(area, panel, &fonts, (i == last, raster), column)?;
+        draw_panel(area, panel, &fonts, (i == last, raster), (column, right))?;
     }
     Ok(())
 }
@@ -165,14 +203,19 @@ fn axis_view(p: &Panel) -> Panel {
 /// panel every corner covers data, all the figure's legends move into one column right of
 /// the plots (the same width for every panel, so that stacked time axes stay aligned),
 /// unless that column would take more than [`MAX_LEGEND_COLUMN`] of the image width.
-fn legend_column(panels: &[Panel], dims: &[(u32, u32)], f: &Fonts, width: u32) -> f64 {
+fn legend_column(
+    panels: &[Panel],
+    dims: &[(u32, u32)],
+    f: &Fonts,
+    (width, right): (u32, f64),
+) -> f64 {
     let last = panels.len().saturating_sub(1);
     let crowded = panels.iter().zip(dims).enumerate().any(|(i, (p, &d))| {
         if !has_legend(p) {
             return false;
         }
-        let frame = Frame::new(p, d, f, i == last, 0.0);
-        let r = ranges(p, frame.plot_px);
+        let frame = Frame::new(p, d, f, i == last, right);
+        let r = ranges(p, frame.plot_px, f);
         legend_corner(p, &r, frame.plot_px, f.legend).1 > 0
     });
     if !crowded {
@@ -206,8 +249,8 @@ struct Frame<'p> {
 
 impl<'p> Frame<'p> {
     /// The layout of panel `p` in an area of `(w, h)` px with `column` px reserved at the
-    /// right for the legend. Stacked time panels share the time axis, so only the bottom one
-    /// (`last`) carries its description.
+    /// right (a second y axis, the legend). Stacked time panels share the time axis, so only
+    /// the bottom one (`last`) carries its description.
     fn new(p: &'p Panel, (w, h): (u32, u32), f: &Fonts, last: bool, column: f64) -> Self {
         let x_desc = if p.tight_x && !last {
             ""
@@ -244,18 +287,19 @@ fn title_font(title: &str, size: f64, width: u32) -> FontDesc<'static> {
 }
 
 /// Draws one panel: axes, mesh, series and legend (in the least-covered corner, or in the
-/// `column` px reserved right of the plot when that is not 0).
+/// `column` px reserved right of the plot when that is not 0), with `right` px for a second
+/// y axis.
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     p: &Panel,
     f: &Fonts,
     (last, raster): (bool, bool),
-    column: f64,
+    (column, right): (f64, f64),
 ) -> Result<(), String> {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
-    let frame = Frame::new(p, area.dim_in_pixel(), f, last, column);
+    let frame = Frame::new(p, area.dim_in_pixel(), f, last, column + right);
     let plot_px = frame.plot_px;
-    let r = ranges(p, plot_px);
+    let r = ranges(p, plot_px, f);
     let mut caption = p.caption.clone();
     if let Some(e) = r.exaggeration {
         caption.push_str(&exaggeration_note(e));
@@ -263,58 +307,114 @@ fn draw_panel<DB: DrawingBackend>(
     if beyond_axis_max(p) {
         caption.push_str(" — values beyond ±1e300 clipped at the edge");
     }
-    let mut chart = ChartBuilder::on(area)
+    let axis = |range: (f64, f64), (bold, light): &(Vec<f64>, Vec<f64>)| Axis {
+        range: (range.0..range.1).into(),
+        bold: bold.clone(),
+        light: light.clone(),
+    };
+    // Without a second axis of its own, a panel keeps the room of the others' as margin
+    // (plotters would repeat the y labels in a right label area).
+    let own_right = if p.y2.is_some() { right } else { 0.0 };
+    let chart = ChartBuilder::on(area)
         .caption(caption, text(f.caption))
         .margin((MARGIN * f.scale) as i32)
-        .margin_right((MARGIN * f.scale + column) as i32)
+        .margin_right((MARGIN * f.scale + column + right - own_right) as i32)
         .x_label_area_size(frame.x_area as i32)
         .y_label_area_size((Y_AREA * f.scale) as i32)
-        .build_cartesian_2d(r.x.0..r.x.1, r.y.0..r.y.1)
+        .right_y_label_area_size(own_right as i32)
+        .build_cartesian_2d(axis(r.x, &r.x_ticks), axis(r.y, &r.y_ticks))
         .map_err(err)?;
-    let flip = if p.y_down { -1.0 } else { 1.0 };
     let scales = (p.x_scale, p.y_scale);
+    let Some((desc, factor)) = p.y2.as_ref().filter(|_| right > 0.0) else {
+        let mut chart = chart;
+        draw_mesh(
+            &mut chart,
+            (frame.x_desc, &p.y_label),
+            (r.flip, scales),
+            (&r, f),
+        )?;
+        return draw_contents(
+            area,
+            &mut chart,
+            p,
+            (&r, &frame, f),
+            (raster, column, right),
+        );
+    };
+    // The same y range in the second unit, with nice ticks of its own.
+    let y2 = (r.y.0 * factor, r.y.1 * factor);
+    let y2_ticks = ticks::linear(y2.0.min(y2.1), y2.0.max(y2.1), 8);
+    let mut dual = chart.set_secondary_coord(
+        axis(r.x, &(Vec::new(), Vec::new())),
+        axis((y2.0.min(y2.1), y2.0.max(y2.1)), &(y2_ticks.0, Vec::new())),
+    );
     draw_mesh(
-        &mut chart,
+        &mut dual,
         (frame.x_desc, &p.y_label),
-        (flip, scales),
+        (r.flip, scales),
         (&r, f),
     )?;
+    dual.configure_secondary_axes()
+        .y_desc(desc.as_str())
+        .y_label_formatter(&|v| tick(*v))
+        .label_style(text(f.tick))
+        .axis_desc_style(text(f.desc))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    draw_contents(area, &mut dual, p, (&r, &frame, f), (raster, column, right))
+}
+
+/// Draws what is inside a panel's axes: the series, the notes, the edge rows and the
+/// legend.
+fn draw_contents<'a, DB: DrawingBackend + 'a>(
+    area: &DrawingArea<DB, Shift>,
+    chart: &mut Chart<'a, DB>,
+    p: &Panel,
+    (r, frame, f): (&Ranges, &Frame<'_>, &Fonts),
+    (raster, column, right): (bool, f64, f64),
+) -> Result<(), String> {
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let flip = r.flip;
     let (pw, ph) = chart.plotting_area().dim_in_pixel();
-    let px = raster.then(|| {
-        let per = |span: f64, n: u32| span / f64::from(n.max(1));
-        (per(r.x.1 - r.x.0, pw), per(r.y.1 - r.y.0, ph))
-    });
+    let per = |span: f64, n: u32| span / f64::from(n.max(1));
+    let unit = (per(r.x.1 - r.x.0, pw), per(r.y.1 - r.y.0, ph));
+    let px = raster.then_some(unit);
     for i in draw_order(&p.series) {
-        draw_series(&mut chart, &p.series[i], (flip, r.x, r.y), px)?;
+        draw_series(chart, &p.series[i], (flip, r.x, r.y), (unit, px))?;
     }
-    let flipped: Vec<Note> = p
+    let (points, edges): (Vec<Note>, Vec<Note>) = p
         .notes
         .iter()
         .map(|n| Note {
             at: (n.at.0, flip * n.at.1),
             ..n.clone()
         })
-        .collect();
-    draw_notes(&mut chart, &flipped, &r, f)?;
-    if !has_legend(p) {
-        return Ok(());
-    }
-    // The legend is drawn on the panel's area, in pixels relative to it.
+        .partition(|n| n.at.1.is_finite());
+    draw_notes(chart, &points, r, f)?;
+    // Edge rows and the legend are drawn on the panel's area, in pixels relative to it.
     let (ax, ay) = area.get_base_pixel();
     let (cx, cy) = chart.plotting_area().get_base_pixel();
     let (ox, oy) = (cx - ax, cy - ay);
     let (pw, ph) = (f64::from(pw), f64::from(ph));
+    for (n, (x, y)) in edge_rows(&edges, r, (pw, ph), f.legend) {
+        let at = (ox + x.round() as i32, oy + y.round() as i32);
+        draw_edge_label(area, n, at, f.legend).map_err(err)?;
+    }
+    if !has_legend(p) {
+        return Ok(());
+    }
     let (size, at) = if column > 0.0 {
-        // Right of the plot, from its top; the box may reach down alongside the x tick
-        // labels, and the font shrinks (to 70 % at most) if even that is not enough room.
+        // Right of the plot (beyond a second y axis), from its top; the box may reach down
+        // alongside the x tick labels, and the font shrinks (to 70 % at most) if even that
+        // is not enough room.
         let room = ph + frame.x_area;
         let fit = (room / legend_box(p, f.legend).1).clamp(0.7, 1.0);
-        (f.legend * fit, (pw + LEGEND_GAP * f.scale, 0.0))
+        (f.legend * fit, (pw + right + LEGEND_GAP * f.scale, 0.0))
     } else {
         let (bw, bh) = legend_box(p, f.legend);
         let (left, top) = (LEGEND_INSET, LEGEND_INSET);
         let (right, bottom) = (pw - bw - LEGEND_INSET, ph - bh - LEGEND_INSET);
-        let at = match legend_corner(p, &r, plot_px, f.legend).0 {
+        let at = match legend_corner(p, r, frame.plot_px, f.legend).0 {
             Corner::UpperRight => (right, top),
             Corner::UpperLeft => (left, top),
             Corner::LowerRight => (right, bottom),
@@ -326,18 +426,166 @@ fn draw_panel<DB: DrawingBackend>(
     draw_legend(area, p, at, size).map_err(err)
 }
 
-/// Series indices in drawing order: by layer, and within a layer rougher lines first (see
-/// [`Series::layer`]); otherwise in their order.
+/// Height, px, of the band reserved along an axis edge for the triangles of values beyond
+/// it and their labels (label font `0.9 × legend` px).
+fn edge_band(legend: f64) -> f64 {
+    (2.0 * f64::from(BEYOND_HALF)).max(0.9 * legend) + 8.0
+}
+
+/// Half-width, px, of the triangles of `Style::Beyond` in an edge band.
+const BEYOND_HALF: u32 = 7;
+/// Gap, px, between two labels of an edge row, and between a triangle and its label.
+const EDGE_GAP: f64 = 10.0;
+
+/// Bands (bottom, top), px, a panel needs along its edges: one where some `Beyond` point
+/// or note has y = −∞ (bottom, after the flip of a depth axis) or +∞ (top).
+fn edge_bands(p: &Panel, legend: f64) -> (f64, f64) {
+    let flip = if p.y_down { -1.0 } else { 1.0 };
+    let ys = p
+        .series
+        .iter()
+        .filter(|s| matches!(s.style, Style::Beyond(_)))
+        .flat_map(|s| s.points.iter().map(|q| q.1))
+        .chain(p.notes.iter().map(|n| n.at.1))
+        .map(|y| flip * y);
+    let (mut lo, mut hi) = (false, false);
+    for y in ys {
+        lo |= y == f64::NEG_INFINITY;
+        hi |= y == f64::INFINITY;
+    }
+    let band = edge_band(legend);
+    (if lo { band } else { 0.0 }, if hi { band } else { 0.0 })
+}
+
+/// Where the labels of the edge rows go: each note with y = ±∞ (in axis coordinates) with
+/// the px position, relative to the plot area's top left, of its label's left end and
+/// vertical centre. A label starts right of its triangle, and after the label before it
+/// in its row ([`row_layout`]).
+fn edge_rows<'n>(
+    notes: &'n [Note],
+    r: &Ranges,
+    (pw, ph): (f64, f64),
+    legend: f64,
+) -> Vec<(&'n Note, (f64, f64))> {
+    let band = edge_band(legend);
+    let font = (FAMILY, 0.9 * legend).into_font();
+    let mut out = Vec::new();
+    for top in [true, false] {
+        let mut row: Vec<&Note> = notes
+            .iter()
+            .filter(|n| (n.at.1 == f64::INFINITY) == top && n.at.1.is_infinite())
+            .collect();
+        if row.is_empty() {
+            continue;
+        }
+        row.sort_by(|a, b| a.at.0.total_cmp(&b.at.0));
+        let anchors: Vec<f64> = row
+            .iter()
+            .map(|n| {
+                let x = (n.at.0 - r.x.0) / (r.x.1 - r.x.0) * pw;
+                x.clamp(0.0, pw) + f64::from(BEYOND_HALF) + 0.5 * EDGE_GAP
+            })
+            .collect();
+        let widths: Vec<f64> = row
+            .iter()
+            .map(|n| font.box_size(&n.text).map_or(0.0, |b| f64::from(b.0)))
+            .collect();
+        let xs = row_layout(&anchors, &widths, EDGE_GAP, pw);
+        let y = if top { 0.5 * band } else { ph - 0.5 * band };
+        out.extend(row.into_iter().zip(xs.into_iter().map(|x| (x, y))));
+    }
+    out
+}
+
+/// Left ends of labels of `widths` in one row of `width` px, label i starting at its anchor
+/// (anchors ascending) or after label i − 1 and a `gap`, whichever is further right; a row
+/// that would run past the right end is pushed back left, labels keeping their order and
+/// gaps, down to the left end of the row.
+pub(crate) fn row_layout(anchors: &[f64], widths: &[f64], gap: f64, width: f64) -> Vec<f64> {
+    let mut xs: Vec<f64> = Vec::with_capacity(anchors.len());
+    for (i, (&a, _)) in anchors.iter().zip(widths).enumerate() {
+        let after = i
+            .checked_sub(1)
+            .map_or(f64::NEG_INFINITY, |j| xs[j] + widths[j] + gap);
+        xs.push(a.max(after));
+    }
+    let mut limit = width;
+    for i in (0..xs.len()).rev() {
+        xs[i] = xs[i].min(limit - widths[i]).max(0.0);
+        limit = xs[i] - gap;
+    }
+    xs
+}
+
+/// Draws one edge label with its left end and vertical centre at `at` (px in `area`), on a
+/// white box.
+fn draw_edge_label<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    n: &Note,
+    at: (i32, i32),
+    legend: f64,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let size = 0.9 * legend;
+    let w = (FAMILY, size)
+        .into_font()
+        .box_size(&n.text)
+        .map_or(0, |b| b.0 as i32);
+    let h = (0.6 * size).round() as i32;
+    let corners = [(at.0 - 3, at.1 - h - 1), (at.0 + w + 3, at.1 + h + 1)];
+    area.draw(&Rectangle::new(corners, WHITE.mix(0.85).filled()))?;
+    let style = text(size)
+        .color(&n.color)
+        .pos(Pos::new(HPos::Left, VPos::Center));
+    area.draw(&Text::new(n.text.clone(), at, style))
+}
+
+/// Series indices in drawing order: first every noisy line ([`NOISY`]: signals, then the
+/// translucent noisy references over them), then the rest; each part by layer (see
+/// [`Series::layer`]); within a layer, noisy lines with the widest band (standard deviation)
+/// first, so that a narrower band stays visible on a wider one, other lines rougher first (so that smooth
+/// curves stay on top); otherwise in their order. A noisy reference (Case 2's true d, at
+/// sample-rate noise) is a band: drawn above the smooth signals it would hide a smooth
+/// estimate (Fig. 22's narrow observer) that a 2 px line on top of the band cannot hide.
 fn draw_order(series: &[Series]) -> Vec<usize> {
     let rough: Vec<f64> = series.iter().map(roughness).collect();
+    let noisy: Vec<bool> = series
+        .iter()
+        .map(|s| {
+            matches!(s.style, Style::Line | Style::Dashed | Style::Dotted)
+                && travel_ratio(s) > NOISY
+        })
+        .collect();
+    let band: Vec<f64> = series.iter().map(spread).collect();
     let mut order: Vec<usize> = (0..series.len()).collect();
     order.sort_by(|&a, &b| {
-        series[a]
-            .layer
-            .cmp(&series[b].layer)
-            .then(rough[b].total_cmp(&rough[a]))
+        let within = if noisy[a] && noisy[b] {
+            band[b].total_cmp(&band[a])
+        } else {
+            rough[b].total_cmp(&rough[a])
+        };
+        noisy[b]
+            .cmp(&noisy[a])
+            .then(series[a].layer.cmp(&series[b].layer))
+            .then(within)
     });
     order
+}
+
+/// The standard deviation of a series' finite y values (0 for none): the width of a noise
+/// band, which a single spike (the estimation error at a switch) does not set.
+fn spread(s: &Series) -> f64 {
+    let ys: Vec<f64> = s
+        .points
+        .iter()
+        .map(|p| p.1)
+        .filter(|y| y.is_finite())
+        .collect();
+    if ys.len() < 2 {
+        return 0.0;
+    }
+    let n = ys.len() as f64;
+    let mean = ys.iter().sum::<f64>() / n;
+    (ys.iter().map(|y| (y - mean).powi(2)).sum::<f64>() / n).sqrt()
 }
 
 /// How many times a line's y goes through its range: Σ|Δy| / (max y − min y); 0 for other
@@ -464,32 +712,29 @@ fn draw_notes<DB: DrawingBackend>(
     Ok(())
 }
 
-/// Grid, ticks and axis descriptions; y tick labels are negated back for depth axes.
-///
-/// A log axis (coordinates already log10) is labelled 10^v, with at most one label per
-/// decade so that the labels fall on whole decades once the axis spans one.
+/// Grid, ticks and axis descriptions; y tick labels are negated back for depth axes. The
+/// tick positions are the axes' own ([`Ranges`]); a log axis (coordinates already log10) is
+/// labelled 10^v, every decade of it as `1e-5` when some decade needs that notation (so
+/// that one axis does not mix `0.001` and `1.0e-5`).
 fn draw_mesh<DB: DrawingBackend>(
     chart: &mut Chart<'_, DB>,
     (x_desc, y_desc): (&str, &str),
     (flip, (xs, ys)): (f64, (Scale, Scale)),
     (r, f): (&Ranges, &Fonts),
 ) -> Result<(), String> {
-    let label = |scale: Scale, v: f64| match scale {
+    let scientific = |(lo, hi): (f64, f64)| lo < -3.0 || hi >= 5.0;
+    let (sx, sy) = (scientific(r.x), scientific(r.y));
+    let label = |scale: Scale, v: f64, sci: bool| match scale {
         Scale::Linear => tick(v),
+        Scale::Log if sci && v == v.round() => format!("1e{}", v.round() as i64),
         Scale::Log => tick(10f64.powf(v)),
-    };
-    let count = |scale: Scale, (lo, hi): (f64, f64), linear: usize| match scale {
-        Scale::Linear => linear,
-        Scale::Log => ((hi - lo).floor() as usize + 1).clamp(2, linear),
     };
     chart
         .configure_mesh()
-        .x_labels(count(xs, r.x, 10))
-        .y_labels(count(ys, r.y, 8))
         .x_desc(x_desc)
         .y_desc(y_desc)
-        .x_label_formatter(&|v| label(xs, *v))
-        .y_label_formatter(&|v| label(ys, flip * *v))
+        .x_label_formatter(&|v| label(xs, *v, sx))
+        .y_label_formatter(&|v| label(ys, flip * *v, sy))
         .label_style(text(f.tick))
         .axis_desc_style(text(f.desc))
         .light_line_style(RGBColor(238, 238, 238))
@@ -541,12 +786,48 @@ fn legend_corner(p: &Panel, r: &Ranges, plot_px: (f64, f64), size: f64) -> (Corn
             (flip * y - r.y.0) / (r.y.1 - r.y.0),
         )
     };
-    let pts: Vec<(f64, f64)> = p
+    let mut pts: Vec<(f64, f64)> = p
         .series
         .iter()
         .flat_map(|s| densify(&s.points))
         .map(norm)
         .collect();
+    // What the edge rows hold covers the plot too: triangles and labels in the bands.
+    let (pw, ph) = (plot_px.0.max(1.0), plot_px.1.max(1.0));
+    let band = edge_band(size) / ph;
+    let edge_y = |y: f64| {
+        if y > 0.0 {
+            1.0 - 0.5 * band
+        } else {
+            0.5 * band
+        }
+    };
+    for s in p
+        .series
+        .iter()
+        .filter(|s| matches!(s.style, Style::Beyond(_)))
+    {
+        for &(x, y) in &s.points {
+            if (flip * y).is_infinite() {
+                pts.push((norm((x, 0.0)).0, edge_y(flip * y)));
+            }
+        }
+    }
+    let edge_notes: Vec<Note> = p
+        .notes
+        .iter()
+        .filter(|n| n.at.1.is_infinite())
+        .map(|n| Note {
+            at: (n.at.0, flip * n.at.1),
+            ..n.clone()
+        })
+        .collect();
+    let font = (FAMILY, 0.9 * size).into_font();
+    for (n, (x, _)) in edge_rows(&edge_notes, r, (pw, ph), size) {
+        let w = font.box_size(&n.text).map_or(0.0, |b| f64::from(b.0));
+        let y = edge_y(n.at.1);
+        pts.extend((0..=20).map(|k| ((x + w * f64::from(k) / 20.0) / pw, y)));
+    }
     let corners = [
         (Corner::UpperRight, 1.0 - bw, 1.0 - bh),
         (Corner::UpperLeft, 0.0, 1.0 - bh),
@@ -599,21 +880,29 @@ fn exaggeration_note(e: f64) -> String {
 /// plotters gets only coordinates inside the box, so a point at ±1e308 never reaches its
 /// rasteriser (which walks a far-off line pixel by pixel).
 ///
-/// On bitmaps (`px` = data units per pixel in x and y), a line wider than 1 px is drawn as
-/// width × width one-pixel polylines shifted by whole pixels: plotters fills wide bitmap
-/// paths as one polygon, which leaves long miter spikes on noisy, zig-zagging signals.
+/// `unit` is the data units per pixel in x and y. On bitmaps (`px` = `unit`), a line wider
+/// than 1 px is drawn as width × width one-pixel polylines shifted by whole pixels: plotters
+/// fills wide bitmap paths as one polygon, which leaves long miter spikes on noisy,
+/// zig-zagging signals.
 fn draw_series<'a, DB: DrawingBackend + 'a>(
     chart: &mut Chart<'a, DB>,
     s: &Series,
     (flip, bx, by): (f64, (f64, f64), (f64, f64)),
-    px: Option<(f64, f64)>,
+    (unit, px): ((f64, f64), Option<(f64, f64)>),
 ) -> Result<(), String> {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let at_edge = |y: f64| match y {
+        f64::INFINITY => by.1,
+        f64::NEG_INFINITY => by.0,
+        y => y,
+    };
+    let edges = matches!(s.style, Style::Beyond(_));
     let pts: Vec<(f64, f64)> = s
         .points
         .iter()
-        .filter(|(x, y)| x.is_finite() && y.is_finite())
         .map(|&(x, y)| (x, flip * y))
+        .map(|(x, y)| (x, if edges { at_edge(y) } else { y }))
+        .filter(|(x, y)| x.is_finite() && y.is_finite())
         .collect();
     let inside = |&(x, y): &(f64, f64)| (bx.0..=bx.1).contains(&x) && (by.0..=by.1).contains(&y);
     // A noisy reference drawn on top (a true uncertainty under sample-rate noise) would
@@ -641,13 +930,21 @@ fn draw_series<'a, DB: DrawingBackend + 'a>(
                 .map_err(err)?;
         }
         Style::Beyond(r) => {
-            // Drawn just inside the edge, pointing out of the plot.
+            // Drawn just inside the edge, pointing out of the plot, and whole: a triangle
+            // at the left or right end is moved in by up to its half-width.
             let mid = 0.5 * (by.0 + by.1);
+            // Half-width plus a pixel of rounding.
+            let half = f64::from(r + 1) * unit.0;
             let shown = pts.into_iter().filter(inside);
-            let marks = shown.map(|p| {
-                let up = p.1 > mid;
+            let marks = shown.map(|(x, y)| {
+                let up = y > mid;
                 let r = r as i32;
-                EmptyElement::at(p) + triangle(r, up, s.color, if up { r } else { -r })
+                let x = if bx.1 - bx.0 > 2.0 * half {
+                    x.clamp(bx.0 + half, bx.1 - half)
+                } else {
+                    x
+                };
+                EmptyElement::at((x, y)) + triangle(r, up, s.color, if up { r } else { -r })
             });
             chart.draw_series(marks).map_err(err)?;
         }
@@ -829,36 +1126,98 @@ fn clip_segment(
     Some((at(t0), at(t1)))
 }
 
-/// Axis ranges of a panel (y already flipped for depth axes) and, for maps, the vertical
-/// exaggeration finally used.
+/// Axis ranges of a panel (y already flipped for depth axes), their ticks and, for maps,
+/// the vertical exaggeration finally used.
 struct Ranges {
     x: (f64, f64),
     y: (f64, f64),
     exaggeration: Option<f64>,
+    /// Bold and light tick positions of x and y (axis coordinates).
+    x_ticks: (Vec<f64>, Vec<f64>),
+    y_ticks: (Vec<f64>, Vec<f64>),
+    /// −1 for a depth axis (y increasing downward), else 1.
+    flip: f64,
 }
 
-/// Data extents padded (5 % in y, 3 % in x, 0.1 % if `tight_x`); maps are then fitted to
-/// the plot's aspect ratio by [`fit_aspect`].
-fn ranges(p: &Panel, plot_px: (f64, f64)) -> Ranges {
+/// Most tick labels on an x axis and on a y axis.
+const X_TICKS: usize = 10;
+const Y_TICKS: usize = 8;
+
+/// Data extents padded (5 % in y, 3 % in x, none on a time axis, which ends on ticks);
+/// maps are then fitted to the plot's aspect ratio by [`fit_aspect`] and their depth axis
+/// widened where needed to have a tick beyond each end of the data ([`ticks::bracket`]);
+/// bands for the edge rows ([`edge_bands`]) are added last.
+fn ranges(p: &Panel, plot_px: (f64, f64), f: &Fonts) -> Ranges {
     let flip = if p.y_down { -1.0 } else { 1.0 };
     let (x_data, y_data) = extents(p, flip);
     let (x_data, y_data) = (clamp_extent(x_data), clamp_extent(y_data));
-    // A tight axis still gets 0.1 % so that a tick at the very first sample (t = 0) is not
-    // dropped by plotters as lying a rounding error outside the axis.
-    let mut x = pad(x_data, if p.tight_x { 0.001 } else { 0.03 });
+    let linear_x = p.x_scale == Scale::Linear;
+    // The steps of axes that end on ticks (time axes, maps), for their ticks.
+    let (mut x_step, mut y_step) = (None, None);
+    let mut x = if p.tight_x && linear_x {
+        let (r, step) = on_ticks(bound_range(pad(x_data, 0.0)), X_TICKS);
+        x_step = step;
+        r
+    } else {
+        pad(x_data, 0.03)
+    };
     let mut y = match p.y_range {
         Some((a, b)) => ((flip * a).min(flip * b), (flip * a).max(flip * b)),
         None => pad(y_data, 0.05),
     };
     let mut exaggeration = None;
     if let Some(e_max) = p.max_exaggeration {
-        let (e, nx, ny) = fit_aspect(bound_range(x), (bound_range(y), y_data), plot_px, e_max);
-        (x, y, exaggeration) = (nx, ny, Some(e).filter(|e| e.is_finite()));
+        let (_, nx, ny) = fit_aspect(bound_range(x), (bound_range(y), y_data), plot_px, e_max);
+        // The depth axis has a labelled tick beyond each end of the data.
+        x = nx;
+        (y, y_step) = match ticks::bracket(bound_range(ny), y_data, Y_TICKS) {
+            Some((r, s)) => (r, Some(s)),
+            None => (ny, None),
+        };
+        let (pw, ph) = (plot_px.0.max(1.0), plot_px.1.max(1.0));
+        let e = ((x.1 - x.0) / pw) / ((y.1 - y.0) / ph);
+        exaggeration = Some(e).filter(|e| e.is_finite());
     }
+    let (x, y) = (bound_range(x), bound_range(y));
+    let axis_ticks =
+        |scale: Scale, (lo, hi): (f64, f64), max: usize, step: Option<f64>| match (scale, step) {
+            (Scale::Linear, Some(s)) => (
+                ticks::multiples(lo, hi, s),
+                ticks::multiples(lo, hi, s / 5.0),
+            ),
+            (Scale::Linear, None) => ticks::linear(lo, hi, max),
+            (Scale::Log, _) => ticks::log(lo, hi, max),
+        };
+    let x_ticks = axis_ticks(p.x_scale, x, X_TICKS, x_step);
+    let y_ticks = axis_ticks(p.y_scale, y, Y_TICKS, y_step);
+    // The edge bands hold no ticks: they are added outside the ticked range.
+    let (below, above) = edge_bands(p, f.legend);
+    let ph = plot_px.1.max(1.0);
+    let y = if below + above > 0.0 && ph > 2.0 * (below + above) {
+        let per_px = (y.1 - y.0) / (ph - below - above);
+        bound_range((y.0 - below * per_px, y.1 + above * per_px))
+    } else {
+        y
+    };
     Ranges {
-        x: bound_range(x),
-        y: bound_range(y),
+        x,
+        y,
         exaggeration,
+        x_ticks,
+        y_ticks,
+        flip,
+    }
+}
+
+/// `r` widened to end on nice ticks ([`ticks::end_on_ticks`]), with a margin of 10⁻⁹ of
+/// its span so that rounding does not drop the end ticks, and the step of those ticks.
+fn on_ticks(r: (f64, f64), max: usize) -> ((f64, f64), Option<f64>) {
+    match ticks::end_on_ticks(r.0, r.1, max) {
+        Some(((a, b), step)) => {
+            let m = 1e-9 * (b - a);
+            ((a - m, b + m), Some(step))
+        }
+        None => (r, None),
     }
 }
 
@@ -1098,7 +1457,7 @@ mod tests {
         let pts = &z_e.series[0].points;
         assert_eq!(pts.len(), 201);
         assert!(pts.iter().all(|p| (6.0..=8.0).contains(&p.0)));
-        let r = ranges(z_e, (1000.0, 500.0));
+        let r = ranges(z_e, (1000.0, 500.0), &Fonts::new(800, 3));
         // z_e = 10 − t is 2…4 in the window (0…10 over the run): y fits it with 5 % padding.
         assert!(
             r.y.0 >= 1.89 && r.y.0 < 2.0 && r.y.1 > 4.0 && r.y.1 <= 4.11,
@@ -1137,7 +1496,7 @@ mod tests {
         });
         assert!(lo < 9.01 && hi > 10.99);
         // 300 m by 2 m: the ×10 cap would show ~19 m of depth; 10 % of 2 m < 0.5 m.
-        let r = ranges(p, (1090.0, 660.0));
+        let r = ranges(p, (1090.0, 660.0), &Fonts::new(800, 1));
         let want = (-(hi + 0.5), -(lo - 0.5));
         assert!(
             (r.y.0 - want.0).abs() < 1e-9 && (r.y.1 - want.1).abs() < 1e-9,
@@ -1179,7 +1538,7 @@ mod tests {
                 .collect(),
         );
         assert_eq!(
-            legend_column(&decay.panels, &dims, &fonts, w),
+            legend_column(&decay.panels, &dims, &fonts, (w, 0.0)),
             0.0,
             "upper right is free"
         );
@@ -1189,7 +1548,7 @@ mod tests {
                 .map(|i| (f64::from(i), f64::from(i % 2)))
                 .collect(),
         );
-        let column = legend_column(&noise.panels, &dims, &fonts, w);
+        let column = legend_column(&noise.panels, &dims, &fonts, (w, 0.0));
         assert!(column > 50.0 && column < 0.3 * f64::from(w), "{column}");
         // SVG: the label sits right of the plot area.
         let svg = svg_string(&noise, w, h).unwrap();
@@ -1268,11 +1627,24 @@ mod tests {
         let noisy: Vec<(f64, f64)> = (0..100).map(|i| (f64::from(i), f64::from(i % 2))).collect();
         let series = [
             line(1, smooth.clone(), Style::Line),
-            line(1, noisy, Style::Line),
+            line(1, noisy.clone(), Style::Line),
             line(0, smooth.clone(), Style::Dashed),
-            line(2, smooth, Style::Markers(3)),
+            line(2, smooth.clone(), Style::Markers(3)),
         ];
-        assert_eq!(draw_order(&series), [2, 1, 0, 3]);
+        // The noisy line first, then by layer.
+        assert_eq!(draw_order(&series), [1, 2, 0, 3]);
+        // A noisy reference goes over the noisy signal and under the smooth one.
+        let series = [
+            line(1, smooth.clone(), Style::Line),
+            line(1, noisy.clone(), Style::Line),
+            line(REFERENCE_LAYER, noisy.clone(), Style::Dashed),
+            line(REFERENCE_LAYER, smooth, Style::Dashed),
+        ];
+        assert_eq!(draw_order(&series), [1, 2, 0, 3]);
+        // Two noise bands in one layer: the wider first, the narrower visible on it.
+        let narrow: Vec<(f64, f64)> = noisy.iter().map(|p| (p.0, 0.5 * p.1)).collect();
+        let series = [line(1, narrow, Style::Line), line(1, noisy, Style::Line)];
+        assert_eq!(draw_order(&series), [1, 0]);
     }
 
     #[test]
@@ -1329,6 +1701,21 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn edge_labels_lie_in_one_row_without_overlap_inside_the_plot() {
+        // Three labels at the same triangle: one after the other.
+        let xs = row_layout(&[10.0, 10.0, 10.0], &[100.0, 80.0, 100.0], 10.0, 1000.0);
+        assert_eq!(xs, [10.0, 120.0, 210.0]);
+        // Near the right end: pushed back left, in order, with their gaps.
+        let xs = row_layout(&[850.0, 900.0], &[100.0, 100.0], 10.0, 1000.0);
+        assert_eq!(xs, [790.0, 900.0]);
+        // Spread out: each at its anchor.
+        assert_eq!(
+            row_layout(&[0.0, 500.0], &[50.0, 50.0], 10.0, 1000.0),
+            [0.0, 500.0]
+        );
     }
 
     #[test]

@@ -580,6 +580,7 @@ fn single_panel(caption: String, x_label: String, y_label: String, series: Vec<S
         x_scale: Scale::Linear,
         y_scale: Scale::Linear,
         notes: Vec::new(),
+        y2: None,
     }
 }
 

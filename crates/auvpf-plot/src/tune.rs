@@ -4,22 +4,17 @@
 //! aggregate objective). Evaluations that scored +∞ are triangles at the top edge.
 
 use crate::data::Tune;
-use crate::model::{palette, Figure, Note, Panel, Scale, Series, Style};
-use auvpf_campaign::tune::ParamSpec;
+use crate::metric::{format_value, unit};
+use crate::model::{darken, lighten, palette, Figure, Note, Panel, Scale, Series, Style};
+use crate::sweep::{axis_for, Axis};
+use crate::AxisChoice;
+use auvpf_campaign::tune::{Objective, ParamSpec};
+
+/// (evaluation, objective) points.
+type Points = Vec<(f64, f64)>;
 
 /// Colour of the +∞ markers and of the best point.
 const FAILED: plotters::style::RGBColor = plotters::style::RGBColor(200, 30, 30);
-
-/// A log axis when every value is positive and they span more than two decades.
-fn log_axis(values: &[f64]) -> bool {
-    let finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
-    let (lo, hi) = finite
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, &v| {
-            (a.0.min(v), a.1.max(v))
-        });
-    !finite.is_empty() && lo > 0.0 && hi / lo > 100.0
-}
 
 fn panel(caption: String, y_label: String, series: Vec<Series>) -> Panel {
     Panel {
@@ -34,6 +29,7 @@ fn panel(caption: String, y_label: String, series: Vec<Series>) -> Panel {
         x_scale: Scale::Linear,
         y_scale: Scale::Linear,
         notes: Vec::new(),
+        y2: None,
     }
 }
 
@@ -83,6 +79,126 @@ fn parameters(t: &Tune) -> Vec<(String, bool)> {
     })
 }
 
+/// The best-so-far line: on top of the evaluations, thick and dark.
+fn best_so_far(points: Vec<(f64, f64)>) -> Series {
+    Series {
+        label: Some("best so far".to_owned()),
+        color: darken(palette(1), 0.15),
+        width: 3,
+        style: Style::Line,
+        points,
+        layer: 3,
+    }
+}
+
+/// The unit of an objective: that of its first metric (`z_e.iae`: m·s), which the weights
+/// of the other terms convert to (the default's W is in m·s per N·m); empty if unknown.
+fn objective_unit(objective: &str) -> &'static str {
+    Objective::parse(objective)
+        .ok()
+        .and_then(|o| o.metrics().first().and_then(|m| unit(m)))
+        .unwrap_or("")
+}
+
+/// `" in m·s (the unit of z_e.iae)"` for the caption, or nothing.
+fn unit_text(objective: &str, unit: &str) -> String {
+    let first = Objective::parse(objective)
+        .ok()
+        .and_then(|o| o.metrics().first().map(|m| (*m).to_owned()));
+    match first {
+        Some(m) if !unit.is_empty() => format!(", in {unit} (the unit of {m})"),
+        _ => String::new(),
+    }
+}
+
+/// `" (m·s)"`, or nothing.
+fn paren(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" ({unit})")
+    }
+}
+
+/// `" m·s"`, or nothing.
+fn spaced(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    }
+}
+
+/// A second panel zoomed on the best so far, when its improvement spans less than a fifth
+/// of the first panel's axis (22.00 → 21.93 beside evaluations up to 25): the y axis
+/// spans the best-so-far line, with the evaluations that fall in it.
+fn best_zoom(
+    all: &Panel,
+    finite: &[(f64, f64)],
+    best_line: &[(f64, f64)],
+    unit: &str,
+) -> Option<Panel> {
+    let (first, last) = (best_line.first()?.1, best_line.last()?.1);
+    let shown = all
+        .series
+        .iter()
+        .filter(|s| s.style != Style::Beyond(7))
+        .flat_map(|s| s.points.iter().map(|p| p.1));
+    let (lo, hi) = shown.fold((f64::INFINITY, f64::NEG_INFINITY), |a, v| {
+        (a.0.min(v), a.1.max(v))
+    });
+    let improvement = first - last;
+    // The share of the axis the improvement spans (in decades on a log axis).
+    let share = if all.y_scale == Scale::Log && lo > 0.0 && last > 0.0 {
+        (first / last).log10() / (hi / lo).log10()
+    } else {
+        improvement / (hi - lo)
+    };
+    (improvement > 0.0 && share < 0.2).then(|| zoom_panel(finite, best_line, (first, last), unit))
+}
+
+/// The zoomed best-so-far panel over J from `last` to `first`.
+fn zoom_panel(
+    finite: &[(f64, f64)],
+    best_line: &[(f64, f64)],
+    (first, last): (f64, f64),
+    unit: &str,
+) -> Panel {
+    let pad = 0.1 * (first - last);
+    let (lo, hi) = (last - pad, first + pad);
+    let inside: Vec<(f64, f64)> = finite
+        .iter()
+        .copied()
+        .filter(|p| (lo..=hi).contains(&p.1))
+        .collect();
+    let series = vec![
+        Series {
+            label: Some("evaluations in this range".to_owned()),
+            color: lighten(palette(0), 0.35),
+            width: 1,
+            style: Style::Markers(3),
+            points: inside,
+            layer: 0,
+        },
+        best_so_far(best_line.to_vec()),
+    ];
+    let change = 100.0 * (last - first) / first.abs();
+    let mut p = panel(
+        format!(
+            "best so far, zoomed: {} → {}{} ({}{:.2} %)",
+            format_value(first),
+            format_value(last),
+            spaced(unit),
+            if change < 0.0 { "−" } else { "+" },
+            change.abs()
+        ),
+        format!("J{}", paren(unit)),
+        series,
+    );
+    p.y_range = Some((lo, hi));
+    p
+}
+
 /// `objective` and `parameters` figures of a tune.
 pub(crate) fn tune_figures(t: &Tune, scenario: &str, notes: &mut Vec<String>) -> Vec<Figure> {
     let col = |name: &str| t.header.iter().position(|h| h == name);
@@ -124,24 +240,51 @@ pub(crate) fn tune_figures(t: &Tune, scenario: &str, notes: &mut Vec<String>) ->
             best_line.push((*x, b.1));
         }
     }
-    let top = finite.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
+    let unit = objective_unit(&objective_text);
+    let values: Vec<f64> = finite.iter().map(|p| p.1).collect();
+    let axis = axis_for(&values, AxisChoice::Auto);
+    let (shown, outside): (Points, Points) = finite.iter().partition(|(_, j)| match axis {
+        Axis::Clipped(lo, hi) => (lo..=hi).contains(j),
+        Axis::Log => *j > 0.0,
+        Axis::Linear => true,
+    });
     let mut series = vec![Series {
         label: Some(format!("evaluations (N = {})", js.len())),
-        color: palette(0),
+        color: lighten(palette(0), 0.35),
         width: 1,
         style: Style::Markers(3),
-        points: finite.clone(),
+        points: shown,
         layer: 0,
     }];
-    series.push(Series {
-        label: Some("best so far".to_owned()),
-        color: palette(1),
-        width: 2,
-        style: Style::Line,
-        points: best_line,
-        layer: 1,
-    });
-    if failed > 0 && top.is_finite() {
+    series.push(best_so_far(best_line.clone()));
+    if !outside.is_empty() {
+        let edge = |j: f64| match axis {
+            Axis::Clipped(_, hi) if j > hi => f64::INFINITY,
+            _ => f64::NEG_INFINITY,
+        };
+        let above = outside.iter().filter(|p| edge(p.1) > 0.0).count();
+        let extreme = outside
+            .iter()
+            .map(|p| p.1)
+            .fold(f64::NEG_INFINITY, f64::max);
+        series.push(Series {
+            label: Some(if above == outside.len() {
+                format!(
+                    "{above} above the axis (max {}{})",
+                    format_value(extreme),
+                    spaced(unit)
+                )
+            } else {
+                format!("{} beyond the axis", outside.len())
+            }),
+            color: palette(0),
+            width: 1,
+            style: Style::Beyond(7),
+            points: outside.iter().map(|&(x, j)| (x, edge(j))).collect(),
+            layer: 2,
+        });
+    }
+    if failed > 0 {
         series.push(Series {
             label: Some(format!("{failed} scored +inf (failed), at the top edge")),
             color: FAILED,
@@ -151,19 +294,15 @@ pub(crate) fn tune_figures(t: &Tune, scenario: &str, notes: &mut Vec<String>) ->
                 .iter()
                 .zip(&js)
                 .filter(|(_, j)| !j.is_finite())
-                .map(|(x, _)| (*x, top))
+                .map(|(x, _)| (*x, f64::INFINITY))
                 .collect(),
             layer: 2,
         });
     }
-    let log = log_axis(&js);
+    let log = axis == Axis::Log;
     let mut p = panel(
         format!("objective of each evaluation: {objective_text}"),
-        if log {
-            "objective (log scale)".to_owned()
-        } else {
-            "objective".to_owned()
-        },
+        format!("J{}{}", paren(unit), if log { ", log scale" } else { "" }),
         series,
     );
     if log {
@@ -177,24 +316,39 @@ pub(crate) fn tune_figures(t: &Tune, scenario: &str, notes: &mut Vec<String>) ->
             row: 0,
         });
     }
+    let mut panels = vec![p];
+    panels.extend(best_zoom(&panels[0], &finite, &best_line, unit));
     let failed_text = match failed {
         0 => String::new(),
         n => format!(" {n} evaluation(s) scored +inf (drawn at the top edge)."),
+    };
+    let axis_text = match axis {
+        Axis::Log => " Log axis: the values span more than two decades.".to_owned(),
+        Axis::Clipped(lo, hi) => format!(
+            " Axis clipped to {}…{} (the values within 3 widths of the 1st–99th percentile \
+             range); {} evaluation(s) beyond it are triangles at its edge.",
+            format_value(lo),
+            format_value(hi),
+            outside.len()
+        ),
+        Axis::Linear => String::new(),
+    };
+    let zoom_text = if panels.len() > 1 {
+        " The lower panel zooms on the best so far."
+    } else {
+        ""
     };
     let mut figs = vec![Figure {
         stem: "objective".to_owned(),
         title: format!("{scenario} — tune: objective vs evaluation"),
         caption: format!(
-            "Objective {objective_text} of each of the {} evaluations (evaluation 0 is the \
-             start), and the best so far.{failed_text}",
+            "Objective J = {objective_text}{} of each of the {} evaluations (evaluation 0 is \
+             the start), and the best so far.{axis_text}{failed_text}{zoom_text}",
+            unit_text(&objective_text, unit),
             js.len()
         ),
-        footer: if log {
-            "log axis (values span > 2 decades)".to_owned()
-        } else {
-            String::new()
-        },
-        panels: vec![p],
+        footer: String::new(),
+        panels,
     }];
     let params = parameters(t);
     let mut panels = Vec::new();

@@ -99,12 +99,16 @@ fn estimation_error_panels_exist() {
     ] {
         assert!(texts.iter().any(|t| t == caption), "{caption} in {texts:?}");
     }
-    // The legend carries summary.json's eso_rms of each channel.
+    // The legend carries summary.json's eso_rms of each channel, with its unit.
     assert!(
-        texts.iter().any(|t| t == "true − estimate (RMS 0.001500)"),
+        texts
+            .iter()
+            .any(|t| t == "true − estimate (RMS 0.001500 m/s²)"),
         "{texts:?}"
     );
-    assert!(texts.iter().any(|t| t == "true − estimate (RMS 7.200e-4)"));
+    assert!(texts
+        .iter()
+        .any(|t| t == "true − estimate (RMS 7.200e-4 rad/s²)"));
     // One long error line per panel.
     let long = common::polylines(&s)
         .into_iter()
@@ -168,7 +172,7 @@ fn inputs_axis_stays_near_the_limits_and_marks_the_command_spike() {
         "largest tick {top} of {ticks:?}: the axis must stay within 2× the 2000 N·m limit"
     );
     let texts = common::texts(&s);
-    assert!(texts.iter().any(|t| t == "peak 1.200e4"), "{texts:?}");
+    assert!(texts.iter().any(|t| t == "peak 12.0 kN·m"), "{texts:?}");
     assert!(texts.iter().any(|t| t == "command beyond the axis"));
     // The triangle marker: a filled polygon in the command's (reference) colour.
     let polygon = s.split("<polygon").nth(1).expect("a triangle marker");
@@ -212,16 +216,16 @@ fn remus_runs_draw_their_actuators_with_their_limits() {
     );
     let act = fs::read_to_string(dir.join("plots/actuators.svg")).unwrap();
     let texts = common::texts(&act);
+    // In its first 20 s the fin works against its lower stop only: that limit is drawn,
+    // the upper one named off-scale; the propeller's ±n_max are far from its speed.
     for t in [
-        "propeller speed n",
+        "propeller speed n — limit ±261.8 rad/s off-scale",
         "actual",
         "commanded",
-        "limit ±0.2618 rad (15.00°)",
+        "limit −0.2618 rad (−15.00°)",
+        "stern plane δ (positive pitches the nose down) — limit +0.2618 rad (+15.00°) off-scale",
+        "δ (°)",
     ] {
-        assert!(texts.iter().any(|x| x.starts_with(t)), "{t} in {texts:?}");
+        assert!(texts.iter().any(|x| x == t), "{t} in {texts:?}");
     }
-    assert!(
-        texts.iter().any(|x| x.starts_with("stern plane δ")),
-        "{texts:?}"
-    );
 }

@@ -44,7 +44,7 @@ fn write_decimated_run(dir: &Path) {
 /// The y pixel extent of the z_e panel's data polyline(s) in an errors.svg.
 fn z_e_pixel_span(svg: &str) -> f64 {
     let lines: Vec<&str> = svg.split("<polyline").skip(1).collect();
-    // errors: x_e, z_e, course error panels; the z_e line is the second long one.
+    // errors: x_e, z_e, |z_e| and course error panels; the z_e line is the second long one.
     let long: Vec<&&str> = lines
         .iter()
         .filter(|l| l[..l.find("/>").unwrap()].matches(',').count() > 200)
@@ -102,11 +102,11 @@ fn full_rate_envelopes_show_chatter_that_decimation_hides() {
             .any(|t| t.starts_with("Every simulated sample, T = 1 ms: min/max envelope")),
         "{texts:?}"
     );
-    // The chatter (±0.1 on a panel of ~1.3 units) spans tens of pixels at full rate and
-    // nothing in the decimated record.
+    // The chatter (±0.1 on a panel of ~1.3 units and ~110 px, one of four) spans ~17
+    // pixels at full rate and nothing in the decimated record.
     let (d, f) = (z_e_pixel_span(&decimated), z_e_pixel_span(&drawn));
     assert!(d < 3.0, "decimated tail spread {d} px");
-    assert!(f > 20.0, "full-rate tail spread {f} px");
+    assert!(f > 12.0, "full-rate tail spread {f} px");
 
     // The report (always from trajectory.csv) states the decimation in its captions.
     let html = fs::read_to_string(write_report(&dir).unwrap()).unwrap();

@@ -95,10 +95,18 @@ fn svg_series_have_the_decimated_number_of_points() {
     let errors = fs::read_to_string(out.join("errors.svg")).unwrap();
     let lines = common::polylines(&errors);
     let long: Vec<usize> = lines.iter().map(|l| l.1).filter(|&n| n > 100).collect();
-    assert_eq!(long.len(), 3, "x_e, z_e, v_e − v_LOS: {long:?}");
+    assert_eq!(long.len(), 4, "x_e, z_e, |z_e|, v_e − v_LOS: {long:?}");
     assert!(long.contains(&expected), "{long:?} vs {expected}");
+    // |z_e| is its upper envelope: at most one point per time column (1000).
+    assert!(long[2] <= 1000 && long[2] > 500, "{long:?}");
     let texts = common::texts(&errors);
-    for label in ["t (s)", "x_e (m)", "z_e (m)", "v_e − v_LOS (rad)"] {
+    for label in [
+        "t (s)",
+        "x_e (m)",
+        "z_e (m)",
+        "|z_e| (m)",
+        "v_e − v_LOS (rad)",
+    ] {
         assert!(
             texts.iter().any(|t| t == label),
             "axis label {label} in {texts:?}"
@@ -141,7 +149,7 @@ fn comparison_overlays_one_colour_per_controller() {
         .into_iter()
         .filter(|l| l.1 > 100)
         .collect();
-    assert_eq!(long.len(), 9, "3 panels × 3 controllers");
+    assert_eq!(long.len(), 12, "4 panels × 3 controllers");
     let strokes: HashSet<&str> = long.iter().map(|l| l.0.as_str()).collect();
     assert_eq!(strokes.len(), 3, "{strokes:?}");
     let texts = common::texts(&s);
@@ -156,7 +164,16 @@ fn comparison_overlays_one_colour_per_controller() {
     // Controllers without an ESO: true uncertainties drawn, estimates noted as missing.
     let unc = fs::read_to_string(dir.join("plots/uncertainties.svg")).unwrap();
     let unc_texts = common::texts(&unc);
-    assert!(unc_texts.iter().any(|t| t == "backstepping true"));
+    // The synthetic true uncertainties are the same in every run: drawn once.
+    assert_eq!(
+        unc_texts
+            .iter()
+            .filter(|t| *t == "true (every run)")
+            .count(),
+        4,
+        "{unc_texts:?}"
+    );
+    assert!(!unc_texts.iter().any(|t| t == "backstepping true"));
     assert!(unc_texts
         .iter()
         .any(|t| t == "eso-ntd-backstepping estimate"));

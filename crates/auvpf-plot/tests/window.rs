@@ -97,7 +97,7 @@ fn windowed_svg_polylines_have_the_decimated_count_of_the_windowed_data() {
         assert!(n_z_e < t.len() && n_z_e <= in_window);
         let errors = fs::read_to_string(out.join("errors.svg")).unwrap();
         let lines = long_lines(&errors, 100);
-        assert_eq!(lines.len(), 3, "x_e, z_e, v_e − v_LOS: {lines:?}");
+        assert_eq!(lines.len(), 4, "x_e, z_e, |z_e|, v_e − v_LOS: {lines:?}");
         assert_eq!(lines[0], n_x_e, "x_e panel");
         assert_eq!(lines[1], n_z_e, "z_e panel");
 
@@ -118,7 +118,7 @@ fn windowed_svg_polylines_have_the_decimated_count_of_the_windowed_data() {
     }
     // The short window is drawn at full resolution.
     let short = fs::read_to_string(tmp.path().join("w20/errors.svg")).unwrap();
-    assert_eq!(long_lines(&short, 100), [501, 501, 501]);
+    assert_eq!(long_lines(&short, 100), [501, 501, 501, 501]);
 }
 
 #[test]
@@ -130,7 +130,7 @@ fn windowed_compare_has_every_controller() {
     let report = plot_dir(&dir, &windowed(&out, (10.0, 12.0))).unwrap();
     assert_eq!(report.written.len(), RUN_FIGURES.len());
     let errors = fs::read_to_string(out.join("errors.svg")).unwrap();
-    assert_eq!(long_lines(&errors, 100), vec![201; 9], "3 panels × 3 runs");
+    assert_eq!(long_lines(&errors, 100), vec![201; 12], "4 panels × 3 runs");
 }
 
 #[test]

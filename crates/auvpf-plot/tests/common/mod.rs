@@ -245,8 +245,35 @@ pub fn polylines(svg: &str) -> Vec<(String, usize)> {
         .collect()
 }
 
+/// The attribute texts of every `<name …>` element of an SVG document (each starting with
+/// a blank, as [`attr`] reads them).
+pub fn elements<'a>(svg: &'a str, name: &str) -> Vec<&'a str> {
+    svg.split(&format!("<{name}"))
+        .skip(1)
+        .filter(|tag| tag.starts_with(' '))
+        .map(|tag| &tag[..tag.find('>').unwrap()])
+        .collect()
+}
+
+/// Every `<text>` element as (content, x, y).
+pub fn texts_at(svg: &str) -> Vec<(String, f64, f64)> {
+    svg.split("<text")
+        .skip(1)
+        .map(|t| {
+            let tag = &t[..t.find('>').unwrap()];
+            let body = &t[t.find('>').unwrap() + 1..];
+            let num = |n: &str| attr(tag, n).parse().unwrap_or(f64::NAN);
+            (
+                body[..body.find("</text>").unwrap()].trim().to_owned(),
+                num("x"),
+                num("y"),
+            )
+        })
+        .collect()
+}
+
 /// The value of attribute `name` in a tag's text.
-fn attr(tag: &str, name: &str) -> String {
+pub fn attr(tag: &str, name: &str) -> String {
     let key = format!(" {name}=\"");
     let start = tag.find(&key).unwrap() + key.len();
     tag[start..start + tag[start..].find('"').unwrap()].to_owned()
