@@ -722,10 +722,12 @@ fn draw_mesh<DB: DrawingBackend>(
     (flip, (xs, ys)): (f64, (Scale, Scale)),
     (r, f): (&Ranges, &Fonts),
 ) -> Result<(), String> {
-    let scientific = |(lo, hi): (f64, f64)| lo < -3.0 || hi >= 5.0;
+    // Whether a decade of the axis is one that `tick` writes in scientific notation.
+    let scientific = |(lo, hi): (f64, f64)| lo.ceil() < -3.0 || hi.floor() >= 5.0;
     let (sx, sy) = (scientific(r.x), scientific(r.y));
     let label = |scale: Scale, v: f64, sci: bool| match scale {
         Scale::Linear => tick(v),
+        Scale::Log if sci && v == 0.0 => "1".to_owned(),
         Scale::Log if sci && v == v.round() => format!("1e{}", v.round() as i64),
         Scale::Log => tick(10f64.powf(v)),
     };
