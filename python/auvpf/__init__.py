@@ -75,8 +75,11 @@ def scenarios() -> Dict[str, str]:
 def _pandas() -> Any:
     try:
         import pandas
-    except ImportError as e:  # pragma: no cover - exercised only without pandas
-        raise ImportError("to_pandas() needs pandas: pip install pandas") from e
+    except ImportError as e:
+        raise ImportError(
+            "to_pandas() needs pandas, an optional extra of auvpf: pip install pandas, or "
+            "install auvpf with it: pip install './python[pandas]'"
+        ) from e
     return pandas
 
 

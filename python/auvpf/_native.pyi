@@ -172,7 +172,8 @@ class Controller:
     def telemetry_names(self) -> List[str]:
         """The keys of :attr:`telemetry`, in order."""
     def reset(self, omega0: Optional[float] = None) -> None:
-        """Forgets all internal state; the next step starts again at ``omega0``."""
+        """Forgets all internal state; the next step starts again at ``omega0``
+        (a non-finite one raises :class:`ScenarioError` with ``key`` ``"omega0"``)."""
     @property
     def name(self) -> str:
         """Machine name of the controller."""

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import warnings
 
+import numpy as np
 import pytest
 
 import auvpf
@@ -165,3 +166,64 @@ def test_tables_too_large_for_memory_are_refused_before_running():
     with pytest.raises(MemoryError, match="shard="):
         auvpf.sweep("uncertain", runs=10**8, vary={"disturbance.seed": "seq:1"})
     assert __import__("time").perf_counter() - t0 < 5.0  # refused, not attempted
+
+
+# Issue 30, item 4: every argument out of range is a ScenarioError naming the argument,
+# as the CLI names its options (`every=0` was a plain ValueError, `seed=-1` and
+# `every=2**70` OverflowErrors, `compare([])` a TypeError).
+def _toml_scenario() -> auvpf.Scenario:
+    return auvpf.Scenario.from_toml(auvpf.Scenario("uncertain").to_toml())
+
+
+BAD_ARGUMENTS = [
+    ("run every=0", lambda: auvpf.run("uncertain", every=0), "every"),
+    ("run every=-3", lambda: auvpf.run("uncertain", every=-3), "every"),
+    ("run every=2**70", lambda: auvpf.run("uncertain", every=2**70), "every"),
+    ("compare every=0", lambda: auvpf.compare("uncertain", every=0), "every"),
+    ("compare []", lambda: auvpf.compare([]), "scenarios"),
+    ("sweep every=0", lambda: auvpf.sweep("uncertain", every=0), "every"),
+    ("sweep runs=-1", lambda: auvpf.sweep("uncertain", runs=-1), "runs"),
+    ("sweep runs=2**80", lambda: auvpf.sweep("uncertain", runs=2**80), "runs"),
+    ("sweep seed=-1", lambda: auvpf.sweep("uncertain", seed=-1), "seed"),
+    ("sweep seed=2**64", lambda: auvpf.sweep("uncertain", seed=2**64), "seed"),
+    ("sweep threads=2**70", lambda: auvpf.sweep("uncertain", threads=2**70), "threads"),
+    ("sweep resume", lambda: auvpf.sweep("uncertain", resume=True), "out"),
+    ("sweep keep", lambda: auvpf.sweep("uncertain", keep_trajectories=True), "out"),
+    ("sweep of a TOML string", lambda: auvpf.sweep(_toml_scenario()), "scenario"),
+    ("reset nan", lambda: auvpf.Controller("uncertain").reset(math.nan), "omega0"),
+    ("reset inf", lambda: auvpf.Controller("uncertain").reset(math.inf), "omega0"),
+]
+
+
+@pytest.mark.parametrize("name,call,key", BAD_ARGUMENTS, ids=[c[0] for c in BAD_ARGUMENTS])
+def test_bad_arguments_raise_scenario_error_naming_the_argument(name, call, key):
+    with pytest.raises(auvpf.ScenarioError) as info:
+        call()
+    e = info.value
+    assert isinstance(e, ValueError)
+    assert e.key == key, (name, e.key, str(e))
+    # (A sweep's count is refused by the sweep plan, with the CLI's `--runs: …`.)
+    assert str(e).startswith((f"{key}: ", f"--{key}: ")), str(e)
+    assert e.reason and e.reason in str(e), str(e)
+
+
+def test_every_zero_is_refused_as_the_cli_refuses_it(cli, tmp_path):
+    # The CLI: "invalid value '0' for '--every <EVERY>': must be at least 1", exit 2.
+    message = cli.error("run", "uncertain", "--every", "0", "--out", str(tmp_path / "x"))
+    assert "--every" in message and "at least 1" in message
+    with pytest.raises(auvpf.ScenarioError) as info:
+        auvpf.run("uncertain", every=0)
+    assert info.value.key == "every" and "must be >= 1 (got 0)" in str(info.value)
+
+
+def test_whole_numbers_of_any_int_type_are_taken_and_other_types_stay_type_errors():
+    r = auvpf.run("uncertain", every=np.int64(500), set={"duration": 1.0})
+    assert len(r.trajectory["t"]) == 3  # t = 0, 0.5, 1 s
+    assert len(auvpf.run("uncertain", every=True, set={"duration": 0.01}).trajectory["t"]) == 11
+    for bad in (1.5, "10", None):
+        with pytest.raises(TypeError):
+            auvpf.run("uncertain", every=bad)
+    # In range, the values behave as before.
+    c = auvpf.Controller("uncertain")
+    c.reset(5.0)
+    c.reset()

@@ -42,3 +42,28 @@ def test_every_public_name_is_documented():
         for attr in dir(cls):
             if not attr.startswith("_"):
                 assert (getattr(cls, attr).__doc__ or "").strip(), f"{cls.__name__}.{attr}"
+
+
+def test_the_readme_installs_pandas_where_its_snippet_calls_to_pandas():
+    """Issue 30, item 4: pandas is an extra; the README's to_pandas() line must follow an
+    install that has it, and to_pandas() without pandas names the extra."""
+    from conftest import REPO
+
+    readme = (REPO / "README.md").read_text()
+    python = readme[readme.index("\n## Python\n"):]
+    snippet = python.index(".to_pandas()")
+    install = python[:snippet].rfind("pip install")
+    assert install >= 0 and "./python[pandas]" in python[install:snippet], python[:snippet]
+
+
+def test_to_pandas_without_pandas_names_the_extra(monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "pandas", None)  # `import pandas` raises ImportError
+    r = auvpf.run("uncertain", set={"duration": 0.1})
+    try:
+        r.to_pandas()
+    except ImportError as e:
+        assert "./python[pandas]" in str(e) and "pip install" in str(e), str(e)
+    else:
+        raise AssertionError("to_pandas() without pandas did not raise")

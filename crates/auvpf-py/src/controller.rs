@@ -208,10 +208,21 @@ impl PyController {
 
     /// Forgets all internal state (observers, differentiator, virtual target); the next
     /// step initialises again at path parameter ``omega0`` (default: the scenario's
-    /// ``initial.omega``).
+    /// ``initial.omega``; a non-finite one raises ``ScenarioError``, key ``"omega0"``).
     #[pyo3(signature = (omega0=None))]
-    fn reset(&mut self, omega0: Option<f64>) {
-        self.inner.reset(omega0.unwrap_or(self.omega0));
+    fn reset(&mut self, py: Python<'_>, omega0: Option<f64>) -> PyResult<()> {
+        let omega0 = omega0.unwrap_or(self.omega0);
+        if !omega0.is_finite() {
+            let reason = format!("must be a finite path parameter (got {omega0})");
+            return Err(crate::errors::scenario_error(
+                py,
+                format!("omega0: {reason}"),
+                Some("omega0".into()),
+                reason,
+            ));
+        }
+        self.inner.reset(omega0);
+        Ok(())
     }
 
     /// Machine name: ``eso-ntd-backstepping``, ``backstepping``, ``fuzzy-smc``,

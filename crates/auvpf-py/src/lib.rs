@@ -35,6 +35,7 @@
 //! | [`controller`] | `auvpf.Controller`, `auvpf.Command` | `build::controller`, `auvpf_core::controller::Controller` |
 //! | [`errors`] | `auvpf.ScenarioError`, `auvpf.ScenarioWarning` | `ScenarioError`, `SweepError` |
 //! | [`convert`] | `set=`, `vary=` arguments | `keys::parse_value` (through `Scenario::load`) |
+//! | [`args`] | `every=`, `runs=`, `seed=`, `threads=` | (range checks, as the CLI's options) |
 //!
 //! ## Example (Python)
 //! ```python
@@ -49,6 +50,7 @@
 //! assert abs(f_u - 596.25) < 1e-9   # m11·k3·(u_d − u) + d11·u, as in auvpf-core's example
 //! ```
 
+pub mod args;
 pub mod controller;
 pub mod convert;
 pub mod errors;

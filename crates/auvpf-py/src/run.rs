@@ -1,6 +1,7 @@
 //! `run` and `compare`: the simulator's `run::simulate` recording into one growable array
 //! per column (moved into numpy without a copy), with the GIL released while it runs.
 
+use crate::args::{self, Whole};
 use crate::convert;
 use crate::errors::{from_scenario, scenario_error};
 use crate::scenario::PyScenario;
@@ -11,7 +12,7 @@ use auvpf_sim::run::{simulate, RunError, RunOutcome};
 use auvpf_sim::scenario::ControllerKind;
 use auvpf_sim::Scenario;
 use numpy::PyArray1;
-use pyo3::exceptions::{PyMemoryError, PyOSError, PyTypeError, PyValueError};
+use pyo3::exceptions::{PyMemoryError, PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
 use std::time::Instant;
@@ -90,14 +91,6 @@ pub struct RunData {
     pub outcome: RunOutcome,
 }
 
-/// The `every=` argument: an integer ≥ 1.
-pub fn check_every(every: i64) -> PyResult<u64> {
-    u64::try_from(every)
-        .ok()
-        .filter(|e| *e >= 1)
-        .ok_or_else(|| PyValueError::new_err(format!("every: must be >= 1 (got {every})")))
-}
-
 fn run_error(py: Python<'_>, e: RunError) -> PyErr {
     match e {
         RunError::Scenario(s) => from_scenario(py, &s),
@@ -137,14 +130,15 @@ impl RunData {
 
 /// Runs one scenario; see `auvpf.run`.
 #[pyfunction]
-#[pyo3(signature = (scenario, *, every=10, set=None))]
+#[pyo3(signature = (scenario, *, every=Whole::of(10), set=None),
+       text_signature = "(scenario, *, every=10, set=None)")]
 pub fn run<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
-    every: i64,
+    every: Whole,
     set: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyTuple>> {
-    let every = check_every(every)?;
+    let every = args::every(py, &every)?;
     let scenario = PyScenario::from_arg(py, scenario, set, 2)?;
     let s = &scenario.inner;
     check_memory(s, every)?;
@@ -168,7 +162,13 @@ fn scenario_list<'py>(
     if scenarios.is_instance_of::<PyList>() || scenarios.is_instance_of::<PyTuple>() {
         let list: Vec<Bound<'py, PyAny>> = scenarios.extract()?;
         if list.is_empty() {
-            return Err(PyTypeError::new_err("compare: give at least one scenario"));
+            let reason = "give at least one scenario".to_owned();
+            return Err(scenario_error(
+                py,
+                format!("scenarios: {reason}"),
+                Some("scenarios".into()),
+                reason,
+            ));
         }
         list.iter()
             .map(|s| PyScenario::from_arg(py, s, set, 2))
@@ -218,15 +218,16 @@ fn variants(
 
 /// Runs scenarios against each other; see `auvpf.compare`.
 #[pyfunction]
-#[pyo3(signature = (scenarios, *, controllers=None, every=10, set=None))]
+#[pyo3(signature = (scenarios, *, controllers=None, every=Whole::of(10), set=None),
+       text_signature = "(scenarios, *, controllers=None, every=10, set=None)")]
 pub fn compare<'py>(
     py: Python<'py>,
     scenarios: &Bound<'py, PyAny>,
     controllers: Option<&Bound<'py, PyAny>>,
-    every: i64,
+    every: Whole,
     set: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyTuple>> {
-    let every = check_every(every)?;
+    let every = args::every(py, &every)?;
     let names = convert::names("controllers", controllers)?;
     let mut kinds = ControllerKind::parse_list(&names).map_err(|reason| {
         scenario_error(
@@ -298,15 +299,16 @@ pub fn compare<'py>(
 /// `run::simulate` into the simulator's `MemorySink`, `repeats` times with the GIL
 /// released; returns each repeat's wall time in seconds.
 #[pyfunction]
-#[pyo3(signature = (scenario, *, every=10, repeats=5, set=None))]
+#[pyo3(signature = (scenario, *, every=Whole::of(10), repeats=5, set=None),
+       text_signature = "(scenario, *, every=10, repeats=5, set=None)")]
 pub fn _rust_reference_seconds<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
-    every: i64,
+    every: Whole,
     repeats: usize,
     set: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Vec<f64>> {
-    let every = check_every(every)?;
+    let every = args::every(py, &every)?;
     let s = PyScenario::from_arg(py, scenario, set, 1)?;
     let (source, overrides) = (s.source, s.overrides);
     py.detach(|| {

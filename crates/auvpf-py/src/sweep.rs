@@ -6,6 +6,7 @@
 //! back (floats in shortest round-trip form, parsed exactly) gives the CLI's numbers bit
 //! for bit, and `stats` is the very `stats.json`.
 
+use crate::args::{self, Whole};
 use crate::convert;
 use crate::errors::{from_sweep, scenario_error, warn_all};
 use crate::scenario::{fspath, PyScenario};
@@ -13,7 +14,7 @@ use auvpf_campaign::sweep::csv::Layout;
 use auvpf_campaign::sweep::plan::ColumnType;
 use auvpf_campaign::sweep::{run_sweep, Plan, Shard, SweepError, SweepOptions, SweepSpec};
 use numpy::PyArray1;
-use pyo3::exceptions::{PyMemoryError, PyOSError, PyTypeError, PyValueError};
+use pyo3::exceptions::{PyMemoryError, PyOSError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
 use std::io::{BufRead, BufReader};
@@ -119,10 +120,15 @@ fn scenario_spec(
     if let Ok(s) = scenario.cast::<PyScenario>() {
         let s = s.get();
         let Some(arg) = s.arg.clone() else {
-            return Err(PyValueError::new_err(
-                "sweep: the scenario must come from a built-in name or a file (a sweep records \
-                 where its scenario came from in sweep.toml); write it with Scenario.write(path) \
-                 and sweep that path",
+            let reason = "must come from a built-in name or a file (a sweep records where its \
+                          scenario came from in sweep.toml); write it with \
+                          Scenario.write(path) and sweep that path"
+                .to_owned();
+            return Err(scenario_error(
+                py,
+                format!("scenario: {reason}"),
+                Some("scenario".into()),
+                reason,
             ));
         };
         let mut all = s.overrides.clone();
@@ -153,31 +159,38 @@ fn shard_arg(py: Python<'_>, shard: Option<&Bound<'_, PyAny>>) -> PyResult<Optio
 
 /// Runs a sweep; see `auvpf.sweep`.
 #[pyfunction]
-#[pyo3(signature = (scenario, *, runs=1, vary=None, seed=1, controllers=None, set=None,
-                    shard=None, out=None, threads=None, resume=false, keep_trajectories=false,
-                    every=10))]
+#[pyo3(signature = (scenario, *, runs=Whole::of(1), vary=None, seed=Whole::of(1),
+                    controllers=None, set=None, shard=None, out=None, threads=None,
+                    resume=false, keep_trajectories=false, every=Whole::of(10)),
+       text_signature = "(scenario, *, runs=1, vary=None, seed=1, controllers=None, set=None, \
+                         shard=None, out=None, threads=None, resume=False, \
+                         keep_trajectories=False, every=10)")]
 #[allow(clippy::too_many_arguments)]
 pub fn sweep<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
-    runs: i64,
+    runs: Whole,
     vary: Option<&Bound<'py, PyAny>>,
-    seed: u64,
+    seed: Whole,
     controllers: Option<&Bound<'py, PyAny>>,
     set: Option<&Bound<'py, PyAny>>,
     shard: Option<&Bound<'py, PyAny>>,
     out: Option<&Bound<'py, PyAny>>,
-    threads: Option<i64>,
+    threads: Option<Whole>,
     resume: bool,
     keep_trajectories: bool,
-    every: i64,
+    every: Whole,
 ) -> PyResult<Bound<'py, PyTuple>> {
-    let every = crate::run::check_every(every)?;
+    let every = args::every(py, &every)?;
     let (scenario, set) = scenario_spec(py, scenario, set)?;
+    // A count below 1 is refused by the plan with the CLI's message; one beyond 64 bits
+    // here.
+    let runs = runs.within(py, "runs", i128::MIN, i128::from(u64::MAX))?;
+    // Seeds at or above 2^63 are refused by the plan with the CLI's message.
+    let seed = seed.within(py, "seed", 0, i128::from(u64::MAX))? as u64;
     let spec = SweepSpec {
         scenario,
         set,
-        // A negative count is refused by the plan with the CLI's message.
         runs: u64::try_from(runs).unwrap_or(0),
         seed,
         vary: convert::vary_specs(vary)?,
@@ -186,24 +199,24 @@ pub fn sweep<'py>(
     };
     let threads = match threads {
         None => 0,
-        Some(t @ 1..=1024) => t as usize,
-        Some(t) => {
-            let reason = format!("must be between 1 and 1024 (got {t})");
-            return Err(scenario_error(
-                py,
-                format!("threads: {reason}"),
-                Some("threads".into()),
-                reason,
-            ));
-        }
+        Some(t) => t.within(py, "threads", 1, 1024)? as usize,
     };
     let out: Option<PathBuf> = out
         .filter(|o| !o.is_none())
         .map(|o| fspath(o).map(PathBuf::from))
         .transpose()?;
     if out.is_none() && (keep_trajectories || resume) {
-        return Err(PyValueError::new_err(
-            "keep_trajectories and resume need an output directory: give out=",
+        let flag = if resume {
+            "resume"
+        } else {
+            "keep_trajectories"
+        };
+        let reason = format!("{flag} needs an output directory: give out=");
+        return Err(scenario_error(
+            py,
+            format!("out: {reason}"),
+            Some("out".into()),
+            reason,
         ));
     }
     let (plan, warnings) = spec.resolve().map_err(|e| from_sweep(py, &e))?;
