@@ -1,6 +1,7 @@
 //! Disturbance models of the paper's scenarios (SPEC §7): Eq. (35) forces and the
 //! segmented accelerations of §5.3, Case 1 and Case 2 (with seeded noise).
 
+use crate::elementary;
 use crate::rng::Rng;
 use auvpf_core::model::{Accel, BodyState, VehicleParams};
 
@@ -95,7 +96,7 @@ pub struct DisturbanceTime {
 /// f(t) = 1 + 0.1 sin 2t of Eq. (35).
 #[inline]
 fn eq35_profile(t: f64) -> f64 {
-    1.0 + 0.1 * (2.0 * t).sin()
+    1.0 + 0.1 * elementary::sin(2.0 * t)
 }
 
 /// Eq. (35): ΔF_u, ΔF_w, ΔF_q with nominal masses, as accelerations of the true plant,
@@ -116,16 +117,20 @@ fn eq35(f: f64, (s, c): (f64, f64), nom: &VehicleParams, plant: &VehicleParams) 
 fn case1(t: f64, s: &BodyState) -> Accel {
     if t < CASE_SWITCH_TIME {
         Accel {
-            u: 0.03 * (0.1 * t - 0.1).sin(),
-            w: 0.03 * (0.1 * t - 0.2).sin(),
-            q: 0.03 * (0.1 * t + 0.1).cos(),
+            u: 0.03 * elementary::sin(0.1 * t - 0.1),
+            w: 0.03 * elementary::sin(0.1 * t - 0.2),
+            q: 0.03 * elementary::cos(0.1 * t + 0.1),
         }
     } else {
         let (u, w, q) = (s.u, s.w, s.q);
         Accel {
-            u: 0.03 * u * (0.1 * t).cos() + 0.04 * (0.2 * t).sin() + 0.03 * u * u - 0.03,
-            w: 0.04 * w * (0.1 * t).sin() + 0.03 * (0.1 * t).cos() - 0.03 * w * w - 0.03,
-            q: 0.03 * q * (0.1 * t).cos() + 0.04 * (0.2 * t).sin() - 0.03 * q * q + 0.03,
+            u: 0.03 * u * elementary::cos(0.1 * t) + 0.04 * elementary::sin(0.2 * t) + 0.03 * u * u
+                - 0.03,
+            w: 0.04 * w * elementary::sin(0.1 * t) + 0.03 * elementary::cos(0.1 * t)
+                - 0.03 * w * w
+                - 0.03,
+            q: 0.03 * q * elementary::cos(0.1 * t) + 0.04 * elementary::sin(0.2 * t) - 0.03 * q * q
+                + 0.03,
         }
     }
 }
@@ -134,16 +139,20 @@ fn case1(t: f64, s: &BodyState) -> Accel {
 fn case2(t: f64, s: &BodyState, n: &SampleNoise) -> Accel {
     if t < CASE_SWITCH_TIME {
         Accel {
-            u: (0.03 + n[0]) * (0.1 * t - 0.1 + n[1]).sin(),
-            w: (0.03 + n[2]) * (0.1 * t - 0.2 + n[3]).sin(),
-            q: (0.03 + n[4]) * (0.1 * t + 0.1 + n[5]).cos(),
+            u: (0.03 + n[0]) * elementary::sin(0.1 * t - 0.1 + n[1]),
+            w: (0.03 + n[2]) * elementary::sin(0.1 * t - 0.2 + n[3]),
+            q: (0.03 + n[4]) * elementary::cos(0.1 * t + 0.1 + n[5]),
         }
     } else {
         let (u, w, q) = (s.u, s.w, s.q);
         Accel {
-            u: 0.03 * u * (0.1 * t).cos() + 0.04 * (0.2 * t).sin() + 0.03 * u * u - n[0],
-            w: 0.04 * w * (0.1 * t).sin() + 0.03 * (0.1 * t).cos() - 0.03 * w * w - n[2],
-            q: 0.03 * q * (0.1 * t).cos() + 0.04 * (0.2 * t).sin() - 0.03 * q * q + n[4],
+            u: 0.03 * u * elementary::cos(0.1 * t) + 0.04 * elementary::sin(0.2 * t) + 0.03 * u * u
+                - n[0],
+            w: 0.04 * w * elementary::sin(0.1 * t) + 0.03 * elementary::cos(0.1 * t)
+                - 0.03 * w * w
+                - n[2],
+            q: 0.03 * q * elementary::cos(0.1 * t) + 0.04 * elementary::sin(0.2 * t) - 0.03 * q * q
+                + n[4],
         }
     }
 }

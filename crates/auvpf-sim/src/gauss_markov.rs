@@ -15,6 +15,7 @@
 //! ocean current, which has been varying long before t = 0) or from 0 (sensor bias
 //! drift after a calibration at t = 0); see [`Start`].
 
+use crate::elementary;
 use crate::rng::Rng;
 
 /// How a [`GaussMarkov`] process starts.
@@ -96,8 +97,8 @@ impl GaussMarkov {
         if sd == 0.0 {
             return (1.0, 0.0);
         }
-        let phi = (-dt / tau).exp();
-        (phi, sd * (-(-2.0 * dt / tau).exp_m1()).sqrt())
+        let phi = elementary::exp(-dt / tau);
+        (phi, sd * (-elementary::exp_m1(-2.0 * dt / tau)).sqrt())
     }
 
     /// b_k, the current value, in the process's unit.

@@ -18,6 +18,7 @@ pub mod actuators;
 pub mod build;
 pub mod builtin;
 pub mod disturbance;
+pub mod elementary;
 pub mod error;
 pub mod gauss_markov;
 pub mod keys;

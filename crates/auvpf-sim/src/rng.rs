@@ -1,6 +1,8 @@
 //! A small, fully specified PRNG so seeded results never change with a dependency
 //! upgrade: xoshiro256++ seeded through SplitMix64, normals by the Box–Muller transform.
 
+use crate::elementary;
+
 /// SplitMix64 (Steele, Lea, Flood 2014): used to expand a 64-bit seed.
 #[derive(Debug, Clone)]
 pub struct SplitMix64(u64);
@@ -94,8 +96,8 @@ impl Rng {
         }
         let u1 = 1.0 - self.uniform(); // (0, 1]: ln is finite
         let u2 = self.uniform();
-        let r = (-2.0 * u1.ln()).sqrt();
-        let (s, c) = (2.0 * std::f64::consts::PI * u2).sin_cos();
+        let r = (-2.0 * elementary::ln(u1)).sqrt();
+        let (s, c) = elementary::sin_cos(2.0 * std::f64::consts::PI * u2);
         self.spare_normal = Some(r * s);
         r * c
     }

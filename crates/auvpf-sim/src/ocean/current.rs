@@ -15,6 +15,7 @@
 //! (like the paper's noise, SPEC §5): [`Current::sample`] is called once at each t_k.
 //! Its body-frame components change within the sample only through θ.
 
+use crate::elementary;
 use crate::error::ScenarioError;
 use crate::gauss_markov::{GaussMarkov, Invalid, Start};
 use crate::rng::{streams, Rng};
@@ -190,7 +191,7 @@ impl Current {
         } else {
             None
         };
-        let (s, c) = params.elevation.sin_cos();
+        let (s, c) = elementary::sin_cos(params.elevation);
         Ok(Self {
             params: *params,
             direction: (c, -s),

@@ -15,6 +15,7 @@
 //! [`WaveSpectrum::frequency_at`] inverts the normalised cumulative spectrum
 //! F(ω) = ∫₀^ω S/m₀, for the equal-energy discretisation of [`super::waves`].
 
+use crate::elementary;
 use crate::named::{self, Named};
 
 /// The JONSWAP peak-enhancement factor γ of SPEC §11.
@@ -73,15 +74,15 @@ const CELLS: usize = 2000;
 /// integral over y ∈ [0, ∞) is 1/A_γ (1 for γ = 1).
 #[inline]
 fn density_in_y(y: f64, gamma: f64) -> f64 {
-    let base = 1.25 * (-1.25 * y).exp();
+    let base = 1.25 * elementary::exp(-1.25 * y);
     if gamma == 1.0 {
         return base;
     }
     // ω/ω_p = y^{-1/4}; σ = 0.07 below the peak (y ≥ 1), 0.09 above.
-    let w = y.powf(-0.25);
+    let w = elementary::powf(y, -0.25);
     let sigma = if y >= 1.0 { 0.07 } else { 0.09 };
-    let r = (-(w - 1.0) * (w - 1.0) / (2.0 * sigma * sigma)).exp();
-    base * gamma.powf(r)
+    let r = elementary::exp(-(w - 1.0) * (w - 1.0) / (2.0 * sigma * sigma));
+    base * elementary::powf(gamma, r)
 }
 
 /// ∫_a^b of [`density_in_y`] by 4-point Gauss–Legendre.
@@ -104,7 +105,7 @@ fn cumulative(gamma: f64) -> (Vec<f64>, f64) {
         acc += integral(i as f64 * h, (i + 1) as f64 * h, gamma);
         g.push(acc);
     }
-    (g, acc + (-1.25 * Y_MAX).exp())
+    (g, acc + elementary::exp(-1.25 * Y_MAX))
 }
 
 /// A_γ: the factor that makes ∫ A_γ S_PM γ^r dω = H_s²/16 (1 for γ = 1), by quadrature
@@ -174,13 +175,13 @@ impl WaveSpectrum {
         }
         let x = self.wp / omega;
         let x4 = x * x * x * x;
-        let pm = (5.0 / 16.0) * self.hs * self.hs * x4 / omega * (-1.25 * x4).exp();
+        let pm = (5.0 / 16.0) * self.hs * self.hs * x4 / omega * elementary::exp(-1.25 * x4);
         if self.gamma == 1.0 {
             return pm;
         }
         let sigma = if omega <= self.wp { 0.07 } else { 0.09 };
         let d = (omega - self.wp) / (sigma * self.wp);
-        self.norm * pm * self.gamma.powf((-0.5 * d * d).exp())
+        self.norm * pm * elementary::powf(self.gamma, elementary::exp(-0.5 * d * d))
     }
 
     /// The frequency ω (rad/s) below which the fraction `q` ∈ (0, 1) of the energy lies:
@@ -192,7 +193,7 @@ impl WaveSpectrum {
         if q >= 1.0 {
             return f64::INFINITY;
         }
-        self.wp * self.y_at(q).powf(-0.25)
+        self.wp * elementary::powf(self.y_at(q), -0.25)
     }
 
     /// y = (ω_p/ω)⁴ of the quantile q: G(y) = (1 − q)·total, G increasing in y.
@@ -203,7 +204,7 @@ impl WaveSpectrum {
         let below = q * total;
         if below <= total - g[CELLS] {
             // The closed-form Pierson–Moskowitz tail beyond Y_MAX: total − G(y) = e^{−5y/4}.
-            return -0.8 * below.max(f64::MIN_POSITIVE).ln();
+            return -0.8 * elementary::ln(below.max(f64::MIN_POSITIVE));
         }
         let target = total - below;
         // The cell [y_i, y_{i+1}] with G_i ≤ target < G_{i+1}.

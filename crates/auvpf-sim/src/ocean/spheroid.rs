@@ -53,6 +53,7 @@
 //! uniform pressure does not feel; in long waves it exceeds the integrated pressure
 //! gradient ρ g V k e^{−kz} by 3/(4 k a_s) (4.3× for the paper's hull at T_p = 8 s).
 
+use crate::elementary;
 use crate::error::ScenarioError;
 use serde::{Deserialize, Serialize};
 
@@ -160,13 +161,19 @@ impl C {
         )
     }
     fn abs(self) -> f64 {
-        self.0.hypot(self.1)
+        elementary::hypot(self.0, self.1)
     }
     fn sin(self) -> C {
-        C(self.0.sin() * self.1.cosh(), self.0.cos() * self.1.sinh())
+        C(
+            elementary::sin(self.0) * elementary::cosh(self.1),
+            elementary::cos(self.0) * elementary::sinh(self.1),
+        )
     }
     fn cos(self) -> C {
-        C(self.0.cos() * self.1.cosh(), -self.0.sin() * self.1.sinh())
+        C(
+            elementary::cos(self.0) * elementary::cosh(self.1),
+            -elementary::sin(self.0) * elementary::sinh(self.1),
+        )
     }
 }
 
@@ -227,8 +234,8 @@ pub fn froude_krylov(
     p: (f64, f64),
 ) -> (f64, f64, f64) {
     let (v, c) = (hull.volume(), hull.focal());
-    let (sb, cb) = beta.sin_cos();
-    let (st, ct) = theta.sin_cos();
+    let (sb, cb) = elementary::sin_cos(beta);
+    let (st, ct) = elementary::sin_cos(theta);
     let s = C(-c * k * cb * ct, -c * k * st);
     let (g, dg) = shape_factors_c(s);
     let p = C(p.0, p.1);

@@ -51,6 +51,7 @@
 use super::spectrum::{SpectrumKind, WaveSpectrum};
 use super::spheroid::{shape_factors, HullGeometry};
 use super::{GRAVITY, SEA_WATER_DENSITY};
+use crate::elementary;
 use crate::error::ScenarioError;
 use crate::rng::{streams, Rng};
 use serde::{Deserialize, Serialize};
@@ -312,14 +313,14 @@ impl WaveField {
         heading: f64,
         sample_time: f64,
     ) -> Self {
-        let cos_beta = heading.cos();
+        let cos_beta = elementary::cos(heading);
         let (v, c) = (hull.volume(), hull.focal());
         let rg = SEA_WATER_DENSITY * GRAVITY;
         let mut blocks = vec![Block::default(); components.len().div_ceil(4)];
         for (j, w) in components.iter().enumerate() {
             let (b, l) = (&mut blocks[j / 4], j % 4);
             let (g, dg) = shape_factors(-c * w.k * cos_beta);
-            (b.rot_im[l], b.rot_re[l]) = (w.omega * sample_time).sin_cos();
+            (b.rot_im[l], b.rot_re[l]) = elementary::sin_cos(w.omega * sample_time);
             let mut term = 1.0;
             for (n, t) in b.taylor.iter_mut().enumerate() {
                 term *= -w.k / (n as f64 + 1.0);
@@ -407,8 +408,12 @@ impl WaveField {
         let t = k as f64 * self.sample_time;
         for (j, w) in self.components.iter().enumerate() {
             let decay = w.k * z;
-            let (s, c) = (w.omega * t + w.phase - w.k * self.cos_beta * x).sin_cos();
-            let mag = if decay > DEAD { 0.0 } else { (-decay).exp() };
+            let (s, c) = elementary::sin_cos(w.omega * t + w.phase - w.k * self.cos_beta * x);
+            let mag = if decay > DEAD {
+                0.0
+            } else {
+                elementary::exp(-decay)
+            };
             let (b, l) = (&mut self.blocks[j / 4], j % 4);
             b.re[l] = mag * c;
             b.im[l] = mag * s;
@@ -542,8 +547,8 @@ impl WaveField {
             if decay > DEAD {
                 continue;
             }
-            let (s, c) = (w.omega * t + w.phase - w.k * self.cos_beta * x).sin_cos();
-            let mag = (-decay).exp();
+            let (s, c) = elementary::sin_cos(w.omega * t + w.phase - w.k * self.cos_beta * x);
+            let mag = elementary::exp(-decay);
             let (b, l) = (&self.blocks[j / 4], j % 4);
             out.x += b.gx[l] * mag * s;
             out.z += b.gz[l] * mag * c;
