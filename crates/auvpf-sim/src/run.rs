@@ -1,18 +1,21 @@
 //! The closed loop: sample, control, record, integrate (SPEC §5).
 
-use crate::build;
+use crate::build::{self, AnyPath};
 use crate::error::ScenarioError;
 use crate::metrics::{ActuatorSample, MetricSample, Metrics, MetricsAccumulator};
-use crate::plant::{Actuators, Forces, PlantState, SeaSample, State, TrueUncertainty};
+use crate::plant::{Actuators, Forces, Plant, PlantState, SeaSample, State, TrueUncertainty};
 use crate::recorder::Sink;
 use crate::scenario::{PathConfig, Scenario};
+use crate::sensors::Sensors;
+use auvpf_core::allocation::FinPropellerParams;
 use auvpf_core::controller::{Command, Measurement};
 use auvpf_core::controller::{Controller, ObserverTelemetry, Telemetry};
 use auvpf_core::frenet::FrenetErrors;
 use auvpf_core::math::wrap_angle;
-use auvpf_core::model::attack_angle;
+use auvpf_core::model::{attack_angle, Dynamics};
 use auvpf_core::path::Path;
 use serde::Serialize;
+use std::ops::DerefMut;
 
 /// Why a run stopped early.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -144,50 +147,153 @@ pub fn simulate_with<C: Controller, S: Sink>(
     every: u64,
     sink: &mut S,
 ) -> Result<RunOutcome, RunError> {
-    let every = every.max(1);
-    let mut plant = build::plant(s)?;
-    let mut sensors = build::sensors(s)?;
-    let path = build::path(s)?;
-    let nominal = s.vehicle.model().dynamics();
-    let mut state = build::initial_state(s);
-    let (dt, n) = (s.sample_time, s.steps());
-    let (current, waves) = plant.sea_parts();
-    let layout = Layout {
-        observer: ctrl.has_observer(),
-        guidance_state: ctrl.guidance_state_name(),
-        actuators: plant.has_actuators(),
-        force_lags: plant.has_force_lags(),
-        current,
-        waves,
-        sensors: !sensors.is_ideal(),
-    };
-    sink.begin(&layout.columns())?;
-    let limits = (s.vehicle.limits().f_u, s.vehicle.limits().f_q);
-    let mut metrics = MetricsAccumulator::new(dt, s.steady_after, limits, layout.observer);
-    let step_at = match &s.path {
-        PathConfig::Step(c) => Some(c.omega_step),
-        _ => None,
-    };
-    let fins = s.vehicle.actuators().copied();
-    let mut row = [0.0; ROW];
-    let mut failure = None;
-    let mut samples = 0;
-    for k in 0..=n {
+    let mut run = Stepper::new(s, ctrl, every)?;
+    sink.begin(&run.columns())?;
+    while run.step(sink)? {}
+    sink.finish()?;
+    Ok(run.finish())
+}
+
+/// One closed-loop run advanced a sample at a time: what [`simulate_with`] loops over,
+/// for a front end that must return between samples (the browser playground steps a
+/// chunk of samples per animation frame). `C` is the controller (`Box<AnyController>`)
+/// or a `&mut` to one. Stepping to the end gives exactly [`simulate_with`]'s rows and
+/// outcome.
+pub struct Stepper<C> {
+    ctrl: C,
+    plant: Plant,
+    sensors: Sensors,
+    path: AnyPath,
+    nominal: Dynamics,
+    state: PlantState,
+    layout: Layout,
+    metrics: MetricsAccumulator,
+    /// ω of a step path's step.
+    step_at: Option<f64>,
+    fins: Option<FinPropellerParams>,
+    /// u_d, m/s (the metric `u_err`).
+    u_d: f64,
+    /// T, s.
+    dt: f64,
+    /// The last sample's index.
+    n: u64,
+    /// The next sample's index.
+    k: u64,
+    every: u64,
+    samples: u64,
+    failure: Option<Failure>,
+    done: bool,
+    scenario: String,
+    row: [f64; ROW],
+}
+
+impl<C> Stepper<C>
+where
+    C: DerefMut,
+    C::Target: Controller,
+{
+    /// Builds the plant, sensors and path of a validated scenario around `ctrl`; the
+    /// run records every `every`-th sample (the first always).
+    pub fn new(s: &Scenario, ctrl: C, every: u64) -> Result<Self, ScenarioError> {
+        let plant = build::plant(s)?;
+        let sensors = build::sensors(s)?;
+        let path = build::path(s)?;
+        let (current, waves) = plant.sea_parts();
+        let layout = Layout {
+            observer: ctrl.has_observer(),
+            guidance_state: ctrl.guidance_state_name(),
+            actuators: plant.has_actuators(),
+            force_lags: plant.has_force_lags(),
+            current,
+            waves,
+            sensors: !sensors.is_ideal(),
+        };
+        let limits = (s.vehicle.limits().f_u, s.vehicle.limits().f_q);
+        Ok(Self {
+            metrics: MetricsAccumulator::new(
+                s.sample_time,
+                s.steady_after,
+                limits,
+                layout.observer,
+            ),
+            ctrl,
+            plant,
+            sensors,
+            path,
+            nominal: s.vehicle.model().dynamics(),
+            state: build::initial_state(s),
+            layout,
+            step_at: match &s.path {
+                PathConfig::Step(c) => Some(c.omega_step),
+                _ => None,
+            },
+            fins: s.vehicle.actuators().copied(),
+            u_d: s.controller.gains.u_d,
+            dt: s.sample_time,
+            n: s.steps(),
+            k: 0,
+            every: every.max(1),
+            samples: 0,
+            failure: None,
+            done: false,
+            scenario: s.name.clone(),
+            row: [0.0; ROW],
+        })
+    }
+
+    /// The recorded columns, in order (give them to [`Sink::begin`] before stepping).
+    pub fn columns(&self) -> Vec<&'static str> {
+        self.layout.columns()
+    }
+
+    /// Which column groups the rows have.
+    pub fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
+    /// Samples simulated so far.
+    pub fn samples(&self) -> u64 {
+        self.samples
+    }
+
+    /// Samples the whole run has (round(duration/T) + 1).
+    pub fn total_samples(&self) -> u64 {
+        self.n + 1
+    }
+
+    /// Whether the run has ended (after its last sample, or a failure).
+    pub fn is_done(&self) -> bool {
+        self.done
+    }
+
+    /// The controller (its telemetry of the last sample, say).
+    pub fn controller(&self) -> &C::Target {
+        &self.ctrl
+    }
+
+    /// Simulates sample k (measure, control, metrics, record when due, integrate to
+    /// t_{k+1}); returns whether another sample follows. Once the run has ended it does
+    /// nothing and returns false.
+    pub fn step<S: Sink>(&mut self, sink: &mut S) -> std::io::Result<bool> {
+        if self.done {
+            return Ok(false);
+        }
+        let (k, dt, layout) = (self.k, self.dt, self.layout);
         let t = k as f64 * dt;
         let reading;
         let measured = if layout.sensors {
-            reading = sensors.measure(k, &state.vehicle);
+            reading = self.sensors.measure(k, &self.state.vehicle);
             &reading
         } else {
-            &state.vehicle
+            &self.state.vehicle
         };
-        let cmd = ctrl.step(measured);
-        let tel = ctrl.telemetry();
+        let cmd = self.ctrl.step(measured);
+        let tel = self.ctrl.telemetry();
         // Metrics and the error columns are the truth: with real sensors the controller's
         // own errors (from its measurements) are not; measure the true state against the
         // controller's virtual target.
         let truth = if layout.sensors {
-            true_errors(&state.vehicle, &path, tel.omega)
+            true_errors(&self.state.vehicle, &self.path, tel.omega)
         } else {
             FrenetErrors {
                 x_e: tel.x_e,
@@ -195,15 +301,16 @@ pub fn simulate_with<C: Controller, S: Sink>(
                 v_e: tel.v_e,
             }
         };
-        let step = plant.step(k, &state, &cmd, &nominal);
+        let step = self.plant.step(k, &self.state, &cmd, &self.nominal);
         let d = step.uncertainty;
-        samples += 1;
-        metrics.push(&MetricSample {
+        self.samples += 1;
+        let state = &self.state;
+        self.metrics.push(&MetricSample {
             t,
             z_e: truth.z_e,
             x_e: truth.x_e,
             v_e_los: wrap_angle(truth.v_e - tel.v_los),
-            u_err: state.vehicle.u - s.controller.gains.u_d,
+            u_err: state.vehicle.u - self.u_d,
             cmd: (tel.f_u_cmd, tel.f_q_cmd),
             applied: (cmd.f_u, cmd.f_q),
             eso_error: tel.observer.map(|o| {
@@ -214,8 +321,8 @@ pub fn simulate_with<C: Controller, S: Sink>(
                     d.d_v - o.d_v_hat,
                 ]
             }),
-            past_step: step_at.map(|w| tel.omega > w),
-            actuators: fins.and_then(|limits| {
+            past_step: self.step_at.map(|w| tel.omega > w),
+            actuators: self.fins.and_then(|limits| {
                 let (c, a) = (cmd.actuators?, state.fins()?);
                 Some(ActuatorSample {
                     n_clipped: c.n.abs() >= limits.n_max,
@@ -227,47 +334,54 @@ pub fn simulate_with<C: Controller, S: Sink>(
         let bad_command = [("F_u_cmd", tel.f_u_cmd), ("F_q_cmd", tel.f_q_cmd)]
             .into_iter()
             .find(|(_, v)| !v.is_finite());
-        if k % every == 0 || bad_command.is_some() {
+        if k % self.every == 0 || bad_command.is_some() {
             let r = Row {
                 t,
-                state: &state,
+                state,
                 telemetry: tel,
                 errors: &truth,
                 uncertainty: &d,
                 command: &cmd,
-                sea: plant.sea_sample(),
+                sea: self.plant.sea_sample(),
                 measured,
             };
-            let len = r.fill(&layout, &mut row);
-            sink.row(&row[..len])?;
+            let len = r.fill(&layout, &mut self.row);
+            sink.row(&self.row[..len])?;
         }
         if let Some((variable, _)) = bad_command {
-            failure = Some(Failure {
+            self.failure = Some(Failure {
                 t,
                 variable: variable.to_string(),
             });
-            break;
+        } else if k < self.n {
+            match step.next.non_finite() {
+                Some(variable) => {
+                    self.failure = Some(Failure {
+                        t: t + dt,
+                        variable,
+                    })
+                }
+                None => {
+                    self.state = step.next;
+                    self.k += 1;
+                    return Ok(true);
+                }
+            }
         }
-        if k == n {
-            break;
-        }
-        if let Some(variable) = step.next.non_finite() {
-            failure = Some(Failure {
-                t: t + dt,
-                variable,
-            });
-            break;
-        }
-        state = step.next;
+        self.done = true;
+        Ok(false)
     }
-    sink.finish()?;
-    Ok(RunOutcome {
-        scenario: s.name.clone(),
-        controller: ctrl.name(),
-        metrics: metrics.finish(),
-        samples,
-        failure,
-    })
+
+    /// The outcome: metrics over every sample simulated, and the failure if there was one.
+    pub fn finish(self) -> RunOutcome {
+        RunOutcome {
+            scenario: self.scenario,
+            controller: self.ctrl.name(),
+            metrics: self.metrics.finish(),
+            samples: self.samples,
+            failure: self.failure,
+        }
+    }
 }
 
 /// The most values a row can hold (every column group on).
