@@ -18,6 +18,7 @@ Examples:
   auvpf merge shards/* --out sweep                 join the shards of a cluster sweep
   auvpf tune remus-tanh --param controller.k1=0.2:20:log
                                                    gains for your vehicle (seeded CMA-ES)
+  auvpf serve-web --port 8080                      the browser playground (scripts/build-web.sh)
 
 Keys are those of the scenario files (auvpf scenarios show NAME); every command refuses
 bad input before running anything, naming the key (exit 2).";
@@ -50,6 +51,8 @@ pub enum Command {
     /// Find gains: minimise an objective over scenario keys (CMA-ES, seeded,
     /// parallel), nominal or robust over perturbed plants.
     Tune(TuneArgs),
+    /// Serve the browser playground (built by scripts/build-web.sh) on this machine.
+    ServeWeb(ServeWebArgs),
 }
 
 /// Options shared by everything that loads a scenario.
@@ -293,4 +296,17 @@ pub struct MergeArgs {
     /// Print only errors.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct ServeWebArgs {
+    /// The port to listen on (0: any free port; the address is printed).
+    #[arg(long, default_value_t = 8080)]
+    pub port: u16,
+    /// The built page (scripts/build-web.sh writes it).
+    #[arg(long, default_value = "web/dist")]
+    pub dir: PathBuf,
+    /// The address to listen on (0.0.0.0 to let other machines in).
+    #[arg(long, default_value = "127.0.0.1")]
+    pub bind: String,
 }

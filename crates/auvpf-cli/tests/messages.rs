@@ -130,7 +130,8 @@ fn help_explains_the_tool_with_an_example_per_command() {
             "scenarios",
             "sweep",
             "merge",
-            "tune"
+            "tune",
+            "serve-web"
         ],
         "{text}"
     );
