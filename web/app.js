@@ -1,0 +1,446 @@
+// The playground page: picks a scenario, turns sliders and switches into the CLI's
+// `--set KEY=VALUE` overrides, steps the simulation in the WebAssembly module a chunk per
+// animation frame and draws what it records. `window.playground` lets a test (and a
+// curious user's console) read what the page shows.
+
+import { loadAuvpf } from "./auvpf.js";
+import { Plot } from "./plot.js";
+
+/** The sliders: scenario key, label, log-scale range; `observer`: Controller 1 only. */
+const SLIDERS = [
+  { key: "controller.k1", label: "k1", lo: 0.1, hi: 50 },
+  { key: "controller.k4", label: "k4", lo: 0.1, hi: 50 },
+  { key: "controller.eso.omega1", label: "ω1", lo: 0.5, hi: 500, observer: true },
+  { key: "controller.eso.omega2", label: "ω2", lo: 0.5, hi: 500, observer: true },
+  { key: "controller.eso.omega3", label: "ω3", lo: 0.5, hi: 500, observer: true },
+  { key: "controller.eso.omega4", label: "ω4", lo: 0.05, hi: 50, observer: true },
+  { key: "controller.delta", label: "Δ (m)", lo: 1, hi: 100 },
+  { key: "controller.ntd.r", label: "r", lo: 1, hi: 10000, observer: true },
+];
+const POSITIONS = 1000;
+
+/** The switches' overrides (the sea's from scenarios/ocean.toml). */
+const SWITCHES = {
+  disturbance: {
+    on: (v) => v["disturbance.kind"] !== "none",
+    sets: (on, base) => [`disturbance.kind=${on ? (base["disturbance.kind"] !== "none" ? base["disturbance.kind"] : "eq35") : "none"}`],
+  },
+  sea: {
+    on: (v) => v["ocean.current.speed"] > 0 || v["ocean.current.gm_sd"] > 0 || v["ocean.waves.hs"] > 0,
+    sets: (on) =>
+      on
+        ? ["ocean.current.speed=0.3", "ocean.current.elevation=2.99", "ocean.current.gm_sd=0.05",
+           "ocean.current.gm_tau=30.0", "ocean.waves.hs=2.0", "ocean.waves.tp=8.0"]
+        : ["ocean.current.speed=0.0", "ocean.current.gm_sd=0.0", "ocean.waves.hs=0.0"],
+  },
+  sensors: {
+    on: (v) => v["sensors.preset"] !== "ideal",
+    sets: (on) => [`sensors.preset=${on ? "typical" : "ideal"}`],
+  },
+};
+
+const COLORS = ["#1f5fbf", "#d2561e"];
+const $ = (id) => document.getElementById(id);
+
+const app = {
+  m: null,
+  base: null, // the scenario as loaded without overrides: its values
+  values: {}, // the sliders' values
+  lanes: [],
+  run: 0, // increases with every (re)start
+  state: "loading",
+  error: null,
+};
+
+/** A number as a TOML float literal (`5` → `5.0`). */
+function tomlFloat(v) {
+  return Number.isInteger(v) ? v.toFixed(1) : String(v);
+}
+
+function sliderValue(s, pos) {
+  return Number((s.lo * (s.hi / s.lo) ** (pos / POSITIONS)).toPrecision(3));
+}
+
+function sliderPos(s, v) {
+  const p = Math.round((POSITIONS * Math.log(v / s.lo)) / Math.log(s.hi / s.lo));
+  return Math.min(POSITIONS, Math.max(0, p));
+}
+
+function fmt(v, unit = "") {
+  if (v === null || v === undefined) return "–";
+  if (typeof v !== "number") return String(v);
+  if (Number.isInteger(v) && Math.abs(v) < 1e12) return String(v) + unit;
+  return (Math.abs(v) >= 1e5 || (Math.abs(v) < 1e-3 && v !== 0) ? v.toExponential(3) : String(Number(v.toPrecision(4)))) + unit;
+}
+
+function buildSliders() {
+  const box = $("gains");
+  for (const s of SLIDERS) {
+    const row = document.createElement("div");
+    row.className = "slider";
+    row.dataset.key = s.key;
+    row.innerHTML = `<label for="s-${s.key}">${s.label}</label>
+      <input type="range" id="s-${s.key}" min="0" max="${POSITIONS}" step="1">
+      <output id="o-${s.key}"></output>`;
+    box.appendChild(row);
+    const input = row.querySelector("input");
+    input.addEventListener("input", () => {
+      app.values[s.key] = sliderValue(s, Number(input.value));
+      showSlider(s);
+      restartSoon();
+    });
+  }
+}
+
+function showSlider(s) {
+  const row = document.querySelector(`.slider[data-key="${s.key}"]`);
+  const v = app.values[s.key];
+  row.querySelector("output").textContent = fmt(v);
+  row.querySelector("input").value = sliderPos(s, v);
+  row.classList.toggle("changed", v !== app.base.values[s.key]);
+}
+
+/** The overrides of run A (sliders, switches, controller) or B (switches, B's controller). */
+function sets(lane) {
+  const out = [];
+  const kind = $("controller").value;
+  const kindB = $("controller-b").value || kind;
+  const chosen = lane === 0 ? kind : kindB;
+  if (chosen !== app.base.controller) out.push(`controller.kind=${chosen}`);
+  for (const [name, sw] of Object.entries(SWITCHES)) {
+    const on = $(`sw-${name}`).checked;
+    if (on !== sw.on(app.base.values)) out.push(...sw.sets(on, app.base.values));
+  }
+  if (lane === 0) {
+    for (const s of SLIDERS) {
+      const v = app.values[s.key];
+      if (v !== app.base.values[s.key]) out.push(`${s.key}=${tomlFloat(v)}`);
+    }
+  }
+  return out;
+}
+
+function showError(message) {
+  app.error = message;
+  $("error").hidden = !message;
+  $("error").textContent = message ? `error: ${message}` : "";
+}
+
+function setState(state) {
+  app.state = state;
+  document.body.dataset.state = state;
+}
+
+async function selectScenario(name) {
+  $("scenario").value = name;
+  app.m.clear(1);
+  const info = app.m.request({ op: "load", lane: 0, scenario: name });
+  app.base = info;
+  $("description").textContent = info.description;
+  $("controller").value = info.controller;
+  for (const s of SLIDERS) {
+    app.values[s.key] = info.values[s.key];
+    showSlider(s);
+  }
+  for (const [n, sw] of Object.entries(SWITCHES)) $(`sw-${n}`).checked = sw.on(info.values);
+  restart();
+}
+
+let restartTimer = null;
+/** Restarts after the slider has rested 60 ms (dragging does not start 50 runs). */
+function restartSoon() {
+  clearTimeout(restartTimer);
+  restartTimer = setTimeout(restart, 60);
+}
+
+function newLane(index, info, sets) {
+  const cols = info.columns;
+  const capacity = Math.ceil(info.total_samples / 10) + 2;
+  const col = (name) => cols.indexOf(name);
+  const plotted = ["t", "x", "z", "z_e", "F_u", "F_q",
+    "d_u_hat", "d_w_hat", "d_q_hat", "d_v_hat", "d_u", "d_w", "d_q", "d_v"];
+  const series = {};
+  for (const c of plotted) if (col(c) >= 0) series[c] = new Float64Array(capacity);
+  return {
+    index, info, sets, cols, capacity, series,
+    all: new Float64Array(capacity * cols.length),
+    n: 0, done: false, summary: null, wall: 0,
+  };
+}
+
+function append(lane, rows) {
+  const nc = lane.cols.length;
+  const count = rows.length / nc;
+  if (lane.n + count > lane.capacity) {
+    const cap = Math.max(2 * lane.capacity, lane.n + count);
+    const grow = (a, k) => { const b = new Float64Array(cap * k); b.set(a); return b; };
+    lane.all = grow(lane.all, nc);
+    for (const c of Object.keys(lane.series)) lane.series[c] = grow(lane.series[c], 1);
+    lane.capacity = cap;
+  }
+  lane.all.set(rows, lane.n * nc);
+  for (const [c, arr] of Object.entries(lane.series)) {
+    const j = lane.cols.indexOf(c);
+    for (let r = 0; r < count; r++) arr[lane.n + r] = rows[r * nc + j];
+  }
+  lane.n += count;
+}
+
+function restart() {
+  clearTimeout(restartTimer);
+  const run = ++app.run;
+  showError(null);
+  const comparing = $("compare").checked;
+  document.body.classList.toggle("comparing", comparing);
+  app.lanes = [];
+  app.m.clear(0);
+  app.m.clear(1);
+  try {
+    for (const i of comparing ? [0, 1] : [0]) {
+      const s = sets(i);
+      const info = app.m.request({ op: "load", lane: i, scenario: app.base.name, sets: s });
+      app.lanes.push(newLane(i, info, s));
+    }
+  } catch (e) {
+    showError(e.message);
+    setState("error");
+    app.lanes = [];
+    draw();
+    return;
+  }
+  const a = app.lanes[0];
+  $("command").textContent = a.info.command;
+  for (const s of SLIDERS) {
+    document.querySelector(`.slider[data-key="${s.key}"]`)
+      .classList.toggle("unused", !!s.observer && !a.cols.includes("d_u_hat"));
+  }
+  if (a.info.warnings.length) showError(a.info.warnings.join("\n"));
+  setState("running");
+  let last = performance.now();
+  const started = last;
+  app.started = started;
+  const frame = (now) => {
+    if (run !== app.run) return; // a newer run took over
+    const speed = $("speed").value;
+    const elapsed = Math.min(now - last, 100) / 1000;
+    last = now;
+    const t0 = performance.now();
+    for (const lane of app.lanes) {
+      if (lane.done) continue;
+      const lt0 = performance.now();
+      if (speed === "max") {
+        // Step until this frame's share of ~14 ms is used.
+        const budget = 14 / app.lanes.length;
+        while (!lane.done && performance.now() - lt0 < budget) stepLane(lane, 4000);
+      } else {
+        const samples = Math.max(1, Math.round((Number(speed) * elapsed) / lane.info.sample_time));
+        stepLane(lane, samples);
+      }
+      lane.wall += performance.now() - lt0;
+    }
+    app.frameMs = performance.now() - t0;
+    if (app.lanes.every((l) => l.done)) {
+      for (const lane of app.lanes) lane.summary = app.m.request({ op: "summary", lane: lane.index });
+      app.elapsed = performance.now() - started;
+      draw();
+      showMetrics();
+      setState("done");
+      return;
+    }
+    draw();
+    requestAnimationFrame(frame);
+  };
+  requestAnimationFrame(frame);
+}
+
+function stepLane(lane, samples) {
+  const rows = app.m.step(lane.index, samples);
+  if (rows > 0) append(lane, app.m.chunk(lane.index));
+  lane.done = app.m.done(lane.index);
+}
+
+let plots = null;
+function makePlots() {
+  plots = {
+    path: new Plot($("plot-path"), { title: "Path and track", xlabel: "x (m)", ylabel: "depth z (m)", invertY: true }),
+    ze: new Plot($("plot-ze"), { title: "Cross-track error z_e", xlabel: "t (s)", ylabel: "z_e (m)", timeSeries: true }),
+    fq: new Plot($("plot-fq"), { title: "Pitch input F_q", xlabel: "t (s)", ylabel: "F_q (N·m)", timeSeries: true }),
+    fu: new Plot($("plot-fu"), { title: "Surge input F_u", xlabel: "t (s)", ylabel: "F_u (N)", timeSeries: true }),
+    eso: new Plot($("plot-eso"), { title: "ESO estimate and truth", xlabel: "t (s)", ylabel: "", timeSeries: true }),
+  };
+}
+
+function draw() {
+  const lanes = app.lanes;
+  const name = (l) => (lanes.length > 1 ? (l.index === 0 ? "A " : "B ") : "") + l.info.controller;
+  const duration = lanes[0]?.info.duration ?? 1;
+  for (const p of [plots.ze, plots.fq, plots.fu, plots.eso]) p.o.xRange = [0, duration];
+  const pathXY = lanes[0]?.info.path ?? [];
+  const px = Float64Array.from(pathXY, (p) => p[0]);
+  const pz = Float64Array.from(pathXY, (p) => p[1]);
+  const track = lanes.map((l) => ({ label: name(l), color: COLORS[l.index], x: l.series.x, y: l.series.z, n: l.n }));
+  plots.path.setSeries([{ label: "path", color: "#888", dash: [6, 4], x: px, y: pz, n: px.length }, ...track]);
+  const ts = (col, width) => lanes.map((l) => ({
+    label: name(l), color: COLORS[l.index], x: l.series.t, y: l.series[col], n: l.series[col] ? l.n : 0, width,
+  }));
+  plots.ze.setSeries(ts("z_e"));
+  plots.fq.setSeries(ts("F_q", 1));
+  plots.fu.setSeries(ts("F_u", 1));
+  const ch = $("eso-channel").value;
+  plots.eso.o.ylabel = ch === "v" ? "rad/s" : ch === "q" ? "rad/s²" : "m/s²";
+  plots.eso.o.title = `ESO estimate d̂_${ch} and the true d_${ch}`;
+  const eso = [];
+  for (const l of lanes) {
+    const y = l.series[`d_${ch}_hat`];
+    if (y) eso.push({ label: `${name(l)} d̂_${ch}`, color: COLORS[l.index], x: l.series.t, y, n: l.n, width: 1.5 });
+  }
+  // The truth on top, thin and dashed: where the estimate holds it, both stay visible.
+  const a = lanes[0];
+  if (a?.series[`d_${ch}`]) eso.push({ label: `true d_${ch}`, color: "#111", x: a.series.t, y: a.series[`d_${ch}`], n: a.n, width: 1, dash: [4, 4] });
+  plots.eso.setSeries(eso);
+  for (const p of Object.values(plots)) p.draw();
+  showStatus();
+}
+
+function showStatus() {
+  if (!app.lanes.length) {
+    $("status").textContent = app.error ? "" : "…";
+    return;
+  }
+  const wall = (performance.now() - app.started) / 1000;
+  const parts = app.lanes.map((l) => {
+    const t = l.n ? l.series.t[l.n - 1] : 0;
+    const who = app.lanes.length > 1 ? (l.index === 0 ? "A" : "B") + ": " : "";
+    const alone = l.wall > 0 ? `; the module alone ${fmt(t / (l.wall / 1000))}×` : "";
+    return `${who}t = ${t.toFixed(1)} of ${l.info.duration} s (${fmt(t / wall)}× real time${alone})`;
+  });
+  const done = app.lanes.every((l) => l.done);
+  $("status").textContent = (done ? "done: " : "running: ") + parts.join("; ");
+}
+
+const METRICS = [
+  ["status", (s) => s.status],
+  ["z_e IAE (m·s)", (s) => s.metrics.z_e.iae],
+  ["z_e RMS (m)", (s) => s.metrics.z_e.rms],
+  ["z_e steady RMS (m)", (s) => s.metrics.z_e.steady_rms],
+  ["max |z_e| (m)", (s) => s.metrics.z_e.max_abs],
+  ["settling time of z_e (s)", (s) => s.metrics.settling_time_z_e],
+  ["∫|F_q| dt (N·m·s)", (s) => s.metrics.effort_F_q],
+  ["total variation of F_q (N·m)", (s) => s.metrics.tv_F_q],
+  ["F_q saturated (% of samples)", (s) => 100 * s.metrics.saturation_F_q],
+  ["samples", (s) => s.samples],
+  ["trajectory hash", (s) => s.hash],
+];
+
+function showMetrics() {
+  const body = document.querySelector("#metrics tbody");
+  body.innerHTML = "";
+  for (const [label, get] of METRICS) {
+    const tr = document.createElement("tr");
+    tr.innerHTML = `<td>${label}</td>`;
+    for (const i of [0, 1]) {
+      const td = document.createElement("td");
+      td.className = i === 0 ? "a" : "b";
+      const lane = app.lanes[i];
+      td.textContent = lane?.summary ? fmt(get(lane.summary)) : "";
+      if (label === "trajectory hash") td.id = i === 0 ? "hash-a" : "hash-b";
+      tr.appendChild(td);
+    }
+    body.appendChild(tr);
+  }
+  const err = app.lanes.map((l) => l.summary.error).filter(Boolean);
+  if (err.length) showError(err.join("\n"));
+}
+
+function download() {
+  const text = app.m.request({ op: "scenario_toml", lane: 0 });
+  const a = document.createElement("a");
+  a.href = URL.createObjectURL(new Blob([text], { type: "application/toml" }));
+  a.download = "scenario.toml";
+  document.body.appendChild(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
+}
+
+/** Runs `name` to the end in one go, `repeats` times: the page's speed, in ms. */
+function benchmark(name, repeats = 5) {
+  const times = [];
+  let summary = null;
+  for (let i = 0; i < repeats; i++) {
+    const t0 = performance.now();
+    app.m.request({ op: "load", lane: 1, scenario: name });
+    while (!app.m.done(1)) app.m.step(1, 1 << 30);
+    times.push(performance.now() - t0);
+    summary = app.m.request({ op: "summary", lane: 1 });
+  }
+  app.m.clear(1);
+  times.sort((x, y) => x - y);
+  return { median_ms: times[Math.floor(times.length / 2)], times, hash: summary.hash, rows: summary.rows };
+}
+
+window.playground = {
+  /** What the page shows: its state and each run's overrides, rows and summary. */
+  state: () => ({
+    state: app.state,
+    run: app.run,
+    error: app.error,
+    lanes: app.lanes.map((l) => ({
+      scenario: l.info.name, controller: l.info.controller, sets: l.sets, command: l.info.command,
+      rows: l.n, columns: l.cols, summary: l.summary,
+    })),
+  }),
+  /** The recorded values of one column of a run (what the plots draw from). */
+  series: (lane, column) => {
+    const l = app.lanes[lane];
+    const j = l.cols.indexOf(column);
+    return Array.from({ length: l.n }, (_, r) => l.all[r * l.cols.length + j]);
+  },
+  /** For each plot, its series as drawn: label, points, first and last values. */
+  plotted: () => Object.fromEntries(Object.entries(plots).map(([k, p]) => [k, p.series.map((s) => ({
+    label: s.label, n: s.n, first: s.n ? [s.x[0], s.y[0]] : null, last: s.n ? [s.x[s.n - 1], s.y[s.n - 1]] : null,
+  }))])),
+  scenarioToml: () => app.m.request({ op: "scenario_toml", lane: 0 }),
+  select: (name) => selectScenario(name),
+  restart: () => restart(),
+  benchmark,
+};
+
+async function main() {
+  buildSliders();
+  makePlots();
+  try {
+    app.m = await loadAuvpf("auvpf_web.wasm");
+  } catch (e) {
+    showError(`could not load the WebAssembly module: ${e.message}`);
+    setState("error");
+    return;
+  }
+  const list = app.m.request({ op: "scenarios" });
+  for (const s of list) {
+    const o = document.createElement("option");
+    o.value = s.name;
+    o.textContent = s.name;
+    o.title = s.description;
+    $("scenario").appendChild(o);
+  }
+  $("scenario").addEventListener("change", (e) => selectScenario(e.target.value));
+  for (const id of ["controller", "controller-b", "compare", "sw-disturbance", "sw-sea", "sw-sensors"]) {
+    $(id).addEventListener("change", restart);
+  }
+  $("eso-channel").addEventListener("change", draw);
+  $("run").addEventListener("click", restart);
+  $("download").addEventListener("click", download);
+  $("reset").addEventListener("click", () => {
+    for (const s of SLIDERS) {
+      app.values[s.key] = app.base.values[s.key];
+      showSlider(s);
+    }
+    restart();
+  });
+  window.addEventListener("resize", () => draw());
+  const wanted = new URLSearchParams(location.search).get("scenario");
+  await selectScenario(list.some((s) => s.name === wanted) ? wanted : "uncertain");
+}
+
+main();
