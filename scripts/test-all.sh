@@ -14,7 +14,9 @@
 #   5. the output-integrity stress test, the bounded-memory sweep (10^3-10^5 runs), the Parquet check with
 #      pandas and polars, and a real single-node Slurm (scripts/{kill-stress,
 #      sweep-memory,parquet-python-check,slurm-local-test}.sh);
-#   6. the Python package: a fresh venv, `pip install ./python`, pytest python/tests.
+#   6. the Python package: a fresh venv, `pip install ./python`, pytest python/tests;
+#   7. the browser playground: scripts/build-web.sh (wasm32), then crates/auvpf-web's
+#      clippy, rustdoc and tests: natively, and the page in headless Chromium.
 # Any failing step stops the script with a non-zero exit. A step whose tool is missing
 # (a C compiler, QEMU, root for Slurm) fails under CI=true; elsewhere it is skipped with
 # a SKIPPED line and counted in the last line, so a skip is never silent.
@@ -42,6 +44,7 @@ have() {
 step "style: cargo fmt, clippy, rustdoc"
 cargo fmt --all -- --check
 cargo fmt --manifest-path crates/auvpf-py/Cargo.toml -- --check
+cargo fmt --manifest-path crates/auvpf-web/Cargo.toml -- --check
 cargo clippy --workspace --all-targets --quiet -- -D warnings
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
 
@@ -112,6 +115,26 @@ CARGO_TARGET_DIR="$TARGET_DIR" python -m pip install --quiet --disable-pip-versi
 step "pytest python/tests"
 cd "$ROOT"
 python -m pytest python/tests
+
+# Its own workspace too (auvpf-sim's `portable-math` must not reach the CLI's build).
+step "browser playground: scripts/build-web.sh, clippy, rustdoc, tests (native and Chromium)"
+cd "$ROOT"
+WEB=(--manifest-path crates/auvpf-web/Cargo.toml)
+if have "the browser playground's build" \
+  "the wasm32 target (rustup target add wasm32-unknown-unknown)" \
+  sh -c 'rustup target list --installed | grep -qx wasm32-unknown-unknown'; then
+  T_WASM=$SECONDS
+  CARGO_TARGET_DIR="$TARGET_DIR" scripts/build-web.sh
+  echo "built the page in $((SECONDS - T_WASM)) s"
+else
+  # Never test a page left over from an older build.
+  export AUVPF_WEB_DIST="$TARGET_DIR/no-web-dist"
+fi
+have "the playground in a browser" "chromium and chromium-driver (apt-get install chromium chromium-driver)" \
+  sh -c 'command -v chromium && command -v chromedriver' || true
+CARGO_TARGET_DIR="$TARGET_DIR" cargo clippy "${WEB[@]}" --all-targets --quiet -- -D warnings
+CARGO_TARGET_DIR="$TARGET_DIR" RUSTDOCFLAGS="-D warnings" cargo doc "${WEB[@]}" --no-deps --quiet
+CARGO_TARGET_DIR="$TARGET_DIR" cargo test "${WEB[@]}"
 
 if [ ${#SKIPPED[@]} -gt 0 ]; then
   step "all tests passed, but ${#SKIPPED[@]} step(s) SKIPPED: ${SKIPPED[*]}"
