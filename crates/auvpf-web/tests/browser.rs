@@ -397,7 +397,9 @@ fn the_playground_runs_the_real_simulator_in_chromium() {
     // 5. The screenshot: not blank, with A's and B's colours in it.
     let png = b.screenshot();
     if let Some(p) = std::env::var_os("AUVPF_WEB_SCREENSHOT") {
-        std::fs::write(p, &png).unwrap();
+        // A relative path is the repository's (cargo runs tests in the crate's directory).
+        let p = repo().join(p);
+        std::fs::write(&p, &png).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
     }
     let (colours, a_pixels, b_pixels) = pixel_stats(&png);
     assert!(colours > 50, "blank page? {colours} colours");
