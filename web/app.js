@@ -221,6 +221,17 @@ function restart() {
   app.started = started;
   const frame = (now) => {
     if (run !== app.run) return; // a newer run took over
+    try {
+      advance(now);
+    } catch (e) {
+      // A trap in the module (a bug: the simulator does not panic on finite input)
+      // leaves its state unusable: say so and start a fresh instance.
+      showError(`the simulation stopped: ${e.message}; the module was restarted`);
+      setState("error");
+      loadAuvpf("auvpf_web.wasm").then((m) => { app.m = m; });
+    }
+  };
+  const advance = (now) => {
     const speed = $("speed").value;
     const elapsed = Math.min(now - last, 100) / 1000;
     last = now;
