@@ -41,6 +41,9 @@ pub enum Command {
     /// parallel), nominal or robust over perturbed plants.
     #[command(after_help = examples::TUNE)]
     Tune(TuneArgs),
+    /// Serve the browser playground (built by scripts/build-web.sh) on this machine.
+    #[command(after_help = examples::SERVE_WEB)]
+    ServeWeb(ServeWebArgs),
 }
 
 /// Options shared by everything that loads a scenario.
@@ -285,4 +288,17 @@ pub struct MergeArgs {
     /// Print only errors.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct ServeWebArgs {
+    /// The port to listen on (0: any free port; the address is printed).
+    #[arg(long, default_value_t = 8080)]
+    pub port: u16,
+    /// The built page (scripts/build-web.sh writes it).
+    #[arg(long, default_value = "web/dist")]
+    pub dir: PathBuf,
+    /// The address to listen on (0.0.0.0 to let other machines in).
+    #[arg(long, default_value = "127.0.0.1")]
+    pub bind: String,
 }

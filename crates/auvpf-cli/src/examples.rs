@@ -26,6 +26,8 @@ Examples (in an empty directory, each works after the ones before it):
   auvpf merge runs/uncertain-sweep-shard-*         join the shards into runs/uncertain-sweep
   auvpf tune remus-tanh --param controller.k1=0.2:20:log --budget 30
                                                    gains for your vehicle (seeded CMA-ES)
+  auvpf serve-web --port 0                         the browser playground, on a free port it prints
+                                                   (build it first: scripts/build-web.sh; Ctrl-C stops)
 
 Every command's --help has examples of its own, which continue these.
 Keys are those of the scenario files (auvpf scenarios show NAME); every command refuses
@@ -129,3 +131,11 @@ Examples:
   auvpf tune uncertain --param controller.k1=0.5:10:log --budget 10 \\
       --robust plant.scale.m11=uniform:0.7:1.3 --runs 3 --objective 'z_e.steady_max_abs + 1e-4*effort_F_q'
                                                    robust: every candidate on the same 3 perturbed plants";
+
+/// `auvpf serve-web --help`. A server runs until it is stopped: the sequence test starts
+/// it, fetches its page and stops it.
+pub const SERVE_WEB: &str = "\
+Examples:
+  auvpf serve-web --port 0                         a free port, printed (default 8080; the page:
+                                                   scripts/build-web.sh)
+  auvpf serve-web --port 0 --bind 0.0.0.0          other machines in too";

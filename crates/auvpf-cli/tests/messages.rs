@@ -188,7 +188,8 @@ fn help_explains_the_tool_with_an_example_per_command() {
             "scenarios",
             "sweep",
             "merge",
-            "tune"
+            "tune",
+            "serve-web"
         ],
         "{text}"
     );
@@ -240,6 +241,11 @@ fn the_help_examples_work_top_to_bottom() {
     let mut ran = 0;
     for (_, help) in every_help() {
         for example in examples_of(&help) {
+            if example.starts_with("auvpf serve-web") {
+                serve_web_example(&example, tmp.path(), &path);
+                ran += 1;
+                continue;
+            }
             let o = Command::new("sh")
                 .args(["-c", &example])
                 .current_dir(tmp.path())
@@ -256,6 +262,53 @@ fn the_help_examples_work_top_to_bottom() {
         }
     }
     assert!(ran >= 30, "only {ran} examples");
+}
+
+/// A `serve-web` example serves until stopped: with the page its help says to build
+/// (`web/dist/index.html`, a stand-in here: the wasm build takes minutes) it must print its
+/// address, answer a GET of `/` with that page, and still be running; then it is stopped.
+fn serve_web_example(example: &str, dir: &std::path::Path, path: &std::ffi::OsStr) {
+    use std::io::{BufRead, Read, Write};
+    let dist = dir.join("web/dist");
+    std::fs::create_dir_all(&dist).unwrap();
+    std::fs::write(
+        dist.join("index.html"),
+        "<!doctype html><title>auvpf</title>",
+    )
+    .unwrap();
+    let mut child = Command::new("sh")
+        .args(["-c", &format!("exec {example}")])
+        .current_dir(dir)
+        .env("PATH", path)
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .expect("sh runs");
+    let mut line = String::new();
+    std::io::BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    let addr = line
+        .split("http://")
+        .nth(1)
+        .and_then(|a| a.split('/').next())
+        .unwrap_or_else(|| panic!("`{example}` printed no address: {line:?}"))
+        .to_string();
+    let mut stream = std::net::TcpStream::connect(&addr).unwrap();
+    stream
+        .write_all(b"GET / HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
+        .unwrap();
+    let mut reply = String::new();
+    stream.read_to_string(&mut reply).unwrap();
+    assert!(
+        reply.starts_with("HTTP/1.1 200") && reply.contains("<title>auvpf</title>"),
+        "{reply}"
+    );
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "`{example}` stopped by itself"
+    );
+    child.kill().unwrap();
+    child.wait().unwrap();
 }
 
 /// `plot` and `report` of a directory that is not there say so, not "not a directory".

@@ -19,6 +19,7 @@ pub mod build;
 pub mod builtin;
 pub mod controllers;
 pub mod disturbance;
+pub mod elementary;
 pub mod error;
 pub mod gauss_markov;
 pub mod groups;
