@@ -45,6 +45,9 @@
 //! | [`saturation`] | actuator limits | SPEC §2 |
 //! | [`remus100`] | REMUS 100 vertical-plane model and its paper-form nominal model | SPEC §10 |
 //! | [`allocation`] | forces → propeller speed and stern-plane angle | SPEC §10 |
+//! | [`state3d`], [`euler`] | 6-DOF state, zyx Euler kinematics η̇ = J(η)ν | SPEC §17 |
+//! | [`remus100_6dof`], [`horizontal`] | REMUS 100 in 6-DOF; the nominal horizontal-plane model | SPEC §17 |
+//! | [`allocation3d`] | rudder actuator; F_u, F_q, F_r → n, δ_s, δ_r | SPEC §17 |
 //!
 //! ## Example: one step of Controller 1
 //! ```
@@ -78,6 +81,13 @@ pub mod path;
 pub mod remus100;
 pub mod saturation;
 pub mod state;
+
+// 3-D (SPEC §17): the 6-DOF REMUS 100, 3-D paths and errors, controllers in both planes.
+pub mod allocation3d;
+pub mod euler;
+pub mod horizontal;
+pub mod remus100_6dof;
+pub mod state3d;
 
 mod error;
 pub use error::{ParamError, Violation};

@@ -332,7 +332,7 @@ impl Remus100Dynamics {
 }
 
 /// The inverse of a 3×3 matrix by cofactors, or None if it is singular.
-fn invert3(a: &[[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
+pub(crate) fn invert3(a: &[[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
     let cof =
         |r0: usize, r1: usize, c0: usize, c1: usize| a[r0][c0] * a[r1][c1] - a[r0][c1] * a[r1][c0];
     let c = [

@@ -10,6 +10,9 @@
 
 mod calm;
 mod sea;
+mod six_dof;
+
+pub use six_dof::{SixDofFailure, SixDofPlant, SixDofPlantState, SixDofStep, PITCH_LIMIT};
 
 use crate::actuators::Actuators as ForceLags;
 use crate::disturbance::Disturbance;
