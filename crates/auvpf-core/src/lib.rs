@@ -47,6 +47,8 @@
 //! | [`allocation`] | forces → propeller speed and stern-plane angle | SPEC §10 |
 //! | [`state3d`], [`euler`] | 6-DOF state, zyx Euler kinematics η̇ = J(η)ν | SPEC §17 |
 //! | [`remus100_6dof`], [`horizontal`] | REMUS 100 in 6-DOF; the nominal horizontal-plane model | SPEC §17 |
+//! | [`path3`] | 3-D paths (helix, line, waypoints, lawnmower), path angles π_h, π_v | SPEC §17 |
+//! | [`frenet3`] | 3-D errors (x_e, y_e, z_e) = R_y(π_v)ᵀR_z(π_h)ᵀ(p − p_F) and their dynamics | SPEC §17 |
 //! | [`allocation3d`] | rudder actuator; F_u, F_q, F_r → n, δ_s, δ_r | SPEC §17 |
 //!
 //! ## Example: one step of Controller 1
@@ -85,7 +87,9 @@ pub mod state;
 // 3-D (SPEC §17): the 6-DOF REMUS 100, 3-D paths and errors, controllers in both planes.
 pub mod allocation3d;
 pub mod euler;
+pub mod frenet3;
 pub mod horizontal;
+pub mod path3;
 pub mod remus100_6dof;
 pub mod state3d;
 

@@ -444,7 +444,7 @@ pub fn fit_waypoints(
         let (cp, dp) = rest.split_at_mut(n);
         for coord in 0..2 {
             let y = |i: usize| if coord == 0 { points[i].0 } else { points[i].1 };
-            natural_second_derivatives(&out[..n - 1], y, m, cp, dp);
+            natural_second_derivatives(n, |i| out[i].length, y, m, cp, dp);
             for i in 0..n - 1 {
                 let h = out[i].length;
                 let (yi, yj) = (y(i), y(i + 1));
@@ -465,21 +465,22 @@ pub fn fit_waypoints(
     Ok(n - 1)
 }
 
-/// Thomas algorithm for the natural-spline second derivatives M (M_0 = M_n = 0).
-fn natural_second_derivatives(
-    segs: &[CubicSegment],
+/// Thomas algorithm for the natural-spline second derivatives M (M_0 = M_n = 0) of
+/// values `y(i)` at `n` knots, knot i to i + 1 a parameter length `h(i)` apart.
+pub(crate) fn natural_second_derivatives(
+    n: usize,
+    h: impl Fn(usize) -> f64,
     y: impl Fn(usize) -> f64,
     m: &mut [f64],
     cp: &mut [f64],
     dp: &mut [f64],
 ) {
-    let n = segs.len() + 1;
     m[0] = 0.0;
     m[n - 1] = 0.0;
     cp[0] = 0.0;
     dp[0] = 0.0;
     for i in 1..n - 1 {
-        let (h0, h1) = (segs[i - 1].length, segs[i].length);
+        let (h0, h1) = (h(i - 1), h(i));
         let rhs = 6.0 * ((y(i + 1) - y(i)) / h1 - (y(i) - y(i - 1)) / h0);
         let diag = 2.0 * (h0 + h1) - h0 * cp[i - 1];
         cp[i] = h1 / diag;
