@@ -50,6 +50,9 @@
 //! | [`path3`] | 3-D paths (helix, line, waypoints, lawnmower), path angles π_h, π_v | SPEC §17 |
 //! | [`frenet3`] | 3-D errors (x_e, y_e, z_e) = R_y(π_v)ᵀR_z(π_h)ᵀ(p − p_F) and their dynamics | SPEC §17 |
 //! | [`allocation3d`] | rudder actuator; F_u, F_q, F_r → n, δ_s, δ_r | SPEC §17 |
+//! | [`guidance3d`] | course errors, ṡ, LOS/ILOS/ALOS in both planes | SPEC §17, §12 |
+//! | [`controller3d`] | the 3-D frame; Controller 1 in both planes, `pid-depth-heading` | SPEC §17 |
+//! | [`signals`] | telemetry declared once (name, unit, value) | |
 //!
 //! ## Example: one step of Controller 1
 //! ```
@@ -86,11 +89,14 @@ pub mod state;
 
 // 3-D (SPEC §17): the 6-DOF REMUS 100, 3-D paths and errors, controllers in both planes.
 pub mod allocation3d;
+pub mod controller3d;
 pub mod euler;
 pub mod frenet3;
+pub mod guidance3d;
 pub mod horizontal;
 pub mod path3;
 pub mod remus100_6dof;
+pub mod signals;
 pub mod state3d;
 
 mod error;

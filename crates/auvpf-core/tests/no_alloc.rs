@@ -151,3 +151,69 @@ fn counter_ignores_other_threads() {
         "this thread's allocation was not counted exactly once"
     );
 }
+
+#[test]
+fn three_d_controller_steps_do_not_allocate() {
+    use auvpf_core::controller3d::{
+        Controller3d, EsoNtd3d, EsoNtd3dParams, Measurement3d, PidDepthHeading,
+        PidDepthHeadingParams,
+    };
+    use auvpf_core::path3::{
+        fit_waypoints3, Helix, Lawnmower, Segment3, WaypointPath3, WaypointShape3,
+    };
+    fn during(c: &mut impl Controller3d) -> usize {
+        let mut m = Measurement3d {
+            z: 10.0,
+            u: 1.5,
+            ..Measurement3d::default()
+        };
+        let before = thread_allocations();
+        for k in 0..10_000 {
+            let t = k as f64 * 1e-3;
+            let cmd = c.step(&m);
+            // Fly a wobbling circle so every branch of the laws is exercised.
+            (m.x, m.y, m.z) = (
+                30.0 * (t / 20.0).sin(),
+                30.0 - 30.0 * (t / 20.0).cos(),
+                10.0 + 0.01 * t,
+            );
+            (m.phi, m.theta, m.psi) = (0.1 * t.sin(), -0.05 * t.cos(), t / 20.0);
+            (m.v, m.w, m.p) = (
+                1e-3 * cmd.f_r,
+                0.01 * (2.0 * t).sin(),
+                0.1 * (5.0 * t).sin(),
+            );
+            (m.q, m.r) = (1e-3 * cmd.f_q, 0.05 + 1e-3 * cmd.f_r);
+            c.visit_signals(&mut |s, v| {
+                std::hint::black_box((s, v));
+            });
+        }
+        thread_allocations() - before
+    }
+    let mut c1 = EsoNtd3d::new(EsoNtd3dParams::remus100(), Helix::remus(), 0.0).unwrap();
+    let mut c2 =
+        PidDepthHeading::new(PidDepthHeadingParams::remus100(), Lawnmower::remus(), 0.0).unwrap();
+    let pts = [
+        [0.0, 0.0, 5.0],
+        [40.0, 10.0, 12.0],
+        [60.0, 50.0, 8.0],
+        [100.0, 40.0, 20.0],
+    ];
+    let mut segs = [Segment3::default(); 5];
+    let n = fit_waypoints3(
+        &pts,
+        WaypointShape3::Legs { turn_radius: 8.0 },
+        &mut segs,
+        &mut [],
+    )
+    .unwrap();
+    let path = WaypointPath3::new(&segs[..n]).unwrap();
+    let mut c3 = EsoNtd3d::new(EsoNtd3dParams::remus100(), path, 0.0).unwrap();
+    assert_eq!(during(&mut c1), 0, "Controller 1 in 3-D allocated");
+    assert_eq!(during(&mut c2), 0, "pid-depth-heading allocated");
+    assert_eq!(
+        during(&mut c3),
+        0,
+        "Controller 1 in 3-D on waypoints allocated"
+    );
+}

@@ -209,9 +209,10 @@ impl Guidance {
     }
 
     /// v_LOS, its analytic rate and the law's state rate, for cross-track error `z_e`
-    /// (m) and its rate `z_e_dot` (m/s).
+    /// (m) and its rate `z_e_dot` (m/s). (A 3-D controller also uses it for the
+    /// horizontal plane, mirrored: χ_LOS = −angle for y_e.)
     #[inline(always)]
-    fn line_of_sight(&self, z_e: f64, z_e_dot: f64) -> LineOfSight {
+    pub fn line_of_sight(&self, z_e: f64, z_e_dot: f64) -> LineOfSight {
         match (&self.law, &self.lookahead) {
             // Eq. (8) exactly as the paper's controller evaluates it.
             (LosLaw::Los, LookAhead::Fixed(_)) => LineOfSight {
@@ -238,10 +239,17 @@ impl Guidance {
     pub fn advance(&mut self, g: &GuidanceState, sample_time: f64) {
         self.target
             .advance(g.s_dot, g.geometry.domega_ds, sample_time);
+        self.advance_law(g.state_rate, sample_time);
+    }
+
+    /// The law's own state alone (ILOS z_i, ALOS α̂) by forward Euler with `state_rate`
+    /// over `sample_time` s; nothing for LOS.
+    #[inline]
+    pub fn advance_law(&mut self, state_rate: f64, sample_time: f64) {
         self.state.0 = match &self.law {
             LosLaw::Los => self.state.0,
-            LosLaw::Ilos(_) => self.state.0 + sample_time * g.state_rate,
-            LosLaw::Alos(a) => a.advance(self.state.0, g.state_rate, sample_time),
+            LosLaw::Ilos(_) => self.state.0 + sample_time * state_rate,
+            LosLaw::Alos(a) => a.advance(self.state.0, state_rate, sample_time),
         };
     }
 

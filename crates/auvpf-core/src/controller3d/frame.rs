@@ -1,0 +1,244 @@
+//! The sampling frame every 3-D controller shares (SPEC §5 in 3-D) and the [`Law3d`] each
+//! supplies. At sample k the frame
+//! 1. refuses a non-finite measurement (zero commands, state untouched);
+//! 2. evaluates the path at ω_k and the guidance in both planes ([`crate::guidance3d`]);
+//! 3. asks the law for its forces ([`Law3d::command`], which initialises the law's state
+//!    on the first sample);
+//! 4. limits F_u and F_q and allocates F_u, F_q, F_r to the propeller, stern plane and
+//!    rudder, mapping the commands back to the forces they give;
+//! 5. lets the law advance with those applied forces ([`Law3d::advance`]), advances ω and
+//!    the guidance laws' states by forward Euler, and records the telemetry.
+
+use super::{CommonParams3d, Controller3d, FrameSignals};
+use crate::error::ParamError;
+use crate::euler::EulerTrig;
+use crate::guidance3d::{Guidance3d, Guidance3dState};
+use crate::horizontal::HorizontalDynamics;
+use crate::model::Dynamics;
+use crate::path3::Path3;
+use crate::signals::{Signal, Signals};
+use crate::state3d::{Command3d, Fins, Measurement3d};
+
+/// The nominal model a 3-D law uses, prepared once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Nominal3d {
+    /// Vertical plane (F11, F12, F13, B L sin θ).
+    pub vertical: Dynamics,
+    /// Horizontal plane (F22, F33, the surge coupling).
+    pub horizontal: HorizontalDynamics,
+}
+
+impl Nominal3d {
+    /// F11 in 3-D: the vertical-plane F11 plus (m22/m11) v r, m/s².
+    #[inline]
+    pub fn f11(&self, m: &Measurement3d) -> f64 {
+        self.vertical.f11(&m.vertical().body()) + self.horizontal.surge_coupling(m.v, m.r)
+    }
+}
+
+/// Everything a law sees at one sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample3d {
+    /// The measurement at t_k.
+    pub m: Measurement3d,
+    /// Its attitude's trigonometry.
+    pub trig: EulerTrig,
+    /// Errors, course errors, ṡ and both planes' LOS at ω_k.
+    pub g: Guidance3dState,
+}
+
+/// What a law commands at one sample, before the limits and the allocation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Demand3d<S> {
+    /// Surge force F_u, N.
+    pub f_u: f64,
+    /// Pitch torque F_q, N·m.
+    pub f_q: f64,
+    /// Yaw torque F_r, N·m.
+    pub f_r: f64,
+    /// Actuator commands given directly instead of forces, when the law has them.
+    pub fins: Option<Fins>,
+    /// The law's own signals at this sample.
+    pub signals: S,
+}
+
+/// A 3-D control law: the only part of a 3-D controller that is not the shared frame.
+pub trait Law3d: Sized {
+    /// The controller's parameters (containing the [`CommonParams3d`]).
+    type Params;
+    /// The law's signals, declared once with [`crate::signals!`].
+    type Signals: Signals + Copy + Default;
+    /// Machine name.
+    const NAME: &'static str;
+
+    /// The shared parameters inside `params`.
+    fn common(params: &Self::Params) -> &CommonParams3d;
+
+    /// Validates the law's own parameters and makes its initial state.
+    fn new(params: &Self::Params) -> Result<Self, ParamError>;
+
+    /// The forces for sample `s` from the current state; initialises on the first sample.
+    fn command<P: Path3>(
+        &mut self,
+        params: &Self::Params,
+        model: &Nominal3d,
+        s: &Sample3d,
+        path: &P,
+    ) -> Demand3d<Self::Signals>;
+
+    /// Advances the state with `demand` and the `applied` forces.
+    fn advance(
+        &mut self,
+        params: &Self::Params,
+        model: &Nominal3d,
+        s: &Sample3d,
+        demand: &Demand3d<Self::Signals>,
+        applied: &Command3d,
+    );
+
+    /// Forgets all state.
+    fn reset(&mut self);
+}
+
+/// A 3-D path-following controller: the shared frame around the law `L`, over any
+/// [`Path3`] `P`.
+#[derive(Debug, Clone)]
+pub struct PathFollower3d<L: Law3d, P> {
+    params: L::Params,
+    model: Nominal3d,
+    path: P,
+    guidance: Guidance3d,
+    law: L,
+    frame: FrameSignals,
+    signals: L::Signals,
+    /// The guidance laws' states used at the last sample.
+    states: Option<[(&'static str, f64); 2]>,
+}
+
+impl<L: Law3d, P: Path3> PathFollower3d<L, P> {
+    /// Validates `params` (every error names its key) and starts the virtual target at
+    /// ω = `omega0`.
+    pub fn new(params: L::Params, path: P, omega0: f64) -> Result<Self, ParamError> {
+        let c = L::common(&params);
+        c.validate()?;
+        let guidance =
+            Guidance3d::new(&c.gains, c.horizontal.delta(&c.gains), &c.guidance, omega0)?;
+        Ok(Self {
+            model: Nominal3d {
+                vertical: c.vehicle.dynamics(),
+                horizontal: c.horizontal_model.dynamics(c.vehicle.m11),
+            },
+            guidance,
+            law: L::new(&params)?,
+            params,
+            path,
+            frame: FrameSignals::default(),
+            signals: L::Signals::default(),
+            states: None,
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &L::Params {
+        &self.params
+    }
+
+    /// The path being followed.
+    pub fn path(&self) -> &P {
+        &self.path
+    }
+
+    /// The law's signals of the last step.
+    pub fn law_signals(&self) -> &L::Signals {
+        &self.signals
+    }
+
+    /// The guidance state of the last sample's target (errors, rates, LOS angles) at the
+    /// current ω, for a measurement `m`: what the next step will see.
+    pub fn guidance_at(&self, m: &Measurement3d) -> Guidance3dState {
+        let trig = EulerTrig::new(m.phi, m.theta, m.psi);
+        self.guidance.evaluate(&self.path, m, &trig)
+    }
+}
+
+impl<L: Law3d, P: Path3> Controller3d for PathFollower3d<L, P> {
+    #[inline]
+    fn step(&mut self, m: &Measurement3d) -> Command3d {
+        if !m.is_finite() {
+            return Command3d::default();
+        }
+        let c = L::common(&self.params);
+        let trig = EulerTrig::new(m.phi, m.theta, m.psi);
+        let s = Sample3d {
+            m: *m,
+            trig,
+            g: self.guidance.evaluate(&self.path, m, &trig),
+        };
+        let d = self.law.command(&self.params, &self.model, &s, &self.path);
+        let applied = match &d.fins {
+            Some(fins) => c.allocation.direct(fins, m.u),
+            None => {
+                let (f_u, f_q) = c.limits.apply(d.f_u, d.f_q);
+                c.allocation.allocate(f_u, f_q, d.f_r, m.u)
+            }
+        };
+        self.law
+            .advance(&self.params, &self.model, &s, &d, &applied);
+        let omega = self.guidance.omega();
+        self.states = self.guidance.states();
+        self.guidance.advance(&s.g, c.sample_time);
+        let (g, e) = (&s.g, &s.g.errors);
+        let direct = d.fins.is_some();
+        self.frame = FrameSignals {
+            x_f: g.geometry.p_f[0],
+            y_f: g.geometry.p_f[1],
+            z_f: g.geometry.p_f[2],
+            x_e: e.x_e,
+            y_e: e.y_e,
+            z_e: e.z_e,
+            v_e: g.v_e,
+            v_los: g.v_los,
+            chi_e: g.chi_e,
+            chi_los: g.chi_los,
+            // Actuator commands given directly have no force command but what they give.
+            f_u_cmd: if direct { applied.f_u } else { d.f_u },
+            f_q_cmd: if direct { applied.f_q } else { d.f_q },
+            f_r_cmd: if direct { applied.f_r } else { d.f_r },
+            f_u: applied.f_u,
+            f_q: applied.f_q,
+            f_r: applied.f_r,
+            omega,
+        };
+        self.signals = d.signals;
+        applied
+    }
+
+    fn frame_signals(&self) -> &FrameSignals {
+        &self.frame
+    }
+
+    fn visit_signals(&self, f: &mut dyn FnMut(&'static Signal, f64)) {
+        self.frame.visit(f);
+        self.signals.visit(f);
+    }
+
+    fn signal_list(&self) -> [&'static [Signal]; 2] {
+        [FrameSignals::SIGNALS, L::Signals::SIGNALS]
+    }
+
+    fn guidance_states(&self) -> Option<[(&'static str, f64); 2]> {
+        self.states
+    }
+
+    fn reset(&mut self, omega0: f64) {
+        self.guidance.reset(omega0);
+        self.law.reset();
+        self.frame = FrameSignals::default();
+        self.signals = L::Signals::default();
+        self.states = None;
+    }
+
+    fn name(&self) -> &'static str {
+        L::NAME
+    }
+}

@@ -1,0 +1,249 @@
+//! Path-following controllers in 3-D (SPEC §17), for the 6-DOF REMUS 100: one sampling
+//! frame, [`PathFollower3d`], around a [`Law3d`], as the vertical-plane controllers are
+//! built around their [`crate::controller::Law`].
+//!
+//! - [`EsoNtd3d`]: Controller 1 in both planes (the paper's method, decoupled).
+//! - [`PidDepthHeading`]: §13's depth loop plus the heading loop of PythonVehicleSimulator's
+//!   REMUS 100 `depthHeadingAutopilot`, its course from LOS as MSS `SIMremus100.m`.
+//!
+//! Each is sampled every T: `step(&Measurement3d) -> Command3d` (the 12-state
+//! measurement; the commanded propeller speed and fin angles and the forces they give),
+//! then read-only telemetry: the frame's [`FrameSignals`] and the law's own, each declared
+//! once with its names and units ([`crate::signals`]).
+
+mod eso_ntd;
+mod frame;
+mod pid_depth_heading;
+
+pub use eso_ntd::{EsoNtd3d, EsoNtd3dLaw, EsoNtd3dParams, EsoNtd3dSignals};
+pub use frame::{Demand3d, Law3d, Nominal3d, PathFollower3d, Sample3d};
+pub use pid_depth_heading::{
+    HeadingSmcGains, PidDepthHeading, PidDepthHeadingLaw, PidDepthHeadingParams,
+    PidDepthHeadingSignals,
+};
+
+pub use crate::state3d::{Command3d, Fins, Measurement3d};
+
+use crate::allocation3d::{FinsAllocation, SixDofActuatorParams};
+use crate::controller::Gains;
+use crate::error::{finite, positive, ParamError};
+use crate::guidance::GuidanceParams;
+use crate::horizontal::HorizontalModel;
+use crate::model::VehicleParams;
+use crate::remus100_6dof::Remus100SixDof;
+use crate::saturation::Limits;
+use crate::signals::Signal;
+
+crate::signals! {
+    /// What the 3-D frame reports about a sample, for every law (SPEC §8 and §17 names).
+    pub struct FrameSignals {
+        /// Virtual target x_F.
+        x_f: "x_F" ["m"],
+        /// Virtual target y_F.
+        y_f: "y_F" ["m"],
+        /// Virtual target z_F.
+        z_f: "z_F" ["m"],
+        /// Along-track error x_e.
+        x_e: "x_e" ["m"],
+        /// Cross-track error to starboard of the path y_e.
+        y_e: "y_e" ["m"],
+        /// Cross-track error below the path z_e.
+        z_e: "z_e" ["m"],
+        /// Vertical course error v_e.
+        v_e: "v_e" ["rad"],
+        /// Vertical LOS angle v_LOS.
+        v_los: "v_los" ["rad"],
+        /// Horizontal course error χ_e.
+        chi_e: "chi_e" ["rad"],
+        /// Horizontal LOS angle χ_LOS.
+        chi_los: "chi_los" ["rad"],
+        /// Commanded surge force before the allocation's limits.
+        f_u_cmd: "F_u_cmd" ["N"],
+        /// Commanded pitch torque before the limits.
+        f_q_cmd: "F_q_cmd" ["N·m"],
+        /// Commanded yaw torque before the limits.
+        f_r_cmd: "F_r_cmd" ["N·m"],
+        /// Applied surge force (the allocation mapped back).
+        f_u: "F_u" ["N"],
+        /// Applied pitch torque.
+        f_q: "F_q" ["N·m"],
+        /// Applied yaw torque.
+        f_r: "F_r" ["N·m"],
+        /// Path parameter ω_k.
+        omega: "omega" ["m"],
+    }
+}
+
+/// A discrete-time 3-D path-following controller.
+pub trait Controller3d {
+    /// One sample: read `m` at t_k, return the commands held until t_{k+1}. A non-finite
+    /// measurement yields zero commands and leaves the internal state as it was.
+    fn step(&mut self, m: &Measurement3d) -> Command3d;
+
+    /// The frame's telemetry of the last step.
+    fn frame_signals(&self) -> &FrameSignals;
+
+    /// Every signal of the last step with its value: the frame's, then the law's.
+    fn visit_signals(&self, f: &mut dyn FnMut(&'static Signal, f64));
+
+    /// The signals [`Controller3d::visit_signals`] gives, in its order: the frame's list
+    /// and the law's (a recorder's header).
+    fn signal_list(&self) -> [&'static [Signal]; 2];
+
+    /// The guidance laws' states with their names (vertical, horizontal), when they have
+    /// one (ILOS, ALOS).
+    fn guidance_states(&self) -> Option<[(&'static str, f64); 2]>;
+
+    /// Forgets all internal state; the next step initialises again at ω = `omega0`.
+    fn reset(&mut self, omega0: f64);
+
+    /// Short machine name (`eso-ntd-backstepping`, `pid-depth-heading`).
+    fn name(&self) -> &'static str;
+}
+
+/// The horizontal plane's gains: the `controller.horizontal.*` keys, each defaulting to
+/// its vertical-plane counterpart (k5 ← k1, k6 ← k4, Δ_h ← Δ, ω_r ← ω3, ω_β ← ω4,
+/// ω_v ← ω2, the NTD's r and h ← the vertical NTD's).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(default, deny_unknown_fields)
+)]
+pub struct HorizontalParams {
+    /// Course gain k5, 1/s (the vertical k1's counterpart).
+    pub k5: Option<f64>,
+    /// Yaw-rate gain k6, 1/s (k4's counterpart).
+    pub k6: Option<f64>,
+    /// Horizontal LOS look-ahead Δ_h, m.
+    pub delta: Option<f64>,
+    /// ESO bandwidths.
+    pub eso: HorizontalEsoParams,
+    /// NTD on r_d.
+    pub ntd: HorizontalNtdParams,
+}
+
+/// Bandwidths of the horizontal ESOs, rad/s: `controller.horizontal.eso.*`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(default, deny_unknown_fields)
+)]
+pub struct HorizontalEsoParams {
+    /// ω_r (yaw channel, d_r), rad/s (default ω3).
+    pub omega_r: Option<f64>,
+    /// ω_β (sideslip rate, d_β), rad/s (default ω4).
+    pub omega_beta: Option<f64>,
+    /// ω_v (sway, d_v^h), rad/s (default ω2).
+    pub omega_v: Option<f64>,
+}
+
+/// The NTD on r_d: `controller.horizontal.ntd.*`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(default, deny_unknown_fields)
+)]
+pub struct HorizontalNtdParams {
+    /// Acceleration bound r, rad/s³ (default the vertical NTD's).
+    pub r: Option<f64>,
+    /// Filter factor h, s (default the vertical NTD's).
+    pub h: Option<f64>,
+}
+
+impl HorizontalParams {
+    /// Δ_h, m.
+    pub fn delta(&self, vertical: &Gains) -> f64 {
+        self.delta.unwrap_or(vertical.delta)
+    }
+
+    /// k5, 1/s.
+    pub fn k5(&self, vertical: &Gains) -> f64 {
+        self.k5.unwrap_or(vertical.k1)
+    }
+
+    /// k6, 1/s.
+    pub fn k6(&self, vertical: &Gains) -> f64 {
+        self.k6.unwrap_or(vertical.k4)
+    }
+}
+
+/// Parameters every 3-D controller shares.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CommonParams3d {
+    /// The vertical-plane nominal model (§2's form; §10's numbers for the REMUS).
+    pub vehicle: VehicleParams,
+    /// The horizontal-plane nominal model (SPEC §17).
+    pub horizontal_model: HorizontalModel,
+    /// F_u and F_q limits (F_r is limited by the rudder's angle limit alone).
+    pub limits: Limits,
+    /// Propeller, stern-plane and rudder allocation.
+    pub allocation: FinsAllocation,
+    /// Sample period T, s.
+    pub sample_time: f64,
+    /// Vertical-plane guidance and back-stepping gains (u_d, Δ, k1 … k4).
+    pub gains: Gains,
+    /// Horizontal-plane gains.
+    pub horizontal: HorizontalParams,
+    /// The guidance law, in both planes.
+    pub guidance: GuidanceParams,
+}
+
+impl CommonParams3d {
+    /// The 6-DOF REMUS 100 at u_d = 1.5 m/s with the gains of `remus-tanh` (Table 4 with
+    /// k1 = 1, k4 = 0.5, Δ = 3.2 m = 2 hull lengths of §10), the horizontal plane's equal.
+    pub fn remus100() -> Self {
+        let c = Remus100SixDof::PRESTERO;
+        let u0 = crate::remus100::Remus100::NOMINAL_SPEED;
+        Self {
+            vehicle: c.nominal_vertical(u0),
+            horizontal_model: c.nominal_horizontal(u0),
+            limits: Limits::DEFAULT,
+            allocation: Self::remus100_allocation(),
+            sample_time: 0.001,
+            gains: Gains {
+                u_d: u0,
+                delta: 3.2,
+                k1: 1.0,
+                k4: 0.5,
+                ..Gains::table4()
+            },
+            horizontal: HorizontalParams::default(),
+            guidance: GuidanceParams::DEFAULT,
+        }
+    }
+
+    /// The allocation of [`CommonParams3d::remus100`]: Prestero's K_T, M_uuδs, N_uuδr and
+    /// §10's limits (the same as `FinsAllocation::new` makes from them, without the
+    /// checks constants do not need).
+    fn remus100_allocation() -> FinsAllocation {
+        let (c, a) = (Remus100SixDof::PRESTERO, SixDofActuatorParams::REMUS100);
+        FinsAllocation {
+            stern: crate::allocation::FinPropeller {
+                k_t: c.K_T,
+                m_uudelta: c.M_uudelta_s,
+                n_max: a.n_max,
+                delta_max: a.delta_max,
+            },
+            n_uudelta_r: c.N_uudelta_r,
+            rudder_delta_max: a.delta_max,
+        }
+    }
+
+    /// Everything the guidance does not check itself; errors name the key.
+    fn validate(&self) -> Result<(), ParamError> {
+        self.vehicle.validate()?;
+        self.horizontal_model.validate()?;
+        self.limits.validate()?;
+        positive("sample_time", self.sample_time)?;
+        let g = &self.gains;
+        finite("controller.u_d", g.u_d)?;
+        finite("controller.k1", g.k1)?;
+        finite("controller.k3", g.k3)?;
+        finite("controller.k4", g.k4)?;
+        finite("controller.horizontal.k5", self.horizontal.k5(g))?;
+        finite("controller.horizontal.k6", self.horizontal.k6(g))
+    }
+}
