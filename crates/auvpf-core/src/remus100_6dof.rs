@@ -854,6 +854,17 @@ mod tests {
         let d = dynamics();
         let t = d.level_trim(1.5).unwrap();
         let deg = |x: f64| x.to_degrees();
+        std::println!(
+            "level trim at 1.5 m/s: θ = {:.3}°, φ = {:.3}°, v = {:.4} m/s, w = {:.4} m/s, \
+             n = {:.2} rpm, δ_s = {:.3}°, δ_r = {:.3}°",
+            deg(t.theta),
+            deg(t.phi),
+            t.v,
+            t.w,
+            t.fins.n * 30.0 / PI,
+            deg(t.fins.delta_s),
+            deg(t.fins.delta_r)
+        );
         assert!(
             (deg(t.fins.delta_r) + 1.21).abs() < 0.005,
             "δ_r = {}°",

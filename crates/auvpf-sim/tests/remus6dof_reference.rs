@@ -14,6 +14,8 @@ use auvpf_core::remus100_6dof::{Remus100SixDof, Trim};
 use auvpf_core::state3d::{Fins, State3d};
 use auvpf_sim::plant::{SixDofPlant, SixDofPlantState};
 use std::path::{Path, PathBuf};
+
+mod support;
 use std::process::Command;
 
 const T: f64 = 0.001;
@@ -21,20 +23,10 @@ const EVERY: u64 = 100;
 const TOL: f64 = 1e-9;
 const SCALE_FLOOR: f64 = 1e-3;
 
-fn repo_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join("..")
-}
-
-fn python3() -> Option<&'static str> {
-    let ok = Command::new("python3")
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success());
-    ok.then_some("python3")
-}
-
 fn script() -> PathBuf {
-    repo_root().join("reference").join("remus6dof_reference.py")
+    support::repo_root()
+        .join("reference")
+        .join("remus6dof_reference.py")
 }
 
 /// How the actuators are commanded.
@@ -120,24 +112,6 @@ fn trim_json(t: &Trim) -> serde_json::Value {
     })
 }
 
-fn parse_csv(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
-    let mut lines = text.lines().filter(|l| !l.trim().is_empty());
-    let header = lines
-        .next()
-        .expect("empty CSV")
-        .split(',')
-        .map(|s| s.trim().to_string())
-        .collect();
-    let rows = lines
-        .map(|l| {
-            l.split(',')
-                .map(|c| c.trim().parse::<f64>().unwrap())
-                .collect()
-        })
-        .collect();
-    (header, rows)
-}
-
 /// Starts the reference on `spec`, writing `tmp/name.csv`.
 fn start(name: &str, python: &str, tmp: &Path, spec: &serde_json::Value) -> std::process::Child {
     let json = tmp.join(format!("{name}.json"));
@@ -161,20 +135,19 @@ fn compare(name: &str, tmp: &Path, child: std::process::Child, rust: &[Vec<f64>]
         String::from_utf8_lossy(&out.stderr)
     );
     let csv = tmp.join(format!("{name}.csv"));
-    let (header, rows) = parse_csv(&std::fs::read_to_string(&csv).unwrap());
+    let (header, rows) = support::parse_csv(&std::fs::read_to_string(&csv).unwrap());
     assert_eq!(header, columns(), "{name}: columns differ");
     assert_eq!(rows.len(), rust.len(), "{name}: row counts differ");
     let mut worst = (0.0f64, String::new());
     for (j, col) in header.iter().enumerate() {
         let a: Vec<f64> = rust.iter().map(|r| r[j]).collect();
         let b: Vec<f64> = rows.iter().map(|r| r[j]).collect();
-        let scale = a.iter().chain(&b).fold(SCALE_FLOOR, |m, v| m.max(v.abs()));
-        for (i, (x, y)) in a.iter().zip(&b).enumerate() {
-            let err = if x == y { 0.0 } else { (x - y).abs() / scale };
-            let err = if err.is_nan() { f64::INFINITY } else { err };
-            if err > worst.0 {
-                worst = (err, format!("{col} at row {i}: rust {x:e}, python {y:e}"));
-            }
+        let (err, i) = support::worst_normalised(&a, &b, SCALE_FLOOR);
+        if err > worst.0 {
+            worst = (
+                err,
+                format!("{col} at row {i}: rust {:e}, python {:e}", a[i], b[i]),
+            );
         }
     }
     (worst.0, worst.1)
@@ -182,7 +155,7 @@ fn compare(name: &str, tmp: &Path, child: std::process::Child, rust: &[Vec<f64>]
 
 #[test]
 fn six_dof_plant_matches_the_independent_reference() {
-    let Some(python) = python3() else {
+    let Some(python) = support::python3() else {
         if std::env::var_os("CI").is_some() {
             panic!("python3 is missing: install it (apt-get install -y python3) to run the 6-DOF reference check");
         }

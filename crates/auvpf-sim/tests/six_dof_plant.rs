@@ -8,13 +8,10 @@
 //!   (δ_r ≈ −1.21°, φ ≈ −5.72°), the fins-fixed instability in yaw (+1.03 s⁻¹) and pitch
 //!   (+0.43 s⁻¹), and the turn to port on a ≈ 5.7 m radius at δ_r = +10°.
 
-use auvpf_core::allocation::{FinPropeller, FinPropellerParams};
+use auvpf_core::allocation::FinPropellerParams;
 use auvpf_core::allocation3d::SixDofActuatorParams;
-use auvpf_core::controller::{
-    CommonParams, Controller, EsoNtdBackstepping, EsoNtdParams, EsoParams, NtdParams,
-};
+use auvpf_core::controller::Controller;
 use auvpf_core::euler::{kinematics, EulerTrig};
-use auvpf_core::path::TanhPath;
 use auvpf_core::remus100::Remus100;
 use auvpf_core::remus100_6dof::{Remus100SixDof, Remus100SixDofDynamics, Trim};
 use auvpf_core::state::ActuatorCommand;
@@ -22,6 +19,8 @@ use auvpf_core::state3d::{Fins, State3d};
 use auvpf_sim::disturbance::Disturbance;
 use auvpf_sim::plant::{Actuators, Plant, PlantState, SixDofPlant, SixDofPlantState, State};
 use nalgebra::{DMatrix, Matrix3, Vector3};
+
+mod support;
 
 const T: f64 = 0.001;
 
@@ -124,29 +123,6 @@ fn report(name: &str, errors: &[f64; 8], tol: f64) {
     }
 }
 
-/// `remus-tanh` (SPEC §10): Controller 1 with Table 4's gains except k1 = 1, k4 = 0.5,
-/// u_d = 1.5 m/s, Δ = 3.2 m, through the allocation, on a 5 m tanh dive for 100 s.
-fn remus_tanh_controller() -> EsoNtdBackstepping<TanhPath> {
-    let mut common = CommonParams::table4();
-    common.vehicle = Remus100::PRESTERO.nominal_model(1.5);
-    common.allocation =
-        Some(FinPropeller::new(&Remus100::PRESTERO, &FinPropellerParams::REMUS100).unwrap());
-    (common.gains.u_d, common.gains.delta) = (1.5, 3.2);
-    (common.gains.k1, common.gains.k4) = (1.0, 0.5);
-    let params = EsoNtdParams {
-        common,
-        eso: EsoParams::TABLE4,
-        ntd: NtdParams::TABLE4,
-    };
-    let path = TanhPath {
-        z0: 10.0,
-        amplitude: 0.25,
-        center: 40.0,
-        width: 10.0,
-    };
-    EsoNtdBackstepping::new(params, path, 0.0).unwrap()
-}
-
 #[test]
 fn in_the_vertical_plane_it_is_section_10_closed_loop_on_remus_tanh() {
     let s0 = PlantState::with_fins(
@@ -161,7 +137,10 @@ fn in_the_vertical_plane_it_is_section_10_closed_loop_on_remus_tanh() {
             delta: 0.0,
         },
     );
-    let (mut c3, mut c6) = (remus_tanh_controller(), remus_tanh_controller());
+    let (mut c3, mut c6) = (
+        support::remus_tanh_controller(),
+        support::remus_tanh_controller(),
+    );
     let errors = compare(
         &s0,
         100_000,

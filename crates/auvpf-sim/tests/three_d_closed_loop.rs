@@ -11,21 +11,20 @@
 //! - On a vertical-plane path, Controller 1 in 3-D is §4's Controller 1 (remus-tanh:
 //!   3-D law + 6-DOF plant against the vertical-plane law + §10 plant, to round-off).
 
-use auvpf_core::allocation::{FinPropeller, FinPropellerParams};
+use auvpf_core::allocation::FinPropellerParams;
 use auvpf_core::allocation3d::SixDofActuatorParams;
-use auvpf_core::controller::{
-    CommonParams, Controller, EsoNtdBackstepping, EsoNtdParams, EsoParams, NtdParams,
-};
+use auvpf_core::controller::{Controller, EsoParams};
 use auvpf_core::controller3d::{
     Controller3d, EsoNtd3d, EsoNtd3dParams, PidDepthHeading, PidDepthHeadingParams,
 };
-use auvpf_core::path::TanhPath;
 use auvpf_core::path3::{Helix, InVerticalPlane, Path3};
 use auvpf_core::remus100::Remus100;
 use auvpf_core::remus100_6dof::Remus100SixDof;
 use auvpf_core::state3d::{Fins, State3d};
 use auvpf_sim::disturbance::Disturbance;
 use auvpf_sim::plant::{Actuators, Plant, PlantState, SixDofPlant, SixDofPlantState, State};
+
+mod support;
 
 const T: f64 = 0.001;
 
@@ -134,40 +133,15 @@ fn pid_depth_heading_follows_the_helix_behind_its_reference_models() {
     assert!(direct.cross_track > 0.01, "{direct:?}");
 }
 
-/// `remus-tanh`'s Controller 1 (Table 4 except k1 = 1, k4 = 0.5; u_d = 1.5 m/s, Δ = 3.2 m).
-fn remus_tanh_2d() -> EsoNtdBackstepping<TanhPath> {
-    let mut common = CommonParams::table4();
-    common.vehicle = Remus100::PRESTERO.nominal_model(1.5);
-    common.allocation =
-        Some(FinPropeller::new(&Remus100::PRESTERO, &FinPropellerParams::REMUS100).unwrap());
-    (common.gains.u_d, common.gains.delta) = (1.5, 3.2);
-    (common.gains.k1, common.gains.k4) = (1.0, 0.5);
-    let p = EsoNtdParams {
-        common,
-        eso: EsoParams::TABLE4,
-        ntd: NtdParams::TABLE4,
-    };
-    EsoNtdBackstepping::new(p, remus_tanh_path(), 0.0).unwrap()
-}
-
-fn remus_tanh_path() -> TanhPath {
-    TanhPath {
-        z0: 10.0,
-        amplitude: 0.25,
-        center: 40.0,
-        width: 10.0,
-    }
-}
-
 #[test]
 fn on_a_vertical_plane_path_controller_1_in_3d_is_section_4s() {
     // The same gains (CommonParams3d::remus100 is remus-tanh's), Table 4's observers.
     let mut p3 = EsoNtd3dParams::remus100();
     p3.eso = EsoParams::TABLE4;
-    let path = InVerticalPlane(remus_tanh_path());
+    let path = InVerticalPlane(support::remus_tanh_path());
     assert_eq!(path.geometry(0.0).pi_h, 0.0);
     let mut c3 = EsoNtd3d::new(p3, path, 0.0).unwrap();
-    let mut c2 = remus_tanh_2d();
+    let mut c2 = support::remus_tanh_controller();
     let mut coefficients = Remus100SixDof::PRESTERO;
     coefficients.K_Q = 0.0;
     let six = SixDofPlant::new(

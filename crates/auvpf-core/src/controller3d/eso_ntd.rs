@@ -341,6 +341,7 @@ mod tests {
                 },
                 ..CommonParams3d::remus100()
             },
+            eso: EsoParams::TABLE4,
             ..EsoNtd3dParams::remus100()
         };
         let mut two_params = crate::controller::EsoNtdParams::table4();

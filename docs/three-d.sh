@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# The README's "3-D: a 6-DOF REMUS 100" numbers, from the tests that measure them and the
+# benchmark: writes docs/study-3d.md. Usage: docs/three-d.sh (from the repository root;
+# about 3 minutes on 2 cores, most of it the Python reference and the benchmark).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=docs/study-3d.md
+tests=$(mktemp)
+trap 'rm -f "$tests"' EXIT
+cargo test --release -q -p auvpf-core --lib level_trim_at_1_5 -- --nocapture >"$tests" 2>&1
+cargo test --release -q -p auvpf-sim --test six_dof_plant --test remus6dof_reference \
+  --test three_d_closed_loop -- --nocapture --test-threads 1 >>"$tests" 2>&1
+bench=$(cargo bench -q -p auvpf-sim --bench six_dof 2>&1 | grep -E 'time:|alternating')
+{
+  echo "# 3-D: the measured numbers (\`docs/three-d.sh\`)"
+  echo
+  echo "Machine: $(nproc) CPUs, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'),"
+  echo "load average $(cut -d' ' -f1-3 /proc/loadavg) when the benchmark ran; $(rustc --version)."
+  echo
+  echo '```'
+  grep -E '^level trim|^\[|^unstable|^turning circle|^Controller 1 on|^ω1 =|^pid-depth-heading|^remus-tanh, 3-D' "$tests" \
+    | sed -E 's/, end: State3d \{[^}]*\}//'
+  echo "$bench"
+  echo '```'
+} >"$out"
+echo "wrote $out"
