@@ -32,11 +32,29 @@ pub struct HorizontalModel {
 }
 
 impl HorizontalModel {
+    /// The paper-form horizontal-plane model a controller derives from the 6-DOF
+    /// coefficients `c` at surge speed `u0` (SPEC §17): m22 = m − Y_v̇, m33^h = I_zz − N_ṙ,
+    /// d22^h = −Y_uv u0, d33^h = −N_ur u0, dv2 = −Y_vv, dr2 = −N_rr. The coupling of M, the
+    /// roll, the propeller torque and the fins' sway force are left out: uncertainty for
+    /// the ESOs.
+    pub fn of(c: &crate::remus100_6dof::Remus100SixDof, u0: f64) -> Self {
+        Self {
+            m22: c.mass() - c.Y_vdot,
+            m33: c.I_zz - c.N_rdot,
+            d22: -c.Y_uv * u0,
+            d33: -c.N_ur * u0,
+            dv2: -c.Y_vv,
+            dr2: -c.N_rr,
+        }
+    }
+
     /// The REMUS 100 at 1.5 m/s (SPEC §17): m22 = 65.98, m33 = 8.33, d22 = 42.9, d33 = 3.0,
     /// dv2 = 1310, dr2 = 94.
     pub fn remus100() -> Self {
-        crate::remus100_6dof::Remus100SixDof::PRESTERO
-            .nominal_horizontal(crate::remus100::Remus100::NOMINAL_SPEED)
+        Self::of(
+            &crate::remus100_6dof::Remus100SixDof::PRESTERO,
+            crate::remus100::Remus100::NOMINAL_SPEED,
+        )
     }
 
     /// Checks masses > 0 and damping ≥ 0; errors name the `vehicle.horizontal.*` key.

@@ -35,7 +35,6 @@
 
 use crate::error::{finite, non_negative, positive, ParamError, Violation};
 use crate::euler::EulerTrig;
-use crate::horizontal::HorizontalModel;
 use crate::model::VehicleParams;
 use crate::remus100::{invert3, Remus100, G};
 pub use crate::state3d::Fins;
@@ -260,21 +259,6 @@ impl Remus100SixDof {
     /// (SPEC §10's, from the same coefficients).
     pub fn nominal_vertical(&self, u0: f64) -> VehicleParams {
         self.vertical_plane().nominal_model(u0)
-    }
-
-    /// The paper-form horizontal-plane model a controller derives at surge speed `u0`
-    /// (SPEC §17): m22 = m − Y_v̇, m33^h = I_zz − N_ṙ, d22^h = −Y_uv u0, d33^h = −N_ur u0,
-    /// dv2 = −Y_vv, dr2 = −N_rr. The coupling of M, the roll, the propeller torque and the
-    /// fins' sway force are left out: uncertainty for the ESOs.
-    pub fn nominal_horizontal(&self, u0: f64) -> HorizontalModel {
-        HorizontalModel {
-            m22: self.mass() - self.Y_vdot,
-            m33: self.I_zz - self.N_rdot,
-            d22: -self.Y_uv * u0,
-            d33: -self.N_ur * u0,
-            dv2: -self.Y_vv,
-            dr2: -self.N_rr,
-        }
     }
 
     /// The model prepared for evaluation, after checking W, B, I_xx, I_yy, I_zz > 0, every

@@ -199,7 +199,7 @@ impl CommonParams3d {
         let u0 = crate::remus100::Remus100::NOMINAL_SPEED;
         Self {
             vehicle: c.nominal_vertical(u0),
-            horizontal_model: c.nominal_horizontal(u0),
+            horizontal_model: HorizontalModel::of(&c, u0),
             limits: Limits::DEFAULT,
             allocation: Self::remus100_allocation(),
             sample_time: 0.001,
