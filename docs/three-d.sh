@@ -18,7 +18,8 @@ bench=$(cargo bench -q -p auvpf-sim --bench six_dof 2>&1 | grep -E 'time:|altern
   echo "load average $(cut -d' ' -f1-3 /proc/loadavg) when the benchmark ran; $(rustc --version)."
   echo
   echo '```'
-  grep -E '^level trim|^\[|^unstable|^turning circle|^Controller 1 on|^ω1 =|^pid-depth-heading|^remus-tanh, 3-D' "$tests" \
+  # cargo prints a test's own lines right after its `test name ... `: take them from there.
+  grep -oE '(level trim|\[[a-z-]+( [a-z-]+)*\] worst|unstable|turning circle|Controller 1 on|ω1 =|pid-depth-heading|remus-tanh, 3-D).*' "$tests" \
     | sed -E 's/, end: State3d \{[^}]*\}//'
   echo "$bench"
   echo '```'

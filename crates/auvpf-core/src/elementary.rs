@@ -136,3 +136,29 @@ pub(crate) fn exp(x: f64) -> f64 {
         libm::exp(x)
     }
 }
+
+/// arccos x (3-D waypoint turns).
+#[inline]
+pub(crate) fn acos(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.acos()
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        libm::acos(x)
+    }
+}
+
+/// tan x (3-D waypoint turns).
+#[inline]
+pub(crate) fn tan(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.tan()
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        libm::tan(x)
+    }
+}

@@ -52,7 +52,7 @@
 //! | [`allocation3d`] | rudder actuator; F_u, F_q, F_r → n, δ_s, δ_r | SPEC §17 |
 //! | [`guidance3d`] | course errors, ṡ, LOS/ILOS/ALOS in both planes | SPEC §17, §12 |
 //! | [`controller3d`] | the 3-D frame; Controller 1 in both planes, `pid-depth-heading` | SPEC §17 |
-//! | [`signals`] | telemetry declared once (name, unit, value) | |
+//! | [`signals`](mod@signals) | telemetry declared once (name, unit, value) | |
 //!
 //! ## Example: one step of Controller 1
 //! ```

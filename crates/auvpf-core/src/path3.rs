@@ -348,12 +348,12 @@ impl Path3 for Lawnmower {
         if omega < 0.0 {
             return straight(0, omega);
         }
-        let i = libm::floor(omega / period);
-        if i >= f64::from(legs - 1) {
+        // ω ≥ 0 here, so the (saturating) conversion is the floor.
+        let i = (omega / period) as u32;
+        if i >= legs - 1 {
             // The last leg, and beyond it its tangent.
             return straight(legs - 1, omega - f64::from(legs - 1) * period);
         }
-        let i = i as u32;
         let tau = omega - f64::from(i) * period;
         if tau <= l {
             return straight(i, tau);
@@ -380,8 +380,8 @@ impl Path3 for Lawnmower {
 /// The shape of one piece of a [`WaypointPath3`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Shape3 {
-    /// A cubic in τ = ω − ω0 per coordinate: c[0] + c[1]τ + c[2]τ² + c[3]τ³ (a straight leg
-    /// has c[2] = c[3] = 0).
+    /// A cubic in τ = ω − ω0 per coordinate: `c[0] + c[1]τ + c[2]τ² + c[3]τ³` (a straight
+    /// leg has `c[2] = c[3] = 0`).
     Cubic([[f64; 4]; 3]),
     /// A circular arc c + R(e1 cos(τ/R) + e2 sin(τ/R)), e1, e2 orthonormal (τ arc length).
     Arc {
@@ -644,8 +644,8 @@ fn fit_legs(
         if c <= -1.0 + 1e-12 {
             return Err(Waypoint3Error::Reversal(i));
         }
-        let alpha = libm::acos(c);
-        Ok(radius * libm::tan(alpha / 2.0))
+        let alpha = crate::elementary::acos(c);
+        Ok(radius * crate::elementary::tan(alpha / 2.0))
     };
     let mut count = 0;
     let mut omega = 0.0;
@@ -669,7 +669,7 @@ fn fit_legs(
             let nn = norm(&normal);
             let normal: [f64; 3] = core::array::from_fn(|k| normal[k] / nn);
             let t1: [f64; 3] = core::array::from_fn(|k| points[i + 1][k] - d_out * u[k]);
-            let alpha = libm::acos(c.clamp(-1.0, 1.0));
+            let alpha = crate::elementary::acos(c.clamp(-1.0, 1.0));
             out[count] = Segment3 {
                 omega0: omega,
                 length: radius * alpha,
