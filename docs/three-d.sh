@@ -19,7 +19,7 @@ bench=$(cargo bench -q -p auvpf-sim --bench six_dof 2>&1 | grep -E 'time:|altern
   echo
   echo '```'
   # cargo prints a test's own lines right after its `test name ... `: take them from there.
-  grep -oE '(level trim|\[[a-z-]+( [a-z-]+)*\] worst|unstable|turning circle|Controller 1 on|ω1 =|pid-depth-heading|remus-tanh, 3-D).*' "$tests" \
+  grep -oE '(level trim|\[[a-z-]+( [a-z-]+)*\] worst|unstable|turning circle|Controller 1 on|ω1 =|pid-depth-heading|remus-tanh, 3-D|lawnmower, cross|MSS waypoints).*' "$tests" \
     | sed -E 's/, end: State3d \{[^}]*\}//'
   echo "$bench"
   echo '```'

@@ -10,6 +10,8 @@
 //! - `pid-depth-heading` follows the same helix behind its published reference models.
 //! - On a vertical-plane path, Controller 1 in 3-D is §4's Controller 1 (remus-tanh:
 //!   3-D law + 6-DOF plant against the vertical-plane law + §10 plant, to round-off).
+//! - On SPEC §17's lawnmower and MSS waypoint list (calm water, no current yet) both
+//!   follow, Controller 1 far closer.
 
 use auvpf_core::allocation::FinPropellerParams;
 use auvpf_core::allocation3d::SixDofActuatorParams;
@@ -17,7 +19,10 @@ use auvpf_core::controller::{Controller, EsoParams};
 use auvpf_core::controller3d::{
     Controller3d, EsoNtd3d, EsoNtd3dParams, PidDepthHeading, PidDepthHeadingParams,
 };
-use auvpf_core::path3::{Helix, InVerticalPlane, Path3};
+use auvpf_core::path3::{
+    fit_waypoints3, Helix, InVerticalPlane, Lawnmower, Path3, Segment3, WaypointPath3,
+    WaypointShape3,
+};
 use auvpf_core::remus100::Remus100;
 use auvpf_core::remus100_6dof::Remus100SixDof;
 use auvpf_core::state3d::{Fins, State3d};
@@ -209,4 +214,106 @@ fn on_a_vertical_plane_path_controller_1_in_3d_is_section_4s() {
     println!("remus-tanh, 3-D law + 6-DOF plant vs §4 law + §10 plant: {max:.2e} ({worst:?})");
     assert!(max < 1e-9, "{worst:?}");
     assert!(c3.frame_signals().z_e.abs() < 1e-4 && c2.telemetry().z_e.abs() < 1e-4);
+}
+
+/// The worst cross-track distance where `window(ω)` holds after `after` s, flying `c` from
+/// the level trim at depth `z0`, heading `psi0`, for `duration` s.
+fn fly<C: Controller3d>(
+    mut c: C,
+    z0: f64,
+    psi0: f64,
+    duration: f64,
+    after: f64,
+    window: impl Fn(f64) -> bool,
+) -> f64 {
+    let d = Remus100SixDof::PRESTERO.dynamics().unwrap();
+    let trim = d.level_trim(1.5).unwrap();
+    let plant = SixDofPlant::new(d, SixDofActuatorParams::REMUS100, T, 1).unwrap();
+    let mut s = SixDofPlantState::at_trim(&trim, z0);
+    s.vehicle.psi = psi0;
+    let mut worst = 0.0f64;
+    for k in 0..(duration / T) as u64 {
+        let cmd = c.step(&s.vehicle);
+        let f = c.frame_signals();
+        if k as f64 * T >= after && window(f.omega) {
+            worst = worst.max(f.y_e.hypot(f.z_e));
+        }
+        s = plant.step(k, &s, &cmd.fins).unwrap().next;
+    }
+    worst
+}
+
+fn pid_without_reference_models() -> PidDepthHeadingParams {
+    let mut p = PidDepthHeadingParams::remus100();
+    (p.heading.reference_filter, p.pid.reference_filter) = (false, false);
+    p
+}
+
+#[test]
+fn both_follow_the_lawnmower_controller_1_far_closer() {
+    // 6 legs of 150 m, 20 m apart, semicircular turns of 10 m radius, at 10 m depth. The
+    // curvature steps from 0 to 1/10 m⁻¹ where a leg meets a turn, so no vehicle can stay
+    // on the path there; on the legs (from 20 m after a turn) both settle.
+    let m = Lawnmower::remus();
+    let period = m.leg_length + std::f64::consts::PI * m.spacing / 2.0;
+    let on_legs = |omega: f64| {
+        let tau = omega.rem_euclid(period);
+        omega > 20.0 && tau > 20.0 && tau < m.leg_length
+    };
+    let duration = m.length() / 1.5;
+    let c1 = || EsoNtd3d::new(EsoNtd3dParams::remus100(), m, 0.0).unwrap();
+    let pid = || PidDepthHeading::new(pid_without_reference_models(), m, 0.0).unwrap();
+    let (c1_all, c1_legs) = (
+        fly(c1(), 10.0, 0.0, duration, 60.0, |_| true),
+        fly(c1(), 10.0, 0.0, duration, 60.0, on_legs),
+    );
+    let (pid_all, pid_legs) = (
+        fly(pid(), 10.0, 0.0, duration, 60.0, |_| true),
+        fly(pid(), 10.0, 0.0, duration, 60.0, on_legs),
+    );
+    let published = fly(
+        PidDepthHeading::new(PidDepthHeadingParams::remus100(), m, 0.0).unwrap(),
+        10.0,
+        0.0,
+        duration,
+        60.0,
+        |_| true,
+    );
+    println!(
+        "lawnmower, cross-track after 60 s (everywhere / on the legs): Controller 1 \
+         {c1_all:.3e} / {c1_legs:.3e} m; pid-depth-heading without reference models \
+         {pid_all:.3e} / {pid_legs:.3e} m; as published {published:.3e} m"
+    );
+    assert!(c1_all < 0.3 && c1_legs < 0.05, "{c1_all} {c1_legs}");
+    assert!(c1_all < pid_all && c1_legs < pid_legs && pid_all < published);
+}
+
+#[test]
+fn both_follow_the_mss_waypoints_controller_1_far_closer() {
+    // MSS SIMremus100's waypoints, the first at 5 m depth (SPEC §17), as legs joined by
+    // 20-m arcs and as a natural spline.
+    let x = [0.0, -20.0, -100.0, 0.0, 200.0, 200.0, 400.0];
+    let y = [0.0, 200.0, 600.0, 950.0, 1300.0, 1800.0, 2200.0];
+    let z = [5.0, 10.0, 100.0, 100.0, 50.0, 50.0, 50.0];
+    let pts: [[f64; 3]; 7] = core::array::from_fn(|i| [x[i], y[i], z[i]]);
+    for (name, shape) in [
+        ("legs", WaypointShape3::Legs { turn_radius: 20.0 }),
+        ("spline", WaypointShape3::Spline),
+    ] {
+        let mut segs = [Segment3::default(); 11];
+        let mut work = [0.0; 21];
+        let n = fit_waypoints3(&pts, shape, &mut segs, &mut work).unwrap();
+        let path = WaypointPath3::new(segs[..n].to_vec()).unwrap();
+        let (duration, psi0) = (path.length() / 1.5, path.geometry(0.0).pi_h);
+        let c1 = EsoNtd3d::new(EsoNtd3dParams::remus100(), path.clone(), 0.0).unwrap();
+        let pid = PidDepthHeading::new(pid_without_reference_models(), path, 0.0).unwrap();
+        let c1 = fly(c1, 5.0, psi0, duration, 60.0, |_| true);
+        let pid = fly(pid, 5.0, psi0, duration, 60.0, |_| true);
+        println!(
+            "MSS waypoints ({name}), cross-track after 60 s: Controller 1 {c1:.3e} m, \
+             pid-depth-heading without reference models {pid:.3e} m"
+        );
+        assert!(c1 < if name == "legs" { 0.1 } else { 1e-3 }, "{name}: {c1}");
+        assert!(c1 < pid / 10.0, "{name}: {c1} vs {pid}");
+    }
 }
