@@ -247,3 +247,45 @@ impl CommonParams3d {
         finite("controller.horizontal.k6", self.horizontal.k6(g))
     }
 }
+
+#[cfg(all(test, feature = "serde"))]
+mod serde_tests {
+    use super::*;
+
+    #[test]
+    fn the_3d_parameter_types_read_their_keys() {
+        let c: Remus100SixDof = serde_json::from_str(r#"{"K_Q": 0.0, "Y_vv": -131.0}"#).unwrap();
+        assert_eq!((c.K_Q, c.Y_vv, c.N_rr), (0.0, -131.0, -94.0));
+        assert!(serde_json::from_str::<Remus100SixDof>(r#"{"Z_uudelta": 1.0}"#).is_err());
+        let a: SixDofActuatorParams =
+            serde_json::from_str(r#"{"rudder_T_delta": 0.2, "T_n": 2.0}"#).unwrap();
+        assert_eq!(
+            (a.rudder().t_delta, a.t_n, a.rudder().delta_max),
+            (0.2, 2.0, a.delta_max)
+        );
+        let h: HorizontalParams =
+            serde_json::from_str(r#"{"k5": 2.0, "eso": {"omega_beta": 0.3}, "ntd": {"r": 50.0}}"#)
+                .unwrap();
+        assert_eq!(
+            (h.k5, h.k6, h.eso.omega_beta, h.ntd.r),
+            (Some(2.0), None, Some(0.3), Some(50.0))
+        );
+        assert!(serde_json::from_str::<HorizontalParams>(r#"{"k1": 2.0}"#).is_err());
+        let helix: crate::path3::Helix =
+            serde_json::from_str(r#"{"turn": "port", "radius": 12.0}"#).unwrap();
+        assert_eq!(
+            (helix.turn, helix.radius, helix.climb_per_turn),
+            (crate::path3::Turn::Port, 12.0, -5.0)
+        );
+        let shape: crate::path3::WaypointShape3 =
+            serde_json::from_str(r#"{"legs": {"turn_radius": 20.0}}"#).unwrap();
+        assert_eq!(
+            shape,
+            crate::path3::WaypointShape3::Legs { turn_radius: 20.0 }
+        );
+        let g: HeadingSmcGains = serde_json::from_str(r#"{"reference_filter": false}"#).unwrap();
+        assert_eq!((g.reference_filter, g.k_nomoto), (false, 0.25));
+        let m: crate::path3::Lawnmower = serde_json::from_str(r#"{"legs": 4}"#).unwrap();
+        assert_eq!((m.legs, m.spacing), (4, 20.0));
+    }
+}
