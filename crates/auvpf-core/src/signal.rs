@@ -37,6 +37,10 @@ pub struct Signal {
     pub description: &'static str,
 }
 
+/// The most signals one declared set may have for [`Signals::get`] and
+/// [`Signals::visit`].
+pub const MAX_SIGNALS: usize = 64;
+
 /// A fixed set of named `f64` signals, declared with [`signals!`].
 pub trait Signals: Copy + Default + PartialEq + core::fmt::Debug {
     /// Every signal, in the order of [`Signals::write`].
@@ -50,9 +54,22 @@ pub trait Signals: Copy + Default + PartialEq + core::fmt::Debug {
     /// The value of the signal called `name`, if this set has one.
     fn get(&self, name: &str) -> Option<f64> {
         let i = Self::SIGNALS.iter().position(|s| s.name == name)?;
-        let mut out = [0.0; 32];
-        self.write(&mut out);
+        let mut out = [0.0; MAX_SIGNALS];
+        (Self::SIGNALS.len() <= MAX_SIGNALS).then(|| self.write(&mut out))?;
         out.get(i).copied()
+    }
+
+    /// Calls `f` with every signal and its value, in the order of [`Signals::SIGNALS`]
+    /// (sets of at most [`MAX_SIGNALS`]).
+    #[inline]
+    fn visit(&self, f: &mut dyn FnMut(&'static Signal, f64)) {
+        let mut out = [0.0; MAX_SIGNALS];
+        if Self::SIGNALS.len() <= MAX_SIGNALS {
+            let n = self.write(&mut out);
+            for (s, v) in Self::SIGNALS.iter().zip(&out[..n]) {
+                f(s, *v);
+            }
+        }
     }
 }
 

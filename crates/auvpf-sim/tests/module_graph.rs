@@ -42,10 +42,13 @@ fn modules(src: &Path) -> BTreeMap<String, String> {
                 continue; // the crate root declares and re-exports every module
             }
             let text = std::fs::read_to_string(&path).unwrap();
-            let code: String = text
-                .split("#[cfg(test)]")
-                .next()
-                .unwrap()
+            // The test module at the end of a file (`#[cfg(test)]`, `#[cfg(all(test, …))]`).
+            let end = ["#[cfg(test)]", "#[cfg(all(test"]
+                .iter()
+                .filter_map(|m| text.find(m))
+                .min()
+                .unwrap_or(text.len());
+            let code: String = text[..end]
                 .lines()
                 .map(|l| l.split("//").next().unwrap_or(""))
                 .collect::<Vec<_>>()
