@@ -157,6 +157,8 @@ pub fn sea(s: &Scenario) -> Result<Sea, ScenarioError> {
             s.vehicle.geometry(),
             s.sample_time,
         )?),
+        surface: o.surface,
+        hull: *s.vehicle.geometry(),
     })
 }
 
@@ -169,9 +171,9 @@ pub fn force_lags(s: &Scenario) -> Result<Option<ForceLags>, ScenarioError> {
         .transpose()
 }
 
-/// What the controller measures: `[sensors]`.
+/// What the controller measures: `[sensors]` (a pressure depth cell feels the waves).
 pub fn sensors(s: &Scenario) -> Result<Sensors, ScenarioError> {
-    Sensors::new(&s.sensors, s.sample_time)
+    Ok(Sensors::new(&s.sensors, s.sample_time)?.in_waves(!s.ocean.waves.is_calm()))
 }
 
 /// The true plant with its disturbance, in a calm sea.
@@ -402,6 +404,7 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
         .stability_warnings()
         .map(|w| w.to_string())
         .collect();
+    warnings.extend(s.ocean.vertical_plane_warnings());
     if s.steady_after >= s.duration {
         warnings.push(format!(
             "steady_after = {} >= duration = {}: steady-state metrics will be empty",

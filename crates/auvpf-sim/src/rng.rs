@@ -115,6 +115,10 @@ pub mod streams {
     pub const CURRENT: u64 = 1;
     /// The wave components' in-bin frequencies, then their phases (`ocean.waves.seed`).
     pub const WAVES: u64 = 2;
+    /// The wave components' directions of a short-crested sea (`ocean.waves.seed`,
+    /// `ocean.waves.spreading` > 0): its own stream, so spreading a sea keeps its
+    /// frequencies and phases.
+    pub const WAVE_DIRECTIONS: u64 = 3;
     /// White noise of sensor channel i (x, z, θ, u, w, q), `sensors.seed`.
     pub const SENSOR_NOISE: [u64; 6] = [16, 17, 18, 19, 20, 21];
     /// Gauss–Markov bias of sensor channel i (x, z, θ, u, w, q), `sensors.seed`.

@@ -3,6 +3,7 @@
 use crate::build;
 use crate::error::ScenarioError;
 use crate::metrics::{ActuatorSample, MetricSample, Metrics, MetricsAccumulator};
+use crate::ocean::surface::{breaks_surface, SurfaceMode};
 use crate::plant::{Actuators, Forces, PlantState, SeaSample, State, TrueUncertainty};
 use crate::recorder::Sink;
 use crate::scenario::{PathConfig, Scenario};
@@ -17,19 +18,49 @@ use serde::Serialize;
 /// Why a run stopped early.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Failure {
-    /// Time at which the bad value appeared, s.
+    /// Time at which the bad value appeared, or the hull broke the surface, s.
     pub t: f64,
-    /// Which variables (`w`, `F_q_cmd`, …), comma-separated.
+    /// Which variables (`w`, `F_q_cmd`, …), comma-separated; `z` when surfaced.
     pub variable: String,
+    /// What happened.
+    pub kind: FailureKind,
+    /// The vehicle's state then (surfaced runs; in the message).
+    #[serde(skip)]
+    pub state: Option<State>,
+}
+
+/// What stopped a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FailureKind {
+    /// A variable became non-finite.
+    Diverged,
+    /// The hull broke the mean sea surface (SPEC §14, `ocean.surface = "stop"`).
+    Surfaced,
 }
 
 impl std::fmt::Display for Failure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "simulation diverged: {} became non-finite at t = {} s",
-            self.variable, self.t
-        )
+        match (self.kind, &self.state) {
+            (FailureKind::Surfaced, Some(s)) => write!(
+                f,
+                "surfaced: the hull broke the surface at t = {} s (x = {} m, z = {} m, \
+                 theta = {} rad, u = {} m/s, w = {} m/s, q = {} rad/s)",
+                self.t, s.x, s.z, s.theta, s.u, s.w, s.q
+            ),
+            (FailureKind::Surfaced, None) => {
+                write!(
+                    f,
+                    "surfaced: the hull broke the surface at t = {} s",
+                    self.t
+                )
+            }
+            (FailureKind::Diverged, _) => write!(
+                f,
+                "simulation diverged: {} became non-finite at t = {} s",
+                self.variable, self.t
+            ),
+        }
     }
 }
 
@@ -49,12 +80,13 @@ pub struct RunOutcome {
 }
 
 impl RunOutcome {
-    /// `"ok"` or `"failed"`.
+    /// `"ok"`, `"surfaced"` (the hull broke the sea surface) or `"failed"` (diverged).
+    /// Only `"ok"` is a finished run: metrics and comparisons treat the others as failed.
     pub fn status(&self) -> &'static str {
-        if self.failure.is_some() {
-            "failed"
-        } else {
-            "ok"
+        match &self.failure {
+            None => "ok",
+            Some(f) if f.kind == FailureKind::Surfaced => "surfaced",
+            Some(_) => "failed",
         }
     }
 }
@@ -86,6 +118,8 @@ pub struct Layout {
     pub current: bool,
     /// `X_wave`, `Z_wave`, `M_wave` (waves).
     pub waves: bool,
+    /// `V_wx`, `V_wz` (the waves' orbital velocity reaches the hydrodynamics).
+    pub orbital: bool,
     /// `x_meas` … `q_meas` (sensors other than ideal).
     pub sensors: bool,
 }
@@ -124,6 +158,9 @@ impl Layout {
         if self.waves {
             c.extend(SeaSample::WAVE_COLUMNS);
         }
+        if self.orbital {
+            c.extend(SeaSample::ORBITAL_COLUMNS);
+        }
         if self.sensors {
             c.extend(MEASURED_COLUMNS);
         }
@@ -159,8 +196,10 @@ pub fn simulate_with<C: Controller, S: Sink>(
         force_lags: plant.has_force_lags(),
         current,
         waves,
+        orbital: plant.has_orbital_motion(),
         sensors: !sensors.is_ideal(),
     };
+    let surface = FreeSurface::of(s);
     sink.begin(&layout.columns())?;
     let limits = (s.vehicle.limits().f_u, s.vehicle.limits().f_q);
     let mut metrics = MetricsAccumulator::new(dt, s.steady_after, limits, layout.observer);
@@ -176,7 +215,12 @@ pub fn simulate_with<C: Controller, S: Sink>(
         let t = k as f64 * dt;
         let reading;
         let measured = if layout.sensors {
-            reading = sensors.measure(k, &state.vehicle);
+            reading = if sensors.reads_pressure() {
+                let head = plant.pressure_head(k, &state.vehicle);
+                sensors.measure_with_head(k, &state.vehicle, head)
+            } else {
+                sensors.measure(k, &state.vehicle)
+            };
             &reading
         } else {
             &state.vehicle
@@ -245,8 +289,16 @@ pub fn simulate_with<C: Controller, S: Sink>(
             failure = Some(Failure {
                 t,
                 variable: variable.to_string(),
+                kind: FailureKind::Diverged,
+                state: None,
             });
             break;
+        }
+        if k == 0 {
+            if let Some(f) = surface.broken(t, &state.vehicle) {
+                failure = Some(f);
+                break;
+            }
         }
         if k == n {
             break;
@@ -255,7 +307,15 @@ pub fn simulate_with<C: Controller, S: Sink>(
             failure = Some(Failure {
                 t: t + dt,
                 variable,
+                kind: FailureKind::Diverged,
+                state: None,
             });
+            break;
+        }
+        if let Some(f) = surface.broken(t + dt, &step.next.vehicle) {
+            // Like a divergence: the state that broke the surface is in the failure, the
+            // trajectory ends with the last sample before it.
+            failure = Some(f);
             break;
         }
         state = step.next;
@@ -268,6 +328,39 @@ pub fn simulate_with<C: Controller, S: Sink>(
         samples,
         failure,
     })
+}
+
+/// The free surface of a run (SPEC §14): with `ocean.surface = "stop"` a hull that breaks
+/// the mean surface z = 0 ends the run with status `surfaced`.
+struct FreeSurface {
+    /// The hull's semi-axes (m) when the surface stops runs.
+    semi_axes: Option<(f64, f64)>,
+}
+
+impl FreeSurface {
+    fn of(s: &Scenario) -> Self {
+        Self {
+            semi_axes: (s.ocean.surface == SurfaceMode::Stop)
+                .then(|| s.vehicle.geometry().semi_axes()),
+        }
+    }
+
+    /// The failure of a hull at state `v` at time `t` s that breaks the surface (its top,
+    /// R = √(a² sin²θ + b² cos²θ) above its centre, above z = 0: z < D/2 when level).
+    #[inline]
+    fn broken(&self, t: f64, v: &State) -> Option<Failure> {
+        let axes = self.semi_axes?;
+        // Deeper than the half-length, no attitude lifts the hull out: no trigonometry.
+        if v.z >= axes.0.max(axes.1) {
+            return None;
+        }
+        breaks_surface(axes, v.z, v.theta.sin_cos()).then(|| Failure {
+            t,
+            variable: "z".into(),
+            kind: FailureKind::Surfaced,
+            state: Some(*v),
+        })
+    }
 }
 
 /// The most values a row can hold (every column group on).
@@ -329,6 +422,10 @@ impl Row<'_> {
         if layout.waves {
             let w = self.sea.waves.unwrap_or_default();
             put(&[w.x, w.z, w.m]);
+        }
+        if layout.orbital {
+            let (vx, vz) = self.sea.orbital.unwrap_or_default().velocity_xz();
+            put(&[vx, vz]);
         }
         if layout.sensors {
             put(&self.measured.values());

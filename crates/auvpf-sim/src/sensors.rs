@@ -25,6 +25,13 @@
 //! reading the initial state before the run). A ring buffer of L + 1 values per
 //! channel, allocated at construction.
 //!
+//! **Depth by pressure** (SPEC §14, `sensors.z.kind`). A depth cell measures pressure, not
+//! z: under waves it reads z_meas = z + η_p/(ρg), the linear dynamic pressure head at the
+//! vehicle (Σ a_j e^{−k_j z} cos φ_j, [`crate::ocean::WaveKinematics::pressure_head`]),
+//! before its noise and quantisation. `pressure` is the default (in a calm sea there is
+//! no dynamic pressure and it reads z exactly, so nothing changes there); `ideal` reads
+//! the geometric depth whatever the sea.
+//!
 //! **Randomness.** Channel i draws its white noise from stream [`streams::SENSOR_NOISE`]`[i]`
 //! and its bias from [`streams::SENSOR_BIAS`]`[i]` of `sensors.seed`: changing one channel
 //! (or adding a bias) never changes another channel's or the noise's draws.
@@ -194,6 +201,50 @@ impl ChannelParams {
     }
 }
 
+/// `sensors.z.kind`: what the depth cell measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DepthKind {
+    /// Pressure: z plus the waves' dynamic pressure head (SPEC §14; the default).
+    #[default]
+    Pressure,
+    /// The geometric depth z, whatever the sea (SPEC §11's depth channel).
+    Ideal,
+}
+
+impl Named for DepthKind {
+    const WHAT: &'static str = "depth sensor kind";
+    const ALL: &'static [Self] = &[DepthKind::Pressure, DepthKind::Ideal];
+
+    fn name(&self) -> &'static str {
+        match self {
+            DepthKind::Pressure => "pressure",
+            DepthKind::Ideal => "ideal",
+        }
+    }
+}
+
+named::serde_by_name!(DepthKind);
+
+/// `[sensors.z]`: the depth channel, its kind and its channel model (m).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DepthChannel {
+    /// What the cell measures (`sensors.z.kind`): `pressure` (default) or `ideal`.
+    pub kind: DepthKind,
+    /// Rate, latency, noise, bias and quantum (`sensors.z.*`), m.
+    #[serde(flatten)]
+    pub channel: ChannelParams,
+}
+
+impl DepthChannel {
+    /// A pressure cell with the channel model `channel`.
+    pub const fn pressure(channel: ChannelParams) -> Self {
+        Self {
+            kind: DepthKind::Pressure,
+            channel,
+        }
+    }
+}
+
 /// The latency in whole samples of `t` s, or why it is not one.
 fn latency_samples(latency: f64, t: f64) -> Result<usize, String> {
     if !(t.is_finite() && t > 0.0) {
@@ -231,8 +282,8 @@ pub struct SensorsConfig {
     pub noise_scale: f64,
     /// Position x, m.
     pub x: ChannelParams,
-    /// Depth z, m.
-    pub z: ChannelParams,
+    /// Depth z, m, and what the cell measures.
+    pub z: DepthChannel,
     /// Pitch θ, rad.
     pub theta: ChannelParams,
     /// Surge velocity u, m/s.
@@ -259,7 +310,7 @@ impl SensorsConfig {
                 seed: 1,
                 noise_scale: 1.0,
                 x: ideal,
-                z: ideal,
+                z: DepthChannel::pressure(ideal),
                 theta: ideal,
                 u: ideal,
                 w: ideal,
@@ -284,12 +335,12 @@ impl SensorsConfig {
                         bias_tau: 3600.0,
                         ..ideal
                     },
-                    z: ChannelParams {
+                    z: DepthChannel::pressure(ChannelParams {
                         rate: 10.0,
                         noise_sd: 0.01,
                         quantum: 0.001,
                         ..ideal
-                    },
+                    }),
                     theta: ChannelParams {
                         rate: 50.0,
                         noise_sd: 0.2 * deg,
@@ -311,7 +362,14 @@ impl SensorsConfig {
 
     /// The channels in [`CHANNELS`] order.
     pub fn channels(&self) -> [&ChannelParams; 6] {
-        [&self.x, &self.z, &self.theta, &self.u, &self.w, &self.q]
+        [
+            &self.x,
+            &self.z.channel,
+            &self.theta,
+            &self.u,
+            &self.w,
+            &self.q,
+        ]
     }
 
     /// Validates every channel for sample time `t` s.
@@ -356,6 +414,38 @@ impl RawChannel {
     }
 }
 
+/// `[sensors.z]` as written: a channel and the depth cell's kind.
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDepthChannel {
+    kind: Option<DepthKind>,
+    rate: Option<f64>,
+    latency: Option<f64>,
+    noise_sd: Option<f64>,
+    bias: Option<f64>,
+    bias_sd: Option<f64>,
+    bias_tau: Option<f64>,
+    quantum: Option<f64>,
+}
+
+impl RawDepthChannel {
+    fn over(self, d: DepthChannel) -> DepthChannel {
+        let channel = RawChannel {
+            rate: self.rate,
+            latency: self.latency,
+            noise_sd: self.noise_sd,
+            bias: self.bias,
+            bias_sd: self.bias_sd,
+            bias_tau: self.bias_tau,
+            quantum: self.quantum,
+        };
+        DepthChannel {
+            kind: self.kind.unwrap_or(d.kind),
+            channel: channel.over(d.channel),
+        }
+    }
+}
+
 /// `[sensors]` as written.
 #[derive(Debug, Clone, Copy, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -364,7 +454,7 @@ struct RawSensors {
     seed: Option<u64>,
     noise_scale: Option<f64>,
     x: Option<RawChannel>,
-    z: Option<RawChannel>,
+    z: Option<RawDepthChannel>,
     theta: Option<RawChannel>,
     u: Option<RawChannel>,
     w: Option<RawChannel>,
@@ -380,7 +470,7 @@ impl From<RawSensors> for SensorsConfig {
             seed: r.seed.unwrap_or(d.seed),
             noise_scale: r.noise_scale.unwrap_or(d.noise_scale),
             x: pick(r.x, d.x),
-            z: pick(r.z, d.z),
+            z: r.z.unwrap_or_default().over(d.z),
             theta: pick(r.theta, d.theta),
             u: pick(r.u, d.u),
             w: pick(r.w, d.w),
@@ -533,6 +623,10 @@ impl Channel {
 pub struct Sensors {
     channels: [Channel; 6],
     ideal: bool,
+    /// The depth cell adds the waves' pressure head (pressure kind, waves on).
+    pressure: bool,
+    /// The depth cell is a pressure cell (`sensors.z.kind`).
+    pressure_kind: bool,
 }
 
 impl Sensors {
@@ -556,7 +650,26 @@ impl Sensors {
         };
         let channels = [make(0)?, make(1)?, make(2)?, make(3)?, make(4)?, make(5)?];
         let ideal = channels.iter().all(|c| c.ideal);
-        Ok(Self { channels, ideal })
+        Ok(Self {
+            channels,
+            ideal,
+            pressure: false,
+            pressure_kind: config.z.kind == DepthKind::Pressure,
+        })
+    }
+
+    /// These sensors under waves (`waves` true): a pressure depth cell then reads the
+    /// dynamic pressure head as well ([`Sensors::measure_with_head`]), so the sensors
+    /// are no longer ideal even if every channel is.
+    pub fn in_waves(mut self, waves: bool) -> Self {
+        self.pressure = waves && self.pressure_kind;
+        self.ideal = self.ideal && !self.pressure;
+        self
+    }
+
+    /// Whether the depth cell needs the pressure head of the waves at each sample.
+    pub fn reads_pressure(&self) -> bool {
+        self.pressure
     }
 
     /// True when every channel returns the true state bit for bit.
@@ -573,7 +686,26 @@ impl Sensors {
         if self.ideal {
             return *truth;
         }
-        let v = truth.values();
+        self.read_channels(k, truth.values())
+    }
+
+    /// [`Sensors::measure`] under waves: a pressure depth cell reads z + `head` (the
+    /// dynamic pressure head η_p/(ρg) at the vehicle, m) before its noise and
+    /// quantisation; any other cell ignores `head`.
+    #[inline]
+    pub fn measure_with_head(&mut self, k: u64, truth: &State, head: f64) -> Measurement {
+        if self.ideal {
+            return *truth;
+        }
+        let mut v = truth.values();
+        if self.pressure {
+            v[1] += head;
+        }
+        self.read_channels(k, v)
+    }
+
+    #[inline]
+    fn read_channels(&mut self, k: u64, v: [f64; 6]) -> Measurement {
         let [c0, c1, c2, c3, c4, c5] = &mut self.channels;
         State::from_values([
             c0.measure(k, v[0]),
@@ -922,10 +1054,10 @@ mod tests {
             ..Default::default()
         };
         let more = SensorsConfig {
-            z: ChannelParams {
+            z: DepthChannel::pressure(ChannelParams {
                 noise_sd: 0.02,
                 ..ChannelParams::IDEAL
-            },
+            }),
             q: ChannelParams {
                 bias_sd: 0.001,
                 noise_sd: 0.001,

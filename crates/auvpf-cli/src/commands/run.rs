@@ -85,7 +85,10 @@ pub fn run(a: RunArgs) -> Result<ExitCode, Report> {
     }
     match &outcome.failure {
         Some(f) => {
-            eprintln!("error: {f}; wrote the samples up to then with \"status\": \"failed\"");
+            eprintln!(
+                "error: {f}; wrote the samples up to then with \"status\": \"{}\"",
+                outcome.status()
+            );
             Ok(ExitCode::from(EXIT_FAILED))
         }
         None => Ok(ExitCode::SUCCESS),

@@ -10,6 +10,15 @@
 //!   current for a vehicle heading +x.
 //! - Body frame: ν_c = Rᵀ(θ)(V_x, V_z) ([`CurrentSample::body`]); the plant integrates
 //!   ν_r = ν − ν_c (Fossen 2021, Property 8.1) and η̇ = R(θ)ν_r + (V_x, V_z).
+//! - **In 3-D** (SPEC §14) the flow also has a horizontal direction ψ_c (`direction`, the
+//!   direction the water flows toward, from +x toward +y): (V_x, V_y, V_z) =
+//!   V·(cos γ cos ψ_c, cos γ sin ψ_c, −sin γ); ψ_c = 0 is §11's vertical-plane current.
+//!   The vertical-plane plants feel (V_x, V_z) only: a cross-track part would push the
+//!   vehicle sideways, which they do not represent (the scenario warns).
+//! - **Profile** (SPEC §14): `uniform` (the default) or `power`, the 1/7 power law of a
+//!   tidal current over a seabed at depth d (`depth`): V(z) = V_surface((d − z)/d)^{1/7}
+//!   for 0 ≤ z ≤ d, V_surface above the surface and 0 below the seabed
+//!   ([`Current::sample_at`]; Soulsby 1997, *Dynamics of Marine Sands*, §3.3).
 //!
 //! **Sampling.** The speed is drawn once per controller sample and held over the sample
 //! (like the paper's noise, SPEC §5): [`Current::sample`] is called once at each t_k.
@@ -17,6 +26,7 @@
 
 use crate::error::ScenarioError;
 use crate::gauss_markov::{GaussMarkov, Invalid, Start};
+use crate::named::{self, Named};
 use crate::rng::{streams, Rng};
 use serde::{Deserialize, Serialize};
 
@@ -42,6 +52,52 @@ pub struct CurrentParams {
     pub max: f64,
     /// Seed of the Gauss–Markov stream (`ocean.current.seed`).
     pub seed: u64,
+    /// Horizontal direction ψ_c the water flows toward, rad, from +x toward +y
+    /// (`ocean.current.direction`, default 0: along ±x as `elevation` says). For the
+    /// 3-D vehicle; the vertical-plane vehicles feel only its along-x part.
+    pub direction: f64,
+    /// Vertical profile of the speed (`ocean.current.profile`): `uniform` (default) or
+    /// `power` (1/7 law from the surface to the seabed at `depth`).
+    pub profile: CurrentProfile,
+    /// Water depth d, m (`ocean.current.depth`, > 0): where the `power` profile reaches
+    /// zero. Default 100 m.
+    pub depth: f64,
+}
+
+/// `ocean.current.profile`: how the current's speed varies with depth.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CurrentProfile {
+    /// The same speed at every depth (SPEC §11).
+    #[default]
+    Uniform,
+    /// V(z) = V_surface·((d − z)/d)^{1/7} (SPEC §14).
+    Power,
+}
+
+impl Named for CurrentProfile {
+    const WHAT: &'static str = "current profile";
+    const ALL: &'static [Self] = &[CurrentProfile::Uniform, CurrentProfile::Power];
+
+    fn name(&self) -> &'static str {
+        match self {
+            CurrentProfile::Uniform => "uniform",
+            CurrentProfile::Power => "power",
+        }
+    }
+}
+
+named::serde_by_name!(CurrentProfile);
+
+impl CurrentProfile {
+    /// The speed at depth `z` m over the speed at the surface, for water `depth` m deep:
+    /// exactly 1 for `uniform`.
+    #[inline]
+    pub fn factor(&self, depth: f64, z: f64) -> f64 {
+        match self {
+            CurrentProfile::Uniform => 1.0,
+            CurrentProfile::Power => ((depth - z.max(0.0)) / depth).max(0.0).powf(1.0 / 7.0),
+        }
+    }
 }
 
 impl Default for CurrentParams {
@@ -54,6 +110,9 @@ impl Default for CurrentParams {
             min: 0.0,
             max: 5.0,
             seed: 1,
+            direction: 0.0,
+            profile: CurrentProfile::Uniform,
+            depth: 100.0,
         }
     }
 }
@@ -91,6 +150,18 @@ impl CurrentParams {
                 format!("must be a finite number (got {})", self.elevation),
             ));
         }
+        if !self.direction.is_finite() {
+            return Err(ScenarioError::invalid(
+                "ocean.current.direction",
+                format!("must be a finite number (got {})", self.direction),
+            ));
+        }
+        if !(self.depth.is_finite() && self.depth > 0.0) {
+            return Err(ScenarioError::invalid(
+                "ocean.current.depth",
+                format!("must be a finite number > 0 m (got {})", self.depth),
+            ));
+        }
         non_negative("ocean.current.gm_sd", self.gm_sd)?;
         if !self.gm_tau.is_finite() || (self.gm_sd > 0.0 && self.gm_tau <= 0.0) {
             return Err(ScenarioError::invalid(
@@ -120,6 +191,23 @@ impl CurrentParams {
         }
         Ok(())
     }
+
+    /// What a vertical-plane vehicle cannot feel of this current, as warnings: the
+    /// cross-track part of a `direction` off the x axis.
+    pub fn vertical_plane_warnings(&self) -> Vec<String> {
+        let cross = self.direction.sin();
+        if self.is_off() || cross.abs() < 1e-12 {
+            return Vec::new();
+        }
+        vec![format!(
+            "ocean.current.direction = {} rad: the vertical-plane vehicle feels only the \
+             along-x part ({:.3} of the horizontal current); the cross-track part ({:.3}) \
+             needs the 3-D vehicle",
+            self.direction,
+            self.direction.cos(),
+            cross
+        )]
+    }
 }
 
 /// The current during one sample.
@@ -127,8 +215,10 @@ impl CurrentParams {
 pub struct CurrentSample {
     /// Speed V, m/s (after clamping).
     pub speed: f64,
-    /// Earth-frame V_x = V cos γ, m/s (forward).
+    /// Earth-frame V_x = V cos γ cos ψ_c, m/s (forward).
     pub vx: f64,
+    /// Earth-frame V_y = V cos γ sin ψ_c, m/s (starboard; 3-D only).
+    pub vy: f64,
     /// Earth-frame V_z = −V sin γ, m/s (down).
     pub vz: f64,
 }
@@ -148,14 +238,31 @@ impl CurrentSample {
         let (uc, wc) = self.body(sin_cos_theta);
         (-q * wc, q * uc)
     }
+
+    /// The earth-frame velocity (V_x, V_y, V_z), m/s (x forward, y starboard, z down).
+    #[inline]
+    pub fn velocity(&self) -> [f64; 3] {
+        [self.vx, self.vy, self.vz]
+    }
+
+    /// This sample scaled by `factor` (speed and every component).
+    #[inline]
+    fn scaled(self, factor: f64) -> Self {
+        Self {
+            speed: self.speed * factor,
+            vx: self.vx * factor,
+            vy: self.vy * factor,
+            vz: self.vz * factor,
+        }
+    }
 }
 
 /// The current of a run: call [`Current::sample`] once per controller sample.
 #[derive(Debug, Clone)]
 pub struct Current {
     params: CurrentParams,
-    /// (cos γ, −sin γ).
-    direction: (f64, f64),
+    /// (cos γ cos ψ_c, cos γ sin ψ_c, −sin γ).
+    direction: (f64, f64, f64),
     /// The Gauss–Markov part b (m/s), None when σ = 0.
     gm: Option<GaussMarkov>,
 }
@@ -191,9 +298,10 @@ impl Current {
             None
         };
         let (s, c) = params.elevation.sin_cos();
+        let (sd, cd) = params.direction.sin_cos();
         Ok(Self {
             params: *params,
-            direction: (c, -s),
+            direction: (c * cd, c * sd, -s),
             gm,
         })
     }
@@ -220,8 +328,27 @@ impl Current {
         CurrentSample {
             speed,
             vx: speed * self.direction.0,
-            vz: speed * self.direction.1,
+            vy: speed * self.direction.1,
+            vz: speed * self.direction.2,
         }
+    }
+
+    /// [`Current::sample`] at depth `z` m: the speed and every component scaled by the
+    /// profile's factor (a `uniform` current is returned unchanged, bit for bit). Call
+    /// once per controller sample, like `sample`, with the vehicle's depth at t_k.
+    #[inline]
+    pub fn sample_at(&mut self, z: f64) -> CurrentSample {
+        let s = self.sample();
+        match self.params.profile {
+            CurrentProfile::Uniform => s,
+            p => s.scaled(p.factor(self.params.depth, z)),
+        }
+    }
+
+    /// The profile's factor at depth `z` m (1 for `uniform`).
+    #[inline]
+    pub fn profile_factor(&self, z: f64) -> f64 {
+        self.params.profile.factor(self.params.depth, z)
     }
 }
 
@@ -268,6 +395,7 @@ mod tests {
         let level = CurrentSample {
             speed: 1.0,
             vx: 1.0,
+            vy: 0.0,
             vz: 0.0,
         };
         assert_eq!(level.body((0.0, 1.0)), (1.0, 0.0));
@@ -280,6 +408,7 @@ mod tests {
         let s = CurrentSample {
             speed: 0.8,
             vx: 0.7,
+            vy: 0.0,
             vz: -0.3,
         };
         let (theta, q, h) = (0.2f64, 0.3, 1e-6);
@@ -364,6 +493,125 @@ mod tests {
         assert_ne!(Current::new(&p, 0.001).unwrap().sample(), c.sample());
     }
 
+    /// SPEC §14's power profile: V(z)/V_surface = ((d − z)/d)^{1/7}, checked at hand-worked
+    /// points (z = d/2: 2^{−1/7} = 0.905724…; z = 0.9 d: 0.1^{1/7} = 0.719686…), 1 at
+    /// and above the surface, 0 at and below the seabed, monotone in between; the shape
+    /// law itself: ln V is linear in ln(d − z) with slope 1/7 (least squares over 50
+    /// depths, to 1e-12). A uniform current is the same at every depth, bit for bit.
+    #[test]
+    fn the_power_profile_has_the_one_seventh_shape() {
+        let p = CurrentParams {
+            speed: 1.2,
+            profile: CurrentProfile::Power,
+            depth: 40.0,
+            ..Default::default()
+        };
+        let mut c = Current::new(&p, 0.01).unwrap();
+        let at = |c: &mut Current, z: f64| c.sample_at(z).speed / 1.2;
+        assert!((at(&mut c, 20.0) - 0.905_723_664_263_906_6).abs() < 1e-15);
+        assert!((at(&mut c, 36.0) - 0.719_685_673_001_152_4).abs() < 1e-15);
+        assert_eq!(at(&mut c, 0.0), 1.0);
+        assert_eq!(at(&mut c, -3.0), 1.0);
+        assert_eq!(at(&mut c, 40.0), 0.0);
+        assert_eq!(at(&mut c, 55.0), 0.0);
+        let zs: Vec<f64> = (0..50).map(|i| 0.5 + 0.78 * i as f64).collect();
+        let v: Vec<f64> = zs.iter().map(|&z| at(&mut c, z)).collect();
+        assert!(
+            v.windows(2).all(|w| w[1] < w[0]),
+            "not decreasing with depth"
+        );
+        let (xs, ys): (Vec<f64>, Vec<f64>) = zs
+            .iter()
+            .zip(&v)
+            .map(|(z, v)| ((40.0 - z).ln(), v.ln()))
+            .unzip();
+        let n = xs.len() as f64;
+        let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
+        let slope = xs
+            .iter()
+            .zip(&ys)
+            .map(|(x, y)| (x - mx) * (y - my))
+            .sum::<f64>()
+            / xs.iter().map(|x| (x - mx).powi(2)).sum::<f64>();
+        assert!((slope - 1.0 / 7.0).abs() < 1e-12, "{slope}");
+        // Every component scales alike: the direction is kept.
+        let s = c.sample_at(20.0);
+        assert!((s.vx / s.speed - 1.0).abs() < 1e-15 && s.vz == 0.0);
+        let mut u = Current::new(
+            &CurrentParams {
+                speed: 0.7,
+                ..Default::default()
+            },
+            0.01,
+        )
+        .unwrap();
+        let mut w = Current::new(
+            &CurrentParams {
+                speed: 0.7,
+                ..Default::default()
+            },
+            0.01,
+        )
+        .unwrap();
+        for z in [0.0, 5.0, 300.0] {
+            assert_eq!(u.sample_at(z), w.sample());
+        }
+    }
+
+    /// The 3-D direction: (cos γ cos ψ, cos γ sin ψ, −sin γ)·V; ψ = 0 is §11's current bit
+    /// for bit; a vertical-plane warning only for a cross-track part.
+    #[test]
+    fn the_horizontal_direction_turns_the_flow_from_x_toward_y() {
+        let base = CurrentParams {
+            speed: 0.5,
+            elevation: 0.2,
+            ..Default::default()
+        };
+        let planar = Current::new(&base, 0.001).unwrap().sample();
+        let turned = Current::new(
+            &CurrentParams {
+                direction: 0.0,
+                ..base
+            },
+            0.001,
+        )
+        .unwrap()
+        .sample();
+        assert_eq!(planar, turned);
+        assert_eq!(planar.vy, 0.0);
+        let psi = 1.1f64;
+        let s = Current::new(
+            &CurrentParams {
+                direction: psi,
+                ..base
+            },
+            0.001,
+        )
+        .unwrap()
+        .sample();
+        let h = 0.5 * 0.2f64.cos();
+        assert!((s.vx - h * psi.cos()).abs() < 1e-15 && (s.vy - h * psi.sin()).abs() < 1e-15);
+        assert!((s.vz + 0.5 * 0.2f64.sin()).abs() < 1e-15);
+        let norm = s.velocity().iter().map(|v| v * v).sum::<f64>().sqrt();
+        assert!((norm - 0.5).abs() < 1e-15);
+        assert!(base.vertical_plane_warnings().is_empty());
+        assert!(CurrentParams {
+            direction: std::f64::consts::PI,
+            ..base
+        }
+        .vertical_plane_warnings()
+        .is_empty());
+        let w = CurrentParams {
+            direction: psi,
+            ..base
+        }
+        .vertical_plane_warnings();
+        assert!(
+            w.len() == 1 && w[0].contains("ocean.current.direction"),
+            "{w:?}"
+        );
+    }
+
     #[test]
     fn every_bad_key_is_named() {
         let bad = |f: fn(&mut CurrentParams)| {
@@ -396,6 +644,9 @@ mod tests {
         );
         assert_eq!(bad(|p| p.max = f64::NAN), "ocean.current.max");
         assert_eq!(bad(|p| p.speed = 6.0), "ocean.current.speed");
+        assert_eq!(bad(|p| p.direction = f64::NAN), "ocean.current.direction");
+        assert_eq!(bad(|p| p.depth = 0.0), "ocean.current.depth");
+        assert_eq!(bad(|p| p.depth = f64::INFINITY), "ocean.current.depth");
         // τ = 0 is fine while σ = 0 (the key is only meaningful when on).
         let p = CurrentParams {
             gm_tau: 0.0,

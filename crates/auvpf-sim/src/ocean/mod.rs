@@ -1,26 +1,35 @@
-//! The sea of SPEC §11: an ocean current and first-order wave loads, each off by
-//! default, seeded and deterministic.
+//! The sea of SPEC §11 and §14: an ocean current and first-order waves (their loads,
+//! orbital motion and pressure), each off by default, seeded and deterministic, and the
+//! free surface.
 //!
 //! | module | model | per-sample call |
 //! |---|---|---|
 //! | [`current`] | V(t) = V0 + Gauss–Markov, clamped, at elevation γ | [`Current::sample`] |
 //! | [`spectrum`] | JONSWAP (γ = 3.3) and Pierson–Moskowitz spectra in (Hs, Tp) | – |
 //! | [`spheroid`] | closed-form Froude–Krylov loads on a submerged prolate spheroid | – |
-//! | [`waves`] | N ≥ 20 stratified components, depth decay, encounter frequency | [`WaveField::loads`] |
+//! | [`waves`] | N ≥ 20 stratified components, depth decay, encounter frequency | [`WaveField::loads`], [`WaveField::sample`] |
+//! | [`kinematics`] | orbital velocity, acceleration, pressure head; the diffraction force (SPEC §14) | – |
+//! | [`spreading`] | cos^{2s} directional spreading, stratified directions (SPEC §14) | – |
+//! | [`surface`] | the free surface: surfacing, the emerged volume of the spheroid (SPEC §14) | – |
 //!
 //! Frames (SPEC §1–2): earth x forward, z **down**; θ nose-up; body (u, w) related to
 //! the earth rates by ẋ = u cosθ + w sinθ, ż = −u sinθ + w cosθ, i.e. η̇ = R(θ)ν with
 //! R(θ) = [[cosθ, sinθ], [−sinθ, cosθ]]. [`earth_to_body`] applies Rᵀ(θ).
 
 pub mod current;
+pub mod kinematics;
 pub mod spectrum;
 pub mod spheroid;
+pub mod spreading;
+pub mod surface;
 pub mod waves;
 
-pub use current::{Current, CurrentParams, CurrentSample};
+pub use current::{Current, CurrentParams, CurrentProfile, CurrentSample};
+pub use kinematics::WaveKinematics;
 pub use spectrum::{SpectrumKind, WaveSpectrum};
-pub use spheroid::HullGeometry;
-pub use waves::{WaveField, WaveLoads, WaveParams};
+pub use spheroid::{AddedMass, HullGeometry};
+pub use surface::SurfaceMode;
+pub use waves::{WaveField, WaveLoads, WaveParams, WaveSample};
 
 use serde::{Deserialize, Serialize};
 
@@ -30,10 +39,15 @@ pub const SEA_WATER_DENSITY: f64 = 1025.0;
 /// Acceleration of gravity g, m/s² (the value of SPEC §10).
 pub const GRAVITY: f64 = 9.81;
 
-/// `[ocean]`: `[ocean.current]` and `[ocean.waves]`, both off by default.
+/// `[ocean]`: `[ocean.current]` and `[ocean.waves]`, both off by default, and the free
+/// surface.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct OceanConfig {
+    /// What a hull that breaks the mean surface z = 0 does (`ocean.surface`): `stop`
+    /// (default: the run ends with status `surfaced`), `float` (its buoyancy falls with
+    /// the emerged volume) or `none` (no surface).
+    pub surface: SurfaceMode,
     /// The current (`ocean.current.*`).
     pub current: CurrentParams,
     /// The waves (`ocean.waves.*`).
@@ -45,6 +59,11 @@ impl OceanConfig {
     pub fn validate(&self, sample_time: f64) -> Result<(), crate::ScenarioError> {
         self.current.validate()?;
         self.waves.validate(sample_time)
+    }
+
+    /// What a vertical-plane vehicle cannot feel of this sea, as warnings.
+    pub fn vertical_plane_warnings(&self) -> Vec<String> {
+        self.current.vertical_plane_warnings()
     }
 }
 

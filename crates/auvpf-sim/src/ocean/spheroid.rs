@@ -138,6 +138,60 @@ impl HullGeometry {
     }
 }
 
+/// Lamb's added masses of a prolate spheroid in unbounded fluid (Lamb, *Hydrodynamics*,
+/// 6th ed., §373; the k-factors of Imlay 1961 and MSS `imlay61.m`), body axes: surge
+/// A₁₁ = k₁ρV, heave (and sway) A₃₃ = k₂ρV, pitch (and yaw) A₅₅ = k′ρV(a_s² + b_s²)/5,
+/// kg, kg, kg·m². A fore–aft symmetric hull has no heave–pitch coupling.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AddedMass {
+    /// A₁₁ = −X_u̇, kg.
+    pub surge: f64,
+    /// A₃₃ = −Z_ẇ, kg.
+    pub heave: f64,
+    /// A₅₅ = −M_q̇, kg·m².
+    pub pitch: f64,
+}
+
+impl HullGeometry {
+    /// Lamb's k-factors (k₁, k₂, k′) of this spheroid: with the eccentricity
+    /// e = √(1 − b_s²/a_s²), S = (atanh e − e)/e³ (its series Σ e^{2n}/(2n+3) below
+    /// e = 0.1), α₀ = 2(1 − e²)S, β₀ = 1 − (1 − e²)S (so α₀ + 2β₀ = 2), k₁ = α₀/(2 − α₀),
+    /// k₂ = β₀/(2 − β₀), k′ = e⁴(β₀ − α₀)/((2 − e²)[2e² − (2 − e²)(β₀ − α₀)]).
+    /// A sphere gives (½, ½, 0), an infinitely slender body (0, 1, 1).
+    pub fn lamb_factors(&self) -> (f64, f64, f64) {
+        let (a, b) = self.semi_axes();
+        let e2 = ((a - b) * (a + b) / (a * a)).max(0.0);
+        let e = e2.sqrt();
+        if e == 0.0 {
+            return (0.5, 0.5, 0.0);
+        }
+        let s = if e < 0.1 {
+            (0..12)
+                .rev()
+                .fold(0.0, |acc, n| acc * e2 + 1.0 / f64::from(2 * n + 3))
+        } else {
+            (e.atanh() - e) / (e2 * e)
+        };
+        let alpha0 = 2.0 * (1.0 - e2) * s;
+        let beta0 = 1.0 - (1.0 - e2) * s;
+        let d = beta0 - alpha0;
+        let k_rot = e2 * e2 * d / ((2.0 - e2) * (2.0 * e2 - (2.0 - e2) * d));
+        (alpha0 / (2.0 - alpha0), beta0 / (2.0 - beta0), k_rot)
+    }
+
+    /// Lamb's added masses of this spheroid in water of density ρ = 1025 kg/m³.
+    pub fn added_mass(&self) -> AddedMass {
+        let (k1, k2, k_rot) = self.lamb_factors();
+        let (a, b) = self.semi_axes();
+        let rho_v = super::SEA_WATER_DENSITY * self.volume();
+        AddedMass {
+            surge: k1 * rho_v,
+            heave: k2 * rho_v,
+            pitch: k_rot * rho_v * (a * a + b * b) / 5.0,
+        }
+    }
+}
+
 /// A complex number, for the closed forms at θ ≠ 0.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct C(f64, f64);
@@ -415,6 +469,72 @@ mod tests {
         let k0 = 4.493_409_457_909_064 / hull.focal();
         let (_, fz, _) = froude_krylov(&hull, k0, 0.0, 0.0, (amp, 0.0));
         assert!(fz.abs() < 1e-12 * hull.volume() * k0 * amp);
+    }
+
+    /// Lamb's k-factors: α₀ and β₀ against their defining integrals (Lamb §114,
+    /// α₀ = a b² ∫₀^∞ dλ/((a² + λ)^{3/2}(b² + λ)), β₀ = a b² ∫₀^∞ dλ/((a² + λ)^{1/2}(b² + λ)²),
+    /// by quadrature after λ = t²/(1 − t)²), and k₁, k₂, k′ against his table (§373,
+    /// a/b = 2.99, 3.99, 6.01, 9.97, printed to three decimals; our values are within
+    /// 2.5e-3 of it); the sphere's (½, ½, 0) exactly; and the paper hull's added masses
+    /// against the figures of the docs (25.7 kg, 1040.7 kg for 1089.8 kg displaced:
+    /// Table 2's m11 − m, m22 − m to 2 %).
+    #[test]
+    fn lamb_factors_match_his_table() {
+        for (ratio, k1, k2, kr) in [
+            (2.99, 0.122, 0.803, 0.465),
+            (3.99, 0.082, 0.860, 0.608),
+            (6.01, 0.045, 0.918, 0.764),
+            (9.97, 0.021, 0.960, 0.883),
+        ] {
+            let h = HullGeometry {
+                length: 2.0 * ratio,
+                diameter: 2.0,
+            };
+            let (a, b) = h.semi_axes();
+            // λ = t²/(1 − t)² maps [0, 1) onto [0, ∞); dλ = 2t/(1 − t)³ dt; midpoint rule.
+            let (n, mut alpha0, mut beta0) = (200_000, 0.0, 0.0);
+            for i in 0..n {
+                let t = (i as f64 + 0.5) / n as f64;
+                let lambda = (t / (1.0 - t)).powi(2);
+                let dl = 2.0 * t / (1.0 - t).powi(3) / n as f64;
+                alpha0 += a * b * b * dl / ((a * a + lambda).powf(1.5) * (b * b + lambda));
+                beta0 += a * b * b * dl / ((a * a + lambda).sqrt() * (b * b + lambda).powi(2));
+            }
+            let (c1, c2, c3) = h.lamb_factors();
+            assert!(
+                (c1 - alpha0 / (2.0 - alpha0)).abs() < 1e-6
+                    && (c2 - beta0 / (2.0 - beta0)).abs() < 1e-6,
+                "a/b {ratio}: ({c1}, {c2}) vs α₀ {alpha0}, β₀ {beta0}"
+            );
+            assert!(
+                (c1 - k1).abs() < 2.5e-3 && (c2 - k2).abs() < 2.5e-3 && (c3 - kr).abs() < 2.5e-3,
+                "a/b {ratio}: ({c1}, {c2}, {c3})"
+            );
+        }
+        let sphere = HullGeometry {
+            length: 1.0,
+            diameter: 1.0,
+        };
+        assert_eq!(sphere.lamb_factors(), (0.5, 0.5, 0.0));
+        // The series and the closed form meet at e = 0.1 (a/b = 1.00504).
+        let near = |e: f64| HullGeometry {
+            length: 2.0,
+            diameter: 2.0 * (1.0 - e * e).sqrt(),
+        };
+        let (below, above) = (
+            near(0.1 - 1e-9).lamb_factors(),
+            near(0.1 + 1e-9).lamb_factors(),
+        );
+        assert!((below.0 - above.0).abs() < 1e-8 && (below.1 - above.1).abs() < 1e-8);
+        assert!((below.2 - above.2).abs() < 1e-7, "{below:?} {above:?}");
+        // The docs' figures are k₁, k₂ × the vehicle's 1089.8 kg (ρV is 0.1 % less).
+        let hull = HullGeometry::paper();
+        let (m, rho_v) = (hull.added_mass(), 1025.0 * hull.volume());
+        let (surge, heave) = (m.surge / rho_v * 1089.8, m.heave / rho_v * 1089.8);
+        assert!(
+            (surge - 25.7).abs() < 0.1 && (heave - 1040.7).abs() < 0.1,
+            "{surge} {heave}"
+        );
     }
 
     #[test]

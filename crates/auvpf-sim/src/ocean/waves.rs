@@ -1,26 +1,38 @@
-//! First-order wave loads on the submerged hull (SPEC §11, `[ocean.waves]`).
+//! First-order waves (SPEC §11, §14, `[ocean.waves]`): their loads on the submerged hull,
+//! and their orbital velocity, acceleration and dynamic pressure at the vehicle.
 //!
 //! ## Model
-//! A long-crested sea of N ≥ 20 components j with frequency ω_j, amplitude a_j, seeded
-//! random phase ε_j, deep-water wavenumber k_j = ω_j²/g, all travelling at heading β
-//! (0 following, π head seas). Component j's incident pressure at the hull centre
-//! (x, z) is ρ g a_j Re[e^{i(ω_j t + ε_j − k_j cosβ x)} e^{−k_j z}], and its Froude–Krylov
-//! loads on the prolate spheroid of the hull's length and diameter follow in closed form
-//! ([`super::spheroid`]); at the mean attitude θ = 0 they are, with P_j the unit phasor
-//! above and s_j = −c k_j cosβ,
+//! A sea of N ≥ 20 components j with frequency ω_j, amplitude a_j, seeded random phase
+//! ε_j, deep-water wavenumber k_j = ω_j²/g, each travelling toward direction β_j: all at
+//! the heading β (0 following, π head seas) in a long-crested sea (the default), spread
+//! about it by the cos^{2s} law of [`super::spreading`] in a short-crested one
+//! (`spreading` = s > 0). Component j's incident pressure at the point (x, y, z) is
+//! ρ g a_j Re[e^{i(ω_j t + ε_j − k_j (x cos β_j + y sin β_j))} e^{−k_j z}], and its
+//! Froude–Krylov loads on the prolate spheroid of the hull's length and diameter follow
+//! in closed form ([`super::spheroid`]); at the mean attitude θ = 0 they are, with P_j the
+//! unit phasor above and s_j = −c k_j cos β_j,
 //!
-//!   X = −Σ V k_j cosβ G(s_j) ρ g a_j Im P_j,  Z = Σ V k_j G(s_j) ρ g a_j Re P_j,
+//!   X = −Σ V k_j cos β_j G(s_j) ρ g a_j Im P_j,  Z = Σ V k_j G(s_j) ρ g a_j Re P_j,
 //!   M = −Σ V c k_j G′(s_j) ρ g a_j Im P_j.
 //!
 //! The loads are in earth axes (x forward, z down; M nose-up about the centre), which
 //! are the body axes of the level vehicle; [`WaveLoads::to_body`] rotates them by θ.
 //!
+//! **Kinematics** (SPEC §14, [`super::kinematics`]): with the same phasors (the phase of
+//! SPEC's φ_j is −arg P_j), the orbital velocity is (v_x, v_y, v_z) = Σ a_jω_j (cos β_j
+//! Re P_j, sin β_j Re P_j, Im P_j), the acceleration Σ a_jω_j² (−cos β_j Im P_j,
+//! −sin β_j Im P_j, Re P_j), its gradient Σ a_jω_j²k_j (c²Re, cs Re, s²Re; c Im, s Im)
+//! for (∂_x a_x, ∂_y a_x, ∂_y a_y; ∂_x a_z, ∂_y a_z) (the rest by symmetry and zero
+//! trace), and the pressure head Σ a_j Re P_j: twelve more sums over the phasors the
+//! loads already advance. [`WaveField::sample`] gives them with the loads;
+//! [`WaveField::loads`] alone costs what it did before they existed.
+//!
 //! - **Depth decay** e^{−k_j z} at the vehicle's own depth, evaluated each sample (the
 //!   depth used is max(z, 0): the model needs a submerged hull, z > D/2, and must not
 //!   grow without bound above the surface).
-//! - **Encounter frequency.** The phase uses the vehicle's actual x, so a vehicle moving
-//!   at dx/dt = U cos(course) meets component j at ω_e = ω_j − k_j U cosβ exactly (SPEC
-//!   §11's formula for constant U, tested), and also when U changes. No U is needed.
+//! - **Encounter frequency.** The phase uses the vehicle's actual position, so a vehicle
+//!   moving at dx/dt = U cos(course) meets component j at ω_e = ω_j − k_j U cos β_j
+//!   exactly (SPEC §11's formula for constant U, tested), and also when U changes.
 //! - **Discretisation: equal energy, random in bin.** The spectrum's cumulative energy is
 //!   cut into N equal parts; component j's frequency is drawn (seeded) uniformly in
 //!   cumulative energy within part j, ω_j = F⁻¹((j + u_j)/N), and every component has
@@ -30,26 +42,31 @@
 //!   equal Δω, which repeats every 2π/Δω). The top part's unbounded ω⁻⁵ tail is clamped
 //!   at 5 ω_p (0.2 % of a Pierson–Moskowitz spectrum's energy lies above; at depth and
 //!   filtered by the hull it is negligible), which bounds k_j and keeps the fast update
-//!   below valid.
+//!   below valid. Directions (spread seas) are stratified the same way, from a stream of
+//!   their own, so spreading a sea keeps its frequencies and phases.
 //!
 //! ## Cost: once per sample, phasor recurrence
-//! The loads are evaluated once per controller sample at (t_k, x_k, z_k) and held over
-//! the sample (like the noise, SPEC §5). Between consecutive samples each phasor is
+//! The loads are evaluated once per controller sample at (t_k, x_k, y_k, z_k) and held
+//! over the sample (like the noise, SPEC §5). Between consecutive samples each phasor is
 //! advanced without trigonometry, P_j ← P_j·Q_j with the step multiplier
-//! Q_j = e^{iω_jT}·e^{−k_j ζ}, ζ = Δz + i cosβ Δx the step's move:
+//! Q_j = e^{iω_jT}·e^{−k_j ζ_j}, ζ_j = Δz + i(cos β_j Δx + sin β_j Δy) the step's move:
 //! - Q_j is built from the precomputed e^{iω_jT} and the order-6 Taylor series of
-//!   e^{−k_j ζ} (relative error < (k_max|ζ|)⁷/7! ≤ 1.6e-13 while k_max|ζ| ≤ 0.05, i.e.
+//!   e^{−k_j ζ_j} (relative error < (k_max|ζ|)⁷/7! ≤ 1.6e-13 while k_max|ζ| ≤ 0.05, i.e.
 //!   |ζ| ≤ 3 cm at T_p = 8 s), at least every 50 samples;
-//! - in between it is corrected by e^{−k_j δ}, δ = ζ − ζ_prev (~ acceleration·T², order-3
-//!   series, error < 4e-14 while k_max|δ| ≤ 1e-3), or kept when the step repeats.
+//! - in between it is corrected by e^{−k_j δ_j}, δ_j = ζ_j − ζ_j,prev (~ acceleration·T²,
+//!   order-3 series, error < 4e-14 while k_max|δ| ≤ 1e-3), or kept when the step repeats.
 //!
+//! A long-crested sea shares one ζ (and its powers) between all components; a spread sea
+//! forms each ζ_j and its powers per component.
 //! Every 1000 samples, after a larger move, a skipped sample or on the first call, the
 //! phasors are recomputed exactly (one sin/cos and exp each), so errors never
 //! accumulate: along a wandering trajectory the loads match the exact sum to 6e-14 of
-//! the load scale (tested). Cost ≈ 3 ns per component per sample (63 ns for 20).
+//! the load scale (tested). Cost ≈ 3 ns per component per sample for the loads.
 
+use super::kinematics::WaveKinematics;
 use super::spectrum::{SpectrumKind, WaveSpectrum};
 use super::spheroid::{shape_factors, HullGeometry};
+use super::spreading::{SpreadingLaw, MAX_SPREADING};
 use super::{GRAVITY, SEA_WATER_DENSITY};
 use crate::error::ScenarioError;
 use crate::rng::{streams, Rng};
@@ -88,13 +105,23 @@ pub struct WaveParams {
     /// on, so every component (up to 5 ω_p) is below the sampling's Nyquist frequency.
     /// Default 8 s.
     pub tp: f64,
-    /// Wave heading β relative to the vehicle's +x, rad (`ocean.waves.heading`): 0
-    /// following seas, π head seas (default).
+    /// Wave heading β relative to the vehicle's +x, rad (`ocean.waves.heading`): the
+    /// direction the waves travel toward (the mean one of a spread sea), 0 following
+    /// seas, π head seas (default).
     pub heading: f64,
     /// Number of components N, 20 … 10 000 when waves are on (`ocean.waves.components`).
     pub components: u32,
-    /// Seed of the in-bin frequencies and the phases (`ocean.waves.seed`).
+    /// Seed of the in-bin frequencies, the phases and the directions (`ocean.waves.seed`).
     pub seed: u64,
+    /// Directional spreading exponent s of the cos^{2s} law about `heading`
+    /// (`ocean.waves.spreading`, 0 … 1000): 0 = long-crested (default; the law's limit
+    /// s → ∞), 1 the ITTC's cos², larger narrower.
+    pub spreading: f64,
+    /// Whether the orbital velocities and accelerations reach the hydrodynamics
+    /// (`ocean.waves.kinematics`, default true; SPEC §14): the plant evaluates its
+    /// hydrodynamics at the velocity relative to the current plus the orbital velocity and
+    /// adds the diffraction (added-mass) force. `false` is SPEC §11's loads-only model.
+    pub kinematics: bool,
 }
 
 impl Default for WaveParams {
@@ -106,6 +133,8 @@ impl Default for WaveParams {
             heading: std::f64::consts::PI,
             components: MIN_COMPONENTS,
             seed: 1,
+            spreading: 0.0,
+            kinematics: true,
         }
     }
 }
@@ -117,8 +146,8 @@ impl WaveParams {
     }
 
     /// Checks the keys for a run sampled every `sample_time` s: H_s ≥ 0, T_p > 0, β
-    /// finite; when H_s > 0 also 20 ≤ N ≤ 10 000 and T_p ≥ 10 T. Errors name
-    /// `ocean.waves.<key>`.
+    /// finite, 0 ≤ s ≤ 1000; when H_s > 0 also 20 ≤ N ≤ 10 000 and T_p ≥ 10 T. Errors
+    /// name `ocean.waves.<key>`.
     pub fn validate(&self, sample_time: f64) -> Result<(), ScenarioError> {
         let finite = |key: &str, v: f64| {
             if v.is_finite() {
@@ -145,6 +174,16 @@ impl WaveParams {
             ));
         }
         finite("ocean.waves.heading", self.heading)?;
+        finite("ocean.waves.spreading", self.spreading)?;
+        if !(0.0..=MAX_SPREADING).contains(&self.spreading) {
+            return Err(ScenarioError::invalid(
+                "ocean.waves.spreading",
+                format!(
+                    "must be between 0 (long-crested) and {MAX_SPREADING} (got {})",
+                    self.spreading
+                ),
+            ));
+        }
         if self.is_calm() {
             return Ok(());
         }
@@ -181,8 +220,11 @@ pub struct WaveComponent {
     pub k: f64,
     /// Amplitude a, m.
     pub amplitude: f64,
-    /// Phase ε, rad.
+    /// Phase ε, rad (the phasor's: P = e^{i(ωt + ε − k(x cos β + y sin β))}; SPEC §14's
+    /// phase of φ is −ε).
     pub phase: f64,
+    /// Direction β it travels toward, rad, from +x toward +y.
+    pub direction: f64,
 }
 
 /// Wave loads on the hull: earth axes (x forward, z down) at the mean attitude θ = 0,
@@ -209,12 +251,28 @@ impl WaveLoads {
     }
 }
 
+/// Everything the waves give at one sample: the loads on the hull and the flow at its
+/// centre.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WaveSample {
+    /// The Froude–Krylov loads (earth axes at θ = 0).
+    pub loads: WaveLoads,
+    /// The orbital velocity, acceleration, its gradient and the pressure head at the
+    /// hull centre.
+    pub kinematics: WaveKinematics,
+}
+
 /// The realisation of a sea for one hull: construct once per run, then call
-/// [`WaveField::loads`] once per sample.
+/// [`WaveField::loads`] or [`WaveField::sample`] once per sample.
 #[derive(Debug, Clone)]
 pub struct WaveField {
     components: Vec<WaveComponent>,
     cos_beta: f64,
+    sin_beta: f64,
+    /// The components have different directions (a short-crested sea).
+    spread: bool,
+    /// `ocean.waves.kinematics`.
+    kinematics: bool,
     sample_time: f64,
     /// The components in blocks of four (the last padded with zero loads): phasors,
     /// rotations, Taylor coefficients and load coefficients side by side, so the
@@ -224,10 +282,14 @@ pub struct WaveField {
     hull: HullGeometry,
     k_max: f64,
     /// The last evaluated sample, position and loads.
-    last: Option<(u64, f64, f64, WaveLoads)>,
+    last: Option<(u64, [f64; 3], WaveLoads)>,
+    /// The kinematics of that sample, once asked for.
+    last_kinematics: Option<WaveKinematics>,
     since_exact: u32,
-    /// The last step's ζ, while the blocks' Q_j belong to it.
+    /// The last step's ζ, while the blocks' Q_j belong to it (long-crested).
     last_zeta: Option<(f64, f64)>,
+    /// The last step's move (Δz, Δx, Δy), while the blocks' Q_j belong to it (spread).
+    last_move: Option<[f64; 3]>,
 }
 
 /// Four components' per-sample data (lane l = component 4b + l).
@@ -249,6 +311,34 @@ struct Block {
     gx: [f64; 4],
     gz: [f64; 4],
     gm: [f64; 4],
+    /// cos β_j, sin β_j.
+    cb: [f64; 4],
+    sb: [f64; 4],
+    /// The kinematics coefficients of the module doc: v_x, v_y, v_z, a_x, a_y, a_z, the
+    /// pressure head, ∂_x a_x, ∂_y a_x, ∂_y a_y, ∂_x a_z, ∂_y a_z (see [`KIN_OF_RE`]).
+    kin: [[f64; 4]; KIN],
+}
+
+/// The number of kinematic sums ([`Block::kin`]).
+const KIN: usize = 12;
+/// Which phasor part each kinematic coefficient multiplies: `true` Re P, `false` Im P.
+const KIN_OF_RE: [bool; KIN] = [
+    true, true, false, // v_x, v_y, v_z
+    false, false, true, // a_x, a_y, a_z
+    true, // pressure head
+    true, true, true, // ∂_x a_x, ∂_y a_x, ∂_y a_y
+    false, false, // ∂_x a_z, ∂_y a_z
+];
+
+/// The twelve sums as a [`WaveKinematics`].
+fn kinematics_of(s: &[f64; KIN]) -> WaveKinematics {
+    let (gxx, gxy, gyy, gxz, gyz) = (s[7], s[8], s[9], s[10], s[11]);
+    WaveKinematics {
+        velocity: [s[0], s[1], s[2]],
+        acceleration: [s[3], s[4], s[5]],
+        acceleration_gradient: [[gxx, gxy, gxz], [gxy, gyy, gyz], [gxz, gyz, -(gxx + gyy)]],
+        pressure_head: s[6],
+    }
 }
 
 impl WaveField {
@@ -268,12 +358,10 @@ impl WaveField {
             ));
         }
         if params.is_calm() {
-            return Ok(Self::from_components(
-                Vec::new(),
-                hull,
-                params.heading,
-                sample_time,
-            ));
+            return Ok(
+                Self::from_components(Vec::new(), hull, params.heading, sample_time)
+                    .with_kinematics(params.kinematics),
+            );
         }
         let spectrum = WaveSpectrum::new(params.spectrum, params.hs, params.tp);
         let n = params.components as usize;
@@ -281,10 +369,17 @@ impl WaveField {
         let u: Vec<f64> = (0..n).map(|_| 1.0 - rng.uniform()).collect(); // (0, 1]
         let cutoff = CUTOFF_OVER_PEAK * spectrum.peak_frequency();
         let amplitude = params.hs / (8.0 * n as f64).sqrt();
+        let directions = if params.spreading > 0.0 {
+            let mut rng = Rng::stream(params.seed, streams::WAVE_DIRECTIONS);
+            SpreadingLaw::new(params.spreading).directions(params.heading, n, &mut rng)
+        } else {
+            vec![params.heading; n]
+        };
         let components = u
             .iter()
+            .zip(&directions)
             .enumerate()
-            .map(|(j, uj)| {
+            .map(|(j, (uj, &direction))| {
                 let omega = spectrum
                     .frequency_at((j as f64 + uj) / n as f64)
                     .min(cutoff);
@@ -293,19 +388,19 @@ impl WaveField {
                     k: omega * omega / GRAVITY,
                     amplitude,
                     phase: 2.0 * std::f64::consts::PI * rng.uniform(),
+                    direction,
                 }
             })
             .collect();
-        Ok(Self::from_components(
-            components,
-            hull,
-            params.heading,
-            sample_time,
-        ))
+        Ok(
+            Self::from_components(components, hull, params.heading, sample_time)
+                .with_kinematics(params.kinematics),
+        )
     }
 
     /// A field of given components (used by [`WaveField::new`] and by tests with one
-    /// component); `heading` β rad, `sample_time` T s, both already validated.
+    /// component); `heading` β rad (the mean direction, for [`WaveField::rao`]),
+    /// `sample_time` T s, both already validated. Kinematics on.
     pub fn from_components(
         components: Vec<WaveComponent>,
         hull: &HullGeometry,
@@ -318,28 +413,74 @@ impl WaveField {
         let mut blocks = vec![Block::default(); components.len().div_ceil(4)];
         for (j, w) in components.iter().enumerate() {
             let (b, l) = (&mut blocks[j / 4], j % 4);
-            let (g, dg) = shape_factors(-c * w.k * cos_beta);
+            let (cb, sb) = (w.direction.cos(), w.direction.sin());
+            let (g, dg) = shape_factors(-c * w.k * cb);
             (b.rot_im[l], b.rot_re[l]) = (w.omega * sample_time).sin_cos();
             let mut term = 1.0;
             for (n, t) in b.taylor.iter_mut().enumerate() {
                 term *= -w.k / (n as f64 + 1.0);
                 t[l] = term;
             }
-            b.gx[l] = -v * w.k * cos_beta * g * rg * w.amplitude;
+            b.gx[l] = -v * w.k * cb * g * rg * w.amplitude;
             b.gz[l] = v * w.k * g * rg * w.amplitude;
             b.gm[l] = -v * c * w.k * dg * rg * w.amplitude;
+            (b.cb[l], b.sb[l]) = (cb, sb);
+            let (aw, aw2) = (w.amplitude * w.omega, w.amplitude * w.omega * w.omega);
+            let awk = aw2 * w.k;
+            let coefficients = [
+                aw * cb,
+                aw * sb,
+                aw,
+                -aw2 * cb,
+                -aw2 * sb,
+                aw2,
+                w.amplitude,
+                awk * cb * cb,
+                awk * cb * sb,
+                awk * sb * sb,
+                awk * cb,
+                awk * sb,
+            ];
+            for (kin, value) in b.kin.iter_mut().zip(coefficients) {
+                kin[l] = value;
+            }
         }
+        let spread = components
+            .windows(2)
+            .any(|p| p[0].direction != p[1].direction)
+            || components.first().is_some_and(|w| w.direction != heading);
         Self {
             cos_beta,
+            sin_beta: heading.sin(),
+            spread,
+            kinematics: true,
             sample_time,
             blocks,
             hull: *hull,
             k_max: components.iter().map(|w| w.k).fold(0.0, f64::max),
             components,
             last: None,
+            last_kinematics: None,
             since_exact: 0,
             last_zeta: None,
+            last_move: None,
         }
+    }
+
+    /// This field with `ocean.waves.kinematics` set to `on`.
+    pub fn with_kinematics(mut self, on: bool) -> Self {
+        self.kinematics = on;
+        self
+    }
+
+    /// Whether the orbital motion reaches the hydrodynamics (`ocean.waves.kinematics`).
+    pub fn kinematics_on(&self) -> bool {
+        self.kinematics
+    }
+
+    /// The hull the loads act on.
+    pub fn hull(&self) -> &HullGeometry {
+        &self.hull
     }
 
     /// True when there are no waves: [`WaveField::loads`] is exactly zero.
@@ -352,8 +493,8 @@ impl WaveField {
         &self.components
     }
 
-    /// The load transfer functions at frequency `omega` for this hull and heading, per
-    /// metre of wave amplitude at the surface (multiply by e^{−kz}): the amplitudes of
+    /// The load transfer functions at frequency `omega` for this hull and (mean) heading,
+    /// per metre of wave amplitude at the surface (multiply by e^{−kz}): the amplitudes of
     /// X (in quadrature with the surface elevation at the centre), Z (in phase) and M
     /// (in quadrature), signed: (−V k cosβ G ρg, V k G ρg, −V c k G′ ρg), N/m and N.
     pub fn rao(&self, omega: f64) -> WaveLoads {
@@ -368,7 +509,7 @@ impl WaveField {
         }
     }
 
-    /// The loads at sample `k` (t_k = k·T) for the hull centre at (`x`, `z`) m, to be
+    /// The loads at sample `k` (t_k = k·T) for the hull centre at (`x`, 0, `z`) m, to be
     /// held over [t_k, t_{k+1}). Call once per sample with k = 0, 1, 2, …: consecutive
     /// calls use the phasor recurrence (≈ 3 ns per component, no allocation); any
     /// other call, a move of more than 0.05/k_max (3 cm at T_p = 8 s), and every 1000th
@@ -376,40 +517,80 @@ impl WaveField {
     /// A repeated call for the same sample and position returns the same loads.
     #[inline]
     pub fn loads(&mut self, k: u64, x: f64, z: f64) -> WaveLoads {
+        self.evaluate(k, [x, 0.0, z])
+    }
+
+    /// The loads and the kinematics at sample `k` for the hull centre at `p` = (x, y, z)
+    /// m (earth axes, z down), held over [t_k, t_{k+1}): the per-sample call of a plant
+    /// that needs the orbital motion or the pressure (as [`WaveField::loads`], plus
+    /// twelve sums over the components). Repeated calls for the same sample and point
+    /// cost nothing.
+    #[inline]
+    pub fn sample(&mut self, k: u64, p: [f64; 3]) -> WaveSample {
+        let loads = self.evaluate(k, p);
+        let kinematics = match self.last_kinematics {
+            Some(kinematics) => kinematics,
+            None => {
+                let kinematics = self.kinematics_of_phasors();
+                self.last_kinematics = Some(kinematics);
+                kinematics
+            }
+        };
+        WaveSample { loads, kinematics }
+    }
+
+    /// The loads at (k, p), by the recurrence when it applies.
+    #[inline]
+    fn evaluate(&mut self, k: u64, [x, y, z]: [f64; 3]) -> WaveLoads {
         if self.components.is_empty() {
             return WaveLoads::default();
         }
         let z = z.max(0.0);
-        if let Some((lk, lx, lz, loads)) = self.last {
-            if k == lk && x == lx && z == lz {
+        if let Some((lk, [lx, ly, lz], loads)) = self.last {
+            if k == lk && x == lx && y == ly && z == lz {
                 return loads;
             }
             if k == lk.wrapping_add(1) && self.since_exact < RESYNC {
-                let zeta = (z - lz, self.cos_beta * (x - lx));
                 let k2 = self.k_max * self.k_max;
-                if k2 * (zeta.0 * zeta.0 + zeta.1 * zeta.1) <= TAYLOR_LIMIT * TAYLOR_LIMIT {
-                    let loads = self.advance(zeta);
+                let loads = if self.spread {
+                    let step = [z - lz, x - lx, y - ly];
+                    let size2 = step[0] * step[0] + step[1] * step[1] + step[2] * step[2];
+                    (k2 * size2 <= TAYLOR_LIMIT * TAYLOR_LIMIT).then(|| self.advance_spread(step))
+                } else {
+                    let along = if y == ly {
+                        self.cos_beta * (x - lx)
+                    } else {
+                        self.cos_beta * (x - lx) + self.sin_beta * (y - ly)
+                    };
+                    let zeta = (z - lz, along);
+                    (k2 * (zeta.0 * zeta.0 + zeta.1 * zeta.1) <= TAYLOR_LIMIT * TAYLOR_LIMIT)
+                        .then(|| self.advance(zeta))
+                };
+                if let Some(loads) = loads {
                     self.since_exact += 1;
-                    self.last = Some((k, x, z, loads));
+                    self.last = Some((k, [x, y, z], loads));
+                    self.last_kinematics = None;
                     return loads;
                 }
             }
         }
-        let loads = self.anchor(k, x, z);
+        let loads = self.anchor(k, [x, y, z]);
         self.since_exact = 0;
         self.last_zeta = None;
-        self.last = Some((k, x, z, loads));
+        self.last_move = None;
+        self.last = Some((k, [x, y, z], loads));
+        self.last_kinematics = None;
         loads
     }
 
-    /// Recomputes every phasor at (t_k, x, z) with trigonometry and returns the loads.
-    fn anchor(&mut self, k: u64, x: f64, z: f64) -> WaveLoads {
+    /// Recomputes every phasor at (t_k, p) with trigonometry and returns the loads.
+    fn anchor(&mut self, k: u64, [x, y, z]: [f64; 3]) -> WaveLoads {
         let t = k as f64 * self.sample_time;
         for (j, w) in self.components.iter().enumerate() {
-            let decay = w.k * z;
-            let (s, c) = (w.omega * t + w.phase - w.k * self.cos_beta * x).sin_cos();
-            let mag = if decay > DEAD { 0.0 } else { (-decay).exp() };
             let (b, l) = (&mut self.blocks[j / 4], j % 4);
+            let decay = w.k * z;
+            let (s, c) = (w.omega * t + w.phase - w.k * b.cb[l] * x - w.k * b.sb[l] * y).sin_cos();
+            let mag = if decay > DEAD { 0.0 } else { (-decay).exp() };
             b.re[l] = mag * c;
             b.im[l] = mag * s;
         }
@@ -426,6 +607,21 @@ impl WaveField {
             z: (az[0] + az[1]) + (az[2] + az[3]),
             m: (am[0] + am[1]) + (am[2] + am[3]),
         }
+    }
+
+    /// The kinematics of the current phasors (the twelve sums of the module doc).
+    #[inline]
+    fn kinematics_of_phasors(&self) -> WaveKinematics {
+        let mut acc = [[0.0f64; 4]; KIN];
+        for b in &self.blocks {
+            for (i, (sum, coefficient)) in acc.iter_mut().zip(&b.kin).enumerate() {
+                let part = if KIN_OF_RE[i] { &b.re } else { &b.im };
+                for l in 0..4 {
+                    sum[l] += coefficient[l] * part[l];
+                }
+            }
+        }
+        kinematics_of(&acc.map(|a| (a[0] + a[1]) + (a[2] + a[3])))
     }
 
     /// One sample of the recurrence P_j ← P_j·Q_j, Q_j = e^{iω_jT} e^{−k_j ζ} (ζ = (Re, Im)),
@@ -472,6 +668,36 @@ impl WaveField {
             _ => self.step::<2>(&powers(zeta)),
         };
         self.last_zeta = Some(zeta);
+        loads
+    }
+
+    /// [`WaveField::advance`] for a spread sea: the step's move `mv` = (Δz, Δx, Δy) gives
+    /// each component its own ζ_j = Δz + i(cos β_j Δx + sin β_j Δy); the same modes, the
+    /// same bounds on |ζ| ≥ |ζ_j| and |δ| ≥ |δ_j|.
+    #[inline]
+    fn advance_spread(&mut self, mv: [f64; 3]) -> WaveLoads {
+        let last = if self.since_exact.is_multiple_of(REBUILD) {
+            None
+        } else {
+            self.last_move
+        };
+        let k2 = self.k_max * self.k_max;
+        let loads = match last {
+            Some(prev) if prev == mv => self.step::<0>(&[(0.0, 0.0); 6]),
+            Some(prev) => {
+                let d = [mv[0] - prev[0], mv[1] - prev[1], mv[2] - prev[2]];
+                let size2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                if k2 * size2 <= LINEAR_LIMIT * LINEAR_LIMIT {
+                    self.step_spread::<3>(d)
+                } else if k2 * size2 <= DELTA_LIMIT * DELTA_LIMIT {
+                    self.step_spread::<1>(d)
+                } else {
+                    self.step_spread::<2>(mv)
+                }
+            }
+            None => self.step_spread::<2>(mv),
+        };
+        self.last_move = Some(mv);
         loads
     }
 
@@ -531,25 +757,108 @@ impl WaveField {
         }
     }
 
-    /// The loads at any time `t` s for the hull centre at (`x`, `z`) m by the exact sum
+    /// [`WaveField::step`] of a spread sea: `d` = (Δz, Δx, Δy) is the move (`MODE` 2) or
+    /// its change δ (1, 3); lane l forms its own ζ_l = d_z + i(cos β_l d_x + sin β_l d_y)
+    /// and that number's powers.
+    #[inline]
+    fn step_spread<const MODE: u8>(&mut self, d: [f64; 3]) -> WaveLoads {
+        let mul = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
+        let (mut ax, mut az, mut am) = ([0.0; 4], [0.0; 4], [0.0; 4]);
+        for b in &mut self.blocks {
+            let t = &b.taylor;
+            for l in 0..4 {
+                let z1 = (d[0], b.cb[l] * d[1] + b.sb[l] * d[2]);
+                let (qr, qi) = (b.q_re[l], b.q_im[l]);
+                if MODE == 3 {
+                    let (er, ei) = (1.0 + t[0][l] * z1.0, t[0][l] * z1.1);
+                    b.q_re[l] = qr * er - qi * ei;
+                    b.q_im[l] = qr * ei + qi * er;
+                } else if MODE == 1 {
+                    let z2 = mul(z1, z1);
+                    let z3 = mul(z2, z1);
+                    let er = 1.0 + t[0][l] * z1.0 + t[1][l] * z2.0 + t[2][l] * z3.0;
+                    let ei = t[0][l] * z1.1 + t[1][l] * z2.1 + t[2][l] * z3.1;
+                    b.q_re[l] = qr * er - qi * ei;
+                    b.q_im[l] = qr * ei + qi * er;
+                } else if MODE == 2 {
+                    let (mut er, mut ei, mut zn) = (1.0, 0.0, (1.0, 0.0));
+                    for tn in t {
+                        zn = mul(zn, z1);
+                        er += tn[l] * zn.0;
+                        ei += tn[l] * zn.1;
+                    }
+                    let (rr, ri) = (b.rot_re[l], b.rot_im[l]);
+                    b.q_re[l] = rr * er - ri * ei;
+                    b.q_im[l] = rr * ei + ri * er;
+                }
+                let (qr, qi) = (b.q_re[l], b.q_im[l]);
+                let (pr, pi) = (b.re[l], b.im[l]);
+                let (nr, ni) = (pr * qr - pi * qi, pr * qi + pi * qr);
+                b.re[l] = nr;
+                b.im[l] = ni;
+                ax[l] += b.gx[l] * ni;
+                az[l] += b.gz[l] * nr;
+                am[l] += b.gm[l] * ni;
+            }
+        }
+        WaveLoads {
+            x: (ax[0] + ax[1]) + (ax[2] + ax[3]),
+            z: (az[0] + az[1]) + (az[2] + az[3]),
+            m: (am[0] + am[1]) + (am[2] + am[3]),
+        }
+    }
+
+    /// The loads at any time `t` s for the hull centre at (`x`, 0, `z`) m by the exact sum
     /// (one sin/cos and exp per component, ≈ 40 ns each): the reference for
     /// [`WaveField::loads`], and for a caller that wants loads at RK4 stage times.
     pub fn loads_exact(&self, t: f64, x: f64, z: f64) -> WaveLoads {
+        self.sample_exact(t, [x, 0.0, z]).loads
+    }
+
+    /// The loads and the kinematics at any time `t` s and point `p` = (x, y, z) m by the
+    /// exact sum, the kinematics written from Airy's formulas in SPEC §14's phase
+    /// φ = k(x cos β + y sin β) − ωt − ε (module [`super::kinematics`]): the reference for
+    /// [`WaveField::sample`], and the call of a plant that wants the flow at RK4 stage
+    /// times or at several points of the hull.
+    pub fn sample_exact(&self, t: f64, [x, y, z]: [f64; 3]) -> WaveSample {
         let z = z.max(0.0);
-        let mut out = WaveLoads::default();
+        let mut loads = WaveLoads::default();
+        let mut s = [0.0f64; KIN];
         for (j, w) in self.components.iter().enumerate() {
             let decay = w.k * z;
             if decay > DEAD {
                 continue;
             }
-            let (s, c) = (w.omega * t + w.phase - w.k * self.cos_beta * x).sin_cos();
-            let mag = (-decay).exp();
+            let (cb, sb) = (w.direction.cos(), w.direction.sin());
+            let phi = w.k * (x * cb + y * sb) - w.omega * t - w.phase;
+            let (sin_phi, cos_phi) = phi.sin_cos();
+            let e = (-decay).exp();
             let (b, l) = (&self.blocks[j / 4], j % 4);
-            out.x += b.gx[l] * mag * s;
-            out.z += b.gz[l] * mag * c;
-            out.m += b.gm[l] * mag * s;
+            loads.x += b.gx[l] * e * -sin_phi;
+            loads.z += b.gz[l] * e * cos_phi;
+            loads.m += b.gm[l] * e * -sin_phi;
+            let (a, om, k) = (w.amplitude, w.omega, w.k);
+            let u_h = a * om * e * cos_phi;
+            let a_h = a * om * om * e * sin_phi;
+            let a_z = a * om * om * e * cos_phi;
+            s[0] += u_h * cb;
+            s[1] += u_h * sb;
+            s[2] += -a * om * e * sin_phi;
+            s[3] += a_h * cb;
+            s[4] += a_h * sb;
+            s[5] += a_z;
+            s[6] += a * e * cos_phi;
+            // ∂a_h/∂x_j = k (cb, sb)_j a_z (a_h ∝ sin φ), ∂a_z/∂x_j = −k (cb, sb)_j a_h.
+            s[7] += k * cb * cb * a_z;
+            s[8] += k * cb * sb * a_z;
+            s[9] += k * sb * sb * a_z;
+            s[10] += -k * cb * a_h;
+            s[11] += -k * sb * a_h;
         }
-        out
+        WaveSample {
+            loads,
+            kinematics: kinematics_of(&s),
+        }
     }
 }
 
@@ -648,6 +957,7 @@ mod tests {
             k: omega * omega / GRAVITY,
             amplitude: 0.5,
             phase: 0.7,
+            direction: heading,
         };
         WaveField::from_components(vec![w], &HullGeometry::paper(), heading, t)
     }
@@ -987,6 +1297,308 @@ mod tests {
         assert!(rel(2, 0) < 0.003 && rel(2, 1) < 0.003 && rel(2, 2) < 0.26);
     }
 
+    /// One component, hand-worked (SPEC §14): under a crest (φ = 0) the water moves with
+    /// the wave at aω e^{−kz} and accelerates downward at aω² e^{−kz}; a quarter period
+    /// later (φ = −π/2) the surface falls, the water moves down at aω e^{−kz} and is
+    /// slowed horizontally at aω² e^{−kz}; checked for the fast and the exact evaluation,
+    /// following and oblique seas, with the pressure head a e^{−kz} cos φ and the
+    /// derivatives (acceleration = ∂v/∂t, gradient = ∂a/∂x) by central differences.
+    #[test]
+    fn one_component_has_airys_orbital_motion() {
+        for heading in [0.0, 0.6] {
+            let (omega, amp, z) = (0.9, 0.5, 4.0);
+            let f = mono(omega, heading, 0.001);
+            let w = f.components()[0];
+            let e = (-w.k * z).exp();
+            let (cb, sb) = (heading.cos(), heading.sin());
+            // φ = k(x cb) − ωt − ε = 0 at t = (k x cb − ε)/ω.
+            let x = 3.0;
+            let t0 = (w.k * x * cb - w.phase) / omega;
+            let crest = f.sample_exact(t0, [x, 0.0, z]).kinematics;
+            let want_v = [amp * omega * e * cb, amp * omega * e * sb, 0.0];
+            let want_a = [0.0, 0.0, amp * omega * omega * e];
+            for i in 0..3 {
+                assert!(
+                    (crest.velocity[i] - want_v[i]).abs() < 1e-12,
+                    "v{i} {crest:?}"
+                );
+                assert!(
+                    (crest.acceleration[i] - want_a[i]).abs() < 1e-12,
+                    "a{i} {crest:?}"
+                );
+            }
+            assert!((crest.pressure_head - amp * e).abs() < 1e-12);
+            // Quarter period later (φ = −π/2): falling water, horizontal acceleration
+            // against the wave, pressure head 0; ∂a_z/∂x = −k cb aω² e sin φ = k cb aω² e.
+            let falling = f
+                .sample_exact(t0 + 0.5 * PI / omega, [x, 0.0, z])
+                .kinematics;
+            assert!(
+                (falling.velocity[2] - amp * omega * e).abs() < 1e-12,
+                "{falling:?}"
+            );
+            assert!((falling.acceleration[0] + amp * omega * omega * e * cb).abs() < 1e-12);
+            assert!(falling.pressure_head.abs() < 1e-12);
+            let g = falling.acceleration_gradient;
+            assert!((g[2][0] - w.k * cb * amp * omega * omega * e).abs() < 1e-12);
+            // The fast evaluation at samples equals the exact one (k·T = t).
+            let mut fast = mono(omega, heading, 0.001);
+            for kk in [0u64, 1, 2, 3, 1234, 1235] {
+                let t = kk as f64 * 0.001;
+                let (a, b) = (fast.sample(kk, [x, 0.0, z]), f.sample_exact(t, [x, 0.0, z]));
+                let (a, b) = (a.kinematics, b.kinematics);
+                for i in 0..3 {
+                    assert!((a.velocity[i] - b.velocity[i]).abs() < 1e-12);
+                    assert!((a.acceleration[i] - b.acceleration[i]).abs() < 1e-12);
+                    for j in 0..3 {
+                        assert!(
+                            (a.acceleration_gradient[i][j] - b.acceleration_gradient[i][j]).abs()
+                                < 1e-12
+                        );
+                    }
+                }
+                assert!((a.pressure_head - b.pressure_head).abs() < 1e-12);
+            }
+            // The acceleration is the time derivative of the velocity (central difference),
+            // its gradient the space derivative of the acceleration.
+            let (t, h) = (2.345, 1e-5);
+            let d = |tt: f64, xx: f64, zz: f64| f.sample_exact(tt, [xx, 0.0, zz]).kinematics;
+            let c = d(t, x, z);
+            for i in 0..3 {
+                let dv = (d(t + h, x, z).velocity[i] - d(t - h, x, z).velocity[i]) / (2.0 * h);
+                assert!((dv - c.acceleration[i]).abs() < 1e-8, "a{i}");
+                let dx =
+                    (d(t, x + h, z).acceleration[i] - d(t, x - h, z).acceleration[i]) / (2.0 * h);
+                let dz =
+                    (d(t, x, z + h).acceleration[i] - d(t, x, z - h).acceleration[i]) / (2.0 * h);
+                assert!((dx - c.acceleration_gradient[i][0]).abs() < 1e-8, "∂x a{i}");
+                assert!((dz - c.acceleration_gradient[i][2]).abs() < 1e-8, "∂z a{i}");
+            }
+        }
+    }
+
+    /// The diffraction force of one component against its closed form, REMUS 100's added
+    /// mass (X_u̇ = −0.93, Z_ẇ = −35.5, Z_q̇ = M_ẇ = −1.93, M_q̇ = −4.88), level hull: with
+    /// A = aω² e^{−kz}, a_x = A sin φ cos β, a_z = A cos φ and −∂a_z/∂x = A k cos β sin φ,
+    /// X = 0.93 a_x, Z = 35.5 a_z + 1.93 A k cos β sin φ, M = 1.93 a_z + 4.88 A k cos β sin φ.
+    #[test]
+    fn diffraction_of_one_component_has_its_closed_form() {
+        let ma = [[0.93, 0.0, 0.0], [0.0, 35.5, 1.93], [0.0, 1.93, 4.88]];
+        let (omega, heading, z) = (1.1, PI, 6.0);
+        let f = mono(omega, heading, 0.001);
+        let w = f.components()[0];
+        for t in [0.0, 0.7, 3.1, 10.0] {
+            let x = 1.5;
+            let phi = w.k * x * heading.cos() - omega * t - w.phase;
+            let big_a = w.amplitude * omega * omega * (-w.k * z).exp();
+            let (ax, az) = (big_a * phi.sin() * heading.cos(), big_a * phi.cos());
+            let qd = big_a * w.k * heading.cos() * phi.sin();
+            let kin = f.sample_exact(t, [x, 0.0, z]).kinematics;
+            let (dx, dz, dm) = crate::ocean::kinematics::diffraction(&ma, &kin, (0.0, 1.0));
+            assert!((dx - 0.93 * ax).abs() < 1e-12 * big_a);
+            assert!((dz - (35.5 * az + 1.93 * qd)).abs() < 1e-11 * big_a);
+            assert!((dm - (1.93 * az + 4.88 * qd)).abs() < 1e-11 * big_a);
+        }
+    }
+
+    /// Mean square of a recorded series about its mean, and the deterministic bound on
+    /// how far a sum of sinusoids Σ c_j cos(ω_j t + ·) sampled M times every `dt` can be
+    /// from its line power Σ c_j²/2: every cross and double-frequency term averages to at
+    /// most D(Ω) = min(1, 1/(M |sin(Ω dt/2)|)), and the mean to Σ |c_j| D(ω_j).
+    fn variance_and_beat_bound(series: &[f64], c: &[f64], omegas: &[f64], dt: f64) -> (f64, f64) {
+        let m = series.len() as f64;
+        let mean = series.iter().sum::<f64>() / m;
+        let var = series.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / m;
+        let d = |w: f64| (1.0 / (m * (0.5 * w * dt).sin().abs())).min(1.0);
+        let mut bound = 0.0;
+        let mut mean_bound = 0.0;
+        for i in 0..c.len() {
+            bound += 0.5 * c[i] * c[i] * d(2.0 * omegas[i]);
+            mean_bound += c[i].abs() * d(omegas[i]);
+            for j in i + 1..c.len() {
+                bound +=
+                    (c[i] * c[j]).abs() * (d(omegas[i] - omegas[j]) + d(omegas[i] + omegas[j]));
+            }
+        }
+        (var, bound + mean_bound * mean_bound)
+    }
+
+    /// Issue 22, item 5: the realised orbital velocity's variance at two depths is the
+    /// line power Σ a_j²ω_j²e^{−2k_j z}/2 (vertical and horizontal alike in a long-crested
+    /// sea), and the pressure head's Σ a_j²e^{−2k_j z}/2, within the computed worst-case
+    /// beat bound of the finite record (2^18 samples of 0.25 s, the fast recurrence at a
+    /// fixed point); and those line powers match the spectrum's ∫ω²e^{−2kz}S dω and
+    /// ∫e^{−2kz}S dω within 5 standard deviations of the stratified discretisation
+    /// (computed from the spectrum, as the load test does). JONSWAP H_s = 2 m, T_p = 8 s,
+    /// N = 50, at 5 m and 15 m.
+    #[test]
+    fn orbital_velocity_and_pressure_head_variances_match_linear_theory() {
+        let (dt, m_len) = (0.25, 1usize << 18);
+        let p = WaveParams {
+            hs: 2.0,
+            tp: 8.0,
+            components: 50,
+            seed: 11,
+            ..Default::default()
+        };
+        let spec = WaveSpectrum::new(p.spectrum, p.hs, p.tp);
+        let cutoff = CUTOFF_OVER_PEAK * spec.peak_frequency();
+        for z in [5.0, 15.0] {
+            let mut f = field(&p, dt);
+            let comps = f.components().to_vec();
+            let omegas: Vec<f64> = comps.iter().map(|w| w.omega).collect();
+            let (mut vx, mut vz, mut head) = (Vec::new(), Vec::new(), Vec::new());
+            for k in 0..m_len as u64 {
+                let s = f.sample(k, [0.0, 0.0, z]).kinematics;
+                vx.push(s.velocity[0]);
+                vz.push(s.velocity[2]);
+                head.push(s.pressure_head);
+            }
+            let c_v: Vec<f64> = comps
+                .iter()
+                .map(|w| w.amplitude * w.omega * (-w.k * z).exp())
+                .collect();
+            let c_h: Vec<f64> = comps
+                .iter()
+                .map(|w| w.amplitude * (-w.k * z).exp())
+                .collect();
+            for (name, series, c) in [
+                ("v_z", &vz, &c_v),
+                ("v_x", &vx, &c_v),
+                ("head", &head, &c_h),
+            ] {
+                let lines: f64 = c.iter().map(|c| c * c / 2.0).sum();
+                let (var, bound) = variance_and_beat_bound(series, c, &omegas, dt);
+                eprintln!(
+                    "z {z} {name}: variance {var:.6e}, Σc²/2 {lines:.6e}, ratio {:.5}, bound {:.2e}",
+                    var / lines,
+                    bound / lines
+                );
+                assert!(
+                    (var - lines).abs() <= bound,
+                    "z {z} {name}: {var} vs {lines} ± {bound}"
+                );
+                assert!(
+                    bound < 0.05 * lines,
+                    "the bound is too loose to test anything"
+                );
+            }
+            // Line powers against the spectrum (stratified sampling: 5 sd).
+            let n = comps.len();
+            let m0n = spec.m0() / n as f64;
+            for (name, g) in [
+                (
+                    "v",
+                    (|w: f64, z: f64| w * w * (-2.0 * w * w / GRAVITY * z).exp())
+                        as fn(f64, f64) -> f64,
+                ),
+                ("head", |w: f64, z: f64| (-2.0 * w * w / GRAVITY * z).exp()),
+            ] {
+                let lines: f64 = comps.iter().map(|w| m0n * g(w.omega, z)).sum();
+                let (mut target, mut var) = (0.0, 0.0);
+                for j in 0..n {
+                    let qs = 400;
+                    let vals: Vec<f64> = (0..qs)
+                        .map(|i| {
+                            let q = (j as f64 + (i as f64 + 0.5) / qs as f64) / n as f64;
+                            m0n * g(spec.frequency_at(q).min(cutoff), z)
+                        })
+                        .collect();
+                    let mean = vals.iter().sum::<f64>() / qs as f64;
+                    target += mean;
+                    var += vals.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / qs as f64;
+                }
+                let sd = var.sqrt();
+                eprintln!("z {z} {name}: lines {lines:.5e}, spectrum {target:.5e}, (lines − target)/sd = {:.2}", (lines - target) / sd);
+                assert!((lines - target).abs() < 5.0 * sd, "z {z} {name}");
+            }
+        }
+    }
+
+    /// The kinematics by the recurrence equal the exact sum along a wandering trajectory
+    /// (long-crested and spread seas, a y-excursion included), and the spread sea's loads
+    /// likewise: error < 1e-9 of the scale of each quantity.
+    #[test]
+    fn kinematics_recurrence_matches_exact_sum_along_a_trajectory() {
+        for spreading in [0.0, 2.0] {
+            let p = WaveParams {
+                spreading,
+                ..sea(2.5, 7.0, 60, 9)
+            };
+            let mut f = field(&p, 0.001);
+            let comps = f.components().to_vec();
+            let v_scale: f64 = comps.iter().map(|w| w.amplitude * w.omega).sum();
+            let a_scale: f64 = comps.iter().map(|w| w.amplitude * w.omega * w.omega).sum();
+            let g_scale: f64 = comps
+                .iter()
+                .map(|w| w.amplitude * w.omega * w.omega * w.k)
+                .sum();
+            let h_scale: f64 = comps.iter().map(|w| w.amplitude).sum();
+            let l_scale: f64 = f
+                .blocks
+                .iter()
+                .flat_map(|b| b.gz.iter().chain(&b.gm))
+                .map(|g| g.abs())
+                .sum();
+            let mut worst: f64 = 0.0;
+            for kk in 0..5000u64 {
+                let t = kk as f64 * 0.001;
+                let x = 2.0 * t + 0.3 * (0.7 * t).sin() + if kk > 2500 { 0.2 } else { 0.0 };
+                let y = 0.5 * (0.3 * t).sin();
+                let z = 6.0 + 1.5 * (0.4 * t).sin();
+                let (a, e) = (f.sample(kk, [x, y, z]), f.sample_exact(t, [x, y, z]));
+                let (ka, ke) = (a.kinematics, e.kinematics);
+                for i in 0..3 {
+                    worst = worst.max((ka.velocity[i] - ke.velocity[i]).abs() / v_scale);
+                    worst = worst.max((ka.acceleration[i] - ke.acceleration[i]).abs() / a_scale);
+                    for j in 0..3 {
+                        let d = ka.acceleration_gradient[i][j] - ke.acceleration_gradient[i][j];
+                        worst = worst.max(d.abs() / g_scale);
+                    }
+                }
+                worst = worst.max((ka.pressure_head - ke.pressure_head).abs() / h_scale);
+                for d in [
+                    a.loads.x - e.loads.x,
+                    a.loads.z - e.loads.z,
+                    a.loads.m - e.loads.m,
+                ] {
+                    worst = worst.max(d.abs() / l_scale);
+                }
+            }
+            eprintln!("spreading {spreading}: kinematics and loads vs exact, worst {worst:e}");
+            assert!(worst < 1e-9, "{worst}");
+        }
+    }
+
+    /// A spread sea keeps the long-crested sea's frequencies, amplitudes and phases (the
+    /// directions have their own stream), its directions lie within ±π/2 of the heading,
+    /// and `spreading = 0` is long-crested exactly: the same loads bit for bit as before
+    /// directions existed (every direction the heading).
+    #[test]
+    fn spreading_changes_only_the_directions() {
+        let long = field(&sea(2.0, 8.0, 40, 3), 0.001);
+        let spread = field(
+            &WaveParams {
+                spreading: 3.0,
+                ..sea(2.0, 8.0, 40, 3)
+            },
+            0.001,
+        );
+        for (a, b) in long.components().iter().zip(spread.components()) {
+            assert_eq!(
+                (a.omega, a.amplitude, a.phase),
+                (b.omega, b.amplitude, b.phase)
+            );
+            assert_eq!(a.direction, PI);
+            assert!((b.direction - PI).abs() <= 0.5 * PI);
+        }
+        assert!(spread.spread && !long.spread);
+        assert!(spread
+            .components()
+            .iter()
+            .any(|w| (w.direction - PI).abs() > 0.1));
+    }
+
     #[test]
     fn every_bad_key_is_named() {
         let bad = |f: fn(&mut WaveParams)| {
@@ -1002,6 +1614,9 @@ mod tests {
         assert_eq!(bad(|p| p.heading = f64::NAN), "ocean.waves.heading");
         assert_eq!(bad(|p| p.components = 19), "ocean.waves.components");
         assert_eq!(bad(|p| p.components = 10_001), "ocean.waves.components");
+        assert_eq!(bad(|p| p.spreading = -1.0), "ocean.waves.spreading");
+        assert_eq!(bad(|p| p.spreading = 1001.0), "ocean.waves.spreading");
+        assert_eq!(bad(|p| p.spreading = f64::NAN), "ocean.waves.spreading");
         // Components are only checked when waves are on.
         let calm = WaveParams {
             components: 0,

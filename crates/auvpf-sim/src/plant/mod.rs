@@ -1,7 +1,9 @@
 //! The true plant, integrated with classic RK4 under a zero-order hold on the inputs
 //! (SPEC §5): the paper's vehicle, Eq. (1)–(2) with the true parameters, or the
 //! REMUS 100 of SPEC §10 with its propeller and stern-plane states; plus the paper's
-//! disturbances and, at sea (SPEC §11), a current, waves and force-level actuators.
+//! disturbances and, at sea (SPEC §11, §14), a current, waves (their loads and, with
+//! `ocean.waves.kinematics`, their orbital motion), force-level actuators and a floating
+//! hull's buoyancy.
 //!
 //! The closed loop needs one call per sample, [`Plant::step`]: it draws the sample's
 //! noise, current and wave loads (all held over the sample), evaluates the true
@@ -13,7 +15,9 @@ mod sea;
 
 use crate::actuators::Actuators as ForceLags;
 use crate::disturbance::Disturbance;
-use crate::ocean::{Current, CurrentSample, WaveField, WaveLoads};
+use crate::ocean::{
+    Current, CurrentSample, HullGeometry, SurfaceMode, WaveField, WaveKinematics, WaveLoads,
+};
 use auvpf_core::allocation::FinPropellerParams;
 use auvpf_core::controller::Command;
 use auvpf_core::model::{attack_rate, Accel, Dynamics, VehicleParams};
@@ -155,6 +159,8 @@ enum Vehicle {
         /// 1/m11, 1/m22, 1/m33 of the true plant, turning wave loads into accelerations.
         inverse_masses: [f64; 3],
         dynamics: Dynamics,
+        /// Buoyancy B of the true plant, N (for a floating hull).
+        buoyancy: f64,
     },
     /// SPEC §10, with the actuators' dynamics.
     Remus100 {
@@ -206,6 +212,9 @@ pub struct SeaSample {
     pub current: Option<CurrentSample>,
     /// The wave loads in earth axes at the mean attitude, when there are waves.
     pub waves: Option<WaveLoads>,
+    /// The waves' orbital motion at the hull centre, when it reaches the hydrodynamics
+    /// (`ocean.waves.kinematics`).
+    pub orbital: Option<WaveKinematics>,
 }
 
 impl SeaSample {
@@ -213,6 +222,8 @@ impl SeaSample {
     pub const CURRENT_COLUMNS: [&'static str; 2] = ["V_cx", "V_cz"];
     /// Trajectory column names of the wave loads.
     pub const WAVE_COLUMNS: [&'static str; 3] = ["X_wave", "Z_wave", "M_wave"];
+    /// Trajectory column names of the orbital velocity (earth axes, m/s).
+    pub const ORBITAL_COLUMNS: [&'static str; 2] = ["V_wx", "V_wz"];
 }
 
 /// What one [`Plant::step`] gives.
@@ -224,13 +235,17 @@ pub struct PlantStep {
     pub next: PlantState,
 }
 
-/// The current and the waves (each absent when off).
+/// The current and the waves (each absent when off), and the free surface.
 #[derive(Debug, Clone, Default)]
 pub struct Sea {
     /// The current.
     pub current: Option<Current>,
     /// The waves.
     pub waves: Option<WaveField>,
+    /// What the hull does at the surface (`ocean.surface`); the plant acts on `float`.
+    pub surface: SurfaceMode,
+    /// The hull (for the paper vehicle's added mass and a floating hull's emerged volume).
+    pub hull: HullGeometry,
 }
 
 /// True vehicle plus disturbance and sea, with its integrator.
@@ -244,8 +259,13 @@ pub struct Plant {
     last_sea: SeaSample,
     /// Force-level actuators (paper vehicle), when they are on.
     lags: Option<ForceLags>,
-    /// No current, no waves, no force lags: the paper's plant exactly.
+    /// No current, no waves, no force lags, no floating: the paper's plant exactly.
     calm: bool,
+    /// The true vehicle's added-mass matrix M_A (u, w, q), for the waves' diffraction
+    /// force; zero until [`Plant::at_sea`].
+    added_mass: [[f64; 3]; 3],
+    /// The hull's semi-axes (m) when it floats at the surface (`ocean.surface = "float"`).
+    float: Option<(f64, f64)>,
     /// Sample period T, s.
     sample_time: f64,
     /// RK4 steps per sample period (≥ 1).
@@ -265,12 +285,15 @@ impl Plant {
             vehicle: Vehicle::Paper {
                 inverse_masses: [1.0 / params.m11, 1.0 / params.m22, 1.0 / params.m33],
                 dynamics: params.dynamics(),
+                buoyancy: params.b,
             },
             disturbance,
             sea: Sea::default(),
             last_sea: SeaSample::default(),
             lags: None,
             calm: true,
+            added_mass: [[0.0; 3]; 3],
+            float: None,
             sample_time,
             substeps: substeps.max(1),
         }
@@ -295,6 +318,8 @@ impl Plant {
             last_sea: SeaSample::default(),
             lags: None,
             calm: true,
+            added_mass: [[0.0; 3]; 3],
+            float: None,
             sample_time,
             substeps: substeps.max(1),
         }
@@ -302,14 +327,50 @@ impl Plant {
 
     /// The same plant at sea: with `sea`'s current and waves, and (paper vehicle only)
     /// force-level actuators `lags`. Parts that are off (`is_off`, `is_calm`) are left out.
+    /// The waves' diffraction force uses the true vehicle's added mass: REMUS 100's
+    /// Prestero coefficients (−X_u̇, −Z_ẇ, −Z_q̇, −M_ẇ, −M_q̇), the paper vehicle's hull
+    /// spheroid by Lamb (its Table 2 gives no added mass apart from the rigid body).
     pub fn at_sea(mut self, sea: Sea, lags: Option<ForceLags>) -> Self {
+        self.added_mass = match &self.vehicle {
+            Vehicle::Remus100 { dynamics, .. } => {
+                let c = dynamics.coefficients();
+                [
+                    [-c.X_udot, 0.0, 0.0],
+                    [0.0, -c.Z_wdot, -c.Z_qdot],
+                    [0.0, -c.M_wdot, -c.M_qdot],
+                ]
+            }
+            Vehicle::Paper { .. } => {
+                let a = sea.hull.added_mass();
+                [
+                    [a.surge, 0.0, 0.0],
+                    [0.0, a.heave, 0.0],
+                    [0.0, 0.0, a.pitch],
+                ]
+            }
+        };
+        self.float = (sea.surface == SurfaceMode::Float).then(|| sea.hull.semi_axes());
         self.sea = Sea {
             current: sea.current.filter(|c| !c.is_off()),
             waves: sea.waves.filter(|w| !w.is_calm()),
+            ..sea
         };
         self.lags = lags.filter(|l| !l.is_off());
-        self.calm = self.sea.current.is_none() && self.sea.waves.is_none() && self.lags.is_none();
+        self.calm = self.sea.current.is_none()
+            && self.sea.waves.is_none()
+            && self.lags.is_none()
+            && self.float.is_none();
         self
+    }
+
+    /// The waves' dynamic pressure head at the hull centre at sample `k` for the state `s`
+    /// (m; 0 without waves): what a pressure depth cell adds to z. Evaluates the sample's
+    /// waves, which [`Plant::step`] then reuses.
+    #[inline]
+    pub fn pressure_head(&mut self, k: u64, s: &State) -> f64 {
+        self.sea.waves.as_mut().map_or(0.0, |w| {
+            w.sample(k, [s.x, 0.0, s.z]).kinematics.pressure_head
+        })
     }
 
     /// Whether the plant has propeller and stern-plane states.
@@ -330,6 +391,14 @@ impl Plant {
     /// Which parts of the sea are on: (current, waves).
     pub fn sea_parts(&self) -> (bool, bool) {
         (self.sea.current.is_some(), self.sea.waves.is_some())
+    }
+
+    /// Whether the waves' orbital motion reaches the hydrodynamics.
+    pub fn has_orbital_motion(&self) -> bool {
+        self.sea
+            .waves
+            .as_ref()
+            .is_some_and(WaveField::kinematics_on)
     }
 
     /// One sample from (t_k = k·T, `s`) with the `applied` inputs held: the true
@@ -375,9 +444,22 @@ impl Plant {
             };
         }
         let v = &s.vehicle;
+        let (waves, orbital) = match self.sea.waves.as_mut() {
+            Some(w) if w.kinematics_on() => {
+                let sample = w.sample(k, [v.x, 0.0, v.z]);
+                (Some(sample.loads), Some(sample.kinematics))
+            }
+            Some(w) => (Some(w.loads(k, v.x, v.z)), None),
+            None => (None, None),
+        };
         self.last_sea = SeaSample {
-            current: self.sea.current.as_mut().map(Current::sample),
-            waves: self.sea.waves.as_mut().map(|w| w.loads(k, v.x, v.z)),
+            current: self.sea.current.as_mut().map(|c| c.sample_at(v.z)),
+            waves,
+            orbital,
+        };
+        let buoyancy = match &self.vehicle {
+            Vehicle::Paper { buoyancy, .. } => *buoyancy,
+            Vehicle::Remus100 { dynamics, .. } => dynamics.coefficients().B,
         };
         sea::AtSea {
             vehicle: &self.vehicle,
@@ -386,6 +468,8 @@ impl Plant {
             sea: &self.last_sea,
             lags: self.lags.as_ref(),
             command: applied,
+            added_mass: &self.added_mass,
+            float: self.float.map(|axes| (axes, buoyancy)),
         }
         .step(t, s, nominal, self.sample_time, self.substeps)
     }

@@ -11,14 +11,34 @@
 //! over the sample) rotated into body axes at each stage's θ; on the paper vehicle they
 //! are accelerations X/m11, Z/m22, M/m33 with the true masses, on REMUS they join τ.
 //!
+//! **Wave kinematics** (SPEC §14, `ocean.waves.kinematics`): the sample's orbital velocity
+//! V_w at the hull centre joins the current, ν_r = ν − Rᵀ(θ)(V_c + V_w), and the
+//! diffraction force M_A·(a_u, a_w, q̇_w) of the water's acceleration
+//! ([`crate::ocean::kinematics::diffraction`]) joins the Froude–Krylov loads. Why this
+//! is the whole inertia force: with Property 8.1 for the rigid body,
+//! M_RB ν̇ + C_RB(ν)ν = M_RB ν̇_r + C_RB(ν_r)ν_r + M_RB Rᵀa_w, so
+//! M ν̇_r + C(ν_r)ν_r + D(ν_r)ν_r + g = τ + τ_FK − M_RB Rᵀa_w, and with
+//! ν̇ = ν̇_r + q·(−w_f, u_f) + Rᵀa_w the state's equation is
+//! M(ν̇ − q·(−w_f, u_f)) = τ(ν_r) + τ_FK + M_A Rᵀa_w: the loads of the relative motion,
+//! the Froude–Krylov force (ρV·a) and the added mass times the water's acceleration, as
+//! for a body in a uniformly accelerating flow ((ρV + M_A)·a on a body held still; a
+//! neutrally buoyant body with the water's own inertia moves with the water, which a
+//! test checks). Velocity and acceleration are held over the sample like the loads.
+//!
+//! **Floating** (`ocean.surface = "float"`): the buoyancy lost by the emerged part of the
+//! hull ([`crate::ocean::surface`]) at each RK4 stage's depth and pitch.
+//!
 //! **Force-level actuators** (paper vehicle): the forces the plant feels lag the
 //! controller's saturated command, two more RK4 states starting from 0.
 
 use super::{
     ActuatorState, Actuators, Forces, PlantState, PlantStep, SeaSample, TrueUncertainty, Vehicle,
+    WaveLoads,
 };
 use crate::actuators::Actuators as ForceLags;
 use crate::disturbance::{Disturbance, DisturbanceTime, SampleNoise};
+use crate::ocean::kinematics::diffraction;
+use crate::ocean::surface::emergence;
 use crate::rk4;
 use auvpf_core::controller::Command;
 use auvpf_core::math::sin_cos;
@@ -36,16 +56,27 @@ pub(super) struct AtSea<'a> {
     pub(super) lags: Option<&'a ForceLags>,
     /// The controller's command, held over the sample.
     pub(super) command: &'a Command,
+    /// The true vehicle's added-mass matrix (u, w, q).
+    pub(super) added_mass: &'a [[f64; 3]; 3],
+    /// A floating hull: its semi-axes (m) and full buoyancy (N).
+    pub(super) float: Option<((f64, f64), f64)>,
 }
 
 impl AtSea<'_> {
     #[inline(always)]
     fn derivative(&self, time: &DisturbanceTime, y: &[f64; 8]) -> [f64; 8] {
-        let [_, _, theta, u, w, q, a, b] = *y;
+        let [_, z, theta, u, w, q, a, b] = *y;
         let trig = sin_cos(theta);
-        let ((u_c, w_c), (u_c_dot, w_c_dot)) = match &self.sea.current {
-            Some(c) => (c.body(trig), c.body_rate(trig, q)),
-            None => ((0.0, 0.0), (0.0, 0.0)),
+        let ((u_c, w_c), (u_c_dot, w_c_dot)) = match (&self.sea.current, &self.sea.orbital) {
+            (Some(c), None) => (c.body(trig), c.body_rate(trig, q)),
+            (None, None) => ((0.0, 0.0), (0.0, 0.0)),
+            (c, Some(o)) => {
+                // The water's velocity at the hull: current plus orbital velocity.
+                let c = c.unwrap_or_default();
+                let (ox, oz) = o.velocity_xz();
+                let (uf, wf) = crate::ocean::earth_to_body(trig, (c.vx + ox, c.vz + oz));
+                ((uf, wf), (-q * wf, q * uf))
+            }
         };
         let relative = BodyState {
             theta,
@@ -54,12 +85,29 @@ impl AtSea<'_> {
             q,
         };
         let ground = BodyState { theta, u, w, q };
-        let waves = self.sea.waves.map(|l| l.to_body(trig)).unwrap_or_default();
+        let mut waves = self.sea.waves.map(|l| l.to_body(trig)).unwrap_or_default();
+        if let Some(o) = &self.sea.orbital {
+            let (dx, dz, dm) = diffraction(self.added_mass, o, trig);
+            waves = WaveLoads {
+                x: waves.x + dx,
+                z: waves.z + dz,
+                m: waves.m + dm,
+            };
+        }
+        if let Some((axes, buoyancy)) = self.float {
+            let (bx, bz, bm) = emergence(axes, z, trig).lost_buoyancy(buoyancy, trig);
+            waves = WaveLoads {
+                x: waves.x + bx,
+                z: waves.z + bz,
+                m: waves.m + bm,
+            };
+        }
         let d = self.disturbance.accel_at(time, &ground, trig, self.noise);
         let (acc, extra) = match self.vehicle {
             Vehicle::Paper {
                 inverse_masses: [inv_m11, inv_m22, inv_m33],
                 dynamics,
+                ..
             } => {
                 let felt = match self.lags {
                     Some(l) => l.applied((a, b), self.command),
