@@ -4,7 +4,8 @@
 Usage: pivot.py RUNS.csv ROW_KEY COLUMN_KEY METRIC [METRIC...] [--fmt=.3g] [--where=KEY=VALUE]
 
 Rows are the values of ROW_KEY, columns those of COLUMN_KEY (e.g. `controller`), each
-cell the metric(s) of the one run at that pair ("failed" for a failed run). Used by
+cell the metric(s) of the one run at that pair ("failed" for a failed run, "surfaced" for
+one whose hull broke the sea surface). Used by
 docs/studies.sh for the README's study tables.
 """
 import csv
@@ -31,7 +32,9 @@ def main():
     cell = {}
     for r in rows:
         if r["status"] != "ok":
-            text = "failed"
+            # A run whose hull broke the sea surface (SPEC §14) says so in its error.
+            surfaced = r["status"] == "surfaced" or r.get("error", "").startswith("surfaced")
+            text = "surfaced" if surfaced else "failed"
         else:
             text = " / ".join(fmt(r[m], spec) for m in metrics)
         cell[(r[row_key], r[col_key])] = text

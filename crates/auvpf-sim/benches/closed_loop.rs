@@ -3,7 +3,9 @@
 //!
 //! - `closed_loop_step`: one sample as `run::simulate_with` does it (controller step,
 //!   plant rates and true uncertainties at t_k, one RK4 step), without metrics/recording;
-//!   `closed_loop_step_remus100` the same for `remus-tanh` on the REMUS 100.
+//!   `closed_loop_step_remus100` the same for `remus-tanh` on the REMUS 100;
+//!   `closed_loop_step_ocean` for `ocean` (every sea model on, SPEC §11 and §14) and
+//!   `closed_loop_step_ocean_loads_only` for it with §11's loads-only waves.
 //! - `uncertain_null_sink`: the whole scenario through `run::simulate`, nothing recorded.
 //! - `uncertain_csv_every_1000`: the same, CSV (every 1000th sample) into `io::sink()`:
 //!   `auvpf run uncertain --every 1000` without the file system.
@@ -70,6 +72,11 @@ impl ClosedLoop {
     fn step(&mut self) -> f64 {
         let s = &self.scenario;
         let cmd = match &mut self.sensors {
+            Some(m) if m.reads_pressure() => {
+                let head = self.plant.pressure_head(self.k, &self.state.vehicle);
+                self.ctrl
+                    .step(&m.measure_with_head(self.k, &self.state.vehicle, head))
+            }
             Some(m) => self.ctrl.step(&m.measure(self.k, &self.state.vehicle)),
             None => self.ctrl.step(&self.state.vehicle),
         };
@@ -95,10 +102,23 @@ fn closed_loop(c: &mut Criterion) {
     // The same on the REMUS 100 (8 plant states, the allocation, M⁻¹τ).
     let mut remus = ClosedLoop::new(&builtin_scenario("remus-tanh"));
     c.bench_function("closed_loop_step_remus100", |b| b.iter(|| remus.step()));
-    // Everything of SPEC §11 on (`ocean`: current with gusts, 20-component waves, typical
-    // sensors, force lags): the same loop, the controller fed by the sensors.
+    // Everything of SPEC §11 and §14 on (`ocean`: current with gusts, 20-component waves
+    // with their orbital motion and diffraction force, typical sensors with a pressure
+    // depth cell, force lags): the same loop, the controller fed by the sensors.
     let mut sea = ClosedLoop::new(&builtin_scenario("ocean"));
     c.bench_function("closed_loop_step_ocean", |b| b.iter(|| sea.step()));
+    // `ocean` with SPEC §11's loads-only waves and a geometric depth cell (before §14).
+    let loads_only = [
+        "ocean.waves.kinematics=false".to_string(),
+        "sensors.z.kind=ideal".to_string(),
+    ];
+    let s = Scenario::load(&builtin::resolve("ocean").unwrap(), &loads_only)
+        .unwrap()
+        .0;
+    let mut sea11 = ClosedLoop::new(&s);
+    c.bench_function("closed_loop_step_ocean_loads_only", |b| {
+        b.iter(|| sea11.step())
+    });
 
     let mut g = c.benchmark_group("uncertain_150k_steps");
     g.sample_size(10)

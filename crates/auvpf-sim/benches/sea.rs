@@ -8,11 +8,18 @@
 //! - `sensors_typical`: [`Sensors::measure`] with the `typical` preset (six channels);
 //! - `sea_per_sample`: all of a sample's work: current (and its body components),
 //!   20-component wave loads rotated to body axes, six typical sensor channels.
+//! - `waves_20_sample`: [`WaveField::sample`], loads and kinematics (SPEC §14), 20
+//!   components; `waves_20_sample_spread`: the same in a short-crested sea;
+//! - `sea_per_sample_kinematics`: `sea_per_sample` with the kinematics, the diffraction
+//!   force and the pressure cell.
 //!
 //! `cargo bench -p auvpf-sim --bench sea`
 
 use auvpf_core::state::State;
-use auvpf_sim::ocean::{Current, CurrentParams, HullGeometry, WaveField, WaveParams};
+use auvpf_sim::ocean::kinematics::diffraction;
+use auvpf_sim::ocean::{
+    earth_to_body, Current, CurrentParams, HullGeometry, WaveField, WaveParams,
+};
 use auvpf_sim::sensors::{SensorPreset, Sensors, SensorsConfig};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
@@ -89,6 +96,53 @@ fn sea(c: &mut Criterion) {
             let m = sensors.measure(k, &s);
             k += 1;
             black_box(m)
+        })
+    });
+
+    for spreading in [0.0, 2.0] {
+        let p = WaveParams {
+            hs: 2.0,
+            tp: 8.0,
+            components: 20,
+            spreading,
+            ..Default::default()
+        };
+        let mut w = WaveField::new(&p, &HullGeometry::paper(), T).unwrap();
+        let mut k = 0u64;
+        let name = if spreading > 0.0 {
+            "waves_20_sample_spread"
+        } else {
+            "waves_20_sample"
+        };
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                let s = state(k);
+                let l = w.sample(k, [s.x, 0.0, s.z]);
+                k += 1;
+                black_box(l)
+            })
+        });
+    }
+
+    let (mut cur, mut w) = (current(), waves(20));
+    let mut sensors = Sensors::new(&SensorsConfig::preset(SensorPreset::Typical), T)
+        .unwrap()
+        .in_waves(true);
+    let added_mass = [[25.6, 0.0, 0.0], [0.0, 1039.6, 0.0], [0.0, 0.0, 1478.7]];
+    let mut k = 0u64;
+    c.bench_function("sea_per_sample_kinematics", |b| {
+        b.iter(|| {
+            let s = state(k);
+            let trig = s.theta.sin_cos();
+            let flow = cur.sample_at(s.z);
+            let sample = w.sample(k, [s.x, 0.0, s.z]);
+            let (vx, vz) = sample.kinematics.velocity_xz();
+            let nu_f = earth_to_body(trig, (flow.vx + vx, flow.vz + vz));
+            let loads = sample.loads.to_body(trig);
+            let d = diffraction(&added_mass, &sample.kinematics, trig);
+            let m = sensors.measure_with_head(k, &s, sample.kinematics.pressure_head);
+            k += 1;
+            black_box((nu_f, loads, d, m))
         })
     });
 

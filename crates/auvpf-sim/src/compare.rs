@@ -13,7 +13,7 @@ use std::path::Path;
 pub struct Entry {
     /// Controller machine name.
     pub name: String,
-    /// `"ok"` or `"failed"`.
+    /// `"ok"`, `"surfaced"` or `"failed"` (only `"ok"` can be bold).
     pub status: String,
     /// Failure reason, if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -376,6 +376,27 @@ mod tests {
                 tv_delta: None,
             },
         }
+    }
+
+    /// SPEC §14: a run whose hull broke the surface is failed for the table: never bold,
+    /// even with the lowest value, and listed with the failed runs.
+    #[test]
+    fn a_surfaced_run_is_never_bold() {
+        let cmp = Comparison {
+            scenario: "s".into(),
+            controllers: vec![
+                entry("pid-depth", "surfaced", 0.001),
+                entry("eso-ntd-backstepping", "ok", 0.5),
+                entry("fuzzy-smc", "ok", 0.6),
+            ],
+        };
+        let md = cmp.to_markdown();
+        assert!(md.contains("| status | surfaced | ok | ok |"), "{md}");
+        assert!(
+            md.contains("| z_e.rms | 0.001000 | **0.5000** | 0.6000 |"),
+            "{md}"
+        );
+        assert!(md.contains("Failed: pid-depth."), "{md}");
     }
 
     #[test]

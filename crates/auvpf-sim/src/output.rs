@@ -17,7 +17,7 @@ pub struct Summary {
     pub scenario: String,
     /// Controller machine name.
     pub controller: String,
-    /// `"ok"` or `"failed"`.
+    /// `"ok"`, `"surfaced"` (the hull broke the sea surface) or `"failed"`.
     pub status: String,
     /// Failure reason, null when ok.
     pub error: Option<String>,

@@ -1043,6 +1043,68 @@ mod tests {
         assert!((mv / (sd * sd) - 1.0).abs() < 5.0 * se_v, "{mv}");
     }
 
+    /// SPEC §14: a pressure cell under waves reads z + head before its noise and its
+    /// quantum (so the reading is on the 1 mm grid and its error is the noise alone);
+    /// `ideal` ignores the head; in a calm sea (`in_waves(false)`) the pressure cell is
+    /// ideal and returns the truth bit for bit.
+    #[test]
+    fn a_pressure_cell_reads_the_pressure_head_before_noise_and_quantum() {
+        let cell = ChannelParams {
+            noise_sd: 0.01,
+            quantum: 0.001,
+            ..ChannelParams::IDEAL
+        };
+        let config = |kind| SensorsConfig {
+            z: DepthChannel {
+                kind,
+                channel: cell,
+            },
+            ..Default::default()
+        };
+        let head = 0.337;
+        let truth = state(1.0);
+        let mut pressure = Sensors::new(&config(DepthKind::Pressure), 0.001)
+            .unwrap()
+            .in_waves(true);
+        let mut geometric = Sensors::new(&config(DepthKind::Ideal), 0.001)
+            .unwrap()
+            .in_waves(true);
+        assert!(pressure.reads_pressure() && !geometric.reads_pressure());
+        for k in 0..2000u64 {
+            let (p, g) = (
+                pressure.measure_with_head(k, &truth, head),
+                geometric.measure_with_head(k, &truth, head),
+            );
+            // Same noise draws (same stream): the readings differ by the head, to the
+            // quantum either side.
+            assert!((p.z - g.z - head).abs() <= 0.001 + 1e-12, "{} {}", p.z, g.z);
+            assert!(((p.z / 0.001).round() * 0.001 - p.z).abs() < 1e-12);
+        }
+        // Without noise and quantum: exactly z + head.
+        let exact = SensorsConfig {
+            z: DepthChannel::pressure(ChannelParams::IDEAL),
+            ..Default::default()
+        };
+        let mut s = Sensors::new(&exact, 0.001).unwrap().in_waves(true);
+        assert!(!s.is_ideal());
+        assert_eq!(s.measure_with_head(0, &truth, head).z, truth.z + head);
+        assert_eq!(s.measure_with_head(0, &truth, head).u, truth.u);
+        let mut calm = Sensors::new(&exact, 0.001).unwrap().in_waves(false);
+        assert!(calm.is_ideal());
+        assert_eq!(calm.measure_with_head(0, &truth, head), truth);
+        // The key: `sensors.z.kind`, pressure by default, refused by name when misspelt.
+        let c: SensorsConfig = toml::from_str("[z]\nkind = \"ideal\"\nrate = 10.0\n").unwrap();
+        assert_eq!((c.z.kind, c.z.channel.rate), (DepthKind::Ideal, 10.0));
+        assert_eq!(SensorsConfig::default().z.kind, DepthKind::Pressure);
+        assert!(toml::from_str::<SensorsConfig>("[z]\nkind = \"presure\"\n")
+            .unwrap_err()
+            .to_string()
+            .contains("pressure"));
+        assert!(toml::from_str::<SensorsConfig>("[u]\nkind = \"ideal\"\n").is_err());
+        let back: SensorsConfig = toml::from_str(&toml::to_string(&c).unwrap()).unwrap();
+        assert_eq!(back, c);
+    }
+
     #[test]
     fn channels_draw_from_their_own_streams_and_reruns_repeat() {
         let base = SensorsConfig {

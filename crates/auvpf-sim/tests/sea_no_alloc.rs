@@ -1,11 +1,16 @@
-//! The per-sample calls of the Part II models (current, waves, sensors, actuators)
-//! perform zero heap allocations: checked with a counting allocator, as the core's
+//! The per-sample calls of the Part II and §14 models (current and its profile, wave
+//! loads and kinematics, long- and short-crested, the diffraction force, the emerged
+//! volume, sensors with a pressure cell, actuators) perform zero heap allocations: checked with a counting allocator, as the core's
 //! `tests/no_alloc.rs` does for a controller step.
 #![allow(unsafe_code)] // GlobalAlloc is an unsafe trait; this file only forwards to System.
 
 use auvpf_core::state::{Command, State};
 use auvpf_sim::actuators::{ActuatorLag, Actuators, ActuatorsConfig};
-use auvpf_sim::ocean::{Current, CurrentParams, HullGeometry, WaveField, WaveParams};
+use auvpf_sim::ocean::kinematics::diffraction;
+use auvpf_sim::ocean::surface::emergence;
+use auvpf_sim::ocean::{
+    Current, CurrentParams, CurrentProfile, HullGeometry, WaveField, WaveParams,
+};
 use auvpf_sim::sensors::{SensorPreset, Sensors, SensorsConfig};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -68,6 +73,27 @@ fn per_sample_calls_do_not_allocate() {
         rate_limit: 500.0,
     };
     let actuators = Actuators::new(&ActuatorsConfig { f_u: lag, f_q: lag }, t).unwrap();
+    // SPEC §14: a spread sea's kinematics, a power-profile current, a pressure cell.
+    let spread = WaveParams {
+        spreading: 2.0,
+        ..waves
+    };
+    let mut spread_field = WaveField::new(&spread, &HullGeometry::remus100(), t).unwrap();
+    let mut profiled = Current::new(
+        &CurrentParams {
+            speed: 0.5,
+            gm_sd: 0.05,
+            profile: CurrentProfile::Power,
+            direction: 0.3,
+            ..Default::default()
+        },
+        t,
+    )
+    .unwrap();
+    let mut pressure = Sensors::new(&SensorsConfig::preset(SensorPreset::Typical), t)
+        .unwrap()
+        .in_waves(true);
+    let added_mass = [[0.93, 0.0, 0.0], [0.0, 35.5, 1.93], [0.0, 1.93, 4.88]];
     let before = thread_allocations();
     let mut acc = 0.0;
     for k in 0..20_000u64 {
@@ -88,6 +114,13 @@ fn per_sample_calls_do_not_allocate() {
         let (a, b) = actuators.rates((0.0, 0.0), &cmd);
         let applied = actuators.applied((1.0, 2.0), &cmd);
         acc += uc + wc + loads.x + loads.z + loads.m + m.u + a + b + applied.f_u;
+        let full = field.sample(k, [s.x, 0.0, s.z]);
+        let oblique = spread_field.sample(k, [s.x, 0.1 * s.x, s.z]);
+        let (dx, dz, dm) = diffraction(&added_mass, &oblique.kinematics, trig);
+        let flow = profiled.sample_at(s.z).velocity();
+        let reading = pressure.measure_with_head(k, &s, full.kinematics.pressure_head);
+        let (bx, bz, bm) = emergence((0.8, 0.095), s.z - 9.95, trig).lost_buoyancy(308.0, trig);
+        acc += full.kinematics.velocity[2] + dx + dz + dm + flow[0] + reading.z + bx + bz + bm;
     }
     assert!(acc.is_finite());
     assert_eq!(

@@ -8,7 +8,7 @@
 //!
 //! (s = 1 is the ITTC's (2/π) cos²χ; larger s concentrates the energy about β₀, and
 //! s → ∞ is a long-crested sea). Its moments have closed forms used by the tests:
-//! E[cos²χ] = (2s + 1)/(2s + 2), E[χ] = E[sin χ] = 0.
+//! E(cos²χ) = (2s + 1)/(2s + 2), E(χ) = E(sin χ) = 0.
 //!
 //! **Drawing: stratified, like the frequencies.** The N components' directions are a
 //! Latin hypercube over the law: the unit interval of cumulative probability is cut into
@@ -153,7 +153,7 @@ mod tests {
     }
 
     /// The drawn directions follow the cos^{2s} law: their mean, mean sine and mean cos²
-    /// against E[χ] = 0, E[sin χ] = 0, E[cos² χ] = (2s + 1)/(2s + 2), within 5 standard
+    /// against E(χ) = 0, E(sin χ) = 0, E(cos² χ) = (2s + 1)/(2s + 2), within 5 standard
     /// errors of the stratified estimator (its variance Σ_j Var within stratum j / N²,
     /// computed from the law by quadrature over each stratum), for s = 1, 4 and 30 and
     /// N = 500. Also: every stratum holds exactly one direction.
