@@ -159,6 +159,8 @@ runs_or_failed "$auvpf" run "$out/ocean-tune/best.toml" --out "$out/ocean-tuned"
 "$auvpf" sweep "$out/ocean-tune/best.toml" --runs 40 --vary ocean.current.seed=seq:101 \
   --vary ocean.waves.seed=seq:201 --vary sensors.seed=seq:301 --vary disturbance.seed=seq:401 \
   --seed 9 --out "$out/ocean-tuned-seeds" -q 2>/dev/null
+"$auvpf" sweep "$out/ocean-tune/best.toml" --runs 1 --vary controller.guidance.kind=list:los,ilos,alos \
+  --out "$out/ocean-tuned-guidance" -q 2>/dev/null
 python3 - "$out" > docs/study-ocean-tune.md <<'PY'
 import csv, json, sys, tomllib
 out = sys.argv[1]
@@ -188,6 +190,11 @@ else:
     spread = "none finished"
 print(f"\nOn 40 fresh realisations (current, waves, sensor and Eq. 35 seeds): {len(ok)} of "
       f"{len(rows)} finished; {spread}.")
+laws = []
+for r in csv.DictReader(open(f"{out}/ocean-tuned-guidance/runs.csv")):
+    v = f"{float(r['z_e.steady_max_abs']):.3g} m" if r["status"] == "ok" else r["status"]
+    laws.append(f"{r['controller.guidance.kind']} {v}")
+print(f"\nThe tuned gains under each guidance law (steady max |z_e|): {', '.join(laws)}.")
 PY
 
 # --- Guidance laws for a sea with currents ------------------------------------------------

@@ -112,10 +112,10 @@ fn closed_loop(c: &mut Criterion) {
         "ocean.waves.kinematics=false".to_string(),
         "sensors.z.kind=ideal".to_string(),
     ];
-    let s = Scenario::load(&builtin::resolve("ocean").unwrap(), &loads_only)
+    let ocean11 = Scenario::load(&builtin::resolve("ocean").unwrap(), &loads_only)
         .unwrap()
         .0;
-    let mut sea11 = ClosedLoop::new(&s);
+    let mut sea11 = ClosedLoop::new(&ocean11);
     c.bench_function("closed_loop_step_ocean_loads_only", |b| {
         b.iter(|| sea11.step())
     });

@@ -8,8 +8,9 @@
 //! - `sensors_typical`: [`Sensors::measure`] with the `typical` preset (six channels);
 //! - `sea_per_sample`: all of a sample's work: current (and its body components),
 //!   20-component wave loads rotated to body axes, six typical sensor channels.
-//! - `waves_20_sample`: [`WaveField::sample`], loads and kinematics (SPEC §14), 20
+//! - `waves_20_sample`: [`WaveField::sample`], loads and 3-D kinematics (SPEC §14), 20
 //!   components; `waves_20_sample_spread`: the same in a short-crested sea;
+//!   `waves_20_sample_plane`: [`WaveField::sample_vertical_plane`], the plants' call;
 //! - `sea_per_sample_kinematics`: `sea_per_sample` with the kinematics, the diffraction
 //!   force and the pressure cell.
 //!
@@ -124,6 +125,17 @@ fn sea(c: &mut Criterion) {
         });
     }
 
+    let mut w = waves(20);
+    let mut k = 0u64;
+    c.bench_function("waves_20_sample_plane", |b| {
+        b.iter(|| {
+            let s = state(k);
+            let l = w.sample_vertical_plane(k, s.x, s.z);
+            k += 1;
+            black_box(l)
+        })
+    });
+
     let (mut cur, mut w) = (current(), waves(20));
     let mut sensors = Sensors::new(&SensorsConfig::preset(SensorPreset::Typical), T)
         .unwrap()
@@ -135,7 +147,7 @@ fn sea(c: &mut Criterion) {
             let s = state(k);
             let trig = s.theta.sin_cos();
             let flow = cur.sample_at(s.z);
-            let sample = w.sample(k, [s.x, 0.0, s.z]);
+            let sample = w.sample_vertical_plane(k, s.x, s.z);
             let (vx, vz) = sample.kinematics.velocity_xz();
             let nu_f = earth_to_body(trig, (flow.vx + vx, flow.vz + vz));
             let loads = sample.loads.to_body(trig);

@@ -283,8 +283,9 @@ pub struct WaveField {
     k_max: f64,
     /// The last evaluated sample, position and loads.
     last: Option<(u64, [f64; 3], WaveLoads)>,
-    /// The kinematics of that sample, once asked for.
-    last_kinematics: Option<WaveKinematics>,
+    /// The kinematics of that sample, once asked for, and whether they are the vertical
+    /// plane's only.
+    last_kinematics: Option<(bool, WaveKinematics)>,
     since_exact: u32,
     /// The last step's ζ, while the blocks' Q_j belong to it (long-crested).
     last_zeta: Option<(f64, f64)>,
@@ -314,23 +315,17 @@ struct Block {
     /// cos β_j, sin β_j.
     cb: [f64; 4],
     sb: [f64; 4],
-    /// The kinematics coefficients of the module doc: v_x, v_y, v_z, a_x, a_y, a_z, the
-    /// pressure head, ∂_x a_x, ∂_y a_x, ∂_y a_y, ∂_x a_z, ∂_y a_z (see [`KIN_OF_RE`]).
+    /// The kinematics coefficients of the module doc: v_x, v_y, v_z (× Re, Re, Im P),
+    /// a_x, a_y, a_z (× Im, Im, Re), the pressure head (× Re), ∂_x a_x, ∂_y a_x, ∂_y a_y
+    /// (× Re), ∂_x a_z, ∂_y a_z (× Im), and ∂_z a_z = −k a_z (× Re, for the vertical
+    /// plane, which does without the y sums).
     kin: [[f64; 4]; KIN],
 }
 
-/// The number of kinematic sums ([`Block::kin`]).
-const KIN: usize = 12;
-/// Which phasor part each kinematic coefficient multiplies: `true` Re P, `false` Im P.
-const KIN_OF_RE: [bool; KIN] = [
-    true, true, false, // v_x, v_y, v_z
-    false, false, true, // a_x, a_y, a_z
-    true, // pressure head
-    true, true, true, // ∂_x a_x, ∂_y a_x, ∂_y a_y
-    false, false, // ∂_x a_z, ∂_y a_z
-];
+/// The number of kinematic coefficients ([`Block::kin`]).
+const KIN: usize = 13;
 
-/// The twelve sums as a [`WaveKinematics`].
+/// The sums (the first twelve coefficients of [`Block::kin`]) as a [`WaveKinematics`].
 fn kinematics_of(s: &[f64; KIN]) -> WaveKinematics {
     let (gxx, gxy, gyy, gxz, gyz) = (s[7], s[8], s[9], s[10], s[11]);
     WaveKinematics {
@@ -440,6 +435,7 @@ impl WaveField {
                 awk * sb * sb,
                 awk * cb,
                 awk * sb,
+                -awk,
             ];
             for (kin, value) in b.kin.iter_mut().zip(coefficients) {
                 kin[l] = value;
@@ -527,12 +523,26 @@ impl WaveField {
     /// cost nothing.
     #[inline]
     pub fn sample(&mut self, k: u64, p: [f64; 3]) -> WaveSample {
+        self.sample_as::<false>(k, p)
+    }
+
+    /// [`WaveField::sample`] for a vertical-plane plant at (`x`, 0, `z`): the same loads,
+    /// pressure head and x and z components of the velocity, the acceleration and its
+    /// gradient (∂_x a_x, ∂_x a_z = ∂_z a_x, ∂_z a_z), every y component zero; eight sums
+    /// instead of twelve.
+    #[inline]
+    pub fn sample_vertical_plane(&mut self, k: u64, x: f64, z: f64) -> WaveSample {
+        self.sample_as::<true>(k, [x, 0.0, z])
+    }
+
+    #[inline]
+    fn sample_as<const PLANE: bool>(&mut self, k: u64, p: [f64; 3]) -> WaveSample {
         let loads = self.evaluate(k, p);
         let kinematics = match self.last_kinematics {
-            Some(kinematics) => kinematics,
-            None => {
-                let kinematics = self.kinematics_of_phasors();
-                self.last_kinematics = Some(kinematics);
+            Some((plane, kinematics)) if plane == PLANE => kinematics,
+            _ => {
+                let kinematics = self.kinematics_of_phasors::<PLANE>();
+                self.last_kinematics = Some((PLANE, kinematics));
                 kinematics
             }
         };
@@ -609,16 +619,50 @@ impl WaveField {
         }
     }
 
-    /// The kinematics of the current phasors (the twelve sums of the module doc).
+    /// The kinematics of the current phasors: the twelve sums of the module doc, or the
+    /// vertical plane's eight (`PLANE`).
     #[inline]
-    fn kinematics_of_phasors(&self) -> WaveKinematics {
+    fn kinematics_of_phasors<const PLANE: bool>(&self) -> WaveKinematics {
         let mut acc = [[0.0f64; 4]; KIN];
+        // Passes of at most six sums, so the accumulators stay in registers.
         for b in &self.blocks {
-            for (i, (sum, coefficient)) in acc.iter_mut().zip(&b.kin).enumerate() {
-                let part = if KIN_OF_RE[i] { &b.re } else { &b.im };
-                for l in 0..4 {
-                    sum[l] += coefficient[l] * part[l];
+            let (re, im, c) = (&b.re, &b.im, &b.kin);
+            for l in 0..4 {
+                acc[0][l] += c[0][l] * re[l];
+                acc[2][l] += c[2][l] * im[l];
+                acc[3][l] += c[3][l] * im[l];
+                acc[5][l] += c[5][l] * re[l];
+            }
+        }
+        for b in &self.blocks {
+            let (re, im, c) = (&b.re, &b.im, &b.kin);
+            for l in 0..4 {
+                acc[6][l] += c[6][l] * re[l];
+                acc[7][l] += c[7][l] * re[l];
+                acc[10][l] += c[10][l] * im[l];
+                if PLANE {
+                    acc[12][l] += c[12][l] * re[l];
                 }
+            }
+        }
+        if PLANE {
+            let s = acc.map(|a| (a[0] + a[1]) + (a[2] + a[3]));
+            let (gxx, gxz, gzz) = (s[7], s[10], s[12]);
+            return WaveKinematics {
+                velocity: [s[0], 0.0, s[2]],
+                acceleration: [s[3], 0.0, s[5]],
+                acceleration_gradient: [[gxx, 0.0, gxz], [0.0; 3], [gxz, 0.0, gzz]],
+                pressure_head: s[6],
+            };
+        }
+        for b in &self.blocks {
+            let (re, im, c) = (&b.re, &b.im, &b.kin);
+            for l in 0..4 {
+                acc[1][l] += c[1][l] * re[l];
+                acc[4][l] += c[4][l] * im[l];
+                acc[8][l] += c[8][l] * re[l];
+                acc[9][l] += c[9][l] * re[l];
+                acc[11][l] += c[11][l] * im[l];
             }
         }
         kinematics_of(&acc.map(|a| (a[0] + a[1]) + (a[2] + a[3])))
@@ -1567,6 +1611,40 @@ mod tests {
             }
             eprintln!("spreading {spreading}: kinematics and loads vs exact, worst {worst:e}");
             assert!(worst < 1e-9, "{worst}");
+        }
+    }
+
+    /// The vertical plane's sample is the full sample's x and z parts (to rounding), its y
+    /// components zero, its ∂_z a_z = −k a_z summed directly = −(∂_x a_x + ∂_y a_y); the
+    /// loads and the pressure head are the same bits.
+    #[test]
+    fn the_vertical_plane_sample_is_the_full_samples_xz_part() {
+        for spreading in [0.0, 3.0] {
+            let p = WaveParams {
+                spreading,
+                ..sea(2.0, 7.0, 40, 5)
+            };
+            let (mut a, mut b) = (field(&p, 0.001), field(&p, 0.001));
+            for kk in 0..300u64 {
+                let (x, z) = (1.5 * kk as f64 * 0.001, 4.0 + 0.001 * kk as f64);
+                let (full, plane) = (a.sample(kk, [x, 0.0, z]), b.sample_vertical_plane(kk, x, z));
+                assert_eq!(full.loads, plane.loads);
+                assert_eq!(
+                    full.kinematics.pressure_head,
+                    plane.kinematics.pressure_head
+                );
+                let (f, q) = (full.kinematics, plane.kinematics);
+                for i in [0, 2] {
+                    assert_eq!(f.velocity[i], q.velocity[i]);
+                    assert_eq!(f.acceleration[i], q.acceleration[i]);
+                    for j in [0, 2] {
+                        let d = f.acceleration_gradient[i][j] - q.acceleration_gradient[i][j];
+                        assert!(d.abs() < 1e-14, "{i}{j}: {d}");
+                    }
+                }
+                assert_eq!((q.velocity[1], q.acceleration[1]), (0.0, 0.0));
+                assert!(q.acceleration_gradient[1].iter().all(|v| *v == 0.0));
+            }
         }
     }
 

@@ -369,7 +369,9 @@ impl Plant {
     #[inline]
     pub fn pressure_head(&mut self, k: u64, s: &State) -> f64 {
         self.sea.waves.as_mut().map_or(0.0, |w| {
-            w.sample(k, [s.x, 0.0, s.z]).kinematics.pressure_head
+            w.sample_vertical_plane(k, s.x, s.z)
+                .kinematics
+                .pressure_head
         })
     }
 
@@ -446,7 +448,7 @@ impl Plant {
         let v = &s.vehicle;
         let (waves, orbital) = match self.sea.waves.as_mut() {
             Some(w) if w.kinematics_on() => {
-                let sample = w.sample(k, [v.x, 0.0, v.z]);
+                let sample = w.sample_vertical_plane(k, v.x, v.z);
                 (Some(sample.loads), Some(sample.kinematics))
             }
             Some(w) => (Some(w.loads(k, v.x, v.z)), None),
