@@ -295,7 +295,7 @@ pub fn simulate_with<C: Controller, S: Sink>(
             break;
         }
         if k == 0 {
-            if let Some(f) = surface.broken(t, &state.vehicle) {
+            if let Some(f) = surface.broken(t, None, &state.vehicle) {
                 failure = Some(f);
                 break;
             }
@@ -312,7 +312,7 @@ pub fn simulate_with<C: Controller, S: Sink>(
             });
             break;
         }
-        if let Some(f) = surface.broken(t + dt, &step.next.vehicle) {
+        if let Some(f) = surface.broken(t + dt, Some(&state.vehicle), &step.next.vehicle) {
             // Like a divergence: the state that broke the surface is in the failure, the
             // trajectory ends with the last sample before it.
             failure = Some(f);
@@ -346,12 +346,18 @@ impl FreeSurface {
     }
 
     /// The failure of a hull at state `v` at time `t` s that breaks the surface (its top,
-    /// R = √(a² sin²θ + b² cos²θ) above its centre, above z = 0: z < D/2 when level).
+    /// R = √(a² sin²θ + b² cos²θ) above its centre, above z = 0: z < D/2 when level),
+    /// coming from the state `before` one sample earlier. A move of more than a hull length
+    /// in one sample is no surfacing but a numerical blow-up, left to the divergence check
+    /// (it becomes non-finite a sample or two later).
     #[inline]
-    fn broken(&self, t: f64, v: &State) -> Option<Failure> {
+    fn broken(&self, t: f64, before: Option<&State>, v: &State) -> Option<Failure> {
         let axes = self.semi_axes?;
         // Deeper than the half-length, no attitude lifts the hull out: no trigonometry.
         if v.z >= axes.0.max(axes.1) {
+            return None;
+        }
+        if before.is_some_and(|b| (v.x - b.x).hypot(v.z - b.z) > 2.0 * axes.0.max(axes.1)) {
             return None;
         }
         breaks_surface(axes, v.z, v.theta.sin_cos()).then(|| Failure {
