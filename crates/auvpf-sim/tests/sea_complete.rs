@@ -197,22 +197,25 @@ fn a_slender_body_pitches_with_the_water() {
     assert!((got[1] / kin.acceleration[2] - 1.0).abs() < 0.01);
 }
 
+/// REMUS 100 (9 N buoyant) at rest at 1 m, propeller stopped and fin at 0, with `sets`.
+fn buoyant_remus_at_1_m(sets: &[&str]) -> Scenario {
+    let mut all = vec![
+        "controller.kind=open-loop",
+        "controller.actuators=[[0.0, 0.0, 0.0]]",
+        "initial.z=1",
+        "initial.u=0",
+        "initial.n=0",
+    ];
+    all.extend_from_slice(sets);
+    load("remus-tanh", &all)
+}
+
 /// Issue 22's case: a buoyant REMUS 100 started at 1 m with no thrust rises and breaks
 /// the surface; the run stops with status `surfaced`, the time and the state, which has
 /// the hull's top above z = 0 while the last recorded sample had it below.
 #[test]
 fn a_buoyant_remus_with_no_thrust_surfaces() {
-    let s = load(
-        "remus-tanh",
-        &[
-            "controller.kind=open-loop",
-            "controller.actuators=[[0.0, 0.0, 0.0]]",
-            "initial.z=1",
-            "initial.u=0",
-            "initial.n=0",
-            "duration=60",
-        ],
-    );
+    let s = buoyant_remus_at_1_m(&["duration=60"]);
     let mut sink = MemorySink::default();
     let o = run::simulate(&s, 1, &mut sink).unwrap();
     assert_eq!(o.status(), "surfaced");
@@ -256,18 +259,7 @@ fn a_buoyant_remus_with_no_thrust_surfaces() {
 /// z = h·D/2 (h = 0.7984, z = 7.58 cm).
 #[test]
 fn with_a_float_surface_a_buoyant_remus_floats() {
-    let s = load(
-        "remus-tanh",
-        &[
-            "controller.kind=open-loop",
-            "controller.actuators=[[0.0, 0.0, 0.0]]",
-            "initial.z=1",
-            "initial.u=0",
-            "initial.n=0",
-            "duration=300",
-            "ocean.surface=float",
-        ],
-    );
+    let s = buoyant_remus_at_1_m(&["duration=300", "ocean.surface=float"]);
     let mut sink = MemorySink::default();
     let o = run::simulate(&s, 100, &mut sink).unwrap();
     assert_eq!(o.status(), "ok");

@@ -325,6 +325,41 @@ struct Block {
 /// The number of kinematic coefficients ([`Block::kin`]).
 const KIN: usize = 13;
 
+/// The loads' lane sums of one pass over the blocks (four lanes each, added pairwise at
+/// the end, always in the same order).
+#[derive(Default)]
+struct LaneLoads {
+    x: [f64; 4],
+    z: [f64; 4],
+    m: [f64; 4],
+}
+
+impl LaneLoads {
+    /// P ← P·Q for lane `l` (the phasor `p`, its step multiplier `q`, its load
+    /// coefficients `g` = (gx, gz, gm)), then its loads added.
+    #[inline(always)]
+    fn advance(&mut self, l: usize, p: (&mut f64, &mut f64), q: (f64, f64), g: [f64; 3]) {
+        let (qr, qi) = q;
+        let (pr, pi) = (*p.0, *p.1);
+        let (nr, ni) = (pr * qr - pi * qi, pr * qi + pi * qr);
+        *p.0 = nr;
+        *p.1 = ni;
+        self.x[l] += g[0] * ni;
+        self.z[l] += g[1] * nr;
+        self.m[l] += g[2] * ni;
+    }
+
+    #[inline(always)]
+    fn total(&self) -> WaveLoads {
+        let sum = |a: &[f64; 4]| (a[0] + a[1]) + (a[2] + a[3]);
+        WaveLoads {
+            x: sum(&self.x),
+            z: sum(&self.z),
+            m: sum(&self.m),
+        }
+    }
+}
+
 /// The sums (the first twelve coefficients of [`Block::kin`]) as a [`WaveKinematics`].
 fn kinematics_of(s: &[f64; KIN]) -> WaveKinematics {
     let (gxx, gxy, gyy, gxz, gyz) = (s[7], s[8], s[9], s[10], s[11]);
@@ -750,7 +785,7 @@ impl WaveField {
     /// then P_j ← P_j·Q_j and the loads.
     #[inline]
     fn step<const MODE: u8>(&mut self, zp: &[(f64, f64); 6]) -> WaveLoads {
-        let (mut ax, mut az, mut am) = ([0.0; 4], [0.0; 4], [0.0; 4]);
+        let mut sums = LaneLoads::default();
         for b in &mut self.blocks {
             let t = &b.taylor;
             for l in 0..4 {
@@ -784,21 +819,15 @@ impl WaveField {
                     b.q_re[l] = rr * er - ri * ei;
                     b.q_im[l] = rr * ei + ri * er;
                 }
-                let (qr, qi) = (b.q_re[l], b.q_im[l]);
-                let (pr, pi) = (b.re[l], b.im[l]);
-                let (nr, ni) = (pr * qr - pi * qi, pr * qi + pi * qr);
-                b.re[l] = nr;
-                b.im[l] = ni;
-                ax[l] += b.gx[l] * ni;
-                az[l] += b.gz[l] * nr;
-                am[l] += b.gm[l] * ni;
+                sums.advance(
+                    l,
+                    (&mut b.re[l], &mut b.im[l]),
+                    (b.q_re[l], b.q_im[l]),
+                    [b.gx[l], b.gz[l], b.gm[l]],
+                );
             }
         }
-        WaveLoads {
-            x: (ax[0] + ax[1]) + (ax[2] + ax[3]),
-            z: (az[0] + az[1]) + (az[2] + az[3]),
-            m: (am[0] + am[1]) + (am[2] + am[3]),
-        }
+        sums.total()
     }
 
     /// [`WaveField::step`] of a spread sea: `d` = (Δz, Δx, Δy) is the move (`MODE` 2) or
@@ -807,7 +836,7 @@ impl WaveField {
     #[inline]
     fn step_spread<const MODE: u8>(&mut self, d: [f64; 3]) -> WaveLoads {
         let mul = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
-        let (mut ax, mut az, mut am) = ([0.0; 4], [0.0; 4], [0.0; 4]);
+        let mut sums = LaneLoads::default();
         for b in &mut self.blocks {
             let t = &b.taylor;
             for l in 0..4 {
@@ -835,21 +864,15 @@ impl WaveField {
                     b.q_re[l] = rr * er - ri * ei;
                     b.q_im[l] = rr * ei + ri * er;
                 }
-                let (qr, qi) = (b.q_re[l], b.q_im[l]);
-                let (pr, pi) = (b.re[l], b.im[l]);
-                let (nr, ni) = (pr * qr - pi * qi, pr * qi + pi * qr);
-                b.re[l] = nr;
-                b.im[l] = ni;
-                ax[l] += b.gx[l] * ni;
-                az[l] += b.gz[l] * nr;
-                am[l] += b.gm[l] * ni;
+                sums.advance(
+                    l,
+                    (&mut b.re[l], &mut b.im[l]),
+                    (b.q_re[l], b.q_im[l]),
+                    [b.gx[l], b.gz[l], b.gm[l]],
+                );
             }
         }
-        WaveLoads {
-            x: (ax[0] + ax[1]) + (ax[2] + ax[3]),
-            z: (az[0] + az[1]) + (az[2] + az[3]),
-            m: (am[0] + am[1]) + (am[2] + am[3]),
-        }
+        sums.total()
     }
 
     /// The loads at any time `t` s for the hull centre at (`x`, 0, `z`) m by the exact sum
