@@ -784,6 +784,8 @@ impl WaveField {
     /// 2 (Q_j ← e^{iω_jT}·e^{−k_j ζ}, `zp` = ζ^n) or 3 (as 1 to first order, `zp[0]` = δ),
     /// then P_j ← P_j·Q_j and the loads.
     #[inline]
+    // The lane index l addresses a dozen arrays of the block in step.
+    #[allow(clippy::needless_range_loop)]
     fn step<const MODE: u8>(&mut self, zp: &[(f64, f64); 6]) -> WaveLoads {
         let mut sums = LaneLoads::default();
         for b in &mut self.blocks {
@@ -834,6 +836,8 @@ impl WaveField {
     /// its change δ (1, 3); lane l forms its own ζ_l = d_z + i(cos β_l d_x + sin β_l d_y)
     /// and that number's powers.
     #[inline]
+    // The lane index l addresses a dozen arrays of the block in step.
+    #[allow(clippy::needless_range_loop)]
     fn step_spread<const MODE: u8>(&mut self, d: [f64; 3]) -> WaveLoads {
         let mul = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
         let mut sums = LaneLoads::default();
