@@ -1,8 +1,10 @@
 //! The closed loop: sample, control, record, integrate (SPEC §5).
 
 use crate::build::{self, AnyPath};
+use crate::elementary;
 use crate::error::ScenarioError;
 use crate::metrics::{ActuatorSample, MetricSample, Metrics, MetricsAccumulator};
+use crate::ocean::surface::{breaks_surface, SurfaceMode};
 use crate::plant::{Actuators, Forces, Plant, PlantState, SeaSample, State, TrueUncertainty};
 use crate::recorder::Sink;
 use crate::scenario::{PathConfig, Scenario};
@@ -21,19 +23,61 @@ use std::ops::DerefMut;
 /// Why a run stopped early.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Failure {
-    /// Time at which the bad value appeared, s.
+    /// Time at which the bad value appeared, or the hull broke the surface, s.
     pub t: f64,
-    /// Which variables (`w`, `F_q_cmd`, …), comma-separated.
+    /// Which variables (`w`, `F_q_cmd`, …), comma-separated; `z` when surfaced.
     pub variable: String,
+    /// What happened.
+    pub kind: FailureKind,
+    /// The vehicle's state then (surfaced runs; in the message).
+    #[serde(skip)]
+    pub state: Option<State>,
+}
+
+/// What stopped a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FailureKind {
+    /// A variable became non-finite.
+    Diverged,
+    /// The hull broke the mean sea surface (SPEC §14, `ocean.surface = "stop"`).
+    Surfaced,
+}
+
+impl Failure {
+    /// A divergence: `variable` became non-finite at `t` s.
+    fn diverged(t: f64, variable: impl Into<String>) -> Self {
+        Self {
+            t,
+            variable: variable.into(),
+            kind: FailureKind::Diverged,
+            state: None,
+        }
+    }
 }
 
 impl std::fmt::Display for Failure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "simulation diverged: {} became non-finite at t = {} s",
-            self.variable, self.t
-        )
+        match (self.kind, &self.state) {
+            (FailureKind::Surfaced, Some(s)) => write!(
+                f,
+                "surfaced: the hull broke the surface at t = {} s (x = {} m, z = {} m, \
+                 theta = {} rad, u = {} m/s, w = {} m/s, q = {} rad/s)",
+                self.t, s.x, s.z, s.theta, s.u, s.w, s.q
+            ),
+            (FailureKind::Surfaced, None) => {
+                write!(
+                    f,
+                    "surfaced: the hull broke the surface at t = {} s",
+                    self.t
+                )
+            }
+            (FailureKind::Diverged, _) => write!(
+                f,
+                "simulation diverged: {} became non-finite at t = {} s",
+                self.variable, self.t
+            ),
+        }
     }
 }
 
@@ -53,12 +97,13 @@ pub struct RunOutcome {
 }
 
 impl RunOutcome {
-    /// `"ok"` or `"failed"`.
+    /// `"ok"`, `"surfaced"` (the hull broke the sea surface) or `"failed"` (diverged).
+    /// Only `"ok"` is a finished run: metrics and comparisons treat the others as failed.
     pub fn status(&self) -> &'static str {
-        if self.failure.is_some() {
-            "failed"
-        } else {
-            "ok"
+        match &self.failure {
+            None => "ok",
+            Some(f) if f.kind == FailureKind::Surfaced => "surfaced",
+            Some(_) => "failed",
         }
     }
 }
@@ -86,6 +131,8 @@ pub struct Layout {
     pub current: bool,
     /// `X_wave`, `Z_wave`, `M_wave` (waves).
     pub waves: bool,
+    /// `V_wx`, `V_wz` (the waves' orbital velocity reaches the hydrodynamics).
+    pub orbital: bool,
     /// `x_meas` … `q_meas` (sensors other than ideal).
     pub sensors: bool,
 }
@@ -157,6 +204,7 @@ pub struct Stepper<C> {
     /// This sample's signal values, and the row being recorded (reused).
     signal_values: [f64; ROW],
     row: Values,
+    surface: FreeSurface,
 }
 
 impl<C> Stepper<C>
@@ -176,6 +224,7 @@ where
             force_lags: plant.has_force_lags(),
             current,
             waves,
+            orbital: plant.has_orbital_motion(),
             sensors: !sensors.is_ideal(),
         };
         let signals = ctrl.signals();
@@ -213,6 +262,7 @@ where
             estimates,
             signal_values: [0.0; ROW],
             row: Values::default(),
+            surface: FreeSurface::of(s),
         })
     }
 
@@ -273,7 +323,12 @@ where
         let t = k as f64 * dt;
         let reading;
         let measured = if layout.sensors {
-            reading = self.sensors.measure(k, &self.state.vehicle);
+            reading = if self.sensors.reads_pressure() {
+                let head = self.plant.pressure_head(k, &self.state.vehicle);
+                self.sensors.measure_with_head(k, &self.state.vehicle, head)
+            } else {
+                self.sensors.measure(k, &self.state.vehicle)
+            };
             &reading
         } else {
             &self.state.vehicle
@@ -337,23 +392,32 @@ where
             r.columns(&layout, &mut self.row);
             sink.row(&self.row.0)?;
         }
+        let surfaced_at_start = if k == 0 {
+            self.surface.broken(t, None, &self.state.vehicle)
+        } else {
+            None
+        };
         if let Some((variable, _)) = bad_command {
-            self.failure = Some(Failure {
-                t,
-                variable: variable.to_string(),
-            });
+            self.failure = Some(Failure::diverged(t, variable));
+        } else if let Some(f) = surfaced_at_start {
+            self.failure = Some(f);
         } else if k < self.n {
             match step.next.non_finite() {
-                Some(variable) => {
-                    self.failure = Some(Failure {
-                        t: t + dt,
-                        variable,
-                    })
-                }
+                Some(variable) => self.failure = Some(Failure::diverged(t + dt, variable)),
+                // Like a divergence: the state that broke the surface is in the failure,
+                // the trajectory ends with the last sample before it.
                 None => {
-                    self.state = step.next;
-                    self.k += 1;
-                    return Ok(true);
+                    match self
+                        .surface
+                        .broken(t + dt, Some(&self.state.vehicle), &step.next.vehicle)
+                    {
+                        Some(f) => self.failure = Some(f),
+                        None => {
+                            self.state = step.next;
+                            self.k += 1;
+                            return Ok(true);
+                        }
+                    }
                 }
             }
         }
@@ -370,6 +434,47 @@ where
             samples: self.samples,
             failure: self.failure,
         }
+    }
+}
+
+/// The free surface of a run (SPEC §14): with `ocean.surface = "stop"` a hull that breaks
+/// the mean surface z = 0 ends the run with status `surfaced`.
+struct FreeSurface {
+    /// The hull's semi-axes (m) when the surface stops runs.
+    semi_axes: Option<(f64, f64)>,
+}
+
+impl FreeSurface {
+    fn of(s: &Scenario) -> Self {
+        Self {
+            semi_axes: (s.ocean.surface == SurfaceMode::Stop)
+                .then(|| s.vehicle.geometry().semi_axes()),
+        }
+    }
+
+    /// The failure of a hull at state `v` at time `t` s that breaks the surface (its top,
+    /// R = √(a² sin²θ + b² cos²θ) above its centre, above z = 0: z < D/2 when level),
+    /// coming from the state `before` one sample earlier. A move of more than a hull length
+    /// in one sample is no surfacing but a numerical blow-up, left to the divergence check
+    /// (it becomes non-finite a sample or two later).
+    #[inline]
+    fn broken(&self, t: f64, before: Option<&State>, v: &State) -> Option<Failure> {
+        let axes = self.semi_axes?;
+        // Deeper than the half-length, no attitude lifts the hull out: no trigonometry.
+        if v.z >= axes.0.max(axes.1) {
+            return None;
+        }
+        if before
+            .is_some_and(|b| elementary::hypot(v.x - b.x, v.z - b.z) > 2.0 * axes.0.max(axes.1))
+        {
+            return None;
+        }
+        breaks_surface(axes, v.z, elementary::sin_cos(v.theta)).then(|| Failure {
+            t,
+            variable: "z".into(),
+            kind: FailureKind::Surfaced,
+            state: Some(*v),
+        })
     }
 }
 
@@ -491,6 +596,10 @@ impl Row<'_> {
         if layout.waves {
             let w = self.sea.waves.unwrap_or_default();
             out.group(&SeaSample::WAVE_COLUMNS, &[w.x, w.z, w.m]);
+        }
+        if layout.orbital {
+            let (vx, vz) = self.sea.orbital.unwrap_or_default().velocity_xz();
+            out.group(&SeaSample::ORBITAL_COLUMNS, &[vx, vz]);
         }
         if layout.sensors {
             out.group(&MEASURED_COLUMNS, &self.measured.values());
