@@ -30,6 +30,7 @@ macro_rules! out {
 
 mod cli;
 mod commands;
+mod examples;
 mod report;
 
 use clap::Parser;

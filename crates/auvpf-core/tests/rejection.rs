@@ -91,9 +91,18 @@ fn replay(index: usize, steps: &[Measurement]) -> Box<dyn Controller> {
     c
 }
 
-/// Debug text compares bit patterns (NaN q_d of laws without one, −0.0 vs 0.0) exactly.
+/// The controller's declared signals (guidance state, law signals) at its last step.
+fn signals(c: &dyn Controller) -> ([f64; 16], usize) {
+    let mut out = [0.0; 16];
+    let n = c.write_signals(&mut out);
+    (out, n)
+}
+
+/// Debug text compares bit patterns (NaN q_d of laws without one, −0.0 vs 0.0) exactly:
+/// the frame's telemetry and the declared signals.
 fn snapshot(c: &dyn Controller) -> String {
-    format!("{:?}", c.telemetry())
+    let (s, n) = signals(c);
+    format!("{:?} {:?}", c.telemetry(), &s[..n])
 }
 
 fn check_sample(bad: Measurement) -> Result<(), TestCaseError> {
@@ -121,9 +130,9 @@ fn check_sample(bad: Measurement) -> Result<(), TestCaseError> {
                     .iter()
                     .all(|v| v.is_finite());
                 prop_assert!(finite, "{name}: {bad:?} accepted with telemetry {t:?}");
-                if let Some(o) = t.observer {
-                    prop_assert!(o.values().iter().all(|v| v.is_finite()), "{name}: {o:?}");
-                }
+                let (mut o, n) = signals(ctrl.as_ref());
+                let o = &mut o[..n];
+                prop_assert!(o.iter().all(|v| v.is_finite()), "{name}: {o:?}");
                 // Whatever an accepted outlier did to the state, later good samples are
                 // either used with finite commands or refused: never a NaN "ok".
                 for k in 5..50 {

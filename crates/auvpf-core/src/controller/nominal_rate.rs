@@ -6,7 +6,8 @@
 //!
 //! F_u,prev is the applied (saturated) F_u of the previous sample, 0 on the first.
 
-use super::{CommonParams, Rejected};
+use super::common::CommonParams;
+use super::rejected::Rejected;
 use crate::guidance::GuidanceState;
 use crate::model::{attack_rate, BodyState, Dynamics};
 

@@ -10,6 +10,7 @@
 //! damping). A finite outlier that keeps every signal finite is used: gating outliers
 //! is the navigation filter's job.
 
+pub use crate::signal::all_finite;
 use crate::state::Measurement;
 
 /// Why [`Controller::step`](super::Controller::step) refused a sample. The controller's
@@ -90,18 +91,6 @@ impl Rejected {
             .find(|(_, v)| !v.is_finite())
             .map(|(&signal, &value)| Rejected::Unusable { signal, value })
     }
-}
-
-/// Whether every value is finite: its exponent bits are not all ones. Integer ANDs of
-/// one-cycle latency, with no branch but the caller's (a sum of x·0 over the values,
-/// which would also do, is a chain of dependent floating-point adds that cost a sixth of
-/// a step).
-#[inline(always)]
-pub fn all_finite<const N: usize>(values: &[f64; N]) -> bool {
-    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
-    values
-        .iter()
-        .fold(true, |ok, x| ok & (x.to_bits() & EXPONENT != EXPONENT))
 }
 
 /// The keys of the measurement's fields, in [`Measurement::values`] order.

@@ -9,8 +9,8 @@ mod lookahead;
 mod los;
 mod virtual_target;
 
-pub use alos::Alos;
-pub use ilos::{Ilos, LineOfSight};
+pub use alos::{Alos, AlosSignals};
+pub use ilos::{Ilos, IlosSignals, LineOfSight};
 pub use lookahead::LookAhead;
 pub use los::Los;
 pub use virtual_target::VirtualTarget;
@@ -21,6 +21,7 @@ use crate::frenet::FrenetErrors;
 use crate::math::wrap_angle;
 use crate::model::attack_angle;
 use crate::path::{Path, PathGeometry};
+use crate::signal::{Signal, Signals};
 use crate::state::Measurement;
 
 /// Everything the guidance layer knows at one sample.
@@ -111,13 +112,12 @@ impl GuidanceParams {
         delta_max: 22.24,
     };
 
-    /// The name of the law's state in telemetry and trajectory columns (`z_int`,
-    /// `alpha_hat`), or None for plain LOS.
-    pub const fn state_name(&self) -> Option<&'static str> {
+    /// The law's declared state signals (`z_int`, `alpha_hat`; none for plain LOS).
+    pub const fn signals(&self) -> &'static [Signal] {
         match self.kind {
-            GuidanceKind::Los => None,
-            GuidanceKind::Ilos => Some("z_int"),
-            GuidanceKind::Alos => Some("alpha_hat"),
+            GuidanceKind::Los => &[],
+            GuidanceKind::Ilos => IlosSignals::SIGNALS,
+            GuidanceKind::Alos => AlosSignals::SIGNALS,
         }
     }
 
@@ -208,10 +208,31 @@ impl Guidance {
         self.state.0
     }
 
+    /// The law's declared state signals ([`GuidanceParams::signals`]).
+    pub fn signals(&self) -> &'static [Signal] {
+        match self.law {
+            LosLaw::Los => &[],
+            LosLaw::Ilos(_) => IlosSignals::SIGNALS,
+            LosLaw::Alos(_) => AlosSignals::SIGNALS,
+        }
+    }
+
+    /// Writes `state` (a value of [`Guidance::state`]) as the law's signals into the
+    /// start of `out`; returns how many (0 for plain LOS).
+    #[inline]
+    pub fn write_state(&self, state: f64, out: &mut [f64]) -> usize {
+        match self.law {
+            LosLaw::Los => 0,
+            LosLaw::Ilos(_) => IlosSignals { z_int: state }.write(out),
+            LosLaw::Alos(_) => AlosSignals { alpha_hat: state }.write(out),
+        }
+    }
+
     /// v_LOS, its analytic rate and the law's state rate, for cross-track error `z_e`
-    /// (m) and its rate `z_e_dot` (m/s).
+    /// (m) and its rate `z_e_dot` (m/s). (A 3-D controller also uses it for the
+    /// horizontal plane, mirrored: χ_LOS = −angle for y_e.)
     #[inline(always)]
-    fn line_of_sight(&self, z_e: f64, z_e_dot: f64) -> LineOfSight {
+    pub fn line_of_sight(&self, z_e: f64, z_e_dot: f64) -> LineOfSight {
         match (&self.law, &self.lookahead) {
             // Eq. (8) exactly as the paper's controller evaluates it.
             (LosLaw::Los, LookAhead::Fixed(_)) => LineOfSight {
@@ -238,10 +259,17 @@ impl Guidance {
     pub fn advance(&mut self, g: &GuidanceState, sample_time: f64) {
         self.target
             .advance(g.s_dot, g.geometry.domega_ds, sample_time);
+        self.advance_law(g.state_rate, sample_time);
+    }
+
+    /// The law's own state alone (ILOS z_i, ALOS α̂) by forward Euler with `state_rate`
+    /// over `sample_time` s; nothing for LOS.
+    #[inline]
+    pub fn advance_law(&mut self, state_rate: f64, sample_time: f64) {
         self.state.0 = match &self.law {
             LosLaw::Los => self.state.0,
-            LosLaw::Ilos(_) => self.state.0 + sample_time * g.state_rate,
-            LosLaw::Alos(a) => a.advance(self.state.0, g.state_rate, sample_time),
+            LosLaw::Ilos(_) => self.state.0 + sample_time * state_rate,
+            LosLaw::Alos(a) => a.advance(self.state.0, state_rate, sample_time),
         };
     }
 

@@ -1,0 +1,71 @@
+//! The interface of every 3-D controller and the frame's signals.
+
+use crate::signal::Signal;
+use crate::state3d::{Command3d, Measurement3d};
+
+crate::signals! {
+    /// What the 3-D frame reports about a sample, for every law (SPEC §8 and §17 names).
+    pub struct FrameSignals {
+        /// Virtual target x_F.
+        x_f as "x_F": "m",
+        /// Virtual target y_F.
+        y_f as "y_F": "m",
+        /// Virtual target z_F.
+        z_f as "z_F": "m",
+        /// Along-track error x_e.
+        x_e: "m",
+        /// Cross-track error to starboard of the path y_e.
+        y_e: "m",
+        /// Cross-track error below the path z_e.
+        z_e: "m",
+        /// Vertical course error v_e.
+        v_e: "rad",
+        /// Vertical LOS angle v_LOS.
+        v_los: "rad",
+        /// Horizontal course error χ_e.
+        chi_e: "rad",
+        /// Horizontal LOS angle χ_LOS.
+        chi_los: "rad",
+        /// Commanded surge force before the allocation's limits.
+        f_u_cmd as "F_u_cmd": "N",
+        /// Commanded pitch torque before the limits.
+        f_q_cmd as "F_q_cmd": "N·m",
+        /// Commanded yaw torque before the limits.
+        f_r_cmd as "F_r_cmd": "N·m",
+        /// Applied surge force (the allocation mapped back).
+        f_u as "F_u": "N",
+        /// Applied pitch torque.
+        f_q as "F_q": "N·m",
+        /// Applied yaw torque.
+        f_r as "F_r": "N·m",
+        /// Path parameter ω_k.
+        omega: "m",
+    }
+}
+
+/// A discrete-time 3-D path-following controller.
+pub trait Controller3d {
+    /// One sample: read `m` at t_k, return the commands held until t_{k+1}. A non-finite
+    /// measurement yields zero commands and leaves the internal state as it was.
+    fn step(&mut self, m: &Measurement3d) -> Command3d;
+
+    /// The frame's telemetry of the last step.
+    fn frame_signals(&self) -> &FrameSignals;
+
+    /// Every signal of the last step with its value: the frame's, then the law's.
+    fn visit_signals(&self, f: &mut dyn FnMut(&'static Signal, f64));
+
+    /// The signals [`Controller3d::visit_signals`] gives, in its order: the frame's list
+    /// and the law's (a recorder's header).
+    fn signal_list(&self) -> [&'static [Signal]; 2];
+
+    /// The guidance laws' states with their names (vertical, horizontal), when they have
+    /// one (ILOS, ALOS).
+    fn guidance_states(&self) -> Option<[(&'static str, f64); 2]>;
+
+    /// Forgets all internal state; the next step initialises again at ω = `omega0`.
+    fn reset(&mut self, omega0: f64);
+
+    /// Short machine name (`eso-ntd-backstepping`, `pid-depth-heading`).
+    fn name(&self) -> &'static str;
+}
