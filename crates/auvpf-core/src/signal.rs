@@ -59,12 +59,21 @@ pub trait Signals: Copy + Default + PartialEq + core::fmt::Debug {
         out.get(i).copied()
     }
 
-    /// Whether every value is finite (see [`all_finite`]: no branch per value). The
-    /// [`signals!`] macro implements it on the fields themselves; this default goes
-    /// through [`Signals::visit`].
+    /// The sum of the values: finite only if every value is (see [`all_finite`]), at one
+    /// add per value. The [`signals!`] macro sums the fields themselves; this default
+    /// goes through [`Signals::visit`].
+    #[inline]
+    fn sum(&self) -> f64 {
+        let mut sum = 0.0;
+        self.visit(&mut |_, v| sum += v);
+        sum
+    }
+
+    /// Whether every value is finite: [`Signals::sum`], and value by value only when
+    /// the sum is not finite.
     #[inline]
     fn all_finite(&self) -> bool {
-        self.first_non_finite().is_none()
+        self.sum().is_finite() || self.first_non_finite().is_none()
     }
 
     /// The first signal whose value is NaN or ±∞, with that value (a refused sample's
@@ -106,20 +115,27 @@ impl Signals for NoSignals {
     }
 
     #[inline(always)]
-    fn all_finite(&self) -> bool {
-        true
+    fn sum(&self) -> f64 {
+        0.0
     }
 }
 
-/// Whether every value is finite: its exponent bits are not all ones. Integer ANDs of
-/// one-cycle latency, with no branch but the caller's (a sum of x·0 over the values,
-/// which would also do, is a chain of dependent floating-point adds).
+/// Whether every value is finite, at one floating-point add per value on the way of a
+/// step that is (every usable sample): the sum of finite values is finite or overflows,
+/// and a NaN or ±∞ anywhere makes it NaN or ±∞, so a finite sum proves every value
+/// finite. Only a non-finite sum (a value not finite, or finite ones whose sum
+/// overflows) looks at each value. The adds run in order (no vector shuffles; the sum's
+/// one branch is predicted, so the step does not wait on the chain).
 #[inline(always)]
 pub fn all_finite<const N: usize>(values: &[f64; N]) -> bool {
-    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
-    values
-        .iter()
-        .fold(true, |ok, x| ok & (x.to_bits() & EXPONENT != EXPONENT))
+    values.iter().fold(0.0, |sum, v| sum + v).is_finite() || each_finite(values)
+}
+
+/// [`all_finite`]'s cold half: value by value.
+#[cold]
+#[inline(never)]
+fn each_finite(values: &[f64]) -> bool {
+    values.iter().all(|v| v.is_finite())
 }
 
 /// Declares a [`Signals`] struct: each field is an `f64` named as the signal (or `field
@@ -156,8 +172,8 @@ macro_rules! signals {
             }
 
             #[inline(always)]
-            fn all_finite(&self) -> bool {
-                $crate::signal::all_finite(&[$( self.$field ),*])
+            fn sum(&self) -> f64 {
+                0.0 $( + self.$field )*
             }
         }
     };
@@ -198,6 +214,13 @@ mod tests {
     #[test]
     fn the_first_non_finite_signal_is_named() {
         assert!(Two { a: 1.0, b: -2.0 }.all_finite());
+        assert_eq!(Two { a: 1.0, b: -2.5 }.sum(), -1.5);
+        // Finite values whose sum overflows are finite.
+        assert!(Two {
+            a: f64::MAX,
+            b: f64::MAX
+        }
+        .all_finite());
         assert!(NoSignals.all_finite());
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
             let t = Two { a: 1.0, b: bad };
@@ -219,5 +242,25 @@ mod tests {
             5e-324,
             -0.0
         ]));
+        // Finite values whose sum overflows are finite (the cold path decides).
+        assert!(all_finite(&[f64::MAX, f64::MAX, 1.0, f64::MAX, f64::MAX]));
+        assert!(!all_finite(&[f64::INFINITY, f64::NEG_INFINITY]));
+        assert!(!all_finite(&[1.0, 2.0, 3.0, 4.0, 5.0, f64::NAN]));
+        assert!(all_finite::<0>(&[]));
+    }
+
+    proptest::proptest! {
+        /// The sum's verdict is the value-by-value one, over arbitrary bit patterns (NaN
+        /// payloads, ±∞, subnormals, values whose sum overflows), in every lane.
+        #[test]
+        fn the_sum_test_is_the_value_by_value_test(
+            bits in proptest::array::uniform7(proptest::prelude::any::<u64>()),
+            huge in proptest::array::uniform7(proptest::prelude::any::<bool>()),
+        ) {
+            let v: [f64; 7] = core::array::from_fn(|i| {
+                if huge[i] { f64::MAX } else { f64::from_bits(bits[i]) }
+            });
+            proptest::prop_assert_eq!(all_finite(&v), v.iter().all(|x| x.is_finite()));
+        }
     }
 }

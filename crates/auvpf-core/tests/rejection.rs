@@ -261,3 +261,26 @@ fn messages_name_the_field_or_the_signal() {
         .unwrap_err();
     assert_eq!(r.to_string(), "the measurement would make `F_u_cmd` = NaN");
 }
+
+/// A refused first sample leaves every controller un-started: the first usable one then
+/// initialises it (Controller 1's observers and NTD at that measurement), bit for bit as
+/// on a controller that never saw the refused one.
+#[test]
+fn a_refused_first_sample_leaves_the_controller_unstarted() {
+    for (i, bad) in [(3, 1e308), (1, 1e308), (0, f64::NAN)] {
+        let mut v = good(0).values();
+        v[i] = bad;
+        for index in 0..controllers().len() {
+            let mut ctrl = controllers().swap_remove(index);
+            let mut twin = controllers().swap_remove(index);
+            if ctrl.step(&Measurement::from_values(v)).is_ok() {
+                continue;
+            }
+            for k in 0..100 {
+                let (a, b) = (ctrl.step(&good(k)), twin.step(&good(k)));
+                assert_eq!(format!("{a:?}"), format!("{b:?}"), "{} at {k}", ctrl.name());
+                assert_eq!(snapshot(ctrl.as_ref()), snapshot(twin.as_ref()));
+            }
+        }
+    }
+}

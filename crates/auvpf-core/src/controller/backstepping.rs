@@ -11,8 +11,7 @@
 
 use super::common::{CommonParams, Gains};
 use super::frame::{Demand, Law, PathFollower, Sample};
-use super::nominal_rate::NominalRate;
-use super::rejected::Rejected;
+use super::nominal_rate::{NominalRate, NominalRateState};
 use crate::error::ParamError;
 use crate::model::Dynamics;
 use crate::path::Path;
@@ -55,6 +54,7 @@ impl Law for BacksteppingLaw {
     type Params = BacksteppingParams;
     type Groups = ();
     type Signals = NoSignals;
+    type State = NominalRateState;
     const NAME: &'static str = "backstepping";
     const GAINS: Gains<bool> = Gains::ALL;
     const PAPER_NUMBER: Option<u8> = Some(2);
@@ -103,9 +103,21 @@ impl Law for BacksteppingLaw {
         self.rate.advance(d.q_d, applied.f_u);
     }
 
+    type Saved = Self;
+
+    #[inline(always)]
+    fn save(&self) -> Self {
+        *self
+    }
+
+    #[inline(always)]
+    fn restore(&mut self, saved: Self) {
+        *self = saved;
+    }
+
     #[inline]
-    fn unusable_state(&self) -> Option<Rejected> {
-        self.rate.unusable()
+    fn state(&self) -> NominalRateState {
+        self.rate.state()
     }
 
     fn reset(&mut self) {
@@ -116,6 +128,7 @@ impl Law for BacksteppingLaw {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::controller::Rejected;
     use crate::controller::{Controller, Measurement};
     use crate::path::{SinePath, StepPath};
 

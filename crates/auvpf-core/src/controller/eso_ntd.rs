@@ -9,7 +9,6 @@
 
 use super::common::{CommonParams, Gains};
 use super::frame::{Demand, Law, PathFollower, Sample};
-use super::rejected::Rejected;
 use crate::differentiator::Ntd;
 use crate::error::ParamError;
 use crate::model::Dynamics;
@@ -130,6 +129,25 @@ crate::signals! {
     }
 }
 
+crate::signals! {
+    /// What Controller 1 carries from one sample to the next: the ESOs' auxiliary states
+    /// (named by the estimate each gives) and the NTD's.
+    pub struct EsoNtdState {
+        /// The surge ESO's p_1, m/s².
+        p_u as "d_u_hat": "m/s²",
+        /// The heave ESO's p_2, m/s².
+        p_w as "d_w_hat": "m/s²",
+        /// The pitch ESO's p_3, rad/s².
+        p_q as "d_q_hat": "rad/s²",
+        /// The attack-angle ESO's p_4, rad/s.
+        p_v as "d_v_hat": "rad/s",
+        /// The NTD's q_c for the next sample, rad/s.
+        q_c: "rad/s",
+        /// The NTD's q̇_c for the next sample, rad/s².
+        q_c_dot: "rad/s²",
+    }
+}
+
 /// The four observers of Eq. (6a–d).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Observers {
@@ -154,6 +172,7 @@ impl Law for EsoNtdLaw {
     type Params = EsoNtdParams;
     type Groups = (EsoParams, NtdParams);
     type Signals = EsoNtdSignals;
+    type State = EsoNtdState;
     const NAME: &'static str = "eso-ntd-backstepping";
     const GAINS: Gains<bool> = Gains::ALL;
     const PAPER_NUMBER: Option<u8> = Some(1);
@@ -245,19 +264,36 @@ impl Law for EsoNtdLaw {
         self.ntd.advance(demand.q_d);
     }
 
+    /// The observers' and the NTD's states and whether the law has started: 7 values,
+    /// not the 144-byte law with its gains.
+    type Saved = (EsoNtdState, bool);
+
+    #[inline(always)]
+    fn save(&self) -> (EsoNtdState, bool) {
+        (self.state(), self.initialised)
+    }
+
+    #[inline(always)]
+    fn restore(&mut self, (s, initialised): (EsoNtdState, bool)) {
+        self.eso.u.set_state(s.p_u);
+        self.eso.w.set_state(s.p_w);
+        self.eso.q.set_state(s.p_q);
+        self.eso.v.set_state(s.p_v);
+        self.ntd.set(s.q_c, s.q_c_dot);
+        self.initialised = initialised;
+    }
+
     #[inline]
-    fn unusable_state(&self) -> Option<Rejected> {
+    fn state(&self) -> EsoNtdState {
         let o = &self.eso;
-        const NAMES: [&str; 6] = ["d_u_hat", "d_w_hat", "d_q_hat", "d_v_hat", "q_c", "q_c_dot"];
-        let values = [
-            o.u.state(),
-            o.w.state(),
-            o.q.state(),
-            o.v.state(),
-            self.ntd.value(),
-            self.ntd.rate(),
-        ];
-        Rejected::first_unusable(&NAMES, &values)
+        EsoNtdState {
+            p_u: o.u.state(),
+            p_w: o.w.state(),
+            p_q: o.q.state(),
+            p_v: o.v.state(),
+            q_c: self.ntd.value(),
+            q_c_dot: self.ntd.rate(),
+        }
     }
 
     fn reset(&mut self) {
@@ -268,6 +304,7 @@ impl Law for EsoNtdLaw {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::controller::Rejected;
     use crate::controller::{Controller, Measurement};
     use crate::path::{SinePath, StepPath};
 

@@ -88,8 +88,8 @@ fn actuate<S>(c: &CommonParams, d: &Demand<S>, u: f64) -> Command {
 /// A control law: the only part of a controller that is not the shared frame.
 ///
 /// The frame calls [`Law::command`] then, with the saturated inputs, [`Law::advance`],
-/// exactly once each per finite sample. A law is `Copy`: the frame keeps its state from
-/// before the sample to put back if the sample is refused.
+/// exactly once each per usable sample. A law is `Copy`, and keeps what a sample changes
+/// ([`Law::save`]) for the frame to put back if it refuses the sample.
 pub trait Law: Sized + Copy {
     /// The controller's parameters (containing the [`CommonParams`]).
     type Params;
@@ -99,6 +99,8 @@ pub trait Law: Sized + Copy {
     type Groups;
     /// The signals the law reports each sample beyond the frame's [`Telemetry`].
     type Signals: Signals;
+    /// The law's state variables ([`Law::state`]), declared with [`crate::signals!`].
+    type State: Signals;
     /// Machine name (`eso-ntd-backstepping`, …), used in files and on the command line.
     const NAME: &'static str;
     /// Which of the shared [`Gains`] the law's commands depend on.
@@ -142,10 +144,22 @@ pub trait Law: Sized + Copy {
         applied: &Command,
     );
 
-    /// The first of the law's state variables (after [`Law::advance`]) that is not
-    /// finite, named by the signal it carries (`d_u_hat`, `q_c`, `i_z`, …), as
-    /// [`Rejected::Unusable`]; `None` when all are ([`Rejected::first_unusable`]).
-    fn unusable_state(&self) -> Option<Rejected>;
+    /// What a sample changes of the law (the initialisation in [`Law::command`], the
+    /// advance), which the frame keeps to put back when it refuses the sample: the law
+    /// itself (`Self`) for a small one, only its changing variables for a large one
+    /// (Controller 1), so that keeping it costs a few moves, not a copy of the law.
+    type Saved: Copy;
+
+    /// What [`Law::restore`] needs to undo one sample.
+    fn save(&self) -> Self::Saved;
+
+    /// Puts the law back as it was when [`Law::save`] made `saved`.
+    fn restore(&mut self, saved: Self::Saved);
+
+    /// The law's state variables as they are (after [`Law::advance`]: what the next
+    /// sample starts from), named by the signal each carries (`d_u_hat`, `q_c`, `i_z`,
+    /// …): the frame refuses a sample that makes one non-finite.
+    fn state(&self) -> Self::State;
 
     /// Forgets all state.
     fn reset(&mut self);
@@ -197,7 +211,47 @@ impl<L: Law, P: Path> PathFollower<L, P> {
     }
 }
 
-/// The signals of one sample the frame checks, in the order of [`unusable`]'s values.
+/// The sum of every signal of this sample the frame checks: finite only if each is
+/// (see [`crate::signal::all_finite`]), at one add per value. They are the errors and
+/// the LOS angle, the commands before saturation (and, on a vehicle with actuators, the
+/// allocation's outputs; without, the applied forces are the finite limits applied to
+/// finite commands),
+/// the law's declared signals ([`Law::Signals`]: Controller 1's estimates), the guidance
+/// state after its advance (ω_{k+1}, the ILOS/ALOS state) and the law's state after its
+/// advance ([`Law::state`]). Each other signal of the telemetry is made from these (x_F,
+/// z_F are the path at ω_k, checked finite a sample before, and a non-finite one makes
+/// x_e, z_e so) or is q_d, which every law that has one keeps in its state.
+#[inline(always)]
+fn checked_sum<L: Law>(
+    s: &Sample,
+    d: &Demand<L::Signals>,
+    applied: &Command,
+    next: &Guidance,
+    state: &L::State,
+) -> f64 {
+    let e = &s.g.errors;
+    // Without actuators the applied forces are the limits applied to the (checked)
+    // commands, finite when those are; with them the allocation's outputs are checked.
+    let actuated = match applied.actuators {
+        None => 0.0,
+        Some(a) => applied.f_u + applied.f_q + a.n + a.delta,
+    };
+    // One chain, left to right: paired terms would be vectorised into shuffles that
+    // cost more than the adds.
+    e.x_e
+        + e.z_e
+        + e.v_e
+        + s.g.v_los
+        + d.f_u
+        + d.f_q
+        + actuated
+        + next.target.omega
+        + next.state()
+        + d.signals.sum()
+        + state.sum()
+}
+
+/// The frame's checked values of [`checked_sum`], named for a refusal.
 const SIGNALS: [&str; 12] = [
     "x_e",
     "z_e",
@@ -217,20 +271,17 @@ const SIGNALS: [&str; 12] = [
 /// `alpha_hat`) in a rejection.
 const GUIDANCE_STATE: &str = "guidance state";
 
-/// The first signal of this sample that is not finite: the errors and the LOS angle,
-/// the commands before and after saturation (and the actuator commands), the law's
-/// declared signals ([`Law::Signals`]: Controller 1's estimates), and the guidance state
-/// after its advance (ω_{k+1}, the ILOS/ALOS state). Each other signal of the telemetry
-/// is either made from these (x_F, z_F are the path at ω_k, checked finite a sample
-/// before, and a non-finite one makes x_e, z_e so) or is a law's state, which
-/// [`Law::unusable_state`] checks (q_c, q̇_c, and q_d, which every law that has one
-/// keeps).
-#[inline(always)]
-fn unusable<S: Signals>(
+/// The cold path of a non-finite [`checked_sum`]: the first of its values that is not
+/// finite (the frame's, then the law's signals, then the law's state), or `None` when
+/// all are (finite values whose sum overflowed).
+#[cold]
+#[inline(never)]
+fn unusable<L: Law>(
     s: &Sample,
-    d: &Demand<S>,
+    d: &Demand<L::Signals>,
     applied: &Command,
     next: &Guidance,
+    state: &L::State,
 ) -> Option<Rejected> {
     let e = &s.g.errors;
     let a = applied.actuators.unwrap_or_default();
@@ -248,22 +299,8 @@ fn unusable<S: Signals>(
         next.target.omega,
         next.state(),
     ];
-    if crate::signal::all_finite(&values) & d.signals.all_finite() {
-        None
-    } else {
-        name_unusable(&values, &d.signals, next.signals().first().map(|s| s.name))
-    }
-}
-
-/// The cold half of [`unusable`]: which signal it was.
-#[cold]
-#[inline(never)]
-fn name_unusable<S: Signals>(
-    values: &[f64; 12],
-    signals: &S,
-    state_name: Option<&'static str>,
-) -> Option<Rejected> {
-    let frame = Rejected::first_unusable(&SIGNALS, values).map(|r| match (r, state_name) {
+    let state_name = next.signals().first().map(|s| s.name);
+    let frame = Rejected::first_unusable(&SIGNALS, &values).map(|r| match (r, state_name) {
         (
             Rejected::Unusable {
                 signal: GUIDANCE_STATE,
@@ -276,14 +313,13 @@ fn name_unusable<S: Signals>(
         },
         _ => r,
     });
-    frame.or_else(|| {
-        signals
-            .first_non_finite()
-            .map(|(s, value)| Rejected::Unusable {
-                signal: s.name,
-                value,
-            })
-    })
+    let named = |(signal, value): (&'static crate::signal::Signal, f64)| Rejected::Unusable {
+        signal: signal.name,
+        value,
+    };
+    frame
+        .or_else(|| d.signals.first_non_finite().map(named))
+        .or_else(|| state.first_non_finite().map(named))
 }
 
 impl<L: Law, P: Path> Controller for PathFollower<L, P> {
@@ -295,7 +331,7 @@ impl<L: Law, P: Path> Controller for PathFollower<L, P> {
         let c = L::common(&self.params);
         // What a refusal puts back: the law's state, ω and the guidance law's state
         // (the rest of the guidance is its parameters).
-        let law_before = self.law;
+        let law_before = self.law.save();
         let guidance_before = self.guidance.snapshot();
         let s = Sample {
             m: *m,
@@ -309,12 +345,13 @@ impl<L: Law, P: Path> Controller for PathFollower<L, P> {
         let omega = self.guidance.target.omega;
         let guidance_state = self.guidance.state();
         self.guidance.advance(&s.g, c.sample_time);
-        if let Some(r) =
-            unusable(&s, &demand, &applied, &self.guidance).or_else(|| self.law.unusable_state())
-        {
-            self.law = law_before;
-            self.guidance.restore(guidance_before);
-            return Err(r);
+        let state = self.law.state();
+        if !checked_sum::<L>(&s, &demand, &applied, &self.guidance, &state).is_finite() {
+            if let Some(r) = unusable::<L>(&s, &demand, &applied, &self.guidance, &state) {
+                self.law.restore(law_before);
+                self.guidance.restore(guidance_before);
+                return Err(r);
+            }
         }
         self.guidance_state = guidance_state;
         let e = s.g.errors;

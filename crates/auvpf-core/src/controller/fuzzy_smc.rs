@@ -26,7 +26,6 @@ use super::common::{CommonParams, Gains};
 use super::frame::{Demand, Law, PathFollower, Sample};
 use super::fuzzy::fuzzy_switch;
 use super::nominal_rate::{BackwardDifference, NominalRate};
-use super::rejected::Rejected;
 use crate::error::{finite, non_negative, positive, ParamError};
 use crate::model::Dynamics;
 use crate::path::Path;
@@ -131,6 +130,20 @@ impl Surfaces {
     }
 }
 
+crate::signals! {
+    /// What Controller 3 remembers from one sample to the next.
+    pub struct FuzzySmcState {
+        /// q_d,k−1, rad/s (0 before the first sample).
+        q_d: "rad/s",
+        /// F_u,prev, the applied surge force of the previous sample, N.
+        f_u as "F_u": "N",
+        /// The surge surface σ_u,k−1, m/s.
+        sigma_u: "m/s",
+        /// The pitch surface σ_q,k−1, rad/s.
+        sigma_q: "rad/s",
+    }
+}
+
 /// The law of Controller 3: q_d as Controller 2, fuzzy switching on two sliding surfaces.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FuzzySmcLaw {
@@ -146,6 +159,7 @@ impl Law for FuzzySmcLaw {
     type Params = FuzzySmcParams;
     type Groups = (SmcParams,);
     type Signals = NoSignals;
+    type State = FuzzySmcState;
     const NAME: &'static str = "fuzzy-smc";
     const GAINS: Gains<bool> = Gains::ALL;
     const PAPER_NUMBER: Option<u8> = Some(3);
@@ -204,13 +218,27 @@ impl Law for FuzzySmcLaw {
         self.rate.advance(d.q_d, applied.f_u);
     }
 
+    type Saved = Self;
+
+    #[inline(always)]
+    fn save(&self) -> Self {
+        *self
+    }
+
+    #[inline(always)]
+    fn restore(&mut self, saved: Self) {
+        *self = saved;
+    }
+
     #[inline]
-    fn unusable_state(&self) -> Option<Rejected> {
-        const NAMES: [&str; 2] = ["sigma_u", "sigma_q"];
-        let values = [self.sigma_u.last(), self.sigma_q.last()];
-        self.rate
-            .unusable()
-            .or_else(|| Rejected::first_unusable(&NAMES, &values))
+    fn state(&self) -> FuzzySmcState {
+        let rate = self.rate.state();
+        FuzzySmcState {
+            q_d: rate.q_d,
+            f_u: rate.f_u,
+            sigma_u: self.sigma_u.last(),
+            sigma_q: self.sigma_q.last(),
+        }
     }
 
     fn reset(&mut self) {
@@ -221,6 +249,7 @@ impl Law for FuzzySmcLaw {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::controller::Rejected;
     use crate::controller::{Controller, Measurement, Telemetry};
     use crate::path::{SinePath, StepPath};
 

@@ -7,9 +7,18 @@
 //! F_u,prev is the applied (saturated) F_u of the previous sample, 0 on the first.
 
 use super::common::CommonParams;
-use super::rejected::Rejected;
 use crate::guidance::GuidanceState;
 use crate::model::{attack_rate, BodyState, Dynamics};
+
+crate::signals! {
+    /// What a nominal pitch-rate law remembers from one sample to the next.
+    pub struct NominalRateState {
+        /// q_d,k−1, rad/s (0 before the first sample).
+        q_d: "rad/s",
+        /// F_u,prev, the applied surge force of the previous sample, N.
+        f_u as "F_u": "N",
+    }
+}
 
 /// Backward difference ẋ_k ≈ (x_k − x_{k−1})/T, 0 on the first sample.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -74,11 +83,13 @@ impl NominalRate {
         }
     }
 
-    /// The remembered q_d or F_u if it is not finite.
+    /// The remembered q_d and F_u.
     #[inline]
-    pub(crate) fn unusable(&self) -> Option<Rejected> {
-        const NAMES: [&str; 2] = ["q_d", "F_u"];
-        Rejected::first_unusable(&NAMES, &[self.q_d.last(), self.f_u_prev])
+    pub(crate) fn state(&self) -> NominalRateState {
+        NominalRateState {
+            q_d: self.q_d.last(),
+            f_u: self.f_u_prev,
+        }
     }
 
     /// Remembers q_d,k (rad/s) and the applied F_u (N) of this sample.

@@ -8,7 +8,6 @@
 
 use super::common::{CommonParams, Gains};
 use super::frame::{Demand, Law, PathFollower, Sample};
-use super::rejected::Rejected;
 use crate::error::{ParamError, Violation};
 use crate::model::Dynamics;
 use crate::path::Path;
@@ -155,6 +154,7 @@ impl<S: AsRef<[ScheduleRow]>> Law for OpenLoopLaw<S> {
     type Params = OpenLoopParams<S>;
     type Groups = (Schedules<S>,);
     type Signals = NoSignals;
+    type State = NoSignals;
     const NAME: &'static str = "open-loop";
     /// None: the commands are the schedule's.
     const GAINS: Gains<bool> = Gains {
@@ -250,9 +250,21 @@ impl<S: AsRef<[ScheduleRow]>> Law for OpenLoopLaw<S> {
         self.k += 1;
     }
 
-    #[inline]
-    fn unusable_state(&self) -> Option<Rejected> {
-        None
+    type Saved = Self;
+
+    #[inline(always)]
+    fn save(&self) -> Self {
+        *self
+    }
+
+    #[inline(always)]
+    fn restore(&mut self, saved: Self) {
+        *self = saved;
+    }
+
+    #[inline(always)]
+    fn state(&self) -> NoSignals {
+        NoSignals
     }
 
     fn reset(&mut self) {

@@ -33,7 +33,6 @@
 
 use super::common::{CommonParams, Gains};
 use super::frame::{Demand, Law, PathFollower, Sample};
-use super::rejected::Rejected;
 use crate::error::{finite, non_negative, positive, ParamError};
 use crate::math::wrap_angle;
 use crate::model::Dynamics;
@@ -136,6 +135,22 @@ pub struct PidDepthParams {
     pub pid: PidGains,
 }
 
+crate::signals! {
+    /// What `pid-depth` remembers from one sample to the next.
+    pub struct PidDepthState {
+        /// The filtered depth reference z_d, m.
+        z_d: "m",
+        /// ∫(z − z_d) dt, m·s.
+        i_z: "m·s",
+        /// ∫wrap(θ − θ_d) dt, rad·s.
+        i_theta: "rad·s",
+        /// ∫(u_d − u) dt, m.
+        i_u: "m",
+        /// The path parameter below the vehicle, ω*, m.
+        omega_below: "m",
+    }
+}
+
 /// The state of the autopilot.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PidDepthLaw {
@@ -182,6 +197,7 @@ impl Law for PidDepthLaw {
     type Params = PidDepthParams;
     type Groups = (PidGains,);
     type Signals = NoSignals;
+    type State = PidDepthState;
     const NAME: &'static str = "pid-depth";
     /// The surge PI's u_d only: depth is tracked below the vehicle, not through the
     /// back-stepping gains or the virtual target.
@@ -279,11 +295,27 @@ impl Law for PidDepthLaw {
         };
     }
 
+    type Saved = Self;
+
+    #[inline(always)]
+    fn save(&self) -> Self {
+        *self
+    }
+
+    #[inline(always)]
+    fn restore(&mut self, saved: Self) {
+        *self = saved;
+    }
+
     #[inline]
-    fn unusable_state(&self) -> Option<Rejected> {
-        const NAMES: [&str; 5] = ["z_d", "i_z", "i_theta", "i_u", "omega_below"];
-        let values = [self.z_d, self.i_z, self.i_theta, self.i_u, self.omega_below];
-        Rejected::first_unusable(&NAMES, &values)
+    fn state(&self) -> PidDepthState {
+        PidDepthState {
+            z_d: self.z_d,
+            i_z: self.i_z,
+            i_theta: self.i_theta,
+            i_u: self.i_u,
+            omega_below: self.omega_below,
+        }
     }
 
     fn reset(&mut self) {

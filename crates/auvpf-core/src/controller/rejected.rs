@@ -54,12 +54,20 @@ impl Rejected {
         }
     }
 
-    /// The first field of `m` that is not finite, as a rejection.
+    /// The first field of `m` that is not finite, as a rejection: the sum of the six
+    /// fields on the way of every usable sample (finite only if each is, see
+    /// [`all_finite`]), the fields one by one only when it is not.
     #[inline(always)]
     pub fn non_finite(m: &Measurement) -> Option<Self> {
-        if all_finite(&m.values()) {
+        if (m.x + m.z + m.theta + m.u + m.w + m.q).is_finite() {
             return None;
         }
+        Self::name_non_finite(m)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn name_non_finite(m: &Measurement) -> Option<Self> {
         MEASUREMENT_KEYS
             .into_iter()
             .zip(m.values())

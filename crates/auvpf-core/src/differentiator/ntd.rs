@@ -106,6 +106,13 @@ impl Ntd {
         self.q_c
     }
 
+    /// Sets q_c and q̇_c back to values [`Ntd::value`] and [`Ntd::rate`] gave (a refused
+    /// sample put back).
+    #[inline]
+    pub fn set(&mut self, q_c: f64, q_c_dot: f64) {
+        (self.q_c, self.q_c_dot) = (q_c, q_c_dot);
+    }
+
     /// Current q̇_c.
     #[inline]
     pub fn rate(&self) -> f64 {

@@ -53,6 +53,13 @@ impl ReducedOrderEso {
         self.p
     }
 
+    /// Sets the auxiliary state p back to a value [`ReducedOrderEso::state`] gave (a
+    /// refused sample put back).
+    #[inline]
+    pub fn set_state(&mut self, p: f64) {
+        self.p = p;
+    }
+
     /// Sets p so that the estimate is 0 for the current measurement y.
     #[inline]
     pub fn initialise(&mut self, y: f64) {
