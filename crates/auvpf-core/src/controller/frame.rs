@@ -277,28 +277,11 @@ const GUIDANCE_STATE: &str = "guidance state";
 #[cold]
 #[inline(never)]
 fn unusable<L: Law>(
-    s: &Sample,
-    d: &Demand<L::Signals>,
-    applied: &Command,
+    values: [f64; 12],
+    signals: L::Signals,
+    state: L::State,
     next: &Guidance,
-    state: &L::State,
 ) -> Option<Rejected> {
-    let e = &s.g.errors;
-    let a = applied.actuators.unwrap_or_default();
-    let values = [
-        e.x_e,
-        e.z_e,
-        e.v_e,
-        s.g.v_los,
-        d.f_u,
-        d.f_q,
-        applied.f_u,
-        applied.f_q,
-        a.n,
-        a.delta,
-        next.target.omega,
-        next.state(),
-    ];
     let state_name = next.signals().first().map(|s| s.name);
     let frame = Rejected::first_unusable(&SIGNALS, &values).map(|r| match (r, state_name) {
         (
@@ -318,7 +301,7 @@ fn unusable<L: Law>(
         value,
     };
     frame
-        .or_else(|| d.signals.first_non_finite().map(named))
+        .or_else(|| signals.first_non_finite().map(named))
         .or_else(|| state.first_non_finite().map(named))
 }
 
@@ -347,7 +330,24 @@ impl<L: Law, P: Path> Controller for PathFollower<L, P> {
         self.guidance.advance(&s.g, c.sample_time);
         let state = self.law.state();
         if !checked_sum::<L>(&s, &demand, &applied, &self.guidance, &state).is_finite() {
-            if let Some(r) = unusable::<L>(&s, &demand, &applied, &self.guidance, &state) {
+            // By value: passing the sample's structs by address would make the hot path
+            // keep them in memory for this call.
+            let (e, a) = (&s.g.errors, applied.actuators.unwrap_or_default());
+            let values = [
+                e.x_e,
+                e.z_e,
+                e.v_e,
+                s.g.v_los,
+                demand.f_u,
+                demand.f_q,
+                applied.f_u,
+                applied.f_q,
+                a.n,
+                a.delta,
+                self.guidance.target.omega,
+                self.guidance.state(),
+            ];
+            if let Some(r) = unusable::<L>(values, demand.signals, state, &self.guidance) {
                 self.law.restore(law_before);
                 self.guidance.restore(guidance_before);
                 return Err(r);
