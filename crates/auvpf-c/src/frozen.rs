@@ -1,6 +1,6 @@
 //! The C structs and enums of the first and second versions of `auvpf.h`, frozen: their
 //! layout never changes (members are only ever appended, under a new `struct_size`),
-//! and they are a shim over the scenario keys. [`CONFIG_MEMBERS`] and [`PATH_MEMBERS`]
+//! and they are a shim over the scenario keys. `config_members` and `path_members`
 //! pair each number of a struct with its key, once: a struct becomes a scenario (the
 //! registry's defaults for its vehicle with its members written over them) and a
 //! scenario becomes a struct by that one table, so neither defaults nor paths nor

@@ -44,7 +44,9 @@
 //! ## Layout
 //! | module | what |
 //! |---|---|
-//! | [`types`] | the C structs and enums, and their conversions to the core's types |
+//! | `keys` | the primary interface: scenarios and controllers by dotted key (`auvpf_config_set`), signals by name |
+//! | `frozen` | the C structs and enums of header versions 1 and 2, frozen, each member paired with its key once |
+//! | `shim` | a frozen struct to a scenario and back, through that table |
 //! | `api` | the `extern "C"` functions (re-exported at the root) |
 //! | `error` | failures, the last-error buffers, the panic guard |
 //! | `handle` | the opaque [`AuvpfController`] and the path and controller dispatch |

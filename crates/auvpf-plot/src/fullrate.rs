@@ -4,7 +4,7 @@
 
 use std::collections::BTreeMap;
 
-use crate::figures::{plotted_signals, Signal};
+use crate::catalogue::{plotted_signals, Signal};
 
 /// Number of time buckets of an [`Envelope`]: about two per pixel column of a 1200 px
 /// figure's plot area (≈ 1000 px), so every pixel column holds the extremes of its samples.
@@ -35,7 +35,7 @@ impl RowSignal {
         match self {
             Self::Col(i) => row[i],
             Self::Alpha(w, u) => row[w].atan2(row[u]),
-            Self::Wrap(a, b) => crate::figures::wrap_pi(row[a] - row[b]),
+            Self::Wrap(a, b) => crate::catalogue::wrap_pi(row[a] - row[b]),
             Self::Diff(a, b) => row[a] - row[b],
             Self::Abs(a) => row[a].abs(),
         }

@@ -51,6 +51,7 @@
 //! # Ok::<(), auvpf_plot::PlotError>(())
 //! ```
 
+mod catalogue;
 mod data;
 mod decimate;
 mod error;

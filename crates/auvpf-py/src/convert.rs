@@ -102,7 +102,7 @@ pub fn literal(v: &toml::Value) -> String {
         toml::Value::Float(f) if !f.is_finite() => v.to_string(),
         // `--set` trims the value: keep surrounding blanks inside quotes.
         toml::Value::String(s) if s.trim() != s => v.to_string(),
-        _ => auvpf_campaign::sweep::plan::literal(v),
+        _ => auvpf_campaign::sweep::command::literal(v),
     }
 }
 

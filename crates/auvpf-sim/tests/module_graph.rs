@@ -242,9 +242,25 @@ fn check(crate_dir: &str) -> BTreeMap<String, BTreeSet<String>> {
 
 #[test]
 fn every_crate_imports_its_modules_without_cycles() {
-    // auvpf-sim (ocean), auvpf-campaign (sweep), auvpf-plot (figures ↔ fullrate) and
-    // auvpf-cli (commands) join once the branches working in them have landed.
-    let crates = ["auvpf-core", "auvpf-c", "auvpf-py", "auvpf-probe"];
+    let crates = [
+        "auvpf-core",
+        "auvpf-sim",
+        "auvpf-campaign",
+        "auvpf-plot",
+        "auvpf-cli",
+        "auvpf-c",
+        "auvpf-py",
+        "auvpf-web",
+        "auvpf-probe",
+    ];
+    // The one cycle left: plant/mod.rs declares the plant's state types and its
+    // vehicle enum, which calm.rs and sea.rs (the two integrators it dispatches to) use.
+    // Only these two back edges are removed before the search, so any other cycle in
+    // sim still fails; splitting the types into plant/state.rs removes them.
+    let known = [
+        ("auvpf-sim", "plant::calm", "plant"),
+        ("auvpf-sim", "plant::sea", "plant"),
+    ];
     let mut modules = 0;
     let mut cycles = Vec::new();
     for c in crates {
@@ -252,8 +268,15 @@ fn every_crate_imports_its_modules_without_cycles() {
             .join("..")
             .join(c)
             .join("src");
-        let g = graph(&src);
+        let mut g = graph(&src);
         modules += g.len();
+        for (_, from, to) in known.iter().filter(|k| k.0 == c) {
+            let edges = g.get_mut(*from).expect("a known edge's module exists");
+            assert!(
+                edges.remove(*to),
+                "{c}: {from} → {to} is gone: drop it from `known`"
+            );
+        }
         if let Some(cycle) = find_cycle(&g) {
             cycles.push(format!("{c}: {}", cycle.join(" → ")));
         }

@@ -9,9 +9,8 @@
 //! in row groups of [`ROW_GROUP`] rows (memory does not grow with the run count), Snappy
 //! compressed.
 
-use super::{Plan, SweepError};
-use crate::integrity::DirWriter;
-use std::path::Path;
+#[cfg(not(feature = "parquet"))]
+use {super::error::SweepError, super::plan::Plan, crate::integrity::DirWriter, std::path::Path};
 
 /// Rows per Parquet row group.
 #[cfg(feature = "parquet")]
@@ -34,16 +33,20 @@ pub(crate) use imp::write_parquet;
 
 #[cfg(feature = "parquet")]
 mod imp {
-    use super::{DirWriter, Path, Plan, SweepError, ROW_GROUP};
     use crate::integrity::io_err;
+    use crate::integrity::DirWriter;
+    use crate::sweep::columnar::ROW_GROUP;
     use crate::sweep::csv::Layout;
+    use crate::sweep::error::SweepError;
     use crate::sweep::plan::ColumnType;
+    use crate::sweep::plan::Plan;
     use parquet::basic::{Compression, LogicalType, Repetition, Type as Physical};
     use parquet::data_type::{BoolType, ByteArray, ByteArrayType, DoubleType, Int64Type};
     use parquet::file::properties::WriterProperties;
     use parquet::file::writer::SerializedFileWriter;
     use parquet::schema::types::Type;
     use std::io::{BufRead, BufReader};
+    use std::path::Path;
     use std::sync::Arc;
 
     /// One column: its cells of the current row group.

@@ -1,6 +1,13 @@
 //! The ready-to-paste `auvpf run SCENARIO --set k=v …` that re-runs one run of a sweep.
 
-use super::plan::{RunParams, SweepDef};
+use super::plan::{Plan, RunParams, SweepDef};
+
+impl Plan {
+    /// A shell command that re-runs `p` alone with `auvpf run`.
+    pub fn command(&self, p: &RunParams) -> String {
+        rerun_command(self.def(), self.keys(), p)
+    }
+}
 
 /// A shell command that re-runs `p` (of the sweep `def` varying `keys`) alone.
 pub fn rerun_command(def: &SweepDef, keys: &[String], p: &RunParams) -> String {

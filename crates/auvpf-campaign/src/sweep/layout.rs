@@ -1,7 +1,7 @@
 //! The index layout of a sweep: `index = (point·N + replicate)·C + c`, the grid
 //! coordinates of a point, the replicate's RNG seed and the indices of a shard.
 
-use super::Shard;
+use super::shard::Shard;
 use auvpf_sim::rng::SplitMix64;
 
 /// SplitMix64's increment (the golden-ratio constant).

@@ -1,10 +1,11 @@
 //! `auvpf merge`: shard directories of one sweep → the unsharded result, byte for byte.
 
 use super::csv::{row_index, Layout};
-use super::{
-    check_sweep_dir, finalize, read_def, sweep_toml, Plan, SweepDef, SweepError, SweepReport,
-    PARTIAL_CSV,
+use super::dir::{
+    check_sweep_dir, finalize, first_difference, read_def, sweep_toml, SweepReport, PARTIAL_CSV,
 };
+use super::error::SweepError;
+use super::plan::{Plan, SweepDef};
 use crate::integrity::{self, DirWriter};
 use crate::output::OutputError;
 use std::collections::BTreeMap;
@@ -13,41 +14,6 @@ use std::io::{BufRead, BufReader, BufWriter, Lines, Write};
 use std::path::{Path, PathBuf};
 
 type Reader = Lines<BufReader<fs::File>>;
-
-/// The first dotted key (in sorted key order, so the answer does not depend on how the
-/// tables were built) at which two TOML values differ, with both values.
-pub(crate) fn first_difference(a: &toml::Value, b: &toml::Value, prefix: &str) -> Option<String> {
-    let join = |k: &str| {
-        if prefix.is_empty() {
-            k.to_string()
-        } else {
-            format!("{prefix}.{k}")
-        }
-    };
-    match (a, b) {
-        (toml::Value::Table(x), toml::Value::Table(y)) => {
-            let keys: std::collections::BTreeSet<&String> = x.keys().chain(y.keys()).collect();
-            for k in keys {
-                match (x.get(k), y.get(k)) {
-                    (Some(p), Some(q)) => {
-                        if let Some(d) = first_difference(p, q, &join(k)) {
-                            return Some(d);
-                        }
-                    }
-                    (p, q) => return Some(describe(&join(k), p, q)),
-                }
-            }
-            None
-        }
-        _ if a == b => None,
-        _ => Some(describe(prefix, Some(a), Some(b))),
-    }
-}
-
-fn describe(key: &str, a: Option<&toml::Value>, b: Option<&toml::Value>) -> String {
-    let show = |v: Option<&toml::Value>| v.map_or("(absent)".to_string(), |v| v.to_string());
-    format!("`{key}` differs ({} vs {})", show(a), show(b))
-}
 
 fn without_shard(def: &SweepDef) -> SweepDef {
     SweepDef {
@@ -240,7 +206,7 @@ pub fn merge_with(dirs: &[PathBuf], out: &Path, parquet: bool) -> Result<SweepRe
     }
     let mut unit = DirWriter::begin(out, "sweep")?;
     let tmp = out.join(PARTIAL_CSV);
-    let _ = fs::remove_file(out.join(super::PARTIAL_DEF));
+    let _ = fs::remove_file(out.join(super::dir::PARTIAL_DEF));
     integrity::register_temporary(&tmp).map_err(|e| OutputError {
         path: tmp.clone(),
         source: e,

@@ -32,130 +32,35 @@
 mod columnar;
 pub mod command;
 pub mod csv;
+mod dir;
 pub mod dist;
+pub mod error;
 pub mod layout;
 pub mod merge;
 pub mod plan;
 mod sampler;
+pub mod shard;
 pub mod stats;
 
+pub use dir::{check_sweep_dir, read_def, sweep_toml, SweepReport, PARTIAL_CSV, PARTIAL_DEF};
 pub use dist::{DistError, Distribution, VarySpec};
+pub use error::SweepError;
 pub use merge::{merge, merge_with};
 
 /// Whether this build writes `runs.parquet` (the `parquet` feature).
 pub const PARQUET: bool = cfg!(feature = "parquet");
 pub use plan::{Plan, RunParams, RunRecord, SweepDef};
+pub use shard::Shard;
 pub use stats::Stats;
 
 use crate::integrity::{io_err, kill_point, verify_dir, DirState, DirWriter};
 use crate::output::{write_atomic, OutputError};
-use auvpf_sim::{builtin, Scenario, ScenarioError};
+use auvpf_sim::{builtin, Scenario};
+use dir::{corrupt, def_difference, finalize};
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
 use std::fs;
 use std::io::{BufRead, BufReader, Seek, Write};
 use std::path::{Path, PathBuf};
-
-/// Errors of sweeps and merges. Everything but [`SweepError::Output`] is bad input.
-#[derive(Debug, thiserror::Error)]
-pub enum SweepError {
-    /// A `--vary` argument that is malformed or names an unusable key.
-    #[error("--vary {arg}: {reason}")]
-    Vary {
-        /// The argument (`KEY=DIST`).
-        arg: String,
-        /// Why it is refused.
-        reason: String,
-    },
-    /// Another option with a bad value.
-    #[error("{option}: {reason}")]
-    Option {
-        /// The option (`--shard`).
-        option: &'static str,
-        /// Why it is refused.
-        reason: String,
-    },
-    /// The base scenario.
-    #[error(transparent)]
-    Scenario(#[from] ScenarioError),
-    /// Directories that cannot be merged (different sweeps, missing or duplicate shards).
-    #[error("merge: {0}")]
-    Merge(String),
-    /// A sweep directory file that cannot be read or is malformed.
-    #[error("{path}: {reason}")]
-    Corrupt {
-        /// The file.
-        path: PathBuf,
-        /// What is wrong.
-        reason: String,
-    },
-    /// `--resume` of a directory whose interrupted sweep has another definition.
-    #[error("--resume: {0}")]
-    Resume(String),
-    /// Writing the outputs failed (a full disk, an I/O error): the sweep stopped; what it
-    /// had finished is kept for `--resume`.
-    #[error(transparent)]
-    Output(#[from] OutputError),
-}
-
-impl SweepError {
-    pub(crate) fn option(option: &'static str, reason: impl Into<String>) -> Self {
-        SweepError::Option {
-            option,
-            reason: reason.into(),
-        }
-    }
-
-    /// Whether this is bad input (exit code 2) rather than an I/O failure.
-    pub fn is_input(&self) -> bool {
-        !matches!(self, SweepError::Output(_))
-    }
-}
-
-/// Shard `index` of `count` (1-based): the runs with index ≡ `index` − 1 (mod `count`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Shard {
-    /// K, 1 ≤ K ≤ M.
-    pub index: u64,
-    /// M ≥ 1.
-    pub count: u64,
-}
-
-impl Shard {
-    /// Parses `K/M`.
-    pub fn parse(s: &str) -> Result<Self, SweepError> {
-        let bad = || {
-            SweepError::option(
-                "--shard",
-                format!("expected K/M with 1 <= K <= M, got `{s}`"),
-            )
-        };
-        let (k, m) = s.split_once('/').ok_or_else(bad)?;
-        let shard = Shard {
-            index: k.trim().parse().map_err(|_| bad())?,
-            count: m.trim().parse().map_err(|_| bad())?,
-        };
-        shard.check()?;
-        Ok(shard)
-    }
-
-    pub(crate) fn check(&self) -> Result<(), SweepError> {
-        if self.index < 1 || self.index > self.count || self.count > i64::MAX as u64 {
-            return Err(SweepError::option(
-                "--shard",
-                format!("expected K/M with 1 <= K <= M, got {self}"),
-            ));
-        }
-        Ok(())
-    }
-}
-
-impl std::fmt::Display for Shard {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}/{}", self.index, self.count)
-    }
-}
 
 /// What the user asked for (the command line of `auvpf sweep`).
 #[derive(Debug, Clone, PartialEq)]
@@ -241,30 +146,6 @@ impl SweepOptions {
     }
 }
 
-/// What a finished sweep (or merge) wrote.
-#[derive(Debug, Clone)]
-pub struct SweepReport {
-    /// The output directory.
-    pub dir: PathBuf,
-    /// The statistics written to `stats.json`.
-    pub stats: Stats,
-    /// Runs taken over from an interrupted sweep (`--resume`) rather than computed.
-    pub resumed: u64,
-}
-
-/// The rows of an unfinished sweep, appended batch by batch; kept on interruption and on
-/// I/O errors so that `--resume` continues from them.
-pub const PARTIAL_CSV: &str = ".partial.runs.csv";
-/// The definition of the unfinished sweep, written before its first row.
-pub const PARTIAL_DEF: &str = ".partial.sweep.toml";
-
-/// The first dotted key at which two definitions differ, as `` `key` differs (a vs b) ``.
-pub(crate) fn def_difference(a: &SweepDef, b: &SweepDef) -> Option<String> {
-    let a = toml::Value::try_from(a).ok()?;
-    let b = toml::Value::try_from(b).ok()?;
-    merge::first_difference(&a, &b, "")
-}
-
 /// Where a sweep starts.
 enum Start {
     /// From the first run (writing a new partial file).
@@ -273,13 +154,6 @@ enum Start {
     Continue { rows: u64, bytes: u64 },
     /// Nothing left to do: the directory holds this sweep, complete.
     Done,
-}
-
-fn corrupt(path: &Path, reason: impl Into<String>) -> SweepError {
-    SweepError::Corrupt {
-        path: path.to_path_buf(),
-        reason: reason.into(),
-    }
 }
 
 /// Decides where `--resume` starts in `dir`, refusing another sweep's directory.
@@ -438,60 +312,4 @@ pub fn run_sweep(
         stats,
         resumed: done,
     })
-}
-
-/// Computes the stats from the finished rows at `rows` (inside the directory), writes
-/// `stats.json`, `stats.md`, `sweep.toml` (and `runs.parquet`), then moves the rows into
-/// place as `runs.csv`; the caller commits.
-pub(crate) fn finalize(
-    plan: &Plan,
-    unit: &mut DirWriter,
-    rows: &Path,
-    parquet: bool,
-) -> Result<Stats, SweepError> {
-    let stats = Stats::from_file(plan, rows).map_err(|reason| corrupt(rows, reason))?;
-    unit.write("stats.json", stats.to_json().as_bytes())?;
-    unit.write("stats.md", stats.to_markdown().as_bytes())?;
-    unit.write("sweep.toml", sweep_toml(plan.def())?.as_bytes())?;
-    if parquet {
-        columnar::write_parquet(plan, rows, unit)?;
-    }
-    unit.rename_into_place(rows, "runs.csv")?;
-    Ok(stats)
-}
-
-/// Refuses a shard or sweep directory that is incomplete or mixed (see
-/// [`crate::integrity`]); an unmanaged directory (no manifest) is taken as it is.
-pub fn check_sweep_dir(dir: &Path) -> Result<(), SweepError> {
-    let state = verify_dir(dir).map_err(|e| SweepError::Merge(e.to_string()))?;
-    if let DirState::Complete(m) = state {
-        for file in ["runs.csv", "sweep.toml"] {
-            if !m.files.iter().any(|f| f.path == file) {
-                return Err(SweepError::Merge(format!(
-                    "{}: not a sweep directory: its manifest.json does not list {file}",
-                    dir.display()
-                )));
-            }
-        }
-    }
-    Ok(())
-}
-
-/// The text of `sweep.toml`.
-pub fn sweep_toml(def: &SweepDef) -> Result<String, SweepError> {
-    let body = toml::to_string(def).map_err(|e| ScenarioError::invalid("", e.to_string()))?;
-    Ok(format!(
-        "# auvpf sweep definition; `auvpf merge` requires it to be equal across shards (but `shard`).\n{body}"
-    ))
-}
-
-/// Reads a directory's `sweep.toml`.
-pub fn read_def(dir: &Path) -> Result<SweepDef, SweepError> {
-    let path = dir.join("sweep.toml");
-    let corrupt = |reason: String| SweepError::Corrupt {
-        path: path.clone(),
-        reason,
-    };
-    let text = fs::read_to_string(&path).map_err(|e| corrupt(e.to_string()))?;
-    toml::from_str(&text).map_err(|e| corrupt(e.to_string()))
 }

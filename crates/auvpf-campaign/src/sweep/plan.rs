@@ -13,14 +13,13 @@
 //! samplers in `sweep::sampler`, the index arithmetic in [`super::layout`] and the
 //! re-run command in [`super::command`].
 
-use super::command::rerun_command;
-pub use super::command::{literal, shell_quote};
 use super::dist::{Distribution, VarySpec};
+use super::error::{vary_err, SweepError};
 use super::layout;
 pub use super::layout::replicate_seed;
 pub use super::sampler::ColumnType;
 use super::sampler::{coerce, key_type, uniform, KeyType, Sampler};
-use super::{Shard, SweepError};
+use super::shard::Shard;
 use crate::output::{run_to_dir, OutputError, RunDirError};
 use auvpf_sim::keys;
 use auvpf_sim::metrics::Metrics;
@@ -107,14 +106,6 @@ pub struct Plan {
     points: u64,
     controllers: Vec<ControllerKind>,
     base: toml::Table,
-}
-
-/// `--vary` error for `spec`.
-pub(crate) fn vary_err(spec: &VarySpec, reason: impl Into<String>) -> SweepError {
-    SweepError::Vary {
-        arg: spec.to_string(),
-        reason: reason.into(),
-    }
 }
 
 impl Plan {
@@ -498,11 +489,6 @@ impl Plan {
             error,
             metrics,
         })
-    }
-
-    /// A shell command that re-runs `p` alone with `auvpf run`.
-    pub fn command(&self, p: &RunParams) -> String {
-        rerun_command(&self.def, &self.keys, p)
     }
 
     /// Where the run directories of `--keep-trajectories` go.

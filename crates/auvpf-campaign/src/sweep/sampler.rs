@@ -2,8 +2,8 @@
 //! distribution ([`Sampler`]), typed by the key's value in the base scenario.
 
 use super::dist::VarySpec;
-use super::plan::vary_err;
-use super::SweepError;
+use super::error::vary_err;
+use super::error::SweepError;
 use auvpf_sim::rng::Rng;
 
 /// The type of a scenario key, as its resolved value shows it.

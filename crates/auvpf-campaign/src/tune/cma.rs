@@ -21,7 +21,7 @@
 //! SEED_STREAM)`; restart means are drawn from `Rng::stream(seed, RESTART_STREAM)`. Nothing
 //! depends on the number of threads.
 
-use super::TuneError;
+use super::error::TuneError;
 use auvpf_sim::rng::Rng;
 use cmaes::{CMAESOptions, DVector};
 use std::cell::{Cell, RefCell};

@@ -1,6 +1,7 @@
 //! The files of a tune directory: `tune.csv` rows, `best.toml`, `tune.md`, `tune.toml`.
 
-use super::{Candidate, TuneDef, TuneError, TunePlan, TuneReport};
+use super::error::TuneError;
+use super::plan::{Candidate, TuneDef, TunePlan, TuneReport};
 use crate::compare::{format_value, md_escape};
 use crate::integrity::{DirWriter, OutputError};
 use crate::sweep::csv::{metric_names, sanitize, value_cell};
@@ -166,7 +167,7 @@ fn markdown(plan: &TunePlan, report: &TuneReport) -> String {
     if def.robust.is_empty() {
         s += ", one run per evaluation.\n\n";
     } else {
-        use crate::sweep::plan::shell_quote;
+        use crate::sweep::command::shell_quote;
         let mut sweep = vec![
             "auvpf".to_string(),
             "sweep".into(),

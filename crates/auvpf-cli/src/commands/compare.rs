@@ -1,4 +1,4 @@
-use super::{load, plot::plot_after_run};
+use super::{load::load, plot::plot_after_run};
 use crate::cli::{CompareArgs, ScenarioArgs};
 use crate::report::{Report, EXIT_FAILED};
 use auvpf_campaign::compare::compare_variants;

@@ -1,4 +1,4 @@
-use super::{load, plot::plot_after_run, table::metrics_table};
+use super::{load::load, plot::plot_after_run, table::metrics_table};
 use crate::cli::RunArgs;
 use crate::report::{Report, EXIT_FAILED};
 use auvpf_campaign::integrity;

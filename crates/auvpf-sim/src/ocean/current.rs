@@ -230,7 +230,7 @@ impl CurrentSample {
     /// The body-frame current ν_c = (u_c, w_c) = Rᵀ(θ)(V_x, V_z), m/s, given (sin θ, cos θ).
     #[inline]
     pub fn body(&self, sin_cos_theta: (f64, f64)) -> (f64, f64) {
-        super::earth_to_body(sin_cos_theta, (self.vx, self.vz))
+        super::axes::earth_to_body(sin_cos_theta, (self.vx, self.vz))
     }
 
     /// The rate of the body-frame current at pitch rate `q` (rad/s) for this (held)

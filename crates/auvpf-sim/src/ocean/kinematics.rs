@@ -55,7 +55,7 @@ impl WaveKinematics {
     #[inline]
     pub fn body_acceleration(&self, (sin, cos): (f64, f64)) -> (f64, f64, f64) {
         let [ax, _, az] = self.acceleration;
-        let (au, aw) = super::earth_to_body((sin, cos), (ax, az));
+        let (au, aw) = super::axes::earth_to_body((sin, cos), (ax, az));
         let g = &self.acceleration_gradient;
         // n = (sin θ, cos θ), e_ξ = (cos θ, −sin θ) in (x, z): ∂a_w/∂ξ = nᵀ G e_ξ.
         let (gx, gz) = (g[0][0] * cos - g[0][2] * sin, g[2][0] * cos - g[2][2] * sin);

@@ -4,6 +4,8 @@
 //!
 //! | module | model | per-sample call |
 //! |---|---|---|
+//! | [`axes`] | earth to body axes, Rᵀ(θ) | – |
+//! | [`seawater`] | ρ and g | – |
 //! | [`current`] | V(t) = V0 + Gauss–Markov, clamped, at elevation γ | [`Current::sample`] |
 //! | [`spectrum`] | JONSWAP (γ = 3.3) and Pierson–Moskowitz spectra in (Hs, Tp) | – |
 //! | [`spheroid`] | closed-form Froude–Krylov loads on a submerged prolate spheroid | – |
@@ -16,28 +18,26 @@
 //! the earth rates by ẋ = u cosθ + w sinθ, ż = −u sinθ + w cosθ, i.e. η̇ = R(θ)ν with
 //! R(θ) = [[cosθ, sinθ], [−sinθ, cosθ]]. [`earth_to_body`] applies Rᵀ(θ).
 
+pub mod axes;
 pub mod current;
 pub mod kinematics;
+pub mod seawater;
 pub mod spectrum;
 pub mod spheroid;
 pub mod spreading;
 pub mod surface;
 pub mod waves;
 
+pub use axes::earth_to_body;
 pub use current::{Current, CurrentParams, CurrentProfile, CurrentSample};
 pub use kinematics::WaveKinematics;
+pub use seawater::{GRAVITY, SEA_WATER_DENSITY};
 pub use spectrum::{SpectrumKind, WaveSpectrum};
 pub use spheroid::{AddedMass, HullGeometry};
 pub use surface::SurfaceMode;
 pub use waves::{WaveField, WaveLoads, WaveParams, WaveSample};
 
 use serde::{Deserialize, Serialize};
-
-/// Sea-water density ρ used by the wave loads, kg/m³ (the standard value of DNV-RP-C205).
-pub const SEA_WATER_DENSITY: f64 = 1025.0;
-
-/// Acceleration of gravity g, m/s² (the value of SPEC §10).
-pub const GRAVITY: f64 = 9.81;
 
 /// `[ocean]`: `[ocean.current]` and `[ocean.waves]`, both off by default, and the free
 /// surface.
@@ -67,34 +67,9 @@ impl OceanConfig {
     }
 }
 
-/// An earth-frame vector (x forward, z down) in body axes: Rᵀ(θ)·(a_x, a_z) =
-/// (a_x cosθ − a_z sinθ, a_x sinθ + a_z cosθ), given (sin θ, cos θ). For a velocity it
-/// is the body-frame (u, w) of an earth-frame (ẋ, ż); for a force (X, Z) of (F_x, F_z).
-#[inline]
-pub fn earth_to_body((sin, cos): (f64, f64), (ax, az): (f64, f64)) -> (f64, f64) {
-    (ax * cos - az * sin, ax * sin + az * cos)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn earth_to_body_inverts_the_kinematics() {
-        // ẋ = u cosθ + w sinθ, ż = −u sinθ + w cosθ (SPEC §2): mapping (ẋ, ż) back
-        // gives (u, w).
-        let (u, w, theta) = (1.5, -0.2, 0.3f64);
-        let (s, c) = theta.sin_cos();
-        let (xd, zd) = (u * c + w * s, -u * s + w * c);
-        let (ub, wb) = earth_to_body((s, c), (xd, zd));
-        assert!((ub - u).abs() < 1e-15 && (wb - w).abs() < 1e-15);
-        // Nose-up pitch: a horizontal earth vector gains a positive (downward) body w
-        // component, an upward one (−z) a positive u component.
-        let (_, wb) = earth_to_body((s, c), (1.0, 0.0));
-        assert!(wb > 0.0);
-        let (ub, _) = earth_to_body((s, c), (0.0, -1.0));
-        assert!(ub > 0.0);
-    }
 
     #[test]
     fn defaults_are_off_and_round_trip_through_toml() {

@@ -184,7 +184,7 @@ impl HullGeometry {
     pub fn added_mass(&self) -> AddedMass {
         let (k1, k2, k_rot) = self.lamb_factors();
         let (a, b) = self.semi_axes();
-        let rho_v = super::SEA_WATER_DENSITY * self.volume();
+        let rho_v = super::seawater::SEA_WATER_DENSITY * self.volume();
         AddedMass {
             surge: k1 * rho_v,
             heave: k2 * rho_v,
@@ -443,7 +443,10 @@ mod tests {
     #[test]
     fn physical_limits() {
         let hull = HullGeometry::paper();
-        let (rho, g) = (super::super::SEA_WATER_DENSITY, super::super::GRAVITY);
+        let (rho, g) = (
+            super::super::seawater::SEA_WATER_DENSITY,
+            super::super::seawater::GRAVITY,
+        );
         // Long head-sea wave under a crest (P real, positive): downward force ρVgk|P|/ρg,
         // no surge force (Im P = 0).
         let k = 1e-4;
@@ -548,7 +551,7 @@ mod tests {
     fn geometry_presets_and_validation() {
         let p = HullGeometry::paper();
         let m = 1089.8;
-        assert!((p.volume() * super::super::SEA_WATER_DENSITY / m - 1.0).abs() < 2e-3);
+        assert!((p.volume() * super::super::seawater::SEA_WATER_DENSITY / m - 1.0).abs() < 2e-3);
         let r = HullGeometry::remus100();
         assert!((r.volume() / (308.0 / (1025.0 * 9.81)) - 1.0).abs() < 0.013);
         p.validate().unwrap();

@@ -64,10 +64,10 @@
 //! the load scale (tested). Cost ≈ 3 ns per component per sample for the loads.
 
 use super::kinematics::WaveKinematics;
+use super::seawater::{GRAVITY, SEA_WATER_DENSITY};
 use super::spectrum::{SpectrumKind, WaveSpectrum};
 use super::spheroid::{shape_factors, HullGeometry};
 use super::spreading::{SpreadingLaw, MAX_SPREADING};
-use super::{GRAVITY, SEA_WATER_DENSITY};
 use crate::elementary;
 use crate::error::ScenarioError;
 use crate::rng::{streams, Rng};
@@ -247,7 +247,7 @@ impl WaveLoads {
     /// of the two (see the tests for the size of either approximation at 5°).
     #[inline]
     pub fn to_body(&self, sin_cos_theta: (f64, f64)) -> WaveLoads {
-        let (x, z) = super::earth_to_body(sin_cos_theta, (self.x, self.z));
+        let (x, z) = super::axes::earth_to_body(sin_cos_theta, (self.x, self.z));
         WaveLoads { x, z, m: self.m }
     }
 }
@@ -1342,7 +1342,7 @@ mod tests {
                 let mag = rg * w.amplitude * (-w.k * z).exp();
                 let (fx, fz, my) = froude_krylov(&hull, w.k, PI, theta, (mag * c, mag * s));
                 // exact body-axis loads of the pitched hull
-                let (bx, bz) = crate::ocean::earth_to_body((st, ct), (fx, fz));
+                let (bx, bz) = crate::ocean::axes::earth_to_body((st, ct), (fx, fz));
                 ex[0] += bx;
                 ex[1] += bz;
                 ex[2] += my;
