@@ -1,6 +1,6 @@
 //! Named signals: what a controller, a guidance law or an estimator reports each sample.
 //!
-//! A set of signals is declared once with [`signals!`]: one struct of `f64` fields whose
+//! A set of signals is declared once with [`signals!`](crate::signals!): one struct of `f64` fields whose
 //! declaration gives each signal its name (the trajectory column, the Python telemetry
 //! key, the C signal name), its unit and its description, in one order. Everything that
 //! shows signals — the recorder's CSV header and rows, Python's `telemetry`, the C
@@ -41,7 +41,7 @@ pub struct Signal {
 /// [`Signals::visit`].
 pub const MAX_SIGNALS: usize = 64;
 
-/// A fixed set of named `f64` signals, declared with [`signals!`].
+/// A fixed set of named `f64` signals, declared with [`signals!`](crate::signals!).
 pub trait Signals: Copy + Default + PartialEq + core::fmt::Debug {
     /// Every signal, in the order of [`Signals::write`].
     const SIGNALS: &'static [Signal];

@@ -1,6 +1,6 @@
 //! The controller registry: `[controller]`'s parameter groups and every control law, each
 //! declared once. Adding a controller is its law file in `auvpf_core::controller` plus
-//! one line in [`controllers!`]'s list below; a new parameter group (a new
+//! one line in `controllers!`'s list below; a new parameter group (a new
 //! `[controller.xyz]` table) is one more line in the table's list.
 //!
 //! A group marked `(flatten)` has its keys directly in `[controller]` (`u_d`, `forces`).

@@ -1,5 +1,5 @@
 //! The path registry: every path kind `path.kind` can name, each listed once in
-//! [`paths!`] with its name and its spec type (its keys are the spec's fields, its
+//! `paths!` with its name and its spec type (its keys are the spec's fields, its
 //! checks its [`PathSpec::build`]). From the list come [`PathConfig`] (the `[path]`
 //! table, tagged by `kind`), [`AnyPath`] (enum dispatch over the built paths) and the
 //! name list with did-you-mean.

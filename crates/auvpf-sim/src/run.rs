@@ -267,7 +267,7 @@ where
     }
 
     /// The recorded columns, in order (give them to [`Sink::begin`] before stepping):
-    /// the names of [`Row::columns`]'s groups, which do not depend on the values.
+    /// the names of `Row::columns`'s groups, which do not depend on the values.
     pub fn columns(&self) -> Vec<&'static str> {
         let v = &self.state.vehicle;
         let row = Row {

@@ -9,7 +9,7 @@
 //! Each is sampled every T: `step(&Measurement3d) -> Command3d` (the 12-state
 //! measurement; the commanded propeller speed and fin angles and the forces they give),
 //! then read-only telemetry: the frame's [`FrameSignals`] and the law's own, each declared
-//! once with its names and units ([`crate::signals`](mod@crate::signals)).
+//! once with its names and units ([`crate::signal`]).
 
 mod common;
 mod eso_ntd;

@@ -1,4 +1,4 @@
-//! The vehicle registry: every `vehicle.preset`, listed once in [`vehicles!`] with its
+//! The vehicle registry: every `vehicle.preset`, listed once in `vehicles!` with its
 //! name and its spec (a [`VehicleSpec`] in `crate::vehicles`). From the list come
 //! [`VehicleConfig`] (the `[vehicle]` table, tagged by `preset`), the preset names with
 //! did-you-mean, and the dispatch to each spec.
