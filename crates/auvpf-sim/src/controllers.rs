@@ -241,6 +241,61 @@ impl Reads {
     }
 }
 
+impl std::fmt::Display for KeyPattern {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            KeyPattern::Key(k) => write!(f, "controller.{k}"),
+            KeyPattern::Table(t) => write!(f, "controller.{t}.*"),
+        }
+    }
+}
+
+/// Why `key` (dotted from the file's root) changes nothing when it lies under
+/// `[controller]` and none of `kinds` reads it (issue 30, item 3); None when some kind
+/// reads it or the key is outside `[controller]` (not the controller's to judge).
+pub fn unread_reason(key: &str, kinds: &[ControllerKind]) -> Option<String> {
+    let rest = key.trim().strip_prefix("controller.")?;
+    if kinds.iter().any(|k| k.reads().contains(rest)) {
+        return None;
+    }
+    let names: Vec<&str> = kinds.iter().map(|k| k.name()).collect();
+    let reads = match kinds {
+        [one] => format!(
+            " (it reads {})",
+            one.reads()
+                .0
+                .iter()
+                .map(ToString::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        _ => String::new(),
+    };
+    Some(format!(
+        "not read by {}{reads}, so it changes nothing",
+        names.join(", ")
+    ))
+}
+
+/// The warning for `option KEY` (`--set`, `--vary`, `--param`) when [`unread_reason`]
+/// finds the key unread.
+pub fn unread_key(option: &str, key: &str, kinds: &[ControllerKind]) -> Option<String> {
+    unread_reason(key, kinds).map(|r| format!("{option} {}: {r}", key.trim()))
+}
+
+/// [`unread_key`] for every `KEY=…` argument of `option`, in order.
+pub fn unread_keys(option: &str, args: &[String], kinds: &[ControllerKind]) -> Vec<String> {
+    args.iter()
+        .filter_map(|a| {
+            unread_key(
+                option,
+                a.split_once('=').map_or(a.as_str(), |(k, _)| k),
+                kinds,
+            )
+        })
+        .collect()
+}
+
 impl ControllerKind {
     /// All kinds: the paper's three in its numbering, then pid-depth and open-loop.
     pub const ALL: &'static [ControllerKind] = <Self as Named>::ALL;
@@ -312,6 +367,39 @@ mod tests {
         let open = ControllerKind::OpenLoop.reads();
         assert!(open.contains("forces") && open.contains("actuators") && !open.contains("u_d"));
         assert!(ControllerKind::FuzzySmc.reads().contains("smc.lambda"));
+    }
+
+    #[test]
+    fn a_key_no_selected_law_reads_is_named_with_what_the_law_reads() {
+        let pid = [ControllerKind::PidDepth];
+        let w = unread_key("--param", "controller.k1", &pid).unwrap();
+        assert!(w.starts_with("--param controller.k1: not read by pid-depth (it reads "));
+        assert!(w.contains("controller.pid.*") && w.contains("controller.u_d"));
+        assert!(w.ends_with("so it changes nothing"), "{w}");
+        assert_eq!(unread_key("--set", "controller.pid.k_pz", &pid), None);
+        // Outside [controller] the controller has no say; `controller.kind` is always read.
+        assert_eq!(unread_key("--set", "plant.scale.m11", &pid), None);
+        assert_eq!(unread_key("--set", "controller.kind", &pid), None);
+        let args = [
+            "controller.k1=2".to_string(),
+            "controller.pid.k_pz = 1".into(),
+        ];
+        assert_eq!(
+            unread_keys("--set", &args, &pid),
+            [unread_key("--set", "controller.k1", &pid).unwrap()]
+        );
+        // Any one of several kinds reading the key is enough.
+        let both = [ControllerKind::PidDepth, ControllerKind::EsoNtdBackstepping];
+        assert_eq!(unread_key("--vary", "controller.k1", &both), None);
+        let w = unread_key(
+            "--vary",
+            "controller.eso.omega1",
+            &[pid[0], ControllerKind::FuzzySmc],
+        );
+        assert_eq!(
+            w.as_deref(),
+            Some("--vary controller.eso.omega1: not read by pid-depth, fuzzy-smc, so it changes nothing")
+        );
     }
 
     #[test]

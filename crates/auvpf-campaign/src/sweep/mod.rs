@@ -55,6 +55,7 @@ pub use stats::Stats;
 
 use crate::integrity::{io_err, kill_point, verify_dir, DirState, DirWriter};
 use crate::output::{write_atomic, OutputError};
+use auvpf_sim::controllers::unread_keys;
 use auvpf_sim::{builtin, Scenario};
 use dir::{corrupt, def_difference, finalize};
 use rayon::prelude::*;
@@ -107,6 +108,12 @@ impl SweepSpec {
             base,
         };
         let plan = Plan::new(def)?;
+        let kinds = match plan.controllers() {
+            [] => vec![plan.def().base.controller.kind],
+            some => some.to_vec(),
+        };
+        warnings.extend(unread_keys("--set", &self.set, &kinds));
+        warnings.extend(unread_keys("--vary", &self.vary, &kinds));
         if self.runs > 1 && !plan.has_replicate_variation() {
             warnings.push(format!(
                 "no random or seq key: the {} replicates of each grid point are identical",

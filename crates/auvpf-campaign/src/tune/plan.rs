@@ -6,6 +6,7 @@ use super::error::TuneError;
 use super::objective::{default_objective, Aggregate, Objective};
 use super::param::ParamSpec;
 use crate::sweep::{SweepError, SweepSpec};
+use auvpf_sim::controllers::{unread_keys, unread_reason};
 use auvpf_sim::keys;
 use auvpf_sim::metrics::Metrics;
 use auvpf_sim::recorder::NullSink;
@@ -192,6 +193,12 @@ impl TuneSpec {
                 "must be at least 1 evaluation",
             ));
         }
+        warnings.extend(unread_keys("--set", &self.set, &[base.controller.kind]));
+        warnings.extend(unread_keys(
+            "--robust",
+            &self.robust,
+            &[base.controller.kind],
+        ));
         let base_table = match toml::Value::try_from(&base) {
             Ok(toml::Value::Table(t)) => t,
             _ => return Err(ScenarioError::invalid("", "scenario does not serialize").into()),
@@ -212,6 +219,9 @@ impl TuneSpec {
                 return Err(param_err(arg, format!("`{}` is tuned twice", p.key)));
             }
             let v = tunable_value(&base_table, &p.key).map_err(|r| param_err(arg, r))?;
+            if let Some(reason) = unread_reason(&p.key, &[base.controller.kind]) {
+                return Err(param_err(arg, reason));
+            }
             let inside = v.clamp(p.lo, p.hi);
             clamped.push(inside != v);
             start.push(inside);

@@ -4,6 +4,7 @@ use crate::report::{Report, EXIT_FAILED};
 use auvpf_campaign::compare::compare_variants;
 use auvpf_campaign::integrity::{self, DirState};
 use auvpf_campaign::tune::{self, TuneDef};
+use auvpf_sim::controllers::unread_keys;
 use auvpf_sim::scenario::ControllerKind;
 use auvpf_sim::Scenario;
 use std::path::{Path, PathBuf};
@@ -60,6 +61,14 @@ pub fn compare(a: CompareArgs) -> Result<ExitCode, Report> {
         .collect::<Result<Vec<_>, _>>()?;
     if kinds.is_empty() && scenarios.len() == 1 {
         kinds = ControllerKind::compared_on(&scenarios[0].vehicle).to_vec();
+    }
+    let judged: Vec<ControllerKind> = if kinds.is_empty() {
+        scenarios.iter().map(|s| s.controller.kind).collect()
+    } else {
+        kinds.clone()
+    };
+    for w in unread_keys("--set", &a.set, &judged) {
+        eprintln!("warning: {w}");
     }
     let runs = variants(&scenarios, &kinds)?;
     let title = scenarios

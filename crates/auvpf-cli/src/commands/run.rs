@@ -3,6 +3,7 @@ use crate::cli::RunArgs;
 use crate::report::{Report, EXIT_FAILED};
 use auvpf_campaign::integrity;
 use auvpf_campaign::output::run_to_dir_observed;
+use auvpf_sim::controllers::unread_keys;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -48,6 +49,9 @@ fn progress_bar(duration: f64, quiet: bool) -> Option<ProgressBar> {
 pub fn run(a: RunArgs) -> Result<ExitCode, Report> {
     check_source_dir(&a.scenario.scenario)?;
     let scenario = load(&a.scenario, a.controller.as_deref())?;
+    for w in unread_keys("--set", &a.scenario.set, &[scenario.controller.kind]) {
+        eprintln!("warning: {w}");
+    }
     let dir = a
         .out
         .clone()
