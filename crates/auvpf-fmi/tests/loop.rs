@@ -1,0 +1,195 @@
+//! The controller and plant instances closed into a loop reproduce `run::simulate` to
+//! the bit (the master steps the controller, then the plant, with h = T); and FMI's
+//! error behaviour: bad parameters and non-finite inputs are refused naming the key.
+
+use auvpf_fmi::instance::{Instance, Phase};
+use auvpf_fmi::model::{Model, Role, Slot};
+use auvpf_sim::recorder::MemorySink;
+use auvpf_sim::{builtin, run, Scenario};
+
+fn scenario(name: &str, sets: &[&str]) -> Scenario {
+    let source = builtin::resolve(name).unwrap();
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    Scenario::load(&source, &sets).unwrap().0
+}
+
+fn vr(m: &Model, name: &str) -> u32 {
+    m.variables.iter().find(|v| v.name == name).unwrap().vr
+}
+
+/// Runs the two instances as the scripts' masters do; returns per sample the state at
+/// t_k and the command computed from it.
+fn co_simulate(s: &Scenario) -> Vec<[f64; 8]> {
+    let text = s.to_toml();
+    let mut c = Instance::new(Model::new(Role::Controller, &text).unwrap());
+    let mut p = Instance::new(Model::new(Role::Plant, &text).unwrap());
+    for i in [&mut c, &mut p] {
+        i.setup_experiment(0.0).unwrap();
+        i.enter_initialization().unwrap();
+        i.exit_initialization().unwrap();
+    }
+    let (cm, pm) = (c.model().clone(), p.model().clone());
+    let state: Vec<u32> = ["x", "z", "theta", "u", "w", "q"]
+        .iter()
+        .map(|n| vr(&pm, n))
+        .collect();
+    let inputs: Vec<u32> = ["x", "z", "theta", "u", "w", "q"]
+        .iter()
+        .map(|n| vr(&cm, n))
+        .collect();
+    let commands: Vec<&str> = pm
+        .variables
+        .iter()
+        .filter(|v| matches!(v.slot, Slot::Input(_)))
+        .map(|v| v.name.as_str())
+        .collect();
+    let (dt, n) = (s.sample_time, s.steps());
+    let mut rows = Vec::new();
+    for k in 0..=n {
+        let t = k as f64 * dt;
+        let mut row = [0.0; 8];
+        for (j, (&from, &to)) in state.iter().zip(&inputs).enumerate() {
+            let v = p.get_real(from).unwrap();
+            row[j] = v;
+            c.set_real(to, v).unwrap();
+        }
+        c.do_step(t, dt).unwrap();
+        for (j, name) in commands.iter().enumerate() {
+            let v = c.get_real(vr(&cm, name)).unwrap();
+            if j < 2 {
+                row[6 + j] = v;
+            }
+            p.set_real(vr(&pm, name), v).unwrap();
+        }
+        rows.push(row);
+        if k < n {
+            p.do_step(t, dt).unwrap();
+        }
+    }
+    rows
+}
+
+fn reference(s: &Scenario) -> Vec<[f64; 8]> {
+    let mut sink = MemorySink::default();
+    run::simulate(s, 1, &mut sink).unwrap();
+    let cols: Vec<Vec<f64>> = ["x", "z", "theta", "u", "w", "q", "F_u", "F_q"]
+        .iter()
+        .map(|c| sink.column(c).unwrap())
+        .collect();
+    (0..sink.len())
+        .map(|i| core::array::from_fn(|j| cols[j][i]))
+        .collect()
+}
+
+#[test]
+fn the_two_fmus_reproduce_the_run_loop_bit_for_bit() {
+    for (name, duration) in [("uncertain", "duration=3"), ("remus-tanh", "duration=3")] {
+        let s = scenario(name, &[duration]);
+        let (a, b) = (co_simulate(&s), reference(&s));
+        assert_eq!(a.len(), b.len(), "{name}");
+        assert_eq!(a.len(), 3001);
+        for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+            for j in 0..8 {
+                assert_eq!(
+                    x[j].to_bits(),
+                    y[j].to_bits(),
+                    "{name}: sample {k} column {j}"
+                );
+            }
+        }
+        // The loop moved: the vehicle is not where it started.
+        assert!(a[3000][0] > a[0][0] + 3.0, "{name}");
+    }
+}
+
+#[test]
+fn a_bad_parameter_is_refused_naming_its_key_and_changes_nothing() {
+    let s = scenario("uncertain", &[]);
+    let m = Model::new(Role::Controller, &s.to_toml()).unwrap();
+    let omega1 = vr(&m, "controller.eso.omega1");
+    let mut c = Instance::new(m);
+    let e = c.set_real(omega1, -1.0).unwrap_err();
+    assert!(e.message.contains("controller.eso.omega1"), "{}", e.message);
+    assert_eq!(c.get_real(omega1).unwrap(), 20.0);
+    let e = c.set_real(omega1, f64::INFINITY).unwrap_err();
+    assert!(e.message.contains("controller.eso.omega1"), "{}", e.message);
+    c.set_real(omega1, 25.0).unwrap();
+    assert_eq!(c.get_real(omega1).unwrap(), 25.0);
+    c.enter_initialization().unwrap();
+    c.exit_initialization().unwrap();
+    assert_eq!(c.phase(), Phase::Step);
+    // Fixed after initialization.
+    let e = c.set_real(omega1, 30.0).unwrap_err();
+    assert!(e.message.contains("controller.eso.omega1") && e.message.contains("fixed"));
+    // Reset brings back the scenario's value.
+    c.reset();
+    assert_eq!(c.get_real(omega1).unwrap(), 20.0);
+}
+
+#[test]
+fn a_non_finite_input_is_refused_naming_it() {
+    let s = scenario("uncertain", &[]);
+    let m = Model::new(Role::Controller, &s.to_toml()).unwrap();
+    let w = vr(&m, "w");
+    let mut c = Instance::new(m);
+    c.enter_initialization().unwrap();
+    c.exit_initialization().unwrap();
+    let e = c.set_real(w, f64::NAN).unwrap_err();
+    assert_eq!(e.message, "input w must be finite, got NaN");
+    assert_eq!(c.get_real(w).unwrap(), 0.0);
+    let f_u = vr(c.model(), "F_u");
+    let e = c.set_real(f_u, 1.0).unwrap_err();
+    assert!(e.message.contains("output F_u"));
+    assert!(c.get_real(9999).is_err() && c.get_integer(0).is_err());
+}
+
+#[test]
+fn steps_must_fit_the_sampling() {
+    let s = scenario("uncertain", &[]);
+    let text = s.to_toml();
+    let mut p = Instance::new(Model::new(Role::Plant, &text).unwrap());
+    assert!(p.do_step(0.0, 0.001).is_err(), "before initialization");
+    p.enter_initialization().unwrap();
+    p.exit_initialization().unwrap();
+    let e = p.do_step(0.0, 0.0015).unwrap_err();
+    assert!(e.message.contains("sample_time"), "{}", e.message);
+    // A refused step size changes nothing: the right one is taken from t = 0.
+    p.do_step(0.0, 0.001).unwrap();
+    p.reset();
+    p.enter_initialization().unwrap();
+    p.exit_initialization().unwrap();
+    // Several samples in one step: the same state as one at a time.
+    p.do_step(0.0, 0.005).unwrap();
+    let mut q = Instance::new(Model::new(Role::Plant, &text).unwrap());
+    q.enter_initialization().unwrap();
+    q.exit_initialization().unwrap();
+    for k in 0..5 {
+        q.do_step(k as f64 * 0.001, 0.001).unwrap();
+    }
+    for v in 0..6 {
+        assert_eq!(p.get_real(v).unwrap(), q.get_real(v).unwrap());
+    }
+    let e = q.do_step(0.1, 0.001).unwrap_err();
+    assert!(e.message.contains("currentCommunicationPoint"));
+}
+
+#[test]
+fn the_controller_samples_once_per_sample_time() {
+    let s = scenario("uncertain", &[]);
+    let m = Model::new(Role::Controller, &s.to_toml()).unwrap();
+    let f_u = vr(&m, "F_u");
+    let mut half = Instance::new(m.clone());
+    let mut whole = Instance::new(m);
+    for i in [&mut half, &mut whole] {
+        i.enter_initialization().unwrap();
+        i.exit_initialization().unwrap();
+    }
+    // Two half steps take one sample, at t = 0, as one whole step does.
+    half.do_step(0.0, 0.0005).unwrap();
+    let after_first = half.get_real(f_u).unwrap();
+    half.do_step(0.0005, 0.0005).unwrap();
+    assert_eq!(half.get_real(f_u).unwrap(), after_first);
+    whole.do_step(0.0, 0.001).unwrap();
+    assert_eq!(whole.get_real(f_u).unwrap(), after_first);
+    assert!(after_first != 0.0);
+}
