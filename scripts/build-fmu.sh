@@ -7,7 +7,7 @@
 # The FMU holds modelDescription.xml and resources/ (the resolved scenario), written by
 # the `auvpf-fmu` binary from the controller's declared signals and the scenario's keys,
 # and binaries/linux64/<modelIdentifier>.so, the crate auvpf-fmi's cdylib (release).
-# AUVPF_FMI_PROFILE=dev|release (default release) picks the build profile.
+# AUVPF_FMI_PROFILE=dev|test|release (default release) picks the build profile.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 usage="usage: scripts/build-fmu.sh SCENARIO [--plant] [--set KEY=VALUE]... [--out FILE.fmu]"
@@ -35,11 +35,20 @@ profile=${AUVPF_FMI_PROFILE:-release}
 if [ -f "$scenario" ]; then scenario=$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario"); fi
 case "$out" in /*) ;; *) out=$PWD/$out ;; esac
 cd "$ROOT"
-cargo build --quiet --profile "$profile" -p auvpf-fmi
-TARGET_DIR=$(cargo metadata --format-version 1 --no-deps --offline \
-  | python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
-[ "$profile" = dev ] && dir=debug || dir=$profile
-build="$TARGET_DIR/$dir"
+# AUVPF_BUILD_DIR: a directory that already holds auvpf-fmu and libauvpf_fmi.so (as
+# scripts/test-all.sh passes: its workspace build made them); otherwise built here.
+if [ -n "${AUVPF_BUILD_DIR:-}" ]; then
+  build=$AUVPF_BUILD_DIR
+else
+  cargo build --quiet --profile "$profile" -p auvpf-fmi
+  TARGET_DIR=$(cargo metadata --format-version 1 --no-deps --offline \
+    | python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
+  case "$profile" in dev|test) dir=debug ;; *) dir=$profile ;; esac
+  build="$TARGET_DIR/$dir"
+fi
+for f in auvpf-fmu libauvpf_fmi.so; do
+  [ -e "$build/$f" ] || { echo "error: $build/$f was not built" >&2; exit 1; }
+done
 stage=$(mktemp -d)
 trap 'rm -rf "$stage"' EXIT
 id=$("$build/auvpf-fmu" "$scenario" "${args[@]}" --dir "$stage")

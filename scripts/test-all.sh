@@ -12,8 +12,9 @@
 #   4. the embedded build for the Cortex-M4F and its run under QEMU
 #      (scripts/embedded-build.sh --run);
 #   5. the output-integrity stress test, the bounded-memory sweep (10^3-10^5 runs), the Parquet check with
-#      pandas and polars, and a real single-node Slurm (scripts/{kill-stress,
-#      sweep-memory,parquet-python-check,slurm-local-test}.sh);
+#      pandas and polars, the FMI co-simulation check with FMPy and a C importer, and a
+#      real single-node Slurm (scripts/{kill-stress,sweep-memory,parquet-python-check,
+#      fmu-check,slurm-local-test}.sh);
 #   6. the Python package: a fresh venv, `pip install ./python`, pytest python/tests;
 #   7. the browser playground: scripts/build-web.sh (wasm32), then crates/auvpf-web's
 #      clippy, rustdoc and tests: natively, and the page in headless Chromium.
@@ -58,7 +59,8 @@ TARGET_DIR=$(cargo metadata --format-version 1 --no-deps --offline \
 # bit-for-bit tests and the tool of the scripts below.
 export AUVPF_BUILD_DIR="$TARGET_DIR/debug"
 export AUVPF_BIN="$AUVPF_BUILD_DIR/auvpf"
-for built in "$AUVPF_BIN" "$AUVPF_BUILD_DIR/libauvpf_c.a" "$AUVPF_BUILD_DIR/libauvpf_c.so"; do
+for built in "$AUVPF_BIN" "$AUVPF_BUILD_DIR/libauvpf_c.a" "$AUVPF_BUILD_DIR/libauvpf_c.so" \
+  "$AUVPF_BUILD_DIR/libauvpf_fmi.so" "$AUVPF_BUILD_DIR/auvpf-fmu"; do
   if [ ! -e "$built" ]; then
     echo "error: $built was not built by cargo build --workspace --profile test --all-targets" >&2
     exit 1
@@ -86,6 +88,13 @@ scripts/sweep-memory.sh 1000 10000 100000
 
 step "runs.parquet read by pandas and polars (scripts/parquet-python-check.sh)"
 scripts/parquet-python-check.sh
+
+# The FMUs of the library and generator the workspace build made (AUVPF_BUILD_DIR).
+step "FMI co-simulation: fmpy validate, an FMPy and a C master (scripts/fmu-check.sh)"
+if have "the FMI check" "python3-venv, a C compiler and zip (apt-get install python3-venv gcc zip)" \
+  sh -c 'python3 -c "import ensurepip, venv" && command -v "${CC:-cc}" && command -v zip'; then
+  scripts/fmu-check.sh
+fi
 
 step "a real single-node Slurm (scripts/slurm-local-test.sh)"
 if have "the Slurm test" "root and Debian's slurm-wlm and munge (.ci/run installs them)" \

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# The FMUs checked by tools nobody here wrote (issue 26, item 3): for `uncertain` and
+# `remus-tanh`, builds the controller and plant FMUs (scripts/build-fmu.sh), then
+#   1. `fmpy validate` must report no problems for each;
+#   2. a Python master over FMPy's API (scripts/fmu_check.py) closes the loop controller
+#      FMU <-> plant FMU, and FMPy sees fmi2Error for a bad parameter and a NaN input;
+#   3. a C importer (examples/fmi/importer.c), compiled against the fmi2 headers inside
+#      the installed fmpy package (found now, not copied), dlopens the two libraries and
+#      runs the same loop, checking the same errors and their logged messages;
+#   4. both trajectories must equal `auvpf run`'s trajectory.csv (every 10th sample,
+#      every shared column) within 1e-9; the numbers printed are the README's.
+# FMPy is installed into a venv this script creates (FMU_CHECK_VENV: reuse one that has
+# it). If it cannot be installed the script says so and exits 1 under CI=true (exit 0
+# with a loud notice otherwise: nothing was checked).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+# AUVPF_BIN: an already-built `auvpf` (scripts/test-all.sh passes the one cargo test built).
+if [ -z "${AUVPF_BIN:-}" ]; then
+  cargo build --release --quiet -p auvpf-cli
+  AUVPF_BIN=$ROOT/target/release/auvpf
+fi
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+venv=${FMU_CHECK_VENV:-$work/venv}
+if ! { [ -x "$venv/bin/python" ] || python3 -m venv "$venv" >/dev/null 2>&1; } \
+   || ! "$venv/bin/pip" install --quiet --disable-pip-version-check fmpy; then
+  echo "!!!!! fmu-check: cannot set up a venv with fmpy: NOTHING CHECKED !!!!!"
+  [ "${CI:-}" = true ] && exit 1
+  exit 0
+fi
+py="$venv/bin/python"
+cc="${CC:-cc}"
+headers=$("$py" -c 'import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), "c-code"))')
+[ -f "$headers/fmi2FunctionTypes.h" ] || { echo "error: no fmi2 headers in $headers" >&2; exit 1; }
+"$cc" -std=c99 -O2 -Wall -Wextra -Werror -pedantic -I"$headers" examples/fmi/importer.c \
+  -ldl -lm -o "$work/importer"
+echo "C importer built against $headers"
+
+for scenario in uncertain remus-tanh; do
+  d="$work/$scenario"
+  mkdir -p "$d"
+  scripts/build-fmu.sh "$scenario" --out "$d/controller.fmu" >/dev/null
+  scripts/build-fmu.sh "$scenario" --plant --out "$d/plant.fmu" >/dev/null
+  for fmu in controller plant; do
+    report=$("$venv/bin/fmpy" validate "$d/$fmu.fmu")
+    if [ "$report" != "No problems found." ]; then
+      echo "error: fmpy validate $scenario $fmu.fmu:" >&2
+      echo "$report" >&2
+      exit 1
+    fi
+    echo "fmpy validate $scenario/$fmu.fmu: $report"
+    mkdir -p "$d/$fmu"
+    (cd "$d/$fmu" && "$py" -c 'import sys, zipfile; zipfile.ZipFile(sys.argv[1]).extractall()' "$d/$fmu.fmu")
+  done
+  "$AUVPF_BIN" run "$scenario" --quiet --out "$d/run"
+  "$py" scripts/fmu_check.py errors "$d/controller.fmu"
+  "$py" scripts/fmu_check.py master "$d/controller.fmu" "$d/plant.fmu" "$d/fmpy.csv" 10
+  "$work/importer" "$d/controller" "$d/plant" "$d/c.csv" 10 2>/dev/null
+  echo "== $scenario: the co-simulations against auvpf run's trajectory.csv"
+  (cd "$d" && "$py" "$ROOT/scripts/fmu_check.py" compare run/trajectory.csv fmpy.csv c.csv)
+done
+echo "fmu-check: both FMU pairs validated and co-simulated by FMPy and by C as auvpf run"
