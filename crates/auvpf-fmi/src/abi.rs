@@ -647,6 +647,25 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_panic_is_caught_at_the_boundary_as_fmi2_fatal() {
+        let source = auvpf_sim::builtin::resolve("uncertain").unwrap();
+        let text = auvpf_sim::Scenario::load(&source, &[]).unwrap().0.to_toml();
+        let comp = Box::into_raw(Box::new(Component {
+            inst: Instance::new(Model::new(Role::Plant, &text).unwrap()),
+            name: CString::new("p").unwrap(),
+            logger: None,
+            env: std::ptr::null_mut(),
+            debug: false,
+        }))
+        .cast::<c_void>();
+        assert_eq!(with(comp, |_| panic!("a bug")), FMI2_FATAL);
+        // The instance is still there to be freed (and answers).
+        assert_eq!(with(comp, |_| FMI2_OK), FMI2_OK);
+        // SAFETY: made by Box::into_raw above, freed once.
+        unsafe { fmi2FreeInstance(comp) };
+    }
+
+    #[test]
     fn resource_uris() {
         assert_eq!(
             resource_dir("file:///tmp/a%20b/resources").unwrap(),

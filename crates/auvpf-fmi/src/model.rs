@@ -343,31 +343,28 @@ impl Builder {
     }
 
     fn input(&mut self, name: &str, unit: &'static str, what: &str, start: f64) {
-        let vr = self.next(Type::Real);
-        self.variables.push(Variable {
-            name: name.into(),
-            vr,
-            ty: Type::Real,
-            slot: Slot::Input(self.inputs),
-            unit: unit_of(unit),
-            description: what.into(),
-            start: Start::Real(start),
-        });
+        let slot = Slot::Input(self.inputs);
         self.inputs += 1;
+        self.real(name, unit, what, start, slot);
     }
 
     fn output(&mut self, name: &str, unit: &'static str, what: &str, start: f64) {
+        let slot = Slot::Output(self.outputs);
+        self.outputs += 1;
+        self.real(name, unit, what, start, slot);
+    }
+
+    fn real(&mut self, name: &str, unit: &'static str, what: &str, start: f64, slot: Slot) {
         let vr = self.next(Type::Real);
         self.variables.push(Variable {
             name: name.into(),
             vr,
             ty: Type::Real,
-            slot: Slot::Output(self.outputs),
+            slot,
             unit: unit_of(unit),
             description: what.into(),
             start: Start::Real(start),
         });
-        self.outputs += 1;
     }
 
     /// A scenario key as a parameter (numbers and booleans; text keys select a kind,
