@@ -83,7 +83,16 @@ fn reference(s: &Scenario) -> Vec<[f64; 8]> {
 
 #[test]
 fn the_two_fmus_reproduce_the_run_loop_bit_for_bit() {
-    for (name, duration) in [("uncertain", "duration=3"), ("remus-tanh", "duration=3")] {
+    // The paper's plant, the REMUS 100 with its fins, the random Case 2 forces, a current
+    // with gusts, force-level actuator lags: each the plant's own draws, in the same order.
+    let scenarios = [
+        "uncertain",
+        "remus-tanh",
+        "case2",
+        "ocean-current",
+        "ocean-actuators",
+    ];
+    for (name, duration) in scenarios.map(|n| (n, "duration=3")) {
         let s = scenario(name, &[duration]);
         let (a, b) = (co_simulate(&s), reference(&s));
         assert_eq!(a.len(), b.len(), "{name}");
