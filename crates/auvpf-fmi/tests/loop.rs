@@ -202,3 +202,29 @@ fn the_controller_samples_once_per_sample_time() {
     assert_eq!(whole.get_real(f_u).unwrap(), after_first);
     assert!(after_first != 0.0);
 }
+
+#[test]
+fn boolean_parameters_are_the_keys_booleans() {
+    let s = scenario("remus-tanh", &["controller.kind=pid-depth"]);
+    let m = Model::new(Role::Controller, &s.to_toml()).unwrap();
+    let v = m
+        .variables
+        .iter()
+        .find(|v| v.name == "controller.pid.reference_filter")
+        .unwrap();
+    assert_eq!(v.ty, auvpf_fmi::model::Type::Boolean);
+    let vr = v.vr;
+    // pid-depth reads neither the ESO nor k1.
+    assert!(!m
+        .variables
+        .iter()
+        .any(|v| v.name == "controller.eso.omega1"));
+    let mut c = Instance::new(m);
+    assert!(c.get_boolean(vr).unwrap());
+    c.set_boolean(vr, false).unwrap();
+    assert!(!c.get_boolean(vr).unwrap());
+    c.enter_initialization().unwrap();
+    c.exit_initialization().unwrap();
+    c.do_step(0.0, s.sample_time).unwrap();
+    assert!(c.set_boolean(vr, true).is_err());
+}
