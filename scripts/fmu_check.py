@@ -23,6 +23,7 @@ each command one sample late.
 """
 
 import math
+import shutil
 import sys
 
 from fmpy import extract, read_model_description
@@ -58,6 +59,7 @@ class Slave:
     def close(self):
         self.fmu.terminate()
         self.fmu.freeInstance()
+        shutil.rmtree(self.dir, ignore_errors=True)  # extract() made it
 
 
 def master(controller, plant, out, every):
