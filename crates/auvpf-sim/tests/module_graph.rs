@@ -252,6 +252,7 @@ fn every_crate_imports_its_modules_without_cycles() {
         "auvpf-py",
         "auvpf-web",
         "auvpf-probe",
+        "auvpf-fmi",
     ];
     // The one cycle left: plant/mod.rs declares the plant's state types and its
     // vehicle enum, which calm.rs and sea.rs (the two integrators it dispatches to) use.
