@@ -234,3 +234,73 @@ def _rust_reference_seconds(
     scenario: Union[_PathLike, Scenario], *, every: int = 10, repeats: int = 5, set: _SetLike = None
 ) -> List[float]:
     """Benchmark reference: wall time of loading and simulating in Rust alone, per repeat."""
+
+#: The observation entries of :class:`_Env` and :class:`_VecEnv`, in order.
+_OBSERVATION: List[str]
+#: The scenario keys a gym seed sets.
+_SEED_KEYS: List[str]
+
+class _Env:
+    """One external-command run (``auvpf.gym.PathFollowingEnv`` wraps it)."""
+
+    def __new__(
+        cls,
+        scenario: Union[_PathLike, Scenario],
+        *,
+        set: _SetLike = None,
+        residual: bool = False,
+        residual_scale: float = 1.0,
+        action_repeat: int = 1,
+        w_z: float = 1.0,
+        w_u: float = 0.0,
+        w_q: float = 0.0,
+        w_fail: float = 100.0,
+    ) -> "_Env": ...
+    def reset(self, seed: int) -> npt.NDArray[np.float64]:
+        """A new run, every random source seeded by ``seed``; the observation."""
+    def step(
+        self, action: npt.NDArray[np.float64]
+    ) -> Tuple[npt.NDArray[np.float64], float, bool, bool, str, float]:
+        """(observation, reward, terminated, truncated, status, t)."""
+    def inputs(self) -> Tuple[Tuple[float, float], Tuple[float, float]]:
+        """((F_u, F_q) applied, (F_u_cmd, F_q_cmd) demanded) at the last sample."""
+    def truth(self) -> Tuple[List[float], List[float]]:
+        """The true state and the true errors (x_e, z_e, v_e) at the coming sample."""
+    def describe(self) -> Tuple[float, float, float, float, int]:
+        """(F̄_u, F̄_q, T, duration, round(duration/T))."""
+
+class _VecEnv:
+    """N external-command runs stepped together in Rust, GIL released."""
+
+    def __new__(
+        cls,
+        scenario: Union[_PathLike, Scenario],
+        num_envs: int,
+        *,
+        set: _SetLike = None,
+        residual: bool = False,
+        residual_scale: float = 1.0,
+        action_repeat: int = 1,
+        w_z: float = 1.0,
+        w_u: float = 0.0,
+        w_q: float = 0.0,
+        w_fail: float = 100.0,
+        threads: Optional[int] = None,
+    ) -> "_VecEnv": ...
+    def step(
+        self,
+        actions: npt.NDArray[np.float64],
+        mask: npt.NDArray[np.bool_],
+        seeds: npt.NDArray[np.uint64],
+    ) -> Tuple[
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.bool_],
+        npt.NDArray[np.bool_],
+        npt.NDArray[np.float64],
+    ]:
+        """Resets the lanes of ``mask`` with ``seeds``, steps the others; (observations,
+        rewards, terminated, truncated, t)."""
+    def describe(self) -> Tuple[float, float, float, float, int]:
+        """(F̄_u, F̄_q, T, duration, round(duration/T))."""
+    def __len__(self) -> int: ...

@@ -54,6 +54,7 @@ pub mod args;
 pub mod controller;
 pub mod convert;
 pub mod errors;
+pub mod gym;
 pub mod run;
 pub mod scenario;
 pub mod sweep;
@@ -85,6 +86,10 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scenario::PyScenario>()?;
     m.add_class::<controller::PyController>()?;
     m.add_class::<controller::PyCommand>()?;
+    m.add_class::<gym::PyEnv>()?;
+    m.add_class::<gym::PyVecEnv>()?;
+    m.add("_OBSERVATION", gym::OBSERVATION.to_vec())?;
+    m.add("_SEED_KEYS", auvpf_sim::external::SEED_KEYS.to_vec())?;
     m.add("ScenarioError", py.get_type::<errors::ScenarioError>())?;
     m.add("ScenarioWarning", py.get_type::<errors::ScenarioWarning>())?;
     m.add_function(wrap_pyfunction!(scenarios, m)?)?;

@@ -205,6 +205,8 @@ pub struct Stepper<C> {
     signal_values: [f64; ROW],
     row: Values,
     surface: FreeSurface,
+    /// The measurement of sample k when taken ahead of its step ([`Stepper::measurement`]).
+    pending: Option<Measurement>,
 }
 
 impl<C> Stepper<C>
@@ -263,6 +265,7 @@ where
             signal_values: [0.0; ROW],
             row: Values::default(),
             surface: FreeSurface::of(s),
+            pending: None,
         })
     }
 
@@ -312,6 +315,50 @@ where
         &self.ctrl
     }
 
+    /// The controller, to change its inputs between samples (an external command, see
+    /// `external`).
+    pub fn controller_mut(&mut self) -> &mut C::Target {
+        &mut self.ctrl
+    }
+
+    /// The plant's state at the coming sample (the last one's when the run has ended).
+    pub fn state(&self) -> &PlantState {
+        &self.state
+    }
+
+    /// Why the run stopped early, once it has.
+    pub fn failure(&self) -> Option<&Failure> {
+        self.failure.as_ref()
+    }
+
+    /// What the controller will read at the coming sample k, for a caller that must see
+    /// it before the controller steps (None once the run has ended). The sensors take
+    /// it once: [`Stepper::step`] then uses this very measurement, so looking ahead
+    /// changes no draw and no number.
+    pub fn measurement(&mut self) -> Option<Measurement> {
+        if self.done {
+            return None;
+        }
+        if self.pending.is_none() {
+            self.pending = Some(self.measure());
+        }
+        self.pending
+    }
+
+    /// The sensors' reading of sample k (the true state when they are ideal).
+    #[inline]
+    fn measure(&mut self) -> Measurement {
+        let (k, v) = (self.k, &self.state.vehicle);
+        if !self.layout.sensors {
+            *v
+        } else if self.sensors.reads_pressure() {
+            let head = self.plant.pressure_head(k, v);
+            self.sensors.measure_with_head(k, v, head)
+        } else {
+            self.sensors.measure(k, v)
+        }
+    }
+
     /// Simulates sample k (measure, control, metrics, record when due, integrate to
     /// t_{k+1}); returns whether another sample follows. Once the run has ended it does
     /// nothing and returns false.
@@ -321,18 +368,11 @@ where
         }
         let (k, dt, layout) = (self.k, self.dt, self.layout);
         let t = k as f64 * dt;
-        let reading;
-        let measured = if layout.sensors {
-            reading = if self.sensors.reads_pressure() {
-                let head = self.plant.pressure_head(k, &self.state.vehicle);
-                self.sensors.measure_with_head(k, &self.state.vehicle, head)
-            } else {
-                self.sensors.measure(k, &self.state.vehicle)
-            };
-            &reading
-        } else {
-            &self.state.vehicle
+        let reading = match self.pending.take() {
+            Some(m) => m,
+            None => self.measure(),
         };
+        let measured = &reading;
         let cmd = self.ctrl.step(measured);
         let tel = self.ctrl.telemetry();
         // Metrics and the error columns are the truth: with real sensors the controller's

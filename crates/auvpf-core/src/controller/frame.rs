@@ -185,6 +185,19 @@ impl<L: Law, P: Path> PathFollower<L, P> {
     pub fn path(&self) -> &P {
         &self.path
     }
+
+    /// The guidance and virtual target as the next [`Controller::step`] will find them
+    /// (its ω is ω_{k+1} after step k): [`Guidance::evaluate`] on a measurement gives the
+    /// errors that step will compute, for a caller that must see them first.
+    pub fn guidance(&self) -> &Guidance {
+        &self.guidance
+    }
+
+    /// The law, to change the inputs of a law driven from outside between samples (the
+    /// simulator's `external` laws hold the command they are given).
+    pub fn law_mut(&mut self) -> &mut L {
+        &mut self.law
+    }
 }
 
 impl<L: Law, P: Path> Controller for PathFollower<L, P> {

@@ -1,0 +1,541 @@
+//! `auvpf._native._Env` and `_VecEnv`: the simulator stepped with an external action,
+//! for the Gymnasium environment of `auvpf.gym` (python/auvpf/gym.py documents the
+//! environment itself).
+//!
+//! One environment is one [`ExternalRun`] (`auvpf_sim::external`): the simulator's own
+//! run loop with the command, or an offset on Controller 1's, supplied at each sample.
+//! This module adds only what a learning environment needs around it:
+//! - the action, two numbers in [−1, 1] (clipped), scaled to newtons: (F_u, F_q) =
+//!   a · (F̄_u, F̄_q), the vehicle's limits, or a · `residual_scale` · (F̄_u, F̄_q) on top
+//!   of Controller 1's demand;
+//! - the observation [`OBSERVATION`]: the measurement the controller reads and the
+//!   guidance's errors on it;
+//! - the reward of a step of `action_repeat` samples, k = k0 … k0 + r − 1:
+//!   −Σ_k T (w_z |z_e(k+1)| + w_u (F_u,k/F̄_u)² + w_q (F_q,k/F̄_q)²) − w_fail·[failure],
+//!   with z_e the true cross-track error (m), F the applied (saturated) inputs and T the
+//!   sample time (s): the return of an episode is minus the time integral of the cost;
+//! - seeding: `reset(seed)` gives every random source the seed (`external::reseed`).
+//!
+//! `_VecEnv` steps N environments in Rust with the GIL released (rayon), resetting the
+//! lanes it is told to (the Gymnasium vector API's autoreset is decided in Python).
+
+use crate::errors::from_scenario;
+use crate::scenario::PyScenario;
+use auvpf_sim::external::{self, ExternalRun, Mode, Status};
+use auvpf_sim::Scenario;
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use rayon::prelude::*;
+
+/// The observation's entries, in order, with their units: the measurement (x, z m;
+/// θ rad; u, w m/s; q rad/s), then the Serret–Frenet errors of the measurement against
+/// the virtual target (x_e, z_e m; v_e rad, Eq. 3) and ṽ_e = v_e − v_LOS (rad, Eq. 8).
+pub const OBSERVATION: [&str; 10] = [
+    "x",
+    "z",
+    "theta",
+    "u",
+    "w",
+    "q",
+    "x_e",
+    "z_e",
+    "v_e",
+    "v_e_tilde",
+];
+
+const OBS: usize = OBSERVATION.len();
+
+/// The reward's weights.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Weights {
+    /// w_z, per m·s.
+    pub z_e: f64,
+    /// w_u, per s (on (F_u/F̄_u)²).
+    pub f_u: f64,
+    /// w_q, per s (on (F_q/F̄_q)²).
+    pub f_q: f64,
+    /// w_fail: subtracted once when the run diverges or surfaces.
+    pub failure: f64,
+}
+
+/// What every lane shares.
+#[derive(Debug, Clone)]
+struct Config {
+    scenario: Scenario,
+    mode: Mode,
+    /// N and N·m per unit action.
+    scale: (f64, f64),
+    repeat: u32,
+    weights: Weights,
+}
+
+/// One environment.
+struct Lane {
+    run: ExternalRun,
+    obs: [f64; OBS],
+}
+
+/// What a step returns.
+#[derive(Debug, Clone, Copy)]
+struct Outcome {
+    obs: [f64; OBS],
+    reward: f64,
+    terminated: bool,
+    truncated: bool,
+    status: Status,
+    t: f64,
+}
+
+impl Config {
+    fn new(
+        py: Python<'_>,
+        scenario: &Bound<'_, PyAny>,
+        set: Option<&Bound<'_, PyAny>>,
+        residual: bool,
+        residual_scale: f64,
+        action_repeat: u32,
+        weights: Weights,
+    ) -> PyResult<Self> {
+        let s = PyScenario::from_arg(py, scenario, set, 2)?.inner;
+        if !(residual_scale.is_finite() && residual_scale > 0.0) {
+            return Err(PyValueError::new_err(format!(
+                "residual_scale must be a finite number > 0 (got {residual_scale})"
+            )));
+        }
+        if action_repeat == 0 {
+            return Err(PyValueError::new_err("action_repeat must be >= 1 (got 0)"));
+        }
+        for (name, w) in [
+            ("z_e", weights.z_e),
+            ("F_u", weights.f_u),
+            ("F_q", weights.f_q),
+            ("failure", weights.failure),
+        ] {
+            if !w.is_finite() {
+                return Err(PyValueError::new_err(format!(
+                    "reward weight {name} must be finite (got {w})"
+                )));
+            }
+        }
+        let (mode, fraction) = if residual {
+            (Mode::Residual, residual_scale)
+        } else {
+            (Mode::Direct, 1.0)
+        };
+        let l = s.vehicle.limits();
+        // Builds once here, so that a bad scenario fails at construction.
+        ExternalRun::new(&s, mode).map_err(|e| from_scenario(py, &e))?;
+        Ok(Self {
+            scale: (fraction * l.f_u, fraction * l.f_q),
+            scenario: s,
+            mode,
+            repeat: action_repeat,
+            weights,
+        })
+    }
+
+    /// A fresh run of the scenario with every random source seeded by `seed`.
+    fn reset(&self, seed: u64) -> Result<Lane, auvpf_sim::ScenarioError> {
+        let mut s = self.scenario.clone();
+        external::reseed(&mut s, seed);
+        let mut run = ExternalRun::new(&s, self.mode)?;
+        let obs = observation(&mut run).unwrap_or([0.0; OBS]);
+        Ok(Lane { run, obs })
+    }
+
+    /// `action_repeat` samples with the action held (fewer when the run ends).
+    fn step(&self, lane: &mut Lane, action: [f64; 2]) -> Outcome {
+        let run = &mut lane.run;
+        let input = (
+            action[0].clamp(-1.0, 1.0) * self.scale.0,
+            action[1].clamp(-1.0, 1.0) * self.scale.1,
+        );
+        let (w, l, dt) = (self.weights, run.limits(), run.sample_time());
+        let mut cost = 0.0;
+        let mut status = run.status();
+        for _ in 0..self.repeat {
+            if status.ended() {
+                break;
+            }
+            status = run.step(input);
+            let tel = run.telemetry();
+            let (a, b) = (tel.f_u / l.f_u, tel.f_q / l.f_q);
+            let effort = w.f_u * a * a + w.f_q * b * b;
+            let error = w.z_e * run.true_errors().z_e.abs();
+            // A failed sample's values may be non-finite: its cost is the penalty.
+            if !status.terminated() && effort.is_finite() && error.is_finite() {
+                cost += dt * (error + effort);
+            }
+        }
+        let terminated = status.terminated();
+        if terminated {
+            cost += w.failure;
+        } else if let Some(o) = observation(run) {
+            lane.obs = o;
+        }
+        Outcome {
+            obs: lane.obs,
+            reward: -cost,
+            terminated,
+            truncated: status == Status::Truncated,
+            status,
+            t: run.sample() as f64 * dt,
+        }
+    }
+}
+
+/// The observation of the coming sample ([`OBSERVATION`]).
+fn observation(run: &mut ExternalRun) -> Option<[f64; OBS]> {
+    let o = run.observe()?;
+    let (m, g) = (o.measured, o.guidance);
+    Some([
+        m.x,
+        m.z,
+        m.theta,
+        m.u,
+        m.w,
+        m.q,
+        g.errors.x_e,
+        g.errors.z_e,
+        g.errors.v_e,
+        g.v_e_tilde,
+    ])
+}
+
+fn status_name(s: Status) -> &'static str {
+    match s {
+        Status::Running => "running",
+        Status::Truncated => "truncated",
+        Status::Diverged => "diverged",
+        Status::Surfaced => "surfaced",
+    }
+}
+
+/// A seed as the scenario keys take it (a TOML integer).
+fn check_seed(seed: u64) -> PyResult<u64> {
+    if seed > i64::MAX as u64 {
+        return Err(PyValueError::new_err(format!(
+            "seed must be <= 2**63 - 1 (a scenario file's integer), got {seed}"
+        )));
+    }
+    Ok(seed)
+}
+
+fn finite_action(a: [f64; 2], lane: Option<usize>) -> PyResult<[f64; 2]> {
+    if a.iter().all(|v| v.is_finite()) {
+        return Ok(a);
+    }
+    let which = lane.map_or(String::new(), |i| format!(" of environment {i}"));
+    Err(PyValueError::new_err(format!(
+        "the action{which} must be finite, got [{}, {}]",
+        a[0], a[1]
+    )))
+}
+
+fn to_py_err(py: Python<'_>, e: &auvpf_sim::ScenarioError) -> PyErr {
+    from_scenario(py, e)
+}
+
+/// The description shared by both classes.
+fn describe(c: &Config) -> (f64, f64, f64, f64, u64) {
+    let l = c.scenario.vehicle.limits();
+    (
+        l.f_u,
+        l.f_q,
+        c.scenario.sample_time,
+        c.scenario.duration,
+        c.scenario.steps(),
+    )
+}
+
+/// One environment (see `auvpf.gym.PathFollowingEnv`).
+#[pyclass(module = "auvpf._native", name = "_Env")]
+pub struct PyEnv {
+    config: Config,
+    lane: Option<Lane>,
+}
+
+#[pymethods]
+impl PyEnv {
+    #[new]
+    #[pyo3(signature = (scenario, *, set=None, residual=false, residual_scale=1.0,
+                        action_repeat=1, w_z=1.0, w_u=0.0, w_q=0.0, w_fail=100.0))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        scenario: &Bound<'_, PyAny>,
+        set: Option<&Bound<'_, PyAny>>,
+        residual: bool,
+        residual_scale: f64,
+        action_repeat: u32,
+        w_z: f64,
+        w_u: f64,
+        w_q: f64,
+        w_fail: f64,
+    ) -> PyResult<Self> {
+        let weights = Weights {
+            z_e: w_z,
+            f_u: w_u,
+            f_q: w_q,
+            failure: w_fail,
+        };
+        let config = Config::new(
+            py,
+            scenario,
+            set,
+            residual,
+            residual_scale,
+            action_repeat,
+            weights,
+        )?;
+        Ok(Self { config, lane: None })
+    }
+
+    /// Starts a run with every random source seeded by `seed`; returns the observation.
+    fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let lane = self
+            .config
+            .reset(check_seed(seed)?)
+            .map_err(|e| to_py_err(py, &e))?;
+        let obs = PyArray1::from_slice(py, &lane.obs);
+        self.lane = Some(lane);
+        Ok(obs)
+    }
+
+    /// One step: (observation, reward, terminated, truncated, status, t).
+    #[allow(clippy::type_complexity)]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        action: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<(
+        Bound<'py, PyArray1<f64>>,
+        f64,
+        bool,
+        bool,
+        &'static str,
+        f64,
+    )> {
+        let a = action.as_slice()?;
+        if a.len() != 2 {
+            return Err(PyValueError::new_err(format!(
+                "the action has 2 entries (F_u, F_q), got {}",
+                a.len()
+            )));
+        }
+        let a = finite_action([a[0], a[1]], None)?;
+        let Some(lane) = self.lane.as_mut() else {
+            return Err(PyValueError::new_err("call reset() before step()"));
+        };
+        let o = self.config.step(lane, a);
+        Ok((
+            PyArray1::from_slice(py, &o.obs),
+            o.reward,
+            o.terminated,
+            o.truncated,
+            status_name(o.status),
+            o.t,
+        ))
+    }
+
+    /// The applied (saturated) inputs of the last sample, (F_u N, F_q N·m), and the
+    /// demand before saturation, (F_u_cmd, F_q_cmd).
+    fn inputs(&self) -> PyResult<((f64, f64), (f64, f64))> {
+        let Some(lane) = self.lane.as_ref() else {
+            return Err(PyValueError::new_err("call reset() first"));
+        };
+        let t = lane.run.telemetry();
+        Ok(((t.f_u, t.f_q), (t.f_u_cmd, t.f_q_cmd)))
+    }
+
+    /// The true state at the coming sample (x, z, θ, u, w, q) and its true errors (x_e,
+    /// z_e, v_e).
+    #[allow(clippy::type_complexity)]
+    fn truth(&self) -> PyResult<([f64; 6], [f64; 3])> {
+        let Some(lane) = self.lane.as_ref() else {
+            return Err(PyValueError::new_err("call reset() first"));
+        };
+        let e = lane.run.true_errors();
+        Ok((lane.run.state().vehicle.values(), [e.x_e, e.z_e, e.v_e]))
+    }
+
+    /// (F̄_u N, F̄_q N·m, T s, duration s, round(duration/T)).
+    fn describe(&self) -> (f64, f64, f64, f64, u64) {
+        describe(&self.config)
+    }
+}
+
+/// N environments stepped together in Rust (see `auvpf.gym.PathFollowingVecEnv`).
+#[pyclass(module = "auvpf._native", name = "_VecEnv")]
+pub struct PyVecEnv {
+    config: Config,
+    lanes: Vec<Option<Lane>>,
+    pool: Option<rayon::ThreadPool>,
+}
+
+#[pymethods]
+impl PyVecEnv {
+    #[new]
+    #[pyo3(signature = (scenario, num_envs, *, set=None, residual=false, residual_scale=1.0,
+                        action_repeat=1, w_z=1.0, w_u=0.0, w_q=0.0, w_fail=100.0,
+                        threads=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        scenario: &Bound<'_, PyAny>,
+        num_envs: usize,
+        set: Option<&Bound<'_, PyAny>>,
+        residual: bool,
+        residual_scale: f64,
+        action_repeat: u32,
+        w_z: f64,
+        w_u: f64,
+        w_q: f64,
+        w_fail: f64,
+        threads: Option<usize>,
+    ) -> PyResult<Self> {
+        if num_envs == 0 {
+            return Err(PyValueError::new_err("num_envs must be >= 1 (got 0)"));
+        }
+        let weights = Weights {
+            z_e: w_z,
+            f_u: w_u,
+            f_q: w_q,
+            failure: w_fail,
+        };
+        let config = Config::new(
+            py,
+            scenario,
+            set,
+            residual,
+            residual_scale,
+            action_repeat,
+            weights,
+        )?;
+        // threads = 1: a plain loop on the calling thread; else a pool of `threads`
+        // (default: one per CPU, or RAYON_NUM_THREADS).
+        let pool = match threads {
+            Some(0) => return Err(PyValueError::new_err("threads must be >= 1 (got 0)")),
+            Some(1) => None,
+            n => Some(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(n.unwrap_or(0))
+                    .build()
+                    .map_err(|e| PyValueError::new_err(e.to_string()))?,
+            ),
+        };
+        let mut lanes = Vec::with_capacity(num_envs);
+        lanes.resize_with(num_envs, || None);
+        Ok(Self {
+            config,
+            lanes,
+            pool,
+        })
+    }
+
+    /// Resets the lanes where `mask` is true with their `seeds`, and steps the others
+    /// with their `actions` (N × 2); returns (observations N × 10, rewards, terminated,
+    /// truncated, t). A lane that was reset has reward 0 and both flags false.
+    #[allow(clippy::type_complexity)]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: PyReadonlyArray2<'py, f64>,
+        mask: PyReadonlyArray1<'py, bool>,
+        seeds: PyReadonlyArray1<'py, u64>,
+    ) -> PyResult<(
+        Bound<'py, PyArray2<f64>>,
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<bool>>,
+        Bound<'py, PyArray1<bool>>,
+        Bound<'py, PyArray1<f64>>,
+    )> {
+        let n = self.lanes.len();
+        let a = actions.as_array();
+        if a.shape() != [n, 2] {
+            return Err(PyValueError::new_err(format!(
+                "actions must have shape ({n}, 2), got {:?}",
+                a.shape()
+            )));
+        }
+        let (mask, seeds) = (mask.as_slice()?, seeds.as_slice()?);
+        if mask.len() != n || seeds.len() != n {
+            return Err(PyValueError::new_err(format!(
+                "mask and seeds must have {n} entries, got {} and {}",
+                mask.len(),
+                seeds.len()
+            )));
+        }
+        let mut work = Vec::with_capacity(n);
+        for i in 0..n {
+            if mask[i] {
+                work.push(Work::Reset(check_seed(seeds[i])?));
+            } else {
+                if self.lanes[i].is_none() {
+                    return Err(PyValueError::new_err(format!(
+                        "environment {i} was never reset: call reset() before step()"
+                    )));
+                }
+                work.push(Work::Step(finite_action([a[[i, 0]], a[[i, 1]]], Some(i))?));
+            }
+        }
+        let (config, lanes, pool) = (&self.config, &mut self.lanes, &self.pool);
+        let results = py.detach(|| -> Result<Vec<Outcome>, auvpf_sim::ScenarioError> {
+            {
+                let one = |(lane, w): (&mut Option<Lane>, &Work)| match *w {
+                    Work::Reset(seed) => {
+                        let l = config.reset(seed)?;
+                        let obs = l.obs;
+                        *lane = Some(l);
+                        Ok(Outcome {
+                            obs,
+                            reward: 0.0,
+                            terminated: false,
+                            truncated: false,
+                            status: Status::Running,
+                            t: 0.0,
+                        })
+                    }
+                    Work::Step(action) => Ok(config.step(lane.as_mut().expect("checked"), action)),
+                };
+                match pool {
+                    Some(p) => {
+                        p.install(|| lanes.par_iter_mut().zip(work.par_iter()).map(one).collect())
+                    }
+                    None => lanes.iter_mut().zip(work.iter()).map(one).collect(),
+                }
+            }
+        });
+        let results = results.map_err(|e| to_py_err(py, &e))?;
+        let flat: Vec<f64> = results.iter().flat_map(|o| o.obs).collect();
+        let obs = PyArray1::from_vec(py, flat).reshape([n, OBS])?;
+        let rewards: Vec<f64> = results.iter().map(|o| o.reward).collect();
+        let term: Vec<bool> = results.iter().map(|o| o.terminated).collect();
+        let trunc: Vec<bool> = results.iter().map(|o| o.truncated).collect();
+        let t: Vec<f64> = results.iter().map(|o| o.t).collect();
+        Ok((
+            obs,
+            PyArray1::from_vec(py, rewards),
+            PyArray1::from_vec(py, term),
+            PyArray1::from_vec(py, trunc),
+            PyArray1::from_vec(py, t),
+        ))
+    }
+
+    /// (F̄_u N, F̄_q N·m, T s, duration s, round(duration/T)).
+    fn describe(&self) -> (f64, f64, f64, f64, u64) {
+        describe(&self.config)
+    }
+
+    /// How many environments.
+    fn __len__(&self) -> usize {
+        self.lanes.len()
+    }
+}
+
+/// What one lane does in a vector step.
+enum Work {
+    Reset(u64),
+    Step([f64; 2]),
+}
