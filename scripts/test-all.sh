@@ -106,7 +106,7 @@ rm -rf "$VENV"
 python3 -m venv "$VENV"
 # shellcheck disable=SC1091
 . "$VENV/bin/activate"
-python -m pip install --quiet --disable-pip-version-check maturin pytest numpy pandas mypy
+python -m pip install --quiet --disable-pip-version-check maturin pytest numpy pandas mypy gymnasium
 
 step "pip install ./python"
 # Shares the workspace's target directory, so dependencies already compiled are reused.

@@ -25,6 +25,10 @@ __all__ = [
     "scenarios",
     "sweep",
     "_rust_reference_seconds",
+    "_Env",
+    "_VecEnv",
+    "_OBSERVATION",
+    "_SEED_KEYS",
     "__version__",
 ]
 __version__: str
@@ -240,6 +244,7 @@ _OBSERVATION: List[str]
 #: The scenario keys a gym seed sets.
 _SEED_KEYS: List[str]
 
+@final
 class _Env:
     """One external-command run (``auvpf.gym.PathFollowingEnv`` wraps it)."""
 
@@ -269,6 +274,7 @@ class _Env:
     def describe(self) -> Tuple[float, float, float, float, int]:
         """(F̄_u, F̄_q, T, duration, round(duration/T))."""
 
+@final
 class _VecEnv:
     """N external-command runs stepped together in Rust, GIL released."""
 
