@@ -211,8 +211,11 @@ class PathFollowingEnv(gymnasium.Env[_Array, _Array]):
 
 class PathFollowingVecEnv(VectorEnv[_Array, _Array, "npt.NDArray[Any]"]):
     """``num_envs`` copies of :class:`PathFollowingEnv` stepped together in Rust with the
-    GIL released (rayon; ``threads=1`` is a plain loop). Same arguments as the single
-    environment. Autoreset is Gymnasium's default ``NEXT_STEP``: the step after an
+    GIL released. Same arguments as the single environment, and ``threads``: 1 (the
+    default) steps the copies in a plain loop, ``k`` > 1 on a rayon pool of k threads,
+    ``None`` one thread per CPU. The plain loop is the default because it was the faster
+    on the 2-core machine of the README's table at every size measured (N = 8, 64; a
+    step of 1 or 10 samples): a step's work is too small for the pool's hand-over there. Autoreset is Gymnasium's default ``NEXT_STEP``: the step after an
     episode ends resets that copy (reward 0, flags false), with the next seed of its own
     generator, exactly as ``SyncVectorEnv`` over single environments.
     """
@@ -229,7 +232,7 @@ class PathFollowingVecEnv(VectorEnv[_Array, _Array, "npt.NDArray[Any]"]):
         action_repeat: int = 1,
         reward_weights: Optional[Mapping[str, float]] = None,
         set: _SetLike = None,
-        threads: Optional[int] = None,
+        threads: Optional[int] = 1,
         render_mode: Optional[str] = None,
     ) -> None:
         if render_mode is not None:

@@ -11,7 +11,7 @@
 //! - the observation [`OBSERVATION`]: the measurement the controller reads and the
 //!   guidance's errors on it;
 //! - the reward of a step of `action_repeat` samples, k = k0 … k0 + r − 1:
-//!   −Σ_k T (w_z |z_e(k+1)| + w_u (F_u,k/F̄_u)² + w_q (F_q,k/F̄_q)²) − w_fail·[failure],
+//!   −Σ_k T (w_z |z_e(k+1)| + w_u (F_u,k/F̄_u)² + w_q (F_q,k/F̄_q)²), minus w_fail on a failure,
 //!   with z_e the true cross-track error (m), F the applied (saturated) inputs and T the
 //!   sample time (s): the return of an episode is minus the time integral of the cost;
 //! - seeding: `reset(seed)` gives every random source the seed (`external::reseed`).

@@ -33,6 +33,7 @@
 //! | [`run`] | `auvpf.run`, `auvpf.compare`, `auvpf.format_value` | `run::simulate`, `compare::Comparison` |
 //! | [`sweep`] | `auvpf.sweep` | `sweep::SweepSpec`, `sweep::run_sweep`, `sweep::csv::Layout` |
 //! | [`controller`] | `auvpf.Controller`, `auvpf.Command` | `build::controller`, `auvpf_core::controller::Controller` |
+//! | [`gym`] | `auvpf.gym` (`_Env`, `_VecEnv`) | `external::ExternalRun`, `external::reseed` |
 //! | [`errors`] | `auvpf.ScenarioError`, `auvpf.ScenarioWarning` | `ScenarioError`, `SweepError` |
 //! | [`convert`] | `set=`, `vary=` arguments | `keys::parse_value` (through `Scenario::load`) |
 //! | [`args`] | `every=`, `runs=`, `seed=`, `threads=` | (range checks, as the CLI's options) |
