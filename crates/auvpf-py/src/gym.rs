@@ -233,10 +233,6 @@ fn finite_action(a: [f64; 2], lane: Option<usize>) -> PyResult<[f64; 2]> {
     )))
 }
 
-fn to_py_err(py: Python<'_>, e: &auvpf_sim::ScenarioError) -> PyErr {
-    from_scenario(py, e)
-}
-
 /// The description shared by both classes.
 fn describe(c: &Config) -> (f64, f64, f64, f64, u64) {
     let l = c.scenario.vehicle.limits();
@@ -297,7 +293,7 @@ impl PyEnv {
         let lane = self
             .config
             .reset(check_seed(seed)?)
-            .map_err(|e| to_py_err(py, &e))?;
+            .map_err(|e| from_scenario(py, &e))?;
         let obs = PyArray1::from_slice(py, &lane.obs);
         self.lane = Some(lane);
         Ok(obs)
@@ -482,32 +478,30 @@ impl PyVecEnv {
         }
         let (config, lanes, pool) = (&self.config, &mut self.lanes, &self.pool);
         let results = py.detach(|| -> Result<Vec<Outcome>, auvpf_sim::ScenarioError> {
-            {
-                let one = |(lane, w): (&mut Option<Lane>, &Work)| match *w {
-                    Work::Reset(seed) => {
-                        let l = config.reset(seed)?;
-                        let obs = l.obs;
-                        *lane = Some(l);
-                        Ok(Outcome {
-                            obs,
-                            reward: 0.0,
-                            terminated: false,
-                            truncated: false,
-                            status: Status::Running,
-                            t: 0.0,
-                        })
-                    }
-                    Work::Step(action) => Ok(config.step(lane.as_mut().expect("checked"), action)),
-                };
-                match pool {
-                    Some(p) => {
-                        p.install(|| lanes.par_iter_mut().zip(work.par_iter()).map(one).collect())
-                    }
-                    None => lanes.iter_mut().zip(work.iter()).map(one).collect(),
+            let one = |(lane, w): (&mut Option<Lane>, &Work)| match *w {
+                Work::Reset(seed) => {
+                    let l = config.reset(seed)?;
+                    let obs = l.obs;
+                    *lane = Some(l);
+                    Ok(Outcome {
+                        obs,
+                        reward: 0.0,
+                        terminated: false,
+                        truncated: false,
+                        status: Status::Running,
+                        t: 0.0,
+                    })
                 }
+                Work::Step(action) => Ok(config.step(lane.as_mut().expect("checked"), action)),
+            };
+            match pool {
+                Some(p) => {
+                    p.install(|| lanes.par_iter_mut().zip(work.par_iter()).map(one).collect())
+                }
+                None => lanes.iter_mut().zip(work.iter()).map(one).collect(),
             }
         });
-        let results = results.map_err(|e| to_py_err(py, &e))?;
+        let results = results.map_err(|e| from_scenario(py, &e))?;
         let flat: Vec<f64> = results.iter().flat_map(|o| o.obs).collect();
         let obs = PyArray1::from_vec(py, flat).reshape([n, OBS])?;
         let rewards: Vec<f64> = results.iter().map(|o| o.reward).collect();
