@@ -31,7 +31,12 @@ BAD_SETS = [
         "path.points[1]",
     ),
     ({"vehicle.m33": -1.0}, ["vehicle.m33=-1.0"], "vehicle.m33"),
-    ({"controller.smc.phi_q": 0.0}, ["controller.smc.phi_q=0.0"], "controller.smc.phi_q"),
+    # Only the selected controller's parameters are checked (issue 21): select fuzzy-smc.
+    (
+        {"controller.kind": "fuzzy-smc", "controller.smc.phi_q": 0.0},
+        ["controller.kind=fuzzy-smc", "controller.smc.phi_q=0.0"],
+        "controller.smc.phi_q",
+    ),
 ]
 
 
