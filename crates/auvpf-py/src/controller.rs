@@ -62,11 +62,12 @@ pub struct PyController {
 }
 
 impl PyController {
-    /// The core's step, a refusal as a `MeasurementError`.
-    fn step_core(&mut self, py: Python<'_>, m: Measurement) -> PyResult<Command> {
+    /// The core's step, a refusal as a `MeasurementError` (the interpreter is attached
+    /// only then: a method called from Python holds it already).
+    fn step_core(&mut self, m: Measurement) -> PyResult<Command> {
         self.inner
             .step(&m)
-            .map_err(|r| crate::errors::measurement_error(py, &r))
+            .map_err(|r| Python::attach(|py| crate::errors::measurement_error(py, &r)))
     }
 }
 
@@ -154,27 +155,15 @@ impl PyController {
     /// would make a command or an internal state non-finite (``e.key`` names the signal,
     /// ``"F_u_cmd"``). The controller is then exactly as before the call, so the next
     /// good measurement continues as if the refused one never came.
-    fn step(
-        &mut self,
-        py: Python<'_>,
-        x: f64,
-        z: f64,
-        theta: f64,
-        u: f64,
-        w: f64,
-        q: f64,
-    ) -> PyResult<(f64, f64)> {
-        let c = self.step_core(
-            py,
-            Measurement {
-                x,
-                z,
-                theta,
-                u,
-                w,
-                q,
-            },
-        )?;
+    fn step(&mut self, x: f64, z: f64, theta: f64, u: f64, w: f64, q: f64) -> PyResult<(f64, f64)> {
+        let c = self.step_core(Measurement {
+            x,
+            z,
+            theta,
+            u,
+            w,
+            q,
+        })?;
         Ok((c.f_u, c.f_q))
     }
 
@@ -182,7 +171,6 @@ impl PyController {
     /// stern-plane commands on a vehicle with actuators.
     fn step_full(
         &mut self,
-        py: Python<'_>,
         x: f64,
         z: f64,
         theta: f64,
@@ -190,17 +178,14 @@ impl PyController {
         w: f64,
         q: f64,
     ) -> PyResult<PyCommand> {
-        let c = self.step_core(
-            py,
-            Measurement {
-                x,
-                z,
-                theta,
-                u,
-                w,
-                q,
-            },
-        )?;
+        let c = self.step_core(Measurement {
+            x,
+            z,
+            theta,
+            u,
+            w,
+            q,
+        })?;
         Ok(PyCommand {
             f_u: c.f_u,
             f_q: c.f_q,

@@ -33,6 +33,7 @@
 //! | [`run`] | `auvpf.run`, `auvpf.compare`, `auvpf.format_value` | `run::simulate`, `compare::Comparison` |
 //! | [`sweep`] | `auvpf.sweep` | `sweep::SweepSpec`, `sweep::run_sweep`, `sweep::csv::Layout` |
 //! | [`controller`] | `auvpf.Controller`, `auvpf.Command` | `build::controller`, `auvpf_core::controller::Controller` |
+//! | [`gym`] | `auvpf.gym` (`_Env`, `_VecEnv`) | `external::ExternalRun`, `external::reseed` |
 //! | [`errors`] | `auvpf.ScenarioError`, `auvpf.ScenarioWarning` | `ScenarioError`, `SweepError` |
 //! | [`convert`] | `set=`, `vary=` arguments | `keys::parse_value` (through `Scenario::load`) |
 //! | [`args`] | `every=`, `runs=`, `seed=`, `threads=` | (range checks, as the CLI's options) |
@@ -54,6 +55,7 @@ pub mod args;
 pub mod controller;
 pub mod convert;
 pub mod errors;
+pub mod gym;
 pub mod run;
 pub mod scenario;
 pub mod sweep;
@@ -85,6 +87,10 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scenario::PyScenario>()?;
     m.add_class::<controller::PyController>()?;
     m.add_class::<controller::PyCommand>()?;
+    m.add_class::<gym::PyEnv>()?;
+    m.add_class::<gym::PyVecEnv>()?;
+    m.add("_OBSERVATION", gym::OBSERVATION.to_vec())?;
+    m.add("_SEED_KEYS", auvpf_sim::external::SEED_KEYS.to_vec())?;
     m.add("ScenarioError", py.get_type::<errors::ScenarioError>())?;
     m.add("ScenarioWarning", py.get_type::<errors::ScenarioWarning>())?;
     m.add(
