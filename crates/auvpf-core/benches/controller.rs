@@ -97,11 +97,47 @@ fn controllers(c: &mut Criterion) {
     );
 }
 
+/// One supervisor step on the recorded measurements with Controller 1's commands (the
+/// cost the supervisor adds per sample; SPEC §16's target is ≤ 100 ns).
+fn supervisor(c: &mut Criterion) {
+    use auvpf_core::supervisor::{CommandLimits, Inputs, Supervisor, SupervisorParams};
+    let ms = trajectory();
+    let mut ctrl = EsoNtdBackstepping::new(EsoNtdParams::table4(), TanhPath::paper(), 0.0).unwrap();
+    let cmds: Vec<_> = ms.iter().map(|m| ctrl.step(m)).collect();
+    let limits = CommandLimits {
+        f_u: 2000.0,
+        f_q: 2000.0,
+        actuators: None,
+    };
+    let ages = [0.0; 6];
+    let fresh = Supervisor::new(SupervisorParams::default()).unwrap();
+    c.bench_function("supervisor_step", |b| {
+        let mut sup = fresh;
+        let mut k = 0;
+        b.iter(|| {
+            let d = sup.step(black_box(&Inputs {
+                t: k as f64 * 0.001,
+                measurement: &ms[k],
+                estimate: None,
+                ages: &ages,
+                command: &cmds[k],
+                limits: &limits,
+            }));
+            k += 1;
+            if k == ms.len() {
+                k = 0;
+                sup = fresh;
+            }
+            d
+        });
+    });
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default()
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(2));
-    targets = controllers
+    targets = controllers, supervisor
 }
 criterion_main!(benches);

@@ -52,6 +52,7 @@
 //! | [`allocation3d`] | rudder actuator; F_u, F_q, F_r → n, δ_s, δ_r | SPEC §17 |
 //! | [`guidance3d`] | course errors, ṡ, LOS/ILOS/ALOS in both planes | SPEC §17, §12 |
 //! | [`controller3d`] | the 3-D frame; Controller 1 in both planes, `pid-depth-heading` | SPEC §17 |
+//! | [`supervisor`] | envelope, stale-channel and command watchdog; nominal → degraded → abort | SPEC §16 |
 //! | [`signal`] | telemetry declared once (name, unit, value): `signals!` | |
 //!
 //! ## Example: one step of Controller 1
@@ -87,6 +88,7 @@ pub mod remus100;
 pub mod saturation;
 pub mod signal;
 pub mod state;
+pub mod supervisor;
 
 // 3-D (SPEC §17): the 6-DOF REMUS 100, 3-D paths and errors, controllers in both planes.
 pub mod allocation3d;

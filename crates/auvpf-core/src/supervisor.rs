@@ -1,0 +1,878 @@
+//! The supervisor (SPEC §16): a watchdog between the navigation (raw sensors or an
+//! estimator) and the vehicle's actuators, around any controller.
+//!
+//! Every sample T it reads the state the controller saw (the measurement, or an
+//! estimate when one is given), the age of each sensor channel's newest sample and the
+//! controller's command, and returns a [`Decision`]: the mode, the reason, and the
+//! command to apply. Its checks:
+//!
+//! - **Envelope** (abort): depth z outside [`depth_min`, `depth_max`] m, |θ| > `pitch_max`
+//!   rad, |ż| > `depth_rate_max` m/s with ż = −u sin θ + w cos θ (Eq. 1). A limit is only
+//!   checked on fresh channels (a stale reading proves nothing).
+//! - **Stale channels**: a channel whose newest sample is older than `stale_timeout` s
+//!   degrades, older than `stale_abort` s aborts. The ages come from the raw sensor
+//!   timestamps, or from an estimator's staleness (SPEC §15) when there is one.
+//! - **Command sanity**: a non-finite command (or a non-finite fresh reading) aborts at
+//!   once; a command at an actuator limit for `saturation_timeout` s without a break
+//!   degrades.
+//! - A degraded mode that lasts `degraded_timeout` s aborts with its reason.
+//!
+//! Modes go nominal → degraded → abort; degraded returns to nominal when its cause
+//! clears, abort is final (latched). **Degraded** applies the controller's command with
+//! the surge reduced (`degraded_thrust` × F_u, or × n on a vehicle with a propeller).
+//! **Abort** is the emergency ascent of `abort.propeller` (`off`: F_u = 0 / n = 0;
+//! `reverse`: −`abort.reverse` × the limit) and `abort.fin` (a fraction of the pitch
+//! actuator's range, positive nose-up: F_q = `abort.fin` × F_q,max, or
+//! δ = −`abort.fin` × δ_max since a positive stern-plane angle pitches the nose down);
+//! every abort command lies within the limits.
+//!
+//! The decision is a pure function of the inputs so far: no clock, no randomness, no
+//! allocation; [`Supervisor::telemetry`] reports the last decision's signals.
+
+use crate::error::{finite, non_negative, positive, ParamError, Violation};
+use crate::state::{ActuatorCommand, Command, Measurement, State};
+
+/// Supervisor mode, in order of severity (its `mode` column code in parentheses).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Default)]
+#[repr(u8)]
+pub enum Mode {
+    /// Everything within limits (0).
+    #[default]
+    Nominal = 0,
+    /// A stale channel or a sustained saturation: surge reduced (1).
+    Degraded = 1,
+    /// Emergency ascent, final (2).
+    Abort = 2,
+}
+
+impl Mode {
+    /// `nominal`, `degraded`, `abort`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Mode::Nominal => "nominal",
+            Mode::Degraded => "degraded",
+            Mode::Abort => "abort",
+        }
+    }
+}
+
+/// Why the supervisor left nominal (its `mode_reason` column code in parentheses).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Reason {
+    /// Nominal (0).
+    #[default]
+    None,
+    /// Shallower than `depth_min` (1).
+    DepthMin,
+    /// Deeper than `depth_max` (2).
+    DepthMax,
+    /// |θ| above `pitch_max` (3).
+    Pitch,
+    /// |ż| above `depth_rate_max` (4).
+    DepthRate,
+    /// A non-finite command or reading (5).
+    NonFinite,
+    /// A command at a limit for `saturation_timeout` s (6).
+    Saturation,
+    /// Channel i (0 x, 1 z, 2 θ, 3 u, 4 w, 5 q) older than its timeout (10 + i).
+    Stale(u8),
+}
+
+impl Reason {
+    /// The numeric code (the `mode_reason` column, the C status).
+    pub const fn code(self) -> u8 {
+        match self {
+            Reason::None => 0,
+            Reason::DepthMin => 1,
+            Reason::DepthMax => 2,
+            Reason::Pitch => 3,
+            Reason::DepthRate => 4,
+            Reason::NonFinite => 5,
+            Reason::Saturation => 6,
+            Reason::Stale(i) => 10 + i,
+        }
+    }
+
+    /// The reason of a code, if it is one.
+    pub const fn from_code(code: u8) -> Option<Self> {
+        Some(match code {
+            0 => Reason::None,
+            1 => Reason::DepthMin,
+            2 => Reason::DepthMax,
+            3 => Reason::Pitch,
+            4 => Reason::DepthRate,
+            5 => Reason::NonFinite,
+            6 => Reason::Saturation,
+            10..=15 => Reason::Stale(code - 10),
+            _ => return None,
+        })
+    }
+
+    /// Machine name: `none`, `depth_min`, …, `stale_z`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Reason::None => "none",
+            Reason::DepthMin => "depth_min",
+            Reason::DepthMax => "depth_max",
+            Reason::Pitch => "pitch_max",
+            Reason::DepthRate => "depth_rate_max",
+            Reason::NonFinite => "non_finite",
+            Reason::Saturation => "saturation",
+            Reason::Stale(0) => "stale_x",
+            Reason::Stale(1) => "stale_z",
+            Reason::Stale(2) => "stale_theta",
+            Reason::Stale(3) => "stale_u",
+            Reason::Stale(4) => "stale_w",
+            Reason::Stale(_) => "stale_q",
+        }
+    }
+}
+
+/// What the propeller does in an abort (`supervisor.abort.propeller`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "lowercase")
+)]
+pub enum AbortPropeller {
+    /// Stopped: a positively buoyant hull floats up.
+    #[default]
+    Off,
+    /// Astern at `abort.reverse` × the limit.
+    Reverse,
+}
+
+/// `[supervisor.abort]`: the emergency ascent.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(default, deny_unknown_fields)
+)]
+pub struct AbortParams {
+    /// `off` or `reverse`.
+    pub propeller: AbortPropeller,
+    /// Astern command with `reverse`, fraction of the surge limit in [0, 1], 1.
+    pub reverse: f64,
+    /// Pitch actuator in the abort, fraction of its range in [−1, 1], positive nose-up, 1.
+    pub fin: f64,
+}
+
+impl Default for AbortParams {
+    fn default() -> Self {
+        Self {
+            propeller: AbortPropeller::Off,
+            reverse: 0.2,
+            fin: 0.5,
+        }
+    }
+}
+
+/// `[supervisor]`: the limits and timeouts (SI units).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(default, deny_unknown_fields)
+)]
+pub struct SupervisorParams {
+    /// Shallowest allowed depth, m (≥ 0).
+    pub depth_min: f64,
+    /// Deepest allowed depth, m (> `depth_min`).
+    pub depth_max: f64,
+    /// Largest allowed |θ|, rad (in (0, π]).
+    pub pitch_max: f64,
+    /// Largest allowed |ż|, m/s (> 0).
+    pub depth_rate_max: f64,
+    /// Age of a channel's newest sample that degrades, s (> 0).
+    pub stale_timeout: f64,
+    /// Age that aborts, s (≥ `stale_timeout`).
+    pub stale_abort: f64,
+    /// Time at a limit without a break that degrades, s (> 0).
+    pub saturation_timeout: f64,
+    /// Time in degraded that aborts, s (> 0).
+    pub degraded_timeout: f64,
+    /// Surge multiplier in degraded, in (0, 1], 1.
+    pub degraded_thrust: f64,
+    /// The emergency ascent.
+    pub abort: AbortParams,
+}
+
+impl Default for SupervisorParams {
+    fn default() -> Self {
+        Self {
+            depth_min: 0.5,
+            depth_max: 60.0,
+            pitch_max: 0.8,
+            depth_rate_max: 1.5,
+            stale_timeout: 1.0,
+            stale_abort: 5.0,
+            saturation_timeout: 20.0,
+            degraded_timeout: 30.0,
+            degraded_thrust: 0.7,
+            abort: AbortParams::default(),
+        }
+    }
+}
+
+impl SupervisorParams {
+    /// Checks every key, naming the first that is wrong (`supervisor.depth_max`).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        non_negative("supervisor.depth_min", self.depth_min)?;
+        finite("supervisor.depth_max", self.depth_max)?;
+        if self.depth_max <= self.depth_min {
+            return Err(ParamError::new(
+                "supervisor.depth_max",
+                self.depth_max,
+                Violation::Other("must be > supervisor.depth_min"),
+            ));
+        }
+        positive("supervisor.pitch_max", self.pitch_max)?;
+        if self.pitch_max > core::f64::consts::PI {
+            return Err(ParamError::new(
+                "supervisor.pitch_max",
+                self.pitch_max,
+                Violation::Other("must be <= pi rad"),
+            ));
+        }
+        positive("supervisor.depth_rate_max", self.depth_rate_max)?;
+        positive("supervisor.stale_timeout", self.stale_timeout)?;
+        finite("supervisor.stale_abort", self.stale_abort)?;
+        if self.stale_abort < self.stale_timeout {
+            return Err(ParamError::new(
+                "supervisor.stale_abort",
+                self.stale_abort,
+                Violation::Other("must be >= supervisor.stale_timeout"),
+            ));
+        }
+        positive("supervisor.saturation_timeout", self.saturation_timeout)?;
+        positive("supervisor.degraded_timeout", self.degraded_timeout)?;
+        positive("supervisor.degraded_thrust", self.degraded_thrust)?;
+        if self.degraded_thrust > 1.0 {
+            return Err(ParamError::new(
+                "supervisor.degraded_thrust",
+                self.degraded_thrust,
+                Violation::Other("must be <= 1"),
+            ));
+        }
+        non_negative("supervisor.abort.reverse", self.abort.reverse)?;
+        if self.abort.reverse > 1.0 {
+            return Err(ParamError::new(
+                "supervisor.abort.reverse",
+                self.abort.reverse,
+                Violation::Other("must be <= 1"),
+            ));
+        }
+        finite("supervisor.abort.fin", self.abort.fin)?;
+        if self.abort.fin.abs() > 1.0 {
+            return Err(ParamError::new(
+                "supervisor.abort.fin",
+                self.abort.fin,
+                Violation::Other("must lie in [-1, 1]"),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The actuator limits the commands are checked against and the abort scaled to.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CommandLimits {
+    /// |F_u| bound, N.
+    pub f_u: f64,
+    /// |F_q| bound, N·m.
+    pub f_q: f64,
+    /// On a vehicle with a propeller and a stern plane: (n_max rad/s, δ_max rad).
+    pub actuators: Option<(f64, f64)>,
+}
+
+/// One sample's inputs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Inputs<'a> {
+    /// t_k, s.
+    pub t: f64,
+    /// What the controller measured.
+    pub measurement: &'a Measurement,
+    /// The navigation filter's estimate, used instead of the measurement when present.
+    pub estimate: Option<&'a State>,
+    /// Age of each channel's newest sample (x, z, θ, u, w, q), s: 0 when fresh.
+    pub ages: &'a [f64; 6],
+    /// The controller's command.
+    pub command: &'a Command,
+    /// The actuator limits.
+    pub limits: &'a CommandLimits,
+}
+
+/// The supervisor's answer for one sample.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Decision {
+    /// The mode after this sample.
+    pub mode: Mode,
+    /// Why (`None` when nominal).
+    pub reason: Reason,
+    /// When the current mode began, s.
+    pub since: f64,
+    /// The command to apply.
+    pub command: Command,
+}
+
+crate::signals! {
+    /// The supervisor's telemetry of the last sample.
+    pub struct SupervisorSignals {
+        /// Mode code: 0 nominal, 1 degraded, 2 abort.
+        mode: "1",
+        /// Reason code ([`Reason::code`]).
+        mode_reason: "1",
+        /// Time the mode began, s.
+        mode_t: "s",
+        /// Age of the stalest channel, s.
+        stale_age: "s",
+        /// Time the command has been at a limit without a break, s.
+        saturated_for: "s",
+    }
+}
+
+/// The supervisor: call [`Supervisor::step`] once per sample, in order.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Supervisor {
+    p: SupervisorParams,
+    mode: Mode,
+    reason: Reason,
+    since: f64,
+    /// When the command last reached a limit without leaving it since, s.
+    saturated_since: Option<f64>,
+    signals: SupervisorSignals,
+}
+
+impl Supervisor {
+    /// A supervisor with validated `params`, nominal.
+    pub fn new(params: SupervisorParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(Self {
+            p: params,
+            mode: Mode::Nominal,
+            reason: Reason::None,
+            since: 0.0,
+            saturated_since: None,
+            signals: SupervisorSignals::default(),
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &SupervisorParams {
+        &self.p
+    }
+
+    /// Back to nominal at t = 0, as constructed.
+    pub fn reset(&mut self) {
+        *self = Self {
+            p: self.p,
+            mode: Mode::Nominal,
+            reason: Reason::None,
+            since: 0.0,
+            saturated_since: None,
+            signals: SupervisorSignals::default(),
+        };
+    }
+
+    /// The mode after the last step.
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+
+    /// The reason after the last step.
+    pub fn reason(&self) -> Reason {
+        self.reason
+    }
+
+    /// The last step's signals.
+    pub fn telemetry(&self) -> &SupervisorSignals {
+        &self.signals
+    }
+
+    /// The emergency-ascent command under `limits` (within them).
+    pub fn abort_command(&self, limits: &CommandLimits) -> Command {
+        let a = self.p.abort;
+        let astern = match a.propeller {
+            AbortPropeller::Off => 0.0,
+            AbortPropeller::Reverse => -a.reverse,
+        };
+        Command {
+            f_u: astern * limits.f_u,
+            f_q: a.fin * limits.f_q,
+            actuators: limits.actuators.map(|(n_max, delta_max)| ActuatorCommand {
+                n: astern * n_max,
+                delta: -a.fin * delta_max,
+            }),
+        }
+    }
+
+    /// One sample: check, change mode, return the command to apply.
+    pub fn step(&mut self, i: &Inputs<'_>) -> Decision {
+        let p = &self.p;
+        let s = i.estimate.unwrap_or(i.measurement);
+        let stale_age = i.ages.iter().fold(0.0_f64, |a, &b| a.max(b));
+        let at_limit = at_limit(i.command, i.limits);
+        self.saturated_since = match (at_limit, self.saturated_since) {
+            (true, Some(t0)) => Some(t0),
+            (true, None) => Some(i.t),
+            (false, _) => None,
+        };
+        let saturated_for = self.saturated_since.map_or(0.0, |t0| i.t - t0);
+        if self.mode != Mode::Abort {
+            let (mode, reason) = self.assess(i, s, saturated_for);
+            let (mode, reason) = match (mode, self.mode) {
+                // A degraded mode that lasts too long aborts with its reason.
+                (Mode::Degraded, Mode::Degraded) if i.t - self.since >= p.degraded_timeout => {
+                    (Mode::Abort, reason)
+                }
+                _ => (mode, reason),
+            };
+            if mode != self.mode {
+                self.since = i.t;
+            }
+            self.mode = mode;
+            self.reason = reason;
+        }
+        let command = match self.mode {
+            Mode::Nominal => *i.command,
+            Mode::Degraded => {
+                let k = self.p.degraded_thrust;
+                Command {
+                    f_u: k * i.command.f_u,
+                    f_q: i.command.f_q,
+                    actuators: i.command.actuators.map(|a| ActuatorCommand {
+                        n: k * a.n,
+                        delta: a.delta,
+                    }),
+                }
+            }
+            Mode::Abort => self.abort_command(i.limits),
+        };
+        self.signals = SupervisorSignals {
+            mode: self.mode as u8 as f64,
+            mode_reason: self.reason.code() as f64,
+            mode_t: self.since,
+            stale_age,
+            saturated_for,
+        };
+        Decision {
+            mode: self.mode,
+            reason: self.reason,
+            since: self.since,
+            command,
+        }
+    }
+
+    /// The mode and reason this sample's inputs call for (worst first).
+    fn assess(&self, i: &Inputs<'_>, s: &State, saturated_for: f64) -> (Mode, Reason) {
+        let p = &self.p;
+        let c = i.command;
+        let command_finite = c.f_u.is_finite()
+            && c.f_q.is_finite()
+            && c.actuators
+                .is_none_or(|a| a.n.is_finite() && a.delta.is_finite());
+        let fresh = |ch: usize| i.ages[ch] <= p.stale_timeout;
+        let values = s.values();
+        let reading_finite = (0..6).all(|ch| !fresh(ch) || values[ch].is_finite());
+        if !command_finite || !reading_finite || i.ages.iter().any(|a| a.is_nan()) {
+            return (Mode::Abort, Reason::NonFinite);
+        }
+        if fresh(1) && s.z > p.depth_max {
+            return (Mode::Abort, Reason::DepthMax);
+        }
+        if fresh(1) && s.z < p.depth_min {
+            return (Mode::Abort, Reason::DepthMin);
+        }
+        if fresh(2) && s.theta.abs() > p.pitch_max {
+            return (Mode::Abort, Reason::Pitch);
+        }
+        if fresh(2) && fresh(3) && fresh(4) {
+            let (_, z_dot) = crate::model::kinematics(s.theta, s.u, s.w);
+            if z_dot.abs() > p.depth_rate_max {
+                return (Mode::Abort, Reason::DepthRate);
+            }
+        }
+        // The stalest channel decides (the first of equal ages).
+        let (oldest, age) =
+            i.ages.iter().enumerate().fold(
+                (0, 0.0_f64),
+                |(j, a), (ch, &b)| if b > a { (ch, b) } else { (j, a) },
+            );
+        if age > p.stale_abort {
+            return (Mode::Abort, Reason::Stale(oldest as u8));
+        }
+        if age > p.stale_timeout {
+            return (Mode::Degraded, Reason::Stale(oldest as u8));
+        }
+        if saturated_for >= p.saturation_timeout {
+            return (Mode::Degraded, Reason::Saturation);
+        }
+        (Mode::Nominal, Reason::None)
+    }
+}
+
+/// Whether any command is at (or beyond) its limit.
+fn at_limit(c: &Command, l: &CommandLimits) -> bool {
+    match (c.actuators, l.actuators) {
+        (Some(a), Some((n_max, delta_max))) => a.n.abs() >= n_max || a.delta.abs() >= delta_max,
+        _ => c.f_u.abs() >= l.f_u || c.f_q.abs() >= l.f_q,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    const LIMITS: CommandLimits = CommandLimits {
+        f_u: 2000.0,
+        f_q: 2000.0,
+        actuators: None,
+    };
+    const FINS: CommandLimits = CommandLimits {
+        f_u: 2000.0,
+        f_q: 2000.0,
+        actuators: Some((157.0, 0.2618)),
+    };
+    const LEVEL: State = State {
+        x: 0.0,
+        z: 10.0,
+        theta: 0.0,
+        u: 1.5,
+        w: 0.0,
+        q: 0.0,
+    };
+
+    fn sup() -> Supervisor {
+        Supervisor::new(SupervisorParams::default()).unwrap()
+    }
+
+    fn step(s: &mut Supervisor, t: f64, m: &State, ages: [f64; 6], cmd: Command) -> Decision {
+        s.step(&Inputs {
+            t,
+            measurement: m,
+            estimate: None,
+            ages: &ages,
+            command: &cmd,
+            limits: &LIMITS,
+        })
+    }
+
+    const FRESH: [f64; 6] = [0.0; 6];
+    const CMD: Command = Command::forces(100.0, -50.0);
+
+    #[test]
+    fn nominal_passes_the_command_through() {
+        let mut s = sup();
+        let d = step(&mut s, 0.0, &LEVEL, FRESH, CMD);
+        assert_eq!(
+            (d.mode, d.reason, d.command),
+            (Mode::Nominal, Reason::None, CMD)
+        );
+        assert_eq!(s.telemetry().mode, 0.0);
+    }
+
+    #[test]
+    fn each_envelope_limit_aborts_with_its_reason_and_time() {
+        let p = SupervisorParams::default();
+        for (m, reason) in [
+            (
+                State {
+                    z: p.depth_max + 0.01,
+                    ..LEVEL
+                },
+                Reason::DepthMax,
+            ),
+            (
+                State {
+                    z: p.depth_min - 0.01,
+                    ..LEVEL
+                },
+                Reason::DepthMin,
+            ),
+            (
+                State {
+                    theta: -p.pitch_max - 0.01,
+                    ..LEVEL
+                },
+                Reason::Pitch,
+            ),
+            // Level, sinking at w > depth_rate_max: ż = w.
+            (
+                State {
+                    w: p.depth_rate_max + 0.1,
+                    ..LEVEL
+                },
+                Reason::DepthRate,
+            ),
+        ] {
+            let mut s = sup();
+            step(&mut s, 0.0, &LEVEL, FRESH, CMD);
+            let d = step(&mut s, 0.5, &m, FRESH, CMD);
+            assert_eq!((d.mode, d.reason, d.since), (Mode::Abort, reason, 0.5));
+            assert_eq!(d.command, s.abort_command(&LIMITS));
+            // Abort is latched: back inside the envelope, still aborting.
+            let d = step(&mut s, 1.0, &LEVEL, FRESH, CMD);
+            assert_eq!((d.mode, d.reason, d.since), (Mode::Abort, reason, 0.5));
+            assert_eq!(s.telemetry().mode_reason, reason.code() as f64);
+        }
+    }
+
+    #[test]
+    fn a_stale_channel_degrades_then_aborts_and_a_fresh_one_recovers() {
+        let mut s = sup();
+        let mut ages = FRESH;
+        ages[3] = 1.5; // u older than stale_timeout = 1 s
+        let d = step(&mut s, 2.0, &LEVEL, ages, CMD);
+        assert_eq!(
+            (d.mode, d.reason, d.since),
+            (Mode::Degraded, Reason::Stale(3), 2.0)
+        );
+        assert_eq!(d.command.f_u, 0.7 * CMD.f_u);
+        assert_eq!(d.command.f_q, CMD.f_q);
+        let d = step(&mut s, 2.1, &LEVEL, FRESH, CMD);
+        assert_eq!(
+            (d.mode, d.reason, d.since),
+            (Mode::Nominal, Reason::None, 2.1)
+        );
+        ages[3] = 5.01;
+        let d = step(&mut s, 7.0, &LEVEL, ages, CMD);
+        assert_eq!((d.mode, d.reason), (Mode::Abort, Reason::Stale(3)));
+        assert_eq!(Reason::Stale(3).name(), "stale_u");
+    }
+
+    #[test]
+    fn a_stale_depth_is_not_checked_against_the_envelope() {
+        let mut s = sup();
+        let mut ages = FRESH;
+        ages[1] = 2.0;
+        let deep = State { z: 100.0, ..LEVEL };
+        let d = step(&mut s, 0.0, &deep, ages, CMD);
+        assert_eq!((d.mode, d.reason), (Mode::Degraded, Reason::Stale(1)));
+    }
+
+    #[test]
+    fn non_finite_command_or_reading_aborts_at_once() {
+        for (m, c) in [
+            (LEVEL, Command::forces(f64::NAN, 0.0)),
+            (
+                State {
+                    q: f64::INFINITY,
+                    ..LEVEL
+                },
+                CMD,
+            ),
+        ] {
+            let mut s = sup();
+            let d = step(&mut s, 3.0, &m, FRESH, c);
+            assert_eq!((d.mode, d.reason), (Mode::Abort, Reason::NonFinite));
+            assert!(d.command.f_u.is_finite() && d.command.f_q.is_finite());
+        }
+        // A non-finite reading of a stale channel is only staleness.
+        let mut s = sup();
+        let mut ages = FRESH;
+        ages[5] = 1.2;
+        let d = step(
+            &mut s,
+            3.0,
+            &State {
+                q: f64::NAN,
+                ..LEVEL
+            },
+            ages,
+            CMD,
+        );
+        assert_eq!((d.mode, d.reason), (Mode::Degraded, Reason::Stale(5)));
+    }
+
+    #[test]
+    fn sustained_saturation_degrades_a_break_resets_it_and_a_long_degraded_aborts() {
+        let p = SupervisorParams::default();
+        let sat = Command::forces(2000.0, 0.0);
+        let mut s = sup();
+        let t = 0.5;
+        let mut d = step(&mut s, t, &LEVEL, FRESH, sat);
+        assert_eq!(d.mode, Mode::Nominal);
+        d = step(&mut s, t + p.saturation_timeout - 0.01, &LEVEL, FRESH, sat);
+        assert_eq!(d.mode, Mode::Nominal);
+        // One unsaturated sample restarts the clock.
+        step(&mut s, t + p.saturation_timeout - 0.005, &LEVEL, FRESH, CMD);
+        d = step(&mut s, t + p.saturation_timeout, &LEVEL, FRESH, sat);
+        assert_eq!(d.mode, Mode::Nominal);
+        let t1 = t + 2.0 * p.saturation_timeout;
+        d = step(&mut s, t1, &LEVEL, FRESH, sat);
+        assert_eq!(
+            (d.mode, d.reason, d.since),
+            (Mode::Degraded, Reason::Saturation, t1)
+        );
+        d = step(&mut s, t1 + p.degraded_timeout - 0.01, &LEVEL, FRESH, sat);
+        assert_eq!(d.mode, Mode::Degraded);
+        d = step(&mut s, t1 + p.degraded_timeout, &LEVEL, FRESH, sat);
+        assert_eq!((d.mode, d.reason), (Mode::Abort, Reason::Saturation));
+    }
+
+    #[test]
+    fn fin_saturation_counts_on_a_vehicle_with_actuators() {
+        let mut s = sup();
+        let c = Command {
+            f_u: 0.0,
+            f_q: 0.0,
+            actuators: Some(ActuatorCommand {
+                n: 50.0,
+                delta: -0.2618,
+            }),
+        };
+        let run = |s: &mut Supervisor, t: f64| {
+            s.step(&Inputs {
+                t,
+                measurement: &LEVEL,
+                estimate: None,
+                ages: &FRESH,
+                command: &c,
+                limits: &FINS,
+            })
+        };
+        run(&mut s, 0.0);
+        let d = run(&mut s, 20.0);
+        assert_eq!((d.mode, d.reason), (Mode::Degraded, Reason::Saturation));
+        assert_eq!(d.command.actuators.unwrap().n, 35.0);
+    }
+
+    #[test]
+    fn the_estimate_replaces_the_measurement() {
+        let mut s = sup();
+        let deep = State { z: 70.0, ..LEVEL };
+        let d = s.step(&Inputs {
+            t: 0.0,
+            measurement: &deep,
+            estimate: Some(&LEVEL),
+            ages: &FRESH,
+            command: &CMD,
+            limits: &LIMITS,
+        });
+        assert_eq!(d.mode, Mode::Nominal);
+    }
+
+    #[test]
+    fn reason_codes_round_trip() {
+        for code in 0..=20u8 {
+            if let Some(r) = Reason::from_code(code) {
+                assert_eq!(r.code(), code);
+            }
+        }
+        assert_eq!(Reason::from_code(7), None);
+        assert_eq!(Reason::from_code(15), Some(Reason::Stale(5)));
+    }
+
+    #[test]
+    fn params_name_the_offending_key() {
+        let bad = |f: fn(&mut SupervisorParams)| {
+            let mut p = SupervisorParams::default();
+            f(&mut p);
+            Supervisor::new(p).unwrap_err().key
+        };
+        assert_eq!(bad(|p| p.depth_max = 0.2), "supervisor.depth_max");
+        assert_eq!(bad(|p| p.depth_min = -1.0), "supervisor.depth_min");
+        assert_eq!(bad(|p| p.pitch_max = 4.0), "supervisor.pitch_max");
+        assert_eq!(bad(|p| p.depth_rate_max = 0.0), "supervisor.depth_rate_max");
+        assert_eq!(bad(|p| p.stale_abort = 0.5), "supervisor.stale_abort");
+        assert_eq!(
+            bad(|p| p.stale_timeout = f64::NAN),
+            "supervisor.stale_timeout"
+        );
+        assert_eq!(
+            bad(|p| p.saturation_timeout = -1.0),
+            "supervisor.saturation_timeout"
+        );
+        assert_eq!(
+            bad(|p| p.degraded_timeout = 0.0),
+            "supervisor.degraded_timeout"
+        );
+        assert_eq!(
+            bad(|p| p.degraded_thrust = 1.5),
+            "supervisor.degraded_thrust"
+        );
+        assert_eq!(bad(|p| p.abort.reverse = 2.0), "supervisor.abort.reverse");
+        assert_eq!(bad(|p| p.abort.fin = -1.5), "supervisor.abort.fin");
+    }
+
+    fn state() -> impl Strategy<Value = State> {
+        (
+            -10.0f64..10.0,
+            -5.0f64..80.0,
+            -1.5f64..1.5,
+            -3.0f64..3.0,
+            -2.0f64..2.0,
+            -1.0f64..1.0,
+        )
+            .prop_map(|(x, z, theta, u, w, q)| State {
+                x,
+                z,
+                theta,
+                u,
+                w,
+                q,
+            })
+    }
+
+    fn command() -> impl Strategy<Value = Command> {
+        prop_oneof![
+            (-2500.0f64..2500.0, -2500.0f64..2500.0).prop_map(|(a, b)| Command::forces(a, b)),
+            Just(Command::forces(f64::NAN, 0.0)),
+        ]
+    }
+
+    fn sample() -> impl Strategy<Value = (State, [f64; 6], Command)> {
+        (state(), proptest::array::uniform6(0.0f64..8.0), command())
+    }
+
+    proptest! {
+        /// Decisions are a pure function of the inputs so far: two supervisors fed the
+        /// same samples agree bit for bit, a reset one repeats itself, and every abort
+        /// command is within the limits.
+        #[test]
+        fn decisions_are_a_pure_function_of_the_inputs(
+            samples in proptest::collection::vec(sample(), 1..60),
+            fins in any::<bool>(),
+        ) {
+            let limits = if fins { FINS } else { LIMITS };
+            let mut a = sup();
+            let mut b = sup();
+            let mut first = [Decision::default(); 60];
+            for pass in 0..2 {
+                for (k, (m, ages, c)) in samples.iter().enumerate() {
+                    let i = Inputs {
+                        t: k as f64 * 0.5,
+                        measurement: m,
+                        estimate: None,
+                        ages,
+                        command: c,
+                        limits: &limits,
+                    };
+                    let d = a.step(&i);
+                    // Bitwise equality (NaN-safe) against the twin and the first pass.
+                    let bits = |d: &Decision| (d.mode, d.reason, d.since.to_bits(),
+                        d.command.f_u.to_bits(), d.command.f_q.to_bits(),
+                        d.command.actuators.map(|a| (a.n.to_bits(), a.delta.to_bits())));
+                    if pass == 0 {
+                        let e = b.step(&i);
+                        prop_assert_eq!(bits(&d), bits(&e));
+                        first[k] = d;
+                    } else {
+                        prop_assert_eq!(bits(&d), bits(&first[k]));
+                    }
+                    if d.mode == Mode::Abort {
+                        prop_assert!(d.command.f_u.abs() <= limits.f_u);
+                        prop_assert!(d.command.f_q.abs() <= limits.f_q);
+                        if let (Some(a), Some((n, delta))) = (d.command.actuators, limits.actuators) {
+                            prop_assert!(a.n.abs() <= n && a.delta.abs() <= delta);
+                        }
+                    }
+                }
+                a.reset();
+            }
+        }
+    }
+}
