@@ -3,9 +3,10 @@
 
 use crate::integrity::{io_err, DirWriter};
 pub use crate::integrity::{write_atomic, OutputError};
+use auvpf_sim::faults::FaultEvent;
 use auvpf_sim::metrics::Metrics;
 use auvpf_sim::recorder::CsvSink;
-use auvpf_sim::run::{self, RunError, RunOutcome};
+use auvpf_sim::run::{self, RunError, RunOutcome, SupervisorOutcome};
 use auvpf_sim::scenario::Scenario;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -23,6 +24,12 @@ pub struct Summary {
     pub error: Option<String>,
     /// Metrics over every simulated sample.
     pub metrics: Metrics,
+    /// The injected `[[faults]]` events (absent without faults; SPEC §16).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub faults: Vec<FaultEvent>,
+    /// What the supervisor did (absent without `[supervisor]`; SPEC §16).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub supervisor: Option<SupervisorOutcome>,
 }
 
 impl Summary {
@@ -34,6 +41,8 @@ impl Summary {
             status: o.status().to_string(),
             error: o.failure.as_ref().map(|f| f.to_string()),
             metrics: o.metrics.clone(),
+            faults: o.faults.clone(),
+            supervisor: o.supervisor.clone(),
         }
     }
 }

@@ -6,6 +6,7 @@
 use crate::actuators::Actuators as ForceLags;
 use crate::disturbance::Disturbance;
 use crate::error::ScenarioError;
+use crate::faults::Faults;
 use crate::ocean::{Current, WaveField};
 use crate::plant::{ActuatorState, Actuators, Forces, Plant, PlantState, Sea, State};
 use crate::rng::Rng;
@@ -13,6 +14,7 @@ use crate::scenario::{ControllerKind, DisturbanceKind, Scenario};
 use crate::sensors::Sensors;
 use auvpf_core::controller::CommonParams;
 use auvpf_core::model::VehicleParams;
+use auvpf_core::supervisor::Supervisor;
 use auvpf_core::ParamError;
 
 /// The most RK4 steps (samples × `rk4_substeps`) one run may take: about five minutes
@@ -76,6 +78,16 @@ pub fn force_lags(s: &Scenario) -> Result<Option<ForceLags>, ScenarioError> {
 /// What the controller measures: `[sensors]` (a pressure depth cell feels the waves).
 pub fn sensors(s: &Scenario) -> Result<Sensors, ScenarioError> {
     Ok(Sensors::new(&s.sensors, s.sample_time)?.in_waves(!s.ocean.waves.is_calm()))
+}
+
+/// The supervisor of `[supervisor]`, if the scenario has one (SPEC §16).
+pub fn supervisor(s: &Scenario) -> Result<Option<Supervisor>, ScenarioError> {
+    Ok(s.supervisor.map(Supervisor::new).transpose()?)
+}
+
+/// The armed `[[faults]]` events, if the scenario has any (SPEC §16).
+pub fn faults(s: &Scenario) -> Result<Option<Faults>, ScenarioError> {
+    Faults::new(&s.faults, s.sample_time)
 }
 
 /// The true plant with its disturbance, in a calm sea.
@@ -173,6 +185,8 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
     controller(s)?;
     plant(s)?;
     sensors(s)?;
+    supervisor(s)?;
+    faults(s)?;
     let mut warnings: Vec<String> = s
         .controller
         .gains

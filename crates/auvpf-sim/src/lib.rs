@@ -21,6 +21,7 @@ pub mod controllers;
 pub mod disturbance;
 pub mod elementary;
 pub mod error;
+pub mod faults;
 pub mod gauss_markov;
 pub mod groups;
 pub mod keys;

@@ -112,10 +112,20 @@ fn defaults_for(table: &toml::Table) -> Result<toml::Table, ScenarioError> {
             .map_err(|reason| ScenarioError::invalid("sensors.preset", reason))?;
         defaults.sensors = SensorsConfig::preset(preset);
     }
-    match toml::Value::try_from(&defaults) {
-        Ok(toml::Value::Table(t)) => Ok(t),
+    let mut t = match toml::Value::try_from(&defaults) {
+        Ok(toml::Value::Table(t)) => t,
         _ => unreachable!("the default scenario serializes to a table"),
+    };
+    // The optional tables of SPEC §16: keys exist (with their defaults) only in a file
+    // that states them, so a file without them resolves exactly as before.
+    if table.contains_key("supervisor") {
+        let defaults = auvpf_core::supervisor::SupervisorParams::default();
+        if let Ok(v) = toml::Value::try_from(defaults) {
+            t.insert("supervisor".into(), v);
+        }
     }
+    t.insert("faults".into(), toml::Value::Array(Vec::new()));
+    Ok(t)
 }
 
 /// The option called `name` among `options` (named by `name_of`), or an error under

@@ -125,6 +125,8 @@ pub mod streams {
     pub const SENSOR_NOISE: [u64; 6] = [16, 17, 18, 19, 20, 21];
     /// Gauss–Markov bias of sensor channel i (x, z, θ, u, w, q), `sensors.seed`.
     pub const SENSOR_BIAS: [u64; 6] = [32, 33, 34, 35, 36, 37];
+    /// Fault event i of `[[faults]]` (its `seed`): FAULTS + i.
+    pub const FAULTS: u64 = 64;
 }
 
 #[cfg(test)]

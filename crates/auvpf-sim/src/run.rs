@@ -3,6 +3,7 @@
 use crate::build::{self, AnyPath};
 use crate::elementary;
 use crate::error::ScenarioError;
+use crate::faults::{self, FaultEvent, Faults};
 use crate::metrics::{ActuatorSample, MetricSample, Metrics, MetricsAccumulator};
 use crate::ocean::surface::{breaks_surface, SurfaceMode};
 use crate::plant::{Actuators, Forces, Plant, PlantState, SeaSample, State, TrueUncertainty};
@@ -17,7 +18,10 @@ use auvpf_core::math::wrap_angle;
 use auvpf_core::model::{attack_angle, Dynamics};
 use auvpf_core::path::Path;
 use auvpf_core::signal::Signals;
-use serde::Serialize;
+use auvpf_core::supervisor::{
+    CommandLimits, Decision, Inputs, Mode, Supervisor, SupervisorParams, SupervisorSignals,
+};
+use serde::{Deserialize, Serialize};
 use std::ops::DerefMut;
 
 /// Why a run stopped early.
@@ -94,6 +98,101 @@ pub struct RunOutcome {
     pub samples: u64,
     /// Set when the state became non-finite.
     pub failure: Option<Failure>,
+    /// What the supervisor did, on a scenario with `[supervisor]` (SPEC §16).
+    pub supervisor: Option<SupervisorOutcome>,
+    /// The injected `[[faults]]` events.
+    pub faults: Vec<FaultEvent>,
+}
+
+/// The `supervisor` section of `summary.json` (SPEC §16): the final mode and reason, when
+/// the supervisor first degraded and aborted, and the true state's excursions against
+/// its envelope (what a campaign needs to tell a safe abort from a lost vehicle).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SupervisorOutcome {
+    /// Final mode: `nominal`, `degraded`, `abort`.
+    pub mode: String,
+    /// Final reason (`none`, `depth_max`, `stale_z`, …).
+    pub mode_reason: String,
+    /// When the final mode began, s.
+    pub mode_t: f64,
+    /// First time in degraded, s.
+    pub degraded_t: Option<f64>,
+    /// Time of the abort, s.
+    pub abort_t: Option<f64>,
+    /// Reason of the abort.
+    pub abort_reason: Option<String>,
+    /// The true depth's maximum before the abort (the whole run without one), m.
+    pub max_depth: f64,
+    /// The true depth's minimum before the abort, m.
+    pub min_depth: f64,
+    /// The true |θ|'s maximum before the abort, rad.
+    pub max_abs_pitch: f64,
+    /// The true depth's maximum from the abort on, m.
+    pub max_depth_after_abort: Option<f64>,
+    /// The supervisor's envelope: depth_min, depth_max (m), pitch_max (rad).
+    pub envelope: [f64; 3],
+}
+
+/// Watches the supervisor's decisions and the true state for [`SupervisorOutcome`].
+#[derive(Debug, Clone)]
+struct Watch {
+    p: SupervisorParams,
+    last: Decision,
+    out: SupervisorOutcome,
+}
+
+impl Watch {
+    fn new(p: SupervisorParams) -> Self {
+        Self {
+            p,
+            last: Decision::default(),
+            out: SupervisorOutcome {
+                mode: Mode::Nominal.name().into(),
+                mode_reason: "none".into(),
+                mode_t: 0.0,
+                degraded_t: None,
+                abort_t: None,
+                abort_reason: None,
+                max_depth: f64::NEG_INFINITY,
+                min_depth: f64::INFINITY,
+                max_abs_pitch: 0.0,
+                max_depth_after_abort: None,
+                envelope: [p.depth_min, p.depth_max, p.pitch_max],
+            },
+        }
+    }
+
+    #[inline]
+    fn record(&mut self, t: f64, d: &Decision, truth: &State) {
+        let o = &mut self.out;
+        if d.mode == Mode::Degraded && o.degraded_t.is_none() {
+            o.degraded_t = Some(t);
+        }
+        if d.mode == Mode::Abort && o.abort_t.is_none() {
+            o.abort_t = Some(t);
+            o.abort_reason = Some(d.reason.name().into());
+        }
+        match o.abort_t {
+            None => {
+                o.max_depth = o.max_depth.max(truth.z);
+                o.min_depth = o.min_depth.min(truth.z);
+                o.max_abs_pitch = o.max_abs_pitch.max(truth.theta.abs());
+            }
+            Some(_) => {
+                let m = o.max_depth_after_abort.get_or_insert(truth.z);
+                *m = m.max(truth.z);
+            }
+        }
+        self.last = *d;
+    }
+
+    fn finish(mut self) -> SupervisorOutcome {
+        let _ = self.p;
+        self.out.mode = self.last.mode.name().into();
+        self.out.mode_reason = self.last.reason.name().into();
+        self.out.mode_t = self.last.since;
+        self.out
+    }
 }
 
 impl RunOutcome {
@@ -133,8 +232,12 @@ pub struct Layout {
     pub waves: bool,
     /// `V_wx`, `V_wz` (the waves' orbital velocity reaches the hydrodynamics).
     pub orbital: bool,
-    /// `x_meas` … `q_meas` (sensors other than ideal).
+    /// `x_meas` … `q_meas` (sensors other than ideal, or faulted).
     pub sensors: bool,
+    /// `fault_sensors`, `fault_actuators` (`[[faults]]`).
+    pub faults: bool,
+    /// `mode`, `mode_reason`, … (`[supervisor]`).
+    pub supervisor: bool,
 }
 
 /// What the controller saw: the measured state, trajectory column names.
@@ -205,6 +308,10 @@ pub struct Stepper<C> {
     signal_values: [f64; ROW],
     row: Values,
     surface: FreeSurface,
+    /// `[supervisor]`, its limits and what it did; `[[faults]]` (SPEC §16).
+    supervisor: Option<(Supervisor, CommandLimits, Watch)>,
+    faults: Option<Faults>,
+    fault_events: Vec<FaultEvent>,
 }
 
 impl<C> Stepper<C>
@@ -218,6 +325,17 @@ where
         let plant = build::plant(s)?;
         let sensors = build::sensors(s)?;
         let path = build::path(s)?;
+        let faults = build::faults(s)?;
+        let supervisor = build::supervisor(s)?.map(|sup| {
+            let l = s.vehicle.limits();
+            let limits = CommandLimits {
+                f_u: l.f_u,
+                f_q: l.f_q,
+                actuators: s.vehicle.actuators().map(|a| (a.n_max, a.delta_max)),
+            };
+            let watch = Watch::new(*sup.params());
+            (sup, limits, watch)
+        });
         let (current, waves) = plant.sea_parts();
         let layout = Layout {
             actuators: plant.has_actuators(),
@@ -225,7 +343,9 @@ where
             current,
             waves,
             orbital: plant.has_orbital_motion(),
-            sensors: !sensors.is_ideal(),
+            sensors: !sensors.is_ideal() || faults.as_ref().is_some_and(Faults::touches_sensors),
+            faults: faults.is_some(),
+            supervisor: supervisor.is_some(),
         };
         let signals = ctrl.signals();
         let estimates = Estimates::of(&signals);
@@ -263,6 +383,9 @@ where
             signal_values: [0.0; ROW],
             row: Values::default(),
             surface: FreeSurface::of(s),
+            supervisor,
+            faults,
+            fault_events: s.faults.clone(),
         })
     }
 
@@ -281,6 +404,8 @@ where
             command: &Command::default(),
             sea: self.plant.sea_sample(),
             measured: v,
+            faults: &[0.0; 2],
+            supervisor: &SupervisorSignals::default(),
         };
         let mut header = Header::default();
         row.columns(&self.layout, &mut header);
@@ -322,6 +447,8 @@ where
         let (k, dt, layout) = (self.k, self.dt, self.layout);
         let t = k as f64 * dt;
         let reading;
+        let mut faulted;
+        let mut ages = [0.0; 6];
         let measured = if layout.sensors {
             reading = if self.sensors.reads_pressure() {
                 let head = self.plant.pressure_head(k, &self.state.vehicle);
@@ -333,7 +460,33 @@ where
         } else {
             &self.state.vehicle
         };
-        let cmd = self.ctrl.step(measured);
+        if self.supervisor.is_some() || self.faults.is_some() {
+            ages = self.sensors.ages(k);
+        }
+        let measured = match self.faults.as_mut() {
+            Some(f) if f.touches_sensors() => {
+                faulted = *measured;
+                f.sense(t, &mut faulted, &mut ages);
+                &faulted
+            }
+            _ => measured,
+        };
+        let mut cmd = self.ctrl.step(measured);
+        if let Some((sup, limits, watch)) = self.supervisor.as_mut() {
+            let d = sup.step(&Inputs {
+                t,
+                measurement: measured,
+                estimate: None,
+                ages: &ages,
+                command: &cmd,
+                limits,
+            });
+            watch.record(t, &d, &self.state.vehicle);
+            cmd = d.command;
+        }
+        if let Some(f) = self.faults.as_mut() {
+            f.actuate(t, &mut cmd, self.state.fins());
+        }
         let tel = self.ctrl.telemetry();
         // Metrics and the error columns are the truth: with real sensors the controller's
         // own errors (from its measurements) are not; measure the true state against the
@@ -372,9 +525,11 @@ where
                 })
             }),
         });
+        // A supervisor replaces a non-finite command by its abort: the run goes on.
         let bad_command = [("F_u_cmd", tel.f_u_cmd), ("F_q_cmd", tel.f_q_cmd)]
             .into_iter()
-            .find(|(_, v)| !v.is_finite());
+            .find(|(_, v)| !v.is_finite())
+            .filter(|_| self.supervisor.is_none());
         if k % self.every == 0 || bad_command.is_some() {
             let r = Row {
                 t,
@@ -387,6 +542,11 @@ where
                 command: &cmd,
                 sea: self.plant.sea_sample(),
                 measured,
+                faults: self.faults.as_ref().map_or(&[0.0; 2], Faults::state),
+                supervisor: self
+                    .supervisor
+                    .as_ref()
+                    .map_or(&NO_SUPERVISOR, |(s, ..)| s.telemetry()),
             };
             self.row.0.clear();
             r.columns(&layout, &mut self.row);
@@ -433,6 +593,8 @@ where
             metrics: self.metrics.finish(),
             samples: self.samples,
             failure: self.failure,
+            supervisor: self.supervisor.map(|(.., w)| w.finish()),
+            faults: self.fault_events,
         }
     }
 }
@@ -477,6 +639,15 @@ impl FreeSurface {
         })
     }
 }
+
+/// The supervisor columns' values without a supervisor (never recorded).
+const NO_SUPERVISOR: SupervisorSignals = SupervisorSignals {
+    mode: 0.0,
+    mode_reason: 0.0,
+    mode_t: 0.0,
+    stale_age: 0.0,
+    saturated_for: 0.0,
+};
 
 /// The most signals a controller can report beyond the frame's telemetry.
 const ROW: usize = 64;
@@ -559,6 +730,9 @@ struct Row<'a> {
     command: &'a Command,
     sea: &'a SeaSample,
     measured: &'a Measurement,
+    /// The fault state ([`faults::COLUMNS`]) and the supervisor's signals.
+    faults: &'a [f64; 2],
+    supervisor: &'a SupervisorSignals,
 }
 
 impl Row<'_> {
@@ -603,6 +777,14 @@ impl Row<'_> {
         }
         if layout.sensors {
             out.group(&MEASURED_COLUMNS, &self.measured.values());
+        }
+        if layout.faults {
+            out.group(&faults::COLUMNS, self.faults);
+        }
+        if layout.supervisor {
+            let mut v = [0.0; 8];
+            let n = self.supervisor.write(&mut v);
+            out.group(SupervisorSignals::SIGNALS.iter().map(|s| &s.name), &v[..n]);
         }
     }
 }

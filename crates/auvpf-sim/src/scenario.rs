@@ -8,6 +8,7 @@
 use crate::actuators::ActuatorsConfig;
 pub use crate::controllers::{ControllerConfig, ControllerKind};
 pub use crate::error::first_line;
+use crate::faults::FaultEvent;
 use crate::named::{self, Named};
 use crate::ocean::OceanConfig;
 pub use crate::paths::{PathConfig, WaypointsConfig};
@@ -15,6 +16,7 @@ pub use crate::scale::Scale;
 use crate::sensors::SensorsConfig;
 pub use crate::vehicles::registry::VehicleConfig;
 pub use crate::vehicles::{paper::PaperVehicle, remus100::Remus100Vehicle};
+use auvpf_core::supervisor::SupervisorParams;
 use serde::{Deserialize, Serialize};
 
 /// A complete scenario. Loading fills every field the file does not state with its
@@ -55,6 +57,13 @@ pub struct Scenario {
     /// absent on a vehicle with its own actuator model.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub actuators: Option<ActuatorsConfig>,
+    /// `[supervisor]` (SPEC §16): the envelope, stale-channel and command watchdog
+    /// around the controller; absent: no supervisor (today's runs).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub supervisor: Option<SupervisorParams>,
+    /// `[[faults]]` (SPEC §16): injected sensor and actuator faults; none by default.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub faults: Vec<FaultEvent>,
 }
 
 impl Default for Scenario {
@@ -76,6 +85,8 @@ impl Default for Scenario {
             ocean: OceanConfig::default(),
             sensors: SensorsConfig::default(),
             actuators: Some(ActuatorsConfig::default()),
+            supervisor: None,
+            faults: Vec::new(),
         }
     }
 }

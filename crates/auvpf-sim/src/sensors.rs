@@ -704,6 +704,23 @@ impl Sensors {
         self.read_channels(k, v)
     }
 
+    /// At sample `k` (after [`Sensors::measure`]), the age of what each channel (x, z,
+    /// θ, u, w, q) delivers: the time since its newest update plus its latency, s; 0 for
+    /// ideal channels. The raw sensor timestamps the supervisor watches (SPEC §16).
+    pub fn ages(&self, k: u64) -> [f64; 6] {
+        if self.ideal {
+            return [0.0; 6];
+        }
+        core::array::from_fn(|i| {
+            let c = &self.channels[i];
+            if c.ideal {
+                0.0
+            } else {
+                k.saturating_sub(c.last_update) as f64 * c.t + c.p.latency
+            }
+        })
+    }
+
     #[inline]
     fn read_channels(&mut self, k: u64, v: [f64; 6]) -> Measurement {
         let [c0, c1, c2, c3, c4, c5] = &mut self.channels;

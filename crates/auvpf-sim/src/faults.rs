@@ -1,0 +1,661 @@
+//! Fault injection (SPEC §16): `[[faults]]` events that break a sensor channel or an
+//! actuator for a time window.
+//!
+//! Each event is `{kind, at, until, …}`: active for `at` ≤ t < `until` s (`until` absent:
+//! to the end of the run). Kinds:
+//!
+//! | kind | target | effect | `magnitude` |
+//! |---|---|---|---|
+//! | `sensor_dropout` | `channel` | silent: the controller keeps the last reading, its age grows | — |
+//! | `sensor_freeze` | `channel` | stuck at the reading before `at`, timestamps still fresh | — |
+//! | `sensor_spike` | `channel` | ± `magnitude` outliers at `rate` Hz (Bernoulli per sample, seeded) | spike size, channel unit (required) |
+//! | `dvl_bottom_lock_lost` | u, w | both DVL channels silent | — |
+//! | `fin_jam` | stern plane | δ held at its angle at `at` (or at `magnitude` rad); on a force-actuated vehicle F_q held (or `magnitude` N·m) | optional |
+//! | `fin_loss` | stern plane | effectiveness × k: δ × k (lift linear in δ), or F_q × k | k in [0, 1] (required) |
+//! | `thrust_loss` | propeller | thrust × k: n × √k (thrust ∝ n\|n\|), or F_u × k | k in [0, 1] (required) |
+//!
+//! Sensor faults act on what the sensors deliver (after [`crate::sensors::Sensors`]),
+//! actuator faults on the command the plant receives (after the supervisor). The fault
+//! state is two columns, `fault_sensors` (bit i set: channel i x, z, θ, u, w, q faulted)
+//! and `fault_actuators` (bit 0 stern plane jammed, 1 stern plane weakened, 2 thrust
+//! lost). No allocation per sample.
+
+use crate::error::ScenarioError;
+use crate::named::{self, Named};
+use crate::plant::Actuators;
+use crate::rng::{streams, Rng};
+use crate::sensors::CHANNELS;
+use auvpf_core::controller::Command;
+use auvpf_core::state::State;
+use serde::{Deserialize, Serialize};
+
+/// A fault kind.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[allow(missing_docs)]
+pub enum FaultKind {
+    SensorDropout,
+    SensorFreeze,
+    SensorSpike,
+    DvlBottomLockLost,
+    FinJam,
+    FinLoss,
+    ThrustLoss,
+}
+
+impl Named for FaultKind {
+    const WHAT: &'static str = "fault kind";
+    const ALL: &'static [Self] = &[
+        FaultKind::SensorDropout,
+        FaultKind::SensorFreeze,
+        FaultKind::SensorSpike,
+        FaultKind::DvlBottomLockLost,
+        FaultKind::FinJam,
+        FaultKind::FinLoss,
+        FaultKind::ThrustLoss,
+    ];
+
+    fn name(&self) -> &'static str {
+        match self {
+            FaultKind::SensorDropout => "sensor_dropout",
+            FaultKind::SensorFreeze => "sensor_freeze",
+            FaultKind::SensorSpike => "sensor_spike",
+            FaultKind::DvlBottomLockLost => "dvl_bottom_lock_lost",
+            FaultKind::FinJam => "fin_jam",
+            FaultKind::FinLoss => "fin_loss",
+            FaultKind::ThrustLoss => "thrust_loss",
+        }
+    }
+}
+
+named::serde_by_name!(FaultKind);
+
+impl FaultKind {
+    /// Whether the kind needs a `channel`.
+    fn on_channel(self) -> bool {
+        matches!(
+            self,
+            FaultKind::SensorDropout | FaultKind::SensorFreeze | FaultKind::SensorSpike
+        )
+    }
+
+    /// The actuator the kind acts on, if any.
+    fn actuator(self) -> Option<&'static str> {
+        match self {
+            FaultKind::FinJam | FaultKind::FinLoss => Some("stern_plane"),
+            FaultKind::ThrustLoss => Some("propeller"),
+            _ => None,
+        }
+    }
+}
+
+/// One `[[faults]]` event.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FaultEvent {
+    /// What fails.
+    pub kind: FaultKind,
+    /// Sensor channel (`x`, `z`, `theta`, `u`, `w`, `q`) of a sensor kind.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub channel: Option<String>,
+    /// Actuator of an actuator kind (`stern_plane` for fins, `propeller`; the default).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub actuator: Option<String>,
+    /// Onset, s.
+    pub at: f64,
+    /// End, s (absent: the end of the run).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub until: Option<f64>,
+    /// Size (see the module table).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub magnitude: Option<f64>,
+    /// Spikes per second of `sensor_spike`, Hz (default 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rate: Option<f64>,
+    /// Seed of a random fault's draws.
+    #[serde(default = "one")]
+    pub seed: u64,
+}
+
+fn one() -> u64 {
+    1
+}
+
+impl FaultEvent {
+    /// Checks the event, naming `faults[i].<key>`.
+    pub fn validate(&self, i: usize) -> Result<(), ScenarioError> {
+        let key = |k: &str| format!("faults[{i}].{k}");
+        let kind = self.kind;
+        if !(self.at.is_finite() && self.at >= 0.0) {
+            return Err(ScenarioError::invalid(
+                key("at"),
+                format!("must be a finite time >= 0 s (got {})", self.at),
+            ));
+        }
+        if let Some(u) = self.until {
+            if !(u.is_finite() && u > self.at) {
+                return Err(ScenarioError::invalid(
+                    key("until"),
+                    format!("must be a finite time > at = {} s (got {u})", self.at),
+                ));
+            }
+        }
+        match (&self.channel, kind.on_channel()) {
+            (None, true) => {
+                return Err(ScenarioError::invalid(
+                    key("channel"),
+                    format!(
+                        "{} needs a channel: one of {}",
+                        kind.name(),
+                        CHANNELS.join(", ")
+                    ),
+                ))
+            }
+            (Some(c), true) if !CHANNELS.contains(&c.as_str()) => {
+                return Err(ScenarioError::invalid(
+                    key("channel"),
+                    format!(
+                        "unknown channel `{c}`; expected one of {}",
+                        CHANNELS.join(", ")
+                    ),
+                ))
+            }
+            (Some(_), false) => {
+                return Err(ScenarioError::invalid(
+                    key("channel"),
+                    format!("{} acts on no sensor channel", kind.name()),
+                ))
+            }
+            _ => {}
+        }
+        match (&self.actuator, kind.actuator()) {
+            (Some(a), Some(own)) if a != own => {
+                return Err(ScenarioError::invalid(
+                    key("actuator"),
+                    format!("{} acts on the {own} (got `{a}`)", kind.name()),
+                ))
+            }
+            (Some(_), None) => {
+                return Err(ScenarioError::invalid(
+                    key("actuator"),
+                    format!("{} acts on no actuator", kind.name()),
+                ))
+            }
+            _ => {}
+        }
+        let needs = matches!(
+            kind,
+            FaultKind::SensorSpike | FaultKind::FinLoss | FaultKind::ThrustLoss
+        );
+        let allowed = needs || kind == FaultKind::FinJam;
+        match self.magnitude {
+            None if needs => {
+                return Err(ScenarioError::invalid(
+                    key("magnitude"),
+                    format!("{} needs a magnitude", kind.name()),
+                ))
+            }
+            Some(_) if !allowed => {
+                return Err(ScenarioError::invalid(
+                    key("magnitude"),
+                    format!("{} takes no magnitude", kind.name()),
+                ))
+            }
+            Some(m) if !m.is_finite() => {
+                return Err(ScenarioError::invalid(
+                    key("magnitude"),
+                    format!("must be a finite number (got {m})"),
+                ))
+            }
+            Some(m)
+                if matches!(kind, FaultKind::FinLoss | FaultKind::ThrustLoss)
+                    && !(0.0..=1.0).contains(&m) =>
+            {
+                return Err(ScenarioError::invalid(
+                    key("magnitude"),
+                    format!("the effectiveness multiplier must lie in [0, 1] (got {m})"),
+                ))
+            }
+            Some(m) if kind == FaultKind::SensorSpike && m <= 0.0 => {
+                return Err(ScenarioError::invalid(
+                    key("magnitude"),
+                    format!("the spike size must be > 0 (got {m})"),
+                ))
+            }
+            _ => {}
+        }
+        match (self.rate, kind) {
+            (Some(r), FaultKind::SensorSpike) if !(r.is_finite() && r > 0.0) => {
+                Err(ScenarioError::invalid(
+                    key("rate"),
+                    format!("must be a finite rate > 0 Hz (got {r})"),
+                ))
+            }
+            (Some(_), k) if k != FaultKind::SensorSpike => Err(ScenarioError::invalid(
+                key("rate"),
+                format!("{} takes no rate", k.name()),
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    /// The channels a sensor kind silences, freezes or spikes, as a bit mask.
+    fn channel_mask(&self) -> u8 {
+        match self.kind {
+            FaultKind::DvlBottomLockLost => 1 << 3 | 1 << 4,
+            _ => self
+                .channel
+                .as_deref()
+                .and_then(|c| CHANNELS.iter().position(|n| *n == c))
+                .map_or(0, |i| 1 << i),
+        }
+    }
+}
+
+/// The fault-state columns.
+pub const COLUMNS: [&str; 2] = ["fault_sensors", "fault_actuators"];
+
+/// An event of a run and what it remembers.
+#[derive(Debug, Clone)]
+struct Armed {
+    kind: FaultKind,
+    channels: u8,
+    at: f64,
+    until: f64,
+    magnitude: Option<f64>,
+    /// Probability of a spike per sample.
+    spike_p: f64,
+    rng: Rng,
+    /// The stuck readings (freeze) or the jammed command, taken at the onset.
+    held: Option<[f64; 6]>,
+}
+
+/// The faults of a run: call [`Faults::sense`] then [`Faults::actuate`] once per sample.
+#[derive(Debug, Clone)]
+pub struct Faults {
+    events: Vec<Armed>,
+    sensors: bool,
+    /// The last reading delivered per channel and the time of its sample, s.
+    delivered: [f64; 6],
+    fresh_at: [f64; 6],
+    /// The command the plant received last sample (a force-level jam holds it).
+    last_applied: Command,
+    state: [f64; 2],
+}
+
+impl Faults {
+    /// The armed events of a validated list; None when there are none.
+    pub fn new(events: &[FaultEvent], sample_time: f64) -> Result<Option<Self>, ScenarioError> {
+        if events.is_empty() {
+            return Ok(None);
+        }
+        let mut armed = Vec::with_capacity(events.len());
+        for (i, e) in events.iter().enumerate() {
+            e.validate(i)?;
+            armed.push(Armed {
+                kind: e.kind,
+                channels: e.channel_mask(),
+                at: e.at,
+                until: e.until.unwrap_or(f64::INFINITY),
+                magnitude: e.magnitude,
+                spike_p: (e.rate.unwrap_or(1.0) * sample_time).min(1.0),
+                rng: Rng::stream(e.seed, streams::FAULTS + i as u64),
+                held: None,
+            });
+        }
+        Ok(Some(Self {
+            sensors: armed.iter().any(|a| a.channels != 0),
+            events: armed,
+            delivered: [0.0; 6],
+            fresh_at: [0.0; 6],
+            last_applied: Command::default(),
+            state: [0.0; 2],
+        }))
+    }
+
+    /// Whether any event acts on a sensor channel.
+    pub fn touches_sensors(&self) -> bool {
+        self.sensors
+    }
+
+    /// This sample's fault state ([`COLUMNS`]).
+    pub fn state(&self) -> &[f64; 2] {
+        &self.state
+    }
+
+    /// The sensor faults at t s on the reading `m` whose channels' newest samples are
+    /// `ages` s old; both are changed in place (a silent channel ages).
+    pub fn sense(&mut self, t: f64, m: &mut State, ages: &mut [f64; 6]) {
+        let mut v = m.values();
+        let mut silent = 0u8;
+        let mut faulted = 0u8;
+        for e in &mut self.events {
+            if e.channels == 0 {
+                continue;
+            }
+            let active = t >= e.at && t < e.until;
+            if !active {
+                e.held = None;
+                continue;
+            }
+            faulted |= e.channels;
+            match e.kind {
+                FaultKind::SensorDropout | FaultKind::DvlBottomLockLost => silent |= e.channels,
+                FaultKind::SensorFreeze => {
+                    let held = *e.held.get_or_insert(self.delivered);
+                    for (ch, x) in v.iter_mut().enumerate() {
+                        if e.channels & (1 << ch) != 0 {
+                            *x = held[ch];
+                        }
+                    }
+                }
+                FaultKind::SensorSpike => {
+                    let size = e.magnitude.unwrap_or(0.0);
+                    if e.rng.uniform() < e.spike_p {
+                        let sign = if e.rng.uniform() < 0.5 { -1.0 } else { 1.0 };
+                        for (ch, x) in v.iter_mut().enumerate() {
+                            if e.channels & (1 << ch) != 0 {
+                                *x += sign * size;
+                            }
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+        for ch in 0..6 {
+            if silent & (1 << ch) != 0 {
+                v[ch] = self.delivered[ch];
+                ages[ch] = t - self.fresh_at[ch];
+            } else {
+                self.fresh_at[ch] = t - ages[ch];
+            }
+        }
+        self.delivered = v;
+        *m = State::from_values(v);
+        self.state[0] = faulted as f64;
+    }
+
+    /// The actuator faults at t s on the command `cmd` the plant is about to receive
+    /// (changed in place); `fins` is the stern plane's state on a vehicle with one.
+    pub fn actuate(&mut self, t: f64, cmd: &mut Command, fins: Option<Actuators>) {
+        let mut mask = 0u8;
+        for e in &mut self.events {
+            let active = t >= e.at && t < e.until;
+            if !active {
+                if e.channels == 0 {
+                    e.held = None;
+                }
+                continue;
+            }
+            match e.kind {
+                FaultKind::FinJam => {
+                    mask |= 1;
+                    let last = self.last_applied;
+                    let held = *e.held.get_or_insert_with(|| {
+                        let stuck = match (fins, e.magnitude) {
+                            (_, Some(m)) => m,
+                            (Some(a), None) => a.delta,
+                            (None, None) => last.f_q,
+                        };
+                        [stuck, 0.0, 0.0, 0.0, 0.0, 0.0]
+                    });
+                    match cmd.actuators.as_mut() {
+                        Some(a) => a.delta = held[0],
+                        None => cmd.f_q = held[0],
+                    }
+                }
+                FaultKind::FinLoss => {
+                    mask |= 2;
+                    let k = e.magnitude.unwrap_or(1.0);
+                    match cmd.actuators.as_mut() {
+                        Some(a) => a.delta *= k,
+                        None => cmd.f_q *= k,
+                    }
+                }
+                FaultKind::ThrustLoss => {
+                    mask |= 4;
+                    let k = e.magnitude.unwrap_or(1.0);
+                    match cmd.actuators.as_mut() {
+                        Some(a) => a.n *= k.sqrt(),
+                        None => cmd.f_u *= k,
+                    }
+                }
+                _ => {}
+            }
+        }
+        self.last_applied = *cmd;
+        self.state[1] = mask as f64;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use auvpf_core::controller::ActuatorCommand;
+
+    fn event(kind: FaultKind) -> FaultEvent {
+        FaultEvent {
+            kind,
+            channel: None,
+            actuator: None,
+            at: 1.0,
+            until: Some(2.0),
+            magnitude: None,
+            rate: None,
+            seed: 1,
+        }
+    }
+
+    fn truth(t: f64) -> State {
+        State {
+            x: t,
+            z: 10.0 + t,
+            theta: 0.1 * t,
+            u: 1.5 + t,
+            w: 0.2 * t,
+            q: -t,
+        }
+    }
+
+    #[test]
+    fn a_dropout_holds_the_last_reading_and_ages_the_channel_then_recovers() {
+        let e = FaultEvent {
+            channel: Some("z".into()),
+            ..event(FaultKind::SensorDropout)
+        };
+        let mut f = Faults::new(&[e], 0.1).unwrap().unwrap();
+        let mut seen = Vec::new();
+        for k in 0..30 {
+            let t = k as f64 * 0.1;
+            let mut m = truth(t);
+            let mut ages = [0.0; 6];
+            f.sense(t, &mut m, &mut ages);
+            seen.push((t, m, ages, f.state()[0]));
+        }
+        // At t = 0.9 fresh; 1.0 ≤ t < 2.0 holds z(0.9) and ages from 0.9.
+        let (_, m, ages, s) = seen[15];
+        assert_eq!(m.z, truth(0.9).z);
+        assert!((ages[1] - 0.6).abs() < 1e-12, "{ages:?}");
+        assert_eq!(m.x, truth(1.5).x, "other channels untouched");
+        assert_eq!(s, 2.0, "bit 1: z");
+        let (t, m, ages, s) = seen[25];
+        assert_eq!((m.z, ages[1], s), (truth(t).z, 0.0, 0.0));
+    }
+
+    #[test]
+    fn bottom_lock_loss_silences_u_and_w() {
+        let mut f = Faults::new(&[event(FaultKind::DvlBottomLockLost)], 0.1)
+            .unwrap()
+            .unwrap();
+        let mut last = (State::default(), [0.0; 6]);
+        for k in 0..15 {
+            let t = k as f64 * 0.1;
+            let mut m = truth(t);
+            let mut ages = [0.0; 6];
+            f.sense(t, &mut m, &mut ages);
+            last = (m, ages);
+        }
+        let (m, ages) = last;
+        assert_eq!((m.u, m.w), (truth(9.0 * 0.1).u, truth(9.0 * 0.1).w));
+        assert_eq!(m.theta, truth(14.0 * 0.1).theta);
+        assert!(ages[3] > 0.49 && ages[4] > 0.49 && ages[2] == 0.0);
+        assert_eq!(f.state()[0], 24.0);
+    }
+
+    #[test]
+    fn a_freeze_sticks_the_reading_with_fresh_timestamps() {
+        let e = FaultEvent {
+            channel: Some("theta".into()),
+            ..event(FaultKind::SensorFreeze)
+        };
+        let mut f = Faults::new(&[e], 0.1).unwrap().unwrap();
+        for k in 0..18 {
+            let t = k as f64 * 0.1;
+            let mut m = truth(t);
+            let mut ages = [0.0; 6];
+            f.sense(t, &mut m, &mut ages);
+            if k >= 10 {
+                assert_eq!(m.theta, truth(0.9).theta);
+                assert_eq!(ages, [0.0; 6]);
+            }
+        }
+    }
+
+    #[test]
+    fn spikes_come_at_their_rate_with_their_size() {
+        let e = FaultEvent {
+            channel: Some("q".into()),
+            at: 0.0,
+            until: None,
+            magnitude: Some(0.5),
+            rate: Some(10.0),
+            ..event(FaultKind::SensorSpike)
+        };
+        let mut f = Faults::new(&[e], 0.01).unwrap().unwrap();
+        let n = 100_000;
+        let mut spikes = 0;
+        for k in 0..n {
+            let mut m = State::default();
+            f.sense(k as f64 * 0.01, &mut m, &mut [0.0; 6]);
+            if m.q != 0.0 {
+                assert_eq!(m.q.abs(), 0.5);
+                spikes += 1;
+            }
+        }
+        // Binomial(n, p = 0.1): mean 10 000, sd 95; ±5 sd.
+        assert!((spikes as f64 - 10_000.0).abs() < 475.0, "{spikes}");
+    }
+
+    #[test]
+    fn actuator_faults_jam_weaken_and_cut() {
+        let cmd = |n, delta| Command {
+            f_u: 1.0,
+            f_q: 2.0,
+            actuators: Some(ActuatorCommand { n, delta }),
+        };
+        let jam = event(FaultKind::FinJam);
+        let loss = FaultEvent {
+            magnitude: Some(0.25),
+            ..event(FaultKind::ThrustLoss)
+        };
+        let mut f = Faults::new(&[jam, loss], 0.1).unwrap().unwrap();
+        let fins = |delta| Some(Actuators { n: 0.0, delta });
+        let mut c = cmd(100.0, 0.1);
+        f.actuate(0.5, &mut c, fins(0.05));
+        assert_eq!(c, cmd(100.0, 0.1));
+        assert_eq!(f.state()[1], 0.0);
+        let mut c = cmd(100.0, 0.1);
+        f.actuate(1.0, &mut c, fins(0.07));
+        assert_eq!(c, cmd(50.0, 0.07), "jammed at the angle of the onset");
+        let mut c = cmd(100.0, -0.2);
+        f.actuate(1.5, &mut c, fins(-0.1));
+        assert_eq!(c, cmd(50.0, 0.07));
+        assert_eq!(f.state()[1], 5.0);
+        // A force-actuated vehicle: F_q held at the torque applied before the onset.
+        let mut g = Faults::new(&[event(FaultKind::FinJam)], 0.1)
+            .unwrap()
+            .unwrap();
+        let mut c = Command::forces(10.0, 300.0);
+        g.actuate(0.9, &mut c, None);
+        let mut c = Command::forces(10.0, -50.0);
+        g.actuate(1.0, &mut c, None);
+        assert_eq!(c, Command::forces(10.0, 300.0));
+        let mut h = Faults::new(
+            &[FaultEvent {
+                magnitude: Some(0.5),
+                ..event(FaultKind::FinLoss)
+            }],
+            0.1,
+        )
+        .unwrap()
+        .unwrap();
+        let mut c = Command::forces(10.0, -50.0);
+        h.actuate(1.2, &mut c, None);
+        assert_eq!(c, Command::forces(10.0, -25.0));
+    }
+
+    #[test]
+    fn bad_events_name_their_key() {
+        let bad = |e: FaultEvent| match Faults::new(&[event(FaultKind::FinJam), e], 0.1) {
+            Err(ScenarioError::Invalid { key, .. }) => key,
+            other => panic!("{other:?}"),
+        };
+        let dropout = event(FaultKind::SensorDropout);
+        assert_eq!(bad(dropout.clone()), "faults[1].channel");
+        assert_eq!(
+            bad(FaultEvent {
+                channel: Some("depth".into()),
+                ..dropout.clone()
+            }),
+            "faults[1].channel"
+        );
+        let ok = FaultEvent {
+            channel: Some("z".into()),
+            ..dropout
+        };
+        assert_eq!(
+            bad(FaultEvent {
+                at: -1.0,
+                ..ok.clone()
+            }),
+            "faults[1].at"
+        );
+        assert_eq!(
+            bad(FaultEvent {
+                until: Some(0.5),
+                ..ok.clone()
+            }),
+            "faults[1].until"
+        );
+        assert_eq!(
+            bad(FaultEvent {
+                magnitude: Some(1.0),
+                ..ok.clone()
+            }),
+            "faults[1].magnitude"
+        );
+        assert_eq!(
+            bad(FaultEvent {
+                rate: Some(1.0),
+                ..ok
+            }),
+            "faults[1].rate"
+        );
+        assert_eq!(bad(event(FaultKind::ThrustLoss)), "faults[1].magnitude");
+        assert_eq!(
+            bad(FaultEvent {
+                magnitude: Some(1.5),
+                ..event(FaultKind::FinLoss)
+            }),
+            "faults[1].magnitude"
+        );
+        assert_eq!(
+            bad(FaultEvent {
+                actuator: Some("propeller".into()),
+                ..event(FaultKind::FinJam)
+            }),
+            "faults[1].actuator"
+        );
+        assert!(Faults::new(&[], 0.1).unwrap().is_none());
+    }
+}
