@@ -375,6 +375,20 @@ fn scenarios_lists_and_shows_editable_files() {
         "ocean-waves",
         "ocean-sensors",
         "ocean-actuators",
+        "fault-paper-dvl-bottom-lock-lost",
+        "fault-paper-fin-jam",
+        "fault-paper-fin-loss",
+        "fault-paper-sensor-dropout",
+        "fault-paper-sensor-freeze",
+        "fault-paper-sensor-spike",
+        "fault-paper-thrust-loss",
+        "fault-remus-dvl-bottom-lock-lost",
+        "fault-remus-fin-jam",
+        "fault-remus-fin-loss",
+        "fault-remus-sensor-dropout",
+        "fault-remus-sensor-freeze",
+        "fault-remus-sensor-spike",
+        "fault-remus-thrust-loss",
     ];
     assert_eq!(list.lines().count(), names.len(), "{list}");
     for name in names {

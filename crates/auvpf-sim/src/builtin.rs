@@ -9,7 +9,7 @@ use std::io::Read;
 pub const MAX_FILE_BYTES: u64 = 1 << 20;
 
 /// (name, TOML text) of every built-in scenario.
-pub const BUILTIN: [(&str, &str); 12] = [
+pub const BUILTIN: [(&str, &str); 26] = [
     ("nominal", include_str!("../../../scenarios/nominal.toml")),
     (
         "uncertain",
@@ -45,6 +45,63 @@ pub const BUILTIN: [(&str, &str); 12] = [
     (
         "ocean-actuators",
         include_str!("../../../scenarios/ocean-actuators.toml"),
+    ),
+    // SPEC §16: one supervised fault per kind, on REMUS 100 and the paper vehicle.
+    (
+        "fault-paper-dvl-bottom-lock-lost",
+        include_str!("../../../scenarios/fault-paper-dvl-bottom-lock-lost.toml"),
+    ),
+    (
+        "fault-paper-fin-jam",
+        include_str!("../../../scenarios/fault-paper-fin-jam.toml"),
+    ),
+    (
+        "fault-paper-fin-loss",
+        include_str!("../../../scenarios/fault-paper-fin-loss.toml"),
+    ),
+    (
+        "fault-paper-sensor-dropout",
+        include_str!("../../../scenarios/fault-paper-sensor-dropout.toml"),
+    ),
+    (
+        "fault-paper-sensor-freeze",
+        include_str!("../../../scenarios/fault-paper-sensor-freeze.toml"),
+    ),
+    (
+        "fault-paper-sensor-spike",
+        include_str!("../../../scenarios/fault-paper-sensor-spike.toml"),
+    ),
+    (
+        "fault-paper-thrust-loss",
+        include_str!("../../../scenarios/fault-paper-thrust-loss.toml"),
+    ),
+    (
+        "fault-remus-dvl-bottom-lock-lost",
+        include_str!("../../../scenarios/fault-remus-dvl-bottom-lock-lost.toml"),
+    ),
+    (
+        "fault-remus-fin-jam",
+        include_str!("../../../scenarios/fault-remus-fin-jam.toml"),
+    ),
+    (
+        "fault-remus-fin-loss",
+        include_str!("../../../scenarios/fault-remus-fin-loss.toml"),
+    ),
+    (
+        "fault-remus-sensor-dropout",
+        include_str!("../../../scenarios/fault-remus-sensor-dropout.toml"),
+    ),
+    (
+        "fault-remus-sensor-freeze",
+        include_str!("../../../scenarios/fault-remus-sensor-freeze.toml"),
+    ),
+    (
+        "fault-remus-sensor-spike",
+        include_str!("../../../scenarios/fault-remus-sensor-spike.toml"),
+    ),
+    (
+        "fault-remus-thrust-loss",
+        include_str!("../../../scenarios/fault-remus-thrust-loss.toml"),
     ),
 ];
 

@@ -14,12 +14,16 @@ pub fn split(key: &str) -> Result<Vec<&str>, String> {
     Ok(parts)
 }
 
-/// The value at a dotted key, if every segment exists.
+/// The value at a dotted key, if every segment exists; a number segment indexes an
+/// array of tables (`faults.0.at`: the first `[[faults]]` event's `at`).
 pub fn get<'a>(table: &'a toml::Table, key: &str) -> Option<&'a toml::Value> {
     let mut parts = key.split('.');
     let mut v = table.get(parts.next()?)?;
     for p in parts {
-        v = v.as_table()?.get(p)?;
+        v = match v {
+            toml::Value::Array(a) => a.get(p.parse::<usize>().ok()?)?,
+            _ => v.as_table()?.get(p)?,
+        };
     }
     Some(v)
 }
@@ -30,13 +34,31 @@ pub fn set(table: &mut toml::Table, key: &str, value: toml::Value) -> Result<(),
     let parts = split(key).map_err(|reason| ScenarioError::invalid(key, reason))?;
     let (last, path) = parts.split_last().expect("split never returns no segment");
     let mut t = table;
-    for (i, part) in path.iter().enumerate() {
-        let entry = t
-            .entry(part.to_string())
+    let mut i = 0;
+    while i < path.len() {
+        let mut entry = t
+            .entry(path[i].to_string())
             .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        // An array of tables is entered by the index that follows (`faults.0.at`).
+        if entry.is_array() {
+            let at = parts[..=i + 1].join(".");
+            if i + 1 == path.len() {
+                return Err(ScenarioError::invalid(at, "is an array element, not a key"));
+            }
+            let index = parts[i + 1].parse::<usize>().map_err(|_| {
+                ScenarioError::invalid(&at, "is an array: expected an element index")
+            })?;
+            let a = entry.as_array_mut().expect("checked");
+            let n = a.len();
+            entry = a.get_mut(index).ok_or_else(|| {
+                ScenarioError::invalid(&at, format!("no element {index}: the array has {n}"))
+            })?;
+            i += 1;
+        }
         t = entry.as_table_mut().ok_or_else(|| {
             ScenarioError::invalid(parts[..=i].join("."), "is a value, not a table")
         })?;
+        i += 1;
     }
     t.insert(last.to_string(), value);
     Ok(())
@@ -212,6 +234,27 @@ mod tests {
 
     fn table(text: &str) -> toml::Table {
         text.parse().unwrap()
+    }
+
+    #[test]
+    fn a_number_segment_indexes_an_array_of_tables() {
+        let mut t = table("[[faults]]\nkind = \"fin_jam\"\nat = 1.0\n");
+        set(&mut t, "faults.0.at", toml::Value::Float(2.0)).unwrap();
+        assert_eq!(get(&t, "faults.0.at"), Some(&toml::Value::Float(2.0)));
+        assert_eq!(get(&t, "faults.1.at"), None);
+        let err = |k: &str| match set(&mut t.clone(), k, toml::Value::Float(2.0)) {
+            Err(ScenarioError::Invalid { key, reason }) => format!("{key}: {reason}"),
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(
+            err("faults.1.at"),
+            "faults.1: no element 1: the array has 1"
+        );
+        assert_eq!(
+            err("faults.x.at"),
+            "faults.x: is an array: expected an element index"
+        );
+        assert_eq!(err("faults.0"), "faults.0: is an array element, not a key");
     }
 
     #[test]
