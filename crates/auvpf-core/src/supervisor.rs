@@ -15,6 +15,11 @@
 //! - **Command sanity**: a non-finite command (or a non-finite fresh reading) aborts at
 //!   once; a command at an actuator limit for `saturation_timeout` s without a break
 //!   degrades.
+//! - **Frozen readings** (abort): a fresh depth or pitch reading that has not changed
+//!   while its rate, from the other channels, says it should have moved: |∫ż dt| above
+//!   `freeze_depth` m (ż from θ, u, w as above) or |∫q dt| above `freeze_pitch` rad since
+//!   the reading last changed. A stuck sensor keeps its timestamps fresh, so only its
+//!   disagreement with the kinematics betrays it.
 //! - A degraded mode that lasts `degraded_timeout` s aborts with its reason.
 //!
 //! Modes go nominal → degraded → abort; degraded returns to nominal when its cause
@@ -76,6 +81,8 @@ pub enum Reason {
     Saturation,
     /// Channel i (0 x, 1 z, 2 θ, 3 u, 4 w, 5 q) older than its timeout (10 + i).
     Stale(u8),
+    /// Channel i (1 z, 2 θ) stuck while the kinematics say it moved (20 + i).
+    Frozen(u8),
 }
 
 impl Reason {
@@ -90,6 +97,7 @@ impl Reason {
             Reason::NonFinite => 5,
             Reason::Saturation => 6,
             Reason::Stale(i) => 10 + i,
+            Reason::Frozen(i) => 20 + i,
         }
     }
 
@@ -104,6 +112,7 @@ impl Reason {
             5 => Reason::NonFinite,
             6 => Reason::Saturation,
             10..=15 => Reason::Stale(code - 10),
+            21 | 22 => Reason::Frozen(code - 20),
             _ => return None,
         })
     }
@@ -124,6 +133,8 @@ impl Reason {
             Reason::Stale(3) => "stale_u",
             Reason::Stale(4) => "stale_w",
             Reason::Stale(_) => "stale_q",
+            Reason::Frozen(1) => "frozen_z",
+            Reason::Frozen(_) => "frozen_theta",
         }
     }
 }
@@ -189,6 +200,10 @@ pub struct SupervisorParams {
     pub stale_timeout: f64,
     /// Age that aborts, s (≥ `stale_timeout`).
     pub stale_abort: f64,
+    /// Depth a stuck depth reading may miss before it aborts, m (> 0).
+    pub freeze_depth: f64,
+    /// Pitch a stuck pitch reading may miss before it aborts, rad (> 0).
+    pub freeze_pitch: f64,
     /// Time at a limit without a break that degrades, s (> 0).
     pub saturation_timeout: f64,
     /// Time in degraded that aborts, s (> 0).
@@ -208,6 +223,8 @@ impl Default for SupervisorParams {
             depth_rate_max: 1.5,
             stale_timeout: 1.0,
             stale_abort: 5.0,
+            freeze_depth: 1.0,
+            freeze_pitch: 0.2,
             saturation_timeout: 20.0,
             degraded_timeout: 30.0,
             degraded_thrust: 0.7,
@@ -246,6 +263,8 @@ impl SupervisorParams {
                 Violation::Other("must be >= supervisor.stale_timeout"),
             ));
         }
+        positive("supervisor.freeze_depth", self.freeze_depth)?;
+        positive("supervisor.freeze_pitch", self.freeze_pitch)?;
         positive("supervisor.saturation_timeout", self.saturation_timeout)?;
         positive("supervisor.degraded_timeout", self.degraded_timeout)?;
         positive("supervisor.degraded_thrust", self.degraded_thrust)?;
@@ -342,6 +361,11 @@ pub struct Supervisor {
     since: f64,
     /// When the command last reached a limit without leaving it since, s.
     saturated_since: Option<f64>,
+    /// The freeze watch: the last sample's time, and per watched reading (z, θ) its last
+    /// value and what its rate integrated to since that value appeared.
+    last_t: Option<f64>,
+    held: [f64; 2],
+    missed: [f64; 2],
     signals: SupervisorSignals,
 }
 
@@ -349,14 +373,22 @@ impl Supervisor {
     /// A supervisor with validated `params`, nominal.
     pub fn new(params: SupervisorParams) -> Result<Self, ParamError> {
         params.validate()?;
-        Ok(Self {
-            p: params,
+        Ok(Self::fresh(params))
+    }
+
+    /// Nominal at t = 0 with `p`.
+    fn fresh(p: SupervisorParams) -> Self {
+        Self {
+            p,
             mode: Mode::Nominal,
             reason: Reason::None,
             since: 0.0,
             saturated_since: None,
+            last_t: None,
+            held: [0.0; 2],
+            missed: [0.0; 2],
             signals: SupervisorSignals::default(),
-        })
+        }
     }
 
     /// The parameters.
@@ -366,14 +398,7 @@ impl Supervisor {
 
     /// Back to nominal at t = 0, as constructed.
     pub fn reset(&mut self) {
-        *self = Self {
-            p: self.p,
-            mode: Mode::Nominal,
-            reason: Reason::None,
-            since: 0.0,
-            saturated_since: None,
-            signals: SupervisorSignals::default(),
-        };
+        *self = Self::fresh(self.p);
     }
 
     /// The mode after the last step.
@@ -410,7 +435,7 @@ impl Supervisor {
 
     /// One sample: check, change mode, return the command to apply.
     pub fn step(&mut self, i: &Inputs<'_>) -> Decision {
-        let p = &self.p;
+        let p = self.p;
         let s = i.estimate.unwrap_or(i.measurement);
         let stale_age = i.ages.iter().fold(0.0_f64, |a, &b| a.max(b));
         let at_limit = at_limit(i.command, i.limits);
@@ -420,6 +445,7 @@ impl Supervisor {
             (false, _) => None,
         };
         let saturated_for = self.saturated_since.map_or(0.0, |t0| i.t - t0);
+        self.watch_freeze(i, s);
         if self.mode != Mode::Abort {
             let (mode, reason) = self.assess(i, s, saturated_for);
             let (mode, reason) = match (mode, self.mode) {
@@ -465,6 +491,21 @@ impl Supervisor {
         }
     }
 
+    /// Integrates ż and q over the time each of the z and θ readings has stood still.
+    fn watch_freeze(&mut self, i: &Inputs<'_>, s: &State) {
+        let dt = self.last_t.map_or(0.0, |t0| i.t - t0);
+        self.last_t = Some(i.t);
+        let (_, z_dot) = crate::model::kinematics(s.theta, s.u, s.w);
+        for (j, (value, rate)) in [(s.z, z_dot), (s.theta, s.q)].into_iter().enumerate() {
+            if value == self.held[j] && dt > 0.0 {
+                self.missed[j] += rate * dt;
+            } else {
+                self.held[j] = value;
+                self.missed[j] = 0.0;
+            }
+        }
+    }
+
     /// The mode and reason this sample's inputs call for (worst first).
     fn assess(&self, i: &Inputs<'_>, s: &State, saturated_for: f64) -> (Mode, Reason) {
         let p = &self.p;
@@ -493,6 +534,13 @@ impl Supervisor {
             if z_dot.abs() > p.depth_rate_max {
                 return (Mode::Abort, Reason::DepthRate);
             }
+        }
+        // Rates from fresh channels only: θ, u, w for ż; q for θ.
+        if fresh(1) && fresh(2) && fresh(3) && fresh(4) && self.missed[0].abs() > p.freeze_depth {
+            return (Mode::Abort, Reason::Frozen(1));
+        }
+        if fresh(2) && fresh(5) && self.missed[1].abs() > p.freeze_pitch {
+            return (Mode::Abort, Reason::Frozen(2));
         }
         // The stalest channel decides (the first of equal ages).
         let (oldest, age) =
@@ -756,6 +804,57 @@ mod tests {
     }
 
     #[test]
+    fn a_stuck_pitch_reading_under_a_pitch_rate_aborts() {
+        let p = SupervisorParams::default();
+        let mut s = sup();
+        // θ reads 0.1 rad throughout while q says 0.05 rad/s: after 0.2 / 0.05 = 4 s.
+        let m = State {
+            theta: 0.1,
+            q: 0.05,
+            ..LEVEL
+        };
+        let mut t = 0.0;
+        while t < 3.9 {
+            assert_eq!(step(&mut s, t, &m, FRESH, CMD).mode, Mode::Nominal, "{t}");
+            t += 0.01;
+        }
+        let mut d = step(&mut s, t, &m, FRESH, CMD);
+        while d.mode == Mode::Nominal {
+            t += 0.01;
+            d = step(&mut s, t, &m, FRESH, CMD);
+        }
+        assert_eq!((d.mode, d.reason), (Mode::Abort, Reason::Frozen(2)));
+        assert!((t - p.freeze_pitch / 0.05).abs() < 0.02, "{t}");
+        // A reading that moves as q says never trips it (to 0.75 rad, inside pitch_max).
+        let mut s = sup();
+        for k in 0..1500 {
+            let t = k as f64 * 0.01;
+            let m = State {
+                theta: 0.05 * t,
+                q: 0.05,
+                u: 0.0, // hovering: the constant depth reading is right (ż = 0)
+                ..LEVEL
+            };
+            assert_eq!(step(&mut s, t, &m, FRESH, CMD).mode, Mode::Nominal);
+        }
+    }
+
+    #[test]
+    fn a_stuck_depth_reading_of_a_sinking_vehicle_aborts() {
+        let mut s = sup();
+        // Level, sinking at w = 0.5 m/s, depth stuck at 10 m: 1 m missed after 2 s.
+        let m = State { w: 0.5, ..LEVEL };
+        let mut t = 0.0;
+        let mut d = step(&mut s, t, &m, FRESH, CMD);
+        while d.mode == Mode::Nominal && t < 10.0 {
+            t += 0.1;
+            d = step(&mut s, t, &m, FRESH, CMD);
+        }
+        assert_eq!((d.mode, d.reason), (Mode::Abort, Reason::Frozen(1)));
+        assert!((t - 2.0).abs() < 0.15, "{t}");
+    }
+
+    #[test]
     fn reason_codes_round_trip() {
         for code in 0..=20u8 {
             if let Some(r) = Reason::from_code(code) {
@@ -786,6 +885,8 @@ mod tests {
             bad(|p| p.saturation_timeout = -1.0),
             "supervisor.saturation_timeout"
         );
+        assert_eq!(bad(|p| p.freeze_depth = 0.0), "supervisor.freeze_depth");
+        assert_eq!(bad(|p| p.freeze_pitch = -0.1), "supervisor.freeze_pitch");
         assert_eq!(
             bad(|p| p.degraded_timeout = 0.0),
             "supervisor.degraded_timeout"

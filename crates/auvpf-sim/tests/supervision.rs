@@ -89,6 +89,23 @@ fn an_envelope_limit_aborts_with_its_reason() {
 }
 
 #[test]
+fn a_stuck_pitch_reading_aborts_on_its_disagreement_with_the_pitch_rate() {
+    for name in ["fault-remus-sensor-freeze", "fault-paper-sensor-freeze"] {
+        let (s, o, _) = run(name, &[]);
+        let out = sup(&o);
+        assert_eq!(out.abort_reason.as_deref(), Some("frozen_theta"), "{name}");
+        // Its timestamps stay fresh: no degraded spell, an abort within seconds, before
+        // the true pitch left the envelope.
+        let abort = out.abort_t.unwrap();
+        assert!(
+            out.degraded_t.is_none() && (30.0..40.0).contains(&abort),
+            "{abort}"
+        );
+        assert!(out.max_abs_pitch < s.supervisor.unwrap().pitch_max);
+    }
+}
+
+#[test]
 fn sustained_saturation_degrades_then_aborts_after_degraded_timeout() {
     let (_, o, _) = run("fault-remus-thrust-loss", &[]);
     let out = sup(&o);
