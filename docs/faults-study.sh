@@ -2,7 +2,8 @@
 # SPEC §16 campaign: every fault kind × onset time × seed on REMUS 100 and the paper
 # vehicle, for Controller 1 (eso-ntd-backstepping) and pid-depth, each watched by the
 # supervisor; plus fault-free supervised runs for the false-abort count. Writes
-# docs/faults-study.md (the README's "Supervision and faults" table).
+# docs/faults-study.md (the README's "Supervision and faults" table) and
+# docs/fault-remus-sensor-dropout-path.png (its figure).
 #
 #   docs/faults-study.sh [AUVPF_BINARY]      (default target/release/auvpf)
 #
@@ -106,4 +107,9 @@ if lost_runs:
     for vehicle, k, c, at, s in lost_runs:
         print(f"| {vehicle} | {k} | {c} | {at} | {s['max_depth']:.2f} | {s['max_abs_pitch']:.2f} | {s['abort_reason'] or '—'} |")
 EOF
-echo "wrote docs/faults-study.md"
+# The figure: the depth cell falls silent at 30 s; degraded at 31 s, abort at 35 s, and
+# the positively buoyant REMUS comes up with its propeller off and its planes nose-up.
+"$BIN" run fault-remus-sensor-dropout --out "$OUT/figure" -q 2>/dev/null || true
+"$BIN" plot "$OUT/figure" --out "$OUT/figure/plots" >/dev/null
+cp "$OUT/figure/plots/path.png" docs/fault-remus-sensor-dropout-path.png
+echo "wrote docs/faults-study.md, docs/fault-remus-sensor-dropout-path.png"
