@@ -206,6 +206,24 @@ typedef struct AuvpfController AuvpfController;
 typedef struct AuvpfScenario AuvpfScenario;
 
 /**
+ * An opaque supervisor (SPEC §16): the scenario's `[supervisor]` (its defaults when the
+ * scenario has none) and its vehicle's actuator limits. Make it with
+ * `auvpf_supervisor_from_scenario`, call `auvpf_supervisor_step` every sample after the
+ * controller, apply the command it returns, free it with `auvpf_supervisor_free`.
+ *
+ * ```c
+ * AuvpfSupervisor *sup = NULL;
+ * auvpf_config_set(s, "supervisor.depth_max", 30.0);
+ * auvpf_supervisor_from_scenario(s, &sup);
+ * // every sample:
+ * auvpf_controller_step2(ctrl, &m, &cmd, sizeof cmd);
+ * auvpf_supervisor_step(sup, t, &m, ages, &cmd, &applied, &mode, &reason);
+ * if (mode == 2) fprintf(stderr, "abort: %s\n", auvpf_supervisor_reason_name(reason));
+ * ```
+ */
+typedef struct AuvpfSupervisor AuvpfSupervisor;
+
+/**
  * The controller's nominal vehicle model (Table 2, SPEC §2): each member is the key
  * `vehicle.<member>` (`b` is `vehicle.B`, `l` is `vehicle.L`), SI units.
  */
@@ -946,6 +964,58 @@ const char *auvpf_controller_signal_unit(const struct AuvpfController *controlle
 enum AuvpfStatus auvpf_controller_signals(const struct AuvpfController *controller,
                                           double *values,
                                           size_t count);
+
+/**
+ * Builds the supervisor of the scenario's keys (validated as a scenario file is) into
+ * `*out` (NULL on failure).
+ *
+ * # Safety
+ * `scenario` is NULL or a live scenario; `out` is NULL or writable.
+ */
+enum AuvpfStatus auvpf_supervisor_from_scenario(const struct AuvpfScenario *scenario,
+                                                struct AuvpfSupervisor **out);
+
+/**
+ * Frees a supervisor (NULL is ignored).
+ *
+ * # Safety
+ * `supervisor` is NULL or a handle from `auvpf_supervisor_from_scenario`, not used again.
+ */
+void auvpf_supervisor_free(struct AuvpfSupervisor *supervisor);
+
+/**
+ * One sample at `t` s: the measurement the controller saw, `ages[6]` (the age of each
+ * channel's newest sample, x z θ u w q, s; all 0 for fresh sensors), the controller's
+ * `command`; writes the command to apply to `*applied` (this library's
+ * `sizeof(AuvpfCommand2)`, `struct_size` set), the mode (0 nominal, 1 degraded,
+ * 2 abort) to `*mode` and the reason code to `*reason` (`auvpf_supervisor_reason_name`).
+ * Never allocates.
+ *
+ * # Safety
+ * `supervisor` is NULL or a live handle used by this thread only; `measurement`,
+ * `command` NULL or readable, `ages` NULL or 6 readable doubles; `applied`, `mode`,
+ * `reason` NULL or writable.
+ */
+enum AuvpfStatus auvpf_supervisor_step(struct AuvpfSupervisor *supervisor,
+                                       double t,
+                                       const struct AuvpfMeasurement *measurement,
+                                       const double *ages,
+                                       const struct AuvpfCommand2 *command,
+                                       struct AuvpfCommand2 *applied,
+                                       uint32_t *mode,
+                                       uint32_t *reason);
+
+/**
+ * The name of a supervisor mode code (`"nominal"`, `"degraded"`, `"abort"`), or NULL
+ * for a code that is none.
+ */
+const char *auvpf_supervisor_mode_name(uint32_t mode);
+
+/**
+ * The name of a reason code (`"none"`, `"depth_max"`, `"stale_z"`, `"frozen_theta"`, …,
+ * the `mode_reason` of the trajectory), or NULL for a code that is none.
+ */
+const char *auvpf_supervisor_reason_name(uint32_t reason);
 
 #ifdef __cplusplus
 }  // extern "C"

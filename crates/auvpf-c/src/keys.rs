@@ -17,9 +17,11 @@
 //! ```
 
 use crate::error::{guard, guard_value, record, Failure};
+use crate::frozen::{AuvpfCommand2, AuvpfMeasurement, AUVPF_COMMAND2_SIZE_V1};
 use crate::handle::AuvpfController;
-use auvpf_core::controller::{Controller, Telemetry};
+use auvpf_core::controller::{ActuatorCommand, Command, Controller, Measurement, Telemetry};
 use auvpf_core::signal::Signals;
+use auvpf_core::supervisor::{CommandLimits, Inputs, Reason, Supervisor};
 use auvpf_sim::load::{apply_overrides, Source};
 use auvpf_sim::Scenario;
 use core::ptr;
@@ -506,5 +508,194 @@ pub unsafe extern "C" fn auvpf_controller_signals(
         }
         debug_assert_eq!(Telemetry::SIGNALS.len() + c.inner.signals().len(), n);
         Ok(())
+    })
+}
+
+/// An opaque supervisor (SPEC §16): the scenario's `[supervisor]` (its defaults when the
+/// scenario has none) and its vehicle's actuator limits. Make it with
+/// `auvpf_supervisor_from_scenario`, call `auvpf_supervisor_step` every sample after the
+/// controller, apply the command it returns, free it with `auvpf_supervisor_free`.
+///
+/// ```c
+/// AuvpfSupervisor *sup = NULL;
+/// auvpf_config_set(s, "supervisor.depth_max", 30.0);
+/// auvpf_supervisor_from_scenario(s, &sup);
+/// // every sample:
+/// auvpf_controller_step2(ctrl, &m, &cmd, sizeof cmd);
+/// auvpf_supervisor_step(sup, t, &m, ages, &cmd, &applied, &mode, &reason);
+/// if (mode == 2) fprintf(stderr, "abort: %s\n", auvpf_supervisor_reason_name(reason));
+/// ```
+pub struct AuvpfSupervisor {
+    inner: Supervisor,
+    limits: CommandLimits,
+}
+
+/// Builds the supervisor of the scenario's keys (validated as a scenario file is) into
+/// `*out` (NULL on failure).
+///
+/// # Safety
+/// `scenario` is NULL or a live scenario; `out` is NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn auvpf_supervisor_from_scenario(
+    scenario: *const AuvpfScenario,
+    out: *mut *mut AuvpfSupervisor,
+) -> crate::AuvpfStatus {
+    guard(|| {
+        // SAFETY: a live scenario if non-NULL.
+        let s = unsafe { scenario.as_ref() }.ok_or(Failure::Null("scenario"))?;
+        // SAFETY: forwarded from the caller.
+        unsafe {
+            give(out, || {
+                let s = s.resolve()?;
+                s.validate().map_err(|e| Failure::scenario(e, None))?;
+                let inner = Supervisor::new(s.supervisor.unwrap_or_default())
+                    .map_err(|e| Failure::scenario(e.into(), None))?;
+                let l = s.vehicle.limits();
+                let limits = CommandLimits {
+                    f_u: l.f_u,
+                    f_q: l.f_q,
+                    actuators: s.vehicle.actuators().map(|a| (a.n_max, a.delta_max)),
+                };
+                Ok(AuvpfSupervisor { inner, limits })
+            })
+        }
+    })
+}
+
+/// Frees a supervisor (NULL is ignored).
+///
+/// # Safety
+/// `supervisor` is NULL or a handle from `auvpf_supervisor_from_scenario`, not used again.
+#[no_mangle]
+pub unsafe extern "C" fn auvpf_supervisor_free(supervisor: *mut AuvpfSupervisor) {
+    guard_value((), || {
+        if !supervisor.is_null() {
+            // SAFETY: made by Box::into_raw in auvpf_supervisor_from_scenario, freed once.
+            drop(unsafe { Box::from_raw(supervisor) });
+        }
+    })
+}
+
+/// One sample at `t` s: the measurement the controller saw, `ages[6]` (the age of each
+/// channel's newest sample, x z θ u w q, s; all 0 for fresh sensors), the controller's
+/// `command`; writes the command to apply to `*applied` (this library's
+/// `sizeof(AuvpfCommand2)`, `struct_size` set), the mode (0 nominal, 1 degraded,
+/// 2 abort) to `*mode` and the reason code to `*reason` (`auvpf_supervisor_reason_name`).
+/// Never allocates.
+///
+/// # Safety
+/// `supervisor` is NULL or a live handle used by this thread only; `measurement`,
+/// `command` NULL or readable, `ages` NULL or 6 readable doubles; `applied`, `mode`,
+/// `reason` NULL or writable.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn auvpf_supervisor_step(
+    supervisor: *mut AuvpfSupervisor,
+    t: f64,
+    measurement: *const AuvpfMeasurement,
+    ages: *const f64,
+    command: *const AuvpfCommand2,
+    applied: *mut AuvpfCommand2,
+    mode: *mut u32,
+    reason: *mut u32,
+) -> crate::AuvpfStatus {
+    guard(|| {
+        // SAFETY: a live handle used by this thread only (the caller's promise).
+        let sup = unsafe { supervisor.as_mut() }.ok_or(Failure::Null("supervisor"))?;
+        // SAFETY: readable if non-NULL.
+        let m = unsafe { measurement.as_ref() }.ok_or(Failure::Null("measurement"))?;
+        // SAFETY: readable if non-NULL.
+        let c = unsafe { command.as_ref() }.ok_or(Failure::Null("command"))?;
+        if ages.is_null() {
+            return Err(Failure::Null("ages"));
+        }
+        if applied.is_null() || mode.is_null() || reason.is_null() {
+            return Err(Failure::Null(if applied.is_null() {
+                "applied"
+            } else if mode.is_null() {
+                "mode"
+            } else {
+                "reason"
+            }));
+        }
+        if c.struct_size != AUVPF_COMMAND2_SIZE_V1 {
+            return Err(Failure::StructSize {
+                key: "command.struct_size",
+                field: "AuvpfCommand2.struct_size",
+                value: c.struct_size,
+                sizes: &[AUVPF_COMMAND2_SIZE_V1],
+            });
+        }
+        // SAFETY: 6 readable doubles (the caller's promise).
+        let ages: [f64; 6] = unsafe { ages.cast::<[f64; 6]>().read_unaligned() };
+        let m = Measurement::from(*m);
+        let cmd = Command {
+            f_u: c.f_u,
+            f_q: c.f_q,
+            actuators: (c.has_actuators != 0).then_some(ActuatorCommand {
+                n: c.n_cmd,
+                delta: c.delta_cmd,
+            }),
+        };
+        let d = sup.inner.step(&Inputs {
+            t,
+            measurement: &m,
+            estimate: None,
+            ages: &ages,
+            command: &cmd,
+            limits: &sup.limits,
+        });
+        // SAFETY: non-NULL and writable (the caller's promise).
+        unsafe {
+            applied.write(d.command.into());
+            mode.write(d.mode as u32);
+            reason.write(u32::from(d.reason.code()));
+        }
+        Ok(())
+    })
+}
+
+/// The name of a supervisor mode code (`"nominal"`, `"degraded"`, `"abort"`), or NULL
+/// for a code that is none.
+#[no_mangle]
+pub extern "C" fn auvpf_supervisor_mode_name(mode: u32) -> *const c_char {
+    guard_value(ptr::null(), || {
+        let name: &CStr = match mode {
+            0 => c"nominal",
+            1 => c"degraded",
+            2 => c"abort",
+            _ => return ptr::null(),
+        };
+        name.as_ptr()
+    })
+}
+
+/// The name of a reason code (`"none"`, `"depth_max"`, `"stale_z"`, `"frozen_theta"`, …,
+/// the `mode_reason` of the trajectory), or NULL for a code that is none.
+#[no_mangle]
+pub extern "C" fn auvpf_supervisor_reason_name(reason: u32) -> *const c_char {
+    guard_value(ptr::null(), || {
+        let Some(r) = u8::try_from(reason).ok().and_then(Reason::from_code) else {
+            return ptr::null();
+        };
+        let name: &CStr = match r {
+            Reason::None => c"none",
+            Reason::DepthMin => c"depth_min",
+            Reason::DepthMax => c"depth_max",
+            Reason::Pitch => c"pitch_max",
+            Reason::DepthRate => c"depth_rate_max",
+            Reason::NonFinite => c"non_finite",
+            Reason::Saturation => c"saturation",
+            Reason::Stale(0) => c"stale_x",
+            Reason::Stale(1) => c"stale_z",
+            Reason::Stale(2) => c"stale_theta",
+            Reason::Stale(3) => c"stale_u",
+            Reason::Stale(4) => c"stale_w",
+            Reason::Stale(_) => c"stale_q",
+            Reason::Frozen(1) => c"frozen_z",
+            Reason::Frozen(_) => c"frozen_theta",
+        };
+        debug_assert_eq!(name.to_str().ok(), Some(r.name()));
+        name.as_ptr()
     })
 }

@@ -70,6 +70,11 @@ fn every_extern_c_function_runs_under_the_panic_guard() {
             "auvpf_scenario_new",
             "auvpf_scenario_to_toml",
             "auvpf_status_name",
+            "auvpf_supervisor_free",
+            "auvpf_supervisor_from_scenario",
+            "auvpf_supervisor_mode_name",
+            "auvpf_supervisor_reason_name",
+            "auvpf_supervisor_step",
             "auvpf_version",
         ]
     );
