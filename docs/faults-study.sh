@@ -7,9 +7,9 @@
 #
 #   docs/faults-study.sh [AUVPF_BINARY]      (default target/release/auvpf)
 #
-# Runs: 2 vehicles × 7 kinds × 6 onsets × 3 seeds × 2 controllers = 504 faulty runs, and
-# 2 vehicles × 30 seeds × 2 controllers = 120 fault-free runs: 624 in all (about 2 min on
-# 2 cores). The seeds are the sensors' (noise, bias) and the fault's own (spikes).
+# Runs: 2 vehicles × 8 kinds × 6 onsets × 3 seeds × 2 controllers = 576 faulty runs, and
+# 2 vehicles × 30 seeds × 2 controllers = 120 fault-free runs: 696 in all, plus the 72
+# sensor_freeze runs again with the freeze check off (about a minute on 2 cores). The seeds are the sensors' (noise, bias) and the fault's own (spikes).
 #
 # Outcome of a run, from its summary.json (the supervisor section holds the true state's
 # excursions before and after the abort):
@@ -26,7 +26,7 @@ cd "$(dirname "$0")/.."
 BIN=${1:-target/release/auvpf}
 OUT=$(mktemp -d "${TMPDIR:-/tmp}/faults-study.XXXXXX")
 trap 'rm -rf "$OUT"' EXIT
-KINDS="sensor-dropout sensor-freeze sensor-spike dvl-bottom-lock-lost fin-jam fin-loss thrust-loss"
+KINDS="sensor-dropout sensor-freeze sensor-spike dvl-bottom-lock-lost fin-jam fin-loss thrust-loss current-step"
 CONTROLLERS=eso-ntd-backstepping,pid-depth
 common=(--controllers "$CONTROLLERS" --keep-trajectories --every 1000000 -q)
 for v in remus paper; do
@@ -39,6 +39,12 @@ for v in remus paper; do
       --vary sensors.seed=seq:1 --vary faults.0.seed=seq:1 \
       "${common[@]}" --out "$OUT/$v-$k"
   done
+  # The stuck pitch reading again with the freeze check off: what it buys.
+  "$BIN" sweep "fault-$v-sensor-freeze" --set supervisor.freeze_pitch=1e9 \
+    --set supervisor.freeze_depth=1e9 --runs 3 \
+    --vary faults.0.at=list:15,25,35,45,55,65 \
+    --vary sensors.seed=seq:1 --vary faults.0.seed=seq:1 \
+    "${common[@]}" --out "$OUT/$v-freeze-off"
   # Fault-free: the same supervised scenario with its fault after the end of the run.
   "$BIN" sweep "fault-$v-fin-loss" --set faults.0.at=1000 --runs 30 \
     --vary sensors.seed=seq:1 "${common[@]}" --out "$OUT/$v-none"
@@ -100,6 +106,9 @@ for c in sorted({c for c, _ in totals}):
     print(f"| {c} | {f['runs']} | {f['survived']} | {f['abort']} | {f['lost']} | {z['runs']} | {z['abort']} |")
 n_all = sum(t["runs"] for t in totals.values())
 print(f"\n{n_all} runs in all.\n")
+off = [outcome(json.load(open(f))) for f in glob.glob(f"{out}/*-freeze-off/runs/*/summary.json")]
+print(f"With the freeze check off (`--set supervisor.freeze_pitch=1e9 --set supervisor.freeze_depth=1e9`), "
+      f"{off.count('lost')} of the {len(off)} sensor_freeze runs are lost.\n")
 if lost_runs:
     print("## Lost runs\n")
     print("| vehicle | fault | controller | onset, s | max depth before abort, m | max abs pitch before abort, rad | abort |")

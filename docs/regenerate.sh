@@ -42,3 +42,6 @@ echo "regenerated docs/*.png and docs/comparison-*.md"
 
 # The Part II studies (README: REMUS 100, At sea, Guidance laws).
 docs/studies.sh
+
+# SPEC §16 (README: Supervision and faults).
+docs/faults-study.sh

@@ -375,6 +375,8 @@ fn scenarios_lists_and_shows_editable_files() {
         "ocean-waves",
         "ocean-sensors",
         "ocean-actuators",
+        "fault-paper-current-step",
+        "fault-remus-current-step",
         "fault-paper-dvl-bottom-lock-lost",
         "fault-paper-fin-jam",
         "fault-paper-fin-loss",

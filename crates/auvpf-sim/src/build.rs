@@ -87,7 +87,20 @@ pub fn supervisor(s: &Scenario) -> Result<Option<Supervisor>, ScenarioError> {
 
 /// The armed `[[faults]]` events, if the scenario has any (SPEC §16).
 pub fn faults(s: &Scenario) -> Result<Option<Faults>, ScenarioError> {
-    Faults::new(&s.faults, s.sample_time)
+    let faults = Faults::new(&s.faults, s.sample_time)?;
+    if let Some(i) = s
+        .faults
+        .iter()
+        .position(|e| e.kind == crate::faults::FaultKind::CurrentStep)
+    {
+        if s.ocean.current.is_off() {
+            return Err(ScenarioError::invalid(
+                format!("faults[{i}].kind"),
+                "current_step steps the current: the scenario needs one (ocean.current.speed > 0)",
+            ));
+        }
+    }
+    Ok(faults)
 }
 
 /// The true plant with its disturbance, in a calm sea.

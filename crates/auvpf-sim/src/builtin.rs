@@ -9,7 +9,7 @@ use std::io::Read;
 pub const MAX_FILE_BYTES: u64 = 1 << 20;
 
 /// (name, TOML text) of every built-in scenario.
-pub const BUILTIN: [(&str, &str); 26] = [
+pub const BUILTIN: [(&str, &str); 28] = [
     ("nominal", include_str!("../../../scenarios/nominal.toml")),
     (
         "uncertain",
@@ -47,6 +47,14 @@ pub const BUILTIN: [(&str, &str); 26] = [
         include_str!("../../../scenarios/ocean-actuators.toml"),
     ),
     // SPEC §16: one supervised fault per kind, on REMUS 100 and the paper vehicle.
+    (
+        "fault-paper-current-step",
+        include_str!("../../../scenarios/fault-paper-current-step.toml"),
+    ),
+    (
+        "fault-remus-current-step",
+        include_str!("../../../scenarios/fault-remus-current-step.toml"),
+    ),
     (
         "fault-paper-dvl-bottom-lock-lost",
         include_str!("../../../scenarios/fault-paper-dvl-bottom-lock-lost.toml"),

@@ -13,12 +13,13 @@
 //! | `fin_jam` | stern plane | δ held at its angle at `at` (or at `magnitude` rad); on a force-actuated vehicle F_q held (or `magnitude` N·m) | optional |
 //! | `fin_loss` | stern plane | effectiveness × k: δ × k (lift linear in δ), or F_q × k | k in [0, 1] (required) |
 //! | `thrust_loss` | propeller | thrust × k: n × √k (thrust ∝ n\|n\|), or F_u × k | k in [0, 1] (required) |
+//! | `current_step` | the current | `magnitude` m/s added to the current along x (negative: toward −x, a head current on a path heading +x); needs `[ocean.current]` | step, m/s (required) |
 //!
 //! Sensor faults act on what the sensors deliver (after [`crate::sensors::Sensors`]),
 //! actuator faults on the command the plant receives (after the supervisor). The fault
 //! state is two columns, `fault_sensors` (bit i set: channel i x, z, θ, u, w, q faulted)
 //! and `fault_actuators` (bit 0 stern plane jammed, 1 stern plane weakened, 2 thrust
-//! lost). No allocation per sample.
+//! lost, 3 current stepped). No allocation per sample.
 
 use crate::error::ScenarioError;
 use crate::named::{self, Named};
@@ -40,6 +41,7 @@ pub enum FaultKind {
     FinJam,
     FinLoss,
     ThrustLoss,
+    CurrentStep,
 }
 
 impl Named for FaultKind {
@@ -52,6 +54,7 @@ impl Named for FaultKind {
         FaultKind::FinJam,
         FaultKind::FinLoss,
         FaultKind::ThrustLoss,
+        FaultKind::CurrentStep,
     ];
 
     fn name(&self) -> &'static str {
@@ -63,6 +66,7 @@ impl Named for FaultKind {
             FaultKind::FinJam => "fin_jam",
             FaultKind::FinLoss => "fin_loss",
             FaultKind::ThrustLoss => "thrust_loss",
+            FaultKind::CurrentStep => "current_step",
         }
     }
 }
@@ -184,7 +188,10 @@ impl FaultEvent {
         }
         let needs = matches!(
             kind,
-            FaultKind::SensorSpike | FaultKind::FinLoss | FaultKind::ThrustLoss
+            FaultKind::SensorSpike
+                | FaultKind::FinLoss
+                | FaultKind::ThrustLoss
+                | FaultKind::CurrentStep
         );
         let allowed = needs || kind == FaultKind::FinJam;
         match self.magnitude {
@@ -312,6 +319,21 @@ impl Faults {
         }))
     }
 
+    /// Whether any event steps the current.
+    pub fn steps_current(&self) -> bool {
+        self.events.iter().any(|e| e.kind == FaultKind::CurrentStep)
+    }
+
+    /// The current step (ΔV_x, ΔV_z) m/s active at t s, the sum of the active events'.
+    pub fn current_step(&self, t: f64) -> Option<(f64, f64)> {
+        self.events
+            .iter()
+            .filter(|e| e.kind == FaultKind::CurrentStep && t >= e.at && t < e.until)
+            .map(|e| e.magnitude.unwrap_or(0.0))
+            .reduce(|a, b| a + b)
+            .map(|dx| (dx, 0.0))
+    }
+
     /// Whether any event acts on a sensor channel.
     pub fn touches_sensors(&self) -> bool {
         self.sensors
@@ -420,6 +442,7 @@ impl Faults {
                         None => cmd.f_u *= k,
                     }
                 }
+                FaultKind::CurrentStep => mask |= 8,
                 _ => {}
             }
         }
@@ -657,5 +680,24 @@ mod tests {
             "faults[1].actuator"
         );
         assert!(Faults::new(&[], 0.1).unwrap().is_none());
+        assert_eq!(bad(event(FaultKind::CurrentStep)), "faults[1].magnitude");
+    }
+
+    #[test]
+    fn current_steps_add_while_active() {
+        let step = |at, until, m| FaultEvent {
+            at,
+            until,
+            magnitude: Some(m),
+            ..event(FaultKind::CurrentStep)
+        };
+        let f = Faults::new(&[step(1.0, Some(3.0), -0.5), step(2.0, None, 0.2)], 0.1)
+            .unwrap()
+            .unwrap();
+        assert!(f.steps_current() && !f.touches_sensors());
+        assert_eq!(f.current_step(0.5), None);
+        assert_eq!(f.current_step(1.0), Some((-0.5, 0.0)));
+        assert_eq!(f.current_step(2.5), Some((-0.5 + 0.2, 0.0)));
+        assert_eq!(f.current_step(3.0), Some((0.2, 0.0)));
     }
 }

@@ -136,7 +136,6 @@ pub struct SupervisorOutcome {
 /// Watches the supervisor's decisions and the true state for [`SupervisorOutcome`].
 #[derive(Debug, Clone)]
 struct Watch {
-    p: SupervisorParams,
     last: Decision,
     out: SupervisorOutcome,
 }
@@ -144,7 +143,6 @@ struct Watch {
 impl Watch {
     fn new(p: SupervisorParams) -> Self {
         Self {
-            p,
             last: Decision::default(),
             out: SupervisorOutcome {
                 mode: Mode::Nominal.name().into(),
@@ -187,7 +185,6 @@ impl Watch {
     }
 
     fn finish(mut self) -> SupervisorOutcome {
-        let _ = self.p;
         self.out.mode = self.last.mode.name().into();
         self.out.mode_reason = self.last.reason.name().into();
         self.out.mode_t = self.last.since;
@@ -486,6 +483,9 @@ where
         }
         if let Some(f) = self.faults.as_mut() {
             f.actuate(t, &mut cmd, self.state.fins());
+            if f.steps_current() {
+                self.plant.step_current(f.current_step(t));
+            }
         }
         let tel = self.ctrl.telemetry();
         // Metrics and the error columns are the truth: with real sensors the controller's

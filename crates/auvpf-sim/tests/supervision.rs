@@ -106,6 +106,25 @@ fn a_stuck_pitch_reading_aborts_on_its_disagreement_with_the_pitch_rate() {
 }
 
 #[test]
+fn a_current_step_adds_to_the_current_from_its_onset() {
+    let (_, o, sink) = run("fault-remus-current-step", &[]);
+    let t = sink.column("t").unwrap();
+    let vx = sink.column("V_cx").unwrap();
+    let bit = sink.column("fault_actuators").unwrap();
+    for i in 0..t.len() {
+        // The 0.1 m/s head current (V_x = -0.1), stepped by -0.5 m/s from 30 s.
+        let expect = if t[i] >= 30.0 { -0.6 } else { -0.1 };
+        assert!((vx[i] - expect).abs() < 1e-12, "t = {}: {}", t[i], vx[i]);
+        assert_eq!(bit[i], if t[i] >= 30.0 { 8.0 } else { 0.0 });
+    }
+    assert_eq!(sup(&o).abort_t, None, "REMUS rides it out");
+    // Without a current there is nothing to step.
+    let source = builtin::resolve("fault-remus-current-step").unwrap();
+    let e = Scenario::load(&source, &["ocean.current.speed=0".into()]).unwrap_err();
+    assert!(e.to_string().contains("faults[0].kind"), "{e}");
+}
+
+#[test]
 fn sustained_saturation_degrades_then_aborts_after_degraded_timeout() {
     let (_, o, _) = run("fault-remus-thrust-loss", &[]);
     let out = sup(&o);

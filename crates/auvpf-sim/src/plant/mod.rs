@@ -264,6 +264,9 @@ pub struct Plant {
     lags: Option<ForceLags>,
     /// No current, no waves, no force lags, no floating: the paper's plant exactly.
     calm: bool,
+    /// A `current_step` fault's earth-frame (ΔV_x, ΔV_z), m/s, added to the current while
+    /// it is on (SPEC §16); None leaves the current untouched.
+    current_step: Option<(f64, f64)>,
     /// The true vehicle's added-mass matrix M_A (u, w, q), for the waves' diffraction
     /// force; zero until [`Plant::at_sea`].
     added_mass: [[f64; 3]; 3],
@@ -295,6 +298,7 @@ impl Plant {
             last_sea: SeaSample::default(),
             lags: None,
             calm: true,
+            current_step: None,
             added_mass: [[0.0; 3]; 3],
             float: None,
             sample_time,
@@ -321,6 +325,7 @@ impl Plant {
             last_sea: SeaSample::default(),
             lags: None,
             calm: true,
+            current_step: None,
             added_mass: [[0.0; 3]; 3],
             float: None,
             sample_time,
@@ -364,6 +369,13 @@ impl Plant {
             && self.lags.is_none()
             && self.float.is_none();
         self
+    }
+
+    /// Adds (ΔV_x, ΔV_z) m/s to the current from the next step on (None: no more), for a
+    /// `current_step` fault; a plant without a current ignores it (the fault's check
+    /// refuses such a scenario).
+    pub fn step_current(&mut self, step: Option<(f64, f64)>) {
+        self.current_step = step;
     }
 
     /// The waves' dynamic pressure head at the hull centre at sample `k` for the state `s`
@@ -458,7 +470,14 @@ impl Plant {
             None => (None, None),
         };
         self.last_sea = SeaSample {
-            current: self.sea.current.as_mut().map(|c| c.sample_at(v.z)),
+            current: self.sea.current.as_mut().map(|c| {
+                let mut sample = c.sample_at(v.z);
+                if let Some((dx, dz)) = self.current_step {
+                    sample.vx += dx;
+                    sample.vz += dz;
+                }
+                sample
+            }),
             waves,
             orbital,
         };
