@@ -550,12 +550,7 @@ pub unsafe extern "C" fn auvpf_supervisor_from_scenario(
                 s.validate().map_err(|e| Failure::scenario(e, None))?;
                 let inner = Supervisor::new(s.supervisor.unwrap_or_default())
                     .map_err(|e| Failure::scenario(e.into(), None))?;
-                let l = s.vehicle.limits();
-                let limits = CommandLimits {
-                    f_u: l.f_u,
-                    f_q: l.f_q,
-                    actuators: s.vehicle.actuators().map(|a| (a.n_max, a.delta_max)),
-                };
+                let limits = auvpf_sim::build::command_limits(&s);
                 Ok(AuvpfSupervisor { inner, limits })
             })
         }

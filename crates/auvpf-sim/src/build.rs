@@ -14,7 +14,7 @@ use crate::scenario::{ControllerKind, DisturbanceKind, Scenario};
 use crate::sensors::Sensors;
 use auvpf_core::controller::CommonParams;
 use auvpf_core::model::VehicleParams;
-use auvpf_core::supervisor::Supervisor;
+use auvpf_core::supervisor::{CommandLimits, Supervisor};
 use auvpf_core::ParamError;
 
 /// The most RK4 steps (samples × `rk4_substeps`) one run may take: about five minutes
@@ -83,6 +83,17 @@ pub fn sensors(s: &Scenario) -> Result<Sensors, ScenarioError> {
 /// The supervisor of `[supervisor]`, if the scenario has one (SPEC §16).
 pub fn supervisor(s: &Scenario) -> Result<Option<Supervisor>, ScenarioError> {
     Ok(s.supervisor.map(Supervisor::new).transpose()?)
+}
+
+/// The actuator limits the supervisor checks commands against and scales its abort to:
+/// `[vehicle.limits]` and, on a vehicle with a propeller and stern plane, n_max, δ_max.
+pub fn command_limits(s: &Scenario) -> CommandLimits {
+    let l = s.vehicle.limits();
+    CommandLimits {
+        f_u: l.f_u,
+        f_q: l.f_q,
+        actuators: s.vehicle.actuators().map(|a| (a.n_max, a.delta_max)),
+    }
 }
 
 /// The armed `[[faults]]` events, if the scenario has any (SPEC §16).

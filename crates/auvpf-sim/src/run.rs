@@ -324,14 +324,8 @@ where
         let path = build::path(s)?;
         let faults = build::faults(s)?;
         let supervisor = build::supervisor(s)?.map(|sup| {
-            let l = s.vehicle.limits();
-            let limits = CommandLimits {
-                f_u: l.f_u,
-                f_q: l.f_q,
-                actuators: s.vehicle.actuators().map(|a| (a.n_max, a.delta_max)),
-            };
             let watch = Watch::new(*sup.params());
-            (sup, limits, watch)
+            (sup, build::command_limits(s), watch)
         });
         let (current, waves) = plant.sea_parts();
         let layout = Layout {
