@@ -92,7 +92,9 @@ class Run:
             (the columns of ``trajectory.csv``, SPEC §8: ``t``, ``x`` … ``q``, ``x_F`` …,
             ``d_u`` …; names and order as the CLI writes them).
         summary: ``summary.json`` as a dict: ``scenario``, ``controller``, ``status``
-            (``"ok"`` or ``"failed"``), ``error`` and ``metrics``.
+            (``"ok"`` or ``"failed"``), ``error`` and ``metrics``; with ``[[faults]]``
+            also ``faults`` (the events), with ``[supervisor]`` also ``supervisor`` (its
+            final ``mode`` and ``mode_reason``, ``degraded_t``, ``abort_t``, SPEC §16).
         samples: number of samples simulated (metrics use every one of them).
     """
 
