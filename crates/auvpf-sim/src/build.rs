@@ -6,6 +6,7 @@
 use crate::actuators::Actuators as ForceLags;
 use crate::disturbance::Disturbance;
 use crate::error::ScenarioError;
+use crate::faults::Faults;
 use crate::ocean::{Current, WaveField};
 use crate::plant::{ActuatorState, Actuators, Forces, Plant, PlantState, Sea, State};
 use crate::rng::Rng;
@@ -13,6 +14,7 @@ use crate::scenario::{ControllerKind, DisturbanceKind, Scenario};
 use crate::sensors::Sensors;
 use auvpf_core::controller::CommonParams;
 use auvpf_core::model::VehicleParams;
+use auvpf_core::supervisor::{CommandLimits, Supervisor};
 use auvpf_core::ParamError;
 
 /// The most RK4 steps (samples × `rk4_substeps`) one run may take: about five minutes
@@ -79,6 +81,40 @@ pub fn force_lags(s: &Scenario) -> Result<Option<ForceLags>, ScenarioError> {
 /// What the controller measures: `[sensors]` (a pressure depth cell feels the waves).
 pub fn sensors(s: &Scenario) -> Result<Sensors, ScenarioError> {
     Ok(Sensors::new(&s.sensors, s.sample_time)?.in_waves(!s.ocean.waves.is_calm()))
+}
+
+/// The supervisor of `[supervisor]`, if the scenario has one (SPEC §16).
+pub fn supervisor(s: &Scenario) -> Result<Option<Supervisor>, ScenarioError> {
+    Ok(s.supervisor.map(Supervisor::new).transpose()?)
+}
+
+/// The actuator limits the supervisor checks commands against and scales its abort to:
+/// `[vehicle.limits]` and, on a vehicle with a propeller and stern plane, n_max, δ_max.
+pub fn command_limits(s: &Scenario) -> CommandLimits {
+    let l = s.vehicle.limits();
+    CommandLimits {
+        f_u: l.f_u,
+        f_q: l.f_q,
+        actuators: s.vehicle.actuators().map(|a| (a.n_max, a.delta_max)),
+    }
+}
+
+/// The armed `[[faults]]` events, if the scenario has any (SPEC §16).
+pub fn faults(s: &Scenario) -> Result<Option<Faults>, ScenarioError> {
+    let faults = Faults::new(&s.faults, s.sample_time)?;
+    if let Some(i) = s
+        .faults
+        .iter()
+        .position(|e| e.kind == crate::faults::FaultKind::CurrentStep)
+    {
+        if s.ocean.current.is_off() {
+            return Err(ScenarioError::invalid(
+                format!("faults[{i}].kind"),
+                "current_step steps the current: the scenario needs one (ocean.current.speed > 0)",
+            ));
+        }
+    }
+    Ok(faults)
 }
 
 /// The true plant with its disturbance, in a calm sea.
@@ -176,6 +212,8 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
     controller(s)?;
     plant(s)?;
     sensors(s)?;
+    supervisor(s)?;
+    faults(s)?;
     let mut warnings: Vec<String> = s
         .controller
         .gains
