@@ -79,7 +79,9 @@
 //! telemetry are exactly as before the call, so the next usable measurement continues
 //! as if the refused one never came. What to apply meanwhile is the caller's choice.
 //! A finite outlier that keeps every signal finite is used (gate outliers upstream).
-//! The check costs no allocation and under 2 % of a step.
+//! The check allocates nothing and is a few sums (a finite sum proves every term
+//! finite; only a non-finite one is looked at value by value): `scripts/step-cost.sh`
+//! measures its cost (README, Performance).
 //! ```
 //! # use auvpf_core::controller::{Controller, EsoNtdBackstepping, EsoNtdParams, Measurement, Rejected};
 //! # use auvpf_core::path::TanhPath;
