@@ -76,8 +76,8 @@ impl Rejected {
     }
 
     /// The first of `values` that is not finite, named by `names`, as a rejection;
-    /// `None` when all are. Fast when all are (two instructions per value, no branch
-    /// but one), which is every usable sample: the names are looked up only then.
+    /// `None` when all are. Fast when all are (one add per value and one branch, see
+    /// [`all_finite`]), which is every usable sample: the names are looked up only then.
     #[inline(always)]
     pub fn first_unusable<const N: usize>(
         names: &'static [&'static str; N],
