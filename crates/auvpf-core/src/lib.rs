@@ -45,6 +45,7 @@
 //! | [`saturation`] | actuator limits | SPEC §2 |
 //! | [`remus100`] | REMUS 100 vertical-plane model and its paper-form nominal model | SPEC §10 |
 //! | [`allocation`] | forces → propeller speed and stern-plane angle | SPEC §10 |
+//! | [`navigation`] | multi-rate EKF with latency compensation between sensors and controller | SPEC §15 |
 //!
 //! ## Example: one step of Controller 1
 //! ```
@@ -73,6 +74,7 @@ pub mod frenet;
 pub mod guidance;
 pub mod math;
 pub mod model;
+pub mod navigation;
 pub mod observer;
 pub mod path;
 pub mod remus100;

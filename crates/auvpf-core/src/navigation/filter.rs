@@ -1,0 +1,427 @@
+//! The multi-rate EKF with latency compensation (module doc of [`super`]).
+
+use super::covariance::Covariance;
+use super::history::{Entry, Slot, Status};
+use super::params::{empty_history, NavigatorParams};
+use super::prediction::{NominalModel, Options, Sparse};
+use super::{Channel, Reading, StateIndex, N};
+use crate::error::ParamError;
+use crate::math::wrap_angle;
+use crate::state::State;
+
+/// Why the navigator refused a call; it is left as it was.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum NavError {
+    /// `update` or `step` before the first [`Navigator::reset`].
+    #[error("the navigator has no initial state yet: call reset first")]
+    NotStarted,
+    /// A reading's value or an input is NaN or infinite.
+    #[error("`{0}` is not a finite number")]
+    NonFinite(&'static str),
+    /// A reading older than the history holds.
+    #[error("a reading {age} samples old is older than the history's {available} samples")]
+    TooOld {
+        /// The reading's age, samples.
+        age: u32,
+        /// The oldest age the history holds now, samples.
+        available: u32,
+    },
+    /// A second reading of the same channel for the same sample.
+    #[error("channel `{0}` already has a reading for that sample")]
+    Duplicate(&'static str),
+    /// The prediction would leave finite numbers (inputs or a state far outside any
+    /// vehicle's range).
+    #[error("the prediction is not finite")]
+    Diverged,
+}
+
+/// What one channel did, as of the last call.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChannelTelemetry {
+    /// The normalised innovation squared ν²/S of the channel's latest gated reading
+    /// (NaN before the first), dimensionless: χ²₁ for a consistent filter.
+    pub nis: f64,
+    /// True when a reading of this channel was gated in the current sample (so `nis`
+    /// is new).
+    pub gated_now: bool,
+    /// Readings accepted since the reset.
+    pub accepted: u64,
+    /// Readings rejected by the gate since the reset.
+    pub rejected: u64,
+    /// Readings refused as older than the history since the reset.
+    pub dropped: u64,
+    /// Time since the channel's last accepted reading arrived (or since the reset), s.
+    pub silent: f64,
+    /// `silent` > `timeout`.
+    pub stale: bool,
+}
+
+impl ChannelTelemetry {
+    const START: Self = Self {
+        nis: f64::NAN,
+        gated_now: false,
+        accepted: 0,
+        rejected: 0,
+        dropped: 0,
+        silent: 0.0,
+        stale: false,
+    };
+}
+
+/// The navigator's read-only telemetry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NavTelemetry {
+    /// Samples since the reset.
+    pub sample: u64,
+    /// The estimate of every state, [`StateIndex`] order, in the states' units.
+    pub state: [f64; N],
+    /// The diagonal of its covariance (variances, squared units).
+    pub variance: [f64; N],
+    /// Per channel, [`Channel`] order.
+    pub channels: [ChannelTelemetry; 6],
+}
+
+/// A multi-rate extended Kalman filter over (x, z, θ, u, w, q), the disturbances, the
+/// channel biases and optionally the current, with latency compensation through a
+/// history ring held in `H` (see the [module doc](super)).
+///
+/// Each sample: [`Navigator::update`] with every reading that arrived (any order, each
+/// with its age), [`Navigator::estimate`] for what the controller gets now, then
+/// [`Navigator::step`] with the inputs the controller applies until the next sample.
+#[derive(Debug, Clone)]
+pub struct Navigator<H> {
+    model: NominalModel,
+    options: Options,
+    sample_time: f64,
+    gate: f64,
+    timeout: f64,
+    /// Measurement variances R per channel.
+    noise_var: [f64; 6],
+    /// Process noise sd per √s per state (0 for states switched off).
+    process: [f64; N],
+    /// Initial sd per state (0 for states switched off).
+    initial: [f64; N],
+    history: H,
+    /// The history's length.
+    capacity: usize,
+    /// The entry of the current sample.
+    head: usize,
+    /// Entries holding samples (the current one included).
+    filled: usize,
+    started: bool,
+    /// The oldest age with a reading not yet fused.
+    pending_from: Option<usize>,
+    /// The estimate at the current sample and its covariance (every reading fused).
+    x: [f64; N],
+    p: Covariance,
+    /// The sample of each channel's last accepted reading.
+    last_accepted: [u64; 6],
+    telemetry: NavTelemetry,
+}
+
+impl<H: AsMut<[Entry]>> Navigator<H> {
+    /// A navigator for `params` keeping its history in `history` (its length: the
+    /// oldest reading it can fuse, in samples, plus one). Validates; errors name the key.
+    /// Call [`Navigator::reset`] before anything else.
+    pub fn new(params: NavigatorParams, mut history: H) -> Result<Self, ParamError> {
+        params.validate()?;
+        let capacity = history.as_mut().len();
+        if capacity == 0 {
+            return Err(empty_history());
+        }
+        let f = &params.filter;
+        let options = Options {
+            current: f.estimate_current,
+            disturbance: f.estimate_disturbance,
+        };
+        let off = |i: usize| {
+            let current = i == StateIndex::VX as usize || i == StateIndex::VZ as usize;
+            let disturbance = (StateIndex::DU as usize..=StateIndex::DQ as usize).contains(&i);
+            (current && !options.current) || (disturbance && !options.disturbance)
+        };
+        let (process, initial) = (f.process.values(), f.initial.values());
+        Ok(Self {
+            model: NominalModel::new(&params.vehicle),
+            options,
+            sample_time: params.sample_time,
+            gate: f.gate,
+            timeout: f.timeout,
+            noise_var: f.noise.values().map(|s| s * s),
+            process: core::array::from_fn(|i| if off(i) { 0.0 } else { process[i] }),
+            initial: core::array::from_fn(|i| if off(i) { 0.0 } else { initial[i] }),
+            history,
+            capacity,
+            head: 0,
+            filled: 0,
+            started: false,
+            pending_from: None,
+            x: [0.0; N],
+            p: Covariance::diagonal(&[0.0; N]),
+            last_accepted: [0; 6],
+            telemetry: NavTelemetry {
+                sample: 0,
+                state: [0.0; N],
+                variance: [0.0; N],
+                channels: [ChannelTelemetry::START; 6],
+            },
+        })
+    }
+
+    /// Starts again from `x0` at sample 0 (the disturbances, biases and current at 0),
+    /// with the initial covariance, an empty history and zero counts.
+    pub fn reset(&mut self, x0: &State) -> Result<(), NavError> {
+        if let Some(i) = x0.values().iter().position(|v| !v.is_finite()) {
+            return Err(NavError::NonFinite(State::NAMES[i]));
+        }
+        let mut x = [0.0; N];
+        x[..6].copy_from_slice(&x0.values());
+        self.x = x;
+        self.p = Covariance::diagonal(&self.initial);
+        self.head = 0;
+        self.filled = 1;
+        self.started = true;
+        self.pending_from = None;
+        self.last_accepted = [0; 6];
+        let first = &mut self.history.as_mut()[0];
+        store_prior(first, &x, &self.p);
+        first.readings = [Slot::EMPTY; 6];
+        self.telemetry = NavTelemetry {
+            sample: 0,
+            state: x,
+            variance: self.p.variances(),
+            channels: [ChannelTelemetry::START; 6],
+        };
+        Ok(())
+    }
+
+    /// A reading that arrived now, describing the sample `r.age` samples ago. It is
+    /// fused (gated, counted) by the next [`Navigator::estimate`] or
+    /// [`Navigator::step`], together with every other reading of this sample.
+    pub fn update(&mut self, r: Reading) -> Result<(), NavError> {
+        if !self.started {
+            return Err(NavError::NotStarted);
+        }
+        let name = r.channel.name();
+        if !r.value.is_finite() {
+            return Err(NavError::NonFinite(name));
+        }
+        let age = r.age as usize;
+        if age >= self.filled {
+            self.telemetry.channels[r.channel as usize].dropped += 1;
+            return Err(NavError::TooOld {
+                age: r.age,
+                available: (self.filled - 1) as u32,
+            });
+        }
+        let entry = self.slot(age);
+        let slot = &mut self.history.as_mut()[entry].readings[r.channel as usize];
+        if slot.status != Status::Empty {
+            return Err(NavError::Duplicate(name));
+        }
+        *slot = Slot {
+            value: r.value,
+            status: Status::Pending,
+        };
+        self.pending_from = Some(self.pending_from.map_or(age, |a| a.max(age)));
+        Ok(())
+    }
+
+    /// The estimate at the current sample, every reading given so far fused: what the
+    /// controller should be given now. Before the first reset, all zeros.
+    pub fn estimate(&mut self) -> State {
+        self.fuse_pending();
+        let v = &self.x;
+        State::from_values([v[0], v[1], v[2], v[3], v[4], v[5]])
+    }
+
+    /// Advances to the next sample with the inputs (F_u N, F_q N·m) applied until then
+    /// (fusing first any reading not yet fused).
+    pub fn step(&mut self, f_u: f64, f_q: f64) -> Result<(), NavError> {
+        if !self.started {
+            return Err(NavError::NotStarted);
+        }
+        if !f_u.is_finite() {
+            return Err(NavError::NonFinite("F_u"));
+        }
+        if !f_q.is_finite() {
+            return Err(NavError::NonFinite("F_q"));
+        }
+        self.fuse_pending();
+        let (mut x, mut p) = (self.x, self.p);
+        if !self.predict(&mut x, &mut p, [f_u, f_q]) {
+            return Err(NavError::Diverged);
+        }
+        self.history.as_mut()[self.head].input = [f_u, f_q];
+        self.head = (self.head + 1) % self.capacity;
+        self.filled = (self.filled + 1).min(self.capacity);
+        let head = self.head;
+        store_prior(&mut self.history.as_mut()[head], &x, &p);
+        self.history.as_mut()[head].readings = [Slot::EMPTY; 6];
+        self.x = x;
+        self.p = p;
+        self.telemetry.sample += 1;
+        for c in &mut self.telemetry.channels {
+            c.gated_now = false;
+        }
+        self.refresh_telemetry();
+        Ok(())
+    }
+
+    /// What the navigator did, as of the last call.
+    pub fn telemetry(&self) -> &NavTelemetry {
+        &self.telemetry
+    }
+
+    /// The full covariance of the estimate (squared units, [`StateIndex`] order).
+    pub fn covariance(&self) -> [[f64; N]; N] {
+        self.p.matrix()
+    }
+
+    /// The normalised estimation error squared e P⁻¹ eᵀ of the vehicle states
+    /// (x, z, θ, u, w, q), e = estimate − `reference` (θ wrapped): χ²₆ for a consistent
+    /// filter when `reference` is the truth (a simulation's, or a survey fix).
+    /// `None` while that block of P is not positive definite (a state known exactly).
+    pub fn nees(&self, reference: &State) -> Option<f64> {
+        let r = reference.values();
+        let mut e: [f64; 6] = core::array::from_fn(|i| self.x[i] - r[i]);
+        e[StateIndex::Theta as usize] = wrap_angle(e[StateIndex::Theta as usize]);
+        let m = self.p.matrix();
+        let block: [[f64; 6]; 6] = core::array::from_fn(|i| core::array::from_fn(|j| m[i][j]));
+        super::covariance::mahalanobis(&block, &e)
+    }
+
+    /// The oldest reading it can fuse, samples (the history's length minus one).
+    pub fn max_age(&self) -> u32 {
+        (self.capacity - 1) as u32
+    }
+
+    /// The sample period T, s.
+    pub fn sample_time(&self) -> f64 {
+        self.sample_time
+    }
+
+    /// The history entry of the sample `age` samples ago.
+    #[inline]
+    fn slot(&self, age: usize) -> usize {
+        (self.head + self.capacity - age) % self.capacity
+    }
+
+    /// x ← x + T f(x, F), P ← (I + T A) P (I + T A)ᵀ + Q T; whether both are finite.
+    fn predict(&self, x: &mut [f64; N], p: &mut Covariance, input: [f64; 2]) -> bool {
+        let mut jacobian = Sparse::new();
+        let rate = self
+            .model
+            .rate(x, input[0], input[1], self.options, Some(&mut jacobian));
+        let t = self.sample_time;
+        for (xi, ri) in x.iter_mut().zip(rate) {
+            *xi += t * ri;
+        }
+        p.propagate(&jacobian, t, &self.process);
+        x.iter().all(|v| v.is_finite()) && p.is_usable()
+    }
+
+    /// Fuses the readings given since the last fusion: back to the oldest one's sample,
+    /// then forward to now, fusing every accepted or new reading on the way and storing
+    /// the re-propagated priors.
+    fn fuse_pending(&mut self) {
+        let Some(oldest) = self.pending_from.take() else {
+            return;
+        };
+        let (saved_x, saved_p) = (self.x, self.p);
+        let start = self.slot(oldest);
+        let entry = self.history.as_mut()[start];
+        let mut x = entry.prior;
+        let mut p = Covariance::unpack(&entry.covariance);
+        for age in (0..=oldest).rev() {
+            let i = self.slot(age);
+            self.fuse_sample(i, &mut x, &mut p);
+            if age > 0 {
+                let input = self.history.as_mut()[i].input;
+                if !self.predict(&mut x, &mut p, input) {
+                    // Unreachable for a vehicle's numbers; never keep a non-finite state:
+                    // back to the estimate before this fusion, the new readings refused.
+                    self.reject_pending(oldest);
+                    (self.x, self.p) = (saved_x, saved_p);
+                    return;
+                }
+                let next = self.slot(age - 1);
+                store_prior(&mut self.history.as_mut()[next], &x, &p);
+            }
+        }
+        self.x = x;
+        self.p = p;
+        self.refresh_telemetry();
+    }
+
+    /// Fuses the readings of history entry `i` into (x, P), in channel order: a new one
+    /// is gated first, an accepted one again, a rejected one never.
+    fn fuse_sample(&mut self, i: usize, x: &mut [f64; N], p: &mut Covariance) {
+        for c in Channel::ALL {
+            let slot = self.history.as_mut()[i].readings[c as usize];
+            if !matches!(slot.status, Status::Pending | Status::Accepted) {
+                continue;
+            }
+            let (s, b) = (c.state() as usize, c.bias().map(|b| b as usize));
+            let predicted = x[s] + b.map_or(0.0, |b| x[b]);
+            let mut innovation = slot.value - predicted;
+            if c == Channel::Theta {
+                innovation = wrap_angle(innovation);
+            }
+            let ph = p.gain_numerator(s, b);
+            let variance = ph[s] + b.map_or(0.0, |b| ph[b]) + self.noise_var[c as usize];
+            if slot.status == Status::Pending {
+                let nis = innovation * innovation / variance;
+                let accept = variance > 0.0 && nis <= self.gate;
+                let t = &mut self.telemetry.channels[c as usize];
+                t.nis = nis;
+                t.gated_now = true;
+                if accept {
+                    t.accepted += 1;
+                    self.last_accepted[c as usize] = self.telemetry.sample;
+                } else {
+                    t.rejected += 1;
+                }
+                self.history.as_mut()[i].readings[c as usize].status = if accept {
+                    Status::Accepted
+                } else {
+                    Status::Rejected
+                };
+                if !accept {
+                    continue;
+                }
+            }
+            p.update(x, &ph, variance, innovation);
+        }
+    }
+
+    /// Marks every pending reading of the last `oldest` + 1 samples rejected.
+    fn reject_pending(&mut self, oldest: usize) {
+        for age in 0..=oldest {
+            let i = self.slot(age);
+            for c in Channel::ALL {
+                let slot = &mut self.history.as_mut()[i].readings[c as usize];
+                if slot.status == Status::Pending {
+                    slot.status = Status::Rejected;
+                    self.telemetry.channels[c as usize].rejected += 1;
+                }
+            }
+        }
+    }
+
+    fn refresh_telemetry(&mut self) {
+        let t = &mut self.telemetry;
+        t.state = self.x;
+        t.variance = self.p.variances();
+        for (c, last) in t.channels.iter_mut().zip(self.last_accepted) {
+            c.silent = (t.sample - last) as f64 * self.sample_time;
+            c.stale = c.silent > self.timeout;
+        }
+    }
+}
+
+/// Writes the prior (x, P) of a sample into its entry.
+#[inline]
+fn store_prior(e: &mut Entry, x: &[f64; N], p: &Covariance) {
+    e.prior = *x;
+    p.pack_into(&mut e.covariance);
+}

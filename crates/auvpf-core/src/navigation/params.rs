@@ -1,0 +1,485 @@
+//! The estimator's parameters: the `[navigation]` keys of a scenario (SPEC §15), each
+//! validated here and named by its key.
+
+use super::{Channel, StateIndex, N};
+use crate::error::{non_negative, positive, ParamError, Violation};
+use crate::model::VehicleParams;
+
+/// The χ² 99.9 % point of one degree of freedom, the default gate of a scalar channel:
+/// P(χ²₁ > 10.828) = 0.001.
+pub const CHI2_1_999: f64 = 10.827_566_170_662_733;
+
+/// One standard deviation per state of [`StateIndex`] order, in the state's own unit
+/// (m, rad, m/s, rad/s; m/s² and rad/s² for the disturbances) for an initial
+/// uncertainty (`navigation.initial.<state>`), or in that unit per √s for a process
+/// noise (`navigation.process.<state>`: the state's random-walk intensity, so its
+/// variance grows by sd²·T each sample).
+///
+/// Deserialized, a table states every state: the defaults of a process noise and of an
+/// initial uncertainty differ, so a missing one has no default of its own (a scenario
+/// file is completed from [`FilterParams::typical`]'s tables before it is read).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
+pub struct StateSd {
+    /// Position x, m (per √s).
+    pub x: f64,
+    /// Depth z, m (per √s).
+    pub z: f64,
+    /// Pitch θ, rad (per √s).
+    pub theta: f64,
+    /// Surge velocity u, m/s (per √s: a white acceleration the model misses).
+    pub u: f64,
+    /// Heave velocity w, m/s (per √s).
+    pub w: f64,
+    /// Pitch rate q, rad/s (per √s).
+    pub q: f64,
+    /// Lumped surge acceleration d_u the nominal model misses, m/s² (per √s).
+    pub d_u: f64,
+    /// Lumped heave acceleration d_w, m/s² (per √s).
+    pub d_w: f64,
+    /// Lumped pitch acceleration d_q, rad/s² (per √s).
+    pub d_q: f64,
+    /// Bias of the position channel b_x, m (per √s).
+    pub b_x: f64,
+    /// Bias of the depth channel b_z, m (per √s).
+    pub b_z: f64,
+    /// Bias of the pitch channel b_θ, rad (per √s).
+    pub b_theta: f64,
+    /// Bias of the gyro b_q, rad/s (per √s).
+    pub b_q: f64,
+    /// Current V_x (earth frame), m/s (per √s).
+    #[cfg_attr(feature = "serde", serde(rename = "V_x"))]
+    pub v_x: f64,
+    /// Current V_z (earth frame, positive down), m/s (per √s).
+    #[cfg_attr(feature = "serde", serde(rename = "V_z"))]
+    pub v_z: f64,
+}
+
+impl StateSd {
+    /// Every state at `sd`.
+    pub const fn all(sd: f64) -> Self {
+        Self {
+            x: sd,
+            z: sd,
+            theta: sd,
+            u: sd,
+            w: sd,
+            q: sd,
+            d_u: sd,
+            d_w: sd,
+            d_q: sd,
+            b_x: sd,
+            b_z: sd,
+            b_theta: sd,
+            b_q: sd,
+            v_x: sd,
+            v_z: sd,
+        }
+    }
+
+    /// Values in [`StateIndex`] order.
+    pub const fn values(&self) -> [f64; N] {
+        [
+            self.x,
+            self.z,
+            self.theta,
+            self.u,
+            self.w,
+            self.q,
+            self.d_u,
+            self.d_w,
+            self.d_q,
+            self.b_x,
+            self.b_z,
+            self.b_theta,
+            self.b_q,
+            self.v_x,
+            self.v_z,
+        ]
+    }
+
+    /// The value of state `i`, to change it.
+    pub fn get_mut(&mut self, i: StateIndex) -> &mut f64 {
+        match i {
+            StateIndex::X => &mut self.x,
+            StateIndex::Z => &mut self.z,
+            StateIndex::Theta => &mut self.theta,
+            StateIndex::U => &mut self.u,
+            StateIndex::W => &mut self.w,
+            StateIndex::Q => &mut self.q,
+            StateIndex::DU => &mut self.d_u,
+            StateIndex::DW => &mut self.d_w,
+            StateIndex::DQ => &mut self.d_q,
+            StateIndex::BX => &mut self.b_x,
+            StateIndex::BZ => &mut self.b_z,
+            StateIndex::BTheta => &mut self.b_theta,
+            StateIndex::BQ => &mut self.b_q,
+            StateIndex::VX => &mut self.v_x,
+            StateIndex::VZ => &mut self.v_z,
+        }
+    }
+
+    /// Checks every value is finite and ≥ 0; errors name `<prefix>.<state>`, where
+    /// `keys` gives the full key of each state in [`StateIndex`] order.
+    fn validate(&self, keys: &[&'static str; N]) -> Result<(), ParamError> {
+        for (key, v) in keys.iter().zip(self.values()) {
+            non_negative(key, v)?;
+        }
+        Ok(())
+    }
+}
+
+/// One measurement noise standard deviation per channel (`navigation.noise.<ch>`), in
+/// the channel's unit (m, m, rad, m/s, m/s, rad/s): the white noise of one reading,
+/// including the quantisation (σ² + quantum²/12 for a channel with a quantum).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(default, deny_unknown_fields)
+)]
+pub struct ChannelSd {
+    /// Position x, m.
+    pub x: f64,
+    /// Depth z, m.
+    pub z: f64,
+    /// Pitch θ, rad.
+    pub theta: f64,
+    /// Surge velocity u, m/s.
+    pub u: f64,
+    /// Heave velocity w, m/s.
+    pub w: f64,
+    /// Pitch rate q, rad/s.
+    pub q: f64,
+}
+
+impl ChannelSd {
+    /// Values in [`Channel`] order.
+    pub const fn values(&self) -> [f64; 6] {
+        [self.x, self.z, self.theta, self.u, self.w, self.q]
+    }
+
+    /// The value of channel `c`, to change it.
+    pub fn get_mut(&mut self, c: Channel) -> &mut f64 {
+        match c {
+            Channel::X => &mut self.x,
+            Channel::Z => &mut self.z,
+            Channel::Theta => &mut self.theta,
+            Channel::U => &mut self.u,
+            Channel::W => &mut self.w,
+            Channel::Q => &mut self.q,
+        }
+    }
+
+    /// The `typical` sensor preset's figures (auvpf-sim `sensors.rs` cites them):
+    /// depth cell σ 1 cm with a 1 mm quantum, AHRS pitch 0.2°, DVL 0.0075 m/s with a
+    /// 1 mm/s quantum, gyro 0.05 °/s; the dead-reckoned position has no white noise in
+    /// that preset, only drift (the bias b_x), so its noise is [`NOISE_FLOOR`].
+    pub fn typical() -> Self {
+        let deg = core::f64::consts::PI / 180.0;
+        let with_quantum = |sd: f64, quantum: f64| libm::sqrt(sd * sd + quantum * quantum / 12.0);
+        Self {
+            x: NOISE_FLOOR,
+            z: with_quantum(0.01, 0.001),
+            theta: 0.2 * deg,
+            u: with_quantum(0.0075, 0.001),
+            w: with_quantum(0.0075, 0.001),
+            q: 0.05 * deg,
+        }
+    }
+}
+
+impl Default for ChannelSd {
+    fn default() -> Self {
+        Self::typical()
+    }
+}
+
+/// The smallest measurement noise standard deviation worth giving a channel whose
+/// readings carry none (an ideal or purely drifting channel), in the channel's unit: a
+/// zero variance would make the innovation variance zero once the state is known.
+pub const NOISE_FLOOR: f64 = 1e-4;
+
+/// The filter's tuning: the `[navigation]` keys of a scenario other than `kind`,
+/// `history` and `compensate_latency` (which belong to the simulator).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(default)
+)]
+pub struct FilterParams {
+    /// Estimate the current (V_x, V_z) as random walks, the dynamics then acting on the
+    /// velocity relative to the water (`navigation.estimate_current`).
+    pub estimate_current: bool,
+    /// Estimate the lumped accelerations d_u, d_w, d_q the nominal model misses, as
+    /// random walks (`navigation.estimate_disturbance`; the ESOs' extended states).
+    pub estimate_disturbance: bool,
+    /// NIS above which a reading is rejected (`navigation.gate`; χ²₁ 99.9 %).
+    pub gate: f64,
+    /// Seconds without an accepted reading after which a channel is stale
+    /// (`navigation.timeout`, s).
+    pub timeout: f64,
+    /// Measurement noise per channel (`navigation.noise.<ch>`).
+    pub noise: ChannelSd,
+    /// Process noise per state (`navigation.process.<state>`, unit per √s).
+    pub process: StateSd,
+    /// Initial uncertainty per state (`navigation.initial.<state>`).
+    pub initial: StateSd,
+}
+
+impl FilterParams {
+    /// Defaults for the paper's vehicle at sea with `typical` sensors: the random walks
+    /// of the disturbances are sized to the `ocean` scenario's wave loads (their rates
+    /// have a standard deviation of 0.1–0.2 m/s³); the biases drift as the preset's
+    /// sensors do (σ_b √(2/τ_b) of each Gauss–Markov drift).
+    pub fn typical() -> Self {
+        let deg = core::f64::consts::PI / 180.0;
+        // σ_b √(2/τ_b): the diffusion of a Gauss–Markov drift, its random walk for t ≪ τ_b.
+        let drift = |sd: f64, tau: f64| sd * libm::sqrt(2.0 / tau);
+        Self {
+            estimate_current: false,
+            estimate_disturbance: true,
+            gate: CHI2_1_999,
+            timeout: 1.0,
+            noise: ChannelSd::typical(),
+            process: StateSd {
+                x: 1e-3,
+                z: 1e-3,
+                theta: 1e-4,
+                u: 0.01,
+                w: 0.01,
+                q: 0.002,
+                d_u: 0.2,
+                d_w: 0.2,
+                d_q: 0.1,
+                // σ_b 1 m, τ_b 3600 s; σ_b 10 °/h, τ_b 100 s (the preset's drifts).
+                b_x: drift(1.0, 3600.0),
+                b_z: 0.0,
+                b_theta: 0.0,
+                b_q: drift(10.0 / 3600.0 * deg, 100.0),
+                v_x: 0.013,
+                v_z: 0.013,
+            },
+            initial: StateSd {
+                x: 0.01,
+                z: 0.01,
+                theta: 0.2 * deg,
+                u: 0.01,
+                w: 0.01,
+                q: 0.05 * deg,
+                d_u: 0.5,
+                d_w: 0.5,
+                d_q: 0.2,
+                b_x: 0.0,
+                b_z: 0.0,
+                b_theta: 0.0,
+                b_q: 0.0,
+                v_x: 0.5,
+                v_z: 0.5,
+            },
+        }
+    }
+
+    /// Checks every key; errors name it (`navigation.noise.u`, `navigation.gate`, …).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        positive("navigation.gate", self.gate)?;
+        positive("navigation.timeout", self.timeout)?;
+        for (key, v) in NOISE_KEYS.iter().zip(self.noise.values()) {
+            positive(key, v)?;
+        }
+        self.process.validate(&PROCESS_KEYS)?;
+        self.initial.validate(&INITIAL_KEYS)
+    }
+}
+
+impl Default for FilterParams {
+    fn default() -> Self {
+        Self::typical()
+    }
+}
+
+/// `navigation.noise.<ch>` in [`Channel`] order.
+pub const NOISE_KEYS: [&str; 6] = [
+    "navigation.noise.x",
+    "navigation.noise.z",
+    "navigation.noise.theta",
+    "navigation.noise.u",
+    "navigation.noise.w",
+    "navigation.noise.q",
+];
+
+/// `navigation.process.<state>` in [`StateIndex`] order.
+pub const PROCESS_KEYS: [&str; N] = [
+    "navigation.process.x",
+    "navigation.process.z",
+    "navigation.process.theta",
+    "navigation.process.u",
+    "navigation.process.w",
+    "navigation.process.q",
+    "navigation.process.d_u",
+    "navigation.process.d_w",
+    "navigation.process.d_q",
+    "navigation.process.b_x",
+    "navigation.process.b_z",
+    "navigation.process.b_theta",
+    "navigation.process.b_q",
+    "navigation.process.V_x",
+    "navigation.process.V_z",
+];
+
+/// `navigation.initial.<state>` in [`StateIndex`] order.
+pub const INITIAL_KEYS: [&str; N] = [
+    "navigation.initial.x",
+    "navigation.initial.z",
+    "navigation.initial.theta",
+    "navigation.initial.u",
+    "navigation.initial.w",
+    "navigation.initial.q",
+    "navigation.initial.d_u",
+    "navigation.initial.d_w",
+    "navigation.initial.d_q",
+    "navigation.initial.b_x",
+    "navigation.initial.b_z",
+    "navigation.initial.b_theta",
+    "navigation.initial.b_q",
+    "navigation.initial.V_x",
+    "navigation.initial.V_z",
+];
+
+/// Everything a [`super::Navigator`] needs: the sample period, the controller's nominal
+/// model (the prediction uses it, SPEC §15) and the filter's tuning.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NavigatorParams {
+    /// Sample period T, s (`sample_time`): one prediction per sample.
+    pub sample_time: f64,
+    /// The nominal model (Eq. 2 form; `vehicle.*`).
+    pub vehicle: VehicleParams,
+    /// The filter's tuning (`navigation.*`).
+    pub filter: FilterParams,
+}
+
+impl NavigatorParams {
+    /// Table 2's vehicle at T = 1 ms with [`FilterParams::typical`].
+    pub fn typical() -> Self {
+        Self {
+            sample_time: 0.001,
+            vehicle: VehicleParams::table2(),
+            filter: FilterParams::typical(),
+        }
+    }
+
+    /// Checks everything; errors name the key.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        positive("sample_time", self.sample_time)?;
+        self.vehicle.validate()?;
+        self.filter.validate()
+    }
+}
+
+impl Default for NavigatorParams {
+    fn default() -> Self {
+        Self::typical()
+    }
+}
+
+/// Refusal of a history of no entries.
+pub(crate) const fn empty_history() -> ParamError {
+    ParamError::new(
+        "navigation.history",
+        0.0,
+        Violation::Other("needs at least one entry (the current sample)"),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn typical_noise_is_the_preset_with_its_quanta() {
+        let t = ChannelSd::typical();
+        assert_eq!(FilterParams::typical().noise, t);
+        assert!((t.z - libm::sqrt(1e-4 + 1e-6 / 12.0)).abs() < 1e-17);
+        assert!((t.u - libm::sqrt(0.0075 * 0.0075 + 1e-6 / 12.0)).abs() < 1e-17);
+        let b_q = FilterParams::typical().process.b_q;
+        let expected = 10.0 / 3600.0 * core::f64::consts::PI / 180.0 * libm::sqrt(2.0 / 100.0);
+        assert!((b_q / expected - 1.0).abs() < 1e-14, "{b_q} {expected}");
+        let b_x = FilterParams::typical().process.b_x;
+        assert!((b_x / libm::sqrt(2.0 / 3600.0) - 1.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn chi2_point_is_the_999_quantile() {
+        // P(χ²₁ > g) = erfc(√(g/2)); erfc(2.3267537655) = 0.001.
+        let p = libm::erfc(libm::sqrt(CHI2_1_999 / 2.0));
+        assert!((p - 0.001).abs() < 1e-12, "{p}");
+    }
+
+    #[test]
+    fn validation_names_the_key() {
+        let mut p = NavigatorParams::typical();
+        p.validate().unwrap();
+        p.filter.noise.w = 0.0;
+        assert_eq!(p.validate().unwrap_err().key, "navigation.noise.w");
+        p = NavigatorParams::typical();
+        p.filter.process.v_z = -1.0;
+        assert_eq!(p.validate().unwrap_err().key, "navigation.process.V_z");
+        p = NavigatorParams::typical();
+        p.filter.initial.d_q = f64::NAN;
+        assert_eq!(p.validate().unwrap_err().key, "navigation.initial.d_q");
+        p = NavigatorParams::typical();
+        p.filter.gate = 0.0;
+        assert_eq!(p.validate().unwrap_err().key, "navigation.gate");
+        p = NavigatorParams::typical();
+        p.filter.timeout = -1.0;
+        assert_eq!(p.validate().unwrap_err().key, "navigation.timeout");
+        p = NavigatorParams::typical();
+        p.sample_time = 0.0;
+        assert_eq!(p.validate().unwrap_err().key, "sample_time");
+        p = NavigatorParams::typical();
+        p.vehicle.m22 = -1.0;
+        assert_eq!(p.validate().unwrap_err().key, "vehicle.m22");
+    }
+
+    #[test]
+    fn keys_follow_the_index_order() {
+        for (i, s) in StateIndex::ALL.iter().enumerate() {
+            assert_eq!(*s as usize, i);
+            assert_eq!(PROCESS_KEYS[i], ["navigation.process.", s.name()].concat());
+            assert_eq!(INITIAL_KEYS[i], ["navigation.initial.", s.name()].concat());
+            let mut sd = StateSd::all(0.0);
+            *sd.get_mut(*s) = 1.0;
+            assert_eq!(sd.values()[i], 1.0);
+            assert_eq!(sd.values().iter().sum::<f64>(), 1.0);
+        }
+        for (i, c) in Channel::ALL.iter().enumerate() {
+            assert_eq!(NOISE_KEYS[i], ["navigation.noise.", c.name()].concat());
+            let mut sd = ChannelSd::typical();
+            *sd.get_mut(*c) = 7.0;
+            assert_eq!(sd.values()[i], 7.0);
+        }
+    }
+
+    #[cfg(feature = "serde")]
+    #[test]
+    fn serde_keys_are_the_scenario_keys() {
+        let v = serde_json::to_value(FilterParams::typical()).unwrap();
+        assert_eq!(v["process"]["V_x"], 0.013);
+        assert_eq!(v["noise"]["theta"], 0.2 * core::f64::consts::PI / 180.0);
+        let back: FilterParams =
+            serde_json::from_str(r#"{"gate": 9.0, "noise": {"u": 0.02}}"#).unwrap();
+        assert_eq!(back.gate, 9.0);
+        assert_eq!(back.noise.u, 0.02);
+        assert_eq!(back.noise.w, ChannelSd::typical().w, "missing keys take the defaults");
+        assert_eq!(back.process, FilterParams::typical().process);
+        let full = serde_json::to_string(&StateSd::all(1.0)).unwrap();
+        assert_eq!(serde_json::from_str::<StateSd>(&full).unwrap(), StateSd::all(1.0));
+        assert!(serde_json::from_str::<StateSd>(r#"{"x": 1.0}"#).is_err());
+        assert!(serde_json::from_str::<StateSd>(&full.replace("V_x", "v_x")).is_err());
+    }
+}

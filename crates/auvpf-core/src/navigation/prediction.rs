@@ -1,0 +1,290 @@
+//! The prediction model: the nominal Eq. (1)–(2) with the estimated disturbances and
+//! current, its rate f(x, F) and its Jacobian ∂f/∂x (sparse: 28 entries at most).
+
+use super::{StateIndex as S, N};
+use crate::model::{kinematics_with, BodyState, Dynamics, VehicleParams};
+
+/// The coefficients of Eq. (2) the Jacobian needs, each over its mass (as in
+/// [`Dynamics`], which gives the rates).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct NominalModel {
+    dynamics: Dynamics,
+    /// m22/m11, d11/m11, du2/m11, du3/m11.
+    f11: [f64; 4],
+    /// m11/m22, d22/m22, dw2/m22, dw3/m22.
+    f12: [f64; 4],
+    /// (m22 − m11)/m33, d33/m33, dq2/m33, dq3/m33.
+    f13: [f64; 4],
+    /// B·L/m33, 1/s².
+    restoring: f64,
+}
+
+/// A sparse matrix of at most [`MAX_ENTRIES`] entries (row, column, value).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Sparse {
+    entries: [(u8, u8, f64); MAX_ENTRIES],
+    len: usize,
+}
+
+/// The Jacobian's entries at most: x and z rows 3 each, θ 1, u, w, q 7 each.
+pub(crate) const MAX_ENTRIES: usize = 28;
+
+impl Sparse {
+    /// No entries.
+    pub(crate) const fn new() -> Self {
+        Self {
+            entries: [(0, 0, 0.0); MAX_ENTRIES],
+            len: 0,
+        }
+    }
+
+    #[inline]
+    fn push(&mut self, row: S, col: S, value: f64) {
+        self.entries[self.len] = (row as u8, col as u8, value);
+        self.len += 1;
+    }
+
+    /// The entries.
+    #[inline]
+    pub(crate) fn entries(&self) -> &[(u8, u8, f64)] {
+        &self.entries[..self.len]
+    }
+}
+
+/// Which optional states are estimated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Options {
+    pub(crate) current: bool,
+    pub(crate) disturbance: bool,
+}
+
+impl NominalModel {
+    pub(crate) fn new(p: &VehicleParams) -> Self {
+        Self {
+            dynamics: p.dynamics(),
+            f11: [p.m22 / p.m11, p.d11 / p.m11, p.du2 / p.m11, p.du3 / p.m11],
+            f12: [p.m11 / p.m22, p.d22 / p.m22, p.dw2 / p.m22, p.dw3 / p.m22],
+            f13: [
+                (p.m22 - p.m11) / p.m33,
+                p.d33 / p.m33,
+                p.dq2 / p.m33,
+                p.dq3 / p.m33,
+            ],
+            restoring: p.b * p.l / p.m33,
+        }
+    }
+
+    /// The rate f(x, F) and, when `jacobian` is given, ∂f/∂x into it, for inputs
+    /// (F_u N, F_q N·m) held over the sample.
+    #[inline]
+    pub(crate) fn rate(
+        &self,
+        x: &[f64; N],
+        f_u: f64,
+        f_q: f64,
+        opt: Options,
+        jacobian: Option<&mut Sparse>,
+    ) -> [f64; N] {
+        let (theta, u, w, q) = (
+            x[S::Theta as usize],
+            x[S::U as usize],
+            x[S::W as usize],
+            x[S::Q as usize],
+        );
+        let (s, c) = crate::elementary::sin_cos(theta);
+        // ν_c = Rᵀ(θ)(V_x, V_z): the current in body axes.
+        let (vx, vz) = (x[S::VX as usize], x[S::VZ as usize]);
+        let (u_c, w_c) = (vx * c - vz * s, vx * s + vz * c);
+        let relative = BodyState {
+            theta,
+            u: u - u_c,
+            w: w - w_c,
+            q,
+        };
+        let a = self.dynamics.accel_with_sin(&relative, s, f_u, f_q);
+        let (d_u, d_w, d_q) = (
+            x[S::DU as usize],
+            x[S::DW as usize],
+            x[S::DQ as usize],
+        );
+        let (x_dot, z_dot) = kinematics_with(s, c, u, w);
+        let mut f = [0.0; N];
+        f[S::X as usize] = x_dot;
+        f[S::Z as usize] = z_dot;
+        f[S::Theta as usize] = q;
+        // ν̇ = ν̇_r + ν̇_c, ν̇_c = q (−w_c, u_c) for a current constant in earth axes.
+        f[S::U as usize] = a.u + d_u - q * w_c;
+        f[S::W as usize] = a.w + d_w + q * u_c;
+        f[S::Q as usize] = a.q + d_q;
+        if let Some(jac) = jacobian {
+            *jac = self.jacobian(&relative, (s, c), (u_c, w_c), (u, w), opt);
+        }
+        f
+    }
+
+    /// ∂f/∂x at the relative velocity `r`, (sin θ, cos θ), the current in body axes
+    /// (u_c, w_c) and the velocity over ground (u, w).
+    fn jacobian(
+        &self,
+        r: &BodyState,
+        (s, c): (f64, f64),
+        (u_c, w_c): (f64, f64),
+        (u, w): (f64, f64),
+        opt: Options,
+    ) -> Sparse {
+        let (ur, wr, q) = (r.u, r.w, r.q);
+        let [a_wq, a1, a2, a3] = self.f11;
+        let [b_uq, b1, b2, b3] = self.f12;
+        let [c_uw, c1, c2, c3] = self.f13;
+        // Partial derivatives of F11, F12, F13 in (u_r, w_r, q).
+        let f11 = [
+            -a1 - 2.0 * a2 * ur.abs() - 3.0 * a3 * ur * ur,
+            -a_wq * q,
+            -a_wq * wr,
+        ];
+        let f12 = [
+            b_uq * q,
+            -b1 - 2.0 * b2 * wr.abs() - 3.0 * b3 * wr * wr,
+            b_uq * ur,
+        ];
+        let f13 = [
+            c_uw * wr,
+            c_uw * ur,
+            -c1 - 2.0 * c2 * q.abs() - 3.0 * c3 * q * q,
+        ];
+        let mut j = Sparse::new();
+        j.push(S::X, S::Theta, -u * s + w * c);
+        j.push(S::X, S::U, c);
+        j.push(S::X, S::W, s);
+        j.push(S::Z, S::Theta, -u * c - w * s);
+        j.push(S::Z, S::U, -s);
+        j.push(S::Z, S::W, c);
+        j.push(S::Theta, S::Q, 1.0);
+        // u_r = u − u_c, w_r = w − w_c with ∂u_c/∂θ = −w_c, ∂w_c/∂θ = u_c, so
+        // ∂u_r/∂θ = w_c and ∂w_r/∂θ = −u_c; ∂(u_r, w_r)/∂(V_x, V_z) = −R(θ)ᵀ.
+        let by_theta = |g: [f64; 3]| g[0] * w_c - g[1] * u_c;
+        let by_vx = |g: [f64; 3]| -g[0] * c - g[1] * s;
+        let by_vz = |g: [f64; 3]| g[0] * s - g[1] * c;
+        // u̇ = F11 + F_u/m11 + d_u − q w_c
+        j.push(S::U, S::Theta, by_theta(f11) - q * u_c);
+        j.push(S::U, S::U, f11[0]);
+        j.push(S::U, S::W, f11[1]);
+        j.push(S::U, S::Q, f11[2] - w_c);
+        // ẇ = F12 + d_w + q u_c
+        j.push(S::W, S::Theta, by_theta(f12) - q * w_c);
+        j.push(S::W, S::U, f12[0]);
+        j.push(S::W, S::W, f12[1]);
+        j.push(S::W, S::Q, f12[2] + u_c);
+        // q̇ = F13 − (B L/m33) sin θ + F_q/m33 + d_q
+        j.push(S::Q, S::Theta, by_theta(f13) - self.restoring * c);
+        j.push(S::Q, S::U, f13[0]);
+        j.push(S::Q, S::W, f13[1]);
+        j.push(S::Q, S::Q, f13[2]);
+        if opt.disturbance {
+            j.push(S::U, S::DU, 1.0);
+            j.push(S::W, S::DW, 1.0);
+            j.push(S::Q, S::DQ, 1.0);
+        }
+        if opt.current {
+            j.push(S::U, S::VX, by_vx(f11) - q * s);
+            j.push(S::U, S::VZ, by_vz(f11) - q * c);
+            j.push(S::W, S::VX, by_vx(f12) + q * c);
+            j.push(S::W, S::VZ, by_vz(f12) - q * s);
+            j.push(S::Q, S::VX, by_vx(f13));
+            j.push(S::Q, S::VZ, by_vz(f13));
+        }
+        j
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn dense(j: &Sparse) -> [[f64; N]; N] {
+        let mut a = [[0.0; N]; N];
+        for &(r, c, v) in j.entries() {
+            a[r as usize][c as usize] += v;
+        }
+        a
+    }
+
+    /// The Jacobian against central differences of the rate, with every optional state
+    /// on and every damping term of Eq. (2) non-zero, at many states.
+    #[test]
+    fn jacobian_is_the_derivative_of_the_rate() {
+        let mut p = VehicleParams::table2();
+        (p.du2, p.du3, p.dq2, p.dq3) = (30.0, 20.0, 400.0, 300.0);
+        let m = NominalModel::new(&p);
+        let all = Options {
+            current: true,
+            disturbance: true,
+        };
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for _ in 0..200 {
+            let mut x = [0.0; N];
+            for (v, scale) in x.iter_mut().zip([
+                50.0, 20.0, 0.6, 2.5, 0.6, 0.3, 0.3, 0.3, 0.1, 1.0, 1.0, 0.1, 0.01, 0.8, 0.3,
+            ]) {
+                *v = scale * next();
+            }
+            let (f_u, f_q) = (2000.0 * next(), 2000.0 * next());
+            let mut j = Sparse::new();
+            m.rate(&x, f_u, f_q, all, Some(&mut j));
+            let a = dense(&j);
+            for col in 0..N {
+                let h = 1e-6 * (1.0 + x[col].abs());
+                let (mut up, mut down) = (x, x);
+                up[col] += h;
+                down[col] -= h;
+                let (fu, fd) = (
+                    m.rate(&up, f_u, f_q, all, None),
+                    m.rate(&down, f_u, f_q, all, None),
+                );
+                for row in 0..N {
+                    let numeric = (fu[row] - fd[row]) / (2.0 * h);
+                    let tol = 1e-6 * (1.0 + numeric.abs());
+                    assert!(
+                        (a[row][col] - numeric).abs() < tol,
+                        "∂f[{row}]/∂x[{col}] = {} analytic, {numeric} numeric at {x:?}",
+                        a[row][col]
+                    );
+                }
+            }
+        }
+    }
+
+    /// Without current and disturbance states the rate is Eq. (1)–(2) of the nominal
+    /// model itself, and the optional columns are absent.
+    #[test]
+    fn without_options_it_is_the_nominal_model() {
+        let p = VehicleParams::table2();
+        let m = NominalModel::new(&p);
+        let mut x = [0.0; N];
+        x[..6].copy_from_slice(&[3.0, 11.0, 0.1, 1.9, 0.05, -0.02]);
+        let none = Options {
+            current: false,
+            disturbance: false,
+        };
+        let mut j = Sparse::new();
+        let f = m.rate(&x, 300.0, -150.0, none, Some(&mut j));
+        let body = BodyState {
+            theta: 0.1,
+            u: 1.9,
+            w: 0.05,
+            q: -0.02,
+        };
+        let a = p.dynamics().accel(&body, 300.0, -150.0);
+        let (xd, zd) = crate::model::kinematics(0.1, 1.9, 0.05);
+        assert_eq!(f[..6], [xd, zd, -0.02, a.u, a.w, a.q]);
+        assert!(f[6..].iter().all(|v| *v == 0.0));
+        assert_eq!(j.entries().len(), 19);
+        assert!(j.entries().iter().all(|&(_, c, _)| (c as usize) < 6));
+    }
+}
