@@ -77,6 +77,14 @@ fn tuning() -> FilterParams {
     f.initial.d_u = 0.05;
     f.initial.d_w = 0.05;
     f.initial.d_q = 0.02;
+    f.output_tau = auvpf_core::navigation::ChannelSd {
+        x: 0.0,
+        z: 0.0,
+        theta: 0.0,
+        u: 0.0,
+        w: 0.0,
+        q: 0.0,
+    };
     f
 }
 

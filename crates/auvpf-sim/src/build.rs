@@ -13,6 +13,7 @@ use crate::scenario::{
     ControllerConfig, ControllerKind, DisturbanceKind, PathConfig, Scenario, VehicleConfig,
     WaypointsConfig,
 };
+use crate::navigation::InTheLoop;
 use crate::sensors::Sensors;
 use auvpf_core::allocation::FinPropeller;
 use auvpf_core::controller::{
@@ -172,6 +173,11 @@ pub fn force_lags(s: &Scenario) -> Result<Option<ForceLags>, ScenarioError> {
 /// What the controller measures: `[sensors]`.
 pub fn sensors(s: &Scenario) -> Result<Sensors, ScenarioError> {
     Sensors::new(&s.sensors, s.sample_time)
+}
+
+/// The estimator between `sensors` and the controller: `[navigation]`.
+pub fn navigation(s: &Scenario, sensors: &Sensors) -> Result<InTheLoop, ScenarioError> {
+    InTheLoop::new(&s.navigation, s.sample_time, s.vehicle.model(), sensors)
 }
 
 /// The true plant with its disturbance, in a calm sea.
@@ -395,7 +401,7 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
         controller_of_kind(s, ControllerKind::OpenLoop)?;
     }
     plant(s)?;
-    sensors(s)?;
+    navigation(s, &sensors(s)?)?;
     let mut warnings: Vec<String> = s
         .controller
         .gains

@@ -9,7 +9,7 @@ use std::io::Read;
 pub const MAX_FILE_BYTES: u64 = 1 << 20;
 
 /// (name, TOML text) of every built-in scenario.
-pub const BUILTIN: [(&str, &str); 12] = [
+pub const BUILTIN: [(&str, &str); 13] = [
     ("nominal", include_str!("../../../scenarios/nominal.toml")),
     (
         "uncertain",
@@ -30,6 +30,10 @@ pub const BUILTIN: [(&str, &str); 12] = [
         include_str!("../../../scenarios/remus-tanh.toml"),
     ),
     ("ocean", include_str!("../../../scenarios/ocean.toml")),
+    (
+        "ocean-nav",
+        include_str!("../../../scenarios/ocean-nav.toml"),
+    ),
     (
         "ocean-current",
         include_str!("../../../scenarios/ocean-current.toml"),

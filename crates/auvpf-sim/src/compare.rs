@@ -374,6 +374,7 @@ mod tests {
                 saturation_delta: None,
                 effort_delta: None,
                 tv_delta: None,
+                navigation: None,
             },
         }
     }

@@ -26,6 +26,7 @@ pub mod keys;
 pub mod load;
 pub mod metrics;
 pub mod named;
+pub mod navigation;
 pub mod ocean;
 pub mod output;
 pub mod plant;

@@ -87,6 +87,9 @@ pub struct Metrics {
     /// Vehicle with stern planes only: Σ|Δδ| of the fin angle, rad.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tv_delta: Option<f64>,
+    /// Navigation on only: the estimator against the truth (SPEC §15).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub navigation: Option<crate::navigation::NavigationMetrics>,
 }
 
 impl Metrics {
@@ -145,6 +148,9 @@ impl Metrics {
             if let Some(v) = v {
                 out.push((k.into(), v));
             }
+        }
+        if let Some(n) = &self.navigation {
+            out.extend(n.scalars());
         }
         out
     }
@@ -518,6 +524,7 @@ impl MetricsAccumulator {
             saturation_delta: self.fin.as_ref().map(|f| f.0 as f64 / n),
             effort_delta: self.fin.as_ref().map(|f| f.1.times(1.0)),
             tv_delta: self.fin.as_ref().map(|f| f.2.times(1.0)),
+            navigation: None,
         }
     }
 }

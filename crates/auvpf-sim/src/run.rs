@@ -88,6 +88,8 @@ pub struct Layout {
     pub waves: bool,
     /// `x_meas` … `q_meas` (sensors other than ideal).
     pub sensors: bool,
+    /// The estimator's columns (`x_nav` …, navigation on).
+    pub navigation: bool,
 }
 
 /// What the controller saw: the measured state, trajectory column names.
@@ -127,6 +129,9 @@ impl Layout {
         if self.sensors {
             c.extend(MEASURED_COLUMNS);
         }
+        if self.navigation {
+            c.extend(crate::navigation::COLUMNS);
+        }
         c
     }
 }
@@ -147,6 +152,7 @@ pub fn simulate_with<C: Controller, S: Sink>(
     let every = every.max(1);
     let mut plant = build::plant(s)?;
     let mut sensors = build::sensors(s)?;
+    let mut navigation = build::navigation(s, &sensors)?;
     let path = build::path(s)?;
     let nominal = s.vehicle.model().dynamics();
     let mut state = build::initial_state(s);
@@ -160,6 +166,7 @@ pub fn simulate_with<C: Controller, S: Sink>(
         current,
         waves,
         sensors: !sensors.is_ideal(),
+        navigation: navigation.is_on(),
     };
     sink.begin(&layout.columns())?;
     let limits = (s.vehicle.limits().f_u, s.vehicle.limits().f_q);
@@ -181,12 +188,14 @@ pub fn simulate_with<C: Controller, S: Sink>(
         } else {
             &state.vehicle
         };
-        let cmd = ctrl.step(measured);
+        let seen = navigation.see(k, &state.vehicle, measured, &sensors);
+        let cmd = ctrl.step(&seen);
+        navigation.applied(&cmd, measured);
         let tel = ctrl.telemetry();
         // Metrics and the error columns are the truth: with real sensors the controller's
         // own errors (from its measurements) are not; measure the true state against the
         // controller's virtual target.
-        let truth = if layout.sensors {
+        let truth = if layout.sensors || layout.navigation {
             true_errors(&state.vehicle, &path, tel.omega)
         } else {
             FrenetErrors {
@@ -237,6 +246,7 @@ pub fn simulate_with<C: Controller, S: Sink>(
                 command: &cmd,
                 sea: plant.sea_sample(),
                 measured,
+                navigation: navigation.row(),
             };
             let len = r.fill(&layout, &mut row);
             sink.row(&row[..len])?;
@@ -261,17 +271,19 @@ pub fn simulate_with<C: Controller, S: Sink>(
         state = step.next;
     }
     sink.finish()?;
+    let mut metrics = metrics.finish();
+    metrics.navigation = navigation.finish();
     Ok(RunOutcome {
         scenario: s.name.clone(),
         controller: ctrl.name(),
-        metrics: metrics.finish(),
+        metrics,
         samples,
         failure,
     })
 }
 
 /// The most values a row can hold (every column group on).
-const ROW: usize = 64;
+const ROW: usize = 96;
 
 /// The Serret–Frenet errors of the true state `v` against the virtual target at `omega`.
 fn true_errors<P: Path>(v: &State, path: &P, omega: f64) -> FrenetErrors {
@@ -290,6 +302,7 @@ struct Row<'a> {
     command: &'a Command,
     sea: &'a SeaSample,
     measured: &'a Measurement,
+    navigation: Option<[f64; 24]>,
 }
 
 impl Row<'_> {
@@ -332,6 +345,9 @@ impl Row<'_> {
         }
         if layout.sensors {
             put(&self.measured.values());
+        }
+        if let Some(v) = &self.navigation {
+            put(v);
         }
         len
     }

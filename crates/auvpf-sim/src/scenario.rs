@@ -56,6 +56,8 @@ pub struct Scenario {
     pub ocean: OceanConfig,
     /// What the controller measures (ideal by default).
     pub sensors: SensorsConfig,
+    /// The estimator between the sensors and the controller (SPEC §15; none by default).
+    pub navigation: crate::navigation::NavigationConfig,
     /// Force-level actuators of a force-actuated vehicle (pass-through by default);
     /// absent on a vehicle with its own actuator model.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -80,6 +82,7 @@ impl Default for Scenario {
             disturbance: DisturbanceConfig::default(),
             ocean: OceanConfig::default(),
             sensors: SensorsConfig::default(),
+            navigation: Default::default(),
             actuators: Some(ActuatorsConfig::default()),
         }
     }

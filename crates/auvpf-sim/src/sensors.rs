@@ -419,7 +419,15 @@ struct Channel {
     /// Latency ring (empty without latency) and its write position.
     ring: Vec<f64>,
     head: usize,
+    /// Beside `ring`: the sample each entry was read at, or [`NOT_NEW`] for a held one.
+    stamps: Vec<u64>,
+    /// The sample the reading delivered by the last `measure` was taken at, when that
+    /// reading is new (a navigation filter fuses it once, at that sample).
+    arrived: Option<u64>,
 }
+
+/// A latency-ring entry that holds an earlier reading, not a new one.
+const NOT_NEW: u64 = u64::MAX;
 
 impl Channel {
     fn new(p: ChannelParams, index: usize, seed: u64, t: f64) -> Result<Self, ScenarioError> {
@@ -446,6 +454,12 @@ impl Channel {
                 Vec::new()
             },
             head: 0,
+            stamps: if lat > 0 {
+                vec![NOT_NEW; lat + 1]
+            } else {
+                Vec::new()
+            },
+            arrived: None,
         };
         c.reset();
         Ok(c)
@@ -505,25 +519,32 @@ impl Channel {
     #[inline]
     fn measure(&mut self, k: u64, truth: f64) -> f64 {
         if self.ideal {
+            self.arrived = Some(k);
             return truth;
         }
         if k == 0 {
             self.reset();
         }
-        if self.updates_at(k) {
+        let updated = self.updates_at(k);
+        if updated {
             self.held = self.read(k, truth);
         }
         if self.ring.is_empty() {
+            self.arrived = updated.then_some(k);
             return self.held;
         }
         if k == 0 {
             self.ring.fill(self.held);
+            self.stamps.fill(NOT_NEW);
         }
         self.ring[self.head] = self.held;
+        self.stamps[self.head] = if updated { k } else { NOT_NEW };
         self.head += 1;
         if self.head == self.ring.len() {
             self.head = 0;
         }
+        let stamp = self.stamps[self.head];
+        self.arrived = (stamp != NOT_NEW).then_some(stamp);
         self.ring[self.head]
     }
 }
@@ -533,6 +554,8 @@ impl Channel {
 pub struct Sensors {
     channels: [Channel; 6],
     ideal: bool,
+    /// The sample of the last `measure`.
+    last: u64,
 }
 
 impl Sensors {
@@ -556,7 +579,11 @@ impl Sensors {
         };
         let channels = [make(0)?, make(1)?, make(2)?, make(3)?, make(4)?, make(5)?];
         let ideal = channels.iter().all(|c| c.ideal);
-        Ok(Self { channels, ideal })
+        Ok(Self {
+            channels,
+            ideal,
+            last: 0,
+        })
     }
 
     /// True when every channel returns the true state bit for bit.
@@ -570,6 +597,7 @@ impl Sensors {
     /// No allocation. Ideal sensors return `truth` itself.
     #[inline]
     pub fn measure(&mut self, k: u64, truth: &State) -> Measurement {
+        self.last = k;
         if self.ideal {
             return *truth;
         }
@@ -586,9 +614,71 @@ impl Sensors {
     }
 }
 
+impl Sensors {
+    /// Per channel ([`CHANNELS`] order), the sample at which the reading the last
+    /// [`Sensors::measure`] delivered was taken, when that reading is new at this
+    /// sample (it then arrived `k − stamp` samples, the channel's latency, after it was
+    /// taken); `None` when the channel holds an earlier reading. An ideal channel has a
+    /// new reading every sample. Readings taken at sample 0 arrive at their latency
+    /// (those delivered before are the same sample-0 reading, held).
+    pub fn arrivals(&self) -> [Option<u64>; 6] {
+        if self.ideal {
+            return [Some(self.last); 6];
+        }
+        core::array::from_fn(|i| self.channels[i].arrived)
+    }
+
+    /// Each channel's parameters, noise scaled by `noise_scale` ([`CHANNELS`] order).
+    pub fn channel_params(&self) -> [ChannelParams; 6] {
+        core::array::from_fn(|i| self.channels[i].p)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Arrivals: a new reading arrives at its update sample plus the latency, stamped
+    /// with its update sample; between, nothing new.
+    #[test]
+    fn arrivals_are_the_updates_delayed_by_the_latency() {
+        let p = ChannelParams {
+            rate: 10.0,
+            latency: 0.05,
+            ..ChannelParams::IDEAL
+        };
+        let mut s = Sensors::new(&with_u(p), 0.001).unwrap();
+        let mut seen = Vec::new();
+        for k in 0..1000u64 {
+            s.measure(k, &state(k as f64));
+            let a = s.arrivals();
+            assert_eq!(a[0], Some(k), "an ideal channel is new every sample");
+            if let Some(stamp) = a[3] {
+                seen.push((k, stamp));
+            }
+        }
+        let expected: Vec<(u64, u64)> = (0..10).map(|n| (100 * n + 50, 100 * n)).collect();
+        assert_eq!(seen[..10], expected[..]);
+        assert_eq!(seen.len(), 10);
+        let mut plain = Sensors::new(
+            &with_u(ChannelParams {
+                rate: 7.0,
+                ..ChannelParams::IDEAL
+            }),
+            0.001,
+        )
+        .unwrap();
+        let news: Vec<u64> = (0..1001u64)
+            .filter(|&k| {
+                plain.measure(k, &state(1.0));
+                plain.arrivals()[3] == Some(k)
+            })
+            .collect();
+        assert_eq!(news, (0..=7).map(|n: u64| (n * 1000).div_ceil(7)).collect::<Vec<_>>());
+        let mut ideal = Sensors::new(&SensorsConfig::default(), 0.001).unwrap();
+        ideal.measure(5, &state(1.0));
+        assert_eq!(ideal.arrivals(), [Some(5); 6]);
+    }
 
     fn key_of(e: ScenarioError) -> String {
         match e {

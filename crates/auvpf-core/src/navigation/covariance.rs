@@ -106,6 +106,21 @@ impl Covariance {
         }
     }
 
+    /// h P hᵀ for the reading y = x_i (+ x_b): P_ii (+ 2 P_ib + P_bb).
+    #[inline]
+    pub(crate) fn innovation_variance(&self, i: usize, bias: Option<usize>) -> f64 {
+        match bias {
+            Some(b) => self.p[i][i] + 2.0 * self.p[i][b] + self.p[b][b],
+            None => self.p[i][i],
+        }
+    }
+
+    /// P_ii ← P_ii + v (v ≥ 0 keeps P positive semi-definite).
+    #[inline]
+    pub(crate) fn inflate(&mut self, i: usize, v: f64) {
+        self.p[i][i] += v;
+    }
+
     /// P hᵀ for the reading y = x_i (+ x_b): column i (plus column b).
     #[inline]
     pub(crate) fn gain_numerator(&self, i: usize, bias: Option<usize>) -> [f64; N] {

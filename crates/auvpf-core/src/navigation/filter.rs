@@ -48,6 +48,10 @@ pub struct ChannelTelemetry {
     pub accepted: u64,
     /// Readings rejected by the gate since the reset.
     pub rejected: u64,
+    /// Readings fused by re-acquisition (after `reacquire` rejections in a row).
+    pub reacquired: u64,
+    /// Rejections in a row (0 after an accepted reading).
+    pub rejected_in_a_row: u32,
     /// Readings refused as older than the history since the reset.
     pub dropped: u64,
     /// Time since the channel's last accepted reading arrived (or since the reset), s.
@@ -62,6 +66,8 @@ impl ChannelTelemetry {
         gated_now: false,
         accepted: 0,
         rejected: 0,
+        reacquired: 0,
+        rejected_in_a_row: 0,
         dropped: 0,
         silent: 0.0,
         stale: false,
@@ -94,6 +100,10 @@ pub struct Navigator<H> {
     options: Options,
     sample_time: f64,
     gate: f64,
+    reacquire: u32,
+    /// The output stage's share of the correction taken up per sample, T/τ (1: none),
+    /// per channel.
+    output_gain: [f64; 6],
     timeout: f64,
     /// Measurement variances R per channel.
     noise_var: [f64; 6],
@@ -114,6 +124,10 @@ pub struct Navigator<H> {
     /// The estimate at the current sample and its covariance (every reading fused).
     x: [f64; N],
     p: Covariance,
+    /// What the controller gets: the output stage's estimate of the vehicle's states.
+    output: [f64; 6],
+    /// Whether the output stage has taken up this sample's correction.
+    output_current: bool,
     /// The sample of each channel's last accepted reading.
     last_accepted: [u64; 6],
     telemetry: NavTelemetry,
@@ -145,6 +159,14 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
             options,
             sample_time: params.sample_time,
             gate: f.gate,
+            reacquire: f.reacquire,
+            output_gain: f.output_tau.values().map(|tau| {
+                if tau > params.sample_time {
+                    params.sample_time / tau
+                } else {
+                    1.0
+                }
+            }),
             timeout: f.timeout,
             noise_var: f.noise.values().map(|s| s * s),
             process: core::array::from_fn(|i| if off(i) { 0.0 } else { process[i] }),
@@ -157,6 +179,8 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
             pending_from: None,
             x: [0.0; N],
             p: Covariance::diagonal(&[0.0; N]),
+            output: [0.0; 6],
+            output_current: false,
             last_accepted: [0; 6],
             telemetry: NavTelemetry {
                 sample: 0,
@@ -176,6 +200,8 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
         let mut x = [0.0; N];
         x[..6].copy_from_slice(&x0.values());
         self.x = x;
+        self.output = x0.values();
+        self.output_current = true;
         self.p = Covariance::diagonal(&self.initial);
         self.head = 0;
         self.filled = 1;
@@ -220,18 +246,30 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
         }
         *slot = Slot {
             value: r.value,
+            inflation: 0.0,
             status: Status::Pending,
         };
         self.pending_from = Some(self.pending_from.map_or(age, |a| a.max(age)));
         Ok(())
     }
 
-    /// The estimate at the current sample, every reading given so far fused: what the
-    /// controller should be given now. Before the first reset, all zeros.
+    /// The estimate at the current sample, every reading given so far fused, through
+    /// the output stage (`output_tau`): what the controller should be given now. Before
+    /// the first reset, all zeros.
     pub fn estimate(&mut self) -> State {
         self.fuse_pending();
-        let v = &self.x;
-        State::from_values([v[0], v[1], v[2], v[3], v[4], v[5]])
+        self.take_up_correction();
+        State::from_values(self.output)
+    }
+
+    /// The output stage's step towards the filter's estimate, once per sample.
+    fn take_up_correction(&mut self) {
+        if !self.output_current {
+            for ((o, x), g) in self.output.iter_mut().zip(&self.x).zip(self.output_gain) {
+                *o += g * (x - *o);
+            }
+            self.output_current = true;
+        }
     }
 
     /// Advances to the next sample with the inputs (F_u N, F_q N·m) applied until then
@@ -251,6 +289,12 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
         if !self.predict(&mut x, &mut p, [f_u, f_q]) {
             return Err(NavError::Diverged);
         }
+        self.take_up_correction();
+        // The output follows the prediction's own increment between readings.
+        for (i, o) in self.output.iter_mut().enumerate() {
+            *o += x[i] - self.x[i];
+        }
+        self.output_current = false;
         self.history.as_mut()[self.head].input = [f_u, f_q];
         self.head = (self.head + 1) % self.capacity;
         self.filled = (self.filled + 1).min(self.capacity);
@@ -270,6 +314,13 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
     /// What the navigator did, as of the last call.
     pub fn telemetry(&self) -> &NavTelemetry {
         &self.telemetry
+    }
+
+    /// The filter's own estimate of the vehicle's states (no output lag): the state
+    /// [`NavTelemetry::state`] and the covariance describe.
+    pub fn filter_estimate(&self) -> State {
+        let v = &self.x;
+        State::from_values([v[0], v[1], v[2], v[3], v[4], v[5]])
     }
 
     /// The full covariance of the estimate (squared units, [`StateIndex`] order).
@@ -354,10 +405,11 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
     }
 
     /// Fuses the readings of history entry `i` into (x, P), in channel order: a new one
-    /// is gated first, an accepted one again, a rejected one never.
+    /// is gated first, an accepted one again (with its re-acquisition inflation), a
+    /// rejected one never.
     fn fuse_sample(&mut self, i: usize, x: &mut [f64; N], p: &mut Covariance) {
         for c in Channel::ALL {
-            let slot = self.history.as_mut()[i].readings[c as usize];
+            let mut slot = self.history.as_mut()[i].readings[c as usize];
             if !matches!(slot.status, Status::Pending | Status::Accepted) {
                 continue;
             }
@@ -367,29 +419,39 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
             if c == Channel::Theta {
                 innovation = wrap_angle(innovation);
             }
-            let ph = p.gain_numerator(s, b);
-            let variance = ph[s] + b.map_or(0.0, |b| ph[b]) + self.noise_var[c as usize];
+            let r = self.noise_var[c as usize];
             if slot.status == Status::Pending {
+                let variance = p.innovation_variance(s, b) + r;
                 let nis = innovation * innovation / variance;
-                let accept = variance > 0.0 && nis <= self.gate;
                 let t = &mut self.telemetry.channels[c as usize];
                 t.nis = nis;
                 t.gated_now = true;
-                if accept {
+                if variance > 0.0 && nis <= self.gate {
                     t.accepted += 1;
-                    self.last_accepted[c as usize] = self.telemetry.sample;
+                    t.rejected_in_a_row = 0;
+                    slot.status = Status::Accepted;
+                } else if self.reacquire > 0 && t.rejected_in_a_row >= self.reacquire && nis.is_finite() {
+                    t.accepted += 1;
+                    t.reacquired += 1;
+                    t.rejected_in_a_row = 0;
+                    slot.status = Status::Accepted;
+                    slot.inflation = innovation * innovation;
                 } else {
                     t.rejected += 1;
+                    t.rejected_in_a_row += 1;
+                    slot.status = Status::Rejected;
                 }
-                self.history.as_mut()[i].readings[c as usize].status = if accept {
-                    Status::Accepted
-                } else {
-                    Status::Rejected
-                };
-                if !accept {
+                if slot.status == Status::Accepted {
+                    self.last_accepted[c as usize] = self.telemetry.sample;
+                }
+                self.history.as_mut()[i].readings[c as usize] = slot;
+                if slot.status == Status::Rejected {
                     continue;
                 }
             }
+            p.inflate(s, slot.inflation);
+            let ph = p.gain_numerator(s, b);
+            let variance = ph[s] + b.map_or(0.0, |b| ph[b]) + r;
             p.update(x, &ph, variance, innovation);
         }
     }

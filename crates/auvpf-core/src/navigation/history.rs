@@ -37,12 +37,15 @@ impl Default for Entry {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Slot {
     pub(crate) value: f64,
+    /// Variance added to the measured state before fusing (re-acquisition), or 0.
+    pub(crate) inflation: f64,
     pub(crate) status: Status,
 }
 
 impl Slot {
     pub(crate) const EMPTY: Slot = Slot {
         value: 0.0,
+        inflation: 0.0,
         status: Status::Empty,
     };
 }

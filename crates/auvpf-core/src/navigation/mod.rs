@@ -74,7 +74,7 @@ pub use filter::{ChannelTelemetry, NavError, NavTelemetry, Navigator};
 pub use history::Entry;
 pub use params::{
     ChannelSd, FilterParams, NavigatorParams, StateSd, CHI2_1_999, INITIAL_KEYS, NOISE_FLOOR,
-    NOISE_KEYS, PROCESS_KEYS,
+    NOISE_KEYS, OUTPUT_TAU_KEYS, PROCESS_KEYS,
 };
 
 /// Number of estimated states.

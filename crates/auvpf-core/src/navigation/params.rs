@@ -221,6 +221,22 @@ pub struct FilterParams {
     pub estimate_disturbance: bool,
     /// NIS above which a reading is rejected (`navigation.gate`; χ²₁ 99.9 %).
     pub gate: f64,
+    /// After this many consecutive rejections of a channel the filter takes its own
+    /// estimate of the measured state to be lost rather than the readings to be wrong:
+    /// the next reading that the gate would reject adds its innovation squared to the
+    /// state's variance and is fused (`navigation.reacquire`; 0 = never). An isolated
+    /// spike is still rejected; a filter thrown off by a manoeuvre its model does not
+    /// know recovers instead of coasting away from readings it keeps refusing.
+    pub reacquire: u32,
+    /// Time constants of the output stage per channel, s (`navigation.output_tau.<ch>`;
+    /// 0 = none): the estimate given to the controller follows the filter's prediction
+    /// between readings and takes up each reading's correction gradually, as a
+    /// first-order lag of this time constant, instead of as a step (the output
+    /// predictor of ArduPilot's EKF, Riseborough). A controller whose observers have a
+    /// direct term (the paper's ESOs: m·ω·Δy) or that differentiates its reference (the
+    /// NTD) turns each step of a 7 Hz DVL's correction into a force step; the lag keeps
+    /// them out. The filter's own estimate ([`super::NavTelemetry::state`]) is unlagged.
+    pub output_tau: ChannelSd,
     /// Seconds without an accepted reading after which a channel is stale
     /// (`navigation.timeout`, s).
     pub timeout: f64,
@@ -245,6 +261,17 @@ impl FilterParams {
             estimate_current: false,
             estimate_disturbance: true,
             gate: CHI2_1_999,
+            reacquire: 5,
+            // Found on `ocean` (README, "Navigation"): corrections of pitch, rate and the
+            // DVL's velocities taken up over 2 s keep Controller 1 off its limits.
+            output_tau: ChannelSd {
+                x: 0.0,
+                z: 0.0,
+                theta: 2.0,
+                u: 2.0,
+                w: 2.0,
+                q: 2.0,
+            },
             timeout: 1.0,
             noise: ChannelSd::typical(),
             process: StateSd {
@@ -253,7 +280,7 @@ impl FilterParams {
                 theta: 1e-4,
                 u: 0.01,
                 w: 0.01,
-                q: 0.002,
+                q: 0.02,
                 d_u: 0.2,
                 d_w: 0.2,
                 d_q: 0.1,
@@ -289,6 +316,9 @@ impl FilterParams {
     pub fn validate(&self) -> Result<(), ParamError> {
         positive("navigation.gate", self.gate)?;
         positive("navigation.timeout", self.timeout)?;
+        for (key, v) in OUTPUT_TAU_KEYS.iter().zip(self.output_tau.values()) {
+            non_negative(key, v)?;
+        }
         for (key, v) in NOISE_KEYS.iter().zip(self.noise.values()) {
             positive(key, v)?;
         }
@@ -311,6 +341,16 @@ pub const NOISE_KEYS: [&str; 6] = [
     "navigation.noise.u",
     "navigation.noise.w",
     "navigation.noise.q",
+];
+
+/// `navigation.output_tau.<ch>` in [`Channel`] order.
+pub const OUTPUT_TAU_KEYS: [&str; 6] = [
+    "navigation.output_tau.x",
+    "navigation.output_tau.z",
+    "navigation.output_tau.theta",
+    "navigation.output_tau.u",
+    "navigation.output_tau.w",
+    "navigation.output_tau.q",
 ];
 
 /// `navigation.process.<state>` in [`StateIndex`] order.

@@ -44,6 +44,7 @@ pub fn metric_names(with_fins: bool) -> Vec<String> {
         saturation_delta: fin,
         effort_delta: fin,
         tv_delta: fin,
+        navigation: None,
     };
     full.scalars().into_iter().map(|(n, _)| n).collect()
 }

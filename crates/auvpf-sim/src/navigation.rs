@@ -1,0 +1,456 @@
+//! `[navigation]` (SPEC §15): the core's estimator between the sensors and the
+//! controller in the closed loop, its trajectory columns and its metrics.
+//!
+//! `kind = "none"` (default) gives the controller the sensors' readings, as before;
+//! `"ekf"` gives it [`auvpf_core::navigation::Navigator`]'s estimate every sample. Each
+//! channel's new reading is fused at the sample it was taken (its latency in samples is
+//! its age), unless `compensate_latency = false`, which fuses it as if it were current
+//! (to measure what the compensation is worth).
+//!
+//! **Keys that describe a sensor default to 0, meaning "from `[sensors]`"**: the
+//! measurement noise `noise.<ch>` (√(σ² + quantum²/12) of the channel, noise_scale
+//! included, at least [`NOISE_FLOOR`]), the bias random walks `process.b_<ch>` (the
+//! channel's Gauss–Markov drift σ_b √(2/τ_b)), the initial uncertainty of the measured
+//! states `initial.<x … q>` (the channel's noise: the filter starts from the first
+//! readings) and of the biases `initial.b_<ch>` (|bias|, the constant offset the filter
+//! does not know). `history = 0` sizes the history to the largest latency.
+
+use crate::error::ScenarioError;
+use crate::named::{self, Named};
+use crate::sensors::{ChannelParams, Sensors};
+use auvpf_core::controller::Command;
+use auvpf_core::math::wrap_angle;
+use auvpf_core::model::VehicleParams;
+use auvpf_core::navigation::{
+    Channel, Entry, FilterParams, Navigator, NavigatorParams, Reading, StateIndex, NOISE_FLOOR,
+};
+use auvpf_core::state::State;
+use serde::{Deserialize, Serialize};
+
+/// The longest history accepted, samples (about 120 MB).
+pub const MAX_HISTORY: u32 = 100_000;
+
+/// χ²₆ 2.5 % and 97.5 % points: the 95 % band of the NEES of the six vehicle states.
+pub const CHI2_6_BAND: (f64, f64) = (1.237_344_245_791_203, 14.449_375_335_447_92);
+
+/// NEES statistics start this long after t = 0 (SPEC §15), s.
+pub const NEES_AFTER: f64 = 10.0;
+
+/// `navigation.kind`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum NavigationKind {
+    /// The controller gets the sensors' readings (held, delayed).
+    #[default]
+    None,
+    /// The multi-rate EKF's estimate every sample.
+    Ekf,
+}
+
+impl Named for NavigationKind {
+    const WHAT: &'static str = "navigation kind";
+    const ALL: &'static [Self] = &[NavigationKind::None, NavigationKind::Ekf];
+
+    fn name(&self) -> &'static str {
+        match self {
+            NavigationKind::None => "none",
+            NavigationKind::Ekf => "ekf",
+        }
+    }
+}
+
+named::serde_by_name!(NavigationKind);
+
+/// `[navigation]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NavigationConfig {
+    /// `none` or `ekf`.
+    pub kind: NavigationKind,
+    /// History length, samples (`navigation.history`; 0: the largest latency + 1).
+    pub history: u32,
+    /// Fuse each reading at the sample it was taken (true) or as if current (false).
+    pub compensate_latency: bool,
+    /// The filter's keys (the core's [`FilterParams`]); the sensor keys 0 = from `[sensors]`.
+    #[serde(flatten)]
+    pub filter: FilterParams,
+}
+
+impl Default for NavigationConfig {
+    fn default() -> Self {
+        let mut filter = FilterParams::typical();
+        filter.noise = auvpf_core::navigation::ChannelSd {
+            x: 0.0,
+            z: 0.0,
+            theta: 0.0,
+            u: 0.0,
+            w: 0.0,
+            q: 0.0,
+        };
+        for c in Channel::ALL {
+            *filter.initial.get_mut(c.state()) = 0.0;
+            if let Some(b) = c.bias() {
+                *filter.initial.get_mut(b) = 0.0;
+                *filter.process.get_mut(b) = 0.0;
+            }
+        }
+        Self {
+            kind: NavigationKind::None,
+            history: 0,
+            compensate_latency: true,
+            filter,
+        }
+    }
+}
+
+impl NavigationConfig {
+    /// The core's parameters for sample time `sample_time` s, the nominal model
+    /// `vehicle` and `sensors`, every "from `[sensors]`" key resolved, and the history
+    /// length.
+    pub fn resolve(
+        &self,
+        sample_time: f64,
+        vehicle: &VehicleParams,
+        sensors: &Sensors,
+    ) -> Result<(NavigatorParams, usize), ScenarioError> {
+        let channels = sensors.channel_params();
+        let mut f = self.filter;
+        for c in Channel::ALL {
+            let p = &channels[c as usize];
+            let noise = f.noise.get_mut(c);
+            if *noise == 0.0 {
+                *noise = reading_sd(p);
+            }
+            let sd = *noise;
+            let initial = f.initial.get_mut(c.state());
+            if *initial == 0.0 {
+                *initial = sd;
+            }
+            if let Some(b) = c.bias() {
+                let walk = f.process.get_mut(b);
+                if *walk == 0.0 && p.bias_sd > 0.0 {
+                    *walk = p.bias_sd * (2.0 / p.bias_tau).sqrt();
+                }
+                let b0 = f.initial.get_mut(b);
+                if *b0 == 0.0 {
+                    *b0 = p.bias.abs();
+                }
+            }
+        }
+        let params = NavigatorParams {
+            sample_time,
+            vehicle: *vehicle,
+            filter: f,
+        };
+        params.validate()?;
+        let latency = |p: &ChannelParams| (p.latency / sample_time).round() as u32;
+        let (worst, channel) = Channel::ALL
+            .iter()
+            .map(|c| (latency(&channels[*c as usize]), c.name()))
+            .max()
+            .unwrap_or((0, "x"));
+        let needed = if self.compensate_latency { worst + 1 } else { 1 };
+        let history = if self.history == 0 { needed } else { self.history };
+        if history < needed {
+            return Err(ScenarioError::invalid(
+                "navigation.history",
+                format!(
+                    "{history} samples cannot hold the `sensors.{channel}` readings, which arrive \
+                     {worst} samples late: use at least {needed} (or 0 for that)"
+                ),
+            ));
+        }
+        if history > MAX_HISTORY {
+            return Err(ScenarioError::invalid(
+                "navigation.history",
+                format!("{history} samples exceed the limit of {MAX_HISTORY}"),
+            ));
+        }
+        Ok((params, history as usize))
+    }
+}
+
+/// The white noise of one reading of channel `p`: √(σ² + quantum²/12), at least
+/// [`NOISE_FLOOR`].
+fn reading_sd(p: &ChannelParams) -> f64 {
+    (p.noise_sd * p.noise_sd + p.quantum * p.quantum / 12.0)
+        .sqrt()
+        .max(NOISE_FLOOR)
+}
+
+/// The navigator in the loop: what the controller sees, and the statistics.
+#[derive(Debug)]
+pub struct InTheLoop {
+    nav: Option<Navigator<Vec<Entry>>>,
+    compensate: bool,
+    sample_time: f64,
+    stats: Stats,
+    /// The columns at the last `see` (the telemetry moves on with `applied`).
+    row: [f64; 24],
+}
+
+/// Trajectory columns when navigation is on (after every other group).
+pub const COLUMNS: [&str; 24] = [
+    "x_nav", "z_nav", "theta_nav", "u_nav", "w_nav", "q_nav", "P_x", "P_z", "P_theta", "P_u",
+    "P_w", "P_q", "nis_x", "nis_z", "nis_theta", "nis_u", "nis_w", "nis_q", "rejected_x",
+    "rejected_z", "rejected_theta", "rejected_u", "rejected_w", "rejected_q",
+];
+
+impl InTheLoop {
+    /// `config` for sample time `sample_time` s, the nominal model `vehicle` and
+    /// `sensors` (validates; allocates the history once).
+    pub fn new(
+        config: &NavigationConfig,
+        sample_time: f64,
+        vehicle: &VehicleParams,
+        sensors: &Sensors,
+    ) -> Result<Self, ScenarioError> {
+        let nav = match config.kind {
+            NavigationKind::None => None,
+            NavigationKind::Ekf => {
+                let (params, history) = config.resolve(sample_time, vehicle, sensors)?;
+                Some(Navigator::new(params, vec![Entry::EMPTY; history])?)
+            }
+        };
+        Ok(Self {
+            nav,
+            compensate: config.compensate_latency,
+            sample_time,
+            stats: Stats::default(),
+            row: [0.0; 24],
+        })
+    }
+
+    /// Whether the estimator runs.
+    pub fn is_on(&self) -> bool {
+        self.nav.is_some()
+    }
+
+    /// What the controller gets at sample `k`: the sensors' `measured` state, or the
+    /// estimate after fusing the readings that arrived (`sensors.arrivals()`). `truth`
+    /// only feeds the statistics.
+    pub fn see(&mut self, k: u64, truth: &State, measured: &State, sensors: &Sensors) -> State {
+        let Some(nav) = &mut self.nav else {
+            return *measured;
+        };
+        if k == 0 {
+            // The readings of sample 0 start the filter; they are not fused again.
+            nav.reset(measured).expect("sensor readings are finite");
+        } else {
+            let values = measured.values();
+            // Ideal sensors are not asked for readings (the loop passes the truth on).
+            let arrivals = if sensors.is_ideal() {
+                [Some(k); 6]
+            } else {
+                sensors.arrivals()
+            };
+            for (c, stamp) in Channel::ALL.iter().zip(arrivals) {
+                let Some(stamp) = stamp.filter(|&s| s > 0) else {
+                    continue;
+                };
+                let age = if self.compensate { k - stamp } else { 0 };
+                // A reading older than the history is counted (`dropped`) and left out.
+                let _ = nav.update(Reading {
+                    channel: *c,
+                    value: values[*c as usize],
+                    age: age as u32,
+                });
+            }
+        }
+        let estimate = nav.estimate();
+        let t = k as f64 * self.sample_time;
+        self.stats.push(t, nav, truth, &estimate, measured);
+        let tel = nav.telemetry();
+        self.row[..6].copy_from_slice(&tel.state[..6]);
+        self.row[6..12].copy_from_slice(&tel.variance[..6]);
+        for (i, c) in tel.channels.iter().enumerate() {
+            self.row[12 + i] = c.nis;
+            self.row[18 + i] = c.rejected as f64;
+        }
+        estimate
+    }
+
+    /// The inputs the controller applies until the next sample.
+    pub fn applied(&mut self, cmd: &Command, measured: &State) {
+        if let Some(nav) = &mut self.nav {
+            if nav.step(cmd.f_u, cmd.f_q).is_err() {
+                // Only inputs or states far outside any vehicle's range get here: start
+                // again from the readings rather than stop.
+                self.stats.resets += 1;
+                let _ = nav.reset(measured);
+            }
+        }
+    }
+
+    /// The values of [`COLUMNS`] at the last [`InTheLoop::see`].
+    pub fn row(&self) -> Option<[f64; 24]> {
+        self.nav.as_ref().map(|_| self.row)
+    }
+
+    /// The navigation metrics of the run, when the estimator ran.
+    pub fn finish(&self) -> Option<NavigationMetrics> {
+        let t = self.nav.as_ref()?.telemetry();
+        Some(self.stats.finish(t))
+    }
+}
+
+/// One value per channel (in the channel's unit where it has one).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[allow(missing_docs)]
+pub struct PerChannel<T = f64> {
+    pub x: T,
+    pub z: T,
+    pub theta: T,
+    pub u: T,
+    pub w: T,
+    pub q: T,
+}
+
+impl<T: Copy> PerChannel<T> {
+    fn from_values(v: [T; 6]) -> Self {
+        Self {
+            x: v[0],
+            z: v[1],
+            theta: v[2],
+            u: v[3],
+            w: v[4],
+            q: v[5],
+        }
+    }
+
+    /// Values in channel order.
+    pub fn values(&self) -> [T; 6] {
+        [self.x, self.z, self.theta, self.u, self.w, self.q]
+    }
+}
+
+/// `summary.json`'s `navigation` section: how well the estimator did against the truth,
+/// over every sample (not only the recorded ones).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NavigationMetrics {
+    /// RMS of estimate − truth per state (θ wrapped): the estimate the controller got,
+    /// through the output stage (`output_tau`).
+    pub rms: PerChannel,
+    /// The same of the filter's own estimate (no output lag).
+    pub filter_rms: PerChannel,
+    /// RMS of reading − truth per channel: what the controller would have seen without
+    /// the estimator (held, delayed, biased).
+    pub raw_rms: PerChannel,
+    /// Share of the samples from 10 s on whose NEES of the six vehicle states lies in
+    /// its χ²₆ 95 % band (null without such samples).
+    pub nees_in_band: Option<f64>,
+    /// Mean NEES over those samples (6 for a consistent filter).
+    pub nees_mean: Option<f64>,
+    /// Mean NIS of each channel's gated readings (1 for a consistent filter; null
+    /// without readings).
+    pub nis_mean: PerChannel<Option<f64>>,
+    /// Readings accepted per channel.
+    pub accepted: PerChannel<u64>,
+    /// Readings rejected by the gate per channel.
+    pub rejected: PerChannel<u64>,
+    /// Readings fused by re-acquisition per channel (`navigation.reacquire`).
+    pub reacquired: PerChannel<u64>,
+    /// Readings older than the history per channel.
+    pub dropped: PerChannel<u64>,
+    /// Times the filter was restarted from the readings after a non-finite prediction.
+    pub resets: u64,
+}
+
+impl NavigationMetrics {
+    /// Flat `(name, value)` pairs, `navigation.rms.z` style, for sweeps and tables.
+    pub fn scalars(&self) -> Vec<(String, f64)> {
+        let mut out = Vec::new();
+        for (i, name) in State::NAMES.iter().enumerate() {
+            out.push((format!("navigation.rms.{name}"), self.rms.values()[i]));
+        }
+        for (i, name) in State::NAMES.iter().enumerate() {
+            out.push((format!("navigation.filter_rms.{name}"), self.filter_rms.values()[i]));
+        }
+        for (i, name) in State::NAMES.iter().enumerate() {
+            out.push((format!("navigation.raw_rms.{name}"), self.raw_rms.values()[i]));
+        }
+        let opt = |v: Option<f64>| v.unwrap_or(f64::NAN);
+        out.push(("navigation.nees_in_band".into(), opt(self.nees_in_band)));
+        out.push(("navigation.nees_mean".into(), opt(self.nees_mean)));
+        for (i, name) in State::NAMES.iter().enumerate() {
+            out.push((format!("navigation.rejected.{name}"), self.rejected.values()[i] as f64));
+        }
+        out
+    }
+}
+
+#[derive(Debug, Default)]
+struct Stats {
+    samples: u64,
+    se: [f64; 6],
+    filter_se: [f64; 6],
+    raw_se: [f64; 6],
+    nees_samples: u64,
+    nees_in_band: u64,
+    nees_sum: f64,
+    nis_sum: [f64; 6],
+    nis_count: [u64; 6],
+    resets: u64,
+}
+
+impl Stats {
+    fn push(
+        &mut self,
+        t: f64,
+        nav: &Navigator<Vec<Entry>>,
+        truth: &State,
+        estimate: &State,
+        measured: &State,
+    ) {
+        let (tv, ev, mv) = (truth.values(), estimate.values(), measured.values());
+        let fv = nav.filter_estimate().values();
+        let theta = StateIndex::Theta as usize;
+        for i in 0..6 {
+            let (mut e, mut f, mut r) = (ev[i] - tv[i], fv[i] - tv[i], mv[i] - tv[i]);
+            if i == theta {
+                (e, f, r) = (wrap_angle(e), wrap_angle(f), wrap_angle(r));
+            }
+            self.se[i] += e * e;
+            self.filter_se[i] += f * f;
+            self.raw_se[i] += r * r;
+        }
+        self.samples += 1;
+        if t >= NEES_AFTER {
+            if let Some(nees) = nav.nees(truth) {
+                self.nees_samples += 1;
+                self.nees_sum += nees;
+                if (CHI2_6_BAND.0..=CHI2_6_BAND.1).contains(&nees) {
+                    self.nees_in_band += 1;
+                }
+            }
+        }
+        for (i, c) in nav.telemetry().channels.iter().enumerate() {
+            if c.gated_now {
+                self.nis_sum[i] += c.nis;
+                self.nis_count[i] += 1;
+            }
+        }
+    }
+
+    fn finish(&self, t: &auvpf_core::navigation::NavTelemetry) -> NavigationMetrics {
+        let n = self.samples.max(1) as f64;
+        let rms = |se: [f64; 6]| PerChannel::from_values(se.map(|s| (s / n).sqrt()));
+        let per = |f: fn(&auvpf_core::navigation::ChannelTelemetry) -> u64| {
+            PerChannel::from_values(core::array::from_fn(|i| f(&t.channels[i])))
+        };
+        let nees = self.nees_samples as f64;
+        NavigationMetrics {
+            rms: rms(self.se),
+            filter_rms: rms(self.filter_se),
+            raw_rms: rms(self.raw_se),
+            nees_in_band: (self.nees_samples > 0).then(|| self.nees_in_band as f64 / nees),
+            nees_mean: (self.nees_samples > 0).then(|| self.nees_sum / nees),
+            nis_mean: PerChannel::from_values(core::array::from_fn(|i| {
+                (self.nis_count[i] > 0).then(|| self.nis_sum[i] / self.nis_count[i] as f64)
+            })),
+            accepted: per(|c| c.accepted),
+            rejected: per(|c| c.rejected),
+            reacquired: per(|c| c.reacquired),
+            dropped: per(|c| c.dropped),
+            resets: self.resets,
+        }
+    }
+}
