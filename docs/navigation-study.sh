@@ -34,13 +34,13 @@ def col(run, name="z_e.steady_max_abs"):
     return sorted(float(r[name]) if r[name] not in ("", "nan") else float("inf") for r in rows)
 def p95(v):
     return v[min(len(v) - 1, int(round(0.95 * (len(v) - 1))))]
-print("| Controller 1 on the `ocean` sea, 40 seeds | median | p95 | max | steady max \\|z_e\\| (m) |")
-print("|---|---:|---:|---:|---|")
+print("| Controller 1 on the `ocean` sea, 40 seeds: steady max \\|z_e\\| | median (m) | p95 (m) | max (m) | runs within 0.2 m |")
+print("|---|---:|---:|---:|---:|")
 label = {"ideal": "ideal sensors (the floor)", "ekf": "typical sensors + EKF (`ocean-nav`)",
          "late": "typical sensors + EKF, DVL fused as if current", "raw": "typical sensors, raw (`ocean`)"}
 for run in ["ideal", "ekf", "late", "raw"]:
     v = col(run)
-    print(f"| {label[run]} | {statistics.median(v):.3g} | {p95(v):.3g} | {v[-1]:.3g} | |")
+    print(f"| {label[run]} | {statistics.median(v):.3g} | {p95(v):.3g} | {v[-1]:.3g} | {sum(x <= 0.2 for x in v)} of {len(v)} |")
 ideal, ekf = statistics.median(col("ideal")), statistics.median(col("ekf"))
 print(f"\nMedian ratio EKF / ideal: {ekf / ideal:.2f}; p95 ratio {p95(col('ekf')) / p95(col('ideal')):.2f}.\n")
 def table(path, title):

@@ -59,7 +59,10 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("navigator");
     g.throughput(Throughput::Elements(SAMPLES));
     g.measurement_time(Duration::from_secs(5));
-    for (name, current) in [("typical sensors", false), ("typical, with the current", true)] {
+    for (name, current) in [
+        ("typical sensors", false),
+        ("typical, with the current", true),
+    ] {
         let mut params = NavigatorParams::typical();
         params.filter.estimate_current = current;
         let mut nav = start(params);

@@ -214,7 +214,10 @@ fn nees_is_in_its_band() {
     let mut mean = 0.0;
     for seed in 1..=5 {
         let r = run(seed, 100, true);
-        eprintln!("seed {seed}: NEES in band {:.3}, mean {:.2}", r.in_band, r.mean_nees);
+        eprintln!(
+            "seed {seed}: NEES in band {:.3}, mean {:.2}",
+            r.in_band, r.mean_nees
+        );
         assert!(r.in_band >= 0.90, "seed {seed}: {:.3}", r.in_band);
         mean += r.mean_nees / 5.0;
     }
@@ -251,7 +254,12 @@ fn latency_compensation_and_raw_readings() {
             );
         }
         // Fusing late readings as if current is inconsistent: its NEES leaves the band.
-        assert!(late.in_band < good.in_band - 0.1, "{} {}", late.in_band, good.in_band);
+        assert!(
+            late.in_band < good.in_band - 0.1,
+            "{} {}",
+            late.in_band,
+            good.in_band
+        );
     }
 }
 
@@ -327,12 +335,19 @@ fn a_silent_dvl_is_stale_after_the_timeout() {
         if u.stale && stale_at.is_none() {
             stale_at = Some(k);
         }
-        assert!(!nav.telemetry().channels[Channel::Q as usize].stale, "k {k}");
+        assert!(
+            !nav.telemetry().channels[Channel::Q as usize].stale,
+            "k {k}"
+        );
         nav.step(38.25, 0.0).unwrap();
     }
     let last = (0..=last_ping).rev().find(|k| k % 143 == 0).unwrap();
     let expected = last + (timeout / T).round() as u64 + 1;
-    assert_eq!(stale_at, Some(expected), "stale one sample after {timeout} s of silence");
+    assert_eq!(
+        stale_at,
+        Some(expected),
+        "stale one sample after {timeout} s of silence"
+    );
     nav.update(reading(Channel::U, 1.5, 0)).unwrap();
     nav.estimate();
     assert!(!nav.telemetry().channels[Channel::U as usize].stale);
@@ -341,7 +356,10 @@ fn a_silent_dvl_is_stale_after_the_timeout() {
 #[test]
 fn the_error_contract() {
     let mut fresh = Navigator::new(NavigatorParams::typical(), vec![Entry::EMPTY; 4]).unwrap();
-    assert_eq!(fresh.update(reading(Channel::U, 1.0, 0)), Err(NavError::NotStarted));
+    assert_eq!(
+        fresh.update(reading(Channel::U, 1.0, 0)),
+        Err(NavError::NotStarted)
+    );
     assert_eq!(fresh.step(0.0, 0.0), Err(NavError::NotStarted));
     let e = Navigator::new(NavigatorParams::typical(), Vec::new()).unwrap_err();
     assert_eq!(e.key, "navigation.history");
@@ -374,14 +392,18 @@ fn the_error_contract() {
         Err(NavError::Duplicate("u"))
     );
     let before = nav.estimate();
-    assert_eq!(nav.step(f64::INFINITY, 0.0), Err(NavError::NonFinite("F_u")));
+    assert_eq!(
+        nav.step(f64::INFINITY, 0.0),
+        Err(NavError::NonFinite("F_u"))
+    );
     assert_eq!(nav.step(0.0, f64::NAN), Err(NavError::NonFinite("F_q")));
     assert_eq!(nav.estimate(), before, "a refused step changes nothing");
-    assert!(nav.reset(&State {
-        q: f64::NAN,
-        ..State::default()
-    })
-    .is_err());
+    assert!(nav
+        .reset(&State {
+            q: f64::NAN,
+            ..State::default()
+        })
+        .is_err());
 }
 
 /// The order readings of one sample arrive in does not matter, nor does fusing them in

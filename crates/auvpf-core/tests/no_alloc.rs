@@ -151,3 +151,39 @@ fn counter_ignores_other_threads() {
         "this thread's allocation was not counted exactly once"
     );
 }
+
+#[test]
+fn navigator_steps_do_not_allocate() {
+    use auvpf_core::navigation::{Channel, Entry, Navigator, NavigatorParams, Reading};
+    // The history is the caller's, made once before counting.
+    let mut nav = Navigator::new(NavigatorParams::typical(), vec![Entry::EMPTY; 128]).unwrap();
+    let before = thread_allocations();
+    nav.reset(&Measurement {
+        x: 2.0,
+        z: 11.0,
+        theta: 0.0,
+        u: 1.5,
+        w: 0.0,
+        q: 0.0,
+    })
+    .unwrap();
+    for k in 0..5000u64 {
+        let read = |channel, value, age| Reading {
+            channel,
+            value,
+            age,
+        };
+        if k % 20 == 0 {
+            nav.update(read(Channel::Q, 0.001, 0)).unwrap();
+            nav.update(read(Channel::Theta, 0.0, 0)).unwrap();
+        }
+        if k % 143 == 0 && k >= 100 {
+            nav.update(read(Channel::U, 1.5, 100)).unwrap();
+            nav.update(read(Channel::W, 0.0, 100)).unwrap();
+        }
+        std::hint::black_box(nav.estimate());
+        std::hint::black_box(nav.nees(&Measurement::default()));
+        nav.step(300.0, -100.0).unwrap();
+    }
+    assert_eq!(thread_allocations() - before, 0);
+}

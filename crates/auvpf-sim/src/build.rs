@@ -6,6 +6,7 @@
 use crate::actuators::Actuators as ForceLags;
 use crate::disturbance::Disturbance;
 use crate::error::ScenarioError;
+use crate::navigation::InTheLoop;
 use crate::ocean::{Current, WaveField};
 use crate::plant::{ActuatorState, Actuators, Forces, Plant, PlantState, Sea, State};
 use crate::rng::Rng;
@@ -13,7 +14,6 @@ use crate::scenario::{
     ControllerConfig, ControllerKind, DisturbanceKind, PathConfig, Scenario, VehicleConfig,
     WaypointsConfig,
 };
-use crate::navigation::InTheLoop;
 use crate::sensors::Sensors;
 use auvpf_core::allocation::FinPropeller;
 use auvpf_core::controller::{

@@ -147,8 +147,16 @@ impl NavigationConfig {
             .map(|c| (latency(&channels[*c as usize]), c.name()))
             .max()
             .unwrap_or((0, "x"));
-        let needed = if self.compensate_latency { worst + 1 } else { 1 };
-        let history = if self.history == 0 { needed } else { self.history };
+        let needed = if self.compensate_latency {
+            worst + 1
+        } else {
+            1
+        };
+        let history = if self.history == 0 {
+            needed
+        } else {
+            self.history
+        };
         if history < needed {
             return Err(ScenarioError::invalid(
                 "navigation.history",
@@ -189,9 +197,30 @@ pub struct InTheLoop {
 
 /// Trajectory columns when navigation is on (after every other group).
 pub const COLUMNS: [&str; 24] = [
-    "x_nav", "z_nav", "theta_nav", "u_nav", "w_nav", "q_nav", "P_x", "P_z", "P_theta", "P_u",
-    "P_w", "P_q", "nis_x", "nis_z", "nis_theta", "nis_u", "nis_w", "nis_q", "rejected_x",
-    "rejected_z", "rejected_theta", "rejected_u", "rejected_w", "rejected_q",
+    "x_nav",
+    "z_nav",
+    "theta_nav",
+    "u_nav",
+    "w_nav",
+    "q_nav",
+    "P_x",
+    "P_z",
+    "P_theta",
+    "P_u",
+    "P_w",
+    "P_q",
+    "nis_x",
+    "nis_z",
+    "nis_theta",
+    "nis_u",
+    "nis_w",
+    "nis_q",
+    "rejected_x",
+    "rejected_z",
+    "rejected_theta",
+    "rejected_u",
+    "rejected_w",
+    "rejected_q",
 ];
 
 impl InTheLoop {
@@ -362,16 +391,25 @@ impl NavigationMetrics {
             out.push((format!("navigation.rms.{name}"), self.rms.values()[i]));
         }
         for (i, name) in State::NAMES.iter().enumerate() {
-            out.push((format!("navigation.filter_rms.{name}"), self.filter_rms.values()[i]));
+            out.push((
+                format!("navigation.filter_rms.{name}"),
+                self.filter_rms.values()[i],
+            ));
         }
         for (i, name) in State::NAMES.iter().enumerate() {
-            out.push((format!("navigation.raw_rms.{name}"), self.raw_rms.values()[i]));
+            out.push((
+                format!("navigation.raw_rms.{name}"),
+                self.raw_rms.values()[i],
+            ));
         }
         let opt = |v: Option<f64>| v.unwrap_or(f64::NAN);
         out.push(("navigation.nees_in_band".into(), opt(self.nees_in_band)));
         out.push(("navigation.nees_mean".into(), opt(self.nees_mean)));
         for (i, name) in State::NAMES.iter().enumerate() {
-            out.push((format!("navigation.rejected.{name}"), self.rejected.values()[i] as f64));
+            out.push((
+                format!("navigation.rejected.{name}"),
+                self.rejected.values()[i] as f64,
+            ));
         }
         out
     }

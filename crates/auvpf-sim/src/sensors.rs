@@ -674,7 +674,12 @@ mod tests {
                 plain.arrivals()[3] == Some(k)
             })
             .collect();
-        assert_eq!(news, (0..=7).map(|n: u64| (n * 1000).div_ceil(7)).collect::<Vec<_>>());
+        assert_eq!(
+            news,
+            (0..=7)
+                .map(|n: u64| (n * 1000).div_ceil(7))
+                .collect::<Vec<_>>()
+        );
         let mut ideal = Sensors::new(&SensorsConfig::default(), 0.001).unwrap();
         ideal.measure(5, &state(1.0));
         assert_eq!(ideal.arrivals(), [Some(5); 6]);

@@ -45,7 +45,10 @@ fn stochastic(seed: u64, extra: &[&str]) -> (NavigationMetrics, Vec<&'static str
     let mut sink = MemorySink::default();
     let o = simulate(&s, 10, &mut sink).unwrap();
     assert!(o.failure.is_none());
-    (o.metrics.navigation.expect("navigation is on"), sink.columns)
+    (
+        o.metrics.navigation.expect("navigation is on"),
+        sink.columns,
+    )
 }
 
 /// SPEC §15: on seeded stochastic runs the NEES of the true state lies in its χ²₆ 95 %
@@ -66,7 +69,10 @@ fn consistent_and_better_than_the_raw_readings() {
         assert!(band >= 0.9, "seed {seed}: {band}");
         let mean = n.nees_mean.unwrap();
         assert!((3.0..9.0).contains(&mean), "seed {seed}: mean NEES {mean}");
-        for (name, nis) in ["x", "z", "theta", "u", "w", "q"].iter().zip(n.nis_mean.values()) {
+        for (name, nis) in ["x", "z", "theta", "u", "w", "q"]
+            .iter()
+            .zip(n.nis_mean.values())
+        {
             // The DVL's NIS runs high: its 1 mm/s quantum is not the Gaussian R assumes
             // at σ = 7.5 mm/s, and Controller 1's surge commands move u between pings.
             let nis = nis.unwrap();
@@ -119,7 +125,10 @@ fn columns_only_with_navigation_on() {
     assert!(o.metrics.navigation.is_none());
     assert!(!sink.columns.iter().any(|c| c.ends_with("_nav")));
     let json = serde_json::to_string(&o.metrics).unwrap();
-    assert!(!json.contains("navigation"), "summary.json unchanged when off");
+    assert!(
+        !json.contains("navigation"),
+        "summary.json unchanged when off"
+    );
 }
 
 /// `kind = "none"` stated in a file is the run without the key, bit for bit, and

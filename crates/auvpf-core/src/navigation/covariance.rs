@@ -3,6 +3,9 @@
 //! reading y = x_i (+ x_b). Both keep P exactly symmetric (they compute the upper
 //! triangle and mirror it).
 
+// Matrix algebra reads as its indices: P_ij, not iterator chains.
+#![allow(clippy::needless_range_loop)]
+
 use super::prediction::Sparse;
 use super::N;
 
@@ -160,7 +163,8 @@ pub(crate) fn mahalanobis<const M: usize>(a: &[[f64; M]; M], e: &[f64; M]) -> Op
         for j in 0..=i {
             let s = a[i][j] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<f64>();
             if i == j {
-                if !(s > 0.0) {
+                // Also refuses NaN.
+                if s.is_nan() || s <= 0.0 {
                     return None;
                 }
                 l[i][i] = libm::sqrt(s);

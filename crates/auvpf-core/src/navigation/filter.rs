@@ -430,7 +430,10 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
                     t.accepted += 1;
                     t.rejected_in_a_row = 0;
                     slot.status = Status::Accepted;
-                } else if self.reacquire > 0 && t.rejected_in_a_row >= self.reacquire && nis.is_finite() {
+                } else if self.reacquire > 0
+                    && t.rejected_in_a_row >= self.reacquire
+                    && nis.is_finite()
+                {
                     t.accepted += 1;
                     t.reacquired += 1;
                     t.rejected_in_a_row = 0;

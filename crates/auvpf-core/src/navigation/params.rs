@@ -515,10 +515,17 @@ mod tests {
             serde_json::from_str(r#"{"gate": 9.0, "noise": {"u": 0.02}}"#).unwrap();
         assert_eq!(back.gate, 9.0);
         assert_eq!(back.noise.u, 0.02);
-        assert_eq!(back.noise.w, ChannelSd::typical().w, "missing keys take the defaults");
+        assert_eq!(
+            back.noise.w,
+            ChannelSd::typical().w,
+            "missing keys take the defaults"
+        );
         assert_eq!(back.process, FilterParams::typical().process);
         let full = serde_json::to_string(&StateSd::all(1.0)).unwrap();
-        assert_eq!(serde_json::from_str::<StateSd>(&full).unwrap(), StateSd::all(1.0));
+        assert_eq!(
+            serde_json::from_str::<StateSd>(&full).unwrap(),
+            StateSd::all(1.0)
+        );
         assert!(serde_json::from_str::<StateSd>(r#"{"x": 1.0}"#).is_err());
         assert!(serde_json::from_str::<StateSd>(&full.replace("V_x", "v_x")).is_err());
     }

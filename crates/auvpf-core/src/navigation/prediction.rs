@@ -102,11 +102,7 @@ impl NominalModel {
             q,
         };
         let a = self.dynamics.accel_with_sin(&relative, s, f_u, f_q);
-        let (d_u, d_w, d_q) = (
-            x[S::DU as usize],
-            x[S::DW as usize],
-            x[S::DQ as usize],
-        );
+        let (d_u, d_w, d_q) = (x[S::DU as usize], x[S::DW as usize], x[S::DQ as usize]);
         let (x_dot, z_dot) = kinematics_with(s, c, u, w);
         let mut f = [0.0; N];
         f[S::X as usize] = x_dot;
