@@ -120,6 +120,19 @@ pub(crate) enum Signal {
     WrapDiff(&'static str, &'static str),
     /// a − b (estimation errors: true − estimate).
     Diff(&'static str, &'static str),
+    /// a ± 2√max(v, 0): an estimate `a` and its variance `v`, the edge of its ±2σ band
+    /// (`true` for +, `false` for −).
+    TwoSigma(&'static str, &'static str, bool),
+}
+
+/// a ± 2√max(v, 0).
+pub(crate) fn two_sigma(a: f64, v: f64, upper: bool) -> f64 {
+    let s = 2.0 * v.max(0.0).sqrt();
+    if upper {
+        a + s
+    } else {
+        a - s
+    }
 }
 
 impl Signal {
@@ -130,6 +143,7 @@ impl Signal {
             Self::Alpha => "atan2(w,u)".to_owned(),
             Self::WrapDiff(a, b) => format!("wrap({a}-{b})"),
             Self::Diff(a, b) => format!("{a}-{b}"),
+            Self::TwoSigma(a, v, up) => format!("{a}{}2sqrt({v})", if up { "+" } else { "-" }),
         }
     }
 
@@ -138,7 +152,7 @@ impl Signal {
         match self {
             Self::Col(c) => vec![c],
             Self::Alpha => vec!["w", "u"],
-            Self::WrapDiff(a, b) | Self::Diff(a, b) => vec![a, b],
+            Self::WrapDiff(a, b) | Self::Diff(a, b) | Self::TwoSigma(a, b, _) => vec![a, b],
         }
     }
 
@@ -149,6 +163,7 @@ impl Signal {
             Self::Alpha => zip_with(t.col("w")?, t.col("u")?, f64::atan2),
             Self::WrapDiff(a, b) => zip_with(t.col(a)?, t.col(b)?, |a, b| wrap_pi(a - b)),
             Self::Diff(a, b) => zip_with(t.col(a)?, t.col(b)?, |a, b| a - b),
+            Self::TwoSigma(a, v, up) => zip_with(t.col(a)?, t.col(v)?, |a, v| two_sigma(a, v, *up)),
         }
     }
 }
@@ -314,6 +329,7 @@ fn specs() -> Vec<FigSpec> {
         actuators(),
         uncertainties(),
         estimation_errors(),
+        navigation(),
         ntd(),
         attack(),
     ]
@@ -512,6 +528,56 @@ fn estimation_errors() -> FigSpec {
                 "d_v_hat",
                 "d_v",
             ),
+        ],
+    }
+}
+
+/// `navigation`: truth, the sensors' readings and the navigation filter's estimate with
+/// its ±2σ band, for depth, pitch, heave and surge.
+fn navigation() -> FigSpec {
+    let band = |caption, y, truth, meas, nav, var| {
+        let edge = |up| Sig {
+            label: if up {
+                "estimate + 2σ"
+            } else {
+                "estimate − 2σ"
+            },
+            signal: Signal::TwoSigma(nav, var, up),
+            variant: 1,
+            tone: Tone::Secondary,
+        };
+        panel(
+            caption,
+            y,
+            vec![
+                reference("truth", truth),
+                col("reading", meas, 2),
+                col("estimate", nav, 0),
+                edge(true),
+                edge(false),
+            ],
+        )
+    };
+    FigSpec {
+        stem: "navigation",
+        title: "navigation: truth, readings, estimate",
+        caption: "The true state, what the sensors delivered (held, delayed) and the \
+                  navigation filter's estimate that the controller got, with the filter's \
+                  ±2σ band (2√P of its own estimate, drawn about the estimate).",
+        requires: Some("z_nav"),
+        vehicle_has: None,
+        panels: vec![
+            band("depth z", "z (m)", "z", "z_meas", "z_nav", "P_z"),
+            band(
+                "pitch θ",
+                "θ (rad)",
+                "theta",
+                "theta_meas",
+                "theta_nav",
+                "P_theta",
+            ),
+            band("heave speed w", "w (m/s)", "w", "w_meas", "w_nav", "P_w"),
+            band("surge speed u", "u (m/s)", "u", "u_meas", "u_nav", "P_u"),
         ],
     }
 }

@@ -17,6 +17,7 @@ enum RowSignal {
     Alpha(usize, usize),
     Wrap(usize, usize),
     Diff(usize, usize),
+    TwoSigma(usize, usize, bool),
 }
 
 impl RowSignal {
@@ -26,6 +27,7 @@ impl RowSignal {
             Signal::Alpha => Self::Alpha(index("w")?, index("u")?),
             Signal::WrapDiff(a, b) => Self::Wrap(index(a)?, index(b)?),
             Signal::Diff(a, b) => Self::Diff(index(a)?, index(b)?),
+            Signal::TwoSigma(a, v, up) => Self::TwoSigma(index(a)?, index(v)?, up),
         })
     }
 
@@ -35,6 +37,7 @@ impl RowSignal {
             Self::Alpha(w, u) => row[w].atan2(row[u]),
             Self::Wrap(a, b) => crate::figures::wrap_pi(row[a] - row[b]),
             Self::Diff(a, b) => row[a] - row[b],
+            Self::TwoSigma(a, v, up) => crate::figures::two_sigma(row[a], row[v], up),
         }
     }
 }
