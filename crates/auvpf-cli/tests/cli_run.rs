@@ -371,6 +371,7 @@ fn scenarios_lists_and_shows_editable_files() {
         "remus-zigzag",
         "remus-tanh",
         "ocean",
+        "ocean-nav",
         "ocean-current",
         "ocean-waves",
         "ocean-sensors",
