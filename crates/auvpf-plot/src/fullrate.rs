@@ -18,6 +18,7 @@ enum RowSignal {
     Wrap(usize, usize),
     Diff(usize, usize),
     TwoSigma(usize, usize, bool),
+    Abs(usize),
 }
 
 impl RowSignal {
@@ -28,6 +29,7 @@ impl RowSignal {
             Signal::WrapDiff(a, b) => Self::Wrap(index(a)?, index(b)?),
             Signal::Diff(a, b) => Self::Diff(index(a)?, index(b)?),
             Signal::TwoSigma(a, v, up) => Self::TwoSigma(index(a)?, index(v)?, up),
+            Signal::Abs(a) => Self::Abs(index(a)?),
         })
     }
 
@@ -38,6 +40,7 @@ impl RowSignal {
             Self::Wrap(a, b) => crate::figures::wrap_pi(row[a] - row[b]),
             Self::Diff(a, b) => row[a] - row[b],
             Self::TwoSigma(a, v, up) => crate::figures::two_sigma(row[a], row[v], up),
+            Self::Abs(a) => row[a].abs(),
         }
     }
 }

@@ -10,31 +10,17 @@ use crate::navigation::InTheLoop;
 use crate::ocean::{Current, WaveField};
 use crate::plant::{ActuatorState, Actuators, Forces, Plant, PlantState, Sea, State};
 use crate::rng::Rng;
-use crate::scenario::{
-    ControllerConfig, ControllerKind, DisturbanceKind, PathConfig, Scenario, VehicleConfig,
-    WaypointsConfig,
-};
+use crate::scenario::{ControllerKind, DisturbanceKind, Scenario};
 use crate::sensors::Sensors;
-use auvpf_core::allocation::FinPropeller;
-use auvpf_core::controller::{
-    Backstepping, BacksteppingParams, Command, CommonParams, Controller, EsoNtdBackstepping,
-    EsoNtdParams, FuzzySmc, FuzzySmcParams, Measurement, OpenLoop, OpenLoopParams, PidDepth,
-    PidDepthParams, Schedule, ScheduleRow, Telemetry,
-};
+use auvpf_core::controller::CommonParams;
 use auvpf_core::model::VehicleParams;
-use auvpf_core::path::{
-    fit_waypoints, CubicSegment, LinePath, Path, PathPoint, SinePath, SplinePath, StepPath,
-    TanhPath,
-};
-use auvpf_core::remus100::Remus100;
 use auvpf_core::ParamError;
 
 /// The most RK4 steps (samples × `rk4_substeps`) one run may take: about five minutes
 /// of one core. More is refused before anything runs.
 pub const MAX_RK4_STEPS: f64 = 1e9;
 
-/// The most waypoints a path may have.
-pub const MAX_WAYPOINTS: usize = 100_000;
+pub use crate::paths::{AnyPath, MAX_WAYPOINTS};
 
 impl From<ParamError> for ScenarioError {
     fn from(e: ParamError) -> Self {
@@ -42,104 +28,20 @@ impl From<ParamError> for ScenarioError {
     }
 }
 
-/// Any built-in path (enum dispatch: no allocation or virtual call per step).
-#[derive(Debug, Clone)]
-pub enum AnyPath {
-    /// Eq. (33).
-    Step(StepPath),
-    /// Eq. (36).
-    Tanh(TanhPath),
-    /// §5.3.
-    Sine(SinePath),
-    /// Straight line.
-    Line(LinePath),
-    /// Waypoints.
-    Spline(SplinePath<Vec<CubicSegment>>),
-}
-
-impl Path for AnyPath {
-    #[inline(always)]
-    fn point(&self, omega: f64) -> PathPoint {
-        match self {
-            AnyPath::Step(p) => p.point(omega),
-            AnyPath::Tanh(p) => p.point(omega),
-            AnyPath::Sine(p) => p.point(omega),
-            AnyPath::Line(p) => p.point(omega),
-            AnyPath::Spline(p) => p.point(omega),
-        }
-    }
-}
-
-/// Fits the waypoint path, naming `path.points` on error.
-pub fn spline_from(w: &WaypointsConfig) -> Result<SplinePath<Vec<CubicSegment>>, ScenarioError> {
-    if w.points.len() > MAX_WAYPOINTS {
-        return Err(ScenarioError::invalid(
-            "path.points",
-            format!(
-                "{} waypoints; at most {MAX_WAYPOINTS} are accepted",
-                w.points.len()
-            ),
-        ));
-    }
-    let pts: Vec<(f64, f64)> = w.points.iter().map(|p| (p[0], p[1])).collect();
-    let mut segs = vec![CubicSegment::default(); pts.len().saturating_sub(1).max(1)];
-    let mut work = vec![0.0; 3 * pts.len()];
-    let n = fit_waypoints(&pts, w.smooth, &mut segs, &mut work)
-        .map_err(|e| ScenarioError::invalid("path.points", e.to_string()))?;
-    segs.truncate(n);
-    SplinePath::new(segs).map_err(|e| ScenarioError::invalid("path.points", e.to_string()))
-}
-
 /// The path of a scenario.
 pub fn path(s: &Scenario) -> Result<AnyPath, ScenarioError> {
-    Ok(match &s.path {
-        PathConfig::Step(p) => AnyPath::Step(*p),
-        PathConfig::Tanh(p) => {
-            p.validate()?;
-            AnyPath::Tanh(*p)
-        }
-        PathConfig::Sine(p) => AnyPath::Sine(*p),
-        PathConfig::Line(p) => AnyPath::Line(*p),
-        PathConfig::Waypoints(w) => AnyPath::Spline(spline_from(w)?),
-    })
-}
-
-/// A core error about a coefficient of the true plant, reported under its
-/// `plant.scale.*` multiplier.
-fn scale_error(e: ParamError) -> ScenarioError {
-    let name = e
-        .key
-        .strip_prefix("vehicle.")
-        .or_else(|| e.key.strip_prefix("remus100."))
-        .unwrap_or(e.key);
-    ScenarioError::invalid(
-        format!("plant.scale.{name}"),
-        format!(
-            "makes the true plant's {name} = {}, which {}",
-            e.value, e.violation
-        ),
-    )
-}
-
-/// `model` × `plant.scale`.
-fn scaled<T: serde::Serialize + serde::de::DeserializeOwned>(
-    s: &Scenario,
-    model: &T,
-) -> Result<T, ScenarioError> {
-    s.plant.scale.apply(model).map_err(|key| {
-        ScenarioError::invalid(
-            format!("plant.scale.{key}"),
-            "not a coefficient of this vehicle",
-        )
-    })
+    s.path.build()
 }
 
 /// The paper vehicle's true parameters: the nominal model × `plant.scale`. A multiplier
 /// that makes a parameter impossible is refused under its `plant.scale.*` key.
 pub fn true_params(s: &Scenario) -> Result<VehicleParams, ScenarioError> {
-    let truth = scaled(s, s.vehicle.model())?;
-    truth.validate().map_err(scale_error)?;
-    Ok(truth)
+    s.vehicle.true_model(&s.plant.scale)?.ok_or_else(|| {
+        ScenarioError::invalid(
+            "plant.scale",
+            "this vehicle's true plant is not in the paper's form",
+        )
+    })
 }
 
 /// The true plant with its disturbance, at sea if the scenario says so.
@@ -158,6 +60,8 @@ pub fn sea(s: &Scenario) -> Result<Sea, ScenarioError> {
             s.vehicle.geometry(),
             s.sample_time,
         )?),
+        surface: o.surface,
+        hull: *s.vehicle.geometry(),
     })
 }
 
@@ -170,9 +74,9 @@ pub fn force_lags(s: &Scenario) -> Result<Option<ForceLags>, ScenarioError> {
         .transpose()
 }
 
-/// What the controller measures: `[sensors]`.
+/// What the controller measures: `[sensors]` (a pressure depth cell feels the waves).
 pub fn sensors(s: &Scenario) -> Result<Sensors, ScenarioError> {
-    Sensors::new(&s.sensors, s.sample_time)
+    Ok(Sensors::new(&s.sensors, s.sample_time)?.in_waves(!s.ocean.waves.is_calm()))
 }
 
 /// The estimator between `sensors` and the controller: `[navigation]`.
@@ -182,33 +86,27 @@ pub fn navigation(s: &Scenario, sensors: &Sensors) -> Result<InTheLoop, Scenario
 
 /// The true plant with its disturbance, in a calm sea.
 fn calm_plant(s: &Scenario) -> Result<Plant, ScenarioError> {
-    let nominal = *s.vehicle.model();
-    let disturbance = |plant: VehicleParams| match s.disturbance.kind {
+    let disturbance = match s.disturbance.kind {
         DisturbanceKind::None => Disturbance::None,
-        DisturbanceKind::Eq35 => Disturbance::Eq35 { nominal, plant },
+        DisturbanceKind::Eq35 => Disturbance::Eq35 {
+            nominal: *s.vehicle.model(),
+            plant: s.vehicle.true_model(&s.plant.scale)?.ok_or_else(|| {
+                ScenarioError::invalid(
+                    "disturbance.kind",
+                    format!(
+                        "eq35 is defined by the paper vehicle's masses; on {} use none, case1 or case2",
+                        s.vehicle.preset()
+                    ),
+                )
+            })?,
+        },
         DisturbanceKind::Case1 => Disturbance::Case1,
         DisturbanceKind::Case2 => Disturbance::Case2 {
             rng: Rng::seed(s.disturbance.seed),
         },
     };
-    let (t_s, substeps) = (s.sample_time, s.rk4_substeps);
-    Ok(match &s.vehicle {
-        VehicleConfig::Paper(_) => {
-            let params = true_params(s)?;
-            Plant::new(params, disturbance(params), t_s, substeps)
-        }
-        VehicleConfig::Remus100(v) => {
-            if s.disturbance.kind == DisturbanceKind::Eq35 {
-                return Err(ScenarioError::invalid(
-                    "disturbance.kind",
-                    "eq35 is defined by the paper vehicle's masses; on remus100 use none, case1 or case2",
-                ));
-            }
-            let coefficients: Remus100 = scaled(s, &Remus100::PRESTERO)?;
-            let dynamics = coefficients.dynamics().map_err(scale_error)?;
-            Plant::remus100(dynamics, v.actuators, disturbance(nominal), t_s, substeps)
-        }
-    })
+    s.vehicle
+        .plant(&s.plant.scale, disturbance, s.sample_time, s.rk4_substeps)
 }
 
 /// Initial plant state: `initial.*`, and on a vehicle with actuators `initial.n` and
@@ -238,151 +136,39 @@ pub fn initial_state(s: &Scenario) -> PlantState {
     }
 }
 
-/// The controller's allocation on a vehicle with actuators: the nominal (Prestero)
-/// thrust and fin coefficients and the actuator limits.
-fn allocation(s: &Scenario) -> Result<Option<FinPropeller>, ScenarioError> {
-    s.vehicle
-        .actuators()
-        .map(|a| FinPropeller::new(&Remus100::PRESTERO, a).map_err(ScenarioError::from))
-        .transpose()
-}
-
 /// Parameters shared by all controllers.
 pub fn common_params(s: &Scenario) -> Result<CommonParams, ScenarioError> {
     Ok(CommonParams {
         vehicle: *s.vehicle.model(),
         limits: *s.vehicle.limits(),
-        allocation: allocation(s)?,
+        allocation: s.vehicle.allocation()?,
         sample_time: s.sample_time,
         gains: s.controller.gains,
         guidance: s.controller.guidance,
     })
 }
 
-/// Any controller over [`AnyPath`] (enum dispatch: no virtual call per step).
-#[derive(Debug, Clone)]
-pub enum AnyController {
-    /// Controller 1, the paper's.
-    EsoNtd(EsoNtdBackstepping<AnyPath>),
-    /// Controller 2 (reconstruction).
-    Backstepping(Backstepping<AnyPath>),
-    /// Controller 3 (reconstruction).
-    FuzzySmc(FuzzySmc<AnyPath>),
-    /// MSS's successive-loop depth autopilot.
-    PidDepth(PidDepth<AnyPath>),
-    /// A schedule of forces or actuator commands.
-    OpenLoop(OpenLoop<Vec<ScheduleRow>, AnyPath>),
-}
-
-macro_rules! each {
-    ($self:expr, $c:ident => $e:expr) => {
-        match $self {
-            AnyController::EsoNtd($c) => $e,
-            AnyController::Backstepping($c) => $e,
-            AnyController::FuzzySmc($c) => $e,
-            AnyController::PidDepth($c) => $e,
-            AnyController::OpenLoop($c) => $e,
-        }
-    };
-}
-
-impl Controller for AnyController {
-    #[inline]
-    fn step(&mut self, m: &Measurement) -> Command {
-        each!(self, c => c.step(m))
-    }
-
-    fn telemetry(&self) -> &Telemetry {
-        each!(self, c => c.telemetry())
-    }
-
-    fn reset(&mut self, omega0: f64) {
-        each!(self, c => c.reset(omega0))
-    }
-
-    fn name(&self) -> &'static str {
-        each!(self, c => c.name())
-    }
-
-    fn has_observer(&self) -> bool {
-        each!(self, c => c.has_observer())
-    }
-
-    fn guidance_state_name(&self) -> Option<&'static str> {
-        each!(self, c => c.guidance_state_name())
-    }
-}
+/// Any registered controller over [`AnyPath`] (enum dispatch: no virtual call per step).
+pub type AnyController = crate::controllers::AnyController<AnyPath>;
 
 /// The scenario's controller.
 pub fn controller(s: &Scenario) -> Result<AnyController, ScenarioError> {
     controller_of_kind(s, s.controller.kind)
 }
 
-/// The controller of `kind` with the scenario's parameters.
-fn controller_of_kind(s: &Scenario, kind: ControllerKind) -> Result<AnyController, ScenarioError> {
+/// The controller of `kind` with the scenario's parameters (only `kind`'s own groups are
+/// read, and so validated).
+pub fn controller_of_kind(
+    s: &Scenario,
+    kind: ControllerKind,
+) -> Result<AnyController, ScenarioError> {
     let path = path(s)?;
-    let omega0 = s.initial.omega;
-    let common = common_params(s)?;
-    let c = &s.controller;
-    Ok(match kind {
-        ControllerKind::EsoNtdBackstepping => {
-            let p = EsoNtdParams {
-                common,
-                eso: c.eso,
-                ntd: c.ntd,
-            };
-            AnyController::EsoNtd(EsoNtdBackstepping::new(p, path, omega0)?)
-        }
-        ControllerKind::Backstepping => AnyController::Backstepping(Backstepping::new(
-            BacksteppingParams { common },
-            path,
-            omega0,
-        )?),
-        ControllerKind::FuzzySmc => {
-            let p = FuzzySmcParams { common, smc: c.smc };
-            AnyController::FuzzySmc(FuzzySmc::new(p, path, omega0)?)
-        }
-        ControllerKind::PidDepth => {
-            let p = PidDepthParams { common, pid: c.pid };
-            AnyController::PidDepth(PidDepth::new(p, path, omega0)?)
-        }
-        ControllerKind::OpenLoop => {
-            let (schedule, rows) = open_loop_schedule(c)?;
-            let p = OpenLoopParams {
-                common,
-                schedule,
-                rows: ControllerConfig::rows(rows),
-            };
-            AnyController::OpenLoop(OpenLoop::new(p, path, omega0)?)
-        }
-    })
+    Ok(kind.build(common_params(s)?, &s.controller, path, s.initial.omega)?)
 }
 
-/// Which schedule the open-loop driver follows: `controller.forces`, or on a vehicle
-/// with actuators `controller.actuators`; exactly one may have rows.
-fn open_loop_schedule(c: &ControllerConfig) -> Result<(Schedule, &[[f64; 3]]), ScenarioError> {
-    let actuators = c.actuators.as_deref().unwrap_or_default();
-    match (c.forces.is_empty(), actuators.is_empty()) {
-        (false, true) => Ok((Schedule::Forces, &c.forces)),
-        (true, false) => Ok((Schedule::Actuators, actuators)),
-        (false, false) => Err(ScenarioError::invalid(
-            "controller.forces",
-            "give either controller.forces or controller.actuators, not both",
-        )),
-        (true, true) => Err(ScenarioError::invalid(
-            "controller.forces",
-            if c.actuators.is_some() {
-                "open-loop needs a schedule: controller.forces = [[t, F_u, F_q], ...] or controller.actuators = [[t, n, delta], ...]"
-            } else {
-                "open-loop needs a schedule: controller.forces = [[t, F_u, F_q], ...]"
-            },
-        )),
-    }
-}
-
-/// Validates `s` by building it, every controller included (so `compare` and sweeps
-/// over controllers are refused before anything runs); returns warnings for legal but
-/// doubtful values.
+/// Validates `s` by building it (its own controller kind; `compare` and sweeps build each
+/// kind they will run before anything runs); returns warnings for legal but doubtful
+/// values.
 pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
     all_finite(
         "",
@@ -390,16 +176,7 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
     )?;
     check_name(&s.name)?;
     check_run_length(s)?;
-    for &kind in ControllerKind::CLOSED_LOOP {
-        controller_of_kind(s, kind)?;
-    }
-    let c = &s.controller;
-    if c.kind == ControllerKind::OpenLoop
-        || !c.forces.is_empty()
-        || c.actuators.as_ref().is_some_and(|a| !a.is_empty())
-    {
-        controller_of_kind(s, ControllerKind::OpenLoop)?;
-    }
+    controller(s)?;
     plant(s)?;
     navigation(s, &sensors(s)?)?;
     let mut warnings: Vec<String> = s
@@ -408,6 +185,7 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
         .stability_warnings()
         .map(|w| w.to_string())
         .collect();
+    warnings.extend(s.ocean.vertical_plane_warnings());
     if s.steady_after >= s.duration {
         warnings.push(format!(
             "steady_after = {} >= duration = {}: steady-state metrics will be empty",
@@ -581,9 +359,13 @@ mod tests {
             key_of(with(|s| s.vehicle.limits_mut().f_q = 0.0)),
             "vehicle.limits.F_q"
         );
-        // Controller 3's parameters are checked whichever controller runs.
+        // Controller 3's parameters are checked when Controller 3 runs, and only then.
+        assert!(with(|s| s.controller.smc.phi_q = 0.0).is_ok());
         assert_eq!(
-            key_of(with(|s| s.controller.smc.phi_q = 0.0)),
+            key_of(with(|s| {
+                s.controller.kind = ControllerKind::FuzzySmc;
+                s.controller.smc.phi_q = 0.0
+            })),
             "controller.smc.phi_q"
         );
         let e = with(|s| s.controller.eso.omega1 = 2000.0)
@@ -606,21 +388,6 @@ mod tests {
         let e = check(&s).unwrap_err().to_string();
         assert!(
             e.starts_with("`plant.scale.m22`") && e.contains("must be > 0"),
-            "{e}"
-        );
-    }
-
-    #[test]
-    fn waypoint_count_is_bounded() {
-        let points: Vec<[f64; 2]> = (0..=MAX_WAYPOINTS).map(|i| [i as f64, 10.0]).collect();
-        let e = spline_from(&WaypointsConfig {
-            points,
-            smooth: false,
-        })
-        .unwrap_err()
-        .to_string();
-        assert!(
-            e.starts_with("`path.points`") && e.contains("at most 100000"),
             "{e}"
         );
     }

@@ -22,8 +22,10 @@ use auvpf_core::controller::Command;
 use auvpf_core::math::wrap_angle;
 use auvpf_core::model::VehicleParams;
 use auvpf_core::navigation::{
-    Channel, Entry, FilterParams, Navigator, NavigatorParams, Reading, StateIndex, NOISE_FLOOR,
+    Channel, Entry, FilterParams, NavSignals, Navigator, NavigatorParams, Reading, StateIndex,
+    NOISE_FLOOR,
 };
+use auvpf_core::signal::Signals;
 use auvpf_core::state::State;
 use serde::{Deserialize, Serialize};
 
@@ -191,37 +193,15 @@ pub struct InTheLoop {
     compensate: bool,
     sample_time: f64,
     stats: Stats,
-    /// The columns at the last `see` (the telemetry moves on with `applied`).
-    row: [f64; 24],
+    /// The signals at the last `see` (the telemetry moves on with `applied`).
+    row: NavSignals,
 }
 
-/// Trajectory columns when navigation is on (after every other group).
-pub const COLUMNS: [&str; 24] = [
-    "x_nav",
-    "z_nav",
-    "theta_nav",
-    "u_nav",
-    "w_nav",
-    "q_nav",
-    "P_x",
-    "P_z",
-    "P_theta",
-    "P_u",
-    "P_w",
-    "P_q",
-    "nis_x",
-    "nis_z",
-    "nis_theta",
-    "nis_u",
-    "nis_w",
-    "nis_q",
-    "rejected_x",
-    "rejected_z",
-    "rejected_theta",
-    "rejected_u",
-    "rejected_w",
-    "rejected_q",
-];
+/// Trajectory columns when navigation is on (after every other group): the names of
+/// the core's [`NavSignals`].
+pub fn columns() -> impl Iterator<Item = &'static &'static str> {
+    NavSignals::SIGNALS.iter().map(|s| &s.name)
+}
 
 impl InTheLoop {
     /// `config` for sample time `sample_time` s, the nominal model `vehicle` and
@@ -244,7 +224,7 @@ impl InTheLoop {
             compensate: config.compensate_latency,
             sample_time,
             stats: Stats::default(),
-            row: [0.0; 24],
+            row: NavSignals::default(),
         })
     }
 
@@ -287,13 +267,7 @@ impl InTheLoop {
         let estimate = nav.estimate();
         let t = k as f64 * self.sample_time;
         self.stats.push(t, nav, truth, &estimate, measured);
-        let tel = nav.telemetry();
-        self.row[..6].copy_from_slice(&tel.state[..6]);
-        self.row[6..12].copy_from_slice(&tel.variance[..6]);
-        for (i, c) in tel.channels.iter().enumerate() {
-            self.row[12 + i] = c.nis;
-            self.row[18 + i] = c.rejected as f64;
-        }
+        self.row = nav.telemetry().signals();
         estimate
     }
 
@@ -309,9 +283,9 @@ impl InTheLoop {
         }
     }
 
-    /// The values of [`COLUMNS`] at the last [`InTheLoop::see`].
-    pub fn row(&self) -> Option<[f64; 24]> {
-        self.nav.as_ref().map(|_| self.row)
+    /// The signals ([`columns`]) at the last [`InTheLoop::see`], navigation on.
+    pub fn row(&self) -> Option<&NavSignals> {
+        self.nav.as_ref().map(|_| &self.row)
     }
 
     /// The navigation metrics of the run, when the estimator ran.

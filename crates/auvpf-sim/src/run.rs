@@ -1,35 +1,85 @@
 //! The closed loop: sample, control, record, integrate (SPEC §5).
 
-use crate::build;
+use crate::build::{self, AnyPath};
+use crate::elementary;
 use crate::error::ScenarioError;
 use crate::metrics::{ActuatorSample, MetricSample, Metrics, MetricsAccumulator};
-use crate::plant::{Actuators, Forces, PlantState, SeaSample, State, TrueUncertainty};
+use crate::navigation::InTheLoop;
+use crate::ocean::surface::{breaks_surface, SurfaceMode};
+use crate::plant::{Actuators, Forces, Plant, PlantState, SeaSample, State, TrueUncertainty};
 use crate::recorder::Sink;
 use crate::scenario::{PathConfig, Scenario};
+use crate::sensors::Sensors;
+use auvpf_core::allocation::FinPropellerParams;
 use auvpf_core::controller::{Command, Measurement};
-use auvpf_core::controller::{Controller, ObserverTelemetry, Telemetry};
+use auvpf_core::controller::{Controller, Signals as Declared, Telemetry};
 use auvpf_core::frenet::FrenetErrors;
 use auvpf_core::math::wrap_angle;
-use auvpf_core::model::attack_angle;
+use auvpf_core::model::{attack_angle, Dynamics};
+use auvpf_core::navigation::NavSignals;
 use auvpf_core::path::Path;
+use auvpf_core::signal::Signals;
 use serde::Serialize;
+use std::ops::DerefMut;
 
 /// Why a run stopped early.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Failure {
-    /// Time at which the bad value appeared, s.
+    /// Time at which the bad value appeared, or the hull broke the surface, s.
     pub t: f64,
-    /// Which variables (`w`, `F_q_cmd`, …), comma-separated.
+    /// Which variables (`w`, `F_q_cmd`, …), comma-separated; `z` when surfaced.
     pub variable: String,
+    /// What happened.
+    pub kind: FailureKind,
+    /// The vehicle's state then (surfaced runs; in the message).
+    #[serde(skip)]
+    pub state: Option<State>,
+}
+
+/// What stopped a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FailureKind {
+    /// A variable became non-finite.
+    Diverged,
+    /// The hull broke the mean sea surface (SPEC §14, `ocean.surface = "stop"`).
+    Surfaced,
+}
+
+impl Failure {
+    /// A divergence: `variable` became non-finite at `t` s.
+    fn diverged(t: f64, variable: impl Into<String>) -> Self {
+        Self {
+            t,
+            variable: variable.into(),
+            kind: FailureKind::Diverged,
+            state: None,
+        }
+    }
 }
 
 impl std::fmt::Display for Failure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "simulation diverged: {} became non-finite at t = {} s",
-            self.variable, self.t
-        )
+        match (self.kind, &self.state) {
+            (FailureKind::Surfaced, Some(s)) => write!(
+                f,
+                "surfaced: the hull broke the surface at t = {} s (x = {} m, z = {} m, \
+                 theta = {} rad, u = {} m/s, w = {} m/s, q = {} rad/s)",
+                self.t, s.x, s.z, s.theta, s.u, s.w, s.q
+            ),
+            (FailureKind::Surfaced, None) => {
+                write!(
+                    f,
+                    "surfaced: the hull broke the surface at t = {} s",
+                    self.t
+                )
+            }
+            (FailureKind::Diverged, _) => write!(
+                f,
+                "simulation diverged: {} became non-finite at t = {} s",
+                self.variable, self.t
+            ),
+        }
     }
 }
 
@@ -49,12 +99,13 @@ pub struct RunOutcome {
 }
 
 impl RunOutcome {
-    /// `"ok"` or `"failed"`.
+    /// `"ok"`, `"surfaced"` (the hull broke the sea surface) or `"failed"` (diverged).
+    /// Only `"ok"` is a finished run: metrics and comparisons treat the others as failed.
     pub fn status(&self) -> &'static str {
-        if self.failure.is_some() {
-            "failed"
-        } else {
-            "ok"
+        match &self.failure {
+            None => "ok",
+            Some(f) if f.kind == FailureKind::Surfaced => "surfaced",
+            Some(_) => "failed",
         }
     }
 }
@@ -74,10 +125,6 @@ pub enum RunError {
 /// it applies, so the paper's scenarios keep exactly SPEC §8's columns).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Layout {
-    /// The ESO and NTD columns (Controller 1).
-    pub observer: bool,
-    /// The guidance law's state column (`z_int`, `alpha_hat`).
-    pub guidance_state: Option<&'static str>,
     /// `n`, `delta`, `n_cmd`, `delta_cmd` (a vehicle with actuators).
     pub actuators: bool,
     /// `F_u_act`, `F_q_act` (force-level actuators on).
@@ -86,9 +133,11 @@ pub struct Layout {
     pub current: bool,
     /// `X_wave`, `Z_wave`, `M_wave` (waves).
     pub waves: bool,
+    /// `V_wx`, `V_wz` (the waves' orbital velocity reaches the hydrodynamics).
+    pub orbital: bool,
     /// `x_meas` … `q_meas` (sensors other than ideal).
     pub sensors: bool,
-    /// The estimator's columns (`x_nav` …, navigation on).
+    /// The estimator's signals `x_nav` … `rejected_q` (`[navigation]` on, SPEC §15).
     pub navigation: bool,
 }
 
@@ -101,40 +150,6 @@ pub const MEASURED_COLUMNS: [&str; 6] = [
     "w_meas",
     "q_meas",
 ];
-
-impl Layout {
-    /// Column names in order (SPEC §8 first).
-    pub fn columns(&self) -> Vec<&'static str> {
-        let mut c = vec!["t"];
-        c.extend(State::NAMES);
-        c.extend(Telemetry::COLUMNS);
-        c.extend(self.guidance_state);
-        if self.observer {
-            c.extend(ObserverTelemetry::COLUMNS);
-        }
-        c.extend(TrueUncertainty::COLUMNS);
-        if self.actuators {
-            c.extend(Actuators::COLUMNS);
-            c.extend(Actuators::COMMAND_COLUMNS);
-        }
-        if self.force_lags {
-            c.extend(Forces::COLUMNS);
-        }
-        if self.current {
-            c.extend(SeaSample::CURRENT_COLUMNS);
-        }
-        if self.waves {
-            c.extend(SeaSample::WAVE_COLUMNS);
-        }
-        if self.sensors {
-            c.extend(MEASURED_COLUMNS);
-        }
-        if self.navigation {
-            c.extend(crate::navigation::COLUMNS);
-        }
-        c
-    }
-}
 
 /// Runs a validated scenario with its own controller, recording every `every`-th sample.
 pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOutcome, RunError> {
@@ -149,54 +164,196 @@ pub fn simulate_with<C: Controller, S: Sink>(
     every: u64,
     sink: &mut S,
 ) -> Result<RunOutcome, RunError> {
-    let every = every.max(1);
-    let mut plant = build::plant(s)?;
-    let mut sensors = build::sensors(s)?;
-    let mut navigation = build::navigation(s, &sensors)?;
-    let path = build::path(s)?;
-    let nominal = s.vehicle.model().dynamics();
-    let mut state = build::initial_state(s);
-    let (dt, n) = (s.sample_time, s.steps());
-    let (current, waves) = plant.sea_parts();
-    let layout = Layout {
-        observer: ctrl.has_observer(),
-        guidance_state: ctrl.guidance_state_name(),
-        actuators: plant.has_actuators(),
-        force_lags: plant.has_force_lags(),
-        current,
-        waves,
-        sensors: !sensors.is_ideal(),
-        navigation: navigation.is_on(),
-    };
-    sink.begin(&layout.columns())?;
-    let limits = (s.vehicle.limits().f_u, s.vehicle.limits().f_q);
-    let mut metrics = MetricsAccumulator::new(dt, s.steady_after, limits, layout.observer);
-    let step_at = match &s.path {
-        PathConfig::Step(c) => Some(c.omega_step),
-        _ => None,
-    };
-    let fins = s.vehicle.actuators().copied();
-    let mut row = [0.0; ROW];
-    let mut failure = None;
-    let mut samples = 0;
-    for k in 0..=n {
+    let mut run = Stepper::new(s, ctrl, every)?;
+    sink.begin(&run.columns())?;
+    while run.step(sink)? {}
+    sink.finish()?;
+    Ok(run.finish())
+}
+
+/// One closed-loop run advanced a sample at a time: what [`simulate_with`] loops over,
+/// for a front end that must return between samples (the browser playground steps a
+/// chunk of samples per animation frame). `C` is the controller (`Box<AnyController>`)
+/// or a `&mut` to one. Stepping to the end gives exactly [`simulate_with`]'s rows and
+/// outcome.
+pub struct Stepper<C> {
+    ctrl: C,
+    plant: Plant,
+    sensors: Sensors,
+    /// The estimator between the sensors and the controller (`[navigation]`).
+    navigation: InTheLoop,
+    path: AnyPath,
+    nominal: Dynamics,
+    state: PlantState,
+    layout: Layout,
+    metrics: MetricsAccumulator,
+    /// ω of a step path's step.
+    step_at: Option<f64>,
+    fins: Option<FinPropellerParams>,
+    /// u_d, m/s (the metric `u_err`).
+    u_d: f64,
+    /// T, s.
+    dt: f64,
+    /// The last sample's index.
+    n: u64,
+    /// The next sample's index.
+    k: u64,
+    every: u64,
+    samples: u64,
+    failure: Option<Failure>,
+    done: bool,
+    scenario: String,
+    /// The controller's declared signals, and where its estimates of the true
+    /// uncertainties are among them.
+    signals: Declared,
+    estimates: Option<Estimates>,
+    /// This sample's signal values, and the row being recorded (reused).
+    signal_values: [f64; ROW],
+    row: Values,
+    surface: FreeSurface,
+}
+
+impl<C> Stepper<C>
+where
+    C: DerefMut,
+    C::Target: Controller,
+{
+    /// Builds the plant, sensors and path of a validated scenario around `ctrl`; the
+    /// run records every `every`-th sample (the first always).
+    pub fn new(s: &Scenario, ctrl: C, every: u64) -> Result<Self, ScenarioError> {
+        let plant = build::plant(s)?;
+        let sensors = build::sensors(s)?;
+        let navigation = build::navigation(s, &sensors)?;
+        let path = build::path(s)?;
+        let (current, waves) = plant.sea_parts();
+        let layout = Layout {
+            actuators: plant.has_actuators(),
+            force_lags: plant.has_force_lags(),
+            current,
+            waves,
+            orbital: plant.has_orbital_motion(),
+            sensors: !sensors.is_ideal(),
+            navigation: navigation.is_on(),
+        };
+        let signals = ctrl.signals();
+        let estimates = Estimates::of(&signals);
+        let limits = (s.vehicle.limits().f_u, s.vehicle.limits().f_q);
+        Ok(Self {
+            metrics: MetricsAccumulator::new(
+                s.sample_time,
+                s.steady_after,
+                limits,
+                estimates.is_some(),
+            ),
+            ctrl,
+            plant,
+            sensors,
+            navigation,
+            path,
+            nominal: s.vehicle.model().dynamics(),
+            state: build::initial_state(s),
+            layout,
+            step_at: match &s.path {
+                PathConfig::Step(c) => Some(c.omega_step),
+                _ => None,
+            },
+            fins: s.vehicle.actuators().copied(),
+            u_d: s.controller.gains.u_d,
+            dt: s.sample_time,
+            n: s.steps(),
+            k: 0,
+            every: every.max(1),
+            samples: 0,
+            failure: None,
+            done: false,
+            scenario: s.name.clone(),
+            signals,
+            estimates,
+            signal_values: [0.0; ROW],
+            row: Values::default(),
+            surface: FreeSurface::of(s),
+        })
+    }
+
+    /// The recorded columns, in order (give them to [`Sink::begin`] before stepping):
+    /// the names of [`Row::columns`]'s groups, which do not depend on the values.
+    pub fn columns(&self) -> Vec<&'static str> {
+        let v = &self.state.vehicle;
+        let row = Row {
+            t: 0.0,
+            state: &self.state,
+            telemetry: &Telemetry::default(),
+            errors: &FrenetErrors::default(),
+            signals: &self.signals,
+            signal_values: &self.signal_values[..self.signals.len()],
+            uncertainty: &TrueUncertainty::default(),
+            command: &Command::default(),
+            sea: self.plant.sea_sample(),
+            measured: v,
+            navigation: None,
+        };
+        let mut header = Header::default();
+        row.columns(&self.layout, &mut header);
+        header.0
+    }
+
+    /// Which column groups the rows have.
+    pub fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
+    /// Samples simulated so far.
+    pub fn samples(&self) -> u64 {
+        self.samples
+    }
+
+    /// Samples the whole run has (round(duration/T) + 1).
+    pub fn total_samples(&self) -> u64 {
+        self.n + 1
+    }
+
+    /// Whether the run has ended (after its last sample, or a failure).
+    pub fn is_done(&self) -> bool {
+        self.done
+    }
+
+    /// The controller (its telemetry of the last sample, say).
+    pub fn controller(&self) -> &C::Target {
+        &self.ctrl
+    }
+
+    /// Simulates sample k (measure, control, metrics, record when due, integrate to
+    /// t_{k+1}); returns whether another sample follows. Once the run has ended it does
+    /// nothing and returns false.
+    pub fn step<S: Sink>(&mut self, sink: &mut S) -> std::io::Result<bool> {
+        if self.done {
+            return Ok(false);
+        }
+        let (k, dt, layout) = (self.k, self.dt, self.layout);
         let t = k as f64 * dt;
         let reading;
         let measured = if layout.sensors {
-            reading = sensors.measure(k, &state.vehicle);
+            reading = if self.sensors.reads_pressure() {
+                let head = self.plant.pressure_head(k, &self.state.vehicle);
+                self.sensors.measure_with_head(k, &self.state.vehicle, head)
+            } else {
+                self.sensors.measure(k, &self.state.vehicle)
+            };
             &reading
         } else {
-            &state.vehicle
+            &self.state.vehicle
         };
-        let seen = navigation.see(k, &state.vehicle, measured, &sensors);
-        let cmd = ctrl.step(&seen);
-        navigation.applied(&cmd, measured);
-        let tel = ctrl.telemetry();
-        // Metrics and the error columns are the truth: with real sensors the controller's
-        // own errors (from its measurements) are not; measure the true state against the
-        // controller's virtual target.
+        let seen = self
+            .navigation
+            .see(k, &self.state.vehicle, measured, &self.sensors);
+        let cmd = self.ctrl.step(&seen);
+        self.navigation.applied(&cmd, measured);
+        let tel = self.ctrl.telemetry();
+        // Metrics and the error columns are the truth: with real sensors (or an
+        // estimate) the controller's own errors are not; measure the true state against
+        // the controller's virtual target.
         let truth = if layout.sensors || layout.navigation {
-            true_errors(&state.vehicle, &path, tel.omega)
+            true_errors(&self.state.vehicle, &self.path, tel.omega)
         } else {
             FrenetErrors {
                 x_e: tel.x_e,
@@ -204,27 +361,23 @@ pub fn simulate_with<C: Controller, S: Sink>(
                 v_e: tel.v_e,
             }
         };
-        let step = plant.step(k, &state, &cmd, &nominal);
+        let step = self.plant.step(k, &self.state, &cmd, &self.nominal);
         let d = step.uncertainty;
-        samples += 1;
-        metrics.push(&MetricSample {
+        self.samples += 1;
+        let n_signals = self.ctrl.write_signals(&mut self.signal_values);
+        let signal_values = &self.signal_values[..n_signals];
+        let state = &self.state;
+        self.metrics.push(&MetricSample {
             t,
             z_e: truth.z_e,
             x_e: truth.x_e,
             v_e_los: wrap_angle(truth.v_e - tel.v_los),
-            u_err: state.vehicle.u - s.controller.gains.u_d,
+            u_err: state.vehicle.u - self.u_d,
             cmd: (tel.f_u_cmd, tel.f_q_cmd),
             applied: (cmd.f_u, cmd.f_q),
-            eso_error: tel.observer.map(|o| {
-                [
-                    d.d_u - o.d_u_hat,
-                    d.d_w - o.d_w_hat,
-                    d.d_q - o.d_q_hat,
-                    d.d_v - o.d_v_hat,
-                ]
-            }),
-            past_step: step_at.map(|w| tel.omega > w),
-            actuators: fins.and_then(|limits| {
+            eso_error: self.estimates.map(|e| e.errors(&d, signal_values)),
+            past_step: self.step_at.map(|w| tel.omega > w),
+            actuators: self.fins.and_then(|limits| {
                 let (c, a) = (cmd.actuators?, state.fins()?);
                 Some(ActuatorSample {
                     n_clipped: c.n.abs() >= limits.n_max,
@@ -236,54 +389,172 @@ pub fn simulate_with<C: Controller, S: Sink>(
         let bad_command = [("F_u_cmd", tel.f_u_cmd), ("F_q_cmd", tel.f_q_cmd)]
             .into_iter()
             .find(|(_, v)| !v.is_finite());
-        if k % every == 0 || bad_command.is_some() {
+        if k % self.every == 0 || bad_command.is_some() {
             let r = Row {
                 t,
-                state: &state,
+                state,
                 telemetry: tel,
                 errors: &truth,
+                signals: &self.signals,
+                signal_values,
                 uncertainty: &d,
                 command: &cmd,
-                sea: plant.sea_sample(),
+                sea: self.plant.sea_sample(),
                 measured,
-                navigation: navigation.row(),
+                navigation: self.navigation.row(),
             };
-            let len = r.fill(&layout, &mut row);
-            sink.row(&row[..len])?;
+            self.row.0.clear();
+            r.columns(&layout, &mut self.row);
+            sink.row(&self.row.0)?;
         }
+        let surfaced_at_start = if k == 0 {
+            self.surface.broken(t, None, &self.state.vehicle)
+        } else {
+            None
+        };
         if let Some((variable, _)) = bad_command {
-            failure = Some(Failure {
-                t,
-                variable: variable.to_string(),
-            });
-            break;
+            self.failure = Some(Failure::diverged(t, variable));
+        } else if let Some(f) = surfaced_at_start {
+            self.failure = Some(f);
+        } else if k < self.n {
+            match step.next.non_finite() {
+                Some(variable) => self.failure = Some(Failure::diverged(t + dt, variable)),
+                // Like a divergence: the state that broke the surface is in the failure,
+                // the trajectory ends with the last sample before it.
+                None => {
+                    match self
+                        .surface
+                        .broken(t + dt, Some(&self.state.vehicle), &step.next.vehicle)
+                    {
+                        Some(f) => self.failure = Some(f),
+                        None => {
+                            self.state = step.next;
+                            self.k += 1;
+                            return Ok(true);
+                        }
+                    }
+                }
+            }
         }
-        if k == n {
-            break;
-        }
-        if let Some(variable) = step.next.non_finite() {
-            failure = Some(Failure {
-                t: t + dt,
-                variable,
-            });
-            break;
-        }
-        state = step.next;
+        self.done = true;
+        Ok(false)
     }
-    sink.finish()?;
-    let mut metrics = metrics.finish();
-    metrics.navigation = navigation.finish();
-    Ok(RunOutcome {
-        scenario: s.name.clone(),
-        controller: ctrl.name(),
-        metrics,
-        samples,
-        failure,
-    })
+
+    /// The outcome: metrics over every sample simulated, and the failure if there was one.
+    pub fn finish(self) -> RunOutcome {
+        let mut metrics = self.metrics.finish();
+        metrics.navigation = self.navigation.finish();
+        RunOutcome {
+            scenario: self.scenario,
+            controller: self.ctrl.name(),
+            metrics,
+            samples: self.samples,
+            failure: self.failure,
+        }
+    }
 }
 
-/// The most values a row can hold (every column group on).
-const ROW: usize = 96;
+/// The free surface of a run (SPEC §14): with `ocean.surface = "stop"` a hull that breaks
+/// the mean surface z = 0 ends the run with status `surfaced`.
+struct FreeSurface {
+    /// The hull's semi-axes (m) when the surface stops runs.
+    semi_axes: Option<(f64, f64)>,
+}
+
+impl FreeSurface {
+    fn of(s: &Scenario) -> Self {
+        Self {
+            semi_axes: (s.ocean.surface == SurfaceMode::Stop)
+                .then(|| s.vehicle.geometry().semi_axes()),
+        }
+    }
+
+    /// The failure of a hull at state `v` at time `t` s that breaks the surface (its top,
+    /// R = √(a² sin²θ + b² cos²θ) above its centre, above z = 0: z < D/2 when level),
+    /// coming from the state `before` one sample earlier. A move of more than a hull length
+    /// in one sample is no surfacing but a numerical blow-up, left to the divergence check
+    /// (it becomes non-finite a sample or two later).
+    #[inline]
+    fn broken(&self, t: f64, before: Option<&State>, v: &State) -> Option<Failure> {
+        let axes = self.semi_axes?;
+        // Deeper than the half-length, no attitude lifts the hull out: no trigonometry.
+        if v.z >= axes.0.max(axes.1) {
+            return None;
+        }
+        if before
+            .is_some_and(|b| elementary::hypot(v.x - b.x, v.z - b.z) > 2.0 * axes.0.max(axes.1))
+        {
+            return None;
+        }
+        breaks_surface(axes, v.z, elementary::sin_cos(v.theta)).then(|| Failure {
+            t,
+            variable: "z".into(),
+            kind: FailureKind::Surfaced,
+            state: Some(*v),
+        })
+    }
+}
+
+/// The most signals a controller can report beyond the frame's telemetry.
+const ROW: usize = 64;
+
+/// Whether `ctrl` estimates every true uncertainty (`d_u_hat` … `d_v_hat`), so that its
+/// runs have the `eso_rms` metrics.
+pub fn estimates_uncertainties<C: Controller + ?Sized>(ctrl: &C) -> bool {
+    Estimates::of(&ctrl.signals()).is_some()
+}
+
+/// Where a controller's estimates of the true uncertainties sit among its signals: the
+/// `d_u_hat` … `d_v_hat` of Controller 1, found by name (`<column>_hat` for each column
+/// of [`TrueUncertainty`]), so any law that declares them gets the `eso_rms` metrics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Estimates([usize; 4]);
+
+impl Estimates {
+    /// The positions, if the controller estimates every channel.
+    fn of(signals: &auvpf_core::controller::Signals) -> Option<Self> {
+        let mut at = [0; 4];
+        for (slot, column) in at.iter_mut().zip(TrueUncertainty::COLUMNS) {
+            let hat = format!("{column}_hat");
+            *slot = signals.position(&hat)?;
+        }
+        Some(Self(at))
+    }
+
+    /// True − estimate per channel, from this sample's signal `values`.
+    #[inline]
+    fn errors(self, d: &TrueUncertainty, values: &[f64]) -> [f64; 4] {
+        let truth = d.values();
+        core::array::from_fn(|i| truth[i] - values[self.0[i]])
+    }
+}
+
+/// Where the column groups of one row go: [`Row::columns`] is the one list of groups,
+/// written once for the header (names) and once per recorded row (values).
+trait Columns {
+    /// One group: its names and its values, in one order.
+    fn group<'a>(&mut self, names: impl IntoIterator<Item = &'a &'static str>, values: &[f64]);
+}
+
+/// The header: names only.
+#[derive(Default)]
+struct Header(Vec<&'static str>);
+
+impl Columns for Header {
+    fn group<'a>(&mut self, names: impl IntoIterator<Item = &'a &'static str>, _: &[f64]) {
+        self.0.extend(names.into_iter().copied());
+    }
+}
+
+/// A row: values only (the buffer is reused from row to row).
+#[derive(Default)]
+struct Values(Vec<f64>);
+
+impl Columns for Values {
+    fn group<'a>(&mut self, _: impl IntoIterator<Item = &'a &'static str>, values: &[f64]) {
+        self.0.extend_from_slice(values);
+    }
+}
 
 /// The Serret–Frenet errors of the true state `v` against the virtual target at `omega`.
 fn true_errors<P: Path>(v: &State, path: &P, omega: f64) -> FrenetErrors {
@@ -298,57 +569,64 @@ struct Row<'a> {
     telemetry: &'a Telemetry,
     /// The true errors (the telemetry's own when the sensors are ideal).
     errors: &'a FrenetErrors,
+    /// The controller's declared signals and their values at this sample.
+    signals: &'a auvpf_core::controller::Signals,
+    signal_values: &'a [f64],
     uncertainty: &'a TrueUncertainty,
     command: &'a Command,
     sea: &'a SeaSample,
     measured: &'a Measurement,
-    navigation: Option<[f64; 24]>,
+    /// The estimator's signals at this sample (navigation on; the header has none).
+    navigation: Option<&'a NavSignals>,
 }
 
 impl Row<'_> {
-    /// Writes the row in the order of [`Layout::columns`]; returns its length.
-    fn fill(&self, layout: &Layout, row: &mut [f64; ROW]) -> usize {
-        let mut len = 0;
-        let mut put = |vals: &[f64]| {
-            row[len..len + vals.len()].copy_from_slice(vals);
-            len += vals.len();
+    /// Every column group of a trajectory row, in order (SPEC §8 first), each with its
+    /// names and values side by side.
+    fn columns(&self, layout: &Layout, out: &mut impl Columns) {
+        out.group(&["t"], &[self.t]);
+        out.group(&State::NAMES, &self.state.vehicle.values());
+        // The recorded errors are the truth's, whatever the controller measured.
+        let telemetry = Telemetry {
+            x_e: self.errors.x_e,
+            z_e: self.errors.z_e,
+            v_e: self.errors.v_e,
+            ..*self.telemetry
         };
-        let tel = self.telemetry;
-        put(&[self.t]);
-        put(&self.state.vehicle.values());
-        let mut telemetry = tel.values();
-        // x_e, z_e, v_e (Telemetry::COLUMNS[2..5]) are the true errors.
-        telemetry[2..5].copy_from_slice(&[self.errors.x_e, self.errors.z_e, self.errors.v_e]);
-        put(&telemetry);
-        if layout.guidance_state.is_some() {
-            put(&[tel.guidance_state.unwrap_or(f64::NAN)]);
-        }
-        if let Some(o) = &tel.observer {
-            put(&o.values());
-        }
-        put(&self.uncertainty.values());
-        if let Some(a) = &self.state.fins() {
-            put(&a.values());
+        let mut frame = [0.0; 16];
+        let n = telemetry.write(&mut frame);
+        out.group(Telemetry::SIGNALS.iter().map(|s| &s.name), &frame[..n]);
+        out.group(self.signals.iter().map(|s| &s.name), self.signal_values);
+        out.group(&TrueUncertainty::COLUMNS, &self.uncertainty.values());
+        if layout.actuators {
+            let a = self.state.fins().unwrap_or_default();
+            out.group(&Actuators::COLUMNS, &a.values());
             let c = self.command.actuators.unwrap_or_default();
-            put(&[c.n, c.delta]);
+            out.group(&Actuators::COMMAND_COLUMNS, &[c.n, c.delta]);
         }
         if layout.force_lags {
-            put(&self.state.forces().unwrap_or_default().values());
+            let f = self.state.forces().unwrap_or_default();
+            out.group(&Forces::COLUMNS, &f.values());
         }
         if layout.current {
             let c = self.sea.current.unwrap_or_default();
-            put(&[c.vx, c.vz]);
+            out.group(&SeaSample::CURRENT_COLUMNS, &[c.vx, c.vz]);
         }
         if layout.waves {
             let w = self.sea.waves.unwrap_or_default();
-            put(&[w.x, w.z, w.m]);
+            out.group(&SeaSample::WAVE_COLUMNS, &[w.x, w.z, w.m]);
+        }
+        if layout.orbital {
+            let (vx, vz) = self.sea.orbital.unwrap_or_default().velocity_xz();
+            out.group(&SeaSample::ORBITAL_COLUMNS, &[vx, vz]);
         }
         if layout.sensors {
-            put(&self.measured.values());
+            out.group(&MEASURED_COLUMNS, &self.measured.values());
         }
-        if let Some(v) = &self.navigation {
-            put(v);
+        if layout.navigation {
+            let mut v = [0.0; 24];
+            let n = self.navigation.copied().unwrap_or_default().write(&mut v);
+            out.group(crate::navigation::columns(), &v[..n]);
         }
-        len
     }
 }

@@ -117,7 +117,9 @@ fn latency_compensation_is_better_than_fusing_late_readings() {
 #[test]
 fn columns_only_with_navigation_on() {
     let (_, columns) = stochastic(1, &["duration=1"]);
-    let nav = auvpf_sim::navigation::COLUMNS;
+    let nav: Vec<&str> = auvpf_sim::navigation::columns().copied().collect();
+    assert_eq!(nav.len(), 24);
+    assert_eq!(nav[0], "x_nav");
     assert_eq!(columns[columns.len() - nav.len()..], nav[..]);
     let s = scenario("ocean", &["duration=1".into()]);
     let mut sink = MemorySink::default();

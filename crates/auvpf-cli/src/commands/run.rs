@@ -1,8 +1,8 @@
 use super::{load, plot::plot_after_run, table::metrics_table};
 use crate::cli::RunArgs;
 use crate::report::{Report, EXIT_FAILED};
-use auvpf_sim::integrity;
-use auvpf_sim::output::run_to_dir_observed;
+use auvpf_campaign::integrity;
+use auvpf_campaign::output::run_to_dir_observed;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -85,7 +85,10 @@ pub fn run(a: RunArgs) -> Result<ExitCode, Report> {
     }
     match &outcome.failure {
         Some(f) => {
-            eprintln!("error: {f}; wrote the samples up to then with \"status\": \"failed\"");
+            eprintln!(
+                "error: {f}; wrote the samples up to then with \"status\": \"{}\"",
+                outcome.status()
+            );
             Ok(ExitCode::from(EXIT_FAILED))
         }
         None => Ok(ExitCode::SUCCESS),

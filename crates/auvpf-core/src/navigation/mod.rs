@@ -49,7 +49,7 @@
 //! let mut history = [Entry::EMPTY; 128]; // ≥ the largest latency in samples, plus one
 //! let mut nav = Navigator::new(NavigatorParams::typical(), &mut history[..]).unwrap();
 //! nav.reset(&State { x: 2.0, z: 11.0, theta: 0.0, u: 1.5, w: 0.0, q: 0.0 });
-//! for k in 0..1000 {
+//! for k in 0..1500 {
 //!     if k % 100 == 0 {
 //!         nav.update(Reading { channel: Channel::Z, value: 11.0, age: 0 }).unwrap();
 //!     }
@@ -69,6 +69,7 @@ mod filter;
 mod history;
 mod params;
 mod prediction;
+mod signals;
 
 pub use filter::{ChannelTelemetry, NavError, NavTelemetry, Navigator};
 pub use history::Entry;
@@ -76,6 +77,7 @@ pub use params::{
     ChannelSd, FilterParams, NavigatorParams, StateSd, CHI2_1_999, INITIAL_KEYS, NOISE_FLOOR,
     NOISE_KEYS, OUTPUT_TAU_KEYS, PROCESS_KEYS,
 };
+pub use signals::NavSignals;
 
 /// Number of estimated states.
 pub const N: usize = 15;

@@ -1,0 +1,497 @@
+//! Robustness campaigns: Monte Carlo and grid sweeps over scenario keys, run in parallel
+//! (rayon), sharded for clusters, merged back byte-for-byte.
+//!
+//! A sweep is a base scenario (file + `--set` overrides), `--vary KEY=DIST` specs (see
+//! [`dist`] for the syntax), `--runs N` replicates, a seed and optional controllers. Runs are
+//! numbered `index = (point·N + replicate)·C + c` (see [`plan`]); the total is
+//! N × (product of the axis sizes) × C. Every run's parameters depend only on the definition
+//! and its index, and results are written in index order, so a sweep gives byte-identical
+//! files on any number of threads, and the [`merge()`] of its shards equals the unsharded run.
+//!
+//! ```no_run
+//! use auvpf_campaign::sweep::{run_sweep, SweepOptions, SweepSpec};
+//!
+//! let spec = SweepSpec {
+//!     scenario: "uncertain".into(),
+//!     set: vec!["duration=5".into()],
+//!     runs: 20,
+//!     seed: 7,
+//!     vary: vec!["plant.scale.m33=uniform:0.7:1.3".into()],
+//!     controllers: vec![],
+//!     shard: None,
+//! };
+//! let (plan, _warnings) = spec.resolve().unwrap();
+//! let opts = SweepOptions::new("runs/uncertain-sweep");
+//! let report = run_sweep(&plan, &opts, &|_| {}).unwrap();
+//! println!("{} runs, {} failed", report.stats.runs, report.stats.failed);
+//! ```
+//!
+//! For benchmarks without disk output, call [`Plan::run`] directly (e.g. in a `par_iter`
+//! over [`Plan::indices`]).
+
+mod columnar;
+pub mod command;
+pub mod csv;
+pub mod dist;
+pub mod layout;
+pub mod merge;
+pub mod plan;
+mod sampler;
+pub mod stats;
+
+pub use dist::{DistError, Distribution, VarySpec};
+pub use merge::{merge, merge_with};
+
+/// Whether this build writes `runs.parquet` (the `parquet` feature).
+pub const PARQUET: bool = cfg!(feature = "parquet");
+pub use plan::{Plan, RunParams, RunRecord, SweepDef};
+pub use stats::Stats;
+
+use crate::integrity::{io_err, kill_point, verify_dir, DirState, DirWriter};
+use crate::output::{write_atomic, OutputError};
+use auvpf_sim::{builtin, Scenario, ScenarioError};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::fs;
+use std::io::{BufRead, BufReader, Seek, Write};
+use std::path::{Path, PathBuf};
+
+/// Errors of sweeps and merges. Everything but [`SweepError::Output`] is bad input.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    /// A `--vary` argument that is malformed or names an unusable key.
+    #[error("--vary {arg}: {reason}")]
+    Vary {
+        /// The argument (`KEY=DIST`).
+        arg: String,
+        /// Why it is refused.
+        reason: String,
+    },
+    /// Another option with a bad value.
+    #[error("{option}: {reason}")]
+    Option {
+        /// The option (`--shard`).
+        option: &'static str,
+        /// Why it is refused.
+        reason: String,
+    },
+    /// The base scenario.
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// Directories that cannot be merged (different sweeps, missing or duplicate shards).
+    #[error("merge: {0}")]
+    Merge(String),
+    /// A sweep directory file that cannot be read or is malformed.
+    #[error("{path}: {reason}")]
+    Corrupt {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        reason: String,
+    },
+    /// `--resume` of a directory whose interrupted sweep has another definition.
+    #[error("--resume: {0}")]
+    Resume(String),
+    /// Writing the outputs failed (a full disk, an I/O error): the sweep stopped; what it
+    /// had finished is kept for `--resume`.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
+impl SweepError {
+    pub(crate) fn option(option: &'static str, reason: impl Into<String>) -> Self {
+        SweepError::Option {
+            option,
+            reason: reason.into(),
+        }
+    }
+
+    /// Whether this is bad input (exit code 2) rather than an I/O failure.
+    pub fn is_input(&self) -> bool {
+        !matches!(self, SweepError::Output(_))
+    }
+}
+
+/// Shard `index` of `count` (1-based): the runs with index ≡ `index` − 1 (mod `count`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Shard {
+    /// K, 1 ≤ K ≤ M.
+    pub index: u64,
+    /// M ≥ 1.
+    pub count: u64,
+}
+
+impl Shard {
+    /// Parses `K/M`.
+    pub fn parse(s: &str) -> Result<Self, SweepError> {
+        let bad = || {
+            SweepError::option(
+                "--shard",
+                format!("expected K/M with 1 <= K <= M, got `{s}`"),
+            )
+        };
+        let (k, m) = s.split_once('/').ok_or_else(bad)?;
+        let shard = Shard {
+            index: k.trim().parse().map_err(|_| bad())?,
+            count: m.trim().parse().map_err(|_| bad())?,
+        };
+        shard.check()?;
+        Ok(shard)
+    }
+
+    pub(crate) fn check(&self) -> Result<(), SweepError> {
+        if self.index < 1 || self.index > self.count || self.count > i64::MAX as u64 {
+            return Err(SweepError::option(
+                "--shard",
+                format!("expected K/M with 1 <= K <= M, got {self}"),
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+/// What the user asked for (the command line of `auvpf sweep`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepSpec {
+    /// Built-in scenario name or path to a `.toml` file.
+    pub scenario: String,
+    /// Base `KEY=VALUE` overrides.
+    pub set: Vec<String>,
+    /// Replicates per grid point, ≥ 1.
+    pub runs: u64,
+    /// Seed of the per-replicate RNGs, ≤ 2⁶³ − 1.
+    pub seed: u64,
+    /// `KEY=DIST` specs.
+    pub vary: Vec<String>,
+    /// Controller machine names (empty: the scenario's own).
+    pub controllers: Vec<String>,
+    /// Only this shard's runs.
+    pub shard: Option<Shard>,
+}
+
+impl SweepSpec {
+    /// Loads the scenario and compiles the plan, refusing anything invalid before any run.
+    /// Returns the plan and the warnings of the base scenario and of the plan.
+    pub fn resolve(&self) -> Result<(Plan, Vec<String>), SweepError> {
+        let source = builtin::resolve(&self.scenario)?;
+        let (base, mut warnings) = Scenario::load(&source, &self.set)?;
+        if self.seed > i64::MAX as u64 {
+            return Err(SweepError::option(
+                "--seed",
+                format!("must be <= {}", i64::MAX),
+            ));
+        }
+        let def = SweepDef {
+            scenario: self.scenario.clone(),
+            origin: source.origin,
+            name: base.name.clone(),
+            set: self.set.clone(),
+            runs: self.runs,
+            seed: self.seed,
+            vary: self.vary.clone(),
+            controllers: self.controllers.clone(),
+            total_runs: 0,
+            shard: self.shard,
+            base,
+        };
+        let plan = Plan::new(def)?;
+        if self.runs > 1 && !plan.has_replicate_variation() {
+            warnings.push(format!(
+                "no random or seq key: the {} replicates of each grid point are identical",
+                self.runs
+            ));
+        }
+        Ok((plan, warnings))
+    }
+}
+
+/// How [`run_sweep`] writes its outputs.
+#[derive(Debug, Clone)]
+pub struct SweepOptions {
+    /// Output directory.
+    pub out: PathBuf,
+    /// `Some(every)`: write `out/runs/<index>/` run directories recording every `every`-th
+    /// sample; None: keep nothing per run (metrics only).
+    pub trajectories: Option<u64>,
+    /// Runs simulated per batch; results of a batch are appended to `runs.csv` in index order.
+    pub chunk: usize,
+    /// Continue the interrupted sweep in `out` (same definition) instead of starting over.
+    pub resume: bool,
+    /// Also write `runs.parquet` (needs the `parquet` feature).
+    pub parquet: bool,
+}
+
+impl SweepOptions {
+    /// Metrics only, batches of 256 runs (or 32 per thread, if more), no resume, CSV only.
+    pub fn new(out: impl Into<PathBuf>) -> Self {
+        Self {
+            out: out.into(),
+            trajectories: None,
+            chunk: (32 * rayon::current_num_threads()).max(256),
+            resume: false,
+            parquet: false,
+        }
+    }
+}
+
+/// What a finished sweep (or merge) wrote.
+#[derive(Debug, Clone)]
+pub struct SweepReport {
+    /// The output directory.
+    pub dir: PathBuf,
+    /// The statistics written to `stats.json`.
+    pub stats: Stats,
+    /// Runs taken over from an interrupted sweep (`--resume`) rather than computed.
+    pub resumed: u64,
+}
+
+/// The rows of an unfinished sweep, appended batch by batch; kept on interruption and on
+/// I/O errors so that `--resume` continues from them.
+pub const PARTIAL_CSV: &str = ".partial.runs.csv";
+/// The definition of the unfinished sweep, written before its first row.
+pub const PARTIAL_DEF: &str = ".partial.sweep.toml";
+
+/// The first dotted key at which two definitions differ, as `` `key` differs (a vs b) ``.
+pub(crate) fn def_difference(a: &SweepDef, b: &SweepDef) -> Option<String> {
+    let a = toml::Value::try_from(a).ok()?;
+    let b = toml::Value::try_from(b).ok()?;
+    merge::first_difference(&a, &b, "")
+}
+
+/// Where a sweep starts.
+enum Start {
+    /// From the first run (writing a new partial file).
+    Fresh,
+    /// After `rows` rows already in the partial file, whose first `bytes` bytes are valid.
+    Continue { rows: u64, bytes: u64 },
+    /// Nothing left to do: the directory holds this sweep, complete.
+    Done,
+}
+
+fn corrupt(path: &Path, reason: impl Into<String>) -> SweepError {
+    SweepError::Corrupt {
+        path: path.to_path_buf(),
+        reason: reason.into(),
+    }
+}
+
+/// Decides where `--resume` starts in `dir`, refusing another sweep's directory.
+fn resume_point(plan: &Plan, dir: &Path) -> Result<Start, SweepError> {
+    let def_path = dir.join(PARTIAL_DEF);
+    let refuse = |what: &str, other: &SweepDef| -> SweepError {
+        let why =
+            def_difference(other, plan.def()).unwrap_or_else(|| "the definitions differ".into());
+        SweepError::Resume(format!(
+            "{} holds {what} with another definition: {why} (the directory's value first); \
+             run without --resume to start over",
+            dir.display()
+        ))
+    };
+    if def_path.is_file() {
+        let text = fs::read_to_string(&def_path).map_err(|e| corrupt(&def_path, e.to_string()))?;
+        let old: SweepDef = toml::from_str(&text).map_err(|e| corrupt(&def_path, e.to_string()))?;
+        if old != *plan.def() {
+            return Err(refuse("an interrupted sweep", &old));
+        }
+        let partial = dir.join(PARTIAL_CSV);
+        let done = dir.join("runs.csv");
+        if !partial.is_file() {
+            // Killed between moving the finished rows into place and committing.
+            if done.is_file() {
+                fs::rename(&done, &partial).map_err(io_err(&partial))?;
+            } else {
+                return Ok(Start::Fresh);
+            }
+        }
+        return valid_prefix(plan, &partial);
+    }
+    match verify_dir(dir) {
+        Ok(DirState::Complete(m)) if m.kind == "sweep" => {
+            let old = read_def(dir)?;
+            if old != *plan.def() {
+                return Err(refuse("a finished sweep", &old));
+            }
+            Ok(Start::Done)
+        }
+        _ => Ok(Start::Fresh),
+    }
+}
+
+/// The rows of a partial file that can be kept: complete lines, in the shard's index order,
+/// that parse. A torn last line (a kill or a full disk mid-write) is dropped.
+fn valid_prefix(plan: &Plan, partial: &Path) -> Result<Start, SweepError> {
+    let layout = csv::Layout::of(plan);
+    let header = layout.header(plan);
+    let file = fs::File::open(partial).map_err(io_err(partial))?;
+    let mut reader = BufReader::with_capacity(1 << 16, file);
+    let mut line = String::new();
+    let mut bytes = 0u64;
+    let n = reader.read_line(&mut line).map_err(io_err(partial))?;
+    if line.trim_end_matches('\n') != header || !line.ends_with('\n') {
+        return Ok(Start::Fresh);
+    }
+    bytes += n as u64;
+    let mut rows = 0u64;
+    let mut expected = plan.indices();
+    loop {
+        line.clear();
+        let n = reader.read_line(&mut line).map_err(io_err(partial))?;
+        if n == 0 || !line.ends_with('\n') {
+            break;
+        }
+        let ok = layout
+            .parse(line.trim_end_matches('\n'))
+            .is_ok_and(|r| Some(r.index) == expected.next());
+        if !ok {
+            break;
+        }
+        rows += 1;
+        bytes += n as u64;
+    }
+    Ok(Start::Continue { rows, bytes })
+}
+
+/// Runs every run of the plan's shard in parallel (on the current rayon pool) and writes
+/// `runs.csv`, `stats.json`, `stats.md` and `sweep.toml` into `opts.out` as one unit (see
+/// [`crate::integrity`]). `on_done` is called (from worker threads) after each run. Failed
+/// runs are recorded, not errors; an I/O error stops the sweep (`Err`) and keeps the
+/// finished rows for `opts.resume`.
+pub fn run_sweep(
+    plan: &Plan,
+    opts: &SweepOptions,
+    on_done: &(dyn Fn(&RunRecord) + Sync),
+) -> Result<SweepReport, SweepError> {
+    let dir = &opts.out;
+    let start = if opts.resume && dir.is_dir() {
+        resume_point(plan, dir)?
+    } else {
+        Start::Fresh
+    };
+    if let Start::Done = start {
+        let stats = Stats::from_file(plan, &dir.join("runs.csv"))
+            .map_err(|r| corrupt(&dir.join("runs.csv"), r))?;
+        return Ok(SweepReport {
+            dir: dir.clone(),
+            resumed: plan.shard_len(),
+            stats,
+        });
+    }
+    let mut unit = DirWriter::begin(dir, "sweep")?;
+    let partial = dir.join(PARTIAL_CSV);
+    let layout = csv::Layout::of(plan);
+    let (mut file, done) = match start {
+        Start::Continue { rows, bytes } => {
+            let mut f = fs::OpenOptions::new()
+                .write(true)
+                .open(&partial)
+                .map_err(io_err(&partial))?;
+            f.set_len(bytes).map_err(io_err(&partial))?;
+            f.seek(std::io::SeekFrom::End(0))
+                .map_err(io_err(&partial))?;
+            (f, rows)
+        }
+        _ => {
+            write_atomic(&dir.join(PARTIAL_DEF), sweep_toml(plan.def())?.as_bytes())?;
+            let mut f = fs::File::create(&partial).map_err(io_err(&partial))?;
+            writeln!(f, "{}", layout.header(plan)).map_err(io_err(&partial))?;
+            (f, 0)
+        }
+    };
+    let traj_dir = Plan::trajectories_dir(dir);
+    let traj = opts.trajectories.map(|every| (traj_dir.as_path(), every));
+    let mut indices = plan.indices().skip(done as usize).peekable();
+    let chunk = opts.chunk.max(1);
+    let mut text = String::new();
+    while indices.peek().is_some() {
+        let batch: Vec<u64> = indices.by_ref().take(chunk).collect();
+        let rows = batch
+            .par_iter()
+            .map(|&i| {
+                let rec = plan.run(i, traj)?;
+                on_done(&rec);
+                Ok(layout.row(&rec))
+            })
+            .collect::<Result<Vec<String>, OutputError>>()?;
+        text.clear();
+        for row in rows {
+            text.push_str(&row);
+            text.push('\n');
+        }
+        // One write per batch: a kill leaves whole batches and at most one torn line.
+        file.write_all(text.as_bytes()).map_err(io_err(&partial))?;
+        kill_point("batch");
+    }
+    file.sync_all().map_err(io_err(&partial))?;
+    drop(file);
+    let stats = finalize(plan, &mut unit, &partial, opts.parquet)?;
+    unit.commit()?;
+    let _ = fs::remove_file(dir.join(PARTIAL_DEF));
+    Ok(SweepReport {
+        dir: dir.clone(),
+        stats,
+        resumed: done,
+    })
+}
+
+/// Computes the stats from the finished rows at `rows` (inside the directory), writes
+/// `stats.json`, `stats.md`, `sweep.toml` (and `runs.parquet`), then moves the rows into
+/// place as `runs.csv`; the caller commits.
+pub(crate) fn finalize(
+    plan: &Plan,
+    unit: &mut DirWriter,
+    rows: &Path,
+    parquet: bool,
+) -> Result<Stats, SweepError> {
+    let stats = Stats::from_file(plan, rows).map_err(|reason| corrupt(rows, reason))?;
+    unit.write("stats.json", stats.to_json().as_bytes())?;
+    unit.write("stats.md", stats.to_markdown().as_bytes())?;
+    unit.write("sweep.toml", sweep_toml(plan.def())?.as_bytes())?;
+    if parquet {
+        columnar::write_parquet(plan, rows, unit)?;
+    }
+    unit.rename_into_place(rows, "runs.csv")?;
+    Ok(stats)
+}
+
+/// Refuses a shard or sweep directory that is incomplete or mixed (see
+/// [`crate::integrity`]); an unmanaged directory (no manifest) is taken as it is.
+pub fn check_sweep_dir(dir: &Path) -> Result<(), SweepError> {
+    let state = verify_dir(dir).map_err(|e| SweepError::Merge(e.to_string()))?;
+    if let DirState::Complete(m) = state {
+        for file in ["runs.csv", "sweep.toml"] {
+            if !m.files.iter().any(|f| f.path == file) {
+                return Err(SweepError::Merge(format!(
+                    "{}: not a sweep directory: its manifest.json does not list {file}",
+                    dir.display()
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The text of `sweep.toml`.
+pub fn sweep_toml(def: &SweepDef) -> Result<String, SweepError> {
+    let body = toml::to_string(def).map_err(|e| ScenarioError::invalid("", e.to_string()))?;
+    Ok(format!(
+        "# auvpf sweep definition; `auvpf merge` requires it to be equal across shards (but `shard`).\n{body}"
+    ))
+}
+
+/// Reads a directory's `sweep.toml`.
+pub fn read_def(dir: &Path) -> Result<SweepDef, SweepError> {
+    let path = dir.join("sweep.toml");
+    let corrupt = |reason: String| SweepError::Corrupt {
+        path: path.clone(),
+        reason,
+    };
+    let text = fs::read_to_string(&path).map_err(|e| corrupt(e.to_string()))?;
+    toml::from_str(&text).map_err(|e| corrupt(e.to_string()))
+}
