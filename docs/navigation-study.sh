@@ -32,6 +32,11 @@ for sea in now legacy; do
     --out "$out/$sea-ideal"
   sweep ocean "${c1[@]}" "${seeds[@]}" ${extra[@]+"${extra[@]}"} --out "$out/$sea-raw"
 done
+# Two remedies tried on the sea as it is: the pressure head as white depth noise, the
+# current states (which could follow the orbital velocity).
+sweep ocean-nav "${c1[@]}" "${seeds[@]}" --set navigation.noise.z=0.25 --out "$out/now-noise-z"
+sweep ocean-nav "${c1[@]}" "${seeds[@]}" --set navigation.estimate_current=true \
+  --out "$out/now-current"
 all=eso-ntd-backstepping,backstepping,fuzzy-smc,pid-depth
 "$auvpf" compare ocean-nav --controllers "$all" --out "$out/controllers" >/dev/null 2>&1 || true
 "$auvpf" compare ocean-nav --controllers "$all" "${legacy[@]}" --out "$out/controllers-legacy" \
@@ -74,6 +79,14 @@ for sea in ["now", "legacy"]:
         print(f"\nMedian ratio EKF / ideal: {ekf / ideal:.2f}.\n")
     else:
         print("\nMedian ratio EKF / ideal: undefined (a median run surfaced).\n")
+print("**Remedies tried on the sea as it is (typical sensors + EKF)**\n")
+print("| setting | median (m) | p95 (m) | within 0.2 m | surfaced |")
+print("|---|---:|---:|---:|---:|")
+for run, name in [("now-ekf", "defaults (`ocean-nav`)"), ("now-noise-z", "`noise.z = 0.25` (the pressure head as white noise)"),
+                  ("now-current", "`estimate_current = true`")]:
+    v = col(run)
+    print(f"| {name} | {g(statistics.median(v))} | {g(p95(v))} | {sum(x <= 0.2 for x in v)} of {len(v)} | {surfaced(run)} of {len(v)} |")
+print()
 def table(path, title):
     rows = list(csv.DictReader(open(path)))
     print(f"**{title}**\n")
