@@ -41,11 +41,6 @@ impl Covariance {
         core::array::from_fn(|i| self.p[i][i])
     }
 
-    /// Whether every variance is finite and ≥ 0 (P's entries are bounded by them).
-    pub(crate) fn is_usable(&self) -> bool {
-        (0..N).all(|i| self.p[i][i].is_finite() && self.p[i][i] >= 0.0)
-    }
-
     /// The upper triangle, row by row, into `out`.
     pub(crate) fn pack_into(&self, out: &mut [f64; PACKED]) {
         let mut n = 0;
@@ -73,7 +68,11 @@ impl Covariance {
     /// process noise sd per √s. A has rows only for the vehicle's six states (the
     /// others are random walks), so with F = [[F_a], [0 I]] only the vehicle rows and
     /// columns change: W = F_a P, P'_aa = W F_aᵀ, P'_ab = W_b, P'_bb = P_bb.
-    pub(crate) fn propagate(&mut self, a: &Sparse, t: f64, q: &[f64; N]) {
+    ///
+    /// Returns whether every new variance is finite and ≥ 0 (P's entries are bounded by
+    /// them); when not, P is left as it was. The new rows are computed aside and written
+    /// only then, so P is never copied.
+    pub(crate) fn propagate(&mut self, a: &Sparse, t: f64, q: &[f64; N]) -> bool {
         let mut w = [[0.0; N]; V];
         w.copy_from_slice(&self.p[..V]);
         for &(i, j, v) in a.entries() {
@@ -82,20 +81,32 @@ impl Covariance {
                 w[i][c] += g * self.p[j][c];
             }
         }
-        let mut aa = [[0.0; V]; V];
-        for (row, wr) in aa.iter_mut().zip(&w) {
-            row.copy_from_slice(&wr[..V]);
+        // (W F_aᵀ)ᵀ row by row, from Wᵀ: each Jacobian entry (k, j) adds a contiguous
+        // row of six, in the same order of additions as the column form (same bits).
+        let mut wt = [[0.0; V]; N];
+        for (i, wr) in w.iter().enumerate() {
+            for (c, v) in wr.iter().enumerate() {
+                wt[c][i] = *v;
+            }
         }
+        let mut aa_t = [[0.0; V]; V];
+        aa_t.copy_from_slice(&wt[..V]);
         for &(k, j, v) in a.entries() {
             let (g, k, j) = (t * v, k as usize, j as usize);
             for i in 0..V {
-                aa[i][k] += g * w[i][j];
+                aa_t[k][i] += g * wt[j][i];
             }
+        }
+        let usable = |v: f64| v.is_finite() && v >= 0.0;
+        if !(0..V).all(|i| usable(aa_t[i][i] + t * q[i] * q[i]))
+            || !(V..N).all(|i| usable(self.p[i][i] + t * q[i] * q[i]))
+        {
+            return false;
         }
         for i in 0..V {
             for k in i..V {
                 // The exact product is symmetric; the rounding of the two passes is not.
-                let s = 0.5 * (aa[i][k] + aa[k][i]);
+                let s = 0.5 * (aa_t[k][i] + aa_t[i][k]);
                 self.p[i][k] = s;
                 self.p[k][i] = s;
             }
@@ -107,6 +118,7 @@ impl Covariance {
         for (i, qi) in q.iter().enumerate() {
             self.p[i][i] += t * qi * qi;
         }
+        true
     }
 
     /// h P hᵀ for the reading y = x_i (+ x_b): P_ii (+ 2 P_ib + P_bb).
@@ -241,7 +253,7 @@ mod tests {
         let q: [f64; N] = core::array::from_fn(|i| 0.1 * (i + 1) as f64);
         let mut p = random_spd(11);
         let before = p;
-        p.propagate(&a, t, &q);
+        assert!(p.propagate(&a, t, &q));
         let mut f = [[0.0; N]; N];
         for (i, row) in f.iter_mut().enumerate() {
             row[i] = 1.0;

@@ -285,8 +285,16 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
             return Err(NavError::NonFinite("F_q"));
         }
         self.fuse_pending();
-        let (mut x, mut p) = (self.x, self.p);
-        if !self.predict(&mut x, &mut p, [f_u, f_q]) {
+        let mut x = self.x;
+        if !predict(
+            &self.model,
+            self.options,
+            self.sample_time,
+            &self.process,
+            &mut x,
+            &mut self.p,
+            [f_u, f_q],
+        ) {
             return Err(NavError::Diverged);
         }
         self.take_up_correction();
@@ -299,10 +307,9 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
         self.head = (self.head + 1) % self.capacity;
         self.filled = (self.filled + 1).min(self.capacity);
         let head = self.head;
-        store_prior(&mut self.history.as_mut()[head], &x, &p);
+        store_prior(&mut self.history.as_mut()[head], &x, &self.p);
         self.history.as_mut()[head].readings = [Slot::EMPTY; 6];
         self.x = x;
-        self.p = p;
         self.telemetry.sample += 1;
         for c in &mut self.telemetry.channels {
             c.gated_now = false;
@@ -357,20 +364,6 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
         (self.head + self.capacity - age) % self.capacity
     }
 
-    /// x ← x + T f(x, F), P ← (I + T A) P (I + T A)ᵀ + Q T; whether both are finite.
-    fn predict(&self, x: &mut [f64; N], p: &mut Covariance, input: [f64; 2]) -> bool {
-        let mut jacobian = Sparse::new();
-        let rate = self
-            .model
-            .rate(x, input[0], input[1], self.options, Some(&mut jacobian));
-        let t = self.sample_time;
-        for (xi, ri) in x.iter_mut().zip(rate) {
-            *xi += t * ri;
-        }
-        p.propagate(&jacobian, t, &self.process);
-        x.iter().all(|v| v.is_finite()) && p.is_usable()
-    }
-
     /// Fuses the readings given since the last fusion: back to the oldest one's sample,
     /// then forward to now, fusing every accepted or new reading on the way and storing
     /// the re-propagated priors.
@@ -388,7 +381,15 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
             self.fuse_sample(i, &mut x, &mut p);
             if age > 0 {
                 let input = self.history.as_mut()[i].input;
-                if !self.predict(&mut x, &mut p, input) {
+                if !predict(
+                    &self.model,
+                    self.options,
+                    self.sample_time,
+                    &self.process,
+                    &mut x,
+                    &mut p,
+                    input,
+                ) {
                     // Unreachable for a vehicle's numbers; never keep a non-finite state:
                     // back to the estimate before this fusion, the new readings refused.
                     self.reject_pending(oldest);
@@ -482,6 +483,27 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
             c.stale = c.silent > self.timeout;
         }
     }
+}
+
+/// x ← x + T f(x, F), P ← (I + T A) P (I + T A)ᵀ + Q T for the model and its options,
+/// sample time `t` s and process noise `process`; whether both are finite (a variance
+/// also ≥ 0). When not, P is as it was and x is not to be used.
+#[inline]
+fn predict(
+    model: &NominalModel,
+    options: Options,
+    t: f64,
+    process: &[f64; N],
+    x: &mut [f64; N],
+    p: &mut Covariance,
+    input: [f64; 2],
+) -> bool {
+    let mut jacobian = Sparse::new();
+    let rate = model.rate(x, input[0], input[1], options, Some(&mut jacobian));
+    for (xi, ri) in x.iter_mut().zip(rate) {
+        *xi += t * ri;
+    }
+    x.iter().all(|v| v.is_finite()) && p.propagate(&jacobian, t, process)
 }
 
 /// Writes the prior (x, P) of a sample into its entry.
