@@ -190,6 +190,48 @@ typedef uint32_t AuvpfGuidanceKind;
 #endif // __cplusplus
 
 /**
+ * `channel` of `auvpf_navigator_update`: which state a reading measures (passed as
+ * `uint32_t`; another number is refused).
+ */
+enum AuvpfChannel
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+    /**
+     * Position x, m (reading x + b_x).
+     */
+    AUVPF_CHANNEL_X = 0,
+    /**
+     * Depth z, m (reading z + b_z).
+     */
+    AUVPF_CHANNEL_Z = 1,
+    /**
+     * Pitch θ, rad (reading θ + b_θ).
+     */
+    AUVPF_CHANNEL_THETA = 2,
+    /**
+     * Surge velocity u, m/s (DVL).
+     */
+    AUVPF_CHANNEL_U = 3,
+    /**
+     * Heave velocity w, m/s (DVL).
+     */
+    AUVPF_CHANNEL_W = 4,
+    /**
+     * Pitch rate q, rad/s (reading q + b_q).
+     */
+    AUVPF_CHANNEL_Q = 5,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum AuvpfChannel AuvpfChannel;
+#else
+typedef uint32_t AuvpfChannel;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
  * An opaque controller: create it with `auvpf_controller_new` (from the frozen structs)
  * or `auvpf_controller_from_scenario` / `auvpf_controller_from_toml` (from scenario
  * keys), call `auvpf_controller_step` every sample period, free it with
@@ -197,6 +239,15 @@ typedef uint32_t AuvpfGuidanceKind;
  * separate handles are independent.
  */
 typedef struct AuvpfController AuvpfController;
+
+/**
+ * An opaque navigator: make it with `auvpf_navigator_from_scenario` or
+ * `auvpf_navigator_from_toml`, start it with `auvpf_navigator_reset`, free it with
+ * `auvpf_navigator_free`. Each sample: `auvpf_navigator_update` with every reading that
+ * arrived, `auvpf_navigator_estimate`, then `auvpf_navigator_step` with the inputs
+ * applied until the next sample. Update, estimate, step and the signals never allocate.
+ */
+typedef struct AuvpfNavigator AuvpfNavigator;
 
 /**
  * An opaque scenario: the keys set so far (a built-in scenario's, a TOML text's, or
@@ -946,6 +997,117 @@ const char *auvpf_controller_signal_unit(const struct AuvpfController *controlle
 enum AuvpfStatus auvpf_controller_signals(const struct AuvpfController *controller,
                                           double *values,
                                           size_t count);
+
+/**
+ * Makes the navigator of the scenario's `[navigation]` (which must have `kind =
+ * "ekf"`) and `[sensors]` keys, its sample time and its vehicle's nominal model, and
+ * stores it in `*out` (NULL on failure).
+ *
+ * # Safety
+ * `scenario` is NULL or a live scenario; `out` is NULL or writable.
+ */
+enum AuvpfStatus auvpf_navigator_from_scenario(const struct AuvpfScenario *scenario,
+                                               struct AuvpfNavigator **out);
+
+/**
+ * `auvpf_navigator_from_scenario` of the scenario TOML text `toml`.
+ *
+ * # Safety
+ * `toml` is NULL or a NUL-terminated string; `out` is NULL or writable.
+ */
+enum AuvpfStatus auvpf_navigator_from_toml(const char *toml, struct AuvpfNavigator **out);
+
+/**
+ * Frees a navigator (NULL is ignored).
+ *
+ * # Safety
+ * `navigator` is NULL or a live navigator, not used afterwards.
+ */
+void auvpf_navigator_free(struct AuvpfNavigator *navigator);
+
+/**
+ * Starts (again) from the state `first` (the first readings): sample 0, the biases,
+ * disturbances and current at 0, the initial covariance, an empty history.
+ *
+ * # Safety
+ * `navigator` is NULL or a live navigator; `first` is NULL or readable.
+ */
+enum AuvpfStatus auvpf_navigator_reset(struct AuvpfNavigator *navigator,
+                                       const struct AuvpfMeasurement *first);
+
+/**
+ * A reading of `channel` (`AuvpfChannel`) that arrived now, describing the sample `age`
+ * samples ago (the sensor's latency over T; 0: this sample). Fused, gated and counted
+ * by the next estimate or step. A reading older than the history is refused (key
+ * `age`) and counted as dropped.
+ *
+ * # Safety
+ * `navigator` is NULL or a live navigator.
+ */
+enum AuvpfStatus auvpf_navigator_update(struct AuvpfNavigator *navigator,
+                                        uint32_t channel,
+                                        double value,
+                                        uint32_t age);
+
+/**
+ * Writes to `*estimate` the estimate at the current sample, every reading given so far
+ * fused, through the output stage: what the controller should get now.
+ *
+ * # Safety
+ * `navigator` is NULL or a live navigator; `estimate` is NULL or writable.
+ */
+enum AuvpfStatus auvpf_navigator_estimate(struct AuvpfNavigator *navigator,
+                                          struct AuvpfMeasurement *estimate);
+
+/**
+ * Advances to the next sample with the inputs (F_u N, F_q N·m) applied until then. A
+ * refused step (non-finite input or prediction) leaves the navigator as it was.
+ *
+ * # Safety
+ * `navigator` is NULL or a live navigator.
+ */
+enum AuvpfStatus auvpf_navigator_step(struct AuvpfNavigator *navigator, double f_u, double f_q);
+
+/**
+ * Writes to `*stale` 1 when `channel` has had no accepted reading for longer than
+ * `navigation.timeout`, else 0.
+ *
+ * # Safety
+ * `navigator` is NULL or a live navigator; `stale` is NULL or writable.
+ */
+enum AuvpfStatus auvpf_navigator_stale(struct AuvpfNavigator *navigator,
+                                       uint32_t channel,
+                                       int32_t *stale);
+
+/**
+ * The number of the navigator's signals (24: `x_nav` … `q_nav`, `P_x` … `P_q`,
+ * `nis_x` … `nis_q`, `rejected_x` … `rejected_q`, the trajectory columns of a run with
+ * `[navigation]`).
+ */
+size_t auvpf_navigator_signal_count(void);
+
+/**
+ * The name (`unit == 0`) or SI unit (`unit != 0`) of signal `index`, valid while the
+ * navigator lives; NULL (and a recorded error) for a NULL navigator or an index out of
+ * range.
+ *
+ * # Safety
+ * `navigator` is NULL or a live navigator.
+ */
+const char *auvpf_navigator_signal_name(const struct AuvpfNavigator *navigator,
+                                        size_t index,
+                                        int32_t unit);
+
+/**
+ * Writes the signals' values as of the last call to `values` (`count` doubles, at least
+ * `auvpf_navigator_signal_count()`), in the order of `auvpf_navigator_signal_name`.
+ *
+ * # Safety
+ * `navigator` is NULL or a live navigator; `values` is NULL or `count` writable doubles.
+ */
+enum AuvpfStatus auvpf_navigator_signals(const struct AuvpfNavigator *navigator,
+                                         double *values,
+                                         size_t count);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -38,7 +38,7 @@ pub struct AuvpfScenario {
 
 impl AuvpfScenario {
     /// The scenario the keys describe, every default filled in (not yet validated).
-    fn resolve(&self) -> Result<Scenario, Failure<'static>> {
+    pub(crate) fn resolve(&self) -> Result<Scenario, Failure<'static>> {
         Scenario::from_table(self.table.clone()).map_err(|e| Failure::scenario(e, None))
     }
 
@@ -58,7 +58,10 @@ impl AuvpfScenario {
 ///
 /// # Safety
 /// `p` is NULL or a NUL-terminated string.
-unsafe fn text<'a>(p: *const c_char, arg: &'static str) -> Result<&'a str, Failure<'static>> {
+pub(crate) unsafe fn text<'a>(
+    p: *const c_char,
+    arg: &'static str,
+) -> Result<&'a str, Failure<'static>> {
     if p.is_null() {
         return Err(Failure::Null(arg));
     }
@@ -93,7 +96,7 @@ fn parse(text: &str, origin: &str) -> Result<toml::Table, Failure<'static>> {
 ///
 /// # Safety
 /// `out` is NULL or writable.
-unsafe fn give<T>(
+pub(crate) unsafe fn give<T>(
     out: *mut *mut T,
     make: impl FnOnce() -> Result<T, Failure<'static>>,
 ) -> Result<(), Failure<'static>> {

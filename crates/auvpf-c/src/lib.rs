@@ -33,6 +33,8 @@
 //! - NULL pointers and non-finite numbers are refused, naming the argument or field.
 //! - Allocation: `auvpf_controller_new` allocates the handle (and, for waypoints, the
 //!   fitted spline segments); step, telemetry and reset never allocate.
+//!   `auvpf_navigator_from_scenario` allocates the navigator and its history; its
+//!   reset, update, estimate, step and signals never allocate.
 //! - Extensible without breaking: `AuvpfConfig`, `AuvpfPath`, `AuvpfTelemetry` and
 //!   `AuvpfCommand2` start with `struct_size`, members are only ever appended, and the
 //!   library reads or writes only the bytes the caller's version has, taking
@@ -48,6 +50,7 @@
 //! | `api` | the `extern "C"` functions (re-exported at the root) |
 //! | `error` | failures, the last-error buffers, the panic guard |
 //! | `handle` | the opaque [`AuvpfController`] and the path and controller dispatch |
+//! | `navigator` | the opaque [`AuvpfNavigator`]: SPEC §15's estimator from a scenario's keys |
 //!
 //! ## Example: Controller 1 from C
 //! ```c
@@ -129,9 +132,11 @@ mod error;
 pub mod frozen;
 mod handle;
 mod keys;
+mod navigator;
 mod shim;
 
 pub use api::*;
 pub use frozen::*;
 pub use handle::{AuvpfController, AUVPF_MAX_WAYPOINTS};
 pub use keys::*;
+pub use navigator::*;

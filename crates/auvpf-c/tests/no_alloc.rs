@@ -151,3 +151,47 @@ fn only_creation_allocates() {
         }
     }
 }
+
+/// The navigator: only its creation allocates (the handle and its history); reset,
+/// update, estimate, step, the signals and their failures allocate nothing.
+#[test]
+fn navigator_steps_do_not_allocate() {
+    let name = std::ffi::CString::new("ocean-nav").unwrap();
+    let (mut s, mut nav) = (ptr::null_mut(), ptr::null_mut());
+    let first = AuvpfMeasurement {
+        x: 2.0,
+        z: 11.0,
+        theta: 0.0,
+        u: 1.5,
+        w: 0.0,
+        q: 0.0,
+    };
+    // SAFETY: live out-pointers, a NUL-terminated name; the handles are freed once.
+    unsafe {
+        assert_eq!(auvpf_scenario_new(name.as_ptr(), &mut s), AuvpfStatus::Ok);
+        assert_eq!(auvpf_navigator_from_scenario(s, &mut nav), AuvpfStatus::Ok);
+        let before = allocations();
+        assert_eq!(auvpf_navigator_reset(nav, &first), AuvpfStatus::Ok);
+        let mut e = AuvpfMeasurement::default();
+        let mut values = [0.0; 24];
+        for k in 1..2000u32 {
+            if k.is_multiple_of(20) {
+                auvpf_navigator_update(nav, AuvpfChannel::Q as u32, 0.001, 0);
+                auvpf_navigator_update(nav, AuvpfChannel::Theta as u32, 0.0, 0);
+            }
+            if k.is_multiple_of(143) {
+                auvpf_navigator_update(nav, AuvpfChannel::U as u32, 1.5, 100);
+            }
+            // Refusals too: an unknown channel, a reading older than the history.
+            auvpf_navigator_update(nav, 9, 0.0, 0);
+            auvpf_navigator_update(nav, AuvpfChannel::Z as u32, 11.0, 100_000);
+            auvpf_navigator_estimate(nav, &mut e);
+            auvpf_navigator_signals(nav, values.as_mut_ptr(), values.len());
+            auvpf_navigator_step(nav, 300.0, -100.0);
+        }
+        assert_eq!(allocations() - before, 0);
+        assert!(e.z.is_finite());
+        auvpf_navigator_free(nav);
+        auvpf_scenario_free(s);
+    }
+}

@@ -33,15 +33,15 @@ fn main() {
             value,
             age,
         };
-        if k % 20 == 0 {
+        if k.is_multiple_of(20) {
             let _ = nav.update(read(Channel::X, 2.0 + 1.5 * t, 0));
             let _ = nav.update(read(Channel::Theta, -0.05, 0));
             let _ = nav.update(read(Channel::Q, 0.001, 0));
         }
-        if k % 100 == 0 {
+        if k.is_multiple_of(100) {
             let _ = nav.update(read(Channel::Z, 11.0 + 0.075 * t, 0));
         }
-        if k % 143 == 0 && k >= 100 {
+        if k.is_multiple_of(143) && k >= 100 {
             let _ = nav.update(read(Channel::U, 1.5, 100));
             let _ = nav.update(read(Channel::W, 0.0, 100));
         }
