@@ -21,6 +21,9 @@ same keys, validation, messages and numbers:
   installed), summaries and statistics the dicts of ``summary.json`` and ``stats.json``.
 - :class:`Controller` is any controller of a scenario as an object you step from your own
   simulator: ``F_u, F_q = ctrl.step(x, z, theta, u, w, q)`` once per sample period.
+- :class:`Navigator` is the navigation filter of a scenario with ``navigation.kind =
+  "ekf"`` (SPEC §15), fed each sensor's readings at its own rate; a :class:`Controller`
+  of such a scenario owns one and :meth:`Controller.step_navigated` steps through it.
 - Bad input raises :class:`ScenarioError` (a ``ValueError``) whose ``key`` names the
   dotted key; doubtful values warn with :class:`ScenarioWarning`.
 
@@ -38,7 +41,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _native
-from ._native import Command, Controller, Scenario, ScenarioError, ScenarioWarning, format_value
+from ._native import Command, Controller, Navigator, Scenario, ScenarioError, ScenarioWarning, format_value
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas  # type: ignore[import-untyped, unused-ignore]
@@ -49,6 +52,7 @@ __all__ = [
     "Command",
     "Comparison",
     "Controller",
+    "Navigator",
     "Run",
     "Scenario",
     "ScenarioError",

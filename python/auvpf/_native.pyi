@@ -16,6 +16,7 @@ _PathLike = Union[str, "os.PathLike[str]"]
 __all__ = [
     "Command",
     "Controller",
+    "Navigator",
     "Scenario",
     "ScenarioError",
     "ScenarioWarning",
@@ -192,6 +193,53 @@ class Controller:
     @property
     def scenario(self) -> Scenario:
         """The scenario the controller was built from."""
+    def step_navigated(self) -> Tuple[float, float]:
+        """One sample through :attr:`navigator`: its estimate into the controller, the
+        saturated ``(F_u, F_q)`` into ``navigator.step``, and out."""
+    @property
+    def navigator(self) -> Optional["Navigator"]:
+        """The scenario's :class:`Navigator` (``navigation.kind = "ekf"``), else None."""
+
+@final
+class Navigator:
+    """The navigation filter of a scenario with ``navigation.kind = "ekf"`` (SPEC §15):
+    each sample, :meth:`update` with every reading that arrived (its ``age`` the
+    sensor's latency in samples), :meth:`estimate` for the controller, :meth:`step` with
+    the inputs held until the next sample.
+
+    >>> n = Navigator("ocean-nav")
+    >>> n.reset(2.0, 11.0, 0.0, 1.5, 0.0, 0.0)
+    >>> n.update("z", 11.0)
+    >>> round(n.estimate()[1], 6)
+    11.0
+    """
+
+    def __new__(cls, scenario: Union[_PathLike, Scenario], *, set: _SetLike = None) -> "Navigator":
+        """The navigator of ``scenario``'s ``[navigation]`` and ``[sensors]`` keys."""
+    def reset(self, x: float, z: float, theta: float, u: float, w: float, q: float) -> None:
+        """Starts (again) from this state (the first readings)."""
+    def update(self, channel: str, value: float, age: int = 0) -> None:
+        """A reading of ``channel`` (``"x"``, ``"z"``, ``"theta"``, ``"u"``, ``"w"``,
+        ``"q"``) that arrived now, describing the sample ``age`` samples ago."""
+    def estimate(self) -> Tuple[float, float, float, float, float, float]:
+        """``(x, z, theta, u, w, q)`` at the current sample, through the output stage."""
+    def step(self, f_u: float, f_q: float) -> None:
+        """Advances a sample with the inputs (N, N·m) held until then."""
+    @property
+    def telemetry(self) -> Dict[str, float]:
+        """``x_nav`` … ``q_nav``, ``P_x`` … ``P_q``, ``nis_<ch>``, ``rejected_<ch>``."""
+    @property
+    def telemetry_units(self) -> List[Tuple[str, str]]:
+        """``(name, unit)`` of every telemetry value, in order."""
+    @property
+    def stale(self) -> Dict[str, bool]:
+        """Per channel, whether it has had no accepted reading for ``navigation.timeout``."""
+    @property
+    def max_age(self) -> int:
+        """The oldest reading it can fuse, samples."""
+    @property
+    def sample_time(self) -> float:
+        """Sample period T, s."""
 
 def scenarios() -> List[Tuple[str, str]]:
     """(name, description) of every built-in scenario."""

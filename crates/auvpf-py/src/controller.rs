@@ -8,10 +8,12 @@
 //! `Controller.step_full` returns those commands too.
 
 use crate::errors::from_scenario;
+use crate::navigator::{of_scenario, PyNavigator};
 use crate::scenario::PyScenario;
 use auvpf_core::controller::{Controller, Measurement, Telemetry};
 use auvpf_core::signal::Signals;
 use auvpf_sim::build::{self, AnyController};
+use auvpf_sim::navigation::NavigationKind;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -59,6 +61,8 @@ pub struct PyController {
     omega0: f64,
     sample_time: f64,
     has_actuators: bool,
+    /// The scenario's navigator (`navigation.kind = "ekf"`), shared with Python.
+    navigator: Option<Py<PyNavigator>>,
 }
 
 #[pymethods]
@@ -76,8 +80,16 @@ impl PyController {
     ) -> PyResult<Self> {
         let s = PyScenario::from_arg(py, scenario, set, 1)?;
         let inner = build::controller(&s.inner).map_err(|e| from_scenario(py, &e))?;
+        let navigator = match s.inner.navigation.kind {
+            NavigationKind::None => None,
+            NavigationKind::Ekf => {
+                let nav = of_scenario(&s.inner).map_err(|e| from_scenario(py, &e))?;
+                Some(Py::new(py, PyNavigator { inner: nav })?)
+            }
+        };
         Ok(Self {
             inner,
+            navigator,
             omega0: s.inner.initial.omega,
             sample_time: s.inner.sample_time,
             has_actuators: s.inner.vehicle.actuators().is_some(),
@@ -150,6 +162,38 @@ impl PyController {
             q,
         });
         (c.f_u, c.f_q)
+    }
+
+    /// One sample through the controller's own :attr:`navigator`: its estimate (every
+    /// reading given to ``navigator.update`` so far fused) into the controller, the
+    /// saturated ``(F_u, F_q)`` into ``navigator.step``, and out, to hold until the next
+    /// sample. The same as calling those three by hand. Raises ``ScenarioError`` (key
+    /// ``"navigation.kind"``) without a navigator.
+    fn step_navigated(&mut self, py: Python<'_>) -> PyResult<(f64, f64)> {
+        let Some(nav) = &self.navigator else {
+            let reason =
+                "the scenario has no navigator: set `navigation.kind = \"ekf\"`".to_string();
+            return Err(crate::errors::scenario_error(
+                py,
+                format!("navigation.kind: {reason}"),
+                Some("navigation.kind".into()),
+                reason,
+            ));
+        };
+        let mut nav = nav.borrow_mut(py);
+        let estimate = nav.inner.estimate();
+        let c = self.inner.step(&estimate);
+        nav.inner
+            .step(c.f_u, c.f_q)
+            .map_err(|e| crate::navigator::refused(py, e))?;
+        Ok((c.f_u, c.f_q))
+    }
+
+    /// The scenario's :class:`Navigator` when it has ``navigation.kind = "ekf"`` (give
+    /// it the readings, reset it with the first), else None.
+    #[getter]
+    fn navigator(&self, py: Python<'_>) -> Option<Py<PyNavigator>> {
+        self.navigator.as_ref().map(|n| n.clone_ref(py))
     }
 
     /// Like :meth:`step`, returning a :class:`Command` that also holds the propeller and

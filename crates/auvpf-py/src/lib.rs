@@ -54,6 +54,7 @@ pub mod args;
 pub mod controller;
 pub mod convert;
 pub mod errors;
+pub mod navigator;
 pub mod run;
 pub mod scenario;
 pub mod sweep;
@@ -85,6 +86,7 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scenario::PyScenario>()?;
     m.add_class::<controller::PyController>()?;
     m.add_class::<controller::PyCommand>()?;
+    m.add_class::<navigator::PyNavigator>()?;
     m.add("ScenarioError", py.get_type::<errors::ScenarioError>())?;
     m.add("ScenarioWarning", py.get_type::<errors::ScenarioWarning>())?;
     m.add_function(wrap_pyfunction!(scenarios, m)?)?;

@@ -1,0 +1,181 @@
+//! `auvpf.Navigator`: the core's navigation filter (SPEC §15), built from a scenario's
+//! `[navigation]` (``kind = "ekf"``) and `[sensors]` keys exactly as the simulator
+//! builds it, fed one reading at a time at each sensor's own rate. A
+//! :class:`auvpf.Controller` of such a scenario owns one (``Controller.navigator``) and
+//! ``Controller.step_navigated`` closes the loop through it.
+
+use crate::errors::{from_scenario, scenario_error};
+use crate::scenario::PyScenario;
+use auvpf_core::navigation::{Channel, Entry, NavError, NavSignals, Navigator, Reading};
+use auvpf_core::signal::Signals;
+use auvpf_core::state::State;
+use auvpf_sim::navigation::NavigationKind;
+use auvpf_sim::{Scenario, ScenarioError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// The navigation filter of a scenario.
+#[pyclass(module = "auvpf", name = "Navigator")]
+pub struct PyNavigator {
+    pub(crate) inner: Navigator<Vec<Entry>>,
+}
+
+/// The navigator of a validated scenario with `navigation.kind = "ekf"`.
+pub(crate) fn of_scenario(s: &Scenario) -> Result<Navigator<Vec<Entry>>, ScenarioError> {
+    if s.navigation.kind != NavigationKind::Ekf {
+        return Err(ScenarioError::invalid(
+            "navigation.kind",
+            "is \"none\": a navigator needs `navigation.kind = \"ekf\"`",
+        ));
+    }
+    let sensors = auvpf_sim::build::sensors(s)?;
+    let (params, history) = s
+        .navigation
+        .resolve(s.sample_time, s.vehicle.model(), &sensors)?;
+    Ok(Navigator::new(params, vec![Entry::EMPTY; history])?)
+}
+
+/// A refusal of the core as a `ScenarioError` naming what was refused.
+pub(crate) fn refused(py: Python<'_>, e: NavError) -> PyErr {
+    let key = match e {
+        NavError::NonFinite(name) => name,
+        NavError::TooOld { .. } => "age",
+        NavError::Duplicate(_) => "channel",
+        NavError::NotStarted | NavError::Diverged => "navigator",
+    };
+    let reason = e.to_string();
+    scenario_error(py, format!("{key}: {reason}"), Some(key.into()), reason)
+}
+
+#[pymethods]
+impl PyNavigator {
+    /// The navigator of ``scenario`` (a name, a path or an :class:`auvpf.Scenario`, with
+    /// ``set`` applied as the CLI's ``--set``), which must have ``navigation.kind =
+    /// "ekf"``: its noise keys resolved from ``[sensors]``, its history sized to the
+    /// largest latency, the scenario's sample time and nominal vehicle model. Call
+    /// :meth:`reset` before anything else.
+    #[new]
+    #[pyo3(signature = (scenario, *, set=None))]
+    fn new(
+        py: Python<'_>,
+        scenario: &Bound<'_, PyAny>,
+        set: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let s = PyScenario::from_arg(py, scenario, set, 1)?;
+        let inner = of_scenario(&s.inner).map_err(|e| from_scenario(py, &e))?;
+        Ok(Self { inner })
+    }
+
+    /// Starts (again) from the state (x, z in m, θ in rad, u, w in m/s, q in rad/s),
+    /// the first readings: the biases, disturbances and current at 0, the initial
+    /// covariance, an empty history.
+    // The six states as six arguments, as `Controller.step` takes them, plus `py`.
+    #[allow(clippy::too_many_arguments)]
+    fn reset(
+        &mut self,
+        py: Python<'_>,
+        x: f64,
+        z: f64,
+        theta: f64,
+        u: f64,
+        w: f64,
+        q: f64,
+    ) -> PyResult<()> {
+        self.inner
+            .reset(&State::from_values([x, z, theta, u, w, q]))
+            .map_err(|e| refused(py, e))
+    }
+
+    /// A reading of ``channel`` (``"x"``, ``"z"``, ``"theta"``, ``"u"``, ``"w"``,
+    /// ``"q"``) that arrived now, describing the sample ``age`` samples ago (the
+    /// sensor's latency over the sample time). Fused by the next :meth:`estimate` or
+    /// :meth:`step`.
+    #[pyo3(signature = (channel, value, age=0))]
+    fn update(&mut self, py: Python<'_>, channel: &str, value: f64, age: u32) -> PyResult<()> {
+        let Some(c) = Channel::ALL.into_iter().find(|c| c.name() == channel) else {
+            let reason = format!(
+                "`{channel}` is not a channel: one of \"x\", \"z\", \"theta\", \"u\", \"w\", \"q\""
+            );
+            return Err(scenario_error(
+                py,
+                format!("channel: {reason}"),
+                Some("channel".into()),
+                reason,
+            ));
+        };
+        self.inner
+            .update(Reading {
+                channel: c,
+                value,
+                age,
+            })
+            .map_err(|e| refused(py, e))
+    }
+
+    /// The estimate ``(x, z, theta, u, w, q)`` at the current sample, every reading so
+    /// far fused, through the output stage: what the controller should get now.
+    fn estimate(&mut self) -> (f64, f64, f64, f64, f64, f64) {
+        let v = self.inner.estimate().values();
+        (v[0], v[1], v[2], v[3], v[4], v[5])
+    }
+
+    /// Advances to the next sample with the inputs (F_u in N, F_q in N·m) applied until
+    /// then. A refused step leaves the navigator as it was.
+    fn step(&mut self, py: Python<'_>, f_u: f64, f_q: f64) -> PyResult<()> {
+        self.inner.step(f_u, f_q).map_err(|e| refused(py, e))
+    }
+
+    /// The signals as of the last call, named as a run's trajectory columns: ``x_nav``
+    /// … ``q_nav`` (the filter's estimate), ``P_x`` … ``P_q`` (its variances),
+    /// ``nis_<ch>`` (the latest NIS) and ``rejected_<ch>`` (the gate's rejections).
+    #[getter]
+    fn telemetry<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let mut values = [0.0; 24];
+        let n = self.inner.telemetry().signals().write(&mut values);
+        for (s, v) in NavSignals::SIGNALS.iter().zip(&values[..n]) {
+            d.set_item(s.name, v)?;
+        }
+        Ok(d)
+    }
+
+    /// The units of :attr:`telemetry`'s values, by key.
+    #[getter]
+    fn telemetry_units(&self) -> Vec<(&'static str, &'static str)> {
+        NavSignals::SIGNALS
+            .iter()
+            .map(|s| (s.name, s.unit))
+            .collect()
+    }
+
+    /// Per channel, whether it has had no accepted reading for longer than
+    /// ``navigation.timeout``.
+    #[getter]
+    fn stale<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (c, t) in Channel::ALL.iter().zip(&self.inner.telemetry().channels) {
+            d.set_item(c.name(), t.stale)?;
+        }
+        Ok(d)
+    }
+
+    /// The oldest reading it can fuse, samples.
+    #[getter]
+    fn max_age(&self) -> u32 {
+        self.inner.max_age()
+    }
+
+    /// Sample period T, s: call :meth:`step` once every T seconds.
+    #[getter]
+    fn sample_time(&self) -> f64 {
+        self.inner.sample_time()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Navigator(sample_time={:?}, max_age={})",
+            self.inner.sample_time(),
+            self.inner.max_age()
+        )
+    }
+}
