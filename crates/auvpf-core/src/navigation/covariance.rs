@@ -6,8 +6,8 @@
 // Matrix algebra reads as its indices: P_ij, not iterator chains.
 #![allow(clippy::needless_range_loop)]
 
+use super::channel::N;
 use super::prediction::Sparse;
-use super::N;
 
 /// The vehicle's states (x, z, θ, u, w, q): the only rows the Jacobian has.
 const V: usize = 6;

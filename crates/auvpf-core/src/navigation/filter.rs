@@ -1,10 +1,10 @@
 //! The multi-rate EKF with latency compensation (module doc of [`super`]).
 
+use super::channel::{Channel, Reading, StateIndex, N};
 use super::covariance::Covariance;
 use super::history::{Entry, Slot, Status};
 use super::params::{empty_history, NavigatorParams};
 use super::prediction::{NominalModel, Options, Sparse};
-use super::{Channel, Reading, StateIndex, N};
 use crate::error::ParamError;
 use crate::math::wrap_angle;
 use crate::state::State;
@@ -121,6 +121,8 @@ pub struct Navigator<H> {
     started: bool,
     /// The oldest age with a reading not yet fused.
     pending_from: Option<usize>,
+    /// Fusions so far (wrapping): the one a gated reading belongs to.
+    fusion: u32,
     /// The estimate at the current sample and its covariance (every reading fused).
     x: [f64; N],
     p: Covariance,
@@ -177,6 +179,7 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
             filled: 0,
             started: false,
             pending_from: None,
+            fusion: 0,
             x: [0.0; N],
             p: Covariance::diagonal(&[0.0; N]),
             output: [0.0; 6],
@@ -248,6 +251,7 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
             value: r.value,
             inflation: 0.0,
             status: Status::Pending,
+            fusion: 0,
         };
         self.pending_from = Some(self.pending_from.map_or(age, |a| a.max(age)));
         Ok(())
@@ -371,6 +375,7 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
         let Some(oldest) = self.pending_from.take() else {
             return;
         };
+        self.fusion = self.fusion.wrapping_add(1);
         let (saved_x, saved_p) = (self.x, self.p);
         let start = self.slot(oldest);
         let entry = self.history.as_mut()[start];
@@ -392,13 +397,22 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
                 ) {
                     // Unreachable for a vehicle's numbers; never keep a non-finite state:
                     // back to the estimate before this fusion, the new readings refused.
-                    self.reject_pending(oldest);
+                    self.refuse_fusion(oldest);
                     (self.x, self.p) = (saved_x, saved_p);
                     return;
                 }
                 let next = self.slot(age - 1);
                 store_prior(&mut self.history.as_mut()[next], &x, &p);
             }
+        }
+        // A reading fused at the current sample has no prediction after it to check it:
+        // never keep a non-finite state (readings far outside any vehicle's range).
+        if !(x.iter().all(|v| v.is_finite())
+            && p.variances().iter().all(|v| v.is_finite() && *v >= 0.0))
+        {
+            self.refuse_fusion(oldest);
+            (self.x, self.p) = (saved_x, saved_p);
+            return;
         }
         self.x = x;
         self.p = p;
@@ -445,6 +459,7 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
                     t.rejected_in_a_row += 1;
                     slot.status = Status::Rejected;
                 }
+                slot.fusion = self.fusion;
                 if slot.status == Status::Accepted {
                     self.last_accepted[c as usize] = self.telemetry.sample;
                 }
@@ -460,16 +475,31 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
         }
     }
 
-    /// Marks every pending reading of the last `oldest` + 1 samples rejected.
-    fn reject_pending(&mut self, oldest: usize) {
+    /// Takes back the current fusion, which would leave non-finite numbers: every
+    /// reading it gated (accepted or rejected) and every one still pending in the last
+    /// `oldest` + 1 samples is rejected and counted so (the readings of earlier fusions
+    /// keep their status).
+    fn refuse_fusion(&mut self, oldest: usize) {
+        let fusion = self.fusion;
         for age in 0..=oldest {
             let i = self.slot(age);
             for c in Channel::ALL {
                 let slot = &mut self.history.as_mut()[i].readings[c as usize];
-                if slot.status == Status::Pending {
-                    slot.status = Status::Rejected;
-                    self.telemetry.channels[c as usize].rejected += 1;
+                let t = &mut self.telemetry.channels[c as usize];
+                let gated_now = slot.fusion == fusion;
+                match slot.status {
+                    Status::Pending => t.rejected += 1,
+                    Status::Accepted if gated_now => {
+                        t.accepted -= 1;
+                        t.rejected += 1;
+                        if slot.inflation != 0.0 {
+                            t.reacquired -= 1;
+                        }
+                    }
+                    _ => continue,
                 }
+                slot.status = Status::Rejected;
+                slot.inflation = 0.0;
             }
         }
     }

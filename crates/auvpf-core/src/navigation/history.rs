@@ -1,7 +1,7 @@
 //! One sample of the estimator's history: what re-propagation from that sample needs.
 
+use super::channel::N;
 use super::covariance::PACKED;
-use super::N;
 
 /// One past sample of a [`super::Navigator`]: the prior estimate and covariance at that
 /// sample (before its readings), the inputs applied from it to the next, and its
@@ -40,6 +40,9 @@ pub(crate) struct Slot {
     /// Variance added to the measured state before fusing (re-acquisition), or 0.
     pub(crate) inflation: f64,
     pub(crate) status: Status,
+    /// The fusion that gated it (the navigator's count), so that a fusion refused
+    /// afterwards can take back what it accepted.
+    pub(crate) fusion: u32,
 }
 
 impl Slot {
@@ -47,6 +50,7 @@ impl Slot {
         value: 0.0,
         inflation: 0.0,
         status: Status::Empty,
+        fusion: 0,
     };
 }
 

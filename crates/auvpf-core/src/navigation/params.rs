@@ -1,7 +1,7 @@
 //! The estimator's parameters: the `[navigation]` keys of a scenario (SPEC §15), each
 //! validated here and named by its key.
 
-use super::{Channel, StateIndex, N};
+use super::channel::{Channel, StateIndex, N};
 use crate::error::{non_negative, positive, ParamError, Violation};
 use crate::model::VehicleParams;
 

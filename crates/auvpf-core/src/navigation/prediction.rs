@@ -1,7 +1,7 @@
 //! The prediction model: the nominal Eq. (1)–(2) with the estimated disturbances and
 //! current, its rate f(x, F) and its Jacobian ∂f/∂x (sparse: 28 entries at most).
 
-use super::{StateIndex as S, N};
+use super::channel::{StateIndex as S, N};
 use crate::model::{kinematics_with, BodyState, Dynamics, VehicleParams};
 
 /// The coefficients of Eq. (2) the Jacobian needs, each over its mass (as in

@@ -2,7 +2,7 @@
 //! the trajectory columns `*_nav`, `P_*`, `nis_*`, `rejected_*` of a run with
 //! `[navigation]`, the Python telemetry keys and the C signal names.
 
-use super::NavTelemetry;
+use super::filter::NavTelemetry;
 
 crate::signals! {
     /// The filter's estimate of the six vehicle states, their variances, and per channel
