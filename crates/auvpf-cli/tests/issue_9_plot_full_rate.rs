@@ -66,3 +66,48 @@ fn run_plot_draws_every_sample_and_plot_draws_the_csv() {
         std::fs::read(csv_dir.join("inputs.png")).unwrap()
     );
 }
+
+/// SPEC §15: a run with `[navigation]` gets the navigation figure (truth, readings,
+/// estimate, ±2σ), at full rate with `--plot` and from the CSV; a run without it has no
+/// such figure and no notice about it.
+#[test]
+fn a_navigation_run_has_the_navigation_figure() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("navigation_figure");
+    let _ = std::fs::remove_dir_all(&dir);
+    let (nav, plain) = (dir.join("nav"), dir.join("plain"));
+    for (scenario, out) in [("ocean-nav", &nav), ("ocean", &plain)] {
+        let o = auvpf(&[
+            "run",
+            scenario,
+            "--set",
+            "duration=3",
+            "--plot",
+            "-q",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert!(
+            !String::from_utf8_lossy(&o.stderr).contains("navigation"),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    let (w, h, full) = png(&nav.join("plots").join("navigation.png"));
+    assert!(w > 0 && h > 0);
+    assert!(!plain.join("plots").join("navigation.png").exists());
+    let csv = dir.join("from-csv");
+    assert!(auvpf(&[
+        "plot",
+        nav.to_str().unwrap(),
+        "--out",
+        csv.to_str().unwrap()
+    ])
+    .status
+    .success());
+    let (_, _, decimated) = png(&csv.join("navigation.png"));
+    assert_ne!(
+        full, decimated,
+        "the --plot figure is drawn from every sample"
+    );
+}

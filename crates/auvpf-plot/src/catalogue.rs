@@ -20,6 +20,19 @@ pub(crate) enum Signal {
     Diff(&'static str, &'static str),
     /// |a| (error magnitudes on a log axis).
     Abs(&'static str),
+    /// a ± 2√max(v, 0): an estimate `a` and its variance `v`, the edge of its ±2σ band
+    /// (`true` for +, `false` for −).
+    TwoSigma(&'static str, &'static str, bool),
+}
+
+/// a ± 2√max(v, 0).
+pub(crate) fn two_sigma(a: f64, v: f64, upper: bool) -> f64 {
+    let s = 2.0 * v.max(0.0).sqrt();
+    if upper {
+        a + s
+    } else {
+        a - s
+    }
 }
 
 impl Signal {
@@ -31,6 +44,7 @@ impl Signal {
             Self::WrapDiff(a, b) => format!("wrap({a}-{b})"),
             Self::Diff(a, b) => format!("{a}-{b}"),
             Self::Abs(a) => format!("|{a}|"),
+            Self::TwoSigma(a, v, up) => format!("{a}{}2sqrt({v})", if up { "+" } else { "-" }),
         }
     }
 
@@ -39,7 +53,7 @@ impl Signal {
         match self {
             Self::Col(c) | Self::Abs(c) => vec![c],
             Self::Alpha => vec!["w", "u"],
-            Self::WrapDiff(a, b) | Self::Diff(a, b) => vec![a, b],
+            Self::WrapDiff(a, b) | Self::Diff(a, b) | Self::TwoSigma(a, b, _) => vec![a, b],
         }
     }
 
@@ -51,6 +65,7 @@ impl Signal {
             Self::WrapDiff(a, b) => zip_with(t.col(a)?, t.col(b)?, |a, b| wrap_pi(a - b)),
             Self::Diff(a, b) => zip_with(t.col(a)?, t.col(b)?, |a, b| a - b),
             Self::Abs(a) => Some(t.col(a)?.iter().map(|v| v.abs()).collect()),
+            Self::TwoSigma(a, v, up) => zip_with(t.col(a)?, t.col(v)?, |a, v| two_sigma(a, v, *up)),
         }
     }
 }
@@ -244,6 +259,7 @@ pub(crate) fn specs() -> Vec<FigSpec> {
         actuators(),
         uncertainties(),
         estimation_errors(),
+        navigation(),
         ntd(),
         attack(),
     ]
@@ -471,6 +487,57 @@ pub(crate) fn estimation_errors() -> FigSpec {
                 "d_v_hat",
                 "d_v",
             ),
+        ],
+    }
+}
+
+/// `navigation`: truth, the sensors' readings and the navigation filter's estimate with
+/// its ±2σ band, for depth, pitch, heave and surge.
+pub(crate) fn navigation() -> FigSpec {
+    let band = |caption, y, truth, meas, nav, var| {
+        let edge = |up| Sig {
+            label: if up {
+                "estimate + 2σ"
+            } else {
+                "estimate − 2σ"
+            },
+            signal: Signal::TwoSigma(nav, var, up),
+            variant: 1,
+            tone: Tone::Secondary,
+        };
+        panel(
+            caption,
+            y,
+            vec![
+                reference("truth", truth),
+                col("reading", meas, 2),
+                col("estimate", nav, 0),
+                edge(true),
+                edge(false),
+            ],
+        )
+    };
+    FigSpec {
+        stem: "navigation",
+        title: "navigation: truth, readings, estimate",
+        caption: "The true state, what the sensors delivered (held, delayed) and the \
+                  navigation filter's estimate that the controller got, with the filter's \
+                  ±2σ band (2√P of its own estimate, drawn about the estimate).",
+        // Only runs with `[navigation]` have these columns: no notice for the others.
+        requires: None,
+        vehicle_has: Some("z_nav"),
+        panels: vec![
+            band("depth z", "z (m)", "z", "z_meas", "z_nav", "P_z"),
+            band(
+                "pitch θ",
+                "θ (rad)",
+                "theta",
+                "theta_meas",
+                "theta_nav",
+                "P_theta",
+            ),
+            band("heave speed w", "w (m/s)", "w", "w_meas", "w_nav", "P_w"),
+            band("surge speed u", "u (m/s)", "u", "u_meas", "u_nav", "P_u"),
         ],
     }
 }

@@ -56,6 +56,7 @@ pub mod controller;
 pub mod convert;
 pub mod errors;
 pub mod gym;
+pub mod navigator;
 pub mod run;
 pub mod scenario;
 pub mod sweep;
@@ -87,6 +88,7 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scenario::PyScenario>()?;
     m.add_class::<controller::PyController>()?;
     m.add_class::<controller::PyCommand>()?;
+    m.add_class::<navigator::PyNavigator>()?;
     m.add_class::<gym::PyEnv>()?;
     m.add_class::<gym::PyVecEnv>()?;
     m.add("_OBSERVATION", gym::OBSERVATION.to_vec())?;

@@ -5,6 +5,7 @@ use crate::elementary;
 use crate::error::ScenarioError;
 use crate::faults::{self, FaultEvent, Faults};
 use crate::metrics::{ActuatorSample, MetricSample, Metrics, MetricsAccumulator};
+use crate::navigation::InTheLoop;
 use crate::ocean::surface::{breaks_surface, SurfaceMode};
 use crate::plant::{Actuators, Forces, Plant, PlantState, SeaSample, State, TrueUncertainty};
 use crate::recorder::Sink;
@@ -16,6 +17,7 @@ use auvpf_core::controller::{Controller, Signals as Declared, Telemetry};
 use auvpf_core::frenet::FrenetErrors;
 use auvpf_core::math::wrap_angle;
 use auvpf_core::model::{attack_angle, Dynamics};
+use auvpf_core::navigation::NavSignals;
 use auvpf_core::path::Path;
 use auvpf_core::signal::Signals;
 use auvpf_core::supervisor::{
@@ -235,6 +237,8 @@ pub struct Layout {
     pub faults: bool,
     /// `mode`, `mode_reason`, … (`[supervisor]`).
     pub supervisor: bool,
+    /// The estimator's signals `x_nav` … `rejected_q` (`[navigation]` on, SPEC §15).
+    pub navigation: bool,
 }
 
 /// What the controller saw: the measured state, trajectory column names.
@@ -276,6 +280,8 @@ pub struct Stepper<C> {
     ctrl: C,
     plant: Plant,
     sensors: Sensors,
+    /// The estimator between the sensors and the controller (`[navigation]`).
+    navigation: InTheLoop,
     path: AnyPath,
     nominal: Dynamics,
     state: PlantState,
@@ -307,6 +313,9 @@ pub struct Stepper<C> {
     surface: FreeSurface,
     /// The measurement of sample k when taken ahead of its step ([`Stepper::measurement`]).
     pending: Option<Measurement>,
+    /// What the controller sees at sample k, taken ahead with `pending` (the
+    /// navigator's estimate, which fuses the readings once).
+    pending_seen: Option<Measurement>,
     /// `[supervisor]`, its limits and what it did; `[[faults]]` (SPEC §16).
     supervisor: Option<(Supervisor, CommandLimits, Watch)>,
     faults: Option<Faults>,
@@ -325,6 +334,7 @@ where
     pub fn new(s: &Scenario, ctrl: C, every: u64) -> Result<Self, ScenarioError> {
         let plant = build::plant(s)?;
         let sensors = build::sensors(s)?;
+        let navigation = build::navigation(s, &sensors)?;
         let path = build::path(s)?;
         let faults = build::faults(s)?;
         let supervisor = build::supervisor(s)?.map(|sup| {
@@ -341,6 +351,7 @@ where
             sensors: !sensors.is_ideal() || faults.as_ref().is_some_and(Faults::touches_sensors),
             faults: faults.is_some(),
             supervisor: supervisor.is_some(),
+            navigation: navigation.is_on(),
         };
         let signals = ctrl.signals();
         let estimates = Estimates::of(&signals);
@@ -355,6 +366,7 @@ where
             ctrl,
             plant,
             sensors,
+            navigation,
             path,
             nominal: s.vehicle.model().dynamics(),
             state: build::initial_state(s),
@@ -379,6 +391,7 @@ where
             row: Values::default(),
             surface: FreeSurface::of(s),
             pending: None,
+            pending_seen: None,
             supervisor,
             faults,
             fault_events: s.faults.clone(),
@@ -403,6 +416,7 @@ where
             measured: v,
             faults: &[0.0; 2],
             supervisor: &SupervisorSignals::default(),
+            navigation: None,
         };
         let mut header = Header::default();
         row.columns(&self.layout, &mut header);
@@ -451,17 +465,24 @@ where
     }
 
     /// What the controller will read at the coming sample k, for a caller that must see
-    /// it before the controller steps (None once the run has ended). The sensors take
-    /// it once: [`Stepper::step`] then uses this very measurement, so looking ahead
-    /// changes no draw and no number.
+    /// it before the controller steps (None once the run has ended): the sensors'
+    /// reading, or with `[navigation]` the navigator's estimate. The sensors take it once
+    /// and the navigator fuses it once: [`Stepper::step`] then uses these very values,
+    /// so looking ahead changes no draw and no number.
     pub fn measurement(&mut self) -> Option<Measurement> {
         if self.done {
             return None;
         }
         if self.pending.is_none() {
-            self.pending = Some(self.measure());
+            let reading = self.measure();
+            self.pending = Some(reading);
+            self.pending_seen =
+                Some(
+                    self.navigation
+                        .see(self.k, &self.state.vehicle, &reading, &self.sensors),
+                );
         }
-        self.pending
+        self.pending_seen
     }
 
     /// The sensors' reading of sample k (the true state when they are ideal).
@@ -501,12 +522,18 @@ where
             None => self.measure(),
         };
         let measured = &reading;
-        let mut cmd = self.ctrl.step(measured);
+        let seen = match self.pending_seen.take() {
+            Some(e) => e,
+            None => self
+                .navigation
+                .see(k, &self.state.vehicle, measured, &self.sensors),
+        };
+        let mut cmd = self.ctrl.step(&seen);
         if let Some((sup, limits, watch)) = self.supervisor.as_mut() {
             let d = sup.step(&Inputs {
                 t,
                 measurement: measured,
-                estimate: None,
+                estimate: layout.navigation.then_some(&seen),
                 ages: &self.ages,
                 command: &cmd,
                 limits,
@@ -520,11 +547,12 @@ where
                 self.plant.step_current(f.current_step(t));
             }
         }
+        self.navigation.applied(&cmd, measured);
         let tel = self.ctrl.telemetry();
-        // Metrics and the error columns are the truth: with real sensors the controller's
-        // own errors (from its measurements) are not; measure the true state against the
-        // controller's virtual target.
-        let truth = if layout.sensors {
+        // Metrics and the error columns are the truth: with real sensors (or an
+        // estimate) the controller's own errors are not; measure the true state against
+        // the controller's virtual target.
+        let truth = if layout.sensors || layout.navigation {
             true_errors(&self.state.vehicle, &self.path, tel.omega)
         } else {
             FrenetErrors {
@@ -580,6 +608,7 @@ where
                     .supervisor
                     .as_ref()
                     .map_or(&NO_SUPERVISOR, |(s, ..)| s.telemetry()),
+                navigation: self.navigation.row(),
             };
             self.row.0.clear();
             r.columns(&layout, &mut self.row);
@@ -620,10 +649,12 @@ where
 
     /// The outcome: metrics over every sample simulated, and the failure if there was one.
     pub fn finish(self) -> RunOutcome {
+        let mut metrics = self.metrics.finish();
+        metrics.navigation = self.navigation.finish();
         RunOutcome {
             scenario: self.scenario,
             controller: self.ctrl.name(),
-            metrics: self.metrics.finish(),
+            metrics,
             samples: self.samples,
             failure: self.failure,
             supervisor: self.supervisor.map(|(.., w)| w.finish()),
@@ -766,6 +797,8 @@ struct Row<'a> {
     /// The fault state ([`faults::COLUMNS`]) and the supervisor's signals.
     faults: &'a [f64; 2],
     supervisor: &'a SupervisorSignals,
+    /// The estimator's signals at this sample (navigation on; the header has none).
+    navigation: Option<&'a NavSignals>,
 }
 
 impl Row<'_> {
@@ -818,6 +851,11 @@ impl Row<'_> {
             let mut v = [0.0; 8];
             let n = self.supervisor.write(&mut v);
             out.group(SupervisorSignals::SIGNALS.iter().map(|s| &s.name), &v[..n]);
+        }
+        if layout.navigation {
+            let mut v = [0.0; 24];
+            let n = self.navigation.copied().unwrap_or_default().write(&mut v);
+            out.group(crate::navigation::columns(), &v[..n]);
         }
     }
 }
