@@ -44,8 +44,9 @@ use stats::Stats;
 pub struct Options {
     /// Ticks per second [default: the controller's 1/T], Hz.
     pub rate_hz: Option<f64>,
-    /// Wall-clock time to serve, s: the loop stops after ⌈duration · rate⌉ ticks, or at the
-    /// scenario's end if sooner [default: the whole scenario].
+    /// Wall-clock time to serve, s: ⌈duration · rate⌉ ticks, the scenario then shortened to
+    /// that many samples (duration = (ticks − 1) · T, so the served run is `auvpf run`'s of
+    /// the scenario it reports); the whole scenario when that is no longer [default].
     pub duration: Option<f64>,
     /// SCHED_FIFO priority (1–99 on Linux) [default: the normal scheduler].
     pub fifo: Option<i32>,
@@ -106,6 +107,8 @@ pub struct Timing {
 /// A served run: the run's outcome (as `auvpf run`'s), its recorded samples, the timing.
 #[derive(Debug)]
 pub struct Served {
+    /// The scenario run: the given one, shortened by [`Options::duration`].
+    pub scenario: Scenario,
     /// Metrics and status, equal to `auvpf run`'s for the same samples.
     pub outcome: RunOutcome,
     /// Every `every`-th sample, as `auvpf run` records them.
@@ -154,15 +157,20 @@ pub fn serve(s: &Scenario, o: &Options) -> Result<Result<Served, RunError>, Stri
 }
 
 fn serve_checked(s: &Scenario, o: &Options, period: i64) -> Result<Served, RunError> {
-    let mut warnings = Vec::new();
-    let privileges = Privileges::acquire(o, &mut warnings);
     let rate_hz = o.rate_hz.unwrap_or(1.0 / s.sample_time);
-    let mut ctrl = auvpf_sim::build::controller(s)?;
-    let mut run = Stepper::new(s, &mut ctrl, o.every)?;
-    let total = run.total_samples();
+    let mut s = s.clone();
+    let total = s.steps() + 1;
     let ticks = o
         .duration
         .map_or(total, |d| ((d * rate_hz).ceil() as u64).clamp(1, total));
+    if ticks < total {
+        s.duration = (ticks - 1) as f64 * s.sample_time;
+        debug_assert_eq!(s.steps() + 1, ticks);
+    }
+    let mut warnings = Vec::new();
+    let privileges = Privileges::acquire(o, &mut warnings);
+    let mut ctrl = auvpf_sim::build::controller(&s)?;
+    let mut run = Stepper::new(&s, &mut ctrl, o.every)?;
     // Everything the loop writes is allocated (and with mlockall locked) beforehand.
     let mut sink = MemorySink::default();
     let columns = run.columns();
@@ -207,6 +215,7 @@ fn serve_checked(s: &Scenario, o: &Options, period: i64) -> Result<Served, RunEr
     drop(privileges);
     sink.finish()?;
     Ok(Served {
+        scenario: s,
         outcome: run.finish(),
         trajectory: sink,
         timing,

@@ -2,6 +2,7 @@
 //! the pace; refused privileges are warnings; bad options are refused by name.
 
 use auvpf_rt::{serve, Options, Served};
+use auvpf_sim::load::Source;
 use auvpf_sim::recorder::MemorySink;
 use auvpf_sim::run::simulate;
 use auvpf_sim::{builtin, Scenario};
@@ -71,26 +72,34 @@ fn at_the_controllers_own_rate_too() {
 }
 
 #[test]
-fn duration_stops_after_ceil_duration_times_rate_ticks_a_prefix_of_the_run() {
-    let s = scenario("uncertain", 0.3);
+fn duration_serves_ceil_duration_times_rate_ticks_of_the_scenario_shortened_to_them() {
+    let s = scenario("ocean", 0.3);
     let o = Options {
         duration: Some(0.0021),
         ..options(Some(10_000.0))
     };
     let got = served(&s, &o);
-    // ⌈0.0021 · 10 000⌉ = 21 ticks = the run's first 21 samples.
+    // ⌈0.0021 · 10 000⌉ = 21 ticks: the scenario of 20 samples' duration, run in full.
     assert_eq!(got.timing.ticks, 21);
-    let mut reference = MemorySink::default();
-    simulate(&s, 1, &mut reference).unwrap();
-    let n = got.trajectory.data.len();
-    assert_eq!(n, 21 * reference.columns.len());
-    assert_eq!(bits(&got.trajectory).1, bits(&reference).1[..n].to_vec());
-    // Longer than the scenario: the scenario's end.
+    assert_eq!(got.scenario.duration, 20.0 * s.sample_time);
+    assert_same_as_run(&got.scenario, &got);
+    // Through its TOML too (the scenario.toml `auvpf serve --out` writes).
+    let (again, _) = Scenario::load(
+        &Source {
+            origin: "scenario.toml".into(),
+            text: got.scenario.to_toml(),
+        },
+        &[],
+    )
+    .unwrap();
+    assert_same_as_run(&again, &got);
+    // Longer than the scenario: the scenario as it is.
     let o = Options {
         duration: Some(1e3),
         ..options(Some(50_000.0))
     };
-    assert_eq!(served(&s, &o).timing.ticks, 301);
+    let got = served(&s, &o);
+    assert_eq!((got.timing.ticks, got.scenario.duration), (301, 0.3));
 }
 
 #[test]
