@@ -41,6 +41,10 @@ pub enum Command {
     /// parallel), nominal or robust over perturbed plants.
     #[command(after_help = examples::TUNE)]
     Tune(TuneArgs),
+    /// Run one scenario's closed loop in real time (monotonic absolute-deadline timer,
+    /// SCHED_FIFO and mlockall when permitted) and report its jitter and deadline misses.
+    #[command(after_help = examples::SERVE)]
+    Serve(ServeArgs),
     /// Serve the browser playground (built by scripts/build-web.sh) on this machine.
     #[command(after_help = examples::SERVE_WEB)]
     ServeWeb(ServeWebArgs),
@@ -288,6 +292,37 @@ pub struct MergeArgs {
     /// Print only errors.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct ServeArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Ticks per second [default: the controller's sample rate 1/T]. Every tick is one
+    /// controller sample whatever the rate, so the run is `auvpf run`'s bit for bit.
+    #[arg(long, value_name = "HZ")]
+    pub rate: Option<f64>,
+    /// Wall-clock seconds to serve: ceil(S × rate) ticks, the scenario shortened to them
+    /// [default: the whole scenario].
+    #[arg(long, value_name = "S")]
+    pub duration: Option<f64>,
+    /// Run the loop under SCHED_FIFO at this priority (1–99); refused (no root or
+    /// CAP_SYS_NICE): a warning, and the normal scheduler.
+    #[arg(long, value_name = "PRIO", value_parser = clap::value_parser!(i32).range(1..=99))]
+    pub fifo: Option<i32>,
+    /// Lock the process's memory (mlockall); refused: a warning, and unlocked memory.
+    #[arg(long)]
+    pub mlock: bool,
+    /// Also write the run directory (trajectory.csv, summary.json, scenario.toml) and
+    /// timing.json (the jitter statistics) into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// With --out: record every N-th sample in trajectory.csv.
+    #[arg(long, default_value_t = 10, value_parser = at_least_one)]
+    pub every: u64,
+    /// Controller to use (same as --set controller.kind=NAME).
+    #[arg(long)]
+    pub controller: Option<String>,
 }
 
 #[derive(Debug, Args)]

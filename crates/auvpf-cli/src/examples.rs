@@ -26,6 +26,8 @@ Examples (in an empty directory, each works after the ones before it):
   auvpf merge runs/uncertain-sweep-shard-*         join the shards into runs/uncertain-sweep
   auvpf tune remus-tanh --param controller.k1=0.2:20:log --budget 30
                                                    gains for your vehicle (seeded CMA-ES)
+  auvpf serve uncertain --duration 1 --fifo 50 --mlock
+                                                   the closed loop in real time for 1 s: jitter, misses
   auvpf serve-web --port 0                         the browser playground, on a free port it prints
                                                    (build it first: scripts/build-web.sh; Ctrl-C stops)
 
@@ -131,6 +133,17 @@ Examples:
   auvpf tune uncertain --param controller.k1=0.5:10:log --budget 10 \\
       --robust plant.scale.m11=uniform:0.7:1.3 --runs 3 --objective 'z_e.steady_max_abs + 1e-4*effort_F_q'
                                                    robust: every candidate on the same 3 perturbed plants";
+
+/// `auvpf serve --help`. Each takes its --duration of wall clock.
+pub const SERVE: &str = "\
+Examples:
+  auvpf serve uncertain --duration 1               1 s of the §5.2 loop at its 1 kHz: wake-up
+                                                   latency, compute time, deadline misses
+  auvpf serve uncertain --duration 1 --fifo 50 --mlock --out runs/rt
+                                                   under SCHED_FIFO 50, memory locked (root or
+                                                   CAP_SYS_NICE; else warned), timing.json too
+  auvpf serve case2 --rate 100 --duration 0.5      paced at 100 Hz: a slower wall clock, the
+                                                   same samples as auvpf run";
 
 /// `auvpf serve-web --help`. A server runs until it is stopped: the sequence test starts
 /// it, fetches its page and stops it.

@@ -22,15 +22,14 @@ pub struct OsError {
 impl fmt::Display for OsError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let text = std::io::Error::from_raw_os_error(self.errno);
+        let sched = self.call.starts_with("sched_");
         let hint = match self.errno {
-            libc::EPERM => {
-                " (needs root or CAP_SYS_NICE for SCHED_FIFO, CAP_IPC_LOCK or a large enough \
-                 `ulimit -l` for mlockall)"
-            }
-            libc::EINVAL => {
+            libc::EPERM if sched => " (SCHED_FIFO needs root or CAP_SYS_NICE)",
+            libc::EPERM => " (mlockall needs root, CAP_IPC_LOCK or a nonzero `ulimit -l`)",
+            libc::EINVAL if sched => {
                 " (the priority must be within sched_get_priority_min..max, 1..99 on Linux)"
             }
-            libc::ENOMEM => " (`ulimit -l` is below the process's size)",
+            libc::ENOMEM => " (the process is larger than `ulimit -l`)",
             _ => "",
         };
         write!(f, "{} refused: {text}{hint}", self.call)

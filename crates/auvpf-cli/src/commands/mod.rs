@@ -5,6 +5,7 @@ mod load;
 mod plot;
 mod run;
 mod scenarios;
+mod serve;
 mod serve_web;
 pub mod sweep;
 mod table;
@@ -24,6 +25,7 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, Report> {
         Command::Sweep(a) => sweep::sweep(a),
         Command::Merge(a) => sweep::merge(a),
         Command::Tune(a) => tune::tune(a),
+        Command::Serve(a) => serve::serve(a),
         Command::ServeWeb(a) => serve_web::serve_web(a),
     }
 }
