@@ -189,6 +189,7 @@ fn help_explains_the_tool_with_an_example_per_command() {
             "sweep",
             "merge",
             "tune",
+            "serve",
             "serve-web"
         ],
         "{text}"
