@@ -46,7 +46,7 @@ pub struct Options {
     pub rate_hz: Option<f64>,
     /// Wall-clock time to serve, s: ⌈duration · rate⌉ ticks, the scenario then shortened to
     /// that many samples (duration = (ticks − 1) · T, so the served run is `auvpf run`'s of
-    /// the scenario it reports); the whole scenario when that is no longer [default].
+    /// the scenario it reports); the whole scenario when that is no longer (and by default).
     pub duration: Option<f64>,
     /// SCHED_FIFO priority (1–99 on Linux) [default: the normal scheduler].
     pub fifo: Option<i32>,

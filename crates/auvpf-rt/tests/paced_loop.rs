@@ -171,7 +171,7 @@ fn bad_options_are_refused_naming_the_option() {
             "--duration: -1 s",
         ),
     ] {
-        let e = serve(&s, &o).err().expect("refused");
+        let e = serve(&s, &o).expect_err("refused");
         assert!(e.starts_with(needle), "{e}");
     }
 }
