@@ -149,6 +149,15 @@ impl Drop for Privileges {
     }
 }
 
+/// The deadline of the tick after one due at `deadline` whose step ended at `end` (ns),
+/// and how many grid deadlines were skipped: `deadline + period` when the step ended by
+/// then (ending exactly on it is on time), else the first deadline of the grid
+/// `deadline + j · period` after `end` (the module's policy on a missed deadline).
+pub fn next_deadline(deadline: i64, end: i64, period: i64) -> (i64, u64) {
+    let slots = ((end - deadline - 1).div_euclid(period) + 1).max(1);
+    (deadline + slots * period, slots as u64 - 1)
+}
+
 /// Runs a validated scenario's closed loop paced by `o` (see the module's doc).
 /// `Err(message)` for refused options, naming the option.
 pub fn serve(s: &Scenario, o: &Options) -> Result<Result<Served, RunError>, String> {
@@ -188,14 +197,12 @@ fn serve_checked(s: &Scenario, o: &Options, period: i64) -> Result<Served, RunEr
         let end = os::now_ns();
         latency.push(wake - deadline);
         compute.push(end - wake);
-        // The first grid deadline after `end` (the next one when on time).
-        // Ending exactly on the next deadline is on time.
-        let slots = ((end - deadline - 1).div_euclid(period) + 1).max(1);
-        if slots > 1 {
+        let (next, skip) = next_deadline(deadline, end, period);
+        if skip > 0 {
             misses += 1;
-            skipped += slots as u64 - 1;
+            skipped += skip;
         }
-        deadline += slots * period;
+        deadline = next;
         if !more {
             break;
         }
@@ -220,4 +227,21 @@ fn serve_checked(s: &Scenario, o: &Options, period: i64) -> Result<Served, RunEr
         trajectory: sink,
         timing,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::next_deadline;
+
+    #[test]
+    fn a_late_step_skips_to_the_next_grid_deadline() {
+        // Period 1000 ns, tick due at 5000.
+        assert_eq!(next_deadline(5000, 5002, 1000), (6000, 0)); // on time
+        assert_eq!(next_deadline(5000, 6000, 1000), (6000, 0)); // ends on the deadline
+        assert_eq!(next_deadline(5000, 6001, 1000), (7000, 1)); // just late: one slot
+        assert_eq!(next_deadline(5000, 7000, 1000), (7000, 1));
+        assert_eq!(next_deadline(5000, 8500, 1000), (9000, 3)); // 3.5 periods late
+                                                                // Woken early (cannot happen; the clock is monotonic): still the next deadline.
+        assert_eq!(next_deadline(5000, 4000, 1000), (6000, 0));
+    }
 }
