@@ -21,24 +21,41 @@ fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()
 }
 
+/// Runs `args --out OUT`, expects success, returns stdout.
+fn ok(args: &[&str], out: &Path) -> String {
+    let mut all = args.to_vec();
+    all.extend(["--out", out.to_str().unwrap()]);
+    let o = auvpf(&all);
+    assert!(o.status.success(), "{all:?}: {}", text(&o.stderr));
+    text(&o.stdout)
+}
+
+/// Each of `files` is the same bytes (and not empty) in directories `a` and `b`.
+fn same_files(a: &Path, b: &Path, files: &[&str]) {
+    for f in files {
+        let (x, y) = (
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+        );
+        assert!(x.len() > 100, "{f}");
+        assert!(
+            x == y,
+            "{f} differs between {} and {}",
+            a.display(),
+            b.display()
+        );
+    }
+}
+
 #[test]
 fn the_served_run_directory_is_auvpf_runs_byte_for_byte() {
     let dir = scratch("same");
     let (a, b) = (dir.join("served"), dir.join("run"));
-    let o = auvpf(&[
-        "serve",
-        "ocean",
-        "--set",
-        "duration=0.4",
-        "--rate",
-        "20000",
-        "--every",
-        "1",
-        "--out",
-        a.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", text(&o.stderr));
-    let stdout = text(&o.stdout);
+    let common = ["ocean", "--set", "duration=0.4", "--every", "1"];
+    let stdout = ok(
+        &[&["serve"], &common[..], &["--rate", "20000"]].concat(),
+        &a,
+    );
     assert!(
         stdout.starts_with(
             "ocean with eso-ntd-backstepping: ok, 401 ticks at 20000 Hz (period 50.00 µs)"
@@ -47,26 +64,8 @@ fn the_served_run_directory_is_auvpf_runs_byte_for_byte() {
     );
     assert!(stdout.contains("\nwake latency "), "{stdout}");
     assert!(stdout.contains("\ndeadline misses: "), "{stdout}");
-    let o = auvpf(&[
-        "run",
-        "ocean",
-        "--set",
-        "duration=0.4",
-        "--every",
-        "1",
-        "--quiet",
-        "--out",
-        b.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", text(&o.stderr));
-    for f in ["trajectory.csv", "summary.json", "scenario.toml"] {
-        let (x, y) = (
-            std::fs::read(a.join(f)).unwrap(),
-            std::fs::read(b.join(f)).unwrap(),
-        );
-        assert!(x.len() > 100, "{f}");
-        assert!(x == y, "{f} differs between serve and run");
-    }
+    ok(&[&["run"], &common[..], &["--quiet"]].concat(), &b);
+    same_files(&a, &b, &["trajectory.csv", "summary.json", "scenario.toml"]);
     let timing: serde_json::Value =
         serde_json::from_slice(&std::fs::read(a.join("timing.json")).unwrap()).unwrap();
     let t = &timing["timing"];
@@ -86,7 +85,7 @@ fn the_served_run_directory_is_auvpf_runs_byte_for_byte() {
 fn duration_shortens_the_scenario_and_its_toml_reruns_it() {
     let dir = scratch("duration");
     let (a, b) = (dir.join("served"), dir.join("again"));
-    let o = auvpf(&[
+    let args = [
         "serve",
         "case2",
         "--rate",
@@ -95,33 +94,16 @@ fn duration_shortens_the_scenario_and_its_toml_reruns_it() {
         "0.0205",
         "--every",
         "1",
-        "--out",
-        a.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", text(&o.stderr));
+    ];
+    let stdout = ok(&args, &a);
     // ⌈0.0205 · 10 000⌉ = 205 ticks: duration = 204 samples of 1 ms.
-    assert!(
-        text(&o.stdout).contains(": ok, 205 ticks at 10000 Hz"),
-        "{}",
-        text(&o.stdout)
-    );
+    assert!(stdout.contains(": ok, 205 ticks at 10000 Hz"), "{stdout}");
     let toml = a.join("scenario.toml");
-    let o = auvpf(&[
-        "run",
-        toml.to_str().unwrap(),
-        "--every",
-        "1",
-        "--quiet",
-        "--out",
-        b.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", text(&o.stderr));
-    for f in ["trajectory.csv", "summary.json"] {
-        assert!(
-            std::fs::read(a.join(f)).unwrap() == std::fs::read(b.join(f)).unwrap(),
-            "{f}"
-        );
-    }
+    ok(
+        &["run", toml.to_str().unwrap(), "--every", "1", "--quiet"],
+        &b,
+    );
+    same_files(&a, &b, &["trajectory.csv", "summary.json"]);
 }
 
 /// Whether this process runs as root (`id -u`).
