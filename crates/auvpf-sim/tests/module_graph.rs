@@ -253,6 +253,7 @@ fn every_crate_imports_its_modules_without_cycles() {
         "auvpf-web",
         "auvpf-probe",
         "auvpf-fmi",
+        "auvpf-rt",
     ];
     // The one cycle left: plant/mod.rs declares the plant's state types and its
     // vehicle enum, which calm.rs and sea.rs (the two integrators it dispatches to) use.
