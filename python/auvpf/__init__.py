@@ -21,6 +21,9 @@ same keys, validation, messages and numbers:
   installed), summaries and statistics the dicts of ``summary.json`` and ``stats.json``.
 - :class:`Controller` is any controller of a scenario as an object you step from your own
   simulator: ``F_u, F_q = ctrl.step(x, z, theta, u, w, q)`` once per sample period.
+- :class:`Navigator` is the navigation filter of a scenario with ``navigation.kind =
+  "ekf"`` (SPEC §15), fed each sensor's readings at its own rate; a :class:`Controller`
+  of such a scenario owns one and :meth:`Controller.step_navigated` steps through it.
 - Bad input raises :class:`ScenarioError` (a ``ValueError``) whose ``key`` names the
   dotted key; doubtful values warn with :class:`ScenarioWarning`.
 
@@ -42,6 +45,7 @@ from ._native import (
     Command,
     Controller,
     MeasurementError,
+    Navigator,
     Scenario,
     ScenarioError,
     ScenarioWarning,
@@ -57,6 +61,7 @@ __all__ = [
     "Command",
     "Comparison",
     "Controller",
+    "Navigator",
     "Run",
     "Scenario",
     "MeasurementError",

@@ -45,6 +45,7 @@
 //! | [`saturation`] | actuator limits | SPEC §2 |
 //! | [`remus100`] | REMUS 100 vertical-plane model and its paper-form nominal model | SPEC §10 |
 //! | [`allocation`] | forces → propeller speed and stern-plane angle | SPEC §10 |
+//! | [`navigation`] | multi-rate EKF with latency compensation between sensors and controller | SPEC §15 |
 //! | [`state3d`], [`euler`] | 6-DOF state, zyx Euler kinematics η̇ = J(η)ν | SPEC §17 |
 //! | [`remus100_6dof`], [`horizontal`] | REMUS 100 in 6-DOF; the nominal horizontal-plane model | SPEC §17 |
 //! | [`path3`] | 3-D paths (helix, line, waypoints, lawnmower), path angles π_h, π_v | SPEC §17 |
@@ -109,6 +110,7 @@ pub mod frenet;
 pub mod guidance;
 pub mod math;
 pub mod model;
+pub mod navigation;
 pub mod observer;
 pub mod path;
 pub mod remus100;

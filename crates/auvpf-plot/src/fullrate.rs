@@ -17,6 +17,7 @@ enum RowSignal {
     Alpha(usize, usize),
     Wrap(usize, usize),
     Diff(usize, usize),
+    TwoSigma(usize, usize, bool),
     Abs(usize),
 }
 
@@ -27,6 +28,7 @@ impl RowSignal {
             Signal::Alpha => Self::Alpha(index("w")?, index("u")?),
             Signal::WrapDiff(a, b) => Self::Wrap(index(a)?, index(b)?),
             Signal::Diff(a, b) => Self::Diff(index(a)?, index(b)?),
+            Signal::TwoSigma(a, v, up) => Self::TwoSigma(index(a)?, index(v)?, up),
             Signal::Abs(a) => Self::Abs(index(a)?),
         })
     }
@@ -37,6 +39,7 @@ impl RowSignal {
             Self::Alpha(w, u) => row[w].atan2(row[u]),
             Self::Wrap(a, b) => crate::catalogue::wrap_pi(row[a] - row[b]),
             Self::Diff(a, b) => row[a] - row[b],
+            Self::TwoSigma(a, v, up) => crate::catalogue::two_sigma(row[a], row[v], up),
             Self::Abs(a) => row[a].abs(),
         }
     }

@@ -69,6 +69,8 @@ impl PyNavigator {
     /// Starts (again) from the state (x, z in m, θ in rad, u, w in m/s, q in rad/s),
     /// the first readings: the biases, disturbances and current at 0, the initial
     /// covariance, an empty history.
+    // The six states as six arguments, as `Controller.step` takes them, plus `py`.
+    #[allow(clippy::too_many_arguments)]
     fn reset(
         &mut self,
         py: Python<'_>,
@@ -140,7 +142,10 @@ impl PyNavigator {
     /// The units of :attr:`telemetry`'s values, by key.
     #[getter]
     fn telemetry_units(&self) -> Vec<(&'static str, &'static str)> {
-        NavSignals::SIGNALS.iter().map(|s| (s.name, s.unit)).collect()
+        NavSignals::SIGNALS
+            .iter()
+            .map(|s| (s.name, s.unit))
+            .collect()
     }
 
     /// Per channel, whether it has had no accepted reading for longer than

@@ -7,6 +7,7 @@ use crate::actuators::Actuators as ForceLags;
 use crate::disturbance::Disturbance;
 use crate::error::ScenarioError;
 use crate::faults::Faults;
+use crate::navigation::InTheLoop;
 use crate::ocean::{Current, WaveField};
 use crate::plant::{ActuatorState, Actuators, Forces, Plant, PlantState, Sea, State};
 use crate::rng::Rng;
@@ -117,6 +118,11 @@ pub fn faults(s: &Scenario) -> Result<Option<Faults>, ScenarioError> {
     Ok(faults)
 }
 
+/// The estimator between `sensors` and the controller: `[navigation]`.
+pub fn navigation(s: &Scenario, sensors: &Sensors) -> Result<InTheLoop, ScenarioError> {
+    InTheLoop::new(&s.navigation, s.sample_time, s.vehicle.model(), sensors)
+}
+
 /// The true plant with its disturbance, in a calm sea.
 fn calm_plant(s: &Scenario) -> Result<Plant, ScenarioError> {
     let disturbance = match s.disturbance.kind {
@@ -211,7 +217,7 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
     check_run_length(s)?;
     controller(s)?;
     plant(s)?;
-    sensors(s)?;
+    navigation(s, &sensors(s)?)?;
     supervisor(s)?;
     faults(s)?;
     let mut warnings: Vec<String> = s

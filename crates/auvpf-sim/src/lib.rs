@@ -30,6 +30,7 @@ pub mod keys;
 pub mod load;
 pub mod metrics;
 pub mod named;
+pub mod navigation;
 pub mod ocean;
 pub mod paths;
 pub mod plant;
