@@ -60,7 +60,7 @@ pub trait Signals: Copy + Default + PartialEq + core::fmt::Debug {
     }
 
     /// The sum of the values: finite only if every value is (see [`all_finite`]), at one
-    /// add per value. The [`signals!`] macro sums the fields themselves; this default
+    /// add per value. The [`signals!`](crate::signals!) macro sums the fields themselves; this default
     /// goes through [`Signals::visit`].
     #[inline]
     fn sum(&self) -> f64 {

@@ -116,7 +116,7 @@ impl Channel {
     }
 }
 
-/// One sensor reading for [`Navigator::update`].
+/// One sensor reading for [`Navigator::update`](super::Navigator::update).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Reading {
     /// Which channel.
