@@ -3,7 +3,7 @@
 #  1. installs the Rust target if it is missing (fails loudly if it cannot);
 #  2. builds and lints auvpf-core for the target (with and without `serde`);
 #  3. builds crates/auvpf-probe (no_std, no_main, LTO, panic = "abort"), which runs
-#     Controller 1 on the tanh path, and checks its text against the 32 KiB budget;
+#     Controller 1 on the tanh path, and checks its text against the 40 KiB budget (32 KiB until the measurement contract of issue 20 added 4.5 KiB; issue 23 allows 48 KiB with the estimator);
 #  4. with --run: runs the probe under QEMU (mps2-an386, a Cortex-M4 with FPU) with
 #     semihosting, requires the target's commands to hash to the host's bit for bit,
 #     and prints the per-step cost (instructions, from QEMU's -icount) and stack depth;
@@ -14,7 +14,7 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
 target=thumbv7em-none-eabihf
-budget=32768
+budget=40960
 run=false
 m7=false
 for arg in "$@"; do
