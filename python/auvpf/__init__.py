@@ -5,8 +5,8 @@ for Python. Everything the ``auvpf`` command line does with a scenario is here, 
 same keys, validation, messages and numbers:
 
 >>> import auvpf
->>> sorted(auvpf.scenarios())[:3]
-['case1', 'case2', 'high-bandwidth']
+>>> [name for name in sorted(auvpf.scenarios()) if name.startswith("case")]
+['case1', 'case2']
 >>> r = auvpf.run("uncertain", set={"duration": 5.0})
 >>> r.trajectory["z_e"].shape          # one float64 array per column, every 10th sample
 (501,)

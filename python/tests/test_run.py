@@ -110,7 +110,7 @@ def test_run_accepts_a_scenario_object_and_a_path(tmp_path):
 
 @pytest.mark.parametrize("every", [0, -3])
 def test_every_must_be_positive(every):
-    with pytest.raises(auvpf.ScenarioError, match="every: must be an integer from 1") as info:
+    with pytest.raises(auvpf.ScenarioError, match=rf"^every: must be >= 1 \(got {every}\)$") as info:
         auvpf.run("uncertain", every=every)
     assert info.value.key == "every"
 

@@ -224,7 +224,31 @@ fn conforms(template: &toml::Value, value: &toml::Value, key: &str) -> Result<()
 fn describe(v: &toml::Value) -> String {
     match v {
         toml::Value::Table(_) | toml::Value::Array(_) => type_name(v).to_string(),
+        toml::Value::String(text) => {
+            out_of_range(text).unwrap_or_else(|| format!("{} ({v})", type_name(v)))
+        }
         scalar => format!("{} ({scalar})", type_name(v)),
+    }
+}
+
+/// A `--set` text that is a number TOML cannot hold (so [`parse_value`] kept it as a
+/// string): an integer beyond i64 or a float beyond f64, said as such (issue 20, item 8).
+fn out_of_range(text: &str) -> Option<String> {
+    let t = text.trim();
+    let digits = t.strip_prefix(['-', '+']).unwrap_or(t);
+    if !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()) {
+        return Some(format!(
+            "an integer beyond TOML's range ({t}; TOML integers lie within ±{})",
+            i64::MAX
+        ));
+    }
+    let spelled_infinite = digits.to_ascii_lowercase().starts_with("inf");
+    match t.parse::<f64>() {
+        Ok(x) if x.is_infinite() && !spelled_infinite => Some(format!(
+            "a number beyond the range of a double ({t}; the largest is {:e})",
+            f64::MAX
+        )),
+        _ => None,
     }
 }
 
@@ -314,6 +338,26 @@ mod tests {
         assert_eq!(e, "`steps`: expected an integer, got a number (1.5)");
         let e = run("duration = \"long\"\n").unwrap_err().to_string();
         assert_eq!(e, "`duration`: expected a number, got a string (\"long\")");
+        // A --set number TOML cannot hold arrives as a string: say what it is.
+        let e = run("[controller]\nk1 = \"1e309\"\n")
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "`controller.k1`: expected a number, got a number beyond the range of a double \
+             (1e309; the largest is 1.7976931348623157e308)"
+        );
+        let e = run("steps = \"18446744073709551615\"\n")
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "`steps`: expected an integer, got an integer beyond TOML's range \
+             (18446744073709551615; TOML integers lie within ±9223372036854775807)"
+        );
+        let e = run("duration = \"inf\"\n").unwrap_err().to_string();
+        assert_eq!(e, "`duration`: expected a number, got a string (\"inf\")");
+        assert_eq!(parse_value("1e309"), toml::Value::String("1e309".into()));
         let e = run("[path]\npoints = [[0.0, 1.0], [2.0, \"x\"]]\n")
             .unwrap_err()
             .to_string();
