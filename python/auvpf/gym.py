@@ -45,10 +45,11 @@ by default (:data:`DEFAULT_WEIGHTS`).
 
 **Episode end**: ``terminated`` when the state or the command becomes non-finite (the
 run's ``failed``) or the hull breaks the surface (``ocean.surface = "stop"``, the run's
-``surfaced``); the observation is then the last one before the failure. ``truncated``
-after round(duration/T) samples: the last observation is the state at t = duration.
-(The supervisor's abort will terminate too once the simulator has one.)
-``info``: ``{"t": s, "status": "running" | "truncated" | "diverged" | "surfaced"}``.
+``surfaced``) or the scenario's supervisor (``[supervisor]``) enters abort, its emergency
+ascent (``aborted``); the observation is then the last one before the failure.
+``truncated`` after round(duration/T) samples: the last observation is the state at
+t = duration.
+``info``: ``{"t": s, "status": "running" | "truncated" | "diverged" | "surfaced" | "aborted"}``.
 
 **Seeding**: ``reset(seed=S)`` gives every random source (Case 2's noise, sensors,
 current gusts, waves: :data:`SEED_KEYS`) the seed S (0 ≤ S ≤ 2^63 − 1); ``reset()``

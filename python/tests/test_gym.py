@@ -152,6 +152,19 @@ def test_a_diverging_scenario_terminates_with_the_penalty():
     assert terminated and info["status"] == "surfaced", info
 
 
+def test_a_supervisor_abort_terminates_the_episode():
+    # The depth cell falls silent; the scenario's supervisor aborts (SPEC §16).
+    env = ag.PathFollowingEnv("fault-remus-sensor-dropout", residual=True, action_repeat=100)
+    env.reset(seed=1)
+    while True:
+        _, r, terminated, truncated, info = env.step(np.zeros(2))
+        if terminated or truncated:
+            break
+    assert terminated and not truncated and info["status"] == "aborted", info
+    duration = auvpf.Scenario("fault-remus-sensor-dropout").duration
+    assert info["t"] < duration and r <= -100.0, info
+
+
 @pytest.mark.parametrize("threads", [1, 2])
 def test_the_vector_env_equals_sync_vector_env_over_single_envs(threads):
     n = 5

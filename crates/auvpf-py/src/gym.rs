@@ -209,6 +209,7 @@ fn status_name(s: Status) -> &'static str {
         Status::Truncated => "truncated",
         Status::Diverged => "diverged",
         Status::Surfaced => "surfaced",
+        Status::Aborted => "aborted",
     }
 }
 

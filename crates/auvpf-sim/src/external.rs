@@ -34,6 +34,7 @@ use auvpf_core::path::Path;
 use auvpf_core::saturation::Limits;
 use auvpf_core::signal::NoSignals;
 use auvpf_core::state::Command;
+use auvpf_core::supervisor::Mode as SupervisorMode;
 use auvpf_core::ParamError;
 
 /// What the external command is.
@@ -321,12 +322,15 @@ pub enum Status {
     Diverged,
     /// The hull broke the surface (`ocean.surface = "stop"`; the run's `surfaced`).
     Surfaced,
+    /// The supervisor (`[supervisor]`, SPEC §16) entered abort: the vehicle is on its
+    /// emergency ascent and no longer follows the path.
+    Aborted,
 }
 
 impl Status {
     /// Whether the run ended by a failure.
     pub fn terminated(self) -> bool {
-        matches!(self, Status::Diverged | Status::Surfaced)
+        matches!(self, Status::Diverged | Status::Surfaced | Status::Aborted)
     }
 
     /// Whether no further step is possible.
@@ -437,6 +441,9 @@ impl ExternalRun {
         self.status = match self.stepper.failure() {
             Some(f) if f.kind == FailureKind::Surfaced => Status::Surfaced,
             Some(_) => Status::Diverged,
+            None if self.stepper.supervisor_mode() == Some(SupervisorMode::Abort) => {
+                Status::Aborted
+            }
             None if self.stepper.samples() >= self.transitions => Status::Truncated,
             None => Status::Running,
         };

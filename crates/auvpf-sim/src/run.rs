@@ -510,6 +510,11 @@ where
         &self.state
     }
 
+    /// The supervisor's mode after the last sample, when the scenario has `[supervisor]`.
+    pub fn supervisor_mode(&self) -> Option<Mode> {
+        self.supervisor.as_ref().map(|(s, ..)| s.mode())
+    }
+
     /// Why the run stopped early, once it has.
     pub fn failure(&self) -> Option<&Failure> {
         self.failure.as_ref()

@@ -164,6 +164,37 @@ fn divergence_and_surfacing_end_the_run_with_their_status() {
 }
 
 #[test]
+fn a_supervisor_abort_ends_the_run_at_the_sample_it_aborts() {
+    // The depth cell falls silent; the supervisor aborts once the reading is stale.
+    let s = scenario("fault-remus-sensor-dropout", &[]);
+    let (_, out) = reference(&s);
+    let abort_t = out
+        .supervisor
+        .as_ref()
+        .and_then(|o| o.abort_t)
+        .expect("the reference run aborts");
+    let mut ext = ExternalRun::new(&s, Mode::Residual).unwrap();
+    while ext.step((0.0, 0.0)) == Status::Running {}
+    assert_eq!(ext.status(), Status::Aborted);
+    assert!(ext.status().terminated() && ext.observe().is_none());
+    // Sample k (at t = k·T) decided the abort; the run stops after it, before the ascent.
+    assert_eq!(
+        ((ext.sample() - 1) as f64 * s.sample_time).to_bits(),
+        abort_t.to_bits()
+    );
+    assert!(
+        ext.sample() < out.samples,
+        "the reference goes on to its ascent"
+    );
+    // Without [supervisor] the same fault runs on to the end.
+    let mut plain = s.clone();
+    plain.supervisor = None;
+    let mut ext = ExternalRun::new(&plain, Mode::Residual).unwrap();
+    while ext.step((0.0, 0.0)) == Status::Running {}
+    assert_ne!(ext.status(), Status::Aborted);
+}
+
+#[test]
 fn reseed_is_the_four_seed_keys_set() {
     let set: Vec<String> = auvpf_sim::external::SEED_KEYS
         .iter()
