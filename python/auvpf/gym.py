@@ -33,8 +33,8 @@ measurement the controller reads, ``x, z`` (m, z down), ``theta`` (rad, nose-up)
 (m/s), ``q`` (rad/s) — the true state when the sensors are ideal, the ``x_meas`` …
 ``q_meas`` columns otherwise — then the guidance's errors on that measurement at the
 virtual target ω_k: ``x_e, z_e`` (m), ``v_e`` (rad), Eq. 3, and ``v_e_tilde`` =
-v_e − v_LOS (rad, Eq. 8). (No scenario has a navigation filter yet; when one exists its
-estimate is what the controller reads.)
+v_e − v_LOS (rad, Eq. 8). With a navigation filter (``[navigation]``, e.g. ``ocean-nav``)
+the controller reads the filter's estimate, and so does the observation.
 
 **Reward** of a step over the samples k it holds the action:
 ``−Σ_k T·(w_z·|z_e(k+1)| + w_u·(F_u,k/F̄_u)² + w_q·(F_q,k/F̄_q)²) − w_fail·[terminated]``,

@@ -35,7 +35,7 @@ fn same(a: f64, b: f64) -> bool {
 /// The scenarios: ideal sensors; Case 2's seeded noise; the whole sea (noisy sensors with
 /// a pressure cell, current, waves with orbital motion, actuator lags); the REMUS 100's
 /// allocation to propeller and stern planes.
-const SCENARIOS: [&str; 4] = ["uncertain", "case2", "ocean", "remus-tanh"];
+const SCENARIOS: [&str; 5] = ["uncertain", "case2", "ocean", "remus-tanh", "ocean-nav"];
 
 #[test]
 fn a_zero_residual_is_controller_1s_run_bit_for_bit() {
@@ -46,12 +46,16 @@ fn a_zero_residual_is_controller_1s_run_bit_for_bit() {
         let names = ["x", "z", "theta", "u", "w", "q"];
         let truth: Vec<Vec<f64>> = names.iter().map(|n| col(&sink, n)).collect();
         let (f_u, f_q, z_e) = (col(&sink, "F_u"), col(&sink, "F_q"), col(&sink, "z_e"));
-        let measured: Option<Vec<Vec<f64>>> = sink.column("x_meas").map(|_| {
-            run::MEASURED_COLUMNS
-                .iter()
-                .map(|n| col(&sink, n))
-                .collect()
-        });
+        // With a navigation filter the controller reads its estimate, not the readings
+        // (checked against the controller's own errors below and in the next test).
+        let navigated = sink.column("x_nav").is_some();
+        let measured: Option<Vec<Vec<f64>>> =
+            sink.column("x_meas").filter(|_| !navigated).map(|_| {
+                run::MEASURED_COLUMNS
+                    .iter()
+                    .map(|n| col(&sink, n))
+                    .collect()
+            });
         assert_eq!(ext.transitions() + 1, out.samples, "{name}");
         let mut k = 0;
         loop {
@@ -192,6 +196,37 @@ fn a_supervisor_abort_ends_the_run_at_the_sample_it_aborts() {
     let mut ext = ExternalRun::new(&plain, Mode::Residual).unwrap();
     while ext.step((0.0, 0.0)) == Status::Running {}
     assert_ne!(ext.status(), Status::Aborted);
+}
+
+#[test]
+fn with_a_navigation_filter_the_observation_is_its_estimate() {
+    // ocean-nav: what observe shows is what the controller then reads (its errors are the
+    // controller's own), and it is not the raw reading once the filter has fused one.
+    let s = scenario("ocean-nav", &["duration=3"]);
+    let (sink, _) = reference(&s);
+    let raw_z = col(&sink, "z_meas");
+    let mut ext = ExternalRun::new(&s, Mode::Residual).unwrap();
+    let (mut k, mut differs) = (0, 0);
+    while let Some(o) = ext.observe() {
+        if !same(o.measured.z, raw_z[k]) {
+            differs += 1;
+        }
+        let status = ext.step((0.0, 0.0));
+        let t = ext.telemetry();
+        let e = o.guidance.errors;
+        assert!(
+            same(e.x_e, t.x_e) && same(e.z_e, t.z_e) && same(e.v_e, t.v_e),
+            "{k}"
+        );
+        if status != Status::Running {
+            break;
+        }
+        k += 1;
+    }
+    assert!(
+        k > 2000 && differs > k / 2,
+        "{k} samples, {differs} not the raw reading"
+    );
 }
 
 #[test]
