@@ -416,3 +416,35 @@ fn scenarios_lists_and_shows_editable_files() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("nominal"));
 }
+
+#[test]
+fn a_surfacing_after_the_supervisors_abort_is_said_to_be_its_ascent() {
+    let dir = scratch("abort-ascent");
+    let out = dir.join("out");
+    let o = auvpf!(&[
+        "run",
+        "fault-remus-sensor-dropout",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("\naborted: the supervisor aborted at t = ")
+            && e.contains(" (stale_z) and its emergency ascent reached the surface (surfaced: "),
+        "{e}"
+    );
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    assert!(summary.contains("\"status\": \"surfaced\""), "{summary}");
+    // A surfacing without an abort stays an error.
+    let o = auvpf!(&[
+        "run",
+        "ocean-waves",
+        "--set",
+        "duration=110",
+        "--out",
+        dir.join("waves").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("error: surfaced: "), "{}", stderr(&o));
+}

@@ -4,6 +4,7 @@ use crate::report::{Report, EXIT_FAILED};
 use auvpf_campaign::integrity;
 use auvpf_campaign::output::run_to_dir_observed;
 use auvpf_sim::controllers::unread_keys;
+use auvpf_sim::run::FailureKind;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -90,10 +91,24 @@ pub fn run(a: RunArgs) -> Result<ExitCode, Report> {
     }
     match &outcome.failure {
         Some(f) => {
-            errln!(
-                "error: {f}; wrote the samples up to then with \"status\": \"{}\"",
-                outcome.status()
-            );
+            // A surfacing after the supervisor's abort is its emergency ascent arriving:
+            // the run still failed (the path was given up), but not by surprise.
+            let abort = outcome
+                .supervisor
+                .as_ref()
+                .and_then(|s| Some((s.abort_t?, s.abort_reason.as_deref()?)));
+            match abort {
+                Some((t, why)) if f.kind == FailureKind::Surfaced => errln!(
+                    "aborted: the supervisor aborted at t = {t} s ({why}) and its emergency \
+                     ascent reached the surface ({f}); wrote the samples up to then with \
+                     \"status\": \"{}\"",
+                    outcome.status()
+                ),
+                _ => errln!(
+                    "error: {f}; wrote the samples up to then with \"status\": \"{}\"",
+                    outcome.status()
+                ),
+            }
             Ok(ExitCode::from(EXIT_FAILED))
         }
         None => Ok(ExitCode::SUCCESS),
