@@ -254,14 +254,7 @@ fn every_crate_imports_its_modules_without_cycles() {
         "auvpf-probe",
         "auvpf-fmi",
         "auvpf-rt",
-    ];
-    // The one cycle left: plant/mod.rs declares the plant's state types and its
-    // vehicle enum, which calm.rs and sea.rs (the two integrators it dispatches to) use.
-    // Only these two back edges are removed before the search, so any other cycle in
-    // sim still fails; splitting the types into plant/state.rs removes them.
-    let known = [
-        ("auvpf-sim", "plant::calm", "plant"),
-        ("auvpf-sim", "plant::sea", "plant"),
+        "auvpf-testkit",
     ];
     let mut modules = 0;
     let mut cycles = Vec::new();
@@ -270,15 +263,8 @@ fn every_crate_imports_its_modules_without_cycles() {
             .join("..")
             .join(c)
             .join("src");
-        let mut g = graph(&src);
+        let g = graph(&src);
         modules += g.len();
-        for (_, from, to) in known.iter().filter(|k| k.0 == c) {
-            let edges = g.get_mut(*from).expect("a known edge's module exists");
-            assert!(
-                edges.remove(*to),
-                "{c}: {from} → {to} is gone: drop it from `known`"
-            );
-        }
         if let Some(cycle) = find_cycle(&g) {
             cycles.push(format!("{c}: {}", cycle.join(" → ")));
         }

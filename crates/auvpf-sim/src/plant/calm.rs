@@ -2,7 +2,7 @@
 //! applied as commanded. Kept apart from the at-sea integration so every Part I result
 //! stays bit for bit what it was.
 
-use super::{Actuators, PlantState, PlantStep, TrueUncertainty};
+use super::state::{Actuators, PlantState, PlantStep, TrueUncertainty};
 use crate::disturbance::{Disturbance, DisturbanceTime, SampleNoise};
 use crate::rk4;
 use auvpf_core::allocation::FinPropellerParams;

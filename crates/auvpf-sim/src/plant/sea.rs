@@ -31,14 +31,14 @@
 //! **Force-level actuators** (paper vehicle): the forces the plant feels lag the
 //! controller's saturated command, two more RK4 states starting from 0.
 
-use super::{
+use super::state::{
     ActuatorState, Actuators, Forces, PlantState, PlantStep, SeaSample, TrueUncertainty, Vehicle,
-    WaveLoads,
 };
 use crate::actuators::Actuators as ForceLags;
 use crate::disturbance::{Disturbance, DisturbanceTime, SampleNoise};
 use crate::ocean::kinematics::diffraction;
 use crate::ocean::surface::emergence;
+use crate::ocean::WaveLoads;
 use crate::rk4;
 use auvpf_core::controller::Command;
 use auvpf_core::math::sin_cos;
