@@ -216,7 +216,7 @@ impl SeaSample {
     pub const ORBITAL_COLUMNS: [&'static str; 2] = ["V_wx", "V_wz"];
 }
 
-/// What one [`Plant::step`] gives.
+/// What one [`Plant::step`](super::Plant::step) gives.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlantStep {
     /// The true uncertainties at t_k with the applied inputs.
