@@ -49,7 +49,9 @@ pub fn check_start(s: &Scenario) -> Result<(), ScenarioError> {
     let value = KEYS
         .iter()
         .position(|k| *k == key)
-        .map_or(String::new(), |i| format!(" = {}", m.values()[i]));
+        .map_or(String::new(), |i| {
+            format!(" = {}", auvpf_core::Shown(m.values()[i]))
+        });
     Err(ScenarioError::invalid(
         key,
         format!(
@@ -78,6 +80,8 @@ mod tests {
         assert_eq!(key_of(&s), "initial.z");
         let e = check_start(&s).unwrap_err().to_string();
         assert!(e.contains("t = 0") && e.contains("would make"), "{e}");
+        // The value in exponent form, not 301 digits (issue 20, item 8).
+        assert!(e.contains("the initial state = 1e300 at t = 0"), "{e}");
         let mut s = Scenario::default();
         s.initial.u = 1e300;
         assert_eq!(key_of(&s), "initial.u");
