@@ -106,7 +106,10 @@ impl Covariance {
         for i in 0..V {
             for k in i..V {
                 // The exact product is symmetric; the rounding of the two passes is not.
-                let s = 0.5 * (aa_t[k][i] + aa_t[i][k]);
+                // Halved before the sum (the same bits: halving is exact), so two huge but
+                // finite halves cannot overflow into an infinite variance that the
+                // finiteness check above has already let through.
+                let s = 0.5 * aa_t[k][i] + 0.5 * aa_t[i][k];
                 self.p[i][k] = s;
                 self.p[k][i] = s;
             }
