@@ -9,51 +9,12 @@
 
 use super::common::{CommonParams, Gains};
 use super::frame::{Demand, Law, PathFollower, Sample};
+use super::observers::{EsoParams, Estimates, Observers};
 use crate::differentiator::Ntd;
 use crate::error::ParamError;
 use crate::model::Dynamics;
-use crate::observer::ReducedOrderEso;
 use crate::path::Path;
 use crate::state::Command;
-
-/// Bandwidths of the four ESOs (Eq. 6a–d), rad/s: the `controller.eso.*` keys.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(default, deny_unknown_fields)
-)]
-pub struct EsoParams {
-    /// ω1 (surge, d_u), rad/s.
-    pub omega1: f64,
-    /// ω2 (heave, d_w), rad/s.
-    pub omega2: f64,
-    /// ω3 (pitch, d_q), rad/s.
-    pub omega3: f64,
-    /// ω4 (attack-angle rate, d_v), rad/s.
-    pub omega4: f64,
-}
-
-impl EsoParams {
-    /// Table 3: ω1 = ω2 = ω3 = 20, ω4 = 5 rad/s.
-    pub const TABLE3: Self = Self {
-        omega1: 20.0,
-        omega2: 20.0,
-        omega3: 20.0,
-        omega4: 5.0,
-    };
-    /// Table 4: ω1 = ω2 = ω3 = 20, ω4 = 0.5 rad/s.
-    pub const TABLE4: Self = Self {
-        omega4: 0.5,
-        ..Self::TABLE3
-    };
-}
-
-impl Default for EsoParams {
-    fn default() -> Self {
-        Self::TABLE4
-    }
-}
 
 /// NTD parameters (Eq. 15): the `controller.ntd.*` keys.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -148,15 +109,6 @@ crate::signals! {
     }
 }
 
-/// The four observers of Eq. (6a–d).
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Observers {
-    u: ReducedOrderEso,
-    w: ReducedOrderEso,
-    q: ReducedOrderEso,
-    v: ReducedOrderEso,
-}
-
 /// The law of Controller 1: four reduced-order ESOs and the NTD around back-stepping.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EsoNtdLaw {
@@ -187,14 +139,8 @@ impl Law for EsoNtdLaw {
 
     fn new(params: &EsoNtdParams) -> Result<Self, ParamError> {
         let t_s = params.common.sample_time;
-        let e = &params.eso;
         Ok(Self {
-            eso: Observers {
-                u: ReducedOrderEso::new("controller.eso.omega1", e.omega1, t_s)?,
-                w: ReducedOrderEso::new("controller.eso.omega2", e.omega2, t_s)?,
-                q: ReducedOrderEso::new("controller.eso.omega3", e.omega3, t_s)?,
-                v: ReducedOrderEso::new("controller.eso.omega4", e.omega4, t_s)?,
-            },
+            eso: Observers::new(&params.eso, t_s)?,
             ntd: Ntd::new(params.ntd.r, params.ntd.h, t_s)?,
             initialised: false,
         })
@@ -209,17 +155,16 @@ impl Law for EsoNtdLaw {
         _: &P,
     ) -> Demand<EsoNtdSignals> {
         let c = &params.common;
-        let (m, e, g) = (&s.m, &s.g.errors, &s.g);
+        let (m, g) = (&s.m, &s.g);
         if !self.initialised {
-            self.eso.u.initialise(m.u);
-            self.eso.w.initialise(m.w);
-            self.eso.q.initialise(m.q);
-            self.eso.v.initialise(e.v_e);
+            self.eso.initialise(s);
         }
-        let d_u_hat = self.eso.u.estimate(m.u);
-        let d_w_hat = self.eso.w.estimate(m.w);
-        let d_q_hat = self.eso.q.estimate(m.q);
-        let d_v_hat = -self.eso.v.estimate(e.v_e);
+        let Estimates {
+            d_u: d_u_hat,
+            d_w: d_w_hat,
+            d_q: d_q_hat,
+            d_v: d_v_hat,
+        } = self.eso.estimates(s);
         let q_d = g.geometry.c_c * g.s_dot + g.v_los_dot + d_v_hat - c.gains.k1 * g.v_e_tilde;
         if !self.initialised {
             self.ntd.initialise(q_d);
@@ -252,15 +197,7 @@ impl Law for EsoNtdLaw {
         demand: &Demand<EsoNtdSignals>,
         applied: &Command,
     ) {
-        // The ESOs' known parts b_i use the applied (saturated) inputs (SPEC §4).
-        let (m, g) = (&s.m, &s.g);
-        let nominal = model.accel(&s.body, applied.f_u, applied.f_q);
-        self.eso.u.advance(m.u, nominal.u);
-        self.eso.w.advance(m.w, nominal.w);
-        self.eso.q.advance(m.q, nominal.q);
-        self.eso
-            .v
-            .advance(g.errors.v_e, m.q - g.geometry.c_c * g.s_dot);
+        self.eso.advance(model, s, applied);
         self.ntd.advance(demand.q_d);
     }
 
@@ -275,22 +212,19 @@ impl Law for EsoNtdLaw {
 
     #[inline(always)]
     fn restore(&mut self, (s, initialised): (EsoNtdState, bool)) {
-        self.eso.u.set_state(s.p_u);
-        self.eso.w.set_state(s.p_w);
-        self.eso.q.set_state(s.p_q);
-        self.eso.v.set_state(s.p_v);
+        self.eso.set_state([s.p_u, s.p_w, s.p_q, s.p_v]);
         self.ntd.set(s.q_c, s.q_c_dot);
         self.initialised = initialised;
     }
 
     #[inline]
     fn state(&self) -> EsoNtdState {
-        let o = &self.eso;
+        let [p_u, p_w, p_q, p_v] = self.eso.state();
         EsoNtdState {
-            p_u: o.u.state(),
-            p_w: o.w.state(),
-            p_q: o.q.state(),
-            p_v: o.v.state(),
+            p_u,
+            p_w,
+            p_q,
+            p_v,
             q_c: self.ntd.value(),
             q_c_dot: self.ntd.rate(),
         }

@@ -23,6 +23,7 @@ mod fuzzy;
 mod fuzzy_smc;
 mod interface;
 mod nominal_rate;
+mod observers;
 mod open_loop;
 mod pid_depth;
 pub mod rejected;
@@ -31,13 +32,12 @@ mod telemetry;
 pub use crate::state::{ActuatorCommand, Command, Measurement};
 pub use backstepping::{Backstepping, BacksteppingLaw, BacksteppingParams};
 pub use common::{CommonParams, Gains, StabilityWarning};
-pub use eso_ntd::{
-    EsoNtdBackstepping, EsoNtdLaw, EsoNtdParams, EsoNtdSignals, EsoParams, NtdParams,
-};
+pub use eso_ntd::{EsoNtdBackstepping, EsoNtdLaw, EsoNtdParams, EsoNtdSignals, NtdParams};
 pub use frame::{Demand, Law, PathFollower, Sample};
 pub use fuzzy::fuzzy_switch;
 pub use fuzzy_smc::{FuzzySmc, FuzzySmcLaw, FuzzySmcParams, SmcParams};
 pub use interface::{Controller, Signals};
+pub use observers::EsoParams;
 pub use open_loop::{OpenLoop, OpenLoopLaw, OpenLoopParams, Schedule, ScheduleRow, Schedules};
 pub use pid_depth::{PidDepth, PidDepthLaw, PidDepthParams, PidGains};
 pub use rejected::Rejected;
