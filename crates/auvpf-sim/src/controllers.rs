@@ -14,9 +14,9 @@
 use super::groups::{GroupsOf, Has, KeyPattern};
 use crate::named::{self, Named};
 use auvpf_core::controller::{
-    BacksteppingLaw, CommonParams, Controller, EsoNtdLaw, EsoParams, FuzzySmcLaw, Gains, Law,
-    Measurement, NtdParams, OpenLoopLaw, PathFollower, PidDepthLaw, PidGains, Rejected,
-    ScheduleRow, Schedules, Signals, SmcParams, Telemetry,
+    BacksteppingLaw, CommonParams, Controller, EsoBacksteppingLaw, EsoNtdLaw, EsoParams,
+    FuzzySmcLaw, Gains, Law, Measurement, NtdParams, OpenLoopLaw, PathFollower, PidDepthLaw,
+    PidGains, Rejected, ScheduleRow, Schedules, Signals, SmcParams, Telemetry,
 };
 use auvpf_core::guidance::GuidanceParams;
 use auvpf_core::path::Path;
@@ -173,6 +173,8 @@ controllers! {
         FuzzySmc => FuzzySmcLaw,
         /// The successive-loop depth autopilot of MSS's REMUS 100 example (SPEC §13).
         PidDepth => PidDepthLaw,
+        /// Controller 1 without the NTD (q̇_d by backward difference): the ablation.
+        EsoBackstepping => EsoBacksteppingLaw,
         /// A schedule of forces or actuator commands (SPEC §10).
         OpenLoop => OpenLoopLaw<Vec<ScheduleRow>>,
     }

@@ -11,12 +11,14 @@
 //! - [`EsoNtdBackstepping`]: Controller 1, the paper's controller (Eq. 20).
 //! - [`Backstepping`]: Controller 2, a reconstruction of the paper's back-stepping baseline (SPEC §6).
 //! - [`FuzzySmc`]: Controller 3, a reconstruction of the paper's fuzzy sliding-mode baseline (SPEC §6).
+//! - [`EsoBackstepping`]: Controller 1 without the NTD, the ablation that isolates it.
 //! - [`PidDepth`]: the successive-loop depth autopilot of Fossen's MSS REMUS 100 example (SPEC §13).
 //! - [`OpenLoop`]: a schedule of forces or actuator commands, for step responses and manoeuvres.
 //! - [`fuzzy_switch`]: the fuzzy switching function Φ(a, b) used by [`FuzzySmc`].
 
 mod backstepping;
 mod common;
+mod eso_backstepping;
 mod eso_ntd;
 mod frame;
 mod fuzzy;
@@ -32,6 +34,9 @@ mod telemetry;
 pub use crate::state::{ActuatorCommand, Command, Measurement};
 pub use backstepping::{Backstepping, BacksteppingLaw, BacksteppingParams};
 pub use common::{CommonParams, Gains, StabilityWarning};
+pub use eso_backstepping::{
+    EsoBackstepping, EsoBacksteppingLaw, EsoBacksteppingParams, EsoBacksteppingSignals,
+};
 pub use eso_ntd::{EsoNtdBackstepping, EsoNtdLaw, EsoNtdParams, EsoNtdSignals, NtdParams};
 pub use frame::{Demand, Law, PathFollower, Sample};
 pub use fuzzy::fuzzy_switch;
