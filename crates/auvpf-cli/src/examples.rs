@@ -54,7 +54,7 @@ pub const COMPARE: &str = "\
 Examples:
   auvpf compare case1                              the paper's three controllers → runs/case1-compare/
   auvpf compare remus-tanh --controllers eso-ntd-backstepping,pid-depth
-                                                   two of the REMUS 100's four controllers
+                                                   two of the REMUS 100's controllers
   auvpf compare case2 high-bandwidth --plot        two scenarios against each other (Fig. 22)
                                                    → runs/case2-vs-high-bandwidth-compare/
   auvpf compare remus-tanh --tuned runs/remus-tanh-eso-ntd-backstepping-tune
