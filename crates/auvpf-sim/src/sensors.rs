@@ -106,26 +106,86 @@ impl Named for SensorPreset {
 
 named::serde_by_name!(SensorPreset);
 
-/// `[sensors.<channel>]`: one channel's model. Units are the channel's own (m, rad,
-/// m/s, rad/s for x/z, θ, u/w, q).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct ChannelParams {
+/// Declares the channel model's keys once, each with its doc: from the one list come
+/// [`ChannelParams`], the channel table as written (every key optional, filled from the
+/// preset), the depth cell's table (the same keys and `kind`), how a table lays over the
+/// preset's channel, and the keys' names for the checks (`channel_key::rate`, …).
+macro_rules! channel_keys {
+    ($( $(#[doc = $doc:literal])* $key:ident ),* $(,)?) => {
+        /// `[sensors.<channel>]`: one channel's model. Units are the channel's own (m, rad,
+        /// m/s, rad/s for x/z, θ, u/w, q).
+        #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+        pub struct ChannelParams {
+            $( $(#[doc = $doc])* pub $key: f64, )*
+        }
+
+        /// The channel keys' names, as the scenario file spells them.
+        #[allow(non_upper_case_globals)]
+        mod channel_key {
+            $( pub(super) const $key: &str = stringify!($key); )*
+        }
+
+        impl ChannelParams {
+            /// Every key with its value, in declaration order.
+            fn keyed(&self) -> [(&'static str, f64); [$(channel_key::$key),*].len()] {
+                [$( (channel_key::$key, self.$key), )*]
+            }
+        }
+
+        /// A channel table as written, every key optional (filled from the preset).
+        #[derive(Debug, Clone, Copy, Default, Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct RawChannel {
+            $( $key: Option<f64>, )*
+        }
+
+        impl RawChannel {
+            fn over(self, d: ChannelParams) -> ChannelParams {
+                ChannelParams {
+                    $( $key: self.$key.unwrap_or(d.$key), )*
+                }
+            }
+        }
+
+        /// `[sensors.z]` as written: the channel's keys and the depth cell's kind.
+        #[derive(Debug, Clone, Copy, Default, Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct RawDepthChannel {
+            kind: Option<DepthKind>,
+            $( $key: Option<f64>, )*
+        }
+
+        impl RawDepthChannel {
+            fn over(self, d: DepthChannel) -> DepthChannel {
+                let channel = RawChannel {
+                    $( $key: self.$key, )*
+                };
+                DepthChannel {
+                    kind: self.kind.unwrap_or(d.kind),
+                    channel: channel.over(d.channel),
+                }
+            }
+        }
+    };
+}
+
+channel_keys! {
     /// Update rate f > 0, Hz (`sensors.<ch>.rate`); ≥ 1/T updates every sample.
-    pub rate: f64,
+    rate,
     /// Latency ≥ 0, s, a whole number of sample times (`sensors.<ch>.latency`).
-    pub latency: f64,
+    latency,
     /// White-noise standard deviation σ ≥ 0 per update (`sensors.<ch>.noise_sd`).
-    pub noise_sd: f64,
+    noise_sd,
     /// Constant bias b₀ (`sensors.<ch>.bias`).
-    pub bias: f64,
+    bias,
     /// Stationary standard deviation σ_b ≥ 0 of the Gauss–Markov bias drift
     /// (`sensors.<ch>.bias_sd`).
-    pub bias_sd: f64,
+    bias_sd,
     /// Correlation time τ_b > 0 of the bias drift, s (`sensors.<ch>.bias_tau`); used when
     /// `bias_sd` > 0.
-    pub bias_tau: f64,
+    bias_tau,
     /// Quantisation step ≥ 0 (`sensors.<ch>.quantum`); 0 = none.
-    pub quantum: f64,
+    quantum,
 }
 
 impl ChannelParams {
@@ -143,16 +203,9 @@ impl ChannelParams {
     /// Checks the channel called `name` (x, z, theta, u, w, q) for sample time `t` s;
     /// errors name `sensors.<name>.<key>`.
     pub fn validate(&self, name: &str, t: f64) -> Result<(), ScenarioError> {
+        use channel_key as k;
         let key = |k: &str| format!("sensors.{name}.{k}");
-        for (k, v) in [
-            ("rate", self.rate),
-            ("latency", self.latency),
-            ("noise_sd", self.noise_sd),
-            ("bias", self.bias),
-            ("bias_sd", self.bias_sd),
-            ("bias_tau", self.bias_tau),
-            ("quantum", self.quantum),
-        ] {
+        for (k, v) in self.keyed() {
             if !v.is_finite() {
                 return Err(ScenarioError::invalid(
                     key(k),
@@ -162,15 +215,15 @@ impl ChannelParams {
         }
         if self.rate <= 0.0 {
             return Err(ScenarioError::invalid(
-                key("rate"),
+                key(k::rate),
                 format!("must be > 0 Hz (got {})", self.rate),
             ));
         }
         for (k, v) in [
-            ("latency", self.latency),
-            ("noise_sd", self.noise_sd),
-            ("bias_sd", self.bias_sd),
-            ("quantum", self.quantum),
+            (k::latency, self.latency),
+            (k::noise_sd, self.noise_sd),
+            (k::bias_sd, self.bias_sd),
+            (k::quantum, self.quantum),
         ] {
             if v < 0.0 {
                 return Err(ScenarioError::invalid(
@@ -181,12 +234,12 @@ impl ChannelParams {
         }
         if self.bias_sd > 0.0 && self.bias_tau <= 0.0 {
             return Err(ScenarioError::invalid(
-                key("bias_tau"),
+                key(k::bias_tau),
                 format!("must be > 0 when bias_sd > 0 (got {})", self.bias_tau),
             ));
         }
         latency_samples(self.latency, t)
-            .map_err(|reason| ScenarioError::invalid(key("latency"), reason))?;
+            .map_err(|reason| ScenarioError::invalid(key(k::latency), reason))?;
         Ok(())
     }
 
@@ -394,65 +447,6 @@ impl SensorsConfig {
             }
         }
         Ok(())
-    }
-}
-
-/// A channel table as written, every key optional (filled from the preset).
-#[derive(Debug, Clone, Copy, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawChannel {
-    rate: Option<f64>,
-    latency: Option<f64>,
-    noise_sd: Option<f64>,
-    bias: Option<f64>,
-    bias_sd: Option<f64>,
-    bias_tau: Option<f64>,
-    quantum: Option<f64>,
-}
-
-impl RawChannel {
-    fn over(self, d: ChannelParams) -> ChannelParams {
-        ChannelParams {
-            rate: self.rate.unwrap_or(d.rate),
-            latency: self.latency.unwrap_or(d.latency),
-            noise_sd: self.noise_sd.unwrap_or(d.noise_sd),
-            bias: self.bias.unwrap_or(d.bias),
-            bias_sd: self.bias_sd.unwrap_or(d.bias_sd),
-            bias_tau: self.bias_tau.unwrap_or(d.bias_tau),
-            quantum: self.quantum.unwrap_or(d.quantum),
-        }
-    }
-}
-
-/// `[sensors.z]` as written: a channel and the depth cell's kind.
-#[derive(Debug, Clone, Copy, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawDepthChannel {
-    kind: Option<DepthKind>,
-    rate: Option<f64>,
-    latency: Option<f64>,
-    noise_sd: Option<f64>,
-    bias: Option<f64>,
-    bias_sd: Option<f64>,
-    bias_tau: Option<f64>,
-    quantum: Option<f64>,
-}
-
-impl RawDepthChannel {
-    fn over(self, d: DepthChannel) -> DepthChannel {
-        let channel = RawChannel {
-            rate: self.rate,
-            latency: self.latency,
-            noise_sd: self.noise_sd,
-            bias: self.bias,
-            bias_sd: self.bias_sd,
-            bias_tau: self.bias_tau,
-            quantum: self.quantum,
-        };
-        DepthChannel {
-            kind: self.kind.unwrap_or(d.kind),
-            channel: channel.over(d.channel),
-        }
     }
 }
 
