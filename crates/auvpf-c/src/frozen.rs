@@ -669,6 +669,20 @@ impl From<AuvpfMeasurement> for Measurement {
     }
 }
 
+impl From<Measurement> for AuvpfMeasurement {
+    fn from(m: Measurement) -> Self {
+        let [x, z, theta, u, w, q] = m.values();
+        Self {
+            x,
+            z,
+            theta,
+            u,
+            w,
+            q,
+        }
+    }
+}
+
 /// The saturated inputs to apply now and hold until the next sample.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

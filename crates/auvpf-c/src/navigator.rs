@@ -247,15 +247,7 @@ pub unsafe extern "C" fn auvpf_navigator_estimate(
         if estimate.is_null() {
             return Err(Failure::Null("estimate"));
         }
-        let v = n.nav.estimate().values();
-        let m = AuvpfMeasurement {
-            x: v[0],
-            z: v[1],
-            theta: v[2],
-            u: v[3],
-            w: v[4],
-            q: v[5],
-        };
+        let m = AuvpfMeasurement::from(n.nav.estimate());
         // SAFETY: non-NULL and writable.
         unsafe { estimate.write(m) };
         Ok(())
