@@ -112,6 +112,7 @@ pub mod math;
 pub mod model;
 pub mod navigation;
 pub mod observer;
+pub mod param;
 pub mod path;
 pub mod remus100;
 pub mod saturation;

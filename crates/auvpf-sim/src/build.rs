@@ -205,6 +205,15 @@ pub fn controller_of_kind(
     Ok(kind.build(common_params(s)?, &s.controller, path, s.initial.omega)?)
 }
 
+/// Gives `controller` (built by [`controller`] from a scenario of the same kind,
+/// path and sample time) the controller parameters of `s` from its next sample on, its
+/// state carried over (`AnyController::retune`; issue 26, an FMU's tunable parameters).
+/// Which keys may change is [`crate::controllers::ControllerConfig::key`]'s `tunable`;
+/// the caller checks it. A refused value changes nothing.
+pub fn retune(controller: &mut AnyController, s: &Scenario) -> Result<(), ScenarioError> {
+    Ok(controller.retune(common_params(s)?, &s.controller)?)
+}
+
 /// Validates `s` by building it (its own controller kind; `compare` and sweeps build each
 /// kind they will run before anything runs); returns warnings for legal but doubtful
 /// values.

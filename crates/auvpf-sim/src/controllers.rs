@@ -19,6 +19,7 @@ use auvpf_core::controller::{
     ScheduleRow, Schedules, Signals, SmcParams, Telemetry,
 };
 use auvpf_core::guidance::GuidanceParams;
+use auvpf_core::param::{Key, Keyed};
 use auvpf_core::path::Path;
 use auvpf_core::state::Command;
 use auvpf_core::ParamError;
@@ -81,6 +82,68 @@ macro_rules! controllers {
         #[allow(clippy::large_enum_variant)]
         pub enum AnyController<P> {
             $( $(#[doc = $vdoc])* $variant(PathFollower<$law, P>), )*
+        }
+
+        impl $config {
+            /// The declared [`Key`] (unit, tunability) of `key`, relative to
+            /// `[controller]` (`eso.omega1`, `k1`), from its group's [`Keyed`] table;
+            /// `None` for `kind` and for a key no group has.
+            pub fn key(key: &str) -> Option<Key> {
+                $(
+                    if let Some(k) = group_key::<$fty>(controllers!(@key $field $($flat)?), key) {
+                        return Some(k);
+                    }
+                )*
+                None
+            }
+
+            /// Every declared key below `[controller]`, relative to it, with its
+            /// declaration, in the order of the groups and of their fields.
+            pub fn keys() -> Vec<(String, Key)> {
+                let mut keys = Vec::new();
+                $(
+                    let group = controllers!(@key $field $($flat)?);
+                    keys.extend(<$fty as Keyed>::KEYS.iter().map(|k| {
+                        (crate::keys::join(group, k.name), *k)
+                    }));
+                )*
+                keys
+            }
+        }
+
+        /// The groups whose [`Keyed`] table does not name exactly their serde fields,
+        /// in order (for the test that every key is declared once).
+        #[cfg(test)]
+        fn undeclared_keys() -> Vec<String> {
+            let mut wrong = Vec::new();
+            $(
+                let fields = super::groups::field_names::<$fty>();
+                let declared: Vec<&str> = <$fty as Keyed>::KEYS.iter().map(|k| k.name).collect();
+                if fields != declared.as_slice() {
+                    wrong.push(format!("{}: fields {fields:?}, declared {declared:?}", stringify!($field)));
+                }
+            )*
+            wrong
+        }
+
+        impl<P: Path> AnyController<P> {
+            /// Gives the running controller the parameters `common` and this kind's own
+            /// groups of `config` from its next sample on, its state carried over
+            /// ([`PathFollower::retune`], which refuses a new sample time or guidance
+            /// kind); a refused value, named by its key, changes nothing. Allocates
+            /// nothing.
+            pub fn retune(
+                &mut self,
+                common: CommonParams,
+                config: &$config,
+            ) -> Result<(), ParamError> {
+                match self {
+                    $( AnyController::$variant(c) => {
+                        let groups = <<$law as Law>::Groups as GroupsOf<$config>>::from_table(config);
+                        c.retune(<$law as Law>::params(common, groups))
+                    } )*
+                }
+            }
         }
 
         macro_rules! each {
@@ -206,6 +269,16 @@ impl<P: Path> Controller for AnyController<P> {
     fn name(&self) -> &'static str {
         each!(self, c => c.name())
     }
+}
+
+/// The key `name` of group `T` held under `group` (`""` when flattened), if `key`
+/// (relative to `[controller]`) is one of its keys.
+fn group_key<T: Keyed>(group: &str, key: &str) -> Option<Key> {
+    let name = match group {
+        "" => key,
+        g => key.strip_prefix(g)?.strip_prefix('.')?,
+    };
+    T::key(name)
 }
 
 /// The keys of `[controller]` a law reads (relative to `[controller]`): `kind`, the
@@ -351,6 +424,64 @@ impl ControllerKind {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_key_is_declared_once_with_a_unit() {
+        assert_eq!(undeclared_keys(), Vec::<String>::new());
+        // Every leaf of a resolved [controller] (each group at its defaults) is declared,
+        // a number with a unit, and the declarations are found by their dotted key.
+        let c = toml::Value::try_from(ControllerConfig {
+            schedules: Schedules {
+                forces: vec![],
+                actuators: Some(vec![]),
+            },
+            ..Default::default()
+        })
+        .unwrap();
+        let mut leaves = Vec::new();
+        fn walk(prefix: &str, v: &toml::Value, out: &mut Vec<(String, toml::Value)>) {
+            match v {
+                toml::Value::Table(t) => {
+                    for (k, v) in t {
+                        walk(&crate::keys::join(prefix, k), v, out);
+                    }
+                }
+                v => out.push((prefix.to_string(), v.clone())),
+            }
+        }
+        walk("", &c, &mut leaves);
+        let declared = ControllerConfig::keys();
+        assert!(leaves.len() > 30, "{}", leaves.len());
+        for (key, value) in &leaves {
+            if key == "kind" {
+                assert_eq!(ControllerConfig::key(key), None);
+                continue;
+            }
+            let k = ControllerConfig::key(key).unwrap_or_else(|| panic!("{key} undeclared"));
+            assert_eq!(
+                declared.iter().filter(|(n, _)| n == key).count(),
+                1,
+                "{key}"
+            );
+            match value {
+                toml::Value::Float(_) | toml::Value::Integer(_) | toml::Value::Boolean(_) => {
+                    assert!(!k.unit.is_empty(), "{key} has no unit")
+                }
+                _ => {}
+            }
+        }
+        assert_eq!(declared.len(), leaves.len() - 1);
+        let omega1 = ControllerConfig::key("eso.omega1").unwrap();
+        assert_eq!((omega1.unit, omega1.tunable), ("rad/s", true));
+        assert_eq!(ControllerConfig::key("k_1"), None);
+        assert_eq!(ControllerConfig::key("eso.k1"), None);
+        assert!(!ControllerConfig::key("guidance.z_int0").unwrap().tunable);
+        assert!(
+            !ControllerConfig::key("pid.reference_filter")
+                .unwrap()
+                .tunable
+        );
+    }
 
     #[test]
     fn each_kind_reads_its_own_groups_and_gains() {

@@ -13,6 +13,7 @@ use crate::differentiator::Ntd;
 use crate::error::ParamError;
 use crate::model::Dynamics;
 use crate::observer::ReducedOrderEso;
+use crate::param::{Key, Keyed};
 use crate::path::Path;
 use crate::state::Command;
 
@@ -32,6 +33,15 @@ pub struct EsoParams {
     pub omega3: f64,
     /// ω4 (attack-angle rate, d_v), rad/s.
     pub omega4: f64,
+}
+
+impl Keyed for EsoParams {
+    const KEYS: &'static [Key] = &[
+        Key::tunable("omega1", "rad/s"),
+        Key::tunable("omega2", "rad/s"),
+        Key::tunable("omega3", "rad/s"),
+        Key::tunable("omega4", "rad/s"),
+    ];
 }
 
 impl EsoParams {
@@ -67,6 +77,10 @@ pub struct NtdParams {
     pub r: f64,
     /// Filter factor h, s.
     pub h: f64,
+}
+
+impl Keyed for NtdParams {
+    const KEYS: &'static [Key] = &[Key::tunable("r", "rad/s³"), Key::tunable("h", "s")];
 }
 
 impl NtdParams {
@@ -396,5 +410,106 @@ mod tests {
                 .key,
             "controller.delta"
         );
+    }
+}
+
+#[cfg(test)]
+mod retune_tests {
+    use super::*;
+    use crate::controller::{Controller, Measurement};
+    use crate::error::Violation;
+    use crate::path::SinePath;
+
+    fn measurement(k: usize) -> Measurement {
+        let t = k as f64 * 0.001;
+        Measurement {
+            x: 2.0 + 1.5 * t,
+            z: 11.0 + 0.3 * libm::sin(t),
+            theta: 0.02 * libm::cos(3.0 * t),
+            u: 1.5 + 0.1 * t,
+            w: 0.01,
+            q: -0.002,
+        }
+    }
+
+    fn run(
+        ctrl: &mut EsoNtdBackstepping<SinePath>,
+        from: usize,
+        to: usize,
+    ) -> std::vec::Vec<[f64; 8]> {
+        (from..to)
+            .map(|k| {
+                let cmd = ctrl.step(&measurement(k)).unwrap();
+                let mut s = [0.0; 6];
+                ctrl.write_signals(&mut s);
+                [cmd.f_u, cmd.f_q, s[0], s[1], s[2], s[3], s[4], s[5]]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn retuning_to_the_same_parameters_changes_nothing() {
+        let p = EsoNtdParams::table4();
+        let mut a = EsoNtdBackstepping::new(p, SinePath::paper(), 0.0).unwrap();
+        let mut b = a.clone();
+        let (ra, rb) = (run(&mut a, 0, 300), run(&mut b, 0, 150));
+        b.retune(p).unwrap();
+        let rb: std::vec::Vec<_> = rb.into_iter().chain(run(&mut b, 150, 300)).collect();
+        assert_eq!(ra, rb);
+    }
+
+    #[test]
+    fn a_new_gain_acts_from_the_next_sample_with_the_state_kept() {
+        let p = EsoNtdParams::table4();
+        let mut a = EsoNtdBackstepping::new(p, SinePath::paper(), 0.0).unwrap();
+        run(&mut a, 0, 200);
+        let mut b = a.clone();
+        let mut q = p;
+        q.common.gains.k3 = 2.5;
+        q.eso.omega1 = 10.0;
+        let state = b.law_mut().state();
+        b.retune(q).unwrap();
+        // The state is carried, not re-initialised.
+        assert_eq!(b.law_mut().state(), state);
+        assert_eq!(b.law_mut().initialised, a.law_mut().initialised);
+        assert_eq!(b.guidance().target.omega, a.guidance().target.omega);
+        assert_eq!(b.telemetry(), a.telemetry());
+        let m = measurement(200);
+        a.step(&m).unwrap();
+        b.step(&m).unwrap();
+        // Eq. (19): F_u = m11[−k3(u − u_d) − d̂_u − F11], d̂_u = p_u + ω1 u (reduced-order
+        // ESO): the new k3 and ω1 change F_u by −m11[Δk3 (u − u_d) + Δω1 u], p_u kept.
+        let m11 = p.common.vehicle.m11;
+        let expected = -m11 * ((2.5 - 1.0) * (m.u - 2.0) + (10.0 - 20.0) * m.u);
+        let got = b.telemetry().f_u_cmd - a.telemetry().f_u_cmd;
+        assert!((got - expected).abs() < 1e-9 * m11, "{got} vs {expected}");
+        // Nothing else of this sample depends on k3 or ω1.
+        assert_eq!(b.telemetry().f_q_cmd, a.telemetry().f_q_cmd);
+        assert_eq!(b.telemetry().omega, a.telemetry().omega);
+    }
+
+    #[test]
+    fn a_refused_retune_changes_nothing() {
+        let p = EsoNtdParams::table4();
+        let mut a = EsoNtdBackstepping::new(p, SinePath::paper(), 0.0).unwrap();
+        run(&mut a, 0, 50);
+        let mut b = a.clone();
+        let mut q = p;
+        q.eso.omega2 = 2500.0;
+        assert_eq!(b.retune(q).unwrap_err().key, "controller.eso.omega2");
+        let mut q = p;
+        q.common.sample_time = 0.002;
+        let e = b.retune(q).unwrap_err();
+        assert_eq!(
+            (e.key, e.violation),
+            (
+                "sample_time",
+                Violation::Other("cannot change in a running controller")
+            )
+        );
+        let mut q = p;
+        q.common.guidance.kind = crate::guidance::GuidanceKind::Ilos;
+        assert_eq!(b.retune(q).unwrap_err().key, "controller.guidance.kind");
+        assert_eq!(run(&mut a, 50, 100), run(&mut b, 50, 100));
     }
 }

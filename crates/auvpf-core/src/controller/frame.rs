@@ -19,7 +19,7 @@ use super::common::{CommonParams, Gains};
 use super::interface::{Controller, Signals as DeclaredSignals};
 use super::rejected::Rejected;
 use super::telemetry::Telemetry;
-use crate::error::ParamError;
+use crate::error::{ParamError, Violation};
 use crate::guidance::{Guidance, GuidanceState};
 use crate::model::Dynamics;
 use crate::path::Path;
@@ -198,6 +198,52 @@ impl<L: Law, P: Path> PathFollower<L, P> {
             signals: L::Signals::default(),
             guidance_state: 0.0,
         })
+    }
+
+    /// Changes the parameters of the running controller (issue 26: an FMU's tunable
+    /// parameters); the new values act from the next [`Controller::step`] on.
+    ///
+    /// `params` is validated exactly as [`PathFollower::new`] validates it; a refused
+    /// value (the error names its key) changes nothing. The law and the guidance are
+    /// rebuilt from `params` (so coefficients made from a gain, such as an ESO's ω·T,
+    /// follow it) and then given back every state variable they carry: the law's
+    /// [`Law::save`] (Controller 1's ESO states p_i and NTD q_c, q̇_c; the baselines'
+    /// previous q_d, F_u and σ's; pid-depth's z_d and integrators), the virtual
+    /// target's ω and the ILOS/ALOS state, the telemetry and signals of the last
+    /// sample. Nothing is re-initialised: a law that has started does not start again.
+    /// So a reduced-order ESO keeps its p, and its next estimate d̂ = p + ω y uses the
+    /// new ω; an integrator keeps its integral and the new gain multiplies it.
+    ///
+    /// Structural parameters are refused, as they would change what the state means:
+    /// the sample time (`sample_time`) and the guidance law's kind
+    /// (`controller.guidance.kind`). Which other keys a front end lets change is its
+    /// choice ([`crate::param::Key::tunable`]). Allocates nothing.
+    pub fn retune(&mut self, params: L::Params) -> Result<(), ParamError> {
+        let (old, new) = (L::common(&self.params), L::common(&params));
+        if new.sample_time.to_bits() != old.sample_time.to_bits() {
+            return Err(ParamError::new(
+                "sample_time",
+                new.sample_time,
+                Violation::Other("cannot change in a running controller"),
+            ));
+        }
+        if new.guidance.kind != old.guidance.kind {
+            return Err(ParamError::new(
+                "controller.guidance.kind",
+                f64::NAN,
+                Violation::Structure("cannot change in a running controller"),
+            ));
+        }
+        new.validate()?;
+        let mut guidance = new.guidance(self.guidance.target.omega)?;
+        let mut law = L::new(&params)?;
+        guidance.restore(self.guidance.snapshot());
+        law.restore(self.law.save());
+        self.model = new.vehicle.dynamics();
+        self.guidance = guidance;
+        self.law = law;
+        self.params = params;
+        Ok(())
     }
 
     /// The parameters.

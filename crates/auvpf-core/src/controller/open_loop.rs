@@ -60,6 +60,14 @@ pub struct Schedules<S> {
     pub actuators: Option<S>,
 }
 
+impl<S> crate::param::Keyed for Schedules<S> {
+    /// A schedule is the law itself: fixed.
+    const KEYS: &'static [crate::param::Key] = &[
+        crate::param::Key::fixed("forces", "[s, N, N·m]"),
+        crate::param::Key::fixed("actuators", "[s, rad/s, rad]"),
+    ];
+}
+
 /// What a schedule's rows hold.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Schedule {

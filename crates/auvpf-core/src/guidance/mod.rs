@@ -95,6 +95,22 @@ pub struct GuidanceParams {
     pub delta_max: f64,
 }
 
+impl crate::param::Keyed for GuidanceParams {
+    /// The law's kind is fixed (it chooses the state the guidance carries), and so are
+    /// the initial states z_i(0), α̂(0), read once; the gains and bounds are tunable.
+    const KEYS: &'static [crate::param::Key] = &[
+        crate::param::Key::fixed("kind", ""),
+        crate::param::Key::tunable("kappa", "1"),
+        crate::param::Key::fixed("z_int0", "m"),
+        crate::param::Key::tunable("gamma", "rad/(m·s)"),
+        crate::param::Key::tunable("bound", "rad"),
+        crate::param::Key::fixed("alpha_hat0", "rad"),
+        crate::param::Key::tunable("gamma_delta", "1/m²"),
+        crate::param::Key::tunable("delta_min", "m"),
+        crate::param::Key::tunable("delta_max", "m"),
+    ];
+}
+
 impl GuidanceParams {
     /// Plain LOS with a fixed look-ahead (Eq. 8), as in the paper; the other laws'
     /// parameters at our defaults: κ = 0.5, γ = 0.005 rad/(m·s), M = 20°, and a

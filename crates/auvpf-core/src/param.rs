@@ -1,0 +1,59 @@
+//! The keys of a parameter group, each declared once beside the group's struct: its SI
+//! unit and whether a running controller can take a new value (issue 26).
+//!
+//! A group (`EsoParams` for `[controller.eso]`, `Gains` flattened into `[controller]`)
+//! implements [`Keyed`] with one [`Key`] per field, in the field order, named as the
+//! field (its serde key). The simulator's registry reads these tables for every key of
+//! `[controller]` (`auvpf_sim::controllers::ControllerConfig::key`) and the FMU writes
+//! each parameter's `unit` and `variability` from them; a test there checks that each
+//! table names exactly its struct's fields.
+//!
+//! **Tunable** keys may change in a running controller
+//! ([`PathFollower::retune`](crate::controller::PathFollower::retune)): the new value is
+//! used from the next sample, and every state variable of the law and of the guidance is
+//! carried over as it is. **Fixed** keys are structural (they choose a law or a filter)
+//! or initial values (read once, at the first sample): a controller is built with them.
+
+/// One key of a parameter group.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Key {
+    /// The key relative to its group (`omega1` in `[controller.eso]`).
+    pub name: &'static str,
+    /// Its SI unit as FMI and the docs write it (`rad/s`, `N·m/rad`); `1` for a
+    /// dimensionless number; for an array, its columns' units (`[s, N, N·m]`); empty for
+    /// a text key (a kind's name).
+    pub unit: &'static str,
+    /// Whether a running controller can take a new value (see the module doc).
+    pub tunable: bool,
+}
+
+impl Key {
+    /// A key a running controller can change.
+    pub const fn tunable(name: &'static str, unit: &'static str) -> Self {
+        Self {
+            name,
+            unit,
+            tunable: true,
+        }
+    }
+
+    /// A key fixed once the controller is built.
+    pub const fn fixed(name: &'static str, unit: &'static str) -> Self {
+        Self {
+            name,
+            unit,
+            tunable: false,
+        }
+    }
+}
+
+/// A parameter group whose keys are declared: one [`Key`] per field, in field order.
+pub trait Keyed {
+    /// The group's keys.
+    const KEYS: &'static [Key];
+
+    /// The key called `name`, if the group has it.
+    fn key(name: &str) -> Option<Key> {
+        Self::KEYS.iter().copied().find(|k| k.name == name)
+    }
+}
