@@ -10,6 +10,15 @@
 //! inputs held. A master that steps the controller first and then the plant, with
 //! h = T (Gauss–Seidel order: set the plant's state into the controller, step it, set
 //! its commands into the plant, step it) computes exactly the run loop's arithmetic.
+//!
+//! Tunable parameters (issue 26). A parameter whose key is declared tunable
+//! (`auvpf_core::param::Key::tunable`: gains, bandwidths, bounds) may be set between
+//! `fmi2DoStep`s: the running controller takes it at once through
+//! `auvpf_sim::build::retune` (the core's `PathFollower::retune`), so the next sample
+//! (the first of the next `fmi2DoStep`) uses it, and every state variable (ESO states,
+//! NTD outputs, integrators, ω, the ILOS/ALOS state) is carried over, not reset. A
+//! fixed parameter (a kind's switch, an initial value) set while stepping, or a value
+//! the controller refuses, returns `fmi2Error` naming the key and changes nothing.
 
 use crate::model::{Model, Role, Slot, Start, Type, Variable};
 use auvpf_core::controller::{Command, Controller, Telemetry};
@@ -285,8 +294,9 @@ impl Instance {
         }
     }
 
-    /// Sets a real input or parameter. A non-finite value, an output, or a parameter
-    /// after initialization is refused, naming the variable; a parameter value the
+    /// Sets a real input or parameter. A non-finite value, an output, or a fixed
+    /// parameter after initialization is refused, naming the variable (a tunable one
+    /// acts from the next controller sample: see `set_parameter`); a parameter value the
     /// scenario refuses (out of range) is refused with the scenario's message, which
     /// names the key. A refused value changes nothing.
     pub fn set_real(&mut self, vr: u32, value: f64) -> Result<()> {
@@ -342,17 +352,45 @@ impl Instance {
         }
     }
 
+    /// Sets parameter `key` (dotted from the scenario's root). Before
+    /// `fmi2ExitInitializationMode` any parameter; while stepping only a tunable one,
+    /// which the running controller takes from its next sample on with its state carried
+    /// over (`auvpf_sim::build::retune`, `PathFollower::retune` in the core); a fixed
+    /// one, or any after `fmi2Terminate`, is refused naming the key. A value the
+    /// scenario or the controller refuses changes nothing.
     fn set_parameter(&mut self, key: &str, value: toml::Value) -> Result<()> {
-        if !matches!(self.phase, Phase::Instantiated | Phase::Initialization) {
-            return Err(Failure::error(format!(
-                "parameter {key} is fixed: set it before fmi2ExitInitializationMode"
-            )));
-        }
+        let running = match self.phase {
+            Phase::Instantiated | Phase::Initialization => false,
+            Phase::Step if self.is_tunable(key) => true,
+            Phase::Step => {
+                return Err(Failure::error(format!(
+                    "parameter {key} is fixed: set it before fmi2ExitInitializationMode                      (only variability=\"tunable\" parameters change while stepping)"
+                )))
+            }
+            Phase::Terminated => {
+                return Err(Failure::error(format!(
+                    "parameter {key}: the instance is terminated"
+                )))
+            }
+        };
         let mut table = self.table.clone();
         auvpf_sim::keys::set(&mut table, key, value).map_err(|e| Failure::error(e.to_string()))?;
-        scenario(&table)?;
+        let s = scenario(&table)?;
+        if running {
+            if let Some(Engine::Controller(c)) = self.engine.as_mut() {
+                build::retune(&mut c.ctrl, &s).map_err(|e| Failure::error(e.to_string()))?;
+            }
+        }
         self.table = table;
         Ok(())
+    }
+
+    /// Whether parameter `key` is declared tunable.
+    fn is_tunable(&self, key: &str) -> bool {
+        self.model
+            .variables
+            .iter()
+            .any(|v| v.tunable && matches!(&v.slot, Slot::Parameter(k) if k == key))
     }
 
     /// `fmi2DoStep(t, h)`.

@@ -31,7 +31,6 @@
 mod abi;
 pub mod instance;
 pub mod model;
-mod units;
 pub mod xml;
 
 pub use abi::*;

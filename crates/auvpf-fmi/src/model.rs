@@ -9,16 +9,18 @@
 //!   the frame's telemetry (`Telemetry::SIGNALS`) and the law's own declared signals
 //!   (`Controller::signals()`), each with its declared unit; parameters every number or
 //!   boolean key of `[controller]` that the scenario's kind reads
-//!   (`ControllerKind::reads`), start value the scenario's.
+//!   (`ControllerKind::reads`), start value the scenario's, unit and tunability as the
+//!   key's group declares them (`auvpf_core::param::Keyed`, found by
+//!   `ControllerConfig::key`: no list here).
 //! - Plant (`auvpf_plant`): inputs the held commands `F_u`, `F_q` (and `n_cmd`,
 //!   `delta_cmd`); outputs the true state `x` … `q`, the propeller and stern-plane states
 //!   `n`, `delta` on a vehicle with them, and the lagged forces `F_u_act`, `F_q_act` when
 //!   force-level actuators are on.
 
-use crate::units;
 use auvpf_core::controller::{Controller, Telemetry};
 use auvpf_core::signal::Signals;
 use auvpf_sim::build;
+use auvpf_sim::controllers::ControllerConfig;
 use auvpf_sim::load::Source;
 use auvpf_sim::plant::{Actuators, Forces, State};
 use auvpf_sim::{Scenario, ScenarioError};
@@ -106,6 +108,9 @@ pub struct Variable {
     pub slot: Slot,
     /// SI unit, if the value has one (`None` for dimensionless).
     pub unit: Option<&'static str>,
+    /// A parameter a running controller can take a new value of between steps
+    /// (`variability="tunable"`); false for every other variable.
+    pub tunable: bool,
     /// One line on what it is.
     pub description: String,
     /// The start value (inputs, parameters, and outputs, which are `initial="exact"`).
@@ -362,6 +367,7 @@ impl Builder {
             ty: Type::Real,
             slot,
             unit: unit_of(unit),
+            tunable: false,
             description: what.into(),
             start: Start::Real(start),
         });
@@ -376,13 +382,15 @@ impl Builder {
             toml::Value::Boolean(b) => (Type::Boolean, Start::Boolean(b)),
             _ => return,
         };
+        let declared = ControllerConfig::key(relative);
         let vr = self.next(ty);
         self.variables.push(Variable {
             name: key.into(),
             vr,
             ty,
             slot: Slot::Parameter(key.into()),
-            unit: units::of(relative).and_then(unit_of),
+            unit: declared.and_then(|k| unit_of(k.unit)),
+            tunable: declared.is_some_and(|k| k.tunable),
             description: format!("Scenario key {key}"),
             start,
         });

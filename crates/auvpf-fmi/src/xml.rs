@@ -5,8 +5,10 @@
 //! and `continuous` on the plant, both `initial="exact"` with their start values (the
 //! controller's commands are 0 until its first sample, the plant's state is the
 //! scenario's `[initial]`), so no `InitialUnknowns` are needed. Parameters are
-//! `variability="fixed"`: the controller is built from them in
-//! `fmi2ExitInitializationMode` and a law's parameters do not change under it.
+//! `variability="tunable"` when their key's group declares them so (gains, bandwidths:
+//! a `fmi2Set…` between steps acts from the next controller sample, the law's state
+//! carried over, see [`crate::instance`]) and `fixed` otherwise (structural keys and
+//! initial values, read when the controller is built in `fmi2ExitInitializationMode`).
 
 use crate::model::{Model, Role, Slot, Start, Type};
 use std::collections::BTreeSet;
@@ -88,6 +90,7 @@ pub fn model_description(m: &Model) -> String {
             (Slot::Input(_), _) => ("input", "continuous"),
             (Slot::Output(_), Role::Controller) => ("output", "discrete"),
             (Slot::Output(_), Role::Plant) => ("output", "continuous"),
+            (Slot::Parameter(_), _) if v.tunable => ("parameter", "tunable"),
             (Slot::Parameter(_), _) => ("parameter", "fixed"),
         };
         if matches!(v.slot, Slot::Output(_)) {
@@ -144,5 +147,66 @@ mod tests {
         assert!(xml.contains(r#"name="controller.eso.omega4" valueReference="#));
         assert!(xml.contains(r#"<Unit name="N·m"/>"#));
         assert!(xml.contains(&m.guid()));
+    }
+
+    /// The `unit` and `variability` the XML gives each parameter, read back from it.
+    fn parameters_of(xml: &str) -> Vec<(String, Option<String>, String)> {
+        let attr = |line: &str, name: &str| {
+            let start = line.find(&format!(r#" {name}=""#))? + name.len() + 3;
+            Some(line[start..start + line[start..].find('"')?].to_string())
+        };
+        let lines: Vec<&str> = xml.lines().collect();
+        lines
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| l.contains(r#"causality="parameter""#))
+            .map(|(i, l)| {
+                (
+                    attr(l, "name").unwrap(),
+                    attr(lines[i + 1], "unit"),
+                    attr(l, "variability").unwrap(),
+                )
+            })
+            .collect()
+    }
+
+    #[test]
+    fn every_parameter_has_its_declared_unit_and_variability() {
+        use auvpf_sim::controllers::{ControllerConfig, ControllerKind};
+        for preset in ["paper", "remus100"] {
+            for kind in ControllerKind::all_closed_loop() {
+                let source = auvpf_sim::load::Source {
+                    origin: "test".into(),
+                    text: format!(
+                        "[vehicle]\npreset = \"{preset}\"\n[controller]\nkind = \"{}\"\n",
+                        kind.name()
+                    ),
+                };
+                let (s, _) = auvpf_sim::Scenario::load(&source, &[]).unwrap();
+                let m = Model::new(Role::Controller, &s.to_toml()).unwrap();
+                let params = parameters_of(&model_description(&m));
+                let n = m
+                    .variables
+                    .iter()
+                    .filter(|v| matches!(v.slot, Slot::Parameter(_)))
+                    .count();
+                assert!(
+                    params.len() >= 3 && params.len() == n,
+                    "{preset} {}",
+                    kind.name()
+                );
+                for (name, unit, variability) in params {
+                    let key = name.strip_prefix("controller.").unwrap();
+                    let declared = ControllerConfig::key(key)
+                        .unwrap_or_else(|| panic!("{key} ({preset}, {}) undeclared", kind.name()));
+                    assert!(!declared.unit.is_empty(), "{key} has no unit");
+                    // `1` (dimensionless) is written as no unit, as FMI's default.
+                    let expected = (declared.unit != "1").then(|| declared.unit.to_string());
+                    assert_eq!(unit, expected, "{key}");
+                    let tunable = if declared.tunable { "tunable" } else { "fixed" };
+                    assert_eq!(variability, tunable, "{key}");
+                }
+            }
+        }
     }
 }

@@ -5,7 +5,7 @@
 use auvpf_fmi::instance::{Instance, Phase};
 use auvpf_fmi::model::{Model, Role, Slot};
 use auvpf_sim::recorder::MemorySink;
-use auvpf_sim::{builtin, run, Scenario};
+use auvpf_sim::{build, builtin, run, Scenario};
 
 fn scenario(name: &str, sets: &[&str]) -> Scenario {
     let source = builtin::resolve(name).unwrap();
@@ -20,6 +20,14 @@ fn vr(m: &Model, name: &str) -> u32 {
 /// Runs the two instances as the scripts' masters do; returns per sample the state at
 /// t_k and the command computed from it.
 fn co_simulate(s: &Scenario) -> Vec<[f64; 8]> {
+    co_simulate_tuned(s, None)
+}
+
+/// A parameter set into the controller FMU before sample `k`: (k, key, value).
+type Tune<'a> = Option<(u64, &'a str, f64)>;
+
+/// [`co_simulate`], with `tune`'s `fmi2SetReal` between the steps of samples k − 1 and k.
+fn co_simulate_tuned(s: &Scenario, tune: Tune) -> Vec<[f64; 8]> {
     let text = s.to_toml();
     let mut c = Instance::new(Model::new(Role::Controller, &text).unwrap());
     let mut p = Instance::new(Model::new(Role::Plant, &text).unwrap());
@@ -47,6 +55,11 @@ fn co_simulate(s: &Scenario) -> Vec<[f64; 8]> {
     let mut rows = Vec::new();
     for k in 0..=n {
         let t = k as f64 * dt;
+        if let Some((at, key, value)) = tune {
+            if k == at {
+                c.set_real(vr(&cm, key), value).unwrap();
+            }
+        }
         let mut row = [0.0; 8];
         for (j, (&from, &to)) in state.iter().zip(&inputs).enumerate() {
             let v = p.get_real(from).unwrap();
@@ -79,6 +92,123 @@ fn reference(s: &Scenario) -> Vec<[f64; 8]> {
     (0..sink.len())
         .map(|i| core::array::from_fn(|j| cols[j][i]))
         .collect()
+}
+
+/// The in-process loop of `instance.rs`'s engines without FMI: the simulator's
+/// controller and plant, the controller given `tune`'s value before sample k through
+/// `build::retune` (the API the FMU's tunable parameters use).
+fn in_process(s: &Scenario, tune: Tune) -> Vec<[f64; 8]> {
+    use auvpf_core::controller::Controller;
+    let mut ctrl = build::controller(s).unwrap();
+    let mut plant = build::plant(s).unwrap();
+    let mut state = build::initial_state(s);
+    let nominal = s.vehicle.model().dynamics();
+    let mut rows = Vec::new();
+    for k in 0..=s.steps() {
+        if let Some((at, key, value)) = tune {
+            if k == at {
+                let tuned = Scenario::load(
+                    &auvpf_sim::load::Source {
+                        origin: "tuned".into(),
+                        text: s.to_toml(),
+                    },
+                    &[format!("{key}={value:?}")],
+                )
+                .unwrap()
+                .0;
+                build::retune(&mut ctrl, &tuned).unwrap();
+            }
+        }
+        let m = state.vehicle;
+        let cmd = ctrl.step(&m).unwrap();
+        let v = m.values();
+        rows.push([v[0], v[1], v[2], v[3], v[4], v[5], cmd.f_u, cmd.f_q]);
+        if k < s.steps() {
+            state = plant.step(k, &state, &cmd, &nominal).next;
+        }
+    }
+    rows
+}
+
+fn assert_same_bits(a: &[[f64; 8]], b: &[[f64; 8]], what: &str) {
+    assert_eq!(a.len(), b.len(), "{what}");
+    for (k, (x, y)) in a.iter().zip(b).enumerate() {
+        for j in 0..8 {
+            assert_eq!(
+                x[j].to_bits(),
+                y[j].to_bits(),
+                "{what}: sample {k} column {j}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_tunable_gain_set_between_steps_acts_from_the_next_sample_as_retune_does() {
+    // Controller 1's k4 and ω3 on the paper vehicle, pid-depth's K_pz on the REMUS 100.
+    let cases = [
+        ("uncertain", &[][..], "controller.k4", 3.0),
+        ("uncertain", &[][..], "controller.eso.omega3", 40.0),
+        (
+            "remus-tanh",
+            &["controller.kind=pid-depth"][..],
+            "controller.pid.k_pz",
+            0.3,
+        ),
+    ];
+    for (name, sets, key, value) in cases {
+        let mut sets = sets.to_vec();
+        sets.push("duration=2");
+        let s = scenario(name, &sets);
+        let at = 1000; // t = 1 s
+        let untuned = co_simulate(&s);
+        // The in-process loop is the run loop (so the reference is one).
+        assert_same_bits(&in_process(&s, None), &untuned, name);
+        let fmu = co_simulate_tuned(&s, Some((at, key, value)));
+        assert_same_bits(&fmu, &in_process(&s, Some((at, key, value))), key);
+        // Identical up to sample `at`'s state; its command already differs.
+        let at = at as usize;
+        assert_same_bits(&fmu[..at], &untuned[..at], key);
+        assert_eq!(fmu[at][..6], untuned[at][..6], "{key}");
+        assert_ne!(
+            fmu[at][6..],
+            untuned[at][6..],
+            "{key}: the new value acts at once"
+        );
+    }
+}
+
+#[test]
+fn a_fixed_parameter_or_a_bad_value_while_stepping_is_refused_naming_its_key() {
+    let s = scenario("uncertain", &["controller.guidance.kind=ilos"]);
+    let m = Model::new(Role::Controller, &s.to_toml()).unwrap();
+    let find = |n: &str| m.variables.iter().find(|v| v.name == n).unwrap().clone();
+    let (z_int0, k1) = (find("controller.guidance.z_int0"), find("controller.k1"));
+    assert!(!z_int0.tunable && k1.tunable);
+    let mut c = Instance::new(m);
+    c.enter_initialization().unwrap();
+    c.exit_initialization().unwrap();
+    c.do_step(0.0, 0.001).unwrap();
+    let e = c.set_real(z_int0.vr, 1.0).unwrap_err();
+    assert!(
+        e.message.contains("controller.guidance.z_int0") && e.message.contains("fixed"),
+        "{}",
+        e.message
+    );
+    assert_eq!(c.get_real(z_int0.vr).unwrap(), 0.0);
+    // |k1|·T must stay below 2: refused by the controller, naming the key; unchanged.
+    let e = c.set_real(k1.vr, 5000.0).unwrap_err();
+    assert!(e.message.contains("controller.k1"), "{}", e.message);
+    assert_eq!(c.get_real(k1.vr).unwrap(), 5.0);
+    c.set_real(k1.vr, 2.0).unwrap();
+    assert_eq!(c.get_real(k1.vr).unwrap(), 2.0);
+    c.do_step(0.001, 0.001).unwrap();
+    c.terminate().unwrap();
+    assert!(c
+        .set_real(k1.vr, 3.0)
+        .unwrap_err()
+        .message
+        .contains("terminated"));
 }
 
 #[test]
@@ -127,9 +257,12 @@ fn a_bad_parameter_is_refused_naming_its_key_and_changes_nothing() {
     c.enter_initialization().unwrap();
     c.exit_initialization().unwrap();
     assert_eq!(c.phase(), Phase::Step);
-    // Fixed after initialization.
-    let e = c.set_real(omega1, 30.0).unwrap_err();
-    assert!(e.message.contains("controller.eso.omega1") && e.message.contains("fixed"));
+    // Tunable after initialization (issue 26), still checked: refused, unchanged.
+    let e = c.set_real(omega1, -1.0).unwrap_err();
+    assert!(e.message.contains("controller.eso.omega1"), "{}", e.message);
+    assert_eq!(c.get_real(omega1).unwrap(), 25.0);
+    c.set_real(omega1, 30.0).unwrap();
+    assert_eq!(c.get_real(omega1).unwrap(), 30.0);
     // Reset brings back the scenario's value.
     c.reset();
     assert_eq!(c.get_real(omega1).unwrap(), 20.0);
