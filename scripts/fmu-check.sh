@@ -8,7 +8,11 @@
 #      the installed fmpy package (found now, not copied), dlopens the two libraries and
 #      runs the same loop, checking the same errors and their logged messages;
 #   4. both trajectories must equal `auvpf run`'s trajectory.csv (every 10th sample,
-#      every shared column) within 1e-9; the numbers printed are the README's.
+#      every shared column) within 1e-9; the numbers printed are the README's;
+#   5. a tunable parameter (issue 26): the FMPy master sets controller.k4 = 3 (uncertain)
+#      or controller.pid.k_pz = 0.3 (remus-tanh under pid-depth) between the steps at
+#      t = 5 s, and its trajectory must equal, bit for bit, the in-process run retuned
+#      at that sample through the same API (`auvpf-fmu --reference --tune`).
 # FMPy is installed into a venv this script creates (FMU_CHECK_VENV: reuse one that has
 # it). If it cannot be installed the script says so and exits 1 under CI=true (exit 0
 # with a loud notice otherwise: nothing was checked).
@@ -22,6 +26,13 @@ if [ -z "${AUVPF_BIN:-}" ]; then
 fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+# The FMU's library and the auvpf-fmu binary, built once (scripts/build-fmu.sh reuses them).
+if [ -z "${AUVPF_BUILD_DIR:-}" ]; then
+  cargo build --release --quiet -p auvpf-fmi
+  AUVPF_BUILD_DIR=$(cargo metadata --format-version 1 --no-deps --offline \
+    | python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')/release
+  export AUVPF_BUILD_DIR
+fi
 venv=${FMU_CHECK_VENV:-$work/venv}
 if ! { [ -x "$venv/bin/python" ] || python3 -m venv "$venv" >/dev/null 2>&1; } \
    || ! "$venv/bin/pip" install --quiet --disable-pip-version-check fmpy; then
@@ -60,4 +71,29 @@ for scenario in uncertain remus-tanh; do
   echo "== $scenario: the co-simulations against auvpf run's trajectory.csv"
   (cd "$d" && "$py" "$ROOT/scripts/fmu_check.py" compare run/trajectory.csv fmpy.csv c.csv)
 done
-echo "fmu-check: both FMU pairs validated and co-simulated by FMPy and by C as auvpf run"
+
+# 5. A tunable gain changed at t = 5 s by FMPy = the in-process run retuned there.
+for case in "uncertain controller.k4=3.0@5.0" \
+            "remus-tanh controller.pid.k_pz=0.3@5.0 controller.kind=pid-depth"; do
+  read -r scenario tune kind <<<"$case"
+  d="$work/tuned-$scenario"
+  mkdir -p "$d"
+  sets=(--set duration=20)
+  [ -n "$kind" ] && sets+=(--set "$kind")
+  scripts/build-fmu.sh "$scenario" "${sets[@]}" --out "$d/controller.fmu" >/dev/null
+  scripts/build-fmu.sh "$scenario" "${sets[@]}" --plant --out "$d/plant.fmu" >/dev/null
+  "$AUVPF_BUILD_DIR/auvpf-fmu" "$scenario" "${sets[@]}" --reference "$d/reference.csv" \
+    --tune "$tune" --every 10
+  "$AUVPF_BUILD_DIR/auvpf-fmu" "$scenario" "${sets[@]}" --reference "$d/untuned.csv" --every 10 \
+    >/dev/null
+  "$py" scripts/fmu_check.py master "$d/controller.fmu" "$d/plant.fmu" "$d/fmpy.csv" 10 "$tune"
+  echo "== $scenario: $tune by FMPy against the in-process run retuned at that sample"
+  "$py" scripts/fmu_check.py exact "$d/reference.csv" "$d/fmpy.csv"
+  # The change did something: the untuned run differs after t = 5 s.
+  if "$py" scripts/fmu_check.py exact "$d/untuned.csv" "$d/fmpy.csv" >/dev/null 2>&1; then
+    echo "error: $tune changed nothing" >&2
+    exit 1
+  fi
+done
+echo "fmu-check: both FMU pairs validated and co-simulated by FMPy and by C as auvpf run;"
+echo "           a tunable gain set by FMPy mid-run acts as the in-process retune, bit for bit"

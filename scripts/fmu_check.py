@@ -1,16 +1,22 @@
 """The FMI importers' side of scripts/fmu-check.sh (issue 26).
 
-  python fmu_check.py master CONTROLLER.fmu PLANT.fmu OUT.csv EVERY
+  python fmu_check.py master CONTROLLER.fmu PLANT.fmu OUT.csv EVERY [KEY=VALUE@T]
       A co-simulation master over FMPy's API: instantiates both FMUs, connects them by
       name (the plant's outputs x ... q into the controller's inputs, the controller's
       outputs F_u, F_q, ... into the plant's inputs) and steps them with h = T, the
       controller first (Gauss-Seidel order, see below), writing every EVERY-th sample.
+      With KEY=VALUE@T, sets the controller's tunable parameter KEY to VALUE between
+      the steps that end and start at t = T (issue 26): the sample at T is the first
+      to use it.
   python fmu_check.py errors CONTROLLER.fmu
       FMPy sees fmi2Error for a bad parameter and a non-finite input.
   python fmu_check.py compare TRAJECTORY.csv A.csv [B.csv ...]
       Each CSV's columns against `auvpf run`'s trajectory.csv at the same t: prints the
       largest difference per file and fails above 1e-9 (absolute, or relative to the
       value's magnitude when it is above 1).
+  python fmu_check.py exact REFERENCE.csv A.csv
+      Every shared column of A equals REFERENCE's at every row, bit for bit (a retuned
+      run against `auvpf-fmu --reference`, the in-process run retuned at that sample).
 
 Why the controller steps first. `auvpf run` (run.rs, Stepper::step) measures the state
 at t_k, computes the command from it and integrates the plant from t_k to t_{k+1} with
@@ -62,13 +68,21 @@ class Slave:
         shutil.rmtree(self.dir, ignore_errors=True)  # extract() made it
 
 
-def master(controller, plant, out, every):
+def master(controller, plant, out, every, tune=None):
     c, p = Slave(controller, "controller"), Slave(plant, "plant")
     c.start()
     p.start()
     exp = c.md.defaultExperiment
     dt, stop = float(exp.stepSize), float(exp.stopTime)
     n = round(stop / dt)
+    tune_at = None
+    if tune is not None:
+        key, rest = tune.split("=", 1)
+        value, at = rest.split("@", 1)
+        var = next(v for v in c.md.modelVariables if v.name == key)
+        if (var.causality, var.variability) != ("parameter", "tunable"):
+            sys.exit(f"error: {key} is {var.causality}/{var.variability}, not a tunable parameter")
+        tune_at, tune_vr, tune_value = round(float(at) / dt), var.valueReference, float(value)
     commands = p.names("input")  # F_u, F_q (and n_cmd, delta_cmd)
     assert all(c.causality[x] == "output" for x in commands), commands
     assert all(c.causality[x] == "input" for x in STATE)
@@ -85,6 +99,9 @@ def master(controller, plant, out, every):
         f.write(",".join(header) + "\n")
         for k in range(n + 1):
             t = k * dt
+            if k == tune_at:
+                c.fmu.setReal([tune_vr], [tune_value])
+                print(f"fmpy master: {key} = {tune_value!r} set before the step at t = {t} s")
             state = p.fmu.getReal(state_out)
             c.fmu.setReal(state_in, state)
             c.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=dt)
@@ -164,10 +181,27 @@ def compare(reference, others):
         sys.exit(f"error: the co-simulation differs from auvpf run by {worst_all:.3g} > 1e-9")
 
 
+def exact(reference, other):
+    rcols, rrows = read(reference)
+    cols, rows = read(other)
+    shared = [c for c in rcols if c in cols]
+    if len(rows) != len(rrows) or len(shared) < 9:
+        sys.exit(f"error: {other}: {len(rows)} rows, {shared}; {reference}: {len(rrows)} rows")
+    for r, o in zip(rrows, rows):
+        for name in shared:
+            a, b = o[cols.index(name)], r[rcols.index(name)]
+            if a != b:
+                sys.exit(f"error: {other}: {name} at t = {r[0]} is {a!r}, the reference {b!r}")
+    print(f"{other}: {len(rows)} rows x {len(shared)} columns ({', '.join(shared)}) "
+          f"equal {reference} bit for bit")
+
+
 if __name__ == "__main__":
     cmd = sys.argv[1] if len(sys.argv) > 1 else ""
-    if cmd == "master" and len(sys.argv) == 6:
-        master(sys.argv[2], sys.argv[3], sys.argv[4], int(sys.argv[5]))
+    if cmd == "master" and len(sys.argv) in (6, 7):
+        master(sys.argv[2], sys.argv[3], sys.argv[4], int(sys.argv[5]), *sys.argv[6:])
+    elif cmd == "exact" and len(sys.argv) == 4:
+        exact(sys.argv[2], sys.argv[3])
     elif cmd == "errors" and len(sys.argv) == 3:
         errors(sys.argv[2])
     elif cmd == "compare" and len(sys.argv) >= 4:

@@ -4,8 +4,9 @@
 
 use auvpf_fmi::instance::{Instance, Phase};
 use auvpf_fmi::model::{Model, Role, Slot};
+use auvpf_fmi::reference;
 use auvpf_sim::recorder::MemorySink;
-use auvpf_sim::{build, builtin, run, Scenario};
+use auvpf_sim::{builtin, run, Scenario};
 
 fn scenario(name: &str, sets: &[&str]) -> Scenario {
     let source = builtin::resolve(name).unwrap();
@@ -94,40 +95,14 @@ fn reference(s: &Scenario) -> Vec<[f64; 8]> {
         .collect()
 }
 
-/// The in-process loop of `instance.rs`'s engines without FMI: the simulator's
-/// controller and plant, the controller given `tune`'s value before sample k through
-/// `build::retune` (the API the FMU's tunable parameters use).
+/// The in-process reference (`auvpf_fmi::reference`), `tune` as `co_simulate_tuned`'s.
 fn in_process(s: &Scenario, tune: Tune) -> Vec<[f64; 8]> {
-    use auvpf_core::controller::Controller;
-    let mut ctrl = build::controller(s).unwrap();
-    let mut plant = build::plant(s).unwrap();
-    let mut state = build::initial_state(s);
-    let nominal = s.vehicle.model().dynamics();
-    let mut rows = Vec::new();
-    for k in 0..=s.steps() {
-        if let Some((at, key, value)) = tune {
-            if k == at {
-                let tuned = Scenario::load(
-                    &auvpf_sim::load::Source {
-                        origin: "tuned".into(),
-                        text: s.to_toml(),
-                    },
-                    &[format!("{key}={value:?}")],
-                )
-                .unwrap()
-                .0;
-                build::retune(&mut ctrl, &tuned).unwrap();
-            }
-        }
-        let m = state.vehicle;
-        let cmd = ctrl.step(&m).unwrap();
-        let v = m.values();
-        rows.push([v[0], v[1], v[2], v[3], v[4], v[5], cmd.f_u, cmd.f_q]);
-        if k < s.steps() {
-            state = plant.step(k, &state, &cmd, &nominal).next;
-        }
-    }
-    rows
+    let tune = tune.map(|(sample, key, value)| reference::Tune {
+        sample,
+        key: key.into(),
+        value,
+    });
+    reference::co_simulation(s, tune.as_ref()).unwrap()
 }
 
 fn assert_same_bits(a: &[[f64; 8]], b: &[[f64; 8]], what: &str) {
@@ -162,8 +137,9 @@ fn a_tunable_gain_set_between_steps_acts_from_the_next_sample_as_retune_does() {
         let s = scenario(name, &sets);
         let at = 1000; // t = 1 s
         let untuned = co_simulate(&s);
-        // The in-process loop is the run loop (so the reference is one).
-        assert_same_bits(&in_process(&s, None), &untuned, name);
+        // The in-process loop is the run loop (so the reference is one), as the FMUs are.
+        assert_same_bits(&in_process(&s, None), &reference(&s), name);
+        assert_same_bits(&untuned, &reference(&s), name);
         let fmu = co_simulate_tuned(&s, Some((at, key, value)));
         assert_same_bits(&fmu, &in_process(&s, Some((at, key, value))), key);
         // Identical up to sample `at`'s state; its command already differs.
@@ -175,6 +151,25 @@ fn a_tunable_gain_set_between_steps_acts_from_the_next_sample_as_retune_does() {
             untuned[at][6..],
             "{key}: the new value acts at once"
         );
+    }
+}
+
+#[test]
+fn the_reference_refuses_a_key_that_is_not_tunable() {
+    let s = scenario("uncertain", &["duration=0.01"]);
+    for key in [
+        "controller.guidance.z_int0",
+        "controller.kind",
+        "sample_time",
+        "k1",
+    ] {
+        let tune = reference::Tune {
+            sample: 3,
+            key: key.into(),
+            value: 1.0,
+        };
+        let e = reference::co_simulation(&s, Some(&tune)).unwrap_err();
+        assert_eq!(e, format!("{key} is not a tunable controller key"));
     }
 }
 
