@@ -24,6 +24,10 @@ same keys, validation, messages and numbers:
 - :class:`Navigator` is the navigation filter of a scenario with ``navigation.kind =
   "ekf"`` (SPEC §15), fed each sensor's readings at its own rate; a :class:`Controller`
   of such a scenario owns one and :meth:`Controller.step_navigated` steps through it.
+- :class:`Supervisor` is the watchdog of a scenario's ``[supervisor]`` (SPEC §16) between
+  the controller and the actuators: ``cmd = sup.step(t, measurement, command, ages)``
+  once per sample, its ``mode``, ``mode_reason``, ``since`` and ``events`` after; a
+  :class:`Controller` of such a scenario owns one (:meth:`Controller.step_supervised`).
 - Bad input raises :class:`ScenarioError` (a ``ValueError``) whose ``key`` names the
   dotted key; doubtful values warn with :class:`ScenarioWarning`.
 
@@ -49,6 +53,7 @@ from ._native import (
     Scenario,
     ScenarioError,
     ScenarioWarning,
+    Supervisor,
     format_value,
 )
 
@@ -67,6 +72,7 @@ __all__ = [
     "MeasurementError",
     "ScenarioError",
     "ScenarioWarning",
+    "Supervisor",
     "Sweep",
     "compare",
     "format_value",

@@ -21,6 +21,7 @@ __all__ = [
     "MeasurementError",
     "ScenarioError",
     "ScenarioWarning",
+    "Supervisor",
     "compare",
     "format_value",
     "run",
@@ -216,6 +217,24 @@ class Controller:
     @property
     def navigator(self) -> Optional["Navigator"]:
         """The scenario's :class:`Navigator` (``navigation.kind = "ekf"``), else None."""
+    def step_supervised(
+        self,
+        t: float,
+        x: float,
+        z: float,
+        theta: float,
+        u: float,
+        w: float,
+        q: float,
+        ages: Optional[Sequence[float]] = None,
+    ) -> Command:
+        """One sample of the run loop's order: the measurement at ``t`` (s) into the
+        controller, its command with ``ages`` (6 numbers, s) into :attr:`supervisor`, and
+        out the command to apply. Without ``[supervisor]`` raises :class:`ScenarioError`
+        with ``key`` ``"supervisor"``."""
+    @property
+    def supervisor(self) -> Optional["Supervisor"]:
+        """The scenario's :class:`Supervisor` (``[supervisor]``), else None."""
 
 @final
 class Navigator:
@@ -257,6 +276,75 @@ class Navigator:
     @property
     def sample_time(self) -> float:
         """Sample period T, s."""
+
+@final
+class Supervisor:
+    """The supervisor of a scenario's ``[supervisor]`` keys (SPEC §16), between the
+    controller and the actuators: each sample, :meth:`step` with the state the
+    controller saw, its command and each channel's age; apply what it returns. Modes go
+    ``"nominal"`` → ``"degraded"`` → ``"abort"`` (final); the decision is a pure function
+    of the inputs so far.
+
+    >>> s = Supervisor("fault-paper-sensor-dropout")
+    >>> s.step(0.0, (2.0, 11.0, 0.0, 1.5, 0.0, 0.0), (596.25, 2000.0))
+    Command(f_u=596.25, f_q=2000.0, n=None, delta=None)
+    >>> s.step(0.001, (2.0, 30.0, 0.0, 1.5, 0.0, 0.0), (596.25, 2000.0)).f_u
+    0.0
+    >>> (s.mode, s.mode_reason, s.since, s.events)
+    ('abort', 'depth_max', 0.001, [(0.001, 'abort', 'depth_max')])
+    """
+
+    def __new__(cls, scenario: Union[_PathLike, Scenario], *, set: _SetLike = None) -> "Supervisor":
+        """The supervisor of ``scenario``'s ``[supervisor]`` (defaults without one) and
+        its vehicle's actuator limits."""
+    @staticmethod
+    def from_parameters(
+        *,
+        supervisor: Optional[Mapping[str, Any]] = None,
+        vehicle: Optional[Mapping[str, Any]] = None,
+    ) -> "Supervisor":
+        """A supervisor from explicit ``[supervisor]`` and ``[vehicle]`` keys."""
+    def step(
+        self,
+        t: float,
+        measurement: Sequence[float],
+        command: Union[Command, Sequence[float]],
+        ages: Optional[Sequence[float]] = None,
+        estimate: Optional[Sequence[float]] = None,
+    ) -> Command:
+        """One sample at ``t`` (s): the measurement (x, z, θ, u, w, q), the controller's
+        command (``(F_u, F_q)``, or ``(F_u, F_q, n, delta)`` with actuators, or a
+        :class:`Command`), each channel's age (6 numbers, s; default 0), an optional
+        navigation estimate judged instead; returns the command to apply."""
+    @property
+    def mode(self) -> str:
+        """``"nominal"``, ``"degraded"`` or ``"abort"``."""
+    @property
+    def mode_reason(self) -> str:
+        """``"none"``, ``"depth_max"``, ``"stale_z"``, ``"frozen_theta"``, …"""
+    @property
+    def since(self) -> float:
+        """When the current mode began, s."""
+    @property
+    def events(self) -> List[Tuple[float, str, str]]:
+        """Every change of mode or reason: ``(t, mode, reason)``, in order."""
+    @property
+    def telemetry(self) -> Dict[str, float]:
+        """``mode``, ``mode_reason`` (codes), ``mode_t``, ``stale_age``, ``saturated_for``."""
+    @property
+    def abort_command(self) -> Command:
+        """The emergency-ascent command, within the limits."""
+    @property
+    def limits(self) -> Dict[str, float]:
+        """``F_u`` (N), ``F_q`` (N·m), and ``n`` (rad/s), ``delta`` (rad) with actuators."""
+    @staticmethod
+    def mode_name(code: int) -> Optional[str]:
+        """The name of a ``mode`` column code, or None."""
+    @staticmethod
+    def reason_name(code: int) -> Optional[str]:
+        """The name of a ``mode_reason`` column code, or None."""
+    def reset(self) -> None:
+        """Back to nominal at t = 0, its events forgotten."""
 
 def scenarios() -> List[Tuple[str, str]]:
     """(name, description) of every built-in scenario."""

@@ -38,7 +38,7 @@ def test_every_public_name_is_documented():
     for name in auvpf.__all__:
         obj = getattr(auvpf, name)
         assert (obj.__doc__ or "").strip(), name
-    for cls in (auvpf.Scenario, auvpf.Controller):
+    for cls in (auvpf.Scenario, auvpf.Controller, auvpf.Navigator, auvpf.Supervisor):
         for attr in dir(cls):
             if not attr.startswith("_"):
                 assert (getattr(cls, attr).__doc__ or "").strip(), f"{cls.__name__}.{attr}"

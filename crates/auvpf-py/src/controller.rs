@@ -10,6 +10,7 @@
 use crate::errors::from_scenario;
 use crate::navigator::{of_scenario, PyNavigator};
 use crate::scenario::PyScenario;
+use crate::supervisor::PySupervisor;
 use auvpf_core::controller::{Command, Controller, Measurement, Telemetry};
 use auvpf_core::signal::Signals;
 use auvpf_sim::build::{self, AnyController};
@@ -63,6 +64,8 @@ pub struct PyController {
     has_actuators: bool,
     /// The scenario's navigator (`navigation.kind = "ekf"`), shared with Python.
     navigator: Option<Py<PyNavigator>>,
+    /// The scenario's supervisor (`[supervisor]`), shared with Python.
+    supervisor: Option<Py<PySupervisor>>,
 }
 
 impl PyController {
@@ -97,9 +100,17 @@ impl PyController {
                 Some(Py::new(py, PyNavigator { inner: nav })?)
             }
         };
+        let supervisor = match s.inner.supervisor {
+            None => None,
+            Some(_) => {
+                let sup = PySupervisor::of_scenario(&s.inner).map_err(|e| from_scenario(py, &e))?;
+                Some(Py::new(py, sup)?)
+            }
+        };
         Ok(Self {
             inner,
             navigator,
+            supervisor,
             omega0: s.inner.initial.omega,
             sample_time: s.inner.sample_time,
             has_actuators: s.inner.vehicle.actuators().is_some(),
@@ -206,6 +217,66 @@ impl PyController {
             .step(c.f_u, c.f_q)
             .map_err(|e| crate::navigator::refused(py, e))?;
         Ok((c.f_u, c.f_q))
+    }
+
+    /// One sample of the run loop's order (SPEC §16): the measurement at ``t`` (s)
+    /// into the controller, its command into the controller's own :attr:`supervisor`
+    /// with ``ages`` (6 numbers, s; default all 0), and out the :class:`Command` to
+    /// apply. Raises ``ScenarioError`` (key ``"supervisor"``) when the scenario has no
+    /// ``[supervisor]``, :class:`MeasurementError` when the controller refuses the
+    /// measurement (the supervisor is then not stepped).
+    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (t, x, z, theta, u, w, q, ages=None))]
+    fn step_supervised(
+        &mut self,
+        py: Python<'_>,
+        t: f64,
+        x: f64,
+        z: f64,
+        theta: f64,
+        u: f64,
+        w: f64,
+        q: f64,
+        ages: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<PyCommand> {
+        let Some(sup) = &self.supervisor else {
+            let reason = "the scenario has no supervisor: add a `[supervisor]` table".to_string();
+            return Err(crate::errors::scenario_error(
+                py,
+                format!("supervisor: {reason}"),
+                Some("supervisor".into()),
+                reason,
+            ));
+        };
+        let sup = sup.clone_ref(py);
+        let m = Measurement {
+            x,
+            z,
+            theta,
+            u,
+            w,
+            q,
+        };
+        let ages = crate::supervisor::ages_of(py, ages)?;
+        if !t.is_finite() {
+            let reason = format!("must be a finite time in s (got {t})");
+            return Err(crate::errors::scenario_error(
+                py,
+                format!("t: {reason}"),
+                Some("t".into()),
+                reason,
+            ));
+        }
+        let c = self.step_core(m)?;
+        let applied = sup.borrow_mut(py).decide(t, &m, None, &ages, &c);
+        Ok(crate::supervisor::py_command(&applied))
+    }
+
+    /// The scenario's :class:`Supervisor` when it has ``[supervisor]``, else None: the
+    /// one :meth:`step_supervised` steps.
+    #[getter]
+    fn supervisor(&self, py: Python<'_>) -> Option<Py<PySupervisor>> {
+        self.supervisor.as_ref().map(|s| s.clone_ref(py))
     }
 
     /// The scenario's :class:`Navigator` when it has ``navigation.kind = "ekf"`` (give

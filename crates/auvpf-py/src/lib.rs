@@ -33,6 +33,8 @@
 //! | [`run`] | `auvpf.run`, `auvpf.compare`, `auvpf.format_value` | `run::simulate`, `compare::Comparison` |
 //! | [`sweep`] | `auvpf.sweep` | `sweep::SweepSpec`, `sweep::run_sweep`, `sweep::csv::Layout` |
 //! | [`controller`] | `auvpf.Controller`, `auvpf.Command` | `build::controller`, `auvpf_core::controller::Controller` |
+//! | [`navigator`] | `auvpf.Navigator` | `auvpf_core::navigation::Navigator` |
+//! | [`supervisor`] | `auvpf.Supervisor` | `auvpf_core::supervisor::Supervisor`, `build::command_limits` |
 //! | [`gym`] | `auvpf.gym` (`_Env`, `_VecEnv`) | `external::ExternalRun`, `external::reseed` |
 //! | [`errors`] | `auvpf.ScenarioError`, `auvpf.ScenarioWarning` | `ScenarioError`, `SweepError` |
 //! | [`convert`] | `set=`, `vary=` arguments | `keys::parse_value` (through `Scenario::load`) |
@@ -59,6 +61,7 @@ pub mod gym;
 pub mod navigator;
 pub mod run;
 pub mod scenario;
+pub mod supervisor;
 pub mod sweep;
 
 use pyo3::prelude::*;
@@ -89,6 +92,7 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<controller::PyController>()?;
     m.add_class::<controller::PyCommand>()?;
     m.add_class::<navigator::PyNavigator>()?;
+    m.add_class::<supervisor::PySupervisor>()?;
     m.add_class::<gym::PyEnv>()?;
     m.add_class::<gym::PyVecEnv>()?;
     m.add("_OBSERVATION", gym::OBSERVATION.to_vec())?;
