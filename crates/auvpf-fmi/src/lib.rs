@@ -12,7 +12,7 @@
 //!   scenario's controller keys (no list of its own).
 //! - [`xml`]: `modelDescription.xml` from those variables.
 //! - [`instance`]: the FMI state machine, stepping and error behaviour, in safe Rust.
-//! - [`reference`]: the same loop in process, with a controller key retuned mid-run
+//! - [`reference`](mod@reference): the same loop in process, with a controller key retuned mid-run
 //!   (`build::retune`), the bit-for-bit reference of an importer's retuned run.
 //! - `abi`: the `fmi2…` C functions; no panic crosses them (`catch_unwind` → `fmi2Fatal`).
 //! - The `auvpf-fmu` binary writes an FMU's description and resources;
