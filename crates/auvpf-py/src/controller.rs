@@ -160,13 +160,7 @@ impl PyController {
             initial.set_item("omega", w)?;
             table.set_item("initial", initial)?;
         }
-        let s = PyScenario::load(
-            py,
-            None,
-            PyScenario::dict_source(py, &table)?,
-            Vec::new(),
-            1,
-        )?;
+        let s = PyScenario::from_tables(py, &table)?;
         Self::new(py, &Bound::new(py, s)?.into_any(), None)
     }
 
@@ -240,12 +234,10 @@ impl PyController {
         ages: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyCommand> {
         let Some(sup) = &self.supervisor else {
-            let reason = "the scenario has no supervisor: add a `[supervisor]` table".to_string();
-            return Err(crate::errors::scenario_error(
+            return Err(crate::errors::keyed_error(
                 py,
-                format!("supervisor: {reason}"),
-                Some("supervisor".into()),
-                reason,
+                "supervisor",
+                "the scenario has no supervisor: add a `[supervisor]` table".into(),
             ));
         };
         let sup = sup.clone_ref(py);
@@ -258,15 +250,7 @@ impl PyController {
             q,
         };
         let ages = crate::supervisor::ages_of(py, ages)?;
-        if !t.is_finite() {
-            let reason = format!("must be a finite time in s (got {t})");
-            return Err(crate::errors::scenario_error(
-                py,
-                format!("t: {reason}"),
-                Some("t".into()),
-                reason,
-            ));
-        }
+        crate::supervisor::check_time(py, t)?;
         let c = self.step_core(m)?;
         let applied = sup.borrow_mut(py).decide(t, &m, None, &ages, &c);
         Ok(crate::supervisor::py_command(&applied))

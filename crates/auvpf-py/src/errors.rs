@@ -63,6 +63,12 @@ pub fn scenario_error(
     err
 }
 
+/// A `ScenarioError` about `key` (an argument: `"t"`, `"ages"`, `"supervisor"`): the
+/// message is `key: reason`.
+pub fn keyed_error(py: Python<'_>, key: &str, reason: String) -> PyErr {
+    scenario_error(py, format!("{key}: {reason}"), Some(key.into()), reason)
+}
+
 /// The Python exception of a simulation-layer scenario error.
 pub fn from_scenario(py: Python<'_>, e: &auvpf_sim::ScenarioError) -> PyErr {
     use auvpf_sim::ScenarioError as E;

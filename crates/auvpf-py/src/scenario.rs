@@ -81,6 +81,12 @@ impl PyScenario {
         Self::load(py, Some(arg), source, more, stacklevel)
     }
 
+    /// The scenario of a dict of scenario tables (every key not given at its default),
+    /// loaded and validated as a file is.
+    pub fn from_tables(py: Python<'_>, table: &Bound<'_, PyAny>) -> PyResult<Self> {
+        Self::load(py, None, Self::dict_source(py, table)?, Vec::new(), 1)
+    }
+
     /// The source of a dict of scenario tables: the dict written as TOML text.
     pub fn dict_source(py: Python<'_>, table: &Bound<'_, PyAny>) -> PyResult<Source> {
         let toml::Value::Table(t) = convert::to_toml(py, "", table)? else {

@@ -12,7 +12,7 @@
 //! function of the inputs so far (no clock, no randomness).
 
 use crate::controller::PyCommand;
-use crate::errors::{from_scenario, scenario_error};
+use crate::errors::{from_scenario, keyed_error};
 use crate::scenario::PyScenario;
 use auvpf_core::signal::Signals;
 use auvpf_core::state::{ActuatorCommand, Command, Measurement, State};
@@ -76,12 +76,10 @@ impl PySupervisor {
 /// Six numbers from `value` (a sequence), or a `ScenarioError` naming `key`.
 fn six(py: Python<'_>, key: &str, value: &Bound<'_, PyAny>) -> PyResult<[f64; 6]> {
     let v: Vec<f64> = value.extract().map_err(|_| {
-        let reason = "must be a sequence of 6 numbers (x, z, theta, u, w, q)".to_string();
-        scenario_error(
+        keyed_error(
             py,
-            format!("{key}: {reason}"),
-            Some(key.into()),
-            reason.clone(),
+            key,
+            "must be a sequence of 6 numbers (x, z, theta, u, w, q)".into(),
         )
     })?;
     v.try_into().map_err(|v: Vec<f64>| {
@@ -89,8 +87,21 @@ fn six(py: Python<'_>, key: &str, value: &Bound<'_, PyAny>) -> PyResult<[f64; 6]
             "must hold 6 numbers (x, z, theta, u, w, q), got {}",
             v.len()
         );
-        scenario_error(py, format!("{key}: {reason}"), Some(key.into()), reason)
+        keyed_error(py, key, reason)
     })
+}
+
+/// A step's time t, s: finite, or a `ScenarioError` naming `t`.
+pub(crate) fn check_time(py: Python<'_>, t: f64) -> PyResult<()> {
+    if t.is_finite() {
+        Ok(())
+    } else {
+        Err(keyed_error(
+            py,
+            "t",
+            format!("must be a finite time in s (got {t})"),
+        ))
+    }
 }
 
 /// The channel ages of a step (6 numbers, s), all 0 when not given.
@@ -132,15 +143,11 @@ fn command_of(py: Python<'_>, value: &Bound<'_, PyAny>, actuated: bool) -> PyRes
                 delta: v[3],
             }),
         }),
-        _ => {
-            let reason = format!("must be a Command or {shape}");
-            Err(scenario_error(
-                py,
-                format!("command: {reason}"),
-                Some("command".into()),
-                reason,
-            ))
-        }
+        _ => Err(keyed_error(
+            py,
+            "command",
+            format!("must be a Command or {shape}"),
+        )),
     }
 }
 
@@ -190,13 +197,7 @@ impl PySupervisor {
         if let Some(v) = vehicle.filter(|v| !v.is_none()) {
             table.set_item("vehicle", v)?;
         }
-        let s = PyScenario::load(
-            py,
-            None,
-            PyScenario::dict_source(py, &table)?,
-            Vec::new(),
-            1,
-        )?;
+        let s = PyScenario::from_tables(py, &table)?;
         Self::of_scenario(&s.inner).map_err(|e| from_scenario(py, &e))
     }
 
@@ -219,15 +220,7 @@ impl PySupervisor {
         ages: Option<&Bound<'_, PyAny>>,
         estimate: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyCommand> {
-        if !t.is_finite() {
-            let reason = format!("must be a finite time in s (got {t})");
-            return Err(scenario_error(
-                py,
-                format!("t: {reason}"),
-                Some("t".into()),
-                reason,
-            ));
-        }
+        check_time(py, t)?;
         let m = State::from_values(six(py, "measurement", measurement)?);
         let ages = ages_of(py, ages)?;
         let estimate = match estimate.filter(|e| !e.is_none()) {
