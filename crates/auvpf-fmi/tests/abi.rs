@@ -119,6 +119,26 @@ fn instantiate_step_and_refuse_as_fmi_requires() {
         assert_eq!(fmi2GetReal(c, vrs.as_ptr(), 2, out.as_mut_ptr()), FMI2_OK);
         // The primer's first command (auvpf-c docs): the pitch torque starts saturated.
         assert_eq!(out[1], 2000.0);
+        // While stepping: a fixed parameter is refused, logged naming it; a tunable one
+        // is taken for the next sample.
+        let vr = |name: &str| m.variables.iter().find(|v| v.name == name).unwrap().vr;
+        let one = 1.0;
+        let _ = messages();
+        assert_eq!(
+            fmi2SetReal(c, &vr("controller.guidance.z_int0"), 1, &one),
+            FMI2_ERROR
+        );
+        let log = messages();
+        assert!(
+            log.len() == 1
+                && log[0].0 == FMI2_ERROR
+                && log[0].1.contains("controller.guidance.z_int0")
+                && log[0].1.contains("fixed"),
+            "{log:?}"
+        );
+        let k4 = 2.0;
+        assert_eq!(fmi2SetReal(c, &vr("controller.k4"), 1, &k4), FMI2_OK);
+        assert_eq!(fmi2DoStep(c, 0.001, 0.001, 1), FMI2_OK);
         assert_eq!(
             fmi2GetReal(c, vrs.as_ptr(), 2, std::ptr::null_mut()),
             FMI2_ERROR
