@@ -7,6 +7,7 @@
 //! (`vehicle.preset = "remus100"`) the controller also commands them:
 //! `Controller.step_full` returns those commands too.
 
+pub use crate::command::PyCommand;
 use crate::errors::from_scenario;
 use crate::navigator::{of_scenario, PyNavigator};
 use crate::scenario::PyScenario;
@@ -17,42 +18,6 @@ use auvpf_sim::build::{self, AnyController};
 use auvpf_sim::navigation::NavigationKind;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-
-/// The commands of one sample.
-#[pyclass(module = "auvpf", name = "Command", frozen, get_all)]
-#[derive(Debug, Clone, Copy)]
-pub struct PyCommand {
-    /// Surge force F_u, N (saturated; on a vehicle with actuators, the force the
-    /// actuator commands produce).
-    pub f_u: f64,
-    /// Pitch torque F_q, N·m (likewise).
-    pub f_q: f64,
-    /// Propeller speed command n_cmd, rad/s (None on a vehicle without actuators).
-    pub n: Option<f64>,
-    /// Stern-plane angle command δ_cmd, rad (None on a vehicle without actuators).
-    pub delta: Option<f64>,
-}
-
-#[pymethods]
-impl PyCommand {
-    fn __repr__(&self) -> String {
-        let opt = |v: Option<f64>| v.map_or("None".to_string(), |x| format!("{x:?}"));
-        format!(
-            "Command(f_u={:?}, f_q={:?}, n={}, delta={})",
-            self.f_u,
-            self.f_q,
-            opt(self.n),
-            opt(self.delta)
-        )
-    }
-
-    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
-        other.cast::<PyCommand>().is_ok_and(|o| {
-            let o = o.get();
-            (o.f_u, o.f_q, o.n, o.delta) == (self.f_u, self.f_q, self.n, self.delta)
-        })
-    }
-}
 
 /// A path-following controller (or the open-loop driver) of a scenario.
 #[pyclass(module = "auvpf", name = "Controller")]
@@ -253,7 +218,7 @@ impl PyController {
         crate::supervisor::check_time(py, t)?;
         let c = self.step_core(m)?;
         let applied = sup.borrow_mut(py).decide(t, &m, None, &ages, &c);
-        Ok(crate::supervisor::py_command(&applied))
+        Ok(PyCommand::from(&applied))
     }
 
     /// The scenario's :class:`Supervisor` when it has ``[supervisor]``, else None: the
@@ -289,12 +254,7 @@ impl PyController {
             w,
             q,
         })?;
-        Ok(PyCommand {
-            f_u: c.f_u,
-            f_q: c.f_q,
-            n: c.actuators.map(|a| a.n),
-            delta: c.actuators.map(|a| a.delta),
-        })
+        Ok(PyCommand::from(&c))
     }
 
     /// Telemetry of the last step as a dict, named as the trajectory columns: the

@@ -32,7 +32,8 @@
 //! | [`scenario`] | `auvpf.Scenario` | `load::Source`, `Scenario::load`, `Scenario::to_toml` |
 //! | [`run`] | `auvpf.run`, `auvpf.compare`, `auvpf.format_value` | `run::simulate`, `compare::Comparison` |
 //! | [`sweep`] | `auvpf.sweep` | `sweep::SweepSpec`, `sweep::run_sweep`, `sweep::csv::Layout` |
-//! | [`controller`] | `auvpf.Controller`, `auvpf.Command` | `build::controller`, `auvpf_core::controller::Controller` |
+//! | [`controller`] | `auvpf.Controller` | `build::controller`, `auvpf_core::controller::Controller` |
+//! | [`command`] | `auvpf.Command` | `auvpf_core::state::Command` |
 //! | [`navigator`] | `auvpf.Navigator` | `auvpf_core::navigation::Navigator` |
 //! | [`supervisor`] | `auvpf.Supervisor` | `auvpf_core::supervisor::Supervisor`, `build::command_limits` |
 //! | [`gym`] | `auvpf.gym` (`_Env`, `_VecEnv`) | `external::ExternalRun`, `external::reseed` |
@@ -54,6 +55,7 @@
 //! ```
 
 pub mod args;
+pub mod command;
 pub mod controller;
 pub mod convert;
 pub mod errors;
@@ -90,7 +92,7 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add_class::<scenario::PyScenario>()?;
     m.add_class::<controller::PyController>()?;
-    m.add_class::<controller::PyCommand>()?;
+    m.add_class::<command::PyCommand>()?;
     m.add_class::<navigator::PyNavigator>()?;
     m.add_class::<supervisor::PySupervisor>()?;
     m.add_class::<gym::PyEnv>()?;

@@ -11,7 +11,7 @@
 //! fresh), the controller's command; out the command to apply. The decision is a pure
 //! function of the inputs so far (no clock, no randomness).
 
-use crate::controller::PyCommand;
+use crate::command::PyCommand;
 use crate::errors::{from_scenario, keyed_error};
 use crate::scenario::PyScenario;
 use auvpf_core::signal::Signals;
@@ -151,15 +151,6 @@ fn command_of(py: Python<'_>, value: &Bound<'_, PyAny>, actuated: bool) -> PyRes
     }
 }
 
-pub(crate) fn py_command(c: &Command) -> PyCommand {
-    PyCommand {
-        f_u: c.f_u,
-        f_q: c.f_q,
-        n: c.actuators.map(|a| a.n),
-        delta: c.actuators.map(|a| a.delta),
-    }
-}
-
 #[pymethods]
 impl PySupervisor {
     /// The supervisor of ``scenario`` (a name, a path or an :class:`auvpf.Scenario`,
@@ -229,7 +220,7 @@ impl PySupervisor {
         };
         let c = command_of(py, command, self.has_actuators())?;
         let applied = self.decide(t, &m, estimate.as_ref(), &ages, &c);
-        Ok(py_command(&applied))
+        Ok(PyCommand::from(&applied))
     }
 
     /// The mode after the last step: ``"nominal"``, ``"degraded"`` or ``"abort"``
@@ -276,7 +267,7 @@ impl PySupervisor {
     /// The emergency-ascent command (within the limits), whatever the mode.
     #[getter]
     fn abort_command(&self) -> PyCommand {
-        py_command(&self.inner.abort_command(&self.limits))
+        PyCommand::from(&self.inner.abort_command(&self.limits))
     }
 
     /// The limits commands are checked against: ``{"F_u": N, "F_q": N·m}`` and on a
