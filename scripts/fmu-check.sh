@@ -82,6 +82,8 @@ for case in "uncertain controller.k4=3.0@5.0" \
   [ -n "$kind" ] && sets+=(--set "$kind")
   scripts/build-fmu.sh "$scenario" "${sets[@]}" --out "$d/controller.fmu" >/dev/null
   scripts/build-fmu.sh "$scenario" "${sets[@]}" --plant --out "$d/plant.fmu" >/dev/null
+  report=$("$venv/bin/fmpy" validate "$d/controller.fmu")
+  [ "$report" = "No problems found." ] || { echo "error: fmpy validate $d/controller.fmu: $report" >&2; exit 1; }
   "$AUVPF_BUILD_DIR/auvpf-fmu" "$scenario" "${sets[@]}" --reference "$d/reference.csv" \
     --tune "$tune" --every 10
   "$AUVPF_BUILD_DIR/auvpf-fmu" "$scenario" "${sets[@]}" --reference "$d/untuned.csv" --every 10 \

@@ -80,7 +80,8 @@ pub enum Slot {
     Input(usize),
     /// Output number `i` (the instance's output array).
     Output(usize),
-    /// A scenario key (`controller.eso.omega1`), a parameter fixed after initialization.
+    /// A scenario key (`controller.eso.omega1`): a parameter, fixed after initialization
+    /// unless [`Variable::tunable`].
     Parameter(String),
 }
 
