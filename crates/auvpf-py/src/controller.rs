@@ -7,51 +7,17 @@
 //! (`vehicle.preset = "remus100"`) the controller also commands them:
 //! `Controller.step_full` returns those commands too.
 
+pub use crate::command::PyCommand;
 use crate::errors::from_scenario;
 use crate::navigator::{of_scenario, PyNavigator};
 use crate::scenario::PyScenario;
+use crate::supervisor::PySupervisor;
 use auvpf_core::controller::{Command, Controller, Measurement, Telemetry};
 use auvpf_core::signal::Signals;
 use auvpf_sim::build::{self, AnyController};
 use auvpf_sim::navigation::NavigationKind;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-
-/// The commands of one sample.
-#[pyclass(module = "auvpf", name = "Command", frozen, get_all)]
-#[derive(Debug, Clone, Copy)]
-pub struct PyCommand {
-    /// Surge force F_u, N (saturated; on a vehicle with actuators, the force the
-    /// actuator commands produce).
-    pub f_u: f64,
-    /// Pitch torque F_q, N·m (likewise).
-    pub f_q: f64,
-    /// Propeller speed command n_cmd, rad/s (None on a vehicle without actuators).
-    pub n: Option<f64>,
-    /// Stern-plane angle command δ_cmd, rad (None on a vehicle without actuators).
-    pub delta: Option<f64>,
-}
-
-#[pymethods]
-impl PyCommand {
-    fn __repr__(&self) -> String {
-        let opt = |v: Option<f64>| v.map_or("None".to_string(), |x| format!("{x:?}"));
-        format!(
-            "Command(f_u={:?}, f_q={:?}, n={}, delta={})",
-            self.f_u,
-            self.f_q,
-            opt(self.n),
-            opt(self.delta)
-        )
-    }
-
-    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
-        other.cast::<PyCommand>().is_ok_and(|o| {
-            let o = o.get();
-            (o.f_u, o.f_q, o.n, o.delta) == (self.f_u, self.f_q, self.n, self.delta)
-        })
-    }
-}
 
 /// A path-following controller (or the open-loop driver) of a scenario.
 #[pyclass(module = "auvpf", name = "Controller")]
@@ -63,6 +29,8 @@ pub struct PyController {
     has_actuators: bool,
     /// The scenario's navigator (`navigation.kind = "ekf"`), shared with Python.
     navigator: Option<Py<PyNavigator>>,
+    /// The scenario's supervisor (`[supervisor]`), shared with Python.
+    supervisor: Option<Py<PySupervisor>>,
 }
 
 impl PyController {
@@ -97,9 +65,17 @@ impl PyController {
                 Some(Py::new(py, PyNavigator { inner: nav })?)
             }
         };
+        let supervisor = match s.inner.supervisor {
+            None => None,
+            Some(_) => {
+                let sup = PySupervisor::of_scenario(&s.inner).map_err(|e| from_scenario(py, &e))?;
+                Some(Py::new(py, sup)?)
+            }
+        };
         Ok(Self {
             inner,
             navigator,
+            supervisor,
             omega0: s.inner.initial.omega,
             sample_time: s.inner.sample_time,
             has_actuators: s.inner.vehicle.actuators().is_some(),
@@ -149,13 +125,7 @@ impl PyController {
             initial.set_item("omega", w)?;
             table.set_item("initial", initial)?;
         }
-        let s = PyScenario::load(
-            py,
-            None,
-            PyScenario::dict_source(py, &table)?,
-            Vec::new(),
-            1,
-        )?;
+        let s = PyScenario::from_tables(py, &table)?;
         Self::new(py, &Bound::new(py, s)?.into_any(), None)
     }
 
@@ -208,6 +178,56 @@ impl PyController {
         Ok((c.f_u, c.f_q))
     }
 
+    /// One sample of the run loop's order (SPEC §16): the measurement at ``t`` (s)
+    /// into the controller, its command into the controller's own :attr:`supervisor`
+    /// with ``ages`` (6 numbers, s; default all 0), and out the :class:`Command` to
+    /// apply. Raises ``ScenarioError`` (key ``"supervisor"``) when the scenario has no
+    /// ``[supervisor]``, :class:`MeasurementError` when the controller refuses the
+    /// measurement (the supervisor is then not stepped).
+    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (t, x, z, theta, u, w, q, ages=None))]
+    fn step_supervised(
+        &mut self,
+        py: Python<'_>,
+        t: f64,
+        x: f64,
+        z: f64,
+        theta: f64,
+        u: f64,
+        w: f64,
+        q: f64,
+        ages: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<PyCommand> {
+        let Some(sup) = &self.supervisor else {
+            return Err(crate::errors::keyed_error(
+                py,
+                "supervisor",
+                "the scenario has no supervisor: add a `[supervisor]` table".into(),
+            ));
+        };
+        let sup = sup.clone_ref(py);
+        let m = Measurement {
+            x,
+            z,
+            theta,
+            u,
+            w,
+            q,
+        };
+        let ages = crate::supervisor::ages_of(py, ages)?;
+        crate::supervisor::check_time(py, t)?;
+        let c = self.step_core(m)?;
+        let applied = sup.borrow_mut(py).decide(t, &m, None, &ages, &c);
+        Ok(PyCommand::from(&applied))
+    }
+
+    /// The scenario's :class:`Supervisor` when it has ``[supervisor]``, else None: the
+    /// one :meth:`step_supervised` steps.
+    #[getter]
+    fn supervisor(&self, py: Python<'_>) -> Option<Py<PySupervisor>> {
+        self.supervisor.as_ref().map(|s| s.clone_ref(py))
+    }
+
     /// The scenario's :class:`Navigator` when it has ``navigation.kind = "ekf"`` (give
     /// it the readings, reset it with the first), else None.
     #[getter]
@@ -234,12 +254,7 @@ impl PyController {
             w,
             q,
         })?;
-        Ok(PyCommand {
-            f_u: c.f_u,
-            f_q: c.f_q,
-            n: c.actuators.map(|a| a.n),
-            delta: c.actuators.map(|a| a.delta),
-        })
+        Ok(PyCommand::from(&c))
     }
 
     /// Telemetry of the last step as a dict, named as the trajectory columns: the

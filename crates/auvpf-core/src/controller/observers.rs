@@ -8,6 +8,7 @@ use super::frame::Sample;
 use crate::error::ParamError;
 use crate::model::Dynamics;
 use crate::observer::ReducedOrderEso;
+use crate::param::{Key, Keyed};
 use crate::state::Command;
 
 /// Bandwidths of the four ESOs (Eq. 6a–d), rad/s: the `controller.eso.*` keys.
@@ -26,6 +27,15 @@ pub struct EsoParams {
     pub omega3: f64,
     /// ω4 (attack-angle rate, d_v), rad/s.
     pub omega4: f64,
+}
+
+impl Keyed for EsoParams {
+    const KEYS: &'static [Key] = &[
+        Key::tunable("omega1", "rad/s"),
+        Key::tunable("omega2", "rad/s"),
+        Key::tunable("omega3", "rad/s"),
+        Key::tunable("omega4", "rad/s"),
+    ];
 }
 
 impl EsoParams {
