@@ -2,7 +2,7 @@
 
 use super::channel::{Channel, Reading, StateIndex, N};
 use super::covariance::Covariance;
-use super::history::{Entry, Slot, Status};
+use super::history::{Checkpoint, History, Slot, Status};
 use super::params::{empty_history, NavigatorParams};
 use super::prediction::{NominalModel, Options, Sparse};
 use crate::error::ParamError;
@@ -135,14 +135,16 @@ pub struct Navigator<H> {
     telemetry: NavTelemetry,
 }
 
-impl<H: AsMut<[Entry]>> Navigator<H> {
-    /// A navigator for `params` keeping its history in `history` (its length: the
-    /// oldest reading it can fuse, in samples, plus one). Validates; errors name the key.
+impl<H: History> Navigator<H> {
+    /// A navigator for `params` keeping its history in `history` (a plain one's length:
+    /// the oldest reading it can fuse, in samples, plus one; a
+    /// [`Strided`](super::Strided) one's: that age plus its stride). Validates; errors
+    /// name the key.
     /// Call [`Navigator::reset`] before anything else.
     pub fn new(params: NavigatorParams, mut history: H) -> Result<Self, ParamError> {
         params.validate()?;
-        let capacity = history.as_mut().len();
-        if capacity == 0 {
+        let capacity = history.samples();
+        if capacity == 0 || capacity % history.stride() != 0 {
             return Err(empty_history());
         }
         let f = &params.filter;
@@ -211,9 +213,10 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
         self.started = true;
         self.pending_from = None;
         self.last_accepted = [0; 6];
-        let first = &mut self.history.as_mut()[0];
-        store_prior(first, &x, &self.p);
-        first.readings = [Slot::EMPTY; 6];
+        if let Some(first) = self.history.checkpoint(0) {
+            store_prior(first, &x, &self.p);
+        }
+        self.history.sample(0).readings = [Slot::EMPTY; 6];
         self.telemetry = NavTelemetry {
             sample: 0,
             state: x,
@@ -235,15 +238,16 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
             return Err(NavError::NonFinite(name));
         }
         let age = r.age as usize;
-        if age >= self.filled {
+        let available = self.oldest_fusable();
+        if age > available {
             self.telemetry.channels[r.channel as usize].dropped += 1;
             return Err(NavError::TooOld {
                 age: r.age,
-                available: (self.filled - 1) as u32,
+                available: available as u32,
             });
         }
         let entry = self.slot(age);
-        let slot = &mut self.history.as_mut()[entry].readings[r.channel as usize];
+        let slot = &mut self.history.sample(entry).readings[r.channel as usize];
         if slot.status != Status::Empty {
             return Err(NavError::Duplicate(name));
         }
@@ -307,12 +311,14 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
             *o += x[i] - self.x[i];
         }
         self.output_current = false;
-        self.history.as_mut()[self.head].input = [f_u, f_q];
+        self.history.sample(self.head).input = [f_u, f_q];
         self.head = (self.head + 1) % self.capacity;
         self.filled = (self.filled + 1).min(self.capacity);
         let head = self.head;
-        store_prior(&mut self.history.as_mut()[head], &x, &self.p);
-        self.history.as_mut()[head].readings = [Slot::EMPTY; 6];
+        if let Some(c) = self.history.checkpoint(head) {
+            store_prior(c, &x, &self.p);
+        }
+        self.history.sample(head).readings = [Slot::EMPTY; 6];
         self.x = x;
         self.telemetry.sample += 1;
         for c in &mut self.telemetry.channels {
@@ -352,9 +358,24 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
         super::covariance::mahalanobis(&block, &e)
     }
 
-    /// The oldest reading it can fuse, samples (the history's length minus one).
+    /// The oldest reading it can always fuse, samples (the history's length minus its
+    /// stride: minus one for a plain history).
     pub fn max_age(&self) -> u32 {
-        (self.capacity - 1) as u32
+        (self.capacity - self.history.stride()) as u32
+    }
+
+    /// The oldest age a reading can have now: that of the oldest sample held whose
+    /// entry has a checkpoint (the oldest sample itself for a plain history).
+    fn oldest_fusable(&mut self) -> usize {
+        let oldest = self.filled - 1;
+        let stride = self.history.stride();
+        oldest - (stride - self.slot(oldest) % stride) % stride
+    }
+
+    /// The age of the checkpoint at or before the sample `age` samples ago.
+    #[inline]
+    fn checkpoint_age(&self, age: usize) -> usize {
+        age + self.slot(age) % self.history.stride()
     }
 
     /// The sample period T, s.
@@ -377,15 +398,22 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
         };
         self.fusion = self.fusion.wrapping_add(1);
         let (saved_x, saved_p) = (self.x, self.p);
-        let start = self.slot(oldest);
-        let entry = self.history.as_mut()[start];
-        let mut x = entry.prior;
-        let mut p = Covariance::unpack(&entry.covariance);
-        for age in (0..=oldest).rev() {
+        // From the checkpoint at or before the oldest reading's sample (that sample for
+        // a plain history); `update` refused readings without one.
+        let start = self.checkpoint_age(oldest);
+        let Some(&mut Checkpoint { prior, covariance }) = self.history.checkpoint(self.slot(start))
+        else {
+            // Unreachable: `update` checked it. Refuse rather than fuse from nowhere.
+            self.refuse_fusion(oldest);
+            return;
+        };
+        let mut x = prior;
+        let mut p = Covariance::unpack(&covariance);
+        for age in (0..=start).rev() {
             let i = self.slot(age);
             self.fuse_sample(i, &mut x, &mut p);
             if age > 0 {
-                let input = self.history.as_mut()[i].input;
+                let input = self.history.sample(i).input;
                 if !predict(
                     &self.model,
                     self.options,
@@ -402,7 +430,9 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
                     return;
                 }
                 let next = self.slot(age - 1);
-                store_prior(&mut self.history.as_mut()[next], &x, &p);
+                if let Some(c) = self.history.checkpoint(next) {
+                    store_prior(c, &x, &p);
+                }
             }
         }
         // A reading fused at the current sample has no prediction after it to check it:
@@ -424,7 +454,7 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
     /// rejected one never.
     fn fuse_sample(&mut self, i: usize, x: &mut [f64; N], p: &mut Covariance) {
         for c in Channel::ALL {
-            let mut slot = self.history.as_mut()[i].readings[c as usize];
+            let mut slot = self.history.sample(i).readings[c as usize];
             if !matches!(slot.status, Status::Pending | Status::Accepted) {
                 continue;
             }
@@ -463,7 +493,7 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
                 if slot.status == Status::Accepted {
                     self.last_accepted[c as usize] = self.telemetry.sample;
                 }
-                self.history.as_mut()[i].readings[c as usize] = slot;
+                self.history.sample(i).readings[c as usize] = slot;
                 if slot.status == Status::Rejected {
                     continue;
                 }
@@ -484,7 +514,7 @@ impl<H: AsMut<[Entry]>> Navigator<H> {
         for age in 0..=oldest {
             let i = self.slot(age);
             for c in Channel::ALL {
-                let slot = &mut self.history.as_mut()[i].readings[c as usize];
+                let slot = &mut self.history.sample(i).readings[c as usize];
                 let t = &mut self.telemetry.channels[c as usize];
                 let gated_now = slot.fusion == fusion;
                 match slot.status {
@@ -538,7 +568,7 @@ fn predict(
 
 /// Writes the prior (x, P) of a sample into its entry.
 #[inline]
-fn store_prior(e: &mut Entry, x: &[f64; N], p: &Covariance) {
+fn store_prior(e: &mut Checkpoint, x: &[f64; N], p: &Covariance) {
     e.prior = *x;
     p.pack_into(&mut e.covariance);
 }

@@ -1,35 +1,184 @@
-//! One sample of the estimator's history: what re-propagation from that sample needs.
+//! The estimator's history: what re-propagation from a past sample needs, in storage the
+//! caller provides.
+//!
+//! Every sample needs its inputs and its readings ([`Sample`], 160 B); re-propagation
+//! starts from a prior estimate and covariance ([`Checkpoint`], 1 080 B). A plain
+//! history ([`Entry`], both) keeps a checkpoint at every sample; a [`Strided`] history
+//! keeps one every `stride` samples and re-propagates from the checkpoint at or before
+//! the reading's sample, re-fusing the accepted readings on the way. The prior of a
+//! sample is a deterministic function of the checkpoint before it, the inputs and the
+//! accepted readings between (the filter stores exactly that chain), so both give the
+//! same estimate bit for bit (test `strided_history_is_bit_identical`); the strided one
+//! needs about 1/7 of the memory for a stride of 10 at the price of up to `stride − 1`
+//! extra predictions per delayed reading.
 
 use super::channel::N;
 use super::covariance::PACKED;
+use crate::error::{ParamError, Violation};
 
-/// One past sample of a [`super::Navigator`]: the prior estimate and covariance at that
-/// sample (before its readings), the inputs applied from it to the next, and its
-/// readings. The navigator keeps a ring of these in storage you provide
-/// (`[Entry::EMPTY; 128]`, `vec![Entry::EMPTY; n]`); its length is the oldest reading
-/// it can fuse, in samples, plus one. About 1.2 KB each.
+/// One past sample of a [`super::Navigator`] with its checkpoint: a plain history is a
+/// slice of these (`[Entry::EMPTY; 128]`, `vec![Entry::EMPTY; n]`); its length is the
+/// oldest reading it can fuse, in samples, plus one. 1 240 B each.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Entry {
-    pub(crate) prior: [f64; N],
-    pub(crate) covariance: [f64; PACKED],
-    /// (F_u N, F_q N·m) held from this sample to the next.
-    pub(crate) input: [f64; 2],
-    pub(crate) readings: [Slot; 6],
+    pub(crate) checkpoint: Checkpoint,
+    pub(crate) sample: Sample,
 }
 
 impl Entry {
     /// An unused entry, for initialising storage.
     pub const EMPTY: Entry = Entry {
-        prior: [0.0; N],
-        covariance: [0.0; PACKED],
-        input: [0.0; 2],
-        readings: [Slot::EMPTY; 6],
+        checkpoint: Checkpoint::EMPTY,
+        sample: Sample::EMPTY,
     };
 }
 
 impl Default for Entry {
     fn default() -> Self {
         Self::EMPTY
+    }
+}
+
+/// The prior estimate and covariance (upper triangle) of one past sample, before its
+/// readings: where a re-propagation starts. 1 080 B.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Checkpoint {
+    pub(crate) prior: [f64; N],
+    pub(crate) covariance: [f64; PACKED],
+}
+
+impl Checkpoint {
+    /// An unused checkpoint, for initialising storage.
+    pub const EMPTY: Checkpoint = Checkpoint {
+        prior: [0.0; N],
+        covariance: [0.0; PACKED],
+    };
+}
+
+impl Default for Checkpoint {
+    fn default() -> Self {
+        Self::EMPTY
+    }
+}
+
+/// The inputs held from one past sample to the next and its readings. 160 B.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// (F_u N, F_q N·m) held from this sample to the next.
+    pub(crate) input: [f64; 2],
+    pub(crate) readings: [Slot; 6],
+}
+
+impl Sample {
+    /// An unused sample, for initialising storage.
+    pub const EMPTY: Sample = Sample {
+        input: [0.0; 2],
+        readings: [Slot::EMPTY; 6],
+    };
+}
+
+impl Default for Sample {
+    fn default() -> Self {
+        Self::EMPTY
+    }
+}
+
+/// A history that keeps a [`Checkpoint`] every `stride` samples: `samples` (its
+/// length L) and `checkpoints` (L / stride of them) in storage you provide. The oldest
+/// reading it always fuses is L − stride samples old; for the DVL's 100 samples at
+/// T = 1 ms with a stride of 10: 110 samples and 11 checkpoints, 29.5 kB instead of the
+/// plain history's 125 kB.
+#[derive(Debug, Clone)]
+pub struct Strided<S, C> {
+    samples: S,
+    checkpoints: C,
+    stride: usize,
+}
+
+impl<S: AsMut<[Sample]>, C: AsMut<[Checkpoint]>> Strided<S, C> {
+    /// A strided history over `samples` and `checkpoints`: the stride is their ratio,
+    /// which must be a whole number (errors name `navigation.history`).
+    pub fn new(mut samples: S, mut checkpoints: C) -> Result<Self, ParamError> {
+        let (l, c) = (samples.as_mut().len(), checkpoints.as_mut().len());
+        if l == 0 || c == 0 {
+            return Err(super::params::empty_history());
+        }
+        if l % c != 0 {
+            return Err(ParamError::new(
+                "navigation.history",
+                l as f64,
+                Violation::Other("samples must be a whole multiple of the checkpoints"),
+            ));
+        }
+        Ok(Self {
+            samples,
+            checkpoints,
+            stride: l / c,
+        })
+    }
+
+    /// Samples between two checkpoints.
+    pub fn stride(&self) -> usize {
+        self.stride
+    }
+}
+
+mod sealed {
+    pub trait Sealed {}
+    impl<T: AsMut<[super::Entry]>> Sealed for T {}
+    impl<S, C> Sealed for super::Strided<S, C> {}
+}
+
+/// Storage for a [`super::Navigator`]'s history: a plain one (anything that is
+/// `AsMut<[Entry]>`: an array, a slice, a `Vec`) or a [`Strided`] one. Sealed.
+pub trait History: sealed::Sealed {
+    /// Samples held (≥ 1).
+    fn samples(&mut self) -> usize;
+    /// Samples between checkpoints (≥ 1; [`History::samples`] is a multiple of it).
+    fn stride(&self) -> usize;
+    /// Ring entry `i` < `samples()`.
+    #[doc(hidden)]
+    fn sample(&mut self, i: usize) -> &mut Sample;
+    /// The checkpoint of ring entry `i`, if it has one (every `stride`-th from 0).
+    #[doc(hidden)]
+    fn checkpoint(&mut self, i: usize) -> Option<&mut Checkpoint>;
+}
+
+impl<T: AsMut<[Entry]>> History for T {
+    fn samples(&mut self) -> usize {
+        self.as_mut().len()
+    }
+    fn stride(&self) -> usize {
+        1
+    }
+    #[inline]
+    fn sample(&mut self, i: usize) -> &mut Sample {
+        &mut self.as_mut()[i].sample
+    }
+    #[inline]
+    fn checkpoint(&mut self, i: usize) -> Option<&mut Checkpoint> {
+        Some(&mut self.as_mut()[i].checkpoint)
+    }
+}
+
+impl<S: AsMut<[Sample]>, C: AsMut<[Checkpoint]>> History for Strided<S, C> {
+    fn samples(&mut self) -> usize {
+        self.samples.as_mut().len()
+    }
+    fn stride(&self) -> usize {
+        self.stride
+    }
+    #[inline]
+    fn sample(&mut self, i: usize) -> &mut Sample {
+        &mut self.samples.as_mut()[i]
+    }
+    #[inline]
+    fn checkpoint(&mut self, i: usize) -> Option<&mut Checkpoint> {
+        if i % self.stride == 0 {
+            Some(&mut self.checkpoints.as_mut()[i / self.stride])
+        } else {
+            None
+        }
     }
 }
 

@@ -33,6 +33,9 @@
 //! it with every other reading of that sample, and re-propagates to now, re-fusing the
 //! readings that arrived since. Readings arriving in the same sample are fused
 //! together in one re-propagation.
+//! On a small target the history can keep the prior and covariance only every
+//! `stride` samples ([`Strided`]: the same estimate bit for bit, about 1/7 of the
+//! memory for a stride of 10; see [`History`]).
 //!
 //! **Gating**: a reading whose normalised innovation squared ν²/S exceeds `gate` (χ²₁
 //! 99.9 % by default) is rejected and counted; **staleness**: a channel without an
@@ -73,7 +76,7 @@ mod prediction;
 mod signals;
 
 pub use filter::{ChannelTelemetry, NavError, NavTelemetry, Navigator};
-pub use history::Entry;
+pub use history::{Checkpoint, Entry, History, Sample, Strided};
 pub use params::{
     ChannelSd, FilterParams, NavigatorParams, StateSd, CHI2_1_999, INITIAL_KEYS, NOISE_FLOOR,
     NOISE_KEYS, OUTPUT_TAU_KEYS, PROCESS_KEYS,
