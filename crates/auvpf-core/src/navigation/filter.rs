@@ -144,7 +144,7 @@ impl<H: History> Navigator<H> {
     pub fn new(params: NavigatorParams, mut history: H) -> Result<Self, ParamError> {
         params.validate()?;
         let capacity = history.samples();
-        if capacity == 0 || capacity % history.stride() != 0 {
+        if capacity == 0 || !capacity.is_multiple_of(history.stride()) {
             return Err(empty_history());
         }
         let f = &params.filter;

@@ -103,7 +103,7 @@ impl<S: AsMut<[Sample]>, C: AsMut<[Checkpoint]>> Strided<S, C> {
         if l == 0 || c == 0 {
             return Err(super::params::empty_history());
         }
-        if l % c != 0 {
+        if !l.is_multiple_of(c) {
             return Err(ParamError::new(
                 "navigation.history",
                 l as f64,
@@ -174,7 +174,7 @@ impl<S: AsMut<[Sample]>, C: AsMut<[Checkpoint]>> History for Strided<S, C> {
     }
     #[inline]
     fn checkpoint(&mut self, i: usize) -> Option<&mut Checkpoint> {
-        if i % self.stride == 0 {
+        if i.is_multiple_of(self.stride) {
             Some(&mut self.checkpoints.as_mut()[i / self.stride])
         } else {
             None
