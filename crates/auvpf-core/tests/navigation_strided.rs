@@ -55,7 +55,7 @@ fn readings(k: u64, rng: &mut Rng, out: &mut Vec<Reading>) {
             age,
         });
     };
-    if k % 20 == 0 {
+    if k.is_multiple_of(20) {
         push(Channel::Theta, 0, 0.0035);
         push(Channel::Q, 0, 0.0009);
     }
