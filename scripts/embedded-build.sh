@@ -3,10 +3,15 @@
 #  1. installs the Rust target if it is missing (fails loudly if it cannot);
 #  2. builds and lints auvpf-core for the target (with and without `serde`);
 #  3. builds crates/auvpf-probe (no_std, no_main, LTO, panic = "abort"), which runs
-#     Controller 1 on the tanh path, and checks its text against the 40 KiB budget (32 KiB until the measurement contract of issue 20 added 4.5 KiB; issue 23 allows 48 KiB with the estimator);
+#     Controller 1 on the tanh path alone and fed by the navigator (SPEC §15), and
+#     checks its text against the 48 KiB budget (32 KiB until the measurement contract
+#     of issue 20 added 4.5 KiB, 40 KiB until issue 23 linked the navigator) and its
+#     RAM (data + bss + the measured stack) against 64 KiB, a small M4F part's SRAM;
 #  4. with --run: runs the probe under QEMU (mps2-an386, a Cortex-M4 with FPU) with
-#     semihosting, requires the target's commands to hash to the host's bit for bit,
-#     and prints the per-step cost (instructions, from QEMU's -icount) and stack depth;
+#     semihosting, requires the target's commands (and the navigated run's commands
+#     and estimates) to hash to the host's bit for bit, and prints the per-step cost of
+#     the controller and of the navigator (instructions, from QEMU's -icount) and the
+#     stack depth;
 #  5. with --m7 (also): the same on a Cortex-M7 (mps2-an500), whose FPU is double
 #     precision: same target triple, built with -C target-cpu=cortex-m7.
 # Never skips: a missing target, tool or emulator is an error, named as such.
@@ -14,7 +19,8 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
 target=thumbv7em-none-eabihf
-budget=40960
+budget=49152
+ram_budget=65536
 run=false
 m7=false
 for arg in "$@"; do
@@ -88,12 +94,20 @@ run_qemu() {
     -icount shift=0,align=off,sleep=off -kernel "$elf")" \
     || die "the probe failed under QEMU $machine (exit $?): $qemu_out"
   echo "$qemu_out"
-  target_line="$(grep -m1 'hash' <<<"$qemu_out" || true)"
+  target_line="$(grep 'hash' <<<"$qemu_out" || true)"
   [ "$target_line" = "$host_line" ] \
     || die "the $what's commands differ from the host's:
   host:   $host_line
   target: $target_line"
   echo "embedded-build: the $what computes the host's commands bit for bit"
+  # RAM: static data and bss of the ELF, plus the stack the run used.
+  local stack ram
+  stack="$(sed -n 's/^auvpf-probe: stack used \([0-9]*\) B.*/\1/p' <<<"$qemu_out")"
+  [ -n "$stack" ] || die "the $what did not report its stack depth"
+  ram=$(( $(python3 "$probe/elf_size.py" "$elf" | awk '{print $7 + $10}') + stack ))
+  [ "$ram" -le "$ram_budget" ] \
+    || die "the $what needs $ram B of RAM (data + bss + stack), above the $ram_budget-byte budget"
+  echo "embedded-build: the $what needs $ram B of RAM (data + bss + $stack B of stack), within $ram_budget B"
 }
 run_qemu "$out/auvpf-probe-semihosting.elf" mps2-an386 "Cortex-M4F (soft-float f64)"
 

@@ -1,13 +1,15 @@
 //! # auvpf-probe
 //!
 //! Runs Controller 1 of `auvpf-core` on a Cortex-M4F (`thumbv7em-none-eabihf`), as a
-//! `no_std`, `no_main` binary built with LTO and `panic = "abort"`: it proves the core
-//! builds and links for the target, gives the flash and RAM it needs, and, under QEMU
-//! (`mps2-an386`) with the `semihosting` feature, checks that the target computes the
-//! host's commands bit for bit and measures the cost of a step.
+//! `no_std`, `no_main` binary built with LTO and `panic = "abort"`, alone and fed by the
+//! navigator (SPEC §15): it proves the core builds and links for the target, gives the
+//! flash and RAM they need, and, under QEMU (`mps2-an386`) with the `semihosting`
+//! feature, checks that the target computes the host's commands and estimates bit for
+//! bit and measures the cost of a controller step and of a navigator sample.
 //!
-//! The same workload ([`workload::closed_loop`]) is a plain program on the host, which
-//! prints the hash the target must reproduce. `scripts/embedded-build.sh` does all of it.
+//! The same workloads ([`workload::closed_loop`], [`workload::navigated_loop`]) are a
+//! plain program on the host, which prints the hashes the target must reproduce.
+//! `scripts/embedded-build.sh` does all of it.
 //!
 //! The Cortex-M4F's FPU is single precision: every f64 operation of the controller is a
 //! call into the compiler's soft-float routines (`__aeabi_dadd`, `__aeabi_dmul`,
@@ -31,15 +33,36 @@ macro_rules! hash_line {
     };
 }
 
+/// The navigated run's line, host and target alike.
+#[cfg(any(not(target_os = "none"), feature = "semihosting"))]
+macro_rules! nav_hash_line {
+    ($o:expr) => {
+        format_args!(
+            "auvpf-probe: Controller 1 fed by the navigator, {} steps: hash {:#018x}, {} readings accepted, last z_nav = {:#018x}",
+            workload::STEPS,
+            $o.hash,
+            $o.accepted,
+            $o.last_z.to_bits()
+        )
+    };
+}
+
 #[cfg(not(target_os = "none"))]
 fn main() {
+    use auvpf_core::navigation::{Checkpoint, Sample};
     let o = workload::closed_loop(|| 0, u32::MAX).expect("the core accepts Table 4");
     println!("{}", hash_line!(o));
+    let mut samples = vec![Sample::EMPTY; workload::NAV_SAMPLES];
+    let mut checkpoints = vec![Checkpoint::EMPTY; workload::NAV_CHECKPOINTS];
+    let n = workload::navigated_loop(&mut samples, &mut checkpoints, || 0, u32::MAX)
+        .expect("the core accepts the typical navigator");
+    println!("{}", nav_hash_line!(n));
 }
 
 #[cfg(target_os = "none")]
 mod bare {
     use crate::workload;
+    use auvpf_core::navigation::{Checkpoint, Sample};
     use cortex_m::peripheral::{syst::SystClkSource, Peripherals, SYST};
     use cortex_m_rt::entry;
 
@@ -61,10 +84,30 @@ mod bare {
         syst.set_reload(MASK);
         syst.clear_current();
         syst.enable_counter();
+        // The size build is what a vehicle flashes: Controller 1 fed by the navigator.
+        // The semihosting build also runs the controller on the state alone.
+        #[cfg(feature = "semihosting")]
         let Some(o) = workload::closed_loop(stamp, MASK) else {
             fail()
         };
-        report(&o)
+        // The navigator's history, in .bss (counted in the RAM the build reports).
+        static mut SAMPLES: [Sample; workload::NAV_SAMPLES] =
+            [Sample::EMPTY; workload::NAV_SAMPLES];
+        static mut CHECKPOINTS: [Checkpoint; workload::NAV_CHECKPOINTS] =
+            [Checkpoint::EMPTY; workload::NAV_CHECKPOINTS];
+        // SAFETY: `main` runs once, single-threaded, and nothing else names these.
+        let (Some(samples), Some(checkpoints)) = (unsafe { (&raw mut SAMPLES).as_mut() }, unsafe {
+            (&raw mut CHECKPOINTS).as_mut()
+        }) else {
+            fail()
+        };
+        let Some(n) = workload::navigated_loop(samples, checkpoints, stamp, MASK) else {
+            fail()
+        };
+        #[cfg(feature = "semihosting")]
+        report(&o, &n);
+        #[cfg(not(feature = "semihosting"))]
+        report(&n)
     }
 
     /// Sleeps for ever (after a semihosting exit, which QEMU does not return from).
@@ -76,10 +119,10 @@ mod bare {
 
     /// Without semihosting: keep the result where a debugger can read it, and idle.
     #[cfg(not(feature = "semihosting"))]
-    fn report(o: &workload::Outcome) -> ! {
+    fn report(n: &workload::NavOutcome) -> ! {
         static mut RESULT: u64 = 0;
         // SAFETY: single-threaded, no interrupts use RESULT; volatile so it is kept.
-        unsafe { core::ptr::write_volatile(&raw mut RESULT, o.hash) };
+        unsafe { core::ptr::write_volatile(&raw mut RESULT, n.hash) };
         halt()
     }
 
@@ -164,11 +207,12 @@ mod bare {
     }
 
     #[cfg(feature = "semihosting")]
-    fn report(o: &workload::Outcome) -> ! {
+    fn report(o: &workload::Outcome, n: &workload::NavOutcome) -> ! {
         use cortex_m_semihosting::{debug, hprintln};
-        // Before anything is printed: the depth the controller's run needed.
+        // Before anything is printed: the depth the two runs needed.
         let stack = stack_used();
         hprintln!("{}", hash_line!(o));
+        hprintln!("{}", nav_hash_line!(n));
         hprintln!(
             "auvpf-probe: stack used {} B; the controller object is {} B",
             stack,
@@ -191,6 +235,22 @@ mod bare {
             per_step(o.ticks) / steps,
             o.max_ticks,
             per_step(u64::from(o.max_ticks))
+        );
+        hprintln!(
+            "auvpf-probe: navigator: {} B object, history {} B ({} samples of {} B, {} \
+             checkpoints of {} B); per sample mean {} instructions, max {} (a DVL \
+             reading {} samples late: re-propagation); Controller 1 on its estimate: mean {}",
+            core::mem::size_of::<workload::Nav<'static>>(),
+            workload::NAV_SAMPLES * core::mem::size_of::<Sample>()
+                + workload::NAV_CHECKPOINTS * core::mem::size_of::<Checkpoint>(),
+            workload::NAV_SAMPLES,
+            core::mem::size_of::<Sample>(),
+            workload::NAV_CHECKPOINTS,
+            core::mem::size_of::<Checkpoint>(),
+            per_step(n.ticks) / steps,
+            per_step(u64::from(n.max_ticks)),
+            workload::DVL_LATENCY,
+            per_step(n.ctrl_ticks) / steps,
         );
         let per_op = |ticks: u32| per_step(u64::from(ticks)) / u64::from(N_OPS);
         hprintln!(
