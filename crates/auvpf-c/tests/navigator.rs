@@ -151,7 +151,7 @@ fn same_as_core(scenario: &str, sets: &[(&str, &str)]) -> AuvpfMeasurement {
         // SAFETY: a live navigator and 24 writable doubles.
         let s = unsafe { auvpf_navigator_signals(n.0, values.as_mut_ptr(), values.len()) };
         assert_eq!(s, AuvpfStatus::Ok);
-        assert_eq!(values[1].to_bits(), core.telemetry().state[1].to_bits());
+        assert_eq!(values[1].to_bits(), core.telemetry().output[1].to_bits());
         assert_eq!(values[9].to_bits(), core.telemetry().variance[3].to_bits());
     }
     last

@@ -126,7 +126,8 @@ impl PyNavigator {
     }
 
     /// The signals as of the last call, named as a run's trajectory columns: ``x_nav``
-    /// … ``q_nav`` (the filter's estimate), ``P_x`` … ``P_q`` (its variances),
+    /// … ``q_nav`` (the estimate ``estimate()`` gives), ``P_x`` … ``P_q`` (the variances
+    /// of the filter's own estimate),
     /// ``nis_<ch>`` (the latest NIS) and ``rejected_<ch>`` (the gate's rejections).
     #[getter]
     fn telemetry<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

@@ -177,3 +177,44 @@ fn bad_keys_are_named() {
     assert!(err("navigation.kind=ukf").contains("ekf"));
     assert!(err("navigation.procss.u=1").contains("process"));
 }
+
+/// The `*_nav` columns are what the controller read at that sample (the output stage's
+/// estimate, `Stepper::measurement`), bit for bit at every sample of `ocean-nav`, not
+/// the filter's own state (which differs where the output stage lags, e.g. θ once the
+/// AHRS is fused).
+#[test]
+fn nav_columns_are_what_the_controller_read() {
+    use auvpf_sim::recorder::Sink;
+    use auvpf_sim::run::Stepper;
+    let s = scenario("ocean-nav", &[]);
+    let mut ctrl = auvpf_sim::build::controller(&s).unwrap();
+    let mut run = Stepper::new(&s, &mut ctrl, 1).unwrap();
+    let mut sink = MemorySink::default();
+    sink.begin(&run.columns()).unwrap();
+    let names = ["x_nav", "z_nav", "theta_nav", "u_nav", "w_nav", "q_nav"];
+    let at: Vec<usize> = names
+        .iter()
+        .map(|n| sink.columns.iter().position(|c| c == n).unwrap())
+        .collect();
+    let width = sink.columns.len();
+    let mut samples = 0;
+    while let Some(read) = run.measurement() {
+        let more = run.step(&mut sink).unwrap();
+        let row = &sink.data[sink.data.len() - width..];
+        for (i, v) in read.values().iter().enumerate() {
+            assert_eq!(
+                row[at[i]].to_bits(),
+                v.to_bits(),
+                "sample {samples}: {} = {} but the controller read {v}",
+                names[i],
+                row[at[i]]
+            );
+        }
+        samples += 1;
+        if !more {
+            break;
+        }
+    }
+    assert!(samples > 10_000, "{samples} samples");
+    assert!(run.failure().is_none());
+}

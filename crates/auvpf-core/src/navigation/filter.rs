@@ -79,8 +79,13 @@ impl ChannelTelemetry {
 pub struct NavTelemetry {
     /// Samples since the reset.
     pub sample: u64,
-    /// The estimate of every state, [`StateIndex`] order, in the states' units.
+    /// The filter's estimate of every state, [`StateIndex`] order, in the states' units
+    /// (what `variance` describes).
     pub state: [f64; N],
+    /// What the controller gets: the output stage's estimate of (x, z, θ, u, w, q)
+    /// (`output_tau`), the value [`Navigator::estimate`] returned when it was the last
+    /// call (m, m, rad, m/s, m/s, rad/s).
+    pub output: [f64; 6],
     /// The diagonal of its covariance (variances, squared units).
     pub variance: [f64; N],
     /// Per channel, [`Channel`] order.
@@ -190,6 +195,7 @@ impl<H: History> Navigator<H> {
             telemetry: NavTelemetry {
                 sample: 0,
                 state: [0.0; N],
+                output: [0.0; 6],
                 variance: [0.0; N],
                 channels: [ChannelTelemetry::START; 6],
             },
@@ -220,6 +226,7 @@ impl<H: History> Navigator<H> {
         self.telemetry = NavTelemetry {
             sample: 0,
             state: x,
+            output: self.output,
             variance: self.p.variances(),
             channels: [ChannelTelemetry::START; 6],
         };
@@ -267,6 +274,7 @@ impl<H: History> Navigator<H> {
     pub fn estimate(&mut self) -> State {
         self.fuse_pending();
         self.take_up_correction();
+        self.telemetry.output = self.output;
         State::from_values(self.output)
     }
 
@@ -321,6 +329,7 @@ impl<H: History> Navigator<H> {
         self.history.sample(head).readings = [Slot::EMPTY; 6];
         self.x = x;
         self.telemetry.sample += 1;
+        self.telemetry.output = self.output;
         for c in &mut self.telemetry.channels {
             c.gated_now = false;
         }

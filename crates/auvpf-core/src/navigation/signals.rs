@@ -5,20 +5,22 @@
 use super::filter::NavTelemetry;
 
 crate::signals! {
-    /// The filter's estimate of the six vehicle states, their variances, and per channel
-    /// the latest NIS and the gate's rejection count ([`NavTelemetry::signals`]).
+    /// The estimate the controller gets (the output stage's, [`NavTelemetry::output`]),
+    /// the variances of the filter's estimate, and per channel the latest NIS and the
+    /// gate's rejection count ([`NavTelemetry::signals`]).
     pub struct NavSignals {
-        /// Estimated x (filter state), m.
+        /// Estimated x given to the controller (the output stage, `output_tau`; the
+        /// `P_*` are the variances of the filter's own estimate), m.
         x_nav: "m",
-        /// Estimated depth z (filter state), m.
+        /// Estimated depth z given to the controller, m.
         z_nav: "m",
-        /// Estimated pitch θ (filter state), rad.
+        /// Estimated pitch θ given to the controller, rad.
         theta_nav: "rad",
-        /// Estimated surge velocity u (filter state), m/s.
+        /// Estimated surge velocity u given to the controller, m/s.
         u_nav: "m/s",
-        /// Estimated heave velocity w (filter state), m/s.
+        /// Estimated heave velocity w given to the controller, m/s.
         w_nav: "m/s",
-        /// Estimated pitch rate q (filter state), rad/s.
+        /// Estimated pitch rate q given to the controller, rad/s.
         q_nav: "rad/s",
         /// Variance of the x estimate, m².
         p_x as "P_x": "m²",
@@ -62,7 +64,7 @@ crate::signals! {
 impl NavTelemetry {
     /// This telemetry as the declared signals.
     pub fn signals(&self) -> NavSignals {
-        let (s, v, c) = (&self.state, &self.variance, &self.channels);
+        let (s, v, c) = (&self.output, &self.variance, &self.channels);
         NavSignals {
             x_nav: s[0],
             z_nav: s[1],
@@ -100,7 +102,7 @@ mod tests {
     use crate::state::State;
 
     /// Each declared signal carries the telemetry value of its name: the estimate of
-    /// state i, its variance, the NIS and the rejections of channel i.
+    /// state i the controller gets, its variance, the NIS and the rejections of channel i.
     #[test]
     fn each_signal_is_the_telemetry_value_of_its_name() {
         let mut history = [Entry::EMPTY; 4];
@@ -121,6 +123,12 @@ mod tests {
             age: 0,
         })
         .unwrap();
+        nav.update(Reading {
+            channel: Channel::Theta,
+            value: 0.102,
+            age: 0,
+        })
+        .unwrap();
         // A spike the gate rejects.
         nav.update(Reading {
             channel: Channel::U,
@@ -129,15 +137,20 @@ mod tests {
         })
         .unwrap();
         // The readings are fused when the estimate is asked for.
-        nav.estimate();
+        let estimate = nav.estimate();
         let t = *nav.telemetry();
+        assert_eq!(t.output, estimate.values());
+        assert_ne!(
+            t.output[2], t.state[2],
+            "the output stage lags the filter in θ"
+        );
         let mut v = [0.0; 24];
         assert_eq!(t.signals().write(&mut v), 24);
         assert_eq!(NavSignals::SIGNALS.len(), 24);
         let names = |i: usize| NavSignals::SIGNALS[i].name;
         for (i, name) in crate::state::State::NAMES.iter().enumerate() {
             assert_eq!(names(i).strip_suffix("_nav"), Some(*name));
-            assert_eq!(v[i], t.state[i]);
+            assert_eq!(v[i], t.output[i]);
             assert_eq!(names(6 + i).strip_prefix("P_"), Some(*name));
             assert_eq!(v[6 + i], t.variance[i]);
             assert_eq!(names(12 + i).strip_prefix("nis_"), Some(*name));
