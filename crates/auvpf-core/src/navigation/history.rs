@@ -9,8 +9,8 @@
 //! sample is a deterministic function of the checkpoint before it, the inputs and the
 //! accepted readings between (the filter stores exactly that chain), so both give the
 //! same estimate bit for bit (test `strided_history_is_bit_identical`); the strided one
-//! needs about 1/7 of the memory for a stride of 10 at the price of up to `stride − 1`
-//! extra predictions per delayed reading.
+//! needs under a quarter of the memory for a stride of 10 (268 B per sample against
+//! 1 240 B) at the price of up to `stride − 1` extra predictions per delayed reading.
 
 use super::channel::N;
 use super::covariance::PACKED;

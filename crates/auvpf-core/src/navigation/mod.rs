@@ -33,9 +33,10 @@
 //! it with every other reading of that sample, and re-propagates to now, re-fusing the
 //! readings that arrived since. Readings arriving in the same sample are fused
 //! together in one re-propagation.
+//!
 //! On a small target the history can keep the prior and covariance only every
-//! `stride` samples ([`Strided`]: the same estimate bit for bit, about 1/7 of the
-//! memory for a stride of 10; see [`History`]).
+//! `stride` samples ([`Strided`]: the same estimate bit for bit, under a quarter
+//! of the memory for a stride of 10; see [`History`]).
 //!
 //! **Gating**: a reading whose normalised innovation squared ν²/S exceeds `gate` (χ²₁
 //! 99.9 % by default) is rejected and counted; **staleness**: a channel without an
