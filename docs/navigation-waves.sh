@@ -54,6 +54,8 @@ start = next(i for i, v in enumerate(t) if v >= 10.0 + tp / 2)
 end = len(t) - half
 cut = lambda x: x[start:end]
 nav = summary["metrics"]["navigation"]
+# navigation.noise.<ch> as ocean-nav resolves them from the `typical` sensors (the
+# README's datasheet table: sqrt(sd^2 + quantum^2/12)).
 noise = {
     "z": 0.010004, "theta": 0.003491, "u": 0.007555, "w": 0.007555, "q": 8.727e-4,
 }
