@@ -34,6 +34,10 @@
 //! readings that arrived since. Readings arriving in the same sample are fused
 //! together in one re-propagation.
 //!
+//! On a small target the history can keep the prior and covariance only every
+//! `stride` samples ([`Strided`]: the same estimate bit for bit, under a quarter
+//! of the memory for a stride of 10; see [`History`]).
+//!
 //! **Gating**: a reading whose normalised innovation squared ν²/S exceeds `gate` (χ²₁
 //! 99.9 % by default) is rejected and counted; **staleness**: a channel without an
 //! accepted reading for `timeout` s is reported stale (SPEC §16 acts on it).
@@ -73,7 +77,7 @@ mod prediction;
 mod signals;
 
 pub use filter::{ChannelTelemetry, NavError, NavTelemetry, Navigator};
-pub use history::Entry;
+pub use history::{Checkpoint, Entry, History, Sample, Strided};
 pub use params::{
     ChannelSd, FilterParams, NavigatorParams, StateSd, CHI2_1_999, INITIAL_KEYS, NOISE_FLOOR,
     NOISE_KEYS, OUTPUT_TAU_KEYS, PROCESS_KEYS,
