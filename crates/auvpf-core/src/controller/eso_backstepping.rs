@@ -82,6 +82,14 @@ pub struct EsoBacksteppingLaw {
     initialised: bool,
 }
 
+/// What one sample changes of [`EsoBacksteppingLaw`] ([`Law::Saved`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EsoBacksteppingSaved {
+    p: [f64; 4],
+    q_d: BackwardDifference,
+    initialised: bool,
+}
+
 /// Controller 1 without the NTD over any path `P`.
 pub type EsoBackstepping<P> = PathFollower<EsoBacksteppingLaw, P>;
 
@@ -154,17 +162,24 @@ impl Law for EsoBacksteppingLaw {
         self.q_d.advance(demand.q_d);
     }
 
-    /// The whole law: an ablation for studies, not tuned for the refusal path's cost.
-    type Saved = Self;
+    /// The observers' states, the remembered q_d and whether the law has started: not
+    /// the bandwidths, so that a retuned law keeps its new ones.
+    type Saved = EsoBacksteppingSaved;
 
     #[inline(always)]
-    fn save(&self) -> Self {
-        *self
+    fn save(&self) -> EsoBacksteppingSaved {
+        EsoBacksteppingSaved {
+            p: self.eso.state(),
+            q_d: self.q_d,
+            initialised: self.initialised,
+        }
     }
 
     #[inline(always)]
-    fn restore(&mut self, saved: Self) {
-        *self = saved;
+    fn restore(&mut self, saved: EsoBacksteppingSaved) {
+        self.eso.set_state(saved.p);
+        self.q_d = saved.q_d;
+        self.initialised = saved.initialised;
     }
 
     #[inline]
@@ -269,6 +284,22 @@ mod tests {
         a.reset(0.0);
         a.step(&off_path()).unwrap();
         assert_eq!(signals(&a)[4], 0.0);
+    }
+
+    #[test]
+    fn a_retuned_bandwidth_acts_from_the_next_sample() {
+        let (mut a, _) = both();
+        a.step(&off_path()).unwrap();
+        let mut b = a.clone();
+        let mut p = EsoBacksteppingParams::table4();
+        p.eso.omega1 = 10.0;
+        b.retune(p).unwrap();
+        let m = off_path();
+        a.step(&m).unwrap();
+        b.step(&m).unwrap();
+        // d̂_u = p_u + ω1 u with p_u kept: the estimate moves by Δω1·u at once.
+        let change = signals(&b)[0] - signals(&a)[0];
+        assert!((change - (10.0 - 20.0) * m.u).abs() < 1e-12, "{change}");
     }
 
     #[test]
