@@ -872,6 +872,19 @@ enum AuvpfStatus auvpf_controller_telemetry(const struct AuvpfController *contro
 enum AuvpfStatus auvpf_controller_reset(struct AuvpfController *controller, double omega0);
 
 /**
+ * From the next step, holds `depth` m on a level line from the virtual target instead
+ * of following the path, or, with `depth` NaN, follows the path again: what the
+ * supervisor's degraded mode asks for (SPEC §16; `auvpf_supervisor_step` reports the
+ * mode: call this with the depth it judged when it reports degraded, with NaN when it
+ * does not). Asking again while a hold is in force keeps its line. An infinite `depth`
+ * is refused (`AUVPF_STATUS_INVALID_ARGUMENT`, key `depth`).
+ *
+ * # Safety
+ * `controller` is NULL or a live handle not used by another thread during the call.
+ */
+enum AuvpfStatus auvpf_controller_hold_depth(struct AuvpfController *controller, double depth);
+
+/**
  * The controller's machine name (`"eso-ntd-backstepping"`, `"backstepping"`,
  * `"fuzzy-smc"`, `"pid-depth"`, or any other registered kind), valid while the handle
  * lives; NULL (and a recorded error) for a NULL handle.

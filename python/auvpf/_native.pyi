@@ -230,8 +230,13 @@ class Controller:
     ) -> Command:
         """One sample of the run loop's order: the measurement at ``t`` (s) into the
         controller, its command with ``ages`` (6 numbers, s) into :attr:`supervisor`, and
-        out the command to apply. Without ``[supervisor]`` raises :class:`ScenarioError`
-        with ``key`` ``"supervisor"``."""
+        out the command to apply; while the supervisor is degraded the controller holds the
+        depth it began at (:meth:`hold_depth`), as ``auvpf run`` does. Without
+        ``[supervisor]`` raises :class:`ScenarioError` with ``key`` ``"supervisor"``."""
+    def hold_depth(self, depth: Optional[float] = None) -> None:
+        """From the next step, hold ``depth`` (m) on a level line from the virtual
+        target instead of following the path; ``None`` follows the path again (SPEC §16's
+        degraded mode)."""
     @property
     def supervisor(self) -> Optional["Supervisor"]:
         """The scenario's :class:`Supervisor` (``[supervisor]``), else None."""

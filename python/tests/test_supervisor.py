@@ -187,3 +187,37 @@ def test_a_supervised_controller_owns_its_supervisor():
         assert got == want, k
     assert c.supervisor.events == sup.events and c.supervisor.mode == sup.mode
     assert c.supervisor.telemetry == sup.telemetry
+
+
+def test_degraded_holds_the_depth_it_began_at():
+    """In degraded, step_supervised holds the depth seen when degraded began (SPEC §16):
+    the same as stepping the controller by hand with hold_depth from the next sample."""
+    name = "fault-paper-sensor-dropout"
+    c, by_hand = auvpf.Controller(name), auvpf.Controller(name)
+    sup = auvpf.Supervisor(name)
+    m = [2.0, 11.0, 0.0, 1.5, 0.0, 0.0]
+    held = None
+    for k in range(1500):
+        t = k * 0.001
+        ages = [0.0, max(0.0, t - 0.2), 0.0, 0.0, 0.0, 0.0]  # depth cell silent from 0.2 s
+        m[1] = 11.0 + 0.5 * t
+        got = c.step_supervised(t, *m, ages=ages)
+        want = sup.step(t, m, by_hand.step_full(*m), ages=ages)
+        assert got == want, k
+        if sup.mode == "degraded" and held is None:
+            held = m[1]
+        by_hand.hold_depth(held if sup.mode == "degraded" else None)
+    assert held is not None and sup.mode == "degraded"
+    assert c.telemetry["z_F"] == held == by_hand.telemetry["z_F"]
+
+
+def test_hold_depth_moves_the_virtual_target_to_the_held_line():
+    c = auvpf.Controller("uncertain")
+    c.step(2.0, 11.0, 0.0, 1.5, 0.0, 0.0)
+    free = c.telemetry["z_F"]
+    c.hold_depth(14.0)
+    c.step(2.0, 11.0, 0.0, 1.5, 0.0, 0.0)
+    assert c.telemetry["z_F"] == 14.0 != free
+    c.hold_depth(None)
+    c.step(2.0, 11.0, 0.0, 1.5, 0.0, 0.0)
+    assert c.telemetry["z_F"] != 14.0

@@ -1000,3 +1000,37 @@ fn the_last_error_belongs_to_its_thread() {
         "the other thread's error stays there"
     );
 }
+
+#[test]
+fn hold_depth_moves_the_target_to_a_level_line_and_nan_releases_it() {
+    for kind in kinds() {
+        let cfg = config(kind);
+        let p = path(AuvpfPathKind::Sine);
+        let mut a = Handle::new(&cfg, &p).unwrap();
+        for k in 0..100 {
+            a.step(&measurement(k));
+        }
+        let free = a.telemetry().z_f;
+        // SAFETY: a live handle.
+        assert_eq!(
+            unsafe { auvpf_controller_hold_depth(a.0, 14.0) },
+            AuvpfStatus::Ok
+        );
+        a.step(&measurement(100));
+        assert_eq!(a.telemetry().z_f, 14.0, "{kind:?}");
+        assert_ne!(free, 14.0);
+        // SAFETY: a live handle.
+        assert_eq!(
+            unsafe { auvpf_controller_hold_depth(a.0, f64::NAN) },
+            AuvpfStatus::Ok
+        );
+        a.step(&measurement(101));
+        assert_ne!(a.telemetry().z_f, 14.0, "{kind:?}: released");
+        // SAFETY: a live handle.
+        let s = unsafe { auvpf_controller_hold_depth(a.0, f64::INFINITY) };
+        assert_eq!((s, last_key().as_str()), (AuvpfStatus::InvalidArgument, "depth"));
+    }
+    // SAFETY: NULL is refused, not dereferenced.
+    let s = unsafe { auvpf_controller_hold_depth(ptr::null_mut(), 1.0) };
+    assert_eq!(s, AuvpfStatus::NullPointer);
+}

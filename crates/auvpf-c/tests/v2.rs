@@ -100,6 +100,9 @@ impl Controller for Boxed<'_> {
     fn write_signals(&self, out: &mut [f64]) -> usize {
         self.0.write_signals(out)
     }
+    fn hold_depth(&mut self, depth: Option<f64>) {
+        self.0.hold_depth(depth)
+    }
 }
 
 const STEPS: usize = 3000;

@@ -24,7 +24,10 @@
 //!
 //! Modes go nominal → degraded → abort; degraded returns to nominal when its cause
 //! clears, abort is final (latched). **Degraded** applies the controller's command with
-//! the surge reduced (`degraded_thrust` × F_u, or × n on a vehicle with a propeller).
+//! the surge reduced (`degraded_thrust` × F_u, or × n on a vehicle with a propeller), and
+//! asks the controller to hold the depth it was at when degraded began
+//! ([`Decision::depth_hold`]: the controller then follows a level line instead of the
+//! path, until the supervisor is nominal again).
 //! **Abort** is the emergency ascent of `abort.propeller` (`off`: F_u = 0 / n = 0;
 //! `reverse`: −`abort.reverse` × the limit) and `abort.fin` (a fraction of the pitch
 //! actuator's range, positive nose-up: F_q = `abort.fin` × F_q,max, or
@@ -334,6 +337,17 @@ pub struct Decision {
     pub since: f64,
     /// The command to apply.
     pub command: Command,
+}
+
+impl Decision {
+    /// The depth hold this decision asks of the controller
+    /// ([`Controller::hold_depth`](crate::controller::Controller::hold_depth)): in
+    /// degraded mode the depth `seen` (m, what the supervisor judged this sample), else
+    /// none. Asked every sample, a hold keeps the line it began on, so the depth held is
+    /// the one seen when degraded began: the last safe depth.
+    pub fn depth_hold(&self, seen: f64) -> Option<f64> {
+        (self.mode == Mode::Degraded).then_some(seen)
+    }
 }
 
 crate::signals! {

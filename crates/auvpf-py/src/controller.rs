@@ -217,8 +217,19 @@ impl PyController {
         let ages = crate::supervisor::ages_of(py, ages)?;
         crate::supervisor::check_time(py, t)?;
         let c = self.step_core(m)?;
-        let applied = sup.borrow_mut(py).decide(t, &m, None, &ages, &c);
-        Ok(PyCommand::from(&applied))
+        let d = sup.borrow_mut(py).decide(t, &m, None, &ages, &c);
+        // Degraded holds the depth it began at, from the next sample (SPEC §16), as
+        // `auvpf run` does.
+        self.inner.hold_depth(d.depth_hold(m.z));
+        Ok(PyCommand::from(&d.command))
+    }
+
+    /// Holds ``depth`` (m) from the next step on a level line from the virtual target
+    /// instead of following the path, or follows the path again with ``None``: what the
+    /// supervisor's degraded mode asks (:meth:`step_supervised` does it itself).
+    #[pyo3(signature = (depth=None))]
+    fn hold_depth(&mut self, depth: Option<f64>) {
+        self.inner.hold_depth(depth);
     }
 
     /// The scenario's :class:`Supervisor` when it has ``[supervisor]``, else None: the

@@ -17,7 +17,7 @@ use crate::scenario::PyScenario;
 use auvpf_core::signal::Signals;
 use auvpf_core::state::{ActuatorCommand, Command, Measurement, State};
 use auvpf_core::supervisor::SupervisorSignals;
-use auvpf_core::supervisor::{CommandLimits, Inputs, Mode, Reason, Supervisor};
+use auvpf_core::supervisor::{CommandLimits, Decision, Inputs, Mode, Reason, Supervisor};
 use auvpf_sim::{Scenario, ScenarioError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -51,7 +51,7 @@ impl PySupervisor {
         estimate: Option<&State>,
         ages: &[f64; 6],
         command: &Command,
-    ) -> Command {
+    ) -> Decision {
         let before = (self.inner.mode(), self.inner.reason());
         let d = self.inner.step(&Inputs {
             t,
@@ -64,7 +64,7 @@ impl PySupervisor {
         if (d.mode, d.reason) != before {
             self.events.push((t, d.mode.name(), d.reason.name()));
         }
-        d.command
+        d
     }
 
     /// Whether the vehicle has a propeller and stern plane.
@@ -219,7 +219,7 @@ impl PySupervisor {
             None => None,
         };
         let c = command_of(py, command, self.has_actuators())?;
-        let applied = self.decide(t, &m, estimate.as_ref(), &ages, &c);
+        let applied = self.decide(t, &m, estimate.as_ref(), &ages, &c).command;
         Ok(PyCommand::from(&applied))
     }
 

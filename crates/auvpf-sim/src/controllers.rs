@@ -271,6 +271,10 @@ impl<P: Path> Controller for AnyController<P> {
     fn name(&self) -> &'static str {
         each!(self, c => c.name())
     }
+
+    fn hold_depth(&mut self, depth: Option<f64>) {
+        each!(self, c => c.hold_depth(depth))
+    }
 }
 
 /// The key `name` of group `T` held under `group` (`""` when flattened), if `key`

@@ -297,6 +297,10 @@ impl Controller for Follower {
     fn name(&self) -> &'static str {
         each!(self, c => c.name())
     }
+
+    fn hold_depth(&mut self, depth: Option<f64>) {
+        each!(self, c => c.hold_depth(depth))
+    }
 }
 
 /// What the caller sees of sample k before commanding it.

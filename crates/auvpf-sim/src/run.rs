@@ -610,6 +610,9 @@ where
             });
             watch.record(t, &d, &self.state.vehicle);
             cmd = d.command;
+            // Degraded holds the depth it began at, from the next sample (SPEC §16).
+            let judged = if layout.navigation { &seen } else { measured };
+            self.ctrl.hold_depth(d.depth_hold(judged.z));
         }
         if let Some(f) = self.faults.as_mut() {
             f.actuate(t, &mut cmd, self.state.fins());

@@ -185,3 +185,41 @@ fn bad_fault_and_supervisor_keys_are_named() {
     assert!(err("supervisor.depth_max=1").contains("supervisor.depth_max"));
     assert!(err("supervisor.typo=1").contains("supervisor.typo"));
 }
+
+#[test]
+fn degraded_holds_the_depth_it_began_at_then_returns_to_the_path() {
+    // SPEC §16: degraded holds the last safe depth. The DVL outage of 30–33 s degrades
+    // the paper vehicle on its sine path; every sample is recorded.
+    let source = builtin::resolve("fault-paper-dvl-bottom-lock-lost").unwrap();
+    let (s, _) = Scenario::load(&source, &[]).unwrap();
+    let mut sink = MemorySink::default();
+    simulate(&s, 1, &mut sink).unwrap();
+    let col = |c: &str| sink.column(c).unwrap();
+    let (mode, z_f, z, z_meas, omega) = (
+        col("mode"),
+        col("z_F"),
+        col("z"),
+        col("z_meas"),
+        col("omega"),
+    );
+    let first = mode.iter().position(|&m| m == 1.0).expect("degraded");
+    let back = first + mode[first..].iter().position(|&m| m == 0.0).expect("recovers");
+    // The decision of sample k acts from sample k + 1: the line is the depth the
+    // supervisor saw when it degraded.
+    let held = z_meas[first];
+    for k in first + 1..=back {
+        assert_eq!(z_f[k], held, "sample {k}: the virtual target's depth is the hold");
+        assert!((z[k] - held).abs() < 0.15, "sample {k}: z = {} m", z[k]);
+    }
+    let path = auvpf_sim::build::path(&s).unwrap();
+    use auvpf_core::path::Path;
+    let mission = path.point(omega[back]).z;
+    assert!(
+        (mission - held).abs() > 0.1,
+        "the path moved away from the held depth ({mission} m against {held} m)"
+    );
+    // Nominal again: the path, at the virtual target's ω, from the next sample on.
+    for k in back + 1..back + 100 {
+        assert_eq!(z_f[k], path.point(omega[k]).z, "sample {k}");
+    }
+}

@@ -16,6 +16,7 @@
 //! A new controller is one file: its parameters, its signals and a [`Law`].
 
 use super::common::{CommonParams, Gains};
+use super::hold::{DepthHold, Followed};
 use super::interface::{Controller, Signals as DeclaredSignals};
 use super::rejected::Rejected;
 use super::telemetry::Telemetry;
@@ -180,6 +181,8 @@ pub struct PathFollower<L: Law, P> {
     signals: L::Signals,
     /// The guidance law's state at the last step (ILOS z_i m, ALOS α̂ rad; 0 for LOS).
     guidance_state: f64,
+    /// The depth hold in force, if any ([`PathFollower::hold_depth`]).
+    hold: Option<DepthHold>,
 }
 
 impl<L: Law, P: Path> PathFollower<L, P> {
@@ -197,6 +200,7 @@ impl<L: Law, P: Path> PathFollower<L, P> {
             telemetry: Telemetry::default(),
             signals: L::Signals::default(),
             guidance_state: 0.0,
+            hold: None,
         })
     }
 
@@ -254,6 +258,30 @@ impl<L: Law, P: Path> PathFollower<L, P> {
     /// The path being followed.
     pub fn path(&self) -> &P {
         &self.path
+    }
+
+    /// From the next sample, holds depth `depth` m on the level line through the
+    /// virtual target's x_F instead of following the path (SPEC §16's degraded mode, see
+    /// [`super::hold`]); `None` follows the path again from the virtual target's ω. A hold
+    /// already in force keeps its line (asking again does not move it).
+    pub fn hold_depth(&mut self, depth: Option<f64>) {
+        self.hold = match (depth, self.hold) {
+            (None, _) => None,
+            (Some(_), Some(held)) => Some(held),
+            (Some(depth), None) => {
+                let omega0 = self.guidance.target.omega;
+                Some(DepthHold {
+                    depth,
+                    x0: self.path.point(omega0).x,
+                    omega0,
+                })
+            }
+        };
+    }
+
+    /// The depth hold in force, if any.
+    pub fn held(&self) -> Option<DepthHold> {
+        self.hold
     }
 
     /// The guidance and virtual target as the next [`Controller::step`] will find them
@@ -375,12 +403,16 @@ impl<L: Law, P: Path> Controller for PathFollower<L, P> {
         // (the rest of the guidance is its parameters).
         let law_before = self.law.save();
         let guidance_before = self.guidance.snapshot();
+        let path = Followed {
+            path: &self.path,
+            hold: self.hold,
+        };
         let s = Sample {
             m: *m,
             body: m.body(),
-            g: self.guidance.evaluate(&self.path, m),
+            g: self.guidance.evaluate(&path, m),
         };
-        let demand = self.law.command(&self.params, &self.model, &s, &self.path);
+        let demand = self.law.command(&self.params, &self.model, &s, &path);
         let applied = actuate(c, &demand, m.u);
         self.law
             .advance(&self.params, &self.model, &s, &demand, &applied);
@@ -461,9 +493,14 @@ impl<L: Law, P: Path> Controller for PathFollower<L, P> {
     fn reset(&mut self, omega0: f64) {
         self.guidance.reset(omega0);
         self.law.reset();
+        self.hold = None;
         self.telemetry = Telemetry::default();
         self.signals = L::Signals::default();
         self.guidance_state = 0.0;
+    }
+
+    fn hold_depth(&mut self, depth: Option<f64>) {
+        PathFollower::hold_depth(self, depth);
     }
 
     fn name(&self) -> &'static str {

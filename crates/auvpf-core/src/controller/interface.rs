@@ -36,6 +36,12 @@ pub trait Controller {
 
     /// Short machine name (`eso-ntd-backstepping`, …).
     fn name(&self) -> &'static str;
+
+    /// From the next sample, holds depth `depth` m on a level line from the virtual
+    /// target's x_F instead of following the path, or (`None`) follows the path again:
+    /// what a supervisor's degraded mode asks for (SPEC §16; see
+    /// [`hold`](super::hold)). Asking again while a hold is in force keeps its line.
+    fn hold_depth(&mut self, depth: Option<f64>);
 }
 
 /// The declared signals of a controller: its guidance law's, then its control law's.

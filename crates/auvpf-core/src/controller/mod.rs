@@ -23,6 +23,7 @@ mod eso_ntd;
 mod frame;
 mod fuzzy;
 mod fuzzy_smc;
+pub mod hold;
 mod interface;
 mod nominal_rate;
 mod observers;
