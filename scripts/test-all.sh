@@ -3,7 +3,8 @@
 # command, and what .ci/run calls after installing the tools.
 #   1. style: cargo fmt --check, clippy -D warnings, rustdoc -D warnings (workspace and
 #      the Python extension's own workspace);
-#   2. `cargo build --workspace --profile test --all-targets`, then cargo test
+#   2. `cargo build --workspace --profile test --all-targets` (with the CLI's `ros2`
+#      feature: `auvpf ros2` and `auvpf sim-serve`), then cargo test
 #      --workspace, which finds everything built: the build also links what cargo test
 #      alone does not (libauvpf_c.{a,so}), so the `auvpf` binary and the C library that
 #      steps 3-6 use are the tests' own, at the test profile's opt-level 2, and nothing
@@ -12,9 +13,9 @@
 #   4. the embedded build for the Cortex-M4F and its run under QEMU
 #      (scripts/embedded-build.sh --run);
 #   5. the output-integrity stress test, the bounded-memory sweep (10^3-10^5 runs), the Parquet check with
-#      pandas and polars, the FMI co-simulation check with FMPy and a C importer, and a
-#      real single-node Slurm (scripts/{kill-stress,sweep-memory,parquet-python-check,
-#      fmu-check,slurm-local-test}.sh);
+#      pandas and polars, the FMI co-simulation check with FMPy and a C importer, the
+#      ROS 2 node against Cyclone DDS, and a real single-node Slurm (scripts/{kill-stress,
+#      sweep-memory,parquet-python-check,fmu-check,ros2-check,slurm-local-test}.sh);
 #   6. the Python package: a fresh venv, `pip install ./python`, pytest python/tests;
 #   7. the browser playground: scripts/build-web.sh (wasm32), then crates/auvpf-web's
 #      clippy, rustdoc and tests: natively, and the page in headless Chromium.
@@ -48,14 +49,16 @@ step "style: cargo fmt, clippy, rustdoc"
 cargo fmt --all -- --check
 cargo fmt --manifest-path crates/auvpf-py/Cargo.toml -- --check
 cargo fmt --manifest-path crates/auvpf-web/Cargo.toml -- --check
-cargo clippy --workspace --all-targets --quiet -- -D warnings
-RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
+# The CLI's `ros2` feature (auvpf ros2, auvpf sim-serve) is on for every step below.
+FEATURES=(--features auvpf-cli/ros2)
+cargo clippy --workspace --all-targets "${FEATURES[@]}" --quiet -- -D warnings
+RUSTDOCFLAGS="-D warnings" cargo doc --workspace "${FEATURES[@]}" --no-deps --quiet
 
 step "cargo test --workspace"
-cargo build --workspace --profile test --all-targets --quiet
+cargo build --workspace --profile test --all-targets "${FEATURES[@]}" --quiet
 TEST_LOG=$(mktemp)
 trap 'rm -f "$TEST_LOG"' EXIT
-cargo test --workspace 2>&1 | tee "$TEST_LOG"
+cargo test --workspace "${FEATURES[@]}" 2>&1 | tee "$TEST_LOG"
 # A test whose tool is missing passes with a `SKIPPED: <what> (needs <tool>)` line on
 # its stderr (auvpf_testkit::tool): count each here, so the last line says so.
 while IFS= read -r line; do
@@ -103,6 +106,13 @@ step "FMI co-simulation: fmpy validate, an FMPy and a C master (scripts/fmu-chec
 if have "the FMI check" "python3-venv, a C compiler and zip (apt-get install python3-venv gcc zip)" \
   sh -c 'python3 -c "import ensurepip, venv" && command -v "${CC:-cc}" && command -v zip'; then
   scripts/fmu-check.sh
+fi
+
+# The node against Cyclone DDS (its Python binding, pip-installed into a venv of its own).
+step "ROS 2 node against Cyclone DDS (scripts/ros2-check.sh)"
+if have "the ROS 2 check" "python3-venv (apt-get install python3-venv)" \
+  python3 -c "import ensurepip, venv"; then
+  scripts/ros2-check.sh
 fi
 
 step "a real single-node Slurm (scripts/slurm-local-test.sh)"

@@ -48,6 +48,16 @@ pub enum Command {
     /// Serve the browser playground (built by scripts/build-web.sh) on this machine.
     #[command(after_help = examples::SERVE_WEB)]
     ServeWeb(ServeWebArgs),
+    /// The scenario's controller as a ROS 2 node: nav_msgs/Odometry (or the exact
+    /// auvpf_msgs/VehicleState) in, auvpf_msgs/Command out, one step per state.
+    #[cfg(feature = "ros2")]
+    #[command(after_help = examples::ROS2)]
+    Ros2(Ros2Args),
+    /// The scenario's plant, sensors and navigation as a process on the ROS 2 bus:
+    /// publishes the state, applies the commands (lock-stepped, or at real time).
+    #[cfg(feature = "ros2")]
+    #[command(after_help = examples::SIM_SERVE)]
+    SimServe(SimServeArgs),
 }
 
 /// Options shared by everything that loads a scenario.
@@ -336,4 +346,66 @@ pub struct ServeWebArgs {
     /// The address to listen on (0.0.0.0 to let other machines in).
     #[arg(long, default_value = "127.0.0.1")]
     pub bind: String,
+}
+
+/// Where on the ROS 2 bus (both ends must agree).
+#[cfg(feature = "ros2")]
+#[derive(Debug, Args, Clone)]
+pub struct BusArgs {
+    /// Absolute namespace of the topics <ns>/odom, <ns>/state, <ns>/command.
+    #[arg(long, default_value = "/auvpf")]
+    pub namespace: String,
+    /// DDS domain [default: $ROS_DOMAIN_ID, else 0].
+    #[arg(long, value_name = "ID")]
+    pub domain: Option<u16>,
+}
+
+#[cfg(feature = "ros2")]
+#[derive(Debug, Args)]
+pub struct Ros2Args {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    #[command(flatten)]
+    pub bus: BusArgs,
+    /// The measurement: `state` (auvpf_msgs/VehicleState on <ns>/state, exact) or
+    /// `odometry` (nav_msgs/Odometry on <ns>/odom, ENU/FLU: what any ROS 2 vehicle
+    /// publishes; its pitch quaternion costs an ulp now and then).
+    #[arg(long, default_value = "state")]
+    pub input: String,
+    /// Give up when no state came for S seconds.
+    #[arg(long, value_name = "S", default_value_t = 60.0)]
+    pub idle_timeout: f64,
+    /// Controller to use (same as --set controller.kind=NAME).
+    #[arg(long)]
+    pub controller: Option<String>,
+}
+
+#[cfg(feature = "ros2")]
+#[derive(Debug, Args)]
+pub struct SimServeArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    #[command(flatten)]
+    pub bus: BusArgs,
+    /// Free-running on the wall clock instead of lock-stepped: a command later than half
+    /// a tick is not applied at its sample (the newest one is held).
+    #[arg(long)]
+    pub real_time: bool,
+    /// With --real-time: ticks per second [default: the scenario's 1/T]; every tick is
+    /// one sample whatever the rate.
+    #[arg(long, value_name = "HZ", requires = "real_time")]
+    pub rate: Option<f64>,
+    /// Give up when a sample's command has not come for S seconds.
+    #[arg(long, value_name = "S", default_value_t = 60.0)]
+    pub timeout: f64,
+    /// Write the run directory (trajectory.csv, summary.json, scenario.toml) and
+    /// bus.json (the round trips) into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// With --out: record every N-th sample in trajectory.csv.
+    #[arg(long, default_value_t = 10, value_parser = at_least_one)]
+    pub every: u64,
+    /// Controller the node runs (same as --set controller.kind=NAME): names the signals.
+    #[arg(long)]
+    pub controller: Option<String>,
 }

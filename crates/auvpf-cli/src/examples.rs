@@ -8,8 +8,9 @@
 //! `  auvpf `; it ends at two spaces (its description follows) or at the end of the line,
 //! and a trailing ` \` continues it on the next line; other lines are descriptions.
 
-/// After `auvpf --help`'s command list: one example or more per command.
-pub const TOP: &str = "\
+macro_rules! top_head {
+    () => {
+        "\
 Examples (in an empty directory, each works after the ones before it):
   auvpf scenarios                                  list the built-in scenarios
   auvpf scenarios show uncertain > my.toml         save one as an editable file
@@ -30,10 +31,42 @@ Examples (in an empty directory, each works after the ones before it):
                                                    the closed loop in real time for 1 s: jitter, misses
   auvpf serve-web --port 0                         the browser playground, on a free port it prints
                                                    (build it first: scripts/build-web.sh; Ctrl-C stops)
+"
+    };
+}
 
+/// The bus's two commands: the node in the background, the plant in the foreground (the
+/// shell's status is the foreground one's; the other ends by itself after the last sample).
+#[cfg(feature = "ros2")]
+macro_rules! top_ros2 {
+    () => {
+        "
+  auvpf ros2 uncertain --set duration=2 & auvpf sim-serve uncertain --set duration=2 --out runs/bus
+                                                   controller and plant as two ROS 2 processes,
+                                                   lock-stepped: runs/bus is auvpf run's, bit for bit
+  auvpf sim-serve uncertain --set duration=2 --real-time & auvpf ros2 uncertain --set duration=2
+                                                   the plant at real time: round trip, late commands"
+    };
+}
+#[cfg(not(feature = "ros2"))]
+macro_rules! top_ros2 {
+    () => {
+        ""
+    };
+}
+
+macro_rules! top_tail {
+    () => {
+        "
 Every command's --help has examples of its own, which continue these.
 Keys are those of the scenario files (auvpf scenarios show NAME); every command refuses
-bad input before running anything, naming the key (exit 2).";
+bad input before running anything, naming the key (exit 2)."
+    };
+}
+
+/// After `auvpf --help`'s command list: one example or more per command (`ros2` and
+/// `sim-serve` with the `ros2` feature).
+pub const TOP: &str = concat!(top_head!(), top_ros2!(), top_tail!());
 
 /// `auvpf run --help`.
 pub const RUN: &str = "\
@@ -152,3 +185,23 @@ Examples:
   auvpf serve-web --port 0                         a free port, printed (default 8080; the page:
                                                    scripts/build-web.sh)
   auvpf serve-web --port 0 --bind 0.0.0.0          other machines in too";
+
+/// `auvpf ros2 --help`.
+#[cfg(feature = "ros2")]
+pub const ROS2: &str = "\
+Examples:
+  auvpf ros2 uncertain --set duration=2 & auvpf sim-serve uncertain --set duration=2
+                                                   the node answers sim-serve's 2001 states
+  auvpf ros2 remus-tanh --set duration=1 --input odometry --namespace /remus & auvpf sim-serve remus-tanh --set duration=1 --namespace /remus
+                                                   on nav_msgs/Odometry (ENU/FLU) alone, as from
+                                                   any ROS 2 vehicle: within an ulp of the pitch";
+
+/// `auvpf sim-serve --help`.
+#[cfg(feature = "ros2")]
+pub const SIM_SERVE: &str = "\
+Examples:
+  auvpf sim-serve uncertain --set duration=2 --out runs/bus2 & auvpf ros2 uncertain --set duration=2
+                                                   lock-stepped: runs/bus2 equals auvpf run's
+  auvpf sim-serve uncertain --set duration=1 --real-time --rate 100 & auvpf ros2 uncertain --set duration=1
+                                                   free-running at 100 Hz: the round trip and the
+                                                   samples whose command came late";

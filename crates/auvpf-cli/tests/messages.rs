@@ -172,22 +172,22 @@ fn help_explains_the_tool_with_an_example_per_command() {
     // Every command the help lists (but `help`) has an example, so a new command cannot
     // ship without one.
     let commands = commands_of(&text);
-    assert_eq!(
-        commands,
-        [
-            "run",
-            "compare",
-            "plot",
-            "report",
-            "scenarios",
-            "sweep",
-            "merge",
-            "tune",
-            "serve",
-            "serve-web"
-        ],
-        "{text}"
-    );
+    let mut expected = vec![
+        "run",
+        "compare",
+        "plot",
+        "report",
+        "scenarios",
+        "sweep",
+        "merge",
+        "tune",
+        "serve",
+        "serve-web",
+    ];
+    if cfg!(feature = "ros2") {
+        expected.extend(["ros2", "sim-serve"]);
+    }
+    assert_eq!(commands, expected, "{text}");
     let top = examples_of(&text);
     for command in &commands {
         assert!(

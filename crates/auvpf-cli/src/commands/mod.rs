@@ -3,6 +3,8 @@
 mod compare;
 mod load;
 mod plot;
+#[cfg(feature = "ros2")]
+mod ros2;
 mod run;
 mod scenarios;
 mod serve;
@@ -27,5 +29,9 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, Report> {
         Command::Tune(a) => tune::tune(a),
         Command::Serve(a) => serve::serve(a),
         Command::ServeWeb(a) => serve_web::serve_web(a),
+        #[cfg(feature = "ros2")]
+        Command::Ros2(a) => ros2::node(a),
+        #[cfg(feature = "ros2")]
+        Command::SimServe(a) => ros2::sim_serve(a),
     }
 }
