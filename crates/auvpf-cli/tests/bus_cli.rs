@@ -107,8 +107,8 @@ fn bad_bus_options_are_refused_naming_the_option() {
             &["--idle-timeout"],
         ),
         (
-            &["sim-serve", "uncertain", "--timeout", "-1"],
-            &["--timeout"],
+            &["sim-serve", "uncertain", "--timeout=-1"],
+            &["--timeout", "-1 s"],
         ),
         (
             &["sim-serve", "uncertain", "--real-time", "--rate", "0"],

@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# Measures the ROS 2 bus's round trip on the loopback (README "On the bus: ROS 2"): the
+# plant process (`auvpf sim-serve uncertain`) publishes the state, the controller node
+# (`auvpf ros2 uncertain`, another process) answers with the command; the plant times
+# publish -> command received. Rows: free-running on the wall clock at 100 Hz and 1 kHz
+# (`--real-time --rate HZ`, every tick one sample of T = 1 ms) for SECONDS s of wall time
+# each (default 10: 1000 and 10 000 samples), and lock-stepped (as fast as the loop goes)
+# over the 1 kHz row's samples. Free-running, a command later than half a tick is not
+# applied at its sample (the newest one is held): the row counts those and how far the
+# trajectory then is from `auvpf run`'s. Writes docs/bus-latency.md. The jitter of the
+# loop's own timer is docs/realtime-jitter.md's (not measured again here).
+# Usage: docs/bus-latency.sh [SECONDS]   (from the repository root; ~2.5 × SECONDS s)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-10}
+cargo build --release -q -p auvpf-cli --features ros2
+auvpf=target/release/auvpf
+out=target/docs-runs/bus-latency
+rm -rf "$out"
+mkdir -p "$out"
+ns=/bus_latency_$$
+
+# The simulated durations: SECONDS s of ticks at 100 Hz and at 1 kHz, T = 1 ms.
+d100=$(python3 -c "print(round(($seconds * 100 - 1) * 0.001, 6))")
+d1000=$(python3 -c "print(round(($seconds * 1000 - 1) * 0.001, 6))")
+for d in "$d100" "$d1000"; do
+  "$auvpf" run uncertain --set duration="$d" --quiet --out "$out/run-$d" 2>/dev/null
+done
+load_before=$(cut -d' ' -f1-3 /proc/loadavg)
+# name:duration:sim-serve options; the node runs alongside each (it exits after the last
+# sample).
+for row in "real-time-100:$d100:--real-time --rate 100" "real-time-1000:$d1000:--real-time --rate 1000" \
+  "lock-step:$d1000:"; do
+  IFS=: read -r name d opts <<<"$row"
+  "$auvpf" ros2 uncertain --set duration="$d" --namespace "$ns" >/dev/null 2>&1 &
+  node=$!
+  # shellcheck disable=SC2086
+  "$auvpf" sim-serve uncertain --set duration="$d" --namespace "$ns" $opts \
+    --out "$out/$name" >/dev/null 2>&1
+  wait "$node"
+  echo "$d" >"$out/$name/duration"
+done
+load_after=$(cut -d' ' -f1-3 /proc/loadavg)
+
+{
+  echo "<!-- written by docs/bus-latency.sh $seconds; do not edit -->"
+  echo "\`auvpf ros2 uncertain & auvpf sim-serve uncertain [--real-time --rate HZ]\`, ${seconds} s of ticks, release build, $(date -u +%Y-%m-%d)."
+  echo "Machine: $(nproc) logical CPUs, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//'), Linux $(uname -r);"
+  echo "load average (1, 5, 15 min) $load_before before, $load_after after."
+  echo
+  python3 - "$out" <<'PY'
+import csv, json, os, sys
+out = sys.argv[1]
+us = lambda ns: f"{ns / 1e3:,.1f}"
+
+def rows(d):
+    with open(os.path.join(out, d, "trajectory.csv")) as f:
+        r = list(csv.reader(f))
+    col = {n: i for i, n in enumerate(r[0])}
+    return col, [[float(v) for v in x] for x in r[1:]]
+
+print("| loop | samples | round trip p50 / p99 / max, µs | late commands (held) "
+      "| deadline misses | trajectory vs `auvpf run`: max abs Δz, m / Δθ, rad |")
+print("|---|---|---|---|---|---|")
+for name, label in (("real-time-100", "real time, 100 Hz"),
+                    ("real-time-1000", "real time, 1 kHz"), ("lock-step", "lock-stepped")):
+    b = json.load(open(os.path.join(out, name, "bus.json")))["bus"]
+    run = "run-" + open(os.path.join(out, name, "duration")).read().strip()
+    col, ref = rows(run)
+    rt = b["round_trip"]
+    c2, got = rows(name)
+    same = open(os.path.join(out, name, "trajectory.csv"), "rb").read() == \
+        open(os.path.join(out, run, "trajectory.csv"), "rb").read()
+    dz = max(abs(a[col["z"]] - r[col["z"]]) for a, r in zip(got, ref))
+    dth = max(abs(a[col["theta"]] - r[col["theta"]]) for a, r in zip(got, ref))
+    dev = "identical (byte for byte)" if same else f"{dz:.2e} / {dth:.2e}"
+    n = b["samples"]
+    print(f"| {label} | {n} | {us(rt['p50_ns'])} / {us(rt['p99_ns'])} / {us(rt['max_ns'])} "
+          f"| {b['stale']} ({100 * b['stale'] / n:.2f} %) "
+          f"| {b['misses']} ({b['skipped_periods']} periods skipped) | {dev} |")
+PY
+} >docs/bus-latency.md
+cat docs/bus-latency.md
