@@ -133,7 +133,8 @@ mod tests {
             off += (d > 0) as usize;
         }
         // Some do cost the ulp (else VehicleState would not be needed): between 1 % and
-        // 40 % of the angles (about 17 % measured).
+        // 40 % of the angles.
+        eprintln!("pitch round trip: {off} of {n} angles 1 ulp off, none more");
         assert!(off * 100 > n && off * 100 < 40 * n, "{off} of {n} off");
     }
 
