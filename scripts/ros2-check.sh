@@ -2,9 +2,9 @@
 # The ROS 2 node against an independent DDS implementation (issue 27, item 1): Eclipse
 # Cyclone DDS's Python binding (PyPI `cyclonedds`, ROS 2's default RMW) replays recorded
 # closed loops to `auvpf ros2` over ROS 2's wire names (scripts/ros2_check.py):
-#   1. `uncertain` (5 s, 5001 samples) and `remus-tanh` (3 s), on auvpf_msgs/VehicleState:
+#   1. `uncertain` and `remus-tanh`, 10 s each (10 001 samples), on auvpf_msgs/VehicleState:
 #      every command, telemetry value and signal equals `auvpf run`'s bit for bit;
-#   2. `uncertain`, 2 s, on nav_msgs/Odometry (ENU/FLU): the differences the pitch
+#   2. `uncertain`, 5 s, on nav_msgs/Odometry (ENU/FLU): the differences the pitch
 #      quaternion's last bit makes, reported and bounded (1e-6 relative).
 # AUVPF_BIN: an `auvpf` built with the `ros2` feature (scripts/test-all.sh passes the one
 # cargo test built); else it is built here. cyclonedds is installed into a venv this
@@ -33,7 +33,7 @@ if ! { [ -x "$venv/bin/python" ] || python3 -m venv "$venv" >/dev/null 2>&1; } \
 fi
 py="$venv/bin/python"
 "$py" -c 'import cyclonedds, importlib.metadata as m; print("Cyclone DDS (Python)", m.version("cyclonedds"))'
-"$py" scripts/ros2_check.py "$AUVPF_BIN" uncertain 5 state "$work" 2>/dev/null
-"$py" scripts/ros2_check.py "$AUVPF_BIN" remus-tanh 3 state "$work" 2>/dev/null
-"$py" scripts/ros2_check.py "$AUVPF_BIN" uncertain 2 odometry "$work" 2>/dev/null
+"$py" scripts/ros2_check.py "$AUVPF_BIN" uncertain 10 state "$work" 2>/dev/null
+"$py" scripts/ros2_check.py "$AUVPF_BIN" remus-tanh 10 state "$work" 2>/dev/null
+"$py" scripts/ros2_check.py "$AUVPF_BIN" uncertain 5 odometry "$work" 2>/dev/null
 echo "ros2-check: ok"
