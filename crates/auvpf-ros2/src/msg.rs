@@ -205,7 +205,8 @@ pub struct VehicleState {
 pub struct Command {
     /// The stamp of the measurement answered (copied), frame `base_link` (FLU).
     pub header: Header,
-    /// The sample index k of that measurement (round(t_k / T)).
+    /// The index of that measurement among the states the node stepped, from 0 (sim-serve's
+    /// sample k).
     pub sample: u64,
     /// Surge thrust, N (F_u, saturated; body x forward).
     pub thrust: f64,

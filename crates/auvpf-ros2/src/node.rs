@@ -7,9 +7,10 @@
 //! with no clock of its own. A state whose stamp equals the last one answered is a resend
 //! (the vehicle repeats a message until it is answered, since a volatile topic loses what
 //! was written before discovery): the node publishes the same command again without
-//! stepping. An older stamp is ignored. It ends after answering the scenario's last
-//! sample (t = duration; then lingers [`LINGER`] to answer resends), or with an error
-//! when no state came for `idle_timeout`.
+//! stepping. An older stamp is ignored. It ends after stepping the scenario's number of
+//! samples (round(duration / T) + 1, whatever the stamps: a vehicle's may be wall-clock
+//! times; then lingers [`LINGER`] to answer resends), or with an error when no state came
+//! for `idle_timeout`.
 
 use crate::bus::{publish, Bus, BusError, ControllerEnd, Inbox};
 use crate::frames;
@@ -210,8 +211,7 @@ pub fn run_node(s: &Scenario, o: &NodeOptions) -> Result<NodeReport, NodeError> 
         Input::Odometry => States::Odometry(odom.expect("subscribed")),
         Input::State => States::State(state.expect("subscribed")),
     };
-    let period = period_ns(s.sample_time);
-    let last_sample = s.steps();
+    let samples = s.steps() + 1;
     let mut report = NodeReport::default();
     let mut last: Option<msg::Command> = None;
     let mut done_at: Option<Instant> = None;
@@ -237,14 +237,16 @@ pub fn run_node(s: &Scenario, o: &NodeOptions) -> Result<NodeReport, NodeError> 
                 continue;
             }
         }
-        let sample = (stamp.ns() + period / 2) / period.max(1);
+        // The index of this state among those stepped: sim-serve's k (its stamps start
+        // at 0 on the T grid); a vehicle's own stamps (wall-clock time) need not be.
+        let sample = report.steps;
         let result = ctrl.step(&m);
         report.steps += 1;
         report.refused += result.is_err() as u64;
         let c = command_message(stamp, sample, &ctrl, result);
         publish(&command, c.clone(), "command")?;
         last = Some(c);
-        if sample >= last_sample && done_at.is_none() {
+        if report.steps == samples {
             done_at = Some(Instant::now());
         }
     }

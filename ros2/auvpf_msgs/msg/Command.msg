@@ -12,7 +12,7 @@ uint8 STATUS_OK=0
 uint8 STATUS_REFUSED=1    # the controller refused the measurement: commands 0, see refused
 
 std_msgs/Header header    # stamp: the stamp of the state answered (copied); frame_id: base_link
-uint64 sample             # k = round(stamp / T), the sample answered
+uint64 sample             # the state's index among those the node stepped, from 0 (sim-serve's k)
 
 float64 thrust            # surge force F_u, N (saturated to the vehicle's limits), along +x
 float64 pitch_torque      # torque about +y (left), N*m: -F_q, F_q > 0 pitching the nose up
