@@ -119,6 +119,10 @@ fn bad_bus_options_are_refused_naming_the_option() {
             &["--real-time"],
         ),
         (
+            &["sim-serve", "uncertain", "--domain", "300"],
+            &["--domain 300", "0-232"],
+        ),
+        (
             &["ros2", "uncertain", "--namespace", "/bad-name"],
             &["--namespace /bad-name"],
         ),

@@ -16,17 +16,27 @@ use std::path::Path;
 use std::process::ExitCode;
 use std::time::Duration;
 
+/// The largest DDS domain id (the RTPS port mapping, 7400 + 250·d + …, must stay a port).
+const MAX_DOMAIN: u16 = 232;
+
 /// The DDS domain: --domain, else $ROS_DOMAIN_ID, else 0.
 fn domain(b: &BusArgs) -> Result<u16, Report> {
+    let refuse = |what: String| {
+        Report::input(format!(
+            "{what}: not a DDS domain id (0-{MAX_DOMAIN}); or give --domain"
+        ))
+    };
     if let Some(d) = b.domain {
-        return Ok(d);
+        return match d {
+            0..=MAX_DOMAIN => Ok(d),
+            _ => Err(refuse(format!("--domain {d}"))),
+        };
     }
     match std::env::var("ROS_DOMAIN_ID") {
-        Ok(v) if !v.trim().is_empty() => v.trim().parse().map_err(|_| {
-            Report::input(format!(
-                "ROS_DOMAIN_ID = {v:?}: not a DDS domain id (0-232); or give --domain"
-            ))
-        }),
+        Ok(v) if !v.trim().is_empty() => match v.trim().parse::<u16>() {
+            Ok(d @ 0..=MAX_DOMAIN) => Ok(d),
+            _ => Err(refuse(format!("ROS_DOMAIN_ID = {v:?}"))),
+        },
         _ => Ok(0),
     }
 }
