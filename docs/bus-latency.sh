@@ -4,12 +4,14 @@
 # (`auvpf ros2 uncertain`, another process) answers with the command; the plant times
 # publish -> command received. Rows: free-running on the wall clock at 100 Hz and 1 kHz
 # (`--real-time --rate HZ`, every tick one sample of T = 1 ms) for SECONDS s of wall time
-# each (default 10: 1000 and 10 000 samples), and lock-stepped (as fast as the loop goes)
-# over the 1 kHz row's samples. Free-running, a command later than half a tick is not
+# each (default 10: 1000 and 10 000 samples), under the normal scheduler and with both
+# processes under SCHED_FIFO 80 (`--fifo 80`: as root or with CAP_SYS_NICE; refused, the
+# row says "normal"), and lock-stepped (as fast as the loop goes) over the 1 kHz row's
+# samples. Free-running, a command later than half a tick is not
 # applied at its sample (the newest one is held): the row counts those and how far the
 # trajectory then is from `auvpf run`'s. Writes docs/bus-latency.md. The jitter of the
 # loop's own timer is docs/realtime-jitter.md's (not measured again here).
-# Usage: docs/bus-latency.sh [SECONDS]   (from the repository root; ~2.5 × SECONDS s)
+# Usage: docs/bus-latency.sh [SECONDS]   (from the repository root; ~4.5 × SECONDS s)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-10}
@@ -27,16 +29,20 @@ for d in "$d100" "$d1000"; do
   "$auvpf" run uncertain --set duration="$d" --quiet --out "$out/run-$d" 2>/dev/null
 done
 load_before=$(cut -d' ' -f1-3 /proc/loadavg)
-# name:duration:sim-serve options; the node runs alongside each (it exits after the last
-# sample).
-for row in "real-time-100:$d100:--real-time --rate 100" "real-time-1000:$d1000:--real-time --rate 1000" \
-  "lock-step:$d1000:"; do
-  IFS=: read -r name d opts <<<"$row"
-  "$auvpf" ros2 uncertain --set duration="$d" --namespace "$ns" >/dev/null 2>&1 &
+# name:duration:scheduler options (both processes):sim-serve options; the node runs
+# alongside each (it exits after the last sample).
+for row in "real-time-100:$d100::--real-time --rate 100" \
+  "real-time-100-fifo:$d100:--fifo 80:--real-time --rate 100" \
+  "real-time-1000:$d1000::--real-time --rate 1000" \
+  "real-time-1000-fifo:$d1000:--fifo 80:--real-time --rate 1000" \
+  "lock-step:$d1000::"; do
+  IFS=: read -r name d sched opts <<<"$row"
+  # shellcheck disable=SC2086
+  "$auvpf" ros2 uncertain --set duration="$d" --namespace "$ns" $sched >/dev/null 2>&1 &
   node=$!
   # shellcheck disable=SC2086
-  "$auvpf" sim-serve uncertain --set duration="$d" --namespace "$ns" $opts \
-    --out "$out/$name" >/dev/null 2>&1
+  "$auvpf" sim-serve uncertain --set duration="$d" --namespace "$ns" $sched $opts \
+    --out "$out/$name" >/dev/null 2>"$out/$name.stderr"
   wait "$node"
   echo "$d" >"$out/$name/duration"
 done
@@ -59,12 +65,15 @@ def rows(d):
     col = {n: i for i, n in enumerate(r[0])}
     return col, [[float(v) for v in x] for x in r[1:]]
 
-print("| loop | samples | round trip p50 / p99 / max, µs | late commands (held) "
+print("| loop | scheduler | samples | round trip p50 / p99 / max, µs | late commands (held) "
       "| deadline misses | trajectory vs `auvpf run`: max abs Δz, m / Δθ, rad |")
-print("|---|---|---|---|---|---|")
+print("|---|---|---|---|---|---|---|")
 for name, label in (("real-time-100", "real time, 100 Hz"),
-                    ("real-time-1000", "real time, 1 kHz"), ("lock-step", "lock-stepped")):
-    b = json.load(open(os.path.join(out, name, "bus.json")))["bus"]
+                    ("real-time-100-fifo", "real time, 100 Hz"),
+                    ("real-time-1000", "real time, 1 kHz"),
+                    ("real-time-1000-fifo", "real time, 1 kHz"), ("lock-step", "lock-stepped")):
+    j = json.load(open(os.path.join(out, name, "bus.json")))
+    b, sched = j["bus"], j["scheduler"]
     run = "run-" + open(os.path.join(out, name, "duration")).read().strip()
     col, ref = rows(run)
     rt = b["round_trip"]
@@ -75,7 +84,7 @@ for name, label in (("real-time-100", "real time, 100 Hz"),
     dth = max(abs(a[col["theta"]] - r[col["theta"]]) for a, r in zip(got, ref))
     dev = "identical (byte for byte)" if same else f"{dz:.2e} / {dth:.2e}"
     n = b["samples"]
-    print(f"| {label} | {n} | {us(rt['p50_ns'])} / {us(rt['p99_ns'])} / {us(rt['max_ns'])} "
+    print(f"| {label} | {sched} | {n} | {us(rt['p50_ns'])} / {us(rt['p99_ns'])} / {us(rt['max_ns'])} "
           f"| {b['stale']} ({100 * b['stale'] / n:.2f} %) "
           f"| {b['misses']} ({b['skipped_periods']} periods skipped) | {dev} |")
 PY

@@ -358,6 +358,10 @@ pub struct BusArgs {
     /// DDS domain [default: $ROS_DOMAIN_ID, else 0].
     #[arg(long, value_name = "ID")]
     pub domain: Option<u16>,
+    /// Run under SCHED_FIFO at this priority (1–99), the bus's own threads too (they
+    /// inherit it); refused (no root or CAP_SYS_NICE): a warning, and the normal scheduler.
+    #[arg(long, value_name = "PRIO", value_parser = clap::value_parser!(i32).range(1..=99))]
+    pub fifo: Option<i32>,
 }
 
 #[cfg(feature = "ros2")]

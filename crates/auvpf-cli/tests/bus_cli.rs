@@ -38,8 +38,9 @@ fn two_processes_lock_stepped_write_auvpf_runs_directory_byte_for_byte() {
     ] {
         let ns = namespace(&scenario.replace('-', "_"));
         let common = [scenario, "--set", "duration=1.5", "--namespace", &ns];
+        // The node under SCHED_FIFO (granted as root; else a warning): the same run.
         let node = Command::new(BIN)
-            .args(["ros2", "--input", input])
+            .args(["ros2", "--input", input, "--fifo", "10"])
             .args(common)
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
@@ -59,13 +60,15 @@ fn two_processes_lock_stepped_write_auvpf_runs_directory_byte_for_byte() {
         assert!(node.status.success(), "node: {}", text(&node.stderr));
         let stdout = text(&o.stdout);
         assert!(
-            stdout.contains("over the bus (lock-step): ok, 1501 samples"),
+            stdout.contains("over the bus (lock-step, normal scheduler): ok, 1501 samples"),
             "{stdout}"
         );
+        let (out, err) = (text(&node.stdout), text(&node.stderr));
+        assert!(out.contains("answered 1501 states"), "{out}");
         assert!(
-            text(&node.stdout).contains("answered 1501 states"),
-            "{}",
-            text(&node.stdout)
+            out.contains("(SCHED_FIFO 10)")
+                || err.contains("warning: sched_setscheduler(SCHED_FIFO, 10)"),
+            "{out}{err}"
         );
         let reference = dir.join(format!("{scenario}-run"));
         let r = auvpf(&[

@@ -8,6 +8,7 @@ use auvpf_campaign::integrity::DirWriter;
 use auvpf_campaign::output::{summary_json, OutputError, Summary};
 use auvpf_ros2::node::{run_node, Input, NodeOptions};
 use auvpf_ros2::plant::{sim_serve as serve, BusRun, ServeError, ServeOptions};
+use auvpf_rt::os;
 use auvpf_rt::stats::Stats;
 use auvpf_sim::controllers::unread_keys;
 use auvpf_sim::recorder::{CsvSink, NullSink};
@@ -41,6 +42,22 @@ fn domain(b: &BusArgs) -> Result<u16, Report> {
     }
 }
 
+/// SCHED_FIFO for this thread, asked for before the bus exists: the threads RustDDS starts
+/// inherit it (Linux threads take their creator's policy). Refused: a warning.
+fn fifo(b: &BusArgs) -> Option<os::Scheduling> {
+    let p = b.fifo?;
+    os::set_fifo(p)
+        .map_err(|e| errln!("warning: {e}; running under the normal scheduler"))
+        .ok()
+}
+
+fn scheduler(s: &Option<os::Scheduling>, b: &BusArgs) -> String {
+    match (s, b.fifo) {
+        (Some(_), Some(p)) => format!("SCHED_FIFO {p}"),
+        _ => "normal scheduler".into(),
+    }
+}
+
 fn seconds(key: &str, s: f64) -> Result<Duration, Report> {
     if s.is_finite() && s > 0.0 && s < 1e9 {
         Ok(Duration::from_secs_f64(s))
@@ -67,10 +84,16 @@ pub fn node(a: Ros2Args) -> Result<ExitCode, Report> {
         input: Input::parse(&a.input).map_err(Report::input)?,
         idle_timeout: seconds("--idle-timeout", a.idle_timeout)?,
     };
-    let r = run_node(&s, &o).map_err(Report::failed)?;
+    let sched = fifo(&a.bus);
+    let r = run_node(&s, &o);
+    let how = scheduler(&sched, &a.bus);
+    if let Some(old) = sched {
+        os::restore(old);
+    }
+    let r = r.map_err(Report::failed)?;
     outln!(
-        "{} with {}: answered {} states on {}/{} ({} refused, {} resends answered again, {} \
-         older ignored)",
+        "{} with {} ({how}): answered {} states on {}/{} ({} refused, {} resends answered \
+         again, {} older ignored)",
         s.name,
         s.controller.kind.name(),
         r.steps,
@@ -111,13 +134,19 @@ pub fn sim_serve(a: SimServeArgs) -> Result<ExitCode, Report> {
         every: a.every,
     };
     let _lock = a.out.as_deref().map(crate::report::lock_out).transpose()?;
+    let sched = fifo(&a.bus);
+    let how = scheduler(&sched, &a.bus);
     let run = match &a.out {
-        Some(dir) => write_dir(dir, &s, &o)?,
-        None => serve(&s, &o, &mut NullSink).map_err(serve_report)?,
+        Some(dir) => write_dir(dir, &s, &o, &how),
+        None => serve(&s, &o, &mut NullSink).map_err(serve_report),
     };
+    if let Some(old) = sched {
+        os::restore(old);
+    }
+    let run = run?;
     let t = &run.timing;
     outln!(
-        "{} with {} over the bus ({}{}): {}, {} samples",
+        "{} with {} over the bus ({}{}, {how}): {}, {} samples",
         s.name,
         run.outcome.controller,
         t.mode,
@@ -158,7 +187,7 @@ fn serve_report(e: ServeError) -> Report {
 }
 
 /// `auvpf run`'s run directory, streamed as the samples come, plus bus.json.
-fn write_dir(dir: &Path, s: &Scenario, o: &ServeOptions) -> Result<BusRun, Report> {
+fn write_dir(dir: &Path, s: &Scenario, o: &ServeOptions, how: &str) -> Result<BusRun, Report> {
     let out = |e: OutputError| Report::failed(e);
     let mut w = DirWriter::begin(dir, "run").map_err(out)?;
     let mut traj = w.create("trajectory.csv").map_err(out)?;
@@ -177,6 +206,7 @@ fn write_dir(dir: &Path, s: &Scenario, o: &ServeOptions) -> Result<BusRun, Repor
         "status": run.outcome.status(),
         "namespace": o.namespace,
         "domain": o.domain,
+        "scheduler": how,
         "bus": run.timing,
     });
     let mut json = serde_json::to_string_pretty(&bus).expect("bus timing serializes");
