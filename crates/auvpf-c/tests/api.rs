@@ -1028,7 +1028,10 @@ fn hold_depth_moves_the_target_to_a_level_line_and_nan_releases_it() {
         assert_ne!(a.telemetry().z_f, 14.0, "{kind:?}: released");
         // SAFETY: a live handle.
         let s = unsafe { auvpf_controller_hold_depth(a.0, f64::INFINITY) };
-        assert_eq!((s, last_key().as_str()), (AuvpfStatus::InvalidArgument, "depth"));
+        assert_eq!(
+            (s, last_key().as_str()),
+            (AuvpfStatus::InvalidArgument, "depth")
+        );
     }
     // SAFETY: NULL is refused, not dereferenced.
     let s = unsafe { auvpf_controller_hold_depth(ptr::null_mut(), 1.0) };

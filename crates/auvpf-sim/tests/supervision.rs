@@ -203,12 +203,19 @@ fn degraded_holds_the_depth_it_began_at_then_returns_to_the_path() {
         col("omega"),
     );
     let first = mode.iter().position(|&m| m == 1.0).expect("degraded");
-    let back = first + mode[first..].iter().position(|&m| m == 0.0).expect("recovers");
+    let back = first
+        + mode[first..]
+            .iter()
+            .position(|&m| m == 0.0)
+            .expect("recovers");
     // The decision of sample k acts from sample k + 1: the line is the depth the
     // supervisor saw when it degraded.
     let held = z_meas[first];
     for k in first + 1..=back {
-        assert_eq!(z_f[k], held, "sample {k}: the virtual target's depth is the hold");
+        assert_eq!(
+            z_f[k], held,
+            "sample {k}: the virtual target's depth is the hold"
+        );
         assert!((z[k] - held).abs() < 0.15, "sample {k}: z = {} m", z[k]);
     }
     let path = auvpf_sim::build::path(&s).unwrap();

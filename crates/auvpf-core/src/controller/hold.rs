@@ -74,7 +74,10 @@ mod tests {
             omega0: 38.0,
         };
         let p = h.point(41.0);
-        assert_eq!((p.x, p.z, p.dx, p.dz, p.ddx, p.ddz), (43.0, 12.5, 1.0, 0.0, 0.0, 0.0));
+        assert_eq!(
+            (p.x, p.z, p.dx, p.dz, p.ddx, p.ddz),
+            (43.0, 12.5, 1.0, 0.0, 0.0, 0.0)
+        );
         let g = h.geometry(41.0);
         assert_eq!((g.v_f, g.domega_ds, g.c_c), (0.0, 1.0, 0.0));
     }
