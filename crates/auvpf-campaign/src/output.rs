@@ -73,14 +73,24 @@ pub fn run_to_dir_observed(
     on_row: impl FnMut(f64),
 ) -> Result<RunOutcome, RunDirError> {
     // A scenario that cannot be built is refused before the directory is touched.
-    let mut ctrl = auvpf_sim::build::controller(s).map_err(RunError::from)?;
+    let three_d = auvpf_sim::three_d::is_3d(s);
+    let mut ctrl = if three_d {
+        auvpf_sim::three_d::controller(s).map_err(RunError::from)?;
+        None
+    } else {
+        Some(auvpf_sim::build::controller(s).map_err(RunError::from)?)
+    };
     let mut w = DirWriter::begin(dir, "run")?;
     let mut traj = w.create("trajectory.csv")?;
     let mut sink = auvpf_sim::recorder::Observed {
         inner: CsvSink::new(&mut traj),
         on_row,
     };
-    let outcome = match run::simulate_with(s, &mut ctrl, every, &mut sink) {
+    let result = match ctrl.as_mut() {
+        Some(ctrl) => run::simulate_with(s, ctrl, every, &mut sink),
+        None => auvpf_sim::three_d::simulate(s, every, &mut sink),
+    };
+    let outcome = match result {
         Ok(o) => o,
         Err(RunError::Io(e)) => return Err(io_err(traj.path())(e).into()),
         Err(e) => return Err(e.into()),

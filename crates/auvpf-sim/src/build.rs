@@ -214,6 +214,15 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
         &toml::Value::try_from(s).map_err(|e| ScenarioError::invalid("", e.to_string()))?,
     )?;
     check_name(&s.name)?;
+    if crate::three_d::is_3d(s) {
+        return crate::three_d::check(s);
+    }
+    if let Some(key) = s.three_d_keys() {
+        return Err(ScenarioError::invalid(
+            key,
+            "a 3-D key (SPEC §17): it needs vehicle.preset = \"remus100-6dof\"",
+        ));
+    }
     check_run_length(s)?;
     controller(s)?;
     plant(s)?;

@@ -9,7 +9,7 @@ use std::io::Read;
 pub const MAX_FILE_BYTES: u64 = 1 << 20;
 
 /// (name, TOML text) of every built-in scenario.
-pub const BUILTIN: [(&str, &str); 29] = [
+pub const BUILTIN: [(&str, &str); 32] = [
     ("nominal", include_str!("../../../scenarios/nominal.toml")),
     (
         "uncertain",
@@ -114,6 +114,19 @@ pub const BUILTIN: [(&str, &str); 29] = [
     (
         "fault-remus-thrust-loss",
         include_str!("../../../scenarios/fault-remus-thrust-loss.toml"),
+    ),
+    // SPEC §17: the 6-DOF REMUS 100 in 3-D.
+    (
+        "remus-helix",
+        include_str!("../../../scenarios/remus-helix.toml"),
+    ),
+    (
+        "remus-lawnmower",
+        include_str!("../../../scenarios/remus-lawnmower.toml"),
+    ),
+    (
+        "remus-mss-waypoints",
+        include_str!("../../../scenarios/remus-mss-waypoints.toml"),
     ),
 ];
 

@@ -18,9 +18,17 @@ use auvpf_core::controller::{
     Measurement, NtdParams, OpenLoopLaw, PathFollower, PidDepthLaw, PidGains, Rejected,
     ScheduleRow, Schedules, Signals, SmcParams, Telemetry,
 };
+use auvpf_core::controller3d::{
+    CommonParams3d, Controller3d, EsoNtd3dLaw, EsoNtd3dParams, FrameSignals, HeadingSmcGains,
+    HorizontalParams, Law3d, Measurement3d, PathFollower3d, PidDepthHeadingLaw,
+    PidDepthHeadingParams,
+};
 use auvpf_core::guidance::GuidanceParams;
 use auvpf_core::path::Path;
+use auvpf_core::path3::Path3;
+use auvpf_core::signal::Signal;
 use auvpf_core::state::Command;
+use auvpf_core::state3d::Command3d;
 use auvpf_core::ParamError;
 use serde::{Deserialize, Serialize};
 
@@ -28,11 +36,11 @@ macro_rules! controllers {
     (
         $(#[$cmeta:meta])*
         pub struct $config:ident {
-            $( $(#[doc = $fdoc:literal])* $(($flat:ident))? $field:ident : $fty:ty ),* $(,)?
+            $( $(#[doc = $fdoc:literal])* $(($($serde:tt)*))? $field:ident : $fty:ty ),* $(,)?
         }
         $(#[$kmeta:meta])*
         pub enum $kind:ident {
-            $( $(#[doc = $vdoc:literal])* $variant:ident => $law:ty ),* $(,)?
+            $( $(#[doc = $vdoc:literal])* $variant:ident $([3-D: $law3:ty])? $(=> $law:ty)? ),* $(,)?
         }
     ) => {
         $(#[$cmeta])*
@@ -40,12 +48,12 @@ macro_rules! controllers {
         pub struct $config {
             /// Which controller runs.
             pub kind: $kind,
-            $( $(#[doc = $fdoc])* $(#[serde($flat)])? pub $field: $fty, )*
+            $( $(#[doc = $fdoc])* $(#[serde($($serde)*)])? pub $field: $fty, )*
         }
 
         $(
             impl Has<$fty> for $config {
-                const KEY: &'static str = controllers!(@key $field $($flat)?);
+                const KEY: &'static str = controllers!(@key $field [$($($serde)*)?]);
                 fn group(&self) -> &$fty {
                     &self.$field
                 }
@@ -71,7 +79,7 @@ macro_rules! controllers {
 
             fn name(&self) -> &'static str {
                 match self {
-                    $( $kind::$variant => <$law as Law>::NAME, )*
+                    $( $kind::$variant => controllers!(@name [$($law)?] [$($law3)?]), )*
                 }
             }
         }
@@ -80,13 +88,28 @@ macro_rules! controllers {
         #[derive(Debug, Clone)]
         #[allow(clippy::large_enum_variant)]
         pub enum AnyController<P> {
-            $( $(#[doc = $vdoc])* $variant(PathFollower<$law, P>), )*
+            $( $( #[doc = concat!("[`", stringify!($kind), "::", stringify!($variant), "`] (", stringify!($law), ").")] $variant(PathFollower<$law, P>), )? )*
         }
 
         macro_rules! each {
             ($self_:expr, $c:ident => $e:expr) => {
                 match $self_ {
-                    $( AnyController::$variant($c) => $e, )*
+                    $( $( AnyController::$variant($c) => { controllers!(@discard $law); $e } )? )*
+                }
+            };
+        }
+
+        /// Any registered 3-D controller over the 3-D path `P` (enum dispatch).
+        #[derive(Debug, Clone)]
+        #[allow(clippy::large_enum_variant)]
+        pub enum AnyController3d<P> {
+            $( $( #[doc = concat!("[`", stringify!($kind), "::", stringify!($variant), "`] in 3-D (", stringify!($law3), ").")] $variant(PathFollower3d<$law3, P>), )? )*
+        }
+
+        macro_rules! each3d {
+            ($self_:expr, $c:ident => $e:expr) => {
+                match $self_ {
+                    $( $( AnyController3d::$variant($c) => { controllers!(@discard $law3); $e } )? )*
                 }
             };
         }
@@ -102,42 +125,99 @@ macro_rules! controllers {
                 path: P,
                 omega0: f64,
             ) -> Result<AnyController<P>, ParamError> {
+                #[allow(unreachable_patterns)]
                 Ok(match self {
-                    $( $kind::$variant => {
+                    $( $( $kind::$variant => {
                         let groups = <<$law as Law>::Groups as GroupsOf<$config>>::from_table(config);
                         AnyController::$variant(PathFollower::new(
                             <$law as Law>::params(common, groups),
                             path,
                             omega0,
                         )?)
-                    } )*
+                    } )? )*
+                    _ => return Err(not_in(self)),
                 })
             }
 
-            /// What this kind's law reads of `[controller]`.
+            /// The 3-D controller of this kind over the 3-D `path` from ω = `omega0`
+            /// (SPEC §17), with the shared parameters `common` and this kind's own
+            /// groups of `config`; a kind with no 3-D law is refused naming
+            /// `controller.kind`.
+            pub fn build3d<P: Path3>(
+                self,
+                common: CommonParams3d,
+                config: &$config,
+                path: P,
+                omega0: f64,
+            ) -> Result<AnyController3d<P>, ParamError> {
+                #[allow(unreachable_patterns)]
+                Ok(match self {
+                    $( $( $kind::$variant => {
+                        let groups = <<$law3 as Registered3d>::Groups as GroupsOf<$config>>::from_table(config);
+                        AnyController3d::$variant(PathFollower3d::new(
+                            <$law3 as Registered3d>::params(common, groups),
+                            path,
+                            omega0,
+                        )?)
+                    } )? )*
+                    _ => return Err(not_in(self)),
+                })
+            }
+
+            /// Whether the kind has a vertical-plane law (SPEC §4–§13).
+            pub fn in_vertical_plane(self) -> bool {
+                match self {
+                    $( $kind::$variant => controllers!(@has [$($law)?]), )*
+                }
+            }
+
+            /// Whether the kind has a 3-D law (SPEC §17).
+            pub fn in_3d(self) -> bool {
+                match self {
+                    $( $kind::$variant => controllers!(@has [$($law3)?]), )*
+                }
+            }
+
+            /// What this kind's laws read of `[controller]` (its vertical-plane and its
+            /// 3-D law together).
             pub fn reads(self) -> Reads {
                 match self {
-                    $( $kind::$variant => Reads::of::<$law, $config>(), )*
+                    $( $kind::$variant => {
+                        let mut keys = Vec::new();
+                        $( keys.extend(Reads::of::<$law, $config>().0); )?
+                        $( keys.extend(Reads::of3d::<$law3, $config>().0); )?
+                        keys.dedup();
+                        Reads(keys)
+                    } )*
                 }
             }
 
             /// Whether the law is a path-following controller (not the open-loop driver).
             pub fn closed_loop(self) -> bool {
                 match self {
-                    $( $kind::$variant => <$law as Law>::CLOSED_LOOP, )*
+                    $( $kind::$variant => controllers!(@closed [$($law)?]), )*
                 }
             }
 
             /// The law's number in the paper (Controller 1, 2, 3), if it is one of them.
             pub fn paper_number(self) -> Option<u8> {
                 match self {
-                    $( $kind::$variant => <$law as Law>::PAPER_NUMBER, )*
+                    $( $kind::$variant => controllers!(@paper [$($law)?]), )*
                 }
             }
         }
     };
-    (@key $field:ident flatten) => { "" };
-    (@key $field:ident) => { stringify!($field) };
+    (@discard $t:ty) => {};
+    (@name [$law:ty] [$($law3:ty)?]) => { <$law as Law>::NAME };
+    (@name [] [$law3:ty]) => { <$law3 as Law3d>::NAME };
+    (@has [$law:ty]) => { true };
+    (@has []) => { false };
+    (@closed [$law:ty]) => { <$law as Law>::CLOSED_LOOP };
+    (@closed []) => { true };
+    (@paper [$law:ty]) => { <$law as Law>::PAPER_NUMBER };
+    (@paper []) => { None };
+    (@key $field:ident [flatten]) => { "" };
+    (@key $field:ident [$($serde:tt)*]) => { stringify!($field) };
 }
 
 controllers! {
@@ -155,8 +235,13 @@ controllers! {
         smc: SmcParams,
         /// The guidance law every path-following controller uses (LOS by default).
         guidance: GuidanceParams,
-        /// `pid-depth` gains.
+        /// `pid-depth` gains (also `pid-depth-heading`'s depth loop).
         pid: PidGains,
+        /// The horizontal plane's gains of the 3-D controllers (SPEC §17): present on a
+        /// 3-D vehicle only, each defaulting to its vertical-plane counterpart.
+        (default, skip_serializing_if = "Option::is_none") horizontal: Option<HorizontalParams>,
+        /// `pid-depth-heading`'s heading autopilot (SPEC §17; a 3-D vehicle only).
+        (default, skip_serializing_if = "Option::is_none") heading: Option<HeadingSmcGains>,
         /// The open-loop driver's schedules `controller.forces = [[t, F_u, F_q], …]` (s, N,
         /// N·m) and, on a vehicle with actuators, `controller.actuators = [[t, n, delta],
         /// …]` (s, rad/s, rad).
@@ -165,8 +250,9 @@ controllers! {
 
     /// Which controller runs (`controller.kind`).
     pub enum ControllerKind {
-        /// Controller 1: the paper's ESO + NTD + back-stepping.
-        EsoNtdBackstepping => EsoNtdLaw,
+        /// Controller 1: the paper's ESO + NTD + back-stepping (in 3-D: both planes,
+        /// SPEC §17).
+        EsoNtdBackstepping [3-D: EsoNtd3dLaw] => EsoNtdLaw,
         /// Controller 2 (reconstruction): plain back-stepping.
         Backstepping => BacksteppingLaw,
         /// Controller 3 (reconstruction): fuzzy sliding mode.
@@ -175,10 +261,99 @@ controllers! {
         PidDepth => PidDepthLaw,
         /// A schedule of forces or actuator commands (SPEC §10).
         OpenLoop => OpenLoopLaw<Vec<ScheduleRow>>,
+        /// §13's depth loop plus PythonVehicleSimulator's heading autopilot (3-D only,
+        /// SPEC §17).
+        PidDepthHeading [3-D: PidDepthHeadingLaw],
     }
 }
 
 named::serde_by_name!(ControllerKind);
+
+/// The refusal of a kind that has no law where it is asked to run.
+fn not_in(kind: ControllerKind) -> ParamError {
+    ParamError::new(
+        "controller.kind",
+        f64::NAN,
+        auvpf_core::Violation::Other(if kind.in_3d() {
+            "this controller is 3-D only (SPEC §17): it needs vehicle.preset = \"remus100-6dof\""
+        } else {
+            "this controller is vertical-plane only: it has no 3-D law for vehicle.preset = \"remus100-6dof\" (use eso-ntd-backstepping or pid-depth-heading)"
+        }),
+    )
+}
+
+/// A 3-D law as the registry knows it: the parameter groups it reads of `[controller]`
+/// besides the shared ones (as a vertical-plane law's [`Law::Groups`]), and how its
+/// parameters are made of them.
+pub trait Registered3d: Law3d {
+    /// The groups, as a tuple of their types.
+    type Groups;
+    /// Which of the shared vertical-plane gains its commands depend on.
+    const GAINS: Gains<bool>;
+    /// The law's parameters from the shared ones and its groups.
+    fn params(common: CommonParams3d, groups: Self::Groups) -> Self::Params;
+}
+
+impl Registered3d for EsoNtd3dLaw {
+    type Groups = (EsoParams, NtdParams);
+    const GAINS: Gains<bool> = Gains::ALL;
+    fn params(common: CommonParams3d, (eso, ntd): (EsoParams, NtdParams)) -> EsoNtd3dParams {
+        EsoNtd3dParams { common, eso, ntd }
+    }
+}
+
+impl Registered3d for PidDepthHeadingLaw {
+    type Groups = (PidGains, Option<HeadingSmcGains>);
+    const GAINS: Gains<bool> = Gains {
+        u_d: true,
+        delta: false,
+        k1: false,
+        k2: false,
+        k3: false,
+        k4: false,
+    };
+    fn params(
+        common: CommonParams3d,
+        (pid, heading): (PidGains, Option<HeadingSmcGains>),
+    ) -> PidDepthHeadingParams {
+        PidDepthHeadingParams {
+            common,
+            pid,
+            heading: heading.unwrap_or_default(),
+        }
+    }
+}
+
+impl<P: Path3> Controller3d for AnyController3d<P> {
+    #[inline]
+    fn step(&mut self, m: &Measurement3d) -> Command3d {
+        each3d!(self, c => c.step(m))
+    }
+
+    fn frame_signals(&self) -> &FrameSignals {
+        each3d!(self, c => c.frame_signals())
+    }
+
+    fn visit_signals(&self, f: &mut dyn FnMut(&'static Signal, f64)) {
+        each3d!(self, c => c.visit_signals(f))
+    }
+
+    fn signal_list(&self) -> [&'static [Signal]; 2] {
+        each3d!(self, c => c.signal_list())
+    }
+
+    fn guidance_states(&self) -> Option<[(&'static str, f64); 2]> {
+        each3d!(self, c => c.guidance_states())
+    }
+
+    fn reset(&mut self, omega0: f64) {
+        each3d!(self, c => c.reset(omega0))
+    }
+
+    fn name(&self) -> &'static str {
+        each3d!(self, c => c.name())
+    }
+}
 
 impl<P: Path> Controller for AnyController<P> {
     #[inline]
@@ -214,6 +389,29 @@ impl<P: Path> Controller for AnyController<P> {
 pub struct Reads(Vec<KeyPattern>);
 
 impl Reads {
+    fn of3d<L: Registered3d, C>() -> Self
+    where
+        L::Groups: GroupsOf<C>,
+        C: Has<GuidanceParams> + Has<Option<HorizontalParams>>,
+    {
+        let mut keys = vec![KeyPattern::Key("kind".into())];
+        if let Ok(toml::Value::Table(gains)) = toml::Value::try_from(L::GAINS) {
+            keys.extend(
+                gains
+                    .into_iter()
+                    .filter(|(_, read)| read.as_bool() == Some(true))
+                    .map(|(k, _)| KeyPattern::Key(k)),
+            );
+        }
+        // Both 3-D laws steer with LOS in the horizontal plane (Δ_h and the guidance law).
+        keys.push(KeyPattern::Table(<C as Has<GuidanceParams>>::KEY.into()));
+        keys.push(KeyPattern::Table(
+            <C as Has<Option<HorizontalParams>>>::KEY.into(),
+        ));
+        keys.extend(<L::Groups as GroupsOf<C>>::keys());
+        Self(keys)
+    }
+
     fn of<L: Law, C>() -> Self
     where
         L::Groups: GroupsOf<C>,
@@ -311,13 +509,18 @@ impl ControllerKind {
         kinds
     }
 
-    /// Every path-following controller (not the open-loop driver).
+    /// Every vertical-plane path-following controller (not the open-loop driver).
     pub fn all_closed_loop() -> Vec<ControllerKind> {
         Self::ALL
             .iter()
             .copied()
-            .filter(|k| k.closed_loop())
+            .filter(|k| k.closed_loop() && k.in_vertical_plane())
             .collect()
+    }
+
+    /// Every kind with a 3-D law (SPEC §17).
+    pub fn all_3d() -> Vec<ControllerKind> {
+        Self::ALL.iter().copied().filter(|k| k.in_3d()).collect()
     }
 
     /// Machine name as used in files and on the command line.

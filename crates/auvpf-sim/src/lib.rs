@@ -41,6 +41,7 @@ pub mod run;
 pub mod scale;
 pub mod scenario;
 pub mod sensors;
+pub mod three_d;
 pub mod vehicles;
 
 pub use error::ScenarioError;

@@ -74,7 +74,10 @@ impl Scenario {
     /// returns warnings for legal but doubtful values.
     pub fn validate(&self) -> Result<Vec<String>, ScenarioError> {
         let warnings = crate::build::check(self)?;
-        crate::admissible::check_start(self)?;
+        // A 3-D controller refuses no finite start (SPEC §17): nothing to name.
+        if !crate::three_d::is_3d(self) {
+            crate::admissible::check_start(self)?;
+        }
         Ok(warnings)
     }
 }
@@ -127,6 +130,9 @@ fn defaults_for(table: &toml::Table) -> Result<toml::Table, ScenarioError> {
         }
     }
     t.insert("faults".into(), toml::Value::Array(Vec::new()));
+    if let Some(toml::Value::Table(ocean)) = t.get_mut("ocean") {
+        ocean.insert("current_schedule".into(), toml::Value::Array(Vec::new()));
+    }
     Ok(t)
 }
 

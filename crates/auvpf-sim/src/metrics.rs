@@ -90,6 +90,81 @@ pub struct Metrics {
     /// Navigation on only: the estimator against the truth (SPEC §15).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub navigation: Option<crate::navigation::NavigationMetrics>,
+    /// 3-D runs only (SPEC §17): the horizontal plane and the 3-D distance to the path.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub three_d: Option<Metrics3d>,
+}
+
+/// The metrics of a 3-D run beyond the vertical plane's (`summary.json` →
+/// `metrics.three_d`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Metrics3d {
+    /// The 3-D cross-track distance √(y_e² + z_e²), m.
+    pub cross_track: SignalMetrics,
+    /// Cross-track error to starboard y_e, m.
+    pub y_e: SignalMetrics,
+    /// Horizontal course error against the LOS χ_e − χ_LOS (wrapped), rad.
+    pub chi_e_los: SignalMetrics,
+    /// Roll φ, rad (unactuated: the propeller torque's steady roll shows here).
+    pub roll: SignalMetrics,
+    /// Share of samples with the rudder command at its limit ±δ_r,max.
+    pub saturation_delta_r: f64,
+}
+
+/// Accumulates [`Metrics3d`] sample by sample (steady window t ≥ `steady_after`).
+#[derive(Debug, Clone, Default)]
+pub struct Metrics3dAccumulator {
+    dt: f64,
+    steady_after: f64,
+    cross_track: SignalAcc,
+    y_e: SignalAcc,
+    chi_e_los: SignalAcc,
+    roll: SignalAcc,
+    n: u64,
+    rudder_at_limit: u64,
+}
+
+impl Metrics3dAccumulator {
+    /// For sample period `dt` s and the steady window from `steady_after` s.
+    pub fn new(dt: f64, steady_after: f64) -> Self {
+        Self {
+            dt,
+            steady_after,
+            ..Self::default()
+        }
+    }
+
+    /// One sample at `t` s: y_e, z_e (m), χ_e − χ_LOS, φ (rad), whether the rudder
+    /// command is at its limit.
+    pub fn push(
+        &mut self,
+        t: f64,
+        y_e: f64,
+        z_e: f64,
+        chi_e_los: f64,
+        phi: f64,
+        rudder_at_limit: bool,
+    ) {
+        let steady = t >= self.steady_after;
+        self.cross_track
+            .push(crate::elementary::hypot(y_e, z_e), steady);
+        self.y_e.push(y_e, steady);
+        self.chi_e_los.push(chi_e_los, steady);
+        self.roll.push(phi, steady);
+        self.n += 1;
+        self.rudder_at_limit += u64::from(rudder_at_limit);
+    }
+
+    /// The metrics so far.
+    pub fn finish(&self) -> Metrics3d {
+        Metrics3d {
+            cross_track: self.cross_track.finish(self.dt),
+            y_e: self.y_e.finish(self.dt),
+            chi_e_los: self.chi_e_los.finish(self.dt),
+            roll: self.roll.finish(self.dt),
+            saturation_delta_r: self.rudder_at_limit as f64 / self.n.max(1) as f64,
+        }
+    }
 }
 
 impl Metrics {
@@ -525,6 +600,7 @@ impl MetricsAccumulator {
             effort_delta: self.fin.as_ref().map(|f| f.1.times(1.0)),
             tv_delta: self.fin.as_ref().map(|f| f.2.times(1.0)),
             navigation: None,
+            three_d: None,
         }
     }
 }

@@ -9,6 +9,10 @@ use auvpf_core::path::{
     fit_waypoints, CubicSegment, LinePath, Path, PathPoint, SinePath, SplinePath, StepPath,
     TanhPath,
 };
+use auvpf_core::path3::{
+    fit_waypoints3, segments_needed, Helix, InVerticalPlane, Lawnmower, Line3d, Path3, PathPoint3,
+    Segment3, Waypoint3Error, WaypointPath3, WaypointShape3,
+};
 use serde::{Deserialize, Serialize};
 
 /// A path kind's parameters and how they become a path; the error names the key.
@@ -25,12 +29,35 @@ macro_rules! paths {
         pub enum $config:ident => $any:ident {
             $( $(#[doc = $vdoc:literal])* $name:literal => $variant:ident($spec:ty) ),* $(,)?
         }
+        $(#[$cmeta3:meta])*
+        in 3-D => $any3:ident {
+            $( $(#[doc = $vdoc3:literal])* $name3:literal => $variant3:ident($spec3:ty) ),* $(,)?
+        }
     ) => {
         $(#[$cmeta])*
         #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
         #[serde(tag = "kind")]
         pub enum $config {
             $( $(#[doc = $vdoc])* #[serde(rename = $name)] $variant($spec), )*
+            $( $(#[doc = $vdoc3])* #[serde(rename = $name3)] $variant3($spec3), )*
+        }
+
+        $(#[$cmeta3])*
+        #[derive(Debug, Clone)]
+        pub enum $any3 {
+            $( $(#[doc = $vdoc3])* $variant3(<$spec3 as PathSpec3>::Path), )*
+            /// A vertical-plane path (heading +x, y ≡ 0) followed in 3-D.
+            InVerticalPlane(InVerticalPlane<$any>),
+        }
+
+        impl Path3 for $any3 {
+            #[inline(always)]
+            fn point(&self, omega: f64) -> PathPoint3 {
+                match self {
+                    $( $any3::$variant3(p) => p.point(omega), )*
+                    $any3::InVerticalPlane(p) => p.point(omega),
+                }
+            }
         }
 
         /// Any registered path, built (enum dispatch: no allocation or virtual call per step).
@@ -51,20 +78,49 @@ macro_rules! paths {
         impl $config {
             /// Every kind with its default parameters; the first is the scenario default.
             pub fn kinds() -> Vec<$config> {
-                vec![$( $config::$variant(<$spec>::default()) ),*]
+                vec![
+                    $( $config::$variant(<$spec>::default()), )*
+                    $( $config::$variant3(<$spec3>::default()), )*
+                ]
             }
 
             /// The `kind` key's value.
             pub fn kind(&self) -> &'static str {
                 match self {
                     $( $config::$variant(_) => $name, )*
+                    $( $config::$variant3(_) => $name3, )*
                 }
             }
 
-            /// Checks the parameters and builds the path.
+            /// Whether the kind is a 3-D path (SPEC §17), which only a 3-D vehicle follows.
+            pub fn is_3d(&self) -> bool {
+                match self {
+                    $( $config::$variant(_) => false, )*
+                    $( $config::$variant3(_) => true, )*
+                }
+            }
+
+            /// Checks the parameters and builds the vertical-plane path; a 3-D kind is
+            /// refused naming `path.kind`.
             pub fn build(&self) -> Result<$any, ScenarioError> {
                 Ok(match self {
                     $( $config::$variant(p) => $any::$variant(p.build()?), )*
+                    $( $config::$variant3(_) => return Err(ScenarioError::invalid(
+                        "path.kind",
+                        format!(
+                            "`{}` is a 3-D path (SPEC §17): it needs vehicle.preset = \"remus100-6dof\"",
+                            $name3
+                        ),
+                    )), )*
+                })
+            }
+
+            /// Checks the parameters and builds the path in 3-D: a 3-D kind as it is, a
+            /// vertical-plane one in the plane y = 0 heading +x.
+            pub fn build3d(&self) -> Result<$any3, ScenarioError> {
+                Ok(match self {
+                    $( $config::$variant(p) => $any3::InVerticalPlane(InVerticalPlane($any::$variant(p.build()?))), )*
+                    $( $config::$variant3(p) => $any3::$variant3(p.build()?), )*
                 })
             }
         }
@@ -84,6 +140,112 @@ paths! {
         "line" => Line(LinePath),
         /// Through waypoints: `points`, `smooth`.
         "waypoints" => Waypoints(WaypointsConfig),
+    }
+    /// Any registered 3-D path, built (SPEC §17).
+    in 3-D => AnyPath3 {
+        /// A helix: `centre`, `radius`, `climb_per_turn`, `turn`, `phase`.
+        "helix" => Helix(Helix),
+        /// A straight line: `start`, `azimuth`, `elevation`.
+        "line3d" => Line3d(Line3d),
+        /// Through 3-D waypoints: `points`, `smooth`, `turn_radius`.
+        "waypoints3d" => Waypoints3d(Waypoints3dConfig),
+        /// A survey: `start`, `heading`, `leg_length`, `spacing`, `legs`, `depth`, `turn`.
+        "lawnmower" => Lawnmower(Lawnmower),
+    }
+}
+
+/// A 3-D path kind's parameters and how they become a path; the error names the key.
+pub trait PathSpec3 {
+    /// The path the parameters describe.
+    type Path: Path3;
+    /// Checks the parameters and builds the path.
+    fn build(&self) -> Result<Self::Path, ScenarioError>;
+}
+
+impl PathSpec3 for Helix {
+    type Path = Helix;
+    fn build(&self) -> Result<Helix, ScenarioError> {
+        self.validate()?;
+        Ok(*self)
+    }
+}
+
+impl PathSpec3 for Line3d {
+    type Path = Line3d;
+    fn build(&self) -> Result<Line3d, ScenarioError> {
+        Ok(*self)
+    }
+}
+
+impl PathSpec3 for Lawnmower {
+    type Path = Lawnmower;
+    fn build(&self) -> Result<Lawnmower, ScenarioError> {
+        self.validate()?;
+        Ok(*self)
+    }
+}
+
+/// `kind = "waypoints3d"`: `points = [[x, y, z], …]` m; `smooth = true` fits a natural
+/// cubic spline, `false` joins straight legs with arcs of `turn_radius` m (0: corners).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct Waypoints3dConfig {
+    pub points: Vec<[f64; 3]>,
+    pub smooth: bool,
+    pub turn_radius: f64,
+}
+
+impl Default for Waypoints3dConfig {
+    /// MSS `SIMremus100.m`'s waypoints, the first at 5 m depth (SPEC §17), as a spline.
+    fn default() -> Self {
+        let x = [0.0, -20.0, -100.0, 0.0, 200.0, 200.0, 400.0];
+        let y = [0.0, 200.0, 600.0, 950.0, 1300.0, 1800.0, 2200.0];
+        let z = [5.0, 10.0, 100.0, 100.0, 50.0, 50.0, 50.0];
+        Self {
+            points: (0..7).map(|i| [x[i], y[i], z[i]]).collect(),
+            smooth: true,
+            turn_radius: 20.0,
+        }
+    }
+}
+
+impl PathSpec3 for Waypoints3dConfig {
+    type Path = WaypointPath3<Vec<Segment3>>;
+
+    /// Fits the waypoint path, naming `path.points` (or `path.turn_radius`) on error.
+    fn build(&self) -> Result<Self::Path, ScenarioError> {
+        let refuse = |e: Waypoint3Error| {
+            let key = match e {
+                Waypoint3Error::TurnRadius(_) | Waypoint3Error::LegTooShort(..) => {
+                    "path.turn_radius"
+                }
+                _ => "path.points",
+            };
+            ScenarioError::invalid(key, e.to_string())
+        };
+        if self.points.len() > MAX_WAYPOINTS {
+            return Err(ScenarioError::invalid(
+                "path.points",
+                format!(
+                    "{} waypoints; at most {MAX_WAYPOINTS} are accepted",
+                    self.points.len()
+                ),
+            ));
+        }
+        let shape = if self.smooth {
+            WaypointShape3::Spline
+        } else {
+            WaypointShape3::Legs {
+                turn_radius: self.turn_radius,
+            }
+        };
+        let n = self.points.len();
+        let mut segs = vec![Segment3::default(); segments_needed(n, &shape).max(1)];
+        let mut work = vec![0.0; 3 * n];
+        let used = fit_waypoints3(&self.points, shape, &mut segs, &mut work).map_err(refuse)?;
+        segs.truncate(used);
+        WaypointPath3::new(segs).map_err(refuse)
     }
 }
 
@@ -168,7 +330,20 @@ mod tests {
     #[test]
     fn names_and_defaults_come_from_the_one_list() {
         let names: Vec<_> = PathConfig::kinds().iter().map(PathConfig::kind).collect();
-        assert_eq!(names, ["tanh", "step", "sine", "line", "waypoints"]);
+        assert_eq!(
+            names,
+            [
+                "tanh",
+                "step",
+                "sine",
+                "line",
+                "waypoints",
+                "helix",
+                "line3d",
+                "waypoints3d",
+                "lawnmower"
+            ]
+        );
         assert_eq!(PathConfig::default(), PathConfig::Tanh(TanhPath::default()));
         for kind in PathConfig::kinds() {
             let text = toml::to_string(&kind).unwrap();
@@ -176,7 +351,8 @@ mod tests {
                 text.starts_with(&format!("kind = \"{}\"", kind.kind())),
                 "{text}"
             );
-            assert!(kind.build().is_ok(), "{} builds by default", kind.kind());
+            assert!(kind.build3d().is_ok(), "{} builds by default", kind.kind());
+            assert_eq!(kind.build().is_ok(), !kind.is_3d(), "{}", kind.kind());
         }
     }
 

@@ -55,6 +55,9 @@ pub enum FailureKind {
     /// The controller refused its measurement (issue 20, item 3): the run cannot go on
     /// as the scenario describes it.
     Refused,
+    /// A 6-DOF run reached |θ| > 80°, where its Euler angles become singular (SPEC §17).
+    #[serde(rename = "pitch_limit")]
+    PitchLimit,
 }
 
 /// Why the controller refused a sample, and where the measurement came from.
@@ -129,6 +132,12 @@ impl std::fmt::Display for Failure {
                     self.t, self.variable
                 ),
             },
+            (FailureKind::PitchLimit, _) => write!(
+                f,
+                "pitch limit: |theta| > 80° at t = {} s, where the zyx Euler angles of the \
+                 6-DOF model become singular (SPEC §17)",
+                self.t
+            ),
             (FailureKind::Diverged, _) => write!(
                 f,
                 "simulation diverged: {} became non-finite at t = {} s",
@@ -304,6 +313,9 @@ pub const MEASURED_COLUMNS: [&str; 6] = [
 
 /// Runs a validated scenario with its own controller, recording every `every`-th sample.
 pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOutcome, RunError> {
+    if crate::three_d::is_3d(s) {
+        return crate::three_d::simulate(s, every, sink);
+    }
     let mut ctrl = build::controller(s)?;
     simulate_with(s, &mut ctrl, every, sink)
 }
@@ -735,13 +747,13 @@ where
 
 /// The free surface of a run (SPEC §14): with `ocean.surface = "stop"` a hull that breaks
 /// the mean surface z = 0 ends the run with status `surfaced`.
-struct FreeSurface {
+pub(crate) struct FreeSurface {
     /// The hull's semi-axes (m) when the surface stops runs.
     semi_axes: Option<(f64, f64)>,
 }
 
 impl FreeSurface {
-    fn of(s: &Scenario) -> Self {
+    pub(crate) fn of(s: &Scenario) -> Self {
         Self {
             semi_axes: (s.ocean.surface == SurfaceMode::Stop)
                 .then(|| s.vehicle.geometry().semi_axes()),
@@ -754,7 +766,7 @@ impl FreeSurface {
     /// in one sample is no surfacing but a numerical blow-up, left to the divergence check
     /// (it becomes non-finite a sample or two later).
     #[inline]
-    fn broken(&self, t: f64, before: Option<&State>, v: &State) -> Option<Failure> {
+    pub(crate) fn broken(&self, t: f64, before: Option<&State>, v: &State) -> Option<Failure> {
         let axes = self.semi_axes?;
         // Deeper than the half-length, no attitude lifts the hull out: no trigonometry.
         if v.z >= axes.0.max(axes.1) {

@@ -111,6 +111,21 @@ impl Scenario {
             s.controller.schedules.actuators = Some(Vec::new());
             s.actuators = None;
         }
+        if vehicle.six_dof().is_some() {
+            // The 3-D start: every state stated (SPEC §17's level trim is one choice,
+            // `initial.*` in the scenario files), no force-level actuators.
+            let i = &mut s.initial;
+            (i.n, i.delta, i.delta_r) = (Some(0.0), Some(0.0), Some(0.0));
+            (i.y, i.phi, i.psi, i.v, i.p, i.r) = (
+                Some(0.0),
+                Some(0.0),
+                Some(0.0),
+                Some(0.0),
+                Some(0.0),
+                Some(0.0),
+            );
+            s.actuators = None;
+        }
         s.vehicle = vehicle;
         s
     }
@@ -154,6 +169,22 @@ pub struct InitialConfig {
     pub n: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub delta: Option<f64>,
+    /// The 3-D states (SPEC §17; a 3-D vehicle only): y (m), roll φ, yaw ψ (rad), sway v
+    /// (m/s), roll and yaw rates p, r (rad/s), rudder angle δ_r (rad).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub y: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phi: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub psi: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub v: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub p: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub r: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub delta_r: Option<f64>,
 }
 
 impl Default for InitialConfig {
@@ -169,7 +200,31 @@ impl Default for InitialConfig {
             omega: 0.0,
             n: None,
             delta: None,
+            y: None,
+            phi: None,
+            psi: None,
+            v: None,
+            p: None,
+            r: None,
+            delta_r: None,
         }
+    }
+}
+
+impl Scenario {
+    /// The first 3-D-only key a vertical-plane scenario states, if any.
+    pub fn three_d_keys(&self) -> Option<&'static str> {
+        let i = &self.initial;
+        if [i.y, i.phi, i.psi, i.v, i.p, i.r, i.delta_r]
+            .iter()
+            .any(Option::is_some)
+        {
+            return Some("initial");
+        }
+        if !self.ocean.current_schedule.is_empty() {
+            return Some("ocean.current_schedule");
+        }
+        None
     }
 }
 
@@ -180,6 +235,7 @@ impl ControllerKind {
     pub fn compared_on(vehicle: &VehicleConfig) -> Vec<ControllerKind> {
         match vehicle {
             VehicleConfig::Paper(_) => Self::paper(),
+            v if v.six_dof().is_some() => Self::all_3d(),
             _ => Self::all_closed_loop(),
         }
     }

@@ -45,6 +45,7 @@ pub fn metric_names(with_fins: bool) -> Vec<String> {
         effort_delta: fin,
         tv_delta: fin,
         navigation: None,
+        three_d: None,
     };
     full.scalars().into_iter().map(|(n, _)| n).collect()
 }

@@ -52,6 +52,11 @@ pub struct OceanConfig {
     pub current: CurrentParams,
     /// The waves (`ocean.waves.*`).
     pub waves: WaveParams,
+    /// A 3-D vehicle only (SPEC §17): rows `[t, speed, direction]` (s, m/s, rad): from t
+    /// on, the current's mean speed V0 and horizontal direction ψ_c become these (MSS
+    /// `SIMremus100.m`'s current changes); empty by default.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub current_schedule: Vec<[f64; 3]>,
 }
 
 impl OceanConfig {

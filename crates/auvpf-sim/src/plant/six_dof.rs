@@ -157,9 +157,12 @@ impl SixDofPlant {
         &self.actuators
     }
 
-    /// ẏ at `y` with the actuator commands `cmd` held.
+    /// ẏ at `y` with the actuator commands `cmd` held, in an irrotational current of
+    /// earth-frame velocity `v_c` (m/s, held over the sample; Fossen 2021, Property 8.1,
+    /// as MSS `remus100.m`): the hydrodynamics see ν_r = ν − (Rᵀv_c, 0), the state keeps ν
+    /// over ground, ν̇ = ν̇_r + (−ω × Rᵀv_c, 0).
     #[inline]
-    fn derivative(&self, y: &[f64; 15], cmd: &Fins) -> [f64; 15] {
+    fn derivative(&self, y: &[f64; 15], cmd: &Fins, v_c: Option<&[f64; 3]>) -> [f64; 15] {
         let trig = EulerTrig::new(y[3], y[4], y[5]);
         let nu: [f64; 6] = core::array::from_fn(|i| y[6 + i]);
         let fins = Fins {
@@ -168,7 +171,23 @@ impl SixDofPlant {
             delta_r: y[14],
         };
         let eta_dot = kinematics(&trig, &nu);
-        let nu_dot = self.dynamics.accel(&nu, &trig, &fins);
+        let nu_dot = match v_c {
+            None => self.dynamics.accel(&nu, &trig, &fins),
+            Some(v_c) => {
+                let c = trig.to_body(*v_c);
+                let nu_r: [f64; 6] =
+                    core::array::from_fn(|i| if i < 3 { nu[i] - c[i] } else { nu[i] });
+                let a = self.dynamics.accel(&nu_r, &trig, &fins);
+                let (p, q, r) = (nu[3], nu[4], nu[5]);
+                // −ω × c
+                let dc = [
+                    r * c[1] - q * c[2],
+                    p * c[2] - r * c[0],
+                    q * c[0] - p * c[1],
+                ];
+                core::array::from_fn(|i| if i < 3 { a[i] + dc[i] } else { a[i] })
+            }
+        };
         let a_dot = self.actuators.rates(&fins, cmd);
         core::array::from_fn(|i| match i {
             0..6 => eta_dot[i],
@@ -187,10 +206,23 @@ impl SixDofPlant {
         s: &SixDofPlantState,
         cmd: &Fins,
     ) -> Result<SixDofStep, SixDofFailure> {
+        self.step_in(k, s, cmd, None)
+    }
+
+    /// [`SixDofPlant::step`] in a current of earth-frame velocity `v_c` (m/s: x, y, z),
+    /// held over the sample; `None` is calm water (bit for bit `step`).
+    #[inline]
+    pub fn step_in(
+        &self,
+        k: u64,
+        s: &SixDofPlantState,
+        cmd: &Fins,
+        v_c: Option<&[f64; 3]>,
+    ) -> Result<SixDofStep, SixDofFailure> {
         let t = k as f64 * self.sample_time;
         check(t, s)?;
         let y0 = s.to_array();
-        let rhs = |_: &(), y: &[f64; 15]| self.derivative(y, cmd);
+        let rhs = |_: &(), y: &[f64; 15]| self.derivative(y, cmd, v_c);
         let k1 = rhs(&(), &y0);
         let h = self.sample_time / f64::from(self.substeps);
         let mut y = rk4::step_split(|_| (), rhs, t, &y0, &k1, h);

@@ -5,6 +5,7 @@
 
 use crate::vehicles::paper::PaperVehicle;
 use crate::vehicles::remus100::Remus100Vehicle;
+use crate::vehicles::remus100_6dof::Remus100SixDofVehicle;
 use crate::vehicles::VehicleSpec;
 use serde::{Deserialize, Serialize};
 
@@ -63,6 +64,9 @@ vehicles! {
         /// The REMUS 100 (Prestero 2001, SPEC §10): propeller and stern planes with lag,
         /// rate and angle limits, a force→actuator allocation in the controller.
         "remus100" => Remus100(Remus100Vehicle),
+        /// The REMUS 100 in 6 DOF (Prestero 2001, SPEC §17): propeller, stern plane and
+        /// rudder; its runs are 3-D.
+        "remus100-6dof" => Remus100SixDof(Remus100SixDofVehicle),
     }
 }
 
