@@ -172,6 +172,22 @@ impl Metrics {
     pub fn scalars(&self) -> Vec<(String, f64)> {
         let mut out = Vec::new();
         let opt = |v: Option<f64>| v.unwrap_or(f64::NAN);
+        if let Some(d) = &self.three_d {
+            // A 3-D run leads with its 3-D distance to the path (SPEC §17).
+            for (name, m) in [
+                ("cross_track", &d.cross_track),
+                ("y_e", &d.y_e),
+                ("chi_e_los", &d.chi_e_los),
+                ("roll", &d.roll),
+            ] {
+                out.push((format!("{name}.iae"), m.iae));
+                out.push((format!("{name}.rms"), m.rms));
+                out.push((format!("{name}.max_abs"), m.max_abs));
+                out.push((format!("{name}.steady_rms"), opt(m.steady_rms)));
+                out.push((format!("{name}.steady_max_abs"), opt(m.steady_max_abs)));
+            }
+            out.push(("saturation_delta_r".into(), d.saturation_delta_r));
+        }
         for (name, m) in [
             ("z_e", &self.z_e),
             ("x_e", &self.x_e),

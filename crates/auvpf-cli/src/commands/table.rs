@@ -11,12 +11,20 @@ pub fn metrics_table(m: &Metrics) -> String {
         "{:<16} {:>11} {:>11} {:>11} {:>11} {:>11}\n",
         "signal", "iae", "rms", "max_abs", "steady_rms", "steady_max"
     );
-    let rows: [(&str, &SignalMetrics); 4] = [
+    let mut rows: Vec<(&str, &SignalMetrics)> = Vec::new();
+    if let Some(d) = &m.three_d {
+        // A 3-D run (SPEC §17): the 3-D distance to the path first.
+        rows.extend([("|(y_e, z_e)| [m]", &d.cross_track), ("y_e [m]", &d.y_e)]);
+    }
+    rows.extend([
         ("z_e [m]", &m.z_e),
         ("x_e [m]", &m.x_e),
         ("v_e-v_los [rad]", &m.v_e_los),
         ("u-u_d [m/s]", &m.u_err),
-    ];
+    ]);
+    if let Some(d) = &m.three_d {
+        rows.extend([("chi_e-chi_los", &d.chi_e_los), ("phi [rad]", &d.roll)]);
+    }
     for (name, r) in rows {
         s += &format!(
             "{name:<16} {:>11} {:>11} {:>11} {:>11} {:>11}\n",
