@@ -375,6 +375,7 @@ mod tests {
                 effort_delta: None,
                 tv_delta: None,
                 navigation: None,
+                three_d: None,
             },
         }
     }

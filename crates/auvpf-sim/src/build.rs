@@ -214,9 +214,6 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
         &toml::Value::try_from(s).map_err(|e| ScenarioError::invalid("", e.to_string()))?,
     )?;
     check_name(&s.name)?;
-    if crate::three_d::is_3d(s) {
-        return crate::three_d::check(s);
-    }
     if let Some(key) = s.three_d_keys() {
         return Err(ScenarioError::invalid(
             key,
@@ -258,7 +255,7 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
 }
 
 /// Every float anywhere in the scenario must be finite (TOML allows `nan` and `inf`).
-fn all_finite(prefix: &str, v: &toml::Value) -> Result<(), ScenarioError> {
+pub(crate) fn all_finite(prefix: &str, v: &toml::Value) -> Result<(), ScenarioError> {
     match v {
         toml::Value::Float(f) if !f.is_finite() => Err(ScenarioError::invalid(
             prefix,
@@ -277,7 +274,7 @@ fn all_finite(prefix: &str, v: &toml::Value) -> Result<(), ScenarioError> {
 
 /// The name becomes the default output directory `runs/<name>`: it must stay one plain
 /// directory name (no `/`, `..`, hidden or empty names, no control characters).
-fn check_name(name: &str) -> Result<(), ScenarioError> {
+pub(crate) fn check_name(name: &str) -> Result<(), ScenarioError> {
     let allowed = |c: char| c.is_ascii_alphanumeric() || "_-.".contains(c);
     let starts_well = name
         .chars()

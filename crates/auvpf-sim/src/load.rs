@@ -73,11 +73,13 @@ impl Scenario {
     /// Checks every physical and numerical constraint by building the simulation;
     /// returns warnings for legal but doubtful values.
     pub fn validate(&self) -> Result<Vec<String>, ScenarioError> {
-        let warnings = crate::build::check(self)?;
-        // A 3-D controller refuses no finite start (SPEC §17): nothing to name.
-        if !crate::three_d::is_3d(self) {
-            crate::admissible::check_start(self)?;
+        // A 3-D scenario is built by its own layer (SPEC §17); its controller refuses
+        // no finite start, so there is no start to name.
+        if crate::three_d::is_3d(self) {
+            return crate::three_d::check(self);
         }
+        let warnings = crate::build::check(self)?;
+        crate::admissible::check_start(self)?;
         Ok(warnings)
     }
 }

@@ -313,9 +313,6 @@ pub const MEASURED_COLUMNS: [&str; 6] = [
 
 /// Runs a validated scenario with its own controller, recording every `every`-th sample.
 pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOutcome, RunError> {
-    if crate::three_d::is_3d(s) {
-        return crate::three_d::simulate(s, every, sink);
-    }
     let mut ctrl = build::controller(s)?;
     simulate_with(s, &mut ctrl, every, sink)
 }

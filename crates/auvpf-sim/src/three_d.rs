@@ -138,6 +138,11 @@ fn currents(s: &Scenario) -> Result<Vec<(f64, Current)>, ScenarioError> {
 
 /// Validates a 3-D scenario by building it; returns its warnings.
 pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
+    crate::build::all_finite(
+        "",
+        &toml::Value::try_from(s).map_err(|e| ScenarioError::invalid("", e.to_string()))?,
+    )?;
+    crate::build::check_name(&s.name)?;
     let refuse = |key: &str, what: &str| {
         Err(ScenarioError::invalid(
             key,
@@ -185,6 +190,20 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
 
 /// The most signals a 3-D controller reports (frame and law together).
 const ROW: usize = 64;
+
+/// Runs any validated scenario with its own controller: a 3-D one here, a
+/// vertical-plane one with [`crate::run::simulate`].
+pub fn simulate_scenario<S: Sink>(
+    s: &Scenario,
+    every: u64,
+    sink: &mut S,
+) -> Result<RunOutcome, RunError> {
+    if is_3d(s) {
+        simulate(s, every, sink)
+    } else {
+        crate::run::simulate(s, every, sink)
+    }
+}
 
 /// Runs a validated 3-D scenario, recording every `every`-th sample.
 pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOutcome, RunError> {

@@ -10,9 +10,19 @@ use auvpf_core::remus100_6dof::Remus100SixDof;
 use auvpf_sim::builtin;
 use auvpf_sim::plant::{SixDofPlant, SixDofPlantState};
 use auvpf_sim::recorder::MemorySink;
-use auvpf_sim::run::{simulate, FailureKind};
+use auvpf_sim::run::FailureKind;
+use auvpf_sim::run::RunOutcome;
+use auvpf_sim::three_d::simulate;
 use auvpf_sim::{Scenario, ScenarioError};
-use common::{run, scenario};
+use common::scenario;
+
+/// Runs any scenario (3-D or not) keeping every `every`-th sample.
+fn run(s: &Scenario, every: u64) -> (RunOutcome, MemorySink) {
+    let mut sink = MemorySink::default();
+    let out = auvpf_sim::three_d::simulate_scenario(s, every, &mut sink).unwrap();
+    assert!(out.failure.is_none(), "{}: {:?}", s.name, out.failure);
+    (out, sink)
+}
 
 /// Loading `name` with `overrides` fails: the error's key and text.
 fn refused(name: &str, overrides: &[&str]) -> (String, String) {

@@ -5,7 +5,7 @@ use auvpf_plot::{
 };
 use auvpf_sim::metrics::Metrics;
 use auvpf_sim::recorder::Sink;
-use auvpf_sim::run::simulate;
+use auvpf_sim::three_d::simulate_scenario as simulate;
 use auvpf_sim::Scenario;
 use std::path::Path;
 use std::process::ExitCode;

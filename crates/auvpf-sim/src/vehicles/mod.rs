@@ -58,8 +58,4 @@ pub trait VehicleSpec {
     /// The most pitch torque the controller can command at surge speed `u`, N·m: the
     /// limit `vehicle.limits.F_q`, or less where the actuators give less.
     fn pitch_authority(&self, u: f64) -> f64;
-    /// The 6-DOF vehicle (SPEC §17), whose runs are 3-D ([`crate::three_d`]).
-    fn six_dof(&self) -> Option<&remus100_6dof::Remus100SixDofVehicle> {
-        None
-    }
 }

@@ -70,6 +70,16 @@ vehicles! {
     }
 }
 
+impl VehicleConfig {
+    /// The 6-DOF vehicle (SPEC §17), whose runs are 3-D ([`crate::three_d`]).
+    pub fn six_dof(&self) -> Option<&Remus100SixDofVehicle> {
+        match self {
+            VehicleConfig::Remus100SixDof(v) => Some(v),
+            _ => None,
+        }
+    }
+}
+
 impl Default for VehicleConfig {
     fn default() -> Self {
         Self::presets().swap_remove(0)

@@ -167,8 +167,4 @@ impl VehicleSpec for Remus100SixDofVehicle {
         let fins = Remus100SixDof::PRESTERO.M_uudelta_s.abs() * u * u * self.actuators.delta_max;
         fins.min(self.limits.f_q)
     }
-
-    fn six_dof(&self) -> Option<&Remus100SixDofVehicle> {
-        Some(self)
-    }
 }
