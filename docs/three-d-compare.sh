@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# The README's "3-D scenarios" table (issue 25 phase B): `auvpf compare` of Controller 1
+# (eso-ntd-backstepping) and pid-depth-heading on remus-helix, remus-lawnmower and
+# remus-mss-waypoints, plus pid-depth-heading without its reference models (the heading
+# and depth filters off). Writes docs/study-3d-scenarios.md. Usage: docs/three-d-compare.sh
+# (from the repository root; about a minute on 2 cores after the build).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release -q -p auvpf-cli
+bin=target/release/auvpf
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+out=docs/study-3d-scenarios.md
+for s in remus-helix remus-lawnmower remus-mss-waypoints; do
+  "$bin" compare "$s" --controllers eso-ntd-backstepping,pid-depth-heading \
+    --out "$tmp/$s" --every 1000 >"$tmp/$s.md"
+  "$bin" compare "$s" --controllers pid-depth-heading \
+    --set controller.heading.reference_filter=false --set controller.pid.reference_filter=false \
+    --out "$tmp/$s-direct" --every 1000 >/dev/null
+done
+python3 - "$tmp" >"$out" <<'PY'
+import json, os, sys
+tmp = sys.argv[1]
+print("# 3-D scenarios: Controller 1 vs pid-depth-heading (`docs/three-d-compare.sh`)")
+print()
+print("Steady window: t >= `steady_after` = 60 s of each scenario. Distances in m, roll in")
+print("degrees; `pid-depth-heading (direct)` is the same controller with")
+print("`controller.heading.reference_filter = false` and `controller.pid.reference_filter = false`.")
+print()
+print("| scenario | controller | status | steady max √(y_e²+z_e²) | steady RMS √(y_e²+z_e²) | steady max \\|y_e\\| | steady max \\|z_e\\| | max √(y_e²+z_e²) | steady max \\|φ\\| (°) |")
+print("|---|---|---|---:|---:|---:|---:|---:|---:|")
+for s in ["remus-helix", "remus-lawnmower", "remus-mss-waypoints"]:
+    for label, d in [("Controller 1 (eso-ntd-backstepping)", f"{s}/eso-ntd-backstepping"),
+                     ("pid-depth-heading (as published)", f"{s}/pid-depth-heading"),
+                     ("pid-depth-heading (direct)", f"{s}-direct/pid-depth-heading")]:
+        j = json.load(open(os.path.join(tmp, d, "summary.json")))
+        m = j["metrics"]; t = m["three_d"]
+        ct = t["cross_track"]
+        print(f"| `{s}` | {label} | {j['status']} | {ct['steady_max_abs']:.3g} | {ct['steady_rms']:.3g} "
+              f"| {t['y_e']['steady_max_abs']:.3g} | {m['z_e']['steady_max_abs']:.3g} | {ct['max_abs']:.3g} "
+              f"| {abs(t['roll']['steady_max_abs']) * 57.29577951308232:.2f} |")
+PY
+echo "wrote $out"
