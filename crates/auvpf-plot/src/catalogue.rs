@@ -262,6 +262,8 @@ pub(crate) fn specs() -> Vec<FigSpec> {
         navigation(),
         ntd(),
         attack(),
+        horizontal(),
+        rudder(),
     ]
 }
 
@@ -586,6 +588,70 @@ pub(crate) fn attack() -> FigSpec {
                 "attack-angle rate dα/dt = d_v",
                 "d_v (rad/s)",
                 vec![col("dα/dt", "d_v", 0)],
+            ),
+        ],
+    }
+}
+
+/// `horizontal` (a 3-D run): y_e, χ_e − χ_LOS wrapped, roll φ and yaw ψ.
+pub(crate) fn horizontal() -> FigSpec {
+    let course = Sig {
+        label: "χ_e − χ_LOS",
+        signal: Signal::WrapDiff("chi_e", "chi_los"),
+        variant: 0,
+        tone: Tone::Primary,
+    };
+    FigSpec {
+        stem: "horizontal",
+        title: "horizontal plane, roll and yaw",
+        caption: "The horizontal plane of a 3-D run (SPEC §17): the cross-track error to \
+                  starboard y_e, the course error relative to its LOS angle χ_e − χ_LOS \
+                  wrapped to (−π, π], the unactuated roll φ (the propeller torque's steady \
+                  roll shows here) and the yaw ψ (not wrapped).",
+        requires: Some("y_e"),
+        vehicle_has: Some("y_e"),
+        panels: vec![
+            panel(
+                "cross-track error y_e",
+                "y_e (m)",
+                vec![col("y_e", "y_e", 0)],
+            ),
+            panel(
+                "horizontal course error vs LOS, wrapped to (−π, π]",
+                "χ_e − χ_LOS (rad)",
+                vec![course],
+            ),
+            panel("roll φ", "φ (rad)", vec![col("φ", "phi", 0)]),
+            panel("yaw ψ", "ψ (rad)", vec![col("ψ", "psi", 0)]),
+        ],
+    }
+}
+
+/// `rudder` (a 3-D run): δ_r actual and commanded, and the yaw torque F_r.
+pub(crate) fn rudder() -> FigSpec {
+    let mut delta_r = panel(
+        "rudder δ_r (positive turns the nose to port)",
+        "δ_r (rad)",
+        vec![
+            col("actual", "delta_r", 0),
+            reference("commanded", "delta_r_cmd"),
+        ],
+    );
+    delta_r.y2 = Some(("δ_r (°)", 180.0 / PI));
+    FigSpec {
+        stem: "rudder",
+        title: "rudder and yaw torque",
+        caption: "Actual (solid) and commanded (dashed, darker) rudder angle δ_r, which lags \
+                  its command as the stern plane does, and the applied (solid) and commanded \
+                  (dashed) yaw torque F_r.",
+        requires: Some("delta_r"),
+        vehicle_has: Some("delta_r"),
+        panels: vec![
+            delta_r,
+            panel(
+                "yaw torque F_r",
+                "F_r (N·m)",
+                vec![col("applied", "F_r", 0), reference("commanded", "F_r_cmd")],
             ),
         ],
     }

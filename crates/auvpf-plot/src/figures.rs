@@ -1,6 +1,7 @@
 //! Figures of run and compare directories: which signals go in which panel.
 
 use std::collections::BTreeMap;
+use std::f64::consts::PI;
 
 use crate::catalogue::*;
 use crate::data::Run;
@@ -31,7 +32,7 @@ pub(crate) struct Ctx<'a> {
 
 impl Ctx<'_> {
     /// `"<scenario> — <who>: <what>"`, plus `" (t = t0–t1 s)"` with a time window.
-    fn title(&self, what: &str) -> String {
+    pub(crate) fn title(&self, what: &str) -> String {
         format!(
             "{} — {}: {what}{}",
             self.scenario,
@@ -62,7 +63,7 @@ impl Ctx<'_> {
     }
 
     /// The windowed samples (see [`Ctx::windowed`]), decimated to at most `max_points`.
-    fn points(&self, t: &[f64], xs: &[f64], ys: &[f64]) -> Vec<(f64, f64)> {
+    pub(crate) fn points(&self, t: &[f64], xs: &[f64], ys: &[f64]) -> Vec<(f64, f64)> {
         if self.window.is_none() {
             return decimate(xs, ys, self.max_points);
         }
@@ -93,7 +94,7 @@ impl Ctx<'_> {
     }
 
     /// The first windowed sample with finite coordinates.
-    fn first_point(&self, t: &[f64], xs: &[f64], ys: &[f64]) -> Option<(f64, f64)> {
+    pub(crate) fn first_point(&self, t: &[f64], xs: &[f64], ys: &[f64]) -> Option<(f64, f64)> {
         self.windowed(t, xs, ys)
             .find(|(x, y)| x.is_finite() && y.is_finite())
     }
@@ -128,6 +129,7 @@ pub(crate) fn run_figures(ctx: &Ctx, runs: &[Run], notes: &mut Vec<String>) -> V
         }
     }
     let mut figs: Vec<Figure> = path_figure(ctx, runs, notes).into_iter().collect();
+    figs.extend(maps_3d(ctx, runs, notes));
     for spec in specs() {
         figs.extend(time_figure(ctx, &spec, runs, notes));
     }
@@ -732,6 +734,189 @@ fn track(
         style: Style::Markers(7),
         points: vec![start?],
         layer: u8::MAX,
+    })
+}
+
+// The figures of a 3-D run (SPEC §17): the plan view x–y with the path, the depth along
+// the path (z and z_F against ω) and a 3-D perspective of path and track (a cabinet
+// projection: x to the right, y receding at 30° and half scale, depth down), each only
+// for runs with the 3-D columns (`y`, `y_F`), so the vertical-plane figures are unchanged.
+
+/// How a figure maps a run's columns to the panel's (x, y).
+#[derive(Clone, Copy)]
+enum View {
+    /// (x, y), north up: the plan view.
+    Plan,
+    /// (ω, z) with the path's (ω, z_F): depth along the path.
+    Depth,
+    /// Cabinet projection of (x, y, z).
+    Perspective,
+}
+
+impl View {
+    /// The track's and the path's points of `run`, all samples (None without the columns).
+    fn xy(self, run: &Run, of_path: bool) -> Option<(Vec<f64>, Vec<f64>)> {
+        let c = |name: &str| run.traj.col(name);
+        let (x, y, z) = if of_path {
+            (c("x_F")?, c("y_F")?, c("z_F")?)
+        } else {
+            (c("x")?, c("y")?, c("z")?)
+        };
+        Some(match self {
+            View::Plan => (y.to_vec(), x.to_vec()),
+            View::Depth => (c("omega")?.to_vec(), z.to_vec()),
+            View::Perspective => {
+                let (s, k) = ((PI / 6.0).sin(), (PI / 6.0).cos());
+                let px = x.iter().zip(y).map(|(x, y)| x + 0.5 * k * y).collect();
+                let pz = z.iter().zip(y).map(|(z, y)| z - 0.5 * s * y).collect();
+                (px, pz)
+            }
+        })
+    }
+}
+
+/// The three map-like figures of a 3-D run (none for a vertical-plane one).
+pub(crate) fn maps_3d(ctx: &Ctx, runs: &[Run], notes: &mut Vec<String>) -> Vec<Figure> {
+    if !runs.iter().any(|r| r.traj.col("y_F").is_some()) {
+        return Vec::new();
+    }
+    [
+        (
+            View::Plan,
+            "plan",
+            "plan view",
+            "Plan view: the reference path (y_F, x_F; dashed, on top) and the vehicle track \
+             (y, x) seen from above, north (x) up, east (y) to the right, equal scales; black \
+             circles mark the start.",
+            "y (m), east",
+            "x (m), north",
+            false,
+        ),
+        (
+            View::Depth,
+            "depth",
+            "depth along the path",
+            "Depth along the path: the path's depth z_F (dashed, on top) and the vehicle's \
+             depth z against the path parameter ω (arc length, m), depth increasing downward.",
+            "ω (m) along the path",
+            "depth z (m), down",
+            true,
+        ),
+        (
+            View::Perspective,
+            "perspective",
+            "3-D perspective",
+            "3-D perspective (cabinet projection): x to the right, y receding at 30° at half \
+             scale, depth down; the reference path dashed, the vehicle track solid, black \
+             circles at the start.",
+            "x + 0.43 y (m)",
+            "z − 0.25 y (m), down",
+            true,
+        ),
+    ]
+    .into_iter()
+    .filter_map(|(view, stem, what, caption, xl, yl, y_down)| {
+        map_figure(
+            ctx,
+            runs,
+            notes,
+            view,
+            stem,
+            what,
+            caption,
+            (xl, yl),
+            y_down,
+        )
+    })
+    .collect()
+}
+
+#[allow(clippy::too_many_arguments)]
+fn map_figure(
+    ctx: &Ctx,
+    runs: &[Run],
+    notes: &mut Vec<String>,
+    view: View,
+    stem: &str,
+    what: &str,
+    caption: &str,
+    (x_label, y_label): (&str, &str),
+    y_down: bool,
+) -> Option<Figure> {
+    let mut p = Panel {
+        caption: what.to_owned(),
+        x_label: x_label.to_owned(),
+        y_label: y_label.to_owned(),
+        series: Vec::new(),
+        y_down,
+        tight_x: false,
+        max_exaggeration: match view {
+            View::Depth => None,
+            _ => Some(10.0),
+        },
+        y_range: None,
+        x_scale: crate::model::Scale::Linear,
+        y_scale: crate::model::Scale::Linear,
+        notes: Vec::new(),
+        y2: None,
+    };
+    if let Some(r) = runs.iter().find(|r| r.traj.col("y_F").is_some()) {
+        let t = r.traj.col("t").unwrap_or_default();
+        if let Some((xs, ys)) = view.xy(r, true) {
+            p.series.push(Series {
+                label: Some("reference path".to_owned()),
+                color: REFERENCE,
+                width: 1,
+                style: Style::Dashed,
+                points: ctx.points(t, &xs, &ys),
+                layer: REFERENCE_LAYER,
+            });
+        }
+    }
+    let mut starts = Vec::new();
+    for (ri, run) in runs.iter().enumerate() {
+        let Some((xs, ys)) = view.xy(run, false) else {
+            notes.push(format!(
+                "{stem}: {} has no 3-D columns; track not drawn",
+                run.controller
+            ));
+            continue;
+        };
+        let t = run.traj.col("t").unwrap_or_default();
+        let (color, width) = run_style(ri, runs.len(), 0, Tone::Primary);
+        p.series.push(Series {
+            label: Some(if runs.len() == 1 {
+                "vehicle track".to_owned()
+            } else {
+                run.controller.clone()
+            }),
+            color,
+            width,
+            style: Style::Line,
+            points: ctx.points(t, &xs, &ys),
+            layer: 1,
+        });
+        if let Some(start) = ctx.first_point(t, &xs, &ys) {
+            starts.push(Series {
+                label: (ri == 0).then(|| "start".to_owned()),
+                color: START,
+                width: 1,
+                style: Style::Markers(7),
+                points: vec![start],
+                layer: u8::MAX,
+            });
+        }
+    }
+    p.series.extend(starts);
+    if !p.series.iter().any(|s| !s.points.is_empty()) {
+        return None;
+    }
+    Some(Figure {
+        stem: stem.to_owned(),
+        title: ctx.title(what),
+        caption: caption.to_owned(),
+        footer: String::new(),
+        panels: vec![p],
     })
 }
 
