@@ -13,22 +13,43 @@ trap 'rm -rf "$tmp"' EXIT
 out=docs/study-3d-scenarios.md
 for s in remus-helix remus-lawnmower remus-mss-waypoints; do
   "$bin" compare "$s" --controllers eso-ntd-backstepping,pid-depth-heading \
-    --out "$tmp/$s" --every 1000 >"$tmp/$s.md"
+    --out "$tmp/$s" --every 10 >"$tmp/$s.md"
   "$bin" compare "$s" --controllers pid-depth-heading \
     --set controller.heading.reference_filter=false --set controller.pid.reference_filter=false \
-    --out "$tmp/$s-direct" --every 1000 >/dev/null
+    --out "$tmp/$s-direct" --every 10 >/dev/null
 done
 python3 - "$tmp" >"$out" <<'PY'
-import json, os, sys
+import csv, json, math, os, sys, tomllib
 tmp = sys.argv[1]
+
+
+def on_the_legs(d):
+    """Lawnmower only: max √(y_e²+z_e²) for t >= steady_after on the legs, from 20 m
+    after each turn to the leg's end (every 10th sample of trajectory.csv)."""
+    sc = tomllib.load(open(os.path.join(tmp, d, "scenario.toml"), "rb"))
+    p = sc["path"]
+    if p["kind"] != "lawnmower":
+        return None
+    period = p["leg_length"] + math.pi * p["spacing"] / 2
+    worst = 0.0
+    for row in csv.DictReader(open(os.path.join(tmp, d, "trajectory.csv"))):
+        t, w = float(row["t"]), float(row["omega"])
+        tau = w % period
+        if t >= sc["steady_after"] and w > 20 and 20 < tau < p["leg_length"]:
+            worst = max(worst, math.hypot(float(row["y_e"]), float(row["z_e"])))
+    return worst
+
+
 print("# 3-D scenarios: Controller 1 vs pid-depth-heading (`docs/three-d-compare.sh`)")
 print()
 print("Steady window: t >= `steady_after` = 60 s of each scenario. Distances in m, roll in")
 print("degrees; `pid-depth-heading (direct)` is the same controller with")
-print("`controller.heading.reference_filter = false` and `controller.pid.reference_filter = false`.")
+print("`controller.heading.reference_filter = false` and `controller.pid.reference_filter = false`;")
+print("\"on the legs\" (lawnmower only): from 20 m after each turn to the leg's end, t >= 60 s,")
+print("from every 10th sample.")
 print()
-print("| scenario | controller | status | steady max √(y_e²+z_e²) | steady RMS √(y_e²+z_e²) | steady max \\|y_e\\| | steady max \\|z_e\\| | max √(y_e²+z_e²) | steady max \\|φ\\| (°) |")
-print("|---|---|---|---:|---:|---:|---:|---:|---:|")
+print("| scenario | controller | status | steady max √(y_e²+z_e²) | on the legs | steady RMS √(y_e²+z_e²) | steady max \\|y_e\\| | steady max \\|z_e\\| | max √(y_e²+z_e²) | steady max \\|φ\\| (°) |")
+print("|---|---|---|---:|---:|---:|---:|---:|---:|---:|")
 for s in ["remus-helix", "remus-lawnmower", "remus-mss-waypoints"]:
     for label, d in [("Controller 1 (eso-ntd-backstepping)", f"{s}/eso-ntd-backstepping"),
                      ("pid-depth-heading (as published)", f"{s}/pid-depth-heading"),
@@ -36,7 +57,9 @@ for s in ["remus-helix", "remus-lawnmower", "remus-mss-waypoints"]:
         j = json.load(open(os.path.join(tmp, d, "summary.json")))
         m = j["metrics"]; t = m["three_d"]
         ct = t["cross_track"]
-        print(f"| `{s}` | {label} | {j['status']} | {ct['steady_max_abs']:.3g} | {ct['steady_rms']:.3g} "
+        legs = on_the_legs(d)
+        legs = "–" if legs is None else f"{legs:.3g}"
+        print(f"| `{s}` | {label} | {j['status']} | {ct['steady_max_abs']:.3g} | {legs} | {ct['steady_rms']:.3g} "
               f"| {t['y_e']['steady_max_abs']:.3g} | {m['z_e']['steady_max_abs']:.3g} | {ct['max_abs']:.3g} "
               f"| {abs(t['roll']['steady_max_abs']) * 57.29577951308232:.2f} |")
 PY
