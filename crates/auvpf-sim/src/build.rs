@@ -201,6 +201,12 @@ pub fn controller_of_kind(
     s: &Scenario,
     kind: ControllerKind,
 ) -> Result<AnyController, ScenarioError> {
+    if !kind.in_vertical_plane() {
+        return Err(ScenarioError::invalid(
+            "controller.kind",
+            kind.missing_law(),
+        ));
+    }
     let path = path(s)?;
     Ok(kind.build(common_params(s)?, &s.controller, path, s.initial.omega)?)
 }

@@ -274,12 +274,20 @@ fn not_in(kind: ControllerKind) -> ParamError {
     ParamError::new(
         "controller.kind",
         f64::NAN,
-        auvpf_core::Violation::Other(if kind.in_3d() {
+        auvpf_core::Violation::Other(kind.missing_law()),
+    )
+}
+
+impl ControllerKind {
+    /// Why this kind cannot run where it lacks a law: on the 3-D vehicle if it has no
+    /// 3-D law, on a vertical-plane vehicle if it has only one.
+    pub fn missing_law(self) -> &'static str {
+        if self.in_3d() {
             "this controller is 3-D only (SPEC §17): it needs vehicle.preset = \"remus100-6dof\""
         } else {
             "this controller is vertical-plane only: it has no 3-D law for vehicle.preset = \"remus100-6dof\" (use eso-ntd-backstepping or pid-depth-heading)"
-        }),
-    )
+        }
+    }
 }
 
 /// A 3-D law as the registry knows it: the parameter groups it reads of `[controller]`

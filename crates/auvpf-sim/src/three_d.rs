@@ -67,6 +67,12 @@ pub fn common_params(s: &Scenario) -> Result<CommonParams3d, ScenarioError> {
 /// The 3-D controller of `s`'s kind over [`AnyPath3`].
 pub fn controller(s: &Scenario) -> Result<AnyController3d<AnyPath3>, ScenarioError> {
     let c = &s.controller;
+    if !c.kind.in_3d() {
+        return Err(ScenarioError::invalid(
+            "controller.kind",
+            c.kind.missing_law(),
+        ));
+    }
     Ok(c.kind
         .build3d(common_params(s)?, c, path(s)?, s.initial.omega)?)
 }

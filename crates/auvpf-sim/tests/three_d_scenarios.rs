@@ -107,11 +107,13 @@ fn refused_combinations_name_their_key() {
         text.contains("3-D only") && text.contains("remus100-6dof"),
         "{text}"
     );
+    assert!(!text.contains("NaN"), "{text}");
     // A vertical-plane-only controller (a reconstruction) on a 3-D scenario.
     for kind in ["backstepping", "fuzzy-smc", "pid-depth", "open-loop"] {
         let (key, text) = refused("remus-helix", &[&format!("controller.kind={kind}")]);
         assert_eq!(key, "controller.kind", "{kind}: {text}");
         assert!(text.contains("vertical-plane only"), "{kind}: {text}");
+        assert!(!text.contains("NaN"), "{kind}: {text}");
     }
     // A 3-D path on the vertical-plane vehicle.
     let (key, text) = refused("remus-tanh", &["path.kind=helix", "path.radius=30"]);
