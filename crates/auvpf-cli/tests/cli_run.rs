@@ -386,6 +386,9 @@ fn scenarios_lists_and_shows_editable_files() {
         "fault-remus-sensor-freeze",
         "fault-remus-sensor-spike",
         "fault-remus-thrust-loss",
+        "remus-helix",
+        "remus-lawnmower",
+        "remus-mss-waypoints",
     ];
     assert_eq!(list.lines().count(), names.len(), "{list}");
     for name in names {

@@ -8,7 +8,7 @@
 //! row splits on `,`. Floats are written in shortest round-trip form.
 
 use super::plan::{Plan, RunRecord};
-use auvpf_sim::metrics::{EsoRms, Metrics, SignalMetrics};
+use auvpf_sim::metrics::{EsoRms, Metrics, Metrics3d, SignalMetrics};
 
 /// Every metric column name, in [`Metrics::scalars`] order, with all optional ones; the
 /// stern-plane metrics only `with_fins` (a sweep whose vehicle may have stern planes).
@@ -50,6 +50,65 @@ pub fn metric_names(with_fins: bool) -> Vec<String> {
     full.scalars().into_iter().map(|(n, _)| n).collect()
 }
 
+/// The metric columns of a 3-D run beyond [`metric_names`] (SPEC §17: `cross_track.*`,
+/// `y_e.*`, `chi_e_los.*`, `roll.*`, `saturation_delta_r`), in [`Metrics::scalars`]
+/// order, which puts them first.
+pub fn metric_names_3d() -> Vec<String> {
+    let s = SignalMetrics {
+        iae: 0.0,
+        rms: 0.0,
+        max_abs: 0.0,
+        steady_rms: Some(0.0),
+        steady_max_abs: Some(0.0),
+    };
+    let mut m = template();
+    m.three_d = Some(Metrics3d {
+        cross_track: s,
+        y_e: s,
+        chi_e_los: s,
+        roll: s,
+        saturation_delta_r: 0.0,
+    });
+    let plain = metric_names(true);
+    m.scalars()
+        .into_iter()
+        .map(|(n, _)| n)
+        .filter(|n| !plain.contains(n))
+        .collect()
+}
+
+/// A metrics value with every field zero (for [`metric_names_3d`]).
+fn template() -> Metrics {
+    let s = SignalMetrics {
+        iae: 0.0,
+        rms: 0.0,
+        max_abs: 0.0,
+        steady_rms: None,
+        steady_max_abs: None,
+    };
+    Metrics {
+        z_e: s,
+        x_e: s,
+        v_e_los: s,
+        u_err: s,
+        settling_time_z_e: None,
+        settling_time_z_e_pre_step: None,
+        settling_time_z_e_post_step: None,
+        effort_f_u: 0.0,
+        effort_f_q: 0.0,
+        saturation_f_u: 0.0,
+        saturation_f_q: 0.0,
+        tv_f_u: 0.0,
+        tv_f_q: 0.0,
+        eso_rms: None,
+        saturation_delta: None,
+        effort_delta: None,
+        tv_delta: None,
+        navigation: None,
+        three_d: None,
+    }
+}
+
 /// Replaces the characters that would need CSV quoting.
 pub fn sanitize(s: &str) -> String {
     s.chars()
@@ -88,7 +147,13 @@ impl Layout {
         Self {
             controller: !plan.controllers().is_empty(),
             keys: plan.keys().len(),
-            metrics: metric_names(plan.may_have_fins()),
+            metrics: if plan.is_3d() {
+                let mut m = metric_names_3d();
+                m.extend(metric_names(true));
+                m
+            } else {
+                metric_names(plan.may_have_fins())
+            },
         }
     }
 
@@ -191,4 +256,20 @@ pub struct Row<'a> {
 /// Index of the first field of a row (cheap, for merging).
 pub fn row_index(line: &str) -> Option<u64> {
     line.split(',').next()?.parse().ok()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_3d_sweep_has_the_3d_columns_first_and_each_once() {
+        let three = metric_names_3d();
+        assert_eq!(three.len(), 4 * 5 + 1);
+        assert_eq!(three[0], "cross_track.iae");
+        assert!(three.contains(&"cross_track.steady_max_abs".to_string()));
+        assert_eq!(three.last().map(String::as_str), Some("saturation_delta_r"));
+        let plain = metric_names(true);
+        assert!(three.iter().all(|n| !plain.contains(n)));
+    }
 }

@@ -191,6 +191,12 @@ impl Plan {
         Ok(())
     }
 
+    /// Whether the base scenario is 3-D (SPEC §17): its runs.csv then leads with the
+    /// 3-D metric columns.
+    pub fn is_3d(&self) -> bool {
+        auvpf_sim::three_d::is_3d(&self.def.base)
+    }
+
     /// Whether a run may be on a vehicle with stern planes (the base's, or a varied
     /// preset): its runs.csv then has the stern-plane metric columns.
     pub fn may_have_fins(&self) -> bool {
