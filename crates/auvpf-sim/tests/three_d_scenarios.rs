@@ -248,3 +248,47 @@ fn pitch_limit_and_surface_end_a_3d_run_as_spec_says() {
     let out = simulate(&s, 1, &mut MemorySink::default()).unwrap();
     assert_eq!(out.status(), "surfaced");
 }
+
+/// max √(y_e² + z_e²) over t ≥ 60 s on the lawnmower's legs (from 20 m after each turn to
+/// the leg's end), and over the whole path.
+fn lawnmower_worst(overrides: &[&str]) -> (f64, f64) {
+    let s = scenario("remus-lawnmower", overrides);
+    let auvpf_sim::scenario::PathConfig::Lawnmower(m) = s.path else {
+        panic!("remus-lawnmower is a lawnmower")
+    };
+    let period = m.leg_length + std::f64::consts::PI * m.spacing / 2.0;
+    let (out, sink) = run(&s, 10);
+    let col = |c: &str| sink.column(c).unwrap();
+    let (t, w, y, z) = (col("t"), col("omega"), col("y_e"), col("z_e"));
+    let mut legs = 0.0f64;
+    for i in 0..t.len() {
+        let tau = w[i].rem_euclid(period);
+        if t[i] >= 60.0 && w[i] > 20.0 && tau > 20.0 && tau < m.leg_length {
+            legs = legs.max(y[i].hypot(z[i]));
+        }
+    }
+    let all = out
+        .metrics
+        .three_d
+        .unwrap()
+        .cross_track
+        .steady_max_abs
+        .unwrap();
+    (legs, all)
+}
+
+#[test]
+fn remus_lawnmower_controller_1_meets_the_target_on_the_legs_in_the_cross_current() {
+    let (legs, all) = lawnmower_worst(&[]);
+    println!("remus-lawnmower, Controller 1: on the legs {legs:.3e} m, everywhere {all:.3e} m");
+    // Measured 0.013 m on the legs; the whole path's 0.57 m is in the turns (README).
+    assert!(legs < 0.05, "{legs}");
+    assert!(all > legs);
+    let (pid_legs, pid_all) = lawnmower_worst(&[
+        "controller.kind=pid-depth-heading",
+        "controller.heading.reference_filter=false",
+        "controller.pid.reference_filter=false",
+    ]);
+    println!("remus-lawnmower, pid-depth-heading direct: {pid_legs:.3e} / {pid_all:.3e} m");
+    assert!(legs < pid_legs && all < pid_all);
+}
