@@ -312,14 +312,8 @@ impl Registered3d for EsoNtd3dLaw {
 
 impl Registered3d for PidDepthHeadingLaw {
     type Groups = (PidGains, Option<HeadingSmcGains>);
-    const GAINS: Gains<bool> = Gains {
-        u_d: true,
-        delta: false,
-        k1: false,
-        k2: false,
-        k3: false,
-        k4: false,
-    };
+    /// The depth loop and surge PI are `pid-depth`'s: the same gains.
+    const GAINS: Gains<bool> = <PidDepthLaw as Law>::GAINS;
     fn params(
         common: CommonParams3d,
         (pid, heading): (PidGains, Option<HeadingSmcGains>),
@@ -397,13 +391,10 @@ impl<P: Path> Controller for AnyController<P> {
 pub struct Reads(Vec<KeyPattern>);
 
 impl Reads {
-    fn of3d<L: Registered3d, C>() -> Self
-    where
-        L::Groups: GroupsOf<C>,
-        C: Has<GuidanceParams> + Has<Option<HorizontalParams>>,
-    {
+    /// `kind` and the shared gains marked read in `gains`.
+    fn kind_and(gains: Gains<bool>) -> Vec<KeyPattern> {
         let mut keys = vec![KeyPattern::Key("kind".into())];
-        if let Ok(toml::Value::Table(gains)) = toml::Value::try_from(L::GAINS) {
+        if let Ok(toml::Value::Table(gains)) = toml::Value::try_from(gains) {
             keys.extend(
                 gains
                     .into_iter()
@@ -411,6 +402,15 @@ impl Reads {
                     .map(|(k, _)| KeyPattern::Key(k)),
             );
         }
+        keys
+    }
+
+    fn of3d<L: Registered3d, C>() -> Self
+    where
+        L::Groups: GroupsOf<C>,
+        C: Has<GuidanceParams> + Has<Option<HorizontalParams>>,
+    {
+        let mut keys = Self::kind_and(L::GAINS);
         // Both 3-D laws steer with LOS in the horizontal plane (Δ_h and the guidance law).
         keys.push(KeyPattern::Table(<C as Has<GuidanceParams>>::KEY.into()));
         keys.push(KeyPattern::Table(
@@ -425,15 +425,7 @@ impl Reads {
         L::Groups: GroupsOf<C>,
         C: Has<GuidanceParams>,
     {
-        let mut keys = vec![KeyPattern::Key("kind".into())];
-        if let Ok(toml::Value::Table(gains)) = toml::Value::try_from(L::GAINS) {
-            keys.extend(
-                gains
-                    .into_iter()
-                    .filter(|(_, read)| read.as_bool() == Some(true))
-                    .map(|(k, _)| KeyPattern::Key(k)),
-            );
-        }
+        let mut keys = Self::kind_and(L::GAINS);
         if L::GUIDED {
             keys.push(KeyPattern::Table(<C as Has<GuidanceParams>>::KEY.into()));
         }

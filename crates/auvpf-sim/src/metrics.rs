@@ -172,34 +172,37 @@ impl Metrics {
     pub fn scalars(&self) -> Vec<(String, f64)> {
         let mut out = Vec::new();
         let opt = |v: Option<f64>| v.unwrap_or(f64::NAN);
-        if let Some(d) = &self.three_d {
-            // A 3-D run leads with its 3-D distance to the path (SPEC §17).
-            for (name, m) in [
-                ("cross_track", &d.cross_track),
-                ("y_e", &d.y_e),
-                ("chi_e_los", &d.chi_e_los),
-                ("roll", &d.roll),
-            ] {
+        let signals = |out: &mut Vec<(String, f64)>, list: &[(&str, &SignalMetrics)]| {
+            for (name, m) in list {
                 out.push((format!("{name}.iae"), m.iae));
                 out.push((format!("{name}.rms"), m.rms));
                 out.push((format!("{name}.max_abs"), m.max_abs));
                 out.push((format!("{name}.steady_rms"), opt(m.steady_rms)));
                 out.push((format!("{name}.steady_max_abs"), opt(m.steady_max_abs)));
             }
+        };
+        if let Some(d) = &self.three_d {
+            // A 3-D run leads with its 3-D distance to the path (SPEC §17).
+            signals(
+                &mut out,
+                &[
+                    ("cross_track", &d.cross_track),
+                    ("y_e", &d.y_e),
+                    ("chi_e_los", &d.chi_e_los),
+                    ("roll", &d.roll),
+                ],
+            );
             out.push(("saturation_delta_r".into(), d.saturation_delta_r));
         }
-        for (name, m) in [
-            ("z_e", &self.z_e),
-            ("x_e", &self.x_e),
-            ("v_e_los", &self.v_e_los),
-            ("u_err", &self.u_err),
-        ] {
-            out.push((format!("{name}.iae"), m.iae));
-            out.push((format!("{name}.rms"), m.rms));
-            out.push((format!("{name}.max_abs"), m.max_abs));
-            out.push((format!("{name}.steady_rms"), opt(m.steady_rms)));
-            out.push((format!("{name}.steady_max_abs"), opt(m.steady_max_abs)));
-        }
+        signals(
+            &mut out,
+            &[
+                ("z_e", &self.z_e),
+                ("x_e", &self.x_e),
+                ("v_e_los", &self.v_e_los),
+                ("u_err", &self.u_err),
+            ],
+        );
         out.push(("settling_time_z_e".into(), opt(self.settling_time_z_e)));
         if self.settling_time_z_e_pre_step.is_some() || self.settling_time_z_e_post_step.is_some() {
             out.push((

@@ -14,13 +14,7 @@ use auvpf_sim::metrics::{EsoRms, Metrics, Metrics3d, SignalMetrics};
 /// stern-plane metrics only `with_fins` (a sweep whose vehicle may have stern planes).
 pub fn metric_names(with_fins: bool) -> Vec<String> {
     let fin = with_fins.then_some(0.0);
-    let s = SignalMetrics {
-        iae: 0.0,
-        rms: 0.0,
-        max_abs: 0.0,
-        steady_rms: Some(0.0),
-        steady_max_abs: Some(0.0),
-    };
+    let s = signal(Some(0.0));
     let full = Metrics {
         z_e: s,
         x_e: s,
@@ -54,13 +48,7 @@ pub fn metric_names(with_fins: bool) -> Vec<String> {
 /// `y_e.*`, `chi_e_los.*`, `roll.*`, `saturation_delta_r`), in [`Metrics::scalars`]
 /// order, which puts them first.
 pub fn metric_names_3d() -> Vec<String> {
-    let s = SignalMetrics {
-        iae: 0.0,
-        rms: 0.0,
-        max_abs: 0.0,
-        steady_rms: Some(0.0),
-        steady_max_abs: Some(0.0),
-    };
+    let s = signal(Some(0.0));
     let mut m = template();
     m.three_d = Some(Metrics3d {
         cross_track: s,
@@ -77,15 +65,20 @@ pub fn metric_names_3d() -> Vec<String> {
         .collect()
 }
 
-/// A metrics value with every field zero (for [`metric_names_3d`]).
-fn template() -> Metrics {
-    let s = SignalMetrics {
+/// A signal's metrics, zero, with `steady` as its steady-window values.
+fn signal(steady: Option<f64>) -> SignalMetrics {
+    SignalMetrics {
         iae: 0.0,
         rms: 0.0,
         max_abs: 0.0,
-        steady_rms: None,
-        steady_max_abs: None,
-    };
+        steady_rms: steady,
+        steady_max_abs: steady,
+    }
+}
+
+/// A metrics value with every field zero (for [`metric_names_3d`]).
+fn template() -> Metrics {
+    let s = signal(None);
     Metrics {
         z_e: s,
         x_e: s,
