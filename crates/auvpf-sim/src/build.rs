@@ -201,6 +201,15 @@ pub fn controller_of_kind(
     s: &Scenario,
     kind: ControllerKind,
 ) -> Result<AnyController, ScenarioError> {
+    if s.vehicle.six_dof().is_some() {
+        // A front end that steps vertical-plane controllers (the C ABI, Python, the FMU,
+        // the playground) meets a 3-D scenario here.
+        return Err(ScenarioError::invalid(
+            "vehicle.preset",
+            "remus100-6dof is 3-D (SPEC §17): its controller takes the 12-state measurement \
+             and is not offered here yet (auvpf run, compare and sweep run it)",
+        ));
+    }
     if !kind.in_vertical_plane() {
         return Err(ScenarioError::invalid(
             "controller.kind",

@@ -137,6 +137,13 @@ fn refused_combinations_name_their_key() {
     assert_eq!(key, "ocean.current_schedule[1]", "{text}");
     let (key, _) = refused("remus-mss-waypoints", &["path.points=[[0.0, 0.0, 5.0]]"]);
     assert_eq!(key, "path.points");
+    // A front end of vertical-plane controllers (C, Python, FMU) asks build::controller.
+    let e = auvpf_sim::build::controller(&scenario("remus-helix", &[])).unwrap_err();
+    let text = e.to_string();
+    assert!(
+        text.starts_with("`vehicle.preset`") && text.contains("3-D"),
+        "{text}"
+    );
 }
 
 #[test]

@@ -233,8 +233,9 @@ impl TuneSpec {
             None => default_objective(&base),
         };
         let objective = Objective::parse(&text).map_err(|e| TuneError::Objective(e.0))?;
-        let has_observer =
-            auvpf_sim::run::estimates_uncertainties(&auvpf_sim::build::controller(&base)?);
+        // A 3-D run has no `eso_rms` metrics (SPEC §17 reports no true uncertainties).
+        let has_observer = !auvpf_sim::three_d::is_3d(&base)
+            && auvpf_sim::run::estimates_uncertainties(&auvpf_sim::build::controller(&base)?);
         let step_path = matches!(base.path, PathConfig::Step(_));
         objective
             .check_defined(has_observer, step_path)
