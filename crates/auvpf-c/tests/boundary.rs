@@ -52,6 +52,7 @@ fn every_extern_c_function_runs_under_the_panic_guard() {
             "auvpf_controller_free",
             "auvpf_controller_from_scenario",
             "auvpf_controller_from_toml",
+            "auvpf_controller_hold_depth",
             "auvpf_controller_name",
             "auvpf_controller_new",
             "auvpf_controller_reset",

@@ -47,7 +47,8 @@ impl Key {
     }
 }
 
-/// A parameter group whose keys are declared: one [`Key`] per field, in field order.
+/// A parameter group whose keys are declared: one [`Key`] per field, in field order; a
+/// field that is a table of its own is declared by its dotted keys (`eso.omega_r`).
 pub trait Keyed {
     /// The group's keys.
     const KEYS: &'static [Key];
@@ -56,4 +57,9 @@ pub trait Keyed {
     fn key(name: &str) -> Option<Key> {
         Self::KEYS.iter().copied().find(|k| k.name == name)
     }
+}
+
+/// A table a scenario may leave out (the 3-D groups) has its table's keys.
+impl<T: Keyed> Keyed for Option<T> {
+    const KEYS: &'static [Key] = T::KEYS;
 }

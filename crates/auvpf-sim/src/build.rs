@@ -201,6 +201,21 @@ pub fn controller_of_kind(
     s: &Scenario,
     kind: ControllerKind,
 ) -> Result<AnyController, ScenarioError> {
+    if s.vehicle.six_dof().is_some() {
+        // A front end that steps vertical-plane controllers (the C ABI, Python, the FMU,
+        // the playground) meets a 3-D scenario here.
+        return Err(ScenarioError::invalid(
+            "vehicle.preset",
+            "remus100-6dof is 3-D (SPEC §17): its controller takes the 12-state measurement \
+             and is not offered here yet (auvpf run, compare and sweep run it)",
+        ));
+    }
+    if !kind.in_vertical_plane() {
+        return Err(ScenarioError::invalid(
+            "controller.kind",
+            kind.missing_law(),
+        ));
+    }
     let path = path(s)?;
     Ok(kind.build(common_params(s)?, &s.controller, path, s.initial.omega)?)
 }
@@ -223,6 +238,12 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
         &toml::Value::try_from(s).map_err(|e| ScenarioError::invalid("", e.to_string()))?,
     )?;
     check_name(&s.name)?;
+    if let Some(key) = s.three_d_keys() {
+        return Err(ScenarioError::invalid(
+            key,
+            "a 3-D key (SPEC §17): it needs vehicle.preset = \"remus100-6dof\"",
+        ));
+    }
     check_run_length(s)?;
     controller(s)?;
     plant(s)?;
@@ -258,7 +279,7 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
 }
 
 /// Every float anywhere in the scenario must be finite (TOML allows `nan` and `inf`).
-fn all_finite(prefix: &str, v: &toml::Value) -> Result<(), ScenarioError> {
+pub(crate) fn all_finite(prefix: &str, v: &toml::Value) -> Result<(), ScenarioError> {
     match v {
         toml::Value::Float(f) if !f.is_finite() => Err(ScenarioError::invalid(
             prefix,
@@ -277,7 +298,7 @@ fn all_finite(prefix: &str, v: &toml::Value) -> Result<(), ScenarioError> {
 
 /// The name becomes the default output directory `runs/<name>`: it must stay one plain
 /// directory name (no `/`, `..`, hidden or empty names, no control characters).
-fn check_name(name: &str) -> Result<(), ScenarioError> {
+pub(crate) fn check_name(name: &str) -> Result<(), ScenarioError> {
     let allowed = |c: char| c.is_ascii_alphanumeric() || "_-.".contains(c);
     let starts_well = name
         .chars()

@@ -139,9 +139,14 @@ impl<'de> Deserializer<'de> for FieldNames<'_> {
         Err(Stop)
     }
 
+    /// An optional table's fields are its table's.
+    fn deserialize_option<V: Visitor<'de>>(self, v: V) -> Result<V::Value, Stop> {
+        v.visit_some(self)
+    }
+
     serde::forward_to_deserialize_any! {
         bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes byte_buf
-        option unit unit_struct newtype_struct seq tuple tuple_struct map enum identifier
+        unit unit_struct newtype_struct seq tuple tuple_struct map enum identifier
         ignored_any
     }
 }

@@ -73,6 +73,11 @@ impl Scenario {
     /// Checks every physical and numerical constraint by building the simulation;
     /// returns warnings for legal but doubtful values.
     pub fn validate(&self) -> Result<Vec<String>, ScenarioError> {
+        // A 3-D scenario is built by its own layer (SPEC §17); its controller refuses
+        // no finite start, so there is no start to name.
+        if crate::three_d::is_3d(self) {
+            return crate::three_d::check(self);
+        }
         let warnings = crate::build::check(self)?;
         crate::admissible::check_start(self)?;
         Ok(warnings)
@@ -127,6 +132,9 @@ fn defaults_for(table: &toml::Table) -> Result<toml::Table, ScenarioError> {
         }
     }
     t.insert("faults".into(), toml::Value::Array(Vec::new()));
+    if let Some(toml::Value::Table(ocean)) = t.get_mut("ocean") {
+        ocean.insert("current_schedule".into(), toml::Value::Array(Vec::new()));
+    }
     Ok(t)
 }
 

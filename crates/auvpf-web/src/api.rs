@@ -4,7 +4,7 @@
 
 use crate::lane::Lane;
 use auvpf_core::path::Path;
-use auvpf_sim::{builtin, keys, ScenarioError};
+use auvpf_sim::{builtin, keys, three_d, Scenario, ScenarioError};
 use serde::Deserialize;
 use serde_json::{json, Value};
 
@@ -146,9 +146,19 @@ fn message(e: &ScenarioError) -> String {
     e.to_string()
 }
 
+/// The built-in scenarios the page runs: the vertical-plane ones (a 3-D scenario, SPEC
+/// §17, needs the 6-DOF loop and plan-view plots the page does not have yet).
+pub fn playable() -> impl Iterator<Item = &'static (&'static str, &'static str)> {
+    builtin::BUILTIN.iter().filter(|(name, _)| {
+        builtin::resolve(name)
+            .ok()
+            .and_then(|source| Scenario::load(&source, &[]).ok())
+            .is_some_and(|(s, _)| !three_d::is_3d(&s))
+    })
+}
+
 fn scenarios() -> Value {
-    let list: Vec<Value> = builtin::BUILTIN
-        .iter()
+    let list: Vec<Value> = playable()
         .map(|(name, text)| {
             let description = text
                 .parse::<toml::Table>()
@@ -242,7 +252,15 @@ mod tests {
     fn a_run_through_the_requests() {
         let mut p = Playground::default();
         let list = ask(&mut p, json!({"op": "scenarios"}));
-        assert_eq!(list.as_array().unwrap().len(), builtin::BUILTIN.len());
+        let names: Vec<&str> = list
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["name"].as_str().unwrap())
+            .collect();
+        // Every built-in scenario but the three 3-D ones (SPEC §17), which the page refuses.
+        assert_eq!(names.len(), builtin::BUILTIN.len() - 3);
+        assert!(!names.iter().any(|n| n.contains("helix") || n.contains("lawnmower")));
         assert_eq!(list[1]["name"], "uncertain");
         let info = ask(
             &mut p,

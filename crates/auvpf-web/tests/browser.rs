@@ -25,7 +25,6 @@
 #[path = "support/webdriver.rs"]
 mod webdriver;
 
-use auvpf_sim::builtin;
 use auvpf_web::hash::TrajectoryHash;
 use auvpf_web::lane::Lane;
 use serde_json::{json, Value};
@@ -412,7 +411,7 @@ fn the_playground_runs_the_real_simulator_in_chromium() {
     // equals its native run.
     b.click("#compare");
     let mut run = wait_done(&b, 4)["run"].as_u64().unwrap();
-    let names: Vec<&str> = builtin::BUILTIN.iter().map(|(n, _)| *n).collect();
+    let names: Vec<&str> = auvpf_web::api::playable().map(|(n, _)| *n).collect();
     let listed = b.js(
         "return Array.from(document.getElementById('scenario').options, o => o.value)",
         json!([]),

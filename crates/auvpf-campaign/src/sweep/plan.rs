@@ -25,8 +25,8 @@ use auvpf_sim::keys;
 use auvpf_sim::metrics::Metrics;
 use auvpf_sim::recorder::NullSink;
 use auvpf_sim::rng::Rng;
-use auvpf_sim::run::simulate;
 use auvpf_sim::scenario::{first_line, ControllerKind, Scenario};
+use auvpf_sim::three_d::simulate_scenario as simulate;
 use auvpf_sim::ScenarioError;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -189,6 +189,12 @@ impl Plan {
         self.keys.push(spec.key);
         self.samplers.push(sampler);
         Ok(())
+    }
+
+    /// Whether the base scenario is 3-D (SPEC §17): its runs.csv then leads with the
+    /// 3-D metric columns.
+    pub fn is_3d(&self) -> bool {
+        auvpf_sim::three_d::is_3d(&self.def.base)
     }
 
     /// Whether a run may be on a vehicle with stern planes (the base's, or a varied

@@ -125,9 +125,10 @@ impl<S: AsMut<[Sample]>, C: AsMut<[Checkpoint]>> Strided<S, C> {
 
 mod sealed {
     pub trait Sealed {}
-    impl<T: AsMut<[super::Entry]>> Sealed for T {}
-    impl<S, C> Sealed for super::Strided<S, C> {}
 }
+
+impl<T: AsMut<[Entry]>> sealed::Sealed for T {}
+impl<S, C> sealed::Sealed for Strided<S, C> {}
 
 /// Storage for a [`super::Navigator`]'s history: a plain one (anything that is
 /// `AsMut<[Entry]>`: an array, a slice, a `Vec`) or a [`Strided`] one. Sealed.

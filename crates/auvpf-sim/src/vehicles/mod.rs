@@ -7,6 +7,7 @@
 pub mod paper;
 pub mod registry;
 pub mod remus100;
+pub mod remus100_6dof;
 
 use crate::controllers::ControllerConfig;
 use crate::disturbance::Disturbance;
