@@ -31,9 +31,11 @@ use crate::euler::EulerTrig;
 use crate::frenet3::{Errors3, PathFrame};
 use crate::guidance::GuidanceKind;
 use crate::guidance::{Guidance, GuidanceParams, VirtualTarget};
+use crate::key::keyed;
 use crate::math::wrap_angle;
 use crate::path3::{Path3, PathGeometry3};
 use crate::state3d::Measurement3d;
+use crate::KeyedValue;
 
 /// Everything the 3-D guidance knows at one sample.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -87,17 +89,18 @@ pub struct Guidance3d {
 
 impl Guidance3d {
     /// The guidance with the vertical `gains` (Δ, k2), horizontal look-ahead `delta_h`
-    /// (m) and law `p` in both planes, the target at ω = `omega0`.
+    /// (m, under its key `controller.horizontal.delta`) and law `p` in both planes, the
+    /// target at ω = `omega0`.
     pub fn new(
         gains: &Gains,
-        delta_h: f64,
+        delta_h: KeyedValue,
         p: &GuidanceParams,
         omega0: f64,
     ) -> Result<Self, ParamError> {
-        positive("controller.horizontal.delta", delta_h)?;
-        let target = VirtualTarget::new(gains.k2, omega0)?;
+        positive(delta_h.key, delta_h.value)?;
+        let target = VirtualTarget::new(keyed!("controller", gains.k2), omega0)?;
         Ok(Self {
-            vertical: Guidance::new(gains.delta, p, target)?,
+            vertical: Guidance::new(keyed!("controller", gains.delta), p, target)?,
             horizontal: Guidance::new(delta_h, p, target)?,
             params: *p,
         })
@@ -197,12 +200,17 @@ mod tests {
     use crate::path::TanhPath;
     use crate::path3::{Helix, InVerticalPlane};
 
+    /// Δ_h under `controller.horizontal.delta`, m.
+    fn delta_h(value: f64) -> KeyedValue {
+        KeyedValue::new("controller.horizontal.delta", value)
+    }
+
     fn guidance(kind: GuidanceKind) -> Guidance3d {
         let p = GuidanceParams {
             kind,
             ..GuidanceParams::DEFAULT
         };
-        Guidance3d::new(&Gains::table4(), 4.0, &p, 0.0).unwrap()
+        Guidance3d::new(&Gains::table4(), delta_h(4.0), &p, 0.0).unwrap()
     }
 
     #[test]
@@ -226,9 +234,9 @@ mod tests {
             &EulerTrig::new(0.0, 0.1, 0.0),
         );
         let two = crate::guidance::Guidance::new(
-            Gains::table4().delta,
+            KeyedValue::new("controller.delta", Gains::table4().delta),
             &GuidanceParams::DEFAULT,
-            VirtualTarget::new(Gains::table4().k2, 0.0).unwrap(),
+            VirtualTarget::new(KeyedValue::new("controller.k2", Gains::table4().k2), 0.0).unwrap(),
         )
         .unwrap();
         let s2 = two.evaluate(&TanhPath::paper(), &m.vertical());
@@ -278,7 +286,13 @@ mod tests {
             ["alpha_hat", "beta_hat"]
         );
         assert!(g.states().is_none());
-        let e = Guidance3d::new(&Gains::table4(), 0.0, &GuidanceParams::DEFAULT, 0.0).unwrap_err();
+        let e = Guidance3d::new(
+            &Gains::table4(),
+            delta_h(0.0),
+            &GuidanceParams::DEFAULT,
+            0.0,
+        )
+        .unwrap_err();
         assert_eq!(e.key, "controller.horizontal.delta");
     }
 }

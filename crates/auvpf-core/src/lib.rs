@@ -133,4 +133,6 @@ pub mod remus100_6dof;
 pub mod state3d;
 
 mod error;
+pub mod key;
 pub use error::{ParamError, Shown, Violation};
+pub use key::KeyedValue;

@@ -5,6 +5,7 @@
 use crate::allocation::FinPropeller;
 use crate::error::{finite, positive, sampled_gain, ParamError, Violation};
 use crate::guidance::{Guidance, GuidanceParams, Los, VirtualTarget};
+use crate::key::{checks, key, keyed};
 use crate::model::{Dynamics, VehicleParams};
 use crate::saturation::Limits;
 use crate::state::BodyState;
@@ -87,15 +88,15 @@ impl Gains {
         let positive = "the paper requires a positive constant";
         [
             (
-                "controller.k1",
+                key!("controller", self.k1),
                 self.k1,
                 0.5,
                 "violates the paper's stability condition k1 > 1/2 (Eq. 24)",
             ),
-            ("controller.k2", self.k2, 0.0, positive),
-            ("controller.k3", self.k3, 0.0, positive),
+            (key!("controller", self.k2), self.k2, 0.0, positive),
+            (key!("controller", self.k3), self.k3, 0.0, positive),
             (
-                "controller.k4",
+                key!("controller", self.k4),
                 self.k4,
                 0.5,
                 "violates the paper's stability condition k4 > 1/2 (Eq. 24)",
@@ -186,14 +187,16 @@ impl CommonParams {
         self.limits.validate()?;
         positive("sample_time", self.sample_time)?;
         let (g, t) = (&self.gains, self.sample_time);
-        finite("controller.u_d", g.u_d)?;
-        sampled_gain("controller.k1", g.k1, t)?;
-        sampled_gain("controller.k2", g.k2, t)?;
-        sampled_gain("controller.k3", g.k3, t)?;
-        sampled_gain("controller.k4", g.k4, t)?;
+        checks!("controller", g => {
+            finite(u_d),
+            sampled_gain(k1, t),
+            sampled_gain(k2, t),
+            sampled_gain(k3, t),
+            sampled_gain(k4, t),
+        });
         if !(self.vehicle.m11 * g.k3 * g.u_d).is_finite() {
             return Err(ParamError::new(
-                "controller.u_d",
+                key!("controller", g.u_d),
                 g.u_d,
                 Violation::Other("makes the surge command at rest, m11·k3·u_d, non-finite"),
             ));
@@ -204,8 +207,12 @@ impl CommonParams {
     /// The guidance law (validates Δ and `controller.guidance.*`) and the virtual target
     /// at ω = `omega0` (validates k2, ω0).
     pub(super) fn guidance(&self, omega0: f64) -> Result<Guidance, ParamError> {
-        let target = VirtualTarget::new(self.gains.k2, omega0)?;
-        Guidance::new(self.gains.delta, &self.guidance, target)
+        let target = VirtualTarget::new(keyed!("controller", self.gains.k2), omega0)?;
+        Guidance::new(
+            keyed!("controller", self.gains.delta),
+            &self.guidance,
+            target,
+        )
     }
 
     /// Eq. (19) with a disturbance estimate: F_u = m11[−k3(u − u_d) − d̂_u − F11], N.

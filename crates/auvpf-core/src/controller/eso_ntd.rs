@@ -12,6 +12,7 @@ use super::frame::{Demand, Law, PathFollower, Sample};
 use super::observers::{EsoParams, Estimates, Observers};
 use crate::differentiator::Ntd;
 use crate::error::ParamError;
+use crate::key::keyed;
 use crate::model::Dynamics;
 use crate::param::{Key, Keyed};
 use crate::path::Path;
@@ -146,7 +147,11 @@ impl Law for EsoNtdLaw {
         let t_s = params.common.sample_time;
         Ok(Self {
             eso: Observers::new(&params.eso, t_s)?,
-            ntd: Ntd::new(params.ntd.r, params.ntd.h, t_s)?,
+            ntd: Ntd::new(
+                keyed!("controller", params => ntd.r),
+                keyed!("controller", params => ntd.h),
+                t_s,
+            )?,
             initialised: false,
         })
     }

@@ -27,6 +27,7 @@ use super::frame::{Demand, Law, PathFollower, Sample};
 use super::fuzzy::fuzzy_switch;
 use super::nominal_rate::{BackwardDifference, NominalRate};
 use crate::error::{finite, non_negative, positive, ParamError};
+use crate::key::checks;
 use crate::model::Dynamics;
 use crate::path::Path;
 use crate::signal::NoSignals;
@@ -82,13 +83,16 @@ impl SmcParams {
 
     /// Checks φ's > 0, η's ≥ 0, λ finite; errors name the key (`controller.smc.phi_u`, …).
     pub fn validate(&self) -> Result<(), ParamError> {
-        non_negative("controller.smc.eta_u", self.eta_u)?;
-        non_negative("controller.smc.eta_q", self.eta_q)?;
-        positive("controller.smc.phi_u", self.phi_u)?;
-        positive("controller.smc.phi_q", self.phi_q)?;
-        positive("controller.smc.phi_dot_u", self.phi_dot_u)?;
-        positive("controller.smc.phi_dot_q", self.phi_dot_q)?;
-        finite("controller.smc.lambda", self.lambda)
+        checks!("controller.smc", self => {
+            non_negative(eta_u),
+            non_negative(eta_q),
+            positive(phi_u),
+            positive(phi_q),
+            positive(phi_dot_u),
+            positive(phi_dot_q),
+            finite(lambda),
+        });
+        Ok(())
     }
 }
 

@@ -6,6 +6,7 @@
 
 use super::frame::Sample;
 use crate::error::ParamError;
+use crate::key::key;
 use crate::model::Dynamics;
 use crate::observer::ReducedOrderEso;
 use crate::param::{Key, Keyed};
@@ -86,10 +87,10 @@ impl Observers {
     /// `controller.eso.omega1` … `omega4`.
     pub(super) fn new(e: &EsoParams, t_s: f64) -> Result<Self, ParamError> {
         Ok(Self {
-            u: ReducedOrderEso::new("controller.eso.omega1", e.omega1, t_s)?,
-            w: ReducedOrderEso::new("controller.eso.omega2", e.omega2, t_s)?,
-            q: ReducedOrderEso::new("controller.eso.omega3", e.omega3, t_s)?,
-            v: ReducedOrderEso::new("controller.eso.omega4", e.omega4, t_s)?,
+            u: ReducedOrderEso::new(key!("controller.eso", e.omega1), e.omega1, t_s)?,
+            w: ReducedOrderEso::new(key!("controller.eso", e.omega2), e.omega2, t_s)?,
+            q: ReducedOrderEso::new(key!("controller.eso", e.omega3), e.omega3, t_s)?,
+            v: ReducedOrderEso::new(key!("controller.eso", e.omega4), e.omega4, t_s)?,
         })
     }
 

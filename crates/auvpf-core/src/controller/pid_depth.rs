@@ -34,6 +34,7 @@
 use super::common::{CommonParams, Gains};
 use super::frame::{Demand, Law, PathFollower, Sample};
 use crate::error::{finite, non_negative, positive, ParamError};
+use crate::key::checks;
 use crate::math::wrap_angle;
 use crate::model::Dynamics;
 use crate::path::Path;
@@ -125,16 +126,19 @@ impl PidGains {
 
     /// Checks every gain; errors name the `controller.pid.*` key.
     pub fn validate(&self) -> Result<(), ParamError> {
-        non_negative("controller.pid.omega_ref", self.omega_ref)?;
-        finite("controller.pid.k_pz", self.k_pz)?;
-        positive("controller.pid.t_z", self.t_z)?;
-        finite("controller.pid.k_ptheta", self.k_ptheta)?;
-        finite("controller.pid.k_dtheta", self.k_dtheta)?;
-        finite("controller.pid.k_itheta", self.k_itheta)?;
-        positive("controller.pid.delta_max", self.delta_max)?;
-        finite("controller.pid.k_pu", self.k_pu)?;
-        finite("controller.pid.k_iu", self.k_iu)?;
-        finite("controller.pid.fin_effectiveness", self.fin_effectiveness)
+        checks!("controller.pid", self => {
+            non_negative(omega_ref),
+            finite(k_pz),
+            positive(t_z),
+            finite(k_ptheta),
+            finite(k_dtheta),
+            finite(k_itheta),
+            positive(delta_max),
+            finite(k_pu),
+            finite(k_iu),
+            finite(fin_effectiveness),
+        });
+        Ok(())
     }
 }
 

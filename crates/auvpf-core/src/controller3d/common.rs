@@ -6,6 +6,7 @@ use crate::controller::Gains;
 use crate::error::{finite, positive, ParamError};
 use crate::guidance::GuidanceParams;
 use crate::horizontal::HorizontalModel;
+use crate::key::{checks, key};
 use crate::model::VehicleParams;
 use crate::remus100_6dof::Remus100SixDof;
 use crate::saturation::Limits;
@@ -148,12 +149,10 @@ impl CommonParams3d {
         self.limits.validate()?;
         positive("sample_time", self.sample_time)?;
         let g = &self.gains;
-        finite("controller.u_d", g.u_d)?;
-        finite("controller.k1", g.k1)?;
-        finite("controller.k3", g.k3)?;
-        finite("controller.k4", g.k4)?;
-        finite("controller.horizontal.k5", self.horizontal.k5(g))?;
-        finite("controller.horizontal.k6", self.horizontal.k6(g))
+        checks!("controller", g => { finite(u_d), finite(k1), finite(k3), finite(k4) });
+        let h = &self.horizontal;
+        finite(key!("controller.horizontal", h.k5), h.k5(g))?;
+        finite(key!("controller.horizontal", h.k6), h.k6(g))
     }
 }
 

@@ -25,6 +25,7 @@ use super::frame::{Demand3d, Law3d, Nominal3d, PathFollower3d, Sample3d};
 use crate::controller::{EsoParams, NtdParams};
 use crate::differentiator::Ntd;
 use crate::error::{finite, ParamError};
+use crate::key::{key, keyed};
 use crate::observer::ReducedOrderEso;
 use crate::path3::Path3;
 use crate::state3d::Command3d;
@@ -144,36 +145,36 @@ impl Law3d for EsoNtd3dLaw {
         let eso = |key, omega| ReducedOrderEso::new(key, omega, t_s);
         let ntd_r = h.ntd.r.unwrap_or(params.ntd.r);
         let ntd_h = h.ntd.h.unwrap_or(params.ntd.h);
-        finite("controller.horizontal.ntd.r", ntd_r)?;
-        finite("controller.horizontal.ntd.h", ntd_h)?;
+        // The horizontal NTD reuses the vertical group's fields under its own table.
+        let ntd_r = keyed!("controller.horizontal", h => ntd.r, ntd_r);
+        let ntd_h = keyed!("controller.horizontal", h => ntd.h, ntd_h);
+        finite(ntd_r.key, ntd_r.value)?;
+        finite(ntd_h.key, ntd_h.value)?;
         Ok(Self {
             eso: Observers {
-                u: eso("controller.eso.omega1", e.omega1)?,
-                w: eso("controller.eso.omega2", e.omega2)?,
-                q: eso("controller.eso.omega3", e.omega3)?,
-                v_e: eso("controller.eso.omega4", e.omega4)?,
+                u: eso(key!("controller.eso", e.omega1), e.omega1)?,
+                w: eso(key!("controller.eso", e.omega2), e.omega2)?,
+                q: eso(key!("controller.eso", e.omega3), e.omega3)?,
+                v_e: eso(key!("controller.eso", e.omega4), e.omega4)?,
                 v: eso(
-                    "controller.horizontal.eso.omega_v",
+                    key!("controller.horizontal", h => eso.omega_v),
                     h.eso.omega_v.unwrap_or(e.omega2),
                 )?,
                 r: eso(
-                    "controller.horizontal.eso.omega_r",
+                    key!("controller.horizontal", h => eso.omega_r),
                     h.eso.omega_r.unwrap_or(e.omega3),
                 )?,
                 chi_e: eso(
-                    "controller.horizontal.eso.omega_beta",
+                    key!("controller.horizontal", h => eso.omega_beta),
                     h.eso.omega_beta.unwrap_or(e.omega4),
                 )?,
             },
-            ntd_q: Ntd::new(params.ntd.r, params.ntd.h, t_s)?,
-            ntd_r: Ntd::new(ntd_r, ntd_h, t_s).map_err(|err| ParamError {
-                key: match err.key {
-                    "controller.ntd.r" => "controller.horizontal.ntd.r",
-                    "controller.ntd.h" => "controller.horizontal.ntd.h",
-                    other => other,
-                },
-                ..err
-            })?,
+            ntd_q: Ntd::new(
+                keyed!("controller", params => ntd.r),
+                keyed!("controller", params => ntd.h),
+                t_s,
+            )?,
+            ntd_r: Ntd::new(ntd_r, ntd_h, t_s)?,
             k5: c.horizontal.k5(&c.gains),
             k6: c.horizontal.k6(&c.gains),
             initialised: false,

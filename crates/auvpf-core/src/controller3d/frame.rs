@@ -15,6 +15,7 @@ use crate::error::ParamError;
 use crate::euler::EulerTrig;
 use crate::guidance3d::{Guidance3d, Guidance3dState};
 use crate::horizontal::HorizontalDynamics;
+use crate::key::keyed;
 use crate::model::Dynamics;
 use crate::path3::Path3;
 use crate::signal::{Signal, Signals};
@@ -122,8 +123,9 @@ impl<L: Law3d, P: Path3> PathFollower3d<L, P> {
     pub fn new(params: L::Params, path: P, omega0: f64) -> Result<Self, ParamError> {
         let c = L::common(&params);
         c.validate()?;
-        let guidance =
-            Guidance3d::new(&c.gains, c.horizontal.delta(&c.gains), &c.guidance, omega0)?;
+        let delta_h = c.horizontal.delta(&c.gains);
+        let delta_h = keyed!("controller.horizontal", c.horizontal => delta, delta_h);
+        let guidance = Guidance3d::new(&c.gains, delta_h, &c.guidance, omega0)?;
         Ok(Self {
             model: Nominal3d {
                 vertical: c.vehicle.dynamics(),

@@ -1,4 +1,5 @@
 use crate::error::{positive, ParamError, Violation};
+use crate::KeyedValue;
 
 /// √(f64::MAX): the largest d whose square is finite.
 const SQRT_MAX: f64 = 1.3407807929942596e154;
@@ -52,13 +53,18 @@ impl Ntd {
     /// - d = r·h² outside [2.2e-308, 1.3e154]: fhan divides by d and squares it, so a d
     ///   that underflows (h = 1e-300) or whose square overflows (r = 1e300) makes q̇_c
     ///   non-finite from the first sample.
-    pub fn new(r: f64, h: f64, sample_time: f64) -> Result<Self, ParamError> {
-        positive("controller.ntd.r", r)?;
-        positive("controller.ntd.h", h)?;
+    ///
+    /// `r` and `h` carry their keys (`controller.ntd.*` in 2-D, `controller.horizontal.ntd.*`
+    /// for the 3-D heading NTD), which every refusal names.
+    pub fn new(r: KeyedValue, h: KeyedValue, sample_time: f64) -> Result<Self, ParamError> {
+        let (r_key, h_key) = (r.key, h.key);
+        let (r, h) = (r.value, h.value);
+        positive(r_key, r)?;
+        positive(h_key, h)?;
         positive("sample_time", sample_time)?;
         if h <= sample_time / 2.0 {
             return Err(ParamError::new(
-                "controller.ntd.h",
+                h_key,
                 h,
                 Violation::Other(
                     "must exceed sample_time/2: fhan's linear zone (a double pole at -1/h) \
@@ -72,9 +78,9 @@ impl Ntd {
             let decades =
                 |x: f64, usual: f64, power: f64| power * libm::fabs(libm::log10(x / usual));
             let (key, value) = if decades(h, 0.01, 2.0) > decades(r, 100.0, 1.0) {
-                ("controller.ntd.h", h)
+                (h_key, h)
             } else {
-                ("controller.ntd.r", r)
+                (r_key, r)
             };
             return Err(ParamError::new(
                 key,
@@ -171,7 +177,7 @@ mod tests {
     #[test]
     fn tracks_a_step_with_bounded_rate() {
         let (t_s, r) = (1e-3, 100.0);
-        let mut ntd = Ntd::new(r, 0.01, t_s).unwrap();
+        let mut ntd = Ntd::new(KeyedValue::new("r", r), KeyedValue::new("h", 0.01), t_s).unwrap();
         ntd.initialise(0.0);
         let mut max_rate = 0.0f64;
         let mut settled_at = None;
@@ -193,7 +199,7 @@ mod tests {
     #[test]
     fn tracks_a_sinusoid_with_bounded_lag() {
         let (t_s, r) = (1e-3, 100.0);
-        let mut ntd = Ntd::new(r, 0.01, t_s).unwrap();
+        let mut ntd = Ntd::new(KeyedValue::new("r", r), KeyedValue::new("h", 0.01), t_s).unwrap();
         let f = |t: f64| 0.2 * libm::sin(2.0 * t);
         ntd.initialise(f(0.0));
         let (mut worst, mut worst_rate) = (0.0f64, 0.0f64);

@@ -1,4 +1,5 @@
 use crate::error::{non_negative, positive, ParamError, Violation};
+use crate::KeyedValue;
 
 /// The LOS look-ahead Δ: fixed (Eq. 8) or shrinking with the cross-track error
 /// (SPEC §12): Δ(z_e) = (Δ_max − Δ_min) e^{−γ_Δ z_e²} + Δ_min, so the vehicle turns
@@ -19,14 +20,22 @@ pub enum LookAhead {
 }
 
 impl LookAhead {
-    /// An error-dependent look-ahead; refuses Δ_min ≤ 0, Δ_max < Δ_min and γ_Δ < 0.
-    pub fn error_dependent(min: f64, max: f64, gamma: f64) -> Result<Self, ParamError> {
-        positive("controller.guidance.delta_min", min)?;
-        positive("controller.guidance.delta_max", max)?;
-        non_negative("controller.guidance.gamma_delta", gamma)?;
+    /// An error-dependent look-ahead; refuses Δ_min ≤ 0, Δ_max < Δ_min and γ_Δ < 0,
+    /// naming each value's key.
+    pub fn error_dependent(
+        min: KeyedValue,
+        max: KeyedValue,
+        gamma: KeyedValue,
+    ) -> Result<Self, ParamError> {
+        let max_key = max.key;
+        let (min, max, gamma) = (
+            positive(min.key, min.value).map(|()| min.value)?,
+            positive(max.key, max.value).map(|()| max.value)?,
+            non_negative(gamma.key, gamma.value).map(|()| gamma.value)?,
+        );
         if max < min {
             return Err(ParamError::new(
-                "controller.guidance.delta_max",
+                max_key,
                 max,
                 Violation::Other("must be >= controller.guidance.delta_min"),
             ));
@@ -51,9 +60,18 @@ impl LookAhead {
 mod tests {
     use super::*;
 
+    /// Δ_min, Δ_max, γ_Δ under their `controller.guidance.*` keys.
+    fn error_dependent(min: f64, max: f64, gamma: f64) -> Result<LookAhead, ParamError> {
+        LookAhead::error_dependent(
+            KeyedValue::new("controller.guidance.delta_min", min),
+            KeyedValue::new("controller.guidance.delta_max", max),
+            KeyedValue::new("controller.guidance.gamma_delta", gamma),
+        )
+    }
+
     #[test]
     fn shrinks_with_the_error_and_its_slope_is_the_derivative() {
-        let l = LookAhead::error_dependent(2.0, 10.0, 0.1).unwrap();
+        let l = error_dependent(2.0, 10.0, 0.1).unwrap();
         assert_eq!(l.at(0.0), (10.0, 0.0));
         assert!((l.at(100.0).0 - 2.0).abs() < 1e-12);
         for z in [-3.0, -0.5, 0.7, 4.0] {
@@ -66,10 +84,10 @@ mod tests {
 
     #[test]
     fn refuses_inverted_bounds() {
-        let e = LookAhead::error_dependent(5.0, 4.0, 1.0).unwrap_err();
+        let e = error_dependent(5.0, 4.0, 1.0).unwrap_err();
         assert_eq!(e.key, "controller.guidance.delta_max");
         assert_eq!(
-            LookAhead::error_dependent(0.0, 4.0, 1.0).unwrap_err().key,
+            error_dependent(0.0, 4.0, 1.0).unwrap_err().key,
             "controller.guidance.delta_min"
         );
     }

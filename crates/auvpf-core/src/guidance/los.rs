@@ -1,4 +1,5 @@
 use crate::error::{positive, ParamError, Violation};
+use crate::KeyedValue;
 
 /// Eq. (8): line-of-sight law v_LOS = atan(z_e/Δ).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -16,12 +17,14 @@ impl Los {
     /// overflows.
     pub const RANGE: (f64, f64) = (1.4916681462400413e-154, 1.3407807929942596e154);
 
-    /// Validates Δ within [`Los::RANGE`].
-    pub fn new(delta: f64) -> Result<Self, ParamError> {
-        positive("controller.delta", delta)?;
+    /// Validates Δ within [`Los::RANGE`]; refusals name `delta`'s key
+    /// (`controller.delta`, or `controller.horizontal.delta` in 3-D).
+    pub fn new(delta: KeyedValue) -> Result<Self, ParamError> {
+        let (key, delta) = (delta.key, delta.value);
+        positive(key, delta)?;
         if !(Self::RANGE.0..=Self::RANGE.1).contains(&delta) {
             return Err(ParamError::new(
-                "controller.delta",
+                key,
                 delta,
                 Violation::Other(
                     "must lie within [1.5e-154, 1.3e154] m: v_LOS's rate divides by the square of it",
@@ -50,7 +53,7 @@ mod tests {
 
     #[test]
     fn rate_is_derivative_of_angle() {
-        let los = Los::new(11.12).unwrap();
+        let los = Los::new(KeyedValue::new("controller.delta", 11.12)).unwrap();
         for z in [-20.0, -1.0, 0.0, 0.3, 5.0] {
             let h = 1e-6;
             let fd = (los.angle(z + h) - los.angle(z - h)) / (2.0 * h);
@@ -61,7 +64,12 @@ mod tests {
 
     #[test]
     fn refuses_non_positive_delta() {
-        assert_eq!(Los::new(0.0).unwrap_err().key, "controller.delta");
-        assert!(Los::new(f64::NAN).is_err());
+        assert_eq!(
+            Los::new(KeyedValue::new("controller.delta", 0.0))
+                .unwrap_err()
+                .key,
+            "controller.delta"
+        );
+        assert!(Los::new(KeyedValue::new("controller.delta", f64::NAN)).is_err());
     }
 }

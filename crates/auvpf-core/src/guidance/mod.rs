@@ -16,6 +16,8 @@ pub use los::Los;
 pub use virtual_target::VirtualTarget;
 
 use crate::error::{finite, non_negative, positive, ParamError, Violation};
+use crate::key::{checks, key, keyed};
+use crate::KeyedValue;
 
 use crate::frenet::FrenetErrors;
 use crate::math::wrap_angle;
@@ -177,24 +179,36 @@ pub struct Guidance {
 impl Guidance {
     /// The guidance with look-ahead `delta` (m, Eq. 8), law `p`, and the virtual target
     /// `target`; errors name the `controller.guidance.*` key.
-    pub fn new(delta: f64, p: &GuidanceParams, target: VirtualTarget) -> Result<Self, ParamError> {
+    pub fn new(
+        delta: KeyedValue,
+        p: &GuidanceParams,
+        target: VirtualTarget,
+    ) -> Result<Self, ParamError> {
         let los = Los::new(delta)?;
         let law = match p.kind {
             GuidanceKind::Los => LosLaw::Los,
             GuidanceKind::Ilos => {
-                non_negative("controller.guidance.kappa", p.kappa)?;
-                finite("controller.guidance.z_int0", p.z_int0)?;
+                checks!("controller.guidance", p => {
+                    non_negative(kappa),
+                    finite(z_int0),
+                });
                 LosLaw::Ilos(Ilos { kappa: p.kappa })
             }
             GuidanceKind::Alos => {
-                non_negative("controller.guidance.gamma", p.gamma)?;
-                positive("controller.guidance.bound", p.bound)?;
-                finite("controller.guidance.alpha_hat0", p.alpha_hat0)?;
+                checks!("controller.guidance", p => {
+                    non_negative(gamma),
+                    positive(bound),
+                    finite(alpha_hat0),
+                });
                 if p.alpha_hat0.abs() > p.bound {
                     return Err(ParamError::new(
-                        "controller.guidance.alpha_hat0",
+                        key!("controller.guidance", p.alpha_hat0),
                         p.alpha_hat0,
-                        Violation::Other("must lie within ±controller.guidance.bound"),
+                        Violation::Other(key!(
+                            text "must lie within ±",
+                            "controller.guidance",
+                            p => bound
+                        )),
                     ));
                 }
                 LosLaw::Alos(Alos {
@@ -203,11 +217,17 @@ impl Guidance {
                 })
             }
         };
-        non_negative("controller.guidance.gamma_delta", p.gamma_delta)?;
+        checks!("controller.guidance", p => {
+            non_negative(gamma_delta),
+        });
         let lookahead = if p.gamma_delta > 0.0 {
-            LookAhead::error_dependent(p.delta_min, p.delta_max, p.gamma_delta)?
+            LookAhead::error_dependent(
+                keyed!("controller.guidance", p.delta_min),
+                keyed!("controller.guidance", p.delta_max),
+                keyed!("controller.guidance", p.gamma_delta),
+            )?
         } else {
-            LookAhead::Fixed(delta)
+            LookAhead::Fixed(delta.value)
         };
         let s0 = p.initial_state();
         Ok(Self {
@@ -336,8 +356,18 @@ impl Guidance {
 mod tests {
     use super::*;
 
+    /// Δ under `controller.delta`, m.
+    fn delta(value: f64) -> KeyedValue {
+        KeyedValue::new("controller.delta", value)
+    }
+
+    /// k2 under `controller.k2`, 1/s.
+    fn k2(value: f64) -> KeyedValue {
+        KeyedValue::new("controller.k2", value)
+    }
+
     fn guidance(p: GuidanceParams) -> Guidance {
-        Guidance::new(4.0, &p, VirtualTarget::new(1.0, 0.0).unwrap()).unwrap()
+        Guidance::new(delta(4.0), &p, VirtualTarget::new(k2(1.0), 0.0).unwrap()).unwrap()
     }
 
     /// v̇_LOS is the exact derivative of v_LOS along any motion: check it against a
@@ -446,8 +476,8 @@ mod tests {
 
     #[test]
     fn parameters_are_refused_by_key() {
-        let target = VirtualTarget::new(1.0, 0.0).unwrap();
-        let with = |p: GuidanceParams| Guidance::new(4.0, &p, target).unwrap_err().key;
+        let target = VirtualTarget::new(k2(1.0), 0.0).unwrap();
+        let with = |p: GuidanceParams| Guidance::new(delta(4.0), &p, target).unwrap_err().key;
         let d = GuidanceParams::DEFAULT;
         assert_eq!(
             with(GuidanceParams {

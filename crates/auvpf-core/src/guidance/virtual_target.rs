@@ -1,5 +1,6 @@
 use crate::error::{finite, ParamError};
 use crate::frenet::FrenetErrors;
+use crate::KeyedValue;
 
 /// Eq. (9): virtual-target law ṡ = U cos v_e + k2 x_e, with ω̇ = ṡ·dω/ds (Eq. 34).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -11,9 +12,10 @@ pub struct VirtualTarget {
 }
 
 impl VirtualTarget {
-    /// A target at ω = `omega0` with gain k2.
-    pub fn new(k2: f64, omega0: f64) -> Result<Self, ParamError> {
-        finite("controller.k2", k2)?;
+    /// A target at ω = `omega0` with gain k2 (refusals name `k2`'s key and, for ω0,
+    /// `initial.omega`: the simulator's initial state, which no core type holds).
+    pub fn new(k2: KeyedValue, omega0: f64) -> Result<Self, ParamError> {
+        let k2 = finite(k2.key, k2.value).map(|()| k2.value)?;
         finite("initial.omega", omega0)?;
         Ok(Self { k2, omega: omega0 })
     }
