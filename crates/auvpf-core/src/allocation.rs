@@ -11,6 +11,7 @@
 
 use crate::elementary::sqrt;
 use crate::error::{positive, ParamError, Violation};
+use crate::key::{checks, key};
 use crate::remus100::Remus100;
 use crate::saturation::clip;
 use crate::state::{ActuatorCommand, Command};
@@ -50,14 +51,16 @@ impl FinPropellerParams {
 
     /// Checks every value is finite and positive; errors name the `vehicle.actuators.*` key.
     pub fn validate(&self) -> Result<(), ParamError> {
-        positive("vehicle.actuators.T_n", self.t_n)?;
-        positive("vehicle.actuators.T_delta", self.t_delta)?;
-        positive("vehicle.actuators.delta_max", self.delta_max)?;
-        positive("vehicle.actuators.delta_rate_max", self.delta_rate_max)?;
-        positive("vehicle.actuators.n_max", self.n_max)?;
+        checks!("vehicle.actuators", self => {
+            positive(t_n as T_n),
+            positive(t_delta as T_delta),
+            positive(delta_max),
+            positive(delta_rate_max),
+            positive(n_max),
+        });
         if self.delta_max >= core::f64::consts::FRAC_PI_2 {
             return Err(ParamError::new(
-                "vehicle.actuators.delta_max",
+                key!("vehicle.actuators", self.delta_max),
                 self.delta_max,
                 Violation::Other("must be < π/2 rad: a stern plane beyond 90° has no meaning"),
             ));

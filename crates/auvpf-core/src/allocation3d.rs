@@ -8,6 +8,7 @@
 
 use crate::allocation::{FinPropeller, FinPropellerParams};
 use crate::error::{positive, ParamError, Violation};
+use crate::key::key;
 use crate::remus100_6dof::Remus100SixDof;
 use crate::saturation::clip;
 use crate::state3d::{Command3d, Fins};
@@ -79,12 +80,19 @@ impl SixDofActuatorParams {
     pub fn validate(&self) -> Result<(), ParamError> {
         self.stern().validate()?;
         let r = self.rudder();
-        positive("vehicle.actuators.rudder_T_delta", r.t_delta)?;
-        positive("vehicle.actuators.rudder_delta_max", r.delta_max)?;
-        positive("vehicle.actuators.rudder_delta_rate_max", r.delta_rate_max)?;
+        positive(
+            key!("vehicle.actuators", self.rudder_t_delta as rudder_T_delta),
+            r.t_delta,
+        )?;
+        positive(
+            key!("vehicle.actuators", self.rudder_delta_max),
+            r.delta_max,
+        )?;
+        let rate_key = key!("vehicle.actuators", self.rudder_delta_rate_max);
+        positive(rate_key, r.delta_rate_max)?;
         if r.delta_max >= core::f64::consts::FRAC_PI_2 {
             return Err(ParamError::new(
-                "vehicle.actuators.rudder_delta_max",
+                key!("vehicle.actuators", self.rudder_delta_max),
                 r.delta_max,
                 Violation::Other("must be < π/2 rad: a rudder beyond 90° has no meaning"),
             ));

@@ -8,6 +8,7 @@
 //! (m11 from the vertical-plane model, [`crate::model::VehicleParams`]).
 
 use crate::error::{non_negative, positive, ParamError};
+use crate::key::checks;
 
 /// The horizontal-plane nominal model: the `vehicle.horizontal.*` keys.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -59,12 +60,15 @@ impl HorizontalModel {
 
     /// Checks masses > 0 and damping ≥ 0; errors name the `vehicle.horizontal.*` key.
     pub fn validate(&self) -> Result<(), ParamError> {
-        positive("vehicle.horizontal.m22", self.m22)?;
-        positive("vehicle.horizontal.m33", self.m33)?;
-        non_negative("vehicle.horizontal.d22", self.d22)?;
-        non_negative("vehicle.horizontal.d33", self.d33)?;
-        non_negative("vehicle.horizontal.dv2", self.dv2)?;
-        non_negative("vehicle.horizontal.dr2", self.dr2)
+        checks!("vehicle.horizontal", self => {
+            positive(m22),
+            positive(m33),
+            non_negative(d22),
+            non_negative(d33),
+            non_negative(dv2),
+            non_negative(dr2),
+        });
+        Ok(())
     }
 
     /// The model with surge mass `m11` (kg), prepared for many evaluations.

@@ -16,10 +16,15 @@
 //!   `controller.horizontal.*` over the vertical keys) names its keys without retyping them;
 //! - `key!(text "must lie within ±", "controller.guidance", p => bound)` is the message
 //!   `"must lie within ±controller.guidance.bound"`, for a violation that names another key;
+//! - `key!("navigation.noise", for ChannelSd => x)` is `"navigation.noise.x"` in a
+//!   constant, where no value is at hand (the field of the type is still checked);
 //! - `checks!("controller.smc", self => { positive(phi_u), finite(lambda) })` runs each
 //!   check on `(key, value)` in order and returns the first refusal with `?`; extra
 //!   arguments follow the field (`sampled_gain(k1, t)`). It must stand in a function that
-//!   returns `Result<_, ParamError>`.
+//!   returns `Result<_, ParamError>`;
+//! - a field whose serde name differs (`#[serde(rename = "B")] pub b`) is spelled with
+//!   `as`: `key!("vehicle", self.b as B)`, `checks!("vehicle", self => { finite(b as B) })`;
+//!   the field is still borrowed, and the sim test below catches a rename that disagrees.
 //!
 //! ```ignore
 //! fn validate(&self) -> Result<(), ParamError> {
@@ -29,17 +34,39 @@
 //! ```
 //!
 //! Keys are static strings (`concat!` + `stringify!`), so checks allocate nothing and
-//! the core stays `no_std`. The serde name of each field equals its Rust name (no
-//! `rename` on parameter structs); the sim test `tests/param_keys.rs` checks that every
-//! key a check reports is a key of a resolved scenario.
+//! the core stays `no_std`. The sim test `crates/auvpf-sim/tests/param_keys.rs` checks
+//! that every numeric key of the built-in scenarios, set to NaN, is refused under exactly
+//! that key.
 
 /// The dotted key of a parameter field: `key!("table", base.field)` or
 /// `key!("table", base => field.sub)`. See the [module docs](self).
 macro_rules! key {
+    // In a constant, where no value is at hand: `key!("navigation.noise", for ChannelSd => x)`
+    // names field `x` of the type (a rename fails to compile) under that table.
+    ($table:literal, for $ty:ty => $($field:ident).+ $(as $name:ident)?) => {{
+        let _ = |p: &$ty| {
+            let _ = &p$(.$field)+;
+        };
+        $crate::key::key!(@spell $table, $($field).+ $(as $name)?)
+    }};
+    (@spell $table:literal, $field:ident as $name:ident) => {
+        concat!($table, ".", stringify!($name))
+    };
+    (@spell $table:literal, $($field:ident).+) => {
+        concat!($table $(, ".", stringify!($field))+)
+    };
     // A message naming the key: `key!(text "must lie within ±", "table", base => field)`.
     (text $text:literal, $table:literal, $base:expr => $($field:ident).+) => {{
         let _ = &($base)$(.$field)+;
         concat!($text, $table $(, ".", stringify!($field))+)
+    }};
+    // A field serde renames (`#[serde(rename = "B")] pub b`): `key!("vehicle", self.b as B)`.
+    ($table:literal, $base:ident . $field:ident as $name:ident) => {
+        $crate::key::key!($table, $base => $field as $name)
+    };
+    ($table:literal, $base:expr => $field:ident as $name:ident) => {{
+        let _ = &($base).$field;
+        concat!($table, ".", stringify!($name))
     }};
     ($table:literal, $base:ident . $field:ident) => {
         $crate::key::key!($table, $base => $field)
@@ -59,11 +86,11 @@ pub(crate) use key;
 /// the first refusal with `?`. See the [module docs](self).
 macro_rules! checks {
     ($table:literal, $base:expr => {
-        $($check:ident ( $($field:ident).+ $(, $extra:expr)* )),* $(,)?
+        $($check:ident ( $($field:ident).+ $(as $name:ident)? $(, $extra:expr)* )),* $(,)?
     }) => {
         $(
             $check(
-                $crate::key::key!($table, $base => $($field).+),
+                $crate::key::key!($table, $base => $($field).+ $(as $name)?),
                 ($base)$(.$field)+
                 $(, $extra)*
             )?;
@@ -153,6 +180,12 @@ mod tests {
             "controller.horizontal.ntd.r"
         );
         assert_eq!(key!("controller", &t => k1), "controller.k1");
+        assert_eq!(key!("vehicle", t.phi_u as B), "vehicle.B");
+        const K: [&str; 2] = [
+            key!("c", for Table => ntd.r),
+            key!("c", for Table => k1 as K1),
+        ];
+        assert_eq!(K, ["c.ntd.r", "c.K1"]);
     }
 
     #[test]

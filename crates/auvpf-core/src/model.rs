@@ -6,6 +6,7 @@
 //! NOTE: the paper prints `d_w3/m_23` in F12; `m_23` is a typo for `m_22` (SPEC §2).
 
 use crate::error::{finite, non_negative, positive, ParamError, Violation};
+use crate::key::{checks, key};
 pub use crate::state::BodyState;
 
 /// Rigid-body and hydrodynamic parameters (Table 2); the `[vehicle]` keys of a scenario
@@ -90,24 +91,24 @@ impl VehicleParams {
     /// Checks masses/inertias > 0, damping ≥ 0, B and L finite; errors name the
     /// `vehicle.*` key.
     pub fn validate(&self) -> Result<(), ParamError> {
-        positive("vehicle.m11", self.m11)?;
-        positive("vehicle.m22", self.m22)?;
-        positive("vehicle.m33", self.m33)?;
-        for (key, v) in [
-            ("vehicle.d11", self.d11),
-            ("vehicle.d22", self.d22),
-            ("vehicle.d33", self.d33),
-            ("vehicle.du2", self.du2),
-            ("vehicle.du3", self.du3),
-            ("vehicle.dw2", self.dw2),
-            ("vehicle.dw3", self.dw3),
-            ("vehicle.dq2", self.dq2),
-            ("vehicle.dq3", self.dq3),
-        ] {
-            non_negative(key, v)?;
-        }
-        finite("vehicle.B", self.b)?;
-        finite("vehicle.L", self.l)?;
+        checks!("vehicle", self => {
+            positive(m11),
+            positive(m22),
+            positive(m33),
+        });
+        checks!("vehicle", self => {
+            non_negative(d11),
+            non_negative(d22),
+            non_negative(d33),
+            non_negative(du2),
+            non_negative(du3),
+            non_negative(dw2),
+            non_negative(dw3),
+            non_negative(dq2),
+            non_negative(dq3),
+            finite(b as B),
+            finite(l as L),
+        });
         self.coefficients_are_finite()
     }
 
@@ -118,9 +119,9 @@ impl VehicleParams {
     fn coefficients_are_finite(&self) -> Result<(), ParamError> {
         let d = self.dynamics();
         let masses = [
-            ("vehicle.m11", self.m11, d.f11),
-            ("vehicle.m22", self.m22, d.f12),
-            ("vehicle.m33", self.m33, d.f13),
+            (key!("vehicle", self.m11), self.m11, d.f11),
+            (key!("vehicle", self.m22), self.m22, d.f12),
+            (key!("vehicle", self.m33), self.m33, d.f13),
         ];
         for (key, mass, ratios) in masses {
             if !ratios.iter().all(|r| r.is_finite()) {

@@ -5,6 +5,7 @@
 //! user-defined path needs nothing else.
 
 use crate::error::{positive, ParamError};
+use crate::key::checks;
 
 /// A path point and its ω-derivatives (z down), m, m/unit ω, m/unit ω².
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -162,7 +163,10 @@ impl TanhPath {
 
     /// Checks the width is positive (`path.width`).
     pub fn validate(&self) -> Result<(), ParamError> {
-        positive("path.width", self.width)
+        checks!("path", self => {
+            positive(width),
+        });
+        Ok(())
     }
 }
 

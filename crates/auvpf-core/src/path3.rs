@@ -12,7 +12,8 @@
 //! [`Lawnmower`] (a survey), and [`InVerticalPlane`], any vertical-plane [`Path`] at y = 0.
 
 use crate::elementary::{atan2, cos, sin, sin_cos, sqrt};
-use crate::error::{positive, ParamError};
+use crate::error::{finite, positive, ParamError};
+use crate::key::{checks, key};
 use crate::path::Path;
 use core::f64::consts::PI;
 
@@ -178,11 +179,13 @@ impl Helix {
 
     /// Checks the radius (`path.radius`) and that every value is finite.
     pub fn validate(&self) -> Result<(), ParamError> {
-        positive("path.radius", self.radius)?;
-        crate::error::finite("path.climb_per_turn", self.climb_per_turn)?;
-        crate::error::finite("path.phase", self.phase)?;
+        checks!("path", self => {
+            positive(radius),
+            finite(climb_per_turn),
+            finite(phase),
+        });
         for c in self.centre {
-            crate::error::finite("path.centre", c)?;
+            finite(key!("path", self.centre), c)?;
         }
         Ok(())
     }
@@ -292,13 +295,14 @@ impl Lawnmower {
 
     /// Checks lengths > 0, at least one leg and finite values; errors name `path.*`.
     pub fn validate(&self) -> Result<(), ParamError> {
-        positive("path.leg_length", self.leg_length)?;
-        positive("path.spacing", self.spacing)?;
-        positive("path.legs", f64::from(self.legs))?;
-        crate::error::finite("path.heading", self.heading)?;
-        crate::error::finite("path.depth", self.depth)?;
-        crate::error::finite("path.start", self.start[0])?;
-        crate::error::finite("path.start", self.start[1])
+        checks!("path", self => {
+            positive(leg_length),
+            positive(spacing),
+        });
+        positive(key!("path", self.legs), f64::from(self.legs))?;
+        checks!("path", self => { finite(heading), finite(depth) });
+        finite(key!("path", self.start), self.start[0])?;
+        finite(key!("path", self.start), self.start[1])
     }
 
     /// Total length, m: N L + (N − 1) π s/2.

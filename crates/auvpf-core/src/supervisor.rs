@@ -35,6 +35,7 @@
 //! allocation; [`Supervisor::telemetry`] reports the last decision's signals.
 
 use crate::error::{finite, non_negative, positive, ParamError, Violation};
+use crate::key::{checks, key};
 use crate::state::{ActuatorCommand, Command, Measurement, State};
 
 /// Supervisor mode, in order of severity (its `mode` column code in parentheses).
@@ -236,57 +237,69 @@ impl Default for SupervisorParams {
 impl SupervisorParams {
     /// Checks every key, naming the first that is wrong (`supervisor.depth_max`).
     pub fn validate(&self) -> Result<(), ParamError> {
-        non_negative("supervisor.depth_min", self.depth_min)?;
-        finite("supervisor.depth_max", self.depth_max)?;
+        checks!("supervisor", self => {
+            non_negative(depth_min),
+            finite(depth_max),
+        });
         if self.depth_max <= self.depth_min {
             return Err(ParamError::new(
-                "supervisor.depth_max",
+                key!("supervisor", self.depth_max),
                 self.depth_max,
-                Violation::Other("must be > supervisor.depth_min"),
+                Violation::Other(key!(text "must be > ", "supervisor", self => depth_min)),
             ));
         }
-        positive("supervisor.pitch_max", self.pitch_max)?;
+        checks!("supervisor", self => {
+            positive(pitch_max),
+        });
         if self.pitch_max > core::f64::consts::PI {
             return Err(ParamError::new(
-                "supervisor.pitch_max",
+                key!("supervisor", self.pitch_max),
                 self.pitch_max,
                 Violation::Other("must be <= pi rad"),
             ));
         }
-        positive("supervisor.depth_rate_max", self.depth_rate_max)?;
-        positive("supervisor.stale_timeout", self.stale_timeout)?;
-        finite("supervisor.stale_abort", self.stale_abort)?;
+        checks!("supervisor", self => {
+            positive(depth_rate_max),
+            positive(stale_timeout),
+            finite(stale_abort),
+        });
         if self.stale_abort < self.stale_timeout {
             return Err(ParamError::new(
-                "supervisor.stale_abort",
+                key!("supervisor", self.stale_abort),
                 self.stale_abort,
-                Violation::Other("must be >= supervisor.stale_timeout"),
+                Violation::Other(key!(text "must be >= ", "supervisor", self => stale_timeout)),
             ));
         }
-        positive("supervisor.freeze_depth", self.freeze_depth)?;
-        positive("supervisor.freeze_pitch", self.freeze_pitch)?;
-        positive("supervisor.saturation_timeout", self.saturation_timeout)?;
-        positive("supervisor.degraded_timeout", self.degraded_timeout)?;
-        positive("supervisor.degraded_thrust", self.degraded_thrust)?;
+        checks!("supervisor", self => {
+            positive(freeze_depth),
+            positive(freeze_pitch),
+            positive(saturation_timeout),
+            positive(degraded_timeout),
+            positive(degraded_thrust),
+        });
         if self.degraded_thrust > 1.0 {
             return Err(ParamError::new(
-                "supervisor.degraded_thrust",
+                key!("supervisor", self.degraded_thrust),
                 self.degraded_thrust,
                 Violation::Other("must be <= 1"),
             ));
         }
-        non_negative("supervisor.abort.reverse", self.abort.reverse)?;
+        checks!("supervisor.abort", self.abort => {
+            non_negative(reverse),
+        });
         if self.abort.reverse > 1.0 {
             return Err(ParamError::new(
-                "supervisor.abort.reverse",
+                key!("supervisor.abort", self.abort.reverse),
                 self.abort.reverse,
                 Violation::Other("must be <= 1"),
             ));
         }
-        finite("supervisor.abort.fin", self.abort.fin)?;
+        checks!("supervisor.abort", self.abort => {
+            finite(fin),
+        });
         if self.abort.fin.abs() > 1.0 {
             return Err(ParamError::new(
-                "supervisor.abort.fin",
+                key!("supervisor.abort", self.abort.fin),
                 self.abort.fin,
                 Violation::Other("must lie in [-1, 1]"),
             ));

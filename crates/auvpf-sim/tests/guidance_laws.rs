@@ -6,6 +6,7 @@
 use auvpf_core::controller::Measurement;
 use auvpf_core::guidance::{Guidance, VirtualTarget};
 use auvpf_core::path::Path;
+use auvpf_core::KeyedValue;
 use auvpf_sim::build;
 use auvpf_sim::recorder::MemorySink;
 use auvpf_sim::{builtin, run, Scenario};
@@ -42,8 +43,14 @@ fn rate_matches_difference(sets: &[&str]) -> f64 {
     );
     let path = build::path(&s).unwrap();
     let g = &s.controller.gains;
-    let target = VirtualTarget::new(g.k2, s.initial.omega).unwrap();
-    let mut guidance = Guidance::new(g.delta, &s.controller.guidance, target).unwrap();
+    let target =
+        VirtualTarget::new(KeyedValue::new("controller.k2", g.k2), s.initial.omega).unwrap();
+    let mut guidance = Guidance::new(
+        KeyedValue::new("controller.delta", g.delta),
+        &s.controller.guidance,
+        target,
+    )
+    .unwrap();
     let (mut angle, mut rate) = (Vec::new(), Vec::new());
     for k in 0..sink.len() {
         let m = Measurement {

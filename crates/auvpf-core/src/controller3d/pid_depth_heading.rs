@@ -36,6 +36,7 @@ use super::common::CommonParams3d;
 use super::frame::{Demand3d, Law3d, Nominal3d, PathFollower3d, Sample3d};
 use crate::controller::PidGains;
 use crate::error::{finite, non_negative, positive, ParamError};
+use crate::key::checks;
 use crate::math::{sign, wrap_angle};
 use crate::path3::Path3;
 use crate::state3d::Command3d;
@@ -108,15 +109,18 @@ impl HeadingSmcGains {
 
     /// Checks every gain; errors name the `controller.heading.*` key.
     pub fn validate(&self) -> Result<(), ParamError> {
-        non_negative("controller.heading.omega_ref", self.omega_ref)?;
-        non_negative("controller.heading.zeta_ref", self.zeta_ref)?;
-        positive("controller.heading.r_max", self.r_max)?;
-        finite("controller.heading.lambda", self.lambda)?;
-        positive("controller.heading.phi_b", self.phi_b)?;
-        finite("controller.heading.k_d", self.k_d)?;
-        finite("controller.heading.k_sigma", self.k_sigma)?;
-        positive("controller.heading.k_nomoto", self.k_nomoto)?;
-        finite("controller.heading.t_nomoto", self.t_nomoto)
+        checks!("controller.heading", self => {
+            non_negative(omega_ref),
+            non_negative(zeta_ref),
+            positive(r_max),
+            finite(lambda),
+            positive(phi_b),
+            finite(k_d),
+            finite(k_sigma),
+            positive(k_nomoto),
+            finite(t_nomoto),
+        });
+        Ok(())
     }
 }
 

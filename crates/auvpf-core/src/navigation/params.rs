@@ -3,6 +3,7 @@
 
 use super::channel::{Channel, StateIndex, N};
 use crate::error::{non_negative, positive, ParamError, Violation};
+use crate::key::{checks, key};
 use crate::model::VehicleParams;
 
 /// The χ² 99.9 % point of one degree of freedom, the default gate of a scalar channel:
@@ -314,8 +315,10 @@ impl FilterParams {
 
     /// Checks every key; errors name it (`navigation.noise.u`, `navigation.gate`, …).
     pub fn validate(&self) -> Result<(), ParamError> {
-        positive("navigation.gate", self.gate)?;
-        positive("navigation.timeout", self.timeout)?;
+        checks!("navigation", self => {
+            positive(gate),
+            positive(timeout),
+        });
         for (key, v) in OUTPUT_TAU_KEYS.iter().zip(self.output_tau.values()) {
             non_negative(key, v)?;
         }
@@ -333,63 +336,54 @@ impl Default for FilterParams {
     }
 }
 
+/// The keys of a [`ChannelSd`] table (`$table.<ch>`) in [`Channel`] order.
+macro_rules! channel_keys {
+    ($table:literal) => {
+        [
+            key!($table, for ChannelSd => x),
+            key!($table, for ChannelSd => z),
+            key!($table, for ChannelSd => theta),
+            key!($table, for ChannelSd => u),
+            key!($table, for ChannelSd => w),
+            key!($table, for ChannelSd => q),
+        ]
+    };
+}
+
+/// The keys of a [`StateSd`] table (`$table.<state>`) in [`StateIndex`] order.
+macro_rules! state_keys {
+    ($table:literal) => {
+        [
+            key!($table, for StateSd => x),
+            key!($table, for StateSd => z),
+            key!($table, for StateSd => theta),
+            key!($table, for StateSd => u),
+            key!($table, for StateSd => w),
+            key!($table, for StateSd => q),
+            key!($table, for StateSd => d_u),
+            key!($table, for StateSd => d_w),
+            key!($table, for StateSd => d_q),
+            key!($table, for StateSd => b_x),
+            key!($table, for StateSd => b_z),
+            key!($table, for StateSd => b_theta),
+            key!($table, for StateSd => b_q),
+            key!($table, for StateSd => v_x as V_x),
+            key!($table, for StateSd => v_z as V_z),
+        ]
+    };
+}
+
 /// `navigation.noise.<ch>` in [`Channel`] order.
-pub const NOISE_KEYS: [&str; 6] = [
-    "navigation.noise.x",
-    "navigation.noise.z",
-    "navigation.noise.theta",
-    "navigation.noise.u",
-    "navigation.noise.w",
-    "navigation.noise.q",
-];
+pub const NOISE_KEYS: [&str; 6] = channel_keys!("navigation.noise");
 
 /// `navigation.output_tau.<ch>` in [`Channel`] order.
-pub const OUTPUT_TAU_KEYS: [&str; 6] = [
-    "navigation.output_tau.x",
-    "navigation.output_tau.z",
-    "navigation.output_tau.theta",
-    "navigation.output_tau.u",
-    "navigation.output_tau.w",
-    "navigation.output_tau.q",
-];
+pub const OUTPUT_TAU_KEYS: [&str; 6] = channel_keys!("navigation.output_tau");
 
 /// `navigation.process.<state>` in [`StateIndex`] order.
-pub const PROCESS_KEYS: [&str; N] = [
-    "navigation.process.x",
-    "navigation.process.z",
-    "navigation.process.theta",
-    "navigation.process.u",
-    "navigation.process.w",
-    "navigation.process.q",
-    "navigation.process.d_u",
-    "navigation.process.d_w",
-    "navigation.process.d_q",
-    "navigation.process.b_x",
-    "navigation.process.b_z",
-    "navigation.process.b_theta",
-    "navigation.process.b_q",
-    "navigation.process.V_x",
-    "navigation.process.V_z",
-];
+pub const PROCESS_KEYS: [&str; N] = state_keys!("navigation.process");
 
 /// `navigation.initial.<state>` in [`StateIndex`] order.
-pub const INITIAL_KEYS: [&str; N] = [
-    "navigation.initial.x",
-    "navigation.initial.z",
-    "navigation.initial.theta",
-    "navigation.initial.u",
-    "navigation.initial.w",
-    "navigation.initial.q",
-    "navigation.initial.d_u",
-    "navigation.initial.d_w",
-    "navigation.initial.d_q",
-    "navigation.initial.b_x",
-    "navigation.initial.b_z",
-    "navigation.initial.b_theta",
-    "navigation.initial.b_q",
-    "navigation.initial.V_x",
-    "navigation.initial.V_z",
-];
+pub const INITIAL_KEYS: [&str; N] = state_keys!("navigation.initial");
 
 /// Everything a [`super::Navigator`] needs: the sample period, the controller's nominal
 /// model (the prediction uses it, SPEC §15) and the filter's tuning.
@@ -430,6 +424,7 @@ impl Default for NavigatorParams {
 /// Refusal of a history of no entries.
 pub(crate) const fn empty_history() -> ParamError {
     ParamError::new(
+        // The simulator's key (`navigation.history`): no core type holds it.
         "navigation.history",
         0.0,
         Violation::Other("needs at least one entry (the current sample)"),
