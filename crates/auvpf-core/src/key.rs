@@ -26,7 +26,7 @@
 //!   `as`: `key!("vehicle", self.b as B)`, `checks!("vehicle", self => { finite(b as B) })`;
 //!   the field is still borrowed, and the sim test below catches a rename that disagrees.
 //!
-//! ```ignore
+//! ```text
 //! fn validate(&self) -> Result<(), ParamError> {
 //!     checks!("controller.smc", self => { non_negative(eta_u), positive(phi_u) });
 //!     Ok(())

@@ -18,6 +18,7 @@
 //! moment); level flight at 1.5 m/s needs θ = −3.27° and δ = −11.5°.
 
 use crate::error::{finite, non_negative, positive, ParamError};
+use crate::key::key;
 use crate::model::{Accel, VehicleParams};
 use crate::state::BodyState;
 
@@ -198,31 +199,13 @@ impl Remus100 {
 
     /// Every coefficient with its key (`remus100.<name>`), in declaration order.
     fn named(&self) -> [(&'static str, f64); 23] {
-        [
-            ("remus100.W", self.W),
-            ("remus100.B", self.B),
-            ("remus100.I_yy", self.I_yy),
-            ("remus100.z_g", self.z_g),
-            ("remus100.X_udot", self.X_udot),
-            ("remus100.Z_wdot", self.Z_wdot),
-            ("remus100.Z_qdot", self.Z_qdot),
-            ("remus100.M_wdot", self.M_wdot),
-            ("remus100.M_qdot", self.M_qdot),
-            ("remus100.X_uu", self.X_uu),
-            ("remus100.X_wq", self.X_wq),
-            ("remus100.X_qq", self.X_qq),
-            ("remus100.Z_ww", self.Z_ww),
-            ("remus100.Z_qq", self.Z_qq),
-            ("remus100.Z_uw", self.Z_uw),
-            ("remus100.Z_uq", self.Z_uq),
-            ("remus100.M_ww", self.M_ww),
-            ("remus100.M_qq", self.M_qq),
-            ("remus100.M_uw", self.M_uw),
-            ("remus100.M_uq", self.M_uq),
-            ("remus100.Z_uudelta", self.Z_uudelta),
-            ("remus100.M_uudelta", self.M_uudelta),
-            ("remus100.K_T", self.K_T),
-        ]
+        macro_rules! named {
+            ($($name:ident),*) => { [$((key!("remus100", self.$name), self.$name)),*] };
+        }
+        named!(
+            W, B, I_yy, z_g, X_udot, Z_wdot, Z_qdot, M_wdot, M_qdot, X_uu, X_wq, X_qq, Z_ww, Z_qq,
+            Z_uw, Z_uq, M_ww, M_qq, M_uw, M_uq, Z_uudelta, M_uudelta, K_T
+        )
     }
 }
 

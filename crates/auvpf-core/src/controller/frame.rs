@@ -21,6 +21,7 @@ use super::rejected::Rejected;
 use super::telemetry::Telemetry;
 use crate::error::{ParamError, Violation};
 use crate::guidance::{Guidance, GuidanceState};
+use crate::key::key;
 use crate::model::Dynamics;
 use crate::path::Path;
 use crate::signal::{NoSignals, Signals};
@@ -229,7 +230,7 @@ impl<L: Law, P: Path> PathFollower<L, P> {
         }
         if new.guidance.kind != old.guidance.kind {
             return Err(ParamError::new(
-                "controller.guidance.kind",
+                key!("controller.guidance", new.guidance.kind),
                 f64::NAN,
                 Violation::Structure("cannot change in a running controller"),
             ));

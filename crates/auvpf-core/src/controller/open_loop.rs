@@ -9,6 +9,7 @@
 use super::common::{CommonParams, Gains};
 use super::frame::{Demand, Law, PathFollower, Sample};
 use crate::error::{ParamError, Violation};
+use crate::key::key;
 use crate::model::Dynamics;
 use crate::path::Path;
 use crate::signal::NoSignals;
@@ -81,8 +82,8 @@ impl Schedule {
     /// The configuration key of the rows.
     pub const fn key(self) -> &'static str {
         match self {
-            Schedule::Forces => "controller.forces",
-            Schedule::Actuators => "controller.actuators",
+            Schedule::Forces => key!("controller", for Schedules<()> => forces),
+            Schedule::Actuators => key!("controller", for Schedules<()> => actuators),
         }
     }
 }

@@ -10,6 +10,7 @@
 //! damping). A finite outlier that keeps every signal finite is used: gating outliers
 //! is the navigation filter's job.
 
+use crate::key::key;
 pub use crate::signal::all_finite;
 use crate::state::Measurement;
 
@@ -103,10 +104,10 @@ impl Rejected {
 
 /// The keys of the measurement's fields, in [`Measurement::values`] order.
 pub const MEASUREMENT_KEYS: [&str; 6] = [
-    "measurement.x",
-    "measurement.z",
-    "measurement.theta",
-    "measurement.u",
-    "measurement.w",
-    "measurement.q",
+    key!("measurement", for Measurement => x),
+    key!("measurement", for Measurement => z),
+    key!("measurement", for Measurement => theta),
+    key!("measurement", for Measurement => u),
+    key!("measurement", for Measurement => w),
+    key!("measurement", for Measurement => q),
 ];

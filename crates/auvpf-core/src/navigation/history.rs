@@ -105,7 +105,7 @@ impl<S: AsMut<[Sample]>, C: AsMut<[Checkpoint]>> Strided<S, C> {
         }
         if !l.is_multiple_of(c) {
             return Err(ParamError::new(
-                "navigation.history",
+                super::params::HISTORY_KEY,
                 l as f64,
                 Violation::Other("samples must be a whole multiple of the checkpoints"),
             ));

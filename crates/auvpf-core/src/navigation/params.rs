@@ -421,11 +421,14 @@ impl Default for NavigatorParams {
     }
 }
 
+/// The simulator's key for the history's length (`navigation.history`): the one key the
+/// core checks that no core type holds, so it is spelled once, here.
+pub(crate) const HISTORY_KEY: &str = "navigation.history";
+
 /// Refusal of a history of no entries.
 pub(crate) const fn empty_history() -> ParamError {
     ParamError::new(
-        // The simulator's key (`navigation.history`): no core type holds it.
-        "navigation.history",
+        HISTORY_KEY,
         0.0,
         Violation::Other("needs at least one entry (the current sample)"),
     )
