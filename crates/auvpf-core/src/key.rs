@@ -34,9 +34,10 @@
 //! ```
 //!
 //! Keys are static strings (`concat!` + `stringify!`), so checks allocate nothing and
-//! the core stays `no_std`. The sim test `crates/auvpf-sim/tests/param_keys.rs` checks
-//! that every numeric key of the built-in scenarios, set to NaN, is refused under exactly
-//! that key.
+//! the core stays `no_std`. The sim test `crates/auvpf-sim/tests/param_keys.rs` sets
+//! every float key of built-in scenarios (under every controller and guidance kind) to
+//! values the checks refuse and asserts each refusal names a key of the scenario, and each
+//! core group's keys are refused under themselves.
 
 /// The dotted key of a parameter field: `key!("table", base.field)` or
 /// `key!("table", base => field.sub)`. See the [module docs](self).
