@@ -16,6 +16,7 @@
 //!   `controller.horizontal.*` over the vertical keys) names its keys without retyping them;
 //! - `key!(text "must lie within ±", "controller.guidance", p => bound)` is the message
 //!   `"must lie within ±controller.guidance.bound"`, for a violation that names another key;
+//! - `key!(self.sample_time)` is the top-level key `"sample_time"`;
 //! - `key!("navigation.noise", for ChannelSd => x)` is `"navigation.noise.x"` in a
 //!   constant, where no value is at hand (the field of the type is still checked);
 //! - `checks!("controller.smc", self => { positive(phi_u), finite(lambda) })` runs each
@@ -68,6 +69,11 @@ macro_rules! key {
     ($table:literal, $base:expr => $field:ident as $name:ident) => {{
         let _ = &($base).$field;
         concat!($table, ".", stringify!($name))
+    }};
+    // A top-level key (no table): `key!(self.sample_time)` is `"sample_time"`.
+    ($base:ident . $field:ident) => {{
+        let _ = &$base.$field;
+        stringify!($field)
     }};
     ($table:literal, $base:ident . $field:ident) => {
         $crate::key::key!($table, $base => $field)
@@ -182,6 +188,7 @@ mod tests {
         );
         assert_eq!(key!("controller", &t => k1), "controller.k1");
         assert_eq!(key!("vehicle", t.phi_u as B), "vehicle.B");
+        assert_eq!(key!(t.k1), "k1");
         const K: [&str; 2] = [
             key!("c", for Table => ntd.r),
             key!("c", for Table => k1 as K1),

@@ -185,7 +185,7 @@ impl CommonParams {
     pub(super) fn validate(&self) -> Result<(), ParamError> {
         self.vehicle.validate()?;
         self.limits.validate()?;
-        positive("sample_time", self.sample_time)?;
+        positive(key!(self.sample_time), self.sample_time)?;
         let (g, t) = (&self.gains, self.sample_time);
         checks!("controller", g => {
             finite(u_d),

@@ -223,7 +223,7 @@ impl<L: Law, P: Path> PathFollower<L, P> {
         let (old, new) = (L::common(&self.params), L::common(&params));
         if new.sample_time.to_bits() != old.sample_time.to_bits() {
             return Err(ParamError::new(
-                "sample_time",
+                key!(new.sample_time),
                 new.sample_time,
                 Violation::Other("cannot change in a running controller"),
             ));

@@ -147,7 +147,7 @@ impl CommonParams3d {
         self.vehicle.validate()?;
         self.horizontal_model.validate()?;
         self.limits.validate()?;
-        positive("sample_time", self.sample_time)?;
+        positive(key!(self.sample_time), self.sample_time)?;
         let g = &self.gains;
         checks!("controller", g => { finite(u_d), finite(k1), finite(k3), finite(k4) });
         let h = &self.horizontal;

@@ -409,7 +409,7 @@ impl NavigatorParams {
 
     /// Checks everything; errors name the key.
     pub fn validate(&self) -> Result<(), ParamError> {
-        positive("sample_time", self.sample_time)?;
+        positive(key!(self.sample_time), self.sample_time)?;
         self.vehicle.validate()?;
         self.filter.validate()
     }
