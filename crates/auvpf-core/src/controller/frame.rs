@@ -22,6 +22,7 @@ use super::rejected::Rejected;
 use super::telemetry::Telemetry;
 use crate::error::{ParamError, Violation};
 use crate::guidance::{Guidance, GuidanceState};
+use crate::key::key;
 use crate::model::Dynamics;
 use crate::path::Path;
 use crate::signal::{NoSignals, Signals};
@@ -226,14 +227,14 @@ impl<L: Law, P: Path> PathFollower<L, P> {
         let (old, new) = (L::common(&self.params), L::common(&params));
         if new.sample_time.to_bits() != old.sample_time.to_bits() {
             return Err(ParamError::new(
-                "sample_time",
+                key!(new.sample_time),
                 new.sample_time,
                 Violation::Other("cannot change in a running controller"),
             ));
         }
         if new.guidance.kind != old.guidance.kind {
             return Err(ParamError::new(
-                "controller.guidance.kind",
+                key!("controller.guidance", new.guidance.kind),
                 f64::NAN,
                 Violation::Structure("cannot change in a running controller"),
             ));
