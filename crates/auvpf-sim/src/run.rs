@@ -541,8 +541,9 @@ where
         self.pending_seen
     }
 
-    /// The sensors' reading of sample k (the true state when they are ideal).
-    #[inline]
+    /// The sensors' reading of sample k (the true state when they are ideal). Inlined
+    /// always: as a call it returned the reading through memory every sample.
+    #[inline(always)]
     fn measure(&mut self) -> Measurement {
         let (k, v) = (self.k, &self.state.vehicle);
         let mut m = if !self.layout.sensors {
@@ -580,6 +581,9 @@ where
         let measured = &reading;
         let seen = match self.pending_seen.take() {
             Some(e) => e,
+            // Without an estimator the controller sees the reading (`see` would return
+            // it): no call on the step's path.
+            None if !layout.navigation => reading,
             None => self
                 .navigation
                 .see(k, &self.state.vehicle, measured, &self.sensors),
