@@ -31,7 +31,13 @@ impl FrenetErrors {
     /// Eq. (4), second row: ż_e = c_c ṡ x_e − U sin v_e, m/s.
     #[inline]
     pub fn z_e_rate(&self, c_c: f64, s_dot: f64, speed: f64) -> f64 {
-        c_c * s_dot * self.x_e - speed * crate::elementary::sin(self.v_e)
+        self.z_e_rate_with_sin(c_c, s_dot, speed, crate::elementary::sin(self.v_e))
+    }
+
+    /// [`FrenetErrors::z_e_rate`] for a caller that already has `sin_v_e` = sin v_e.
+    #[inline]
+    pub fn z_e_rate_with_sin(&self, c_c: f64, s_dot: f64, speed: f64, sin_v_e: f64) -> f64 {
+        c_c * s_dot * self.x_e - speed * sin_v_e
     }
 }
 

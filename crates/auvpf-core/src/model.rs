@@ -221,7 +221,13 @@ impl Dynamics {
     /// Restoring moment B·L·sin θ, N·m.
     #[inline]
     pub fn restoring_moment(&self, theta: f64) -> f64 {
-        self.bl * crate::elementary::sin(theta)
+        self.restoring_moment_with_sin(crate::elementary::sin(theta))
+    }
+
+    /// [`Dynamics::restoring_moment`] for a caller that already has `sin_theta` = sin θ.
+    #[inline]
+    pub fn restoring_moment_with_sin(&self, sin_theta: f64) -> f64 {
+        self.bl * sin_theta
     }
 
     /// Eq. (2) with d_i = 0: the accelerations this model predicts for inputs (F_u N, F_q N·m).

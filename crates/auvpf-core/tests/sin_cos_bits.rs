@@ -29,7 +29,15 @@ fn around(x: f64, n: u64) {
 
 #[test]
 fn sincos_is_sin_and_cos_bit_for_bit() {
-    for x in [0.0, -0.0, f64::MIN_POSITIVE, 5e-324, f64::MAX, f64::INFINITY, f64::NAN] {
+    for x in [
+        0.0,
+        -0.0,
+        f64::MIN_POSITIVE,
+        5e-324,
+        f64::MAX,
+        f64::INFINITY,
+        f64::NAN,
+    ] {
         same(x);
         same(-x);
     }

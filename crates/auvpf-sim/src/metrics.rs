@@ -270,6 +270,19 @@ impl SumSq {
     }
 }
 
+/// `m.max(a)` for a running maximum `m` that is never NaN (it starts at 0 and only this
+/// raises it): a NaN `a` leaves `m` as `f64::max` does, and since `a` = |e| is never −0
+/// the result is the same bits, in one compare-and-select instead of `f64::max`'s NaN
+/// fix-up of both operands (eight of them a sample).
+#[inline(always)]
+fn raise(m: f64, a: f64) -> f64 {
+    if a > m {
+        a
+    } else {
+        m
+    }
+}
+
 #[derive(Debug, Clone, Default)]
 struct SignalAcc {
     n: u64,
@@ -287,11 +300,11 @@ impl SignalAcc {
         self.n += 1;
         self.sum_abs.add(a);
         self.sum_sq.add(e);
-        self.max_abs = self.max_abs.max(a);
+        self.max_abs = raise(self.max_abs, a);
         if steady {
             self.steady_n += 1;
             self.steady_sum_sq.add(e);
-            self.steady_max_abs = self.steady_max_abs.max(a);
+            self.steady_max_abs = raise(self.steady_max_abs, a);
         }
     }
 
@@ -532,6 +545,38 @@ impl MetricsAccumulator {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `raise` is `f64::max` bit for bit wherever the running maximum can be (never NaN,
+    /// never −0) and for every |e| (NaN and ±∞ included).
+    #[test]
+    fn raise_is_max_for_a_running_maximum() {
+        let values = [
+            0.0,
+            5e-324,
+            f64::MIN_POSITIVE,
+            1e-300,
+            0.5,
+            1.0,
+            1.0 + f64::EPSILON,
+            3.7e200,
+            f64::MAX,
+            f64::INFINITY,
+        ];
+        for &m in &values {
+            for e in values
+                .iter()
+                .flat_map(|&v| [v, -v])
+                .chain([f64::NAN, -f64::NAN])
+            {
+                let a = e.abs();
+                assert_eq!(
+                    raise(m, a).to_bits(),
+                    m.max(a).to_bits(),
+                    "m = {m:e}, a = {a:e}"
+                );
+            }
+        }
+    }
 
     fn sample(t: f64, z_e: f64) -> MetricSample {
         MetricSample {

@@ -210,7 +210,20 @@ impl CommonParams {
     /// for [`CommonParams::surge_force`].
     #[inline]
     pub(crate) fn pitch_torque(&self, model: &Dynamics, body: &BodyState, a_q: f64) -> f64 {
-        self.vehicle.m33 * (a_q - model.f13(body)) + model.restoring_moment(body.theta)
+        self.pitch_torque_with_sin(model, body, crate::elementary::sin(body.theta), a_q)
+    }
+
+    /// [`CommonParams::pitch_torque`] for a caller that already has `sin_theta` = sin θ
+    /// (the same bits: B L sinθ is [`Dynamics::restoring_moment`]'s product).
+    #[inline]
+    pub(crate) fn pitch_torque_with_sin(
+        &self,
+        model: &Dynamics,
+        body: &BodyState,
+        sin_theta: f64,
+        a_q: f64,
+    ) -> f64 {
+        self.vehicle.m33 * (a_q - model.f13(body)) + model.restoring_moment_with_sin(sin_theta)
     }
 }
 

@@ -163,6 +163,10 @@ pub struct EsoNtdLaw {
     eso: Observers,
     ntd: Ntd,
     initialised: bool,
+    /// sin θ of the sample being stepped, from [`Law::command`] (Eq. 17's restoring
+    /// moment) to [`Law::advance`] (the ESOs' model, Eq. 2): one sin per sample, not two.
+    /// Scratch, not state: written before every read, never saved.
+    sin_theta: f64,
 }
 
 /// Controller 1 (Eq. 20) over any path `P`.
@@ -197,6 +201,7 @@ impl Law for EsoNtdLaw {
             },
             ntd: Ntd::new(params.ntd.r, params.ntd.h, t_s)?,
             initialised: false,
+            sin_theta: 0.0,
         })
     }
 
@@ -227,9 +232,10 @@ impl Law for EsoNtdLaw {
         }
         let (q_c, q_c_dot) = (self.ntd.value(), self.ntd.rate());
         let a_q = -c.gains.k4 * (m.q - q_c) + q_c_dot - d_q_hat;
+        self.sin_theta = crate::elementary::sin(s.body.theta);
         Demand {
             f_u: c.surge_force(model, &s.body, d_u_hat),
-            f_q: c.pitch_torque(model, &s.body, a_q),
+            f_q: c.pitch_torque_with_sin(model, &s.body, self.sin_theta, a_q),
             q_d,
             signals: EsoNtdSignals {
                 d_u_hat,
@@ -254,7 +260,7 @@ impl Law for EsoNtdLaw {
     ) {
         // The ESOs' known parts b_i use the applied (saturated) inputs (SPEC §4).
         let (m, g) = (&s.m, &s.g);
-        let nominal = model.accel(&s.body, applied.f_u, applied.f_q);
+        let nominal = model.accel_with_sin(&s.body, self.sin_theta, applied.f_u, applied.f_q);
         self.eso.u.advance(m.u, nominal.u);
         self.eso.w.advance(m.w, nominal.w);
         self.eso.q.advance(m.q, nominal.q);
@@ -298,6 +304,7 @@ impl Law for EsoNtdLaw {
 
     fn reset(&mut self) {
         self.initialised = false;
+        self.sin_theta = 0.0;
     }
 }
 

@@ -298,8 +298,11 @@ impl Guidance {
         let alpha = attack_angle(m.u, m.w);
         let speed = crate::elementary::sqrt(m.u * m.u + m.w * m.w);
         let errors = FrenetErrors::new(m.x, m.z, m.theta - alpha, &geometry);
-        let s_dot = self.target.s_dot(speed, &errors);
-        let z_e_dot = errors.z_e_rate(geometry.c_c, s_dot, speed);
+        // One sin_cos for Eq. (9)'s cos v_e and Eq. (4)'s sin v_e: the same bits as sin
+        // and cos apart (tests/sin_cos_bits.rs), a reduction and a call fewer.
+        let (sin_v_e, cos_v_e) = crate::elementary::sin_cos(errors.v_e);
+        let s_dot = self.target.s_dot_with_cos(speed, &errors, cos_v_e);
+        let z_e_dot = errors.z_e_rate_with_sin(geometry.c_c, s_dot, speed, sin_v_e);
         let los = self.line_of_sight(errors.z_e, z_e_dot);
         GuidanceState {
             geometry,

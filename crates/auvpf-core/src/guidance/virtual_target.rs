@@ -21,7 +21,13 @@ impl VirtualTarget {
     /// ṡ = U cos v_e + k2 x_e, m/s.
     #[inline]
     pub fn s_dot(&self, speed: f64, e: &FrenetErrors) -> f64 {
-        speed * crate::elementary::cos(e.v_e) + self.k2 * e.x_e
+        self.s_dot_with_cos(speed, e, crate::elementary::cos(e.v_e))
+    }
+
+    /// [`VirtualTarget::s_dot`] for a caller that already has `cos_v_e` = cos v_e.
+    #[inline]
+    pub fn s_dot_with_cos(&self, speed: f64, e: &FrenetErrors, cos_v_e: f64) -> f64 {
+        speed * cos_v_e + self.k2 * e.x_e
     }
 
     /// Forward Euler ω ← ω + T ṡ dω/ds (SPEC §5 step 5).
