@@ -63,8 +63,9 @@ impl Disturbance {
     }
 
     /// [`Disturbance::accel`] at `time` = [`Disturbance::at`]`(t)`, for a caller that
-    /// already has (sin θ, cos θ) of `s.theta`.
-    #[inline]
+    /// already has (sin θ, cos θ) of `s.theta`. Inlined always: RK4 calls it at every
+    /// stage, and as a call it cost its arguments' trip through memory each time.
+    #[inline(always)]
     pub fn accel_at(
         &self,
         time: &DisturbanceTime,
