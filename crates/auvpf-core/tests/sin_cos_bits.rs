@@ -47,7 +47,7 @@ fn sincos_is_sin_and_cos_bit_for_bit() {
         2f64.powi(-26),
         2f64.powi(-27),
         std::f64::consts::FRAC_PI_4,
-        0.7853981633974483 * 0.9,
+        std::f64::consts::FRAC_PI_4 * 0.9,
         3.0 * std::f64::consts::FRAC_PI_4,
         5.0 * std::f64::consts::FRAC_PI_4,
         7.0 * std::f64::consts::FRAC_PI_4,
