@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# SHA-256 of every built-in scenario's outputs and of `auvpf compare uncertain` and
+# SHA-256 of every built-in scenario's outputs and of the comparison.md of `auvpf compare uncertain` and
 # `compare case1`: the bytes a change that claims "same results" must keep (issue 31).
 #   scripts/scenario-hashes.sh [BIN]           prints the table (BIN: default the release
 #                                              build, target/release/auvpf)
@@ -31,7 +31,8 @@ table() {
     rm -rf "${WORK:?}/$s"
   done
   for c in uncertain case1; do
-    echo "compare-$c exit=0 stdout $("$BIN" compare "$c" 2>/dev/null | sha256sum | cut -d' ' -f1)"
+    "$BIN" compare "$c" --out "$WORK/compare-$c" >/dev/null 2>&1
+    echo "compare-$c exit=0 comparison.md $(sha256sum < "$WORK/compare-$c/comparison.md" | cut -d' ' -f1)"
   done
 }
 if [ -z "$CHECK" ]; then
