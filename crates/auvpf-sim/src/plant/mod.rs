@@ -215,7 +215,7 @@ impl Plant {
     /// t_k + T. Draws this sample's noise, current and wave loads once (SPEC §5, §11).
     /// On a vehicle with actuators the plant follows `applied.actuators` (held), and the
     /// uncertainties are taken against the forces `applied` says they produce.
-    #[inline]
+    #[inline(always)]
     pub fn step(
         &mut self,
         k: u64,
