@@ -215,6 +215,7 @@ impl Plant {
     /// t_k + T. Draws this sample's noise, current and wave loads once (SPEC §5, §11).
     /// On a vehicle with actuators the plant follows `applied.actuators` (held), and the
     /// uncertainties are taken against the forces `applied` says they produce.
+    /// Inlined always (one call a sample): measured 1–2 % less CPU time per run (issue 31).
     #[inline(always)]
     pub fn step(
         &mut self,
