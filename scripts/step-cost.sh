@@ -5,7 +5,7 @@
 #    controller on a recorded closed loop (crates/auvpf-core/examples/step_cost.rs), minus
 #    0 steps, over K;
 # 2. instructions per closed-loop sample of `auvpf run uncertain` and `remus-tanh`
-#    (--every 1000): the whole run over its 150 001 samples;
+#    (--every 1000): the whole run over its samples (150 001 and 100 001);
 # 3. CPU time, PAIRS alternating pairs (base, tree) of whole processes, the median of the
 #    per-pair ratios tree/base: Controller 1's step_cost (3·10⁶ steps) and
 #    `auvpf run uncertain --set duration=1500` (1.5·10⁶ samples).
@@ -46,7 +46,9 @@ done
 for s in uncertain remus-tanh; do
   a=$(count "$A_CLI" run $s --every 1000 -q --out "$WORK/a-$s")
   b=$(count "$B_CLI" run $s --every 1000 -q --out "$WORK/b-$s")
-  python3 -c "print(f'auvpf run $s: {$a / 150001:.0f} -> {$b / 150001:.0f} instructions per closed-loop sample ({($b / $a - 1) * 100:+.2f} %)')"
+  # The run's own sample count (remus-tanh has 100 001, not uncertain's 150 001).
+  n=$(python3 -c "import tomllib; s = tomllib.load(open('$WORK/b-$s/scenario.toml', 'rb')); print(round(s['duration'] / s['sample_time']) + 1)")
+  python3 -c "print(f'auvpf run $s: {$a / $n:.0f} -> {$b / $n:.0f} instructions per closed-loop sample ({($b / $a - 1) * 100:+.2f} %)')"
 done
 python3 - "$PAIRS" "$WORK" "$A_STEP" "$B_STEP" "$A_CLI" "$B_CLI" <<'PY'
 import os, statistics, subprocess, sys
