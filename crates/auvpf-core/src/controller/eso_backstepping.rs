@@ -158,7 +158,8 @@ impl Law for EsoBacksteppingLaw {
         demand: &Demand<EsoBacksteppingSignals>,
         applied: &Command,
     ) {
-        self.eso.advance(model, s, applied);
+        let nominal = model.accel(&s.body, applied.f_u, applied.f_q);
+        self.eso.advance(nominal, s);
         self.q_d.advance(demand.q_d);
     }
 

@@ -121,6 +121,10 @@ pub struct EsoNtdLaw {
     eso: Observers,
     ntd: Ntd,
     initialised: bool,
+    /// sin θ of the sample being stepped, from [`Law::command`] (Eq. 17's restoring
+    /// moment) to [`Law::advance`] (the ESOs' model, Eq. 2): one sin per sample, not two.
+    /// Scratch, not state: written before every read, never saved.
+    sin_theta: f64,
 }
 
 /// Controller 1 (Eq. 20) over any path `P`.
@@ -153,6 +157,7 @@ impl Law for EsoNtdLaw {
                 t_s,
             )?,
             initialised: false,
+            sin_theta: 0.0,
         })
     }
 
@@ -182,9 +187,10 @@ impl Law for EsoNtdLaw {
         }
         let (q_c, q_c_dot) = (self.ntd.value(), self.ntd.rate());
         let a_q = -c.gains.k4 * (m.q - q_c) + q_c_dot - d_q_hat;
+        self.sin_theta = crate::elementary::sin(s.body.theta);
         Demand {
             f_u: c.surge_force(model, &s.body, d_u_hat),
-            f_q: c.pitch_torque(model, &s.body, a_q),
+            f_q: c.pitch_torque_with_sin(model, &s.body, self.sin_theta, a_q),
             q_d,
             signals: EsoNtdSignals {
                 d_u_hat,
@@ -207,7 +213,8 @@ impl Law for EsoNtdLaw {
         demand: &Demand<EsoNtdSignals>,
         applied: &Command,
     ) {
-        self.eso.advance(model, s, applied);
+        let nominal = model.accel_with_sin(&s.body, self.sin_theta, applied.f_u, applied.f_q);
+        self.eso.advance(nominal, s);
         self.ntd.advance(demand.q_d);
     }
 
@@ -242,6 +249,7 @@ impl Law for EsoNtdLaw {
 
     fn reset(&mut self) {
         self.initialised = false;
+        self.sin_theta = 0.0;
     }
 }
 

@@ -7,10 +7,9 @@
 use super::frame::Sample;
 use crate::error::ParamError;
 use crate::key::key;
-use crate::model::Dynamics;
+use crate::model::Accel;
 use crate::observer::ReducedOrderEso;
 use crate::param::{Key, Keyed};
-use crate::state::Command;
 
 /// Bandwidths of the four ESOs (Eq. 6a–d), rad/s: the `controller.eso.*` keys.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -113,12 +112,12 @@ impl Observers {
         }
     }
 
-    /// Advances every observer; the known parts b_i use the `applied` (saturated)
-    /// inputs (SPEC §4).
+    /// Advances every observer with `nominal`, the nominal model's accelerations under
+    /// the applied (saturated) inputs: the known parts b_i (SPEC §4). The caller makes it
+    /// (`model.accel(&s.body, applied.f_u, applied.f_q)`, or with a sin θ it already has).
     #[inline]
-    pub(super) fn advance(&mut self, model: &Dynamics, s: &Sample, applied: &Command) {
+    pub(super) fn advance(&mut self, nominal: Accel, s: &Sample) {
         let (m, g) = (&s.m, &s.g);
-        let nominal = model.accel(&s.body, applied.f_u, applied.f_q);
         self.u.advance(m.u, nominal.u);
         self.w.advance(m.w, nominal.w);
         self.q.advance(m.q, nominal.q);
