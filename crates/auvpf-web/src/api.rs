@@ -260,7 +260,9 @@ mod tests {
             .collect();
         // Every built-in scenario but the three 3-D ones (SPEC §17), which the page refuses.
         assert_eq!(names.len(), builtin::BUILTIN.len() - 3);
-        assert!(!names.iter().any(|n| n.contains("helix") || n.contains("lawnmower")));
+        assert!(!names
+            .iter()
+            .any(|n| n.contains("helix") || n.contains("lawnmower")));
         assert_eq!(list[1]["name"], "uncertain");
         let info = ask(
             &mut p,
