@@ -89,7 +89,7 @@ macro_rules! controllers {
         #[derive(Debug, Clone)]
         #[allow(clippy::large_enum_variant)]
         pub enum AnyController<P> {
-            $( $( #[doc = concat!("[`", stringify!($kind), "::", stringify!($variant), "`] (", stringify!($law), ").")] $variant(PathFollower<$law, P>), )? )*
+            $( $( #[doc = concat!("[`", stringify!($kind), "::", stringify!($variant), "`] (`", stringify!($law), "`).")] $variant(PathFollower<$law, P>), )? )*
         }
 
         impl $config {
@@ -171,7 +171,7 @@ macro_rules! controllers {
         #[derive(Debug, Clone)]
         #[allow(clippy::large_enum_variant)]
         pub enum AnyController3d<P> {
-            $( $( #[doc = concat!("[`", stringify!($kind), "::", stringify!($variant), "`] in 3-D (", stringify!($law3), ").")] $variant(PathFollower3d<$law3, P>), )? )*
+            $( $( #[doc = concat!("[`", stringify!($kind), "::", stringify!($variant), "`] in 3-D (`", stringify!($law3), "`).")] $variant(PathFollower3d<$law3, P>), )? )*
         }
 
         macro_rules! each3d {
