@@ -12,10 +12,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 run_kills=${1:-300}
 sweep_kills=${2:-100}
-# The test binaries of `cargo test --workspace` (what scripts/test-all.sh has just built):
+# The test binaries of `cargo test --workspace` (what scripts/test-all.sh has just built,
+# with its features: AUVPF_TEST_FEATURES, e.g. `--features auvpf-cli/ros2`; other
+# features would rebuild the workspace and its `auvpf` binary without them):
 # `cargo test -p auvpf-cli` would resolve features for that one package and recompile.
 test_bin() {
-  cargo test --workspace --no-run --quiet --message-format=json 2>/dev/null | python3 -c '
+  # shellcheck disable=SC2086 # a word list on purpose
+  cargo test --workspace ${AUVPF_TEST_FEATURES:-} --no-run --quiet --message-format=json 2>/dev/null | python3 -c '
 import json, sys
 for line in sys.stdin:
     m = json.loads(line)

@@ -51,6 +51,8 @@ cargo fmt --manifest-path crates/auvpf-py/Cargo.toml -- --check
 cargo fmt --manifest-path crates/auvpf-web/Cargo.toml -- --check
 # The CLI's `ros2` feature (auvpf ros2, auvpf sim-serve) is on for every step below.
 FEATURES=(--features auvpf-cli/ros2)
+# The scripts that find cargo test's binaries ask for the same features (kill-stress.sh).
+export AUVPF_TEST_FEATURES="${FEATURES[*]}"
 cargo clippy --workspace --all-targets "${FEATURES[@]}" --quiet -- -D warnings
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace "${FEATURES[@]}" --no-deps --quiet
 
