@@ -18,7 +18,9 @@
 //!   `"must lie within ±controller.guidance.bound"`, for a violation that names another key;
 //! - `key!(self.sample_time)` is the top-level key `"sample_time"`;
 //! - `key!("navigation.noise", for ChannelSd => x)` is `"navigation.noise.x"` in a
-//!   constant, where no value is at hand (the field of the type is still checked);
+//!   constant, where no value is at hand (the field of the type is still checked), and
+//!   `key!(for EsoParams => omega1)` the bare `"omega1"` of a group's
+//!   [`Keyed`](crate::param::Keyed) table (`crate::param::keyed_group!` writes those);
 //! - `checks!("controller.smc", self => { positive(phi_u), finite(lambda) })` runs each
 //!   check on `(key, value)` in order and returns the first refusal with `?`; extra
 //!   arguments follow the field (`sampled_gain(k1, t)`). It must stand in a function that
@@ -43,6 +45,15 @@
 /// The dotted key of a parameter field: `key!("table", base.field)` or
 /// `key!("table", base => field.sub)`. See the [module docs](self).
 macro_rules! key {
+    // A field's name relative to its group, in a constant (a group's `Keyed` table):
+    // `key!(for EsoParams => omega1)` is `"omega1"`, `key!(for HorizontalParams =>
+    // eso.omega_r)` is `"eso.omega_r"`; the field of the type is checked.
+    (for $ty:ty => $first:ident $(. $rest:ident)*) => {{
+        let _ = |p: &$ty| {
+            let _ = &p.$first$(.$rest)*;
+        };
+        concat!(stringify!($first) $(, ".", stringify!($rest))*)
+    }};
     // In a constant, where no value is at hand: `key!("navigation.noise", for ChannelSd => x)`
     // names field `x` of the type (a rename fails to compile) under that table.
     ($table:literal, for $ty:ty => $($field:ident).+ $(as $name:ident)?) => {{

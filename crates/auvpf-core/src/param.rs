@@ -59,6 +59,40 @@ pub trait Keyed {
     }
 }
 
+/// Declares a group's [`Keyed`] table beside its struct, one `tunable` or `fixed` key per
+/// field with its unit, each name spelled from the field itself (borrowed, so a renamed
+/// field fails to compile; a nested table's keys by their path, `eso.omega_r`):
+///
+/// ```text
+/// keyed_group!(EsoParams { tunable omega1: "rad/s", tunable omega2: "rad/s" });
+/// keyed_group!(impl<S> Schedules<S> { fixed forces: "[s, N, N·m]" });
+/// ```
+macro_rules! keyed_group {
+    (impl<$($g:ident),+> $ty:ty {
+        $( $kind:ident $first:ident $(. $rest:ident)* : $unit:literal ),* $(,)?
+    }) => {
+        $crate::param::keyed_group!(@impl [$($g),+] $ty { $( $kind $first $(. $rest)* : $unit ),* });
+    };
+    ($ty:ty {
+        $( $kind:ident $first:ident $(. $rest:ident)* : $unit:literal ),* $(,)?
+    }) => {
+        $crate::param::keyed_group!(@impl [] $ty { $( $kind $first $(. $rest)* : $unit ),* });
+    };
+    (@impl [$($g:ident),*] $ty:ty {
+        $( $kind:ident $first:ident $(. $rest:ident)* : $unit:literal ),*
+    }) => {
+        impl<$($g),*> $crate::param::Keyed for $ty {
+            const KEYS: &'static [$crate::param::Key] = &[
+                $( $crate::param::Key::$kind(
+                    $crate::key::key!(for $ty => $first $(. $rest)*),
+                    $unit,
+                ), )*
+            ];
+        }
+    };
+}
+pub(crate) use keyed_group;
+
 /// A table a scenario may leave out (the 3-D groups) has its table's keys.
 impl<T: Keyed> Keyed for Option<T> {
     const KEYS: &'static [Key] = T::KEYS;

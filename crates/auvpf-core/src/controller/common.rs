@@ -37,16 +37,14 @@ pub struct Gains<T = f64> {
     pub k4: T,
 }
 
-impl crate::param::Keyed for Gains {
-    const KEYS: &'static [crate::param::Key] = &[
-        crate::param::Key::tunable("u_d", "m/s"),
-        crate::param::Key::tunable("delta", "m"),
-        crate::param::Key::tunable("k1", "1/s"),
-        crate::param::Key::tunable("k2", "1/s"),
-        crate::param::Key::tunable("k3", "1/s"),
-        crate::param::Key::tunable("k4", "1/s"),
-    ];
-}
+crate::param::keyed_group!(Gains {
+    tunable u_d: "m/s",
+    tunable delta: "m",
+    tunable k1: "1/s",
+    tunable k2: "1/s",
+    tunable k3: "1/s",
+    tunable k4: "1/s",
+});
 
 impl Gains<bool> {
     /// Every gain read: the back-stepping laws (Controllers 1–3).

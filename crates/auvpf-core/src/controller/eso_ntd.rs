@@ -14,7 +14,6 @@ use crate::differentiator::Ntd;
 use crate::error::ParamError;
 use crate::key::keyed;
 use crate::model::Dynamics;
-use crate::param::{Key, Keyed};
 use crate::path::Path;
 use crate::state::Command;
 
@@ -32,9 +31,10 @@ pub struct NtdParams {
     pub h: f64,
 }
 
-impl Keyed for NtdParams {
-    const KEYS: &'static [Key] = &[Key::tunable("r", "rad/s³"), Key::tunable("h", "s")];
-}
+crate::param::keyed_group!(NtdParams {
+    tunable r: "rad/s³",
+    tunable h: "s",
+});
 
 impl NtdParams {
     /// Tables 3 and 4: r = 100, h = 0.01 s.

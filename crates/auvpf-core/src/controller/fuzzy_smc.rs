@@ -57,17 +57,15 @@ pub struct SmcParams {
     pub lambda: f64,
 }
 
-impl crate::param::Keyed for SmcParams {
-    const KEYS: &'static [crate::param::Key] = &[
-        crate::param::Key::tunable("eta_u", "m/s²"),
-        crate::param::Key::tunable("eta_q", "rad/s²"),
-        crate::param::Key::tunable("phi_u", "m/s"),
-        crate::param::Key::tunable("phi_q", "rad/s"),
-        crate::param::Key::tunable("phi_dot_u", "m/s²"),
-        crate::param::Key::tunable("phi_dot_q", "rad/s²"),
-        crate::param::Key::tunable("lambda", "1/s"),
-    ];
-}
+crate::param::keyed_group!(SmcParams {
+    tunable eta_u: "m/s²",
+    tunable eta_q: "rad/s²",
+    tunable phi_u: "m/s",
+    tunable phi_q: "rad/s",
+    tunable phi_dot_u: "m/s²",
+    tunable phi_dot_q: "rad/s²",
+    tunable lambda: "1/s",
+});
 
 impl SmcParams {
     /// SPEC §6 defaults: η_u = 0.5, η_q = 0.5, φ_u = 0.5, φ_q = 0.2, φ̇_u = 2.5, φ̇_q = 1, λ = 1.

@@ -9,7 +9,6 @@ use crate::error::ParamError;
 use crate::key::key;
 use crate::model::Accel;
 use crate::observer::ReducedOrderEso;
-use crate::param::{Key, Keyed};
 
 /// Bandwidths of the four ESOs (Eq. 6a–d), rad/s: the `controller.eso.*` keys.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -29,14 +28,12 @@ pub struct EsoParams {
     pub omega4: f64,
 }
 
-impl Keyed for EsoParams {
-    const KEYS: &'static [Key] = &[
-        Key::tunable("omega1", "rad/s"),
-        Key::tunable("omega2", "rad/s"),
-        Key::tunable("omega3", "rad/s"),
-        Key::tunable("omega4", "rad/s"),
-    ];
-}
+crate::param::keyed_group!(EsoParams {
+    tunable omega1: "rad/s",
+    tunable omega2: "rad/s",
+    tunable omega3: "rad/s",
+    tunable omega4: "rad/s",
+});
 
 impl EsoParams {
     /// Table 3: ω1 = ω2 = ω3 = 20, ω4 = 5 rad/s.

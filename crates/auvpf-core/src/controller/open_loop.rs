@@ -61,13 +61,11 @@ pub struct Schedules<S> {
     pub actuators: Option<S>,
 }
 
-impl<S> crate::param::Keyed for Schedules<S> {
-    /// A schedule is the law itself: fixed.
-    const KEYS: &'static [crate::param::Key] = &[
-        crate::param::Key::fixed("forces", "[s, N, N·m]"),
-        crate::param::Key::fixed("actuators", "[s, rad/s, rad]"),
-    ];
-}
+// A schedule is the law itself: fixed.
+crate::param::keyed_group!(impl<S> Schedules<S> {
+    fixed forces: "[s, N, N·m]",
+    fixed actuators: "[s, rad/s, rad]",
+});
 
 /// What a schedule's rows hold.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

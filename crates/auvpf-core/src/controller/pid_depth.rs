@@ -76,23 +76,21 @@ pub struct PidGains {
     pub fin_effectiveness: f64,
 }
 
-impl crate::param::Keyed for PidGains {
-    /// The reference filter's switch is fixed (it chooses the law of z_d); the gains and
-    /// the fin clip are tunable.
-    const KEYS: &'static [crate::param::Key] = &[
-        crate::param::Key::fixed("reference_filter", "1"),
-        crate::param::Key::tunable("omega_ref", "rad/s"),
-        crate::param::Key::tunable("k_pz", "rad/m"),
-        crate::param::Key::tunable("t_z", "s"),
-        crate::param::Key::tunable("k_ptheta", "1"),
-        crate::param::Key::tunable("k_dtheta", "s"),
-        crate::param::Key::tunable("k_itheta", "1/s"),
-        crate::param::Key::tunable("delta_max", "rad"),
-        crate::param::Key::tunable("k_pu", "1/s"),
-        crate::param::Key::tunable("k_iu", "1/s²"),
-        crate::param::Key::tunable("fin_effectiveness", "N·m/rad"),
-    ];
-}
+// The reference filter's switch is fixed (it chooses the law of z_d); the gains and
+// the fin clip are tunable.
+crate::param::keyed_group!(PidGains {
+    fixed reference_filter: "1",
+    tunable omega_ref: "rad/s",
+    tunable k_pz: "rad/m",
+    tunable t_z: "s",
+    tunable k_ptheta: "1",
+    tunable k_dtheta: "s",
+    tunable k_itheta: "1/s",
+    tunable delta_max: "rad",
+    tunable k_pu: "1/s",
+    tunable k_iu: "1/s²",
+    tunable fin_effectiveness: "N·m/rad",
+});
 
 impl PidGains {
     /// MSS `SIMremus100.m` @ 34d8c71 (ω_ref 0.02 rad/s, K_pz 0.1 rad/m, T_z 100 s,

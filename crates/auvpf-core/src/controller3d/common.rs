@@ -33,19 +33,17 @@ pub struct HorizontalParams {
     pub ntd: HorizontalNtdParams,
 }
 
-impl crate::param::Keyed for HorizontalParams {
-    /// Gains and bandwidths as the vertical plane's: tunable.
-    const KEYS: &'static [crate::param::Key] = &[
-        crate::param::Key::tunable("k5", "1/s"),
-        crate::param::Key::tunable("k6", "1/s"),
-        crate::param::Key::tunable("delta", "m"),
-        crate::param::Key::tunable("eso.omega_r", "rad/s"),
-        crate::param::Key::tunable("eso.omega_beta", "rad/s"),
-        crate::param::Key::tunable("eso.omega_v", "rad/s"),
-        crate::param::Key::tunable("ntd.r", "rad/s³"),
-        crate::param::Key::tunable("ntd.h", "s"),
-    ];
-}
+// Gains and bandwidths as the vertical plane's: tunable.
+crate::param::keyed_group!(HorizontalParams {
+    tunable k5: "1/s",
+    tunable k6: "1/s",
+    tunable delta: "m",
+    tunable eso.omega_r: "rad/s",
+    tunable eso.omega_beta: "rad/s",
+    tunable eso.omega_v: "rad/s",
+    tunable ntd.r: "rad/s³",
+    tunable ntd.h: "s",
+});
 
 /// Bandwidths of the horizontal ESOs, rad/s: `controller.horizontal.eso.*`.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

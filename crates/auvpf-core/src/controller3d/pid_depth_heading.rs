@@ -124,21 +124,19 @@ impl HeadingSmcGains {
     }
 }
 
-impl crate::param::Keyed for HeadingSmcGains {
-    /// The reference model's switch is fixed (as `pid.reference_filter`); the rest tunable.
-    const KEYS: &'static [crate::param::Key] = &[
-        crate::param::Key::fixed("reference_filter", "1"),
-        crate::param::Key::tunable("omega_ref", "rad/s"),
-        crate::param::Key::tunable("zeta_ref", "1"),
-        crate::param::Key::tunable("r_max", "rad/s"),
-        crate::param::Key::tunable("lambda", "1/s"),
-        crate::param::Key::tunable("phi_b", "rad/s"),
-        crate::param::Key::tunable("k_d", "1"),
-        crate::param::Key::tunable("k_sigma", "rad/s"),
-        crate::param::Key::tunable("k_nomoto", "1/s"),
-        crate::param::Key::tunable("t_nomoto", "s"),
-    ];
-}
+// The reference model's switch is fixed (as `pid.reference_filter`); the rest tunable.
+crate::param::keyed_group!(HeadingSmcGains {
+    fixed reference_filter: "1",
+    tunable omega_ref: "rad/s",
+    tunable zeta_ref: "1",
+    tunable r_max: "rad/s",
+    tunable lambda: "1/s",
+    tunable phi_b: "rad/s",
+    tunable k_d: "1",
+    tunable k_sigma: "rad/s",
+    tunable k_nomoto: "1/s",
+    tunable t_nomoto: "s",
+});
 
 impl Default for HeadingSmcGains {
     fn default() -> Self {

@@ -97,21 +97,19 @@ pub struct GuidanceParams {
     pub delta_max: f64,
 }
 
-impl crate::param::Keyed for GuidanceParams {
-    /// The law's kind is fixed (it chooses the state the guidance carries), and so are
-    /// the initial states z_i(0), α̂(0), read once; the gains and bounds are tunable.
-    const KEYS: &'static [crate::param::Key] = &[
-        crate::param::Key::fixed("kind", ""),
-        crate::param::Key::tunable("kappa", "1"),
-        crate::param::Key::fixed("z_int0", "m"),
-        crate::param::Key::tunable("gamma", "rad/(m·s)"),
-        crate::param::Key::tunable("bound", "rad"),
-        crate::param::Key::fixed("alpha_hat0", "rad"),
-        crate::param::Key::tunable("gamma_delta", "1/m²"),
-        crate::param::Key::tunable("delta_min", "m"),
-        crate::param::Key::tunable("delta_max", "m"),
-    ];
-}
+// The law's kind is fixed (it chooses the state the guidance carries), and so are
+// the initial states z_i(0), α̂(0), read once; the gains and bounds are tunable.
+crate::param::keyed_group!(GuidanceParams {
+    fixed kind: "",
+    tunable kappa: "1",
+    fixed z_int0: "m",
+    tunable gamma: "rad/(m·s)",
+    tunable bound: "rad",
+    fixed alpha_hat0: "rad",
+    tunable gamma_delta: "1/m²",
+    tunable delta_min: "m",
+    tunable delta_max: "m",
+});
 
 impl GuidanceParams {
     /// Plain LOS with a fixed look-ahead (Eq. 8), as in the paper; the other laws'
