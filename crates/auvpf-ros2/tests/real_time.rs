@@ -102,8 +102,15 @@ fn a_late_command_is_not_applied_and_the_newest_earlier_one_is_held() {
         "{late_undelayed} undelayed commands late"
     );
     assert_eq!(run.timing.mode, "real-time");
-    // Every command's first answer is timed, the late ones too (at the next read).
-    assert!(run.timing.round_trip.count >= 30, "{:?}", run.timing);
+    // Every command's first answer is timed, the late ones too (at the next read), but
+    // for the answer to a state sent again during discovery (sample 0) and a late answer
+    // to the last sample, which arrives after the run has ended.
+    let untimed = (run.timing.resends > 0) as u64 + (recorded[30] != 30.0) as u64;
+    assert!(
+        run.timing.round_trip.count >= 31 - untimed,
+        "{untimed} untimed: {:?}",
+        run.timing
+    );
     assert!(
         run.timing.round_trip.max_ns >= 35_000_000,
         "{:?}",
