@@ -3,7 +3,7 @@
 
 use crate::allocation3d::{FinsAllocation, SixDofActuatorParams};
 use crate::controller::Gains;
-use crate::error::{finite, positive, ParamError};
+use crate::error::{finite, positive, sampled_gain, ParamError};
 use crate::guidance::GuidanceParams;
 use crate::horizontal::HorizontalModel;
 use crate::key::{checks, key};
@@ -154,17 +154,24 @@ impl CommonParams3d {
         }
     }
 
-    /// Everything the guidance does not check itself; errors name the key.
+    /// Everything the guidance does not check itself; errors name the key. Every gain
+    /// k1, k3, k4, k5, k6 within the sampled-loop bound |k|·T < 2, as in the vertical
+    /// plane ([`crate::controller::CommonParams`]).
     pub(super) fn validate(&self) -> Result<(), ParamError> {
         self.vehicle.validate()?;
         self.horizontal_model.validate()?;
         self.limits.validate()?;
         positive(key!(self.sample_time), self.sample_time)?;
-        let g = &self.gains;
-        checks!("controller", g => { finite(u_d), finite(k1), finite(k3), finite(k4) });
+        let (g, t) = (&self.gains, self.sample_time);
+        checks!("controller", g => {
+            finite(u_d),
+            sampled_gain(k1, t),
+            sampled_gain(k3, t),
+            sampled_gain(k4, t),
+        });
         let h = &self.horizontal;
-        finite(key!("controller.horizontal", h.k5), h.k5(g))?;
-        finite(key!("controller.horizontal", h.k6), h.k6(g))
+        sampled_gain(key!("controller.horizontal", h.k5), h.k5(g), t)?;
+        sampled_gain(key!("controller.horizontal", h.k6), h.k6(g), t)
     }
 }
 

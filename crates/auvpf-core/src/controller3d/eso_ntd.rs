@@ -461,6 +461,34 @@ mod tests {
             EsoNtd3d::new(p, Helix::remus(), 0.0).unwrap_err().key,
             "controller.horizontal.k5"
         );
+        // The sampled-loop bound |k|·T < 2 of the vertical gains holds for k5 and k6 too
+        // (1.99/T passes, 2/T does not), and for k1, k3, k4 in 3-D.
+        let t = EsoNtd3dParams::remus100().common.sample_time;
+        for (key, set) in [
+            (
+                "controller.horizontal.k5",
+                (|p, k| p.common.horizontal.k5 = Some(k)) as fn(&mut EsoNtd3dParams, f64),
+            ),
+            ("controller.horizontal.k6", |p, k| {
+                p.common.horizontal.k6 = Some(k)
+            }),
+            ("controller.k1", |p, k| p.common.gains.k1 = k),
+            ("controller.k4", |p, k| p.common.gains.k4 = k),
+        ] {
+            let mut p = EsoNtd3dParams::remus100();
+            set(&mut p, 1.99 / t);
+            assert!(
+                EsoNtd3d::new(p, Helix::remus(), 0.0).is_ok(),
+                "{key} just inside"
+            );
+            set(&mut p, 2.0 / t);
+            let e = EsoNtd3d::new(p, Helix::remus(), 0.0).unwrap_err();
+            assert_eq!(e.key, key);
+            assert!(matches!(
+                e.violation,
+                crate::error::Violation::SampledLoopDiverges { .. }
+            ));
+        }
         let mut p = EsoNtd3dParams::remus100();
         p.common.horizontal.delta = Some(0.0);
         assert_eq!(
