@@ -121,7 +121,7 @@ print()
 
 # Per scenario kind: the tree alone (medians of PAIRS runs each, alternating kinds).
 kinds = [("paper", "uncertain"), ("REMUS 100", "remus-tanh"), ("at sea", "ocean"),
-         ("3-D", "helix-3d")]
+         ("3-D", "remus-helix")]
 have = subprocess.run([new_bin, "scenarios"], capture_output=True, text=True).stdout.split()
 kinds = [(k, s) for k, s in kinds if s in have]
 def samples(scenario):
