@@ -18,6 +18,9 @@ for s in remus-helix remus-lawnmower remus-mss-waypoints; do
     --set controller.heading.reference_filter=false --set controller.pid.reference_filter=false \
     --out "$tmp/$s-direct" --every 10 >/dev/null
 done
+# Why the lawnmower misses in its turns: the same run with a 25° stern-plane limit.
+"$bin" run remus-lawnmower --set vehicle.actuators.delta_max=0.4363323129985824 \
+  --out "$tmp/lawnmower-25deg" --every 10 -q
 python3 - "$tmp" >"$out" <<'PY'
 import csv, json, math, os, sys, tomllib
 tmp = sys.argv[1]
@@ -62,5 +65,39 @@ for s in ["remus-helix", "remus-lawnmower", "remus-mss-waypoints"]:
         print(f"| `{s}` | {label} | {j['status']} | {ct['steady_max_abs']:.3g} | {legs} | {ct['steady_rms']:.3g} "
               f"| {t['y_e']['steady_max_abs']:.3g} | {m['z_e']['steady_max_abs']:.3g} | {ct['max_abs']:.3g} "
               f"| {abs(t['roll']['steady_max_abs']) * 57.29577951308232:.2f} |")
+
+
+def stern_plane(d):
+    """Lawnmower: the share of the samples (t >= steady_after, every 10th) with the stern
+    plane at its angle limit, inside the turns and on the legs."""
+    sc = tomllib.load(open(os.path.join(tmp, d, "scenario.toml"), "rb"))
+    p, limit = sc["path"], sc["vehicle"]["actuators"]["delta_max"]
+    period = p["leg_length"] + math.pi * p["spacing"] / 2
+    turn, leg = [0, 0], [0, 0]
+    for row in csv.DictReader(open(os.path.join(tmp, d, "trajectory.csv"))):
+        t, w = float(row["t"]), float(row["omega"])
+        if t < sc["steady_after"]:
+            continue
+        inside = w % period > p["leg_length"] and w < (p["legs"] - 1) * period
+        acc = turn if inside else leg
+        acc[0] += abs(float(row["delta"])) >= limit * (1 - 1e-9)
+        acc[1] += 1
+    return turn[0] / max(turn[1], 1), leg[0] / max(leg[1], 1)
+
+
+print()
+print("**Why Controller 1 misses on the lawnmower's turns.** The stern plane runs into its")
+print("angle limit inside the 10 m-radius turns (the roll and the sway of the turn couple into")
+print("pitch and heave), and a saturated fin cannot hold the depth; the same run with a 25°")
+print("limit shows what is left: the curvature steps where the legs meet the turns.")
+print()
+print("| `remus-lawnmower`, Controller 1 | stern plane at its limit: turns | on the legs | steady max √(y_e²+z_e²) | steady max \\|y_e\\| | steady max \\|z_e\\| |")
+print("|---|---:|---:|---:|---:|---:|")
+for label, d in [("stern-plane limit 15° (the REMUS's)", "remus-lawnmower/eso-ntd-backstepping"),
+                 ("stern-plane limit 25°", "lawnmower-25deg")]:
+    m = json.load(open(os.path.join(tmp, d, "summary.json")))["metrics"]
+    turn, leg = stern_plane(d)
+    print(f"| {label} | {turn:.0%} | {leg:.0%} | {m['three_d']['cross_track']['steady_max_abs']:.3g} "
+          f"| {m['three_d']['y_e']['steady_max_abs']:.3g} | {m['z_e']['steady_max_abs']:.3g} |")
 PY
 echo "wrote $out"
