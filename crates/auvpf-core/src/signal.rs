@@ -176,6 +176,21 @@ macro_rules! signals {
                 0.0 $( + self.$field )*
             }
         }
+
+        impl $name {
+            /// The signals from `values` in the order [`Signals::write`] gives them
+            /// (a frame read off a bus, a row read back); None unless there is exactly one
+            /// value per signal.
+            ///
+            /// [`Signals::write`]: $crate::signal::Signals::write
+            #[allow(dead_code)]
+            pub fn from_signal_values(values: &[f64]) -> Option<Self> {
+                let &[$( $field ),*] = values else {
+                    return None;
+                };
+                Some(Self { $( $field ),* })
+            }
+        }
     };
     (@name $field:ident $column:literal) => { $column };
     (@name $field:ident) => { stringify!($field) };
@@ -195,6 +210,16 @@ mod tests {
             /// The second, N.
             b as "B_x": "N",
         }
+    }
+
+    #[test]
+    fn values_read_back_in_the_order_they_were_written() {
+        let two = Two { a: 1.5, b: -2.0 };
+        let mut out = [0.0; 3];
+        let n = two.write(&mut out);
+        assert_eq!(Two::from_signal_values(&out[..n]), Some(two));
+        assert_eq!(Two::from_signal_values(&out), None);
+        assert_eq!(Two::from_signal_values(&out[..1]), None);
     }
 
     #[test]

@@ -184,23 +184,7 @@ pub fn decode_command(c: &msg::Command) -> Result<Command, Rejected> {
 
 /// The frame's telemetry from its values in `Telemetry::SIGNALS` order (None: not 12).
 pub fn telemetry_from(v: &[f64]) -> Option<Telemetry> {
-    let &[x_f, z_f, x_e, z_e, v_e, v_los, f_u_cmd, f_q_cmd, f_u, f_q, q_d, omega] = v else {
-        return None;
-    };
-    Some(Telemetry {
-        x_f,
-        z_f,
-        x_e,
-        z_e,
-        v_e,
-        v_los,
-        f_u_cmd,
-        f_q_cmd,
-        f_u,
-        f_q,
-        q_d,
-        omega,
-    })
+    Telemetry::from_signal_values(v)
 }
 
 /// Runs the node for scenario `s` (its controller, guidance and path; its duration gives
