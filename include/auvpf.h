@@ -1,8 +1,9 @@
 /*
  * auvpf: C API of the auvpf path-following controllers for underactuated AUVs in the
- * vertical plane (crates/auvpf-c). Link libauvpf_c.so, or libauvpf_c.a with the system
- * libraries of Rust's std (Linux: -lgcc_s -lutil -lrt -lpthread -lm -ldl). Examples:
- * examples/c. Conventions: x forward, z down (depth), theta nose-up; SI units.
+ * vertical plane and, on the 6-DOF REMUS 100, in 3-D (crates/auvpf-c). Link
+ * libauvpf_c.so, or libauvpf_c.a with the system libraries of Rust's std (Linux: -lgcc_s
+ * -lutil -lrt -lpthread -lm -ldl). Examples: examples/c and crates/auvpf-c/examples.
+ * Conventions: x forward, z down (depth), theta nose-up; SI units.
  */
 
 #ifndef AUVPF_H
@@ -245,6 +246,14 @@ typedef uint32_t AuvpfChannel;
  * separate handles are independent.
  */
 typedef struct AuvpfController AuvpfController;
+
+/**
+ * An opaque 3-D controller: make it with `auvpf_controller3d_from_scenario` or
+ * `auvpf_controller3d_from_toml` (a `remus100-6dof` scenario), call
+ * `auvpf_controller3d_step` every sample period, free it with
+ * `auvpf_controller3d_free`. One handle must not be used from two threads at once.
+ */
+typedef struct AuvpfController3d AuvpfController3d;
 
 /**
  * An opaque navigator: make it with `auvpf_navigator_from_scenario` or
@@ -703,6 +712,70 @@ typedef struct AuvpfTelemetry {
      */
     double delta_cmd;
 } AuvpfTelemetry;
+
+/**
+ * What the vehicle measures at one sample in 3-D (SPEC §17, the columns of a 3-D
+ * `trajectory.csv`): position x, y, z (m, earth frame, z down), the zyx Euler angles
+ * phi (roll), theta (pitch, nose-up), psi (yaw) (rad), body velocities u, v, w (m/s)
+ * and rates p, q, r (rad/s).
+ */
+typedef struct AuvpfMeasurement3d {
+    double x;
+    double y;
+    double z;
+    double phi;
+    double theta;
+    double psi;
+    double u;
+    double v;
+    double w;
+    double p;
+    double q;
+    double r;
+} AuvpfMeasurement3d;
+
+/**
+ * What `auvpf_controller3d_step` writes: the inputs to apply now and hold until the
+ * next sample. `struct_size` works as in `AuvpfCommand2`.
+ */
+typedef struct AuvpfCommand3d {
+    /**
+     * The number of bytes the library filled: the caller's `sizeof(AuvpfCommand3d)`, or
+     * the library's if that is smaller (a library older than the caller's header).
+     */
+    uint32_t struct_size;
+    /**
+     * Reserved, written 0.
+     */
+    uint32_t reserved;
+    /**
+     * Surge force F_u, N (column `F_u`): the force n_cmd produces, K_T n_cmd|n_cmd|,
+     * which the observers see.
+     */
+    double f_u;
+    /**
+     * Pitch torque F_q, N·m (column `F_q`): what δ_s_cmd produces.
+     */
+    double f_q;
+    /**
+     * Yaw torque F_r, N·m (column `F_r`): what δ_r_cmd produces.
+     */
+    double f_r;
+    /**
+     * Propeller speed command n_cmd, rad/s (column `n_cmd`), within ±n_max.
+     */
+    double n_cmd;
+    /**
+     * Stern-plane angle command δ_s, rad (column `delta_cmd`; positive pitches the nose
+     * down), within ±δ_max.
+     */
+    double delta_s_cmd;
+    /**
+     * Rudder angle command δ_r, rad (column `delta_r_cmd`; positive turns the nose to
+     * port, SPEC §17), within ±δ_r,max.
+     */
+    double delta_r_cmd;
+} AuvpfCommand3d;
 
 #ifdef __cplusplus
 extern "C" {
@@ -1201,6 +1274,139 @@ const char *auvpf_navigator_signal_name(const struct AuvpfNavigator *navigator,
 enum AuvpfStatus auvpf_navigator_signals(const struct AuvpfNavigator *navigator,
                                          double *values,
                                          size_t count);
+
+/**
+ * Makes the 3-D controller of the scenario (a `vehicle.preset = "remus100-6dof"` one:
+ * its `controller.kind`, `eso-ntd-backstepping` or `pid-depth-heading`, path, vehicle,
+ * sample time and `initial.omega`), checked as a scenario file is, and stores it in
+ * `*out` (NULL on failure). A vertical-plane scenario is refused
+ * (`AUVPF_STATUS_INVALID_ARGUMENT`, key `vehicle.preset`).
+ *
+ * # Safety
+ * `scenario` is NULL or a live scenario; `out` is NULL or writable.
+ */
+enum AuvpfStatus auvpf_controller3d_from_scenario(const struct AuvpfScenario *scenario,
+                                                  struct AuvpfController3d **out);
+
+/**
+ * `auvpf_controller3d_from_scenario` of the scenario TOML text `toml` (a scenario
+ * file's contents, as `auvpf run` reads it).
+ *
+ * # Safety
+ * `toml` is NULL or a NUL-terminated string; `out` is NULL or writable.
+ */
+enum AuvpfStatus auvpf_controller3d_from_toml(const char *toml, struct AuvpfController3d **out);
+
+/**
+ * Frees a 3-D controller. NULL is allowed and does nothing.
+ *
+ * # Safety
+ * `controller` is NULL or was made by `auvpf_controller3d_from_scenario` /
+ * `auvpf_controller3d_from_toml` and not freed yet.
+ */
+void auvpf_controller3d_free(struct AuvpfController3d *controller);
+
+/**
+ * One sample: reads the 12-state measurement at t_k, writes the commands to hold until
+ * t_{k+1} (the forces they produce and the propeller, stern-plane and rudder
+ * commands), the same as the 3-D run loop of `auvpf run` applies. `size` is
+ * `sizeof(AuvpfCommand3d)` as the caller compiled it (`struct_size` as for
+ * `auvpf_controller_step2`). Never allocates.
+ *
+ * On any failure the command is zero (with its `struct_size` set), unless `command` is
+ * NULL or `size` is no version's `sizeof(AuvpfCommand3d)`: then nothing is written and
+ * no step is taken. A NaN or infinite field returns
+ * `AUVPF_STATUS_NON_FINITE_MEASUREMENT` naming it (`measurement.psi`), and the
+ * controller is exactly as before the call. A finite measurement that makes a command
+ * or a signal non-finite (u = 1e308) returns `AUVPF_STATUS_UNUSABLE_MEASUREMENT`
+ * naming the signal; unlike the vertical-plane controller, the 3-D laws have then
+ * already taken the sample in, so the handle refuses every further step
+ * (`AUVPF_STATUS_INVALID_ARGUMENT`, key `controller`) until `auvpf_controller3d_reset`.
+ *
+ * # Safety
+ * `controller` is NULL or a live handle not used by another thread during the call;
+ * `measurement` is NULL or readable; `command` is NULL or points to `size` writable
+ * bytes.
+ */
+enum AuvpfStatus auvpf_controller3d_step(struct AuvpfController3d *controller,
+                                         const struct AuvpfMeasurement3d *measurement,
+                                         struct AuvpfCommand3d *command,
+                                         size_t size);
+
+/**
+ * Forgets all internal state (observers, NTDs, reference models, guidance); the next
+ * step initialises again with the virtual target at path parameter `omega0` (the
+ * scenario's is `initial.omega`). Also revives a handle that panicked or made a
+ * non-finite command.
+ *
+ * # Safety
+ * `controller` is NULL or a live handle not used by another thread during the call.
+ */
+enum AuvpfStatus auvpf_controller3d_reset(struct AuvpfController3d *controller, double omega0);
+
+/**
+ * The path parameter the controller was made to start at (`initial.omega`, m): what
+ * `auvpf_controller3d_reset` takes to start over as made. NaN (and a recorded error)
+ * for a NULL handle.
+ *
+ * # Safety
+ * `controller` is NULL or a live handle.
+ */
+double auvpf_controller3d_initial_omega(const struct AuvpfController3d *controller);
+
+/**
+ * The controller's machine name (`"eso-ntd-backstepping"`, `"pid-depth-heading"`),
+ * valid while the handle lives; NULL (and a recorded error) for a NULL handle.
+ *
+ * # Safety
+ * `controller` is NULL or a live handle.
+ */
+const char *auvpf_controller3d_name(const struct AuvpfController3d *controller);
+
+/**
+ * Writes to `*count` how many signals the 3-D controller reports: the frame's
+ * (`x_F y_F z_F x_e y_e z_e v_e v_los chi_e chi_los F_u_cmd F_q_cmd F_r_cmd F_u F_q F_r
+ * omega`), then its law's (`d_u_hat`, `r_c`, …), the columns of a 3-D `trajectory.csv`
+ * between the states and the actuators.
+ *
+ * # Safety
+ * `controller` is NULL or a live handle; `count` is NULL or writable.
+ */
+enum AuvpfStatus auvpf_controller3d_signal_count(const struct AuvpfController3d *controller,
+                                                 size_t *count);
+
+/**
+ * The name of signal `index` (the trajectory column: `"y_e"`, `"d_r_hat"`), valid while
+ * the handle lives; NULL (and a recorded error) for a NULL handle or an index out of
+ * range.
+ *
+ * # Safety
+ * `controller` is NULL or a live handle.
+ */
+const char *auvpf_controller3d_signal_name(const struct AuvpfController3d *controller,
+                                           size_t index);
+
+/**
+ * The SI unit of signal `index` (`"m"`, `"rad/s"`, `"N·m"`, UTF-8), as
+ * `auvpf_controller3d_signal_name`.
+ *
+ * # Safety
+ * `controller` is NULL or a live handle.
+ */
+const char *auvpf_controller3d_signal_unit(const struct AuvpfController3d *controller,
+                                           size_t index);
+
+/**
+ * Writes every signal's value at the last step (0 before the first) to `values`, in
+ * the order of `auvpf_controller3d_signal_name`; `count` is the array's length and
+ * must be at least `auvpf_controller3d_signal_count()`. Never allocates.
+ *
+ * # Safety
+ * `controller` is NULL or a live handle; `values` is NULL or `count` writable doubles.
+ */
+enum AuvpfStatus auvpf_controller3d_signals(const struct AuvpfController3d *controller,
+                                            double *values,
+                                            size_t count);
 
 #ifdef __cplusplus
 }  // extern "C"

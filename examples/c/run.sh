@@ -8,7 +8,11 @@
 #             stern-plane commands n_cmd, delta_cmd through the allocation;
 #             Both again with the controller made from the run's scenario.toml through
 #             the keys interface (auvpf_scenario_from_toml, auvpf_controller_from_scenario);
-#   errors.c  checks the statuses and messages a C caller gets for bad input.
+#   errors.c  checks the statuses and messages a C caller gets for bad input;
+#   crates/auvpf-c/examples/fly3d.c  flies the 3-D controllers (SPEC §17) over
+#             `auvpf run remus-helix --every 1` (Controller 1 in 3-D) and
+#             `remus-lawnmower` with pid-depth-heading (60 s each), made from each run's
+#             scenario.toml, and checks every command and signal bit for bit.
 # From a fresh clone: `examples/c/run.sh` (it builds what is missing itself). CC selects the compiler (default cc).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -48,6 +52,13 @@ for prog in replay errors; do
     -o "$work/$prog-shared"
 done
 
+for prog in fly3d; do
+  "$cc" "${flags[@]}" "crates/auvpf-c/examples/$prog.c" "$lib/libauvpf_c.a" \
+    "${static_libs[@]}" -o "$work/$prog-static"
+  "$cc" "${flags[@]}" "crates/auvpf-c/examples/$prog.c" -L"$lib" -lauvpf_c \
+    -Wl,-rpath,"$lib" -lm -o "$work/$prog-shared"
+done
+
 for variant in static shared; do
   echo "== replay ($variant library)"
   "$work/replay-$variant" uncertain "$work/trace/trajectory.csv"
@@ -74,6 +85,24 @@ if "$work/replay-static" remus-tanh "$work/other-remus/trajectory.csv" \
   exit 1
 fi
 echo "== replay refuses a REMUS trace with a 14.9° fin limit: $(head -c 120 "$work/other-remus.err")…"
+# The 3-D controllers (SPEC §17): Controller 1 on the helix, pid-depth-heading on the
+# lawnmower in its cross current, 60 s each.
+"$lib/auvpf" run remus-helix --every 1 --set duration=60 --set steady_after=30 --quiet \
+  --out "$work/helix"
+"$lib/auvpf" run remus-lawnmower --every 1 --set duration=60 --set steady_after=30 \
+  --set controller.kind=pid-depth-heading --quiet --out "$work/mower"
+echo "== fly3d (static, then shared library)"
+"$work/fly3d-static" "$work/helix/trajectory.csv" "$work/helix/scenario.toml"
+"$work/fly3d-shared" "$work/mower/trajectory.csv" "$work/mower/scenario.toml"
+# With teeth: a helix trace of a controller whose yaw gain k6 is 0.777 is refused.
+"$lib/auvpf" run remus-helix --every 1 --set duration=5 --set steady_after=0 \
+  --set controller.horizontal.k6=0.777 --quiet --out "$work/helix-k6"
+if "$work/fly3d-static" "$work/helix-k6/trajectory.csv" "$work/helix/scenario.toml" \
+  2>"$work/helix-k6.err"; then
+  echo "examples/c/run.sh: fly3d accepted a helix trace of another yaw gain" >&2
+  exit 1
+fi
+echo "== fly3d refuses a helix trace made with k6 = 0.777: $(head -c 120 "$work/helix-k6.err")…"
 echo "== errors (static library)"
 "$work/errors-static"
 echo "== errors (shared library)"

@@ -30,7 +30,7 @@ const VERSION: &CStr =
 /// # Safety
 /// Implement only for `#[repr(C)]` structs made of such fields, whose first field is
 /// `u32 struct_size`.
-unsafe trait Versioned: Copy {
+pub(crate) unsafe trait Versioned: Copy {
     /// `sizeof` of the struct in every header version, ascending; the last is this
     /// library's. A caller passes one of these (or, for an output, a larger one).
     const SIZES: &'static [u32];
@@ -88,7 +88,7 @@ fn check_size<T: Versioned>(size: usize) -> Result<usize, Failure<'static>> {
 /// version's part. A size no header can produce is refused (issue 20, item 8:
 /// `SIZE_MAX` was taken for a newer header): a struct's size is a multiple of its
 /// alignment and, being its `struct_size`, fits a `uint32_t`.
-fn output_size<T: Versioned>(size: usize) -> Result<usize, Failure<'static>> {
+pub(crate) fn output_size<T: Versioned>(size: usize) -> Result<usize, Failure<'static>> {
     let possible = size.is_multiple_of(align_of::<T>()) && u32::try_from(size).is_ok();
     if size > size_of::<T>() && !possible {
         return Err(Failure::Unknown {
@@ -129,7 +129,7 @@ unsafe fn read_sized<T: Versioned>(
 ///
 /// # Safety
 /// `out` is NULL or points to `size` writable bytes.
-unsafe fn write_sized<T: Versioned>(
+pub(crate) unsafe fn write_sized<T: Versioned>(
     out: *mut T,
     size: usize,
     arg: &'static str,

@@ -388,8 +388,20 @@ pub unsafe extern "C" fn auvpf_controller_from_toml(
     })
 }
 
-/// The validated scenario's controller in a handle.
+/// The validated scenario's controller in a handle; a 3-D scenario is refused, naming
+/// `vehicle.preset` and the constructor that makes its controller.
 fn controller(s: &Scenario) -> Result<AuvpfController, Failure<'static>> {
+    if auvpf_sim::three_d::is_3d(s) {
+        return Err(Failure::scenario(
+            auvpf_sim::ScenarioError::invalid(
+                "vehicle.preset",
+                "remus100-6dof is 3-D (SPEC §17): its controller takes the 12-state \
+                 measurement; make it with auvpf_controller3d_from_scenario or \
+                 auvpf_controller3d_from_toml",
+            ),
+            None,
+        ));
+    }
     s.validate().map_err(|e| Failure::scenario(e, None))?;
     let inner = auvpf_sim::build::controller(s).map_err(|e| Failure::scenario(e, None))?;
     Ok(AuvpfController::new(inner))

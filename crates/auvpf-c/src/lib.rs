@@ -58,6 +58,7 @@
 //! | `error` | failures, the last-error buffers, the panic guard |
 //! | `handle` | the opaque [`AuvpfController`] and the path and controller dispatch |
 //! | `navigator` | the opaque [`AuvpfNavigator`]: SPEC §15's estimator from a scenario's keys |
+//! | `three_d` | the opaque [`AuvpfController3d`]: SPEC §17's 3-D controllers with the 12-state measurement |
 //!
 //! ## Example: Controller 1 from C
 //! ```c
@@ -141,9 +142,11 @@ mod handle;
 mod keys;
 mod navigator;
 mod shim;
+mod three_d;
 
 pub use api::*;
 pub use frozen::*;
 pub use handle::{AuvpfController, AUVPF_MAX_WAYPOINTS};
 pub use keys::*;
 pub use navigator::*;
+pub use three_d::*;

@@ -13,7 +13,7 @@ fn source(file: &str) -> String {
 #[test]
 fn every_extern_c_function_runs_under_the_panic_guard() {
     let mut names = Vec::new();
-    for file in ["api.rs", "keys.rs"] {
+    for file in ["api.rs", "keys.rs", "three_d.rs"] {
         let api = source(file);
         for (at, _) in api.match_indices("extern \"C\" fn ") {
             let rest = &api[at + "extern \"C\" fn ".len()..];
@@ -49,6 +49,17 @@ fn every_extern_c_function_runs_under_the_panic_guard() {
             "auvpf_config_get",
             "auvpf_config_set",
             "auvpf_config_set_text",
+            "auvpf_controller3d_free",
+            "auvpf_controller3d_from_scenario",
+            "auvpf_controller3d_from_toml",
+            "auvpf_controller3d_initial_omega",
+            "auvpf_controller3d_name",
+            "auvpf_controller3d_reset",
+            "auvpf_controller3d_signal_count",
+            "auvpf_controller3d_signal_name",
+            "auvpf_controller3d_signal_unit",
+            "auvpf_controller3d_signals",
+            "auvpf_controller3d_step",
             "auvpf_controller_free",
             "auvpf_controller_from_scenario",
             "auvpf_controller_from_toml",

@@ -198,6 +198,30 @@ fn layout_checks() -> String {
         reserved
     });
     layout!(AuvpfWaypoint { x, z });
+    layout!(AuvpfMeasurement3d {
+        x,
+        y,
+        z,
+        phi,
+        theta,
+        psi,
+        u,
+        v,
+        w,
+        p,
+        q,
+        r
+    });
+    layout!(AuvpfCommand3d {
+        struct_size,
+        reserved,
+        f_u,
+        f_q,
+        f_r,
+        n_cmd,
+        delta_s_cmd,
+        delta_r_cmd
+    });
     layout!(AuvpfMeasurement {
         x,
         z,
