@@ -20,7 +20,10 @@ same keys, validation, messages and numbers:
   trajectories and sweep tables are numpy arrays (``to_pandas()`` when pandas is
   installed), summaries and statistics the dicts of ``summary.json`` and ``stats.json``.
 - :class:`Controller` is any controller of a scenario as an object you step from your own
-  simulator: ``F_u, F_q = ctrl.step(x, z, theta, u, w, q)`` once per sample period.
+  simulator: ``F_u, F_q = ctrl.step(x, z, theta, u, w, q)`` once per sample period; of
+  a 3-D scenario (``vehicle.preset = "remus100-6dof"``, SPEC §17) it takes the 12-state
+  measurement, ``F_u, F_q, F_r = ctrl.step(x, y, z, phi, theta, psi, u, v, w, p, q, r)``,
+  and ``ctrl.step_full(...)`` gives a :class:`Command3d` with the rudder command.
 - :class:`Navigator` is the navigation filter of a scenario with ``navigation.kind =
   "ekf"`` (SPEC §15), fed each sensor's readings at its own rate; a :class:`Controller`
   of such a scenario owns one and :meth:`Controller.step_navigated` steps through it.
@@ -47,6 +50,7 @@ import numpy.typing as npt
 from . import _native
 from ._native import (
     Command,
+    Command3d,
     Controller,
     MeasurementError,
     Navigator,
@@ -64,6 +68,7 @@ __version__: str = _native.__version__
 
 __all__ = [
     "Command",
+    "Command3d",
     "Comparison",
     "Controller",
     "Navigator",

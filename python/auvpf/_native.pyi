@@ -15,6 +15,7 @@ _PathLike = Union[str, "os.PathLike[str]"]
 
 __all__ = [
     "Command",
+    "Command3d",
     "Controller",
     "Navigator",
     "Scenario",
@@ -149,6 +150,24 @@ class Command:
     delta: Optional[float]
 
 @final
+class Command3d:
+    """The commands of one sample of a 3-D controller (SPEC §17), as ``auvpf run``'s 3-D
+    loop applies them."""
+
+    #: Surge force F_u, N (column ``F_u``: what ``n`` produces).
+    f_u: float
+    #: Pitch torque F_q, N·m (column ``F_q``: what ``delta`` produces).
+    f_q: float
+    #: Yaw torque F_r, N·m (column ``F_r``: what ``delta_r`` produces).
+    f_r: float
+    #: Propeller speed command n_cmd, rad/s (column ``n_cmd``).
+    n: float
+    #: Stern-plane angle command δ_s, rad (column ``delta_cmd``; positive: nose down).
+    delta: float
+    #: Rudder angle command δ_r, rad (column ``delta_r_cmd``; positive: nose to port).
+    delta_r: float
+
+@final
 class Controller:
     """A path-following controller of a scenario, stepped from Python (SPEC §5): call
     :meth:`step` once every :attr:`sample_time` seconds with the measurement at that
@@ -176,13 +195,27 @@ class Controller:
         ``kind`` (``eso-ntd-backstepping``, ``backstepping``, ``fuzzy-smc``, ``pid-depth``,
         ``open-loop``), ``path`` (``[path]``), ``controller`` (``[controller]``), ``vehicle``
         (``[vehicle]``), ``sample_time`` (s), ``omega0`` (initial path parameter)."""
-    def step(self, x: float, z: float, theta: float, u: float, w: float, q: float) -> Tuple[float, float]:
+    def step(
+        self, x: float, z: float, theta: float, u: float, w: float, q: float, *rest: float
+    ) -> Tuple[float, ...]:
         """One sample: x, z (m, z down), θ (rad, nose-up), u, w (m/s), q (rad/s) in;
         saturated ``(F_u, F_q)`` (N, N·m) out. A measurement the controller cannot use
         (a NaN or infinite field, or a finite one that would make a command or a state
-        non-finite) raises :class:`MeasurementError` and leaves the state as it was."""
-    def step_full(self, x: float, z: float, theta: float, u: float, w: float, q: float) -> Command:
-        """Like :meth:`step`, also returning the propeller and stern-plane commands."""
+        non-finite) raises :class:`MeasurementError` and leaves the state as it was.
+
+        A 3-D controller (:attr:`three_d`) takes the 12 values x, y, z, φ, θ, ψ, u, v, w,
+        p, q, r (m, rad, m/s, rad/s) positionally and returns ``(F_u, F_q, F_r)`` (N,
+        N·m, N·m); six values given to it, or twelve to a vertical-plane one, raise
+        :class:`MeasurementError` with ``key`` ``"measurement"``."""
+    def step_full(
+        self, x: float, z: float, theta: float, u: float, w: float, q: float, *rest: float
+    ) -> Union[Command, Command3d]:
+        """Like :meth:`step`, also returning the propeller and stern-plane commands: a
+        :class:`Command`, or for a 3-D controller (12 values) a :class:`Command3d` with
+        the yaw torque and the rudder command too."""
+    @property
+    def three_d(self) -> bool:
+        """Whether the controller is 3-D (a ``remus100-6dof`` scenario, SPEC §17)."""
     @property
     def telemetry(self) -> Dict[str, float]:
         """Telemetry of the last step, named as the trajectory columns (``x_F``, ``z_e``,

@@ -6,23 +6,67 @@
 //! scenario's `sample_time`. On a vehicle with a propeller and stern planes
 //! (`vehicle.preset = "remus100"`) the controller also commands them:
 //! `Controller.step_full` returns those commands too.
+//!
+//! A 3-D scenario (`vehicle.preset = "remus100-6dof"`, SPEC §17) makes the 3-D
+//! controller (`auvpf_sim::three_d::controller`, as `auvpf run` makes it): `step` then
+//! takes the 12-state measurement x y z φ θ ψ u v w p q r (m, rad, m/s, rad/s), given
+//! positionally as the vertical plane's six are, and returns ``(F_u, F_q, F_r)``;
+//! `step_full` returns a `Command3d` with the propeller, stern-plane and rudder
+//! commands. The wrong number of values (six to a 3-D controller, twelve to a
+//! vertical-plane one) raises `MeasurementError` with key `"measurement"`.
 
-pub use crate::command::PyCommand;
+pub use crate::command::{PyCommand, PyCommand3d};
 use crate::errors::from_scenario;
 use crate::navigator::{of_scenario, PyNavigator};
 use crate::scenario::PyScenario;
 use crate::supervisor::PySupervisor;
 use auvpf_core::controller::{Command, Controller, Measurement, Telemetry};
-use auvpf_core::signal::Signals;
+use auvpf_core::controller3d::Controller3d;
+use auvpf_core::signal::{Signal, Signals};
+use auvpf_core::state3d::{Command3d, Measurement3d};
 use auvpf_sim::build::{self, AnyController};
+use auvpf_sim::controllers::AnyController3d;
 use auvpf_sim::navigation::NavigationKind;
+use auvpf_sim::paths::AnyPath3;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyTuple};
+
+/// The measurement fields of a 3-D controller, keys of its refusals.
+const KEYS_3D: [&str; 12] = [
+    "measurement.x",
+    "measurement.y",
+    "measurement.z",
+    "measurement.phi",
+    "measurement.theta",
+    "measurement.psi",
+    "measurement.u",
+    "measurement.v",
+    "measurement.w",
+    "measurement.p",
+    "measurement.q",
+    "measurement.r",
+];
+
+/// The law a controller runs: in the vertical plane or in 3-D.
+enum Law {
+    /// Any vertical-plane controller (SPEC §4–§13), 6-state measurement.
+    Vertical(AnyController),
+    /// A 3-D controller (SPEC §17), 12-state measurement.
+    ThreeD(Box<ThreeD>),
+}
+
+/// A 3-D controller and whether it made a non-finite command.
+struct ThreeD {
+    inner: AnyController3d<AnyPath3>,
+    /// Set when a step made a non-finite command or signal: the law's state may hold it,
+    /// so the controller refuses to step until reset.
+    spoiled: bool,
+}
 
 /// A path-following controller (or the open-loop driver) of a scenario.
 #[pyclass(module = "auvpf", name = "Controller")]
 pub struct PyController {
-    inner: AnyController,
+    law: Law,
     scenario: Py<PyScenario>,
     omega0: f64,
     sample_time: f64,
@@ -34,13 +78,102 @@ pub struct PyController {
 }
 
 impl PyController {
+    /// The vertical-plane controller, or the error of a method a 3-D one does not have.
+    fn vertical(&mut self, py: Python<'_>, what: &str) -> PyResult<&mut AnyController> {
+        match &mut self.law {
+            Law::Vertical(c) => Ok(c),
+            Law::ThreeD(_) => Err(crate::errors::keyed_error(
+                py,
+                "vehicle.preset",
+                format!(
+                    "remus100-6dof is 3-D (SPEC §17): {what} is a vertical-plane method; \
+                     step the 3-D controller with step() or step_full()"
+                ),
+            )),
+        }
+    }
+
     /// The core's step, a refusal as a `MeasurementError` (the interpreter is attached
     /// only then: a method called from Python holds it already).
     fn step_core(&mut self, m: Measurement) -> PyResult<Command> {
-        self.inner
-            .step(&m)
-            .map_err(|r| Python::attach(|py| crate::errors::measurement_error(py, &r)))
+        match &mut self.law {
+            Law::Vertical(c) => c
+                .step(&m)
+                .map_err(|r| Python::attach(|py| crate::errors::measurement_error(py, &r))),
+            Law::ThreeD(_) => Err(Python::attach(|py| wrong_count(py, true, 6))),
+        }
     }
+
+    /// The twelve values of a 3-D measurement: the first six given and `rest`; any other
+    /// count is the `MeasurementError` of a measurement of the wrong size.
+    fn twelve(
+        &self,
+        py: Python<'_>,
+        first: [f64; 6],
+        rest: &Bound<'_, PyTuple>,
+    ) -> PyResult<[f64; 12]> {
+        if rest.len() != 6 {
+            let three_d = matches!(self.law, Law::ThreeD(_));
+            return Err(wrong_count(py, three_d, 6 + rest.len()));
+        }
+        let more: [f64; 6] = rest.extract()?;
+        let mut v = [0.0; 12];
+        v[..6].copy_from_slice(&first);
+        v[6..].copy_from_slice(&more);
+        Ok(v)
+    }
+
+    /// The 3-D step: each field checked (a NaN or ±∞ one is refused by its key and
+    /// changes nothing), then the law; a non-finite command or signal is refused by its
+    /// name and spoils the controller until reset.
+    fn step_3d(&mut self, py: Python<'_>, values: [f64; 12]) -> PyResult<Command3d> {
+        let Law::ThreeD(c) = &mut self.law else {
+            return Err(wrong_count(py, false, 12));
+        };
+        if c.spoiled {
+            return Err(crate::errors::keyed_error(
+                py,
+                "controller",
+                "made a non-finite command at an earlier step; call reset() first".into(),
+            ));
+        }
+        if let Some((key, value)) = KEYS_3D.iter().zip(values).find(|(_, v)| !v.is_finite()) {
+            let r = auvpf_core::controller::Rejected::NonFinite { key, value };
+            return Err(crate::errors::measurement_error(py, &r));
+        }
+        let cmd = c.inner.step(&Measurement3d::from_values(values));
+        let mut bad = None;
+        c.inner.visit_signals(&mut |s, v| {
+            if bad.is_none() && !v.is_finite() {
+                bad = Some((s.name, v));
+            }
+        });
+        if let Some((signal, value)) = bad {
+            c.spoiled = true;
+            let r = auvpf_core::controller::Rejected::Unusable { signal, value };
+            return Err(crate::errors::measurement_error(py, &r));
+        }
+        Ok(cmd)
+    }
+}
+
+/// The `MeasurementError` of a measurement with `got` values for a controller that is
+/// (`three_d`) or is not 3-D.
+fn wrong_count(py: Python<'_>, three_d: bool, got: usize) -> PyErr {
+    let want = if three_d {
+        "this controller is 3-D (vehicle.preset = \"remus100-6dof\"): step takes the \
+         12-state measurement x y z phi theta psi u v w p q r (m, rad, m/s, rad/s)"
+    } else {
+        "this controller is in the vertical plane: step takes the 6-state measurement \
+         x z theta u w q (m, rad, m/s, rad/s); a 12-state one needs a 3-D scenario \
+         (vehicle.preset = \"remus100-6dof\")"
+    };
+    let err = crate::errors::MeasurementError::new_err(format!("{want}, got {got} values"));
+    let value = err.value(py);
+    // Setting attributes on a fresh exception instance cannot fail.
+    let _ = value.setattr("key", "measurement");
+    let _ = value.setattr("value", got);
+    err
 }
 
 #[pymethods]
@@ -57,7 +190,16 @@ impl PyController {
         set: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let s = PyScenario::from_arg(py, scenario, set, 1)?;
-        let inner = build::controller(&s.inner).map_err(|e| from_scenario(py, &e))?;
+        let law = if auvpf_sim::three_d::is_3d(&s.inner) {
+            let inner =
+                auvpf_sim::three_d::controller(&s.inner).map_err(|e| from_scenario(py, &e))?;
+            Law::ThreeD(Box::new(ThreeD {
+                inner,
+                spoiled: false,
+            }))
+        } else {
+            Law::Vertical(build::controller(&s.inner).map_err(|e| from_scenario(py, &e))?)
+        };
         let navigator = match s.inner.navigation.kind {
             NavigationKind::None => None,
             NavigationKind::Ekf => {
@@ -73,12 +215,13 @@ impl PyController {
             }
         };
         Ok(Self {
-            inner,
+            law,
             navigator,
             supervisor,
             omega0: s.inner.initial.omega,
             sample_time: s.inner.sample_time,
-            has_actuators: s.inner.vehicle.actuators().is_some(),
+            has_actuators: s.inner.vehicle.actuators().is_some()
+                || auvpf_sim::three_d::is_3d(&s.inner),
             scenario: Py::new(py, s)?,
         })
     }
@@ -131,22 +274,45 @@ impl PyController {
 
     /// One sample: the measurement at t_k (x, z in m, θ in rad, u, w in m/s, q in rad/s)
     /// in, the saturated ``(F_u, F_q)`` in N and N·m out, to hold until the next sample.
+    /// A 3-D controller (a ``remus100-6dof`` scenario) takes the 12 values x, y, z, φ,
+    /// θ, ψ, u, v, w, p, q, r (m, rad, m/s, rad/s) positionally and returns
+    /// ``(F_u, F_q, F_r)`` (N, N·m, N·m); six values given to it, or twelve to a
+    /// vertical-plane controller, raise :class:`MeasurementError` (``e.key`` =
+    /// ``"measurement"``, ``e.value`` the number of values given).
     ///
     /// A measurement the controller cannot use raises :class:`MeasurementError`: a field
     /// that is NaN or infinite (``e.key`` = ``"measurement.u"``), or a finite one that
     /// would make a command or an internal state non-finite (``e.key`` names the signal,
     /// ``"F_u_cmd"``). The controller is then exactly as before the call, so the next
-    /// good measurement continues as if the refused one never came.
-    fn step(&mut self, x: f64, z: f64, theta: f64, u: f64, w: f64, q: f64) -> PyResult<(f64, f64)> {
-        let c = self.step_core(Measurement {
-            x,
-            z,
-            theta,
-            u,
-            w,
-            q,
-        })?;
-        Ok((c.f_u, c.f_q))
+    /// good measurement continues as if the refused one never came (a 3-D controller
+    /// refuses a non-finite field so; after a non-finite command it refuses every step
+    /// until :meth:`reset`).
+    #[pyo3(signature = (x, z, theta, u, w, q, *rest))]
+    #[allow(clippy::too_many_arguments)]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        x: f64,
+        z: f64,
+        theta: f64,
+        u: f64,
+        w: f64,
+        q: f64,
+        rest: &Bound<'py, PyTuple>,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        if rest.is_empty() {
+            let c = self.step_core(Measurement {
+                x,
+                z,
+                theta,
+                u,
+                w,
+                q,
+            })?;
+            return (c.f_u, c.f_q).into_pyobject(py);
+        }
+        let c = self.step_3d(py, self.twelve(py, [x, z, theta, u, w, q], rest)?)?;
+        (c.f_u, c.f_q, c.f_r).into_pyobject(py)
     }
 
     /// One sample through the controller's own :attr:`navigator`: its estimate (every
@@ -166,10 +332,11 @@ impl PyController {
                 reason,
             ));
         };
+        let nav = nav.clone_ref(py);
         let mut nav = nav.borrow_mut(py);
         let estimate = nav.inner.estimate();
         let c = self
-            .inner
+            .vertical(py, "step_navigated")?
             .step(&estimate)
             .map_err(|r| crate::errors::measurement_error(py, &r))?;
         nav.inner
@@ -206,6 +373,7 @@ impl PyController {
             ));
         };
         let sup = sup.clone_ref(py);
+        self.vertical(py, "step_supervised")?;
         let m = Measurement {
             x,
             z,
@@ -220,16 +388,19 @@ impl PyController {
         let d = sup.borrow_mut(py).decide(t, &m, None, &ages, &c);
         // Degraded holds the depth it began at, from the next sample (SPEC §16), as
         // `auvpf run` does.
-        self.inner.hold_depth(d.depth_hold(m.z));
+        self.vertical(py, "step_supervised")?
+            .hold_depth(d.depth_hold(m.z));
         Ok(PyCommand::from(&d.command))
     }
 
     /// Holds ``depth`` (m) from the next step on a level line from the virtual target
     /// instead of following the path, or follows the path again with ``None``: what the
     /// supervisor's degraded mode asks (:meth:`step_supervised` does it itself).
+    /// A 3-D controller raises ``ScenarioError`` (key ``"vehicle.preset"``).
     #[pyo3(signature = (depth=None))]
-    fn hold_depth(&mut self, depth: Option<f64>) {
-        self.inner.hold_depth(depth);
+    fn hold_depth(&mut self, py: Python<'_>, depth: Option<f64>) -> PyResult<()> {
+        self.vertical(py, "hold_depth")?.hold_depth(depth);
+        Ok(())
     }
 
     /// The scenario's :class:`Supervisor` when it has ``[supervisor]``, else None: the
@@ -247,25 +418,35 @@ impl PyController {
     }
 
     /// Like :meth:`step`, returning a :class:`Command` that also holds the propeller and
-    /// stern-plane commands on a vehicle with actuators.
-    fn step_full(
+    /// stern-plane commands on a vehicle with actuators; for a 3-D controller (the 12
+    /// values) a :class:`Command3d` with ``f_u``, ``f_q``, ``f_r`` and the propeller,
+    /// stern-plane and rudder commands ``n``, ``delta``, ``delta_r``.
+    #[pyo3(signature = (x, z, theta, u, w, q, *rest))]
+    #[allow(clippy::too_many_arguments)]
+    fn step_full<'py>(
         &mut self,
+        py: Python<'py>,
         x: f64,
         z: f64,
         theta: f64,
         u: f64,
         w: f64,
         q: f64,
-    ) -> PyResult<PyCommand> {
-        let c = self.step_core(Measurement {
-            x,
-            z,
-            theta,
-            u,
-            w,
-            q,
-        })?;
-        Ok(PyCommand::from(&c))
+        rest: &Bound<'py, PyTuple>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        if rest.is_empty() {
+            let c = self.step_core(Measurement {
+                x,
+                z,
+                theta,
+                u,
+                w,
+                q,
+            })?;
+            return Ok(Bound::new(py, PyCommand::from(&c))?.into_any());
+        }
+        let c = self.step_3d(py, self.twelve(py, [x, z, theta, u, w, q], rest)?)?;
+        Ok(Bound::new(py, PyCommand3d::from(&c))?.into_any())
     }
 
     /// Telemetry of the last step as a dict, named as the trajectory columns: the
@@ -293,9 +474,8 @@ impl PyController {
     /// The units of :attr:`telemetry`'s values, by key (SI: ``m``, ``rad/s``, ``N·m``).
     #[getter]
     fn telemetry_units(&self) -> Vec<(&'static str, &'static str)> {
-        Telemetry::SIGNALS
-            .iter()
-            .chain(self.inner.signals().iter())
+        self.signal_list()
+            .into_iter()
             .map(|s| (s.name, s.unit))
             .collect()
     }
@@ -315,7 +495,13 @@ impl PyController {
                 reason,
             ));
         }
-        self.inner.reset(omega0);
+        match &mut self.law {
+            Law::Vertical(c) => c.reset(omega0),
+            Law::ThreeD(c) => {
+                c.inner.reset(omega0);
+                c.spoiled = false;
+            }
+        }
         Ok(())
     }
 
@@ -323,7 +509,7 @@ impl PyController {
     /// ``pid-depth`` or ``open-loop``.
     #[getter]
     fn name(&self) -> &'static str {
-        self.inner.name()
+        self.law_name()
     }
 
     /// Sample period T, s: call :meth:`step` once every T seconds of simulated time.
@@ -336,7 +522,10 @@ impl PyController {
     /// (``d_u_hat`` … ``d_v_hat``: Controller 1).
     #[getter]
     fn has_observer(&self) -> bool {
-        auvpf_sim::run::estimates_uncertainties(&self.inner)
+        match &self.law {
+            Law::Vertical(c) => auvpf_sim::run::estimates_uncertainties(c),
+            Law::ThreeD(c) => c.inner.signal_list()[1].iter().any(|s| s.name == "d_u_hat"),
+        }
     }
 
     /// Whether the vehicle has a propeller and stern planes (:meth:`step_full` fills
@@ -344,6 +533,13 @@ impl PyController {
     #[getter]
     fn has_actuators(&self) -> bool {
         self.has_actuators
+    }
+
+    /// Whether the controller is 3-D (a ``remus100-6dof`` scenario): :meth:`step` takes
+    /// the 12-state measurement.
+    #[getter]
+    fn three_d(&self) -> bool {
+        matches!(self.law, Law::ThreeD(_))
     }
 
     /// The scenario the controller was built from.
@@ -355,7 +551,7 @@ impl PyController {
     fn __repr__(&self) -> String {
         format!(
             "Controller('{}', scenario='{}', sample_time={:?})",
-            self.inner.name(),
+            self.law_name(),
             self.scenario.get().inner.name,
             self.sample_time
         )
@@ -363,15 +559,46 @@ impl PyController {
 }
 
 impl PyController {
+    /// The law's machine name.
+    fn law_name(&self) -> &'static str {
+        match &self.law {
+            Law::Vertical(c) => c.name(),
+            Law::ThreeD(c) => c.inner.name(),
+        }
+    }
+
+    /// Every signal the controller reports, in order: the frame's, then the
+    /// controller's declared ones.
+    fn signal_list(&self) -> Vec<&'static Signal> {
+        match &self.law {
+            Law::Vertical(c) => Telemetry::SIGNALS
+                .iter()
+                .chain(c.signals().iter())
+                .collect(),
+            Law::ThreeD(c) => c.inner.signal_list().into_iter().flatten().collect(),
+        }
+    }
+
     /// Every telemetry name with its value at the last step: the frame's, then the
     /// controller's declared signals.
     fn signal_values(&self) -> (Vec<&'static str>, Vec<f64>) {
+        let c = match &self.law {
+            Law::Vertical(c) => c,
+            Law::ThreeD(c) => {
+                let (mut names, mut values) = (Vec::new(), Vec::new());
+                c.inner.visit_signals(&mut |s, v| {
+                    names.push(s.name);
+                    values.push(v);
+                });
+                return (names, values);
+            }
+        };
         let mut values = vec![0.0; Telemetry::SIGNALS.len()];
-        self.inner.telemetry().write(&mut values);
-        let signals = self.inner.signals();
+        c.telemetry().write(&mut values);
+        let signals = c.signals();
         let start = values.len();
         values.resize(start + signals.len(), 0.0);
-        let n = self.inner.write_signals(&mut values[start..]);
+        let n = c.write_signals(&mut values[start..]);
         values.truncate(start + n);
         let names = Telemetry::SIGNALS
             .iter()

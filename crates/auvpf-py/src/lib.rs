@@ -93,6 +93,7 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scenario::PyScenario>()?;
     m.add_class::<controller::PyController>()?;
     m.add_class::<command::PyCommand>()?;
+    m.add_class::<command::PyCommand3d>()?;
     m.add_class::<navigator::PyNavigator>()?;
     m.add_class::<supervisor::PySupervisor>()?;
     m.add_class::<gym::PyEnv>()?;

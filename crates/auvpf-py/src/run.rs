@@ -22,16 +22,25 @@ use std::time::Instant;
 /// abort the interpreter).
 pub const MAX_TABLE_BYTES: f64 = 8.0 * 1024.0 * 1024.0 * 1024.0;
 
-/// Most columns a trajectory has (`run::simulate`'s row buffer).
+/// Most columns a vertical-plane trajectory has (`run::simulate`'s row buffer).
 const MAX_COLUMNS: f64 = 40.0;
+
+/// Most columns a 3-D trajectory has: t, 12 states, up to 64 signals, 6 actuator
+/// columns, 3 of the current (`three_d::simulate`).
+const MAX_COLUMNS_3D: f64 = 86.0;
 
 /// Refuses a run of `s` recording every `every`-th sample whose arrays would exceed
 /// [`MAX_TABLE_BYTES`].
 pub fn check_memory(s: &Scenario, every: u64) -> PyResult<()> {
     let rows = (s.steps() / every.max(1) + 2) as f64;
-    let bytes = rows * MAX_COLUMNS * 8.0;
+    let columns = if auvpf_sim::three_d::is_3d(s) {
+        MAX_COLUMNS_3D
+    } else {
+        MAX_COLUMNS
+    };
+    let bytes = rows * columns * 8.0;
     if bytes > MAX_TABLE_BYTES {
-        let every_needed = (s.steps() as f64 * MAX_COLUMNS * 8.0 / MAX_TABLE_BYTES).ceil();
+        let every_needed = (s.steps() as f64 * columns * 8.0 / MAX_TABLE_BYTES).ceil();
         return Err(PyMemoryError::new_err(format!(
             "recording {rows:.0} samples would take up to {:.1} GiB; record fewer with every >= \
              {every_needed:.0}, or write the run to disk with the `auvpf run` command",
@@ -109,10 +118,11 @@ fn run_error(py: Python<'_>, e: RunError) -> PyErr {
     }
 }
 
-/// Simulates `s` into columns (no Python involved: call it with the GIL released).
+/// Simulates `s` into columns (no Python involved: call it with the GIL released): a
+/// 3-D scenario on the 6-DOF plant, as `auvpf run` does.
 fn simulate_columns(s: &Scenario, every: u64) -> Result<(ColumnSink, RunOutcome), RunError> {
     let mut sink = ColumnSink::for_run(s, every);
-    let outcome = simulate(s, every, &mut sink)?;
+    let outcome = auvpf_sim::three_d::simulate_scenario(s, every, &mut sink)?;
     Ok((sink, outcome))
 }
 
