@@ -48,6 +48,9 @@ const KEYS_3D: [&str; 12] = [
 ];
 
 /// The law a controller runs: in the vertical plane or in 3-D.
+// The vertical-plane controller stays inline, as it was before 3-D came: its step (the
+// README's per-call cost) chases no pointer; the larger 3-D one is boxed.
+#[allow(clippy::large_enum_variant)]
 enum Law {
     /// Any vertical-plane controller (SPEC §4–§13), 6-state measurement.
     Vertical(AnyController),
