@@ -343,7 +343,9 @@ pub unsafe extern "C" fn auvpf_scenario_to_toml(
 
 /// Makes the controller of the scenario (its `controller.kind`, path, vehicle, sample
 /// time and `initial.omega`), checked as a scenario file is, and stores it in `*out`
-/// (NULL on failure).
+/// (NULL on failure). A 3-D scenario (`vehicle.preset = "remus100-6dof"`) is refused
+/// (`AUVPF_STATUS_INVALID_ARGUMENT`, key `vehicle.preset`): its controller takes the
+/// 12-state measurement, `auvpf_controller3d_from_scenario` makes it.
 ///
 /// # Safety
 /// `scenario` is NULL or a live scenario; `out` is NULL or writable.

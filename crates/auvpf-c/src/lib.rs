@@ -6,9 +6,12 @@
 //! back-stepping + LOS guidance), the two baseline reconstructions and MSS's
 //! `pid-depth` autopilot, with the LOS, ILOS and ALOS guidance laws, on the paper's
 //! force-actuated vehicle or on the REMUS 100 with its propeller/stern-plane
-//! allocation — in opaque handles made from plain C structs. The header is `include/auvpf.h`, generated from
-//! this crate by cbindgen (`tests/header.rs` fails when it drifts); the library is
-//! `libauvpf_c.a` (static) or `libauvpf_c.so` (shared).
+//! allocation — in opaque handles made from plain C structs; and the 3-D controllers of
+//! SPEC §17 (Controller 1 in 3-D, `pid-depth-heading`) on the 6-DOF REMUS 100 with the
+//! 12-state measurement and the rudder, in [`AuvpfController3d`] (module `three_d`).
+//! The header is `include/auvpf.h`, generated from this crate by cbindgen
+//! (`tests/header.rs` fails when it drifts); the library is `libauvpf_c.a` (static) or
+//! `libauvpf_c.so` (shared).
 //!
 //! ## Conventions (those of the core, SPEC §1)
 //! - Earth frame: `x` forward (m), `z` **down** (depth, m). Pitch `θ` positive nose-up
