@@ -6,9 +6,12 @@
 //! back-stepping + LOS guidance), the two baseline reconstructions and MSS's
 //! `pid-depth` autopilot, with the LOS, ILOS and ALOS guidance laws, on the paper's
 //! force-actuated vehicle or on the REMUS 100 with its propeller/stern-plane
-//! allocation — in opaque handles made from plain C structs. The header is `include/auvpf.h`, generated from
-//! this crate by cbindgen (`tests/header.rs` fails when it drifts); the library is
-//! `libauvpf_c.a` (static) or `libauvpf_c.so` (shared).
+//! allocation — in opaque handles made from plain C structs; and the 3-D controllers of
+//! SPEC §17 (Controller 1 in 3-D, `pid-depth-heading`) on the 6-DOF REMUS 100 with the
+//! 12-state measurement and the rudder, in [`AuvpfController3d`] (module `three_d`).
+//! The header is `include/auvpf.h`, generated from this crate by cbindgen
+//! (`tests/header.rs` fails when it drifts); the library is `libauvpf_c.a` (static) or
+//! `libauvpf_c.so` (shared).
 //!
 //! ## Conventions (those of the core, SPEC §1)
 //! - Earth frame: `x` forward (m), `z` **down** (depth, m). Pitch `θ` positive nose-up
@@ -58,6 +61,7 @@
 //! | `error` | failures, the last-error buffers, the panic guard |
 //! | `handle` | the opaque [`AuvpfController`] and the path and controller dispatch |
 //! | `navigator` | the opaque [`AuvpfNavigator`]: SPEC §15's estimator from a scenario's keys |
+//! | `three_d` | the opaque [`AuvpfController3d`]: SPEC §17's 3-D controllers with the 12-state measurement |
 //!
 //! ## Example: Controller 1 from C
 //! ```c
@@ -141,9 +145,11 @@ mod handle;
 mod keys;
 mod navigator;
 mod shim;
+mod three_d;
 
 pub use api::*;
 pub use frozen::*;
 pub use handle::{AuvpfController, AUVPF_MAX_WAYPOINTS};
 pub use keys::*;
 pub use navigator::*;
+pub use three_d::*;
