@@ -186,6 +186,18 @@ impl Guidance3d {
         self.horizontal.advance_law(g.state_rates[1], sample_time);
     }
 
+    /// What [`Guidance3d::advance`] changes: the vertical plane's ω and law state, the
+    /// horizontal plane's ([`Guidance::snapshot`]).
+    pub fn snapshot(&self) -> [(f64, f64); 2] {
+        [self.vertical.snapshot(), self.horizontal.snapshot()]
+    }
+
+    /// Puts back a [`Guidance3d::snapshot`] (a retuned controller keeps its state).
+    pub fn restore(&mut self, snapshot: [(f64, f64); 2]) {
+        self.vertical.restore(snapshot[0]);
+        self.horizontal.restore(snapshot[1]);
+    }
+
     /// Back to the initial states, the target at ω = `omega0`.
     pub fn reset(&mut self, omega0: f64) {
         self.vertical.reset(omega0);

@@ -277,6 +277,25 @@ impl Law3d for EsoNtd3dLaw {
         self.ntd_r.advance(d.signals.r_d);
     }
 
+    fn carry_state(&mut self, running: &Self) {
+        // The ESOs keep their new ω·T, the NTDs their new r and h; k5, k6 stay the new.
+        let (e, r) = (&mut self.eso, &running.eso);
+        for (new, old) in [
+            (&mut e.u, &r.u),
+            (&mut e.w, &r.w),
+            (&mut e.q, &r.q),
+            (&mut e.v_e, &r.v_e),
+            (&mut e.v, &r.v),
+            (&mut e.r, &r.r),
+            (&mut e.chi_e, &r.chi_e),
+        ] {
+            new.set_state(old.state());
+        }
+        self.ntd_q.set(running.ntd_q.value(), running.ntd_q.rate());
+        self.ntd_r.set(running.ntd_r.value(), running.ntd_r.rate());
+        self.initialised = running.initialised;
+    }
+
     fn reset(&mut self) {
         self.initialised = false;
     }
@@ -477,5 +496,116 @@ mod tests {
             Command3d::default()
         );
         assert_eq!(c.frame_signals().omega, 0.0);
+    }
+
+    /// A smooth measurement near the helix's start at sample k (T = 1 ms).
+    fn measurement(k: usize) -> Measurement3d {
+        let t = k as f64 * 0.001;
+        Measurement3d {
+            x: 1.5 * t,
+            y: -2.0 + 0.2 * t,
+            z: 10.0 + 0.05 * t,
+            phi: -0.1,
+            theta: -0.05 + 0.02 * t,
+            psi: 0.03 * t,
+            u: 1.5,
+            v: 0.01,
+            w: -0.02,
+            q: 0.01,
+            r: 0.02 + 0.01 * t,
+            ..Measurement3d::default()
+        }
+    }
+
+    /// Every signal of samples `from..to` (frame and law), and the commands.
+    fn run3d<C: Controller3d>(c: &mut C, from: usize, to: usize) -> std::vec::Vec<f64> {
+        let mut out = std::vec::Vec::new();
+        for k in from..to {
+            let cmd = c.step(&measurement(k));
+            out.extend(cmd.fins.values());
+            c.visit_signals(&mut |_, v| out.push(v));
+        }
+        out
+    }
+
+    #[test]
+    fn retuning_to_the_same_parameters_changes_nothing() {
+        // ILOS in both planes: the guidance laws' states are carried too.
+        let mut p = EsoNtd3dParams::remus100();
+        p.common.guidance.kind = crate::guidance::GuidanceKind::Ilos;
+        let mut a = EsoNtd3d::new(p, Helix::remus(), 0.0).unwrap();
+        let mut b = a.clone();
+        let ra = run3d(&mut a, 0, 300);
+        let mut rb = run3d(&mut b, 0, 150);
+        b.retune(p).unwrap();
+        rb.extend(run3d(&mut b, 150, 300));
+        assert_eq!(ra, rb);
+        // The same for the baseline, whose state is its integrators and filters.
+        let q = crate::controller3d::PidDepthHeadingParams::remus100();
+        let mut a = crate::controller3d::PidDepthHeading::new(q, Helix::remus(), 0.0).unwrap();
+        let mut b = a.clone();
+        let ra = run3d(&mut a, 0, 300);
+        let mut rb = run3d(&mut b, 0, 150);
+        b.retune(q).unwrap();
+        rb.extend(run3d(&mut b, 150, 300));
+        assert_eq!(ra, rb);
+    }
+
+    #[test]
+    fn a_new_yaw_gain_acts_from_the_next_sample_with_the_state_kept() {
+        let p = EsoNtd3dParams::remus100();
+        let mut a = EsoNtd3d::new(p, Helix::remus(), 0.0).unwrap();
+        run3d(&mut a, 0, 200);
+        let mut b = a.clone();
+        let mut q = p;
+        q.common.horizontal.k6 = Some(1.25);
+        b.retune(q).unwrap();
+        assert_eq!(b.frame_signals(), a.frame_signals());
+        let m = measurement(200);
+        a.step(&m);
+        b.step(&m);
+        // F_r = m33^h[−k6(r − r_c) + ṙ_c − d̂_r − F33^h] with r_c, ṙ_c, d̂_r carried:
+        // the new k6 (0.5 → 1.25) changes F_r by −m33^h Δk6 (r − r_c), nothing else.
+        let (la, lb) = (*a.law_signals(), *b.law_signals());
+        assert_eq!(
+            (la.r_c, la.r_c_dot, la.d_r_hat),
+            (lb.r_c, lb.r_c_dot, lb.d_r_hat)
+        );
+        let m33 = p
+            .common
+            .horizontal_model
+            .dynamics(p.common.vehicle.m11)
+            .m33();
+        let expected = -m33 * (1.25 - 0.5) * (m.r - la.r_c);
+        let got = b.frame_signals().f_r_cmd - a.frame_signals().f_r_cmd;
+        assert!(expected.abs() > 1e-3, "{expected}");
+        assert!((got - expected).abs() < 1e-9 * m33, "{got} vs {expected}");
+        assert_eq!(b.frame_signals().f_q_cmd, a.frame_signals().f_q_cmd);
+        assert_eq!(b.frame_signals().f_u_cmd, a.frame_signals().f_u_cmd);
+        assert_eq!(b.frame_signals().omega, a.frame_signals().omega);
+    }
+
+    #[test]
+    fn a_refused_retune_changes_nothing() {
+        let p = EsoNtd3dParams::remus100();
+        let mut a = EsoNtd3d::new(p, Helix::remus(), 0.0).unwrap();
+        run3d(&mut a, 0, 50);
+        let mut b = a.clone();
+        let mut q = p;
+        q.common.horizontal.eso.omega_r = Some(5000.0);
+        assert_eq!(
+            b.retune(q).unwrap_err().key,
+            "controller.horizontal.eso.omega_r"
+        );
+        let mut q = p;
+        q.common.horizontal.delta = Some(0.0);
+        assert_eq!(b.retune(q).unwrap_err().key, "controller.horizontal.delta");
+        let mut q = p;
+        q.common.sample_time = 0.002;
+        assert_eq!(b.retune(q).unwrap_err().key, "sample_time");
+        let mut q = p;
+        q.common.guidance.kind = crate::guidance::GuidanceKind::Alos;
+        assert_eq!(b.retune(q).unwrap_err().key, "controller.guidance.kind");
+        assert_eq!(run3d(&mut a, 50, 100), run3d(&mut b, 50, 100));
     }
 }

@@ -11,11 +11,11 @@
 
 use super::common::CommonParams3d;
 use super::interface::{Controller3d, FrameSignals};
-use crate::error::ParamError;
+use crate::error::{ParamError, Violation};
 use crate::euler::EulerTrig;
 use crate::guidance3d::{Guidance3d, Guidance3dState};
 use crate::horizontal::HorizontalDynamics;
-use crate::key::keyed;
+use crate::key::{key, keyed};
 use crate::model::Dynamics;
 use crate::path3::Path3;
 use crate::signal::{Signal, Signals};
@@ -98,6 +98,11 @@ pub trait Law3d: Sized {
         applied: &Command3d,
     );
 
+    /// Takes over every state variable of `running` (the law being retuned: ESO states,
+    /// NTD outputs, integrators, reference models, whether it has started), keeping the
+    /// coefficients this law made from its own parameters ([`PathFollower3d::retune`]).
+    fn carry_state(&mut self, running: &Self);
+
     /// Forgets all state.
     fn reset(&mut self);
 }
@@ -139,6 +144,53 @@ impl<L: Law3d, P: Path3> PathFollower3d<L, P> {
             signals: L::Signals::default(),
             states: None,
         })
+    }
+
+    /// Changes the parameters of the running controller (an FMU's tunable parameters, as
+    /// [`crate::controller::PathFollower::retune`] in the vertical plane); the new values
+    /// act from the next [`Controller3d::step`] on.
+    ///
+    /// `params` is validated exactly as [`PathFollower3d::new`] validates it; a refused
+    /// value (the error names its key) changes nothing. The nominal models, the guidance
+    /// (both planes' look-ahead) and the law are rebuilt from `params`, then given back
+    /// every state variable: the virtual target's ω and both planes' ILOS/ALOS states,
+    /// the law's ([`Law3d::carry_state`]: Controller 1's seven ESO states and both NTDs'
+    /// outputs, `pid-depth-heading`'s integrators and reference models), the telemetry of
+    /// the last sample. Nothing is re-initialised. The sample time and the guidance
+    /// law's kind are refused, as they would change what the state means. Allocates
+    /// nothing.
+    pub fn retune(&mut self, params: L::Params) -> Result<(), ParamError> {
+        let (old, new) = (L::common(&self.params), L::common(&params));
+        if new.sample_time.to_bits() != old.sample_time.to_bits() {
+            return Err(ParamError::new(
+                key!(new.sample_time),
+                new.sample_time,
+                Violation::Other("cannot change in a running controller"),
+            ));
+        }
+        if new.guidance.kind != old.guidance.kind {
+            return Err(ParamError::new(
+                key!("controller.guidance", new.guidance.kind),
+                f64::NAN,
+                Violation::Structure("cannot change in a running controller"),
+            ));
+        }
+        new.validate()?;
+        let delta_h = new.horizontal.delta(&new.gains);
+        let delta_h = keyed!("controller.horizontal", new.horizontal => delta, delta_h);
+        let mut guidance =
+            Guidance3d::new(&new.gains, delta_h, &new.guidance, self.guidance.omega())?;
+        let mut law = L::new(&params)?;
+        guidance.restore(self.guidance.snapshot());
+        law.carry_state(&self.law);
+        self.model = Nominal3d {
+            vertical: new.vehicle.dynamics(),
+            horizontal: new.horizontal_model.dynamics(new.vehicle.m11),
+        };
+        self.guidance = guidance;
+        self.law = law;
+        self.params = params;
+        Ok(())
     }
 
     /// The parameters.

@@ -310,6 +310,11 @@ impl Law3d for PidDepthHeadingLaw {
         }
     }
 
+    fn carry_state(&mut self, running: &Self) {
+        // Every field is state (the gains are read from the parameters at each sample).
+        *self = *running;
+    }
+
     fn reset(&mut self) {
         *self = Self::default();
     }
