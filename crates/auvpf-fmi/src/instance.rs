@@ -22,11 +22,18 @@
 
 use crate::model::{Model, Role, Slot, Start, Type, Variable};
 use auvpf_core::controller::{Command, Controller, Telemetry};
+use auvpf_core::controller3d::{Command3d, Controller3d, Fins};
 use auvpf_core::model::Dynamics;
 use auvpf_core::signal::Signals;
 use auvpf_core::state::{ActuatorCommand, State};
+use auvpf_core::state3d::State3d;
 use auvpf_sim::build::{self, AnyController};
+use auvpf_sim::controllers::AnyController3d;
+use auvpf_sim::ocean::Current;
+use auvpf_sim::paths::AnyPath3;
 use auvpf_sim::plant::{Plant, PlantState};
+use auvpf_sim::plant::{SixDofPlant, SixDofPlantState};
+use auvpf_sim::three_d;
 use auvpf_sim::Scenario;
 
 /// The log categories of `modelDescription.xml`, with their meaning.
@@ -92,9 +99,32 @@ struct PlantRun {
     actuators: bool,
 }
 
+/// A 3-D controller while stepping (SPEC §17).
+struct Controller3dRun {
+    ctrl: AnyController3d<AnyPath3>,
+    /// Index of the next sample.
+    next: u64,
+}
+
+/// The 6-DOF plant while stepping, with its current (as `three_d::simulate` samples it:
+/// once per sample, at the state's depth, held over the sample).
+struct Plant3dRun {
+    plant: SixDofPlant,
+    state: SixDofPlantState,
+    /// The current's phases (start time s, current).
+    currents: Vec<(f64, Current)>,
+    /// The phase in force.
+    phase: usize,
+    current_on: bool,
+    /// Index of the sample the state is at.
+    k: u64,
+}
+
 enum Engine {
     Controller(Box<ControllerRun>),
     Plant(Box<PlantRun>),
+    Controller3d(Box<Controller3dRun>),
+    Plant3d(Box<Plant3dRun>),
 }
 
 /// One instance of a controller or plant FMU.
@@ -205,32 +235,50 @@ impl Instance {
         }
         let s = scenario(&self.table)?;
         let actuators = s.vehicle.actuators().is_some();
-        self.engine = Some(match self.model.role {
-            Role::Controller => {
-                let ctrl = build::controller(&s).map_err(|e| Failure::error(e.to_string()))?;
-                let telemetry = Telemetry::SIGNALS
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, sig)| !matches!(sig.name, "F_u" | "F_q"))
-                    .map(|(i, _)| i)
-                    .collect();
-                Engine::Controller(Box::new(ControllerRun {
-                    ctrl,
-                    next: 0,
-                    telemetry,
-                    actuators,
-                }))
-            }
-            Role::Plant => {
-                let plant = build::plant(&s).map_err(|e| Failure::error(e.to_string()))?;
-                Engine::Plant(Box::new(PlantRun {
-                    plant,
-                    state: build::initial_state(&s),
-                    nominal: s.vehicle.model().dynamics(),
+        let fail = |e: auvpf_sim::ScenarioError| Failure::error(e.to_string());
+        self.engine = Some(match (self.model.role, three_d::is_3d(&s)) {
+            (Role::Controller, true) => Engine::Controller3d(Box::new(Controller3dRun {
+                ctrl: three_d::controller(&s).map_err(fail)?,
+                next: 0,
+            })),
+            (Role::Plant, true) => {
+                let currents = three_d::currents(&s).map_err(fail)?;
+                Engine::Plant3d(Box::new(Plant3dRun {
+                    plant: three_d::plant(&s).map_err(fail)?,
+                    state: three_d::initial_state(&s),
+                    current_on: currents.iter().any(|(_, c)| !c.is_off()),
+                    currents,
+                    phase: 0,
                     k: 0,
-                    actuators,
                 }))
             }
+            (role, false) => match role {
+                Role::Controller => {
+                    let ctrl = build::controller(&s).map_err(|e| Failure::error(e.to_string()))?;
+                    let telemetry = Telemetry::SIGNALS
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, sig)| !matches!(sig.name, "F_u" | "F_q"))
+                        .map(|(i, _)| i)
+                        .collect();
+                    Engine::Controller(Box::new(ControllerRun {
+                        ctrl,
+                        next: 0,
+                        telemetry,
+                        actuators,
+                    }))
+                }
+                Role::Plant => {
+                    let plant = build::plant(&s).map_err(|e| Failure::error(e.to_string()))?;
+                    Engine::Plant(Box::new(PlantRun {
+                        plant,
+                        state: build::initial_state(&s),
+                        nominal: s.vehicle.model().dynamics(),
+                        k: 0,
+                        actuators,
+                    }))
+                }
+            },
         });
         self.time = self.start_time;
         self.phase = Phase::Step;
@@ -377,8 +425,11 @@ impl Instance {
         auvpf_sim::keys::set(&mut table, key, value).map_err(|e| Failure::error(e.to_string()))?;
         let s = scenario(&table)?;
         if running {
-            if let Some(Engine::Controller(c)) = self.engine.as_mut() {
-                build::retune(&mut c.ctrl, &s).map_err(|e| Failure::error(e.to_string()))?;
+            let fail = |e: auvpf_sim::ScenarioError| Failure::error(e.to_string());
+            match self.engine.as_mut() {
+                Some(Engine::Controller(c)) => build::retune(&mut c.ctrl, &s).map_err(fail)?,
+                Some(Engine::Controller3d(c)) => three_d::retune(&mut c.ctrl, &s).map_err(fail)?,
+                _ => {}
             }
         }
         self.table = table;
@@ -493,6 +544,77 @@ impl Instance {
                 write_plant_outputs(&p.state, &mut self.outputs);
                 result
             }
+            Some(Engine::Controller3d(c)) => {
+                let end = ((t + h - t0) / dt - TIME_TOLERANCE).ceil().max(0.0) as u64;
+                let mut v = [0.0; 12];
+                v.copy_from_slice(&self.inputs[..12]);
+                let m = State3d::from_values(v);
+                let mut result = Ok(());
+                while c.next < end {
+                    // The inputs are finite (set_real refuses others): the frame's refusal
+                    // of a non-finite measurement cannot happen here.
+                    let cmd = c.ctrl.step(&m);
+                    write_controller3d_outputs(&c.ctrl, &cmd, &mut self.outputs);
+                    c.next += 1;
+                    let f = c.ctrl.frame_signals();
+                    if let Some((name, v)) = [
+                        ("F_u_cmd", f.f_u_cmd),
+                        ("F_q_cmd", f.f_q_cmd),
+                        ("F_r_cmd", f.f_r_cmd),
+                    ]
+                    .into_iter()
+                    .find(|(_, v)| !v.is_finite())
+                    {
+                        result = Err(Failure::error(format!(
+                            "the controller diverged: {name} = {v} at t = {} s",
+                            t0 + (c.next - 1) as f64 * dt
+                        )));
+                        break;
+                    }
+                }
+                result
+            }
+            Some(Engine::Plant3d(p)) => {
+                let samples = (h / dt).round();
+                if samples < 1.0 || (h - samples * dt).abs() > TIME_TOLERANCE * dt * samples {
+                    return Err(Failure::error(format!(
+                        "communicationStepSize {h} s must be a whole number of the plant's \
+                         sample_time {dt} s (its inputs are held over each sample)"
+                    )));
+                }
+                let fins = Fins {
+                    n: self.inputs[0],
+                    delta_s: self.inputs[1],
+                    delta_r: self.inputs[2],
+                };
+                let mut result = Ok(());
+                for _ in 0..samples as u64 {
+                    // The current as the run loop samples it (sample time k·T from 0).
+                    let tk = p.k as f64 * dt;
+                    while p.phase + 1 < p.currents.len() && tk >= p.currents[p.phase + 1].0 {
+                        p.phase += 1;
+                    }
+                    let v_c = if p.current_on {
+                        let c = p.currents[p.phase].1.sample_at(p.state.vehicle.z);
+                        Some([c.vx, c.vy, c.vz])
+                    } else {
+                        None
+                    };
+                    match p.plant.step_in(p.k, &p.state, &fins, v_c.as_ref()) {
+                        Ok(step) => {
+                            p.state = step.next;
+                            p.k += 1;
+                        }
+                        Err(e) => {
+                            result = Err(Failure::error(format!("the plant failed: {e}")));
+                            break;
+                        }
+                    }
+                }
+                self.outputs[..12].copy_from_slice(&p.state.vehicle.values());
+                self.outputs[12..15].copy_from_slice(&p.state.fins.values());
+                result
+            }
             None => Err(Failure {
                 fatal: true,
                 message: "stepping without a built model".into(),
@@ -541,6 +663,19 @@ fn write_controller_outputs(c: &ControllerRun, cmd: &Command, tel: &Telemetry, o
         i += 1;
     }
     c.ctrl.write_signals(&mut out[i..]);
+}
+
+/// The 3-D controller's outputs in `Model`'s order: the fin commands, then every
+/// signal (the frame's, the law's).
+fn write_controller3d_outputs(c: &AnyController3d<AnyPath3>, cmd: &Command3d, out: &mut [f64]) {
+    out[..3].copy_from_slice(&cmd.fins.values());
+    let mut i = 3;
+    c.visit_signals(&mut |_, v| {
+        if let Some(o) = out.get_mut(i) {
+            *o = v;
+        }
+        i += 1;
+    });
 }
 
 /// The plant's outputs: the state, then the fins' or the lagged forces' states.

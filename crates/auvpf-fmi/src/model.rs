@@ -16,13 +16,24 @@
 //!   `delta_cmd`); outputs the true state `x` … `q`, the propeller and stern-plane states
 //!   `n`, `delta` on a vehicle with them, and the lagged forces `F_u_act`, `F_q_act` when
 //!   force-level actuators are on.
+//! - A 3-D scenario (`vehicle.preset = "remus100-6dof"`, SPEC §17): the controller's
+//!   inputs are the 12-state measurement `x y z phi theta psi u v w p q r` (m, rad, m/s,
+//!   rad/s), its outputs the fin commands `n_cmd` (rad/s), `delta_cmd`, `delta_r_cmd`
+//!   (rad), then the 3-D frame's signals (`FrameSignals`: x_F … z_e, the course errors,
+//!   F_u, F_q, F_r and their commands, ω) and the law's, its parameters as above (a
+//!   `controller.horizontal.*` key is one when the scenario sets it: unset, it follows
+//!   its vertical counterpart); the plant's inputs are the three fin commands, its
+//!   outputs the 12 states and the actuators' states `n`, `delta`, `delta_r`. Its
+//!   current (`[ocean.current]`, `ocean.current_schedule`) lives in the plant FMU.
 
 use auvpf_core::controller::{Controller, Telemetry};
+use auvpf_core::controller3d::Controller3d;
 use auvpf_core::signal::Signals;
-use auvpf_sim::build;
+use auvpf_core::state3d::{Fins, State3d};
 use auvpf_sim::controllers::ControllerConfig;
 use auvpf_sim::load::Source;
 use auvpf_sim::plant::{Actuators, Forces, State};
+use auvpf_sim::{build, three_d};
 use auvpf_sim::{Scenario, ScenarioError};
 use sha2::{Digest, Sha256};
 
@@ -171,6 +182,29 @@ const STATE: [(&str, &str); 6] = [
     ("rad/s", "Pitch rate q"),
 ];
 
+/// The 6-DOF state's units and meanings, in [`State3d::NAMES`] order (SPEC §17).
+const STATE_3D: [(&str, &str); 12] = [
+    ("m", "Position x (earth frame)"),
+    ("m", "Position y (earth frame)"),
+    ("m", "Depth z (positive down)"),
+    ("rad", "Roll phi"),
+    ("rad", "Pitch theta (nose-up positive)"),
+    ("rad", "Yaw psi"),
+    ("m/s", "Surge velocity u"),
+    ("m/s", "Sway velocity v"),
+    ("m/s", "Heave velocity w"),
+    ("rad/s", "Roll rate p"),
+    ("rad/s", "Pitch rate q"),
+    ("rad/s", "Yaw rate r"),
+];
+
+/// The 6-DOF vehicle's actuators, in [`Fins::NAMES`] order.
+const FINS_3D: [(&str, &str); 3] = [
+    ("rad/s", "Propeller speed n"),
+    ("rad", "Stern-plane angle delta"),
+    ("rad", "Rudder angle delta_r"),
+];
+
 impl Model {
     /// The model of `role` for the resolved scenario TOML `text` (a run's `scenario.toml`:
     /// what `resources/scenario.toml` holds). The scenario is validated by building it.
@@ -181,6 +215,17 @@ impl Model {
         };
         let (scenario, _warnings) = Scenario::load(&source, &[])?;
         let mut b = Builder::default();
+        if three_d::is_3d(&scenario) {
+            b.three_d(role, &scenario)?;
+            return Ok(Self {
+                role,
+                scenario_text: text.into(),
+                scenario,
+                inputs: b.inputs,
+                outputs: b.outputs,
+                variables: b.variables,
+            });
+        }
         let initial = build::initial_state(&scenario).vehicle.values();
         let actuators = scenario.vehicle.actuators().is_some();
         match role {
@@ -204,18 +249,7 @@ impl Model {
                 for s in ctrl.signals().iter() {
                     b.output(s.name, s.unit, s.description, 0.0);
                 }
-                let table = table_of(&scenario);
-                let reads = scenario.controller.kind.reads();
-                if let Some(toml::Value::Table(c)) = table.get("controller") {
-                    let mut keys = Vec::new();
-                    leaves(c, "", &mut keys);
-                    for (key, value) in keys {
-                        if key == "kind" || !reads.contains(&key) {
-                            continue;
-                        }
-                        b.parameter(&format!("controller.{key}"), &key, value);
-                    }
-                }
+                b.parameters(&scenario);
             }
             Role::Plant => {
                 for (name, unit, what) in COMMANDS {
@@ -338,6 +372,65 @@ struct Builder {
 }
 
 impl Builder {
+    /// Every number or boolean key of `[controller]` that the scenario's kind reads.
+    fn parameters(&mut self, scenario: &Scenario) {
+        let table = table_of(scenario);
+        let reads = scenario.controller.kind.reads();
+        if let Some(toml::Value::Table(c)) = table.get("controller") {
+            let mut keys = Vec::new();
+            leaves(c, "", &mut keys);
+            for (key, value) in keys {
+                if key == "kind" || !reads.contains(&key) {
+                    continue;
+                }
+                self.parameter(&format!("controller.{key}"), &key, value);
+            }
+        }
+    }
+
+    /// The variables of a 3-D scenario's FMU (SPEC §17; see the module doc).
+    fn three_d(&mut self, role: Role, scenario: &Scenario) -> Result<(), ScenarioError> {
+        let initial = three_d::initial_state(scenario);
+        match role {
+            Role::Controller => {
+                for (i, name) in State3d::NAMES.iter().enumerate() {
+                    let (unit, what) = STATE_3D[i];
+                    let what = format!("Measured {}", lower(what));
+                    self.input(name, unit, &what, initial.vehicle.values()[i]);
+                }
+                for (i, name) in Fins::COMMAND_NAMES.iter().enumerate() {
+                    let (unit, what) = FINS_3D[i];
+                    let what = format!("{what} command, held until the next sample");
+                    self.output(name, unit, &what, 0.0);
+                }
+                let ctrl = three_d::controller(scenario)?;
+                for list in ctrl.signal_list() {
+                    for s in list {
+                        self.output(s.name, s.unit, s.description, 0.0);
+                    }
+                }
+                self.parameters(scenario);
+            }
+            Role::Plant => {
+                for (i, name) in Fins::COMMAND_NAMES.iter().enumerate() {
+                    let (unit, what) = FINS_3D[i];
+                    let what = format!("{what} command, held over each sample");
+                    self.input(name, unit, &what, 0.0);
+                }
+                for (i, name) in State3d::NAMES.iter().enumerate() {
+                    let (unit, what) = STATE_3D[i];
+                    let what = format!("True {}", lower(what));
+                    self.output(name, unit, &what, initial.vehicle.values()[i]);
+                }
+                for (i, name) in Fins::NAMES.iter().enumerate() {
+                    let (unit, what) = FINS_3D[i];
+                    self.output(name, unit, what, initial.fins.values()[i]);
+                }
+            }
+        }
+        Ok(())
+    }
+
     fn next(&mut self, ty: Type) -> u32 {
         let n = match ty {
             Type::Real => &mut self.reals,

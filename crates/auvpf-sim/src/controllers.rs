@@ -174,6 +174,25 @@ macro_rules! controllers {
             $( $( #[doc = concat!("[`", stringify!($kind), "::", stringify!($variant), "`] in 3-D (`", stringify!($law3), "`).")] $variant(PathFollower3d<$law3, P>), )? )*
         }
 
+        impl<P: Path3> AnyController3d<P> {
+            /// Gives the running 3-D controller the parameters `common` and this kind's
+            /// own groups of `config` from its next sample on, its state carried over
+            /// ([`PathFollower3d::retune`]); a refused value, named by its key, changes
+            /// nothing. Allocates nothing.
+            pub fn retune(
+                &mut self,
+                common: CommonParams3d,
+                config: &$config,
+            ) -> Result<(), ParamError> {
+                match self {
+                    $( $( AnyController3d::$variant(c) => {
+                        let groups = <<$law3 as Registered3d>::Groups as GroupsOf<$config>>::from_table(config);
+                        c.retune(<$law3 as Registered3d>::params(common, groups))
+                    } )? )*
+                }
+            }
+        }
+
         macro_rules! each3d {
             ($self_:expr, $c:ident => $e:expr) => {
                 match $self_ {

@@ -77,6 +77,17 @@ pub fn controller(s: &Scenario) -> Result<AnyController3d<AnyPath3>, ScenarioErr
         .build3d(common_params(s)?, c, path(s)?, s.initial.omega)?)
 }
 
+/// Gives `controller` (built by [`controller`] from a scenario of the same kind, path
+/// and sample time) the controller parameters of `s` from its next sample on, its state
+/// carried over (an FMU's tunable parameters; `crate::build::retune` in the vertical
+/// plane). A refused value changes nothing.
+pub fn retune(
+    controller: &mut AnyController3d<AnyPath3>,
+    s: &Scenario,
+) -> Result<(), ScenarioError> {
+    Ok(controller.retune(common_params(s)?, &s.controller)?)
+}
+
 /// The true 6-DOF plant.
 pub fn plant(s: &Scenario) -> Result<SixDofPlant, ScenarioError> {
     vehicle(s)?.six_dof_plant(&s.plant.scale, s.sample_time, s.rk4_substeps)
@@ -111,7 +122,7 @@ pub fn initial_state(s: &Scenario) -> SixDofPlantState {
 
 /// The current's phases: `[ocean.current]` from t = 0, then each row of
 /// `ocean.current_schedule` (t s, speed m/s, direction rad) from its time on.
-fn currents(s: &Scenario) -> Result<Vec<(f64, Current)>, ScenarioError> {
+pub fn currents(s: &Scenario) -> Result<Vec<(f64, Current)>, ScenarioError> {
     let base = s.ocean.current;
     let mut out = vec![(0.0, Current::new(&base, s.sample_time)?)];
     let mut last = 0.0;

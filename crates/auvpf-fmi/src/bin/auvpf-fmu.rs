@@ -102,8 +102,15 @@ fn write_reference(s: &Scenario, tune: Option<&str>, every: u64, out: &Path) -> 
             })
         }
     };
-    let rows = auvpf_fmi::reference::co_simulation(s, tune.as_ref())?;
-    let mut text = format!("t,{}\n", auvpf_fmi::reference::COLUMNS.join(","));
+    use auvpf_fmi::reference::{co_simulation, co_simulation_3d, COLUMNS, COLUMNS_3D};
+    let (columns, rows): (&[&str], Vec<Vec<f64>>) = if auvpf_sim::three_d::is_3d(s) {
+        let rows = co_simulation_3d(s, tune.as_ref())?;
+        (&COLUMNS_3D, rows.iter().map(|r| r.to_vec()).collect())
+    } else {
+        let rows = co_simulation(s, tune.as_ref())?;
+        (&COLUMNS, rows.iter().map(|r| r.to_vec()).collect())
+    };
+    let mut text = format!("t,{}\n", columns.join(","));
     for (k, row) in rows.iter().enumerate().step_by(every as usize) {
         let t = k as f64 * s.sample_time;
         text.push_str(&format!("{t:?}"));
