@@ -14,12 +14,18 @@
 #     stack depth;
 #  5. with --m7 (also): the same on a Cortex-M7 (mps2-an500), whose FPU is double
 #     precision: same target triple, built with -C target-cpu=cortex-m7.
+#  6. the 3-D probe (feature `three-d`, issue 25 item 6): Controller 1 in 3-D on
+#     remus-helix's helix, closed with the core's 6-DOF REMUS 100, its own ELF sized
+#     against 64 KiB of text (the vertical build above keeps its 48 KiB); with --run,
+#     under QEMU mps2-an386 its commands must hash to the host's and it prints its
+#     instructions per step.
 # Never skips: a missing target, tool or emulator is an error, named as such.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
 target=thumbv7em-none-eabihf
 budget=49152
+budget_3d=65536
 ram_budget=65536
 run=false
 m7=false
@@ -62,6 +68,12 @@ cargo clippy --quiet --locked --manifest-path "$probe/Cargo.toml" --target-dir "
   --target "$target" -- -D warnings
 cargo clippy --quiet --locked --manifest-path "$probe/Cargo.toml" --target-dir "$out" \
   -- -D warnings
+for features in three-d three-d,semihosting; do
+  cargo clippy --quiet --locked --manifest-path "$probe/Cargo.toml" --target-dir "$out" \
+    --target "$target" --features "$features" -- -D warnings
+done
+cargo clippy --quiet --locked --manifest-path "$probe/Cargo.toml" --target-dir "$out" \
+  --features three-d -- -D warnings
 
 step "auvpf-probe for $target (LTO, panic = abort, opt-level z): size"
 cargo build --quiet --locked --release --manifest-path "$probe/Cargo.toml" \
@@ -69,6 +81,13 @@ cargo build --quiet --locked --release --manifest-path "$probe/Cargo.toml" \
 cp "$elf" "$out/auvpf-probe.elf"
 python3 "$probe/elf_size.py" "$out/auvpf-probe.elf" --budget-text "$budget" \
   || die "the probe's text exceeds the $budget-byte budget"
+
+step "auvpf-probe --features three-d for $target (Controller 1 in 3-D): size"
+cargo build --quiet --locked --release --manifest-path "$probe/Cargo.toml" \
+  --target-dir "$out" --target "$target" --features three-d
+cp "$elf" "$out/auvpf-probe-3d.elf"
+python3 "$probe/elf_size.py" "$out/auvpf-probe-3d.elf" --budget-text "$budget_3d" \
+  || die "the 3-D probe's text exceeds the $budget_3d-byte budget"
 
 if ! $run; then
   echo "embedded-build: built and sized; run with --run to execute the probe under QEMU"
@@ -88,7 +107,7 @@ cp "$elf" "$out/auvpf-probe-semihosting.elf"
 # instruction advances virtual time by 1 ns, so the SysTick timings the probe takes
 # count instructions (it calibrates them against a loop of known length).
 run_qemu() {
-  local elf="$1" machine="$2" what="$3" qemu_out target_line
+  local elf="$1" machine="$2" what="$3" host_line="${4:-$host_line}" qemu_out target_line
   qemu_out="$(timeout 300 qemu-system-arm -machine "$machine" -nographic -monitor none \
     -serial none -semihosting-config enable=on,target=native \
     -icount shift=0,align=off,sleep=off -kernel "$elf")" \
@@ -110,6 +129,16 @@ run_qemu() {
   echo "embedded-build: the $what needs $ram B of RAM (data + bss + $stack B of stack), within $ram_budget B"
 }
 run_qemu "$out/auvpf-probe-semihosting.elf" mps2-an386 "Cortex-M4F (soft-float f64)"
+
+step "the 3-D probe's workload on the host"
+host_line_3d="$(cargo run --quiet --locked --release --manifest-path "$probe/Cargo.toml" \
+  --target-dir "$out" --features three-d)"
+echo "$host_line_3d"
+step "auvpf-probe --features three-d with semihosting under QEMU mps2-an386 (Cortex-M4F)"
+cargo build --quiet --locked --release --manifest-path "$probe/Cargo.toml" \
+  --target-dir "$out" --target "$target" --features three-d,semihosting
+cp "$elf" "$out/auvpf-probe-3d-semihosting.elf"
+run_qemu "$out/auvpf-probe-3d-semihosting.elf" mps2-an386 "Cortex-M4F 3-D probe" "$host_line_3d"
 
 if $m7; then
   step "auvpf-probe with semihosting under QEMU mps2-an500 (Cortex-M7, double-precision FPU)"

@@ -17,10 +17,16 @@
 //! probe reports is therefore that of emulated double precision.
 #![cfg_attr(target_os = "none", no_std, no_main)]
 
+#[cfg(not(feature = "three-d"))]
 mod workload;
+#[cfg(feature = "three-d")]
+mod workload3d;
 
 /// The line the host and the target both print; the script compares them.
-#[cfg(any(not(target_os = "none"), feature = "semihosting"))]
+#[cfg(all(
+    not(feature = "three-d"),
+    any(not(target_os = "none"), feature = "semihosting")
+))]
 macro_rules! hash_line {
     ($o:expr) => {
         format_args!(
@@ -34,7 +40,10 @@ macro_rules! hash_line {
 }
 
 /// The navigated run's line, host and target alike.
-#[cfg(any(not(target_os = "none"), feature = "semihosting"))]
+#[cfg(all(
+    not(feature = "three-d"),
+    any(not(target_os = "none"), feature = "semihosting")
+))]
 macro_rules! nav_hash_line {
     ($o:expr) => {
         format_args!(
@@ -47,7 +56,33 @@ macro_rules! nav_hash_line {
     };
 }
 
-#[cfg(not(target_os = "none"))]
+/// The 3-D run's line, host and target alike.
+#[cfg(all(
+    feature = "three-d",
+    any(not(target_os = "none"), feature = "semihosting")
+))]
+macro_rules! hash_line_3d {
+    ($o:expr) => {
+        format_args!(
+            "auvpf-probe: Controller 1 in 3-D, remus-helix, {} steps: hash {:#018x}, last n = {:#018x}, delta_s = {:#018x}, delta_r = {:#018x}",
+            crate::workload3d::STEPS,
+            $o.hash,
+            $o.last.fins.n.to_bits(),
+            $o.last.fins.delta_s.to_bits(),
+            $o.last.fins.delta_r.to_bits()
+        )
+    };
+}
+
+#[cfg(all(not(target_os = "none"), feature = "three-d"))]
+fn main() {
+    let o = workload3d::closed_loop(|| 0, u32::MAX).expect("the core accepts remus-helix's");
+    println!("{}", hash_line_3d!(o));
+    // The loop is closed, not drifting: the vehicle stays near the helix.
+    assert!(o.last_y_e.abs() < 1.0, "y_e = {} m", o.last_y_e);
+}
+
+#[cfg(all(not(target_os = "none"), not(feature = "three-d")))]
 fn main() {
     use auvpf_core::navigation::{Checkpoint, Sample};
     let o = workload::closed_loop(|| 0, u32::MAX).expect("the core accepts Table 4");
@@ -61,7 +96,9 @@ fn main() {
 
 #[cfg(target_os = "none")]
 mod bare {
+    #[cfg(not(feature = "three-d"))]
     use crate::workload;
+    #[cfg(not(feature = "three-d"))]
     use auvpf_core::navigation::{Checkpoint, Sample};
     use cortex_m::peripheral::{syst::SystClkSource, Peripherals, SYST};
     use cortex_m_rt::entry;
@@ -74,16 +111,73 @@ mod bare {
         MASK - SYST::get_current()
     }
 
-    #[entry]
-    fn main() -> ! {
+    /// Starts SysTick free-running on the core clock: on hardware a tick is a CPU cycle;
+    /// under QEMU with `-icount shift=0` it is a fixed number of instructions
+    /// (calibrated by the report).
+    fn start_timer() {
         let Some(p) = Peripherals::take() else { fail() };
         let mut syst = p.SYST;
-        // The core clock: on hardware a tick is a CPU cycle; under QEMU with
-        // `-icount shift=0` it is a fixed number of instructions (calibrated below).
         syst.set_clock_source(SystClkSource::Core);
         syst.set_reload(MASK);
         syst.clear_current();
         syst.enable_counter();
+    }
+
+    /// The 3-D build (feature `three-d`): Controller 1 in 3-D on remus-helix, the size
+    /// build and the semihosting build alike.
+    #[cfg(feature = "three-d")]
+    #[entry]
+    fn main() -> ! {
+        start_timer();
+        let Some(o) = crate::workload3d::closed_loop(stamp, MASK) else {
+            fail()
+        };
+        report_3d(&o)
+    }
+
+    /// Without semihosting: keep the result where a debugger can read it, and idle.
+    #[cfg(all(feature = "three-d", not(feature = "semihosting")))]
+    fn report_3d(o: &crate::workload3d::Outcome) -> ! {
+        static mut RESULT: u64 = 0;
+        // SAFETY: single-threaded, no interrupts use RESULT; volatile so it is kept.
+        unsafe { core::ptr::write_volatile(&raw mut RESULT, o.hash) };
+        halt()
+    }
+
+    #[cfg(all(feature = "three-d", feature = "semihosting"))]
+    fn report_3d(o: &crate::workload3d::Outcome) -> ! {
+        use crate::workload3d::{Controller1In3d, STEPS};
+        use cortex_m_semihosting::{debug, hprintln};
+        let stack = stack_used();
+        hprintln!("{}", hash_line_3d!(o));
+        hprintln!(
+            "auvpf-probe: stack used {} B; the 3-D controller object is {} B",
+            stack,
+            core::mem::size_of::<Controller1In3d>()
+        );
+        const LOOP: u32 = 1_000_000;
+        let loop_ticks = calibration_ticks(LOOP).max(1);
+        let per_step = |ticks: u64| ticks * u64::from(2 * LOOP) / u64::from(loop_ticks);
+        hprintln!(
+            "auvpf-probe: timer: {} ticks for {} loop instructions",
+            loop_ticks,
+            2 * LOOP
+        );
+        hprintln!(
+            "auvpf-probe: 3-D step: mean {} ticks = {} instructions, max {} ticks = {} instructions",
+            o.ticks / u64::from(STEPS),
+            per_step(o.ticks) / u64::from(STEPS),
+            o.max_ticks,
+            per_step(u64::from(o.max_ticks))
+        );
+        debug::exit(debug::EXIT_SUCCESS);
+        halt()
+    }
+
+    #[cfg(not(feature = "three-d"))]
+    #[entry]
+    fn main() -> ! {
+        start_timer();
         // The size build is what a vehicle flashes: Controller 1 fed by the navigator.
         // The semihosting build also runs the controller on the state alone.
         #[cfg(feature = "semihosting")]
@@ -118,7 +212,7 @@ mod bare {
     }
 
     /// Without semihosting: keep the result where a debugger can read it, and idle.
-    #[cfg(not(feature = "semihosting"))]
+    #[cfg(all(not(feature = "three-d"), not(feature = "semihosting")))]
     fn report(n: &workload::NavOutcome) -> ! {
         static mut RESULT: u64 = 0;
         // SAFETY: single-threaded, no interrupts use RESULT; volatile so it is kept.
@@ -169,7 +263,7 @@ mod bare {
     }
 
     /// Ticks of `N_OPS` evaluations of `op` on opaque operands, less the loop's own.
-    #[cfg(feature = "semihosting")]
+    #[cfg(all(not(feature = "three-d"), feature = "semihosting"))]
     fn op_ticks<T: Copy>(a: T, b: T, op: impl Fn(T, T) -> T) -> u32 {
         use core::hint::black_box;
         let run = |f: &dyn Fn(T, T) -> T| {
@@ -183,7 +277,7 @@ mod bare {
         run(&op).saturating_sub(empty)
     }
 
-    #[cfg(feature = "semihosting")]
+    #[cfg(all(not(feature = "three-d"), feature = "semihosting"))]
     const N_OPS: u32 = 10_000;
 
     /// Bytes of stack used so far: how far below its top the paint has been scrubbed.
@@ -206,7 +300,7 @@ mod bare {
         (top - p) as u32
     }
 
-    #[cfg(feature = "semihosting")]
+    #[cfg(all(not(feature = "three-d"), feature = "semihosting"))]
     fn report(o: &workload::Outcome, n: &workload::NavOutcome) -> ! {
         use cortex_m_semihosting::{debug, hprintln};
         // Before anything is printed: the depth the two runs needed.
