@@ -12,7 +12,14 @@
 #   5. a tunable parameter (issue 26): the FMPy master sets controller.k4 = 3 (uncertain)
 #      or controller.pid.k_pz = 0.3 (remus-tanh under pid-depth) between the steps at
 #      t = 5 s, and its trajectory must equal, bit for bit, the in-process run retuned
-#      at that sample through the same API (`auvpf-fmu --reference --tune`).
+#      at that sample through the same API (`auvpf-fmu --reference --tune`); the same
+#      for the 3-D controller (controller.k4 on remus-helix, controller.pid.k_pz under
+#      pid-depth-heading on remus-lawnmower);
+#   6. the 3-D FMUs (SPEC §17, issue 25 item 6): remus-helix (Controller 1) and
+#      remus-lawnmower under pid-depth-heading (in its cross current), 30 s each: both
+#      FMUs validated, and FMPy's co-simulation equal to `auvpf run --every 1`'s
+#      trajectory.csv bit for bit in every shared column at every communication point
+#      (the C importer is the vertical plane's: it is not run on them).
 # FMPy is installed into a venv this script creates (FMU_CHECK_VENV: reuse one that has
 # it). If it cannot be installed the script says so and exits 1 under CI=true (exit 0
 # with a loud notice otherwise: nothing was checked).
@@ -74,7 +81,9 @@ done
 
 # 5. A tunable gain changed at t = 5 s by FMPy = the in-process run retuned there.
 for case in "uncertain controller.k4=3.0@5.0" \
-            "remus-tanh controller.pid.k_pz=0.3@5.0 controller.kind=pid-depth"; do
+            "remus-tanh controller.pid.k_pz=0.3@5.0 controller.kind=pid-depth" \
+            "remus-helix controller.k4=1.0@5.0" \
+            "remus-lawnmower controller.pid.k_pz=0.3@5.0 controller.kind=pid-depth-heading"; do
   read -r scenario tune kind <<<"$case"
   d="$work/tuned-$scenario"
   mkdir -p "$d"
@@ -97,5 +106,28 @@ for case in "uncertain controller.k4=3.0@5.0" \
     exit 1
   fi
 done
+# 6. The 3-D FMUs against auvpf run, bit for bit at every communication point.
+for case in "remus-helix" "remus-lawnmower controller.kind=pid-depth-heading"; do
+  read -r scenario kind <<<"$case"
+  d="$work/3d-$scenario"
+  mkdir -p "$d"
+  sets=(--set duration=30)
+  [ -n "$kind" ] && sets+=(--set "$kind")
+  scripts/build-fmu.sh "$scenario" "${sets[@]}" --out "$d/controller.fmu" >/dev/null
+  scripts/build-fmu.sh "$scenario" "${sets[@]}" --plant --out "$d/plant.fmu" >/dev/null
+  for fmu in controller plant; do
+    report=$("$venv/bin/fmpy" validate "$d/$fmu.fmu")
+    [ "$report" = "No problems found." ] \
+      || { echo "error: fmpy validate 3-D $scenario $fmu.fmu: $report" >&2; exit 1; }
+    echo "fmpy validate 3-D $scenario/$fmu.fmu: $report"
+  done
+  [ -z "$kind" ] && "$py" scripts/fmu_check.py errors "$d/controller.fmu"
+  "$AUVPF_BIN" run "$scenario" "${sets[@]}" --every 1 --quiet --out "$d/run"
+  "$py" scripts/fmu_check.py master "$d/controller.fmu" "$d/plant.fmu" "$d/fmpy.csv" 1
+  echo "== 3-D $scenario${kind:+ ($kind)}: FMPy's co-simulation against auvpf run --every 1"
+  "$py" scripts/fmu_check.py exact "$d/run/trajectory.csv" "$d/fmpy.csv"
+  rm -rf "$d"
+done
 echo "fmu-check: both FMU pairs validated and co-simulated by FMPy and by C as auvpf run;"
-echo "           a tunable gain set by FMPy mid-run acts as the in-process retune, bit for bit"
+echo "           a tunable gain set by FMPy mid-run acts as the in-process retune, bit for bit;"
+echo "           the 3-D FMUs co-simulated by FMPy equal auvpf run at every communication point"

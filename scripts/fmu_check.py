@@ -3,7 +3,9 @@
   python fmu_check.py master CONTROLLER.fmu PLANT.fmu OUT.csv EVERY [KEY=VALUE@T]
       A co-simulation master over FMPy's API: instantiates both FMUs, connects them by
       name (the plant's outputs x ... q into the controller's inputs, the controller's
-      outputs F_u, F_q, ... into the plant's inputs) and steps them with h = T, the
+      outputs F_u, F_q, ... into the plant's inputs; for a 3-D scenario the 12 states
+      x y z phi theta psi u v w p q r and the fin commands n_cmd, delta_cmd,
+      delta_r_cmd) and steps them with h = T, the
       controller first (Gauss-Seidel order, see below), writing every EVERY-th sample.
       With KEY=VALUE@T, sets the controller's tunable parameter KEY to VALUE between
       the steps that end and start at t = T (issue 26): the sample at T is the first
@@ -16,7 +18,9 @@
       value's magnitude when it is above 1).
   python fmu_check.py exact REFERENCE.csv A.csv
       Every shared column of A equals REFERENCE's at every row, bit for bit (a retuned
-      run against `auvpf-fmu --reference`, the in-process run retuned at that sample).
+      run against `auvpf-fmu --reference`, the in-process run retuned at that sample; a
+      3-D co-simulation recorded at every communication point against `auvpf run
+      --every 1`'s trajectory.csv).
 
 Why the controller steps first. `auvpf run` (run.rs, Stepper::step) measures the state
 at t_k, computes the command from it and integrates the plant from t_k to t_{k+1} with
@@ -34,9 +38,6 @@ import sys
 
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
-
-STATE = ["x", "z", "theta", "u", "w", "q"]
-
 
 class Slave:
     """One FMU instance, initialised, with its variables by name."""
@@ -83,9 +84,10 @@ def master(controller, plant, out, every, tune=None):
         if (var.causality, var.variability) != ("parameter", "tunable"):
             sys.exit(f"error: {key} is {var.causality}/{var.variability}, not a tunable parameter")
         tune_at, tune_vr, tune_value = round(float(at) / dt), var.valueReference, float(value)
-    commands = p.names("input")  # F_u, F_q (and n_cmd, delta_cmd)
+    commands = p.names("input")  # F_u, F_q (and n_cmd, delta_cmd); 3-D: the fins'
+    STATE = c.names("input")  # x, z, theta, u, w, q; 3-D: the 12 states
     assert all(c.causality[x] == "output" for x in commands), commands
-    assert all(c.causality[x] == "input" for x in STATE)
+    assert all(p.causality[x] == "output" for x in STATE), STATE
     state_out = [p.vr[x] for x in STATE]
     state_in = [c.vr[x] for x in STATE]
     cmd_out = [c.vr[x] for x in commands]
@@ -192,8 +194,8 @@ def exact(reference, other):
             a, b = o[cols.index(name)], r[rcols.index(name)]
             if a != b:
                 sys.exit(f"error: {other}: {name} at t = {r[0]} is {a!r}, the reference {b!r}")
-    print(f"{other}: {len(rows)} rows x {len(shared)} columns ({', '.join(shared)}) "
-          f"equal {reference} bit for bit")
+    print(f"{other}: {len(rows)} rows x {len(shared)} columns ({', '.join(shared)}): "
+          f"{len(rows) * len(shared)} values equal {reference} bit for bit")
 
 
 if __name__ == "__main__":
