@@ -471,8 +471,7 @@ impl Instance {
         let t0 = self.start_time;
         let result = match self.engine.as_mut() {
             Some(Engine::Controller(c)) => {
-                // Every sample t_j = t0 + j·T in [t, t + h).
-                let end = ((t + h - t0) / dt - TIME_TOLERANCE).ceil().max(0.0) as u64;
+                let end = samples_before(t + h, t0, dt);
                 let i = &self.inputs;
                 let m = State {
                     x: i[0],
@@ -499,27 +498,18 @@ impl Instance {
                     let tel = *c.ctrl.telemetry();
                     write_controller_outputs(c, &cmd, &tel, &mut self.outputs);
                     c.next += 1;
-                    if let Some((name, v)) = [("F_u_cmd", tel.f_u_cmd), ("F_q_cmd", tel.f_q_cmd)]
-                        .into_iter()
-                        .find(|(_, v)| !v.is_finite())
+                    let t_j = t0 + (c.next - 1) as f64 * dt;
+                    if let Some(e) =
+                        diverged(&[("F_u_cmd", tel.f_u_cmd), ("F_q_cmd", tel.f_q_cmd)], t_j)
                     {
-                        result = Err(Failure::error(format!(
-                            "the controller diverged: {name} = {v} at t = {} s",
-                            t0 + (c.next - 1) as f64 * dt
-                        )));
+                        result = Err(e);
                         break;
                     }
                 }
                 result
             }
             Some(Engine::Plant(p)) => {
-                let samples = (h / dt).round();
-                if samples < 1.0 || (h - samples * dt).abs() > TIME_TOLERANCE * dt * samples {
-                    return Err(Failure::error(format!(
-                        "communicationStepSize {h} s must be a whole number of the plant's \
-                         sample_time {dt} s (its inputs are held over each sample)"
-                    )));
-                }
+                let samples = plant_samples(h, dt)?;
                 let cmd = Command {
                     f_u: self.inputs[0],
                     f_q: self.inputs[1],
@@ -529,7 +519,7 @@ impl Instance {
                     }),
                 };
                 let mut result = Ok(());
-                for _ in 0..samples as u64 {
+                for _ in 0..samples {
                     let step = p.plant.step(p.k, &p.state, &cmd, &p.nominal);
                     if let Some(variable) = step.next.non_finite() {
                         result = Err(Failure::error(format!(
@@ -545,7 +535,7 @@ impl Instance {
                 result
             }
             Some(Engine::Controller3d(c)) => {
-                let end = ((t + h - t0) / dt - TIME_TOLERANCE).ceil().max(0.0) as u64;
+                let end = samples_before(t + h, t0, dt);
                 let mut v = [0.0; 12];
                 v.copy_from_slice(&self.inputs[..12]);
                 let m = State3d::from_values(v);
@@ -557,38 +547,27 @@ impl Instance {
                     write_controller3d_outputs(&c.ctrl, &cmd, &mut self.outputs);
                     c.next += 1;
                     let f = c.ctrl.frame_signals();
-                    if let Some((name, v)) = [
+                    let forces = [
                         ("F_u_cmd", f.f_u_cmd),
                         ("F_q_cmd", f.f_q_cmd),
                         ("F_r_cmd", f.f_r_cmd),
-                    ]
-                    .into_iter()
-                    .find(|(_, v)| !v.is_finite())
-                    {
-                        result = Err(Failure::error(format!(
-                            "the controller diverged: {name} = {v} at t = {} s",
-                            t0 + (c.next - 1) as f64 * dt
-                        )));
+                    ];
+                    if let Some(e) = diverged(&forces, t0 + (c.next - 1) as f64 * dt) {
+                        result = Err(e);
                         break;
                     }
                 }
                 result
             }
             Some(Engine::Plant3d(p)) => {
-                let samples = (h / dt).round();
-                if samples < 1.0 || (h - samples * dt).abs() > TIME_TOLERANCE * dt * samples {
-                    return Err(Failure::error(format!(
-                        "communicationStepSize {h} s must be a whole number of the plant's \
-                         sample_time {dt} s (its inputs are held over each sample)"
-                    )));
-                }
+                let samples = plant_samples(h, dt)?;
                 let fins = Fins {
                     n: self.inputs[0],
                     delta_s: self.inputs[1],
                     delta_r: self.inputs[2],
                 };
                 let mut result = Ok(());
-                for _ in 0..samples as u64 {
+                for _ in 0..samples {
                     // The current as the run loop samples it (sample time k·T from 0).
                     let tk = p.k as f64 * dt;
                     while p.phase + 1 < p.currents.len() && tk >= p.currents[p.phase + 1].0 {
@@ -627,6 +606,38 @@ impl Instance {
         }
         result
     }
+}
+
+/// How many controller samples t_j = t0 + j·T lie before `t_end` (s): the index the
+/// next sample after a step ending at `t_end` has.
+fn samples_before(t_end: f64, t0: f64, dt: f64) -> u64 {
+    ((t_end - t0) / dt - TIME_TOLERANCE).ceil().max(0.0) as u64
+}
+
+/// The samples a plant step of `h` s holds its inputs over: a whole number of `dt`, or
+/// `fmi2Error`.
+fn plant_samples(h: f64, dt: f64) -> Result<u64> {
+    let samples = (h / dt).round();
+    if samples < 1.0 || (h - samples * dt).abs() > TIME_TOLERANCE * dt * samples {
+        return Err(Failure::error(format!(
+            "communicationStepSize {h} s must be a whole number of the plant's \
+             sample_time {dt} s (its inputs are held over each sample)"
+        )));
+    }
+    Ok(samples as u64)
+}
+
+/// The failure of a controller whose commanded force or torque (named) is not finite at
+/// the sample at `t` s.
+fn diverged(forces: &[(&str, f64)], t: f64) -> Option<Failure> {
+    forces
+        .iter()
+        .find(|(_, v)| !v.is_finite())
+        .map(|(name, v)| {
+            Failure::error(format!(
+                "the controller diverged: {name} = {v} at t = {t} s"
+            ))
+        })
 }
 
 /// The scenario of a table, validated (the message names the key).

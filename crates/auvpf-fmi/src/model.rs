@@ -20,9 +20,9 @@
 //!   inputs are the 12-state measurement `x y z phi theta psi u v w p q r` (m, rad, m/s,
 //!   rad/s), its outputs the fin commands `n_cmd` (rad/s), `delta_cmd`, `delta_r_cmd`
 //!   (rad), then the 3-D frame's signals (`FrameSignals`: x_F … z_e, the course errors,
-//!   F_u, F_q, F_r and their commands, ω) and the law's, its parameters as above (a
-//!   `controller.horizontal.*` key is one when the scenario sets it: unset, it follows
-//!   its vertical counterpart); the plant's inputs are the three fin commands, its
+//!   F_u, F_q, F_r and their commands, ω) and the law's, its parameters as above (the
+//!   `controller.horizontal.*` keys among them, which the loader resolves from their
+//!   vertical counterparts: parameters of their own); the plant's inputs are the three fin commands, its
 //!   outputs the 12 states and the actuators' states `n`, `delta`, `delta_r`. Its
 //!   current (`[ocean.current]`, `ocean.current_schedule`) lives in the plant FMU.
 
@@ -393,16 +393,13 @@ impl Builder {
         let initial = three_d::initial_state(scenario);
         match role {
             Role::Controller => {
-                for (i, name) in State3d::NAMES.iter().enumerate() {
-                    let (unit, what) = STATE_3D[i];
-                    let what = format!("Measured {}", lower(what));
-                    self.input(name, unit, &what, initial.vehicle.values()[i]);
-                }
-                for (i, name) in Fins::COMMAND_NAMES.iter().enumerate() {
-                    let (unit, what) = FINS_3D[i];
-                    let what = format!("{what} command, held until the next sample");
-                    self.output(name, unit, &what, 0.0);
-                }
+                let state = initial.vehicle.values();
+                self.list(true, &State3d::NAMES, &STATE_3D, &state, |w| {
+                    format!("Measured {}", lower(w))
+                });
+                self.list(false, &Fins::COMMAND_NAMES, &FINS_3D, &[0.0; 3], |w| {
+                    format!("{w} command, held until the next sample")
+                });
                 let ctrl = three_d::controller(scenario)?;
                 for list in ctrl.signal_list() {
                     for s in list {
@@ -412,23 +409,37 @@ impl Builder {
                 self.parameters(scenario);
             }
             Role::Plant => {
-                for (i, name) in Fins::COMMAND_NAMES.iter().enumerate() {
-                    let (unit, what) = FINS_3D[i];
-                    let what = format!("{what} command, held over each sample");
-                    self.input(name, unit, &what, 0.0);
-                }
-                for (i, name) in State3d::NAMES.iter().enumerate() {
-                    let (unit, what) = STATE_3D[i];
-                    let what = format!("True {}", lower(what));
-                    self.output(name, unit, &what, initial.vehicle.values()[i]);
-                }
-                for (i, name) in Fins::NAMES.iter().enumerate() {
-                    let (unit, what) = FINS_3D[i];
-                    self.output(name, unit, what, initial.fins.values()[i]);
-                }
+                self.list(true, &Fins::COMMAND_NAMES, &FINS_3D, &[0.0; 3], |w| {
+                    format!("{w} command, held over each sample")
+                });
+                let state = initial.vehicle.values();
+                self.list(false, &State3d::NAMES, &STATE_3D, &state, |w| {
+                    format!("True {}", lower(w))
+                });
+                let fins = initial.fins.values();
+                self.list(false, &Fins::NAMES, &FINS_3D, &fins, str::to_string);
             }
         }
         Ok(())
+    }
+
+    /// Inputs (or outputs) `names` with their (unit, meaning) and start values, each
+    /// described by `what` of its meaning.
+    fn list(
+        &mut self,
+        input: bool,
+        names: &[&str],
+        meta: &[(&'static str, &str)],
+        start: &[f64],
+        what: impl Fn(&str) -> String,
+    ) {
+        for ((name, (unit, meaning)), v) in names.iter().zip(meta).zip(start) {
+            if input {
+                self.input(name, unit, &what(meaning), *v);
+            } else {
+                self.output(name, unit, &what(meaning), *v);
+            }
+        }
     }
 
     fn next(&mut self, ty: Type) -> u32 {

@@ -166,12 +166,7 @@ fn the_3d_fmus_reproduce_the_run_bit_for_bit() {
 fn a_tunable_gain_set_between_steps_acts_as_the_in_process_retune() {
     let cases = [
         ("remus-helix", &[][..], "controller.k4", 1.0),
-        (
-            "remus-helix",
-            &["controller.horizontal.k6=0.5"][..],
-            "controller.horizontal.k6",
-            1.5,
-        ),
+        ("remus-helix", &[][..], "controller.horizontal.k6", 1.5),
         ("remus-helix", &[][..], "controller.eso.omega3", 30.0),
         (
             "remus-lawnmower",
@@ -244,10 +239,13 @@ fn the_3d_variables_come_from_the_declarations() {
         start(&p, "delta_r"),
         auvpf_fmi::model::Start::Real(-0.02119)
     );
-    // Controller 1's keys, tunable; the ψ_r-free vertical ones too; no pid keys.
+    // Controller 1's keys, tunable; no pid keys.
     let param = |n: &str| c.variables.iter().find(|v| v.name == n);
     assert!(param("controller.eso.omega1").unwrap().tunable);
     assert!(param("controller.k4").unwrap().tunable);
+    // The horizontal plane's own keys, resolved by the loader, are parameters too.
+    let k6 = param("controller.horizontal.k6").unwrap();
+    assert!(k6.tunable && k6.start == auvpf_fmi::model::Start::Real(0.5));
     assert!(!c
         .variables
         .iter()
@@ -277,4 +275,62 @@ fn bad_values_are_refused_naming_them_and_change_nothing() {
     p.exit_initialization().unwrap();
     let e = p.do_step(0.0, 0.0015).unwrap_err();
     assert!(e.message.contains("sample_time"), "{}", e.message);
+}
+
+#[test]
+fn the_embedded_3d_probe_runs_remus_helix_s_controller() {
+    // crates/auvpf-probe's 3-D workload (no_std, without the simulator) builds
+    // `EsoNtd3dParams::remus100()` on `Helix::remus()` from remus-helix's initial state.
+    // Fed the states of `auvpf run remus-helix`, that controller gives the run's
+    // commands bit for bit (its unused keys may differ: the fixed look-ahead ignores
+    // guidance.delta_min/max), and the path and the start are the scenario's.
+    use auvpf_core::controller3d::{Controller3d, EsoNtd3d, EsoNtd3dParams};
+    use auvpf_core::path3::Helix;
+    let s = scenario("remus-helix", &["duration=2"]);
+    let mut sink = MemorySink::default();
+    three_d::simulate(&s, 1, &mut sink).unwrap();
+    let mut probe = EsoNtd3d::new(EsoNtd3dParams::remus100(), Helix::remus(), 0.0).unwrap();
+    let states: Vec<Vec<f64>> = State3d::NAMES
+        .iter()
+        .map(|n| sink.column(n).unwrap())
+        .collect();
+    let commands: Vec<Vec<f64>> = Fins::COMMAND_NAMES
+        .iter()
+        .chain(&["F_u_cmd", "F_q_cmd", "F_r_cmd"])
+        .map(|n| sink.column(n).unwrap())
+        .collect();
+    assert_eq!(sink.len(), 2001);
+    for k in 0..sink.len() {
+        let m = State3d::from_values(core::array::from_fn(|j| states[j][k]));
+        let cmd = probe.step(&m);
+        let f = probe.frame_signals();
+        let ours = [
+            cmd.fins.n,
+            cmd.fins.delta_s,
+            cmd.fins.delta_r,
+            f.f_u_cmd,
+            f.f_q_cmd,
+            f.f_r_cmd,
+        ];
+        for (j, v) in ours.iter().enumerate() {
+            assert_eq!(
+                v.to_bits(),
+                commands[j][k].to_bits(),
+                "sample {k}, command {j}"
+            );
+        }
+    }
+    match three_d::path(&s).unwrap() {
+        auvpf_sim::paths::AnyPath3::Helix(h) => assert_eq!(h, Helix::remus()),
+        other => panic!("remus-helix's path is {other:?}"),
+    }
+    let start = three_d::initial_state(&s).vehicle;
+    let probe = [
+        0.0, 0.0, 10.0, -0.09980, -0.05707, 0.0, 1.5, 0.0, 0.0, 0.0, 0.0, 0.0,
+    ];
+    assert_eq!(
+        start.values(),
+        probe,
+        "crates/auvpf-probe/src/workload3d.rs INITIAL"
+    );
 }

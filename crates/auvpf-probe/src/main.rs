@@ -11,12 +11,18 @@
 //! plain program on the host, which prints the hashes the target must reproduce.
 //! `scripts/embedded-build.sh` does all of it.
 //!
+//! With the feature `three-d` the probe runs instead Controller 1 in 3-D (SPEC §17) on
+//! `remus-helix`'s helix, closed with the core's 6-DOF REMUS 100
+//! ([`workload3d::closed_loop`]): its own ELF, sized against 64 KiB of text, its commands
+//! hashed alike, its cost per step measured alike.
+//!
 //! The Cortex-M4F's FPU is single precision: every f64 operation of the controller is a
 //! call into the compiler's soft-float routines (`__aeabi_dadd`, `__aeabi_dmul`,
 //! `__aeabi_ddiv`, …) and `libm`'s f64 functions run on them. The per-step cost the
 //! probe reports is therefore that of emulated double precision.
 #![cfg_attr(target_os = "none", no_std, no_main)]
 
+mod fnv;
 #[cfg(not(feature = "three-d"))]
 mod workload;
 #[cfg(feature = "three-d")]

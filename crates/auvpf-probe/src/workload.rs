@@ -8,6 +8,7 @@
 //! (SPEC §15): Controller 1 gets the estimate, not the state, from sensors at their own
 //! rates with the DVL's latency, and the commands and estimates are hashed alike.
 
+use crate::fnv::{fnv1a, OFFSET};
 use auvpf_core::controller::{Command, Controller, EsoNtdBackstepping, EsoNtdParams, Measurement};
 use auvpf_core::model::{kinematics, Dynamics, VehicleParams};
 use auvpf_core::navigation::{
@@ -38,12 +39,6 @@ pub struct Outcome {
     pub max_ticks: u32,
     /// The last applied command.
     pub last: Command,
-}
-
-fn fnv1a(hash: u64, value: f64) -> u64 {
-    value.to_bits().to_le_bytes().iter().fold(hash, |h, b| {
-        (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3)
-    })
 }
 
 /// One sample of the nominal plant (forward Euler, `t_s` s) under `cmd`.
@@ -85,7 +80,7 @@ pub fn closed_loop(mut stamp: impl FnMut() -> u32, mask: u32) -> Option<Outcome>
         q: 0.0,
     });
     let mut out = Outcome {
-        hash: 0xcbf2_9ce4_8422_2325,
+        hash: OFFSET,
         ticks: 0,
         max_ticks: 0,
         last: Command::default(),
@@ -183,7 +178,7 @@ pub fn navigated_loop(
     // The DVL ping in flight: (arrival sample, u, w).
     let mut dvl: Option<(u32, f64, f64)> = None;
     let mut out = NavOutcome {
-        hash: 0xcbf2_9ce4_8422_2325,
+        hash: OFFSET,
         ticks: 0,
         max_ticks: 0,
         ctrl_ticks: 0,

@@ -10,6 +10,7 @@
 //! F_r (N·m) and the commanded F_u, F_q, F_r before the limits go into an FNV-1a hash
 //! of their bits.
 
+use crate::fnv::{fnv1a, OFFSET};
 use auvpf_core::controller3d::{Command3d, Controller3d, EsoNtd3d, EsoNtd3dParams, Fins};
 use auvpf_core::euler::{kinematics, EulerTrig};
 use auvpf_core::path3::Helix;
@@ -37,12 +38,6 @@ pub struct Outcome {
     pub last: Command3d,
     /// The cross-track error y_e of the last sample, m (the loop follows the path).
     pub last_y_e: f64,
-}
-
-fn fnv1a(hash: u64, value: f64) -> u64 {
-    value.to_bits().to_le_bytes().iter().fold(hash, |h, b| {
-        (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3)
-    })
 }
 
 /// One sample of the 6-DOF model (forward Euler, `t_s` s) under the fin angles `fins`:
@@ -90,7 +85,7 @@ pub fn closed_loop(mut stamp: impl FnMut() -> u32, mask: u32) -> Option<Outcome>
     let t_s = params.common.sample_time;
     let mut s = black_box(INITIAL);
     let mut out = Outcome {
-        hash: 0xcbf2_9ce4_8422_2325,
+        hash: OFFSET,
         ticks: 0,
         max_ticks: 0,
         last: Command3d::default(),
