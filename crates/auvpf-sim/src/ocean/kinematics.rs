@@ -24,6 +24,8 @@
 //! irrotational) and traceless (incompressible); it is what the added mass of a long hull
 //! feels as a pitching acceleration of the water.
 
+use auvpf_core::euler::EulerTrig;
+
 /// The waves' flow at one point and instant. Earth axes x forward, y starboard, z down.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct WaveKinematics {
@@ -61,6 +63,48 @@ impl WaveKinematics {
         let (gx, gz) = (g[0][0] * cos - g[0][2] * sin, g[2][0] * cos - g[2][2] * sin);
         (au, aw, -(sin * gx + cos * gz))
     }
+}
+
+impl WaveKinematics {
+    /// The fluid's acceleration felt by a hull at attitude `trig` in six degrees of
+    /// freedom, as the body-axis accelerations (a_u, a_v, a_w m/s²; ṗ, q̇, ṙ rad/s²) of a
+    /// body that would move with it: (a_u, a_v, a_w) = Rᵀ(Θ)a; q̇ = −∂a_w/∂ξ and
+    /// ṙ = +∂a_v/∂ξ, the rates at which the water's normal and lateral accelerations grow
+    /// along the hull axis e_ξ = R(Θ)e_x (a body point at ξ moves at w − ξq and v + ξr);
+    /// ṗ = 0 (irrotational water has no rotation of its own about the axis, and a body
+    /// of revolution none from its shape). In the vertical plane (φ = ψ = 0) this is
+    /// [`WaveKinematics::body_acceleration`] with a_v = ṗ = ṙ = 0.
+    #[inline]
+    pub fn body_acceleration_3d(&self, trig: &EulerTrig) -> [f64; 6] {
+        let r = trig.rotation();
+        let a = trig.to_body(self.acceleration);
+        let axis = [r[0][0], r[1][0], r[2][0]];
+        let g = &self.acceleration_gradient;
+        let along: [f64; 3] =
+            core::array::from_fn(|i| g[i][0] * axis[0] + g[i][1] * axis[1] + g[i][2] * axis[2]);
+        let d = trig.to_body(along);
+        [a[0], a[1], a[2], 0.0, -d[2], d[1]]
+    }
+}
+
+/// The diffraction (added-mass) force of the waves on a 6-DOF hull at attitude `trig`,
+/// body axes (X, Y, Z N; K, M, N N·m): M_A·[`WaveKinematics::body_acceleration_3d`] with
+/// the hull's 6×6 added-mass matrix `added_mass` (rows and columns u v w p q r; for
+/// REMUS 100 M_A = −[X_u̇; Y_v̇, Y_ṙ; Z_ẇ, Z_q̇; K_ṗ; M_ẇ, M_q̇; N_v̇, N_ṙ]). Sway and
+/// yaw are heave and pitch turned about the axis: Y = −Y_v̇ a_v − Y_ṙ ṙ, N = −N_v̇ a_v
+/// − N_ṙ ṙ; roll is zero with ṗ = 0 and no roll coupling in M_A. In the vertical plane
+/// it is [`diffraction`].
+#[inline]
+pub fn diffraction_3d(
+    added_mass: &[[f64; 6]; 6],
+    kinematics: &WaveKinematics,
+    trig: &EulerTrig,
+) -> [f64; 6] {
+    let a = kinematics.body_acceleration_3d(trig);
+    core::array::from_fn(|i| {
+        let m = &added_mass[i];
+        m[0] * a[0] + m[1] * a[1] + m[2] * a[2] + m[3] * a[3] + m[4] * a[4] + m[5] * a[5]
+    })
 }
 
 /// The diffraction (added-mass) part of the inertia force of the waves on a hull in the
@@ -129,6 +173,88 @@ mod tests {
         let (_, aw, qd) = k.body_acceleration((s, c));
         assert!((qd + slope).abs() < 1e-10, "{qd} vs {}", -slope);
         assert!((aw - normal(0.0)).abs() < 1e-15);
+    }
+
+    /// The 6-DOF body acceleration: in the vertical plane (φ = ψ = 0) it is the
+    /// vertical plane's to round-off with a_v = ṗ = ṙ = 0 for a field without y terms;
+    /// at any attitude (a_u, a_v, a_w) is Rᵀa and (q̇, ṙ) = (−∂a_w/∂ξ, ∂a_v/∂ξ) against a
+    /// finite difference of the linear field along the body axis; rolled by 90° the
+    /// body's sway axis is the earth's down, so a_v is a_z and ṙ is −q̇ of the level hull.
+    #[test]
+    fn body_acceleration_3d_is_the_rotated_field_and_its_gradient() {
+        let g = [[0.3, 0.15, -0.2], [0.15, 0.1, 0.05], [-0.2, 0.05, -0.4]];
+        let k = with([1.0, -0.7, 2.0], g);
+        let plane = with(
+            [1.0, 0.0, 2.0],
+            [[0.3, 0.0, -0.2], [0.0, 0.1, 0.0], [-0.2, 0.0, -0.4]],
+        );
+        let theta = 0.4f64;
+        let (au, aw, qd) = plane.body_acceleration(theta.sin_cos());
+        let six = plane.body_acceleration_3d(&EulerTrig::new(0.0, theta, 0.0));
+        for (a, b) in [(au, six[0]), (aw, six[2]), (qd, six[4])] {
+            assert!((a - b).abs() < 1e-15, "{a} vs {b}");
+        }
+        assert_eq!((six[1], six[3], six[5]), (0.0, 0.0, 0.0));
+        let trig = EulerTrig::new(0.3, -0.2, 1.1);
+        let six = k.body_acceleration_3d(&trig);
+        let body = trig.to_body(k.acceleration);
+        assert_eq!(&six[..3], &body[..]);
+        let axis = trig.to_earth([1.0, 0.0, 0.0]);
+        let field = |xi: f64| -> [f64; 3] {
+            let r = axis.map(|e| e * xi);
+            let a: [f64; 3] = core::array::from_fn(|i| {
+                k.acceleration[i] + (0..3).map(|j| g[i][j] * r[j]).sum::<f64>()
+            });
+            trig.to_body(a)
+        };
+        let h = 1e-4;
+        let (fp, fm) = (field(h), field(-h));
+        let (dv, dw) = ((fp[1] - fm[1]) / (2.0 * h), (fp[2] - fm[2]) / (2.0 * h));
+        assert!(
+            (six[4] + dw).abs() < 1e-10 && (six[5] - dv).abs() < 1e-10,
+            "{six:?}"
+        );
+        assert_eq!(six[3], 0.0);
+        let level = k.body_acceleration_3d(&EulerTrig::new(0.0, 0.0, 0.0));
+        let rolled = k.body_acceleration_3d(&EulerTrig::new(std::f64::consts::FRAC_PI_2, 0.0, 0.0));
+        assert!((rolled[1] - level[2]).abs() < 1e-12 && (rolled[5] + level[4]).abs() < 1e-12);
+    }
+
+    /// The 6-DOF diffraction is M_A times that acceleration, and in the vertical plane
+    /// it is [`diffraction`] with REMUS's (u, w, q) block; REMUS's matrix is axially
+    /// symmetric (Y_v̇ = Z_ẇ, Y_ṙ = −Z_q̇, N_v̇ = −M_ẇ, N_ṙ = M_q̇), so a hull rolled by
+    /// 90° feels in sway and yaw what the level hull feels in heave and pitch.
+    #[test]
+    fn diffraction_3d_turns_heave_and_pitch_into_sway_and_yaw() {
+        let ma = [
+            [0.93, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 35.5, 0.0, 0.0, 0.0, -1.93],
+            [0.0, 0.0, 35.5, 0.0, 1.93, 0.0],
+            [0.0, 0.0, 0.0, 0.0704, 0.0, 0.0],
+            [0.0, 0.0, 1.93, 0.0, 4.88, 0.0],
+            [0.0, -1.93, 0.0, 0.0, 0.0, 4.88],
+        ];
+        let ma3 = [[0.93, 0.0, 0.0], [0.0, 35.5, 1.93], [0.0, 1.93, 4.88]];
+        let k = with(
+            [0.5, 0.0, -1.5],
+            [[0.0, 0.0, 0.1], [0.0; 3], [0.1, 0.0, 0.0]],
+        );
+        let theta = -0.3f64;
+        let (x, z, m) = diffraction(&ma3, &k, theta.sin_cos());
+        let six = diffraction_3d(&ma, &k, &EulerTrig::new(0.0, theta, 0.0));
+        for (a, b) in [(x, six[0]), (z, six[2]), (m, six[4])] {
+            assert!((a - b).abs() < 1e-13, "{a} vs {b}");
+        }
+        assert_eq!((six[1], six[3], six[5]), (0.0, 0.0, 0.0));
+        let level = diffraction_3d(&ma, &k, &EulerTrig::new(0.0, 0.0, 0.0));
+        let rolled = diffraction_3d(
+            &ma,
+            &k,
+            &EulerTrig::new(std::f64::consts::FRAC_PI_2, 0.0, 0.0),
+        );
+        assert!((rolled[1] - level[2]).abs() < 1e-12, "{rolled:?} {level:?}");
+        assert!((rolled[5] + level[4]).abs() < 1e-12, "{rolled:?} {level:?}");
+        assert!(rolled[3].abs() < 1e-15);
     }
 
     /// M_A·(a_u, a_w, q̇) row by row, REMUS's matrix: X = 0.93 a_u, Z = 35.5 a_w + 1.93 q̇,

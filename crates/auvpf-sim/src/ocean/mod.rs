@@ -35,7 +35,7 @@ pub use seawater::{GRAVITY, SEA_WATER_DENSITY};
 pub use spectrum::{SpectrumKind, WaveSpectrum};
 pub use spheroid::{AddedMass, HullGeometry};
 pub use surface::SurfaceMode;
-pub use waves::{WaveField, WaveLoads, WaveParams, WaveSample};
+pub use waves::{WaveField, WaveLoads, WaveLoads3d, WaveParams, WaveSample};
 
 use serde::{Deserialize, Serialize};
 

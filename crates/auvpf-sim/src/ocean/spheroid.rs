@@ -304,6 +304,39 @@ pub fn froude_krylov(
     (fx, fz, my)
 }
 
+/// The Froude–Krylov loads of one wave component on the **level** hull in six degrees of
+/// freedom (the 6-DOF plant's, SPEC §14 extended): the hull's axis along +x of the
+/// frame, the component travelling toward `beta` (rad, from +x toward +y) with
+/// wavenumber `k` (1/m) and complex incident pressure `p` = (Re P, Im P) at the centre,
+/// Pa. Returns (X, Y, Z N; K, M, N N·m about the centre), axes x along the hull, y
+/// starboard, z down. From the module doc's F = Re[−iK V G(s) P] and
+/// M = Re[−V c G′(s) P (e_ξ × K)] with e_ξ = e_x, s = −c k cosβ real, e_x × K =
+/// (0, −ik, −k sinβ):
+///
+///   X = −V k cosβ G·Im P,  Y = −V k sinβ G·Im P,  Z = V k G·Re P,
+///   K = 0,  M = −V c k G′·Im P,  N = V c k sinβ G′·Re P.
+///
+/// **Roll is exactly zero** for any body of revolution: the pressure acts along normals
+/// that meet its axis. **Sway and yaw** are heave and pitch turned about the axis: in
+/// long waves Y → ρV a_y (the water's lateral acceleration) and N → ρV(c²/5)∂a_y/∂x
+/// (the bow pushed to starboard where the water there accelerates to starboard faster),
+/// checked with the other four by volume quadrature in the tests. At β = 0 or π, X, Z
+/// and M are [`froude_krylov`]'s at θ = 0.
+pub fn froude_krylov_level(hull: &HullGeometry, k: f64, beta: f64, p: (f64, f64)) -> [f64; 6] {
+    let (v, c) = (hull.volume(), hull.focal());
+    let (sb, cb) = elementary::sin_cos(beta);
+    let (g, dg) = shape_factors(-c * k * cb);
+    let (vkg, vckdg) = (v * k * g, v * c * k * dg);
+    [
+        -vkg * cb * p.1,
+        -vkg * sb * p.1,
+        vkg * p.0,
+        0.0,
+        -vckdg * p.1,
+        vckdg * sb * p.0,
+    ]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -337,13 +370,7 @@ mod tests {
     /// −∫∇p dV and −∫(r − r_c) × ∇p dV by brute-force quadrature over the pitched
     /// spheroid (Gauss–Legendre in radius and polar cosine, trapezoid in azimuth on the
     /// unit ball), for p = Re[P e^{iK·(r − r_c)}]: independent of the closed form.
-    fn quadrature(
-        hull: &HullGeometry,
-        k: f64,
-        beta: f64,
-        theta: f64,
-        p: (f64, f64),
-    ) -> (f64, f64, f64) {
+    fn quadrature(hull: &HullGeometry, k: f64, beta: f64, theta: f64, p: (f64, f64)) -> [f64; 6] {
         let (a, b) = hull.semi_axes();
         let (sb, cb) = beta.sin_cos();
         let (st, ct) = theta.sin_cos();
@@ -351,7 +378,7 @@ mod tests {
         let kv = [C(-k * cb, 0.0), C(-k * sb, 0.0), C(0.0, k)];
         let p = C(p.0, p.1);
         let (gr, gt, nphi) = (gauss_legendre(24), gauss_legendre(32), 64);
-        let (mut fx, mut fz, mut my) = (0.0, 0.0, 0.0);
+        let mut out = [0.0; 6];
         for &(xr, wr) in &gr {
             let r = 0.5 * (xr + 1.0);
             for &(ctp, wt) in &gt {
@@ -380,14 +407,20 @@ mod tests {
                     // −∇p = Re[−iK P e]
                     let pe = p.mul(e);
                     let g: [f64; 3] = std::array::from_fn(|i| C(0.0, -1.0).mul(kv[i]).mul(pe).0);
-                    fx += w * g[0];
-                    fz += w * g[2];
-                    // (d × (−∇p))_y = d_z g_x − d_x g_z
-                    my += w * (d[2] * g[0] - d[0] * g[2]);
+                    // F += −∇p, M += d × (−∇p)
+                    let m = [
+                        d[1] * g[2] - d[2] * g[1],
+                        d[2] * g[0] - d[0] * g[2],
+                        d[0] * g[1] - d[1] * g[0],
+                    ];
+                    for i in 0..3 {
+                        out[i] += w * g[i];
+                        out[3 + i] += w * m[i];
+                    }
                 }
             }
         }
-        (fx, fz, my)
+        out
     }
 
     /// The derivation, checked: closed form vs brute-force volume integration of the
@@ -403,7 +436,8 @@ mod tests {
             for beta in [0.0, 1.0, std::f64::consts::PI] {
                 for theta in [0.0, 0.3, -0.6] {
                     let exact = froude_krylov(&hull, k, beta, theta, p);
-                    let quad = quadrature(&hull, k, beta, theta, p);
+                    let q = quadrature(&hull, k, beta, theta, p);
+                    let quad = (q[0], q[2], q[4]);
                     let scale = hull.volume() * k * 3231.0 * (1.0 + c);
                     let errs = [exact.0 - quad.0, exact.1 - quad.1, exact.2 - quad.2];
                     for e in errs {
@@ -415,6 +449,69 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The six-degree-of-freedom loads on the level hull, checked the same way: all six
+    /// components against the brute-force volume integration for long, medium and short
+    /// waves and headings from following through oblique and beam to head seas (the
+    /// oblique ones give sway force and yaw moment), to 1e-9 of the load scale; roll is
+    /// zero; and at β = 0 and π the surge, heave and pitch are [`froude_krylov`]'s.
+    #[test]
+    fn level_six_dof_loads_match_volume_quadrature() {
+        let hull = HullGeometry::remus100();
+        let c = hull.focal();
+        let p = (3000.0, -1200.0);
+        for ck in [0.1, 1.0, 3.0, 8.0] {
+            let k = ck / c;
+            let scale = hull.volume() * k * 3231.0 * (1.0 + c);
+            for beta in [
+                0.0,
+                0.7,
+                std::f64::consts::FRAC_PI_2,
+                2.4,
+                std::f64::consts::PI,
+                -1.1,
+            ] {
+                let exact = froude_krylov_level(&hull, k, beta, p);
+                let quad = quadrature(&hull, k, beta, 0.0, p);
+                for i in 0..6 {
+                    assert!(
+                        (exact[i] - quad[i]).abs() < 1e-9 * scale,
+                        "ck {ck} β {beta} load {i}: {exact:?} vs {quad:?}"
+                    );
+                }
+                assert_eq!(exact[3], 0.0);
+                if beta.sin().abs() > 0.5 {
+                    assert!(exact[1].abs() > 1e-3 * scale, "sway is felt at β {beta}");
+                }
+            }
+            for beta in [0.0, std::f64::consts::PI] {
+                let (x, z, m) = froude_krylov(&hull, k, beta, 0.0, p);
+                let six = froude_krylov_level(&hull, k, beta, p);
+                for (a, b) in [(x, six[0]), (z, six[2]), (m, six[4])] {
+                    assert!((a - b).abs() <= 1e-12 * scale, "{a} vs {b}");
+                }
+            }
+        }
+        // Long waves: Y → ρV a_y and N → ρV (c²/5) ∂a_y/∂x, signs included. One
+        // component of amplitude 1 m toward β = 0.6 at the surface, P = ρg(cos ε, sin ε):
+        // a_y = ω² sinβ sin ε·… per the kinematics module (a_h = aω² sin φ, φ = −ε here).
+        let (rho, g) = (
+            super::super::seawater::SEA_WATER_DENSITY,
+            super::super::seawater::GRAVITY,
+        );
+        let (k, beta, eps) = (1e-4, 0.6f64, 0.9f64);
+        let omega2 = g * k;
+        let p = (rho * g * eps.cos(), rho * g * eps.sin());
+        let six = froude_krylov_level(&hull, k, beta, p);
+        let a_y = omega2 * beta.sin() * (-eps).sin();
+        let da_y_dx = k * beta.cos() * beta.sin() * omega2 * (-eps).cos();
+        let v = hull.volume();
+        assert!((six[1] / (rho * v * a_y) - 1.0).abs() < 1e-6, "{six:?}");
+        assert!(
+            (six[5] / (rho * v * c * c / 5.0 * da_y_dx) - 1.0).abs() < 1e-6,
+            "{six:?}"
+        );
     }
 
     #[test]

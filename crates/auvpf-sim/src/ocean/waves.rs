@@ -66,7 +66,7 @@
 use super::kinematics::WaveKinematics;
 use super::seawater::{GRAVITY, SEA_WATER_DENSITY};
 use super::spectrum::{SpectrumKind, WaveSpectrum};
-use super::spheroid::{shape_factors, HullGeometry};
+use super::spheroid::{froude_krylov_level, shape_factors, HullGeometry};
 use super::spreading::{SpreadingLaw, MAX_SPREADING};
 use crate::elementary;
 use crate::error::ScenarioError;
@@ -249,6 +249,30 @@ impl WaveLoads {
     pub fn to_body(&self, sin_cos_theta: (f64, f64)) -> WaveLoads {
         let (x, z) = super::axes::earth_to_body(sin_cos_theta, (self.x, self.z));
         WaveLoads { x, z, m: self.m }
+    }
+}
+
+/// The Froude–Krylov loads on a 3-D hull (the 6-DOF plant's), earth axes x forward, y
+/// starboard, z down: the loads on the level hull at the sample's heading
+/// ([`WaveField::loads_level`]), held over the sample and rotated into body axes at each
+/// RK4 stage's attitude by the plant, as [`WaveLoads::to_body`] does in the vertical plane.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WaveLoads3d {
+    /// Force (F_x, F_y, F_z), N.
+    pub force: [f64; 3],
+    /// Moment about the hull centre (M_x, M_y, M_z), N·m.
+    pub moment: [f64; 3],
+}
+
+impl WaveLoads3d {
+    /// Trajectory column names: force then moment, earth axes (N, N·m).
+    pub const COLUMNS: [&'static str; 6] =
+        ["X_wave", "Y_wave", "Z_wave", "K_wave", "M_wave", "N_wave"];
+
+    /// Values in the order of [`WaveLoads3d::COLUMNS`].
+    pub fn values(&self) -> [f64; 6] {
+        let (f, m) = (self.force, self.moment);
+        [f[0], f[1], f[2], m[0], m[1], m[2]]
     }
 }
 
@@ -560,6 +584,39 @@ impl WaveField {
     #[inline]
     pub fn sample(&mut self, k: u64, p: [f64; 3]) -> WaveSample {
         self.sample_as::<false>(k, p)
+    }
+
+    /// The Froude–Krylov loads at sample `k` on the hull centred at `p` = (x, y, z) m,
+    /// level and heading `psi` rad (from +x toward +y), earth axes: each component's
+    /// [`froude_krylov_level`] at its direction relative to the hull, β_j − ψ, summed and
+    /// turned by ψ about z (roll moment zero in hull axes, SPEC §14 extended to six
+    /// degrees of freedom). It reuses the sample's phasors ([`WaveField::sample`] at the
+    /// same k and p costs nothing more) and adds one sin/cos and one shape factor per
+    /// component, since the hull turns. At ψ = 0, y = 0 its (F_x, F_z, M_y) are
+    /// [`WaveField::loads`] to round-off.
+    pub fn loads_level(&mut self, k: u64, p: [f64; 3], psi: f64) -> WaveLoads3d {
+        self.evaluate(k, p);
+        let rg = SEA_WATER_DENSITY * GRAVITY;
+        let mut h = [0.0f64; 6];
+        for (j, w) in self.components.iter().enumerate() {
+            let (b, l) = (&self.blocks[j / 4], j % 4);
+            let pressure = rg * w.amplitude;
+            let one = froude_krylov_level(
+                &self.hull,
+                w.k,
+                w.direction - psi,
+                (pressure * b.re[l], pressure * b.im[l]),
+            );
+            for (acc, v) in h.iter_mut().zip(one) {
+                *acc += v;
+            }
+        }
+        let (s, c) = elementary::sin_cos(psi);
+        let turn = |x: f64, y: f64, z: f64| [c * x - s * y, s * x + c * y, z];
+        WaveLoads3d {
+            force: turn(h[0], h[1], h[2]),
+            moment: turn(h[3], h[4], h[5]),
+        }
     }
 
     /// [`WaveField::sample`] for a vertical-plane plant at (`x`, 0, `z`): the same loads,
@@ -1650,6 +1707,209 @@ mod tests {
     /// The vertical plane's sample is the full sample's x and z parts (to rounding), its y
     /// components zero, its ∂_z a_z = −k a_z summed directly = −(∂_x a_x + ∂_y a_y); the
     /// loads and the pressure head are the same bits.
+    /// Issue 25, step 1: in a short-crested sea (cos^{2s} spreading, s = 2, mean heading
+    /// β₀ = 0.6 rad) at a 3-D point, the realised variance of the orbital velocity along
+    /// each earth axis is its line power, Σ c_j² cos²β_j/2 (x), Σ c_j² sin²β_j/2 (y) and
+    /// Σ c_j²/2 (z), and the pressure head's Σ a_j² e^{−2k_j z}/2, within the finite
+    /// record's worst-case beat bound (2^18 samples of 0.25 s, the fast recurrence); and
+    /// the horizontal line powers, as fractions of the vertical one, match their closed
+    /// form E cos²β = cos²β₀ (2s+1)/(2s+2) + sin²β₀/(2s+2) (and E sin²β = 1 − that) from
+    /// the spreading law's cos² moment, within 5 standard deviations over 200 seeds of
+    /// N = 50 (the deviation computed exactly for the stratified directions: a
+    /// random permutation of strata, Var = Σ w_j² v̄ + Σ(w_j − w̄)² Σ(m_i − m̄)²/(N − 1)
+    /// with m_i, v_i the stratum means and variances of cos²β by quadrature).
+    #[test]
+    fn orbital_velocity_variance_per_earth_axis_in_a_spread_sea() {
+        let (s_exp, beta0) = (2.0, 0.6f64);
+        let params = |seed: u64| WaveParams {
+            hs: 2.0,
+            tp: 8.0,
+            components: 50,
+            seed,
+            heading: beta0,
+            spreading: s_exp,
+            ..Default::default()
+        };
+        let point = [3.0, -2.0, 5.0];
+        let (dt, m_len) = (0.25, 1usize << 18);
+        let mut f = field(&params(7), dt);
+        let comps = f.components().to_vec();
+        let omegas: Vec<f64> = comps.iter().map(|w| w.omega).collect();
+        let mut series = [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
+        for k in 0..m_len as u64 {
+            let s = f.sample(k, point).kinematics;
+            for (i, v) in s.velocity.into_iter().chain([s.pressure_head]).enumerate() {
+                series[i].push(v);
+            }
+        }
+        let z = point[2];
+        let c_v = |w: &WaveComponent| w.amplitude * w.omega * (-w.k * z).exp();
+        let axes: [(&str, Vec<f64>); 4] = [
+            (
+                "v_x",
+                comps.iter().map(|w| c_v(w) * w.direction.cos()).collect(),
+            ),
+            (
+                "v_y",
+                comps.iter().map(|w| c_v(w) * w.direction.sin()).collect(),
+            ),
+            ("v_z", comps.iter().map(c_v).collect()),
+            (
+                "head",
+                comps
+                    .iter()
+                    .map(|w| w.amplitude * (-w.k * z).exp())
+                    .collect(),
+            ),
+        ];
+        for (i, (name, c)) in axes.iter().enumerate() {
+            let lines: f64 = c.iter().map(|c| c * c / 2.0).sum();
+            let (var, bound) = variance_and_beat_bound(&series[i], c, &omegas, dt);
+            eprintln!(
+                "{name}: variance {var:.6e}, line power {lines:.6e}, bound {:.2e}",
+                bound / lines
+            );
+            assert!(
+                (var - lines).abs() <= bound,
+                "{name}: {var} vs {lines} ± {bound}"
+            );
+            assert!(
+                bound < 0.1 * lines,
+                "{name}: the bound is too loose to test anything"
+            );
+        }
+        // The closed form of the horizontal split, over seeds.
+        let law = SpreadingLaw::new(s_exp);
+        let n = 50usize;
+        let e_cos2_chi = (2.0 * s_exp + 1.0) / (2.0 * s_exp + 2.0);
+        let want_x = beta0.cos().powi(2) * e_cos2_chi + beta0.sin().powi(2) * (1.0 - e_cos2_chi);
+        let (mut m_i, mut v_i) = (vec![0.0; n], vec![0.0; n]);
+        for j in 0..n {
+            let q = 256;
+            let vals: Vec<f64> = (0..q)
+                .map(|i| {
+                    let chi = law.quantile((j as f64 + (i as f64 + 0.5) / q as f64) / n as f64);
+                    (beta0 + chi).cos().powi(2)
+                })
+                .collect();
+            m_i[j] = vals.iter().sum::<f64>() / q as f64;
+            v_i[j] = vals.iter().map(|v| (v - m_i[j]).powi(2)).sum::<f64>() / q as f64;
+        }
+        let m_bar = m_i.iter().sum::<f64>() / n as f64;
+        let v_bar = v_i.iter().sum::<f64>() / n as f64;
+        let spread_m: f64 = m_i.iter().map(|m| (m - m_bar).powi(2)).sum();
+        assert!(
+            (m_bar - want_x).abs() < 1e-6,
+            "the quadrature: {m_bar} vs {want_x}"
+        );
+        let seeds = 200u64;
+        let (mut sum_x, mut var_sum) = (0.0, 0.0);
+        for seed in 1..=seeds {
+            let f = field(&params(seed), dt);
+            let comps = f.components();
+            let w: Vec<f64> = comps.iter().map(|w| c_v(w).powi(2)).collect();
+            let total: f64 = w.iter().sum();
+            let w: Vec<f64> = w.iter().map(|v| v / total).collect();
+            let w_bar = 1.0 / n as f64;
+            let x: f64 = comps
+                .iter()
+                .zip(&w)
+                .map(|(c, w)| w * c.direction.cos().powi(2))
+                .sum();
+            let y: f64 = comps
+                .iter()
+                .zip(&w)
+                .map(|(c, w)| w * c.direction.sin().powi(2))
+                .sum();
+            assert!((x + y - 1.0).abs() < 1e-12);
+            sum_x += x;
+            var_sum += w.iter().map(|w| w * w).sum::<f64>() * v_bar
+                + w.iter().map(|w| (w - w_bar).powi(2)).sum::<f64>() * spread_m / (n as f64 - 1.0);
+        }
+        let (mean, sd) = (sum_x / seeds as f64, var_sum.sqrt() / seeds as f64);
+        eprintln!(
+            "v_x share {mean:.5} vs closed form {want_x:.5} (5 sd {:.1e})",
+            5.0 * sd
+        );
+        assert!(
+            (mean - want_x).abs() < 5.0 * sd,
+            "{mean} vs {want_x} ± 5·{sd}"
+        );
+        assert!(5.0 * sd < 0.01, "too few seeds to test anything");
+    }
+
+    /// The 6-DOF Froude–Krylov loads: at heading ψ = 0 and y = 0 their surge, heave and
+    /// pitch are the vertical plane's loads to round-off and the rest zero in a
+    /// long-crested head sea; along a wandering 3-D trajectory with a turning heading,
+    /// in a spread sea, they equal an independent direct sum of [`froude_krylov_level`]
+    /// over the components with phasors from trigonometry, turned into earth axes.
+    #[test]
+    fn level_loads_follow_the_hull_heading() {
+        let mut a = field(&sea(1.5, 7.0, 30, 3), 0.01);
+        let mut b = a.clone();
+        for k in 0..200u64 {
+            let (x, z) = (1.4 * k as f64 * 0.01, 5.0 + 0.002 * k as f64);
+            let plane = a.loads(k, x, z);
+            let six = b.loads_level(k, [x, 0.0, z], 0.0);
+            let scale = 1e-12 * (1.0 + plane.x.abs() + plane.z.abs() + plane.m.abs());
+            assert!(
+                (six.force[0] - plane.x).abs() < scale * 100.0,
+                "{six:?} {plane:?}"
+            );
+            assert!((six.force[2] - plane.z).abs() < scale * 100.0);
+            assert!((six.moment[1] - plane.m).abs() < scale * 100.0);
+            assert!(six.force[1].abs() < scale && six.moment[0] == 0.0);
+            assert!(six.moment[2].abs() < scale);
+        }
+        let p = WaveParams {
+            spreading: 3.0,
+            heading: 2.0,
+            ..sea(1.5, 7.0, 30, 4)
+        };
+        let mut f = field(&p, 0.01);
+        let hull = *f.hull();
+        let rg = SEA_WATER_DENSITY * GRAVITY;
+        let mut worst = 0.0f64;
+        let mut big = 0.0f64;
+        for k in 0..1500u64 {
+            let t = k as f64 * 0.01;
+            let pos = [1.3 * t, 4.0 * (0.05 * t).sin(), 6.0 + 0.5 * (0.1 * t).sin()];
+            let psi = 0.3 + 0.02 * t;
+            let got = f.loads_level(k, pos, psi);
+            let mut h = [0.0; 6];
+            for w in f.components() {
+                let (cb, sb) = (w.direction.cos(), w.direction.sin());
+                let arg = w.omega * t + w.phase - w.k * (cb * pos[0] + sb * pos[1]);
+                let mag = rg * w.amplitude * (-w.k * pos[2]).exp();
+                let one = froude_krylov_level(
+                    &hull,
+                    w.k,
+                    w.direction - psi,
+                    (mag * arg.cos(), mag * arg.sin()),
+                );
+                for i in 0..6 {
+                    h[i] += one[i];
+                }
+            }
+            let (s, c) = psi.sin_cos();
+            let want = [
+                c * h[0] - s * h[1],
+                s * h[0] + c * h[1],
+                h[2],
+                c * h[3] - s * h[4],
+                s * h[3] + c * h[4],
+                h[5],
+            ];
+            for (g, w) in got.values().iter().zip(want) {
+                worst = worst.max((g - w).abs());
+                big = big.max(w.abs());
+            }
+        }
+        eprintln!("3-D loads vs the direct sum: {worst:.2e} of {big:.2e}");
+        assert!(worst < 1e-11 * big, "{worst} vs {big}");
+        assert!(big > 1.0);
+    }
+
     #[test]
     fn the_vertical_plane_sample_is_the_full_samples_xz_part() {
         for spreading in [0.0, 3.0] {
