@@ -5,25 +5,29 @@
 //!
 //! What a 3-D run has: the 12-state ideal measurement, the current of `[ocean.current]`
 //! in its horizontal `direction` (SPEC §14) and a `ocean.current_schedule` of (t, speed,
-//! direction) rows, the free surface (SPEC §14) and the |θ| > 80° refusal (SPEC §17). What
-//! it refuses, naming the key: sensors other than ideal, `[navigation]`, `[supervisor]`,
-//! `[[faults]]`, waves and `[disturbance]` (the vertical-plane models of those are not
-//! extended to 3-D yet).
+//! direction) rows, the waves of `[ocean.waves]` on the 6-DOF plant (SPEC §14: their
+//! loads, orbital motion and pressure head, [`SixDofOcean`]), the free surface (SPEC §14)
+//! and the |θ| > 80° refusal (SPEC §17). What it refuses, naming the key: sensors other
+//! than ideal, `[navigation]`, `[supervisor]`, `[[faults]]` and `[disturbance]` (the
+//! vertical-plane models of those are not extended to 3-D yet).
 //!
 //! `trajectory.csv` columns: `t`, the 12 states (x y z phi theta psi u v w p q r: m, rad,
 //! m/s, rad/s), the frame's signals (x_F y_F z_F x_e y_e z_e v_e v_los chi_e chi_los
 //! F_u_cmd F_q_cmd F_r_cmd F_u F_q F_r omega), the law's, the actuators `n delta delta_r`
-//! (rad/s, rad) and their commands `n_cmd delta_cmd delta_r_cmd`, and with a current
-//! `V_cx V_cy V_cz` (m/s, earth frame).
+//! (rad/s, rad) and their commands `n_cmd delta_cmd delta_r_cmd`, with a current
+//! `V_cx V_cy V_cz` (m/s, earth frame), and with waves their Froude–Krylov loads
+//! `X_wave Y_wave Z_wave K_wave M_wave N_wave` (N, N·m, earth axes), with
+//! `ocean.waves.kinematics` the orbital velocity `V_wx V_wy V_wz` (m/s, earth frame), and
+//! the pressure head `eta_p` (m, what a pressure depth cell adds to z).
 
 use crate::build::MAX_RK4_STEPS;
 use crate::controllers::AnyController3d;
 use crate::error::ScenarioError;
 use crate::metrics::{ActuatorSample, MetricSample, Metrics3dAccumulator, MetricsAccumulator};
-use crate::ocean::{Current, CurrentParams};
+use crate::ocean::{Current, CurrentParams, WaveField, WaveLoads3d};
 use crate::paths::AnyPath3;
 use crate::plant::SixDofFailure;
-use crate::plant::{SixDofPlant, SixDofPlantState};
+use crate::plant::{SixDofOcean, SixDofPlant, SixDofPlantState, SixDofSea};
 use crate::recorder::Sink;
 use crate::run::{Failure, FailureKind, FreeSurface, RunError, RunOutcome};
 use crate::scenario::{DisturbanceKind, Scenario};
@@ -142,6 +146,51 @@ fn currents(s: &Scenario) -> Result<Vec<(f64, Current)>, ScenarioError> {
     Ok(out)
 }
 
+/// The sea of a 3-D run: the current's phases and the waves of `[ocean.waves]` on the
+/// vehicle's hull (SPEC §14; the same seeded components as a vertical-plane run's).
+pub fn ocean(s: &Scenario) -> Result<SixDofOcean, ScenarioError> {
+    s.vehicle.geometry().validate()?;
+    let waves = WaveField::new(&s.ocean.waves, s.vehicle.geometry(), s.sample_time)?;
+    Ok(SixDofOcean::new(currents(s)?, waves))
+}
+
+/// The trajectory columns of the sea of a 3-D run, in order: the current, the wave
+/// loads, the orbital velocity and the pressure head, each group when it is on.
+fn sea_columns(o: &SixDofOcean) -> Vec<&'static str> {
+    let mut names = Vec::new();
+    if o.current_on() {
+        names.extend(["V_cx", "V_cy", "V_cz"]);
+    }
+    if o.waves_on() {
+        names.extend(WaveLoads3d::COLUMNS);
+        if o.orbital_on() {
+            names.extend(["V_wx", "V_wy", "V_wz"]);
+        }
+        names.push("eta_p");
+    }
+    names
+}
+
+/// The values of [`sea_columns`] for one sample's sea.
+fn sea_values(o: &SixDofOcean, sea: &SixDofSea, row: &mut Vec<f64>) {
+    if let Some(c) = sea.current {
+        row.extend(c);
+    }
+    if o.waves_on() {
+        row.extend(sea.loads.unwrap_or_default().values());
+        if let Some(k) = &sea.orbital {
+            row.extend(k.velocity);
+        }
+        row.push(sea.pressure_head);
+    }
+}
+
+/// Whether every sensor channel of `s` is ideal, not counting the pressure depth cell
+/// that waves add (checked on its own by [`check`]).
+fn ideal_channels(s: &Scenario) -> Result<bool, ScenarioError> {
+    Ok(crate::sensors::Sensors::new(&s.sensors, s.sample_time)?.is_ideal())
+}
+
 /// Validates a 3-D scenario by building it; returns its warnings.
 pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
     crate::build::all_finite(
@@ -155,8 +204,20 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
             format!("{what} is not extended to 3-D yet (SPEC §17); remove it for remus100-6dof"),
         ))
     };
-    if !crate::build::sensors(s)?.is_ideal() {
+    if !ideal_channels(s)? {
         return refuse("sensors", "a sensor model other than ideal");
+    }
+    if crate::build::sensors(s)?.reads_pressure() {
+        // The cell would read z + η_p/(ρg) (SPEC §14's default in waves); the 3-D loop
+        // gives its controller the true state and scores the controller's own errors,
+        // so it cannot tell the measured depth from the true one yet. The head at the
+        // vehicle is there for the 3-D sensors: SixDofOcean::pressure_head, column eta_p.
+        return Err(ScenarioError::invalid(
+            "sensors.z.kind",
+            "the pressure depth cell in waves is not extended to 3-D yet (SPEC §17): set \
+             sensors.z.kind = \"ideal\" for remus100-6dof at sea (the head is recorded \
+             as eta_p)",
+        ));
     }
     if s.navigation.kind != crate::navigation::NavigationKind::None {
         return refuse("navigation", "the navigation estimator");
@@ -166,9 +227,6 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
     }
     if !s.faults.is_empty() {
         return refuse("faults", "fault injection");
-    }
-    if !s.ocean.waves.is_calm() {
-        return refuse("ocean.waves", "the wave model");
     }
     if s.disturbance.kind != DisturbanceKind::None {
         return refuse("disturbance.kind", "a vertical-plane disturbance");
@@ -182,8 +240,7 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
     }
     controller(s)?;
     plant(s)?;
-    currents(s)?;
-    s.vehicle.geometry().validate()?;
+    ocean(s)?;
     let mut warnings = Vec::new();
     if s.steady_after >= s.duration {
         warnings.push(format!(
@@ -215,8 +272,7 @@ pub fn simulate_scenario<S: Sink>(
 pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOutcome, RunError> {
     let mut ctrl = controller(s)?;
     let plant = plant(s)?;
-    let mut currents = currents(s)?;
-    let current_on = currents.iter().any(|(_, c)| !c.is_off());
+    let mut ocean = ocean(s)?;
     let surface = FreeSurface::of(s);
     let dt = s.sample_time;
     let every = every.max(1);
@@ -227,9 +283,7 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
     }
     names.extend(Fins::NAMES);
     names.extend(Fins::COMMAND_NAMES);
-    if current_on {
-        names.extend(["V_cx", "V_cy", "V_cz"]);
-    }
+    names.extend(sea_columns(&ocean));
     sink.begin(&names)?;
     let limits = (s.vehicle.limits().f_u, s.vehicle.limits().f_q);
     let mut metrics = MetricsAccumulator::new(dt, s.steady_after, limits, false);
@@ -241,7 +295,6 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
     let mut failure = None;
     let mut samples = 0;
     let mut row: Vec<f64> = Vec::with_capacity(names.len());
-    let mut phase = 0;
     for k in 0..=n {
         let t = k as f64 * dt;
         if k == 0 {
@@ -250,15 +303,7 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
                 break;
             }
         }
-        while phase + 1 < currents.len() && t >= currents[phase + 1].0 {
-            phase += 1;
-        }
-        let v_c = if current_on {
-            let c = currents[phase].1.sample_at(state.vehicle.z);
-            Some([c.vx, c.vy, c.vz])
-        } else {
-            None
-        };
+        let sea = ocean.sample(k, t, &state.vehicle);
         let cmd = ctrl.step(&state.vehicle);
         let f = *ctrl.frame_signals();
         samples += 1;
@@ -301,15 +346,13 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
             row.extend_from_slice(&values[..i.min(ROW)]);
             row.extend(state.fins.values());
             row.extend(cmd.fins.values());
-            if let Some(c) = v_c {
-                row.extend(c);
-            }
+            sea_values(&ocean, &sea, &mut row);
             sink.row(&row)?;
         }
         if k == n {
             break;
         }
-        match plant.step_in(k, &state, &cmd.fins, v_c.as_ref()) {
+        match plant.step_at_sea(k, &state, &cmd.fins, &sea) {
             Ok(step) => {
                 let before = state.vehicle.vertical();
                 let next = step.next;

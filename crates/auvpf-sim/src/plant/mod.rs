@@ -15,7 +15,9 @@ mod sea;
 mod six_dof;
 mod state;
 
-pub use six_dof::{SixDofFailure, SixDofPlant, SixDofPlantState, SixDofStep, PITCH_LIMIT};
+pub use six_dof::{
+    SixDofFailure, SixDofOcean, SixDofPlant, SixDofPlantState, SixDofSea, SixDofStep, PITCH_LIMIT,
+};
 use state::Vehicle;
 pub use state::{
     ActuatorState, Actuators, Forces, PlantState, PlantStep, SeaSample, TrueUncertainty,

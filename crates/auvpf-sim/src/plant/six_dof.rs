@@ -3,6 +3,22 @@
 //! ẏ = (J(η)ν, M⁻¹τ, ṅ, δ̇_s, δ̇_r), integrated with classic RK4 (one or more steps per
 //! sample) with the actuator commands held over the sample (zero-order hold, SPEC §5).
 //!
+//! **At sea** (SPEC §14 in six degrees of freedom, [`SixDofPlant::step_at_sea`], a
+//! [`SixDofSea`] held over the sample): the hydrodynamics see the velocity relative to
+//! the water, ν_r = ν − (Rᵀ(Θ)(V_c + V_w), 0) with V_c the current and V_w the waves'
+//! orbital velocity at the hull centre (earth axes); the state keeps ν over ground, so
+//! ν̇ = M⁻¹(τ(ν_r) + τ_FK + M_A a_w) − (ω × Rᵀ(V_c + V_w), 0). τ_FK are the Froude–Krylov
+//! loads of the level hull at the sample's heading ([`crate::ocean::WaveField::loads_level`],
+//! earth axes, rotated into body axes at each RK4 stage's attitude) and M_A a_w the
+//! diffraction force of the water's acceleration ([`crate::ocean::kinematics::diffraction_3d`]):
+//! the vertical plane's equation (module `sea`) with all six components. **The choice for
+//! sway, roll and yaw**: sway and yaw are heave and pitch turned about the hull's axis
+//! (the spheroid's Froude–Krylov Y, N in closed form; diffraction −Y_v̇ a_v − Y_ṙ ṙ_w,
+//! −N_v̇ a_v − N_ṙ ṙ_w with ṙ_w = ∂a_v/∂ξ); roll gets no direct wave moment (pressure on
+//! a body of revolution acts through its axis, and irrotational water has no roll
+//! acceleration, ṗ_w = 0); it is excited through ν_r in τ and the coupling of M.
+//! [`SixDofOcean`] samples the current phases and the waves once per sample.
+//!
 //! The zyx Euler angles are singular at θ = ±90°: a step that starts or ends with
 //! |θ| > 80° is refused as a failure naming θ (SPEC §17), as is any non-finite state.
 //!
@@ -22,6 +38,8 @@
 //! assert!((s.vehicle.x - 1.5 * trim.theta.cos()).abs() < 0.01); // flew 1.5 m in 1 s
 //! ```
 
+use crate::ocean::kinematics::diffraction_3d;
+use crate::ocean::{Current, WaveField, WaveKinematics, WaveLoads3d};
 use crate::rk4;
 use auvpf_core::allocation3d::SixDofActuatorParams;
 use auvpf_core::euler::{kinematics, EulerTrig};
@@ -119,6 +137,9 @@ pub struct SixDofPlant {
     sample_time: f64,
     /// RK4 steps per sample (≥ 1).
     substeps: u32,
+    /// The added-mass matrix M_A (6×6, u v w p q r) of the coefficients, for the waves'
+    /// diffraction force.
+    added_mass: [[f64; 6]; 6],
 }
 
 impl SixDofPlant {
@@ -139,11 +160,28 @@ impl SixDofPlant {
                 auvpf_core::Violation::NotPositive,
             ));
         }
+        let c = dynamics.coefficients();
+        let mut added_mass = [[0.0; 6]; 6];
+        for (i, j, v) in [
+            (0, 0, c.X_udot),
+            (1, 1, c.Y_vdot),
+            (1, 5, c.Y_rdot),
+            (2, 2, c.Z_wdot),
+            (2, 4, c.Z_qdot),
+            (3, 3, c.K_pdot),
+            (4, 2, c.M_wdot),
+            (4, 4, c.M_qdot),
+            (5, 1, c.N_vdot),
+            (5, 5, c.N_rdot),
+        ] {
+            added_mass[i][j] = -v;
+        }
         Ok(Self {
             dynamics,
             actuators,
             sample_time,
             substeps: substeps.max(1),
+            added_mass,
         })
     }
 
@@ -155,6 +193,73 @@ impl SixDofPlant {
     /// The actuators.
     pub fn actuators(&self) -> &SixDofActuatorParams {
         &self.actuators
+    }
+
+    /// The added-mass matrix M_A = −[X_u̇; Y_v̇, Y_ṙ; Z_ẇ, Z_q̇; K_ṗ; M_ẇ, M_q̇; N_v̇, N_ṙ]
+    /// (rows and columns u v w p q r; kg, kg·m, kg·m²), the part of M the water's
+    /// acceleration acts through (SPEC §14).
+    pub fn added_mass(&self) -> &[[f64; 6]; 6] {
+        &self.added_mass
+    }
+
+    /// ẏ at sea (SPEC §14 in six degrees of freedom, `sea` held over the sample): the
+    /// hydrodynamics at ν_r = ν − (Rᵀ(V_c + V_w), 0), τ plus the Froude–Krylov loads
+    /// (earth axes, rotated into body axes at this stage's attitude) plus the diffraction
+    /// force M_A·a_w ([`diffraction_3d`]), and ν̇ = M⁻¹τ + (−ω × Rᵀ(V_c + V_w), 0).
+    /// The same equation as the vertical plane's (module [`super::sea`]): with Property
+    /// 8.1, M ν̇_r + C(ν_r)ν_r + D(ν_r)ν_r + g = τ + τ_FK − M_RB Rᵀa_w, and
+    /// ν̇ = ν̇_r − ω × c + Rᵀa_w gives M(ν̇ + ω × c) = τ(ν_r) + τ_FK + M_A Rᵀa_w.
+    #[inline]
+    fn derivative_at_sea(&self, y: &[f64; 15], cmd: &Fins, sea: &SixDofSea) -> [f64; 15] {
+        let trig = EulerTrig::new(y[3], y[4], y[5]);
+        let nu: [f64; 6] = core::array::from_fn(|i| y[6 + i]);
+        let fins = Fins {
+            n: y[12],
+            delta_s: y[13],
+            delta_r: y[14],
+        };
+        let eta_dot = kinematics(&trig, &nu);
+        let mut water = sea.current.unwrap_or_default();
+        if let Some(o) = &sea.orbital {
+            for (w, v) in water.iter_mut().zip(o.velocity) {
+                *w += v;
+            }
+        }
+        let c = trig.to_body(water);
+        let nu_r: [f64; 6] = core::array::from_fn(|i| if i < 3 { nu[i] - c[i] } else { nu[i] });
+        let mut t = self.dynamics.loads(&nu_r, &trig, &fins);
+        let mut extra = [0.0; 6];
+        if let Some(l) = &sea.loads {
+            let (f, m) = (trig.to_body(l.force), trig.to_body(l.moment));
+            extra = [f[0], f[1], f[2], m[0], m[1], m[2]];
+        }
+        if let Some(o) = &sea.orbital {
+            let d = diffraction_3d(&self.added_mass, o, &trig);
+            for (e, v) in extra.iter_mut().zip(d) {
+                *e += v;
+            }
+        }
+        t.x += extra[0];
+        t.y += extra[1];
+        t.z += extra[2];
+        t.k += extra[3];
+        t.m += extra[4];
+        t.n += extra[5];
+        let a = self.dynamics.solve(&t);
+        let (p, q, r) = (nu[3], nu[4], nu[5]);
+        // −ω × c
+        let dc = [
+            r * c[1] - q * c[2],
+            p * c[2] - r * c[0],
+            q * c[0] - p * c[1],
+        ];
+        let nu_dot: [f64; 6] = core::array::from_fn(|i| if i < 3 { a[i] + dc[i] } else { a[i] });
+        let a_dot = self.actuators.rates(&fins, cmd);
+        core::array::from_fn(|i| match i {
+            0..6 => eta_dot[i],
+            6..12 => nu_dot[i - 6],
+            _ => a_dot[i - 12],
+        })
     }
 
     /// ẏ at `y` with the actuator commands `cmd` held, in an irrotational current of
@@ -236,6 +341,144 @@ impl SixDofPlant {
             accel: core::array::from_fn(|i| k1[6 + i]),
             next,
         })
+    }
+}
+
+impl SixDofPlant {
+    /// [`SixDofPlant::step_in`] at sea: the current, the waves' loads and their orbital
+    /// motion of `sea`, held over the sample (SPEC §14 in six degrees of freedom: the
+    /// module doc's "At sea"). Without waves it is `step_in` with the current, bit for
+    /// bit.
+    #[inline]
+    pub fn step_at_sea(
+        &self,
+        k: u64,
+        s: &SixDofPlantState,
+        cmd: &Fins,
+        sea: &SixDofSea,
+    ) -> Result<SixDofStep, SixDofFailure> {
+        if sea.loads.is_none() && sea.orbital.is_none() {
+            return self.step_in(k, s, cmd, sea.current.as_ref());
+        }
+        let t = k as f64 * self.sample_time;
+        check(t, s)?;
+        let y0 = s.to_array();
+        let rhs = |_: &(), y: &[f64; 15]| self.derivative_at_sea(y, cmd, sea);
+        let k1 = rhs(&(), &y0);
+        let h = self.sample_time / f64::from(self.substeps);
+        let mut y = rk4::step_split(|_| (), rhs, t, &y0, &k1, h);
+        for _ in 1..self.substeps {
+            let k = rhs(&(), &y);
+            y = rk4::step_split(|_| (), rhs, t, &y, &k, h);
+        }
+        let next = SixDofPlantState::from_array(&y);
+        check(t + self.sample_time, &next)?;
+        Ok(SixDofStep {
+            accel: core::array::from_fn(|i| k1[6 + i]),
+            next,
+        })
+    }
+}
+
+/// The sea over one sample of the 6-DOF plant (SPEC §14), held over it; earth axes x
+/// forward, y starboard, z down. All `None` is calm water.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SixDofSea {
+    /// The current's velocity at the hull centre (V_cx, V_cy, V_cz), m/s.
+    pub current: Option<[f64; 3]>,
+    /// The waves' Froude–Krylov loads on the level hull at the sample's heading, when
+    /// there are waves ([`crate::ocean::WaveField::loads_level`]).
+    pub loads: Option<WaveLoads3d>,
+    /// The waves' orbital motion at the hull centre, when it reaches the hydrodynamics
+    /// (`ocean.waves.kinematics`).
+    pub orbital: Option<WaveKinematics>,
+    /// The waves' dynamic pressure head at the hull centre, m (0 without waves): what a
+    /// pressure depth cell adds to z.
+    pub pressure_head: f64,
+}
+
+/// The sea of a 3-D run (SPEC §14, §17): the current's phases (`[ocean.current]` from
+/// t = 0, then the rows of `ocean.current_schedule`) and the waves, sampled once per
+/// controller sample at the vehicle's position and heading.
+#[derive(Debug, Clone)]
+pub struct SixDofOcean {
+    /// (start time s, current) per phase, times increasing from 0.
+    currents: Vec<(f64, Current)>,
+    phase: usize,
+    current_on: bool,
+    /// The waves, when H_s > 0.
+    waves: Option<WaveField>,
+}
+
+impl SixDofOcean {
+    /// The sea of the current phases `currents` (validated, the first at t = 0) and the
+    /// wave field `waves` (a calm one is dropped).
+    pub fn new(currents: Vec<(f64, Current)>, waves: WaveField) -> Self {
+        let current_on = currents.iter().any(|(_, c)| !c.is_off());
+        Self {
+            currents,
+            phase: 0,
+            current_on,
+            waves: (!waves.is_calm()).then_some(waves),
+        }
+    }
+
+    /// Whether any phase has a current.
+    pub fn current_on(&self) -> bool {
+        self.current_on
+    }
+
+    /// Whether there are waves.
+    pub fn waves_on(&self) -> bool {
+        self.waves.is_some()
+    }
+
+    /// Whether the waves' orbital motion reaches the hydrodynamics.
+    pub fn orbital_on(&self) -> bool {
+        self.waves.as_ref().is_some_and(WaveField::kinematics_on)
+    }
+
+    /// The waves' dynamic pressure head at the centre of the vehicle `v` at sample `k`
+    /// (m; 0 without waves): what a pressure depth cell adds to z (SPEC §14). Evaluates
+    /// the sample's waves, which [`SixDofOcean::sample`] then reuses; call with the
+    /// state at t_k, any number of times.
+    #[inline]
+    pub fn pressure_head(&mut self, k: u64, v: &State3d) -> f64 {
+        self.waves.as_mut().map_or(0.0, |w| {
+            w.sample(k, [v.x, v.y, v.z]).kinematics.pressure_head
+        })
+    }
+
+    /// The sea at sample `k` (time `t` s) for the vehicle `v`, to be held over the
+    /// sample: the current phase of `t` at the vehicle's depth, the waves' loads on the
+    /// level hull at heading ψ and their kinematics at the centre. Call once per sample,
+    /// k = 0, 1, 2, … (the current's Gauss–Markov part draws once per call).
+    #[inline]
+    pub fn sample(&mut self, k: u64, t: f64, v: &State3d) -> SixDofSea {
+        while self.phase + 1 < self.currents.len() && t >= self.currents[self.phase + 1].0 {
+            self.phase += 1;
+        }
+        let current = if self.current_on {
+            let c = self.currents[self.phase].1.sample_at(v.z);
+            Some([c.vx, c.vy, c.vz])
+        } else {
+            None
+        };
+        let Some(w) = self.waves.as_mut() else {
+            return SixDofSea {
+                current,
+                ..SixDofSea::default()
+            };
+        };
+        let p = [v.x, v.y, v.z];
+        let kinematics = w.sample(k, p).kinematics;
+        let loads = w.loads_level(k, p, v.psi);
+        SixDofSea {
+            current,
+            loads: Some(loads),
+            orbital: w.kinematics_on().then_some(kinematics),
+            pressure_head: kinematics.pressure_head,
+        }
     }
 }
 
