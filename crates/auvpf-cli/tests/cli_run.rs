@@ -389,6 +389,7 @@ fn scenarios_lists_and_shows_editable_files() {
         "remus-helix",
         "remus-lawnmower",
         "remus-mss-waypoints",
+        "remus-lawnmower-sea",
     ];
     assert_eq!(list.lines().count(), names.len(), "{list}");
     for name in names {

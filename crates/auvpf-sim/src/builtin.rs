@@ -9,7 +9,7 @@ use std::io::Read;
 pub const MAX_FILE_BYTES: u64 = 1 << 20;
 
 /// (name, TOML text) of every built-in scenario.
-pub const BUILTIN: [(&str, &str); 32] = [
+pub const BUILTIN: [(&str, &str); 33] = [
     ("nominal", include_str!("../../../scenarios/nominal.toml")),
     (
         "uncertain",
@@ -127,6 +127,11 @@ pub const BUILTIN: [(&str, &str); 32] = [
     (
         "remus-mss-waypoints",
         include_str!("../../../scenarios/remus-mss-waypoints.toml"),
+    ),
+    // Issue 25: the 6-DOF REMUS 100 at sea (directional waves with orbital kinematics).
+    (
+        "remus-lawnmower-sea",
+        include_str!("../../../scenarios/remus-lawnmower-sea.toml"),
     ),
 ];
 

@@ -8,8 +8,9 @@
 //! direction) rows, the waves of `[ocean.waves]` on the 6-DOF plant (SPEC §14: their
 //! loads, orbital motion and pressure head, [`SixDofOcean`]), the free surface (SPEC §14)
 //! and the |θ| > 80° refusal (SPEC §17). What it refuses, naming the key: sensors other
-//! than ideal, `[navigation]`, `[supervisor]`, `[[faults]]` and `[disturbance]` (the
-//! vertical-plane models of those are not extended to 3-D yet).
+//! than ideal, the pressure depth cell in waves, `ocean.surface = "float"`,
+//! `[navigation]`, `[supervisor]`, `[[faults]]` and `[disturbance]` (the vertical-plane
+//! models of those are not extended to 3-D yet).
 //!
 //! `trajectory.csv` columns: `t`, the 12 states (x y z phi theta psi u v w p q r: m, rad,
 //! m/s, rad/s), the frame's signals (x_F y_F z_F x_e y_e z_e v_e v_los chi_e chi_los
@@ -227,6 +228,12 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
     }
     if !s.faults.is_empty() {
         return refuse("faults", "fault injection");
+    }
+    if s.ocean.surface == crate::ocean::SurfaceMode::Float {
+        return refuse(
+            "ocean.surface",
+            "a floating hull (the emerged volume's lost buoyancy)",
+        );
     }
     if s.disturbance.kind != DisturbanceKind::None {
         return refuse("disturbance.kind", "a vertical-plane disturbance");

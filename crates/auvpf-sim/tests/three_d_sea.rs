@@ -348,5 +348,32 @@ fn bad_wave_keys_on_a_3d_scenario_are_refused_by_name() {
         other => panic!("expected a refusal, got {other:?}"),
     }
     Scenario::load(&builtin::resolve("remus-tanh").unwrap(), &o).unwrap();
+    // A floating hull is not on the 6-DOF plant: refused, not taken as no surface.
+    let o = vec!["ocean.surface=float".to_string()];
+    match Scenario::load(&builtin::resolve("remus-helix").unwrap(), &o) {
+        Err(ScenarioError::Invalid { key, .. }) => assert_eq!(key, "ocean.surface"),
+        other => panic!("expected a refusal, got {other:?}"),
+    }
     assert_eq!(WaveParams::default().hs, 0.0);
+}
+
+#[test]
+fn remus_lawnmower_sea_is_the_lawnmower_under_the_sea_it_states() {
+    let sea = scenario("remus-lawnmower-sea", &[]);
+    let calm = scenario("remus-lawnmower", &[]);
+    let w = &sea.ocean.waves;
+    assert_eq!((w.hs, w.tp, w.spreading, w.components), (1.0, 7.0, 2.0, 40));
+    assert!((w.heading - std::f64::consts::FRAC_PI_4).abs() < 1e-15 && w.kinematics);
+    assert_eq!(sea.path, calm.path);
+    assert_eq!(sea.ocean.current, calm.ocean.current);
+    assert_eq!((sea.initial, sea.duration), (calm.initial, calm.duration));
+    // The first 30 s: the waves reach the vehicle and the run is not the calm one.
+    let short = |s: &str| scenario(s, &["duration=30", "sample_time=0.01"]);
+    let (_, a) = run(&short("remus-lawnmower-sea"), 1);
+    let (_, b) = run(&short("remus-lawnmower"), 1);
+    let vz = a.column("V_wz").unwrap();
+    let rms = (vz.iter().map(|v| v * v).sum::<f64>() / vz.len() as f64).sqrt();
+    assert!(rms > 0.03, "{rms}");
+    assert!(b.column("V_wz").is_none());
+    assert!(worst(&a, &b, &["z"]) > 1e-3);
 }

@@ -106,9 +106,9 @@ pub struct WaveParams {
     /// on, so every component (up to 5 ω_p) is below the sampling's Nyquist frequency.
     /// Default 8 s.
     pub tp: f64,
-    /// Wave heading β relative to the vehicle's +x, rad (`ocean.waves.heading`): the
-    /// direction the waves travel toward (the mean one of a spread sea), 0 following
-    /// seas, π head seas (default).
+    /// Wave heading β relative to earth +x, rad (`ocean.waves.heading`): the direction
+    /// the waves travel toward (the mean one of a spread sea), from +x toward +y; for a
+    /// vertical-plane vehicle (heading +x) 0 is following seas, π head seas (default).
     pub heading: f64,
     /// Number of components N, 20 … 10 000 when waves are on (`ocean.waves.components`).
     pub components: u32,
