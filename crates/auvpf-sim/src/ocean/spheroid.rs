@@ -323,8 +323,18 @@ pub fn froude_krylov(
 /// checked with the other four by volume quadrature in the tests. At β = 0 or π, X, Z
 /// and M are [`froude_krylov`]'s at θ = 0.
 pub fn froude_krylov_level(hull: &HullGeometry, k: f64, beta: f64, p: (f64, f64)) -> [f64; 6] {
+    froude_krylov_level_at(hull, k, elementary::sin_cos(beta), p)
+}
+
+/// [`froude_krylov_level`] given (sin β, cos β) instead of β.
+#[inline]
+pub fn froude_krylov_level_at(
+    hull: &HullGeometry,
+    k: f64,
+    (sb, cb): (f64, f64),
+    p: (f64, f64),
+) -> [f64; 6] {
     let (v, c) = (hull.volume(), hull.focal());
-    let (sb, cb) = elementary::sin_cos(beta);
     let (g, dg) = shape_factors(-c * k * cb);
     let (vkg, vckdg) = (v * k * g, v * c * k * dg);
     [

@@ -66,7 +66,7 @@
 use super::kinematics::WaveKinematics;
 use super::seawater::{GRAVITY, SEA_WATER_DENSITY};
 use super::spectrum::{SpectrumKind, WaveSpectrum};
-use super::spheroid::{froude_krylov_level, shape_factors, HullGeometry};
+use super::spheroid::{froude_krylov_level_at, shape_factors, HullGeometry};
 use super::spreading::{SpreadingLaw, MAX_SPREADING};
 use crate::elementary;
 use crate::error::ScenarioError;
@@ -588,30 +588,32 @@ impl WaveField {
 
     /// The Froude–Krylov loads at sample `k` on the hull centred at `p` = (x, y, z) m,
     /// level and heading `psi` rad (from +x toward +y), earth axes: each component's
-    /// [`froude_krylov_level`] at its direction relative to the hull, β_j − ψ, summed and
-    /// turned by ψ about z (roll moment zero in hull axes, SPEC §14 extended to six
+    /// [`froude_krylov_level`](super::spheroid::froude_krylov_level) at its direction
+    /// relative to the hull, β_j − ψ, summed and turned by ψ about z (roll moment zero in hull axes, SPEC §14 extended to six
     /// degrees of freedom). It reuses the sample's phasors ([`WaveField::sample`] at the
-    /// same k and p costs nothing more) and adds one sin/cos and one shape factor per
-    /// component, since the hull turns. At ψ = 0, y = 0 its (F_x, F_z, M_y) are
+    /// same k and p costs nothing more) and adds one shape factor per component, since
+    /// the hull turns (the relative direction's sine and cosine from each component's
+    /// cos β_j, sin β_j and ψ's). At ψ = 0, y = 0 its (F_x, F_z, M_y) are
     /// [`WaveField::loads`] to round-off.
     pub fn loads_level(&mut self, k: u64, p: [f64; 3], psi: f64) -> WaveLoads3d {
         self.evaluate(k, p);
         let rg = SEA_WATER_DENSITY * GRAVITY;
+        let (s, c) = elementary::sin_cos(psi);
         let mut h = [0.0f64; 6];
         for (j, w) in self.components.iter().enumerate() {
             let (b, l) = (&self.blocks[j / 4], j % 4);
+            let (cb, sb) = (b.cb[l], b.sb[l]);
             let pressure = rg * w.amplitude;
-            let one = froude_krylov_level(
+            let one = froude_krylov_level_at(
                 &self.hull,
                 w.k,
-                w.direction - psi,
+                (sb * c - cb * s, cb * c + sb * s),
                 (pressure * b.re[l], pressure * b.im[l]),
             );
             for (acc, v) in h.iter_mut().zip(one) {
                 *acc += v;
             }
         }
-        let (s, c) = elementary::sin_cos(psi);
         let turn = |x: f64, y: f64, z: f64| [c * x - s * y, s * x + c * y, z];
         WaveLoads3d {
             force: turn(h[0], h[1], h[2]),
@@ -999,7 +1001,7 @@ impl WaveField {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ocean::spheroid::froude_krylov;
+    use crate::ocean::spheroid::{froude_krylov, froude_krylov_level};
     use std::f64::consts::PI;
 
     fn sea(hs: f64, tp: f64, n: u32, seed: u64) -> WaveParams {
