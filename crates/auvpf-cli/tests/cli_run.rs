@@ -389,6 +389,8 @@ fn scenarios_lists_and_shows_editable_files() {
         "remus-helix",
         "remus-lawnmower",
         "remus-mss-waypoints",
+        "fault-remus3d-rudder-jam",
+        "fault-remus3d-stern-jam",
     ];
     assert_eq!(list.lines().count(), names.len(), "{list}");
     for name in names {

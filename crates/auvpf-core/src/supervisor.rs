@@ -34,6 +34,11 @@
 //! δ = −`abort.fin` × δ_max since a positive stern-plane angle pitches the nose down);
 //! every abort command lies within the limits.
 //!
+//! **In 3-D** (SPEC §17) [`Supervisor::step_with_rudder`] judges the vertical-plane part
+//! of the state and command as above and adds the rudder to the command sanity check (a
+//! non-finite δ_r or F_r aborts, δ_r at its limit is saturated); the degraded hold then
+//! keeps the heading too, and the abort centres the rudder.
+//!
 //! The decision is a pure function of the inputs so far: no clock, no randomness, no
 //! allocation; [`Supervisor::telemetry`] reports the last decision's signals.
 
@@ -322,6 +327,28 @@ pub struct CommandLimits {
     pub actuators: Option<(f64, f64)>,
 }
 
+/// The rudder command of a 3-D vehicle, checked with the rest of the command
+/// ([`Supervisor::step_with_rudder`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rudder {
+    /// Commanded rudder angle δ_r, rad.
+    pub delta_r: f64,
+    /// Commanded yaw torque F_r, N·m.
+    pub f_r: f64,
+    /// The rudder's limit |δ_r| ≤ `delta_max`, rad.
+    pub delta_max: f64,
+}
+
+impl Rudder {
+    fn is_finite(&self) -> bool {
+        self.delta_r.is_finite() && self.f_r.is_finite()
+    }
+
+    fn at_limit(&self) -> bool {
+        self.delta_r.abs() >= self.delta_max
+    }
+}
+
 /// One sample's inputs.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Inputs<'a> {
@@ -462,10 +489,28 @@ impl Supervisor {
 
     /// One sample: check, change mode, return the command to apply.
     pub fn step(&mut self, i: &Inputs<'_>) -> Decision {
+        self.decide(i, None)
+    }
+
+    /// One sample of a 3-D vehicle (SPEC §17): as [`Supervisor::step`] on the
+    /// vertical-plane part of its state and command, with the rudder in the command
+    /// sanity check (a non-finite δ_r or F_r aborts, δ_r at its limit counts as
+    /// saturated). Returns the decision and the rudder angle to apply, rad: the
+    /// commanded one in nominal and degraded, centred (0) in the abort.
+    pub fn step_with_rudder(&mut self, i: &Inputs<'_>, rudder: &Rudder) -> (Decision, f64) {
+        let d = self.decide(i, Some(rudder));
+        let delta_r = match d.mode {
+            Mode::Abort => 0.0,
+            Mode::Nominal | Mode::Degraded => rudder.delta_r,
+        };
+        (d, delta_r)
+    }
+
+    fn decide(&mut self, i: &Inputs<'_>, rudder: Option<&Rudder>) -> Decision {
         let p = self.p;
         let s = i.estimate.unwrap_or(i.measurement);
         let stale_age = i.ages.iter().fold(0.0_f64, |a, &b| a.max(b));
-        let at_limit = at_limit(i.command, i.limits);
+        let at_limit = at_limit(i.command, i.limits) || rudder.is_some_and(Rudder::at_limit);
         self.saturated_since = match (at_limit, self.saturated_since) {
             (true, Some(t0)) => Some(t0),
             (true, None) => Some(i.t),
@@ -474,7 +519,11 @@ impl Supervisor {
         let saturated_for = self.saturated_since.map_or(0.0, |t0| i.t - t0);
         self.watch_freeze(i, s);
         if self.mode != Mode::Abort {
-            let (mode, reason) = self.assess(i, s, saturated_for);
+            let rudder_finite = rudder.is_none_or(Rudder::is_finite);
+            let (mode, reason) = match self.assess(i, s, saturated_for) {
+                _ if !rudder_finite => (Mode::Abort, Reason::NonFinite),
+                assessed => assessed,
+            };
             let (mode, reason) = match (mode, self.mode) {
                 // A degraded mode that lasts too long aborts with its reason.
                 (Mode::Degraded, Mode::Degraded) if i.t - self.since >= p.degraded_timeout => {
@@ -815,6 +864,89 @@ mod tests {
         assert_eq!(d.command.actuators.unwrap().n, 35.0);
     }
 
+    const RUDDER: Rudder = Rudder {
+        delta_r: 0.05,
+        f_r: 3.0,
+        delta_max: 0.2618,
+    };
+
+    fn step_3d(s: &mut Supervisor, t: f64, rudder: Rudder) -> (Decision, f64) {
+        s.step_with_rudder(
+            &Inputs {
+                t,
+                measurement: &LEVEL,
+                estimate: None,
+                ages: &FRESH,
+                command: &Command {
+                    f_u: 10.0,
+                    f_q: 1.0,
+                    actuators: Some(ActuatorCommand {
+                        n: 100.0,
+                        delta: 0.01,
+                    }),
+                },
+                limits: &FINS,
+            },
+            &rudder,
+        )
+    }
+
+    #[test]
+    fn the_rudder_passes_through_until_the_abort_centres_it() {
+        let mut s = sup();
+        let (d, delta_r) = step_3d(&mut s, 0.0, RUDDER);
+        assert_eq!((d.mode, delta_r), (Mode::Nominal, 0.05));
+        // A non-finite yaw torque or rudder angle aborts at once, the rudder centred.
+        for bad in [
+            Rudder {
+                f_r: f64::NAN,
+                ..RUDDER
+            },
+            Rudder {
+                delta_r: f64::INFINITY,
+                ..RUDDER
+            },
+        ] {
+            let mut s = sup();
+            step_3d(&mut s, 0.0, RUDDER);
+            let (d, delta_r) = step_3d(&mut s, 0.1, bad);
+            assert_eq!(
+                (d.mode, d.reason, delta_r),
+                (Mode::Abort, Reason::NonFinite, 0.0)
+            );
+            assert_eq!(d.command, s.abort_command(&FINS));
+            // Latched: a good rudder command later stays centred.
+            let (d, delta_r) = step_3d(&mut s, 0.2, RUDDER);
+            assert_eq!((d.mode, delta_r), (Mode::Abort, 0.0));
+        }
+    }
+
+    #[test]
+    fn a_rudder_at_its_limit_counts_as_saturated_and_degraded_keeps_it() {
+        let p = SupervisorParams::default();
+        let mut s = sup();
+        let hard = Rudder {
+            delta_r: -0.2618,
+            ..RUDDER
+        };
+        let (d, _) = step_3d(&mut s, 0.0, hard);
+        assert_eq!(d.mode, Mode::Nominal);
+        let (d, delta_r) = step_3d(&mut s, p.saturation_timeout - 0.1, hard);
+        assert_eq!((d.mode, delta_r), (Mode::Nominal, -0.2618));
+        assert!((s.telemetry().saturated_for - (p.saturation_timeout - 0.1)).abs() < 1e-12);
+        let (d, delta_r) = step_3d(&mut s, p.saturation_timeout, hard);
+        assert_eq!((d.mode, d.reason), (Mode::Degraded, Reason::Saturation));
+        assert_eq!(delta_r, -0.2618, "degraded steers as the controller asks");
+        assert_eq!(
+            d.command.actuators.unwrap().n,
+            70.0,
+            "thrust x degraded_thrust"
+        );
+        // Off the limit: nominal again; the plain step never sees the rudder.
+        let (d, _) = step_3d(&mut s, p.saturation_timeout + 0.1, RUDDER);
+        assert_eq!(d.mode, Mode::Nominal);
+    }
+
     #[test]
     fn the_estimate_replaces_the_measurement() {
         let mut s = sup();
@@ -997,6 +1129,58 @@ mod tests {
                         if let (Some(a), Some((n, delta))) = (d.command.actuators, limits.actuators) {
                             prop_assert!(a.n.abs() <= n && a.delta.abs() <= delta);
                         }
+                    }
+                }
+                a.reset();
+            }
+        }
+
+        /// In 3-D too (SPEC §17): with the rudder in the inputs, two supervisors agree
+        /// bit for bit, a reset one repeats itself, and an abort centres the rudder
+        /// within the limits.
+        #[test]
+        fn decisions_with_a_rudder_are_a_pure_function_of_the_inputs(
+            samples in proptest::collection::vec(
+                (sample(), prop_oneof![-0.3f64..0.3, Just(f64::NAN)], -30.0f64..30.0),
+                1..60,
+            ),
+        ) {
+            let mut a = sup();
+            let mut b = sup();
+            let mut first = [(Decision::default(), 0.0); 60];
+            for pass in 0..2 {
+                for (k, ((m, ages, c), delta_r, f_r)) in samples.iter().enumerate() {
+                    let c = Command {
+                        actuators: Some(ActuatorCommand { n: c.f_u / 16.0, delta: c.f_q / 1e4 }),
+                        ..*c
+                    };
+                    let i = Inputs {
+                        t: k as f64 * 0.5,
+                        measurement: m,
+                        estimate: None,
+                        ages,
+                        command: &c,
+                        limits: &FINS,
+                    };
+                    let r = Rudder { delta_r: *delta_r, f_r: *f_r, delta_max: 0.2618 };
+                    let d = a.step_with_rudder(&i, &r);
+                    let bits = |(d, r): &(Decision, f64)| (d.mode, d.reason, d.since.to_bits(),
+                        d.command.f_u.to_bits(), d.command.f_q.to_bits(),
+                        d.command.actuators.map(|a| (a.n.to_bits(), a.delta.to_bits())),
+                        r.to_bits());
+                    if pass == 0 {
+                        let e = b.step_with_rudder(&i, &r);
+                        prop_assert_eq!(bits(&d), bits(&e));
+                        first[k] = d;
+                    } else {
+                        prop_assert_eq!(bits(&d), bits(&first[k]));
+                    }
+                    if d.0.mode == Mode::Abort {
+                        prop_assert_eq!(d.1, 0.0);
+                        let act = d.0.command.actuators.unwrap();
+                        prop_assert!(act.n.abs() <= 157.0 && act.delta.abs() <= 0.2618);
+                    } else {
+                        prop_assert_eq!(d.1.to_bits(), delta_r.to_bits());
                     }
                 }
                 a.reset();

@@ -103,6 +103,7 @@ pub fn command_limits(s: &Scenario) -> CommandLimits {
 /// The armed `[[faults]]` events, if the scenario has any (SPEC §16).
 pub fn faults(s: &Scenario) -> Result<Option<Faults>, ScenarioError> {
     let faults = Faults::new(&s.faults, s.sample_time)?;
+    crate::faults::refuse_3d_only(&s.faults)?;
     if let Some(i) = s
         .faults
         .iter()

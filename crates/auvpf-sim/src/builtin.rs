@@ -9,7 +9,7 @@ use std::io::Read;
 pub const MAX_FILE_BYTES: u64 = 1 << 20;
 
 /// (name, TOML text) of every built-in scenario.
-pub const BUILTIN: [(&str, &str); 32] = [
+pub const BUILTIN: [(&str, &str); 34] = [
     ("nominal", include_str!("../../../scenarios/nominal.toml")),
     (
         "uncertain",
@@ -127,6 +127,15 @@ pub const BUILTIN: [(&str, &str); 32] = [
     (
         "remus-mss-waypoints",
         include_str!("../../../scenarios/remus-mss-waypoints.toml"),
+    ),
+    // SPEC §16 in 3-D: supervised faults on the 6-DOF REMUS 100.
+    (
+        "fault-remus3d-rudder-jam",
+        include_str!("../../../scenarios/fault-remus3d-rudder-jam.toml"),
+    ),
+    (
+        "fault-remus3d-stern-jam",
+        include_str!("../../../scenarios/fault-remus3d-stern-jam.toml"),
     ),
 ];
 

@@ -418,6 +418,10 @@ impl<P: Path3> Controller3d for AnyController3d<P> {
         each3d!(self, c => c.guidance_states())
     }
 
+    fn hold(&mut self, hold: Option<(f64, f64)>) {
+        each3d!(self, c => c.hold(hold))
+    }
+
     fn reset(&mut self, omega0: f64) {
         each3d!(self, c => c.reset(omega0))
     }

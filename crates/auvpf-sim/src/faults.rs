@@ -10,16 +10,21 @@
 //! | `sensor_freeze` | `channel` | stuck at the reading before `at`, timestamps still fresh | — |
 //! | `sensor_spike` | `channel` | ± `magnitude` outliers at `rate` Hz (Bernoulli per sample, seeded) | spike size, channel unit (required) |
 //! | `dvl_bottom_lock_lost` | u, w | both DVL channels silent | — |
-//! | `fin_jam` | stern plane | δ held at its angle at `at` (or at `magnitude` rad); on a force-actuated vehicle F_q held (or `magnitude` N·m) | optional |
-//! | `fin_loss` | stern plane | effectiveness × k: δ × k (lift linear in δ), or F_q × k | k in [0, 1] (required) |
+//! | `fin_jam` | `actuator`: stern plane (default) or rudder | δ held at its angle at `at` (or at `magnitude` rad); on a force-actuated vehicle F_q held (or `magnitude` N·m) | optional |
+//! | `fin_loss` | `actuator`: stern plane (default) or rudder | effectiveness × k: δ × k (lift linear in δ), or F_q × k | k in [0, 1] (required) |
 //! | `thrust_loss` | propeller | thrust × k: n × √k (thrust ∝ n\|n\|), or F_u × k | k in [0, 1] (required) |
-//! | `current_step` | the current | `magnitude` m/s added to the current along x (negative: toward −x, a head current on a path heading +x); needs `[ocean.current]` | step, m/s (required) |
+//! | `current_step` | the current | `magnitude` m/s added to the current along x (negative: toward −x, a head current on a path heading +x), in 3-D along the horizontal `direction` rad from +x (default 0); needs `[ocean.current]` in the vertical plane | step, m/s (required) |
+//!
+//! The rudder (`actuator = "rudder"`) and `direction` exist on a 3-D vehicle only
+//! (SPEC §17, `vehicle.preset = "remus100-6dof"`); a vertical-plane scenario refuses them
+//! ([`refuse_3d_only`]).
 //!
 //! Sensor faults act on what the sensors deliver (after [`crate::sensors::Sensors`]),
 //! actuator faults on the command the plant receives (after the supervisor). The fault
 //! state is two columns, `fault_sensors` (bit i set: channel i x, z, θ, u, w, q faulted)
 //! and `fault_actuators` (bit 0 stern plane jammed, 1 stern plane weakened, 2 thrust
-//! lost, 3 current stepped). No allocation per sample.
+//! lost, 3 current stepped, 4 rudder jammed, 5 rudder weakened). No allocation per
+//! sample.
 
 use crate::error::ScenarioError;
 use crate::named::{self, Named};
@@ -28,6 +33,7 @@ use crate::rng::{streams, Rng};
 use crate::sensors::CHANNELS;
 use auvpf_core::controller::Command;
 use auvpf_core::state::State;
+use auvpf_core::state3d::Fins;
 use serde::{Deserialize, Serialize};
 
 /// A fault kind.
@@ -82,15 +88,18 @@ impl FaultKind {
         )
     }
 
-    /// The actuator the kind acts on, if any.
-    fn actuator(self) -> Option<&'static str> {
+    /// The actuators the kind may act on, the default first (none: it acts on none).
+    fn actuators(self) -> &'static [&'static str] {
         match self {
-            FaultKind::FinJam | FaultKind::FinLoss => Some("stern_plane"),
-            FaultKind::ThrustLoss => Some("propeller"),
-            _ => None,
+            FaultKind::FinJam | FaultKind::FinLoss => &FINS,
+            FaultKind::ThrustLoss => &["propeller"],
+            _ => &[],
         }
     }
 }
+
+/// The fins a fin fault may name, in the order of their index ([`FaultEvent::fin`]).
+const FINS: [&str; 2] = ["stern_plane", "rudder"];
 
 /// One `[[faults]]` event.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -101,7 +110,8 @@ pub struct FaultEvent {
     /// Sensor channel (`x`, `z`, `theta`, `u`, `w`, `q`) of a sensor kind.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub channel: Option<String>,
-    /// Actuator of an actuator kind (`stern_plane` for fins, `propeller`; the default).
+    /// Actuator of an actuator kind: `stern_plane` (the default) or `rudder` (3-D only)
+    /// for fins, `propeller` for thrust.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub actuator: Option<String>,
     /// Onset, s.
@@ -115,6 +125,10 @@ pub struct FaultEvent {
     /// Spikes per second of `sensor_spike`, Hz (default 1).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rate: Option<f64>,
+    /// Horizontal direction of a `current_step`, rad from +x toward +y (3-D only,
+    /// default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub direction: Option<f64>,
     /// Seed of a random fault's draws.
     #[serde(default = "one")]
     pub seed: u64,
@@ -171,17 +185,36 @@ impl FaultEvent {
             }
             _ => {}
         }
-        match (&self.actuator, kind.actuator()) {
-            (Some(a), Some(own)) if a != own => {
-                return Err(ScenarioError::invalid(
-                    key("actuator"),
-                    format!("{} acts on the {own} (got `{a}`)", kind.name()),
-                ))
-            }
-            (Some(_), None) => {
+        match (&self.actuator, kind.actuators()) {
+            (Some(_), []) => {
                 return Err(ScenarioError::invalid(
                     key("actuator"),
                     format!("{} acts on no actuator", kind.name()),
+                ))
+            }
+            (Some(a), own) if !own.contains(&a.as_str()) => {
+                return Err(ScenarioError::invalid(
+                    key("actuator"),
+                    format!(
+                        "{} acts on the {} (got `{a}`)",
+                        kind.name(),
+                        own.join(" or ")
+                    ),
+                ))
+            }
+            _ => {}
+        }
+        match (self.direction, kind) {
+            (Some(d), FaultKind::CurrentStep) if !d.is_finite() => {
+                return Err(ScenarioError::invalid(
+                    key("direction"),
+                    format!("must be a finite angle in rad (got {d})"),
+                ))
+            }
+            (Some(_), k) if k != FaultKind::CurrentStep => {
+                return Err(ScenarioError::invalid(
+                    key("direction"),
+                    format!("{} takes no direction", k.name()),
                 ))
             }
             _ => {}
@@ -245,6 +278,14 @@ impl FaultEvent {
         }
     }
 
+    /// The fin a fin fault acts on: 0 the stern plane, 1 the rudder.
+    fn fin(&self) -> usize {
+        self.actuator
+            .as_deref()
+            .and_then(|a| FINS.iter().position(|f| *f == a))
+            .unwrap_or(0)
+    }
+
     /// The channels a sensor kind silences, freezes or spikes, as a bit mask.
     fn channel_mask(&self) -> u8 {
         match self.kind {
@@ -258,8 +299,40 @@ impl FaultEvent {
     }
 }
 
+/// Refuses what only a 3-D vehicle has in the validated `events` of a vertical-plane
+/// scenario: a rudder fault and a current step's `direction`, naming the key.
+pub fn refuse_3d_only(events: &[FaultEvent]) -> Result<(), ScenarioError> {
+    for (i, e) in events.iter().enumerate() {
+        if e.actuator.as_deref() == Some("rudder") {
+            return Err(ScenarioError::invalid(
+                format!("faults[{i}].actuator"),
+                "a vertical-plane vehicle has no rudder: a rudder fault needs the 3-D \
+                 vehicle (vehicle.preset = \"remus100-6dof\"); use `stern_plane` here",
+            ));
+        }
+        if e.direction.is_some() {
+            return Err(ScenarioError::invalid(
+                format!("faults[{i}].direction"),
+                "a current step's direction needs the 3-D vehicle (vehicle.preset = \
+                 \"remus100-6dof\"); in the vertical plane the step is along x, its sign \
+                 in `magnitude`",
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// The fault-state columns.
 pub const COLUMNS: [&str; 2] = ["fault_sensors", "fault_actuators"];
+
+/// What the actuator faults act on at one sample: the thrust (n rad/s when `speed`, else
+/// F_u N) and the fins (stern plane δ_s rad or F_q N·m; rudder δ_r rad).
+#[derive(Debug, Clone, Copy)]
+struct Effectors {
+    thrust: f64,
+    speed: bool,
+    fins: [f64; 2],
+}
 
 /// An event of a run and what it remembers.
 #[derive(Debug, Clone)]
@@ -269,6 +342,10 @@ struct Armed {
     at: f64,
     until: f64,
     magnitude: Option<f64>,
+    /// The fin of a fin fault (0 stern plane, 1 rudder).
+    fin: usize,
+    /// A current step's horizontal direction, rad.
+    direction: f64,
     /// Probability of a spike per sample.
     spike_p: f64,
     rng: Rng,
@@ -304,6 +381,8 @@ impl Faults {
                 at: e.at,
                 until: e.until.unwrap_or(f64::INFINITY),
                 magnitude: e.magnitude,
+                fin: e.fin(),
+                direction: e.direction.unwrap_or(0.0),
                 spike_p: (e.rate.unwrap_or(1.0) * sample_time).min(1.0),
                 rng: Rng::stream(e.seed, streams::FAULTS + i as u64),
                 held: None,
@@ -326,12 +405,29 @@ impl Faults {
 
     /// The current step (ΔV_x, ΔV_z) m/s active at t s, the sum of the active events'.
     pub fn current_step(&self, t: f64) -> Option<(f64, f64)> {
-        self.events
-            .iter()
-            .filter(|e| e.kind == FaultKind::CurrentStep && t >= e.at && t < e.until)
+        self.current_steps(t)
             .map(|e| e.magnitude.unwrap_or(0.0))
             .reduce(|a, b| a + b)
             .map(|dx| (dx, 0.0))
+    }
+
+    /// The current step (ΔV_x, ΔV_y, ΔV_z) m/s active at t s in 3-D: each active event's
+    /// `magnitude` along its horizontal `direction`, summed.
+    pub fn current_step_3d(&self, t: f64) -> Option<[f64; 3]> {
+        self.current_steps(t)
+            .map(|e| {
+                let m = e.magnitude.unwrap_or(0.0);
+                let (s, c) = crate::elementary::sin_cos(e.direction);
+                [m * c, m * s, 0.0]
+            })
+            .reduce(|a, b| [a[0] + b[0], a[1] + b[1], 0.0])
+    }
+
+    /// The current steps active at t s.
+    fn current_steps(&self, t: f64) -> impl Iterator<Item = &Armed> {
+        self.events
+            .iter()
+            .filter(move |e| e.kind == FaultKind::CurrentStep && t >= e.at && t < e.until)
     }
 
     /// Whether any event acts on a sensor channel.
@@ -400,53 +496,82 @@ impl Faults {
     /// The actuator faults at t s on the command `cmd` the plant is about to receive
     /// (changed in place); `fins` is the stern plane's state on a vehicle with one.
     pub fn actuate(&mut self, t: f64, cmd: &mut Command, fins: Option<Actuators>) {
+        let mut e = match cmd.actuators {
+            Some(a) => Effectors {
+                thrust: a.n,
+                speed: true,
+                fins: [a.delta, 0.0],
+            },
+            None => Effectors {
+                thrust: cmd.f_u,
+                speed: false,
+                fins: [cmd.f_q, 0.0],
+            },
+        };
+        // A jam at its angle holds the stern plane's, or the torque applied last.
+        let now = [fins.map_or(self.last_applied.f_q, |a| a.delta), 0.0];
+        self.apply(t, &mut e, now);
+        match cmd.actuators.as_mut() {
+            Some(a) => {
+                a.n = e.thrust;
+                a.delta = e.fins[0];
+            }
+            None => {
+                cmd.f_u = e.thrust;
+                cmd.f_q = e.fins[0];
+            }
+        }
+        self.last_applied = *cmd;
+    }
+
+    /// The actuator faults at t s on a 3-D vehicle's commanded propeller and fins `cmd`
+    /// (changed in place); `state` is the fins' state (a jam at its angle holds it).
+    pub fn actuate_3d(&mut self, t: f64, cmd: &mut Fins, state: &Fins) {
+        let mut e = Effectors {
+            thrust: cmd.n,
+            speed: true,
+            fins: [cmd.delta_s, cmd.delta_r],
+        };
+        self.apply(t, &mut e, [state.delta_s, state.delta_r]);
+        cmd.n = e.thrust;
+        cmd.delta_s = e.fins[0];
+        cmd.delta_r = e.fins[1];
+    }
+
+    /// The active actuator events on `e` in order; `now` is each fin's angle (or the
+    /// stern plane's torque) a jam beginning now holds without a `magnitude`.
+    fn apply(&mut self, t: f64, e: &mut Effectors, now: [f64; 2]) {
         let mut mask = 0u8;
-        for e in &mut self.events {
-            let active = t >= e.at && t < e.until;
+        for ev in &mut self.events {
+            let active = t >= ev.at && t < ev.until;
             if !active {
-                if e.channels == 0 {
-                    e.held = None;
+                if ev.channels == 0 {
+                    ev.held = None;
                 }
                 continue;
             }
-            match e.kind {
+            // Bits of the stern plane (0 jam, 1 loss); the rudder's are 4 and 5.
+            let fin_bits = if ev.fin == 1 { 4 } else { 0 };
+            match ev.kind {
                 FaultKind::FinJam => {
-                    mask |= 1;
-                    let last = self.last_applied;
-                    let held = *e.held.get_or_insert_with(|| {
-                        let stuck = match (fins, e.magnitude) {
-                            (_, Some(m)) => m,
-                            (Some(a), None) => a.delta,
-                            (None, None) => last.f_q,
-                        };
-                        [stuck, 0.0, 0.0, 0.0, 0.0, 0.0]
-                    });
-                    match cmd.actuators.as_mut() {
-                        Some(a) => a.delta = held[0],
-                        None => cmd.f_q = held[0],
-                    }
+                    mask |= 1 << fin_bits;
+                    let stuck = ev.magnitude.unwrap_or(now[ev.fin]);
+                    let held = *ev.held.get_or_insert([stuck, 0.0, 0.0, 0.0, 0.0, 0.0]);
+                    e.fins[ev.fin] = held[0];
                 }
                 FaultKind::FinLoss => {
-                    mask |= 2;
-                    let k = e.magnitude.unwrap_or(1.0);
-                    match cmd.actuators.as_mut() {
-                        Some(a) => a.delta *= k,
-                        None => cmd.f_q *= k,
-                    }
+                    mask |= 2 << fin_bits;
+                    e.fins[ev.fin] *= ev.magnitude.unwrap_or(1.0);
                 }
                 FaultKind::ThrustLoss => {
                     mask |= 4;
-                    let k = e.magnitude.unwrap_or(1.0);
-                    match cmd.actuators.as_mut() {
-                        Some(a) => a.n *= k.sqrt(),
-                        None => cmd.f_u *= k,
-                    }
+                    let k = ev.magnitude.unwrap_or(1.0);
+                    e.thrust *= if e.speed { k.sqrt() } else { k };
                 }
                 FaultKind::CurrentStep => mask |= 8,
                 _ => {}
             }
         }
-        self.last_applied = *cmd;
         self.state[1] = mask as f64;
     }
 }
@@ -465,6 +590,7 @@ mod tests {
             until: Some(2.0),
             magnitude: None,
             rate: None,
+            direction: None,
             seed: 1,
         }
     }
@@ -681,6 +807,152 @@ mod tests {
         );
         assert!(Faults::new(&[], 0.1).unwrap().is_none());
         assert_eq!(bad(event(FaultKind::CurrentStep)), "faults[1].magnitude");
+    }
+
+    #[test]
+    fn a_rudder_jam_holds_the_rudder_and_leaves_the_stern_plane_alone() {
+        let rudder = |kind, magnitude| FaultEvent {
+            actuator: Some("rudder".into()),
+            magnitude,
+            ..event(kind)
+        };
+        let mut f = Faults::new(&[rudder(FaultKind::FinJam, None)], 0.1)
+            .unwrap()
+            .unwrap();
+        let fins = |n, delta_s, delta_r| Fins {
+            n,
+            delta_s,
+            delta_r,
+        };
+        let mut c = fins(150.0, 0.1, 0.2);
+        f.actuate_3d(0.9, &mut c, &fins(150.0, 0.05, 0.03));
+        assert_eq!((c, f.state()[1]), (fins(150.0, 0.1, 0.2), 0.0));
+        // From the onset the rudder stays at its angle then; the plane still obeys.
+        for (t, cmd) in [
+            (1.0, fins(150.0, -0.1, -0.2)),
+            (1.9, fins(140.0, 0.2, 0.25)),
+        ] {
+            let mut c = cmd;
+            f.actuate_3d(
+                t,
+                &mut c,
+                &fins(150.0, 0.0, if t == 1.0 { 0.03 } else { 0.0 }),
+            );
+            assert_eq!(
+                c,
+                Fins {
+                    delta_r: 0.03,
+                    ..cmd
+                }
+            );
+            assert_eq!(f.state()[1], 16.0, "bit 4: rudder jammed");
+        }
+        let mut c = fins(150.0, 0.1, 0.2);
+        f.actuate_3d(2.0, &mut c, &fins(150.0, 0.0, 0.03));
+        assert_eq!((c, f.state()[1]), (fins(150.0, 0.1, 0.2), 0.0), "released");
+        // A jam at a given angle, a weakened rudder, a stern-plane loss and the thrust.
+        let mut g = Faults::new(
+            &[
+                rudder(FaultKind::FinJam, Some(-0.1)),
+                FaultEvent {
+                    magnitude: Some(0.5),
+                    ..event(FaultKind::FinLoss)
+                },
+                FaultEvent {
+                    magnitude: Some(0.25),
+                    ..event(FaultKind::ThrustLoss)
+                },
+            ],
+            0.1,
+        )
+        .unwrap()
+        .unwrap();
+        let mut c = fins(100.0, 0.2, 0.2);
+        g.actuate_3d(1.5, &mut c, &fins(0.0, 0.0, 0.0));
+        assert_eq!(c, fins(50.0, 0.1, -0.1));
+        assert_eq!(g.state()[1], (16 + 2 + 4) as f64);
+        let mut h = Faults::new(&[rudder(FaultKind::FinLoss, Some(0.25))], 0.1)
+            .unwrap()
+            .unwrap();
+        let mut c = fins(100.0, 0.2, 0.2);
+        h.actuate_3d(1.5, &mut c, &fins(0.0, 0.0, 0.0));
+        assert_eq!((c, h.state()[1]), (fins(100.0, 0.2, 0.05), 32.0));
+    }
+
+    #[test]
+    fn rudder_faults_and_a_current_direction_are_3d_only() {
+        let rudder = FaultEvent {
+            actuator: Some("rudder".into()),
+            ..event(FaultKind::FinJam)
+        };
+        assert!(Faults::new(std::slice::from_ref(&rudder), 0.1).is_ok());
+        let key = |r: Result<(), ScenarioError>| match r {
+            Err(e @ ScenarioError::Invalid { .. }) => e.to_string(),
+            other => panic!("{other:?}"),
+        };
+        let text = key(refuse_3d_only(&[event(FaultKind::FinJam), rudder]));
+        assert!(
+            text.contains("faults[1].actuator") && text.contains("no rudder"),
+            "{text}"
+        );
+        let turned = FaultEvent {
+            magnitude: Some(0.3),
+            direction: Some(1.0),
+            ..event(FaultKind::CurrentStep)
+        };
+        let text = key(refuse_3d_only(std::slice::from_ref(&turned)));
+        assert!(text.contains("faults[0].direction"), "{text}");
+        assert!(refuse_3d_only(&[event(FaultKind::FinJam)]).is_ok());
+        // A thrust fault names no rudder; a direction belongs to a current step.
+        let bad = |e: FaultEvent| match Faults::new(&[e], 0.1) {
+            Err(ScenarioError::Invalid { key, .. }) => key,
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(
+            bad(FaultEvent {
+                actuator: Some("rudder".into()),
+                magnitude: Some(0.5),
+                ..event(FaultKind::ThrustLoss)
+            }),
+            "faults[0].actuator"
+        );
+        assert_eq!(
+            bad(FaultEvent {
+                direction: Some(0.5),
+                ..event(FaultKind::FinJam)
+            }),
+            "faults[0].direction"
+        );
+        assert_eq!(
+            bad(FaultEvent {
+                direction: Some(f64::NAN),
+                ..turned
+            }),
+            "faults[0].direction"
+        );
+    }
+
+    #[test]
+    fn a_3d_current_step_goes_along_its_direction() {
+        let step = |m, direction| FaultEvent {
+            at: 1.0,
+            until: None,
+            magnitude: Some(m),
+            direction,
+            ..event(FaultKind::CurrentStep)
+        };
+        let f = Faults::new(
+            &[
+                step(0.4, Some(std::f64::consts::FRAC_PI_2)),
+                step(-0.2, None),
+            ],
+            0.1,
+        )
+        .unwrap()
+        .unwrap();
+        assert_eq!(f.current_step_3d(0.5), None);
+        let [vx, vy, vz] = f.current_step_3d(1.0).unwrap();
+        assert!((vx - -0.2).abs() < 1e-15 && (vy - 0.4).abs() < 1e-15 && vz == 0.0);
     }
 
     #[test]

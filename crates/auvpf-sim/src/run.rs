@@ -197,13 +197,13 @@ pub struct SupervisorOutcome {
 
 /// Watches the supervisor's decisions and the true state for [`SupervisorOutcome`].
 #[derive(Debug, Clone)]
-struct Watch {
+pub(crate) struct Watch {
     last: Decision,
     out: SupervisorOutcome,
 }
 
 impl Watch {
-    fn new(p: SupervisorParams) -> Self {
+    pub(crate) fn new(p: SupervisorParams) -> Self {
         Self {
             last: Decision::default(),
             out: SupervisorOutcome {
@@ -223,7 +223,7 @@ impl Watch {
     }
 
     #[inline]
-    fn record(&mut self, t: f64, d: &Decision, truth: &State) {
+    pub(crate) fn record(&mut self, t: f64, d: &Decision, truth: &State) {
         let o = &mut self.out;
         if d.mode == Mode::Degraded && o.degraded_t.is_none() {
             o.degraded_t = Some(t);
@@ -246,7 +246,7 @@ impl Watch {
         self.last = *d;
     }
 
-    fn finish(mut self) -> SupervisorOutcome {
+    pub(crate) fn finish(mut self) -> SupervisorOutcome {
         self.out.mode = self.last.mode.name().into();
         self.out.mode_reason = self.last.reason.name().into();
         self.out.mode_t = self.last.since;

@@ -6,31 +6,44 @@
 //! What a 3-D run has: the 12-state ideal measurement, the current of `[ocean.current]`
 //! in its horizontal `direction` (SPEC §14) and a `ocean.current_schedule` of (t, speed,
 //! direction) rows, the free surface (SPEC §14) and the |θ| > 80° refusal (SPEC §17). What
-//! it refuses, naming the key: sensors other than ideal, `[navigation]`, `[supervisor]`,
-//! `[[faults]]`, waves and `[disturbance]` (the vertical-plane models of those are not
-//! extended to 3-D yet).
+//! it refuses, naming the key: sensors other than ideal, `[navigation]`, sensor faults,
+//! waves and `[disturbance]` (the vertical-plane models of those are not extended to 3-D
+//! yet).
+//!
+//! Supervision and faults (SPEC §16 in 3-D, [`Supervision3d`]): `[supervisor]` judges the
+//! vertical-plane part of the measurement and command as in the vertical plane, with the
+//! rudder in its command sanity check; degraded holds the last safe depth and heading
+//! ([`Controller3d::hold`]), abort is the emergency ascent of `[supervisor.abort]` with
+//! the rudder centred. `[[faults]]`'s actuator kinds act on the commanded propeller and
+//! fins after the supervisor (`fin_jam`/`fin_loss` on `actuator = "stern_plane"` or
+//! `"rudder"`, `thrust_loss`), `current_step` adds its step along its `direction`.
 //!
 //! `trajectory.csv` columns: `t`, the 12 states (x y z phi theta psi u v w p q r: m, rad,
 //! m/s, rad/s), the frame's signals (x_F y_F z_F x_e y_e z_e v_e v_los chi_e chi_los
 //! F_u_cmd F_q_cmd F_r_cmd F_u F_q F_r omega), the law's, the actuators `n delta delta_r`
-//! (rad/s, rad) and their commands `n_cmd delta_cmd delta_r_cmd`, and with a current
-//! `V_cx V_cy V_cz` (m/s, earth frame).
+//! (rad/s, rad) and their commands `n_cmd delta_cmd delta_r_cmd`, with a current
+//! `V_cx V_cy V_cz` (m/s, earth frame), with faults `fault_sensors fault_actuators` and with
+//! a supervisor `mode mode_reason mode_t stale_age saturated_for` (as the vertical plane's).
 
 use crate::build::MAX_RK4_STEPS;
 use crate::controllers::AnyController3d;
 use crate::error::ScenarioError;
+use crate::faults::{FaultKind, Faults};
 use crate::metrics::{ActuatorSample, MetricSample, Metrics3dAccumulator, MetricsAccumulator};
 use crate::ocean::{Current, CurrentParams};
 use crate::paths::AnyPath3;
 use crate::plant::SixDofFailure;
 use crate::plant::{SixDofPlant, SixDofPlantState};
 use crate::recorder::Sink;
-use crate::run::{Failure, FailureKind, FreeSurface, RunError, RunOutcome};
+use crate::run::{Failure, FailureKind, FreeSurface, RunError, RunOutcome, Watch};
 use crate::scenario::{DisturbanceKind, Scenario};
 use crate::vehicles::remus100_6dof::Remus100SixDofVehicle;
-use auvpf_core::controller3d::{CommonParams3d, Controller3d, Fins};
+use auvpf_core::controller::{ActuatorCommand, Command};
+use auvpf_core::controller3d::{Command3d, CommonParams3d, Controller3d, Fins, Measurement3d};
 use auvpf_core::math::wrap_angle;
+use auvpf_core::signal::Signals;
 use auvpf_core::state3d::State3d;
+use auvpf_core::supervisor::{CommandLimits, Inputs, Mode, Rudder, Supervisor, SupervisorSignals};
 
 /// Whether `s` is a 3-D scenario (its vehicle is the 6-DOF one).
 pub fn is_3d(s: &Scenario) -> bool {
@@ -142,6 +155,129 @@ fn currents(s: &Scenario) -> Result<Vec<(f64, Current)>, ScenarioError> {
     Ok(out)
 }
 
+/// The armed `[[faults]]` of a 3-D scenario (SPEC §16): the actuator kinds and the current
+/// step; a sensor fault is refused, naming its key, until the 3-D sensors exist.
+pub fn faults(s: &Scenario) -> Result<Option<Faults>, ScenarioError> {
+    let faults = Faults::new(&s.faults, s.sample_time)?;
+    if let Some(i) = s.faults.iter().position(|e| {
+        matches!(
+            e.kind,
+            FaultKind::SensorDropout
+                | FaultKind::SensorFreeze
+                | FaultKind::SensorSpike
+                | FaultKind::DvlBottomLockLost
+        )
+    }) {
+        return Err(ScenarioError::invalid(
+            format!("faults[{i}].kind"),
+            "a sensor fault is not extended to 3-D yet (SPEC §17): the 6-DOF run reads \
+             the ideal 12-state measurement; remove it for remus100-6dof",
+        ));
+    }
+    Ok(faults)
+}
+
+/// `[supervisor]` in 3-D (SPEC §16, §17): the core [`Supervisor`] on the vertical-plane
+/// part of the measurement and command, the rudder in its command sanity check, and what
+/// it did for `summary.json` (as the vertical loop's).
+pub struct Supervision3d {
+    sup: Supervisor,
+    limits: CommandLimits,
+    /// |δ_r| bound, rad.
+    rudder_max: f64,
+    watch: Watch,
+}
+
+impl Supervision3d {
+    /// The supervision of `s`, if it has `[supervisor]`.
+    pub fn of(s: &Scenario) -> Result<Option<Self>, ScenarioError> {
+        let Some(sup) = crate::build::supervisor(s)? else {
+            return Ok(None);
+        };
+        let a = vehicle(s)?.actuators;
+        let l = s.vehicle.limits();
+        Ok(Some(Self {
+            watch: Watch::new(*sup.params()),
+            sup,
+            limits: CommandLimits {
+                f_u: l.f_u,
+                f_q: l.f_q,
+                actuators: Some((a.n_max, a.delta_max)),
+            },
+            rudder_max: a.rudder().delta_max,
+        }))
+    }
+
+    /// One sample at t s: judges the measurement `m` (channel ages `ages`, s) and the
+    /// controller's command `cmd`, replaces `cmd` by the decision's (degraded: thrust
+    /// reduced; abort: the emergency ascent, rudder centred), records the decision
+    /// against the true state `truth`, and returns the hold the controller is to keep
+    /// from the next sample (degraded: the depth and heading measured now; a hold in
+    /// force keeps its line).
+    pub fn step(
+        &mut self,
+        t: f64,
+        m: &Measurement3d,
+        ages: &[f64; 6],
+        cmd: &mut Command3d,
+        truth: &State3d,
+    ) -> Option<(f64, f64)> {
+        let vertical = m.vertical();
+        let command = Command {
+            f_u: cmd.f_u,
+            f_q: cmd.f_q,
+            actuators: Some(ActuatorCommand {
+                n: cmd.fins.n,
+                delta: cmd.fins.delta_s,
+            }),
+        };
+        let rudder = Rudder {
+            delta_r: cmd.fins.delta_r,
+            f_r: cmd.f_r,
+            delta_max: self.rudder_max,
+        };
+        let (d, delta_r) = self.sup.step_with_rudder(
+            &Inputs {
+                t,
+                measurement: &vertical,
+                estimate: None,
+                ages,
+                command: &command,
+                limits: &self.limits,
+            },
+            &rudder,
+        );
+        self.watch.record(t, &d, &truth.vertical());
+        let a = d.command.actuators.unwrap_or_default();
+        *cmd = Command3d {
+            f_u: d.command.f_u,
+            f_q: d.command.f_q,
+            f_r: if d.mode == Mode::Abort { 0.0 } else { cmd.f_r },
+            fins: Fins {
+                n: a.n,
+                delta_s: a.delta,
+                delta_r,
+            },
+        };
+        d.depth_hold(m.z).map(|z| (z, m.psi))
+    }
+
+    /// The last decision's signals (the `mode` … columns).
+    pub fn telemetry(&self) -> &SupervisorSignals {
+        self.sup.telemetry()
+    }
+
+    /// The mode after the last sample.
+    pub fn mode(&self) -> Mode {
+        self.sup.mode()
+    }
+
+    /// The `supervisor` section of `summary.json`.
+    pub fn finish(self) -> crate::run::SupervisorOutcome {
+        self.watch.finish()
+    }
+}
+
 /// Validates a 3-D scenario by building it; returns its warnings.
 pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
     crate::build::all_finite(
@@ -161,12 +297,8 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
     if s.navigation.kind != crate::navigation::NavigationKind::None {
         return refuse("navigation", "the navigation estimator");
     }
-    if s.supervisor.is_some() {
-        return refuse("supervisor", "the supervisor");
-    }
-    if !s.faults.is_empty() {
-        return refuse("faults", "fault injection");
-    }
+    faults(s)?;
+    Supervision3d::of(s)?;
     if !s.ocean.waves.is_calm() {
         return refuse("ocean.waves", "the wave model");
     }
@@ -216,7 +348,10 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
     let mut ctrl = controller(s)?;
     let plant = plant(s)?;
     let mut currents = currents(s)?;
-    let current_on = currents.iter().any(|(_, c)| !c.is_off());
+    let mut faults = faults(s)?;
+    let mut supervision = Supervision3d::of(s)?;
+    let current_on = currents.iter().any(|(_, c)| !c.is_off())
+        || faults.as_ref().is_some_and(Faults::steps_current);
     let surface = FreeSurface::of(s);
     let dt = s.sample_time;
     let every = every.max(1);
@@ -229,6 +364,12 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
     names.extend(Fins::COMMAND_NAMES);
     if current_on {
         names.extend(["V_cx", "V_cy", "V_cz"]);
+    }
+    if faults.is_some() {
+        names.extend(crate::faults::COLUMNS);
+    }
+    if supervision.is_some() {
+        names.extend(SupervisorSignals::SIGNALS.iter().map(|sig| sig.name));
     }
     sink.begin(&names)?;
     let limits = (s.vehicle.limits().f_u, s.vehicle.limits().f_q);
@@ -255,11 +396,24 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
         }
         let v_c = if current_on {
             let c = currents[phase].1.sample_at(state.vehicle.z);
-            Some([c.vx, c.vy, c.vz])
+            let v = [c.vx, c.vy, c.vz];
+            // Only an active step adds (adding 0 would turn a −0 into +0).
+            Some(match faults.as_ref().and_then(|f| f.current_step_3d(t)) {
+                Some(d) => core::array::from_fn(|i| v[i] + d[i]),
+                None => v,
+            })
         } else {
             None
         };
-        let cmd = ctrl.step(&state.vehicle);
+        let m = state.vehicle;
+        let mut cmd = ctrl.step(&m);
+        if let Some(sv) = supervision.as_mut() {
+            let hold = sv.step(t, &m, &[0.0; 6], &mut cmd, &state.vehicle);
+            ctrl.hold(hold);
+        }
+        if let Some(f) = faults.as_mut() {
+            f.actuate_3d(t, &mut cmd.fins, &state.fins);
+        }
         let f = *ctrl.frame_signals();
         samples += 1;
         metrics.push(&MetricSample {
@@ -303,6 +457,14 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
             row.extend(cmd.fins.values());
             if let Some(c) = v_c {
                 row.extend(c);
+            }
+            if let Some(f) = faults.as_ref() {
+                row.extend(f.state());
+            }
+            if let Some(sv) = supervision.as_ref() {
+                let mut v = [0.0; 8];
+                let n = sv.telemetry().write(&mut v);
+                row.extend_from_slice(&v[..n]);
             }
             sink.row(&row)?;
         }
@@ -349,7 +511,7 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
         metrics: m,
         samples,
         failure,
-        supervisor: None,
-        faults: Vec::new(),
+        supervisor: supervision.map(Supervision3d::finish),
+        faults: s.faults.clone(),
     })
 }

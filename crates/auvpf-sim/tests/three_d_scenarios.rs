@@ -7,14 +7,13 @@ mod common;
 use auvpf_core::allocation3d::SixDofActuatorParams;
 use auvpf_core::euler::EulerTrig;
 use auvpf_core::remus100_6dof::Remus100SixDof;
-use auvpf_sim::builtin;
 use auvpf_sim::plant::{SixDofPlant, SixDofPlantState};
 use auvpf_sim::recorder::MemorySink;
 use auvpf_sim::run::FailureKind;
 use auvpf_sim::run::RunOutcome;
 use auvpf_sim::three_d::simulate;
-use auvpf_sim::{Scenario, ScenarioError};
-use common::scenario;
+use auvpf_sim::Scenario;
+use common::{refused, scenario};
 
 /// Runs any scenario (3-D or not) keeping every `every`-th sample.
 fn run(s: &Scenario, every: u64) -> (RunOutcome, MemorySink) {
@@ -22,21 +21,6 @@ fn run(s: &Scenario, every: u64) -> (RunOutcome, MemorySink) {
     let out = auvpf_sim::three_d::simulate_scenario(s, every, &mut sink).unwrap();
     assert!(out.failure.is_none(), "{}: {:?}", s.name, out.failure);
     (out, sink)
-}
-
-/// Loading `name` with `overrides` fails: the error's key and text.
-fn refused(name: &str, overrides: &[&str]) -> (String, String) {
-    let source = builtin::resolve(name).unwrap();
-    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    match Scenario::load(&source, &o) {
-        Err(e @ ScenarioError::Invalid { .. }) => {
-            let ScenarioError::Invalid { ref key, .. } = e else {
-                unreachable!()
-            };
-            (key.clone(), e.to_string())
-        }
-        other => panic!("{name} {overrides:?}: expected a refusal, got {other:?}"),
-    }
 }
 
 #[test]

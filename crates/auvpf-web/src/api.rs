@@ -258,11 +258,12 @@ mod tests {
             .iter()
             .map(|s| s["name"].as_str().unwrap())
             .collect();
-        // Every built-in scenario but the three 3-D ones (SPEC §17), which the page refuses.
-        assert_eq!(names.len(), builtin::BUILTIN.len() - 3);
+        // Every built-in scenario but the 3-D ones (SPEC §17: three paths, two supervised
+        // faults), which the page refuses.
+        assert_eq!(names.len(), builtin::BUILTIN.len() - 5);
         assert!(!names
             .iter()
-            .any(|n| n.contains("helix") || n.contains("lawnmower")));
+            .any(|n| n.contains("helix") || n.contains("lawnmower") || n.contains("remus3d")));
         assert_eq!(list[1]["name"], "uncertain");
         let info = ask(
             &mut p,

@@ -10,6 +10,7 @@
 //!    the guidance laws' states by forward Euler, and records the telemetry.
 
 use super::common::CommonParams3d;
+use super::hold::{DepthHeadingHold, Followed3d};
 use super::interface::{Controller3d, FrameSignals};
 use crate::error::ParamError;
 use crate::euler::EulerTrig;
@@ -115,6 +116,8 @@ pub struct PathFollower3d<L: Law3d, P> {
     signals: L::Signals,
     /// The guidance laws' states used at the last sample.
     states: Option<[(&'static str, f64); 2]>,
+    /// The depth and heading hold in force, if any ([`Controller3d::hold`]).
+    hold: Option<DepthHeadingHold>,
 }
 
 impl<L: Law3d, P: Path3> PathFollower3d<L, P> {
@@ -138,6 +141,7 @@ impl<L: Law3d, P: Path3> PathFollower3d<L, P> {
             frame: FrameSignals::default(),
             signals: L::Signals::default(),
             states: None,
+            hold: None,
         })
     }
 
@@ -160,7 +164,21 @@ impl<L: Law3d, P: Path3> PathFollower3d<L, P> {
     /// current ω, for a measurement `m`: what the next step will see.
     pub fn guidance_at(&self, m: &Measurement3d) -> Guidance3dState {
         let trig = EulerTrig::new(m.phi, m.theta, m.psi);
-        self.guidance.evaluate(&self.path, m, &trig)
+        self.guidance.evaluate(&self.followed(), m, &trig)
+    }
+
+    /// The depth and heading hold in force, if any.
+    pub fn held(&self) -> Option<DepthHeadingHold> {
+        self.hold
+    }
+
+    /// What the frame follows now: the path, or the hold.
+    #[inline(always)]
+    fn followed(&self) -> Followed3d<'_, P> {
+        Followed3d {
+            path: &self.path,
+            hold: self.hold,
+        }
     }
 }
 
@@ -172,12 +190,16 @@ impl<L: Law3d, P: Path3> Controller3d for PathFollower3d<L, P> {
         }
         let c = L::common(&self.params);
         let trig = EulerTrig::new(m.phi, m.theta, m.psi);
+        let path = Followed3d {
+            path: &self.path,
+            hold: self.hold,
+        };
         let s = Sample3d {
             m: *m,
             trig,
-            g: self.guidance.evaluate(&self.path, m, &trig),
+            g: self.guidance.evaluate(&path, m, &trig),
         };
-        let d = self.law.command(&self.params, &self.model, &s, &self.path);
+        let d = self.law.command(&self.params, &self.model, &s, &path);
         let applied = match &d.fins {
             Some(fins) => c.allocation.direct(fins, m.u),
             None => {
@@ -233,7 +255,21 @@ impl<L: Law3d, P: Path3> Controller3d for PathFollower3d<L, P> {
         self.states
     }
 
+    fn hold(&mut self, hold: Option<(f64, f64)>) {
+        self.hold = match (hold, self.hold) {
+            (None, _) => None,
+            (Some(_), Some(held)) => Some(held),
+            (Some((depth, heading)), None) => Some(DepthHeadingHold::begin(
+                &self.path,
+                self.guidance.omega(),
+                depth,
+                heading,
+            )),
+        };
+    }
+
     fn reset(&mut self, omega0: f64) {
+        self.hold = None;
         self.guidance.reset(omega0);
         self.law.reset();
         self.frame = FrameSignals::default();

@@ -63,7 +63,15 @@ pub trait Controller3d {
     /// one (ILOS, ALOS).
     fn guidance_states(&self) -> Option<[(&'static str, f64); 2]>;
 
-    /// Forgets all internal state; the next step initialises again at ω = `omega0`.
+    /// From the next sample, holds depth z (m) and heading ψ (rad), `hold = Some((z, ψ))`,
+    /// on the level line through the virtual target's (x_F, y_F) instead of following the
+    /// path (SPEC §16's degraded mode, see [`super::DepthHeadingHold`]); `None` follows
+    /// the path again from the virtual target's ω. A hold already in force keeps its line
+    /// (asking again does not move it).
+    fn hold(&mut self, hold: Option<(f64, f64)>);
+
+    /// Forgets all internal state (a hold too); the next step initialises again at
+    /// ω = `omega0`.
     fn reset(&mut self, omega0: f64);
 
     /// Short machine name (`eso-ntd-backstepping`, `pid-depth-heading`).

@@ -14,6 +14,7 @@
 mod common;
 mod eso_ntd;
 mod frame;
+mod hold;
 mod interface;
 mod pid_depth_heading;
 
@@ -22,6 +23,7 @@ pub use interface::{Controller3d, FrameSignals};
 
 pub use eso_ntd::{EsoNtd3d, EsoNtd3dLaw, EsoNtd3dParams, EsoNtd3dSignals};
 pub use frame::{Demand3d, Law3d, Nominal3d, PathFollower3d, Sample3d};
+pub use hold::DepthHeadingHold;
 pub use pid_depth_heading::{
     HeadingSmcGains, PidDepthHeading, PidDepthHeadingLaw, PidDepthHeadingParams,
     PidDepthHeadingSignals,

@@ -3,13 +3,28 @@
 
 use auvpf_sim::recorder::MemorySink;
 use auvpf_sim::run::{simulate, RunOutcome};
-use auvpf_sim::{builtin, Scenario};
+use auvpf_sim::{builtin, Scenario, ScenarioError};
 
 /// Loads a built-in scenario with overrides.
 pub fn scenario(name: &str, overrides: &[&str]) -> Scenario {
     let source = builtin::resolve(name).unwrap();
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
     Scenario::load(&source, &overrides).unwrap().0
+}
+
+/// Loading `name` with `overrides` fails: the error's key and text.
+pub fn refused(name: &str, overrides: &[&str]) -> (String, String) {
+    let source = builtin::resolve(name).unwrap();
+    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    match Scenario::load(&source, &o) {
+        Err(e @ ScenarioError::Invalid { .. }) => {
+            let ScenarioError::Invalid { ref key, .. } = e else {
+                unreachable!()
+            };
+            (key.clone(), e.to_string())
+        }
+        other => panic!("{name} {overrides:?}: expected a refusal, got {other:?}"),
+    }
 }
 
 /// Runs and keeps every `every`-th sample in memory.
