@@ -391,6 +391,8 @@ fn scenarios_lists_and_shows_editable_files() {
         "remus-mss-waypoints",
         "fault-remus3d-rudder-jam",
         "fault-remus3d-stern-jam",
+        "fault-remus3d-dvl-bottom-lock-lost",
+        "fault-remus3d-heading-dropout",
     ];
     assert_eq!(list.lines().count(), names.len(), "{list}");
     for name in names {

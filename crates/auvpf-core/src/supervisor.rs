@@ -34,10 +34,13 @@
 //! δ = −`abort.fin` × δ_max since a positive stern-plane angle pitches the nose down);
 //! every abort command lies within the limits.
 //!
-//! **In 3-D** (SPEC §17) [`Supervisor::step_with_rudder`] judges the vertical-plane part
-//! of the state and command as above and adds the rudder to the command sanity check (a
-//! non-finite δ_r or F_r aborts, δ_r at its limit is saturated); the degraded hold then
-//! keeps the heading too, and the abort centres the rudder.
+//! **In 3-D** (SPEC §17) [`Supervisor::step_3d`] judges the vertical-plane part
+//! of the state and command as above, adds the rudder to the command sanity check (a
+//! non-finite δ_r or F_r aborts, δ_r at its limit is saturated) and the 3-D channels y,
+//! φ, ψ, v, p, r to the stale-channel watchdog (reasons `stale_y` … `stale_r`, codes
+//! 30–35); the degraded hold then keeps the heading too, and the abort centres the
+//! rudder. The envelope's ż stays the vertical plane's −u sin θ + w cos θ (it leaves out
+//! v cos θ sin φ and the cos φ on w, a few per cent at the ≈ 5° steady roll).
 //!
 //! The decision is a pure function of the inputs so far: no clock, no randomness, no
 //! allocation; [`Supervisor::telemetry`] reports the last decision's signals.
@@ -88,7 +91,8 @@ pub enum Reason {
     NonFinite,
     /// A command at a limit for `saturation_timeout` s (6).
     Saturation,
-    /// Channel i (0 x, 1 z, 2 θ, 3 u, 4 w, 5 q) older than its timeout (10 + i).
+    /// Channel i (0 x, 1 z, 2 θ, 3 u, 4 w, 5 q) older than its timeout (10 + i); on a 3-D
+    /// vehicle also 6 y, 7 φ, 8 ψ, 9 v, 10 p, 11 r (24 + i: 30–35).
     Stale(u8),
     /// Channel i (1 z, 2 θ) stuck while the kinematics say it moved (20 + i).
     Frozen(u8),
@@ -105,7 +109,8 @@ impl Reason {
             Reason::DepthRate => 4,
             Reason::NonFinite => 5,
             Reason::Saturation => 6,
-            Reason::Stale(i) => 10 + i,
+            Reason::Stale(i) if i < 6 => 10 + i,
+            Reason::Stale(i) => 24 + i,
             Reason::Frozen(i) => 20 + i,
         }
     }
@@ -121,6 +126,7 @@ impl Reason {
             5 => Reason::NonFinite,
             6 => Reason::Saturation,
             10..=15 => Reason::Stale(code - 10),
+            30..=35 => Reason::Stale(code - 24),
             21 | 22 => Reason::Frozen(code - 20),
             _ => return None,
         })
@@ -141,7 +147,13 @@ impl Reason {
             Reason::Stale(2) => "stale_theta",
             Reason::Stale(3) => "stale_u",
             Reason::Stale(4) => "stale_w",
-            Reason::Stale(_) => "stale_q",
+            Reason::Stale(5) => "stale_q",
+            Reason::Stale(6) => "stale_y",
+            Reason::Stale(7) => "stale_phi",
+            Reason::Stale(8) => "stale_psi",
+            Reason::Stale(9) => "stale_v",
+            Reason::Stale(10) => "stale_p",
+            Reason::Stale(_) => "stale_r",
             Reason::Frozen(1) => "frozen_z",
             Reason::Frozen(_) => "frozen_theta",
         }
@@ -327,8 +339,17 @@ pub struct CommandLimits {
     pub actuators: Option<(f64, f64)>,
 }
 
+/// What a 3-D vehicle adds to a sample's [`Inputs`] ([`Supervisor::step_3d`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Inputs3d<'a> {
+    /// The rudder command.
+    pub rudder: Rudder,
+    /// Age of the newest sample of the 3-D channels (y, φ, ψ, v, p, r), s: 0 when fresh.
+    pub ages: &'a [f64; 6],
+}
+
 /// The rudder command of a 3-D vehicle, checked with the rest of the command
-/// ([`Supervisor::step_with_rudder`]).
+/// ([`Supervisor::step_3d`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rudder {
     /// Commanded rudder angle δ_r, rad.
@@ -495,21 +516,24 @@ impl Supervisor {
     /// One sample of a 3-D vehicle (SPEC §17): as [`Supervisor::step`] on the
     /// vertical-plane part of its state and command, with the rudder in the command
     /// sanity check (a non-finite δ_r or F_r aborts, δ_r at its limit counts as
-    /// saturated). Returns the decision and the rudder angle to apply, rad: the
-    /// commanded one in nominal and degraded, centred (0) in the abort.
-    pub fn step_with_rudder(&mut self, i: &Inputs<'_>, rudder: &Rudder) -> (Decision, f64) {
-        let d = self.decide(i, Some(rudder));
+    /// saturated) and the 3-D channels in the stale-channel watchdog. Returns the
+    /// decision and the rudder angle to apply, rad: the commanded one in nominal and
+    /// degraded, centred (0) in the abort.
+    pub fn step_3d(&mut self, i: &Inputs<'_>, extra: &Inputs3d<'_>) -> (Decision, f64) {
+        let d = self.decide(i, Some(extra));
         let delta_r = match d.mode {
             Mode::Abort => 0.0,
-            Mode::Nominal | Mode::Degraded => rudder.delta_r,
+            Mode::Nominal | Mode::Degraded => extra.rudder.delta_r,
         };
         (d, delta_r)
     }
 
-    fn decide(&mut self, i: &Inputs<'_>, rudder: Option<&Rudder>) -> Decision {
+    fn decide(&mut self, i: &Inputs<'_>, extra: Option<&Inputs3d<'_>>) -> Decision {
         let p = self.p;
         let s = i.estimate.unwrap_or(i.measurement);
-        let stale_age = i.ages.iter().fold(0.0_f64, |a, &b| a.max(b));
+        let ages_3d = extra.map_or(&[0.0; 6], |e| e.ages);
+        let stale_age = i.ages.iter().chain(ages_3d).fold(0.0_f64, |a, &b| a.max(b));
+        let rudder = extra.map(|e| &e.rudder);
         let at_limit = at_limit(i.command, i.limits) || rudder.is_some_and(Rudder::at_limit);
         self.saturated_since = match (at_limit, self.saturated_since) {
             (true, Some(t0)) => Some(t0),
@@ -520,7 +544,7 @@ impl Supervisor {
         self.watch_freeze(i, s);
         if self.mode != Mode::Abort {
             let rudder_finite = rudder.is_none_or(Rudder::is_finite);
-            let (mode, reason) = match self.assess(i, s, saturated_for) {
+            let (mode, reason) = match self.assess(i, ages_3d, s, saturated_for) {
                 _ if !rudder_finite => (Mode::Abort, Reason::NonFinite),
                 assessed => assessed,
             };
@@ -583,7 +607,13 @@ impl Supervisor {
     }
 
     /// The mode and reason this sample's inputs call for (worst first).
-    fn assess(&self, i: &Inputs<'_>, s: &State, saturated_for: f64) -> (Mode, Reason) {
+    fn assess(
+        &self,
+        i: &Inputs<'_>,
+        ages_3d: &[f64; 6],
+        s: &State,
+        saturated_for: f64,
+    ) -> (Mode, Reason) {
         let p = &self.p;
         let c = i.command;
         let command_finite = c.f_u.is_finite()
@@ -593,7 +623,7 @@ impl Supervisor {
         let fresh = |ch: usize| i.ages[ch] <= p.stale_timeout;
         let values = s.values();
         let reading_finite = (0..6).all(|ch| !fresh(ch) || values[ch].is_finite());
-        if !command_finite || !reading_finite || i.ages.iter().any(|a| a.is_nan()) {
+        if !command_finite || !reading_finite || i.ages.iter().chain(ages_3d).any(|a| a.is_nan()) {
             return (Mode::Abort, Reason::NonFinite);
         }
         if fresh(1) && s.z > p.depth_max {
@@ -618,12 +648,17 @@ impl Supervisor {
         if fresh(2) && fresh(5) && self.missed[1].abs() > p.freeze_pitch {
             return (Mode::Abort, Reason::Frozen(2));
         }
-        // The stalest channel decides (the first of equal ages).
+        // The stalest channel decides (the first of equal ages; the 3-D channels 6–11
+        // after the vertical plane's).
         let (oldest, age) =
-            i.ages.iter().enumerate().fold(
-                (0, 0.0_f64),
-                |(j, a), (ch, &b)| if b > a { (ch, b) } else { (j, a) },
-            );
+            i.ages
+                .iter()
+                .chain(ages_3d)
+                .enumerate()
+                .fold(
+                    (0, 0.0_f64),
+                    |(j, a), (ch, &b)| if b > a { (ch, b) } else { (j, a) },
+                );
         if age > p.stale_abort {
             return (Mode::Abort, Reason::Stale(oldest as u8));
         }
@@ -871,7 +906,11 @@ mod tests {
     };
 
     fn step_3d(s: &mut Supervisor, t: f64, rudder: Rudder) -> (Decision, f64) {
-        s.step_with_rudder(
+        stale_3d(s, t, rudder, [0.0; 6])
+    }
+
+    fn stale_3d(s: &mut Supervisor, t: f64, rudder: Rudder, ages: [f64; 6]) -> (Decision, f64) {
+        s.step_3d(
             &Inputs {
                 t,
                 measurement: &LEVEL,
@@ -887,8 +926,52 @@ mod tests {
                 },
                 limits: &FINS,
             },
-            &rudder,
+            &Inputs3d {
+                rudder,
+                ages: &ages,
+            },
         )
+    }
+
+    #[test]
+    fn a_stale_3d_channel_degrades_then_aborts_with_its_name() {
+        let p = SupervisorParams::default();
+        let mut s = sup();
+        // ψ (3-D channel 2, reason Stale(8)) silent; y fresh.
+        let (d, _) = stale_3d(
+            &mut s,
+            0.0,
+            RUDDER,
+            [0.0, 0.0, p.stale_timeout + 0.1, 0.0, 0.0, 0.0],
+        );
+        assert_eq!((d.mode, d.reason), (Mode::Degraded, Reason::Stale(8)));
+        assert_eq!((d.reason.name(), d.reason.code()), ("stale_psi", 32));
+        assert_eq!(Reason::from_code(32), Some(Reason::Stale(8)));
+        assert_eq!(s.telemetry().stale_age, p.stale_timeout + 0.1);
+        let (d, delta_r) = stale_3d(&mut s, 1.0, RUDDER, [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        assert_eq!(
+            (d.mode, delta_r),
+            (Mode::Nominal, RUDDER.delta_r),
+            "fresh again"
+        );
+        let (d, delta_r) = stale_3d(
+            &mut s,
+            2.0,
+            RUDDER,
+            [0.0, 0.0, 0.0, p.stale_abort + 0.1, 0.0, 0.0],
+        );
+        assert_eq!(
+            (d.mode, d.reason, delta_r),
+            (Mode::Abort, Reason::Stale(9), 0.0)
+        );
+        assert_eq!(d.reason.name(), "stale_v");
+        for code in 30..=35 {
+            assert_eq!(Reason::from_code(code).unwrap().code(), code);
+        }
+        // A stale vertical channel still names itself, the stalest first.
+        let mut s = sup();
+        let (d, _) = stale_3d(&mut s, 0.0, RUDDER, [0.0, 0.0, 1.5, 0.0, 0.0, 0.0]);
+        assert_eq!(d.reason, Reason::Stale(8));
     }
 
     #[test]
@@ -1141,7 +1224,8 @@ mod tests {
         #[test]
         fn decisions_with_a_rudder_are_a_pure_function_of_the_inputs(
             samples in proptest::collection::vec(
-                (sample(), prop_oneof![-0.3f64..0.3, Just(f64::NAN)], -30.0f64..30.0),
+                (sample(), prop_oneof![-0.3f64..0.3, Just(f64::NAN)], -30.0f64..30.0,
+                 proptest::array::uniform6(0.0f64..8.0)),
                 1..60,
             ),
         ) {
@@ -1149,7 +1233,7 @@ mod tests {
             let mut b = sup();
             let mut first = [(Decision::default(), 0.0); 60];
             for pass in 0..2 {
-                for (k, ((m, ages, c), delta_r, f_r)) in samples.iter().enumerate() {
+                for (k, ((m, ages, c), delta_r, f_r, ages_3d)) in samples.iter().enumerate() {
                     let c = Command {
                         actuators: Some(ActuatorCommand { n: c.f_u / 16.0, delta: c.f_q / 1e4 }),
                         ..*c
@@ -1163,13 +1247,14 @@ mod tests {
                         limits: &FINS,
                     };
                     let r = Rudder { delta_r: *delta_r, f_r: *f_r, delta_max: 0.2618 };
-                    let d = a.step_with_rudder(&i, &r);
+                    let x = Inputs3d { rudder: r, ages: ages_3d };
+                    let d = a.step_3d(&i, &x);
                     let bits = |(d, r): &(Decision, f64)| (d.mode, d.reason, d.since.to_bits(),
                         d.command.f_u.to_bits(), d.command.f_q.to_bits(),
                         d.command.actuators.map(|a| (a.n.to_bits(), a.delta.to_bits())),
                         r.to_bits());
                     if pass == 0 {
-                        let e = b.step_with_rudder(&i, &r);
+                        let e = b.step_3d(&i, &x);
                         prop_assert_eq!(bits(&d), bits(&e));
                         first[k] = d;
                     } else {

@@ -9,7 +9,7 @@ use std::io::Read;
 pub const MAX_FILE_BYTES: u64 = 1 << 20;
 
 /// (name, TOML text) of every built-in scenario.
-pub const BUILTIN: [(&str, &str); 34] = [
+pub const BUILTIN: [(&str, &str); 36] = [
     ("nominal", include_str!("../../../scenarios/nominal.toml")),
     (
         "uncertain",
@@ -136,6 +136,14 @@ pub const BUILTIN: [(&str, &str); 34] = [
     (
         "fault-remus3d-stern-jam",
         include_str!("../../../scenarios/fault-remus3d-stern-jam.toml"),
+    ),
+    (
+        "fault-remus3d-dvl-bottom-lock-lost",
+        include_str!("../../../scenarios/fault-remus3d-dvl-bottom-lock-lost.toml"),
+    ),
+    (
+        "fault-remus3d-heading-dropout",
+        include_str!("../../../scenarios/fault-remus3d-heading-dropout.toml"),
     ),
 ];
 

@@ -19,6 +19,9 @@
 //! (SPEC §17, `vehicle.preset = "remus100-6dof"`); a vertical-plane scenario refuses them
 //! ([`refuse_3d_only`]).
 //!
+//! On a 3-D vehicle the sensor kinds name any of its twelve channels (also `y`, `phi`,
+//! `psi`, `v`, `p`, `r`) and `dvl_bottom_lock_lost` silences u, v and w.
+//!
 //! Sensor faults act on what the sensors deliver (after [`crate::sensors::Sensors`]),
 //! actuator faults on the command the plant receives (after the supervisor). The fault
 //! state is two columns, `fault_sensors` (bit i set: channel i x, z, θ, u, w, q faulted)
@@ -30,10 +33,10 @@ use crate::error::ScenarioError;
 use crate::named::{self, Named};
 use crate::plant::Actuators;
 use crate::rng::{streams, Rng};
-use crate::sensors::CHANNELS;
+use crate::sensors::{CHANNELS, CHANNELS_3D, INDEX_6DOF};
 use auvpf_core::controller::Command;
 use auvpf_core::state::State;
-use auvpf_core::state3d::Fins;
+use auvpf_core::state3d::{Fins, State3d};
 use serde::{Deserialize, Serialize};
 
 /// A fault kind.
@@ -168,12 +171,15 @@ impl FaultEvent {
                     ),
                 ))
             }
-            (Some(c), true) if !CHANNELS.contains(&c.as_str()) => {
+            (Some(c), true)
+                if !CHANNELS.contains(&c.as_str()) && !CHANNELS_3D.contains(&c.as_str()) =>
+            {
                 return Err(ScenarioError::invalid(
                     key("channel"),
                     format!(
-                        "unknown channel `{c}`; expected one of {}",
-                        CHANNELS.join(", ")
+                        "unknown channel `{c}`; expected one of {} (on a 3-D vehicle also {})",
+                        CHANNELS.join(", "),
+                        CHANNELS_3D.join(", ")
                     ),
                 ))
             }
@@ -286,14 +292,21 @@ impl FaultEvent {
             .unwrap_or(0)
     }
 
-    /// The channels a sensor kind silences, freezes or spikes, as a bit mask.
-    fn channel_mask(&self) -> u8 {
+    /// The channels a sensor kind silences, freezes or spikes, as a bit mask over the
+    /// sensor channels (bits 0–5 x, z, θ, u, w, q; 6–11 y, φ, ψ, v, p, r). Losing the
+    /// bottom lock silences the DVL: u, w, and v on a 3-D vehicle.
+    fn channel_mask(&self) -> u16 {
         match self.kind {
-            FaultKind::DvlBottomLockLost => 1 << 3 | 1 << 4,
+            FaultKind::DvlBottomLockLost => 1 << 3 | 1 << 4 | 1 << 9,
             _ => self
                 .channel
                 .as_deref()
-                .and_then(|c| CHANNELS.iter().position(|n| *n == c))
+                .and_then(|c| {
+                    CHANNELS
+                        .iter()
+                        .position(|n| *n == c)
+                        .or_else(|| CHANNELS_3D.iter().position(|n| *n == c).map(|i| 6 + i))
+                })
                 .map_or(0, |i| 1 << i),
         }
     }
@@ -308,6 +321,15 @@ pub fn refuse_3d_only(events: &[FaultEvent]) -> Result<(), ScenarioError> {
                 format!("faults[{i}].actuator"),
                 "a vertical-plane vehicle has no rudder: a rudder fault needs the 3-D \
                  vehicle (vehicle.preset = \"remus100-6dof\"); use `stern_plane` here",
+            ));
+        }
+        if let Some(c) = e.channel.as_deref().filter(|c| CHANNELS_3D.contains(c)) {
+            return Err(ScenarioError::invalid(
+                format!("faults[{i}].channel"),
+                format!(
+                    "`{c}` is a 3-D channel: the vertical-plane vehicle has only {}",
+                    CHANNELS.join(", ")
+                ),
             ));
         }
         if e.direction.is_some() {
@@ -338,7 +360,7 @@ struct Effectors {
 #[derive(Debug, Clone)]
 struct Armed {
     kind: FaultKind,
-    channels: u8,
+    channels: u16,
     at: f64,
     until: f64,
     magnitude: Option<f64>,
@@ -349,8 +371,9 @@ struct Armed {
     /// Probability of a spike per sample.
     spike_p: f64,
     rng: Rng,
-    /// The stuck readings (freeze) or the jammed command, taken at the onset.
-    held: Option<[f64; 6]>,
+    /// The stuck readings per sensor channel (freeze) or the jammed command, taken at the
+    /// onset.
+    held: Option<[f64; 12]>,
 }
 
 /// The faults of a run: call [`Faults::sense`] then [`Faults::actuate`] once per sample.
@@ -358,9 +381,10 @@ struct Armed {
 pub struct Faults {
     events: Vec<Armed>,
     sensors: bool,
-    /// The last reading delivered per channel and the time of its sample, s.
-    delivered: [f64; 6],
-    fresh_at: [f64; 6],
+    /// The last reading delivered per sensor channel (x z θ u w q, then y φ ψ v p r) and
+    /// the time of its sample, s.
+    delivered: [f64; 12],
+    fresh_at: [f64; 12],
     /// The command the plant received last sample (a force-level jam holds it).
     last_applied: Command,
     state: [f64; 2],
@@ -391,8 +415,8 @@ impl Faults {
         Ok(Some(Self {
             sensors: armed.iter().any(|a| a.channels != 0),
             events: armed,
-            delivered: [0.0; 6],
-            fresh_at: [0.0; 6],
+            delivered: [0.0; 12],
+            fresh_at: [0.0; 12],
             last_applied: Command::default(),
             state: [0.0; 2],
         }))
@@ -444,8 +468,32 @@ impl Faults {
     /// `ages` s old; both are changed in place (a silent channel ages).
     pub fn sense(&mut self, t: f64, m: &mut State, ages: &mut [f64; 6]) {
         let mut v = m.values();
-        let mut silent = 0u8;
-        let mut faulted = 0u8;
+        let faulted = self.sense_channels(t, &mut v, ages, &[0, 1, 2, 3, 4, 5]);
+        *m = State::from_values(v);
+        self.state[0] = (faulted & 0x3f) as f64;
+    }
+
+    /// [`Faults::sense`] on a 3-D vehicle's twelve channels (`m` and `ages` in
+    /// [`crate::sensors::CHANNELS_6DOF`] order); the `fault_sensors` bits are the sensor
+    /// channels' (0–5 x z θ u w q, 6–11 y φ ψ v p r).
+    pub fn sense_3d(&mut self, t: f64, m: &mut State3d, ages: &mut [f64; 12]) {
+        let mut v = m.values();
+        let faulted = self.sense_channels(t, &mut v, ages, &INDEX_6DOF);
+        *m = State3d::from_values(v);
+        self.state[0] = faulted as f64;
+    }
+
+    /// The sensor faults on readings `v` and ages `ages`, position p being sensor channel
+    /// `index[p]`; returns the faulted channels' mask.
+    fn sense_channels<const N: usize>(
+        &mut self,
+        t: f64,
+        v: &mut [f64; N],
+        ages: &mut [f64; N],
+        index: &[usize; N],
+    ) -> u16 {
+        let mut silent = 0u16;
+        let mut faulted = 0u16;
         for e in &mut self.events {
             if e.channels == 0 {
                 continue;
@@ -460,7 +508,7 @@ impl Faults {
                 FaultKind::SensorDropout | FaultKind::DvlBottomLockLost => silent |= e.channels,
                 FaultKind::SensorFreeze => {
                     let held = *e.held.get_or_insert(self.delivered);
-                    for (ch, x) in v.iter_mut().enumerate() {
+                    for (x, &ch) in v.iter_mut().zip(index) {
                         if e.channels & (1 << ch) != 0 {
                             *x = held[ch];
                         }
@@ -470,7 +518,7 @@ impl Faults {
                     let size = e.magnitude.unwrap_or(0.0);
                     if e.rng.uniform() < e.spike_p {
                         let sign = if e.rng.uniform() < 0.5 { -1.0 } else { 1.0 };
-                        for (ch, x) in v.iter_mut().enumerate() {
+                        for (x, &ch) in v.iter_mut().zip(index) {
                             if e.channels & (1 << ch) != 0 {
                                 *x += sign * size;
                             }
@@ -480,17 +528,16 @@ impl Faults {
                 _ => {}
             }
         }
-        for ch in 0..6 {
+        for (p, &ch) in index.iter().enumerate() {
             if silent & (1 << ch) != 0 {
-                v[ch] = self.delivered[ch];
-                ages[ch] = t - self.fresh_at[ch];
+                v[p] = self.delivered[ch];
+                ages[p] = t - self.fresh_at[ch];
             } else {
-                self.fresh_at[ch] = t - ages[ch];
+                self.fresh_at[ch] = t - ages[p];
             }
+            self.delivered[ch] = v[p];
         }
-        self.delivered = v;
-        *m = State::from_values(v);
-        self.state[0] = faulted as f64;
+        faulted
     }
 
     /// The actuator faults at t s on the command `cmd` the plant is about to receive
@@ -556,7 +603,7 @@ impl Faults {
                 FaultKind::FinJam => {
                     mask |= 1 << fin_bits;
                     let stuck = ev.magnitude.unwrap_or(now[ev.fin]);
-                    let held = *ev.held.get_or_insert([stuck, 0.0, 0.0, 0.0, 0.0, 0.0]);
+                    let held = *ev.held.get_or_insert([stuck; 12]);
                     e.fins[ev.fin] = held[0];
                 }
                 FaultKind::FinLoss => {
@@ -603,6 +650,17 @@ mod tests {
             u: 1.5 + t,
             w: 0.2 * t,
             q: -t,
+        }
+    }
+
+    trait SpikeSize {
+        fn abs_diff_eq_spike(self, truth: f64) -> f64;
+    }
+
+    impl SpikeSize for f64 {
+        /// |reading − truth|, rounded to 1e-12 (a spike's size).
+        fn abs_diff_eq_spike(self, truth: f64) -> f64 {
+            ((self - truth).abs() * 1e12).round() / 1e12
         }
     }
 
@@ -953,6 +1011,65 @@ mod tests {
         assert_eq!(f.current_step_3d(0.5), None);
         let [vx, vy, vz] = f.current_step_3d(1.0).unwrap();
         assert!((vx - -0.2).abs() < 1e-15 && (vy - 0.4).abs() < 1e-15 && vz == 0.0);
+    }
+
+    #[test]
+    fn sensor_faults_reach_the_3d_channels() {
+        let truth = |t: f64| State3d::from_values(core::array::from_fn(|i| i as f64 + t));
+        let dropout = FaultEvent {
+            channel: Some("psi".into()),
+            ..event(FaultKind::SensorDropout)
+        };
+        let spike = FaultEvent {
+            channel: Some("r".into()),
+            magnitude: Some(0.5),
+            rate: Some(1e9),
+            ..event(FaultKind::SensorSpike)
+        };
+        let mut f = Faults::new(&[dropout, spike, event(FaultKind::DvlBottomLockLost)], 0.1)
+            .unwrap()
+            .unwrap();
+        let mut seen = Vec::new();
+        for k in 0..25 {
+            let t = k as f64 * 0.1;
+            let mut m = truth(t);
+            let mut ages = [0.0; 12];
+            f.sense_3d(t, &mut m, &mut ages);
+            seen.push((t, m, ages, f.state()[0]));
+        }
+        let (t, m, ages, bits) = seen[15];
+        let before = truth(0.9);
+        // ψ and the DVL's u, v, w hold their readings of 0.9 s and age from then.
+        assert_eq!(
+            (m.psi, m.u, m.v, m.w),
+            (before.psi, before.u, before.v, before.w)
+        );
+        for i in [5, 6, 7, 8] {
+            assert!((ages[i] - (t - 0.9)).abs() < 1e-12, "{i}: {ages:?}");
+        }
+        assert_eq!(m.r.abs_diff_eq_spike(truth(t).r), 0.5, "r spiked by ±0.5");
+        assert_eq!(
+            (m.x, m.y, m.phi, m.q),
+            (truth(t).x, truth(t).y, truth(t).phi, truth(t).q)
+        );
+        // Bits: u 3, w 4, ψ 8, v 9, r 11.
+        assert_eq!(bits, (1 << 3 | 1 << 4 | 1 << 8 | 1 << 9 | 1 << 11) as f64);
+        let (t, m, ages, bits) = seen[22];
+        assert_eq!((m, ages, bits), (truth(t), [0.0; 12], 0.0));
+        // On a vertical-plane vehicle the DVL loss is u and w only, as before.
+        let mut g = Faults::new(&[event(FaultKind::DvlBottomLockLost)], 0.1)
+            .unwrap()
+            .unwrap();
+        let mut m = State::default();
+        g.sense(1.0, &mut m, &mut [0.0; 6]);
+        assert_eq!(g.state()[0], 24.0);
+        // A 3-D channel is refused on a vertical-plane vehicle, by name.
+        let e = refuse_3d_only(&[FaultEvent {
+            channel: Some("psi".into()),
+            ..event(FaultKind::SensorFreeze)
+        }])
+        .unwrap_err();
+        assert!(e.to_string().contains("faults[0].channel"), "{e}");
     }
 
     #[test]

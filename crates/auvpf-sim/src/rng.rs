@@ -125,6 +125,10 @@ pub mod streams {
     pub const SENSOR_NOISE: [u64; 6] = [16, 17, 18, 19, 20, 21];
     /// Gauss–Markov bias of sensor channel i (x, z, θ, u, w, q), `sensors.seed`.
     pub const SENSOR_BIAS: [u64; 6] = [32, 33, 34, 35, 36, 37];
+    /// White noise of the 3-D sensor channels (y, φ, ψ, v, p, r), `sensors.seed`.
+    pub const SENSOR_NOISE_3D: [u64; 6] = [22, 23, 24, 25, 26, 27];
+    /// Gauss–Markov bias of the 3-D sensor channels (y, φ, ψ, v, p, r), `sensors.seed`.
+    pub const SENSOR_BIAS_3D: [u64; 6] = [38, 39, 40, 41, 42, 43];
     /// Fault event i of `[[faults]]` (its `seed`): FAULTS + i.
     pub const FAULTS: u64 = 64;
 }

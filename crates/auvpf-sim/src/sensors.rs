@@ -71,6 +71,7 @@ use crate::gauss_markov::{GaussMarkov, Start};
 use crate::named::{self, Named};
 use crate::rng::{streams, Rng};
 use auvpf_core::state::{Measurement, State};
+use auvpf_core::state3d::{Measurement3d, State3d};
 use serde::{Deserialize, Serialize};
 
 /// The longest accepted latency, samples (8 MB of ring buffer per channel).
@@ -81,6 +82,38 @@ pub const IDEAL_RATE: f64 = 1e6;
 
 /// The channel names, in [`State::NAMES`] order (x, z, theta, u, w, q).
 pub const CHANNELS: [&str; 6] = State::NAMES;
+
+/// The channels a 3-D vehicle adds (SPEC §17): y, φ, ψ, v, p, r.
+pub const CHANNELS_3D: [&str; 6] = ["y", "phi", "psi", "v", "p", "r"];
+
+/// Every channel of a 3-D vehicle, in [`State3d::NAMES`] order (x y z phi theta psi u v w
+/// p q r).
+pub const CHANNELS_6DOF: [&str; 12] = State3d::NAMES;
+
+/// For each channel of [`CHANNELS_6DOF`], its index among the sensor channels:
+/// 0–5 [`CHANNELS`], 6–11 [`CHANNELS_3D`].
+pub(crate) const INDEX_6DOF: [usize; 12] = [0, 6, 1, 7, 2, 8, 3, 9, 4, 10, 5, 11];
+
+/// The name of sensor channel `index` (0–5 [`CHANNELS`], 6–11 [`CHANNELS_3D`]).
+fn channel_name(index: usize) -> &'static str {
+    if index < 6 {
+        CHANNELS[index]
+    } else {
+        CHANNELS_3D[index - 6]
+    }
+}
+
+/// The noise and bias streams of sensor channel `index`.
+fn channel_streams(index: usize) -> (u64, u64) {
+    if index < 6 {
+        (streams::SENSOR_NOISE[index], streams::SENSOR_BIAS[index])
+    } else {
+        (
+            streams::SENSOR_NOISE_3D[index - 6],
+            streams::SENSOR_BIAS_3D[index - 6],
+        )
+    }
+}
 
 /// A preset (`sensors.preset`): the defaults of every channel key.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -345,6 +378,25 @@ pub struct SensorsConfig {
     pub w: ChannelParams,
     /// Pitch rate q, rad/s.
     pub q: ChannelParams,
+    /// The 3-D channels (SPEC §17, a 6-DOF vehicle only), each the preset's when not
+    /// stated: position y, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub y: Option<ChannelParams>,
+    /// Roll φ, rad.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phi: Option<ChannelParams>,
+    /// Heading ψ, rad.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub psi: Option<ChannelParams>,
+    /// Sway velocity v, m/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub v: Option<ChannelParams>,
+    /// Roll rate p, rad/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub p: Option<ChannelParams>,
+    /// Yaw rate r, rad/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub r: Option<ChannelParams>,
 }
 
 impl Default for SensorsConfig {
@@ -368,6 +420,12 @@ impl SensorsConfig {
                 u: ideal,
                 w: ideal,
                 q: ideal,
+                y: None,
+                phi: None,
+                psi: None,
+                v: None,
+                p: None,
+                r: None,
             },
             SensorPreset::Typical => {
                 let deg = std::f64::consts::PI / 180.0;
@@ -408,8 +466,59 @@ impl SensorsConfig {
                         bias_tau: 100.0,
                         ..ideal
                     },
+                    y: None,
+                    phi: None,
+                    psi: None,
+                    v: None,
+                    p: None,
+                    r: None,
                 }
             }
+        }
+    }
+
+    /// The 3-D channels y, φ, ψ, v, p, r ([`CHANNELS_3D`] order) as `preset` defines them:
+    /// ideal, or for `typical` y as x (the DVL-aided INS), φ as θ and ψ at 1° RMS (Xsens
+    /// MTi-300: roll 0.2°, heading 1° RMS), v as u and w (the DVL), p and r as q (the
+    /// AHRS gyro).
+    pub fn preset_3d(preset: SensorPreset) -> [ChannelParams; 6] {
+        let c = Self::preset(preset);
+        let heading = match preset {
+            SensorPreset::Ideal => c.theta,
+            SensorPreset::Typical => ChannelParams {
+                noise_sd: std::f64::consts::PI / 180.0,
+                ..c.theta
+            },
+        };
+        [c.x, c.theta, heading, c.u, c.q, c.q]
+    }
+
+    /// The 3-D channels in [`CHANNELS_3D`] order: each as stated, else the preset's.
+    pub fn channels_3d(&self) -> [ChannelParams; 6] {
+        let d = Self::preset_3d(self.preset);
+        let given = self.given_3d();
+        core::array::from_fn(|i| given[i].unwrap_or(d[i]))
+    }
+
+    /// The 3-D channels a file stated, in [`CHANNELS_3D`] order.
+    fn given_3d(&self) -> [Option<ChannelParams>; 6] {
+        [self.y, self.phi, self.psi, self.v, self.p, self.r]
+    }
+
+    /// Refuses 3-D channels on a vertical-plane vehicle, naming the first
+    /// (`sensors.psi`).
+    pub fn refuse_3d_channels(&self) -> Result<(), ScenarioError> {
+        match CHANNELS_3D
+            .iter()
+            .zip(self.given_3d())
+            .find(|(_, c)| c.is_some())
+        {
+            Some((name, _)) => Err(ScenarioError::invalid(
+                format!("sensors.{name}"),
+                "a 3-D channel: the vertical-plane vehicle has none (it needs \
+                 vehicle.preset = \"remus100-6dof\")",
+            )),
+            None => Ok(()),
         }
     }
 
@@ -463,12 +572,20 @@ struct RawSensors {
     u: Option<RawChannel>,
     w: Option<RawChannel>,
     q: Option<RawChannel>,
+    y: Option<RawChannel>,
+    phi: Option<RawChannel>,
+    psi: Option<RawChannel>,
+    v: Option<RawChannel>,
+    p: Option<RawChannel>,
+    r: Option<RawChannel>,
 }
 
 impl From<RawSensors> for SensorsConfig {
     fn from(r: RawSensors) -> Self {
         let d = SensorsConfig::preset(r.preset.unwrap_or_default());
         let pick = |c: Option<RawChannel>, d: ChannelParams| c.unwrap_or_default().over(d);
+        let d3 = SensorsConfig::preset_3d(d.preset);
+        let stated = |c: Option<RawChannel>, d: ChannelParams| c.map(|c| c.over(d));
         SensorsConfig {
             preset: d.preset,
             seed: r.seed.unwrap_or(d.seed),
@@ -479,6 +596,12 @@ impl From<RawSensors> for SensorsConfig {
             u: pick(r.u, d.u),
             w: pick(r.w, d.w),
             q: pick(r.q, d.q),
+            y: stated(r.y, d3[0]),
+            phi: stated(r.phi, d3[1]),
+            psi: stated(r.psi, d3[2]),
+            v: stated(r.v, d3[3]),
+            p: stated(r.p, d3[4]),
+            r: stated(r.r, d3[5]),
         }
     }
 }
@@ -539,7 +662,7 @@ const NOT_NEW: u64 = u64::MAX;
 
 impl Channel {
     fn new(p: ChannelParams, index: usize, seed: u64, t: f64) -> Result<Self, ScenarioError> {
-        p.validate(CHANNELS[index], t)?;
+        p.validate(channel_name(index), t)?;
         let lat = latency_samples(p.latency, t).unwrap_or(0);
         let mut c = Channel {
             p,
@@ -553,7 +676,7 @@ impl Channel {
             last_update: 0,
             held: 0.0,
             has_bias: p.bias != 0.0 || p.bias_sd > 0.0,
-            noise: Rng::stream(seed, streams::SENSOR_NOISE[index]),
+            noise: Rng::stream(seed, channel_streams(index).0),
             drift: None,
             t,
             ring: if lat > 0 {
@@ -579,9 +702,10 @@ impl Channel {
         self.next_update = 0;
         self.last_update = 0;
         self.head = 0;
-        self.noise = Rng::stream(self.seed, streams::SENSOR_NOISE[self.index]);
+        let (noise, bias) = channel_streams(self.index);
+        self.noise = Rng::stream(self.seed, noise);
         self.drift = (self.p.bias_sd > 0.0).then(|| {
-            let rng = Rng::stream(self.seed, streams::SENSOR_BIAS[self.index]);
+            let rng = Rng::stream(self.seed, bias);
             GaussMarkov::new(self.p.bias_sd, self.p.bias_tau, self.t, Start::Zero, rng)
                 .expect("validated by ChannelParams::validate")
         });
@@ -654,6 +778,18 @@ impl Channel {
         let stamp = self.stamps[self.head];
         self.arrived = (stamp != NOT_NEW).then_some(stamp);
         self.ring[self.head]
+    }
+}
+
+impl Channel {
+    /// The age of what the channel delivers at sample `k`: the time since its newest
+    /// update plus its latency, s; 0 when ideal.
+    fn age(&self, k: u64) -> f64 {
+        if self.ideal {
+            0.0
+        } else {
+            k.saturating_sub(self.last_update) as f64 * self.t + self.p.latency
+        }
     }
 }
 
@@ -755,14 +891,7 @@ impl Sensors {
         if self.ideal {
             return [0.0; 6];
         }
-        core::array::from_fn(|i| {
-            let c = &self.channels[i];
-            if c.ideal {
-                0.0
-            } else {
-                k.saturating_sub(c.last_update) as f64 * c.t + c.p.latency
-            }
-        })
+        core::array::from_fn(|i| self.channels[i].age(k))
     }
 
     #[inline]
@@ -796,6 +925,99 @@ impl Sensors {
     /// Each channel's parameters, noise scaled by `noise_scale` ([`CHANNELS`] order).
     pub fn channel_params(&self) -> [ChannelParams; 6] {
         core::array::from_fn(|i| self.channels[i].p)
+    }
+}
+
+/// The twelve channels of a 3-D run (SPEC §17): the six of [`Sensors`] (their streams
+/// and numbers as in the vertical plane) and y, φ, ψ, v, p, r on streams of their own. No
+/// waves reach a 3-D run, so a pressure cell reads z. Call [`Sensors3d::measure`] once per
+/// sample.
+#[derive(Debug, Clone)]
+pub struct Sensors3d {
+    vertical: Sensors,
+    extra: [Channel; 6],
+    ideal: bool,
+}
+
+impl Sensors3d {
+    /// The sensors of `config` for sample time `sample_time` s (validates, naming
+    /// `sensors.<channel>.<key>`).
+    pub fn new(config: &SensorsConfig, sample_time: f64) -> Result<Self, ScenarioError> {
+        let vertical = Sensors::new(config, sample_time)?;
+        let c = config.channels_3d();
+        let make = |i: usize| {
+            let scaled = ChannelParams {
+                noise_sd: c[i].noise_sd * config.noise_scale,
+                ..c[i]
+            };
+            if !scaled.noise_sd.is_finite() {
+                return Err(ScenarioError::invalid(
+                    "sensors.noise_scale",
+                    format!(
+                        "{} x sensors.{}.noise_sd = {} gives a noise standard deviation of {}",
+                        config.noise_scale, CHANNELS_3D[i], c[i].noise_sd, scaled.noise_sd
+                    ),
+                ));
+            }
+            Channel::new(scaled, 6 + i, config.seed, sample_time)
+        };
+        let extra = [make(0)?, make(1)?, make(2)?, make(3)?, make(4)?, make(5)?];
+        let ideal = vertical.is_ideal() && extra.iter().all(|c| c.ideal);
+        Ok(Self {
+            vertical,
+            extra,
+            ideal,
+        })
+    }
+
+    /// True when every channel returns the true state bit for bit.
+    pub fn is_ideal(&self) -> bool {
+        self.ideal
+    }
+
+    /// What the controller sees at sample `k` of the true state `truth` (call with k = 0,
+    /// 1, 2, … once per sample; k = 0 restarts the channels). No allocation.
+    #[inline]
+    pub fn measure(&mut self, k: u64, truth: &State3d) -> Measurement3d {
+        if self.ideal {
+            return *truth;
+        }
+        let m = self.vertical.measure(k, &truth.vertical());
+        let [y, phi, psi, v, p, r] = &mut self.extra;
+        Measurement3d {
+            x: m.x,
+            y: y.measure(k, truth.y),
+            z: m.z,
+            phi: phi.measure(k, truth.phi),
+            theta: m.theta,
+            psi: psi.measure(k, truth.psi),
+            u: m.u,
+            v: v.measure(k, truth.v),
+            w: m.w,
+            p: p.measure(k, truth.p),
+            q: m.q,
+            r: r.measure(k, truth.r),
+        }
+    }
+
+    /// At sample `k` (after [`Sensors3d::measure`]), the age of each channel's reading in
+    /// [`CHANNELS_6DOF`] order, s (the raw sensor timestamps the supervisor watches).
+    pub fn ages(&self, k: u64) -> [f64; 12] {
+        if self.ideal {
+            return [0.0; 12];
+        }
+        core::array::from_fn(|i| match INDEX_6DOF[i] {
+            j @ 0..=5 => self.vertical.channels[j].age(k),
+            j => self.extra[j - 6].age(k),
+        })
+    }
+
+    /// Each channel's parameters, noise scaled, in [`CHANNELS_6DOF`] order.
+    pub fn channel_params(&self) -> [ChannelParams; 12] {
+        core::array::from_fn(|i| match INDEX_6DOF[i] {
+            j @ 0..=5 => self.vertical.channels[j].p,
+            j => self.extra[j - 6].p,
+        })
     }
 }
 
@@ -1064,6 +1286,135 @@ mod tests {
         assert!((mean / sd).abs() < 5.0 / nf.sqrt());
         assert!((var.sqrt() / sd - 1.0).abs() < 5.0 / (2.0 * nf).sqrt());
         assert!(r1.abs() < 5.0 / nf.sqrt());
+    }
+
+    /// A 6-DOF state whose every variable differs.
+    fn state_3d(k: u64) -> State3d {
+        let t = k as f64 * 1e-3;
+        State3d::from_values(core::array::from_fn(|i| (i as f64 + 1.0) * (1.0 + 0.1 * t)))
+    }
+
+    #[test]
+    fn the_3d_sensors_keep_the_vertical_channels_numbers_bit_for_bit() {
+        // The typical preset and a noisy heading: the six vertical channels read exactly
+        // what the vertical-plane sensors read (the new channels draw from streams of
+        // their own), and the new ones differ from the truth.
+        let mut config = SensorsConfig::preset(SensorPreset::Typical);
+        config.psi = Some(ChannelParams {
+            noise_sd: 0.05,
+            ..ChannelParams::IDEAL
+        });
+        let mut vertical = Sensors::new(&config, 0.001).unwrap();
+        let mut three = Sensors3d::new(&config, 0.001).unwrap();
+        assert!(!three.is_ideal());
+        let mut moved = [false; 12];
+        for k in 0..5000 {
+            let truth = state_3d(k);
+            let m = three.measure(k, &truth);
+            let v = vertical.measure(k, &truth.vertical());
+            assert_eq!(
+                m.vertical().values().map(f64::to_bits),
+                v.values().map(f64::to_bits)
+            );
+            assert_eq!(three.ages(k)[2], vertical.ages(k)[1], "z's age");
+            for (i, (a, b)) in m.values().iter().zip(truth.values()).enumerate() {
+                moved[i] |= a != &b;
+            }
+        }
+        assert!(
+            moved.iter().all(|&m| m),
+            "every typical channel is a sensor: {moved:?}"
+        );
+        // Ideal sensors are the truth, bit for bit.
+        let mut ideal = Sensors3d::new(&SensorsConfig::default(), 0.001).unwrap();
+        assert!(ideal.is_ideal());
+        assert_eq!(ideal.measure(3, &state_3d(3)), state_3d(3));
+        assert_eq!(ideal.ages(3), [0.0; 12]);
+    }
+
+    #[test]
+    fn a_3d_channel_updates_at_its_rate_arrives_after_its_latency_with_its_noise() {
+        // ψ at 50 Hz, 0.1 s latency, σ = 1° (the typical heading), T = 1 ms.
+        let sd = std::f64::consts::PI / 180.0;
+        let config = SensorsConfig {
+            psi: Some(ChannelParams {
+                rate: 50.0,
+                latency: 0.1,
+                noise_sd: sd,
+                ..ChannelParams::IDEAL
+            }),
+            ..SensorsConfig::default()
+        };
+        let mut s = Sensors3d::new(&config, 0.001).unwrap();
+        let n = 400_000u64;
+        let mut reads = Vec::new();
+        let mut last = f64::NAN;
+        for k in 0..n {
+            // The truth ψ = 10 k (rad): which sample a reading was taken at shows.
+            let truth = State3d {
+                psi: 10.0 * k as f64,
+                ..State3d::default()
+            };
+            let m = s.measure(k, &truth);
+            assert_eq!(m.x, 0.0, "other channels ideal");
+            if m.psi != last {
+                reads.push((k, m.psi));
+                last = m.psi;
+            }
+            // The age: time since the newest update (every 20 samples) plus 0.1 s.
+            let age = s.ages(k)[5];
+            let expected = (k % 20) as f64 * 0.001 + 0.1;
+            assert!((age - expected).abs() < 1e-12, "k = {k}: {age}");
+        }
+        // Rate and latency exact: a new value every 20 samples, taken 100 samples before
+        // it arrives (the reading of sample j is 10 j + noise; |noise| ≪ 10 rad).
+        let mut residuals = Vec::new();
+        for w in reads.windows(2).skip(1) {
+            assert_eq!(w[1].0 - w[0].0, 20, "{w:?}");
+        }
+        for &(k, y) in reads.iter().skip(1) {
+            let taken = k - 100;
+            assert_eq!(taken % 20, 0);
+            residuals.push(y - 10.0 * taken as f64);
+        }
+        // Noise sd: (N − 1) s²/σ² is χ²(N − 1); its 99.9 % interval is N − 1 ± 3.29
+        // √(2(N − 1)) (normal approximation, N ≈ 20 000).
+        let m = residuals.len() as f64;
+        let mean = residuals.iter().sum::<f64>() / m;
+        let ss = residuals.iter().map(|r| (r - mean).powi(2)).sum::<f64>();
+        let chi2 = ss / (sd * sd);
+        let half = 3.29 * (2.0 * (m - 1.0)).sqrt();
+        eprintln!(
+            "psi: N = {m}, chi2 = {chi2:.1}, interval {:.1} ± {half:.1}",
+            m - 1.0
+        );
+        assert!((chi2 - (m - 1.0)).abs() < half, "{chi2} vs {}", m - 1.0);
+        assert!(mean.abs() < 3.29 * sd / m.sqrt(), "{mean}");
+    }
+
+    #[test]
+    fn a_3d_channel_on_a_vertical_plane_vehicle_is_refused_by_name() {
+        let config: SensorsConfig =
+            toml::from_str("preset = \"typical\"\n[psi]\nnoise_sd = 0.1\n").unwrap();
+        assert_eq!(config.psi.unwrap().noise_sd, 0.1);
+        assert_eq!(config.psi.unwrap().rate, 50.0, "the rest from the preset");
+        let e = config.refuse_3d_channels().unwrap_err();
+        assert!(e.to_string().contains("sensors.psi"), "{e}");
+        assert!(SensorsConfig::preset(SensorPreset::Typical)
+            .refuse_3d_channels()
+            .is_ok());
+        // A bad 3-D key names itself.
+        let bad = SensorsConfig {
+            r: Some(ChannelParams {
+                rate: -1.0,
+                ..ChannelParams::IDEAL
+            }),
+            ..SensorsConfig::default()
+        };
+        assert_eq!(
+            key_of(Sensors3d::new(&bad, 0.001).unwrap_err()),
+            "sensors.r.rate"
+        );
     }
 
     #[test]

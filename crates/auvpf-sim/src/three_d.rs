@@ -6,9 +6,14 @@
 //! What a 3-D run has: the 12-state ideal measurement, the current of `[ocean.current]`
 //! in its horizontal `direction` (SPEC §14) and a `ocean.current_schedule` of (t, speed,
 //! direction) rows, the free surface (SPEC §14) and the |θ| > 80° refusal (SPEC §17). What
-//! it refuses, naming the key: sensors other than ideal, `[navigation]`, sensor faults,
-//! waves and `[disturbance]` (the vertical-plane models of those are not extended to 3-D
-//! yet).
+//! it refuses, naming the key: `[navigation]` (there is no 3-D navigator), waves and
+//! `[disturbance]` (the vertical-plane models of those are not extended to 3-D yet).
+//!
+//! Sensors (SPEC §11 on twelve channels, [`Sensors3d`]): `[sensors]` models x y z φ θ ψ u
+//! v w p q r (DVL: u v w; AHRS: φ θ ψ p q r; depth cell: z; position fix: x y); the
+//! controller reads the held, delayed, noisy measurement, the `*_meas` columns record it,
+//! and the error columns and metrics are then the truth's against the controller's
+//! virtual target.
 //!
 //! Supervision and faults (SPEC §16 in 3-D, [`Supervision3d`]): `[supervisor]` judges the
 //! vertical-plane part of the measurement and command as in the vertical plane, with the
@@ -28,7 +33,7 @@
 use crate::build::MAX_RK4_STEPS;
 use crate::controllers::AnyController3d;
 use crate::error::ScenarioError;
-use crate::faults::{FaultKind, Faults};
+use crate::faults::Faults;
 use crate::metrics::{ActuatorSample, MetricSample, Metrics3dAccumulator, MetricsAccumulator};
 use crate::ocean::{Current, CurrentParams};
 use crate::paths::AnyPath3;
@@ -37,13 +42,20 @@ use crate::plant::{SixDofPlant, SixDofPlantState};
 use crate::recorder::Sink;
 use crate::run::{Failure, FailureKind, FreeSurface, RunError, RunOutcome, Watch};
 use crate::scenario::{DisturbanceKind, Scenario};
+use crate::sensors::Sensors3d;
 use crate::vehicles::remus100_6dof::Remus100SixDofVehicle;
 use auvpf_core::controller::{ActuatorCommand, Command};
-use auvpf_core::controller3d::{Command3d, CommonParams3d, Controller3d, Fins, Measurement3d};
+use auvpf_core::controller3d::{
+    Command3d, CommonParams3d, Controller3d, Fins, FrameSignals, Measurement3d,
+};
+use auvpf_core::frenet3::PathFrame;
 use auvpf_core::math::wrap_angle;
+use auvpf_core::path3::Path3;
 use auvpf_core::signal::Signals;
 use auvpf_core::state3d::State3d;
-use auvpf_core::supervisor::{CommandLimits, Inputs, Mode, Rudder, Supervisor, SupervisorSignals};
+use auvpf_core::supervisor::{
+    CommandLimits, Inputs, Inputs3d, Mode, Rudder, Supervisor, SupervisorSignals,
+};
 
 /// Whether `s` is a 3-D scenario (its vehicle is the 6-DOF one).
 pub fn is_3d(s: &Scenario) -> bool {
@@ -155,26 +167,51 @@ fn currents(s: &Scenario) -> Result<Vec<(f64, Current)>, ScenarioError> {
     Ok(out)
 }
 
-/// The armed `[[faults]]` of a 3-D scenario (SPEC §16): the actuator kinds and the current
-/// step; a sensor fault is refused, naming its key, until the 3-D sensors exist.
+/// The sensors of a 3-D scenario (SPEC §11 on SPEC §17's twelve channels): `None` when
+/// every channel is ideal (the controller then reads the true state itself).
+pub fn sensors(s: &Scenario) -> Result<Option<Sensors3d>, ScenarioError> {
+    let sensors = Sensors3d::new(&s.sensors, s.sample_time)?;
+    Ok((!sensors.is_ideal()).then_some(sensors))
+}
+
+/// What the controller saw, trajectory columns (`x_meas` … `r_meas`, [`crate::sensors::CHANNELS_6DOF`]
+/// order).
+pub const MEASURED_COLUMNS_3D: [&str; 12] = [
+    "x_meas",
+    "y_meas",
+    "z_meas",
+    "phi_meas",
+    "theta_meas",
+    "psi_meas",
+    "u_meas",
+    "v_meas",
+    "w_meas",
+    "p_meas",
+    "q_meas",
+    "r_meas",
+];
+
+/// Where the frame's x_e, y_e, z_e sit among the recorded controller signals.
+fn error_positions() -> [usize; 3] {
+    ["x_e", "y_e", "z_e"].map(|n| {
+        FrameSignals::SIGNALS
+            .iter()
+            .position(|s| s.name == n)
+            .expect("the frame reports x_e, y_e, z_e")
+    })
+}
+
+/// The true errors (x_e, y_e, z_e) of the vehicle at `state` against `path`'s virtual
+/// target at `omega` (what metrics and columns record when the controller reads sensors).
+fn true_errors(path: &AnyPath3, omega: f64, state: &State3d) -> [f64; 3] {
+    let e = PathFrame::new(&path.geometry(omega)).errors([state.x, state.y, state.z]);
+    [e.x_e, e.y_e, e.z_e]
+}
+
+/// The armed `[[faults]]` of a 3-D scenario (SPEC §16): every kind, the sensor kinds on
+/// any of the twelve channels.
 pub fn faults(s: &Scenario) -> Result<Option<Faults>, ScenarioError> {
-    let faults = Faults::new(&s.faults, s.sample_time)?;
-    if let Some(i) = s.faults.iter().position(|e| {
-        matches!(
-            e.kind,
-            FaultKind::SensorDropout
-                | FaultKind::SensorFreeze
-                | FaultKind::SensorSpike
-                | FaultKind::DvlBottomLockLost
-        )
-    }) {
-        return Err(ScenarioError::invalid(
-            format!("faults[{i}].kind"),
-            "a sensor fault is not extended to 3-D yet (SPEC §17): the 6-DOF run reads \
-             the ideal 12-state measurement; remove it for remus100-6dof",
-        ));
-    }
-    Ok(faults)
+    Faults::new(&s.faults, s.sample_time)
 }
 
 /// `[supervisor]` in 3-D (SPEC §16, §17): the core [`Supervisor`] on the vertical-plane
@@ -218,7 +255,7 @@ impl Supervision3d {
         &mut self,
         t: f64,
         m: &Measurement3d,
-        ages: &[f64; 6],
+        ages: &[f64; 12],
         cmd: &mut Command3d,
         truth: &State3d,
     ) -> Option<(f64, f64)> {
@@ -236,16 +273,19 @@ impl Supervision3d {
             f_r: cmd.f_r,
             delta_max: self.rudder_max,
         };
-        let (d, delta_r) = self.sup.step_with_rudder(
+        let (d, delta_r) = self.sup.step_3d(
             &Inputs {
                 t,
                 measurement: &vertical,
                 estimate: None,
-                ages,
+                ages: &[ages[0], ages[2], ages[4], ages[6], ages[8], ages[10]],
                 command: &command,
                 limits: &self.limits,
             },
-            &rudder,
+            &Inputs3d {
+                rudder,
+                ages: &[ages[1], ages[3], ages[5], ages[7], ages[9], ages[11]],
+            },
         );
         self.watch.record(t, &d, &truth.vertical());
         let a = d.command.actuators.unwrap_or_default();
@@ -291,9 +331,7 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
             format!("{what} is not extended to 3-D yet (SPEC §17); remove it for remus100-6dof"),
         ))
     };
-    if !crate::build::sensors(s)?.is_ideal() {
-        return refuse("sensors", "a sensor model other than ideal");
-    }
+    sensors(s)?;
     if s.navigation.kind != crate::navigation::NavigationKind::None {
         return refuse("navigation", "the navigation estimator");
     }
@@ -350,6 +388,13 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
     let mut currents = currents(s)?;
     let mut faults = faults(s)?;
     let mut supervision = Supervision3d::of(s)?;
+    let mut sensors = sensors(s)?;
+    let faulted_sensors = faults.as_ref().is_some_and(Faults::touches_sensors);
+    let measured = sensors.is_some() || faulted_sensors;
+    // With sensors the recorded and measured errors are the truth's, as in the vertical
+    // loop; the path is evaluated at the controller's virtual target.
+    let truth_path = measured.then(|| path(s)).transpose()?;
+    let at_errors = error_positions();
     let current_on = currents.iter().any(|(_, c)| !c.is_off())
         || faults.as_ref().is_some_and(Faults::steps_current);
     let surface = FreeSurface::of(s);
@@ -364,6 +409,9 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
     names.extend(Fins::COMMAND_NAMES);
     if current_on {
         names.extend(["V_cx", "V_cy", "V_cz"]);
+    }
+    if measured {
+        names.extend(MEASURED_COLUMNS_3D);
     }
     if faults.is_some() {
         names.extend(crate::faults::COLUMNS);
@@ -405,16 +453,27 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
         } else {
             None
         };
-        let m = state.vehicle;
+        let (mut m, mut ages) = match sensors.as_mut() {
+            Some(se) => (se.measure(k, &state.vehicle), se.ages(k)),
+            None => (state.vehicle, [0.0; 12]),
+        };
+        if faulted_sensors {
+            if let Some(f) = faults.as_mut() {
+                f.sense_3d(t, &mut m, &mut ages);
+            }
+        }
         let mut cmd = ctrl.step(&m);
         if let Some(sv) = supervision.as_mut() {
-            let hold = sv.step(t, &m, &[0.0; 6], &mut cmd, &state.vehicle);
+            let hold = sv.step(t, &m, &ages, &mut cmd, &state.vehicle);
             ctrl.hold(hold);
         }
         if let Some(f) = faults.as_mut() {
             f.actuate_3d(t, &mut cmd.fins, &state.fins);
         }
-        let f = *ctrl.frame_signals();
+        let mut f = *ctrl.frame_signals();
+        if let Some(p) = truth_path.as_ref() {
+            [f.x_e, f.y_e, f.z_e] = true_errors(p, f.omega, &state.vehicle);
+        }
         samples += 1;
         metrics.push(&MetricSample {
             t,
@@ -452,11 +511,19 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
                 }
                 i += 1;
             });
+            if truth_path.is_some() {
+                for (at, e) in at_errors.into_iter().zip([f.x_e, f.y_e, f.z_e]) {
+                    values[at] = e;
+                }
+            }
             row.extend_from_slice(&values[..i.min(ROW)]);
             row.extend(state.fins.values());
             row.extend(cmd.fins.values());
             if let Some(c) = v_c {
                 row.extend(c);
+            }
+            if measured {
+                row.extend(m.values());
             }
             if let Some(f) = faults.as_ref() {
                 row.extend(f.state());

@@ -107,8 +107,8 @@ fn refused_combinations_name_their_key() {
     let (key, _) = refused("remus-tanh", &["initial.y=1"]);
     assert_eq!(key, "initial.y");
     // What the 3-D loop does not model yet is refused, not ignored.
-    let (key, text) = refused("remus-helix", &["sensors.preset=typical"]);
-    assert_eq!(key, "sensors", "{text}");
+    let (key, text) = refused("remus-helix", &["navigation.kind=ekf"]);
+    assert_eq!(key, "navigation", "{text}");
     let (key, _) = refused("remus-helix", &["disturbance.kind=case1"]);
     assert_eq!(key, "disturbance.kind");
     // A bad path parameter and a bad schedule row name their key.

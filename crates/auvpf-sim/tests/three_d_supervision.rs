@@ -298,3 +298,122 @@ fn a_3d_current_step_adds_its_speed_along_its_direction_from_its_onset() {
     // Its controller held the path through the step.
     assert!(out.metrics.three_d.unwrap().cross_track.max_abs < 1.0);
 }
+
+#[test]
+fn controller_1_flies_the_helix_on_typical_sensors_and_records_what_it_read() {
+    let s = scenario("remus-helix", &["duration=120", "sensors.preset=typical"]);
+    let (out, sink) = run(&s, 1);
+    assert!(out.failure.is_none(), "{:?}", out.failure);
+    let col = |n: &str| sink.column(n).unwrap();
+    // What it read: ψ at 50 Hz (held between updates), the DVL's v at 7 Hz, 0.1 s late.
+    let (t, psi, psi_m, v_m) = (col("t"), col("psi"), col("psi_meas"), col("v_meas"));
+    let changes = |c: &[f64]| c.windows(2).filter(|w| w[0] != w[1]).count();
+    assert_eq!(changes(&psi_m), 50 * 120, "one new heading per 20 ms");
+    // v changes only when a ping's reading arrives, 100 samples after its instant
+    // ⌈n/(7 T)⌉ (quantised to 1 mm/s, two pings may read alike).
+    let pings: std::collections::HashSet<usize> = (0..=7 * 120)
+        .map(|n| (n as f64 / 0.007 - 1e-6).ceil() as usize + 100)
+        .collect();
+    for k in 1..v_m.len() {
+        if v_m[k] != v_m[k - 1] {
+            assert!(pings.contains(&k), "v_meas changed at sample {k}");
+        }
+    }
+    assert!(changes(&v_m) > 7 * 120 * 9 / 10);
+    let err: Vec<f64> = psi_m.iter().zip(&psi).map(|(m, p)| m - p).collect();
+    assert!(err.iter().any(|e| e.abs() > 1e-3), "a noisy heading");
+    assert!(err.iter().all(|e| e.abs() < 0.1), "but a heading");
+    // The recorded errors are the truth's, not what the controller measured: the
+    // dead-reckoned x and y drift (σ_b √(1 − e^{−2t/τ_b}) = 0.26 m per axis at 120 s) and
+    // the controller cannot see it. Measured: steady max 0.87 m (seed 1); bound 2 m.
+    let d = out.metrics.three_d.unwrap();
+    let steady = d.cross_track.steady_max_abs.unwrap();
+    println!("remus-helix on typical sensors: steady max cross-track {steady:.3e} m");
+    assert!(steady < 2.0, "{steady}");
+    assert!(steady > 1e-4, "worse than on the truth (1e-5 m)");
+    assert_eq!(t.len(), 120_001);
+}
+
+/// A 3 s outage from 30 s on typical sensors: degraded once the channel is older than
+/// stale_timeout = 1 s, with its reason; the hold keeps the depth and heading read when
+/// degraded began; nominal again once a fresh reading arrives, the path again.
+fn a_short_outage_degrades_holds_and_recovers(name: &str, reason: &str, code: f64) {
+    let (out, sink) = run(&scenario(name, &[]), 1);
+    assert!(out.failure.is_none(), "{name}: {:?}", out.failure);
+    let col = |n: &str| sink.column(n).unwrap();
+    let (t, mode, why) = (col("t"), col("mode"), col("mode_reason"));
+    let (z_m, z_f, psi_m, stale) = (col("z_meas"), col("z_F"), col("psi_meas"), col("stale_age"));
+    let d = first(&mode, 1.0).expect("degraded");
+    assert_eq!(why[d], code, "{name}: {reason}");
+    // The first sample at which the channel's reading is older than 1 s: the silence
+    // began at 30 s, its last reading was taken before that.
+    assert!(
+        t[d] > 30.0 && t[d] <= 31.0 + 1e-9,
+        "{name}: degraded at {}",
+        t[d]
+    );
+    assert!(stale[d] > 1.0 && stale[d - 1] <= 1.0, "{name}");
+    let n = d + mode[d..]
+        .iter()
+        .position(|&m| m == 0.0)
+        .expect("nominal again");
+    assert!(
+        t[n] >= 33.0 - 1e-9 && t[n] < 33.2,
+        "{name}: nominal at {}",
+        t[n]
+    );
+    assert!(mode[n..].iter().all(|&m| m == 0.0), "{name}: stays nominal");
+    // Held: z_F is the depth read at d from the next sample to the release.
+    for j in d + 1..=n {
+        assert_eq!(z_f[j], z_m[d], "{name}: t = {}", t[j]);
+    }
+    assert!(z_f[n + 1] != z_m[d], "{name}: the helix again");
+    // The heading held is the one read at d: the virtual target runs along the line
+    // from where it was, in the direction ψ_hold (to round-off). (How well the vehicle
+    // flies that line is the controller-level test above; in this 2 s window it does not
+    // converge, and with ψ silent the controller reads ψ_hold itself and is blind to its
+    // drift: measured |ψ − ψ_hold| 0.22 → 0.39 rad here, 0.003 → 0.052 rad in the DVL
+    // outage.)
+    let (x_f, y_f, psi) = (col("x_F"), col("y_F"), col("psi"));
+    let (s_h, c_h) = psi_m[d].sin_cos();
+    for j in d + 2..=n {
+        let (dx, dy) = (x_f[j] - x_f[d + 1], y_f[j] - y_f[d + 1]);
+        assert!((dx * s_h - dy * c_h).abs() < 1e-9, "{name}: t = {}", t[j]);
+        assert!(dx * c_h + dy * s_h > 0.0, "{name}: ahead");
+    }
+    let off = |j: usize| (psi[j] - psi_m[d]).abs();
+    println!(
+        "{name}: |psi - psi_hold| {:.3} -> {:.3} rad",
+        off(d + 1),
+        off(n - 1)
+    );
+    let sup = out.supervisor.unwrap();
+    assert_eq!((sup.mode.as_str(), sup.abort_t), ("nominal", None));
+    assert_eq!(sup.degraded_t, Some(t[d]));
+    println!(
+        "{name}: degraded at {:.3} s ({reason}), nominal at {:.3} s; steady cross-track {:.3e} m",
+        t[d],
+        t[n],
+        out.metrics
+            .three_d
+            .unwrap()
+            .cross_track
+            .steady_max_abs
+            .unwrap()
+    );
+}
+
+#[test]
+fn a_heading_dropout_degrades_holds_the_heading_and_recovers() {
+    a_short_outage_degrades_holds_and_recovers("fault-remus3d-heading-dropout", "stale_psi", 32.0);
+}
+
+#[test]
+fn a_dvl_outage_in_3d_degrades_holds_and_recovers() {
+    // u, v, w silent: u (channel 3) is the first of the equally stale.
+    a_short_outage_degrades_holds_and_recovers(
+        "fault-remus3d-dvl-bottom-lock-lost",
+        "stale_u",
+        13.0,
+    );
+}

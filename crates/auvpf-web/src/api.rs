@@ -258,9 +258,9 @@ mod tests {
             .iter()
             .map(|s| s["name"].as_str().unwrap())
             .collect();
-        // Every built-in scenario but the 3-D ones (SPEC §17: three paths, two supervised
+        // Every built-in scenario but the 3-D ones (SPEC §17: three paths, four supervised
         // faults), which the page refuses.
-        assert_eq!(names.len(), builtin::BUILTIN.len() - 5);
+        assert_eq!(names.len(), builtin::BUILTIN.len() - 7);
         assert!(!names
             .iter()
             .any(|n| n.contains("helix") || n.contains("lawnmower") || n.contains("remus3d")));
