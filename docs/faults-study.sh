@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # SPEC §16 campaign: every fault kind × onset time × seed on REMUS 100 and the paper
 # vehicle, for Controller 1 (eso-ntd-backstepping) and pid-depth, each watched by the
-# supervisor; plus fault-free supervised runs for the false-abort count. Writes
+# supervisor; plus fault-free supervised runs for the false-abort count; and in 3-D (SPEC
+# §17) the 6-DOF REMUS 100 on the helix, Controller 1 and pid-depth-heading, with the four
+# fault-remus3d-* kinds (rudder jam, stern-plane jam, DVL loss, heading dropout). Writes
 # docs/faults-study.md (the README's "Supervision and faults" table) and
 # docs/fault-remus-sensor-dropout-path.png (its figure).
 #
@@ -10,6 +12,8 @@
 # Runs: 2 vehicles × 8 kinds × 6 onsets × 3 seeds × 2 controllers = 576 faulty runs, and
 # 2 vehicles × 30 seeds × 2 controllers = 120 fault-free runs: 696 in all, plus the 72
 # sensor_freeze runs again with the freeze check off (about a minute on 2 cores). The seeds are the sensors' (noise, bias) and the fault's own (spikes).
+# In 3-D: 4 kinds × 6 onsets × 3 seeds × 2 controllers = 144 faulty runs and 30 seeds ×
+# 2 controllers = 60 fault-free runs of 120 s (a few minutes more).
 #
 # Outcome of a run, from its summary.json (the supervisor section holds the true state's
 # excursions before and after the abort):
@@ -27,6 +31,7 @@ BIN=${1:-target/release/auvpf}
 OUT=$(mktemp -d "${TMPDIR:-/tmp}/faults-study.XXXXXX")
 trap 'rm -rf "$OUT"' EXIT
 KINDS="sensor-dropout sensor-freeze sensor-spike dvl-bottom-lock-lost fin-jam fin-loss thrust-loss current-step"
+KINDS3D="rudder-jam stern-jam dvl-bottom-lock-lost heading-dropout"
 CONTROLLERS=eso-ntd-backstepping,pid-depth
 common=(--controllers "$CONTROLLERS" --keep-trajectories --every 1000000 -q)
 for v in remus paper; do
@@ -49,9 +54,23 @@ for v in remus paper; do
   "$BIN" sweep "fault-$v-fin-loss" --set faults.0.at=1000 --runs 30 \
     --vary sensors.seed=seq:1 "${common[@]}" --out "$OUT/$v-none"
 done
-python3 - "$OUT" "$KINDS" > docs/faults-study.md <<'EOF'
+# 3-D: the 6-DOF REMUS 100 on the helix, the DVL loss and the heading dropout kept to the
+# end (the built-in ones end 3 s after their onset). Fault-free: the heading-dropout
+# scenario (typical sensors) with its fault after the end.
+common3d=(--controllers eso-ntd-backstepping,pid-depth-heading --keep-trajectories --every 1000000 -q)
+for k in $KINDS3D; do
+  extra=()
+  case $k in dvl-bottom-lock-lost|heading-dropout) extra=(--set faults.0.until=1000);; esac
+  "$BIN" sweep "fault-remus3d-$k" "${extra[@]}" --runs 3 \
+    --vary faults.0.at=list:15,25,35,45,55,65 \
+    --vary sensors.seed=seq:1 --vary faults.0.seed=seq:1 \
+    "${common3d[@]}" --out "$OUT/remus3d-$k"
+done
+"$BIN" sweep fault-remus3d-heading-dropout --set faults.0.at=1000 --set faults.0.until=1001 \
+  --runs 30 --vary sensors.seed=seq:1 "${common3d[@]}" --out "$OUT/remus3d-none"
+python3 - "$OUT" "$KINDS" "$KINDS3D" > docs/faults-study.md <<'EOF'
 import glob, json, os, sys
-out, kinds = sys.argv[1], sys.argv[2].split()
+out, kinds, kinds3d = sys.argv[1], sys.argv[2].split(), sys.argv[3].split()
 TOL_Z, TOL_P, ASCENT = 0.5, 0.05, 5.0
 
 def outcome(d):
@@ -69,8 +88,9 @@ def outcome(d):
     return "abort" if s["abort_t"] is not None else "survived"
 
 rows, lost_runs, totals = [], [], {}
-for v, vehicle in [("remus", "REMUS 100"), ("paper", "paper vehicle")]:
-    for k in kinds + ["none"]:
+for v, vehicle, ks in [("remus", "REMUS 100", kinds), ("paper", "paper vehicle", kinds),
+                       ("remus3d", "REMUS 100 6-DOF (helix)", kinds3d)]:
+    for k in ks + ["none"]:
         counts = {}
         for f in sorted(glob.glob(f"{out}/{v}-{k}/runs/*/summary.json")):
             d = json.load(open(f))
@@ -79,7 +99,7 @@ for v, vehicle in [("remus", "REMUS 100"), ("paper", "paper vehicle")]:
             n = counts.setdefault(c, {"runs": 0, "survived": 0, "abort": 0, "lost": 0})
             n["runs"] += 1
             n[o] += 1
-            t = totals.setdefault((c, k == "none"), {"runs": 0, "survived": 0, "abort": 0, "lost": 0})
+            t = totals.setdefault((v == "remus3d", c, k == "none"), {"runs": 0, "survived": 0, "abort": 0, "lost": 0})
             t["runs"] += 1
             t[o] += 1
             if o == "lost":
@@ -98,12 +118,13 @@ print("| vehicle | fault | controller | runs | survived | safe abort | lost |")
 print("|---|---|---|---:|---:|---:|---:|")
 for vehicle, k, c, n in rows:
     print(f"| {vehicle} | {k} | {c} | {n['runs']} | {n['survived']} | {n['abort']} | {n['lost']} |")
-print("\n## Totals\n")
-print("| controller | faulty runs | survived | safe abort | lost | fault-free runs | false aborts |")
-print("|---|---:|---:|---:|---:|---:|---:|")
-for c in sorted({c for c, _ in totals}):
-    f, z = totals.get((c, False)), totals.get((c, True))
-    print(f"| {c} | {f['runs']} | {f['survived']} | {f['abort']} | {f['lost']} | {z['runs']} | {z['abort']} |")
+for three_d, title in [(False, "Totals"), (True, "Totals in 3-D (6-DOF REMUS 100 on the helix)")]:
+    print(f"\n## {title}\n")
+    print("| controller | faulty runs | survived | safe abort | lost | fault-free runs | false aborts |")
+    print("|---|---:|---:|---:|---:|---:|---:|")
+    for c in sorted({c for d3, c, _ in totals if d3 == three_d}):
+        f, z = totals.get((three_d, c, False)), totals.get((three_d, c, True))
+        print(f"| {c} | {f['runs']} | {f['survived']} | {f['abort']} | {f['lost']} | {z['runs']} | {z['abort']} |")
 n_all = sum(t["runs"] for t in totals.values())
 print(f"\n{n_all} runs in all.\n")
 off = [outcome(json.load(open(f))) for f in glob.glob(f"{out}/*-freeze-off/runs/*/summary.json")]

@@ -466,12 +466,8 @@ impl SensorsConfig {
                         bias_tau: 100.0,
                         ..ideal
                     },
-                    y: None,
-                    phi: None,
-                    psi: None,
-                    v: None,
-                    p: None,
-                    r: None,
+                    // The 3-D channels come from preset_3d when not stated.
+                    ..Self::preset(SensorPreset::Ideal)
                 }
             }
         }
