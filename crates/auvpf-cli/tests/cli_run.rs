@@ -390,6 +390,10 @@ fn scenarios_lists_and_shows_editable_files() {
         "remus-lawnmower",
         "remus-mss-waypoints",
         "remus-lawnmower-sea",
+        "fault-remus3d-rudder-jam",
+        "fault-remus3d-stern-jam",
+        "fault-remus3d-dvl-bottom-lock-lost",
+        "fault-remus3d-heading-dropout",
     ];
     assert_eq!(list.lines().count(), names.len(), "{list}");
     for name in names {

@@ -81,6 +81,7 @@ pub fn force_lags(s: &Scenario) -> Result<Option<ForceLags>, ScenarioError> {
 
 /// What the controller measures: `[sensors]` (a pressure depth cell feels the waves).
 pub fn sensors(s: &Scenario) -> Result<Sensors, ScenarioError> {
+    s.sensors.refuse_3d_channels()?;
     Ok(Sensors::new(&s.sensors, s.sample_time)?.in_waves(!s.ocean.waves.is_calm()))
 }
 
@@ -103,6 +104,7 @@ pub fn command_limits(s: &Scenario) -> CommandLimits {
 /// The armed `[[faults]]` events, if the scenario has any (SPEC §16).
 pub fn faults(s: &Scenario) -> Result<Option<Faults>, ScenarioError> {
     let faults = Faults::new(&s.faults, s.sample_time)?;
+    crate::faults::refuse_3d_only(&s.faults)?;
     if let Some(i) = s
         .faults
         .iter()

@@ -9,7 +9,7 @@ use std::io::Read;
 pub const MAX_FILE_BYTES: u64 = 1 << 20;
 
 /// (name, TOML text) of every built-in scenario.
-pub const BUILTIN: [(&str, &str); 33] = [
+pub const BUILTIN: [(&str, &str); 37] = [
     ("nominal", include_str!("../../../scenarios/nominal.toml")),
     (
         "uncertain",
@@ -132,6 +132,23 @@ pub const BUILTIN: [(&str, &str); 33] = [
     (
         "remus-lawnmower-sea",
         include_str!("../../../scenarios/remus-lawnmower-sea.toml"),
+    ),
+    // SPEC §16 in 3-D: supervised faults on the 6-DOF REMUS 100.
+    (
+        "fault-remus3d-rudder-jam",
+        include_str!("../../../scenarios/fault-remus3d-rudder-jam.toml"),
+    ),
+    (
+        "fault-remus3d-stern-jam",
+        include_str!("../../../scenarios/fault-remus3d-stern-jam.toml"),
+    ),
+    (
+        "fault-remus3d-dvl-bottom-lock-lost",
+        include_str!("../../../scenarios/fault-remus3d-dvl-bottom-lock-lost.toml"),
+    ),
+    (
+        "fault-remus3d-heading-dropout",
+        include_str!("../../../scenarios/fault-remus3d-heading-dropout.toml"),
     ),
 ];
 

@@ -3,14 +3,27 @@
 //! kind's 3-D law from `controllers!`, the path from `paths!`, the vehicle from
 //! `vehicles!`), on the 6-DOF plant ([`SixDofPlant`]).
 //!
-//! What a 3-D run has: the 12-state ideal measurement, the current of `[ocean.current]`
+//! What a 3-D run has: the 12-state measurement (ideal, or `[sensors]` below), the current of `[ocean.current]`
 //! in its horizontal `direction` (SPEC §14) and a `ocean.current_schedule` of (t, speed,
 //! direction) rows, the waves of `[ocean.waves]` on the 6-DOF plant (SPEC §14: their
 //! loads, orbital motion and pressure head, [`SixDofOcean`]), the free surface (SPEC §14)
-//! and the |θ| > 80° refusal (SPEC §17). What it refuses, naming the key: sensors other
-//! than ideal, the pressure depth cell in waves, `ocean.surface = "float"`,
-//! `[navigation]`, `[supervisor]`, `[[faults]]` and `[disturbance]` (the vertical-plane
-//! models of those are not extended to 3-D yet).
+//! and the |θ| > 80° refusal (SPEC §17). What it refuses, naming the key: `[navigation]`
+//! (there is no 3-D navigator), `ocean.surface = "float"` (no emerged-volume buoyancy on
+//! the 6-DOF hull) and `[disturbance]` (the vertical-plane model is not extended to 3-D).
+//!
+//! Sensors (SPEC §11 on twelve channels, [`Sensors3d`]): `[sensors]` models x y z φ θ ψ u
+//! v w p q r (DVL: u v w; AHRS: φ θ ψ p q r; depth cell: z, in waves a pressure cell
+//! reading z plus the waves' head by default; position fix: x y); the controller reads
+//! the held, delayed, noisy measurement, the `*_meas` columns record it, and the error
+//! columns and metrics are then the truth's against the controller's virtual target.
+//!
+//! Supervision and faults (SPEC §16 in 3-D, [`Supervision3d`]): `[supervisor]` judges the
+//! vertical-plane part of the measurement and command as in the vertical plane, with the
+//! rudder in its command sanity check; degraded holds the last safe depth and heading
+//! ([`Controller3d::hold`]), abort is the emergency ascent of `[supervisor.abort]` with
+//! the rudder centred. `[[faults]]`'s actuator kinds act on the commanded propeller and
+//! fins after the supervisor (`fin_jam`/`fin_loss` on `actuator = "stern_plane"` or
+//! `"rudder"`, `thrust_loss`), `current_step` adds its step along its `direction`.
 //!
 //! `trajectory.csv` columns: `t`, the 12 states (x y z phi theta psi u v w p q r: m, rad,
 //! m/s, rad/s), the frame's signals (x_F y_F z_F x_e y_e z_e v_e v_los chi_e chi_los
@@ -19,23 +32,36 @@
 //! `V_cx V_cy V_cz` (m/s, earth frame), and with waves their Froude–Krylov loads
 //! `X_wave Y_wave Z_wave K_wave M_wave N_wave` (N, N·m, earth axes), with
 //! `ocean.waves.kinematics` the orbital velocity `V_wx V_wy V_wz` (m/s, earth frame), and
-//! the pressure head `eta_p` (m, what a pressure depth cell adds to z).
+//! the pressure head `eta_p` (m, what a pressure depth cell adds to z); then with sensors
+//! the `*_meas` columns, with faults `fault_sensors fault_actuators` and with a supervisor
+//! `mode mode_reason mode_t stale_age saturated_for` (as the vertical plane's).
 
 use crate::build::MAX_RK4_STEPS;
 use crate::controllers::AnyController3d;
 use crate::error::ScenarioError;
+use crate::faults::Faults;
 use crate::metrics::{ActuatorSample, MetricSample, Metrics3dAccumulator, MetricsAccumulator};
 use crate::ocean::{Current, CurrentParams, WaveField, WaveLoads3d};
 use crate::paths::AnyPath3;
 use crate::plant::SixDofFailure;
 use crate::plant::{SixDofOcean, SixDofPlant, SixDofPlantState, SixDofSea};
 use crate::recorder::Sink;
-use crate::run::{Failure, FailureKind, FreeSurface, RunError, RunOutcome};
+use crate::run::{Failure, FailureKind, FreeSurface, RunError, RunOutcome, Watch};
 use crate::scenario::{DisturbanceKind, Scenario};
+use crate::sensors::Sensors3d;
 use crate::vehicles::remus100_6dof::Remus100SixDofVehicle;
-use auvpf_core::controller3d::{CommonParams3d, Controller3d, Fins};
+use auvpf_core::controller::{ActuatorCommand, Command};
+use auvpf_core::controller3d::{
+    Command3d, CommonParams3d, Controller3d, Fins, FrameSignals, Measurement3d,
+};
+use auvpf_core::frenet3::PathFrame;
 use auvpf_core::math::wrap_angle;
+use auvpf_core::path3::Path3;
+use auvpf_core::signal::Signals;
 use auvpf_core::state3d::State3d;
+use auvpf_core::supervisor::{
+    CommandLimits, Inputs, Inputs3d, Mode, Rudder, Supervisor, SupervisorSignals,
+};
 
 /// Whether `s` is a 3-D scenario (its vehicle is the 6-DOF one).
 pub fn is_3d(s: &Scenario) -> bool {
@@ -197,10 +223,155 @@ fn sea_values(o: &SixDofOcean, sea: &SixDofSea, row: &mut Vec<f64>) {
     }
 }
 
-/// Whether every sensor channel of `s` is ideal, not counting the pressure depth cell
-/// that waves add (checked on its own by [`check`]).
-fn ideal_channels(s: &Scenario) -> Result<bool, ScenarioError> {
-    Ok(crate::sensors::Sensors::new(&s.sensors, s.sample_time)?.is_ideal())
+/// The sensors of a 3-D scenario (SPEC §11 on SPEC §17's twelve channels): `None` when
+/// every channel is ideal (the controller then reads the true state itself).
+pub fn sensors(s: &Scenario) -> Result<Option<Sensors3d>, ScenarioError> {
+    let sensors = Sensors3d::new(&s.sensors, s.sample_time)?.in_waves(!s.ocean.waves.is_calm());
+    Ok((!sensors.is_ideal()).then_some(sensors))
+}
+
+/// What the controller saw, trajectory columns (`x_meas` … `r_meas`, [`crate::sensors::CHANNELS_6DOF`]
+/// order).
+pub const MEASURED_COLUMNS_3D: [&str; 12] = [
+    "x_meas",
+    "y_meas",
+    "z_meas",
+    "phi_meas",
+    "theta_meas",
+    "psi_meas",
+    "u_meas",
+    "v_meas",
+    "w_meas",
+    "p_meas",
+    "q_meas",
+    "r_meas",
+];
+
+/// Where the frame's x_e, y_e, z_e sit among the recorded controller signals.
+fn error_positions() -> [usize; 3] {
+    ["x_e", "y_e", "z_e"].map(|n| {
+        FrameSignals::SIGNALS
+            .iter()
+            .position(|s| s.name == n)
+            .expect("the frame reports x_e, y_e, z_e")
+    })
+}
+
+/// The true errors (x_e, y_e, z_e) of the vehicle at `state` against `path`'s virtual
+/// target at `omega` (what metrics and columns record when the controller reads sensors).
+fn true_errors(path: &AnyPath3, omega: f64, state: &State3d) -> [f64; 3] {
+    let e = PathFrame::new(&path.geometry(omega)).errors([state.x, state.y, state.z]);
+    [e.x_e, e.y_e, e.z_e]
+}
+
+/// The armed `[[faults]]` of a 3-D scenario (SPEC §16): every kind, the sensor kinds on
+/// any of the twelve channels.
+pub fn faults(s: &Scenario) -> Result<Option<Faults>, ScenarioError> {
+    Faults::new(&s.faults, s.sample_time)
+}
+
+/// `[supervisor]` in 3-D (SPEC §16, §17): the core [`Supervisor`] on the vertical-plane
+/// part of the measurement and command, the rudder in its command sanity check, and what
+/// it did for `summary.json` (as the vertical loop's).
+pub struct Supervision3d {
+    sup: Supervisor,
+    limits: CommandLimits,
+    /// |δ_r| bound, rad.
+    rudder_max: f64,
+    watch: Watch,
+}
+
+impl Supervision3d {
+    /// The supervision of `s`, if it has `[supervisor]`.
+    pub fn of(s: &Scenario) -> Result<Option<Self>, ScenarioError> {
+        let Some(sup) = crate::build::supervisor(s)? else {
+            return Ok(None);
+        };
+        let a = vehicle(s)?.actuators;
+        let l = s.vehicle.limits();
+        Ok(Some(Self {
+            watch: Watch::new(*sup.params()),
+            sup,
+            limits: CommandLimits {
+                f_u: l.f_u,
+                f_q: l.f_q,
+                actuators: Some((a.n_max, a.delta_max)),
+            },
+            rudder_max: a.rudder().delta_max,
+        }))
+    }
+
+    /// One sample at t s: judges the measurement `m` (channel ages `ages`, s) and the
+    /// controller's command `cmd`, replaces `cmd` by the decision's (degraded: thrust
+    /// reduced; abort: the emergency ascent, rudder centred), records the decision
+    /// against the true state `truth`, and returns the hold the controller is to keep
+    /// from the next sample (degraded: the depth and heading measured now; a hold in
+    /// force keeps its line).
+    pub fn step(
+        &mut self,
+        t: f64,
+        m: &Measurement3d,
+        ages: &[f64; 12],
+        cmd: &mut Command3d,
+        truth: &State3d,
+    ) -> Option<(f64, f64)> {
+        let vertical = m.vertical();
+        let command = Command {
+            f_u: cmd.f_u,
+            f_q: cmd.f_q,
+            actuators: Some(ActuatorCommand {
+                n: cmd.fins.n,
+                delta: cmd.fins.delta_s,
+            }),
+        };
+        let rudder = Rudder {
+            delta_r: cmd.fins.delta_r,
+            f_r: cmd.f_r,
+            delta_max: self.rudder_max,
+        };
+        let (d, delta_r) = self.sup.step_3d(
+            &Inputs {
+                t,
+                measurement: &vertical,
+                estimate: None,
+                ages: &[ages[0], ages[2], ages[4], ages[6], ages[8], ages[10]],
+                command: &command,
+                limits: &self.limits,
+            },
+            &Inputs3d {
+                rudder,
+                ages: &[ages[1], ages[3], ages[5], ages[7], ages[9], ages[11]],
+            },
+        );
+        self.watch.record(t, &d, &truth.vertical());
+        let a = d.command.actuators.unwrap_or_default();
+        *cmd = Command3d {
+            f_u: d.command.f_u,
+            f_q: d.command.f_q,
+            f_r: if d.mode == Mode::Abort { 0.0 } else { cmd.f_r },
+            fins: Fins {
+                n: a.n,
+                delta_s: a.delta,
+                delta_r,
+            },
+        };
+        d.depth_hold(m.z).map(|z| (z, m.psi))
+    }
+
+    /// The last decision's signals (the `mode` … columns).
+    pub fn telemetry(&self) -> &SupervisorSignals {
+        self.sup.telemetry()
+    }
+
+    /// The mode after the last sample.
+    pub fn mode(&self) -> Mode {
+        self.sup.mode()
+    }
+
+    /// The `supervisor` section of `summary.json`.
+    pub fn finish(self) -> crate::run::SupervisorOutcome {
+        self.watch.finish()
+    }
 }
 
 /// Validates a 3-D scenario by building it; returns its warnings.
@@ -216,30 +387,12 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
             format!("{what} is not extended to 3-D yet (SPEC §17); remove it for remus100-6dof"),
         ))
     };
-    if !ideal_channels(s)? {
-        return refuse("sensors", "a sensor model other than ideal");
-    }
-    if crate::build::sensors(s)?.reads_pressure() {
-        // The cell would read z + η_p/(ρg) (SPEC §14's default in waves); the 3-D loop
-        // gives its controller the true state and scores the controller's own errors,
-        // so it cannot tell the measured depth from the true one yet. The head at the
-        // vehicle is there for the 3-D sensors: SixDofOcean::pressure_head, column eta_p.
-        return Err(ScenarioError::invalid(
-            "sensors.z.kind",
-            "the pressure depth cell in waves is not extended to 3-D yet (SPEC §17): set \
-             sensors.z.kind = \"ideal\" for remus100-6dof at sea (the head is recorded \
-             as eta_p)",
-        ));
-    }
+    sensors(s)?;
     if s.navigation.kind != crate::navigation::NavigationKind::None {
         return refuse("navigation", "the navigation estimator");
     }
-    if s.supervisor.is_some() {
-        return refuse("supervisor", "the supervisor");
-    }
-    if !s.faults.is_empty() {
-        return refuse("faults", "fault injection");
-    }
+    faults(s)?;
+    Supervision3d::of(s)?;
     if s.ocean.surface == crate::ocean::SurfaceMode::Float {
         return refuse(
             "ocean.surface",
@@ -291,6 +444,19 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
     let mut ctrl = controller(s)?;
     let plant = plant(s)?;
     let mut ocean = ocean(s)?;
+    let mut faults = faults(s)?;
+    let mut supervision = Supervision3d::of(s)?;
+    let mut sensors = sensors(s)?;
+    let faulted_sensors = faults.as_ref().is_some_and(Faults::touches_sensors);
+    let measured = sensors.is_some() || faulted_sensors;
+    // With sensors the recorded and measured errors are the truth's, as in the vertical
+    // loop; the path is evaluated at the controller's virtual target.
+    let truth_path = measured.then(|| path(s)).transpose()?;
+    let at_errors = error_positions();
+    if faults.as_ref().is_some_and(Faults::steps_current) {
+        // A current step needs the current's columns even where `[ocean.current]` is off.
+        ocean.record_current();
+    }
     let surface = FreeSurface::of(s);
     let dt = s.sample_time;
     let every = every.max(1);
@@ -302,6 +468,15 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
     names.extend(Fins::NAMES);
     names.extend(Fins::COMMAND_NAMES);
     names.extend(sea_columns(&ocean));
+    if measured {
+        names.extend(MEASURED_COLUMNS_3D);
+    }
+    if faults.is_some() {
+        names.extend(crate::faults::COLUMNS);
+    }
+    if supervision.is_some() {
+        names.extend(SupervisorSignals::SIGNALS.iter().map(|sig| sig.name));
+    }
     sink.begin(&names)?;
     let limits = (s.vehicle.limits().f_u, s.vehicle.limits().f_q);
     let mut metrics = MetricsAccumulator::new(dt, s.steady_after, limits, false);
@@ -321,9 +496,40 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
                 break;
             }
         }
-        let sea = ocean.sample(k, t, &state.vehicle);
-        let cmd = ctrl.step(&state.vehicle);
-        let f = *ctrl.frame_signals();
+        let mut sea = ocean.sample(k, t, &state.vehicle);
+        // Only an active step adds (adding 0 would turn a −0 into +0).
+        if let (Some(c), Some(d)) = (
+            sea.current.as_mut(),
+            faults.as_ref().and_then(|f| f.current_step_3d(t)),
+        ) {
+            for (c, d) in c.iter_mut().zip(d) {
+                *c += d;
+            }
+        }
+        let (mut m, mut ages) = match sensors.as_mut() {
+            Some(se) => (
+                se.measure_with_head(k, &state.vehicle, sea.pressure_head),
+                se.ages(k),
+            ),
+            None => (state.vehicle, [0.0; 12]),
+        };
+        if faulted_sensors {
+            if let Some(f) = faults.as_mut() {
+                f.sense_3d(t, &mut m, &mut ages);
+            }
+        }
+        let mut cmd = ctrl.step(&m);
+        if let Some(sv) = supervision.as_mut() {
+            let hold = sv.step(t, &m, &ages, &mut cmd, &state.vehicle);
+            ctrl.hold(hold);
+        }
+        if let Some(f) = faults.as_mut() {
+            f.actuate_3d(t, &mut cmd.fins, &state.fins);
+        }
+        let mut f = *ctrl.frame_signals();
+        if let Some(p) = truth_path.as_ref() {
+            [f.x_e, f.y_e, f.z_e] = true_errors(p, f.omega, &state.vehicle);
+        }
         samples += 1;
         metrics.push(&MetricSample {
             t,
@@ -361,10 +567,26 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
                 }
                 i += 1;
             });
+            if truth_path.is_some() {
+                for (at, e) in at_errors.into_iter().zip([f.x_e, f.y_e, f.z_e]) {
+                    values[at] = e;
+                }
+            }
             row.extend_from_slice(&values[..i.min(ROW)]);
             row.extend(state.fins.values());
             row.extend(cmd.fins.values());
             sea_values(&ocean, &sea, &mut row);
+            if measured {
+                row.extend(m.values());
+            }
+            if let Some(f) = faults.as_ref() {
+                row.extend(f.state());
+            }
+            if let Some(sv) = supervision.as_ref() {
+                let mut v = [0.0; 8];
+                let n = sv.telemetry().write(&mut v);
+                row.extend_from_slice(&v[..n]);
+            }
             sink.row(&row)?;
         }
         if k == n {
@@ -410,7 +632,7 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
         metrics: m,
         samples,
         failure,
-        supervisor: None,
-        faults: Vec::new(),
+        supervisor: supervision.map(Supervision3d::finish),
+        faults: s.faults.clone(),
     })
 }

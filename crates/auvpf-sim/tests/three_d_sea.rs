@@ -300,6 +300,35 @@ fn the_power_current_profile_reaches_the_3d_plant() {
 }
 
 #[test]
+fn the_pressure_depth_cell_reads_the_depth_plus_the_waves_head_in_3d() {
+    // SPEC §14's default depth cell in waves, the other eleven channels ideal: the
+    // controller reads z + η_p/(ρg) at every sample, exactly, and the errors recorded are
+    // still the truth's.
+    let mut sets: Vec<&str> = SEA[1..].to_vec();
+    sets.extend(["ocean.waves.heading=2.0", "duration=20", "sample_time=0.01"]);
+    let s = scenario("remus-helix", &sets);
+    assert!(auvpf_sim::three_d::sensors(&s).unwrap().is_some());
+    let (_, sink) = run(&s, 1);
+    let col = |n: &str| sink.column(n).unwrap();
+    let (z, z_meas, head) = (col("z"), col("z_meas"), col("eta_p"));
+    for i in 0..z.len() {
+        assert_eq!(z_meas[i], z[i] + head[i], "sample {i}");
+    }
+    assert!(head.iter().any(|h| h.abs() > 0.05));
+    for ch in [
+        "x", "y", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r",
+    ] {
+        assert_eq!(col(&format!("{ch}_meas")), col(ch), "{ch}");
+    }
+    // The same sea with an ideal cell: the controller reads z itself and flies
+    // differently, while the recorded z_e stays the true error in both.
+    let mut ideal = sets.clone();
+    ideal.push("sensors.z.kind=ideal");
+    let (_, calm_cell) = run(&scenario("remus-helix", &ideal), 1);
+    assert_ne!(calm_cell.column("delta").unwrap(), col("delta"));
+}
+
+#[test]
 fn bad_wave_keys_on_a_3d_scenario_are_refused_by_name() {
     for (sets, key) in [
         (
@@ -333,21 +362,6 @@ fn bad_wave_keys_on_a_3d_scenario_are_refused_by_name() {
             other => panic!("{sets:?}: expected a refusal, got {other:?}"),
         }
     }
-    // The pressure depth cell (the default in waves) is refused by name until the 3-D
-    // sensors read it; the vertical plane takes the same sea.
-    let o: Vec<String> = ["ocean.waves.hs=1"].iter().map(|s| s.to_string()).collect();
-    match Scenario::load(&builtin::resolve("remus-helix").unwrap(), &o) {
-        Err(e @ ScenarioError::Invalid { .. }) => {
-            let text = e.to_string();
-            let ScenarioError::Invalid { key, .. } = e else {
-                unreachable!()
-            };
-            assert_eq!(key, "sensors.z.kind", "{text}");
-            assert!(text.contains("ideal") && text.contains("3-D"), "{text}");
-        }
-        other => panic!("expected a refusal, got {other:?}"),
-    }
-    Scenario::load(&builtin::resolve("remus-tanh").unwrap(), &o).unwrap();
     // A floating hull is not on the 6-DOF plant: refused, not taken as no surface.
     let o = vec!["ocean.surface=float".to_string()];
     match Scenario::load(&builtin::resolve("remus-helix").unwrap(), &o) {

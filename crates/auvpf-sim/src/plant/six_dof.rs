@@ -428,6 +428,12 @@ impl SixDofOcean {
         self.current_on
     }
 
+    /// Samples (and records) the current even where every phase is off: a
+    /// `current_step` fault adds to it ([`SixDofSea::current`] is then `Some`).
+    pub fn record_current(&mut self) {
+        self.current_on = true;
+    }
+
     /// Whether there are waves.
     pub fn waves_on(&self) -> bool {
         self.waves.is_some()
