@@ -77,7 +77,12 @@ fn navigator(s: &Scenario) -> Result<AuvpfNavigator, Failure<'static>> {
     let sensors = auvpf_sim::build::sensors(s).map_err(|e| Failure::scenario(e, None))?;
     let (params, history) = s
         .navigation
-        .resolve(s.sample_time, s.vehicle.model(), &sensors)
+        .resolve(
+            s.sample_time,
+            s.vehicle.model(),
+            &sensors,
+            &auvpf_sim::build::navigation_sea(s, &sensors),
+        )
         .map_err(|e| Failure::scenario(e, None))?;
     let nav = Navigator::new(params, vec![Entry::EMPTY; history])
         .map_err(|e| Failure::scenario(e.into(), None))?;

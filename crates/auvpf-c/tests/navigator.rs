@@ -64,7 +64,12 @@ fn core_navigator(name: &str, sets: &[(&str, &str)]) -> Navigator<Vec<Entry>> {
     let sensors = auvpf_sim::build::sensors(&s).unwrap();
     let (params, history) = s
         .navigation
-        .resolve(s.sample_time, s.vehicle.model(), &sensors)
+        .resolve(
+            s.sample_time,
+            s.vehicle.model(),
+            &sensors,
+            &auvpf_sim::build::navigation_sea(&s, &sensors),
+        )
         .unwrap();
     Navigator::new(params, vec![Entry::EMPTY; history]).unwrap()
 }

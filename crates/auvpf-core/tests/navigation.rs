@@ -183,7 +183,7 @@ fn run(seed: u64, dvl_latency: u32, compensate: bool) -> Run {
         let a = model.accel(&b, f_u, f_q);
         let (xd, zd) = kinematics(x[2], x[3], x[4]);
         let rate = [xd, zd, x[5], a.u + x[6], a.w + x[7], a.q + x[8]];
-        for i in 0..N {
+        for i in 0..q.len() {
             let r = if i < 6 { rate[i] } else { 0.0 };
             x[i] += T * r + q[i] * T.sqrt() * rng.draw();
         }

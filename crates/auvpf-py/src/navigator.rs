@@ -29,9 +29,12 @@ pub(crate) fn of_scenario(s: &Scenario) -> Result<Navigator<Vec<Entry>>, Scenari
         ));
     }
     let sensors = auvpf_sim::build::sensors(s)?;
-    let (params, history) = s
-        .navigation
-        .resolve(s.sample_time, s.vehicle.model(), &sensors)?;
+    let (params, history) = s.navigation.resolve(
+        s.sample_time,
+        s.vehicle.model(),
+        &sensors,
+        &auvpf_sim::build::navigation_sea(s, &sensors),
+    )?;
     Ok(Navigator::new(params, vec![Entry::EMPTY; history])?)
 }
 

@@ -120,7 +120,23 @@ pub fn faults(s: &Scenario) -> Result<Option<Faults>, ScenarioError> {
 
 /// The estimator between `sensors` and the controller: `[navigation]`.
 pub fn navigation(s: &Scenario, sensors: &Sensors) -> Result<InTheLoop, ScenarioError> {
-    InTheLoop::new(&s.navigation, s.sample_time, s.vehicle.model(), sensors)
+    InTheLoop::new(
+        &s.navigation,
+        s.sample_time,
+        s.vehicle.model(),
+        sensors,
+        &navigation_sea(s, sensors),
+    )
+}
+
+/// What the navigator is told of the sea of `s` (its wave model's defaults).
+pub fn navigation_sea<'a>(s: &'a Scenario, sensors: &Sensors) -> crate::navigation::Sea<'a> {
+    crate::navigation::Sea {
+        waves: &s.ocean.waves,
+        pressure_depth: sensors.reads_pressure(),
+        depth: s.initial.z,
+        speed: s.initial.u,
+    }
 }
 
 /// The true plant with its disturbance, in a calm sea.

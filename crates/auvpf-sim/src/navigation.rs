@@ -14,16 +14,26 @@
 //! states `initial.<x … q>` (the channel's noise: the filter starts from the first
 //! readings) and of the biases `initial.b_<ch>` (|bias|, the constant offset the filter
 //! does not know). `history = 0` sizes the history to the largest latency.
+//!
+//! **The wave model** `navigation.waves.*` (core [`WaveModel`]): `mode = "auto"` (the
+//! default) turns the wave states on when the sea has waves and the depth cell reads
+//! their pressure head (`sensors.z.kind = "pressure"`, SPEC §14), so a calm sea or
+//! SPEC §11's geometric depth cell keeps the 15-state filter bit for bit; every figure
+//! left 0 then comes from the sea's spectrum at `depth` (0: the initial depth) and
+//! `speed` (0: the initial u) by [`SeaFigures`], and with `ocean.waves.kinematics =
+//! false` (no orbital flow in the plant) `along` and `heave` are 0.
 
+use crate::elementary;
 use crate::error::ScenarioError;
 use crate::named::{self, Named};
+use crate::ocean::{WaveParams, WaveSpectrum, GRAVITY};
 use crate::sensors::{ChannelParams, Sensors};
 use auvpf_core::controller::Command;
 use auvpf_core::math::wrap_angle;
 use auvpf_core::model::VehicleParams;
 use auvpf_core::navigation::{
     Channel, Entry, FilterParams, NavSignals, Navigator, NavigatorParams, Reading, StateIndex,
-    NOISE_FLOOR,
+    WaveMode, WaveModel, NOISE_FLOOR,
 };
 use auvpf_core::signal::Signals;
 use auvpf_core::state::State;
@@ -94,6 +104,7 @@ impl Default for NavigationConfig {
                 *filter.process.get_mut(b) = 0.0;
             }
         }
+        filter.waves.mode = WaveMode::Auto;
         Self {
             kind: NavigationKind::None,
             history: 0,
@@ -103,18 +114,129 @@ impl Default for NavigationConfig {
     }
 }
 
+/// What the navigator is told of the sea (`[ocean.waves]`, the depth cell, the start).
+#[derive(Debug, Clone, Copy)]
+pub struct Sea<'a> {
+    /// `[ocean.waves]`.
+    pub waves: &'a WaveParams,
+    /// The depth cell reads the waves' pressure head (`sensors.z.kind = "pressure"`
+    /// under waves).
+    pub pressure_depth: bool,
+    /// The initial depth, m (`initial.z`: `navigation.waves.depth = 0`).
+    pub depth: f64,
+    /// The initial surge speed, m/s (`initial.u`: `navigation.waves.speed = 0`).
+    pub speed: f64,
+}
+
+/// The sea's figures for the wave model at one depth and speed (see [`WaveModel`]):
+/// spectral moments of the pressure head h = Σ aᵢe^{−kᵢz} cos φᵢ as the simulator's
+/// components realise it in expectation (equal-energy frequencies up to the cutoff of
+/// [`crate::ocean::waves::CUTOFF_OVER_PEAK`]), by a midpoint rule over the spectrum's
+/// energy quantiles.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SeaFigures {
+    /// σ_h = √(Σ aᵢ²e^{−2kᵢz}/2), m.
+    pub head_sd: f64,
+    /// √(m₂/m₀) of the head in encounter frequency, rad/s.
+    pub omega: f64,
+    /// cos β Σ aᵢ²ωᵢe^{−2kᵢz} / Σ aᵢ²e^{−2kᵢz}, 1/s.
+    pub along: f64,
+    /// Σ aᵢ²ωᵢω_eᵢe^{−2kᵢz} / Σ aᵢ²ω_eᵢ²e^{−2kᵢz}.
+    pub heave: f64,
+}
+
+/// Quantiles of the midpoint rule of [`SeaFigures::of`].
+const QUANTILES: usize = 4000;
+
+impl SeaFigures {
+    /// The figures of `waves` at depth `depth` m for a vehicle moving at `speed` m/s
+    /// along +x (the waves travel toward `heading`; ω_e = ω − kU cos β).
+    pub fn of(waves: &WaveParams, depth: f64, speed: f64) -> Self {
+        let spectrum = WaveSpectrum::new(waves.spectrum, waves.hs, waves.tp);
+        let cutoff = crate::ocean::waves::CUTOFF_OVER_PEAK * spectrum.peak_frequency();
+        let cos_beta = elementary::cos(waves.heading);
+        let (mut m0, mut m1, mut m2e, mut m_ww) = (0.0, 0.0, 0.0, 0.0);
+        for j in 0..QUANTILES {
+            let omega = spectrum
+                .frequency_at((j as f64 + 0.5) / QUANTILES as f64)
+                .min(cutoff);
+            let k = omega * omega / GRAVITY;
+            let weight = elementary::exp(-2.0 * k * depth);
+            let omega_e = omega - k * speed * cos_beta;
+            m0 += weight;
+            m1 += weight * omega;
+            m2e += weight * omega_e * omega_e;
+            m_ww += weight * omega * omega_e;
+        }
+        let energy = spectrum.m0() / QUANTILES as f64;
+        Self {
+            head_sd: (m0 * energy).sqrt(),
+            omega: (m2e / m0).sqrt(),
+            along: cos_beta * m1 / m0,
+            heave: m_ww / m2e,
+        }
+    }
+}
+
+/// `navigation.waves` resolved against the sea: `auto` to `off` or `on`, and every
+/// figure left 0 of a model that is on taken from the sea.
+fn resolve_waves(mut m: WaveModel, sea: &Sea) -> Result<WaveModel, ScenarioError> {
+    let waves = sea.waves;
+    let on = match m.mode {
+        WaveMode::Off => false,
+        WaveMode::On => true,
+        WaveMode::Auto => !waves.is_calm() && sea.pressure_depth,
+    };
+    if !on {
+        m.mode = WaveMode::Off;
+        return Ok(m);
+    }
+    let needs_sea = m.omega == 0.0 || m.head_sd == 0.0;
+    if needs_sea && waves.is_calm() {
+        return Err(ScenarioError::invalid(
+            "navigation.waves.mode",
+            "`on` in a calm sea needs `navigation.waves.omega` and `head_sd` (> 0): there is \
+             no sea to take them from",
+        ));
+    }
+    if !waves.is_calm() {
+        let depth = if m.depth == 0.0 { sea.depth } else { m.depth };
+        let speed = if m.speed == 0.0 { sea.speed } else { m.speed };
+        let f = SeaFigures::of(waves, depth.max(0.0), speed.max(0.0));
+        let auto = m.mode == WaveMode::Auto;
+        if m.omega == 0.0 {
+            m.omega = f.omega;
+        }
+        if m.head_sd == 0.0 {
+            m.head_sd = f.head_sd;
+        }
+        // Without orbital flow in the plant (SPEC §11 loads) the head implies none.
+        let flow = waves.kinematics;
+        if auto || m.along == 0.0 {
+            m.along = if flow { f.along } else { 0.0 };
+        }
+        if auto || m.heave == 0.0 {
+            m.heave = if flow { f.heave } else { 0.0 };
+        }
+    }
+    m.mode = WaveMode::On;
+    Ok(m)
+}
+
 impl NavigationConfig {
     /// The core's parameters for sample time `sample_time` s, the nominal model
-    /// `vehicle` and `sensors`, every "from `[sensors]`" key resolved, and the history
-    /// length.
+    /// `vehicle`, `sensors` and the `sea`, every "from `[sensors]`" key and the wave
+    /// model resolved, and the history length.
     pub fn resolve(
         &self,
         sample_time: f64,
         vehicle: &VehicleParams,
         sensors: &Sensors,
+        sea: &Sea,
     ) -> Result<(NavigatorParams, usize), ScenarioError> {
         let channels = sensors.channel_params();
         let mut f = self.filter;
+        f.waves = resolve_waves(f.waves, sea)?;
         for c in Channel::ALL {
             let p = &channels[c as usize];
             let noise = f.noise.get_mut(c);
@@ -204,18 +326,19 @@ pub fn columns() -> impl Iterator<Item = &'static &'static str> {
 }
 
 impl InTheLoop {
-    /// `config` for sample time `sample_time` s, the nominal model `vehicle` and
-    /// `sensors` (validates; allocates the history once).
+    /// `config` for sample time `sample_time` s, the nominal model `vehicle`, `sensors`
+    /// and the `sea` (validates; allocates the history once).
     pub fn new(
         config: &NavigationConfig,
         sample_time: f64,
         vehicle: &VehicleParams,
         sensors: &Sensors,
+        sea: &Sea,
     ) -> Result<Self, ScenarioError> {
         let nav = match config.kind {
             NavigationKind::None => None,
             NavigationKind::Ekf => {
-                let (params, history) = config.resolve(sample_time, vehicle, sensors)?;
+                let (params, history) = config.resolve(sample_time, vehicle, sensors, sea)?;
                 Some(Navigator::new(params, vec![Entry::EMPTY; history])?)
             }
         };

@@ -1,8 +1,19 @@
 //! The estimator's state vector and its sensor channels (SPEC §15): the indices of the
-//! 15 states, the six channels with the state and bias each reads, and one reading.
+//! 15 states (17 with the feature `waves`: the pressure head h and its rate ḣ of the
+//! wave model, [`super::WaveModel`]), the six channels with the state and bias each
+//! reads, and one reading.
 
-/// Number of estimated states.
-pub const N: usize = 15;
+/// Number of estimated states: the 15 keyed ones ([`N_KEYED`]), plus the two wave
+/// states with the feature `waves` (a compile-time choice: the probe's navigator on a
+/// 48 KiB Cortex-M4F builds without them).
+pub const N: usize = N_KEYED + N_WAVES;
+
+/// The states with `navigation.process.<state>` and `navigation.initial.<state>` keys
+/// ([`super::StateSd`]): x … V_z.
+pub const N_KEYED: usize = 15;
+
+/// The wave model's states (h, ḣ): 2 with the feature `waves`, else 0.
+pub const N_WAVES: usize = if cfg!(feature = "waves") { 2 } else { 0 };
 
 /// The estimated states, in their order in the state vector and the covariance.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -23,6 +34,12 @@ pub enum StateIndex {
     BQ,
     VX,
     VZ,
+    /// The pressure head of the waves at the vehicle, h = η_p/(ρg), m (feature `waves`).
+    #[cfg(feature = "waves")]
+    H,
+    /// Its rate along the vehicle's track ḣ, m/s (feature `waves`).
+    #[cfg(feature = "waves")]
+    HDot,
 }
 
 impl StateIndex {
@@ -43,12 +60,33 @@ impl StateIndex {
         StateIndex::BQ,
         StateIndex::VX,
         StateIndex::VZ,
+        #[cfg(feature = "waves")]
+        StateIndex::H,
+        #[cfg(feature = "waves")]
+        StateIndex::HDot,
     ];
 
-    /// Names (the `navigation.process.<name>` keys), in order.
+    /// Names (the `navigation.process.<name>` keys of the first [`N_KEYED`]), in order.
     pub const NAMES: [&'static str; N] = [
-        "x", "z", "theta", "u", "w", "q", "d_u", "d_w", "d_q", "b_x", "b_z", "b_theta", "b_q",
-        "V_x", "V_z",
+        "x",
+        "z",
+        "theta",
+        "u",
+        "w",
+        "q",
+        "d_u",
+        "d_w",
+        "d_q",
+        "b_x",
+        "b_z",
+        "b_theta",
+        "b_q",
+        "V_x",
+        "V_z",
+        #[cfg(feature = "waves")]
+        "h",
+        #[cfg(feature = "waves")]
+        "h_dot",
     ];
 
     /// The state's name.
@@ -62,7 +100,8 @@ impl StateIndex {
 pub enum Channel {
     /// Position x (a dead-reckoned or acoustic fix), m: y = x + b_x.
     X = 0,
-    /// Depth z (pressure cell), m: y = z + b_z.
+    /// Depth z (pressure cell), m: y = z + b_z (+ h, the waves' pressure head, when the
+    /// wave model is on).
     Z,
     /// Pitch θ (AHRS), rad: y = θ + b_θ, the innovation wrapped into (−π, π].
     Theta,

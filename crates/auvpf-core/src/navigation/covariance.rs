@@ -6,11 +6,40 @@
 // Matrix algebra reads as its indices: P_ij, not iterator chains.
 #![allow(clippy::needless_range_loop)]
 
-use super::channel::N;
+use super::channel::{N, N_KEYED, N_WAVES};
 use super::prediction::Sparse;
 
-/// The vehicle's states (x, z, θ, u, w, q): the only rows the Jacobian has.
-const V: usize = 6;
+/// The vehicle's states (x, z, θ, u, w, q): the first dynamic ones.
+const V_VEHICLE: usize = 6;
+
+/// The dynamic states, the only rows the Jacobian has: the vehicle's, then the wave
+/// model's (h, ḣ: the last two states) with the feature `waves`.
+const V: usize = V_VEHICLE + N_WAVES;
+
+/// Their indices, in order.
+const DYNAMIC: [usize; V] = {
+    let mut d = [0; V];
+    let mut i = 0;
+    while i < V {
+        d[i] = if i < V_VEHICLE {
+            i
+        } else {
+            N_KEYED + i - V_VEHICLE
+        };
+        i += 1;
+    }
+    d
+};
+
+/// The place in [`DYNAMIC`] of the dynamic state `i`.
+#[inline]
+const fn compact(i: usize) -> usize {
+    if i < V_VEHICLE {
+        i
+    } else {
+        i - N_KEYED + V_VEHICLE
+    }
+}
 
 /// Entries of the upper triangle, diagonal included (what a history entry stores).
 pub(crate) const PACKED: usize = N * (N + 1) / 2;
@@ -29,6 +58,14 @@ impl Covariance {
             p[i][i] = s * s;
         }
         Self { p }
+    }
+
+    /// The prior of a state i read only as i + h, h a zero-mean state of variance `v`
+    /// (the depth reading z + h at the reset: z = y − h): P_ii += v, P_ih = −v.
+    pub(crate) fn read_through(&mut self, i: usize, h: usize, v: f64) {
+        self.p[i][i] += v;
+        self.p[i][h] = -v;
+        self.p[h][i] = -v;
     }
 
     /// The matrix.
@@ -65,24 +102,27 @@ impl Covariance {
     }
 
     /// P ← (I + T A) P (I + T A)ᵀ + T diag(q²): the Euler map's Jacobian, `q` the
-    /// process noise sd per √s. A has rows only for the vehicle's six states (the
-    /// others are random walks), so with F = [[F_a], [0 I]] only the vehicle rows and
-    /// columns change: W = F_a P, P'_aa = W F_aᵀ, P'_ab = W_b, P'_bb = P_bb.
+    /// process noise sd per √s. A has rows only for the dynamic states ([`DYNAMIC`]:
+    /// the vehicle's six, and the wave model's h and ḣ; the others are random walks), so
+    /// with F = [[F_a], [0 I]] only the dynamic rows and columns change: W = F_a P,
+    /// P'_aa = W F_aᵀ, P'_ab = W_b, P'_bb = P_bb.
     ///
     /// Returns whether every new variance is finite and ≥ 0 (P's entries are bounded by
     /// them); when not, P is left as it was. The new rows are computed aside and written
     /// only then, so P is never copied.
     pub(crate) fn propagate(&mut self, a: &Sparse, t: f64, q: &[f64; N]) -> bool {
         let mut w = [[0.0; N]; V];
-        w.copy_from_slice(&self.p[..V]);
+        for (wr, &d) in w.iter_mut().zip(&DYNAMIC) {
+            *wr = self.p[d];
+        }
         for &(i, j, v) in a.entries() {
-            let (g, i, j) = (t * v, i as usize, j as usize);
+            let (g, i, j) = (t * v, compact(i as usize), j as usize);
             for c in 0..N {
                 w[i][c] += g * self.p[j][c];
             }
         }
         // (W F_aᵀ)ᵀ row by row, from Wᵀ: each Jacobian entry (k, j) adds a contiguous
-        // row of six, in the same order of additions as the column form (same bits).
+        // row of V, in the same order of additions as the column form (same bits).
         let mut wt = [[0.0; V]; N];
         for (i, wr) in w.iter().enumerate() {
             for (c, v) in wr.iter().enumerate() {
@@ -90,32 +130,36 @@ impl Covariance {
             }
         }
         let mut aa_t = [[0.0; V]; V];
-        aa_t.copy_from_slice(&wt[..V]);
+        for (r, &d) in aa_t.iter_mut().zip(&DYNAMIC) {
+            *r = wt[d];
+        }
         for &(k, j, v) in a.entries() {
-            let (g, k, j) = (t * v, k as usize, j as usize);
+            let (g, k, j) = (t * v, compact(k as usize), j as usize);
             for i in 0..V {
                 aa_t[k][i] += g * wt[j][i];
             }
         }
         let usable = |v: f64| v.is_finite() && v >= 0.0;
-        if !(0..V).all(|i| usable(aa_t[i][i] + t * q[i] * q[i]))
-            || !(V..N).all(|i| usable(self.p[i][i] + t * q[i] * q[i]))
+        if !(0..V).all(|i| usable(aa_t[i][i] + t * q[DYNAMIC[i]] * q[DYNAMIC[i]]))
+            || !(V_VEHICLE..N_KEYED).all(|i| usable(self.p[i][i] + t * q[i] * q[i]))
         {
             return false;
         }
         for i in 0..V {
+            let di = DYNAMIC[i];
             for k in i..V {
                 // The exact product is symmetric; the rounding of the two passes is not.
                 // Halved before the sum (the same bits: halving is exact), so two huge but
                 // finite halves cannot overflow into an infinite variance that the
                 // finiteness check above has already let through.
                 let s = 0.5 * aa_t[k][i] + 0.5 * aa_t[i][k];
-                self.p[i][k] = s;
-                self.p[k][i] = s;
+                let dk = DYNAMIC[k];
+                self.p[di][dk] = s;
+                self.p[dk][di] = s;
             }
-            for c in V..N {
-                self.p[i][c] = w[i][c];
-                self.p[c][i] = w[i][c];
+            for c in V_VEHICLE..N_KEYED {
+                self.p[di][c] = w[i][c];
+                self.p[c][di] = w[i][c];
             }
         }
         for (i, qi) in q.iter().enumerate() {
@@ -130,6 +174,26 @@ impl Covariance {
         match bias {
             Some(b) => self.p[i][i] + 2.0 * self.p[i][b] + self.p[b][b],
             None => self.p[i][i],
+        }
+    }
+
+    /// h P hᵀ for the reading y = x_i (+ x_b) + x_h (the depth cell with the waves'
+    /// head h).
+    #[inline]
+    pub(crate) fn innovation_variance_with(&self, i: usize, bias: Option<usize>, h: usize) -> f64 {
+        let p = &self.p;
+        let mut v = self.innovation_variance(i, bias) + 2.0 * p[i][h] + p[h][h];
+        if let Some(b) = bias {
+            v += 2.0 * p[b][h];
+        }
+        v
+    }
+
+    /// `ph` ← `ph` + column h of P (P hᵀ of a reading that also reads x_h).
+    #[inline]
+    pub(crate) fn add_column(&self, ph: &mut [f64; N], h: usize) {
+        for (r, v) in ph.iter_mut().enumerate() {
+            *v += self.p[r][h];
         }
     }
 
@@ -199,7 +263,7 @@ pub(crate) fn mahalanobis<const M: usize>(a: &[[f64; M]; M], e: &[f64; M]) -> Op
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::navigation::prediction::{NominalModel, Options};
+    use crate::navigation::prediction::{NominalModel, Options, Waves};
     use crate::navigation::StateIndex;
 
     fn random_spd(seed: u64) -> Covariance {
@@ -249,7 +313,18 @@ mod tests {
         let opt = Options {
             current: true,
             disturbance: true,
+            waves: Waves::of(&crate::navigation::WaveModel {
+                mode: crate::navigation::WaveMode::On,
+                omega: 0.9,
+                head_sd: 0.25,
+                along: -0.6,
+                heave: 0.8,
+                ..crate::navigation::WaveModel::OFF
+            }),
         };
+        for (i, v) in x.iter_mut().enumerate().skip(N_KEYED) {
+            *v = 0.2 - 0.5 * (i - N_KEYED) as f64; // h, ḣ
+        }
         let mut a = Sparse::new();
         model.rate(&x, 500.0, -200.0, opt, Some(&mut a));
         let t = 0.01;
@@ -301,5 +376,27 @@ mod tests {
         // The measured combination's variance falls to S_prior·R/S.
         let after = p.p[i][i] + 2.0 * p.p[i][b] + p.p[b][b];
         assert!((after - (s - r) * r / s).abs() < 1e-12);
+    }
+
+    /// A reading of three states (the depth cell with the waves' head): h P hᵀ and
+    /// P hᵀ against the dense row e_i + e_b + e_h.
+    #[test]
+    fn three_state_reading_is_the_dense_form() {
+        let p = random_spd(5);
+        let (i, b, h) = (1usize, 10usize, 13usize);
+        let row: [f64; N] = core::array::from_fn(|k| f64::from(u8::from([i, b, h].contains(&k))));
+        let dense_ph: [f64; N] =
+            core::array::from_fn(|r| (0..N).map(|c| p.p[r][c] * row[c]).sum::<f64>());
+        let dense_s: f64 = (0..N).map(|r| row[r] * dense_ph[r]).sum();
+        let s = p.innovation_variance_with(i, Some(b), h);
+        assert!((s - dense_s).abs() < 1e-12 * dense_s, "{s} {dense_s}");
+        let mut ph = p.gain_numerator(i, Some(b));
+        p.add_column(&mut ph, h);
+        for r in 0..N {
+            assert!((ph[r] - dense_ph[r]).abs() < 1e-12, "{r}");
+        }
+        let s1 = p.innovation_variance_with(i, None, h);
+        let e = p.p[i][i] + 2.0 * p.p[i][h] + p.p[h][h];
+        assert!((s1 - e).abs() < 1e-12);
     }
 }

@@ -1,10 +1,10 @@
 //! The multi-rate EKF with latency compensation (module doc of [`super`]).
 
-use super::channel::{Channel, Reading, StateIndex, N};
+use super::channel::{Channel, Reading, StateIndex, N, N_KEYED};
 use super::covariance::Covariance;
 use super::history::{Checkpoint, History, Slot, Status};
 use super::params::{empty_history, NavigatorParams};
-use super::prediction::{NominalModel, Options, Sparse};
+use super::prediction::{NominalModel, Options, Sparse, Waves};
 use crate::error::ParamError;
 use crate::math::wrap_angle;
 use crate::state::State;
@@ -156,6 +156,7 @@ impl<H: History> Navigator<H> {
         let options = Options {
             current: f.estimate_current,
             disturbance: f.estimate_disturbance,
+            waves: Waves::of(&f.waves),
         };
         let off = |i: usize| {
             let current = i == StateIndex::VX as usize || i == StateIndex::VZ as usize;
@@ -163,6 +164,24 @@ impl<H: History> Navigator<H> {
             (current && !options.current) || (disturbance && !options.disturbance)
         };
         let (process, initial) = (f.process.values(), f.initial.values());
+        // The wave states (after the keyed ones): h from its stationary sd with no noise
+        // of its own, ḣ driven by the oscillator's forcing (see `WaveModel`).
+        let wave = |i: usize, of_process: bool| match (options.waves.is_some(), i - N_KEYED) {
+            (false, _) => 0.0,
+            (true, 0) if of_process => 0.0,
+            (true, 0) => f.waves.head_sd,
+            (true, _) if of_process => f.waves.forcing_sd(),
+            (true, _) => f.waves.omega * f.waves.head_sd,
+        };
+        let keyed = |values: &[f64; N_KEYED], i: usize, of_process: bool| {
+            if i >= N_KEYED {
+                wave(i, of_process)
+            } else if off(i) {
+                0.0
+            } else {
+                values[i]
+            }
+        };
         Ok(Self {
             model: NominalModel::new(&params.vehicle),
             options,
@@ -178,8 +197,8 @@ impl<H: History> Navigator<H> {
             }),
             timeout: f.timeout,
             noise_var: f.noise.values().map(|s| s * s),
-            process: core::array::from_fn(|i| if off(i) { 0.0 } else { process[i] }),
-            initial: core::array::from_fn(|i| if off(i) { 0.0 } else { initial[i] }),
+            process: core::array::from_fn(|i| keyed(&process, i, true)),
+            initial: core::array::from_fn(|i| keyed(&initial, i, false)),
             history,
             capacity,
             head: 0,
@@ -203,7 +222,9 @@ impl<H: History> Navigator<H> {
     }
 
     /// Starts again from `x0` at sample 0 (the disturbances, biases and current at 0),
-    /// with the initial covariance, an empty history and zero counts.
+    /// with the initial covariance, an empty history and zero counts. With the wave
+    /// states, `x0.z` is taken to be a depth reading (z + h, h = 0 at first): z's
+    /// variance gains σ_h² and is correlated −σ_h² with h.
     pub fn reset(&mut self, x0: &State) -> Result<(), NavError> {
         if let Some(i) = x0.values().iter().position(|v| !v.is_finite()) {
             return Err(NavError::NonFinite(State::NAMES[i]));
@@ -214,6 +235,12 @@ impl<H: History> Navigator<H> {
         self.output = x0.values();
         self.output_current = true;
         self.p = Covariance::diagonal(&self.initial);
+        if self.options.waves.is_some() {
+            // The first depth reading is z + h: z is known only as well as the head.
+            let head = self.initial[HEAD];
+            self.p
+                .read_through(StateIndex::Z as usize, HEAD, head * head);
+        }
         self.head = 0;
         self.filled = 1;
         self.started = true;
@@ -468,14 +495,22 @@ impl<H: History> Navigator<H> {
                 continue;
             }
             let (s, b) = (c.state() as usize, c.bias().map(|b| b as usize));
-            let predicted = x[s] + b.map_or(0.0, |b| x[b]);
+            // The depth cell also reads the waves' pressure head when it is a state.
+            let head = (c == Channel::Z && self.options.waves.is_some()).then_some(HEAD);
+            let mut predicted = x[s] + b.map_or(0.0, |b| x[b]);
+            if let Some(h) = head {
+                predicted += x[h];
+            }
             let mut innovation = slot.value - predicted;
             if c == Channel::Theta {
                 innovation = wrap_angle(innovation);
             }
             let r = self.noise_var[c as usize];
             if slot.status == Status::Pending {
-                let variance = p.innovation_variance(s, b) + r;
+                let variance = match head {
+                    Some(h) => p.innovation_variance_with(s, b, h),
+                    None => p.innovation_variance(s, b),
+                } + r;
                 let nis = innovation * innovation / variance;
                 let t = &mut self.telemetry.channels[c as usize];
                 t.nis = nis;
@@ -508,8 +543,13 @@ impl<H: History> Navigator<H> {
                 }
             }
             p.inflate(s, slot.inflation);
-            let ph = p.gain_numerator(s, b);
-            let variance = ph[s] + b.map_or(0.0, |b| ph[b]) + r;
+            let mut ph = p.gain_numerator(s, b);
+            let mut variance = ph[s] + b.map_or(0.0, |b| ph[b]);
+            if let Some(h) = head {
+                p.add_column(&mut ph, h);
+                variance = ph[s] + b.map_or(0.0, |b| ph[b]) + ph[h];
+            }
+            let variance = variance + r;
             p.update(x, &ph, variance, innovation);
         }
     }
@@ -553,6 +593,12 @@ impl<H: History> Navigator<H> {
         }
     }
 }
+
+/// The index of the pressure-head state (only read when the wave states are on).
+#[cfg(feature = "waves")]
+const HEAD: usize = StateIndex::H as usize;
+#[cfg(not(feature = "waves"))]
+const HEAD: usize = 0;
 
 /// x ← x + T f(x, F), P ← (I + T A) P (I + T A)ᵀ + Q T for the model and its options,
 /// sample time `t` s and process noise `process`; whether both are finite (a variance

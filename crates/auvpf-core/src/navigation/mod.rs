@@ -7,8 +7,12 @@
 //! accelerations d_u, d_w, d_q the nominal model misses (the ESOs' extended states, as
 //! random walks; `estimate_disturbance`); the biases b_x, b_z, b_θ, b_q of the position,
 //! depth, pitch and gyro channels (random walks); optionally the current (V_x, V_z)
-//! (random walks; `estimate_current`). A state that is switched off keeps the value 0
-//! and zero variance, so it changes nothing.
+//! (random walks; `estimate_current`); with the feature `waves` and
+//! `navigation.waves.mode = "on"`, the pressure head h of the waves and its rate ḣ, a
+//! second-order linear wave model ([`WaveModel`], Fossen 2021 §10.2.1) that the depth
+//! cell reads (y_z = z + b_z + h) and whose orbital velocity the prediction adds to the
+//! current. A state that is switched off keeps the value 0 and zero variance, so it
+//! changes nothing.
 //!
 //! **Prediction**, every sample T: the nominal model of Eq. (1)–(2) (the controller's
 //! [`crate::model::VehicleParams`], the same [`crate::model::Dynamics`]) with the
@@ -79,9 +83,9 @@ mod signals;
 pub use filter::{ChannelTelemetry, NavError, NavTelemetry, Navigator};
 pub use history::{Checkpoint, Entry, History, Sample, Strided};
 pub use params::{
-    ChannelSd, FilterParams, NavigatorParams, StateSd, CHI2_1_999, INITIAL_KEYS, NOISE_FLOOR,
-    NOISE_KEYS, OUTPUT_TAU_KEYS, PROCESS_KEYS,
+    ChannelSd, FilterParams, NavigatorParams, StateSd, WaveMode, WaveModel, CHI2_1_999,
+    INITIAL_KEYS, NOISE_FLOOR, NOISE_KEYS, OUTPUT_TAU_KEYS, PROCESS_KEYS,
 };
 pub use signals::NavSignals;
 
-pub use channel::{Channel, Reading, StateIndex, N};
+pub use channel::{Channel, Reading, StateIndex, N, N_KEYED, N_WAVES};

@@ -1,7 +1,7 @@
 //! The estimator's parameters: the `[navigation]` keys of a scenario (SPEC §15), each
 //! validated here and named by its key.
 
-use super::channel::{Channel, StateIndex, N};
+use super::channel::{Channel, StateIndex, N_KEYED};
 use crate::error::{non_negative, positive, ParamError, Violation};
 use crate::key::{checks, key};
 use crate::model::VehicleParams;
@@ -83,7 +83,7 @@ impl StateSd {
     }
 
     /// Values in [`StateIndex`] order.
-    pub const fn values(&self) -> [f64; N] {
+    pub const fn values(&self) -> [f64; N_KEYED] {
         [
             self.x,
             self.z,
@@ -121,12 +121,15 @@ impl StateSd {
             StateIndex::BQ => &mut self.b_q,
             StateIndex::VX => &mut self.v_x,
             StateIndex::VZ => &mut self.v_z,
+            // The wave states have no keys of this table: `navigation.waves.*`.
+            #[cfg(feature = "waves")]
+            StateIndex::H | StateIndex::HDot => &mut self.v_z,
         }
     }
 
     /// Checks every value is finite and ≥ 0; errors name `<prefix>.<state>`, where
     /// `keys` gives the full key of each state in [`StateIndex`] order.
-    fn validate(&self, keys: &[&'static str; N]) -> Result<(), ParamError> {
+    fn validate(&self, keys: &[&'static str; N_KEYED]) -> Result<(), ParamError> {
         for (key, v) in keys.iter().zip(self.values()) {
             non_negative(key, v)?;
         }
@@ -247,6 +250,164 @@ pub struct FilterParams {
     pub process: StateSd,
     /// Initial uncertainty per state (`navigation.initial.<state>`).
     pub initial: StateSd,
+    /// The wave model (`navigation.waves.*`): the pressure head on the depth reading and
+    /// the orbital velocity it implies in the prediction. Off by default.
+    pub waves: WaveModel,
+}
+
+/// `navigation.waves.mode`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "lowercase")
+)]
+pub enum WaveMode {
+    /// No wave states (the filter of a calm sea).
+    #[default]
+    Off,
+    /// The wave states with the numbers of [`WaveModel`].
+    On,
+    /// On when the scenario's sea has waves that reach the readings or the
+    /// hydrodynamics, with every 0 key of [`WaveModel`] taken from the sea: the
+    /// simulator resolves it to `off` or `on` before the navigator is made (the core
+    /// refuses it: it does not know the sea).
+    Auto,
+}
+
+/// A second-order linear wave model of the pressure head (Fossen 2021 §10.2.1, the
+/// wave-frequency model of wave filtering), `navigation.waves.*`, with the feature
+/// `waves` (else only `mode = "off"` is accepted).
+///
+/// States h (m), the linear dynamic pressure head η_p/(ρg) at the vehicle (SPEC §14),
+/// and ḣ (m/s), its rate along the vehicle's track:
+///
+///   ḧ = −ω₀² h − 2ζω₀ ḣ + σ_w w,   σ_w = √(4 ζ ω₀³) · σ_h,
+///
+/// w white of unit intensity, so the stationary variance of h is σ_h² (and of ḣ
+/// ω₀² σ_h²). The depth cell reads y_z = z + b_z + h. The orbital velocity the head
+/// implies (deep water, one direction, as in SPEC §14: with u_w = Σ aᵢωᵢe^{−kᵢz} cos φᵢ,
+/// w_w = −Σ aᵢωᵢe^{−kᵢz} sin φᵢ and h = Σ aᵢe^{−kᵢz} cos φᵢ; along a track at speed U,
+/// ḣ = Σ aᵢ ω_eᵢ e^{−kᵢz} sin φᵢ with the encounter frequency ω_e = ω − kU cos β) is the
+/// least-squares linear predictor from (h, ḣ), exact for one component:
+///
+///   V_wx = `along` · h,   V_wz = −`heave` · ḣ   (earth axes, z down),
+///
+/// with `along` = cos β Σ aᵢ²ωᵢe^{−2kᵢz} / Σ aᵢ²e^{−2kᵢz} (1/s) and `heave` =
+/// Σ aᵢ²ωᵢω_eᵢe^{−2kᵢz} / Σ aᵢ²ω_eᵢ²e^{−2kᵢz} (dimensionless). It is added to the current
+/// in the prediction's ν_r, and its acceleration (along · ḣ, −heave · ḧ) to the velocity
+/// over ground (the relative-velocity equations of a body carried by the flow: its
+/// Froude–Krylov and added-mass forces (ρ∇ + A)·a_w are (m + A)·a_w for a neutrally
+/// buoyant hull).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(default, deny_unknown_fields)
+)]
+pub struct WaveModel {
+    /// `off`, `on` or (in a scenario) `auto` (`navigation.waves.mode`).
+    pub mode: WaveMode,
+    /// ω₀, the head's frequency as the vehicle meets it, rad/s (`navigation.waves.omega`;
+    /// 0 with `auto`: √(m₂/m₀) of the head's encounter spectrum at `depth`, so h and ḣ
+    /// have the sea's variances).
+    pub omega: f64,
+    /// ζ, its relative damping (`navigation.waves.damping`, > 0 … 1; 0.1, Fossen's
+    /// typical fit of a JONSWAP sea): the correlation time of the head is 1/(ζω₀).
+    pub damping: f64,
+    /// σ_h, the head's standard deviation at the vehicle, m (`navigation.waves.head_sd`;
+    /// 0 with `auto`: √(Σ aᵢ² e^{−2kᵢz}/2) at `depth`).
+    pub head_sd: f64,
+    /// The earth-x orbital velocity per metre of head, 1/s (`navigation.waves.along`;
+    /// from the sea with `auto`).
+    pub along: f64,
+    /// The earth-z orbital velocity per m/s of head rate, with a minus sign, 1
+    /// (`navigation.waves.heave`; from the sea with `auto`).
+    pub heave: f64,
+    /// The depth the sea's figures are taken at with `auto`, m (`navigation.waves.depth`;
+    /// 0: the initial depth).
+    pub depth: f64,
+    /// The speed through the water the encounter frequency is taken at with `auto`, m/s
+    /// (`navigation.waves.speed`; 0: the initial u).
+    pub speed: f64,
+}
+
+impl WaveModel {
+    /// Off, with Fossen's damping and every sea figure 0 (from the sea with `auto`).
+    pub const OFF: WaveModel = WaveModel {
+        mode: WaveMode::Off,
+        omega: 0.0,
+        damping: 0.1,
+        head_sd: 0.0,
+        along: 0.0,
+        heave: 0.0,
+        depth: 0.0,
+        speed: 0.0,
+    };
+
+    /// Whether the wave states are estimated.
+    pub fn is_on(&self) -> bool {
+        self.mode == WaveMode::On
+    }
+
+    /// The process noise of ḣ, σ_w = √(4ζω₀³)·σ_h, m/s per √s: the stationary variance
+    /// of h is then σ_h².
+    pub fn forcing_sd(&self) -> f64 {
+        libm::sqrt(4.0 * self.damping * self.omega * self.omega * self.omega) * self.head_sd
+    }
+
+    /// Checks the keys; errors name them.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        if self.mode == WaveMode::Auto {
+            return Err(ParamError::new(
+                "navigation.waves.mode",
+                0.0,
+                Violation::Structure("`auto` is resolved from the sea by the simulator"),
+            ));
+        }
+        if self.is_on() && !cfg!(feature = "waves") {
+            return Err(ParamError::new(
+                "navigation.waves.mode",
+                1.0,
+                Violation::Structure(
+                    "`on` needs the wave states, which this build leaves out (auvpf-core \
+                     feature `waves`)",
+                ),
+            ));
+        }
+        checks!("navigation.waves", self => {
+            non_negative(depth),
+            non_negative(speed),
+        });
+        for (key, v) in [
+            ("navigation.waves.along", self.along),
+            ("navigation.waves.heave", self.heave),
+        ] {
+            if !v.is_finite() {
+                return Err(ParamError::new(key, v, Violation::NotFinite));
+            }
+        }
+        if self.is_on() {
+            checks!("navigation.waves", self => {
+                positive(omega),
+                positive(head_sd),
+            });
+            if !(self.damping > 0.0 && self.damping <= 1.0) {
+                return Err(ParamError::new(
+                    "navigation.waves.damping",
+                    self.damping,
+                    Violation::Other("must be > 0 and <= 1"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Default for WaveModel {
+    fn default() -> Self {
+        Self::OFF
+    }
 }
 
 impl FilterParams {
@@ -310,6 +471,7 @@ impl FilterParams {
                 v_x: 0.5,
                 v_z: 0.5,
             },
+            waves: WaveModel::OFF,
         }
     }
 
@@ -326,7 +488,8 @@ impl FilterParams {
             positive(key, v)?;
         }
         self.process.validate(&PROCESS_KEYS)?;
-        self.initial.validate(&INITIAL_KEYS)
+        self.initial.validate(&INITIAL_KEYS)?;
+        self.waves.validate()
     }
 }
 
@@ -380,10 +543,10 @@ pub const NOISE_KEYS: [&str; 6] = channel_keys!("navigation.noise");
 pub const OUTPUT_TAU_KEYS: [&str; 6] = channel_keys!("navigation.output_tau");
 
 /// `navigation.process.<state>` in [`StateIndex`] order.
-pub const PROCESS_KEYS: [&str; N] = state_keys!("navigation.process");
+pub const PROCESS_KEYS: [&str; N_KEYED] = state_keys!("navigation.process");
 
 /// `navigation.initial.<state>` in [`StateIndex`] order.
-pub const INITIAL_KEYS: [&str; N] = state_keys!("navigation.initial");
+pub const INITIAL_KEYS: [&str; N_KEYED] = state_keys!("navigation.initial");
 
 /// Everything a [`super::Navigator`] needs: the sample period, the controller's nominal
 /// model (the prediction uses it, SPEC §15) and the filter's tuning.
@@ -488,6 +651,10 @@ mod tests {
     fn keys_follow_the_index_order() {
         for (i, s) in StateIndex::ALL.iter().enumerate() {
             assert_eq!(*s as usize, i);
+            if i >= N_KEYED {
+                // The wave states' keys are `navigation.waves.*`.
+                continue;
+            }
             assert_eq!(PROCESS_KEYS[i], ["navigation.process.", s.name()].concat());
             assert_eq!(INITIAL_KEYS[i], ["navigation.initial.", s.name()].concat());
             let mut sd = StateSd::all(0.0);

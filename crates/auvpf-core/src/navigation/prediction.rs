@@ -1,5 +1,7 @@
 //! The prediction model: the nominal Eq. (1)–(2) with the estimated disturbances and
-//! current, its rate f(x, F) and its Jacobian ∂f/∂x (sparse: 28 entries at most).
+//! current (and, with the wave model, the orbital flow its states imply, see
+//! [`super::WaveModel`]), its rate f(x, F) and its Jacobian ∂f/∂x (sparse: 28 entries at
+//! most, 39 with the wave states).
 
 use super::channel::{StateIndex as S, N};
 use crate::model::{kinematics_with, BodyState, Dynamics, VehicleParams};
@@ -26,8 +28,9 @@ pub(crate) struct Sparse {
     len: usize,
 }
 
-/// The Jacobian's entries at most: x and z rows 3 each, θ 1, u, w, q 7 each.
-pub(crate) const MAX_ENTRIES: usize = 28;
+/// The Jacobian's entries at most: x and z rows 3 each, θ 1, u, w, q 7 each; with the
+/// wave states 11 more (u, w, q on h and ḣ, u and w again on θ, the oscillator's 3).
+pub(crate) const MAX_ENTRIES: usize = 28 + if cfg!(feature = "waves") { 11 } else { 0 };
 
 impl Sparse {
     /// No entries.
@@ -52,11 +55,44 @@ impl Sparse {
 }
 
 /// Which optional states are estimated.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Options {
     pub(crate) current: bool,
     pub(crate) disturbance: bool,
+    /// The wave model's coefficients when its states are on.
+    pub(crate) waves: Option<Waves>,
 }
+
+/// The wave model's coefficients (see [`super::WaveModel`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Waves {
+    /// Earth-x orbital velocity per metre of head, 1/s.
+    pub(crate) along: f64,
+    /// Earth-z orbital velocity per m/s of head rate, negated.
+    pub(crate) heave: f64,
+    /// ω₀², 1/s².
+    pub(crate) omega2: f64,
+    /// 2ζω₀, 1/s.
+    pub(crate) two_zeta_omega: f64,
+}
+
+impl Waves {
+    /// The coefficients of `m` when it is on (and the build has the wave states).
+    pub(crate) fn of(m: &super::WaveModel) -> Option<Self> {
+        (cfg!(feature = "waves") && m.is_on()).then_some(Self {
+            along: m.along,
+            heave: m.heave,
+            omega2: m.omega * m.omega,
+            two_zeta_omega: 2.0 * m.damping * m.omega,
+        })
+    }
+}
+
+/// The indices of h and ḣ (never used without the feature `waves`: no [`Waves`] then).
+#[cfg(feature = "waves")]
+const WAVE_STATES: (usize, usize) = (S::H as usize, S::HDot as usize);
+#[cfg(not(feature = "waves"))]
+const WAVE_STATES: (usize, usize) = (0, 0);
 
 impl NominalModel {
     pub(crate) fn new(p: &VehicleParams) -> Self {
@@ -92,8 +128,14 @@ impl NominalModel {
             x[S::Q as usize],
         );
         let (s, c) = crate::elementary::sin_cos(theta);
-        // ν_c = Rᵀ(θ)(V_x, V_z): the current in body axes.
-        let (vx, vz) = (x[S::VX as usize], x[S::VZ as usize]);
+        // ν_c = Rᵀ(θ)(V_x, V_z): the current in body axes (with the orbital velocity of
+        // the wave model, V_w = (along·h, −heave·ḣ), when it is on).
+        let (mut vx, mut vz) = (x[S::VX as usize], x[S::VZ as usize]);
+        let (ih, id) = WAVE_STATES;
+        if let Some(wv) = &opt.waves {
+            vx += wv.along * x[ih];
+            vz -= wv.heave * x[id];
+        }
         let (u_c, w_c) = (vx * c - vz * s, vx * s + vz * c);
         let relative = BodyState {
             theta,
@@ -112,10 +154,99 @@ impl NominalModel {
         f[S::U as usize] = a.u + d_u - q * w_c;
         f[S::W as usize] = a.w + d_w + q * u_c;
         f[S::Q as usize] = a.q + d_q;
+        if let Some(wv) = &opt.waves {
+            // ḧ = −ω₀² h − 2ζω₀ ḣ; the flow's acceleration (along·ḣ, −heave·ḧ) in earth
+            // axes reaches the velocity over ground through Rᵀ(θ).
+            let hdd = -wv.omega2 * x[ih] - wv.two_zeta_omega * x[id];
+            f[ih] = x[id];
+            f[id] = hdd;
+            let (ax, az) = (wv.along * x[id], -wv.heave * hdd);
+            f[S::U as usize] += ax * c - az * s;
+            f[S::W as usize] += ax * s + az * c;
+        }
         if let Some(jac) = jacobian {
             *jac = self.jacobian(&relative, (s, c), (u_c, w_c), (u, w), opt);
+            if let Some(wv) = &opt.waves {
+                Self::wave_jacobian(jac, &self.jacobian_rows(&relative), x, (s, c), wv);
+            }
         }
         f
+    }
+
+    /// ∂(F11, F12, F13)/∂(u_r, w_r, q) at the relative velocity `r`.
+    fn jacobian_rows(&self, r: &BodyState) -> [[f64; 3]; 3] {
+        let (ur, wr, q) = (r.u, r.w, r.q);
+        let [a_wq, a1, a2, a3] = self.f11;
+        let [b_uq, b1, b2, b3] = self.f12;
+        let [c_uw, c1, c2, c3] = self.f13;
+        [
+            [
+                -a1 - 2.0 * a2 * ur.abs() - 3.0 * a3 * ur * ur,
+                -a_wq * q,
+                -a_wq * wr,
+            ],
+            [
+                b_uq * q,
+                -b1 - 2.0 * b2 * wr.abs() - 3.0 * b3 * wr * wr,
+                b_uq * ur,
+            ],
+            [
+                c_uw * wr,
+                c_uw * ur,
+                -c1 - 2.0 * c2 * q.abs() - 3.0 * c3 * q * q,
+            ],
+        ]
+    }
+
+    /// The wave states' entries: their columns in the u, w, q rows (through the orbital
+    /// velocity in ν_r and its acceleration), the rotation of that acceleration in the θ
+    /// column, and the oscillator's rows.
+    fn wave_jacobian(
+        jac: &mut Sparse,
+        g: &[[f64; 3]; 3],
+        x: &[f64; N],
+        (s, c): (f64, f64),
+        wv: &Waves,
+    ) {
+        let (ih, id) = WAVE_STATES;
+        let q = x[S::Q as usize];
+        let hdd = -wv.omega2 * x[ih] - wv.two_zeta_omega * x[id];
+        let (ax, az) = (wv.along * x[id], -wv.heave * hdd);
+        // ∂(u_r, w_r)/∂(V_x, V_z) = −R(θ)ᵀ, as for the current.
+        let by_vx = |g: [f64; 3]| -g[0] * c - g[1] * s;
+        let by_vz = |g: [f64; 3]| g[0] * s - g[1] * c;
+        // ∂a_z/∂h = heave·ω₀², ∂a_z/∂ḣ = heave·2ζω₀, ∂a_x/∂ḣ = along.
+        let (dz_h, dz_d) = (wv.heave * wv.omega2, wv.heave * wv.two_zeta_omega);
+        let (h, d) = (ih as u8, id as u8);
+        let row = |jac: &mut Sparse, r: S, col: u8, v: f64| {
+            jac.entries[jac.len] = (r as u8, col, v);
+            jac.len += 1;
+        };
+        // V_x gains along·h: the current's V_x column times `along`.
+        row(jac, S::U, h, wv.along * (by_vx(g[0]) - q * s) - s * dz_h);
+        row(jac, S::W, h, wv.along * (by_vx(g[1]) + q * c) + c * dz_h);
+        row(jac, S::Q, h, wv.along * by_vx(g[2]));
+        // V_z gains −heave·ḣ.
+        row(
+            jac,
+            S::U,
+            d,
+            -wv.heave * (by_vz(g[0]) - q * c) + wv.along * c - s * dz_d,
+        );
+        row(
+            jac,
+            S::W,
+            d,
+            -wv.heave * (by_vz(g[1]) - q * s) + wv.along * s + c * dz_d,
+        );
+        row(jac, S::Q, d, -wv.heave * by_vz(g[2]));
+        // The acceleration's rotation: ∂(a_u, a_w)/∂θ = (−a_w, a_u).
+        row(jac, S::U, S::Theta as u8, -(ax * s + az * c));
+        row(jac, S::W, S::Theta as u8, ax * c - az * s);
+        jac.entries[jac.len] = (h, d, 1.0);
+        jac.entries[jac.len + 1] = (d, h, -wv.omega2);
+        jac.entries[jac.len + 2] = (d, d, -wv.two_zeta_omega);
+        jac.len += 3;
     }
 
     /// ∂f/∂x at the relative velocity `r`, (sin θ, cos θ), the current in body axes
@@ -215,7 +346,22 @@ mod tests {
         let all = Options {
             current: true,
             disturbance: true,
+            // The wave model's terms too (head seas, ω₀ 0.9 rad/s, ζ 0.1).
+            waves: Waves::of(&crate::navigation::WaveModel {
+                mode: crate::navigation::WaveMode::On,
+                omega: 0.9,
+                head_sd: 0.25,
+                along: -0.6,
+                heave: 0.8,
+                ..crate::navigation::WaveModel::OFF
+            }),
         };
+        assert_eq!(all.waves.is_some(), cfg!(feature = "waves"));
+        const SCALES: [f64; 15] = [
+            50.0, 20.0, 0.6, 2.5, 0.6, 0.3, 0.3, 0.3, 0.1, 1.0, 1.0, 0.1, 0.01, 0.8, 0.3,
+        ];
+        // h and ḣ (m, m/s) beyond the keyed states.
+        let scales: [f64; N] = core::array::from_fn(|i| SCALES.get(i).copied().unwrap_or(0.4));
         let mut seed = 0x2545_f491_4f6c_dd1du64;
         let mut next = || {
             seed ^= seed << 13;
@@ -225,9 +371,7 @@ mod tests {
         };
         for _ in 0..200 {
             let mut x = [0.0; N];
-            for (v, scale) in x.iter_mut().zip([
-                50.0, 20.0, 0.6, 2.5, 0.6, 0.3, 0.3, 0.3, 0.1, 1.0, 1.0, 0.1, 0.01, 0.8, 0.3,
-            ]) {
+            for (v, scale) in x.iter_mut().zip(scales) {
                 *v = scale * next();
             }
             let (f_u, f_q) = (2000.0 * next(), 2000.0 * next());
@@ -267,6 +411,7 @@ mod tests {
         let none = Options {
             current: false,
             disturbance: false,
+            waves: None,
         };
         let mut j = Sparse::new();
         let f = m.rate(&x, 300.0, -150.0, none, Some(&mut j));
