@@ -135,6 +135,8 @@ pub struct Navigator<H> {
     output: [f64; 6],
     /// Whether the output stage has taken up this sample's correction.
     output_current: bool,
+    /// The controller sees the low-frequency motion (`navigation.waves.low_frequency`).
+    low_frequency: bool,
     /// The sample of each channel's last accepted reading.
     last_accepted: [u64; 6],
     telemetry: NavTelemetry,
@@ -210,6 +212,7 @@ impl<H: History> Navigator<H> {
             p: Covariance::diagonal(&[0.0; N]),
             output: [0.0; 6],
             output_current: false,
+            low_frequency: f.waves.low_frequency,
             last_accepted: [0; 6],
             telemetry: NavTelemetry {
                 sample: 0,
@@ -232,7 +235,7 @@ impl<H: History> Navigator<H> {
         let mut x = [0.0; N];
         x[..6].copy_from_slice(&x0.values());
         self.x = x;
-        self.output = x0.values();
+        self.output = self.seen(&x);
         self.output_current = true;
         self.p = Covariance::diagonal(&self.initial);
         if self.options.waves.is_some() {
@@ -308,7 +311,8 @@ impl<H: History> Navigator<H> {
     /// The output stage's step towards the filter's estimate, once per sample.
     fn take_up_correction(&mut self) {
         if !self.output_current {
-            for ((o, x), g) in self.output.iter_mut().zip(&self.x).zip(self.output_gain) {
+            let seen = self.seen(&self.x);
+            for ((o, x), g) in self.output.iter_mut().zip(&seen).zip(self.output_gain) {
                 *o += g * (x - *o);
             }
             self.output_current = true;
@@ -342,8 +346,9 @@ impl<H: History> Navigator<H> {
         }
         self.take_up_correction();
         // The output follows the prediction's own increment between readings.
+        let (next, last) = (self.seen(&x), self.seen(&self.x));
         for (i, o) in self.output.iter_mut().enumerate() {
-            *o += x[i] - self.x[i];
+            *o += next[i] - last[i];
         }
         self.output_current = false;
         self.history.sample(self.head).input = [f_u, f_q];
@@ -362,6 +367,24 @@ impl<H: History> Navigator<H> {
         }
         self.refresh_telemetry();
         Ok(())
+    }
+
+    /// The vehicle's states of `x` as the controller is to see them: the states
+    /// themselves, or with the wave model's `low_frequency` output, without the motion
+    /// the waves' orbital flow carries the vehicle through: z + h (the depth of the
+    /// water particle's mean path, what the pressure cell reads; its vertical excursion
+    /// is −h in deep water) and (u, w) relative to the orbital flow (V_w in body axes).
+    #[inline]
+    fn seen(&self, x: &[f64; N]) -> [f64; 6] {
+        let mut v = [x[0], x[1], x[2], x[3], x[4], x[5]];
+        if let (Some(wv), true) = (&self.options.waves, self.low_frequency) {
+            let (s, c) = crate::elementary::sin_cos(x[StateIndex::Theta as usize]);
+            let (vx, vz) = (wv.along * x[HEAD], -wv.heave * x[HEAD + 1]);
+            v[StateIndex::Z as usize] += x[HEAD];
+            v[StateIndex::U as usize] -= vx * c - vz * s;
+            v[StateIndex::W as usize] -= vx * s + vz * c;
+        }
+        v
     }
 
     /// What the navigator did, as of the last call.

@@ -330,10 +330,17 @@ pub struct WaveModel {
     /// The speed through the water the encounter frequency is taken at with `auto`, m/s
     /// (`navigation.waves.speed`; 0: the initial u).
     pub speed: f64,
+    /// Give the controller the low-frequency motion (`navigation.waves.low_frequency`):
+    /// the estimate without the excursion the orbital flow carries the vehicle through
+    /// (depth z + h, velocities relative to the orbital flow), as wave filtering does
+    /// (Fossen 2021 §10.2: a controller should not spend its actuators on first-order
+    /// wave motion it cannot counter; default true). `false`: the total motion.
+    pub low_frequency: bool,
 }
 
 impl WaveModel {
-    /// Off, with Fossen's damping and every sea figure 0 (from the sea with `auto`).
+    /// Off, with Fossen's damping, every sea figure 0 (from the sea with `auto`) and the
+    /// low-frequency output.
     pub const OFF: WaveModel = WaveModel {
         mode: WaveMode::Off,
         omega: 0.0,
@@ -343,6 +350,7 @@ impl WaveModel {
         heave: 0.0,
         depth: 0.0,
         speed: 0.0,
+        low_frequency: true,
     };
 
     /// Whether the wave states are estimated.
