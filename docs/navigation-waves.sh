@@ -13,7 +13,10 @@ cargo build --release -q -p auvpf-cli
 out=target/navigation-waves
 rm -rf "$out" "$out"-tau-*
 # The filter as it is; a run that surfaces still writes its trajectory (exit 1).
-target/release/auvpf run ocean-nav --every 10 --set ocean.surface=float --out "$out" \
+# The filter without its wave states (`navigation.waves.mode = "off"`): this is the
+# analysis that motivated them, kept reproducible now that `ocean-nav` has them.
+off=(--set navigation.waves.mode=off)
+target/release/auvpf run ocean-nav "${off[@]}" --every 10 --set ocean.surface=float --out "$out" \
   >/dev/null 2>&1 || true
 # Controller 1 over a few seeds (as docs/navigation-study.sh), the output stage on (the
 # defaults) and off (the controller gets the filter's own state).
@@ -23,7 +26,7 @@ seeds=(--runs "$runs" --vary ocean.current.seed=seq:101 --vary ocean.waves.seed=
 for tau in default 0; do
   set_tau=()
   [ "$tau" = 0 ] && for ch in theta u w q; do set_tau+=(--set "navigation.output_tau.$ch=0"); done
-  target/release/auvpf sweep ocean-nav --controllers eso-ntd-backstepping "${seeds[@]}" \
+  target/release/auvpf sweep ocean-nav "${off[@]}" --controllers eso-ntd-backstepping "${seeds[@]}" \
     ${set_tau[@]+"${set_tau[@]}"} --out "$out-tau-$tau" >/dev/null 2>&1 || true
 done
 python3 - "$out" > docs/navigation-waves.md <<'PY'
@@ -61,6 +64,8 @@ noise = {
 }
 units = {"z": "m", "theta": "rad", "u": "m/s", "w": "m/s", "q": "rad/s"}
 print("# The SPEC §14 sea seen by the navigation filter (`docs/navigation-waves.sh`)\n")
+print("The filter here is the one without its wave states (`navigation.waves.mode = \"off\"`, "
+      "the 15-state filter): the analysis that led to them.\n")
 print(f"`ocean-nav` (waves Hs 2 m, Tp 8 s, head seas; `ocean.surface = \"float\"` so the run "
       f"is not cut short), {t[start]:.0f}–{t[end - 1]:.0f} s, every {dt * 1000:.0f} ms. "
       "Wave-frequency (WF) part: the signal minus its centred moving average over Tp. "

@@ -168,7 +168,7 @@ impl<H: History> Navigator<H> {
         let (process, initial) = (f.process.values(), f.initial.values());
         // The wave states (after the keyed ones): h from its stationary sd with no noise
         // of its own, ḣ driven by the oscillator's forcing (see `WaveModel`).
-        let wave = |i: usize, of_process: bool| match (options.waves.is_some(), i - N_KEYED) {
+        let wave = |i: usize, of_process: bool| match (options.waves().is_some(), i - N_KEYED) {
             (false, _) => 0.0,
             (true, 0) if of_process => 0.0,
             (true, 0) => f.waves.head_sd,
@@ -238,7 +238,7 @@ impl<H: History> Navigator<H> {
         self.output = self.seen(&x);
         self.output_current = true;
         self.p = Covariance::diagonal(&self.initial);
-        if self.options.waves.is_some() {
+        if self.options.waves().is_some() {
             // The first depth reading is z + h: z is known only as well as the head.
             let head = self.initial[HEAD];
             self.p
@@ -377,7 +377,7 @@ impl<H: History> Navigator<H> {
     #[inline]
     fn seen(&self, x: &[f64; N]) -> [f64; 6] {
         let mut v = [x[0], x[1], x[2], x[3], x[4], x[5]];
-        if let (Some(wv), true) = (&self.options.waves, self.low_frequency) {
+        if let (Some(wv), true) = (self.options.waves(), self.low_frequency) {
             let (s, c) = crate::elementary::sin_cos(x[StateIndex::Theta as usize]);
             let (vx, vz) = (wv.along * x[HEAD], -wv.heave * x[HEAD + 1]);
             v[StateIndex::Z as usize] += x[HEAD];
@@ -519,7 +519,7 @@ impl<H: History> Navigator<H> {
             }
             let (s, b) = (c.state() as usize, c.bias().map(|b| b as usize));
             // The depth cell also reads the waves' pressure head when it is a state.
-            let head = (c == Channel::Z && self.options.waves.is_some()).then_some(HEAD);
+            let head = (c == Channel::Z && self.options.waves().is_some()).then_some(HEAD);
             let mut predicted = x[s] + b.map_or(0.0, |b| x[b]);
             if let Some(h) = head {
                 predicted += x[h];

@@ -63,6 +63,19 @@ pub(crate) struct Options {
     pub(crate) waves: Option<Waves>,
 }
 
+impl Options {
+    /// The wave model's coefficients when its states are on: always `None` without the
+    /// feature `waves`, as a constant, so that build carries none of their code.
+    #[inline(always)]
+    pub(crate) fn waves(&self) -> Option<&Waves> {
+        if cfg!(feature = "waves") {
+            self.waves.as_ref()
+        } else {
+            None
+        }
+    }
+}
+
 /// The wave model's coefficients (see [`super::WaveModel`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Waves {
@@ -132,7 +145,7 @@ impl NominalModel {
         // the wave model, V_w = (along·h, −heave·ḣ), when it is on).
         let (mut vx, mut vz) = (x[S::VX as usize], x[S::VZ as usize]);
         let (ih, id) = WAVE_STATES;
-        if let Some(wv) = &opt.waves {
+        if let Some(wv) = opt.waves() {
             vx += wv.along * x[ih];
             vz -= wv.heave * x[id];
         }
@@ -154,7 +167,7 @@ impl NominalModel {
         f[S::U as usize] = a.u + d_u - q * w_c;
         f[S::W as usize] = a.w + d_w + q * u_c;
         f[S::Q as usize] = a.q + d_q;
-        if let Some(wv) = &opt.waves {
+        if let Some(wv) = opt.waves() {
             // ḧ = −ω₀² h − 2ζω₀ ḣ; the flow's acceleration (along·ḣ, −heave·ḧ) in earth
             // axes reaches the velocity over ground through Rᵀ(θ).
             let hdd = -wv.omega2 * x[ih] - wv.two_zeta_omega * x[id];
@@ -166,7 +179,7 @@ impl NominalModel {
         }
         if let Some(jac) = jacobian {
             *jac = self.jacobian(&relative, (s, c), (u_c, w_c), (u, w), opt);
-            if let Some(wv) = &opt.waves {
+            if let Some(wv) = opt.waves() {
                 Self::wave_jacobian(jac, &self.jacobian_rows(&relative), x, (s, c), wv);
             }
         }
