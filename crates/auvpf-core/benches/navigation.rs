@@ -3,7 +3,8 @@
 //! depth at 10 Hz, the DVL at 7 Hz fused 100 samples (0.1 s) late, so every 143rd sample
 //! re-propagates 100 samples. One iteration is 1001 samples (seven DVL pings); the
 //! time per sample is the iteration's divided by 1001.
-//! `cargo bench -p auvpf-core --bench navigation`
+//! `cargo bench -p auvpf-core --bench navigation` (15 states), `… --features waves` (17,
+//! and the wave states on).
 
 use auvpf_core::navigation::{Channel, Entry, Navigator, NavigatorParams, Reading};
 use auvpf_core::state::State;
@@ -59,12 +60,29 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("navigator");
     g.throughput(Throughput::Elements(SAMPLES));
     g.measurement_time(Duration::from_secs(5));
-    for (name, current) in [
-        ("typical sensors", false),
-        ("typical, with the current", true),
-    ] {
+    let waves = auvpf_core::navigation::WaveModel {
+        mode: auvpf_core::navigation::WaveMode::On,
+        omega: 0.9358,
+        head_sd: 0.2369,
+        along: -0.7903,
+        heave: 0.8545,
+        ..auvpf_core::navigation::WaveModel::OFF
+    };
+    let cases = [
+        ("typical sensors", false, false),
+        ("typical, with the current", true, false),
+        // `ocean`'s sea at 10 m (feature `waves`: 17 states).
+        ("typical, with the wave states", false, true),
+    ];
+    for (name, current, with_waves) in cases {
+        if with_waves && !cfg!(feature = "waves") {
+            continue;
+        }
         let mut params = NavigatorParams::typical();
         params.filter.estimate_current = current;
+        if with_waves {
+            params.filter.waves = waves;
+        }
         let mut nav = start(params);
         let mut k = 0;
         g.bench_function(format!("{SAMPLES} samples, {name}"), |b| {
