@@ -45,6 +45,8 @@ sweep ocean-nav "${c1[@]}" "${seeds[@]}" "${off[@]}" --set navigation.estimate_c
 sweep ocean-nav "${c1[@]}" "${seeds[@]}" --set navigation.output_tau.theta=0 \
   --set navigation.output_tau.u=0 --set navigation.output_tau.w=0 \
   --set navigation.output_tau.q=0 --out "$out/now-no-lag"
+sweep ocean-nav "${c1[@]}" "${seeds[@]}" --set navigation.waves.low_frequency=false \
+  --out "$out/now-total"
 sweep ocean-nav --controllers pid-depth "${seeds[@]}" --out "$out/now-pid"
 sweep ocean --controllers pid-depth "${seeds[@]}" --set sensors.preset=ideal --out "$out/now-pid-ideal"
 # The filter's consistency on the sea as it is, seed by seed (the sweeps' seeds): the
@@ -62,6 +64,8 @@ for c in eso-ntd-backstepping pid-depth; do
 done
 all=eso-ntd-backstepping,backstepping,fuzzy-smc,pid-depth
 "$auvpf" compare ocean-nav --controllers "$all" --out "$out/controllers" >/dev/null 2>&1 || true
+"$auvpf" compare ocean-nav --controllers "$all" --set navigation.waves.low_frequency=false \
+  --out "$out/controllers-total" >/dev/null 2>&1 || true
 "$auvpf" compare ocean-nav --controllers "$all" "${legacy[@]}" --out "$out/controllers-legacy" \
   >/dev/null 2>&1 || true
 sea=(--set ocean.current.speed=0.2 --set ocean.current.elevation=3.141592653589793
@@ -110,6 +114,7 @@ for run, name in [("now-ekf", "defaults (`ocean-nav`: the wave states on)"),
                   ("now-noise-z", "without them, `noise.z = 0.25` (the pressure head as white noise)"),
                   ("now-current", "without them, `estimate_current = true`"),
                   ("now-no-lag", "the wave states, no output stage (`output_tau.<θ, u, w, q> = 0`)"),
+                  ("now-total", "the wave states, the total motion to the controller (`waves.low_frequency = false`)"),
                   ("now-pid", "pid-depth, typical sensors + EKF"),
                   ("now-pid-ideal", "pid-depth, ideal sensors (its floor)")]:
     v = col(run)
@@ -127,6 +132,7 @@ def table(path, title):
         print(f"| {r['controller']} | {float(r['z_e.steady_max_abs']):.3g} | {float(r['u_err.steady_max_abs']):.3g} | {float(r['saturation_F_q']):.1%} |")
     print()
 table(f"{out}/controllers/comparison.csv", "`ocean-nav`, every controller (seed 1)")
+table(f"{out}/controllers-total/comparison.csv", "`ocean-nav`, every controller (seed 1), the total motion to the controller (`navigation.waves.low_frequency = false`)")
 table(f"{out}/controllers-legacy/comparison.csv", "`ocean-nav` on the SPEC §11 sea, every controller (seed 1)")
 table(f"{out}/remus/comparison.csv", "`remus-tanh` at sea (README's settings) with the EKF")
 table(f"{out}/remus-raw/comparison.csv", "`remus-tanh` at sea, raw sensors")
