@@ -1,6 +1,6 @@
 //! The estimator's state vector and its sensor channels (SPEC §15): the indices of the
 //! 15 states (17 with the feature `waves`: the pressure head h and its rate ḣ of the
-//! wave model, [`super::WaveModel`]), the six channels with the state and bias each
+//! wave model, [`super::params::WaveModel`]), the six channels with the state and bias each
 //! reads, and one reading.
 
 /// Number of estimated states: the 15 keyed ones ([`N_KEYED`]), plus the two wave
@@ -9,7 +9,7 @@
 pub const N: usize = N_KEYED + N_WAVES;
 
 /// The states with `navigation.process.<state>` and `navigation.initial.<state>` keys
-/// ([`super::StateSd`]): x … V_z.
+/// ([`super::params::StateSd`]): x … V_z.
 pub const N_KEYED: usize = 15;
 
 /// The wave model's states (h, ḣ): 2 with the feature `waves`, else 0.

@@ -16,25 +16,22 @@ const V_VEHICLE: usize = 6;
 /// model's (h, ḣ: the last two states) with the feature `waves`.
 const V: usize = V_VEHICLE + N_WAVES;
 
-/// Their indices, in order.
-const DYNAMIC: [usize; V] = {
-    let mut d = [0; V];
-    let mut i = 0;
-    while i < V {
-        d[i] = if i < V_VEHICLE {
-            i
-        } else {
-            N_KEYED + i - V_VEHICLE
-        };
-        i += 1;
+/// The index of the `i`-th dynamic state (i < [`V`]): the vehicle's, then h and ḣ. By
+/// arithmetic, not a table, so that without the wave states it is `i` itself.
+#[inline(always)]
+const fn dynamic(i: usize) -> usize {
+    if i < V_VEHICLE {
+        i
+    } else {
+        N_KEYED + i - V_VEHICLE
     }
-    d
-};
+}
 
-/// The place in [`DYNAMIC`] of the dynamic state `i`.
+/// The place among the dynamic states of the dynamic state `i` (the inverse of
+/// [`dynamic`]).
 #[inline]
 const fn compact(i: usize) -> usize {
-    if i < V_VEHICLE {
+    if N_WAVES == 0 || i < V_VEHICLE {
         i
     } else {
         i - N_KEYED + V_VEHICLE
@@ -102,7 +99,7 @@ impl Covariance {
     }
 
     /// P ← (I + T A) P (I + T A)ᵀ + T diag(q²): the Euler map's Jacobian, `q` the
-    /// process noise sd per √s. A has rows only for the dynamic states ([`DYNAMIC`]:
+    /// process noise sd per √s. A has rows only for the dynamic states ([`dynamic`]:
     /// the vehicle's six, and the wave model's h and ḣ; the others are random walks), so
     /// with F = [[F_a], [0 I]] only the dynamic rows and columns change: W = F_a P,
     /// P'_aa = W F_aᵀ, P'_ab = W_b, P'_bb = P_bb.
@@ -112,8 +109,8 @@ impl Covariance {
     /// only then, so P is never copied.
     pub(crate) fn propagate(&mut self, a: &Sparse, t: f64, q: &[f64; N]) -> bool {
         let mut w = [[0.0; N]; V];
-        for (wr, &d) in w.iter_mut().zip(&DYNAMIC) {
-            *wr = self.p[d];
+        for (r, wr) in w.iter_mut().enumerate() {
+            *wr = self.p[dynamic(r)];
         }
         for &(i, j, v) in a.entries() {
             let (g, i, j) = (t * v, compact(i as usize), j as usize);
@@ -130,8 +127,8 @@ impl Covariance {
             }
         }
         let mut aa_t = [[0.0; V]; V];
-        for (r, &d) in aa_t.iter_mut().zip(&DYNAMIC) {
-            *r = wt[d];
+        for (r, row) in aa_t.iter_mut().enumerate() {
+            *row = wt[dynamic(r)];
         }
         for &(k, j, v) in a.entries() {
             let (g, k, j) = (t * v, compact(k as usize), j as usize);
@@ -140,20 +137,20 @@ impl Covariance {
             }
         }
         let usable = |v: f64| v.is_finite() && v >= 0.0;
-        if !(0..V).all(|i| usable(aa_t[i][i] + t * q[DYNAMIC[i]] * q[DYNAMIC[i]]))
+        if !(0..V).all(|i| usable(aa_t[i][i] + t * q[dynamic(i)] * q[dynamic(i)]))
             || !(V_VEHICLE..N_KEYED).all(|i| usable(self.p[i][i] + t * q[i] * q[i]))
         {
             return false;
         }
         for i in 0..V {
-            let di = DYNAMIC[i];
+            let di = dynamic(i);
             for k in i..V {
                 // The exact product is symmetric; the rounding of the two passes is not.
                 // Halved before the sum (the same bits: halving is exact), so two huge but
                 // finite halves cannot overflow into an infinite variance that the
                 // finiteness check above has already let through.
                 let s = 0.5 * aa_t[k][i] + 0.5 * aa_t[i][k];
-                let dk = DYNAMIC[k];
+                let dk = dynamic(k);
                 self.p[di][dk] = s;
                 self.p[dk][di] = s;
             }

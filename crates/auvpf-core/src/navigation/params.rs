@@ -364,23 +364,24 @@ impl WaveModel {
         libm::sqrt(4.0 * self.damping * self.omega * self.omega * self.omega) * self.head_sd
     }
 
-    /// Checks the keys; errors name them.
+    /// Checks the keys; errors name them. Without the feature `waves` only `off` is
+    /// accepted and the figures are not read (so that build carries no code for them).
     pub fn validate(&self) -> Result<(), ParamError> {
+        if !cfg!(feature = "waves") {
+            return match self.mode {
+                WaveMode::Off => Ok(()),
+                _ => Err(ParamError::new(
+                    "navigation.waves.mode",
+                    1.0,
+                    Violation::Structure("needs auvpf-core's feature `waves`"),
+                )),
+            };
+        }
         if self.mode == WaveMode::Auto {
             return Err(ParamError::new(
                 "navigation.waves.mode",
                 0.0,
                 Violation::Structure("`auto` is resolved from the sea by the simulator"),
-            ));
-        }
-        if self.is_on() && !cfg!(feature = "waves") {
-            return Err(ParamError::new(
-                "navigation.waves.mode",
-                1.0,
-                Violation::Structure(
-                    "`on` needs the wave states, which this build leaves out (auvpf-core \
-                     feature `waves`)",
-                ),
             ));
         }
         checks!("navigation.waves", self => {

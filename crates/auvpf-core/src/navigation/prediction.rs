@@ -1,6 +1,6 @@
 //! The prediction model: the nominal Eq. (1)–(2) with the estimated disturbances and
 //! current (and, with the wave model, the orbital flow its states imply, see
-//! [`super::WaveModel`]), its rate f(x, F) and its Jacobian ∂f/∂x (sparse: 28 entries at
+//! [`super::params::WaveModel`]), its rate f(x, F) and its Jacobian ∂f/∂x (sparse: 28 entries at
 //! most, 39 with the wave states).
 
 use super::channel::{StateIndex as S, N};
@@ -76,7 +76,7 @@ impl Options {
     }
 }
 
-/// The wave model's coefficients (see [`super::WaveModel`]).
+/// The wave model's coefficients (see [`super::params::WaveModel`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Waves {
     /// Earth-x orbital velocity per metre of head, 1/s.
@@ -91,7 +91,7 @@ pub(crate) struct Waves {
 
 impl Waves {
     /// The coefficients of `m` when it is on (and the build has the wave states).
-    pub(crate) fn of(m: &super::WaveModel) -> Option<Self> {
+    pub(crate) fn of(m: &super::params::WaveModel) -> Option<Self> {
         (cfg!(feature = "waves") && m.is_on()).then_some(Self {
             along: m.along,
             heave: m.heave,
