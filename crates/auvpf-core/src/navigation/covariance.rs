@@ -307,10 +307,10 @@ mod tests {
         x[..6].copy_from_slice(&[3.0, 11.0, 0.1, 1.9, 0.05, -0.02]);
         x[StateIndex::VX as usize] = -0.3;
         x[StateIndex::VZ as usize] = 0.05;
-        let opt = Options {
-            current: true,
-            disturbance: true,
-            waves: Waves::of(&crate::navigation::WaveModel {
+        let opt = Options::new(
+            true,
+            true,
+            Waves::of(&crate::navigation::WaveModel {
                 mode: crate::navigation::WaveMode::On,
                 omega: 0.9,
                 head_sd: 0.25,
@@ -318,7 +318,7 @@ mod tests {
                 heave: 0.8,
                 ..crate::navigation::WaveModel::OFF
             }),
-        };
+        );
         for (i, v) in x.iter_mut().enumerate().skip(N_KEYED) {
             *v = 0.2 - 0.5 * (i - N_KEYED) as f64; // h, ḣ
         }

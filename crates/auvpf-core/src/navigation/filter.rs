@@ -136,6 +136,7 @@ pub struct Navigator<H> {
     /// Whether the output stage has taken up this sample's correction.
     output_current: bool,
     /// The controller sees the low-frequency motion (`navigation.waves.low_frequency`).
+    #[cfg(feature = "waves")]
     low_frequency: bool,
     /// The sample of each channel's last accepted reading.
     last_accepted: [u64; 6],
@@ -155,35 +156,42 @@ impl<H: History> Navigator<H> {
             return Err(empty_history());
         }
         let f = &params.filter;
-        let options = Options {
-            current: f.estimate_current,
-            disturbance: f.estimate_disturbance,
-            waves: Waves::of(&f.waves),
-        };
+        let options = Options::new(
+            f.estimate_current,
+            f.estimate_disturbance,
+            Waves::of(&f.waves),
+        );
         let off = |i: usize| {
             let current = i == StateIndex::VX as usize || i == StateIndex::VZ as usize;
             let disturbance = (StateIndex::DU as usize..=StateIndex::DQ as usize).contains(&i);
             (current && !options.current) || (disturbance && !options.disturbance)
         };
         let (process, initial) = (f.process.values(), f.initial.values());
-        // The wave states (after the keyed ones): h from its stationary sd with no noise
-        // of its own, ḣ driven by the oscillator's forcing (see `WaveModel`).
-        let wave = |i: usize, of_process: bool| match (options.waves().is_some(), i - N_KEYED) {
-            (false, _) => 0.0,
-            (true, 0) if of_process => 0.0,
-            (true, 0) => f.waves.head_sd,
-            (true, _) if of_process => f.waves.forcing_sd(),
-            (true, _) => f.waves.omega * f.waves.head_sd,
-        };
-        let keyed = |values: &[f64; N_KEYED], i: usize, of_process: bool| {
-            if i >= N_KEYED {
-                wave(i, of_process)
-            } else if off(i) {
+        let mut process: [f64; N] = core::array::from_fn(|i| {
+            if i >= N_KEYED || off(i) {
                 0.0
             } else {
-                values[i]
+                process[i]
             }
-        };
+        });
+        let mut initial: [f64; N] = core::array::from_fn(|i| {
+            if i >= N_KEYED || off(i) {
+                0.0
+            } else {
+                initial[i]
+            }
+        });
+        // The wave states: h from its stationary sd with no noise of its own, ḣ driven by
+        // the oscillator's forcing (see `WaveModel`).
+        #[cfg(feature = "waves")]
+        if options.waves().is_some() {
+            let (h, d) = (StateIndex::H as usize, StateIndex::HDot as usize);
+            process[d] = f.waves.forcing_sd();
+            initial[h] = f.waves.head_sd;
+            initial[d] = f.waves.omega * f.waves.head_sd;
+        }
+        #[cfg(not(feature = "waves"))]
+        let _ = (&mut process, &mut initial);
         Ok(Self {
             model: NominalModel::new(&params.vehicle),
             options,
@@ -199,8 +207,8 @@ impl<H: History> Navigator<H> {
             }),
             timeout: f.timeout,
             noise_var: f.noise.values().map(|s| s * s),
-            process: core::array::from_fn(|i| keyed(&process, i, true)),
-            initial: core::array::from_fn(|i| keyed(&initial, i, false)),
+            process,
+            initial,
             history,
             capacity,
             head: 0,
@@ -212,6 +220,7 @@ impl<H: History> Navigator<H> {
             p: Covariance::diagonal(&[0.0; N]),
             output: [0.0; 6],
             output_current: false,
+            #[cfg(feature = "waves")]
             low_frequency: f.waves.low_frequency,
             last_accepted: [0; 6],
             telemetry: NavTelemetry {
@@ -376,7 +385,11 @@ impl<H: History> Navigator<H> {
     /// is −h in deep water) and (u, w) relative to the orbital flow (V_w in body axes).
     #[inline]
     fn seen(&self, x: &[f64; N]) -> [f64; 6] {
+        #[cfg(not(feature = "waves"))]
+        let v = [x[0], x[1], x[2], x[3], x[4], x[5]];
+        #[cfg(feature = "waves")]
         let mut v = [x[0], x[1], x[2], x[3], x[4], x[5]];
+        #[cfg(feature = "waves")]
         if let (Some(wv), true) = (self.options.waves(), self.low_frequency) {
             let (s, c) = crate::elementary::sin_cos(x[StateIndex::Theta as usize]);
             let (vx, vz) = (wv.along * x[HEAD], -wv.heave * x[HEAD + 1]);

@@ -59,8 +59,9 @@ impl Sparse {
 pub(crate) struct Options {
     pub(crate) current: bool,
     pub(crate) disturbance: bool,
-    /// The wave model's coefficients when its states are on.
-    pub(crate) waves: Option<Waves>,
+    /// The wave model's coefficients when its states are on (feature `waves`).
+    #[cfg(feature = "waves")]
+    waves: Option<Waves>,
 }
 
 impl Options {
@@ -68,10 +69,21 @@ impl Options {
     /// feature `waves`, as a constant, so that build carries none of their code.
     #[inline(always)]
     pub(crate) fn waves(&self) -> Option<&Waves> {
-        if cfg!(feature = "waves") {
-            self.waves.as_ref()
-        } else {
-            None
+        #[cfg(feature = "waves")]
+        return self.waves.as_ref();
+        #[cfg(not(feature = "waves"))]
+        None
+    }
+
+    /// The options (`waves` is dropped without the feature `waves`).
+    pub(crate) fn new(current: bool, disturbance: bool, waves: Option<Waves>) -> Self {
+        #[cfg(not(feature = "waves"))]
+        let _ = waves;
+        Self {
+            current,
+            disturbance,
+            #[cfg(feature = "waves")]
+            waves,
         }
     }
 }
@@ -356,11 +368,11 @@ mod tests {
         let mut p = VehicleParams::table2();
         (p.du2, p.du3, p.dq2, p.dq3) = (30.0, 20.0, 400.0, 300.0);
         let m = NominalModel::new(&p);
-        let all = Options {
-            current: true,
-            disturbance: true,
-            // The wave model's terms too (head seas, ω₀ 0.9 rad/s, ζ 0.1).
-            waves: Waves::of(&crate::navigation::WaveModel {
+        // The wave model's terms too (head seas, ω₀ 0.9 rad/s, ζ 0.1).
+        let all = Options::new(
+            true,
+            true,
+            Waves::of(&crate::navigation::WaveModel {
                 mode: crate::navigation::WaveMode::On,
                 omega: 0.9,
                 head_sd: 0.25,
@@ -368,8 +380,8 @@ mod tests {
                 heave: 0.8,
                 ..crate::navigation::WaveModel::OFF
             }),
-        };
-        assert_eq!(all.waves.is_some(), cfg!(feature = "waves"));
+        );
+        assert_eq!(all.waves().is_some(), cfg!(feature = "waves"));
         const SCALES: [f64; 15] = [
             50.0, 20.0, 0.6, 2.5, 0.6, 0.3, 0.3, 0.3, 0.1, 1.0, 1.0, 0.1, 0.01, 0.8, 0.3,
         ];
@@ -421,11 +433,7 @@ mod tests {
         let m = NominalModel::new(&p);
         let mut x = [0.0; N];
         x[..6].copy_from_slice(&[3.0, 11.0, 0.1, 1.9, 0.05, -0.02]);
-        let none = Options {
-            current: false,
-            disturbance: false,
-            waves: None,
-        };
+        let none = Options::new(false, false, None);
         let mut j = Sparse::new();
         let f = m.rate(&x, 300.0, -150.0, none, Some(&mut j));
         let body = BodyState {
