@@ -3,7 +3,8 @@
 //! sensors' schedule of that bench (x, θ, q at 50 Hz, z at 10 Hz, the DVL at 7 Hz fused
 //! 100 samples late) for `SAMPLES` samples (argument 1, default 2 000 000), then the
 //! wall time per sample.
-//! `cargo run --release -p auvpf-core --example navigator_cost -- 2000000`
+//! `cargo run --release -p auvpf-core --example navigator_cost -- 2000000` (with
+//! `--features waves` and a second argument `waves`: the wave states on).
 
 use auvpf_core::navigation::{Channel, Entry, Navigator, NavigatorParams, Reading};
 use auvpf_core::state::State;
@@ -14,7 +15,22 @@ fn main() {
         .nth(1)
         .map(|a| a.parse().expect("a sample count"))
         .unwrap_or(2_000_000);
-    let mut nav = Navigator::new(NavigatorParams::typical(), vec![Entry::EMPTY; 128]).unwrap();
+    #[allow(unused_mut)]
+    let mut params = NavigatorParams::typical();
+    // Argument 2 `waves` (feature `waves`): `ocean`'s sea at 10 m in the wave states.
+    #[cfg(feature = "waves")]
+    if std::env::args().nth(2).as_deref() == Some("waves") {
+        use auvpf_core::navigation::{WaveMode, WaveModel};
+        params.filter.waves = WaveModel {
+            mode: WaveMode::On,
+            omega: 0.9358,
+            head_sd: 0.2369,
+            along: -0.7903,
+            heave: 0.8545,
+            ..WaveModel::OFF
+        };
+    }
+    let mut nav = Navigator::new(params, vec![Entry::EMPTY; 128]).unwrap();
     nav.reset(&State {
         x: 2.0,
         z: 11.0,
