@@ -1,10 +1,10 @@
 //! The multi-rate EKF with latency compensation (module doc of [`super`]).
 
-use super::channel::{Channel, Reading, StateIndex, N};
+use super::channel::{Channel, Reading, StateIndex, N, N_KEYED};
 use super::covariance::Covariance;
 use super::history::{Checkpoint, History, Slot, Status};
 use super::params::{empty_history, NavigatorParams};
-use super::prediction::{NominalModel, Options, Sparse};
+use super::prediction::{NominalModel, Options, Sparse, Waves};
 use crate::error::ParamError;
 use crate::math::wrap_angle;
 use crate::state::State;
@@ -135,6 +135,9 @@ pub struct Navigator<H> {
     output: [f64; 6],
     /// Whether the output stage has taken up this sample's correction.
     output_current: bool,
+    /// The controller sees the low-frequency motion (`navigation.waves.low_frequency`).
+    #[cfg(feature = "waves")]
+    low_frequency: bool,
     /// The sample of each channel's last accepted reading.
     last_accepted: [u64; 6],
     telemetry: NavTelemetry,
@@ -153,16 +156,42 @@ impl<H: History> Navigator<H> {
             return Err(empty_history());
         }
         let f = &params.filter;
-        let options = Options {
-            current: f.estimate_current,
-            disturbance: f.estimate_disturbance,
-        };
+        let options = Options::new(
+            f.estimate_current,
+            f.estimate_disturbance,
+            Waves::of(&f.waves),
+        );
         let off = |i: usize| {
             let current = i == StateIndex::VX as usize || i == StateIndex::VZ as usize;
             let disturbance = (StateIndex::DU as usize..=StateIndex::DQ as usize).contains(&i);
             (current && !options.current) || (disturbance && !options.disturbance)
         };
         let (process, initial) = (f.process.values(), f.initial.values());
+        let mut process: [f64; N] = core::array::from_fn(|i| {
+            if i >= N_KEYED || off(i) {
+                0.0
+            } else {
+                process[i]
+            }
+        });
+        let mut initial: [f64; N] = core::array::from_fn(|i| {
+            if i >= N_KEYED || off(i) {
+                0.0
+            } else {
+                initial[i]
+            }
+        });
+        // The wave states: h from its stationary sd with no noise of its own, ḣ driven by
+        // the oscillator's forcing (see `WaveModel`).
+        #[cfg(feature = "waves")]
+        if options.waves().is_some() {
+            let (h, d) = (StateIndex::H as usize, StateIndex::HDot as usize);
+            process[d] = f.waves.forcing_sd();
+            initial[h] = f.waves.head_sd;
+            initial[d] = f.waves.omega * f.waves.head_sd;
+        }
+        #[cfg(not(feature = "waves"))]
+        let _ = (&mut process, &mut initial);
         Ok(Self {
             model: NominalModel::new(&params.vehicle),
             options,
@@ -178,8 +207,8 @@ impl<H: History> Navigator<H> {
             }),
             timeout: f.timeout,
             noise_var: f.noise.values().map(|s| s * s),
-            process: core::array::from_fn(|i| if off(i) { 0.0 } else { process[i] }),
-            initial: core::array::from_fn(|i| if off(i) { 0.0 } else { initial[i] }),
+            process,
+            initial,
             history,
             capacity,
             head: 0,
@@ -191,6 +220,8 @@ impl<H: History> Navigator<H> {
             p: Covariance::diagonal(&[0.0; N]),
             output: [0.0; 6],
             output_current: false,
+            #[cfg(feature = "waves")]
+            low_frequency: f.waves.low_frequency,
             last_accepted: [0; 6],
             telemetry: NavTelemetry {
                 sample: 0,
@@ -203,7 +234,9 @@ impl<H: History> Navigator<H> {
     }
 
     /// Starts again from `x0` at sample 0 (the disturbances, biases and current at 0),
-    /// with the initial covariance, an empty history and zero counts.
+    /// with the initial covariance, an empty history and zero counts. With the wave
+    /// states, `x0.z` is taken to be a depth reading (z + h, h = 0 at first): z's
+    /// variance gains σ_h² and is correlated −σ_h² with h.
     pub fn reset(&mut self, x0: &State) -> Result<(), NavError> {
         if let Some(i) = x0.values().iter().position(|v| !v.is_finite()) {
             return Err(NavError::NonFinite(State::NAMES[i]));
@@ -211,9 +244,15 @@ impl<H: History> Navigator<H> {
         let mut x = [0.0; N];
         x[..6].copy_from_slice(&x0.values());
         self.x = x;
-        self.output = x0.values();
+        self.output = self.seen(&x);
         self.output_current = true;
         self.p = Covariance::diagonal(&self.initial);
+        if self.options.waves().is_some() {
+            // The first depth reading is z + h: z is known only as well as the head.
+            let head = self.initial[HEAD];
+            self.p
+                .read_through(StateIndex::Z as usize, HEAD, head * head);
+        }
         self.head = 0;
         self.filled = 1;
         self.started = true;
@@ -281,7 +320,8 @@ impl<H: History> Navigator<H> {
     /// The output stage's step towards the filter's estimate, once per sample.
     fn take_up_correction(&mut self) {
         if !self.output_current {
-            for ((o, x), g) in self.output.iter_mut().zip(&self.x).zip(self.output_gain) {
+            let seen = self.seen(&self.x);
+            for ((o, x), g) in self.output.iter_mut().zip(&seen).zip(self.output_gain) {
                 *o += g * (x - *o);
             }
             self.output_current = true;
@@ -315,8 +355,9 @@ impl<H: History> Navigator<H> {
         }
         self.take_up_correction();
         // The output follows the prediction's own increment between readings.
+        let (next, last) = (self.seen(&x), self.seen(&self.x));
         for (i, o) in self.output.iter_mut().enumerate() {
-            *o += x[i] - self.x[i];
+            *o += next[i] - last[i];
         }
         self.output_current = false;
         self.history.sample(self.head).input = [f_u, f_q];
@@ -335,6 +376,28 @@ impl<H: History> Navigator<H> {
         }
         self.refresh_telemetry();
         Ok(())
+    }
+
+    /// The vehicle's states of `x` as the controller is to see them: the states
+    /// themselves, or with the wave model's `low_frequency` output, without the motion
+    /// the waves' orbital flow carries the vehicle through: z + h (the depth of the
+    /// water particle's mean path, what the pressure cell reads; its vertical excursion
+    /// is −h in deep water) and (u, w) relative to the orbital flow (V_w in body axes).
+    #[inline]
+    fn seen(&self, x: &[f64; N]) -> [f64; 6] {
+        #[cfg(not(feature = "waves"))]
+        let v = [x[0], x[1], x[2], x[3], x[4], x[5]];
+        #[cfg(feature = "waves")]
+        let mut v = [x[0], x[1], x[2], x[3], x[4], x[5]];
+        #[cfg(feature = "waves")]
+        if let (Some(wv), true) = (self.options.waves(), self.low_frequency) {
+            let (s, c) = crate::elementary::sin_cos(x[StateIndex::Theta as usize]);
+            let (vx, vz) = (wv.along * x[HEAD], -wv.heave * x[HEAD + 1]);
+            v[StateIndex::Z as usize] += x[HEAD];
+            v[StateIndex::U as usize] -= vx * c - vz * s;
+            v[StateIndex::W as usize] -= vx * s + vz * c;
+        }
+        v
     }
 
     /// What the navigator did, as of the last call.
@@ -468,14 +531,22 @@ impl<H: History> Navigator<H> {
                 continue;
             }
             let (s, b) = (c.state() as usize, c.bias().map(|b| b as usize));
-            let predicted = x[s] + b.map_or(0.0, |b| x[b]);
+            // The depth cell also reads the waves' pressure head when it is a state.
+            let head = (c == Channel::Z && self.options.waves().is_some()).then_some(HEAD);
+            let mut predicted = x[s] + b.map_or(0.0, |b| x[b]);
+            if let Some(h) = head {
+                predicted += x[h];
+            }
             let mut innovation = slot.value - predicted;
             if c == Channel::Theta {
                 innovation = wrap_angle(innovation);
             }
             let r = self.noise_var[c as usize];
             if slot.status == Status::Pending {
-                let variance = p.innovation_variance(s, b) + r;
+                let variance = match head {
+                    Some(h) => p.innovation_variance_with(s, b, h),
+                    None => p.innovation_variance(s, b),
+                } + r;
                 let nis = innovation * innovation / variance;
                 let t = &mut self.telemetry.channels[c as usize];
                 t.nis = nis;
@@ -508,8 +579,13 @@ impl<H: History> Navigator<H> {
                 }
             }
             p.inflate(s, slot.inflation);
-            let ph = p.gain_numerator(s, b);
-            let variance = ph[s] + b.map_or(0.0, |b| ph[b]) + r;
+            let mut ph = p.gain_numerator(s, b);
+            let mut variance = ph[s] + b.map_or(0.0, |b| ph[b]);
+            if let Some(h) = head {
+                p.add_column(&mut ph, h);
+                variance = ph[s] + b.map_or(0.0, |b| ph[b]) + ph[h];
+            }
+            let variance = variance + r;
             p.update(x, &ph, variance, innovation);
         }
     }
@@ -553,6 +629,12 @@ impl<H: History> Navigator<H> {
         }
     }
 }
+
+/// The index of the pressure-head state (only read when the wave states are on).
+#[cfg(feature = "waves")]
+const HEAD: usize = StateIndex::H as usize;
+#[cfg(not(feature = "waves"))]
+const HEAD: usize = 0;
 
 /// x ← x + T f(x, F), P ← (I + T A) P (I + T A)ᵀ + Q T for the model and its options,
 /// sample time `t` s and process noise `process`; whether both are finite (a variance
