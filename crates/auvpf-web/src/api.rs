@@ -258,9 +258,18 @@ mod tests {
             .iter()
             .map(|s| s["name"].as_str().unwrap())
             .collect();
-        // Every built-in scenario but the 3-D ones (SPEC §17: three paths, four supervised
-        // faults), which the page refuses.
-        assert_eq!(names.len(), builtin::BUILTIN.len() - 7);
+        // Every built-in scenario but the 3-D ones (SPEC §17: three paths, the lawnmower
+        // at sea, four supervised faults), which the page refuses.
+        let three_d = builtin::BUILTIN
+            .iter()
+            .filter(|(name, _)| {
+                let (s, _) =
+                    auvpf_sim::Scenario::load(&builtin::resolve(name).unwrap(), &[]).unwrap();
+                auvpf_sim::three_d::is_3d(&s)
+            })
+            .count();
+        assert_eq!(three_d, 8);
+        assert_eq!(names.len(), builtin::BUILTIN.len() - three_d);
         assert!(!names
             .iter()
             .any(|n| n.contains("helix") || n.contains("lawnmower") || n.contains("remus3d")));
