@@ -60,7 +60,7 @@ use auvpf_core::path3::Path3;
 use auvpf_core::signal::Signals;
 use auvpf_core::state3d::State3d;
 use auvpf_core::supervisor::{
-    CommandLimits, Inputs, Inputs3d, Mode, Rudder, Supervisor, SupervisorSignals,
+    CommandLimits, Decision, Inputs, Inputs3d, Mode, Rudder, Supervisor, SupervisorSignals,
 };
 
 /// Whether `s` is a 3-D scenario (its vehicle is the 6-DOF one).
@@ -281,32 +281,98 @@ pub struct Supervision3d {
     watch: Watch,
 }
 
+/// The limits a 3-D supervisor checks commands against (`[vehicle.limits]`, the
+/// propeller's n_max rad/s and the stern plane's δ_max rad) and the rudder's |δ_r| bound,
+/// rad: what [`Supervision3d`] and the front ends' 3-D supervisors judge with.
+pub fn supervisor_limits(s: &Scenario) -> Result<(CommandLimits, f64), ScenarioError> {
+    let a = vehicle(s)?.actuators;
+    let l = s.vehicle.limits();
+    let limits = CommandLimits {
+        f_u: l.f_u,
+        f_q: l.f_q,
+        actuators: Some((a.n_max, a.delta_max)),
+    };
+    Ok((limits, a.rudder().delta_max))
+}
+
+/// One 3-D supervisor sample (SPEC §16 in 3-D) at t s: [`Supervisor::step_3d`] on the
+/// measurement `m` (channel ages `ages`, s, in [`State3d`] order) and the controller's
+/// command `cmd`, which it replaces by the decision's (degraded: thrust reduced; abort:
+/// the emergency ascent, F_r 0 and the rudder centred). Returns the decision and the
+/// hold the controller is to keep from the next sample ([`Controller3d::hold`]:
+/// degraded, the depth m and heading rad measured now; a hold in force keeps its line).
+/// `limits` and `rudder_max` (rad) as [`supervisor_limits`] gives them.
+pub fn supervise(
+    sup: &mut Supervisor,
+    limits: &CommandLimits,
+    rudder_max: f64,
+    t: f64,
+    m: &Measurement3d,
+    ages: &[f64; 12],
+    cmd: &mut Command3d,
+) -> (Decision, Option<(f64, f64)>) {
+    let vertical = m.vertical();
+    let command = Command {
+        f_u: cmd.f_u,
+        f_q: cmd.f_q,
+        actuators: Some(ActuatorCommand {
+            n: cmd.fins.n,
+            delta: cmd.fins.delta_s,
+        }),
+    };
+    let rudder = Rudder {
+        delta_r: cmd.fins.delta_r,
+        f_r: cmd.f_r,
+        delta_max: rudder_max,
+    };
+    let (d, delta_r) = sup.step_3d(
+        &Inputs {
+            t,
+            measurement: &vertical,
+            estimate: None,
+            ages: &[ages[0], ages[2], ages[4], ages[6], ages[8], ages[10]],
+            command: &command,
+            limits,
+        },
+        &Inputs3d {
+            rudder,
+            ages: &[ages[1], ages[3], ages[5], ages[7], ages[9], ages[11]],
+        },
+    );
+    let a = d.command.actuators.unwrap_or_default();
+    *cmd = Command3d {
+        f_u: d.command.f_u,
+        f_q: d.command.f_q,
+        f_r: if d.mode == Mode::Abort { 0.0 } else { cmd.f_r },
+        fins: Fins {
+            n: a.n,
+            delta_s: a.delta,
+            delta_r,
+        },
+    };
+    let hold = d.depth_hold(m.z).map(|z| (z, m.psi));
+    (d, hold)
+}
+
 impl Supervision3d {
     /// The supervision of `s`, if it has `[supervisor]`.
     pub fn of(s: &Scenario) -> Result<Option<Self>, ScenarioError> {
         let Some(sup) = crate::build::supervisor(s)? else {
             return Ok(None);
         };
-        let a = vehicle(s)?.actuators;
-        let l = s.vehicle.limits();
+        let (limits, rudder_max) = supervisor_limits(s)?;
         Ok(Some(Self {
             watch: Watch::new(*sup.params()),
             sup,
-            limits: CommandLimits {
-                f_u: l.f_u,
-                f_q: l.f_q,
-                actuators: Some((a.n_max, a.delta_max)),
-            },
-            rudder_max: a.rudder().delta_max,
+            limits,
+            rudder_max,
         }))
     }
 
-    /// One sample at t s: judges the measurement `m` (channel ages `ages`, s) and the
-    /// controller's command `cmd`, replaces `cmd` by the decision's (degraded: thrust
-    /// reduced; abort: the emergency ascent, rudder centred), records the decision
-    /// against the true state `truth`, and returns the hold the controller is to keep
-    /// from the next sample (degraded: the depth and heading measured now; a hold in
-    /// force keeps its line).
+    /// One sample at t s: [`supervise`] on the measurement `m` (channel ages `ages`, s)
+    /// and the controller's command `cmd` (replaced by the decision's), the decision
+    /// recorded against the true state `truth`; returns the hold the controller is to
+    /// keep from the next sample.
     pub fn step(
         &mut self,
         t: f64,
@@ -315,47 +381,17 @@ impl Supervision3d {
         cmd: &mut Command3d,
         truth: &State3d,
     ) -> Option<(f64, f64)> {
-        let vertical = m.vertical();
-        let command = Command {
-            f_u: cmd.f_u,
-            f_q: cmd.f_q,
-            actuators: Some(ActuatorCommand {
-                n: cmd.fins.n,
-                delta: cmd.fins.delta_s,
-            }),
-        };
-        let rudder = Rudder {
-            delta_r: cmd.fins.delta_r,
-            f_r: cmd.f_r,
-            delta_max: self.rudder_max,
-        };
-        let (d, delta_r) = self.sup.step_3d(
-            &Inputs {
-                t,
-                measurement: &vertical,
-                estimate: None,
-                ages: &[ages[0], ages[2], ages[4], ages[6], ages[8], ages[10]],
-                command: &command,
-                limits: &self.limits,
-            },
-            &Inputs3d {
-                rudder,
-                ages: &[ages[1], ages[3], ages[5], ages[7], ages[9], ages[11]],
-            },
+        let (d, hold) = supervise(
+            &mut self.sup,
+            &self.limits,
+            self.rudder_max,
+            t,
+            m,
+            ages,
+            cmd,
         );
         self.watch.record(t, &d, &truth.vertical());
-        let a = d.command.actuators.unwrap_or_default();
-        *cmd = Command3d {
-            f_u: d.command.f_u,
-            f_q: d.command.f_q,
-            f_r: if d.mode == Mode::Abort { 0.0 } else { cmd.f_r },
-            fins: Fins {
-                n: a.n,
-                delta_s: a.delta,
-                delta_r,
-            },
-        };
-        d.depth_hold(m.z).map(|z| (z, m.psi))
+        hold
     }
 
     /// The last decision's signals (the `mode` … columns).
