@@ -259,17 +259,28 @@ class Controller:
         u: float,
         w: float,
         q: float,
+        *rest: float,
         ages: Optional[Sequence[float]] = None,
-    ) -> Command:
+    ) -> Union[Command, Command3d]:
         """One sample of the run loop's order: the measurement at ``t`` (s) into the
         controller, its command with ``ages`` (6 numbers, s) into :attr:`supervisor`, and
         out the command to apply; while the supervisor is degraded the controller holds the
         depth it began at (:meth:`hold_depth`), as ``auvpf run`` does. Without
-        ``[supervisor]`` raises :class:`ScenarioError` with ``key`` ``"supervisor"``."""
+        ``[supervisor]`` raises ``ScenarioError`` (key ``"supervisor"``).
+
+        A 3-D controller takes the 12 values x y z φ θ ψ u v w p q r positionally and
+        ``ages`` as 12 numbers (s, state order), judges with :meth:`Supervisor.step_3d`
+        and returns its :class:`Command3d`; degraded holds the depth and heading it began
+        at (:meth:`hold`)."""
     def hold_depth(self, depth: Optional[float] = None) -> None:
         """From the next step, hold ``depth`` (m) on a level line from the virtual
         target instead of following the path; ``None`` follows the path again (SPEC §16's
-        degraded mode)."""
+        degraded mode). A 3-D controller raises ``ScenarioError`` (its hold is
+        :meth:`hold`)."""
+    def hold(self, depth: Optional[float] = None, heading: Optional[float] = None) -> None:
+        """A 3-D controller's hold: from the next step, ``depth`` (m) and ``heading``
+        (rad) on a level straight line from the virtual target; neither follows the path
+        again; a hold in force keeps its line. Both or neither, finite."""
     @property
     def supervisor(self) -> Optional["Supervisor"]:
         """The scenario's :class:`Supervisor` (``[supervisor]``), else None."""
@@ -354,6 +365,19 @@ class Supervisor:
         command (``(F_u, F_q)``, or ``(F_u, F_q, n, delta)`` with actuators, or a
         :class:`Command`), each channel's age (6 numbers, s; default 0), an optional
         navigation estimate judged instead; returns the command to apply."""
+    def step_3d(
+        self,
+        t: float,
+        measurement: Sequence[float],
+        command: Union[Command3d, Sequence[float]],
+        ages: Optional[Sequence[float]] = None,
+        rudder_max: Optional[float] = None,
+    ) -> Command3d:
+        """One sample of a 3-D vehicle at ``t`` (s): the 12-state measurement (x y z φ θ
+        ψ u v w p q r), the 3-D controller's command (a :class:`Command3d` or ``(F_u,
+        F_q, F_r, n, delta, delta_r)``), each of the 12 channels' age (s; default 0),
+        the rudder limit (rad; default the 3-D vehicle's). Returns the command to apply
+        (abort: the ascent, F_r 0, rudder centred)."""
     @property
     def mode(self) -> str:
         """``"nominal"``, ``"degraded"`` or ``"abort"``."""
@@ -374,7 +398,8 @@ class Supervisor:
         """The emergency-ascent command, within the limits."""
     @property
     def limits(self) -> Dict[str, float]:
-        """``F_u`` (N), ``F_q`` (N·m), and ``n`` (rad/s), ``delta`` (rad) with actuators."""
+        """``F_u`` (N), ``F_q`` (N·m), and ``n`` (rad/s), ``delta`` (rad) with actuators,
+        ``delta_r`` (rad) on a 3-D vehicle."""
     @staticmethod
     def mode_name(code: int) -> Optional[str]:
         """The name of a ``mode`` column code, or None."""

@@ -354,11 +354,17 @@ impl PyController {
     /// apply. Raises ``ScenarioError`` (key ``"supervisor"``) when the scenario has no
     /// ``[supervisor]``, :class:`MeasurementError` when the controller refuses the
     /// measurement (the supervisor is then not stepped).
+    ///
+    /// A 3-D controller (a ``remus100-6dof`` scenario) takes the 12 values x y z φ θ ψ
+    /// u v w p q r positionally and ``ages`` as 12 numbers (s, state order), judges with
+    /// :meth:`Supervisor.step_3d` and returns its :class:`Command3d`; degraded holds the
+    /// depth and heading measured when it began (:meth:`hold`) from the next sample,
+    /// exactly as ``auvpf run`` flies it.
     #[allow(clippy::too_many_arguments)]
-    #[pyo3(signature = (t, x, z, theta, u, w, q, ages=None))]
-    fn step_supervised(
+    #[pyo3(signature = (t, x, z, theta, u, w, q, *rest, ages=None))]
+    fn step_supervised<'py>(
         &mut self,
-        py: Python<'_>,
+        py: Python<'py>,
         t: f64,
         x: f64,
         z: f64,
@@ -366,8 +372,9 @@ impl PyController {
         u: f64,
         w: f64,
         q: f64,
-        ages: Option<&Bound<'_, PyAny>>,
-    ) -> PyResult<PyCommand> {
+        rest: &Bound<'py, PyTuple>,
+        ages: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let Some(sup) = &self.supervisor else {
             return Err(crate::errors::keyed_error(
                 py,
@@ -376,6 +383,19 @@ impl PyController {
             ));
         };
         let sup = sup.clone_ref(py);
+        if !rest.is_empty() || matches!(self.law, Law::ThreeD(_)) {
+            let values = self.twelve(py, [x, z, theta, u, w, q], rest)?;
+            let ages = crate::supervisor::ages_3d_of(py, ages)?;
+            crate::supervisor::check_time(py, t)?;
+            let rudder = sup.borrow(py).rudder_bound(py, None)?;
+            let mut c = self.step_3d(py, values)?;
+            let m = Measurement3d::from_values(values);
+            let (_, hold) = sup.borrow_mut(py).decide_3d(t, &m, &ages, &mut c, rudder);
+            if let Law::ThreeD(l) = &mut self.law {
+                l.inner.hold(hold);
+            }
+            return Ok(Bound::new(py, PyCommand3d::from(&c))?.into_any());
+        }
         self.vertical(py, "step_supervised")?;
         let m = Measurement {
             x,
@@ -393,16 +413,64 @@ impl PyController {
         // `auvpf run` does.
         self.vertical(py, "step_supervised")?
             .hold_depth(d.depth_hold(m.z));
-        Ok(PyCommand::from(&d.command))
+        Ok(Bound::new(py, PyCommand::from(&d.command))?.into_any())
     }
 
     /// Holds ``depth`` (m) from the next step on a level line from the virtual target
     /// instead of following the path, or follows the path again with ``None``: what the
     /// supervisor's degraded mode asks (:meth:`step_supervised` does it itself).
-    /// A 3-D controller raises ``ScenarioError`` (key ``"vehicle.preset"``).
+    /// A 3-D controller raises ``ScenarioError`` (key ``"vehicle.preset"``): its hold is
+    /// :meth:`hold`.
     #[pyo3(signature = (depth=None))]
     fn hold_depth(&mut self, py: Python<'_>, depth: Option<f64>) -> PyResult<()> {
         self.vertical(py, "hold_depth")?.hold_depth(depth);
+        Ok(())
+    }
+
+    /// A 3-D controller's depth and heading hold (``Controller3d::hold``, what the
+    /// supervisor's degraded mode asks in 3-D): from the next step it holds ``depth``
+    /// (m) and ``heading`` (rad) on a level straight line from the virtual target instead
+    /// of following the path; with neither it follows the path again. Asked again while a
+    /// hold is in force, it keeps the line it began on (as ``auvpf run``, which asks it
+    /// every degraded sample). Give both or neither; finite values; a vertical-plane
+    /// controller raises ``ScenarioError`` (key ``"vehicle.preset"``; its hold is
+    /// :meth:`hold_depth`).
+    #[pyo3(signature = (depth=None, heading=None))]
+    fn hold(&mut self, py: Python<'_>, depth: Option<f64>, heading: Option<f64>) -> PyResult<()> {
+        let Law::ThreeD(l) = &mut self.law else {
+            return Err(crate::errors::keyed_error(
+                py,
+                "vehicle.preset",
+                "hold (depth and heading) is a 3-D method (vehicle.preset = \
+                 \"remus100-6dof\"); a vertical-plane controller holds a depth with \
+                 hold_depth()"
+                    .into(),
+            ));
+        };
+        let hold = match (depth, heading) {
+            (None, None) => None,
+            (Some(d), Some(h)) => {
+                for (key, v) in [("depth", d), ("heading", h)] {
+                    if !v.is_finite() {
+                        return Err(crate::errors::keyed_error(
+                            py,
+                            key,
+                            format!("must be finite (got {v})"),
+                        ));
+                    }
+                }
+                Some((d, h))
+            }
+            (Some(_), None) | (None, Some(_)) => {
+                let key = if depth.is_none() { "depth" } else { "heading" };
+                return Err(crate::errors::keyed_error(
+                    py,
+                    key,
+                    "a 3-D hold needs both depth (m) and heading (rad), or neither".into(),
+                ));
+            }
+        };
+        l.inner.hold(hold);
         Ok(())
     }
 

@@ -11,11 +11,13 @@
 //! fresh), the controller's command; out the command to apply. The decision is a pure
 //! function of the inputs so far (no clock, no randomness).
 
-use crate::command::PyCommand;
+use crate::command::{PyCommand, PyCommand3d};
 use crate::errors::{from_scenario, keyed_error};
 use crate::scenario::PyScenario;
+use auvpf_core::controller3d::Fins;
 use auvpf_core::signal::Signals;
 use auvpf_core::state::{ActuatorCommand, Command, Measurement, State};
+use auvpf_core::state3d::{Command3d, Measurement3d};
 use auvpf_core::supervisor::SupervisorSignals;
 use auvpf_core::supervisor::{CommandLimits, Decision, Inputs, Mode, Reason, Supervisor};
 use auvpf_sim::{Scenario, ScenarioError};
@@ -27,6 +29,9 @@ use pyo3::types::PyDict;
 pub struct PySupervisor {
     pub(crate) inner: Supervisor,
     limits: CommandLimits,
+    /// The rudder's |δ_r| bound, rad, of a 3-D scenario's vehicle (None in the vertical
+    /// plane: `step_3d` then needs it given).
+    rudder_max: Option<f64>,
     /// Every change of mode or reason: (t s, mode, reason), in order.
     events: Vec<(f64, &'static str, &'static str)>,
 }
@@ -36,11 +41,65 @@ impl PySupervisor {
     /// and the vehicle's limits, as `auvpf_supervisor_from_scenario` builds it.
     pub(crate) fn of_scenario(s: &Scenario) -> Result<Self, ScenarioError> {
         let inner = Supervisor::new(s.supervisor.unwrap_or_default())?;
+        let (limits, rudder_max) = if auvpf_sim::three_d::is_3d(s) {
+            let (limits, rudder) = auvpf_sim::three_d::supervisor_limits(s)?;
+            (limits, Some(rudder))
+        } else {
+            (auvpf_sim::build::command_limits(s), None)
+        };
         Ok(Self {
             inner,
-            limits: auvpf_sim::build::command_limits(s),
+            limits,
+            rudder_max,
             events: Vec::new(),
         })
+    }
+
+    /// The core's 3-D step as `auvpf run` takes it (`auvpf_sim::three_d::supervise`):
+    /// `cmd` replaced by the decision's command, the hold the controller is to keep
+    /// from the next sample returned; a change of mode or reason recorded as an event.
+    pub(crate) fn decide_3d(
+        &mut self,
+        t: f64,
+        m: &Measurement3d,
+        ages: &[f64; 12],
+        cmd: &mut Command3d,
+        rudder_max: f64,
+    ) -> (Decision, Option<(f64, f64)>) {
+        let before = (self.inner.mode(), self.inner.reason());
+        let (d, hold) = auvpf_sim::three_d::supervise(
+            &mut self.inner,
+            &self.limits,
+            rudder_max,
+            t,
+            m,
+            ages,
+            cmd,
+        );
+        if (d.mode, d.reason) != before {
+            self.events.push((t, d.mode.name(), d.reason.name()));
+        }
+        (d, hold)
+    }
+
+    /// The rudder bound of a 3-D step, rad: `given` (checked: finite, > 0), else the 3-D
+    /// vehicle's, else a `ScenarioError` naming `rudder_max`.
+    pub(crate) fn rudder_bound(&self, py: Python<'_>, given: Option<f64>) -> PyResult<f64> {
+        match given.or(self.rudder_max) {
+            Some(r) if r.is_finite() && r > 0.0 => Ok(r),
+            Some(r) => Err(keyed_error(
+                py,
+                "rudder_max",
+                format!("must be a finite rudder angle bound > 0 in rad (got {r})"),
+            )),
+            None => Err(keyed_error(
+                py,
+                "rudder_max",
+                "this supervisor's vehicle has no rudder: give rudder_max (rad), or build \
+                 the supervisor of a 3-D scenario (vehicle.preset = \"remus100-6dof\")"
+                    .into(),
+            )),
+        }
     }
 
     /// The core's step, recording a change of mode or reason as an event.
@@ -89,6 +148,68 @@ fn six(py: Python<'_>, key: &str, value: &Bound<'_, PyAny>) -> PyResult<[f64; 6]
         );
         keyed_error(py, key, reason)
     })
+}
+
+/// Twelve numbers from `value` (a sequence, 3-D state order), or a `ScenarioError`
+/// naming `key`.
+pub(crate) fn twelve(py: Python<'_>, key: &str, value: &Bound<'_, PyAny>) -> PyResult<[f64; 12]> {
+    const ORDER: &str = "x, y, z, phi, theta, psi, u, v, w, p, q, r";
+    let v: Vec<f64> = value.extract().map_err(|_| {
+        keyed_error(
+            py,
+            key,
+            format!("must be a sequence of 12 numbers ({ORDER})"),
+        )
+    })?;
+    v.try_into().map_err(|v: Vec<f64>| {
+        let reason = format!("must hold 12 numbers ({ORDER}), got {}", v.len());
+        keyed_error(py, key, reason)
+    })
+}
+
+/// The channel ages of a 3-D step (12 numbers, s, in state order), all 0 when not
+/// given.
+pub(crate) fn ages_3d_of(py: Python<'_>, ages: Option<&Bound<'_, PyAny>>) -> PyResult<[f64; 12]> {
+    match ages.filter(|a| !a.is_none()) {
+        Some(a) => twelve(py, "ages", a),
+        None => Ok([0.0; 12]),
+    }
+}
+
+/// The 3-D controller's command: a :class:`Command3d`, or ``(F_u, F_q, F_r, n, delta,
+/// delta_r)``.
+fn command_3d_of(py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<Command3d> {
+    if let Ok(c) = value.cast::<PyCommand3d>() {
+        let c = c.get();
+        return Ok(Command3d {
+            f_u: c.f_u,
+            f_q: c.f_q,
+            f_r: c.f_r,
+            fins: Fins {
+                n: c.n,
+                delta_s: c.delta,
+                delta_r: c.delta_r,
+            },
+        });
+    }
+    let v: Option<[f64; 6]> = value.extract().ok();
+    match v {
+        Some([f_u, f_q, f_r, n, delta_s, delta_r]) => Ok(Command3d {
+            f_u,
+            f_q,
+            f_r,
+            fins: Fins {
+                n,
+                delta_s,
+                delta_r,
+            },
+        }),
+        None => Err(keyed_error(
+            py,
+            "command",
+            "must be a Command3d or (F_u, F_q, F_r, n, delta, delta_r)".into(),
+        )),
+    }
 }
 
 /// A step's time t, s: finite, or a `ScenarioError` naming `t`.
@@ -223,6 +344,48 @@ impl PySupervisor {
         Ok(PyCommand::from(&applied))
     }
 
+    /// One sample of a 3-D vehicle (SPEC §16 in 3-D, as ``auvpf run`` judges a
+    /// ``remus100-6dof`` scenario) at ``t`` (s): ``measurement`` the 12-state measurement
+    /// the controller saw (x y z φ θ ψ u v w p q r: m, rad, m/s, rad/s), ``command`` the
+    /// 3-D controller's (a :class:`Command3d`, e.g. ``Controller.step_full``'s, or
+    /// ``(F_u, F_q, F_r, n, delta, delta_r)``), ``ages`` the age of each of the 12
+    /// channels' newest sample (s, state order; default all 0), ``rudder_max`` the
+    /// rudder's limit |δ_r| (rad; default the scenario vehicle's, required for a
+    /// supervisor without a 3-D vehicle). It judges the vertical-plane part as
+    /// :meth:`step` does, the rudder in its command check (a non-finite δ_r or F_r
+    /// aborts, δ_r at its limit counts as saturated) and all 12 channels in its
+    /// watchdog. Returns the :class:`Command3d` to apply: the controller's (nominal), its
+    /// surge reduced (degraded; fly :meth:`Controller.hold` at the measured depth and
+    /// heading from the next sample, as :meth:`Controller.step_supervised` does), the
+    /// emergency ascent with F_r 0 and the rudder centred (abort).
+    #[pyo3(signature = (t, measurement, command, ages=None, rudder_max=None))]
+    fn step_3d(
+        &mut self,
+        py: Python<'_>,
+        t: f64,
+        measurement: &Bound<'_, PyAny>,
+        command: &Bound<'_, PyAny>,
+        ages: Option<&Bound<'_, PyAny>>,
+        rudder_max: Option<f64>,
+    ) -> PyResult<PyCommand3d> {
+        check_time(py, t)?;
+        let m = Measurement3d::from_values(twelve(py, "measurement", measurement)?);
+        let ages = ages_3d_of(py, ages)?;
+        let mut c = command_3d_of(py, command)?;
+        let rudder = self.rudder_bound(py, rudder_max)?;
+        if self.limits.actuators.is_none() {
+            return Err(keyed_error(
+                py,
+                "vehicle.preset",
+                "a 3-D step needs a vehicle with a propeller and stern plane (their limits \
+                 n_max, delta_max): build the supervisor of a 3-D scenario"
+                    .into(),
+            ));
+        }
+        self.decide_3d(t, &m, &ages, &mut c, rudder);
+        Ok(PyCommand3d::from(&c))
+    }
+
     /// The mode after the last step: ``"nominal"``, ``"degraded"`` or ``"abort"``
     /// (final once reached).
     #[getter]
@@ -270,8 +433,9 @@ impl PySupervisor {
         PyCommand::from(&self.inner.abort_command(&self.limits))
     }
 
-    /// The limits commands are checked against: ``{"F_u": N, "F_q": N·m}`` and on a
-    /// vehicle with actuators ``"n": rad/s``, ``"delta": rad``.
+    /// The limits commands are checked against: ``{"F_u": N, "F_q": N·m}``, on a
+    /// vehicle with actuators ``"n": rad/s``, ``"delta": rad``, and on a 3-D one the
+    /// rudder's ``"delta_r": rad``.
     #[getter]
     fn limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
@@ -280,6 +444,9 @@ impl PySupervisor {
         if let Some((n, delta)) = self.limits.actuators {
             d.set_item("n", n)?;
             d.set_item("delta", delta)?;
+        }
+        if let Some(r) = self.rudder_max {
+            d.set_item("delta_r", r)?;
         }
         Ok(d)
     }
