@@ -683,7 +683,9 @@ pub extern "C" fn auvpf_supervisor_mode_name(mode: u32) -> *const c_char {
 }
 
 /// The name of a reason code (`"none"`, `"depth_max"`, `"stale_z"`, `"frozen_theta"`, …,
-/// the `mode_reason` of the trajectory), or NULL for a code that is none.
+/// the `mode_reason` of the trajectory; a 3-D run's stale channels 30–35 `"stale_y"`,
+/// `"stale_phi"`, `"stale_psi"`, `"stale_v"`, `"stale_p"`, `"stale_r"`), or NULL for a
+/// code that is none.
 #[no_mangle]
 pub extern "C" fn auvpf_supervisor_reason_name(reason: u32) -> *const c_char {
     guard_value(ptr::null(), || {
@@ -703,7 +705,13 @@ pub extern "C" fn auvpf_supervisor_reason_name(reason: u32) -> *const c_char {
             Reason::Stale(2) => c"stale_theta",
             Reason::Stale(3) => c"stale_u",
             Reason::Stale(4) => c"stale_w",
-            Reason::Stale(_) => c"stale_q",
+            Reason::Stale(5) => c"stale_q",
+            Reason::Stale(6) => c"stale_y",
+            Reason::Stale(7) => c"stale_phi",
+            Reason::Stale(8) => c"stale_psi",
+            Reason::Stale(9) => c"stale_v",
+            Reason::Stale(10) => c"stale_p",
+            Reason::Stale(_) => c"stale_r",
             Reason::Frozen(1) => c"frozen_z",
             Reason::Frozen(_) => c"frozen_theta",
         };

@@ -186,6 +186,34 @@ fn codes_have_names() {
     );
     assert_eq!(name(auvpf_supervisor_reason_name(7)), None);
     assert_eq!(name(auvpf_supervisor_reason_name(u32::MAX)), None);
+    // A 3-D run's stale channels (codes 30–35, the trajectory's `mode_reason`) have
+    // their own names, not the last vertical channel's.
+    let three_d: Vec<_> = (30..=36)
+        .map(|code| name(auvpf_supervisor_reason_name(code)))
+        .collect();
+    let want = [
+        "stale_y",
+        "stale_phi",
+        "stale_psi",
+        "stale_v",
+        "stale_p",
+        "stale_r",
+    ];
+    assert_eq!(three_d[..6], want.map(|w| Some(w.to_string())));
+    assert_eq!(three_d[6], None);
+    assert_eq!(
+        name(auvpf_supervisor_reason_name(15)).as_deref(),
+        Some("stale_q")
+    );
+    // Every code, C's name is the core's (the run's `mode_reason` name), or none for both.
+    for code in 0..=255u8 {
+        let core = auvpf_core::supervisor::Reason::from_code(code).map(|r| r.name());
+        assert_eq!(
+            name(auvpf_supervisor_reason_name(u32::from(code))).as_deref(),
+            core,
+            "code {code}"
+        );
+    }
 }
 
 #[test]
