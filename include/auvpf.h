@@ -1116,7 +1116,9 @@ enum AuvpfStatus auvpf_controller_signals(const struct AuvpfController *controll
 
 /**
  * Builds the supervisor of the scenario's keys (validated as a scenario file is) into
- * `*out` (NULL on failure).
+ * `*out` (NULL on failure). Of a 3-D scenario (`vehicle.preset = "remus100-6dof"`) it
+ * judges with the 6-DOF vehicle's propeller, stern-plane and rudder limits, for
+ * `auvpf_controller3d_step_supervised`.
  *
  * # Safety
  * `scenario` is NULL or a live scenario; `out` is NULL or writable.
@@ -1162,7 +1164,9 @@ const char *auvpf_supervisor_mode_name(uint32_t mode);
 
 /**
  * The name of a reason code (`"none"`, `"depth_max"`, `"stale_z"`, `"frozen_theta"`, …,
- * the `mode_reason` of the trajectory), or NULL for a code that is none.
+ * the `mode_reason` of the trajectory; a 3-D run's stale channels 30–35 `"stale_y"`,
+ * `"stale_phi"`, `"stale_psi"`, `"stale_v"`, `"stale_p"`, `"stale_r"`), or NULL for a
+ * code that is none.
  */
 const char *auvpf_supervisor_reason_name(uint32_t reason);
 
@@ -1334,6 +1338,39 @@ enum AuvpfStatus auvpf_controller3d_step(struct AuvpfController3d *controller,
                                          const struct AuvpfMeasurement3d *measurement,
                                          struct AuvpfCommand3d *command,
                                          size_t size);
+
+/**
+ * One supervised sample of a 3-D vehicle (SPEC §16 in 3-D), in the order of the 3-D run
+ * loop of `auvpf run`: `auvpf_controller3d_step` on the measurement at `t` s, then the
+ * supervisor `supervisor` (`auvpf_supervisor_from_scenario` of the same 3-D scenario)
+ * judges it with `ages[12]` (the age of each channel's newest sample, s, in the
+ * measurement's order x y z φ θ ψ u v w p q r; all 0 for fresh sensors) and the rudder
+ * in its command check, and the command to apply is written to `*command` (the
+ * controller's in nominal, its surge reduced in degraded, the emergency ascent with F_r 0
+ * and the rudder centred in abort), the mode (0 nominal, 1 degraded, 2 abort) to
+ * `*mode` and the reason code to `*reason` (`auvpf_supervisor_reason_name`: 30–35 are
+ * the 3-D channels' `stale_y` … `stale_r`). In degraded mode the controller holds the
+ * depth and heading measured when it began, from the next sample, as the run does.
+ * Never allocates.
+ *
+ * Failures are those of `auvpf_controller3d_step` (the supervisor then does not step),
+ * and a vertical-plane supervisor (`AUVPF_STATUS_INVALID_ARGUMENT`, key `supervisor`).
+ *
+ * # Safety
+ * `controller` and `supervisor` are NULL or live handles not used by another thread
+ * during the call; `measurement` is NULL or readable, `ages` NULL or 12 readable
+ * doubles; `command` is NULL or points to `size` writable bytes; `mode` and `reason`
+ * NULL or writable.
+ */
+enum AuvpfStatus auvpf_controller3d_step_supervised(struct AuvpfController3d *controller,
+                                                    struct AuvpfSupervisor *supervisor,
+                                                    double t,
+                                                    const struct AuvpfMeasurement3d *measurement,
+                                                    const double *ages,
+                                                    struct AuvpfCommand3d *command,
+                                                    size_t size,
+                                                    uint32_t *mode,
+                                                    uint32_t *reason);
 
 /**
  * Forgets all internal state (observers, NTDs, reference models, guidance); the next

@@ -543,12 +543,17 @@ pub unsafe extern "C" fn auvpf_controller_signals(
 /// if (mode == 2) fprintf(stderr, "abort: %s\n", auvpf_supervisor_reason_name(reason));
 /// ```
 pub struct AuvpfSupervisor {
-    inner: Supervisor,
-    limits: CommandLimits,
+    pub(crate) inner: Supervisor,
+    pub(crate) limits: CommandLimits,
+    /// The rudder's |δ_r| bound, rad, of a 3-D scenario's vehicle (None in the vertical
+    /// plane, whose supervisor `auvpf_controller3d_step_supervised` refuses).
+    pub(crate) rudder_max: Option<f64>,
 }
 
 /// Builds the supervisor of the scenario's keys (validated as a scenario file is) into
-/// `*out` (NULL on failure).
+/// `*out` (NULL on failure). Of a 3-D scenario (`vehicle.preset = "remus100-6dof"`) it
+/// judges with the 6-DOF vehicle's propeller, stern-plane and rudder limits, for
+/// `auvpf_controller3d_step_supervised`.
 ///
 /// # Safety
 /// `scenario` is NULL or a live scenario; `out` is NULL or writable.
@@ -567,8 +572,18 @@ pub unsafe extern "C" fn auvpf_supervisor_from_scenario(
                 s.validate().map_err(|e| Failure::scenario(e, None))?;
                 let inner = Supervisor::new(s.supervisor.unwrap_or_default())
                     .map_err(|e| Failure::scenario(e.into(), None))?;
-                let limits = auvpf_sim::build::command_limits(&s);
-                Ok(AuvpfSupervisor { inner, limits })
+                let (limits, rudder_max) = if auvpf_sim::three_d::is_3d(&s) {
+                    let (limits, rudder) = auvpf_sim::three_d::supervisor_limits(&s)
+                        .map_err(|e| Failure::scenario(e, None))?;
+                    (limits, Some(rudder))
+                } else {
+                    (auvpf_sim::build::command_limits(&s), None)
+                };
+                Ok(AuvpfSupervisor {
+                    inner,
+                    limits,
+                    rudder_max,
+                })
             })
         }
     })

@@ -35,7 +35,7 @@ use crate::api::{output_size, write_sized, Versioned};
 use crate::error::{guard, guard_value, record, Failure};
 use crate::frozen::AuvpfStatus;
 use crate::handle::Names;
-use crate::keys::{give, text, AuvpfScenario};
+use crate::keys::{give, text, AuvpfScenario, AuvpfSupervisor};
 use auvpf_core::controller::Rejected;
 use auvpf_core::controller3d::Controller3d;
 use auvpf_core::signal::Signal;
@@ -294,42 +294,143 @@ pub unsafe extern "C" fn auvpf_controller3d_step(
     size: usize,
 ) -> AuvpfStatus {
     guard(|| {
-        let size = output_size::<AuvpfCommand3d>(size)?;
-        let zero = AuvpfCommand3d::default();
-        // SAFETY: forwarded from the caller (and size ≤ the caller's size).
-        unsafe { write_sized(command, size, "command", &zero) }?;
+        // SAFETY: forwarded from the caller.
+        let (cmd, size) = unsafe { step(controller, measurement, command, size) }?;
+        // SAFETY: as in `step`; the write succeeded once, so it does again.
+        unsafe { write_sized(command, size, "command", &cmd.into()) }
+    })
+}
+
+/// `auvpf_controller3d_step` up to its command: checks, the zero command written, the
+/// step taken; returns the command and the size to write it with.
+///
+/// # Safety
+/// As `auvpf_controller3d_step`'s.
+unsafe fn step(
+    controller: *mut AuvpfController3d,
+    measurement: *const AuvpfMeasurement3d,
+    command: *mut AuvpfCommand3d,
+    size: usize,
+) -> Result<(Command3d, usize), Failure<'static>> {
+    let size = output_size::<AuvpfCommand3d>(size)?;
+    let zero = AuvpfCommand3d::default();
+    // SAFETY: forwarded from the caller (and size ≤ the caller's size).
+    unsafe { write_sized(command, size, "command", &zero) }?;
+    // SAFETY: a live handle, used by this thread only (the caller's promise).
+    let c = unsafe { controller.as_mut() }.ok_or(Failure::Null("controller"))?;
+    // SAFETY: readable if non-NULL.
+    let m = unsafe { measurement.as_ref() }.ok_or(Failure::Null("measurement"))?;
+    if c.poisoned {
+        return Err(Failure::Poisoned);
+    }
+    if c.spoiled {
+        return Err(Failure::Text {
+            arg: "controller",
+            reason: "made a non-finite command at an earlier step and refuses to \
+                     step until auvpf_controller3d_reset()",
+        });
+    }
+    let m = Measurement3d::from(*m);
+    if let Some((key, value)) = MEASUREMENT_KEYS
+        .iter()
+        .zip(m.values())
+        .find(|(_, v)| !v.is_finite())
+    {
+        return Err(Failure::Measurement(Rejected::NonFinite { key, value }));
+    }
+    c.poisoned = true;
+    let cmd = c.inner.step(&m);
+    c.poisoned = false;
+    c.stepped = true;
+    if let Some((signal, value)) = first_non_finite(&c.inner) {
+        c.spoiled = true;
+        return Err(Failure::Measurement(Rejected::Unusable { signal, value }));
+    }
+    Ok((cmd, size))
+}
+
+/// One supervised sample of a 3-D vehicle (SPEC §16 in 3-D), in the order of the 3-D run
+/// loop of `auvpf run`: `auvpf_controller3d_step` on the measurement at `t` s, then the
+/// supervisor `supervisor` (`auvpf_supervisor_from_scenario` of the same 3-D scenario)
+/// judges it with `ages[12]` (the age of each channel's newest sample, s, in the
+/// measurement's order x y z φ θ ψ u v w p q r; all 0 for fresh sensors) and the rudder
+/// in its command check, and the command to apply is written to `*command` (the
+/// controller's in nominal, its surge reduced in degraded, the emergency ascent with F_r 0
+/// and the rudder centred in abort), the mode (0 nominal, 1 degraded, 2 abort) to
+/// `*mode` and the reason code to `*reason` (`auvpf_supervisor_reason_name`: 30–35 are
+/// the 3-D channels' `stale_y` … `stale_r`). In degraded mode the controller holds the
+/// depth and heading measured when it began, from the next sample, as the run does.
+/// Never allocates.
+///
+/// Failures are those of `auvpf_controller3d_step` (the supervisor then does not step),
+/// and a vertical-plane supervisor (`AUVPF_STATUS_INVALID_ARGUMENT`, key `supervisor`).
+///
+/// # Safety
+/// `controller` and `supervisor` are NULL or live handles not used by another thread
+/// during the call; `measurement` is NULL or readable, `ages` NULL or 12 readable
+/// doubles; `command` is NULL or points to `size` writable bytes; `mode` and `reason`
+/// NULL or writable.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn auvpf_controller3d_step_supervised(
+    controller: *mut AuvpfController3d,
+    supervisor: *mut AuvpfSupervisor,
+    t: f64,
+    measurement: *const AuvpfMeasurement3d,
+    ages: *const f64,
+    command: *mut AuvpfCommand3d,
+    size: usize,
+    mode: *mut u32,
+    reason: *mut u32,
+) -> AuvpfStatus {
+    guard(|| {
         // SAFETY: a live handle, used by this thread only (the caller's promise).
-        let c = unsafe { controller.as_mut() }.ok_or(Failure::Null("controller"))?;
-        // SAFETY: readable if non-NULL.
-        let m = unsafe { measurement.as_ref() }.ok_or(Failure::Null("measurement"))?;
-        if c.poisoned {
-            return Err(Failure::Poisoned);
+        let sup = unsafe { supervisor.as_mut() }.ok_or(Failure::Null("supervisor"))?;
+        if ages.is_null() {
+            return Err(Failure::Null("ages"));
         }
-        if c.spoiled {
+        if mode.is_null() || reason.is_null() {
+            return Err(Failure::Null(if mode.is_null() {
+                "mode"
+            } else {
+                "reason"
+            }));
+        }
+        let Some(rudder_max) = sup.rudder_max else {
             return Err(Failure::Text {
-                arg: "controller",
-                reason: "made a non-finite command at an earlier step and refuses to \
-                         step until auvpf_controller3d_reset()",
+                arg: "supervisor",
+                reason: "is a vertical-plane vehicle's: make it with \
+                         auvpf_supervisor_from_scenario of the 3-D scenario",
+            });
+        };
+        if !t.is_finite() {
+            return Err(Failure::Text {
+                arg: "t",
+                reason: "must be a finite time in s",
             });
         }
-        let m = Measurement3d::from(*m);
-        if let Some((key, value)) = MEASUREMENT_KEYS
-            .iter()
-            .zip(m.values())
-            .find(|(_, v)| !v.is_finite())
-        {
-            return Err(Failure::Measurement(Rejected::NonFinite { key, value }));
+        // SAFETY: forwarded from the caller.
+        let (mut cmd, size) = unsafe { step(controller, measurement, command, size) }?;
+        // SAFETY: the step above succeeded, so both are non-NULL, live and readable.
+        let (c, m) = unsafe { (&mut *controller, Measurement3d::from(*measurement)) };
+        // SAFETY: 12 readable doubles (the caller's promise).
+        let ages: [f64; 12] = unsafe { ages.cast::<[f64; 12]>().read_unaligned() };
+        let (d, hold) = auvpf_sim::three_d::supervise(
+            &mut sup.inner,
+            &sup.limits,
+            rudder_max,
+            t,
+            &m,
+            &ages,
+            &mut cmd,
+        );
+        c.inner.hold(hold);
+        // SAFETY: non-NULL and writable (the caller's promise); the command as above.
+        unsafe {
+            mode.write(d.mode as u32);
+            reason.write(u32::from(d.reason.code()));
+            write_sized(command, size, "command", &cmd.into())
         }
-        c.poisoned = true;
-        let cmd = c.inner.step(&m);
-        c.poisoned = false;
-        c.stepped = true;
-        if let Some((signal, value)) = first_non_finite(&c.inner) {
-            c.spoiled = true;
-            return Err(Failure::Measurement(Rejected::Unusable { signal, value }));
-        }
-        // SAFETY: as above; the write succeeded once, so it does again.
-        unsafe { write_sized(command, size, "command", &cmd.into()) }
     })
 }
 

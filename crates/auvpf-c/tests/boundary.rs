@@ -60,6 +60,7 @@ fn every_extern_c_function_runs_under_the_panic_guard() {
             "auvpf_controller3d_signal_unit",
             "auvpf_controller3d_signals",
             "auvpf_controller3d_step",
+            "auvpf_controller3d_step_supervised",
             "auvpf_controller_free",
             "auvpf_controller_from_scenario",
             "auvpf_controller_from_toml",
