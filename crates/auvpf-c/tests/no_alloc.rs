@@ -160,3 +160,81 @@ fn navigator_steps_do_not_allocate() {
         auvpf_scenario_free(s);
     }
 }
+
+/// The 3-D supervised step: only the handles' creation allocates; the step (nominal,
+/// degraded on a stale heading, then its refusals) allocates nothing.
+#[test]
+fn supervised_3d_steps_do_not_allocate() {
+    let name = std::ffi::CString::new("fault-remus3d-heading-dropout").unwrap();
+    let (mut s, mut c, mut sup) = (ptr::null_mut(), ptr::null_mut(), ptr::null_mut());
+    // SAFETY: a live C string, writable out pointers, handles freed once below.
+    unsafe {
+        assert_eq!(auvpf_scenario_new(name.as_ptr(), &mut s), AuvpfStatus::Ok);
+        assert_eq!(auvpf_controller3d_from_scenario(s, &mut c), AuvpfStatus::Ok);
+        assert_eq!(auvpf_supervisor_from_scenario(s, &mut sup), AuvpfStatus::Ok);
+        auvpf_scenario_free(s);
+    }
+    let mut cmd = AuvpfCommand3d::default();
+    let (mut mode, mut reason) = (0, 0);
+    let n = size_of::<AuvpfCommand3d>();
+    let before = allocations();
+    // SAFETY: live handles and locals of the sizes passed.
+    unsafe {
+        for k in 0..3_000 {
+            let t = k as f64 * 0.001;
+            let m = AuvpfMeasurement3d {
+                x: 1.5 * t,
+                z: 10.0,
+                u: 1.5,
+                ..AuvpfMeasurement3d::default()
+            };
+            let mut ages = [0.0; 12];
+            ages[5] = if k >= 1_000 { 1.5 } else { 0.0 };
+            let st = auvpf_controller3d_step_supervised(
+                c,
+                sup,
+                t,
+                &m,
+                ages.as_ptr(),
+                &mut cmd,
+                n,
+                &mut mode,
+                &mut reason,
+            );
+            assert_eq!(st, AuvpfStatus::Ok);
+        }
+        assert_eq!((mode, reason), (1, 32), "degraded, stale_psi");
+        let m = AuvpfMeasurement3d::default();
+        let st = auvpf_controller3d_step_supervised(
+            c,
+            sup,
+            3.0,
+            &m,
+            ptr::null(),
+            &mut cmd,
+            n,
+            &mut mode,
+            &mut reason,
+        );
+        assert_eq!(st, AuvpfStatus::NullPointer);
+        let bad = AuvpfMeasurement3d { psi: f64::NAN, ..m };
+        let st = auvpf_controller3d_step_supervised(
+            c,
+            sup,
+            3.0,
+            &bad,
+            [0.0; 12].as_ptr(),
+            &mut cmd,
+            n,
+            &mut mode,
+            &mut reason,
+        );
+        assert_eq!(st, AuvpfStatus::NonFiniteMeasurement);
+    }
+    assert_eq!(allocations() - before, 0);
+    // SAFETY: made above, freed once.
+    unsafe {
+        auvpf_controller3d_free(c);
+        auvpf_supervisor_free(sup);
+    }
+}
