@@ -12,8 +12,8 @@ mod common;
 use auvpf_c::*;
 use auvpf_sim::ocean::current::Current;
 use auvpf_sim::recorder::MemorySink;
-use auvpf_sim::{three_d, Scenario};
-use common::{last_error, last_key};
+use auvpf_sim::three_d;
+use common::{last_error, last_key, rust_scenario, scenario};
 use core::mem::size_of;
 use core::ptr;
 use std::ffi::{CStr, CString};
@@ -26,29 +26,6 @@ impl Drop for Handle3d {
         // SAFETY: made by a constructor below, freed once.
         unsafe { auvpf_controller3d_free(self.0) };
     }
-}
-
-/// The scenario handle of built-in `name` with `sets` (`key`, TOML literal) applied.
-fn scenario(name: &str, sets: &[(&str, &str)]) -> *mut AuvpfScenario {
-    let name = CString::new(name).unwrap();
-    let mut s = ptr::null_mut();
-    // SAFETY: live C strings and a writable out pointer.
-    unsafe {
-        assert_eq!(auvpf_scenario_new(name.as_ptr(), &mut s), AuvpfStatus::Ok);
-        for (k, v) in sets {
-            let (k, v) = (CString::new(*k).unwrap(), CString::new(*v).unwrap());
-            let st = auvpf_config_set_text(s, k.as_ptr(), v.as_ptr());
-            assert_eq!(st, AuvpfStatus::Ok, "{}", last_error());
-        }
-    }
-    s
-}
-
-/// The same scenario as the simulator loads it (`auvpf run NAME --set K=V`).
-fn rust_scenario(name: &str, sets: &[(&str, &str)]) -> Scenario {
-    let source = auvpf_sim::builtin::resolve(name).unwrap();
-    let sets: Vec<String> = sets.iter().map(|(k, v)| format!("{k}={v}")).collect();
-    Scenario::load(&source, &sets).unwrap().0
 }
 
 /// The C controller of a scenario handle (freed here).

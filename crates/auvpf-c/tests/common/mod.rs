@@ -245,3 +245,29 @@ pub fn same_as_core<C: Controller>(mut h: Handle, core: &mut C, steps: usize, wh
     }
     actuated
 }
+
+/// The scenario handle of built-in `name` with `sets` (`key`, TOML literal) applied.
+pub fn scenario(name: &str, sets: &[(&str, &str)]) -> *mut AuvpfScenario {
+    let name = std::ffi::CString::new(name).unwrap();
+    let mut s = ptr::null_mut();
+    // SAFETY: live C strings and a writable out pointer.
+    unsafe {
+        assert_eq!(auvpf_scenario_new(name.as_ptr(), &mut s), AuvpfStatus::Ok);
+        for (k, v) in sets {
+            let (k, v) = (
+                std::ffi::CString::new(*k).unwrap(),
+                std::ffi::CString::new(*v).unwrap(),
+            );
+            let st = auvpf_config_set_text(s, k.as_ptr(), v.as_ptr());
+            assert_eq!(st, AuvpfStatus::Ok, "{}", last_error());
+        }
+    }
+    s
+}
+
+/// The same scenario as the simulator loads it (`auvpf run NAME --set K=V`).
+pub fn rust_scenario(name: &str, sets: &[(&str, &str)]) -> auvpf_sim::Scenario {
+    let source = auvpf_sim::builtin::resolve(name).unwrap();
+    let sets: Vec<String> = sets.iter().map(|(k, v)| format!("{k}={v}")).collect();
+    auvpf_sim::Scenario::load(&source, &sets).unwrap().0
+}
