@@ -85,6 +85,17 @@ def check(name, r, sup, got, tel, override, sensed, degraded_t):
     assert np.any(got["mode"] == 1) and not np.any(got["mode"] == 2)
 
 
+def note(got, tel, k, c, sup, ctrl):
+    """Sample k's applied command, supervisor signals and controller telemetry."""
+    got["n_cmd"][k], got["delta_cmd"][k], got["delta_r_cmd"][k] = c.n, c.delta, c.delta_r
+    st = sup.telemetry
+    for col in ("mode", "mode_reason", "mode_t"):
+        got[col][k] = st[col]
+    t = ctrl.telemetry
+    for key in tel:
+        tel[key][k] = t[key]
+
+
 def empty(n, names):
     return {k: np.empty(n) for k in names}
 
@@ -103,16 +114,7 @@ def test_step_supervised_replays_the_3d_run_bit_for_bit(name, seconds, channel, 
     for k in range(n):
         c = ctrl.step_supervised(float(tr["t"][k]), *meas[k], ages=ages_at(tr, k, channel))
         assert isinstance(c, auvpf.Command3d)
-        got["n_cmd"][k], got["delta_cmd"][k], got["delta_r_cmd"][k] = c.n, c.delta, c.delta_r
-        st = sup.telemetry
-        got["mode"][k], got["mode_reason"][k], got["mode_t"][k] = (
-            st["mode"],
-            st["mode_reason"],
-            st["mode_t"],
-        )
-        t = ctrl.telemetry
-        for key in names:
-            tel[key][k] = t[key]
+        note(got, tel, k, c, sup, ctrl)
     check(name, r, sup, got, tel, override, sensed, degraded_t)
     if channel == "psi":
         assert sup.events[0][2] == "stale_psi"
@@ -140,16 +142,7 @@ def test_supervisor_step_3d_by_hand_replays_the_3d_run(name, seconds, channel, o
             ctrl.hold(float(m[2]), float(m[5]))
         else:
             ctrl.hold()
-        got["n_cmd"][k], got["delta_cmd"][k], got["delta_r_cmd"][k] = c.n, c.delta, c.delta_r
-        st = sup.telemetry
-        got["mode"][k], got["mode_reason"][k], got["mode_t"][k] = (
-            st["mode"],
-            st["mode_reason"],
-            st["mode_t"],
-        )
-        t = ctrl.telemetry
-        for key in names:
-            tel[key][k] = t[key]
+        note(got, tel, k, c, sup, ctrl)
     check(name, r, sup, got, tel, override, sensed, degraded_t)
 
 
