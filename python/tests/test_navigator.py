@@ -18,8 +18,11 @@ NOISE = {"x": 0.05, "z": 0.01, "theta": 0.0035, "u": 0.01, "w": 0.01, "q": 0.001
 EVERY = {"x": 20, "z": 100, "theta": 20, "u": 143, "w": 143, "q": 20}
 LATENCY = {"x": 0, "z": 0, "theta": 0, "u": 100, "w": 100, "q": 0}
 CHANNELS = ["x", "z", "theta", "u", "w", "q"]
-# Tuned to `case2`'s world as crates/auvpf-sim/tests/navigation.rs tunes it.
+# Tuned to `case2`'s world as crates/auvpf-sim/tests/navigation.rs tunes it: `ocean-nav`'s
+# filter, told the readings' noise and that this world has no waves (its sea would turn the
+# wave states on: SPEC §14's head and orbital flow, which a calm dive does not have).
 SETS = {
+    "navigation.waves.mode": "off",
     **{f"navigation.noise.{c}": s for c, s in NOISE.items()},
     **{f"navigation.process.{c}": 3.2e-4 for c in ["u", "w", "q"]},
     **{f"navigation.process.d_{c}": 0.01 for c in ["u", "w", "q"]},
