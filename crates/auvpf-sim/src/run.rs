@@ -359,6 +359,9 @@ pub struct Stepper<C> {
     /// The next sample's index.
     k: u64,
     every: u64,
+    /// Samples until the next recorded one (0: sample k is recorded): a countdown
+    /// instead of `k % every`, whose division cost more than the rest of the check.
+    until_row: u64,
     samples: u64,
     failure: Option<Failure>,
     done: bool,
@@ -441,6 +444,7 @@ where
             n: s.steps(),
             k: 0,
             every: every.max(1),
+            until_row: 0,
             samples: 0,
             failure: None,
             done: false,
@@ -633,7 +637,10 @@ where
                 self.plant.step_current(f.current_step(t));
             }
         }
-        self.navigation.applied(&cmd, measured);
+        // Without an estimator `applied` does nothing: no call on the step's path.
+        if layout.navigation {
+            self.navigation.applied(&cmd, measured);
+        }
         let tel = self.ctrl.telemetry();
         // Metrics and the error columns are the truth: with real sensors (or an
         // estimate) the controller's own errors are not; measure the true state against
@@ -677,7 +684,13 @@ where
             .into_iter()
             .find(|(_, v)| !v.is_finite())
             .filter(|_| self.supervisor.is_none());
-        if k % self.every == 0 || bad_command.is_some() {
+        let due = self.until_row == 0;
+        self.until_row = if due {
+            self.every - 1
+        } else {
+            self.until_row - 1
+        };
+        if due || bad_command.is_some() {
             let r = Row {
                 t,
                 state,
