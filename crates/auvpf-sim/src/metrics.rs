@@ -389,6 +389,7 @@ struct SignalAcc {
 }
 
 impl SignalAcc {
+    #[inline]
     fn push(&mut self, e: f64, steady: bool) {
         let a = e.abs();
         self.n += 1;
@@ -541,6 +542,9 @@ impl MetricsAccumulator {
     /// target passes the step. Without a step that is t ≥ `steady_after`; on `nominal` (step
     /// at ≈ 75 s, `steady_after` = 50 s) it is 50 s ≤ t < 75 s and t ≥ 125 s, so that the
     /// step's own transient never counts as steady-state error.
+    ///
+    /// Inlined always: as a call the run loop built the whole sample in memory for it.
+    #[inline(always)]
     pub fn push(&mut self, s: &MetricSample) {
         if s.past_step == Some(true) {
             self.step_time.get_or_insert(s.t);
