@@ -121,6 +121,8 @@ pub struct Metrics3dAccumulator {
     chi_e_los: SignalAcc,
     roll: SignalAcc,
     n: u64,
+    /// Samples in the steady window.
+    steady_n: u64,
     rudder_at_limit: u64,
 }
 
@@ -152,16 +154,17 @@ impl Metrics3dAccumulator {
         self.chi_e_los.push(chi_e_los, steady);
         self.roll.push(phi, steady);
         self.n += 1;
+        self.steady_n += u64::from(steady);
         self.rudder_at_limit += u64::from(rudder_at_limit);
     }
 
     /// The metrics so far.
     pub fn finish(&self) -> Metrics3d {
         Metrics3d {
-            cross_track: self.cross_track.finish(self.dt),
-            y_e: self.y_e.finish(self.dt),
-            chi_e_los: self.chi_e_los.finish(self.dt),
-            roll: self.roll.finish(self.dt),
+            cross_track: self.cross_track.finish(self.dt, self.n, self.steady_n),
+            y_e: self.y_e.finish(self.dt, self.n, self.steady_n),
+            chi_e_los: self.chi_e_los.finish(self.dt, self.n, self.steady_n),
+            roll: self.roll.finish(self.dt, self.n, self.steady_n),
             saturation_delta_r: self.rudder_at_limit as f64 / self.n.max(1) as f64,
         }
     }
@@ -377,13 +380,14 @@ fn raise(m: f64, a: f64) -> f64 {
     }
 }
 
+/// One signal's sums and maxima. The sample counts (all of them, and the steady ones)
+/// are the same for every signal of an accumulator: it keeps them once and gives them
+/// to [`SignalAcc::finish`].
 #[derive(Debug, Clone, Default)]
 struct SignalAcc {
-    n: u64,
     sum_abs: SafeSum,
     sum_sq: SumSq,
     max_abs: f64,
-    steady_n: u64,
     steady_sum_sq: SumSq,
     steady_max_abs: f64,
 }
@@ -392,24 +396,23 @@ impl SignalAcc {
     #[inline]
     fn push(&mut self, e: f64, steady: bool) {
         let a = e.abs();
-        self.n += 1;
         self.sum_abs.add(a);
         self.sum_sq.add(e);
         self.max_abs = raise(self.max_abs, a);
         if steady {
-            self.steady_n += 1;
             self.steady_sum_sq.add(e);
             self.steady_max_abs = raise(self.steady_max_abs, a);
         }
     }
 
-    fn finish(&self, dt: f64) -> SignalMetrics {
-        let steady = self.steady_n > 0;
+    /// The statistics of `n` samples pushed, `steady_n` of them steady, period `dt` s.
+    fn finish(&self, dt: f64, n: u64, steady_n: u64) -> SignalMetrics {
+        let steady = steady_n > 0;
         SignalMetrics {
             iae: self.sum_abs.times(dt),
-            rms: self.sum_sq.rms(self.n),
+            rms: self.sum_sq.rms(n),
             max_abs: self.max_abs,
-            steady_rms: steady.then(|| self.steady_sum_sq.rms(self.steady_n)),
+            steady_rms: steady.then(|| self.steady_sum_sq.rms(steady_n)),
             steady_max_abs: steady.then_some(self.steady_max_abs),
         }
     }
@@ -497,6 +500,8 @@ pub struct MetricsAccumulator {
     post_step: Settling,
     step_time: Option<f64>,
     n: u64,
+    /// Samples in the steady window.
+    steady_n: u64,
     effort: (SafeSum, SafeSum),
     saturated: (u64, u64),
     tv: (SafeSum, SafeSum),
@@ -524,6 +529,7 @@ impl MetricsAccumulator {
             post_step: Settling::default(),
             step_time: None,
             n: 0,
+            steady_n: 0,
             effort: (SafeSum::default(), SafeSum::default()),
             saturated: (0, 0),
             tv: (SafeSum::default(), SafeSum::default()),
@@ -558,6 +564,7 @@ impl MetricsAccumulator {
         self.x_e.push(s.x_e, steady);
         self.v_e_los.push(s.v_e_los, steady);
         self.u_err.push(s.u_err, steady);
+        self.steady_n += u64::from(steady);
         self.settling.push(s.t, s.z_e);
         match s.past_step {
             Some(false) => self.pre_step.push(s.t, s.z_e),
@@ -606,10 +613,10 @@ impl MetricsAccumulator {
         let eso = |i: usize| self.eso_sq[i].rms(self.eso_n);
         let has_step = self.pre_step.seen || self.post_step.seen;
         Metrics {
-            z_e: self.z_e.finish(self.dt),
-            x_e: self.x_e.finish(self.dt),
-            v_e_los: self.v_e_los.finish(self.dt),
-            u_err: self.u_err.finish(self.dt),
+            z_e: self.z_e.finish(self.dt, self.n, self.steady_n),
+            x_e: self.x_e.finish(self.dt, self.n, self.steady_n),
+            v_e_los: self.v_e_los.finish(self.dt, self.n, self.steady_n),
+            u_err: self.u_err.finish(self.dt, self.n, self.steady_n),
             settling_time_z_e: self.settling.finish(self.dt),
             settling_time_z_e_pre_step: if has_step {
                 self.pre_step.finish(self.dt)
