@@ -680,10 +680,13 @@ where
             }),
         });
         // A supervisor replaces a non-finite command by its abort: the run goes on.
-        let bad_command = [("F_u_cmd", tel.f_u_cmd), ("F_q_cmd", tel.f_q_cmd)]
-            .into_iter()
-            .find(|(_, v)| !v.is_finite())
-            .filter(|_| self.supervisor.is_none());
+        // (Two tests, not a search of a list: that list of names was built every sample.)
+        let bad_command = match self.supervisor {
+            Some(_) => None,
+            None if !tel.f_u_cmd.is_finite() => Some("F_u_cmd"),
+            None if !tel.f_q_cmd.is_finite() => Some("F_q_cmd"),
+            None => None,
+        };
         let due = self.until_row == 0;
         self.until_row = if due {
             self.every - 1
@@ -718,7 +721,7 @@ where
         } else {
             None
         };
-        if let Some((variable, _)) = bad_command {
+        if let Some(variable) = bad_command {
             self.failure = Some(Failure::diverged(t, variable));
         } else if let Some(f) = surfaced_at_start {
             self.failure = Some(f);
