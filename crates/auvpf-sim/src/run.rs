@@ -587,21 +587,31 @@ where
         }
         let (k, dt, layout) = (self.k, self.dt, self.layout);
         let t = k as f64 * dt;
-        let reading = match self.pending.take() {
-            Some(m) => m,
-            None => self.measure(),
+        // The paper's loop (ideal sensors; no faults, supervisor or estimator; nothing
+        // taken ahead): the reading is the true state, read in place rather than copied
+        // twice (what `measure` and `see` would return).
+        let plain = !(layout.sensors || layout.faults || layout.supervisor || layout.navigation)
+            && self.pending.is_none();
+        let (reading, seen_own);
+        let (measured, seen): (&Measurement, &Measurement) = if plain {
+            (&self.state.vehicle, &self.state.vehicle)
+        } else {
+            reading = match self.pending.take() {
+                Some(m) => m,
+                None => self.measure(),
+            };
+            seen_own = match self.pending_seen.take() {
+                Some(e) => e,
+                // Without an estimator the controller sees the reading (`see` would
+                // return it): no call on the step's path.
+                None if !layout.navigation => reading,
+                None => self
+                    .navigation
+                    .see(k, &self.state.vehicle, &reading, &self.sensors),
+            };
+            (&reading, &seen_own)
         };
-        let measured = &reading;
-        let seen = match self.pending_seen.take() {
-            Some(e) => e,
-            // Without an estimator the controller sees the reading (`see` would return
-            // it): no call on the step's path.
-            None if !layout.navigation => reading,
-            None => self
-                .navigation
-                .see(k, &self.state.vehicle, measured, &self.sensors),
-        };
-        let mut cmd = match self.ctrl.step(&seen) {
+        let mut cmd = match self.ctrl.step(seen) {
             Ok(cmd) => cmd,
             Err(rejected) => {
                 // Nothing of this sample is recorded: the controller produced no command.
@@ -620,7 +630,7 @@ where
             let d = sup.step(&Inputs {
                 t,
                 measurement: measured,
-                estimate: layout.navigation.then_some(&seen),
+                estimate: layout.navigation.then_some(seen),
                 ages: &self.ages,
                 command: &cmd,
                 limits,
@@ -628,7 +638,7 @@ where
             watch.record(t, &d, &self.state.vehicle);
             cmd = d.command;
             // Degraded holds the depth it began at, from the next sample (SPEC §16).
-            let judged = if layout.navigation { &seen } else { measured };
+            let judged = if layout.navigation { seen } else { measured };
             self.ctrl.hold_depth(d.depth_hold(judged.z));
         }
         if let Some(f) = self.faults.as_mut() {
