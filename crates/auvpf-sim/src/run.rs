@@ -359,6 +359,9 @@ pub struct Stepper<C> {
     /// The next sample's index.
     k: u64,
     every: u64,
+    /// Samples until the next recorded one (0: sample k is recorded): a countdown
+    /// instead of `k % every`, whose division cost more than the rest of the check.
+    until_row: u64,
     samples: u64,
     failure: Option<Failure>,
     done: bool,
@@ -441,6 +444,7 @@ where
             n: s.steps(),
             k: 0,
             every: every.max(1),
+            until_row: 0,
             samples: 0,
             failure: None,
             done: false,
@@ -583,21 +587,31 @@ where
         }
         let (k, dt, layout) = (self.k, self.dt, self.layout);
         let t = k as f64 * dt;
-        let reading = match self.pending.take() {
-            Some(m) => m,
-            None => self.measure(),
+        // The paper's loop (ideal sensors; no faults, supervisor or estimator; nothing
+        // taken ahead): the reading is the true state, read in place rather than copied
+        // twice (what `measure` and `see` would return).
+        let plain = !(layout.sensors || layout.faults || layout.supervisor || layout.navigation)
+            && self.pending.is_none();
+        let (reading, seen_own);
+        let (measured, seen): (&Measurement, &Measurement) = if plain {
+            (&self.state.vehicle, &self.state.vehicle)
+        } else {
+            reading = match self.pending.take() {
+                Some(m) => m,
+                None => self.measure(),
+            };
+            seen_own = match self.pending_seen.take() {
+                Some(e) => e,
+                // Without an estimator the controller sees the reading (`see` would
+                // return it): no call on the step's path.
+                None if !layout.navigation => reading,
+                None => self
+                    .navigation
+                    .see(k, &self.state.vehicle, &reading, &self.sensors),
+            };
+            (&reading, &seen_own)
         };
-        let measured = &reading;
-        let seen = match self.pending_seen.take() {
-            Some(e) => e,
-            // Without an estimator the controller sees the reading (`see` would return
-            // it): no call on the step's path.
-            None if !layout.navigation => reading,
-            None => self
-                .navigation
-                .see(k, &self.state.vehicle, measured, &self.sensors),
-        };
-        let mut cmd = match self.ctrl.step(&seen) {
+        let mut cmd = match self.ctrl.step(seen) {
             Ok(cmd) => cmd,
             Err(rejected) => {
                 // Nothing of this sample is recorded: the controller produced no command.
@@ -616,7 +630,7 @@ where
             let d = sup.step(&Inputs {
                 t,
                 measurement: measured,
-                estimate: layout.navigation.then_some(&seen),
+                estimate: layout.navigation.then_some(seen),
                 ages: &self.ages,
                 command: &cmd,
                 limits,
@@ -624,7 +638,7 @@ where
             watch.record(t, &d, &self.state.vehicle);
             cmd = d.command;
             // Degraded holds the depth it began at, from the next sample (SPEC §16).
-            let judged = if layout.navigation { &seen } else { measured };
+            let judged = if layout.navigation { seen } else { measured };
             self.ctrl.hold_depth(d.depth_hold(judged.z));
         }
         if let Some(f) = self.faults.as_mut() {
@@ -633,7 +647,10 @@ where
                 self.plant.step_current(f.current_step(t));
             }
         }
-        self.navigation.applied(&cmd, measured);
+        // Without an estimator `applied` does nothing: no call on the step's path.
+        if layout.navigation {
+            self.navigation.applied(&cmd, measured);
+        }
         let tel = self.ctrl.telemetry();
         // Metrics and the error columns are the truth: with real sensors (or an
         // estimate) the controller's own errors are not; measure the true state against
@@ -673,11 +690,20 @@ where
             }),
         });
         // A supervisor replaces a non-finite command by its abort: the run goes on.
-        let bad_command = [("F_u_cmd", tel.f_u_cmd), ("F_q_cmd", tel.f_q_cmd)]
-            .into_iter()
-            .find(|(_, v)| !v.is_finite())
-            .filter(|_| self.supervisor.is_none());
-        if k % self.every == 0 || bad_command.is_some() {
+        // (Two tests, not a search of a list: that list of names was built every sample.)
+        let bad_command = match self.supervisor {
+            Some(_) => None,
+            None if !tel.f_u_cmd.is_finite() => Some("F_u_cmd"),
+            None if !tel.f_q_cmd.is_finite() => Some("F_q_cmd"),
+            None => None,
+        };
+        let due = self.until_row == 0;
+        self.until_row = if due {
+            self.every - 1
+        } else {
+            self.until_row - 1
+        };
+        if due || bad_command.is_some() {
             let r = Row {
                 t,
                 state,
@@ -705,7 +731,7 @@ where
         } else {
             None
         };
-        if let Some((variable, _)) = bad_command {
+        if let Some(variable) = bad_command {
             self.failure = Some(Failure::diverged(t, variable));
         } else if let Some(f) = surfaced_at_start {
             self.failure = Some(f);
