@@ -324,10 +324,22 @@ impl SixDofPlant {
         cmd: &Fins,
         v_c: Option<&[f64; 3]>,
     ) -> Result<SixDofStep, SixDofFailure> {
+        self.integrate(k, s, |y| self.derivative(y, cmd, v_c))
+    }
+
+    /// One sample from `s` at sample `k` by RK4 (`substeps` steps) of the state
+    /// derivative `rhs`, checked before and after (the |θ| > 80° refusal, finiteness).
+    #[inline(always)]
+    fn integrate(
+        &self,
+        k: u64,
+        s: &SixDofPlantState,
+        rhs: impl Fn(&[f64; 15]) -> [f64; 15],
+    ) -> Result<SixDofStep, SixDofFailure> {
         let t = k as f64 * self.sample_time;
         check(t, s)?;
         let y0 = s.to_array();
-        let rhs = |_: &(), y: &[f64; 15]| self.derivative(y, cmd, v_c);
+        let rhs = |_: &(), y: &[f64; 15]| rhs(y);
         let k1 = rhs(&(), &y0);
         let h = self.sample_time / f64::from(self.substeps);
         let mut y = rk4::step_split(|_| (), rhs, t, &y0, &k1, h);
@@ -360,23 +372,7 @@ impl SixDofPlant {
         if sea.loads.is_none() && sea.orbital.is_none() {
             return self.step_in(k, s, cmd, sea.current.as_ref());
         }
-        let t = k as f64 * self.sample_time;
-        check(t, s)?;
-        let y0 = s.to_array();
-        let rhs = |_: &(), y: &[f64; 15]| self.derivative_at_sea(y, cmd, sea);
-        let k1 = rhs(&(), &y0);
-        let h = self.sample_time / f64::from(self.substeps);
-        let mut y = rk4::step_split(|_| (), rhs, t, &y0, &k1, h);
-        for _ in 1..self.substeps {
-            let k = rhs(&(), &y);
-            y = rk4::step_split(|_| (), rhs, t, &y, &k, h);
-        }
-        let next = SixDofPlantState::from_array(&y);
-        check(t + self.sample_time, &next)?;
-        Ok(SixDofStep {
-            accel: core::array::from_fn(|i| k1[6 + i]),
-            next,
-        })
+        self.integrate(k, s, |y| self.derivative_at_sea(y, cmd, sea))
     }
 }
 
