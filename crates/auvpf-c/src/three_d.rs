@@ -39,7 +39,7 @@ use crate::keys::{give, text, AuvpfScenario, AuvpfSupervisor};
 use auvpf_core::controller::Rejected;
 use auvpf_core::controller3d::Controller3d;
 use auvpf_core::signal::Signal;
-use auvpf_core::state3d::{Command3d, Measurement3d};
+use auvpf_core::state3d::{Command3d, Measurement3d, State3d};
 use auvpf_core::{ParamError, Violation};
 use auvpf_sim::controllers::AnyController3d;
 use auvpf_sim::load::Source;
@@ -60,22 +60,6 @@ pub struct AuvpfMeasurement3d {
     pub x: f64, pub y: f64, pub z: f64, pub phi: f64, pub theta: f64, pub psi: f64,
     pub u: f64, pub v: f64, pub w: f64, pub p: f64, pub q: f64, pub r: f64,
 }
-
-/// The measurement fields' keys, in the order of [`AuvpfMeasurement3d`].
-const MEASUREMENT_KEYS: [&str; 12] = [
-    "measurement.x",
-    "measurement.y",
-    "measurement.z",
-    "measurement.phi",
-    "measurement.theta",
-    "measurement.psi",
-    "measurement.u",
-    "measurement.v",
-    "measurement.w",
-    "measurement.p",
-    "measurement.q",
-    "measurement.r",
-];
 
 impl From<AuvpfMeasurement3d> for Measurement3d {
     fn from(m: AuvpfMeasurement3d) -> Self {
@@ -331,7 +315,7 @@ unsafe fn step(
         });
     }
     let m = Measurement3d::from(*m);
-    if let Some((key, value)) = MEASUREMENT_KEYS
+    if let Some((key, value)) = State3d::MEASUREMENT_KEYS
         .iter()
         .zip(m.values())
         .find(|(_, v)| !v.is_finite())

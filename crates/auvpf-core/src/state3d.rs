@@ -44,6 +44,23 @@ impl State3d {
         "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r",
     ];
 
+    /// The keys a front end names when a measured field is refused (`measurement.x` …),
+    /// in the order of [`State3d::NAMES`].
+    pub const MEASUREMENT_KEYS: [&'static str; 12] = [
+        "measurement.x",
+        "measurement.y",
+        "measurement.z",
+        "measurement.phi",
+        "measurement.theta",
+        "measurement.psi",
+        "measurement.u",
+        "measurement.v",
+        "measurement.w",
+        "measurement.p",
+        "measurement.q",
+        "measurement.r",
+    ];
+
     /// Values in the order of [`State3d::NAMES`].
     #[inline]
     pub fn values(&self) -> [f64; 12] {
@@ -154,6 +171,13 @@ pub struct Command3d {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn each_measurement_key_names_its_state() {
+        for (key, name) in State3d::MEASUREMENT_KEYS.iter().zip(State3d::NAMES) {
+            assert_eq!(key.strip_prefix("measurement."), Some(name));
+        }
+    }
 
     #[test]
     fn values_round_trip_and_the_vertical_part() {

@@ -23,29 +23,13 @@ use crate::supervisor::PySupervisor;
 use auvpf_core::controller::{Command, Controller, Measurement, Telemetry};
 use auvpf_core::controller3d::Controller3d;
 use auvpf_core::signal::{Signal, Signals};
-use auvpf_core::state3d::{Command3d, Measurement3d};
+use auvpf_core::state3d::{Command3d, Measurement3d, State3d};
 use auvpf_sim::build::{self, AnyController};
 use auvpf_sim::controllers::AnyController3d;
 use auvpf_sim::navigation::NavigationKind;
 use auvpf_sim::paths::AnyPath3;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-
-/// The measurement fields of a 3-D controller, keys of its refusals.
-const KEYS_3D: [&str; 12] = [
-    "measurement.x",
-    "measurement.y",
-    "measurement.z",
-    "measurement.phi",
-    "measurement.theta",
-    "measurement.psi",
-    "measurement.u",
-    "measurement.v",
-    "measurement.w",
-    "measurement.p",
-    "measurement.q",
-    "measurement.r",
-];
 
 /// The law a controller runs: in the vertical plane or in 3-D.
 // The vertical-plane controller stays inline, as it was before 3-D came: its step (the
@@ -140,7 +124,11 @@ impl PyController {
                 "made a non-finite command at an earlier step; call reset() first".into(),
             ));
         }
-        if let Some((key, value)) = KEYS_3D.iter().zip(values).find(|(_, v)| !v.is_finite()) {
+        if let Some((key, value)) = State3d::MEASUREMENT_KEYS
+            .iter()
+            .zip(values)
+            .find(|(_, v)| !v.is_finite())
+        {
             let r = auvpf_core::controller::Rejected::NonFinite { key, value };
             return Err(crate::errors::measurement_error(py, &r));
         }
