@@ -572,16 +572,11 @@ unsafe fn signal_text(
         record(&Failure::Null("controller"));
         return ptr::null();
     };
-    match c.names.signals.get(index) {
-        Some(pair) => pick(pair),
-        None => {
-            record(&Failure::Text {
-                arg: "index",
-                reason: "is not below auvpf_controller3d_signal_count()",
-            });
-            ptr::null()
-        }
-    }
+    c.names.signal_text(
+        index,
+        "is not below auvpf_controller3d_signal_count()",
+        pick,
+    )
 }
 
 /// Writes every signal's value at the last step (0 before the first) to `values`, in
