@@ -38,28 +38,6 @@ pub(crate) struct Names {
     pub(crate) signals: Vec<(CString, CString)>,
 }
 
-impl Names {
-    /// `pick` of signal `index`'s (name, unit), or NULL with a recorded error saying the
-    /// index is not below `count` (the C function that gives the count).
-    pub(crate) fn signal_text(
-        &self,
-        index: usize,
-        count: &'static str,
-        pick: impl FnOnce(&(CString, CString)) -> *const std::ffi::c_char,
-    ) -> *const std::ffi::c_char {
-        match self.signals.get(index) {
-            Some(pair) => pick(pair),
-            None => {
-                crate::error::record(&crate::error::Failure::Text {
-                    arg: "index",
-                    reason: count,
-                });
-                std::ptr::null()
-            }
-        }
-    }
-}
-
 impl AuvpfController {
     /// A handle around `inner`.
     pub(crate) fn new(inner: AnyController) -> Self {

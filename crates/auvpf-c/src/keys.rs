@@ -479,8 +479,34 @@ unsafe fn signal_text(
         record(&Failure::Null("controller"));
         return ptr::null();
     };
-    c.names
-        .signal_text(index, "is not below auvpf_controller_signal_count()", pick)
+    names_signal_text(
+        &c.names,
+        index,
+        "is not below auvpf_controller_signal_count()",
+        pick,
+    )
+}
+
+/// `pick` of signal `index`'s (name, unit) in `names`, or NULL with a recorded error
+/// saying the index is not below `count` (the C function that gives the count). Shared by
+/// the vertical and the 3-D handle; it lives here, not on `Names`, because `error`
+/// already imports `handle`.
+pub(crate) fn names_signal_text(
+    names: &crate::handle::Names,
+    index: usize,
+    count: &'static str,
+    pick: impl FnOnce(&(std::ffi::CString, std::ffi::CString)) -> *const c_char,
+) -> *const c_char {
+    match names.signals.get(index) {
+        Some(pair) => pick(pair),
+        None => {
+            record(&Failure::Text {
+                arg: "index",
+                reason: count,
+            });
+            ptr::null()
+        }
+    }
 }
 
 /// Writes every signal's value at the last step (0 before the first) to `values`, in

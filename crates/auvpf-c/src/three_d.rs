@@ -572,7 +572,8 @@ unsafe fn signal_text(
         record(&Failure::Null("controller"));
         return ptr::null();
     };
-    c.names.signal_text(
+    crate::keys::names_signal_text(
+        &c.names,
         index,
         "is not below auvpf_controller3d_signal_count()",
         pick,
