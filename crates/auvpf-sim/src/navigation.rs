@@ -178,6 +178,33 @@ impl SeaFigures {
     }
 }
 
+impl SeaFigures {
+    /// [`SeaFigures::of`], remembered for the last sea asked: `Scenario::load` builds the
+    /// navigator to check it, so a key sweep or a campaign resolves one sea thousands of
+    /// times, and each `of` inverts the spectrum at 4 000 quantiles (about 20 ms). The
+    /// figures are a pure function of the inputs' bits, which are the memo's key, so the
+    /// result is the same bits either way.
+    fn remembered(waves: &WaveParams, depth: f64, speed: f64) -> Self {
+        use std::sync::Mutex;
+        type Key = (crate::ocean::SpectrumKind, [u64; 5]);
+        static LAST: Mutex<Option<(Key, SeaFigures)>> = Mutex::new(None);
+        let key = (
+            waves.spectrum,
+            [waves.hs, waves.tp, waves.heading, depth, speed].map(f64::to_bits),
+        );
+        // A poisoned memo only lost its entry: the figures are recomputed.
+        let mut last = LAST.lock().unwrap_or_else(|p| p.into_inner());
+        if let Some((k, f)) = *last {
+            if k == key {
+                return f;
+            }
+        }
+        let f = Self::of(waves, depth, speed);
+        *last = Some((key, f));
+        f
+    }
+}
+
 /// `navigation.waves` resolved against the sea: `auto` to `off` or `on`, and every
 /// figure left 0 of a model that is on taken from the sea.
 fn resolve_waves(mut m: WaveModel, sea: &Sea) -> Result<WaveModel, ScenarioError> {
@@ -202,7 +229,7 @@ fn resolve_waves(mut m: WaveModel, sea: &Sea) -> Result<WaveModel, ScenarioError
     if !waves.is_calm() {
         let depth = if m.depth == 0.0 { sea.depth } else { m.depth };
         let speed = if m.speed == 0.0 { sea.speed } else { m.speed };
-        let f = SeaFigures::of(waves, depth.max(0.0), speed.max(0.0));
+        let f = SeaFigures::remembered(waves, depth.max(0.0), speed.max(0.0));
         let auto = m.mode == WaveMode::Auto;
         if m.omega == 0.0 {
             m.omega = f.omega;
@@ -586,6 +613,40 @@ impl Stats {
             reacquired: per(|c| c.reacquired),
             dropped: per(|c| c.dropped),
             resets: self.resets,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The memo answers each sea with that sea's figures, bit for bit, when seas and
+    /// depths alternate (every input is in its key: a stale entry would show here).
+    #[test]
+    fn remembered_figures_are_the_figures_of_the_sea_asked() {
+        let a = WaveParams {
+            hs: 2.0,
+            tp: 8.0,
+            ..WaveParams::default()
+        };
+        let b = WaveParams { tp: 9.0, ..a };
+        let c = WaveParams {
+            spectrum: crate::ocean::SpectrumKind::Pm,
+            ..a
+        };
+        for (w, depth, speed) in [
+            (&a, 10.0, 1.5),
+            (&b, 10.0, 1.5),
+            (&a, 10.0, 1.5),
+            (&a, 11.0, 1.5),
+            (&a, 11.0, 1.0),
+            (&c, 11.0, 1.0),
+        ] {
+            let got = SeaFigures::remembered(w, depth, speed);
+            let want = SeaFigures::of(w, depth, speed);
+            let bits = |f: SeaFigures| [f.head_sd, f.omega, f.along, f.heave].map(f64::to_bits);
+            assert_eq!(bits(got), bits(want), "{w:?} at {depth} m, {speed} m/s");
         }
     }
 }
