@@ -23,6 +23,7 @@ pub mod disturbance;
 pub mod elementary;
 pub mod error;
 pub mod external;
+pub mod external3d;
 pub mod faults;
 pub mod gauss_markov;
 pub mod groups;

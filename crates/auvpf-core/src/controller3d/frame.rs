@@ -219,6 +219,17 @@ impl<L: Law3d, P: Path3> PathFollower3d<L, P> {
         self.guidance.evaluate(&self.followed(), m, &trig)
     }
 
+    /// The virtual target's ω the next step will use, path units.
+    pub fn omega(&self) -> f64 {
+        self.guidance.omega()
+    }
+
+    /// The law, to change the inputs of a law driven from outside between samples (the
+    /// simulator's `external3d` laws hold the command they are given).
+    pub fn law_mut(&mut self) -> &mut L {
+        &mut self.law
+    }
+
     /// The depth and heading hold in force, if any.
     pub fn held(&self) -> Option<DepthHeadingHold> {
         self.hold
