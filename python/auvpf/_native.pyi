@@ -32,6 +32,7 @@ __all__ = [
     "_Env",
     "_VecEnv",
     "_OBSERVATION",
+    "_OBSERVATION_3D",
     "_SEED_KEYS",
     "__version__",
 ]
@@ -453,6 +454,8 @@ def _rust_reference_seconds(
 
 #: The observation entries of :class:`_Env` and :class:`_VecEnv`, in order.
 _OBSERVATION: List[str]
+#: The observation entries on a 3-D scenario, in order.
+_OBSERVATION_3D: List[str]
 #: The scenario keys a gym seed sets.
 _SEED_KEYS: List[str]
 
@@ -471,6 +474,7 @@ class _Env:
         w_z: float = 1.0,
         w_u: float = 0.0,
         w_q: float = 0.0,
+        w_r: float = 0.0,
         w_fail: float = 100.0,
     ) -> "_Env": ...
     def reset(self, seed: int) -> npt.NDArray[np.float64]:
@@ -479,12 +483,16 @@ class _Env:
         self, action: npt.NDArray[np.float64]
     ) -> Tuple[npt.NDArray[np.float64], float, bool, bool, str, float]:
         """(observation, reward, terminated, truncated, status, t)."""
-    def inputs(self) -> Tuple[Tuple[float, float], Tuple[float, float]]:
-        """((F_u, F_q) applied, (F_u_cmd, F_q_cmd) demanded) at the last sample."""
+    def inputs(self) -> Tuple[List[float], List[float]]:
+        """([F_u, F_q] applied, [F_u_cmd, F_q_cmd] demanded) at the last sample; in 3-D
+        with F_r and F_r_cmd."""
     def truth(self) -> Tuple[List[float], List[float]]:
-        """The true state and the true errors (x_e, z_e, v_e) at the coming sample."""
+        """The true state and the true errors (x_e, z_e, v_e; in 3-D x_e, y_e, z_e) at the
+        coming sample."""
     def describe(self) -> Tuple[float, float, float, float, int]:
         """(F̄_u, F̄_q, T, duration, round(duration/T))."""
+    def layout(self) -> Tuple[List[str], Optional[float]]:
+        """(the observation's names, F̄_r or None on a vertical-plane scenario)."""
 
 @final
 class _VecEnv:
@@ -502,6 +510,7 @@ class _VecEnv:
         w_z: float = 1.0,
         w_u: float = 0.0,
         w_q: float = 0.0,
+        w_r: float = 0.0,
         w_fail: float = 100.0,
         threads: Optional[int] = None,
     ) -> "_VecEnv": ...
@@ -521,4 +530,6 @@ class _VecEnv:
         rewards, terminated, truncated, t)."""
     def describe(self) -> Tuple[float, float, float, float, int]:
         """(F̄_u, F̄_q, T, duration, round(duration/T))."""
+    def layout(self) -> Tuple[List[str], Optional[float]]:
+        """(the observation's names, F̄_r or None on a vertical-plane scenario)."""
     def __len__(self) -> int: ...

@@ -1,5 +1,5 @@
-"""Gymnasium environments of auvpf: path following in the vertical plane, for learning
-and benchmarking controllers (needs the optional dependency ``gymnasium``:
+"""Gymnasium environments of auvpf: path following in the vertical plane and in 3-D, for
+learning and benchmarking controllers (needs the optional dependency ``gymnasium``:
 ``pip install './python[gym]'``).
 
 >>> import gymnasium, auvpf.gym
@@ -7,6 +7,11 @@ and benchmarking controllers (needs the optional dependency ``gymnasium``:
 >>> obs, info = env.reset(seed=1)
 >>> obs.shape
 (10,)
+>>> env3d = gymnasium.make("PathFollowing-v0", scenario="remus-helix", residual=True)
+>>> env3d.observation_space.shape, env3d.action_space.shape
+((19,), (3,))
+>>> round(env3d.unwrapped.limits[2], 2)  # F̄_r, N·m
+3.62
 
 Importing the module registers ``PathFollowing-v0`` (entry point
 :class:`PathFollowingEnv`, vector entry point :class:`PathFollowingVecEnv`, for
@@ -15,7 +20,11 @@ Importing the module registers ``PathFollowing-v0`` (entry point
 **The simulation** is the ``auvpf run`` of the scenario (any built-in name or TOML path,
 with ``set=`` overrides as the CLI's ``--set``): its plant, sea, sensors, path and sample
 time T, stepped in Rust a sample at a time with the command supplied from outside
-(``auvpf_sim::external``). One step holds the action for ``action_repeat`` samples.
+(``auvpf_sim::external``; on a 3-D scenario, ``vehicle.preset = "remus100-6dof"`` as
+``remus-helix``, ``remus-lawnmower``, ``remus-mss-waypoints``, ``remus-lawnmower-sea``,
+the 6-DOF loop of SPEC §17, ``auvpf_sim::external3d``). One step holds the action for
+``action_repeat`` samples. Everything below is the vertical plane's; **3-D** says what
+differs on a 3-D scenario.
 
 **Action** (``Box(-1, 1, (2,), float64)``, clipped): ``a = (a_u, a_q)``.
 
@@ -27,6 +36,12 @@ time T, stepped in Rust a sample at a time with the command supplied from outsid
   added before the saturation; Controller 1's observers see the inputs applied. A zero
   action is ``auvpf run SCENARIO --set controller.kind=eso-ntd-backstepping`` bit for
   bit, with the seed's ``--set`` (:func:`seed_overrides`).
+- **3-D**: ``Box(-1, 1, (3,), float64)``, ``a = (a_u, a_q, a_r)``: the yaw torque
+  ``F_r = a_r·F̄_r`` (N·m) joins, F̄_r = |N_uuδr|·max(u_d, 0.5)²·δ_r,max the rudder's
+  torque at its angle limit at the desired speed u_d (``limits[2]``; 3.62 N·m on the
+  REMUS 100); F_u and F_q are limited as in the plane, the three are allocated to
+  propeller, stern plane and rudder (whose angle limit bounds F_r). ``residual=True``
+  offsets Controller 1 in 3-D (both planes, SPEC §17) by ``a·residual_scale·F̄``.
 
 **Observation** (``Box(-inf, inf, (10,), float64)``), :data:`OBSERVATION` in order: the
 measurement the controller reads, ``x, z`` (m, z down), ``theta`` (rad, nose-up), ``u, w``
@@ -35,18 +50,30 @@ measurement the controller reads, ``x, z`` (m, z down), ``theta`` (rad, nose-up)
 virtual target ω_k: ``x_e, z_e`` (m), ``v_e`` (rad), Eq. 3, and ``v_e_tilde`` =
 v_e − v_LOS (rad, Eq. 8). With a navigation filter (``[navigation]``, e.g. ``ocean-nav``)
 the controller reads the filter's estimate, and so does the observation.
+**3-D**: ``Box(-inf, inf, (19,), float64)``, :data:`OBSERVATION_3D` in order: the 12-state
+measurement ``x, y, z`` (m, z down), ``phi, theta, psi`` (rad, zyx Euler angles), ``u, v,
+w`` (m/s), ``p, q, r`` (rad/s) (the ``*_meas`` columns with sensors), then the 3-D errors
+of the measurement against the virtual target ``x_e, y_e, z_e`` (m, SPEC §17's frame:
+y_e to starboard of the path, z_e below it), the vertical course error ``v_e`` and
+``v_e_tilde`` = v_e − v_LOS, the horizontal course error ``chi_e`` = χ − π_h and
+``chi_e_tilde`` = χ_e − χ_LOS (rad, wrapped). ``env.observation_names`` is the list of
+either shape.
 
 **Reward** of a step over the samples k it holds the action:
 ``−Σ_k T·(w_z·|z_e(k+1)| + w_u·(F_u,k/F̄_u)² + w_q·(F_q,k/F̄_q)²) − w_fail·[terminated]``,
 z_e the *true* cross-track error (m, the ``z_e`` column of ``trajectory.csv``), F the
 applied (saturated) inputs; an episode's return is minus the time integral of the cost.
 Weights ``reward_weights={"z_e": 1.0, "F_u": 0.01, "F_q": 0.01, "failure": 100.0}``
-by default (:data:`DEFAULT_WEIGHTS`).
+by default (:data:`DEFAULT_WEIGHTS`). **3-D**: the *true* cross-track distance
+√(y_e² + z_e²) (m, from the ``y_e`` and ``z_e`` columns) replaces |z_e| under ``w_z``,
+and ``w_r·(F_r,k/F̄_r)²`` joins the cost (weight ``"F_r"``, which a vertical-plane
+environment ignores).
 
 **Episode end**: ``terminated`` when the state or the command becomes non-finite (the
 run's ``failed``) or the hull breaks the surface (``ocean.surface = "stop"``, the run's
 ``surfaced``) or the scenario's supervisor (``[supervisor]``) enters abort, its emergency
-ascent (``aborted``); the observation is then the last one before the failure.
+ascent (``aborted``); the observation is then the last one before the failure. In 3-D
+the pitch limit |θ| > 80° (SPEC §17, the run's ``failed``) is ``diverged`` too.
 ``truncated`` after round(duration/T) samples: the last observation is the state at
 t = duration.
 ``info``: ``{"t": s, "status": "running" | "truncated" | "diverged" | "surfaced" | "aborted"}``.
@@ -82,19 +109,30 @@ from ._native import Scenario
 __all__ = [
     "DEFAULT_WEIGHTS",
     "OBSERVATION",
+    "OBSERVATION_3D",
     "SEED_KEYS",
     "PathFollowingEnv",
     "PathFollowingVecEnv",
     "seed_overrides",
 ]
 
-#: The observation's entries, in order (units in the module's doc).
+#: The observation's entries on a vertical-plane scenario, in order (units in the
+#: module's doc).
 OBSERVATION: List[str] = list(_native._OBSERVATION)
+#: The observation's entries on a 3-D scenario, in order (units in the module's doc).
+OBSERVATION_3D: List[str] = list(_native._OBSERVATION_3D)
 #: The scenario keys a seed sets: every random source.
 SEED_KEYS: List[str] = list(_native._SEED_KEYS)
-#: The reward's weights: ``z_e`` per m·s, ``F_u`` and ``F_q`` per s on the squared
-#: normalised inputs, ``failure`` once on termination.
-DEFAULT_WEIGHTS: Dict[str, float] = {"z_e": 1.0, "F_u": 0.01, "F_q": 0.01, "failure": 100.0}
+#: The reward's weights: ``z_e`` per m·s (in 3-D on the cross-track distance), ``F_u``,
+#: ``F_q`` and ``F_r`` (3-D only) per s on the squared normalised inputs, ``failure`` once
+#: on termination.
+DEFAULT_WEIGHTS: Dict[str, float] = {
+    "z_e": 1.0,
+    "F_u": 0.01,
+    "F_q": 0.01,
+    "F_r": 0.01,
+    "failure": 100.0,
+}
 
 _MAX_SEED = 2**63 - 1
 _ScenarioLike = Union[str, "os.PathLike[str]", Scenario]
@@ -127,6 +165,7 @@ def _native_options(
         w_z=w["z_e"],
         w_u=w["F_u"],
         w_q=w["F_q"],
+        w_r=w["F_r"],
         w_fail=w["failure"],
     )
 
@@ -142,9 +181,9 @@ def _check_seed(seed: int) -> int:
     return int(seed)
 
 
-def _spaces() -> Tuple["spaces.Space[_Array]", "spaces.Space[_Array]"]:
-    obs = spaces.Box(-np.inf, np.inf, (len(OBSERVATION),), np.float64)
-    act = spaces.Box(-1.0, 1.0, (2,), np.float64)
+def _spaces(names: Sequence[str], actions: int) -> Tuple["spaces.Space[_Array]", "spaces.Space[_Array]"]:
+    obs = spaces.Box(-np.inf, np.inf, (len(names),), np.float64)
+    act = spaces.Box(-1.0, 1.0, (actions,), np.float64)
     return cast("spaces.Space[_Array]", obs), cast("spaces.Space[_Array]", act)
 
 
@@ -180,8 +219,9 @@ class PathFollowingEnv(gymnasium.Env[_Array, _Array]):
             scenario, set=set, **_native_options(residual, residual_scale, action_repeat, reward_weights)
         )
         self.limits, self.sample_time, self.duration, self.transitions = _describe(self._env)
+        self.observation_names, self.three_d = _layout(self._env)
         self.residual = bool(residual)
-        self.observation_space, self.action_space = _spaces()
+        self.observation_space, self.action_space = _spaces(self.observation_names, len(self.limits))
         self.seed_used: Optional[int] = None
 
     def reset(
@@ -196,16 +236,19 @@ class PathFollowingEnv(gymnasium.Env[_Array, _Array]):
 
     def step(self, action: Any) -> Tuple[_Array, SupportsFloat, bool, bool, Dict[str, Any]]:
         """Holds ``action`` for ``action_repeat`` samples."""
-        a = np.asarray(action, dtype=np.float64).reshape(2)
+        a = np.asarray(action, dtype=np.float64).reshape(len(self.limits))
         obs, reward, terminated, truncated, status, t = self._env.step(a)
         return obs, reward, terminated, truncated, {"t": t, "status": status}
 
-    def inputs(self) -> Tuple[Tuple[float, float], Tuple[float, float]]:
-        """((F_u, F_q) applied, (F_u_cmd, F_q_cmd) demanded) at the last sample, N and N·m."""
-        return self._env.inputs()
+    def inputs(self) -> Tuple[Tuple[float, ...], Tuple[float, ...]]:
+        """((F_u, F_q) applied, (F_u_cmd, F_q_cmd) demanded) at the last sample, N and N·m;
+        in 3-D (F_u, F_q, F_r) and (F_u_cmd, F_q_cmd, F_r_cmd)."""
+        applied, demanded = self._env.inputs()
+        return tuple(applied), tuple(demanded)
 
     def truth(self) -> Tuple[List[float], List[float]]:
-        """The true state (x, z, θ, u, w, q) and true errors (x_e, z_e, v_e) now."""
+        """The true state (x, z, θ, u, w, q) and true errors (x_e, z_e, v_e) now; in 3-D the
+        12 states (x y z φ θ ψ u v w p q r) and (x_e, y_e, z_e)."""
         state, errors = self._env.truth()
         return list(state), list(errors)
 
@@ -247,12 +290,15 @@ class PathFollowingVecEnv(VectorEnv[_Array, _Array, "npt.NDArray[Any]"]):
         )
         self.num_envs = int(num_envs)
         self.limits, self.sample_time, self.duration, self.transitions = _describe(self._vec)
-        self.single_observation_space, self.single_action_space = _spaces()
+        self.observation_names, self.three_d = _layout(self._vec)
+        self.single_observation_space, self.single_action_space = _spaces(
+            self.observation_names, len(self.limits)
+        )
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self._rngs: List[Optional[np.random.Generator]] = [None] * self.num_envs
         self._autoreset = np.zeros(self.num_envs, dtype=bool)
-        self._zeros = np.zeros((self.num_envs, 2))
+        self._zeros = np.zeros((self.num_envs, len(self.limits)))
 
     def _seed_of(self, i: int, seed: Optional[int]) -> int:
         if seed is not None:
@@ -284,7 +330,7 @@ class PathFollowingVecEnv(VectorEnv[_Array, _Array, "npt.NDArray[Any]"]):
         self, actions: Any
     ) -> Tuple[_Array, "npt.NDArray[Any]", "npt.NDArray[Any]", "npt.NDArray[Any]", Dict[str, Any]]:
         """One step of every copy (the copies that ended last step are reset instead)."""
-        a = np.ascontiguousarray(actions, dtype=np.float64).reshape(self.num_envs, 2)
+        a = np.ascontiguousarray(actions, dtype=np.float64).reshape(self.num_envs, len(self.limits))
         mask = self._autoreset
         seeds = np.zeros(self.num_envs, dtype=np.uint64)
         for i in np.flatnonzero(mask):
@@ -294,9 +340,19 @@ class PathFollowingVecEnv(VectorEnv[_Array, _Array, "npt.NDArray[Any]"]):
         return obs, rewards, terminated, truncated, {"t": t, "_t": np.ones(self.num_envs, dtype=bool)}
 
 
-def _describe(native: Any) -> Tuple[Tuple[float, float], float, float, int]:
+def _describe(native: Any) -> Tuple[Tuple[float, ...], float, float, int]:
+    """(F̄_u, F̄_q) or in 3-D (F̄_u, F̄_q, F̄_r), T, duration, round(duration/T)."""
     f_u, f_q, sample_time, duration, steps = native.describe()
-    return (f_u, f_q), sample_time, duration, steps
+    _, f_r = native.layout()
+    limits = (f_u, f_q) if f_r is None else (f_u, f_q, f_r)
+    return limits, sample_time, duration, steps
+
+
+def _layout(native: Any) -> Tuple[List[str], bool]:
+    """The observation's names (:data:`OBSERVATION` or :data:`OBSERVATION_3D`) and whether
+    the scenario is 3-D."""
+    names, f_r = native.layout()
+    return list(names), f_r is not None
 
 
 if "PathFollowing-v0" not in gymnasium.registry:

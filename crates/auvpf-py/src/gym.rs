@@ -4,16 +4,22 @@
 //!
 //! One environment is one [`ExternalRun`] (`auvpf_sim::external`): the simulator's own
 //! run loop with the command, or an offset on Controller 1's, supplied at each sample.
+//! On a 3-D scenario (`vehicle.preset = "remus100-6dof"`, SPEC §17) it is one
+//! [`ExternalRun3d`] (`auvpf_sim::external3d`), the 3-D loop's likewise.
 //! This module adds only what a learning environment needs around it:
-//! - the action, two numbers in [−1, 1] (clipped), scaled to newtons: (F_u, F_q) =
-//!   a · (F̄_u, F̄_q), the vehicle's limits, or a · `residual_scale` · (F̄_u, F̄_q) on top
-//!   of Controller 1's demand;
-//! - the observation [`OBSERVATION`]: the measurement the controller reads and the
-//!   guidance's errors on it;
+//! - the action, two numbers in [−1, 1] (three in 3-D; clipped), scaled to newtons:
+//!   (F_u, F_q) = a · (F̄_u, F̄_q), the vehicle's limits, (F_u, F_q, F_r) = a · (F̄_u, F̄_q,
+//!   F̄_r) in 3-D with F̄_r the rudder's torque at its angle limit and u_d
+//!   ([`ExternalRun3d::rudder_limit`]), or a · `residual_scale` · F̄ on top of Controller
+//!   1's demand;
+//! - the observation [`OBSERVATION`] ([`OBSERVATION_3D`]): the measurement the controller
+//!   reads and the guidance's errors on it;
 //! - the reward of a step of `action_repeat` samples, k = k0 … k0 + r − 1:
 //!   −Σ_k T (w_z |z_e(k+1)| + w_u (F_u,k/F̄_u)² + w_q (F_q,k/F̄_q)²), minus w_fail on a failure,
 //!   with z_e the true cross-track error (m), F the applied (saturated) inputs and T the
-//!   sample time (s): the return of an episode is minus the time integral of the cost;
+//!   sample time (s): the return of an episode is minus the time integral of the cost; in
+//!   3-D the cross-track distance √(y_e² + z_e²) (true, m) replaces |z_e| and
+//!   w_r (F_r,k/F̄_r)² is added;
 //! - seeding: `reset(seed)` gives every random source the seed (`external::reseed`).
 //!
 //! `_VecEnv` steps N environments in Rust with the GIL released (rayon), resetting the
@@ -22,6 +28,7 @@
 use crate::errors::from_scenario;
 use crate::scenario::PyScenario;
 use auvpf_sim::external::{self, ExternalRun, Mode, Status};
+use auvpf_sim::external3d::ExternalRun3d;
 use auvpf_sim::Scenario;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
@@ -44,7 +51,35 @@ pub const OBSERVATION: [&str; 10] = [
     "v_e_tilde",
 ];
 
-const OBS: usize = OBSERVATION.len();
+/// The observation's entries on a 3-D scenario, in order, with their units: the 12-state
+/// measurement (x, y, z m; φ, θ, ψ rad; u, v, w m/s; p, q, r rad/s), then the 3-D errors
+/// of the measurement against the virtual target (x_e, y_e, z_e m, SPEC §17's ALOS3D
+/// frame), the vertical course error v_e and ṽ_e = v_e − v_LOS, the horizontal course
+/// error χ_e and χ̃_e = χ_e − χ_LOS (rad, wrapped).
+pub const OBSERVATION_3D: [&str; 19] = [
+    "x",
+    "y",
+    "z",
+    "phi",
+    "theta",
+    "psi",
+    "u",
+    "v",
+    "w",
+    "p",
+    "q",
+    "r",
+    "x_e",
+    "y_e",
+    "z_e",
+    "v_e",
+    "v_e_tilde",
+    "chi_e",
+    "chi_e_tilde",
+];
+
+/// The longer observation.
+const OBS: usize = OBSERVATION_3D.len();
 
 /// The reward's weights.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,6 +90,8 @@ pub struct Weights {
     pub f_u: f64,
     /// w_q, per s (on (F_q/F̄_q)²).
     pub f_q: f64,
+    /// w_r, per s (on (F_r/F̄_r)², 3-D only).
+    pub f_r: f64,
     /// w_fail: subtracted once when the run diverges or surfaces.
     pub failure: f64,
 }
@@ -64,15 +101,26 @@ pub struct Weights {
 struct Config {
     scenario: Scenario,
     mode: Mode,
-    /// N and N·m per unit action.
-    scale: (f64, f64),
+    /// Whether the scenario is 3-D ([`ExternalRun3d`]).
+    three_d: bool,
+    /// N, N·m and N·m per unit action.
+    scale: [f64; 3],
+    /// F̄_r, N·m (3-D; else NaN).
+    rudder_limit: f64,
     repeat: u32,
     weights: Weights,
 }
 
+/// The run of one environment.
+enum Run {
+    Vertical(ExternalRun),
+    ThreeD(Box<ExternalRun3d>),
+}
+
 /// One environment.
 struct Lane {
-    run: ExternalRun,
+    run: Run,
+    /// The observation (its first [`Config::observation_len`] entries).
     obs: [f64; OBS],
 }
 
@@ -110,6 +158,7 @@ impl Config {
             ("z_e", weights.z_e),
             ("F_u", weights.f_u),
             ("F_q", weights.f_q),
+            ("F_r", weights.f_r),
             ("failure", weights.failure),
         ] {
             if !w.is_finite() {
@@ -124,45 +173,98 @@ impl Config {
             (Mode::Direct, 1.0)
         };
         let l = s.vehicle.limits();
+        let three_d = auvpf_sim::three_d::is_3d(&s);
         // Builds once here, so that a bad scenario fails at construction.
-        ExternalRun::new(&s, mode).map_err(|e| from_scenario(py, &e))?;
+        let rudder_limit = if three_d {
+            ExternalRun3d::new(&s, mode)
+                .map_err(|e| from_scenario(py, &e))?
+                .rudder_limit()
+        } else {
+            ExternalRun::new(&s, mode).map_err(|e| from_scenario(py, &e))?;
+            f64::NAN
+        };
         Ok(Self {
-            scale: (fraction * l.f_u, fraction * l.f_q),
+            scale: [fraction * l.f_u, fraction * l.f_q, fraction * rudder_limit],
             scenario: s,
             mode,
+            three_d,
+            rudder_limit,
             repeat: action_repeat,
             weights,
         })
+    }
+
+    /// The observation's names.
+    fn observation_names(&self) -> &'static [&'static str] {
+        if self.three_d {
+            &OBSERVATION_3D
+        } else {
+            &OBSERVATION
+        }
+    }
+
+    /// The observation's length: 10, or 19 in 3-D.
+    fn observation_len(&self) -> usize {
+        self.observation_names().len()
+    }
+
+    /// The action's length: 2, or 3 in 3-D.
+    fn action_len(&self) -> usize {
+        if self.three_d {
+            3
+        } else {
+            2
+        }
     }
 
     /// A fresh run of the scenario with every random source seeded by `seed`.
     fn reset(&self, seed: u64) -> Result<Lane, auvpf_sim::ScenarioError> {
         let mut s = self.scenario.clone();
         external::reseed(&mut s, seed);
-        let mut run = ExternalRun::new(&s, self.mode)?;
+        let mut run = if self.three_d {
+            Run::ThreeD(Box::new(ExternalRun3d::new(&s, self.mode)?))
+        } else {
+            Run::Vertical(ExternalRun::new(&s, self.mode)?)
+        };
         let obs = observation(&mut run).unwrap_or([0.0; OBS]);
         Ok(Lane { run, obs })
     }
 
-    /// `action_repeat` samples with the action held (fewer when the run ends).
-    fn step(&self, lane: &mut Lane, action: [f64; 2]) -> Outcome {
-        let run = &mut lane.run;
-        let input = (
-            action[0].clamp(-1.0, 1.0) * self.scale.0,
-            action[1].clamp(-1.0, 1.0) * self.scale.1,
-        );
-        let (w, l, dt) = (self.weights, run.limits(), run.sample_time());
+    /// `action_repeat` samples with the action held (fewer when the run ends); a vertical
+    /// run reads the action's first two entries.
+    fn step(&self, lane: &mut Lane, action: [f64; 3]) -> Outcome {
+        let input = [0, 1, 2].map(|i| action[i].clamp(-1.0, 1.0) * self.scale[i]);
+        let w = self.weights;
         let mut cost = 0.0;
-        let mut status = run.status();
+        let (mut status, dt) = match &lane.run {
+            Run::Vertical(r) => (r.status(), r.sample_time()),
+            Run::ThreeD(r) => (r.status(), r.sample_time()),
+        };
         for _ in 0..self.repeat {
             if status.ended() {
                 break;
             }
-            status = run.step(input);
-            let tel = run.telemetry();
-            let (a, b) = (tel.f_u / l.f_u, tel.f_q / l.f_q);
-            let effort = w.f_u * a * a + w.f_q * b * b;
-            let error = w.z_e * run.true_errors().z_e.abs();
+            let (error, effort);
+            match &mut lane.run {
+                Run::Vertical(run) => {
+                    let l = run.limits();
+                    status = run.step((input[0], input[1]));
+                    let tel = run.telemetry();
+                    let (a, b) = (tel.f_u / l.f_u, tel.f_q / l.f_q);
+                    effort = w.f_u * a * a + w.f_q * b * b;
+                    error = w.z_e * run.true_errors().z_e.abs();
+                }
+                Run::ThreeD(run) => {
+                    let l = run.limits();
+                    status = run.step(input);
+                    let tel = run.telemetry();
+                    let (a, b) = (tel.f_u / l.f_u, tel.f_q / l.f_q);
+                    let c = tel.f_r / self.rudder_limit;
+                    effort = w.f_u * a * a + w.f_q * b * b + w.f_r * c * c;
+                    let e = run.true_errors();
+                    error = w.z_e * (e.y_e * e.y_e + e.z_e * e.z_e).sqrt();
+                }
+            }
             // A failed sample's values may be non-finite: its cost is the penalty.
             if !status.terminated() && effort.is_finite() && error.is_finite() {
                 cost += dt * (error + effort);
@@ -171,36 +273,61 @@ impl Config {
         let terminated = status.terminated();
         if terminated {
             cost += w.failure;
-        } else if let Some(o) = observation(run) {
+        } else if let Some(o) = observation(&mut lane.run) {
             lane.obs = o;
         }
+        let sample = match &lane.run {
+            Run::Vertical(r) => r.sample(),
+            Run::ThreeD(r) => r.sample(),
+        };
         Outcome {
             obs: lane.obs,
             reward: -cost,
             terminated,
             truncated: status == Status::Truncated,
             status,
-            t: run.sample() as f64 * dt,
+            t: sample as f64 * dt,
         }
     }
 }
 
-/// The observation of the coming sample ([`OBSERVATION`]).
-fn observation(run: &mut ExternalRun) -> Option<[f64; OBS]> {
-    let o = run.observe()?;
-    let (m, g) = (o.measured, o.guidance);
-    Some([
-        m.x,
-        m.z,
-        m.theta,
-        m.u,
-        m.w,
-        m.q,
-        g.errors.x_e,
-        g.errors.z_e,
-        g.errors.v_e,
-        g.v_e_tilde,
-    ])
+/// The observation of the coming sample ([`OBSERVATION`], or [`OBSERVATION_3D`] in
+/// 3-D; the vertical one padded with zeros).
+fn observation(run: &mut Run) -> Option<[f64; OBS]> {
+    let mut out = [0.0; OBS];
+    match run {
+        Run::Vertical(run) => {
+            let o = run.observe()?;
+            let (m, g) = (o.measured, o.guidance);
+            out[..OBSERVATION.len()].copy_from_slice(&[
+                m.x,
+                m.z,
+                m.theta,
+                m.u,
+                m.w,
+                m.q,
+                g.errors.x_e,
+                g.errors.z_e,
+                g.errors.v_e,
+                g.v_e_tilde,
+            ]);
+        }
+        Run::ThreeD(run) => {
+            let o = run.observe()?;
+            let (m, g) = (o.measured, o.guidance);
+            out[..12].copy_from_slice(&m.values());
+            out[12..].copy_from_slice(&[
+                g.errors.x_e,
+                g.errors.y_e,
+                g.errors.z_e,
+                g.v_e,
+                g.v_e_tilde,
+                g.chi_e,
+                g.chi_e_tilde,
+            ]);
+        }
+    }
+    Some(out)
 }
 
 fn status_name(s: Status) -> &'static str {
@@ -223,14 +350,18 @@ fn check_seed(seed: u64) -> PyResult<u64> {
     Ok(seed)
 }
 
-fn finite_action(a: [f64; 2], lane: Option<usize>) -> PyResult<[f64; 2]> {
+/// The action `a` (its length checked by the caller) padded to three entries.
+fn finite_action(a: &[f64], lane: Option<usize>) -> PyResult<[f64; 3]> {
     if a.iter().all(|v| v.is_finite()) {
-        return Ok(a);
+        let mut out = [0.0; 3];
+        out[..a.len()].copy_from_slice(a);
+        return Ok(out);
     }
     let which = lane.map_or(String::new(), |i| format!(" of environment {i}"));
+    let shown: Vec<String> = a.iter().map(f64::to_string).collect();
     Err(PyValueError::new_err(format!(
-        "the action{which} must be finite, got [{}, {}]",
-        a[0], a[1]
+        "the action{which} must be finite, got [{}]",
+        shown.join(", ")
     )))
 }
 
@@ -246,6 +377,15 @@ fn describe(c: &Config) -> (f64, f64, f64, f64, u64) {
     )
 }
 
+/// The observation's names and F̄_r (N·m; None on a vertical-plane scenario, whose
+/// action has two entries).
+fn layout(c: &Config) -> (Vec<&'static str>, Option<f64>) {
+    (
+        c.observation_names().to_vec(),
+        c.three_d.then_some(c.rudder_limit),
+    )
+}
+
 /// One environment (see `auvpf.gym.PathFollowingEnv`).
 #[pyclass(module = "auvpf._native", name = "_Env")]
 pub struct PyEnv {
@@ -257,7 +397,7 @@ pub struct PyEnv {
 impl PyEnv {
     #[new]
     #[pyo3(signature = (scenario, *, set=None, residual=false, residual_scale=1.0,
-                        action_repeat=1, w_z=1.0, w_u=0.0, w_q=0.0, w_fail=100.0))]
+                        action_repeat=1, w_z=1.0, w_u=0.0, w_q=0.0, w_r=0.0, w_fail=100.0))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -269,12 +409,14 @@ impl PyEnv {
         w_z: f64,
         w_u: f64,
         w_q: f64,
+        w_r: f64,
         w_fail: f64,
     ) -> PyResult<Self> {
         let weights = Weights {
             z_e: w_z,
             f_u: w_u,
             f_q: w_q,
+            f_r: w_r,
             failure: w_fail,
         };
         let config = Config::new(
@@ -295,7 +437,7 @@ impl PyEnv {
             .config
             .reset(check_seed(seed)?)
             .map_err(|e| from_scenario(py, &e))?;
-        let obs = PyArray1::from_slice(py, &lane.obs);
+        let obs = PyArray1::from_slice(py, &lane.obs[..self.config.observation_len()]);
         self.lane = Some(lane);
         Ok(obs)
     }
@@ -315,19 +457,24 @@ impl PyEnv {
         f64,
     )> {
         let a = action.as_slice()?;
-        if a.len() != 2 {
+        let (n, what) = if self.config.three_d {
+            (3, "(F_u, F_q, F_r)")
+        } else {
+            (2, "(F_u, F_q)")
+        };
+        if a.len() != n {
             return Err(PyValueError::new_err(format!(
-                "the action has 2 entries (F_u, F_q), got {}",
+                "the action has {n} entries {what}, got {}",
                 a.len()
             )));
         }
-        let a = finite_action([a[0], a[1]], None)?;
+        let a = finite_action(a, None)?;
         let Some(lane) = self.lane.as_mut() else {
             return Err(PyValueError::new_err("call reset() before step()"));
         };
         let o = self.config.step(lane, a);
         Ok((
-            PyArray1::from_slice(py, &o.obs),
+            PyArray1::from_slice(py, &o.obs[..self.config.observation_len()]),
             o.reward,
             o.terminated,
             o.truncated,
@@ -337,24 +484,55 @@ impl PyEnv {
     }
 
     /// The applied (saturated) inputs of the last sample, (F_u N, F_q N·m), and the
-    /// demand before saturation, (F_u_cmd, F_q_cmd).
-    fn inputs(&self) -> PyResult<((f64, f64), (f64, f64))> {
+    /// demand before saturation, (F_u_cmd, F_q_cmd); in 3-D with F_r and F_r_cmd (N·m).
+    #[allow(clippy::type_complexity)]
+    fn inputs(&self) -> PyResult<(Vec<f64>, Vec<f64>)> {
         let Some(lane) = self.lane.as_ref() else {
             return Err(PyValueError::new_err("call reset() first"));
         };
-        let t = lane.run.telemetry();
-        Ok(((t.f_u, t.f_q), (t.f_u_cmd, t.f_q_cmd)))
+        Ok(match &lane.run {
+            Run::Vertical(r) => {
+                let t = r.telemetry();
+                (vec![t.f_u, t.f_q], vec![t.f_u_cmd, t.f_q_cmd])
+            }
+            Run::ThreeD(r) => {
+                let t = r.telemetry();
+                (
+                    vec![t.f_u, t.f_q, t.f_r],
+                    vec![t.f_u_cmd, t.f_q_cmd, t.f_r_cmd],
+                )
+            }
+        })
     }
 
     /// The true state at the coming sample (x, z, θ, u, w, q) and its true errors (x_e,
-    /// z_e, v_e).
+    /// z_e, v_e); in 3-D the 12 states (x y z φ θ ψ u v w p q r) and (x_e, y_e, z_e).
     #[allow(clippy::type_complexity)]
-    fn truth(&self) -> PyResult<([f64; 6], [f64; 3])> {
+    fn truth(&self) -> PyResult<(Vec<f64>, Vec<f64>)> {
         let Some(lane) = self.lane.as_ref() else {
             return Err(PyValueError::new_err("call reset() first"));
         };
-        let e = lane.run.true_errors();
-        Ok((lane.run.state().vehicle.values(), [e.x_e, e.z_e, e.v_e]))
+        Ok(match &lane.run {
+            Run::Vertical(r) => {
+                let e = r.true_errors();
+                (
+                    r.state().vehicle.values().to_vec(),
+                    vec![e.x_e, e.z_e, e.v_e],
+                )
+            }
+            Run::ThreeD(r) => {
+                let e = r.true_errors();
+                (
+                    r.state().vehicle.values().to_vec(),
+                    vec![e.x_e, e.y_e, e.z_e],
+                )
+            }
+        })
+    }
+
+    /// (the observation's names, F̄_r N·m or None on a vertical-plane scenario).
+    fn layout(&self) -> (Vec<&'static str>, Option<f64>) {
+        layout(&self.config)
     }
 
     /// (F̄_u N, F̄_q N·m, T s, duration s, round(duration/T)).
@@ -375,7 +553,7 @@ pub struct PyVecEnv {
 impl PyVecEnv {
     #[new]
     #[pyo3(signature = (scenario, num_envs, *, set=None, residual=false, residual_scale=1.0,
-                        action_repeat=1, w_z=1.0, w_u=0.0, w_q=0.0, w_fail=100.0,
+                        action_repeat=1, w_z=1.0, w_u=0.0, w_q=0.0, w_r=0.0, w_fail=100.0,
                         threads=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -389,6 +567,7 @@ impl PyVecEnv {
         w_z: f64,
         w_u: f64,
         w_q: f64,
+        w_r: f64,
         w_fail: f64,
         threads: Option<usize>,
     ) -> PyResult<Self> {
@@ -399,6 +578,7 @@ impl PyVecEnv {
             z_e: w_z,
             f_u: w_u,
             f_q: w_q,
+            f_r: w_r,
             failure: w_fail,
         };
         let config = Config::new(
@@ -432,8 +612,9 @@ impl PyVecEnv {
     }
 
     /// Resets the lanes where `mask` is true with their `seeds`, and steps the others
-    /// with their `actions` (N × 2); returns (observations N × 10, rewards, terminated,
-    /// truncated, t). A lane that was reset has reward 0 and both flags false.
+    /// with their `actions` (N × 2, N × 3 in 3-D); returns (observations N × 10, N × 19
+    /// in 3-D, rewards, terminated, truncated, t). A lane that was reset has reward 0 and
+    /// both flags false.
     #[allow(clippy::type_complexity)]
     fn step<'py>(
         &mut self,
@@ -448,11 +629,11 @@ impl PyVecEnv {
         Bound<'py, PyArray1<bool>>,
         Bound<'py, PyArray1<f64>>,
     )> {
-        let n = self.lanes.len();
+        let (n, dim) = (self.lanes.len(), self.config.action_len());
         let a = actions.as_array();
-        if a.shape() != [n, 2] {
+        if a.shape() != [n, dim] {
             return Err(PyValueError::new_err(format!(
-                "actions must have shape ({n}, 2), got {:?}",
+                "actions must have shape ({n}, {dim}), got {:?}",
                 a.shape()
             )));
         }
@@ -474,7 +655,8 @@ impl PyVecEnv {
                         "environment {i} was never reset: call reset() before step()"
                     )));
                 }
-                work.push(Work::Step(finite_action([a[[i, 0]], a[[i, 1]]], Some(i))?));
+                let row: Vec<f64> = (0..dim).map(|j| a[[i, j]]).collect();
+                work.push(Work::Step(finite_action(&row, Some(i))?));
             }
         }
         let (config, lanes, pool) = (&self.config, &mut self.lanes, &self.pool);
@@ -503,8 +685,9 @@ impl PyVecEnv {
             }
         });
         let results = results.map_err(|e| from_scenario(py, &e))?;
-        let flat: Vec<f64> = results.iter().flat_map(|o| o.obs).collect();
-        let obs = PyArray1::from_vec(py, flat).reshape([n, OBS])?;
+        let len = self.config.observation_len();
+        let flat: Vec<f64> = results.iter().flat_map(|o| o.obs[..len].to_vec()).collect();
+        let obs = PyArray1::from_vec(py, flat).reshape([n, len])?;
         let rewards: Vec<f64> = results.iter().map(|o| o.reward).collect();
         let term: Vec<bool> = results.iter().map(|o| o.terminated).collect();
         let trunc: Vec<bool> = results.iter().map(|o| o.truncated).collect();
@@ -523,6 +706,11 @@ impl PyVecEnv {
         describe(&self.config)
     }
 
+    /// (the observation's names, F̄_r N·m or None on a vertical-plane scenario).
+    fn layout(&self) -> (Vec<&'static str>, Option<f64>) {
+        layout(&self.config)
+    }
+
     /// How many environments.
     fn __len__(&self) -> usize {
         self.lanes.len()
@@ -532,5 +720,5 @@ impl PyVecEnv {
 /// What one lane does in a vector step.
 enum Work {
     Reset(u64),
-    Step([f64; 2]),
+    Step([f64; 3]),
 }

@@ -99,6 +99,7 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<gym::PyEnv>()?;
     m.add_class::<gym::PyVecEnv>()?;
     m.add("_OBSERVATION", gym::OBSERVATION.to_vec())?;
+    m.add("_OBSERVATION_3D", gym::OBSERVATION_3D.to_vec())?;
     m.add("_SEED_KEYS", auvpf_sim::external::SEED_KEYS.to_vec())?;
     m.add("ScenarioError", py.get_type::<errors::ScenarioError>())?;
     m.add("ScenarioWarning", py.get_type::<errors::ScenarioWarning>())?;
