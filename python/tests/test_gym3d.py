@@ -19,6 +19,7 @@ from gymnasium.utils.env_checker import check_env
 
 import auvpf.gym as ag
 from conftest import assert_same_bits, floats, read_csv
+from test_gym import _episode
 
 SHORT = {"duration": 0.5, "steady_after": 0.1}
 STATES = ["x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"]
@@ -129,17 +130,6 @@ def test_actions_are_clipped_to_the_box():
     assert demanded == (a.limits[0], -a.limits[1], a.limits[2])
     # The rudder's angle limit bounds what is applied at the speed of the moment.
     assert 0 < abs(a.inputs()[0][2]) < 1.5 * a.limits[2]
-
-
-def _episode(env: ag.PathFollowingEnv, seed: int, actions: np.ndarray):
-    obs, _ = env.reset(seed=seed)
-    out = [obs]
-    for act in actions:
-        obs, r, term, trunc, _ = env.step(act)
-        out.append(np.append(obs, [r, term, trunc]))
-        if term or trunc:
-            break
-    return np.concatenate(out)
 
 
 def test_a_seeded_3d_reset_reproduces_the_episode_and_another_seed_differs():
