@@ -111,10 +111,12 @@ struct Config {
     weights: Weights,
 }
 
-/// The run of one environment.
+/// The run of one environment. Both held inline, as the vertical run was before 3-D
+/// came: a lane is one allocation of the `Vec` of lanes, no pointer to follow per step.
+#[allow(clippy::large_enum_variant)]
 enum Run {
     Vertical(ExternalRun),
-    ThreeD(Box<ExternalRun3d>),
+    ThreeD(ExternalRun3d),
 }
 
 /// One environment.
@@ -222,7 +224,7 @@ impl Config {
         let mut s = self.scenario.clone();
         external::reseed(&mut s, seed);
         let mut run = if self.three_d {
-            Run::ThreeD(Box::new(ExternalRun3d::new(&s, self.mode)?))
+            Run::ThreeD(ExternalRun3d::new(&s, self.mode)?)
         } else {
             Run::Vertical(ExternalRun::new(&s, self.mode)?)
         };

@@ -219,11 +219,7 @@ impl Follower3d {
                 else {
                     unreachable!("the eso-ntd-backstepping kind builds its own 3-D law")
                 };
-                Self::Residual(PathFollower3d::new(
-                    reference.params().clone(),
-                    path,
-                    omega0,
-                )?)
+                Self::Residual(PathFollower3d::new(*reference.params(), path, omega0)?)
             }
         })
     }

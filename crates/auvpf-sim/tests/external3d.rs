@@ -150,7 +150,7 @@ fn the_dropout_case_reaches_the_supervisors_degraded_hold() {
     let (_, s) = cases().pop().unwrap();
     let (sink, out) = reference(&s);
     let mode = col(&sink, "mode");
-    assert!(mode.iter().any(|&m| m == 1.0), "degraded at some sample");
+    assert!(mode.contains(&1.0), "degraded at some sample");
     assert!(out.supervisor.is_some_and(|o| o.abort_t.is_none()));
 }
 
