@@ -2,7 +2,8 @@
 //! run of [`crate::three_d::simulate`] with the law of its 3-D frame
 //! ([`PathFollower3d`]) replaced, for a learning agent (the Python package's Gymnasium
 //! environment on a `remus100-6dof` scenario). [`crate::external`] is the same for the
-//! vertical plane; the two share its [`Mode`], [`Status`], [`SEED_KEYS`] and [`reseed`].
+//! vertical plane; the two share its [`Mode`], [`Status`],
+//! [`SEED_KEYS`](crate::external::SEED_KEYS) and [`reseed`](crate::external::reseed).
 //!
 //! At sample k, as `three_d::simulate` does it: the sea is sampled at the true state (the
 //! current's phase, a `current_step` fault added), the sensors measure (twelve channels,
