@@ -63,8 +63,8 @@ either shape.
 ``−Σ_k T·(w_z·|z_e(k+1)| + w_u·(F_u,k/F̄_u)² + w_q·(F_q,k/F̄_q)²) − w_fail·[terminated]``,
 z_e the *true* cross-track error (m, the ``z_e`` column of ``trajectory.csv``), F the
 applied (saturated) inputs; an episode's return is minus the time integral of the cost.
-Weights ``reward_weights={"z_e": 1.0, "F_u": 0.01, "F_q": 0.01, "failure": 100.0}``
-by default (:data:`DEFAULT_WEIGHTS`). **3-D**: the *true* cross-track distance
+Weights ``reward_weights={"z_e": 1.0, "F_u": 0.01, "F_q": 0.01, "F_r": 0.01,
+"failure": 100.0}`` by default (:data:`DEFAULT_WEIGHTS`). **3-D**: the *true* cross-track distance
 √(y_e² + z_e²) (m, from the ``y_e`` and ``z_e`` columns) replaces |z_e| under ``w_z``,
 and ``w_r·(F_r,k/F̄_r)²`` joins the cost (weight ``"F_r"``, which a vertical-plane
 environment ignores).
