@@ -59,7 +59,8 @@ def test_the_3d_layout_and_check_env_pass_without_a_warning():
     assert not plane.three_d and plane.action_space.shape == (2,) and len(plane.limits) == 2
 
 
-@pytest.mark.parametrize("scenario,seed", [("remus-helix", 1), ("remus-lawnmower-sea", 424242)])
+@pytest.mark.parametrize("scenario,seed", [("remus-helix", 1), ("remus-mss-waypoints", 5),
+                                           ("remus-lawnmower-sea", 424242)])
 def test_a_zero_residual_is_the_cli_3d_run_of_the_same_seed_bit_for_bit(cli, tmp_path, scenario, seed):
     duration = "1.5"
     col = _cli_run(cli, tmp_path, scenario, seed, duration)
