@@ -251,3 +251,24 @@ fn a_vertical_plane_scenario_is_refused_by_key() {
     let e = ExternalRun3d::new(&s, Mode::Residual).err().unwrap();
     assert!(e.to_string().contains("vehicle.preset"), "{e}");
 }
+
+#[test]
+fn the_residual_offsets_controller_1_whatever_the_scenarios_kind() {
+    let c1 = scenario("remus-helix", &["duration=0.5"]);
+    let mut pid = c1.clone();
+    pid.controller.kind = auvpf_sim::controllers::ControllerKind::PidDepthHeading;
+    let (mut a, mut b) = (
+        ExternalRun3d::new(&c1, Mode::Residual).unwrap(),
+        ExternalRun3d::new(&pid, Mode::Residual).unwrap(),
+    );
+    loop {
+        let status = a.step([0.0; 3]);
+        assert_eq!(b.step([0.0; 3]), status);
+        assert_eq!(a.telemetry(), b.telemetry());
+        if status != Status::Running {
+            break;
+        }
+    }
+    assert_eq!(a.state(), b.state());
+    assert_eq!(b.controller().name(), "eso-ntd-backstepping");
+}
