@@ -17,6 +17,9 @@
 //! The caller sees sample k before it commands it: [`ExternalRun::observe`] gives the
 //! measurement the controller will read (the sensors draw it once, see
 //! [`Stepper::measurement`]) and the errors the guidance will compute from it.
+//!
+//! A 3-D scenario (`remus100-6dof`, SPEC §17) runs in [`crate::external3d`] instead, with
+//! this module's [`Mode`], [`Status`] and seeding.
 
 use crate::build::{self, AnyPath};
 use crate::error::ScenarioError;
