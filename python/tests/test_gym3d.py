@@ -59,8 +59,12 @@ def test_the_3d_layout_and_check_env_pass_without_a_warning():
     assert not plane.three_d and plane.action_space.shape == (2,) and len(plane.limits) == 2
 
 
+# The ideal helix and waypoints, the sea with a seed, and typical (seeded, noisy, delayed)
+# sensors under a supervisor: the observation is then the *_meas columns, the errors the
+# truth's.
 @pytest.mark.parametrize("scenario,seed", [("remus-helix", 1), ("remus-mss-waypoints", 5),
-                                           ("remus-lawnmower-sea", 424242)])
+                                           ("remus-lawnmower-sea", 424242),
+                                           ("fault-remus3d-heading-dropout", 99)])
 def test_a_zero_residual_is_the_cli_3d_run_of_the_same_seed_bit_for_bit(cli, tmp_path, scenario, seed):
     duration = "1.5"
     col = _cli_run(cli, tmp_path, scenario, seed, duration)
@@ -87,6 +91,8 @@ def test_a_zero_residual_is_the_cli_3d_run_of_the_same_seed_bit_for_bit(cli, tmp
     for i, name in enumerate(["F_u", "F_q", "F_r"]):
         assert_same_bits([a[i] for a in applied], col[name][:-1], f"{scenario}: {name}")
     assert np.abs(col["F_r"]).max() > 0, "the rudder works"
+    if "x_meas" in col:
+        assert not np.array_equal(col["psi_meas"], col["psi"]), "the sensors are not ideal"
 
 
 def test_the_reward_is_minus_the_integral_of_the_cost_of_the_trajectory(cli, tmp_path):
