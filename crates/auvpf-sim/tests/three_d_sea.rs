@@ -391,3 +391,55 @@ fn remus_lawnmower_sea_is_the_lawnmower_under_the_sea_it_states() {
     assert!(b.column("V_wz").is_none());
     assert!(worst(&a, &b, &["z"]) > 1e-3);
 }
+
+/// The steady-window (t ≥ 60 s) mean of `col` and its RMS.
+fn steady_mean_rms(s: &MemorySink, col: &str) -> (f64, f64) {
+    let (t, x) = (s.column("t").unwrap(), s.column(col).unwrap());
+    let v: Vec<f64> = t
+        .iter()
+        .zip(&x)
+        .filter(|(t, _)| **t >= 60.0)
+        .map(|(_, x)| *x)
+        .collect();
+    let n = v.len() as f64;
+    (
+        v.iter().sum::<f64>() / n,
+        (v.iter().map(|x| x * x).sum::<f64>() / n).sqrt(),
+    )
+}
+
+#[test]
+fn remus_lawnmower_sea_keeps_controller_1s_vertical_loop_below_the_wave_band() {
+    // The scenario's k1 = 0.3 1/s and ω4 = 0.1 rad/s against the 6-DOF REMUS's default
+    // vertical loop (k1 = 1, ω4 = 0.5), in three realisations of the sea (seeds 1-3).
+    // With the default the loop asks for wave-frequency pitch rates the vehicle does not
+    // reach (rms q_d > 2.5 rms q), the stern plane (trimmed at −0.20 of ±0.26 rad) sits on
+    // its stop in over a fifth of the samples, and the clipping leaves a mean dive
+    // (mean z_e > 0.2 m); with the scenario's gains the demand falls
+    // (rms q_d < 2.2 rms q), the stop is reached no more often than in the
+    // pid-depth-heading runs of docs/three-d-sea.sh (< 11 %), and the depth error's RMS
+    // is at most 0.6 of the default's.
+    for seed in 1..=3 {
+        let seed = format!("ocean.waves.seed={seed}");
+        let ours = scenario("remus-lawnmower-sea", &[&seed]);
+        let table = scenario(
+            "remus-lawnmower-sea",
+            &[&seed, "controller.k1=1", "controller.eso.omega4=0.5"],
+        );
+        let (a, sa) = run(&ours, 10);
+        let (b, sb) = run(&table, 10);
+        let (za, zb) = (steady_mean_rms(&sa, "z_e"), steady_mean_rms(&sb, "z_e"));
+        let demand = |s: &MemorySink| steady_mean_rms(s, "q_d").1 / steady_mean_rms(s, "q").1;
+        let (da, db) = (demand(&sa), demand(&sb));
+        let sat = |o: &RunOutcome| o.metrics.saturation_delta.expect("REMUS has fins");
+        let (sat_a, sat_b) = (sat(&a), sat(&b));
+        println!(
+            "{seed}: z_e mean/rms {:.3}/{:.3} m (default {:.3}/{:.3}), rms q_d/q {da:.2} \
+             ({db:.2}), δ_s at its stop {sat_a:.3} ({sat_b:.3})",
+            za.0, za.1, zb.0, zb.1
+        );
+        assert!(db > 2.5 && sat_b > 0.2 && zb.0 > 0.2, "{seed}: the default");
+        assert!(da < 2.2 && sat_a < 0.11, "{seed}: {da} {sat_a}");
+        assert!(za.1 < 0.6 * zb.1, "{seed}: {} vs {}", za.1, zb.1);
+    }
+}
