@@ -7,9 +7,12 @@
 //! in its horizontal `direction` (SPEC §14) and a `ocean.current_schedule` of (t, speed,
 //! direction) rows, the waves of `[ocean.waves]` on the 6-DOF plant (SPEC §14: their
 //! loads, orbital motion and pressure head, [`SixDofOcean`]), the free surface (SPEC §14)
-//! and the |θ| > 80° refusal (SPEC §17). What it refuses, naming the key: `[navigation]`
-//! (there is no 3-D navigator), `ocean.surface = "float"` (no emerged-volume buoyancy on
-//! the 6-DOF hull) and `[disturbance]` (the vertical-plane model is not extended to 3-D).
+//! and the |θ| > 80° refusal (SPEC §17). The paper's `[disturbance]` (SPEC §7: `case1`,
+//! `case2`; [`disturbance`]) acts on the surge, heave and pitch of the 6-DOF plant as on
+//! §10's REMUS (it has no sway, roll or yaw component; `eq35` is refused as on REMUS),
+//! and `ocean.surface = "float"` floats the 6-DOF hull ([`plant`],
+//! [`SixDofPlant::floating`]: the emerged spheroid's lost buoyancy). What it refuses,
+//! naming the key: `[navigation]` (there is no 3-D navigator).
 //!
 //! Sensors (SPEC §11 on twelve channels, [`Sensors3d`]): `[sensors]` models x y z φ θ ψ u
 //! v w p q r (DVL: u v w; AHRS: φ θ ψ p q r; depth cell: z, in waves a pressure cell
@@ -38,6 +41,7 @@
 
 use crate::build::MAX_RK4_STEPS;
 use crate::controllers::AnyController3d;
+use crate::disturbance::Disturbance;
 use crate::error::ScenarioError;
 use crate::faults::Faults;
 use crate::metrics::{ActuatorSample, MetricSample, Metrics3dAccumulator, MetricsAccumulator};
@@ -46,6 +50,7 @@ use crate::paths::AnyPath3;
 use crate::plant::SixDofFailure;
 use crate::plant::{SixDofOcean, SixDofPlant, SixDofPlantState, SixDofSea};
 use crate::recorder::Sink;
+use crate::rng::Rng;
 use crate::run::{Failure, FailureKind, FreeSurface, RunError, RunOutcome, Watch};
 use crate::scenario::{DisturbanceKind, Scenario};
 use crate::sensors::Sensors3d;
@@ -119,9 +124,44 @@ pub fn retune(
     Ok(controller.retune(common_params(s)?, &s.controller)?)
 }
 
-/// The true 6-DOF plant.
+/// The true 6-DOF plant; with `ocean.surface = "float"` its hull (`vehicle.geometry`'s
+/// spheroid) floats ([`SixDofPlant::floating`]).
 pub fn plant(s: &Scenario) -> Result<SixDofPlant, ScenarioError> {
-    vehicle(s)?.six_dof_plant(&s.plant.scale, s.sample_time, s.rk4_substeps)
+    let plant = vehicle(s)?.six_dof_plant(&s.plant.scale, s.sample_time, s.rk4_substeps)?;
+    Ok(floating(s, plant))
+}
+
+/// `plant` with the floating hull of `ocean.surface = "float"` (SPEC §14): the semi-axes
+/// of the scenario's hull spheroid (`vehicle.geometry`, L/2 and D/2).
+fn floating(s: &Scenario, plant: SixDofPlant) -> SixDofPlant {
+    if s.ocean.surface == crate::ocean::SurfaceMode::Float {
+        plant.floating(s.vehicle.geometry().semi_axes())
+    } else {
+        plant
+    }
+}
+
+/// The paper's disturbance of a 3-D scenario (SPEC §7 as on §10's REMUS: `case1`, and
+/// `case2` seeded by `disturbance.seed`), acting on the surge, heave and pitch of the
+/// 6-DOF plant ([`SixDofPlant::step_disturbed`]); `eq35` is refused by key (its forces
+/// are the paper vehicle's masses).
+pub fn disturbance(s: &Scenario) -> Result<Disturbance, ScenarioError> {
+    Ok(match s.disturbance.kind {
+        DisturbanceKind::None => Disturbance::None,
+        DisturbanceKind::Eq35 => {
+            return Err(ScenarioError::invalid(
+                "disturbance.kind",
+                format!(
+                    "eq35 is defined by the paper vehicle's masses; on {} use none, case1 or case2",
+                    s.vehicle.preset()
+                ),
+            ))
+        }
+        DisturbanceKind::Case1 => Disturbance::Case1,
+        DisturbanceKind::Case2 => Disturbance::Case2 {
+            rng: Rng::seed(s.disturbance.seed),
+        },
+    })
 }
 
 /// The initial state: `initial.*` (the 3-D keys y, phi, psi, v, p, r, delta_r default 0).
@@ -429,15 +469,7 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
     }
     faults(s)?;
     Supervision3d::of(s)?;
-    if s.ocean.surface == crate::ocean::SurfaceMode::Float {
-        return refuse(
-            "ocean.surface",
-            "a floating hull (the emerged volume's lost buoyancy)",
-        );
-    }
-    if s.disturbance.kind != DisturbanceKind::None {
-        return refuse("disturbance.kind", "a vertical-plane disturbance");
-    }
+    disturbance(s)?;
     let samples = (s.duration / s.sample_time).round() + 1.0;
     if samples * f64::from(s.rk4_substeps.max(1)) > MAX_RK4_STEPS {
         return Err(ScenarioError::invalid(
@@ -480,6 +512,7 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
     let mut ctrl = controller(s)?;
     let plant = plant(s)?;
     let mut ocean = ocean(s)?;
+    let mut disturbance = disturbance(s)?;
     let mut faults = faults(s)?;
     let mut supervision = Supervision3d::of(s)?;
     let mut sensors = sensors(s)?;
@@ -628,7 +661,9 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
         if k == n {
             break;
         }
-        match plant.step_at_sea(k, &state, &cmd.fins, &sea) {
+        // The disturbance's noise is drawn once per plant step, as the vertical plant does.
+        let noise = disturbance.draw_noise();
+        match plant.step_disturbed(k, &state, &cmd.fins, &sea, &disturbance, &noise) {
             Ok(step) => {
                 let before = state.vehicle.vertical();
                 let next = step.next;

@@ -255,7 +255,7 @@ fn a_buoyant_remus_with_no_thrust_surfaces() {
 /// `ocean.surface = "float"`: the same vehicle floats. It never leaves the water (its
 /// centre stays below the top of its hull, R above it) and settles level at the depth
 /// where the emerged spheroid's buoyancy is its 9 N reserve: (1 − h)²(2 + h)/4 = 9/308,
-/// z = h·D/2 (h = 0.7984, z = 7.58 cm).
+/// z = h·D/2 (h = 0.7955, z = 7.56 cm).
 #[test]
 fn with_a_float_surface_a_buoyant_remus_floats() {
     let s = buoyant_remus_at_1_m(&["duration=300", "ocean.surface=float"]);

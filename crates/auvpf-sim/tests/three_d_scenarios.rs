@@ -109,7 +109,8 @@ fn refused_combinations_name_their_key() {
     // What the 3-D loop does not model yet is refused, not ignored.
     let (key, text) = refused("remus-helix", &["navigation.kind=ekf"]);
     assert_eq!(key, "navigation", "{text}");
-    let (key, _) = refused("remus-helix", &["disturbance.kind=case1"]);
+    // eq35 is the paper vehicle's (case1 and case2 run: three_d_disturbance_float.rs).
+    let (key, _) = refused("remus-helix", &["disturbance.kind=eq35"]);
     assert_eq!(key, "disturbance.kind");
     // A bad path parameter and a bad schedule row name their key.
     let (key, _) = refused("remus-helix", &["path.radius=0"]);

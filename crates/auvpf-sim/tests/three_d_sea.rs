@@ -362,12 +362,9 @@ fn bad_wave_keys_on_a_3d_scenario_are_refused_by_name() {
             other => panic!("{sets:?}: expected a refusal, got {other:?}"),
         }
     }
-    // A floating hull is not on the 6-DOF plant: refused, not taken as no surface.
+    // A floating hull is on the 6-DOF plant (three_d_disturbance_float.rs): it loads.
     let o = vec!["ocean.surface=float".to_string()];
-    match Scenario::load(&builtin::resolve("remus-helix").unwrap(), &o) {
-        Err(ScenarioError::Invalid { key, .. }) => assert_eq!(key, "ocean.surface"),
-        other => panic!("expected a refusal, got {other:?}"),
-    }
+    assert!(Scenario::load(&builtin::resolve("remus-helix").unwrap(), &o).is_ok());
     assert_eq!(WaveParams::default().hs, 0.0);
 }
 

@@ -19,6 +19,21 @@
 //! acceleration, ṗ_w = 0); it is excited through ν_r in τ and the coupling of M.
 //! [`SixDofOcean`] samples the current phases and the waves once per sample.
 //!
+//! **The paper's disturbances** (SPEC §7, `[disturbance]` `case1`, `case2`;
+//! [`SixDofPlant::step_disturbed`]): their accelerations (u̇, ẇ, q̇) of the ground-velocity
+//! state (θ, u, w, q) are added to ν̇'s surge, heave and pitch components at each RK4
+//! stage's time, as on §10's REMUS; the paper defines no sway, roll or yaw component and
+//! none is added. `eq35` is the paper vehicle's (its forces use that vehicle's masses)
+//! and is refused on this vehicle as on §10's.
+//!
+//! **Floating** (`ocean.surface = "float"`, [`SixDofPlant::floating`]): the buoyancy
+//! lost by the emerged part of the spheroid (SPEC §14, [`crate::ocean::surface`]: the
+//! vertical plane's closed-form cap) at each RK4 stage's depth and attitude, a downward
+//! earth force B·f at the cap's centroid ([`SixDofPlant::lost_buoyancy`]): surge, sway
+//! and heave forces, pitch and yaw moments, no roll moment (the hull is a body of
+//! revolution with its centre of buoyancy at the origin); roll is restored by z_g W as
+//! submerged. A buoyant hull floats level at the draught where B·f is its reserve B − W.
+//!
 //! The zyx Euler angles are singular at θ = ±90°: a step that starts or ends with
 //! |θ| > 80° is refused as a failure naming θ (SPEC §17), as is any non-finite state.
 //!
@@ -38,11 +53,14 @@
 //! assert!((s.vehicle.x - 1.5 * trim.theta.cos()).abs() < 0.01); // flew 1.5 m in 1 s
 //! ```
 
+use crate::disturbance::{Disturbance, DisturbanceTime, SampleNoise};
 use crate::ocean::kinematics::diffraction_3d;
+use crate::ocean::surface::emergence;
 use crate::ocean::{Current, WaveField, WaveKinematics, WaveLoads3d};
 use crate::rk4;
 use auvpf_core::allocation3d::SixDofActuatorParams;
 use auvpf_core::euler::{kinematics, EulerTrig};
+use auvpf_core::model::BodyState;
 use auvpf_core::remus100_6dof::{Remus100SixDofDynamics, Trim};
 use auvpf_core::state3d::{Fins, State3d};
 use auvpf_core::ParamError;
@@ -140,6 +158,9 @@ pub struct SixDofPlant {
     /// The added-mass matrix M_A (6×6, u v w p q r) of the coefficients, for the waves'
     /// diffraction force.
     added_mass: [[f64; 6]; 6],
+    /// The hull's semi-axes (a_s, b_s), m, when it floats at the surface
+    /// (`ocean.surface = "float"`, [`SixDofPlant::floating`]).
+    float: Option<(f64, f64)>,
 }
 
 impl SixDofPlant {
@@ -182,7 +203,46 @@ impl SixDofPlant {
             sample_time,
             substeps: substeps.max(1),
             added_mass,
+            float: None,
         })
+    }
+
+    /// This plant with a floating hull of semi-axes `semi_axes` (a_s = L/2, b_s = D/2, m):
+    /// the buoyancy its emerged part loses acts on it at every RK4 stage (the module
+    /// doc's "Floating", SPEC §14).
+    pub fn floating(mut self, semi_axes: (f64, f64)) -> Self {
+        self.float = Some(semi_axes);
+        self
+    }
+
+    /// The body-axis loads (X Y Z N, K M N N·m) of the buoyancy the emerged part of the
+    /// floating hull loses at depth `z` m and attitude `trig` (zero when it floats not or
+    /// is submerged): the vertical plane's [`emergence`] and
+    /// [`crate::ocean::surface::Emergence::lost_buoyancy`] (X, Z′, M′ in the hull's plane
+    /// through its axis and the vertical), turned about the hull's axis by the roll φ:
+    /// F = (X, Z′ sφ, Z′ cφ), moment (0, M′ cφ, −M′ sφ). The spheroid is a body of
+    /// revolution about ξ with its centre of buoyancy at the origin (SPEC §17): the
+    /// emerged cap's centroid lies in that plane, so its lost buoyancy has no roll moment
+    /// (r × F has no ξ component); at φ = 0 it is the vertical plane's, exactly.
+    #[inline]
+    pub fn lost_buoyancy(&self, z: f64, trig: &EulerTrig) -> [f64; 6] {
+        let Some(axes) = self.float else {
+            return [0.0; 6];
+        };
+        let pitch = (trig.s_theta, trig.c_theta);
+        let e = emergence(axes, z, pitch);
+        if e.fraction == 0.0 {
+            return [0.0; 6];
+        }
+        let (x, z, m) = e.lost_buoyancy(self.dynamics.coefficients().B, pitch);
+        [
+            x,
+            z * trig.s_phi,
+            z * trig.c_phi,
+            0.0,
+            m * trig.c_phi,
+            -m * trig.s_phi,
+        ]
     }
 
     /// The vehicle's model.
@@ -236,6 +296,11 @@ impl SixDofPlant {
         if let Some(o) = &sea.orbital {
             let d = diffraction_3d(&self.added_mass, o, &trig);
             for (e, v) in extra.iter_mut().zip(d) {
+                *e += v;
+            }
+        }
+        if self.float.is_some() {
+            for (e, v) in extra.iter_mut().zip(self.lost_buoyancy(y[2], &trig)) {
                 *e += v;
             }
         }
@@ -369,10 +434,70 @@ impl SixDofPlant {
         cmd: &Fins,
         sea: &SixDofSea,
     ) -> Result<SixDofStep, SixDofFailure> {
-        if sea.loads.is_none() && sea.orbital.is_none() {
+        if sea.loads.is_none() && sea.orbital.is_none() && self.float.is_none() {
             return self.step_in(k, s, cmd, sea.current.as_ref());
         }
         self.integrate(k, s, |y| self.derivative_at_sea(y, cmd, sea))
+    }
+
+    /// [`SixDofPlant::step_at_sea`] under the paper's disturbance `disturbance` with this
+    /// sample's noise `noise` (SPEC §7, drawn by the caller once per sample as the
+    /// vertical plane's plant does): its accelerations (u̇, ẇ, q̇) of the ground-velocity
+    /// state (θ, u, w, q) at each RK4 stage's time join ν̇'s surge, heave and pitch
+    /// components, as they join M⁻¹τ on §10's REMUS; the paper defines no sway, roll or
+    /// yaw component, and there is none. [`Disturbance::None`] is `step_at_sea`, bit for
+    /// bit.
+    #[inline]
+    pub fn step_disturbed(
+        &self,
+        k: u64,
+        s: &SixDofPlantState,
+        cmd: &Fins,
+        sea: &SixDofSea,
+        disturbance: &Disturbance,
+        noise: &SampleNoise,
+    ) -> Result<SixDofStep, SixDofFailure> {
+        if matches!(disturbance, Disturbance::None) {
+            return self.step_at_sea(k, s, cmd, sea);
+        }
+        let simple = sea.loads.is_none() && sea.orbital.is_none() && self.float.is_none();
+        let rhs = |time: &DisturbanceTime, y: &[f64; 15]| {
+            let mut dy = if simple {
+                self.derivative(y, cmd, sea.current.as_ref())
+            } else {
+                self.derivative_at_sea(y, cmd, sea)
+            };
+            let theta = y[4];
+            let body = BodyState {
+                theta,
+                u: y[6],
+                w: y[8],
+                q: y[10],
+            };
+            let a = disturbance.accel_at(time, &body, auvpf_core::math::sin_cos(theta), noise);
+            dy[6] += a.u;
+            dy[8] += a.w;
+            dy[10] += a.q;
+            dy
+        };
+        let t = k as f64 * self.sample_time;
+        check(t, s)?;
+        let at = |tt: f64| disturbance.at(tt);
+        let y0 = s.to_array();
+        let k1 = rhs(&at(t), &y0);
+        let h = self.sample_time / f64::from(self.substeps);
+        let mut y = rk4::step_split(at, rhs, t, &y0, &k1, h);
+        for i in 1..self.substeps {
+            let ti = t + f64::from(i) * h;
+            let k = rhs(&at(ti), &y);
+            y = rk4::step_split(at, rhs, ti, &y, &k, h);
+        }
+        let next = SixDofPlantState::from_array(&y);
+        check(t + self.sample_time, &next)?;
+        Ok(SixDofStep {
+            accel: core::array::from_fn(|i| k1[6 + i]),
+            next,
+        })
     }
 }
 
