@@ -31,13 +31,11 @@
 use crate::controllers::{AnyController3d, ControllerKind};
 use crate::error::ScenarioError;
 use crate::external::{Mode, Status};
-use crate::faults::Faults;
 use crate::paths::AnyPath3;
-use crate::plant::{SixDofFailure, SixDofOcean, SixDofPlant, SixDofPlantState, SixDofSea};
-use crate::run::FreeSurface;
+use crate::plant::SixDofPlantState;
+use crate::run::FailureKind;
 use crate::scenario::Scenario;
-use crate::sensors::Sensors3d;
-use crate::three_d::{self, Supervision3d};
+use crate::three_d::{self, Sensed3d, Supervision3d, World3d};
 use auvpf_core::controller3d::{
     Command3d, CommonParams3d, Controller3d, Demand3d, EsoNtd3dLaw, FrameSignals, Law3d,
     Measurement3d, Nominal3d, PathFollower3d, Sample3d,
@@ -298,27 +296,12 @@ pub struct Observation3d {
     pub guidance: Guidance3dState,
 }
 
-/// The sea and the measurement of the coming sample, drawn once.
-#[derive(Debug, Clone, Copy)]
-struct Drawn {
-    sea: SixDofSea,
-    m: Measurement3d,
-    ages: [f64; 12],
-}
-
-/// One 3-D scenario run with external commands, a sample at a time.
+/// One 3-D scenario run with external commands, a sample at a time: the run's
+/// [`World3d`] (plant, sea, disturbance, sensors, faults, supervisor, surface) stepped as
+/// `auvpf run` steps it, around the follower of the [`Mode`].
 pub struct ExternalRun3d {
     ctrl: Follower3d,
-    plant: SixDofPlant,
-    ocean: SixDofOcean,
-    faults: Option<Faults>,
-    supervision: Option<Supervision3d>,
-    sensors: Option<Sensors3d>,
-    faulted_sensors: bool,
-    /// The path the true errors are taken on when the controller reads sensors.
-    truth_path: Option<AnyPath3>,
-    surface: FreeSurface,
-    state: SixDofPlantState,
+    world: World3d,
     /// The index k of the coming sample.
     k: u64,
     /// round(duration/T).
@@ -327,7 +310,8 @@ pub struct ExternalRun3d {
     limits: Limits,
     /// |F_r| at full rudder and u_d, N·m ([`ExternalRun3d::rudder_limit`]).
     rudder_limit: f64,
-    drawn: Option<Drawn>,
+    /// The coming sample's sea and measurement, once drawn.
+    drawn: Option<Sensed3d>,
     /// The frame's signals of the last sample (errors the truth's, as recorded).
     frame: FrameSignals,
     /// The last sample's command after the supervisor and the faults.
@@ -346,27 +330,13 @@ impl ExternalRun3d {
             ));
         }
         let ctrl = Follower3d::new(s, mode)?;
-        let mut ocean = three_d::ocean(s)?;
-        let faults = three_d::faults(s)?;
-        let sensors = three_d::sensors(s)?;
-        let faulted_sensors = faults.as_ref().is_some_and(Faults::touches_sensors);
-        let truth_path = (sensors.is_some() || faulted_sensors)
-            .then(|| three_d::path(s))
-            .transpose()?;
-        if faults.as_ref().is_some_and(Faults::steps_current) {
-            ocean.record_current();
-        }
-        let surface = FreeSurface::of(s);
-        let state = three_d::initial_state(s);
+        let world = World3d::of(s)?;
         let transitions = s.steps();
         let common = three_d::common_params(s)?;
         let u = common.gains.u_d;
         let rudder_limit =
             (common.allocation.rudder_effectiveness(u) * common.allocation.rudder_delta_max).abs();
-        let status = if surface
-            .broken(0.0, None, &state.vehicle.vertical())
-            .is_some()
-        {
+        let status = if world.broken_at_start().is_some() {
             Status::Surfaced
         } else if transitions == 0 {
             Status::Truncated
@@ -375,15 +345,7 @@ impl ExternalRun3d {
         };
         Ok(Self {
             ctrl,
-            plant: three_d::plant(s)?,
-            ocean,
-            faults,
-            supervision: Supervision3d::of(s)?,
-            sensors,
-            faulted_sensors,
-            truth_path,
-            surface,
-            state,
+            world,
             k: 0,
             transitions,
             sample_time: s.sample_time,
@@ -429,32 +391,11 @@ impl ExternalRun3d {
     }
 
     /// Draws the coming sample's sea and measurement, once.
-    fn draw(&mut self) -> Drawn {
+    fn draw(&mut self) -> Sensed3d {
         if let Some(d) = self.drawn {
             return d;
         }
-        let (k, t) = (self.k, self.k as f64 * self.sample_time);
-        let v = &self.state.vehicle;
-        let mut sea = self.ocean.sample(k, t, v);
-        // Only an active step adds (adding 0 would turn a −0 into +0).
-        if let (Some(c), Some(d)) = (
-            sea.current.as_mut(),
-            self.faults.as_ref().and_then(|f| f.current_step_3d(t)),
-        ) {
-            for (c, d) in c.iter_mut().zip(d) {
-                *c += d;
-            }
-        }
-        let (mut m, mut ages) = match self.sensors.as_mut() {
-            Some(se) => (se.measure_with_head(k, v, sea.pressure_head), se.ages(k)),
-            None => (*v, [0.0; 12]),
-        };
-        if self.faulted_sensors {
-            if let Some(f) = self.faults.as_mut() {
-                f.sense_3d(t, &mut m, &mut ages);
-            }
-        }
-        let d = Drawn { sea, m, ages };
+        let d = self.world.sense(self.k, self.k as f64 * self.sample_time);
         self.drawn = Some(d);
         d
     }
@@ -476,8 +417,8 @@ impl ExternalRun3d {
     /// the metrics will have them: the frame's on the true state when the controller
     /// reads it, else the true state's against the path at the virtual target ω_k.
     pub fn true_errors(&self) -> Errors3 {
-        let v = &self.state.vehicle;
-        match &self.truth_path {
+        let v = &self.world.state.vehicle;
+        match &self.world.truth_path {
             Some(p) => PathFrame::new(&p.geometry(self.ctrl.omega())).errors([v.x, v.y, v.z]),
             None => self.ctrl.guidance_at(v).errors,
         }
@@ -485,7 +426,7 @@ impl ExternalRun3d {
 
     /// The true plant state at the coming sample (the last finite one after a failure).
     pub fn state(&self) -> &SixDofPlantState {
-        &self.state
+        &self.world.state
     }
 
     /// The frame's telemetry of the last sample as `trajectory.csv` records it: the
@@ -513,55 +454,30 @@ impl ExternalRun3d {
         if self.status.ended() {
             return self.status;
         }
-        let Drawn { sea, m, ages } = self.draw();
+        let sensed = self.draw();
         self.drawn = None;
         let (k, dt) = (self.k, self.sample_time);
         let t = k as f64 * dt;
         self.ctrl.hold_input(input);
-        let mut cmd = self.ctrl.step(&m);
-        if let Some(sv) = self.supervision.as_mut() {
-            let hold = sv.step(t, &m, &ages, &mut cmd, &self.state.vehicle);
-            self.ctrl.hold(hold);
-        }
-        if let Some(f) = self.faults.as_mut() {
-            f.actuate_3d(t, &mut cmd.fins, &self.state.fins);
-        }
-        let mut f = *self.ctrl.frame_signals();
-        if let Some(p) = self.truth_path.as_ref() {
-            let v = &self.state.vehicle;
-            let e = PathFrame::new(&p.geometry(f.omega)).errors([v.x, v.y, v.z]);
-            [f.x_e, f.y_e, f.z_e] = [e.x_e, e.y_e, e.z_e];
-        }
-        self.frame = f;
+        let cmd = self.world.govern(t, &sensed, &mut self.ctrl);
+        self.frame = self.world.recorded(*self.ctrl.frame_signals());
         self.command = cmd;
-        self.status = match self.plant.step_at_sea(k, &self.state, &cmd.fins, &sea) {
-            Ok(step) => {
-                let before = self.state.vehicle.vertical();
-                let next = step.next;
-                if self
-                    .surface
-                    .broken(t + dt, Some(&before), &next.vehicle.vertical())
-                    .is_some()
+        self.status = match self.world.advance(k, t, dt, &cmd, &sensed.sea) {
+            None => {
+                self.k += 1;
+                if self.world.supervision.as_ref().map(Supervision3d::mode)
+                    == Some(SupervisorMode::Abort)
                 {
-                    Status::Surfaced
+                    Status::Aborted
+                } else if self.k >= self.transitions {
+                    Status::Truncated
                 } else {
-                    self.state = next;
-                    self.k += 1;
-                    if self.supervision.as_ref().map(Supervision3d::mode)
-                        == Some(SupervisorMode::Abort)
-                    {
-                        Status::Aborted
-                    } else if self.k >= self.transitions {
-                        Status::Truncated
-                    } else {
-                        Status::Running
-                    }
+                    Status::Running
                 }
             }
+            Some(f) if f.kind == FailureKind::Surfaced => Status::Surfaced,
             // |θ| > 80° (SPEC §17) or a non-finite state: the run's `failed`.
-            Err(SixDofFailure::PitchLimit { .. } | SixDofFailure::NonFinite { .. }) => {
-                Status::Diverged
-            }
+            Some(_) => Status::Diverged,
         };
         self.status
     }

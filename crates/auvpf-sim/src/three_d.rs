@@ -507,26 +507,187 @@ pub fn simulate_scenario<S: Sink>(
     }
 }
 
+/// Everything of a 3-D run but its controller and its record: the true plant with its
+/// sea and the paper's disturbance, the sensors, the faults, the supervisor, the free
+/// surface and the true state. [`simulate`] and [`crate::external3d`] both step a run
+/// through it (sense, govern, advance), so a recorded run and its sample-at-a-time twin
+/// are one loop and cannot drift apart.
+pub(crate) struct World3d {
+    plant: SixDofPlant,
+    pub(crate) ocean: SixDofOcean,
+    disturbance: Disturbance,
+    pub(crate) faults: Option<Faults>,
+    pub(crate) supervision: Option<Supervision3d>,
+    sensors: Option<Sensors3d>,
+    faulted_sensors: bool,
+    /// The path the true errors are taken on when the controller reads sensors (at its
+    /// virtual target).
+    pub(crate) truth_path: Option<AnyPath3>,
+    surface: FreeSurface,
+    /// The true state at the coming sample (the last finite one after a failure).
+    pub(crate) state: SixDofPlantState,
+}
+
+/// What sample k of a [`World3d`] shows the controller: the sea at the vehicle, the
+/// measurement and each channel's age, s.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Sensed3d {
+    pub(crate) sea: SixDofSea,
+    pub(crate) m: Measurement3d,
+    pub(crate) ages: [f64; 12],
+}
+
+impl World3d {
+    /// The world of the validated 3-D scenario `s` at sample 0.
+    pub(crate) fn of(s: &Scenario) -> Result<Self, ScenarioError> {
+        let mut ocean = ocean(s)?;
+        let faults = faults(s)?;
+        let sensors = sensors(s)?;
+        let faulted_sensors = faults.as_ref().is_some_and(Faults::touches_sensors);
+        let truth_path = (sensors.is_some() || faulted_sensors)
+            .then(|| path(s))
+            .transpose()?;
+        if faults.as_ref().is_some_and(Faults::steps_current) {
+            // A current step needs the current's columns even where `[ocean.current]` is off.
+            ocean.record_current();
+        }
+        Ok(Self {
+            plant: plant(s)?,
+            ocean,
+            disturbance: disturbance(s)?,
+            faults,
+            supervision: Supervision3d::of(s)?,
+            sensors,
+            faulted_sensors,
+            truth_path,
+            surface: FreeSurface::of(s),
+            state: initial_state(s),
+        })
+    }
+
+    /// Whether the controller reads sensors (or faulted readings) rather than the truth.
+    pub(crate) fn measured(&self) -> bool {
+        self.truth_path.is_some()
+    }
+
+    /// The failure of a run that starts above the surface.
+    pub(crate) fn broken_at_start(&self) -> Option<Failure> {
+        self.surface
+            .broken(0.0, None, &self.state.vehicle.vertical())
+    }
+
+    /// The sea at the vehicle at sample `k` (t = `t` s) with any current step, and what
+    /// the sensors and sensor faults make of the state.
+    pub(crate) fn sense(&mut self, k: u64, t: f64) -> Sensed3d {
+        let v = &self.state.vehicle;
+        let mut sea = self.ocean.sample(k, t, v);
+        // Only an active step adds (adding 0 would turn a −0 into +0).
+        if let (Some(c), Some(d)) = (
+            sea.current.as_mut(),
+            self.faults.as_ref().and_then(|f| f.current_step_3d(t)),
+        ) {
+            for (c, d) in c.iter_mut().zip(d) {
+                *c += d;
+            }
+        }
+        let (mut m, mut ages) = match self.sensors.as_mut() {
+            Some(se) => (se.measure_with_head(k, v, sea.pressure_head), se.ages(k)),
+            None => (*v, [0.0; 12]),
+        };
+        if self.faulted_sensors {
+            if let Some(f) = self.faults.as_mut() {
+                f.sense_3d(t, &mut m, &mut ages);
+            }
+        }
+        Sensed3d { sea, m, ages }
+    }
+
+    /// The controller's command for `sensed` at t s, after the supervisor (which may
+    /// tell `ctrl` to hold depth and heading) and the actuator faults.
+    pub(crate) fn govern<C: Controller3d + ?Sized>(
+        &mut self,
+        t: f64,
+        sensed: &Sensed3d,
+        ctrl: &mut C,
+    ) -> Command3d {
+        let mut cmd = ctrl.step(&sensed.m);
+        if let Some(sv) = self.supervision.as_mut() {
+            let hold = sv.step(t, &sensed.m, &sensed.ages, &mut cmd, &self.state.vehicle);
+            ctrl.hold(hold);
+        }
+        if let Some(f) = self.faults.as_mut() {
+            f.actuate_3d(t, &mut cmd.fins, &self.state.fins);
+        }
+        cmd
+    }
+
+    /// `frame` with the true errors when the controller reads sensors (what the columns
+    /// and metrics record), as it is otherwise.
+    pub(crate) fn recorded(&self, mut frame: FrameSignals) -> FrameSignals {
+        if let Some(p) = self.truth_path.as_ref() {
+            [frame.x_e, frame.y_e, frame.z_e] = true_errors(p, frame.omega, &self.state.vehicle);
+        }
+        frame
+    }
+
+    /// Integrates sample `k` (t s, step `dt` s) under `cmd` and the sensed sea to the
+    /// next sample; returns the run's failure if it ends here (surfaced, |θ| > 80°,
+    /// non-finite), which leaves the state the last finite one.
+    pub(crate) fn advance(
+        &mut self,
+        k: u64,
+        t: f64,
+        dt: f64,
+        cmd: &Command3d,
+        sea: &SixDofSea,
+    ) -> Option<Failure> {
+        // The disturbance's noise is drawn once per plant step, as the vertical plant does.
+        let noise = self.disturbance.draw_noise();
+        let step = match self.plant.step_disturbed(
+            k,
+            &self.state,
+            &cmd.fins,
+            sea,
+            &self.disturbance,
+            &noise,
+        ) {
+            Ok(step) => step,
+            Err(SixDofFailure::PitchLimit { t, .. }) => {
+                return Some(Failure {
+                    t,
+                    variable: "theta".into(),
+                    kind: FailureKind::PitchLimit,
+                    state: None,
+                    refusal: None,
+                })
+            }
+            Err(SixDofFailure::NonFinite { t, variables }) => {
+                return Some(Failure {
+                    t,
+                    variable: variables,
+                    kind: FailureKind::Diverged,
+                    state: None,
+                    refusal: None,
+                })
+            }
+        };
+        let before = self.state.vehicle.vertical();
+        let broken = self
+            .surface
+            .broken(t + dt, Some(&before), &step.next.vehicle.vertical());
+        if broken.is_none() {
+            self.state = step.next;
+        }
+        broken
+    }
+}
+
 /// Runs a validated 3-D scenario, recording every `every`-th sample.
 pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOutcome, RunError> {
     let mut ctrl = controller(s)?;
-    let plant = plant(s)?;
-    let mut ocean = ocean(s)?;
-    let mut disturbance = disturbance(s)?;
-    let mut faults = faults(s)?;
-    let mut supervision = Supervision3d::of(s)?;
-    let mut sensors = sensors(s)?;
-    let faulted_sensors = faults.as_ref().is_some_and(Faults::touches_sensors);
-    let measured = sensors.is_some() || faulted_sensors;
-    // With sensors the recorded and measured errors are the truth's, as in the vertical
-    // loop; the path is evaluated at the controller's virtual target.
-    let truth_path = measured.then(|| path(s)).transpose()?;
+    let mut world = World3d::of(s)?;
+    let measured = world.measured();
     let at_errors = error_positions();
-    if faults.as_ref().is_some_and(Faults::steps_current) {
-        // A current step needs the current's columns even where `[ocean.current]` is off.
-        ocean.record_current();
-    }
-    let surface = FreeSurface::of(s);
     let dt = s.sample_time;
     let every = every.max(1);
     let mut names: Vec<&'static str> = vec!["t"];
@@ -536,14 +697,14 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
     }
     names.extend(Fins::NAMES);
     names.extend(Fins::COMMAND_NAMES);
-    names.extend(sea_columns(&ocean));
+    names.extend(sea_columns(&world.ocean));
     if measured {
         names.extend(MEASURED_COLUMNS_3D);
     }
-    if faults.is_some() {
+    if world.faults.is_some() {
         names.extend(crate::faults::COLUMNS);
     }
-    if supervision.is_some() {
+    if world.supervision.is_some() {
         names.extend(SupervisorSignals::SIGNALS.iter().map(|sig| sig.name));
     }
     sink.begin(&names)?;
@@ -552,53 +713,19 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
     let mut three = Metrics3dAccumulator::new(dt, s.steady_after);
     let a = vehicle(s)?.actuators;
     let (n_max, delta_max, rudder_max) = (a.n_max, a.delta_max, a.rudder().delta_max);
-    let mut state = initial_state(s);
     let n = s.steps();
-    let mut failure = None;
+    let mut failure = world.broken_at_start();
     let mut samples = 0;
     let mut row: Vec<f64> = Vec::with_capacity(names.len());
     for k in 0..=n {
+        if failure.is_some() {
+            break;
+        }
         let t = k as f64 * dt;
-        if k == 0 {
-            if let Some(f) = surface.broken(t, None, &state.vehicle.vertical()) {
-                failure = Some(f);
-                break;
-            }
-        }
-        let mut sea = ocean.sample(k, t, &state.vehicle);
-        // Only an active step adds (adding 0 would turn a −0 into +0).
-        if let (Some(c), Some(d)) = (
-            sea.current.as_mut(),
-            faults.as_ref().and_then(|f| f.current_step_3d(t)),
-        ) {
-            for (c, d) in c.iter_mut().zip(d) {
-                *c += d;
-            }
-        }
-        let (mut m, mut ages) = match sensors.as_mut() {
-            Some(se) => (
-                se.measure_with_head(k, &state.vehicle, sea.pressure_head),
-                se.ages(k),
-            ),
-            None => (state.vehicle, [0.0; 12]),
-        };
-        if faulted_sensors {
-            if let Some(f) = faults.as_mut() {
-                f.sense_3d(t, &mut m, &mut ages);
-            }
-        }
-        let mut cmd = ctrl.step(&m);
-        if let Some(sv) = supervision.as_mut() {
-            let hold = sv.step(t, &m, &ages, &mut cmd, &state.vehicle);
-            ctrl.hold(hold);
-        }
-        if let Some(f) = faults.as_mut() {
-            f.actuate_3d(t, &mut cmd.fins, &state.fins);
-        }
-        let mut f = *ctrl.frame_signals();
-        if let Some(p) = truth_path.as_ref() {
-            [f.x_e, f.y_e, f.z_e] = true_errors(p, f.omega, &state.vehicle);
-        }
+        let sensed = world.sense(k, t);
+        let cmd = world.govern(t, &sensed, &mut ctrl);
+        let f = world.recorded(*ctrl.frame_signals());
+        let state = &world.state;
         samples += 1;
         metrics.push(&MetricSample {
             t,
@@ -636,7 +763,7 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
                 }
                 i += 1;
             });
-            if truth_path.is_some() {
+            if measured {
                 for (at, e) in at_errors.into_iter().zip([f.x_e, f.y_e, f.z_e]) {
                     values[at] = e;
                 }
@@ -644,14 +771,14 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
             row.extend_from_slice(&values[..i.min(ROW)]);
             row.extend(state.fins.values());
             row.extend(cmd.fins.values());
-            sea_values(&ocean, &sea, &mut row);
+            sea_values(&world.ocean, &sensed.sea, &mut row);
             if measured {
-                row.extend(m.values());
+                row.extend(sensed.m.values());
             }
-            if let Some(f) = faults.as_ref() {
+            if let Some(f) = world.faults.as_ref() {
                 row.extend(f.state());
             }
-            if let Some(sv) = supervision.as_ref() {
+            if let Some(sv) = world.supervision.as_ref() {
                 let mut v = [0.0; 8];
                 let n = sv.telemetry().write(&mut v);
                 row.extend_from_slice(&v[..n]);
@@ -661,38 +788,7 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
         if k == n {
             break;
         }
-        // The disturbance's noise is drawn once per plant step, as the vertical plant does.
-        let noise = disturbance.draw_noise();
-        match plant.step_disturbed(k, &state, &cmd.fins, &sea, &disturbance, &noise) {
-            Ok(step) => {
-                let before = state.vehicle.vertical();
-                let next = step.next;
-                if let Some(f) = surface.broken(t + dt, Some(&before), &next.vehicle.vertical()) {
-                    failure = Some(f);
-                    break;
-                }
-                state = next;
-            }
-            Err(e) => {
-                failure = Some(match e {
-                    SixDofFailure::PitchLimit { t, .. } => Failure {
-                        t,
-                        variable: "theta".into(),
-                        kind: FailureKind::PitchLimit,
-                        state: None,
-                        refusal: None,
-                    },
-                    SixDofFailure::NonFinite { t, ref variables } => Failure {
-                        t,
-                        variable: variables.clone(),
-                        kind: FailureKind::Diverged,
-                        state: None,
-                        refusal: None,
-                    },
-                });
-                break;
-            }
-        }
+        failure = world.advance(k, t, dt, &cmd, &sensed.sea);
     }
     sink.finish()?;
     let mut m = metrics.finish();
@@ -703,7 +799,7 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
         metrics: m,
         samples,
         failure,
-        supervisor: supervision.map(Supervision3d::finish),
+        supervisor: world.supervision.map(Supervision3d::finish),
         faults: s.faults.clone(),
     })
 }

@@ -40,7 +40,8 @@ fn same(a: f64, b: f64) -> bool {
     a.to_bits() == b.to_bits()
 }
 
-/// The three cases of the module's doc, 2 s each; the sea one reseeded as the gym does.
+/// The three cases of the module's doc, 2 s each (the sea one reseeded as the gym does),
+/// and the paper's Case 2 disturbance on the 6-DOF plant (seeded noise drawn per step).
 fn cases() -> Vec<(&'static str, Scenario)> {
     let mut sea = scenario("remus-lawnmower-sea", &["duration=2"]);
     external::reseed(&mut sea, 987_654_321);
@@ -52,6 +53,17 @@ fn cases() -> Vec<(&'static str, Scenario)> {
             scenario(
                 "fault-remus3d-heading-dropout",
                 &["duration=2", "faults.0.at=0.5"],
+            ),
+        ),
+        (
+            "remus-helix case2",
+            scenario(
+                "remus-helix",
+                &[
+                    "duration=2",
+                    "disturbance.kind=\"case2\"",
+                    "disturbance.seed=5",
+                ],
             ),
         ),
     ]
@@ -147,7 +159,10 @@ fn a_zero_residual_is_controller_1s_3d_run_bit_for_bit() {
 #[test]
 fn the_dropout_case_reaches_the_supervisors_degraded_hold() {
     // Otherwise the case above would not test the hold's true errors.
-    let (_, s) = cases().pop().unwrap();
+    let (_, s) = cases()
+        .into_iter()
+        .find(|(name, _)| *name == "fault-remus3d-heading-dropout")
+        .unwrap();
     let (sink, out) = reference(&s);
     let mode = col(&sink, "mode");
     assert!(mode.contains(&1.0), "degraded at some sample");
