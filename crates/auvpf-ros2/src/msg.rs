@@ -176,30 +176,49 @@ pub struct Odometry {
     pub twist: TwistWithCovariance,
 }
 
-/// `auvpf_msgs/msg/VehicleState` (`ros2/auvpf_msgs/msg/VehicleState.msg`): the 2-D state
-/// the controller measures, in auvpf's own frames (SPEC §2: x forward horizontal, z down,
-/// θ nose up, body FRD), each field the exact double the plant process holds.
+/// `auvpf_msgs/msg/VehicleState` (`ros2/auvpf_msgs/msg/VehicleState.msg`): the state the
+/// controller measures, in auvpf's own frames (SPEC §2 and §17: NED earth frame, zyx Euler
+/// angles, body FRD), each field the exact double the plant process holds. A 6-DOF
+/// vehicle (SPEC §17) fills all twelve; a vertical-plane one (SPEC §2) fills x, z, θ, u,
+/// w, q and leaves y, φ, ψ, v, p, r at 0 (the vertical plane is the 6-DOF state with
+/// those 0, [`auvpf_core::state3d::State3d::from_vertical`]).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct VehicleState {
     /// Stamp (t_k) and frame `odom_ned`.
     pub header: Header,
     /// The sample index k.
     pub sample: u64,
-    /// Horizontal position x, m.
+    /// Position x (north; the vertical plane's horizontal axis along the path), m.
     pub x: f64,
+    /// Position y (east, starboard of a path heading north), m; 0 in the vertical plane.
+    pub y: f64,
     /// Depth z, m (down).
     pub z: f64,
+    /// Roll φ, rad (starboard down); 0 in the vertical plane.
+    pub phi: f64,
     /// Pitch θ, rad (nose up).
     pub theta: f64,
-    /// Surge velocity u, m/s.
+    /// Heading ψ, rad (0 north, positive to starboard; not wrapped: a turn adds 2π); 0 in
+    /// the vertical plane.
+    pub psi: f64,
+    /// Surge velocity u, m/s (body x, forward).
     pub u: f64,
+    /// Sway velocity v, m/s (body y, starboard); 0 in the vertical plane.
+    pub v: f64,
     /// Heave velocity w, m/s (body z, down).
     pub w: f64,
-    /// Pitch rate q, rad/s.
+    /// Roll rate p, rad/s (body x); 0 in the vertical plane.
+    pub p: f64,
+    /// Pitch rate q, rad/s (body y, nose up).
     pub q: f64,
+    /// Yaw rate r, rad/s (body z, nose to starboard); 0 in the vertical plane.
+    pub r: f64,
     /// NaN: follow the path; else the depth to hold from this sample, m (the supervisor
     /// of the plant process degraded: SPEC §16, [`auvpf_core::controller::hold`]).
     pub hold_depth: f64,
+    /// 6-DOF: NaN when following the path, else the heading to hold with `hold_depth`,
+    /// rad ([`auvpf_core::controller3d::Controller3d::hold`]); NaN in the vertical plane.
+    pub hold_heading: f64,
 }
 
 /// `auvpf_msgs/msg/Command` (`ros2/auvpf_msgs/msg/Command.msg`): the controller's
@@ -215,15 +234,19 @@ pub struct Command {
     pub thrust: f64,
     /// Pitch torque about the body y axis of FLU (left), N·m: −F_q (F_q > 0 nose up).
     pub pitch_torque: f64,
+    /// Yaw torque about the body z axis of FLU (up), N·m: −F_r (F_r > 0 turns the nose
+    /// to starboard); 0 in the vertical plane.
+    pub yaw_torque: f64,
     /// Whether the three actuator fields below are commands (a vehicle with a propeller
-    /// and fins; false: force-actuated, the fields are 0).
+    /// and fins, always for a 6-DOF one; false: force-actuated, the fields are 0).
     pub has_actuators: bool,
     /// Propeller speed n_cmd, rad/s.
     pub propeller_speed: f64,
     /// Stern-plane angle δ_cmd, rad, auvpf's sign (positive pitches the nose down: a
     /// vehicle convention, not a rotation of a frame, so not converted).
     pub stern_plane: f64,
-    /// Rudder angle, rad (always 0: the 2-D vertical-plane vehicle has none).
+    /// Rudder angle δ_r,cmd, rad, auvpf's sign (SPEC §17: positive turns the nose to
+    /// port; not converted, as the stern plane); 0 for a vertical-plane vehicle (none).
     pub rudder: f64,
     /// Supervisor mode ([`MODE_NONE`]: the node runs no supervisor).
     pub mode: u8,
@@ -234,10 +257,14 @@ pub struct Command {
     pub refused: String,
     /// The value it had (NaN when ok).
     pub refused_value: f64,
-    /// The frame's telemetry (SPEC §8 order, `Telemetry::SIGNALS`), auvpf's units and
-    /// NED/FRD frame: for logging and for the plant process's trajectory.csv.
+    /// The frame's telemetry, auvpf's units and NED/FRD frame, for logging and for the
+    /// plant process's trajectory.csv: vertical plane, the 12 of SPEC §8
+    /// (`Telemetry::SIGNALS` order); 6-DOF, the 17 of SPEC §17
+    /// ([`auvpf_core::controller3d::FrameSignals`] order: x_F y_F z_F x_e y_e z_e v_e
+    /// v_los chi_e chi_los F_u_cmd F_q_cmd F_r_cmd F_u F_q F_r omega).
     pub telemetry: Vec<f64>,
-    /// The controller's declared signals (its guidance law's, then its law's), likewise.
+    /// The controller's declared signals, likewise: vertical plane, its guidance law's
+    /// then its law's; 6-DOF, its law's (those after the frame's).
     pub signals: Vec<f64>,
 }
 

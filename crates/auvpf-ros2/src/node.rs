@@ -1,7 +1,8 @@
 //! `auvpf ros2`: the scenario's controller as a ROS 2 node. Each state message (the
 //! vehicle's `nav_msgs/Odometry`, or the exact `auvpf_msgs/VehicleState`) is one sample:
-//! the controller steps once on it (`Controller::step`, SPEC §5 step 3) and the node
-//! publishes the `auvpf_msgs/Command` that answers it, stamped with the state's stamp.
+//! the controller steps once on it (`Controller::step`, SPEC §5 step 3; a 3-D scenario's
+//! `Controller3d::step`, SPEC §17) and the node publishes the `auvpf_msgs/Command` that
+//! answers it, stamped with the state's stamp.
 //!
 //! The node is event driven: it computes when a state arrives, at the vehicle's rate,
 //! with no clock of its own. A state whose stamp equals the last one answered is a resend
@@ -11,13 +12,35 @@
 //! samples (round(duration / T) + 1, whatever the stamps: a vehicle's may be wall-clock
 //! times; then lingers [`LINGER`] to answer resends), or with an error when no state came
 //! for `idle_timeout`.
+//!
+//! **A 3-D scenario** (`vehicle.preset = "remus100-6dof"`, SPEC §17) runs its 3-D
+//! controller on the twelve-state measurement: from `VehicleState`'s twelve doubles, or
+//! from `Odometry`'s full pose and twist ([`frames::from_odometry_3d`], the heading
+//! unwrapped to the turn nearest the last one, from `initial.psi`). The depth hold of
+//! `hold_depth` comes with the heading of `hold_heading` (NaN there: the measured
+//! heading). Its [`auvpf_core::controller3d::Command3d`] goes out in the same
+//! `auvpf_msgs/Command` as the vertical plane's:
+//!
+//! | `Command` field | vertical plane ([`Command`]) | 3-D (`Command3d`) |
+//! |---|---|---|
+//! | `thrust`, N | F_u | F_u |
+//! | `pitch_torque`, N·m (FLU y) | −F_q | −F_q |
+//! | `yaw_torque`, N·m (FLU z) | 0 | −F_r |
+//! | `has_actuators` | whether the vehicle has them | true |
+//! | `propeller_speed`, rad/s | n_cmd | `fins.n` |
+//! | `stern_plane`, rad | δ_cmd | `fins.delta_s` |
+//! | `rudder`, rad | 0 | `fins.delta_r` (auvpf's sign: + turns the nose to port) |
+//! | `status`, `refused`, `refused_value` | a refusal ([`Rejected`]) | always ok (a 3-D controller answers a non-finite measurement with zero commands) |
+//! | `telemetry` | the 12 of `Telemetry::SIGNALS` | the 17 of `FrameSignals::SIGNALS` |
+//! | `signals` | guidance law's, then law's | the law's |
 
 use crate::bus::{publish, Bus, BusError, ControllerEnd, Inbox};
 use crate::frames;
 use crate::msg::{self, Header, Odometry, Time, VehicleState};
 use auvpf_core::controller::{Command, Controller, Rejected, Telemetry};
+use auvpf_core::controller3d::{Command3d, Controller3d, Fins, FrameSignals};
 use auvpf_core::signal::Signals as _;
-use auvpf_core::state::Measurement;
+use auvpf_core::state3d::State3d;
 use auvpf_sim::Scenario;
 use std::time::{Duration, Instant};
 
@@ -78,28 +101,98 @@ pub fn period_ns(sample_time: f64) -> u64 {
     (sample_time * 1e9).round() as u64
 }
 
-/// A state as the node takes it: stamp, measurement, depth hold (see [`States::take_until`]).
-type Received = (Time, Measurement, Option<Option<f64>>);
+/// A state as the node takes it: stamp, measurement (a vertical-plane one with y, φ, ψ,
+/// v, p, r = 0), and `VehicleState`'s (hold_depth, hold_heading), NaN: none (None:
+/// Odometry, which carries no hold).
+type Received = (Time, State3d, Option<(f64, f64)>);
 
 /// The measurement inbox of the chosen input.
-enum States {
+enum Inputs {
     Odometry(Inbox<Odometry>),
     State(Inbox<VehicleState>),
 }
 
+/// Where the states come from, and how they read.
+struct States {
+    inbox: Inputs,
+    /// A 3-D scenario's: Odometry in the 6-DOF mapping.
+    spatial: bool,
+    /// The last heading read, rad (Odometry's ψ is unwrapped to its turn).
+    psi: f64,
+}
+
 impl States {
-    /// The next state's stamp and measurement, and the depth hold it carries
-    /// (`Some(None)`: follow the path; `None`: Odometry, which carries none).
+    /// The next state, see [`Received`].
     fn take_until(&mut self, deadline: Instant) -> Result<Option<Received>, BusError> {
-        Ok(match self {
-            States::Odometry(i) => i
-                .take_until(deadline)?
-                .map(|o| (o.header.stamp, frames::from_odometry(&o), None)),
-            States::State(i) => i.take_until(deadline)?.map(|v| {
-                let hold = (!v.hold_depth.is_nan()).then_some(v.hold_depth);
-                (v.header.stamp, frames::from_vehicle_state(&v), Some(hold))
+        let got = match &mut self.inbox {
+            Inputs::Odometry(i) => i.take_until(deadline)?.map(|o| {
+                let m = if self.spatial {
+                    frames::from_odometry_3d(&o, self.psi)
+                } else {
+                    State3d::from_vertical(&frames::from_odometry(&o))
+                };
+                (o.header.stamp, m, None)
             }),
+            Inputs::State(i) => i.take_until(deadline)?.map(|v| {
+                let hold = (v.hold_depth, v.hold_heading);
+                (
+                    v.header.stamp,
+                    frames::from_vehicle_state_3d(&v),
+                    Some(hold),
+                )
+            }),
+        };
+        if let Some((_, m, _)) = &got {
+            if m.psi.is_finite() {
+                self.psi = m.psi;
+            }
+        }
+        Ok(got)
+    }
+}
+
+/// The scenario's controller: the vertical plane's or the 3-D one.
+enum Law {
+    Vertical(auvpf_sim::build::AnyController),
+    Spatial(auvpf_sim::controllers::AnyController3d<auvpf_sim::paths::AnyPath3>),
+}
+
+impl Law {
+    fn of(s: &Scenario) -> Result<Self, NodeError> {
+        Ok(if auvpf_sim::three_d::is_3d(s) {
+            Law::Spatial(auvpf_sim::three_d::controller(s).map_err(NodeError::Scenario)?)
+        } else {
+            Law::Vertical(auvpf_sim::build::controller(s).map_err(NodeError::Scenario)?)
         })
+    }
+
+    /// Takes the hold (if the message carries one), steps on `m`, and says whether the
+    /// measurement was refused.
+    fn answer(
+        &mut self,
+        stamp: Time,
+        sample: u64,
+        m: &State3d,
+        hold: Option<(f64, f64)>,
+    ) -> (msg::Command, bool) {
+        match self {
+            Law::Vertical(ctrl) => {
+                if let Some((depth, _)) = hold {
+                    ctrl.hold_depth((!depth.is_nan()).then_some(depth));
+                }
+                let result = ctrl.step(&m.vertical());
+                let refused = result.is_err();
+                (command_message(stamp, sample, ctrl, result), refused)
+            }
+            Law::Spatial(ctrl) => {
+                if let Some((depth, heading)) = hold {
+                    let heading = if heading.is_nan() { m.psi } else { heading };
+                    ctrl.hold((!depth.is_nan()).then_some((depth, heading)));
+                }
+                let c = ctrl.step(m);
+                (command_message_3d(stamp, sample, ctrl, &c), false)
+            }
+        }
     }
 }
 
@@ -128,6 +221,7 @@ pub fn command_message<C: Controller + ?Sized>(
                 sample,
                 thrust: c.f_u,
                 pitch_torque: -c.f_q,
+                yaw_torque: 0.0,
                 has_actuators: c.actuators.is_some(),
                 propeller_speed: a.n,
                 stern_plane: a.delta,
@@ -182,24 +276,83 @@ pub fn decode_command(c: &msg::Command) -> Result<Command, Rejected> {
     })
 }
 
+/// The command message answering the state stamped `stamp` (sample `sample`) from a
+/// 3-D controller's step `c` (the field mapping in the module doc).
+pub fn command_message_3d<C: Controller3d + ?Sized>(
+    stamp: Time,
+    sample: u64,
+    ctrl: &C,
+    c: &Command3d,
+) -> msg::Command {
+    let frame = FrameSignals::SIGNALS.len();
+    let (mut telemetry, mut signals) = (Vec::with_capacity(frame), Vec::new());
+    ctrl.visit_signals(&mut |_, v| {
+        if telemetry.len() < frame {
+            telemetry.push(v);
+        } else {
+            signals.push(v);
+        }
+    });
+    msg::Command {
+        header: Header {
+            stamp,
+            frame_id: frames::BASE_FRAME.into(),
+        },
+        sample,
+        thrust: c.f_u,
+        pitch_torque: -c.f_q,
+        yaw_torque: -c.f_r,
+        has_actuators: true,
+        propeller_speed: c.fins.n,
+        stern_plane: c.fins.delta_s,
+        rudder: c.fins.delta_r,
+        mode: msg::MODE_NONE,
+        status: msg::STATUS_OK,
+        refused: String::new(),
+        refused_value: f64::NAN,
+        telemetry,
+        signals,
+    }
+}
+
+/// The 3-D command a message carries (its fields whatever its status: a refusal's are 0,
+/// the zero commands a 3-D controller answers a non-finite measurement with).
+pub fn decode_command_3d(c: &msg::Command) -> Command3d {
+    Command3d {
+        f_u: c.thrust,
+        f_q: -c.pitch_torque,
+        f_r: -c.yaw_torque,
+        fins: Fins {
+            n: c.propeller_speed,
+            delta_s: c.stern_plane,
+            delta_r: c.rudder,
+        },
+    }
+}
+
 /// The frame's telemetry from its values in `Telemetry::SIGNALS` order (None: not 12).
 pub fn telemetry_from(v: &[f64]) -> Option<Telemetry> {
     Telemetry::from_signal_values(v)
 }
 
-/// Runs the node for scenario `s` (its controller, guidance and path; its duration gives
-/// the last sample) until it has answered the last sample.
+/// Runs the node for scenario `s` (its controller, guidance and path, in the vertical
+/// plane or in 3-D; its duration gives the last sample) until it has answered the last
+/// sample.
 pub fn run_node(s: &Scenario, o: &NodeOptions) -> Result<NodeReport, NodeError> {
-    let mut ctrl = auvpf_sim::build::controller(s).map_err(NodeError::Scenario)?;
+    let mut law = Law::of(s)?;
     let mut bus = Bus::new(&o.namespace, "auvpf_controller", o.domain)?;
     let ControllerEnd {
         odom,
         state,
         command,
     } = bus.controller(o.input)?;
-    let mut states = match o.input {
-        Input::Odometry => States::Odometry(odom.expect("subscribed")),
-        Input::State => States::State(state.expect("subscribed")),
+    let mut states = States {
+        inbox: match o.input {
+            Input::Odometry => Inputs::Odometry(odom.expect("subscribed")),
+            Input::State => Inputs::State(state.expect("subscribed")),
+        },
+        spatial: matches!(law, Law::Spatial(_)),
+        psi: s.initial.psi.unwrap_or(0.0),
     };
     let samples = s.steps() + 1;
     let mut report = NodeReport::default();
@@ -230,13 +383,9 @@ pub fn run_node(s: &Scenario, o: &NodeOptions) -> Result<NodeReport, NodeError> 
         // The index of this state among those stepped: sim-serve's k (its stamps start
         // at 0 on the T grid); a vehicle's own stamps (wall-clock time) need not be.
         let sample = report.steps;
-        if let Some(depth) = hold {
-            ctrl.hold_depth(depth);
-        }
-        let result = ctrl.step(&m);
+        let (c, refused) = law.answer(stamp, sample, &m, hold);
         report.steps += 1;
-        report.refused += result.is_err() as u64;
-        let c = command_message(stamp, sample, &ctrl, result);
+        report.refused += refused as u64;
         publish(&command, c.clone(), "command")?;
         last = Some(c);
         if report.steps == samples {

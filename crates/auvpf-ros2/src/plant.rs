@@ -20,15 +20,30 @@
 //!   counted). Sample 0 is lock-stepped (the clock starts once the controller answered),
 //!   so discovery does not count.
 //!
+//! A **3-D scenario** (SPEC §17) runs `auvpf run`'s 3-D loop
+//! ([`auvpf_sim::three_d::simulate_with`]) with [`Remote3d`] as its controller: the
+//! twelve-state measurement goes out as `VehicleState` (all twelve doubles) and as
+//! `Odometry` in the 6-DOF mapping of [`crate::frames`], the [`Command3d`] comes back
+//! in `Command` (the mapping in [`crate::node`]'s doc), the frame's 17 signals and the
+//! law's as its telemetry. Everything a 3-D run has runs here (sensors, current and
+//! waves, `[[faults]]`, `[supervisor]`, whose depth-and-heading hold goes to the node in
+//! `hold_depth`/`hold_heading`). Real time as above: [`Remote3d`] keeps the clock itself
+//! (the 3-D loop has no per-sample hook), sleeping to each tick before it publishes.
+//! A bus failure in a 3-D run answers the remaining samples with zero commands without
+//! waiting, and the run returns the failure instead of an outcome.
+//!
 //! Measured per sample: the round trip from publishing the state to receiving its
 //! command, ns (states resent are not measured).
 
 use crate::bus::{publish, Bus, BusError, VehicleEnd, RESEND};
 use crate::frames;
 use crate::msg::{self, Header, Odometry, PoseWithCovariance, Time, TwistWithCovariance};
-use crate::node::{decode_command, period_ns, telemetry_from};
+use crate::node::{decode_command, decode_command_3d, period_ns, telemetry_from};
 use auvpf_core::controller::{Command, Controller, Rejected, Signals, Telemetry};
+use auvpf_core::controller3d::{Command3d, Controller3d, FrameSignals};
+use auvpf_core::signal::{Signal, Signals as _};
 use auvpf_core::state::Measurement;
+use auvpf_core::state3d::{Measurement3d, State3d};
 use auvpf_rt::stats::Stats;
 use auvpf_rt::{next_deadline, os};
 use auvpf_sim::recorder::Sink;
@@ -73,15 +88,14 @@ pub struct BusTiming {
     pub skipped_periods: u64,
 }
 
-/// The controller on the other side of the bus, as the [`Stepper`] sees it.
-pub struct Remote {
+/// The vehicle's end of the exchange, shared by [`Remote`] and [`Remote3d`]: publishes
+/// sample k's state, waits for its command, times the round trip.
+struct Link {
     end: VehicleEnd,
     period_ns: u64,
     k: u64,
-    name: &'static str,
-    signals: Signals,
-    telemetry: Telemetry,
-    signal_values: Vec<f64>,
+    /// A 3-D scenario's: Odometry in the 6-DOF mapping.
+    spatial: bool,
     /// Real time: the wall time (CLOCK_MONOTONIC ns) by which sample k's command must be
     /// in; None: lock-step, wait for it.
     budget_ns: Option<i64>,
@@ -95,8 +109,18 @@ pub struct Remote {
     stale: u64,
     /// The bus failed: the run stops and this is the error.
     error: Option<BusError>,
-    /// The depth hold the supervisor asked for, sent with every state from the next.
-    hold: Option<f64>,
+    /// The hold the supervisor asked for (depth m, heading rad: NaN in the vertical
+    /// plane), sent with every state from the next.
+    hold: Option<(f64, f64)>,
+}
+
+/// The controller on the other side of the bus, as the [`Stepper`] sees it.
+pub struct Remote {
+    link: Link,
+    name: &'static str,
+    signals: Signals,
+    telemetry: Telemetry,
+    signal_values: Vec<f64>,
 }
 
 /// The pseudo-refusal that stops a [`Stepper`] when the bus fails (never recorded: the
@@ -106,8 +130,27 @@ const BUS_FAILED: Rejected = Rejected::Unusable {
     value: f64::NAN,
 };
 
-impl Remote {
-    fn publish_state(&self, m: &Measurement, stamp: Time) -> Result<(), BusError> {
+impl Link {
+    fn new(end: VehicleEnd, s: &Scenario, o: &ServeOptions) -> Self {
+        Self {
+            end,
+            period_ns: period_ns(s.sample_time),
+            k: 0,
+            spatial: auvpf_sim::three_d::is_3d(s),
+            budget_ns: None,
+            timeout: o.timeout,
+            newest: None,
+            sent_ns: Vec::with_capacity(s.steps() as usize + 1),
+            round_trips: Vec::with_capacity(s.steps() as usize + 1),
+            resends: 0,
+            stale: 0,
+            error: None,
+            hold: None,
+        }
+    }
+
+    fn publish_state(&self, m: &State3d, stamp: Time) -> Result<(), BusError> {
+        let (depth, heading) = self.hold.unwrap_or((f64::NAN, f64::NAN));
         let state = msg::VehicleState {
             header: Header {
                 stamp,
@@ -115,15 +158,26 @@ impl Remote {
             },
             sample: self.k,
             x: m.x,
+            y: m.y,
             z: m.z,
+            phi: m.phi,
             theta: m.theta,
+            psi: m.psi,
             u: m.u,
+            v: m.v,
             w: m.w,
+            p: m.p,
             q: m.q,
-            hold_depth: self.hold.unwrap_or(f64::NAN),
+            r: m.r,
+            hold_depth: depth,
+            hold_heading: heading,
         };
         publish(&self.end.state, state, "state")?;
-        let (pose, twist) = frames::to_enu(m);
+        let (pose, twist) = if self.spatial {
+            frames::to_enu_3d(m)
+        } else {
+            frames::to_enu(&m.vertical())
+        };
         let odom = Odometry {
             header: Header {
                 stamp,
@@ -145,7 +199,7 @@ impl Remote {
     /// Sample k's command: waits for it (lock-step, resending) or until the budget (real
     /// time), keeping the newest command seen. Every command's first answer is timed
     /// when it is read (a late one at the next tick's read: an upper bound).
-    fn exchange(&mut self, m: &Measurement) -> Result<msg::Command, BusError> {
+    fn exchange(&mut self, m: &State3d) -> Result<msg::Command, BusError> {
         let stamp = Time::from_ns(self.k * self.period_ns);
         self.sent_ns.push(os::now_ns());
         self.publish_state(m, stamp)?;
@@ -205,18 +259,30 @@ impl Remote {
             }
         }
     }
+
+    /// The error of a command whose telemetry or signals are not the `telemetry` and
+    /// `signals` counts `name`'s controller reports.
+    fn mismatch(c: &msg::Command, telemetry: usize, signals: usize, name: &str) -> BusError {
+        BusError(format!(
+            "command of sample {}: {} telemetry values and {} signals, expected {telemetry} \
+             and {signals} (is the node running the same scenario's controller, {name}?)",
+            c.sample,
+            c.telemetry.len(),
+            c.signals.len(),
+        ))
+    }
 }
 
 impl Controller for Remote {
     fn step(&mut self, m: &Measurement) -> Result<Command, Rejected> {
-        let c = match self.exchange(m) {
+        let c = match self.link.exchange(&State3d::from_vertical(m)) {
             Ok(c) => c,
             Err(e) => {
-                self.error = Some(e);
+                self.link.error = Some(e);
                 return Err(BUS_FAILED);
             }
         };
-        self.k += 1;
+        self.link.k += 1;
         let command = decode_command(&c)?;
         match telemetry_from(&c.telemetry) {
             Some(t) if c.signals.len() == self.signals.len() => {
@@ -225,15 +291,8 @@ impl Controller for Remote {
                 Ok(command)
             }
             _ => {
-                self.error = Some(BusError(format!(
-                    "command of sample {}: {} telemetry values and {} signals, expected 12 \
-                     and {} (is the node running the same scenario's controller, {}?)",
-                    c.sample,
-                    c.telemetry.len(),
-                    c.signals.len(),
-                    self.signals.len(),
-                    self.name
-                )));
+                let n = Telemetry::SIGNALS.len();
+                self.link.error = Some(Link::mismatch(&c, n, self.signals.len(), self.name));
                 Err(BUS_FAILED)
             }
         }
@@ -258,7 +317,7 @@ impl Controller for Remote {
     /// Sent to the node with the next state ([`msg::VehicleState::hold_depth`]), which
     /// holds before it steps: the supervisor runs here, the controller there.
     fn hold_depth(&mut self, depth: Option<f64>) {
-        self.hold = depth;
+        self.link.hold = depth.map(|z| (z, f64::NAN));
     }
 
     fn name(&self) -> &'static str {
@@ -275,14 +334,145 @@ pub struct BusRun {
     pub timing: BusTiming,
 }
 
-/// Runs a validated scenario's plant on the bus, recording into `sink` as `auvpf run`.
+/// A real-time clock kept by [`Remote3d`]: the tick and the next deadline, ns.
+struct Clock {
+    tick: i64,
+    deadline: Option<i64>,
+    misses: u64,
+    skipped: u64,
+}
+
+impl Clock {
+    /// Counts the last sample's miss (if it ended after the deadline) and moves to the
+    /// next deadline (the first one tick from now).
+    fn advance(&mut self) {
+        let now = os::now_ns();
+        self.deadline = Some(match self.deadline {
+            None => now + self.tick,
+            Some(d) => {
+                let (next, skip) = next_deadline(d, now, self.tick);
+                if skip > 0 {
+                    self.misses += 1;
+                    self.skipped += skip;
+                }
+                next
+            }
+        });
+    }
+}
+
+/// The 3-D controller on the other side of the bus, as the 3-D loop
+/// ([`auvpf_sim::three_d::simulate_with`]) sees it.
+pub struct Remote3d {
+    link: Link,
+    name: &'static str,
+    /// The law's signals (the frame's are [`FrameSignals`]).
+    law: &'static [Signal],
+    frame: FrameSignals,
+    law_values: Vec<f64>,
+    /// Real time: the clock (None: lock-step).
+    clock: Option<Clock>,
+}
+
+impl Controller3d for Remote3d {
+    fn step(&mut self, m: &Measurement3d) -> Command3d {
+        if self.link.error.is_some() {
+            return Command3d::default(); // the run is failed: finish it without the bus
+        }
+        if let Some(clock) = self.clock.as_mut() {
+            // Sample 0 lock-stepped: the clock starts when the controller is there.
+            if self.link.k > 0 {
+                clock.advance();
+                let deadline = clock.deadline.expect("just set");
+                os::sleep_until_ns(deadline);
+                self.link.budget_ns = Some(deadline + clock.tick / 2);
+            }
+        }
+        let c = match self.link.exchange(m) {
+            Ok(c) => c,
+            Err(e) => {
+                self.link.error = Some(e);
+                return Command3d::default();
+            }
+        };
+        self.link.k += 1;
+        match FrameSignals::from_signal_values(&c.telemetry) {
+            Some(f) if c.signals.len() == self.law.len() => {
+                self.frame = f;
+                self.law_values.clone_from(&c.signals);
+                decode_command_3d(&c)
+            }
+            _ => {
+                let n = FrameSignals::SIGNALS.len();
+                self.link.error = Some(Link::mismatch(&c, n, self.law.len(), self.name));
+                Command3d::default()
+            }
+        }
+    }
+
+    fn frame_signals(&self) -> &FrameSignals {
+        &self.frame
+    }
+
+    fn visit_signals(&self, f: &mut dyn FnMut(&'static Signal, f64)) {
+        let mut frame = [0.0; 32];
+        let n = self.frame.write(&mut frame);
+        for (sig, v) in FrameSignals::SIGNALS.iter().zip(&frame[..n]) {
+            f(sig, *v);
+        }
+        for (sig, v) in self.law.iter().zip(&self.law_values) {
+            f(sig, *v);
+        }
+    }
+
+    fn signal_list(&self) -> [&'static [Signal]; 2] {
+        [FrameSignals::SIGNALS, self.law]
+    }
+
+    /// None: the guidance's states are the node's (not on the bus).
+    fn guidance_states(&self) -> Option<[(&'static str, f64); 2]> {
+        None
+    }
+
+    /// Sent to the node with the next state (`hold_depth`, `hold_heading`), which holds
+    /// before it steps: the supervisor runs here, the controller there.
+    fn hold(&mut self, hold: Option<(f64, f64)>) {
+        self.link.hold = hold;
+    }
+
+    /// Nothing: the remote controller's state is its own (the 3-D loop never resets).
+    fn reset(&mut self, _omega0: f64) {}
+
+    fn name(&self) -> &'static str {
+        self.name
+    }
+}
+
+/// The bus's timing of a finished run.
+fn timing(link: &Link, o: &ServeOptions, samples: u64, misses: u64, skipped: u64) -> BusTiming {
+    BusTiming {
+        mode: if o.real_time.is_some() {
+            "real-time"
+        } else {
+            "lock-step"
+        },
+        rate_hz: o.real_time,
+        samples,
+        round_trip: Stats::of(&link.round_trips),
+        resends: link.resends,
+        stale: link.stale,
+        misses,
+        skipped_periods: skipped,
+    }
+}
+
+/// Runs a validated scenario's plant on the bus, recording into `sink` as `auvpf run`
+/// (a 3-D scenario's as `auvpf run` does it, see the module's doc).
 pub fn sim_serve<S: Sink>(
     s: &Scenario,
     o: &ServeOptions,
     sink: &mut S,
 ) -> Result<BusRun, ServeError> {
-    let local = auvpf_sim::build::controller(s).map_err(ServeError::Scenario)?;
-    let period = period_ns(s.sample_time);
     if let Some(rate) = o.real_time {
         if !(rate.is_finite() && rate > 0.0 && rate <= auvpf_rt::MAX_RATE_HZ) {
             return Err(ServeError::Options(format!(
@@ -291,24 +481,17 @@ pub fn sim_serve<S: Sink>(
             )));
         }
     }
+    if auvpf_sim::three_d::is_3d(s) {
+        return sim_serve_3d(s, o, sink);
+    }
+    let local = auvpf_sim::build::controller(s).map_err(ServeError::Scenario)?;
     let mut bus = Bus::new(&o.namespace, "auvpf_vehicle", o.domain)?;
     let mut remote = Remote {
-        end: bus.vehicle()?,
-        period_ns: period,
-        k: 0,
+        link: Link::new(bus.vehicle()?, s, o),
         name: local.name(),
         signals: local.signals(),
         telemetry: Telemetry::default(),
         signal_values: Vec::new(),
-        budget_ns: None,
-        timeout: o.timeout,
-        newest: None,
-        sent_ns: Vec::with_capacity(s.steps() as usize + 1),
-        round_trips: Vec::with_capacity(s.steps() as usize + 1),
-        resends: 0,
-        stale: 0,
-        error: None,
-        hold: None,
     };
     drop(local);
     let mut run = Stepper::new(s, &mut remote, o.every).map_err(ServeError::Scenario)?;
@@ -323,7 +506,7 @@ pub fn sim_serve<S: Sink>(
             let mut deadline = os::now_ns() + tick;
             while more {
                 os::sleep_until_ns(deadline);
-                run.controller_mut().budget_ns = Some(deadline + tick / 2);
+                run.controller_mut().link.budget_ns = Some(deadline + tick / 2);
                 more = run.step(sink)?;
                 let (next, skip) = next_deadline(deadline, os::now_ns(), tick);
                 if skip > 0 {
@@ -336,24 +519,57 @@ pub fn sim_serve<S: Sink>(
     }
     sink.finish()?;
     let outcome = run.finish();
-    if let Some(e) = remote.error.take() {
+    if let Some(e) = remote.link.error.take() {
         return Err(e.into());
     }
     Ok(BusRun {
-        timing: BusTiming {
-            mode: if o.real_time.is_some() {
-                "real-time"
-            } else {
-                "lock-step"
-            },
-            rate_hz: o.real_time,
-            samples: outcome.samples,
-            round_trip: Stats::of(&remote.round_trips),
-            resends: remote.resends,
-            stale: remote.stale,
-            misses,
-            skipped_periods: skipped,
-        },
+        timing: timing(&remote.link, o, outcome.samples, misses, skipped),
+        outcome,
+    })
+}
+
+/// [`sim_serve`] of a 3-D scenario: the 3-D loop with [`Remote3d`].
+fn sim_serve_3d<S: Sink>(
+    s: &Scenario,
+    o: &ServeOptions,
+    sink: &mut S,
+) -> Result<BusRun, ServeError> {
+    let local = auvpf_sim::three_d::controller(s).map_err(ServeError::Scenario)?;
+    let mut bus = Bus::new(&o.namespace, "auvpf_vehicle", o.domain)?;
+    let mut remote = Remote3d {
+        link: Link::new(bus.vehicle()?, s, o),
+        name: local.name(),
+        law: local.signal_list()[1],
+        frame: FrameSignals::default(),
+        law_values: Vec::new(),
+        clock: o.real_time.map(|rate| Clock {
+            tick: (1e9 / rate).round() as i64,
+            deadline: None,
+            misses: 0,
+            skipped: 0,
+        }),
+    };
+    drop(local);
+    let outcome =
+        auvpf_sim::three_d::simulate_with(s, &mut remote, o.every, sink).map_err(|e| match e {
+            auvpf_sim::run::RunError::Scenario(e) => ServeError::Scenario(e),
+            auvpf_sim::run::RunError::Io(e) => ServeError::Io(e),
+        })?;
+    if let Some(e) = remote.link.error.take() {
+        return Err(e.into());
+    }
+    let (misses, skipped) = match remote.clock.as_mut() {
+        Some(c) => {
+            // The last sample's step, as the vertical loop counts it.
+            if c.deadline.is_some() {
+                c.advance();
+            }
+            (c.misses, c.skipped)
+        }
+        None => (0, 0),
+    };
+    Ok(BusRun {
+        timing: timing(&remote.link, o, outcome.samples, misses, skipped),
         outcome,
     })
 }

@@ -1,19 +1,27 @@
 //! The node and sim-serve over the real DDS stack (two participants on the loopback in
 //! this process, as two processes would be): lock-stepped on the exact VehicleState,
 //! the loop through the bus is `auvpf run`'s bit for bit: every recorded value, the
-//! metrics, the status, the supervisor's and the faults' outcome. On Odometry alone the
-//! pitch's quaternion costs an ulp now and then: measured here, and bounded.
+//! metrics, the status, the supervisor's and the faults' outcome, in the vertical plane
+//! and in 3-D (SPEC §17: the 6-DOF REMUS 100 on its helix). On Odometry alone the
+//! quaternion costs an ulp now and then: measured here, and bounded.
 
 use auvpf_ros2::node::{run_node, Input, NodeOptions, NodeReport};
 use auvpf_ros2::plant::{sim_serve, BusRun, ServeOptions};
 use auvpf_sim::recorder::MemorySink;
-use auvpf_sim::run::{simulate, RunOutcome};
+use auvpf_sim::run::RunOutcome;
+use auvpf_sim::three_d::simulate_scenario;
 use auvpf_sim::{builtin, Scenario};
 use std::time::Duration;
 
 fn scenario(name: &str, duration: f64) -> Scenario {
+    scenario_with(name, duration, &[])
+}
+
+fn scenario_with(name: &str, duration: f64, set: &[&str]) -> Scenario {
     let source = builtin::resolve(name).unwrap();
-    let (s, _) = Scenario::load(&source, &[format!("duration={duration}")]).unwrap();
+    let mut sets = vec![format!("duration={duration}")];
+    sets.extend(set.iter().map(|s| s.to_string()));
+    let (s, _) = Scenario::load(&source, &sets).unwrap();
     s
 }
 
@@ -61,7 +69,8 @@ fn through_the_bus(
 
 fn reference(s: &Scenario) -> (RunOutcome, MemorySink) {
     let mut sink = MemorySink::default();
-    let outcome = simulate(s, 1, &mut sink).unwrap();
+    // `auvpf run`'s loop: the vertical plane's or the 3-D one.
+    let outcome = simulate_scenario(s, 1, &mut sink).unwrap();
     (outcome, sink)
 }
 
@@ -69,8 +78,12 @@ fn bits(m: &MemorySink) -> Vec<u64> {
     m.data.iter().map(|v| v.to_bits()).collect()
 }
 
-fn assert_bit_for_bit(name: &str, duration: f64) {
-    let s = scenario(name, duration);
+fn assert_bit_for_bit(name: &str, duration: f64) -> RunOutcome {
+    assert_scenario_bit_for_bit(name, &scenario(name, duration))
+}
+
+fn assert_scenario_bit_for_bit(name: &str, s: &Scenario) -> RunOutcome {
+    let s = s.clone();
     let (run, sink, report) = through_the_bus(&s, Input::State, name, None);
     let (outcome, expected) = reference(&s);
     assert!(!expected.data.is_empty());
@@ -93,6 +106,7 @@ fn assert_bit_for_bit(name: &str, duration: f64) {
     assert!(
         t.round_trip.count <= outcome.samples && t.round_trip.count + t.resends >= outcome.samples
     );
+    outcome
 }
 
 #[test]
@@ -122,6 +136,63 @@ fn lock_stepped_a_degraded_depth_hold_crosses_the_bus() {
     // The DVL outage at 30 s degrades the supervisor (in sim-serve) at 30.8 s; its depth
     // hold reaches the node with the next state, so the node's controller holds too.
     assert_bit_for_bit("fault-paper-dvl-bottom-lock-lost", 34.0);
+}
+
+#[test]
+fn lock_stepped_the_3d_helix_is_auvpf_run_bit_for_bit() {
+    // 12 states, the frame's 17 signals and the law's, rudder and yaw torque.
+    let outcome = assert_bit_for_bit("remus-helix", 3.0);
+    assert_eq!(outcome.controller, "eso-ntd-backstepping");
+    assert!(outcome.metrics.three_d.is_some());
+}
+
+#[test]
+fn lock_stepped_the_3d_baseline_is_too() {
+    let s = scenario_with("remus-helix", 2.0, &["controller.kind=pid-depth-heading"]);
+    let outcome = assert_scenario_bit_for_bit("remus-helix-pid", &s);
+    assert_eq!(outcome.controller, "pid-depth-heading");
+}
+
+#[test]
+fn lock_stepped_a_3d_fault_and_its_depth_and_heading_hold_cross_the_bus() {
+    // Sensors, the DVL outage moved to 0.5 s, and the supervisor in sim-serve: its
+    // degraded mode's depth-and-heading hold reaches the node with the next state.
+    let s = scenario_with(
+        "fault-remus3d-dvl-bottom-lock-lost",
+        3.0,
+        &["faults.0.at=0.5", "faults.0.until=2.5"],
+    );
+    let outcome = assert_scenario_bit_for_bit("fault3d", &s);
+    let sup = outcome.supervisor.expect("supervised");
+    assert!(sup.degraded_t.is_some(), "never degraded: {sup:?}");
+}
+
+#[test]
+fn on_odometry_alone_the_3d_quaternion_costs_bits_but_little() {
+    let s = scenario("remus-helix", 3.0);
+    let (run, sink, _) = through_the_bus(&s, Input::Odometry, "odometry3d", None);
+    let (outcome, expected) = reference(&s);
+    assert_eq!(run.outcome.samples, outcome.samples);
+    assert_eq!(run.outcome.status(), "ok");
+    assert_eq!(sink.columns, expected.columns);
+    let differing = bits(&sink)
+        .iter()
+        .zip(bits(&expected))
+        .filter(|(a, b)| **a != *b)
+        .count();
+    let worst = sink
+        .data
+        .iter()
+        .zip(&expected.data)
+        .filter(|(a, b)| !(a.is_nan() && b.is_nan()))
+        .map(|(a, b)| (a - b).abs() / b.abs().max(1.0))
+        .fold(0.0, f64::max);
+    eprintln!(
+        "3-D, Odometry only: {differing} of {} recorded values differ, worst relative {worst:e}",
+        expected.data.len()
+    );
+    assert!(differing > 0, "Odometry alone was exact");
+    assert!(worst < 1e-9, "worst relative difference {worst:e}");
 }
 
 #[test]

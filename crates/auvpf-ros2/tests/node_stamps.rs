@@ -53,6 +53,9 @@ fn wall_clock_stamps_and_repeats_are_answered_once_per_state() {
         w: r[col("w")],
         q: r[col("q")],
         hold_depth: f64::NAN,
+        // A vertical-plane vehicle leaves the 6-DOF fields at 0 and the heading hold NaN.
+        hold_heading: f64::NAN,
+        ..VehicleState::default()
     };
     let mut answered = Vec::new();
     for (k, r) in rows.iter().enumerate() {

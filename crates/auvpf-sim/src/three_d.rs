@@ -477,7 +477,18 @@ pub fn simulate_scenario<S: Sink>(
 
 /// Runs a validated 3-D scenario, recording every `every`-th sample.
 pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOutcome, RunError> {
-    let mut ctrl = controller(s)?;
+    simulate_with(s, &mut controller(s)?, every, sink)
+}
+
+/// [`simulate`] with `ctrl` stepping in place of the scenario's own controller (a
+/// controller on the other side of a bus, `auvpf sim-serve`): the same loop, columns
+/// from `ctrl`'s signal lists.
+pub fn simulate_with<C: Controller3d + ?Sized, S: Sink>(
+    s: &Scenario,
+    ctrl: &mut C,
+    every: u64,
+    sink: &mut S,
+) -> Result<RunOutcome, RunError> {
     let plant = plant(s)?;
     let mut ocean = ocean(s)?;
     let mut faults = faults(s)?;

@@ -16,10 +16,14 @@ uint64 sample             # the state's index among those the node stepped, from
 
 float64 thrust            # surge force F_u, N (saturated to the vehicle's limits), along +x
 float64 pitch_torque      # torque about +y (left), N*m: -F_q, F_q > 0 pitching the nose up
-bool has_actuators        # true: propeller_speed and stern_plane are commands (REMUS 100)
+float64 yaw_torque        # torque about +z (up), N*m: -F_r, F_r > 0 turning the nose to
+                          # starboard (6-DOF; 0 in the vertical plane)
+bool has_actuators        # true: propeller_speed, stern_plane (and rudder) are commands
+                          # (REMUS 100; always for the 6-DOF one)
 float64 propeller_speed   # n_cmd, rad/s
 float64 stern_plane       # delta_cmd, rad; positive pitches the nose down (auvpf's sign)
-float64 rudder            # rad; always 0 (the 2-D vertical-plane vehicle has no rudder)
+float64 rudder            # delta_r_cmd, rad; positive turns the nose to port (auvpf's sign,
+                          # SPEC section 17); 0 for a vertical-plane vehicle (none)
 
 uint8 mode                # MODE_*
 uint8 status              # STATUS_*
@@ -27,7 +31,10 @@ string refused            # the refused field or signal (measurement.z, F_q_cmd,
 float64 refused_value     # its value (NaN if ok)
 
 # For logging and for auvpf sim-serve's trajectory.csv, in auvpf's units and NED/FRD frame:
-float64[] telemetry       # the frame's 12 signals in SPEC section 8 order:
+float64[] telemetry       # the frame's signals. Vertical plane, 12 in SPEC section 8 order:
                           # x_F, z_F, x_e, z_e, v_e, v_LOS, F_u_cmd, F_q_cmd, F_u, F_q, q_d, omega
-float64[] signals         # the controller's declared signals (guidance law's, then law's),
-                          # in its order (trajectory.csv's columns after omega)
+                          # 6-DOF, 17 (SPEC section 17): x_F, y_F, z_F, x_e, y_e, z_e, v_e,
+                          # v_los, chi_e, chi_los, F_u_cmd, F_q_cmd, F_r_cmd, F_u, F_q, F_r, omega
+float64[] signals         # the controller's declared signals (vertical plane: guidance law's,
+                          # then law's; 6-DOF: the law's), in its order (trajectory.csv's
+                          # columns after omega)
