@@ -5,7 +5,12 @@
 #   1. `uncertain` and `remus-tanh`, 10 s each (10 001 samples), on auvpf_msgs/VehicleState:
 #      every command, telemetry value and signal equals `auvpf run`'s bit for bit;
 #   2. `uncertain`, 5 s, on nav_msgs/Odometry (ENU/FLU): the differences the pitch
-#      quaternion's last bit makes, reported and bounded (1e-6 relative).
+#      quaternion's last bit makes, reported and bounded (1e-6 relative);
+#   3. 3-D (SPEC §17): `remus-helix`, 5 s, on VehicleState's twelve states, bit for bit
+#      (thrust, pitch and yaw torques, propeller, stern plane, rudder, the frame's 17
+#      telemetry values, the law's signals), and 3 s on Odometry's full 6-DOF pose and
+#      twist (REP 103's NED -> ENU mapping written in the script from its definition):
+#      reported and bounded as 2.
 # AUVPF_BIN: an `auvpf` built with the `ros2` feature (scripts/test-all.sh passes the one
 # cargo test built); else it is built here. cyclonedds is installed into a venv this
 # script creates (ROS2_CHECK_VENV: reuse one that has it). If it cannot be installed the
@@ -36,4 +41,6 @@ py="$venv/bin/python"
 "$py" scripts/ros2_check.py "$AUVPF_BIN" uncertain 10 state "$work" 2>/dev/null
 "$py" scripts/ros2_check.py "$AUVPF_BIN" remus-tanh 10 state "$work" 2>/dev/null
 "$py" scripts/ros2_check.py "$AUVPF_BIN" uncertain 5 odometry "$work" 2>/dev/null
+"$py" scripts/ros2_check.py "$AUVPF_BIN" remus-helix 5 state "$work" 2>/dev/null
+"$py" scripts/ros2_check.py "$AUVPF_BIN" remus-helix 3 odometry "$work" 2>/dev/null
 echo "ros2-check: ok"

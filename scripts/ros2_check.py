@@ -19,6 +19,11 @@ controller's signals.
                     bit (exit 1 otherwise, naming the first sample and field that differ).
   INPUT = odometry: nav_msgs/Odometry in ENU/FLU (the pitch as a quaternion): reports how
                     many commands differ and by how much; fails above 1e-6 relative.
+A 3-D scenario (remus100-6dof, SPEC section 17: the trajectory has y and psi) sends the
+twelve states (VehicleState's all twelve fields; on Odometry the REP 103 NED -> ENU
+mapping, computed here from its definition: position (y, x, -z), orientation
+q_z(pi/2 - psi) q_y(-theta) q_x(phi), twist (u, -v, -w), (p, -q, -r)) and also compares
+the yaw torque (-F_r), the rudder and the frame's 17 telemetry values.
 """
 
 import csv
@@ -121,10 +126,16 @@ def main():
         rows = list(csv.reader(f))
     header, rows = rows[0], [[float(v) for v in r] for r in rows[1:]]
     col = {n: i for i, n in enumerate(header)}
-    t_cols = ["x_F", "z_F", "x_e", "z_e", "v_e", "v_los", "F_u_cmd", "F_q_cmd", "F_u",
-              "F_q", "q_d", "omega"]
-    measured = [n + "_meas" if n + "_meas" in col else n
-                for n in ["x", "z", "theta", "u", "w", "q"]]
+    spatial = "psi" in col
+    if spatial:
+        t_cols = ["x_F", "y_F", "z_F", "x_e", "y_e", "z_e", "v_e", "v_los", "chi_e", "chi_los",
+                  "F_u_cmd", "F_q_cmd", "F_r_cmd", "F_u", "F_q", "F_r", "omega"]
+        states = ["x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"]
+    else:
+        t_cols = ["x_F", "z_F", "x_e", "z_e", "v_e", "v_los", "F_u_cmd", "F_q_cmd", "F_u",
+                  "F_q", "q_d", "omega"]
+        states = ["x", "z", "theta", "u", "w", "q"]
+    measured = [n + "_meas" if n + "_meas" in col else n for n in states]
     first_signal = col["omega"] + 1
     actuators = "n_cmd" in col
     period_ns = round(float(rows[1][col["t"]]) * 1e9)
@@ -149,25 +160,42 @@ def main():
 
     def send(k, m):
         stamp = Time(sec=(k * period_ns) // 10**9, nanosec=(k * period_ns) % 10**9)
+        if spatial:
+            x, y, z, phi, theta, psi, u, v, w, p, q, r = m
+        else:
+            # The vertical plane: the 6-DOF fields y phi psi v p r are 0.
+            (x, z, theta, u, w, q), y, phi, psi, v, p, r = m, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
         if exact:
             w_state.write(VehicleState(
                 header=Header(stamp=stamp, frame_id="odom_ned"), sample=k,
-                x=m[0], z=m[1], theta=m[2], u=m[3], w=m[4], q=m[5],
-                hold_depth=math.nan))
+                x=x, y=y, z=z, phi=phi, theta=theta, psi=psi, u=u, v=v, w=w, p=p, q=q, r=r,
+                hold_depth=math.nan, hold_heading=math.nan))
+            return stamp
+        if spatial:
+            # REP 103 as crates/auvpf-ros2/src/frames.rs documents it: NED -> ENU swaps x
+            # and y and negates z, FRD -> FLU negates y and z; the attitude's zyx Euler
+            # angles in ENU are (phi, -theta, pi/2 - psi).
+            sr, cr = math.sin(0.5 * phi), math.cos(0.5 * phi)
+            sp, cp = math.sin(-0.5 * theta), math.cos(-0.5 * theta)
+            yaw = 0.5 * (math.pi / 2 - psi)
+            sy, cy = math.sin(yaw), math.cos(yaw)
+            orientation = Quaternion(x=sr * cp * cy - cr * sp * sy, y=cr * sp * cy + sr * cp * sy,
+                                     z=cr * cp * sy - sr * sp * cy, w=cr * cp * cy + sr * sp * sy)
+            position = Point(x=y, y=x, z=-z)
+            linear, angular = Vector3(x=u, y=-v, z=-w), Vector3(x=p, y=-q, z=-r)
         else:
             # ENU/FLU as crates/auvpf-ros2/src/frames.rs documents: negations, and the
             # pitch as a rotation of -theta about ENU y.
-            s, c = math.sin(0.5 * m[2]), math.cos(0.5 * m[2])
-            w_odom.write(Odometry(
-                header=Header(stamp=stamp, frame_id="odom"), child_frame_id="base_link",
-                pose=PoseWithCovariance(
-                    pose=Pose(position=Point(x=m[0], y=0.0, z=-m[1]),
-                              orientation=Quaternion(x=0.0, y=-s, z=0.0, w=c)),
-                    covariance=[0.0] * 36),
-                twist=TwistWithCovariance(
-                    twist=Twist(linear=Vector3(x=m[3], y=0.0, z=-m[4]),
-                                angular=Vector3(x=0.0, y=-m[5], z=0.0)),
-                    covariance=[0.0] * 36)))
+            s_, c_ = math.sin(0.5 * theta), math.cos(0.5 * theta)
+            orientation = Quaternion(x=0.0, y=-s_, z=0.0, w=c_)
+            position = Point(x=x, y=0.0, z=-z)
+            linear, angular = Vector3(x=u, y=0.0, z=-w), Vector3(x=0.0, y=-q, z=0.0)
+        w_odom.write(Odometry(
+            header=Header(stamp=stamp, frame_id="odom"), child_frame_id="base_link",
+            pose=PoseWithCovariance(pose=Pose(position=position, orientation=orientation),
+                                    covariance=[0.0] * 36),
+            twist=TwistWithCovariance(twist=Twist(linear=linear, angular=angular),
+                                      covariance=[0.0] * 36)))
         return stamp
 
     def answer(k, m):
@@ -191,6 +219,9 @@ def main():
             raise SystemExit(f"error: sample {k}: the node refused {c.refused} = {c.refused_value}")
         got = [("thrust", c.thrust, r[col["F_u"]]),
                ("pitch_torque", -c.pitch_torque, r[col["F_q"]])]
+        if spatial:
+            got += [("yaw_torque", -c.yaw_torque, r[col["F_r"]]),
+                    ("rudder", c.rudder, r[col["delta_r_cmd"]])]
         if actuators:
             if not c.has_actuators:
                 raise SystemExit(f"error: sample {k}: no actuator commands")
@@ -199,7 +230,7 @@ def main():
         got += [(f"telemetry.{n}", v, r[col[n]]) for n, v in zip(t_cols, c.telemetry)]
         got += [(f"signals.{header[first_signal + i]}", v, r[first_signal + i])
                 for i, v in enumerate(c.signals)]
-        if len(c.telemetry) != 12:
+        if len(c.telemetry) != len(t_cols):
             raise SystemExit(f"error: sample {k}: {len(c.telemetry)} telemetry values")
         for name, a, b in got:
             checked += 1

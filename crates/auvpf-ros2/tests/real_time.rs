@@ -1,9 +1,12 @@
 //! sim-serve free-running: a command later than half a tick is not applied at its sample;
 //! the newest earlier command is held and the sample counted late. Driven by a controller
 //! stand-in on the bus whose thrust is the sample index it answers and which answers some
-//! samples only after their budget.
+//! samples only after their budget. In the vertical plane and in 3-D (the 6-DOF loop
+//! keeps its clock in sim-serve's remote 3-D controller).
 
-use auvpf_core::controller::Controller;
+use auvpf_core::controller::{Controller, Telemetry};
+use auvpf_core::controller3d::{Controller3d, FrameSignals};
+use auvpf_core::signal::{Signal, Signals};
 use auvpf_ros2::bus::{publish, Bus};
 use auvpf_ros2::msg::{self, Command, Header};
 use auvpf_ros2::plant::{sim_serve, ServeOptions};
@@ -16,12 +19,33 @@ fn delayed(k: u64) -> bool {
     k % 10 == 5
 }
 
+/// Where F_u is among a frame's telemetry `signals`.
+fn f_u_at(signals: &[Signal]) -> usize {
+    signals.iter().position(|s| s.name == "F_u").unwrap()
+}
+
 #[test]
 fn a_late_command_is_not_applied_and_the_newest_earlier_one_is_held() {
     let source = builtin::resolve("uncertain").unwrap();
     let (s, _) = Scenario::load(&source, &["duration=0.03".into()]).unwrap();
     let signals = auvpf_sim::build::controller(&s).unwrap().signals().len();
-    let ns = format!("/real_time_{}", std::process::id());
+    let telemetry = Telemetry::SIGNALS;
+    late_commands(&s, "plane", telemetry.len(), f_u_at(telemetry), signals);
+}
+
+#[test]
+fn in_3d_too() {
+    let source = builtin::resolve("remus-helix").unwrap();
+    let (s, _) = Scenario::load(&source, &["duration=0.03".into()]).unwrap();
+    let signals = auvpf_sim::three_d::controller(&s).unwrap().signal_list()[1].len();
+    let telemetry = FrameSignals::SIGNALS;
+    late_commands(&s, "spatial", telemetry.len(), f_u_at(telemetry), signals);
+}
+
+/// 31 samples at 20 Hz against the stand-in, whose telemetry has `n_telemetry` values
+/// (F_u at `f_u`) and `signals` signals.
+fn late_commands(s: &Scenario, name: &str, n_telemetry: usize, f_u: usize, signals: usize) {
+    let ns = format!("/real_time_{}_{name}", std::process::id());
     let stand_in = {
         let ns = ns.clone();
         std::thread::spawn(move || {
@@ -46,8 +70,8 @@ fn a_late_command_is_not_applied_and_the_newest_earlier_one_is_held() {
                     std::thread::sleep(Duration::from_millis(35));
                 }
                 let k = st.sample as f64;
-                let mut telemetry = vec![0.0; 12];
-                telemetry[8] = k; // F_u, as recorded
+                let mut telemetry = vec![0.0; n_telemetry];
+                telemetry[f_u] = k; // F_u, as recorded
                 let c = Command {
                     header: Header {
                         stamp: st.header.stamp,
@@ -75,7 +99,7 @@ fn a_late_command_is_not_applied_and_the_newest_earlier_one_is_held() {
         every: 1,
     };
     let mut sink = MemorySink::default();
-    let run = sim_serve(&s, &o, &mut sink).expect("sim-serve");
+    let run = sim_serve(s, &o, &mut sink).expect("sim-serve");
     assert_eq!(stand_in.join().unwrap(), 31);
     let f_u = sink.columns.iter().position(|c| *c == "F_u").unwrap();
     let recorded: Vec<f64> = sink
