@@ -194,7 +194,10 @@ Examples:
                                                    the node answers sim-serve's 2001 states
   auvpf ros2 remus-tanh --set duration=1 --input odometry --namespace /remus & auvpf sim-serve remus-tanh --set duration=1 --namespace /remus
                                                    on nav_msgs/Odometry (ENU/FLU) alone, as from
-                                                   any ROS 2 vehicle: within an ulp of the pitch";
+                                                   any ROS 2 vehicle: within an ulp of the pitch
+  auvpf ros2 remus-helix --set duration=2 & auvpf sim-serve remus-helix --set duration=2
+                                                   3-D (SPEC §17): the 12 states in, the yaw torque
+                                                   and rudder too out";
 
 /// `auvpf sim-serve --help`.
 #[cfg(feature = "ros2")]

@@ -35,6 +35,8 @@ fn two_processes_lock_stepped_write_auvpf_runs_directory_byte_for_byte() {
     for (scenario, input) in [
         ("remus-tanh", "state"),
         ("fault-paper-sensor-spike", "state"),
+        // 3-D (SPEC §17): the 6-DOF REMUS 100 on its helix, the twelve states on the bus.
+        ("remus-helix", "state"),
     ] {
         let ns = namespace(&scenario.replace('-', "_"));
         let common = [scenario, "--set", "duration=1.5", "--namespace", &ns];

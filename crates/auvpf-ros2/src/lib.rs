@@ -7,7 +7,9 @@
 //! Topics, types and QoS: [`bus`]. Messages (standard `nav_msgs/Odometry`; auvpf's own
 //! `auvpf_msgs/{Command, VehicleState}`, defined in `ros2/auvpf_msgs/msg/`): [`msg`].
 //! Frames (REP 103/105 ENU/FLU on Odometry, NED/FRD on VehicleState) and their exact
-//! conversions: [`frames`].
+//! conversions: [`frames`]. Both ends run a vertical-plane scenario or a 3-D one (SPEC
+//! §17, `remus100-6dof`: the twelve states on the bus, the rudder and yaw torque in the
+//! command; the field mapping in [`node`]'s doc).
 //!
 //! Where things run: the plant process holds everything of the scenario but the control
 //! law: plant, ocean, sensors, the navigation filter (`[navigation]`: the vehicle's

@@ -167,10 +167,12 @@ fn lock_stepped_a_3d_fault_and_its_depth_and_heading_hold_cross_the_bus() {
     assert!(sup.degraded_t.is_some(), "never degraded: {sup:?}");
 }
 
-#[test]
-fn on_odometry_alone_the_3d_quaternion_costs_bits_but_little() {
-    let s = scenario("remus-helix", 3.0);
-    let (run, sink, _) = through_the_bus(&s, Input::Odometry, "odometry3d", None);
+/// `name` (`duration` s) with the node on Odometry alone: not identical to `auvpf run`
+/// (else the exact path would be pointless), but every recorded value within 1e-9
+/// relative (or absolute near 0) of its.
+fn assert_odometry_close(name: &str, duration: f64, test: &str) {
+    let s = scenario(name, duration);
+    let (run, sink, _) = through_the_bus(&s, Input::Odometry, test, None);
     let (outcome, expected) = reference(&s);
     assert_eq!(run.outcome.samples, outcome.samples);
     assert_eq!(run.outcome.status(), "ok");
@@ -188,7 +190,8 @@ fn on_odometry_alone_the_3d_quaternion_costs_bits_but_little() {
         .map(|(a, b)| (a - b).abs() / b.abs().max(1.0))
         .fold(0.0, f64::max);
     eprintln!(
-        "3-D, Odometry only: {differing} of {} recorded values differ, worst relative {worst:e}",
+        "{name}, Odometry only: {differing} of {} recorded values differ, worst relative \
+         {worst:e}",
         expected.data.len()
     );
     assert!(differing > 0, "Odometry alone was exact");
@@ -196,32 +199,14 @@ fn on_odometry_alone_the_3d_quaternion_costs_bits_but_little() {
 }
 
 #[test]
+fn on_odometry_alone_the_3d_quaternion_costs_bits_but_little() {
+    // The full 6-DOF pose: roll, pitch and a heading over its turns.
+    assert_odometry_close("remus-helix", 3.0, "odometry3d");
+}
+
+#[test]
 fn on_odometry_alone_the_pitch_quaternion_costs_bits_but_little() {
-    let s = scenario("uncertain", 3.0);
-    let (run, sink, _) = through_the_bus(&s, Input::Odometry, "odometry", None);
-    let (outcome, expected) = reference(&s);
-    assert_eq!(run.outcome.samples, outcome.samples);
-    assert_eq!(run.outcome.status(), "ok");
-    let differing = bits(&sink)
-        .iter()
-        .zip(bits(&expected))
-        .filter(|(a, b)| **a != *b)
-        .count();
-    // Not identical (else the exact path would be pointless), but every value within
-    // 1e-9 relative (or absolute near 0) of auvpf run's.
-    assert!(differing > 0, "Odometry alone was exact");
-    let worst = sink
-        .data
-        .iter()
-        .zip(&expected.data)
-        .filter(|(a, b)| !(a.is_nan() && b.is_nan()))
-        .map(|(a, b)| (a - b).abs() / b.abs().max(1.0))
-        .fold(0.0, f64::max);
-    eprintln!(
-        "Odometry only: {differing} of {} recorded values differ, worst relative {worst:e}",
-        expected.data.len()
-    );
-    assert!(worst < 1e-9, "worst relative difference {worst:e}");
+    assert_odometry_close("uncertain", 3.0, "odometry");
 }
 
 #[test]
@@ -246,4 +231,43 @@ fn free_running_at_real_time_reports_the_round_trip_and_stays_close() {
         assert_eq!(bits(&sink), bits(&expected));
     }
     eprintln!("real time at 200 Hz: {t:?}");
+}
+
+#[test]
+fn a_node_of_the_other_dimension_is_named_not_followed() {
+    // sim-serve runs the vertical plane, the node the 3-D helix: the first command has
+    // the 3-D frame's 17 telemetry values, which the vertical plane refuses by count.
+    let ns = namespace("mismatch");
+    let node = {
+        let (s, o) = (
+            scenario("remus-helix", 0.01),
+            NodeOptions {
+                namespace: ns.clone(),
+                domain: 0,
+                input: Input::State,
+                idle_timeout: Duration::from_secs(2),
+            },
+        );
+        std::thread::spawn(move || run_node(&s, &o))
+    };
+    let o = ServeOptions {
+        namespace: ns,
+        domain: 0,
+        real_time: None,
+        timeout: Duration::from_secs(30),
+        every: 1,
+    };
+    let e = sim_serve(&scenario("uncertain", 0.01), &o, &mut MemorySink::default())
+        .expect_err("a 3-D node's command in a vertical-plane run");
+    let e = e.to_string();
+    assert!(
+        e.contains("command of sample 0: 17 telemetry values") && e.contains("expected 12"),
+        "{e}"
+    );
+    // The node waited for a next state that never came.
+    let idle = node.join().unwrap().expect_err("the node ends idle");
+    assert!(
+        idle.to_string().contains("no vehicle state arrived"),
+        "{idle}"
+    );
 }

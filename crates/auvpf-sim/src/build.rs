@@ -221,13 +221,14 @@ pub fn controller_of_kind(
 ) -> Result<AnyController, ScenarioError> {
     if s.vehicle.six_dof().is_some() {
         // A front end that steps vertical-plane controllers only (the playground, the
-        // ROS 2 node, the gym) meets a 3-D scenario here; C, Python and the FMU make the
+        // gym) meets a 3-D scenario here; C, Python, the FMU and the ROS 2 node make the
         // 3-D one with `three_d::controller`.
         return Err(ScenarioError::invalid(
             "vehicle.preset",
             "remus100-6dof is 3-D (SPEC §17): its controller takes the 12-state measurement \
-             (auvpf run, compare and sweep, C's AuvpfController3d, Python's Controller and \
-             the FMU run it; this front end steps vertical-plane controllers only)",
+             (auvpf run, compare and sweep, C's AuvpfController3d, Python's Controller, \
+             the FMU and the ROS 2 node run it; this front end steps vertical-plane \
+             controllers only)",
         ));
     }
     if !kind.in_vertical_plane() {
