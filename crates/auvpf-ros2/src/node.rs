@@ -151,18 +151,23 @@ impl States {
     }
 }
 
-/// The scenario's controller: the vertical plane's or the 3-D one.
+/// The scenario's controller: the vertical plane's or the 3-D one (boxed: one of either
+/// per node, of very different sizes).
 enum Law {
-    Vertical(auvpf_sim::build::AnyController),
-    Spatial(auvpf_sim::controllers::AnyController3d<auvpf_sim::paths::AnyPath3>),
+    Vertical(Box<auvpf_sim::build::AnyController>),
+    Spatial(Box<auvpf_sim::controllers::AnyController3d<auvpf_sim::paths::AnyPath3>>),
 }
 
 impl Law {
     fn of(s: &Scenario) -> Result<Self, NodeError> {
         Ok(if auvpf_sim::three_d::is_3d(s) {
-            Law::Spatial(auvpf_sim::three_d::controller(s).map_err(NodeError::Scenario)?)
+            Law::Spatial(Box::new(
+                auvpf_sim::three_d::controller(s).map_err(NodeError::Scenario)?,
+            ))
         } else {
-            Law::Vertical(auvpf_sim::build::controller(s).map_err(NodeError::Scenario)?)
+            Law::Vertical(Box::new(
+                auvpf_sim::build::controller(s).map_err(NodeError::Scenario)?,
+            ))
         })
     }
 
@@ -182,7 +187,10 @@ impl Law {
                 }
                 let result = ctrl.step(&m.vertical());
                 let refused = result.is_err();
-                (command_message(stamp, sample, ctrl, result), refused)
+                (
+                    command_message(stamp, sample, ctrl.as_ref(), result),
+                    refused,
+                )
             }
             Law::Spatial(ctrl) => {
                 if let Some((depth, heading)) = hold {
@@ -190,7 +198,7 @@ impl Law {
                     ctrl.hold((!depth.is_nan()).then_some((depth, heading)));
                 }
                 let c = ctrl.step(m);
-                (command_message_3d(stamp, sample, ctrl, &c), false)
+                (command_message_3d(stamp, sample, ctrl.as_ref(), &c), false)
             }
         }
     }
@@ -450,5 +458,29 @@ mod tests {
         };
         let m = command_message(Time::default(), 0, &ctrl, Err(r));
         assert_eq!(decode_command(&m).unwrap_err(), r);
+    }
+
+    #[test]
+    fn a_3d_command_goes_through_its_message_exactly() {
+        let source = auvpf_sim::builtin::resolve("remus-helix").unwrap();
+        let (s, _) = Scenario::load(&source, &[]).unwrap();
+        let mut ctrl = auvpf_sim::three_d::controller(&s).unwrap();
+        let c = ctrl.step(&auvpf_sim::three_d::initial_state(&s).vehicle);
+        assert!(c.f_r != 0.0 && c.fins.delta_r != 0.0, "{c:?}");
+        let m = command_message_3d(Time::from_ns(7_000_000), 7, &ctrl, &c);
+        // FLU: the pitch and yaw torques about +y (left) and +z (up) are −F_q and −F_r.
+        assert_eq!(m.pitch_torque, -c.f_q);
+        assert_eq!(m.yaw_torque, -c.f_r);
+        assert_eq!((m.rudder, m.stern_plane), (c.fins.delta_r, c.fins.delta_s));
+        assert!(m.has_actuators && m.status == msg::STATUS_OK);
+        assert_eq!(decode_command_3d(&m), c);
+        // The frame's 17 values, then the law's, as the controller visits them.
+        let mut all = Vec::new();
+        ctrl.visit_signals(&mut |_, v| all.push(v));
+        assert_eq!(m.telemetry.len(), 17);
+        assert_eq!(m.signals.len(), ctrl.signal_list()[1].len());
+        assert_eq!([m.telemetry.clone(), m.signals.clone()].concat(), all);
+        let f = FrameSignals::from_signal_values(&m.telemetry).unwrap();
+        assert_eq!(&f, ctrl.frame_signals());
     }
 }
