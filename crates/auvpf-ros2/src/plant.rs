@@ -28,7 +28,8 @@
 //! law's as its telemetry. Everything a 3-D run has runs here (sensors, current and
 //! waves, `[[faults]]`, `[supervisor]`, whose depth-and-heading hold goes to the node in
 //! `hold_depth`/`hold_heading`). Real time as above: [`Remote3d`] keeps the clock itself
-//! (the 3-D loop has no per-sample hook), sleeping to each tick before it publishes.
+//! (the 3-D loop has no per-sample hook) with `auvpf_rt`'s [`Pacer`], sleeping to each
+//! tick before it publishes.
 //! A bus failure in a 3-D run answers the remaining samples with zero commands without
 //! waiting, and the run returns the failure instead of an outcome.
 //!
@@ -44,6 +45,7 @@ use auvpf_core::controller3d::{Command3d, Controller3d, FrameSignals};
 use auvpf_core::signal::{Signal, Signals as _};
 use auvpf_core::state::Measurement;
 use auvpf_core::state3d::{Measurement3d, State3d};
+use auvpf_rt::pacer::Pacer;
 use auvpf_rt::stats::Stats;
 use auvpf_rt::{next_deadline, os};
 use auvpf_sim::recorder::Sink;
@@ -334,33 +336,6 @@ pub struct BusRun {
     pub timing: BusTiming,
 }
 
-/// A real-time clock kept by [`Remote3d`]: the tick and the next deadline, ns.
-struct Clock {
-    tick: i64,
-    deadline: Option<i64>,
-    misses: u64,
-    skipped: u64,
-}
-
-impl Clock {
-    /// Counts the last sample's miss (if it ended after the deadline) and moves to the
-    /// next deadline (the first one tick from now).
-    fn advance(&mut self) {
-        let now = os::now_ns();
-        self.deadline = Some(match self.deadline {
-            None => now + self.tick,
-            Some(d) => {
-                let (next, skip) = next_deadline(d, now, self.tick);
-                if skip > 0 {
-                    self.misses += 1;
-                    self.skipped += skip;
-                }
-                next
-            }
-        });
-    }
-}
-
 /// The 3-D controller on the other side of the bus, as the 3-D loop
 /// ([`auvpf_sim::three_d::simulate_with`]) sees it.
 pub struct Remote3d {
@@ -370,8 +345,8 @@ pub struct Remote3d {
     law: &'static [Signal],
     frame: FrameSignals,
     law_values: Vec<f64>,
-    /// Real time: the clock (None: lock-step).
-    clock: Option<Clock>,
+    /// Real time: the clock of the ticks from sample 1 on (None: lock-step).
+    clock: Option<Pacer>,
 }
 
 impl Controller3d for Remote3d {
@@ -382,10 +357,8 @@ impl Controller3d for Remote3d {
         if let Some(clock) = self.clock.as_mut() {
             // Sample 0 lock-stepped: the clock starts when the controller is there.
             if self.link.k > 0 {
-                clock.advance();
-                let deadline = clock.deadline.expect("just set");
-                os::sleep_until_ns(deadline);
-                self.link.budget_ns = Some(deadline + clock.tick / 2);
+                let deadline = clock.tick();
+                self.link.budget_ns = Some(deadline + clock.period() / 2);
             }
         }
         let c = match self.link.exchange(m) {
@@ -542,12 +515,9 @@ fn sim_serve_3d<S: Sink>(
         law: local.signal_list()[1],
         frame: FrameSignals::default(),
         law_values: Vec::new(),
-        clock: o.real_time.map(|rate| Clock {
-            tick: (1e9 / rate).round() as i64,
-            deadline: None,
-            misses: 0,
-            skipped: 0,
-        }),
+        clock: o
+            .real_time
+            .map(|rate| Pacer::new((1e9 / rate).round() as i64, s.steps() as usize + 1)),
     };
     drop(local);
     let outcome =
@@ -560,10 +530,7 @@ fn sim_serve_3d<S: Sink>(
     }
     let (misses, skipped) = match remote.clock.as_mut() {
         Some(c) => {
-            // The last sample's step, as the vertical loop counts it.
-            if c.deadline.is_some() {
-                c.advance();
-            }
+            c.finish(); // the last sample's step, as the vertical loop counts it
             (c.misses, c.skipped)
         }
         None => (0, 0),

@@ -23,14 +23,23 @@
 //! that many periods.
 //!
 //! **Stale input**: none here: the measurement comes from the in-process plant at every
-//! tick. A stale bus input (and the supervisor of SPEC §16) belongs to the ROS 2 node of
-//! issue 27, item 1, not built.
+//! tick. A stale bus input belongs to `auvpf sim-serve --real-time` (`auvpf-ros2`), which
+//! holds the newest command when a sample's own comes late.
+//!
+//! **A 3-D scenario** (SPEC §17) runs `auvpf run`'s 3-D loop
+//! (`auvpf_sim::three_d::simulate_with`) with its controller wrapped in a
+//! [`pacer::Paced`]: each sample waits for its tick before the controller steps, with the
+//! same grid, miss policy and measurements (the compute time then runs from one wake to
+//! the next sample's tick: control, record, plant). Its trajectory is recorded into a
+//! buffer reserved for 96 columns (a 3-D row has at most about that many; beyond, it
+//! grows during the loop).
 //!
 //! SCHED_FIFO and mlockall are asked for on request; when refused (no privilege, bad
 //! priority), the refusal is a warning in [`Timing::warnings`] and the loop runs without
 //! it. Both are undone when the loop ends.
 
 pub mod os;
+pub mod pacer;
 pub mod stats;
 
 use auvpf_sim::recorder::{MemorySink, Sink};
@@ -178,6 +187,9 @@ fn serve_checked(s: &Scenario, o: &Options, period: i64) -> Result<Served, RunEr
     }
     let mut warnings = Vec::new();
     let privileges = Privileges::acquire(o, &mut warnings);
+    if auvpf_sim::three_d::is_3d(&s) {
+        return serve_3d(s, o, period, rate_hz, ticks, warnings, privileges);
+    }
     let mut ctrl = auvpf_sim::build::controller(&s)?;
     let mut run = Stepper::new(&s, &mut ctrl, o.every)?;
     // Everything the loop writes is allocated (and with mlockall locked) beforehand.
@@ -224,6 +236,47 @@ fn serve_checked(s: &Scenario, o: &Options, period: i64) -> Result<Served, RunEr
     Ok(Served {
         scenario: s,
         outcome: run.finish(),
+        trajectory: sink,
+        timing,
+    })
+}
+
+/// [`serve_checked`] of a 3-D scenario (see the module's doc).
+fn serve_3d(
+    s: Scenario,
+    o: &Options,
+    period: i64,
+    rate_hz: f64,
+    ticks: u64,
+    warnings: Vec<String>,
+    privileges: Privileges,
+) -> Result<Served, RunError> {
+    let mut ctrl = pacer::Paced {
+        inner: auvpf_sim::three_d::controller(&s)?,
+        pacer: pacer::Pacer::new(period, ticks as usize),
+    };
+    let mut sink = MemorySink::default();
+    let rows = ticks.div_ceil(o.every.max(1)) as usize + 1;
+    sink.data.reserve(rows * 96);
+    let outcome = auvpf_sim::three_d::simulate_with(&s, &mut ctrl, o.every, &mut sink)?;
+    let p = &mut ctrl.pacer;
+    p.finish();
+    let timing = Timing {
+        rate_hz,
+        period_ns: period,
+        ticks: p.latency.len() as u64,
+        misses: p.misses,
+        skipped_periods: p.skipped,
+        fifo: privileges.scheduling.and(o.fifo),
+        mlock: privileges.locked,
+        latency: Stats::of(&p.latency),
+        compute: Stats::of(&p.compute),
+        warnings,
+    };
+    drop(privileges);
+    Ok(Served {
+        scenario: s,
+        outcome,
         trajectory: sink,
         timing,
     })

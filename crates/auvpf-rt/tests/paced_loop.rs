@@ -4,7 +4,7 @@
 use auvpf_rt::{serve, Options, Served};
 use auvpf_sim::load::Source;
 use auvpf_sim::recorder::MemorySink;
-use auvpf_sim::run::simulate;
+use auvpf_sim::three_d::simulate_scenario as simulate;
 use auvpf_sim::{builtin, Scenario};
 
 fn scenario(name: &str, duration: f64) -> Scenario {
@@ -36,6 +36,7 @@ fn bits(m: &MemorySink) -> (Vec<&'static str>, Vec<u64>) {
 }
 
 fn assert_same_as_run(s: &Scenario, got: &Served) {
+    // `auvpf run`'s loop: the vertical plane's or the 3-D one.
     let mut reference = MemorySink::default();
     let outcome = simulate(s, 1, &mut reference).unwrap();
     assert!(!reference.is_empty());
@@ -57,6 +58,26 @@ fn paced_at_a_high_rate_the_trajectory_is_auvpf_runs_bit_for_bit() {
     // Seeded sensor noise and gusts too: the measurements are drawn in the same order.
     let s = scenario("ocean", 0.3);
     assert_same_as_run(&s, &served(&s, &options(Some(20_000.0))));
+}
+
+#[test]
+fn a_3d_scenario_paced_is_auvpf_runs_bit_for_bit_too() {
+    // The 6-DOF REMUS 100 on its helix, 0.3 s = 301 samples at 20 kHz; the paced 3-D
+    // controller waits for each tick, measured as the vertical loop's.
+    let s = scenario("remus-helix", 0.3);
+    let got = served(&s, &options(Some(20_000.0)));
+    assert_same_as_run(&s, &got);
+    assert!(got.trajectory.columns.contains(&"delta_r_cmd"));
+    assert_eq!(got.timing.period_ns, 50_000);
+    assert_eq!(got.timing.latency.count, 301);
+    assert_eq!(got.timing.compute.count, 301);
+    assert!(got.timing.latency.min_ns >= 0 && got.timing.compute.min_ns > 0);
+    // At its own 1 kHz: 51 ticks take at least 50 ms.
+    let s = scenario("remus-helix", 0.05);
+    let start = std::time::Instant::now();
+    let got = served(&s, &options(None));
+    assert!(start.elapsed().as_secs_f64() >= 0.050);
+    assert_same_as_run(&s, &got);
 }
 
 #[test]
