@@ -684,7 +684,18 @@ impl World3d {
 
 /// Runs a validated 3-D scenario, recording every `every`-th sample.
 pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOutcome, RunError> {
-    let mut ctrl = controller(s)?;
+    simulate_with(s, &mut controller(s)?, every, sink)
+}
+
+/// [`simulate`] with `ctrl` stepping in place of the scenario's own controller (a
+/// controller on the other side of a bus, `auvpf sim-serve`): the same loop, columns
+/// from `ctrl`'s signal lists.
+pub fn simulate_with<C: Controller3d + ?Sized, S: Sink>(
+    s: &Scenario,
+    ctrl: &mut C,
+    every: u64,
+    sink: &mut S,
+) -> Result<RunOutcome, RunError> {
     let mut world = World3d::of(s)?;
     let measured = world.measured();
     let at_errors = error_positions();
@@ -723,7 +734,7 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
         }
         let t = k as f64 * dt;
         let sensed = world.sense(k, t);
-        let cmd = world.govern(t, &sensed, &mut ctrl);
+        let cmd = world.govern(t, &sensed, ctrl);
         let f = world.recorded(*ctrl.frame_signals());
         let state = &world.state;
         samples += 1;
