@@ -2,7 +2,7 @@
 //! and reading rows, goes through [`Playground::step`] and [`Playground::chunk`] without
 //! JSON). Plain Rust, so the native tests exercise exactly what the page calls.
 
-use crate::lane::Lane;
+use crate::lane::{path3_points, Lane, LanePath};
 use auvpf_core::path::Path;
 use auvpf_sim::{builtin, keys, three_d, Scenario, ScenarioError};
 use serde::Deserialize;
@@ -34,6 +34,9 @@ pub const SWITCH_KEYS: [&str; 5] = [
 
 /// Points of the path drawn before a run.
 const PATH_POINTS: usize = 400;
+
+/// Points of a 3-D path (a lawnmower's turns are 10 m of its 1 km).
+const PATH_POINTS_3D: usize = 2000;
 
 /// One request.
 #[derive(Debug, Deserialize)]
@@ -117,7 +120,12 @@ impl Playground {
         self.lanes
             .get(lane)
             .and_then(Option::as_ref)
-            .is_none_or(|l| l.outcome().is_some())
+            .is_none_or(Lane::is_done)
+    }
+
+    /// `lane`'s rows so far as `trajectory.csv` (the CLI's bytes once the run has ended).
+    pub fn trajectory_csv(&self, lane: usize) -> Result<Vec<u8>, String> {
+        Ok(self.lane(lane)?.trajectory_csv())
     }
 
     /// Forgets `lane`'s run.
@@ -146,15 +154,18 @@ fn message(e: &ScenarioError) -> String {
     e.to_string()
 }
 
-/// The built-in scenarios the page runs: the vertical-plane ones (a 3-D scenario, SPEC
-/// §17, needs the 6-DOF loop and plan-view plots the page does not have yet).
+/// The built-in scenarios the page runs: every one, the vertical-plane ones and the 3-D
+/// ones (SPEC §17).
 pub fn playable() -> impl Iterator<Item = &'static (&'static str, &'static str)> {
-    builtin::BUILTIN.iter().filter(|(name, _)| {
-        builtin::resolve(name)
-            .ok()
-            .and_then(|source| Scenario::load(&source, &[]).ok())
-            .is_some_and(|(s, _)| !three_d::is_3d(&s))
-    })
+    builtin::BUILTIN.iter()
+}
+
+/// Whether built-in scenario `name` is a 3-D one (false for one that does not load).
+pub fn is_3d(name: &str) -> bool {
+    builtin::resolve(name)
+        .ok()
+        .and_then(|source| Scenario::load(&source, &[]).ok())
+        .is_some_and(|(s, _)| three_d::is_3d(&s))
 }
 
 fn scenarios() -> Value {
@@ -165,7 +176,7 @@ fn scenarios() -> Value {
                 .ok()
                 .and_then(|t| t.get("description")?.as_str().map(str::to_string))
                 .unwrap_or_default();
-            json!({ "name": name, "description": description })
+            json!({ "name": name, "description": description, "three_d": is_3d(name) })
         })
         .collect();
     Value::Array(list)
@@ -197,6 +208,7 @@ fn describe(l: &Lane) -> Value {
         "name": s.name,
         "description": s.description,
         "controller": value_of("controller.kind"),
+        "three_d": l.is_3d(),
         "columns": l.columns(),
         "total_samples": l.progress().1,
         "duration": s.duration,
@@ -209,22 +221,27 @@ fn describe(l: &Lane) -> Value {
 }
 
 /// The path from the initial ω over the distance the run can cover (u_d · duration, and
-/// at least the initial position's x), as [[x, z], …].
-fn path_points(l: &Lane) -> Vec<[f64; 2]> {
+/// at least the initial position's x): [[x, z], …] in the vertical plane, [[ω, x, y,
+/// z], …] in 3-D (m; ω in the path's unit).
+fn path_points(l: &Lane) -> Value {
     let s = l.scenario();
     let omega0 = s.initial.omega;
     let span = (s.controller.gains.u_d.abs() * s.duration).max(1.0) * 1.05;
-    (0..PATH_POINTS)
-        .map(|i| {
-            let g = l
-                .path()
-                .geometry(omega0 + span * i as f64 / (PATH_POINTS - 1) as f64);
-            [g.x_f, g.z_f]
-        })
-        .collect()
+    match l.path() {
+        LanePath::Vertical(p) => json!((0..PATH_POINTS)
+            .map(|i| {
+                let g = p.geometry(omega0 + span * i as f64 / (PATH_POINTS - 1) as f64);
+                [g.x_f, g.z_f]
+            })
+            .collect::<Vec<_>>()),
+        LanePath::ThreeD(p) => json!(path3_points(p, omega0, span, PATH_POINTS_3D)),
+    }
 }
 
 fn summary(l: &Lane) -> Result<Value, String> {
+    if let Some(e) = l.error() {
+        return Err(format!("the run could not be computed: {e}"));
+    }
     let o = l
         .outcome()
         .ok_or("the run has not ended: step it to the end first")?;
@@ -258,21 +275,23 @@ mod tests {
             .iter()
             .map(|s| s["name"].as_str().unwrap())
             .collect();
-        // Every built-in scenario but the 3-D ones (SPEC §17: three paths, the lawnmower
-        // at sea, four supervised faults), which the page refuses.
-        let three_d = builtin::BUILTIN
+        // Every built-in scenario, the 3-D ones (SPEC §17: three paths, the lawnmower at
+        // sea, four supervised faults) flagged as such.
+        let all: Vec<&str> = builtin::BUILTIN.iter().map(|(n, _)| *n).collect();
+        assert_eq!(names, all);
+        let flagged: Vec<&str> = list
+            .as_array()
+            .unwrap()
             .iter()
-            .filter(|(name, _)| {
-                let (s, _) =
-                    auvpf_sim::Scenario::load(&builtin::resolve(name).unwrap(), &[]).unwrap();
-                auvpf_sim::three_d::is_3d(&s)
-            })
-            .count();
-        assert_eq!(three_d, 8);
-        assert_eq!(names.len(), builtin::BUILTIN.len() - three_d);
-        assert!(!names
-            .iter()
-            .any(|n| n.contains("helix") || n.contains("lawnmower") || n.contains("remus3d")));
+            .filter(|s| s["three_d"] == true)
+            .map(|s| s["name"].as_str().unwrap())
+            .collect();
+        assert_eq!(flagged.len(), 8, "{flagged:?}");
+        for n in &flagged {
+            let (s, _) = auvpf_sim::Scenario::load(&builtin::resolve(n).unwrap(), &[]).unwrap();
+            assert!(auvpf_sim::three_d::is_3d(&s), "{n}");
+            assert!(n.contains("helix") || n.contains("lawnmower") || n.contains("remus"));
+        }
         assert_eq!(list[1]["name"], "uncertain");
         let info = ask(
             &mut p,
@@ -314,6 +333,78 @@ mod tests {
         assert!(toml.as_str().unwrap().contains("k1 = 3.0"));
     }
 
+    /// A 3-D scenario through the requests: flagged, its path on the helix of its file
+    /// (radius 30 m about (0, 30), 5 m descent per turn, ω the arc length), its rows in
+    /// order and its metrics with the 3-D part.
+    #[test]
+    fn a_3d_run_through_the_requests() {
+        let mut p = Playground::default();
+        let info = ask(
+            &mut p,
+            json!({"op": "load", "lane": 0, "scenario": "remus-helix", "sets": ["duration=4"]}),
+        );
+        assert_eq!(info["three_d"], true);
+        assert_eq!(info["total_samples"], 4001);
+        let cols: Vec<&str> = info["columns"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c.as_str().unwrap())
+            .collect();
+        for c in [
+            "t",
+            "x",
+            "y",
+            "z",
+            "psi",
+            "y_e",
+            "z_e",
+            "omega",
+            "delta_cmd",
+            "delta_r_cmd",
+        ] {
+            assert!(cols.contains(&c), "{c} not in {cols:?}");
+        }
+        let path = info["path"].as_array().unwrap();
+        assert_eq!(path.len(), PATH_POINTS_3D);
+        let ell = (30.0f64.powi(2) + (5.0 / std::f64::consts::TAU).powi(2)).sqrt();
+        for pt in path {
+            let [w, x, y, z] = [0, 1, 2, 3].map(|i| pt[i].as_f64().unwrap());
+            assert!((x.hypot(y - 30.0) - 30.0).abs() < 1e-9, "{pt}");
+            let depth = 10.0 + 5.0 / std::f64::consts::TAU * w / ell;
+            assert!((z - depth).abs() < 1e-9, "{pt}");
+        }
+        // ω from the start over 1.05 u_d · duration metres of arc.
+        let last = path[PATH_POINTS_3D - 1][0].as_f64().unwrap();
+        assert!((last - 1.05 * 1.5 * 4.0).abs() < 1e-9, "{last}");
+        let mut rows = 0;
+        let mut t_last = -1.0;
+        let t = cols.iter().position(|c| *c == "t").unwrap();
+        while !p.done(0) {
+            let n = p.step(0, 333);
+            assert_eq!(p.chunk(0).len(), n as usize * cols.len());
+            for r in p.chunk(0).chunks(cols.len()) {
+                assert!(r[t] > t_last, "rows out of order");
+                t_last = r[t];
+            }
+            rows += n;
+        }
+        assert_eq!(t_last, 4.0);
+        let sum = ask(&mut p, json!({"op": "summary", "lane": 0}));
+        assert_eq!(sum["status"], "ok");
+        assert_eq!(sum["rows"], rows);
+        assert_eq!(rows, 401);
+        assert!(sum["metrics"]["three_d"]["y_e"]["rms"].as_f64().unwrap() >= 0.0);
+        let csv = p.trajectory_csv(0).unwrap();
+        let text = String::from_utf8(csv).unwrap();
+        assert_eq!(text.lines().count(), 402);
+        assert_eq!(text.lines().next().unwrap(), cols.join(","));
+        assert!(p
+            .trajectory_csv(1)
+            .unwrap_err()
+            .contains("lane 1 has no run"));
+    }
+
     #[test]
     fn bad_requests_are_refused_with_a_message() {
         let mut p = Playground::default();
@@ -329,6 +420,11 @@ mod tests {
                 "controller.k9",
             ),
             (json!({"op": "summary", "lane": 1}), "lane 1 has no run"),
+            (
+                json!({"op": "load", "lane": 0, "scenario": "remus-helix",
+                       "sets": ["disturbance.kind=eq35"]}),
+                "disturbance.kind",
+            ),
         ] {
             let e = p.request(&req.to_string()).unwrap_err();
             assert!(e.contains(says), "{req}: {e}");

@@ -78,6 +78,19 @@ pub extern "C" fn auvpf_done(lane: u32) -> i32 {
     i32::from(PLAYGROUND.with_borrow(|p| p.done(lane as usize)))
 }
 
+/// Puts `lane`'s rows so far, as `trajectory.csv` ([`Playground::trajectory_csv`]), at
+/// [`auvpf_output_ptr`] as plain UTF-8 (not JSON: a long 3-D run is tens of MB); 0 when
+/// it is the file, 1 when it is an error message.
+#[no_mangle]
+pub extern "C" fn auvpf_csv(lane: u32) -> i32 {
+    let (code, bytes) = match PLAYGROUND.with_borrow(|p| p.trajectory_csv(lane as usize)) {
+        Ok(b) => (0, b),
+        Err(e) => (1, e.into_bytes()),
+    };
+    OUTPUT.with_borrow_mut(|o| *o = bytes);
+    code
+}
+
 /// Forgets `lane`'s run.
 #[no_mangle]
 pub extern "C" fn auvpf_clear(lane: u32) {

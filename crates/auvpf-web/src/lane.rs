@@ -1,19 +1,30 @@
 //! One run in the page: a scenario (a built-in one with `--set` overrides, exactly as the
-//! CLI reads them), its closed loop advanced a chunk of samples at a time by the
-//! simulator's own [`Stepper`], and the rows recorded since the last chunk.
+//! CLI reads them), its closed loop advanced a chunk of samples at a time, and the rows
+//! recorded so far (all of them are kept: the page downloads them as `trajectory.csv`).
+//!
+//! A vertical-plane run is stepped by the simulator's own [`Stepper`]. A 3-D run (SPEC
+//! §17) is [`three_d::simulate`], the loop `auvpf run` calls, which has no resumable
+//! stepper: the first [`Lane::step`] computes the whole run (the rows `auvpf run`
+//! records), and the steps then hand its rows out a chunk of samples at a time, so the
+//! page draws a 3-D run at the speed asked for, as it draws a vertical one.
 
 use crate::hash::TrajectoryHash;
+use auvpf_core::path3::Path3;
 use auvpf_sim::build::{self, AnyController, AnyPath};
-use auvpf_sim::recorder::Sink;
+use auvpf_sim::paths::AnyPath3;
+use auvpf_sim::recorder::{CsvSink, MemorySink, Sink};
 use auvpf_sim::run::{RunOutcome, Stepper};
-use auvpf_sim::{builtin, Scenario, ScenarioError};
+use auvpf_sim::{builtin, three_d, Scenario, ScenarioError};
 use std::io;
+use std::ops::Range;
 
-/// The rows recorded since the last chunk, and the hash of every row so far.
+/// Every row recorded so far, the ones the last step recorded, and their hash.
 #[derive(Debug, Default)]
 struct Rows {
-    /// Row-major values of the last chunk's rows.
-    chunk: Vec<f64>,
+    /// Row-major values of every row so far.
+    all: Vec<f64>,
+    /// The last step's rows: a range of `all`'s indices.
+    chunk: Range<usize>,
     hash: TrajectoryHash,
     /// Rows recorded in all.
     count: u64,
@@ -25,10 +36,33 @@ impl Sink for Rows {
     }
     fn row(&mut self, values: &[f64]) -> io::Result<()> {
         self.hash.push_row(values);
-        self.chunk.extend_from_slice(values);
+        self.all.extend_from_slice(values);
         self.count += 1;
         Ok(())
     }
+}
+
+/// How a lane's run advances.
+enum Engine {
+    /// A vertical-plane run, stepped (None once it has ended).
+    Vertical(Option<Box<Stepper<Box<AnyController>>>>),
+    /// A 3-D run (SPEC §17): computed whole by the first step.
+    ThreeD {
+        /// The whole run's outcome, once computed.
+        computed: Option<RunOutcome>,
+        /// Samples handed out so far.
+        samples: u64,
+        /// Rows handed out so far.
+        rows: usize,
+    },
+}
+
+/// The path of a lane's scenario, for drawing it.
+pub enum LanePath {
+    /// A vertical-plane path z_F(x_F) (m).
+    Vertical(AnyPath),
+    /// A 3-D path p_F(ω) (m; SPEC §17).
+    ThreeD(AnyPath3),
 }
 
 /// A scenario being simulated in the page.
@@ -39,10 +73,13 @@ pub struct Lane {
     sets: Vec<String>,
     scenario: Scenario,
     warnings: Vec<String>,
-    path: AnyPath,
+    path: LanePath,
     columns: Vec<&'static str>,
-    stepper: Option<Stepper<Box<AnyController>>>,
+    every: u64,
+    engine: Engine,
     outcome: Option<RunOutcome>,
+    /// Why the run could not be computed (a bug: a loaded scenario runs).
+    error: Option<String>,
     rows: Rows,
 }
 
@@ -65,43 +102,105 @@ impl Lane {
             }
         };
         let (scenario, warnings) = Scenario::load(&source, sets)?;
-        let ctrl = Box::new(build::controller(&scenario)?);
-        let stepper = Stepper::new(&scenario, ctrl, every)?;
+        let every = every.max(1);
+        let (engine, columns, path) = if three_d::is_3d(&scenario) {
+            let engine = Engine::ThreeD {
+                computed: None,
+                samples: 0,
+                rows: 0,
+            };
+            let path = LanePath::ThreeD(three_d::path(&scenario)?);
+            (engine, columns_3d(&scenario)?, path)
+        } else {
+            let ctrl = Box::new(build::controller(&scenario)?);
+            let stepper = Stepper::new(&scenario, ctrl, every)?;
+            let columns = stepper.columns();
+            let path = LanePath::Vertical(build::path(&scenario)?);
+            (Engine::Vertical(Some(Box::new(stepper))), columns, path)
+        };
         Ok(Self {
             base: base.into(),
             sets: sets.to_vec(),
-            path: build::path(&scenario)?,
+            path,
             warnings,
-            columns: stepper.columns(),
-            stepper: Some(stepper),
+            columns,
+            every,
+            engine,
             scenario,
             outcome: None,
+            error: None,
             rows: Rows::default(),
         })
+    }
+
+    /// Whether the scenario is a 3-D one (SPEC §17).
+    pub fn is_3d(&self) -> bool {
+        matches!(self.engine, Engine::ThreeD { .. })
     }
 
     /// Simulates up to `max_samples` more samples; returns how many rows they recorded
     /// (then in [`Lane::chunk`]). Returns 0 once the run has ended.
     pub fn step(&mut self, max_samples: u64) -> usize {
-        self.rows.chunk.clear();
-        let Some(stepper) = self.stepper.as_mut() else {
-            return 0;
-        };
-        for _ in 0..max_samples {
-            // `Rows` never fails, so neither does the step.
-            if !stepper.step(&mut self.rows).unwrap_or(false) {
-                break;
+        let before = self.rows.all.len();
+        match &mut self.engine {
+            Engine::Vertical(slot) => {
+                let Some(stepper) = slot.as_mut() else {
+                    self.rows.chunk = before..before;
+                    return 0;
+                };
+                for _ in 0..max_samples {
+                    // `Rows` never fails, so neither does the step.
+                    if !stepper.step(&mut self.rows).unwrap_or(false) {
+                        break;
+                    }
+                }
+                if stepper.is_done() {
+                    self.outcome = slot.take().map(|s| s.finish());
+                }
+                self.rows.chunk = before..self.rows.all.len();
             }
-        }
-        if stepper.is_done() {
-            self.outcome = self.stepper.take().map(Stepper::finish);
+            Engine::ThreeD {
+                computed,
+                samples,
+                rows,
+            } => {
+                if computed.is_none() && self.error.is_none() && self.outcome.is_none() {
+                    match three_d::simulate(&self.scenario, self.every, &mut self.rows) {
+                        Ok(o) => *computed = Some(o),
+                        Err(e) => self.error = Some(e.to_string()),
+                    }
+                }
+                let Some(o) = computed.as_ref() else {
+                    self.rows.chunk = 0..0;
+                    return 0;
+                };
+                let n = self.columns.len();
+                let from = *rows;
+                *samples = samples.saturating_add(max_samples).min(o.samples);
+                // Sample k records a row when k % every == 0: after s samples, ⌈s/every⌉
+                // rows; at the end every row the run recorded.
+                *rows = if *samples == o.samples {
+                    self.rows.all.len() / n
+                } else {
+                    samples.div_ceil(self.every) as usize
+                };
+                self.rows.chunk = from * n..*rows * n;
+                if *samples == o.samples {
+                    self.outcome = computed.take();
+                }
+            }
         }
         self.rows.chunk.len() / self.columns.len()
     }
 
     /// The rows of the last [`Lane::step`], row-major in the order of [`Lane::columns`].
     pub fn chunk(&self) -> &[f64] {
-        &self.rows.chunk
+        &self.rows.all[self.rows.chunk.clone()]
+    }
+
+    /// Every row handed out so far, row-major.
+    pub fn rows(&self) -> &[f64] {
+        &self.rows.all[..self.rows.chunk.end]
     }
 
     /// The recorded columns (those of `trajectory.csv`).
@@ -120,17 +219,18 @@ impl Lane {
     }
 
     /// The path, for drawing it whole before the run.
-    pub fn path(&self) -> &AnyPath {
+    pub fn path(&self) -> &LanePath {
         &self.path
     }
 
     /// Samples simulated so far and in the whole run.
     pub fn progress(&self) -> (u64, u64) {
         let total = self.scenario.steps() + 1;
-        match (&self.stepper, &self.outcome) {
-            (Some(s), _) => (s.samples(), total),
-            (None, Some(o)) => (o.samples, total),
-            (None, None) => (0, total),
+        match (&self.engine, &self.outcome) {
+            (_, Some(o)) => (o.samples, total),
+            (Engine::Vertical(Some(s)), _) => (s.samples(), total),
+            (Engine::ThreeD { samples, .. }, _) => (*samples, total),
+            (Engine::Vertical(None), None) => (0, total),
         }
     }
 
@@ -139,7 +239,18 @@ impl Lane {
         self.outcome.as_ref()
     }
 
-    /// The hash of every row recorded so far ([`crate::hash`]).
+    /// Why the run could not be computed, if it could not.
+    pub fn error(&self) -> Option<&str> {
+        self.error.as_deref()
+    }
+
+    /// Whether the run has ended (or could not run).
+    pub fn is_done(&self) -> bool {
+        self.outcome.is_some() || self.error.is_some()
+    }
+
+    /// The hash of every row recorded so far ([`crate::hash`]; for a 3-D run, once
+    /// computed, of all its rows).
     pub fn hash(&self) -> TrajectoryHash {
         self.rows.hash
     }
@@ -147,6 +258,19 @@ impl Lane {
     /// Rows recorded so far.
     pub fn rows_recorded(&self) -> u64 {
         self.rows.count
+    }
+
+    /// The rows handed out so far as `auvpf run` writes `trajectory.csv` (the same
+    /// writer: a header, then shortest round-trip floats), the same bytes once the run
+    /// has ended.
+    pub fn trajectory_csv(&self) -> Vec<u8> {
+        let mut csv = CsvSink::new(Vec::new());
+        // Writing to a Vec never fails, and every row has the header's length.
+        let _ = csv.begin(&self.columns);
+        for row in self.rows().chunks(self.columns.len()) {
+            let _ = csv.row(row);
+        }
+        csv.into_inner()
     }
 
     /// The CLI command that runs the same scenario: `auvpf run NAME --set K=V …`.
@@ -173,6 +297,37 @@ impl Lane {
     }
 }
 
+/// The columns of a 3-D run: those the run's first sample records (its loop names them
+/// as it starts), from a run of the same scenario ended at t = 0.
+fn columns_3d(s: &Scenario) -> Result<Vec<&'static str>, ScenarioError> {
+    let mut first = s.clone();
+    first.duration = 0.0;
+    let mut sink = MemorySink::default();
+    three_d::simulate(&first, 1, &mut sink)
+        .map_err(|e| ScenarioError::invalid("", format!("the 3-D run does not start: {e}")))?;
+    Ok(sink.columns)
+}
+
+/// Points of `p` from ω0 over `length` m of arc, `n` of them (n ≥ 2): ω advances by
+/// the arc step times dω/ds at each point. [ω, x_F, y_F, z_F] each (unit ω, m).
+pub fn path3_points(p: &AnyPath3, omega0: f64, length: f64, n: usize) -> Vec<[f64; 4]> {
+    let ds = length / (n.max(2) - 1) as f64;
+    let mut omega = omega0;
+    (0..n)
+        .map(|_| {
+            let g = p.geometry(omega);
+            let out = [omega, g.p_f[0], g.p_f[1], g.p_f[2]];
+            let rate = if g.domega_ds.is_finite() {
+                g.domega_ds
+            } else {
+                0.0
+            };
+            omega += ds * rate;
+            out
+        })
+        .collect()
+}
+
 /// `s` quoted for a POSIX shell when it needs to be.
 fn shell_word(s: &str) -> String {
     let plain = |c: char| c.is_ascii_alphanumeric() || "._-=+:/,".contains(c);
@@ -186,7 +341,6 @@ fn shell_word(s: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use auvpf_sim::recorder::MemorySink;
     use auvpf_sim::run;
 
     fn sets(s: &[&str]) -> Vec<String> {
@@ -234,6 +388,77 @@ mod tests {
             assert_eq!(lane.rows_recorded() as usize, sink.len());
             assert_eq!(lane.step(100), 0, "a finished run stays finished");
         }
+    }
+
+    /// A 3-D run handed out in uneven chunks is the rows and metrics of one
+    /// `three_d::simulate` (the loop `auvpf run` calls), and its `trajectory.csv` the
+    /// bytes the CLI's writer gives: the helix, the lawnmower at sea (waves, current,
+    /// pressure depth cell) and a supervised fault with real sensors. Its columns, known
+    /// before the run, are the run's.
+    #[test]
+    fn a_3d_lane_is_the_clis_3d_run() {
+        for (name, extra) in [
+            ("remus-helix", vec!["duration=12"]),
+            ("remus-lawnmower-sea", vec!["duration=6"]),
+            ("fault-remus3d-heading-dropout", vec!["duration=31"]),
+        ] {
+            let overrides = sets(&extra);
+            let mut lane = Lane::load(name, &overrides, 10).unwrap();
+            assert!(lane.is_3d());
+            let columns = lane.columns().to_vec();
+            let mut rows = Vec::new();
+            let mut chunk = 1;
+            while !lane.is_done() {
+                let n = lane.step(chunk);
+                assert_eq!(n * columns.len(), lane.chunk().len());
+                rows.extend_from_slice(lane.chunk());
+                assert_eq!(lane.rows(), &rows[..], "{name}");
+                chunk = chunk * 7 % 4999 + 1;
+            }
+            let (s, _) = Scenario::load(&builtin::resolve(name).unwrap(), &overrides).unwrap();
+            let mut sink = MemorySink::default();
+            let native = three_d::simulate(&s, 10, &mut sink).unwrap();
+            assert_eq!(columns, sink.columns, "{name}");
+            assert!(
+                rows.len() == sink.data.len()
+                    && rows
+                        .iter()
+                        .zip(&sink.data)
+                        .all(|(a, b)| a.to_bits() == b.to_bits()),
+                "{name}: rows differ"
+            );
+            let o = lane.outcome().unwrap();
+            assert_eq!(o.metrics, native.metrics, "{name}");
+            assert!(o.metrics.three_d.is_some());
+            assert_eq!((o.samples, &o.failure), (native.samples, &native.failure));
+            let mut csv = CsvSink::new(Vec::new());
+            three_d::simulate(&s, 10, &mut csv).unwrap();
+            assert!(
+                lane.trajectory_csv() == csv.into_inner(),
+                "{name}: CSV bytes"
+            );
+            let mut h = TrajectoryHash::default();
+            h.push_row(&sink.data);
+            assert_eq!(lane.hash(), h);
+            assert_eq!(lane.rows_recorded() as usize, sink.len());
+            assert_eq!(lane.step(100), 0, "a finished run stays finished");
+            assert_eq!(lane.progress(), (native.samples, s.steps() + 1));
+        }
+    }
+
+    /// A vertical run's `trajectory.csv` is the CLI writer's bytes too.
+    #[test]
+    fn a_vertical_lane_writes_the_clis_csv() {
+        let overrides = sets(&["duration=5"]);
+        let mut lane = Lane::load("uncertain", &overrides, 10).unwrap();
+        assert!(!lane.is_3d());
+        while !lane.is_done() {
+            lane.step(123);
+        }
+        let (s, _) = Scenario::load(&builtin::resolve("uncertain").unwrap(), &overrides).unwrap();
+        let mut csv = CsvSink::new(Vec::new());
+        run::simulate(&s, 10, &mut csv).unwrap();
+        assert!(lane.trajectory_csv() == csv.into_inner());
     }
 
     /// The downloaded file loads (as `auvpf run FILE` loads it) into the same scenario,
