@@ -1,6 +1,6 @@
-// The playground page: picks a scenario, turns sliders and switches into the CLI's
-// `--set KEY=VALUE` overrides, steps the simulation in the WebAssembly module a chunk per
-// animation frame and draws what it records. `window.playground` lets a test (and a
+// The playground page: picks a scenario (vertical-plane or 3-D), turns sliders, switches
+// and typed overrides into the CLI's `--set KEY=VALUE` overrides, steps the simulation in
+// the WebAssembly module a chunk per animation frame and draws what it records. `window.playground` lets a test (and a
 // curious user's console) read what the page shows.
 
 import { loadAuvpf } from "./auvpf.js";
@@ -38,6 +38,25 @@ const SWITCHES = {
     sets: (on) => [`sensors.preset=${on ? "typical" : "ideal"}`],
   },
 };
+
+/** The controller kinds each kind of scenario offers: [value, label] (SPEC §17: two laws in 3-D). */
+const KINDS = {
+  vertical: [
+    ["eso-ntd-backstepping", "eso-ntd-backstepping (the paper's)"],
+    ["backstepping", "backstepping"],
+    ["fuzzy-smc", "fuzzy-smc"],
+    ["pid-depth", "pid-depth (MSS)"],
+    ["open-loop", "open-loop (the scenario's schedule)"],
+  ],
+  threeD: [
+    ["eso-ntd-backstepping", "eso-ntd-backstepping (both planes)"],
+    ["pid-depth-heading", "pid-depth-heading (MSS depth, PVS heading)"],
+  ],
+};
+/** B's default kind. */
+const KIND_B = { vertical: "backstepping", threeD: "pid-depth-heading" };
+/** The switches a 3-D scenario has (its loop refuses `[disturbance]`; its sea is its own). */
+const SWITCHES_3D = ["sensors"];
 
 const COLORS = ["#1f5fbf", "#d2561e"];
 const $ = (id) => document.getElementById(id);
@@ -100,7 +119,29 @@ function showSlider(s) {
   row.classList.toggle("changed", v !== app.base.values[s.key]);
 }
 
-/** The overrides of run A (sliders, switches, controller) or B (switches, B's controller). */
+/** The typed overrides: the non-empty lines of the box, trimmed. */
+function extraSets() {
+  return $("extra").value.split("\n").map((l) => l.trim()).filter((l) => l && !l.startsWith("#"));
+}
+
+/** Whether switch `name` applies to the current scenario. */
+function switchOn(name) {
+  return !app.base.three_d || SWITCHES_3D.includes(name);
+}
+
+/** Fills a controller picker with the kinds of this kind of scenario. */
+function fillKinds(select, threeD, first) {
+  select.innerHTML = "";
+  for (const [value, label] of [...(first ? [first] : []), ...KINDS[threeD ? "threeD" : "vertical"]]) {
+    const o = document.createElement("option");
+    o.value = value;
+    o.textContent = label;
+    select.appendChild(o);
+  }
+}
+
+/** The overrides of run A (sliders, switches, controller, typed) or B (switches, B's
+ * controller, typed). */
 function sets(lane) {
   const out = [];
   const kind = $("controller").value;
@@ -108,6 +149,7 @@ function sets(lane) {
   const chosen = lane === 0 ? kind : kindB;
   if (chosen !== app.base.controller) out.push(`controller.kind=${chosen}`);
   for (const [name, sw] of Object.entries(SWITCHES)) {
+    if (!switchOn(name)) continue;
     const on = $(`sw-${name}`).checked;
     if (on !== sw.on(app.base.values)) out.push(...sw.sets(on, app.base.values));
   }
@@ -117,6 +159,7 @@ function sets(lane) {
       if (v !== app.base.values[s.key]) out.push(`${s.key}=${tomlFloat(v)}`);
     }
   }
+  out.push(...extraSets());
   return out;
 }
 
@@ -135,14 +178,23 @@ async function selectScenario(name) {
   $("scenario").value = name;
   app.m.clear(1);
   const info = app.m.request({ op: "load", lane: 0, scenario: name });
+  app.m.clear(0);
   app.base = info;
   $("description").textContent = info.description;
+  document.body.classList.toggle("three-d", info.three_d);
+  fillKinds($("controller"), info.three_d);
+  fillKinds($("controller-b"), info.three_d, ["", "the scenario's own gains"]);
+  $("controller-b").value = KIND_B[info.three_d ? "threeD" : "vertical"];
   $("controller").value = info.controller;
   for (const s of SLIDERS) {
     app.values[s.key] = info.values[s.key];
     showSlider(s);
   }
-  for (const [n, sw] of Object.entries(SWITCHES)) $(`sw-${n}`).checked = sw.on(info.values);
+  for (const [n, sw] of Object.entries(SWITCHES)) {
+    $(`sw-${n}`).checked = sw.on(info.values);
+    $(`sw-${n}`).disabled = !switchOn(n);
+    $(`sw-${n}`).parentElement.classList.toggle("off", !switchOn(n));
+  }
   restart();
 }
 
@@ -158,13 +210,14 @@ function newLane(index, info, sets) {
   const capacity = Math.ceil(info.total_samples / 10) + 2;
   const col = (name) => cols.indexOf(name);
   const plotted = ["t", "x", "z", "z_e", "F_u", "F_q",
-    "d_u_hat", "d_w_hat", "d_q_hat", "d_v_hat", "d_u", "d_w", "d_q", "d_v"];
+    "d_u_hat", "d_w_hat", "d_q_hat", "d_v_hat", "d_u", "d_w", "d_q", "d_v",
+    "y", "y_e", "omega", "delta_cmd", "delta_r_cmd"];
   const series = {};
   for (const c of plotted) if (col(c) >= 0) series[c] = new Float64Array(capacity);
   return {
     index, info, sets, cols, capacity, series,
     all: new Float64Array(capacity * cols.length),
-    n: 0, done: false, summary: null, wall: 0,
+    n: 0, done: false, summary: null, wall: 0, computeMs: null,
   };
 }
 
@@ -216,6 +269,9 @@ function restart() {
   }
   if (a.info.warnings.length) showError(a.info.warnings.join("\n"));
   setState("running");
+  if (a.info.three_d) {
+    $("status").textContent = "computing the 3-D run (the whole loop first, then drawn at the speed chosen)…";
+  }
   let last = performance.now();
   const started = last;
   app.started = started;
@@ -232,6 +288,17 @@ function restart() {
     }
   };
   const advance = (now) => {
+    for (const lane of app.lanes) {
+      if (lane.info.three_d && lane.computeMs === null) {
+        // The first step computes the whole 3-D run (crates/auvpf-web/src/lane.rs).
+        const t0 = performance.now();
+        stepLane(lane, 0);
+        lane.computeMs = performance.now() - t0;
+        lane.wall += lane.computeMs;
+        last = performance.now();
+        now = last;
+      }
+    }
     const speed = $("speed").value;
     const elapsed = Math.min(now - last, 100) / 1000;
     last = now;
@@ -255,13 +322,16 @@ function restart() {
       app.elapsed = performance.now() - started;
       draw();
       showMetrics();
+      if (app.firstRunMs === undefined) app.firstRunMs = performance.now();
       setState("done");
       return;
     }
     draw();
     requestAnimationFrame(frame);
   };
-  requestAnimationFrame(frame);
+  // Two frames for a 3-D run: the status above is painted before its loop runs.
+  if (a.info.three_d) requestAnimationFrame(() => requestAnimationFrame(frame));
+  else requestAnimationFrame(frame);
 }
 
 function stepLane(lane, samples) {
@@ -281,9 +351,56 @@ function makePlots() {
   };
 }
 
+/** The plots' titles and axes, for a vertical-plane (false) or 3-D (true) scenario. */
+function layout(threeD) {
+  if (plots.threeD === threeD) return;
+  plots.threeD = threeD;
+  const set = (p, o) => { p.o = { ...o }; };
+  if (threeD) {
+    set(plots.path, { title: "Plan view x–y: path and track", xlabel: "x (m)", ylabel: "y (m, starboard down)", invertY: true, equal: true });
+    set(plots.ze, { title: "Cross-track errors y_e (solid) and z_e (dashed)", xlabel: "t (s)", ylabel: "m", timeSeries: true });
+    set(plots.fq, { title: "Depth along the path: z_F(ω) and z", xlabel: "ω (m along the path)", ylabel: "depth z (m)", invertY: true });
+    set(plots.fu, { title: "Fin commands δ_s (stern plane, solid) and δ_r (rudder, dashed)", xlabel: "t (s)", ylabel: "rad", timeSeries: true });
+  } else {
+    set(plots.path, { title: "Path and track", xlabel: "x (m)", ylabel: "depth z (m)", invertY: true });
+    set(plots.ze, { title: "Cross-track error z_e", xlabel: "t (s)", ylabel: "z_e (m)", timeSeries: true });
+    set(plots.fq, { title: "Pitch input F_q", xlabel: "t (s)", ylabel: "F_q (N·m)", timeSeries: true });
+    set(plots.fu, { title: "Surge input F_u", xlabel: "t (s)", ylabel: "F_u (N)", timeSeries: true });
+  }
+}
+
+/** The 3-D figures (SPEC §17): plan view, depth along the path, y_e and z_e, fin commands. */
+function draw3d(lanes, name) {
+  const duration = lanes[0]?.info.duration ?? 1;
+  for (const p of [plots.ze, plots.fu]) p.o.xRange = [0, duration];
+  const path = lanes[0]?.info.path ?? [];
+  const col = (k) => Float64Array.from(path, (p) => p[k]);
+  const [pw, px, py, pz] = [0, 1, 2, 3].map(col);
+  const pathLine = (x, y) => ({ label: "path", color: "#888", dash: [6, 4], x, y, n: path.length });
+  const line = (l, x, y, extra = {}) => ({ label: name(l), color: COLORS[l.index], x: l.series[x], y: l.series[y], n: l.n, ...extra });
+  plots.path.setSeries([pathLine(px, py), ...lanes.map((l) => line(l, "x", "y"))]);
+  plots.fq.setSeries([pathLine(pw, pz), ...lanes.map((l) => line(l, "omega", "z"))]);
+  plots.ze.setSeries(lanes.flatMap((l) => [
+    line(l, "t", "y_e", { label: `${name(l)} y_e` }),
+    line(l, "t", "z_e", { label: `${name(l)} z_e`, dash: [5, 3] }),
+  ]));
+  plots.fu.setSeries(lanes.flatMap((l) => [
+    line(l, "t", "delta_cmd", { label: `${name(l)} δ_s cmd`, width: 1 }),
+    line(l, "t", "delta_r_cmd", { label: `${name(l)} δ_r cmd`, width: 1, dash: [5, 3] }),
+  ]));
+  plots.eso.setSeries([]);
+  for (const p of Object.values(plots)) if (p instanceof Plot) p.draw();
+  showStatus();
+}
+
 function draw() {
   const lanes = app.lanes;
+  layout(!!app.base?.three_d);
   const name = (l) => (lanes.length > 1 ? (l.index === 0 ? "A " : "B ") : "") + l.info.controller;
+  if (plots.threeD) {
+    draw3d(lanes, name);
+    return;
+  }
   const duration = lanes[0]?.info.duration ?? 1;
   for (const p of [plots.ze, plots.fq, plots.fu, plots.eso]) p.o.xRange = [0, duration];
   const pathXY = lanes[0]?.info.path ?? [];
@@ -309,7 +426,7 @@ function draw() {
   const a = lanes[0];
   if (a?.series[`d_${ch}`]) eso.push({ label: `true d_${ch}`, color: "#111", x: a.series.t, y: a.series[`d_${ch}`], n: a.n, width: 1, dash: [4, 4] });
   plots.eso.setSeries(eso);
-  for (const p of Object.values(plots)) p.draw();
+  for (const p of Object.values(plots)) if (p instanceof Plot) p.draw();
   showStatus();
 }
 
@@ -323,7 +440,8 @@ function showStatus() {
     const t = l.n ? l.series.t[l.n - 1] : 0;
     const who = app.lanes.length > 1 ? (l.index === 0 ? "A" : "B") + ": " : "";
     const alone = l.wall > 0 ? `; the module alone ${fmt(t / (l.wall / 1000))}×` : "";
-    return `${who}t = ${t.toFixed(1)} of ${l.info.duration} s (${fmt(t / wall)}× real time${alone})`;
+    const loop = l.computeMs !== null ? `; the 3-D loop took ${fmt(l.computeMs / 1000)} s` : "";
+    return `${who}t = ${t.toFixed(1)} of ${l.info.duration} s (${fmt(t / wall)}× real time${alone}${loop})`;
   });
   const done = app.lanes.every((l) => l.done);
   $("status").textContent = (done ? "done: " : "running: ") + parts.join("; ");
@@ -335,6 +453,10 @@ const METRICS = [
   ["z_e RMS (m)", (s) => s.metrics.z_e.rms],
   ["z_e steady RMS (m)", (s) => s.metrics.z_e.steady_rms],
   ["max |z_e| (m)", (s) => s.metrics.z_e.max_abs],
+  ["y_e RMS (m, 3-D)", (s) => s.metrics.three_d?.y_e.rms],
+  ["max |y_e| (m, 3-D)", (s) => s.metrics.three_d?.y_e.max_abs],
+  ["cross-track RMS √(y_e²+z_e²) (m, 3-D)", (s) => s.metrics.three_d?.cross_track.rms],
+  ["δ_r saturated (% of samples, 3-D)", (s) => (s.metrics.three_d ? 100 * s.metrics.three_d.saturation_delta_r : null)],
   ["settling time of z_e (s)", (s) => s.metrics.settling_time_z_e],
   ["∫|F_q| dt (N·m·s)", (s) => s.metrics.effort_F_q],
   ["total variation of F_q (N·m)", (s) => s.metrics.tv_F_q],
@@ -374,13 +496,24 @@ function download() {
   setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
 }
 
+function downloadCsv() {
+  const text = app.m.csv(0);
+  const a = document.createElement("a");
+  a.href = URL.createObjectURL(new Blob([text], { type: "text/csv" }));
+  a.download = "trajectory.csv";
+  document.body.appendChild(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
+}
+
 /** Runs `name` to the end in one go, `repeats` times: the page's speed, in ms. */
-function benchmark(name, repeats = 5) {
+function benchmark(name, repeats = 5, sets = []) {
   const times = [];
   let summary = null;
   for (let i = 0; i < repeats; i++) {
     const t0 = performance.now();
-    app.m.request({ op: "load", lane: 1, scenario: name });
+    app.m.request({ op: "load", lane: 1, scenario: name, sets });
     while (!app.m.done(1)) app.m.step(1, 1 << 30);
     times.push(performance.now() - t0);
     summary = app.m.request({ op: "summary", lane: 1 });
@@ -398,7 +531,7 @@ window.playground = {
     error: app.error,
     lanes: app.lanes.map((l) => ({
       scenario: l.info.name, controller: l.info.controller, sets: l.sets, command: l.info.command,
-      rows: l.n, columns: l.cols, summary: l.summary,
+      rows: l.n, columns: l.cols, summary: l.summary, three_d: l.info.three_d, compute_ms: l.computeMs,
     })),
   }),
   /** The recorded values of one column of a run (what the plots draw from). */
@@ -408,10 +541,14 @@ window.playground = {
     return Array.from({ length: l.n }, (_, r) => l.all[r * l.cols.length + j]);
   },
   /** For each plot, its series as drawn: label, points, first and last values. */
-  plotted: () => Object.fromEntries(Object.entries(plots).map(([k, p]) => [k, p.series.map((s) => ({
+  plotted: () => Object.fromEntries(Object.entries(plots).filter(([, p]) => p instanceof Plot).map(([k, p]) => [k, p.series.map((s) => ({
     label: s.label, n: s.n, first: s.n ? [s.x[0], s.y[0]] : null, last: s.n ? [s.x[s.n - 1], s.y[s.n - 1]] : null,
   }))])),
+  /** Each plot's title. */
+  titles: () => Object.fromEntries(Object.entries(plots).filter(([, p]) => p instanceof Plot).map(([k, p]) => [k, p.o.title])),
   scenarioToml: () => app.m.request({ op: "scenario_toml", lane: 0 }),
+  /** When the module was ready and when the first run ended (ms since navigation). */
+  timing: () => ({ module_ms: app.moduleMs, first_run_ms: app.firstRunMs }),
   select: (name) => selectScenario(name),
   restart: () => restart(),
   benchmark,
@@ -422,6 +559,7 @@ async function main() {
   makePlots();
   try {
     app.m = await loadAuvpf("auvpf_web.wasm");
+    app.moduleMs = performance.now();
   } catch (e) {
     showError(`could not load the WebAssembly module: ${e.message}`);
     setState("error");
@@ -431,7 +569,7 @@ async function main() {
   for (const s of list) {
     const o = document.createElement("option");
     o.value = s.name;
-    o.textContent = s.name;
+    o.textContent = s.three_d ? `${s.name} (3-D)` : s.name;
     o.title = s.description;
     $("scenario").appendChild(o);
   }
@@ -442,6 +580,8 @@ async function main() {
   $("eso-channel").addEventListener("change", draw);
   $("run").addEventListener("click", restart);
   $("download").addEventListener("click", download);
+  $("download-csv").addEventListener("click", downloadCsv);
+  $("extra").addEventListener("change", restart);
   $("reset").addEventListener("click", () => {
     for (const s of SLIDERS) {
       app.values[s.key] = app.base.values[s.key];

@@ -41,6 +41,19 @@ export class Auvpf {
     return new Float64Array(this.x.memory.buffer, this.x.auvpf_chunk_ptr(lane), len).slice();
   }
 
+  /** Lane's rows so far as trajectory.csv (the text `auvpf run` writes), or throws. */
+  csv(lane) {
+    const code = this.x.auvpf_csv(lane);
+    const out = new Uint8Array(
+      this.x.memory.buffer,
+      this.x.auvpf_output_ptr(),
+      this.x.auvpf_output_len(),
+    );
+    const text = decoder.decode(out);
+    if (code !== 0) throw new Error(text);
+    return text;
+  }
+
   /** Whether lane's run has ended. */
   done(lane) {
     return this.x.auvpf_done(lane) === 1;

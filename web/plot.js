@@ -26,7 +26,8 @@ function label(v) {
 
 /**
  * One plot. `options`: title, xlabel, ylabel, invertY (depth down), xRange ([lo, hi]
- * fixed, else from the data), timeSeries (x increasing: min/max per pixel column).
+ * fixed, else from the data), timeSeries (x increasing: min/max per pixel column),
+ * equal (the same scale on both axes).
  */
 export class Plot {
   constructor(canvas, options) {
@@ -78,7 +79,13 @@ export class Plot {
     const m = { l: 58, r: 12, t: 24, b: 34 };
     const pw = w - m.l - m.r;
     const ph = h - m.t - m.b;
-    const [x0, x1, y0, y1] = this.ranges();
+    let [x0, x1, y0, y1] = this.ranges();
+    if (this.o.equal) {
+      // One metre is as long on both axes (a plan view): widen the narrower range.
+      const k = Math.max((x1 - x0) / pw, (y1 - y0) / ph);
+      const [cx, cy] = [(x0 + x1) / 2, (y0 + y1) / 2];
+      [x0, x1, y0, y1] = [cx - (k * pw) / 2, cx + (k * pw) / 2, cy - (k * ph) / 2, cy + (k * ph) / 2];
+    }
     const X = (x) => m.l + ((x - x0) / (x1 - x0)) * pw;
     const Y = this.o.invertY
       ? (y) => m.t + ((y - y0) / (y1 - y0)) * ph
@@ -166,7 +173,7 @@ export class Plot {
     }
   }
 
-  /** A curve in the x-z plane: every point, or every k-th beyond 4000. */
+  /** A curve (x–z, x–y, ω–z): every point, or every k-th beyond 4000. */
   tracePoints(g, s, X, Y) {
     const stride = Math.max(1, Math.floor(s.n / 4000));
     let first = true;

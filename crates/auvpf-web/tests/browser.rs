@@ -12,9 +12,17 @@
 //! 4. compares two controllers: B's run equals a native run of B;
 //! 5. saves a screenshot (to `AUVPF_WEB_SCREENSHOT` if set) checked not to be blank and
 //!    to show both tracks;
-//! 6. runs every built-in scenario from the picker: each equals its native run;
+//! 6. runs every built-in scenario from the picker (the 3-D ones shortened to 20 s with
+//!    the page's override box): each equals its native run;
 //! 7. turns the disturbance off, the sea and the real sensors on: each switch gives its
 //!    overrides and the native run with them;
+//! 8. runs the 3-D `remus-helix` (40 s, typed into the override box): its hash, its y_e
+//!    column and the last point of every 3-D figure (plan view, depth along the path,
+//!    y_e and z_e, the fin commands) equal the native run's bit for bit, the downloaded
+//!    trajectory.csv is the native writer's bytes and the CLI's `auvpf run` gives the
+//!    same file (byte for byte when the CLI is built with `portable-math`, else within
+//!    the last digits); then `remus-lawnmower-sea` (20 s: waves, current) likewise, and
+//!    the page's load and 3-D run times are printed;
 //!
 //! and the console stays free of errors and warnings (a positive control first).
 //!
@@ -191,6 +199,168 @@ fn wait_done(b: &Browser, run: u64) -> Value {
     let state = b.js("return window.playground.state()", json!([]));
     assert_eq!(state["state"], "done", "the run failed: {state}");
     state
+}
+
+/// A native run of `name` through the page's own code, ended.
+fn native_lane(name: &str, sets: &[String]) -> Lane {
+    let mut lane = Lane::load(name, sets, 10).unwrap();
+    while !lane.is_done() {
+        lane.step(100_000);
+    }
+    lane
+}
+
+/// One column of a finished lane.
+fn column(lane: &Lane, name: &str) -> Vec<f64> {
+    let j = lane.columns().iter().position(|c| *c == name).unwrap();
+    lane.rows()
+        .chunks(lane.columns().len())
+        .map(|r| r[j])
+        .collect()
+}
+
+/// Waits for `name` in `dir` (Chromium renames a download when it is complete) and reads
+/// it, removing it so that the next download has the name.
+fn downloaded(dir: &Path, name: &str) -> Vec<u8> {
+    let file = dir.join(name);
+    let start = std::time::Instant::now();
+    while !file.is_file() {
+        assert!(
+            start.elapsed() < Duration::from_secs(30),
+            "no download of {name}"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    std::thread::sleep(Duration::from_millis(300));
+    let bytes = std::fs::read(&file).unwrap();
+    std::fs::remove_file(&file).unwrap();
+    bytes
+}
+
+/// Runs built-in `name` with `sets` through the page (the override box), checks the 3-D
+/// figures and the downloaded CSV against the native run and the CLI's; returns the
+/// page's run number and the page's 3-D loop time, ms.
+fn check_3d_run(
+    b: &Browser,
+    t: &Tools,
+    tmp: &Path,
+    downloads: &Path,
+    run: u64,
+    name: &str,
+    sets: &[String],
+) -> (u64, f64) {
+    b.js(
+        "document.getElementById('extra').value = arguments[1]; \
+         const s = document.getElementById('scenario'); s.value = arguments[0]; \
+         s.dispatchEvent(new Event('change'));",
+        json!([name, sets.join("\n")]),
+    );
+    let state = wait_done(b, run + 1);
+    let run = state["run"].as_u64().unwrap();
+    let lane = &state["lanes"][0];
+    assert_eq!(lane["scenario"], name);
+    assert_eq!(lane["three_d"], true, "{state}");
+    assert_eq!(lane["sets"], json!(sets));
+    let native = native_lane(name, sets);
+    let rows = native.rows_recorded();
+    assert_eq!(
+        lane["summary"]["hash"],
+        native.hash().hex().as_str(),
+        "{name}: page and native differ"
+    );
+    assert_eq!(lane["summary"]["status"], "ok", "{name}");
+    assert_eq!(lane["rows"], rows);
+    let page_y_e = floats(&b.js("return window.playground.series(0, 'y_e')", json!([])));
+    assert!(
+        same_bits(&page_y_e, &column(&native, "y_e")),
+        "{name}: y_e differs"
+    );
+    // Every figure draws every row, and ends where the native run ends.
+    let titles = b.js("return window.playground.titles()", json!([]));
+    assert!(
+        titles["path"]
+            .as_str()
+            .unwrap()
+            .starts_with("Plan view x–y"),
+        "{titles}"
+    );
+    assert!(
+        titles["fq"]
+            .as_str()
+            .unwrap()
+            .starts_with("Depth along the path"),
+        "{titles}"
+    );
+    let plotted = b.js("return window.playground.plotted()", json!([]));
+    let last = |c: &str| *column(&native, c).last().unwrap();
+    let ends_at = |plot: &str, i: usize, x: &str, y: &str| {
+        let s = &plotted[plot][i];
+        assert_eq!(s["n"], rows, "{plot}[{i}]: {plotted}");
+        let got = floats(&s["last"]);
+        assert!(
+            same_bits(&got, &[last(x), last(y)]),
+            "{plot}[{i}] ends at {got:?}, the run at ({}, {})",
+            last(x),
+            last(y)
+        );
+    };
+    assert_eq!(plotted["path"][0]["label"], "path");
+    assert_eq!(plotted["path"][0]["n"], 2000, "the path drawn");
+    ends_at("path", 1, "x", "y");
+    ends_at("fq", 1, "omega", "z");
+    ends_at("ze", 0, "t", "y_e");
+    ends_at("ze", 1, "t", "z_e");
+    ends_at("fu", 0, "t", "delta_cmd");
+    ends_at("fu", 1, "t", "delta_r_cmd");
+    // The path's depth along ω is the path's own (z_F at the first sample).
+    let first = floats(&plotted["fq"][0]["first"]);
+    assert_eq!(
+        first[1].to_bits(),
+        column(&native, "z_F")[0].to_bits(),
+        "{plotted}"
+    );
+    // The download is the native writer's bytes; the CLI's run writes the same file.
+    b.click("#download-csv");
+    let csv = downloaded(downloads, "trajectory.csv");
+    assert!(
+        csv == native.trajectory_csv(),
+        "{name}: the downloaded CSV differs"
+    );
+    let out = tmp.join(format!("cli-{name}"));
+    let mut cmd = Command::new(&t.auvpf);
+    cmd.args(["run", "--quiet", "--out"]).arg(&out).arg(name);
+    for s in sets {
+        cmd.args(["--set", s]);
+    }
+    let o = cmd.output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let cli = std::fs::read(out.join("trajectory.csv")).unwrap();
+    if cli == csv {
+        let _ = writeln!(
+            std::io::stderr(),
+            "{name}: the CLI's trajectory.csv equals the page's byte for byte ({} bytes)",
+            csv.len()
+        );
+    } else {
+        let (_, header, cli_rows) = csv_hash(&out.join("trajectory.csv"));
+        assert_eq!(header, native.columns(), "{name}");
+        assert_eq!(cli_rows.len() as u64, rows, "{name}");
+        let mut worst = 0.0f64;
+        for c in ["x", "y", "z", "y_e", "z_e"] {
+            let j = header.iter().position(|h| h == c).unwrap();
+            for (r, v) in cli_rows.iter().zip(column(&native, c)) {
+                worst = worst.max((r[j] - v).abs());
+            }
+        }
+        assert!(worst < 1e-6, "{name}: CLI and page differ by {worst:e} m");
+        let _ = writeln!(
+            std::io::stderr(),
+            "{name}: the CLI (platform libm) differs from the page (libm crate) by at most \
+             {worst:e} m in x y z y_e z_e"
+        );
+    }
+    let ms = lane["compute_ms"].as_f64().unwrap();
+    (run, ms)
 }
 
 /// The hash, header and rows of a `trajectory.csv` (the definition of `hash`).
@@ -422,17 +592,27 @@ fn the_playground_runs_the_real_simulator_in_chromium() {
         "the picker lists the built-in scenarios"
     );
     b.js("document.getElementById('speed').value = 'max'", json!([]));
+    let mut three_d = 0;
     for name in names {
+        // A 3-D scenario at 20 s (their full lengths are 120 s to 30 min at 1 kHz).
+        let sets: Vec<String> = if auvpf_web::api::is_3d(name) {
+            three_d += 1;
+            vec!["duration=20".into()]
+        } else {
+            vec![]
+        };
         b.js(
-            "const s = document.getElementById('scenario'); s.value = arguments[0]; \
+            "document.getElementById('extra').value = arguments[1]; \
+             const s = document.getElementById('scenario'); s.value = arguments[0]; \
              s.dispatchEvent(new Event('change'));",
-            json!([name]),
+            json!([name, sets.join("\n")]),
         );
         let state = wait_done(&b, run + 1);
         run = state["run"].as_u64().unwrap();
         let lane = &state["lanes"][0];
         assert_eq!(lane["scenario"], name);
-        let (hash, _, rows) = native_of(name, &[]);
+        assert_eq!(lane["sets"], json!(sets), "{name}");
+        let (hash, _, rows) = native_of(name, &sets);
         assert_eq!(
             lane["summary"]["hash"],
             hash.as_str(),
@@ -440,11 +620,13 @@ fn the_playground_runs_the_real_simulator_in_chromium() {
         );
         assert_eq!(lane["rows"], rows, "{name}");
     }
+    assert_eq!(three_d, 8, "the picker's 3-D scenarios");
 
     // 7. The switches, one after the other on `uncertain`: each adds its overrides, and
     // the run is the native one with them.
     b.js(
-        "const s = document.getElementById('scenario'); s.value = 'uncertain'; \
+        "document.getElementById('extra').value = ''; \
+         const s = document.getElementById('scenario'); s.value = 'uncertain'; \
          s.dispatchEvent(new Event('change'));",
         json!([]),
     );
@@ -472,6 +654,49 @@ fn the_playground_runs_the_real_simulator_in_chromium() {
         let (hash, _, _) = native(&expected);
         assert_eq!(lane["summary"]["hash"], hash.as_str(), "{switch}");
     }
+
+    // 8. The 3-D figures and the CSV, on the helix and at sea.
+    let timing = b.js("return window.playground.timing()", json!([]));
+    let wall = std::time::Instant::now();
+    let (run, helix_ms) = check_3d_run(
+        &b,
+        &t,
+        tmp.path(),
+        &downloads,
+        run,
+        "remus-helix",
+        &["duration=40".into()],
+    );
+    let helix_wall = wall.elapsed().as_secs_f64();
+    // The switches a 3-D loop refuses are off and greyed; the sensors one stays.
+    let disabled = b.js(
+        "return ['sw-disturbance', 'sw-sea', 'sw-sensors'].map(i => document.getElementById(i).disabled)",
+        json!([]),
+    );
+    assert_eq!(disabled, json!([true, true, false]));
+    let png = b.screenshot();
+    let (colours, a_pixels, _) = pixel_stats(&png);
+    assert!(
+        colours > 50 && a_pixels > 2000,
+        "3-D figures not drawn: {colours} colours, A {a_pixels}"
+    );
+    let (_, sea_ms) = check_3d_run(
+        &b,
+        &t,
+        tmp.path(),
+        &downloads,
+        run,
+        "remus-lawnmower-sea",
+        &["duration=20".into()],
+    );
+    let _ = writeln!(
+        std::io::stderr(),
+        "page timing: module ready at {} ms, the first run (uncertain, 150 s) done at {} ms \
+         after navigation; remus-helix 40 s: the 3-D loop {helix_ms:.0} ms, selection to \
+         checked {helix_wall:.1} s; remus-lawnmower-sea 20 s: the 3-D loop {sea_ms:.0} ms",
+        timing["module_ms"],
+        timing["first_run_ms"]
+    );
 
     let errors: Vec<_> = b
         .console()
