@@ -4,7 +4,9 @@
 # simulate `uncertain` (150 001 samples, every 10th
 # recorded, as the page does) in headless Chromium against the same code as a native
 # release binary, on this machine, medians of REPEAT runs each, taken in alternation
-# (page, native, page, native, ...) so a drift of the machine's speed hits both.
+# (page, native, page, native, ...) so a drift of the machine's speed hits both; three
+# 3-D runs in one go, page and native; the page's load and 3-D times from the browser
+# test (its "page timing" line).
 #   scripts/web-numbers.sh [REPEAT]      (default 11)
 # Needs what the browser test needs: the wasm32 target, chromium and chromium-driver,
 # and an `auvpf` binary ($AUVPF_BIN or target/{debug,release}/auvpf) for serve-web.
@@ -63,7 +65,18 @@ print(f"page / native, pair by pair: median {statistics.median(ratios):.2f} "
 print(f"150 s simulated: {150e3 / mp:.0f}x real time in the page, {150e3 / mn:.0f}x natively")
 EOF
 
+# A 3-D run (SPEC §17) is computed whole by the page's first step (crates/auvpf-web/src/
+# lane.rs): the time the page does not respond. Median of 3 in one page, then natively.
+echo "== 3-D runs in one go (median of 3): the page, then natively"
+for sc in remus-helix remus-lawnmower-sea remus-mss-waypoints; do
+  AUVPF_WEB_SCENARIO=$sc AUVPF_WEB_REPEAT=3 cargo test --quiet --locked --release \
+    --manifest-path "$MANIFEST" --test browser -- --ignored --exact page_speed --nocapture \
+    2>/dev/null | grep '"median_ms"'
+  "$NATIVE" "$sc" --repeat 3
+done
+
 echo "== screenshot: docs/web-playground.png (the browser test's, after its compare step)"
-AUVPF_WEB_SCREENSHOT="$PWD/docs/web-playground.png" cargo test --quiet --locked --release \
+out=$(AUVPF_WEB_SCREENSHOT="$PWD/docs/web-playground.png" cargo test --quiet --locked --release \
   --manifest-path "$MANIFEST" --test browser -- --exact \
-  the_playground_runs_the_real_simulator_in_chromium
+  the_playground_runs_the_real_simulator_in_chromium 2>&1) || { echo "$out"; exit 1; }
+echo "$out" | grep -E 'page timing|CLI'

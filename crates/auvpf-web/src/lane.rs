@@ -49,7 +49,7 @@ enum Engine {
     /// A 3-D run (SPEC §17): computed whole by the first step.
     ThreeD {
         /// The whole run's outcome, once computed.
-        computed: Option<RunOutcome>,
+        computed: Option<Box<RunOutcome>>,
         /// Samples handed out so far.
         samples: u64,
         /// Rows handed out so far.
@@ -166,7 +166,7 @@ impl Lane {
             } => {
                 if computed.is_none() && self.error.is_none() && self.outcome.is_none() {
                     match three_d::simulate(&self.scenario, self.every, &mut self.rows) {
-                        Ok(o) => *computed = Some(o),
+                        Ok(o) => *computed = Some(Box::new(o)),
                         Err(e) => self.error = Some(e.to_string()),
                     }
                 }
@@ -186,7 +186,7 @@ impl Lane {
                 };
                 self.rows.chunk = from * n..*rows * n;
                 if *samples == o.samples {
-                    self.outcome = computed.take();
+                    self.outcome = computed.take().map(|o| *o);
                 }
             }
         }

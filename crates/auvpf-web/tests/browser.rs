@@ -725,9 +725,10 @@ fn pixel_stats(png_bytes: &[u8]) -> (usize, usize, usize) {
     (colours.len(), a, b)
 }
 
-/// The page's speed: `uncertain` run to the end in one go, `AUVPF_WEB_REPEAT` times
-/// (default 11), in Chromium; prints one JSON line. `scripts/web-numbers.sh` runs it (in
-/// release mode, beside the native example) for the README.
+/// The page's speed: a built-in scenario (`AUVPF_WEB_SCENARIO`, default `uncertain`; a
+/// 3-D one too) run to the end in one go, `AUVPF_WEB_REPEAT` times (default 11), in
+/// Chromium; prints one JSON line. `scripts/web-numbers.sh` runs it (in release mode,
+/// beside the native example) for the README.
 #[test]
 #[ignore = "a measurement, not a check: scripts/web-numbers.sh runs it"]
 fn page_speed() {
@@ -736,20 +737,21 @@ fn page_speed() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(11);
+    let name = std::env::var("AUVPF_WEB_SCENARIO").unwrap_or_else(|_| "uncertain".into());
     let tmp = tempfile::tempdir().unwrap();
     let server = serve(&t.auvpf, &t.dist);
     let b = Browser::start(&t.chromedriver, &t.chromium, tmp.path());
     b.goto(&server.url);
     wait_done(&b, 1);
     let r = b.js(
-        "return window.playground.benchmark('uncertain', arguments[0])",
-        json!([repeat]),
+        "return window.playground.benchmark(arguments[0], arguments[1])",
+        json!([name, repeat]),
     );
-    let (hash, _, _) = native(&[]);
+    let (hash, _, _) = native_of(&name, &[]);
     assert_eq!(r["hash"], hash.as_str(), "the timed run is the native one");
     println!(
         "{}",
-        json!({"scenario": "uncertain", "hash": r["hash"], "rows": r["rows"],
+        json!({"scenario": name, "hash": r["hash"], "rows": r["rows"],
                "median_ms": r["median_ms"], "runs": repeat, "times_ms": r["times"]})
     );
 }
