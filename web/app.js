@@ -64,6 +64,7 @@ const $ = (id) => document.getElementById(id);
 const app = {
   m: null,
   base: null, // the scenario as loaded without overrides: its values
+  toml: null, // the edited scenario file the runs start from, else null (the built-in)
   values: {}, // the sliders' values
   lanes: [],
   run: 0, // increases with every (re)start
@@ -179,6 +180,31 @@ async function selectScenario(name) {
   app.m.clear(1);
   const info = app.m.request({ op: "load", lane: 0, scenario: name });
   app.m.clear(0);
+  app.toml = null;
+  $("toml").value = info.toml;
+  applyBase(info);
+  restart();
+}
+
+/** Runs the editor's text as the scenario file (`auvpf run scenario.toml`). */
+function runToml() {
+  const text = $("toml").value;
+  let info;
+  try {
+    info = app.m.request({ op: "load", lane: 0, toml: text });
+  } catch (e) {
+    showError(e.message);
+    setState("error");
+    return;
+  }
+  app.m.clear(0);
+  app.toml = text;
+  applyBase(info);
+  restart();
+}
+
+/** The page's controls for the scenario `info` describes (loaded without overrides). */
+function applyBase(info) {
   app.base = info;
   $("description").textContent = info.description;
   document.body.classList.toggle("three-d", info.three_d);
@@ -195,7 +221,6 @@ async function selectScenario(name) {
     $(`sw-${n}`).disabled = !switchOn(n);
     $(`sw-${n}`).parentElement.classList.toggle("off", !switchOn(n));
   }
-  restart();
 }
 
 let restartTimer = null;
@@ -251,7 +276,8 @@ function restart() {
   try {
     for (const i of comparing ? [0, 1] : [0]) {
       const s = sets(i);
-      const info = app.m.request({ op: "load", lane: i, scenario: app.base.name, sets: s });
+      const from = app.toml !== null ? { toml: app.toml } : { scenario: $("scenario").value };
+      const info = app.m.request({ op: "load", lane: i, ...from, sets: s });
       app.lanes.push(newLane(i, info, s));
     }
   } catch (e) {
@@ -530,7 +556,7 @@ window.playground = {
     run: app.run,
     error: app.error,
     lanes: app.lanes.map((l) => ({
-      scenario: l.info.name, controller: l.info.controller, sets: l.sets, command: l.info.command,
+      scenario: l.info.name, edited: l.info.edited, controller: l.info.controller, sets: l.sets, command: l.info.command,
       rows: l.n, columns: l.cols, summary: l.summary, three_d: l.info.three_d, compute_ms: l.computeMs,
     })),
   }),
@@ -581,6 +607,7 @@ async function main() {
   $("run").addEventListener("click", restart);
   $("download").addEventListener("click", download);
   $("download-csv").addEventListener("click", downloadCsv);
+  $("run-toml").addEventListener("click", runToml);
   $("extra").addEventListener("change", restart);
   $("reset").addEventListener("click", () => {
     for (const s of SLIDERS) {

@@ -44,10 +44,14 @@ const PATH_POINTS_3D: usize = 2000;
 enum Request {
     /// The built-in scenarios: name and description.
     Scenarios,
-    /// Prepare a run in `lane`.
+    /// Prepare a run in `lane`: of built-in `scenario`, or of `toml`, a scenario file's
+    /// text (the page's editor), when given.
     Load {
         lane: usize,
+        #[serde(default)]
         scenario: String,
+        #[serde(default)]
+        toml: Option<String>,
         #[serde(default)]
         sets: Vec<String>,
         #[serde(default = "default_every")]
@@ -81,12 +85,17 @@ impl Playground {
             Request::Load {
                 lane,
                 scenario,
+                toml,
                 sets,
                 every,
             } => {
                 let slot = self.slot(lane)?;
                 *slot = None;
-                let l = Lane::load(&scenario, &sets, every).map_err(|e| message(&e))?;
+                let l = match toml {
+                    Some(text) => Lane::load_text(&text, &sets, every),
+                    None => Lane::load(&scenario, &sets, every),
+                }
+                .map_err(|e| message(&e))?;
                 let info = describe(&l);
                 *slot = Some(l);
                 info
@@ -206,6 +215,8 @@ fn describe(l: &Lane) -> Value {
         .collect();
     json!({
         "name": s.name,
+        "edited": l.is_edited(),
+        "toml": s.to_toml(),
         "description": s.description,
         "controller": value_of("controller.kind"),
         "three_d": l.is_3d(),

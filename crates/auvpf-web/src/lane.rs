@@ -11,12 +11,16 @@
 use crate::hash::TrajectoryHash;
 use auvpf_core::path3::Path3;
 use auvpf_sim::build::{self, AnyController, AnyPath};
+use auvpf_sim::load::Source;
 use auvpf_sim::paths::AnyPath3;
 use auvpf_sim::recorder::{CsvSink, MemorySink, Sink};
 use auvpf_sim::run::{RunOutcome, Stepper};
 use auvpf_sim::{builtin, three_d, Scenario, ScenarioError};
 use std::io;
 use std::ops::Range;
+
+/// The file name an edited scenario goes by (in the command the page shows).
+pub const EDITED: &str = "scenario.toml";
 
 /// Every row recorded so far, the ones the last step recorded, and their hash.
 #[derive(Debug, Default)]
@@ -101,7 +105,27 @@ impl Lane {
                 })
             }
         };
-        let (scenario, warnings) = Scenario::load(&source, sets)?;
+        Self::from_source(base, &source, sets, every)
+    }
+
+    /// Loads a scenario file's text (the page's editor) as `auvpf run scenario.toml
+    /// --set …` reads the file, and prepares its run like [`Lane::load`].
+    pub fn load_text(text: &str, sets: &[String], every: u64) -> Result<Self, ScenarioError> {
+        let source = Source {
+            origin: EDITED.into(),
+            text: text.into(),
+        };
+        Self::from_source(EDITED, &source, sets, every)
+    }
+
+    /// The scenario of `source` with `sets`, run as `auvpf run BASE --set …` runs it.
+    fn from_source(
+        base: &str,
+        source: &Source,
+        sets: &[String],
+        every: u64,
+    ) -> Result<Self, ScenarioError> {
+        let (scenario, warnings) = Scenario::load(source, sets)?;
         let every = every.max(1);
         let (engine, columns, path) = if three_d::is_3d(&scenario) {
             let engine = Engine::ThreeD {
@@ -131,6 +155,11 @@ impl Lane {
             error: None,
             rows: Rows::default(),
         })
+    }
+
+    /// Whether the scenario came from an edited file ([`Lane::load_text`]).
+    pub fn is_edited(&self) -> bool {
+        self.base == EDITED
     }
 
     /// Whether the scenario is a 3-D one (SPEC §17).
@@ -484,6 +513,43 @@ mod tests {
             "#   auvpf run uncertain --set controller.k1=3.25 --set controller.eso.omega2=12.5 \
              --set disturbance.kind=none --set sensors.preset=typical\n"
         ));
+    }
+
+    /// An edited scenario file runs as `auvpf run scenario.toml` runs it: the helix with
+    /// another radius and duration, typed into the resolved file, is the run of the
+    /// built-in with those `--set`s (the same scenario, the same rows); a broken file is
+    /// refused naming its key.
+    #[test]
+    fn an_edited_file_is_the_run_of_its_keys() {
+        let helix = Lane::load("remus-helix", &[], 10).unwrap();
+        let text = helix
+            .scenario()
+            .to_toml()
+            .replacen("duration = 377.0", "duration = 5.0", 1)
+            .replacen("radius = 30.0", "radius = 40.0", 1);
+        assert!(text.contains("radius = 40.0") && text.contains("duration = 5.0"));
+        let mut edited = Lane::load_text(&text, &[], 10).unwrap();
+        let mut set =
+            Lane::load("remus-helix", &sets(&["duration=5", "path.radius=40"]), 10).unwrap();
+        assert_eq!(edited.scenario(), set.scenario());
+        assert_eq!(edited.command(), "auvpf run scenario.toml");
+        for l in [&mut edited, &mut set] {
+            while !l.is_done() {
+                l.step(700);
+            }
+        }
+        assert_eq!(edited.hash(), set.hash());
+        assert_eq!(edited.rows_recorded(), 501);
+        let e = Lane::load_text(&text.replacen("radius = 40.0", "radius = -1.0", 1), &[], 10)
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(e.contains("path.radius"), "{e}");
+        let e = Lane::load_text("duration = [", &[], 10)
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(e.contains("scenario.toml"), "{e}");
     }
 
     #[test]

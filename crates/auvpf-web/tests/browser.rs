@@ -23,6 +23,8 @@
 //!    same file (byte for byte when the CLI is built with `portable-math`, else within
 //!    the last digits); then `remus-lawnmower-sea` (20 s: waves, current) likewise, and
 //!    the page's load and 3-D run times are printed;
+//! 9. edits the duration in the page's TOML editor: the run is that of `auvpf run
+//!    scenario.toml`, and of the built-in with the same `--set`;
 //!
 //! and the console stays free of errors and warnings (a positive control first).
 //!
@@ -680,7 +682,7 @@ fn the_playground_runs_the_real_simulator_in_chromium() {
         colours > 50 && a_pixels > 2000,
         "3-D figures not drawn: {colours} colours, A {a_pixels}"
     );
-    let (_, sea_ms) = check_3d_run(
+    let (run, sea_ms) = check_3d_run(
         &b,
         &t,
         tmp.path(),
@@ -689,6 +691,38 @@ fn the_playground_runs_the_real_simulator_in_chromium() {
         "remus-lawnmower-sea",
         &["duration=20".into()],
     );
+
+    // 9. The editor: the resolved file of remus-lawnmower-sea, its duration edited to
+    // 15 s, runs as `auvpf run scenario.toml` runs it.
+    let text = b.js(
+        "document.getElementById('extra').value = ''; \
+         document.getElementById('editor').open = true; \
+         const t = document.getElementById('toml'); \
+         t.value = t.value.replace('duration = 705.0', 'duration = 15.0'); \
+         return t.value",
+        json!([]),
+    );
+    let text = text.as_str().unwrap();
+    assert!(text.contains("duration = 15.0"), "{text}");
+    b.click("#run-toml");
+    let state = wait_done(&b, run + 1);
+    let lane = &state["lanes"][0];
+    assert_eq!(lane["edited"], true, "{state}");
+    assert_eq!(lane["command"], "auvpf run scenario.toml");
+    let mut edited = Lane::load_text(text, &[], 10).unwrap();
+    while !edited.is_done() {
+        edited.step(100_000);
+    }
+    let by_set = native_lane("remus-lawnmower-sea", &["duration=15".into()]);
+    assert_eq!(
+        edited.scenario(),
+        by_set.scenario(),
+        "the edit is the --set"
+    );
+    assert_eq!(lane["summary"]["hash"], edited.hash().hex().as_str());
+    assert_eq!(lane["summary"]["hash"], by_set.hash().hex().as_str());
+    assert_eq!(lane["rows"], 1501);
+
     let _ = writeln!(
         std::io::stderr(),
         "page timing: module ready at {} ms, the first run (uncertain, 150 s) done at {} ms \
