@@ -511,26 +511,23 @@ function showMetrics() {
   if (err.length) showError(err.join("\n"));
 }
 
-function download() {
-  const text = app.m.request({ op: "scenario_toml", lane: 0 });
+/** Saves `text` as a file `name` of MIME type `type` (the browser's download). */
+function save(name, text, type) {
   const a = document.createElement("a");
-  a.href = URL.createObjectURL(new Blob([text], { type: "application/toml" }));
-  a.download = "scenario.toml";
+  a.href = URL.createObjectURL(new Blob([text], { type }));
+  a.download = name;
   document.body.appendChild(a);
   a.click();
   a.remove();
   setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
 }
 
+function download() {
+  save("scenario.toml", app.m.request({ op: "scenario_toml", lane: 0 }), "application/toml");
+}
+
 function downloadCsv() {
-  const text = app.m.csv(0);
-  const a = document.createElement("a");
-  a.href = URL.createObjectURL(new Blob([text], { type: "text/csv" }));
-  a.download = "trajectory.csv";
-  document.body.appendChild(a);
-  a.click();
-  a.remove();
-  setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
+  save("trajectory.csv", app.m.csv(0), "text/csv");
 }
 
 /** Runs `name` to the end in one go, `repeats` times: the page's speed, in ms. */

@@ -18,7 +18,11 @@ export class Auvpf {
     const bytes = encoder.encode(JSON.stringify(req));
     const ptr = this.x.auvpf_input(bytes.length);
     new Uint8Array(this.x.memory.buffer, ptr, bytes.length).set(bytes);
-    const code = this.x.auvpf_request();
+    return JSON.parse(this.output(this.x.auvpf_request()));
+  }
+
+  /** The module's last answer as text; throws it when `code` says it is an error. */
+  output(code) {
     const out = new Uint8Array(
       this.x.memory.buffer,
       this.x.auvpf_output_ptr(),
@@ -26,7 +30,7 @@ export class Auvpf {
     );
     const text = decoder.decode(out);
     if (code !== 0) throw new Error(text);
-    return JSON.parse(text);
+    return text;
   }
 
   /** Simulates up to maxSamples samples of lane; the rows recorded (0: ended). */
@@ -43,15 +47,7 @@ export class Auvpf {
 
   /** Lane's rows so far as trajectory.csv (the text `auvpf run` writes), or throws. */
   csv(lane) {
-    const code = this.x.auvpf_csv(lane);
-    const out = new Uint8Array(
-      this.x.memory.buffer,
-      this.x.auvpf_output_ptr(),
-      this.x.auvpf_output_len(),
-    );
-    const text = decoder.decode(out);
-    if (code !== 0) throw new Error(text);
-    return text;
+    return this.output(this.x.auvpf_csv(lane));
   }
 
   /** Whether lane's run has ended. */
