@@ -10,7 +10,8 @@
 #   scripts/web-numbers.sh [REPEAT]      (default 11)
 # Needs what the browser test needs: the wasm32 target, chromium and chromium-driver,
 # and an `auvpf` binary ($AUVPF_BIN or target/{debug,release}/auvpf) for serve-web.
-# Also writes docs/web-playground.png, the README's screenshot.
+# Also writes docs/web-playground.png and docs/web-playground-3d.png, the README's
+# screenshots.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 REPEAT=${1:-11}
@@ -75,8 +76,9 @@ for sc in remus-helix remus-lawnmower-sea remus-mss-waypoints; do
   "$NATIVE" "$sc" --repeat 3
 done
 
-echo "== screenshot: docs/web-playground.png (the browser test's, after its compare step)"
-out=$(AUVPF_WEB_SCREENSHOT="$PWD/docs/web-playground.png" cargo test --quiet --locked --release \
+echo "== screenshots: docs/web-playground.png and docs/web-playground-3d.png (the browser test's, after its compare step and its remus-helix run)"
+out=$(AUVPF_WEB_SCREENSHOT="$PWD/docs/web-playground.png" \
+  AUVPF_WEB_SCREENSHOT_3D="$PWD/docs/web-playground-3d.png" cargo test --quiet --locked --release \
   --manifest-path "$MANIFEST" --test browser -- --exact \
   the_playground_runs_the_real_simulator_in_chromium 2>&1) || { echo "$out"; exit 1; }
 echo "$out" | grep -E 'page timing|CLI'

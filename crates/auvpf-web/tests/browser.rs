@@ -11,7 +11,7 @@
 //!    CLI is built with `portable-math`; otherwise within the last digits, see README);
 //! 4. compares two controllers: B's run equals a native run of B;
 //! 5. saves a screenshot (to `AUVPF_WEB_SCREENSHOT` if set) checked not to be blank and
-//!    to show both tracks;
+//!    to show both tracks (and one of the 3-D page in 8, to `AUVPF_WEB_SCREENSHOT_3D`);
 //! 6. runs every built-in scenario from the picker (the 3-D ones shortened to 20 s with
 //!    the page's override box): each equals its native run;
 //! 7. turns the disturbance off, the sea and the real sensors on: each switch gives its
@@ -677,6 +677,10 @@ fn the_playground_runs_the_real_simulator_in_chromium() {
     );
     assert_eq!(disabled, json!([true, true, false]));
     let png = b.screenshot();
+    if let Some(p) = std::env::var_os("AUVPF_WEB_SCREENSHOT_3D") {
+        let p = repo().join(p);
+        std::fs::write(&p, &png).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    }
     let (colours, a_pixels, _) = pixel_stats(&png);
     assert!(
         colours > 50 && a_pixels > 2000,
