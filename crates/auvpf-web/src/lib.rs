@@ -2,9 +2,11 @@
 //!
 //! The browser playground's WebAssembly module: auvpf's core and simulator, unchanged,
 //! behind a dozen plain `extern "C"` exports ([`exports`]) that `web/auvpf.js` calls. A
-//! run in the page is a [`lane::Lane`]: a built-in scenario with `--set` overrides, read
-//! as the CLI reads them, advanced a chunk of samples per animation frame by the
-//! simulator's own [`auvpf_sim::run::Stepper`]. Its rows are those `auvpf run` writes to
+//! run in the page is a [`lane::Lane`]: a built-in scenario (or an edited scenario file)
+//! with `--set` overrides, read as the CLI reads them, advanced a chunk of samples per
+//! animation frame by the simulator's own [`auvpf_sim::run::Stepper`], or for a 3-D
+//! scenario (SPEC §17) computed whole by [`auvpf_sim::three_d::simulate`] and handed out
+//! a chunk at a time. Its rows are those `auvpf run` writes to
 //! `trajectory.csv`, to the bit: the simulator's elementary functions are the `libm`
 //! crate's here (`portable-math`, always on for wasm32), and the [`hash`] of the rows is
 //! compared with the native run's by `tests/browser.rs`.
