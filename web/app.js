@@ -406,13 +406,15 @@ function draw3d(lanes, name) {
   const line = (l, x, y, extra = {}) => ({ label: name(l), color: COLORS[l.index], x: l.series[x], y: l.series[y], n: l.n, ...extra });
   plots.path.setSeries([pathLine(px, py), ...lanes.map((l) => line(l, "x", "y"))]);
   plots.fq.setSeries([pathLine(pw, pz), ...lanes.map((l) => line(l, "omega", "z"))]);
+  // The time series' legends name the lane only (A, B): the plan view names the laws.
+  const tag = (l) => (lanes.length > 1 ? (l.index === 0 ? "A " : "B ") : "");
   plots.ze.setSeries(lanes.flatMap((l) => [
-    line(l, "t", "y_e", { label: `${name(l)} y_e` }),
-    line(l, "t", "z_e", { label: `${name(l)} z_e`, dash: [5, 3] }),
+    line(l, "t", "y_e", { label: `${tag(l)}y_e` }),
+    line(l, "t", "z_e", { label: `${tag(l)}z_e`, dash: [5, 3] }),
   ]));
   plots.fu.setSeries(lanes.flatMap((l) => [
-    line(l, "t", "delta_cmd", { label: `${name(l)} δ_s cmd`, width: 1 }),
-    line(l, "t", "delta_r_cmd", { label: `${name(l)} δ_r cmd`, width: 1, dash: [5, 3] }),
+    line(l, "t", "delta_cmd", { label: `${tag(l)}δ_s cmd`, width: 1 }),
+    line(l, "t", "delta_r_cmd", { label: `${tag(l)}δ_r cmd`, width: 1, dash: [5, 3] }),
   ]));
   plots.eso.setSeries([]);
   for (const p of Object.values(plots)) if (p instanceof Plot) p.draw();

@@ -21,7 +21,8 @@
 //!    y_e and z_e, the fin commands) equal the native run's bit for bit, the downloaded
 //!    trajectory.csv is the native writer's bytes and the CLI's `auvpf run` gives the
 //!    same file (byte for byte when the CLI is built with `portable-math`, else within
-//!    the last digits); then `remus-lawnmower-sea` (20 s: waves, current) likewise, and
+//!    the last digits); compare mode runs B = pid-depth-heading beside it, equal to its
+//!    native run, drawn in the figures and the screenshot; then `remus-lawnmower-sea` (20 s: waves, current) likewise, and
 //!    the page's load and 3-D run times are printed;
 //! 9. edits the duration in the page's TOML editor: the run is that of `auvpf run
 //!    scenario.toml`, and of the built-in with the same `--set`;
@@ -670,6 +671,29 @@ fn the_playground_runs_the_real_simulator_in_chromium() {
         &["duration=40".into()],
     );
     let helix_wall = wall.elapsed().as_secs_f64();
+    // Compare mode in 3-D: B is the other 3-D law, its run the native one, its figures
+    // drawn beside A's.
+    b.click("#compare");
+    let state = wait_done(&b, run + 1);
+    let run = state["run"].as_u64().unwrap();
+    let lanes = state["lanes"].as_array().unwrap();
+    assert_eq!(lanes.len(), 2, "{state}");
+    assert_eq!(lanes[1]["controller"], "pid-depth-heading");
+    let sets_b = [
+        "controller.kind=pid-depth-heading".to_string(),
+        "duration=40".into(),
+    ];
+    assert_eq!(lanes[1]["sets"], json!(sets_b));
+    let native_b = native_lane("remus-helix", &sets_b);
+    assert_eq!(lanes[1]["summary"]["hash"], native_b.hash().hex().as_str());
+    let plotted = b.js("return window.playground.plotted()", json!([]));
+    let b_y_e = &plotted["ze"][2];
+    assert_eq!(b_y_e["label"], "B y_e", "{plotted}");
+    assert_eq!(b_y_e["n"], native_b.rows_recorded());
+    assert_eq!(
+        b_y_e["last"][1].as_f64().unwrap().to_bits(),
+        column(&native_b, "y_e").last().unwrap().to_bits()
+    );
     // The switches a 3-D loop refuses are off and greyed; the sensors one stays.
     let disabled = b.js(
         "return ['sw-disturbance', 'sw-sea', 'sw-sensors'].map(i => document.getElementById(i).disabled)",
@@ -681,11 +705,13 @@ fn the_playground_runs_the_real_simulator_in_chromium() {
         let p = repo().join(p);
         std::fs::write(&p, &png).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
     }
-    let (colours, a_pixels, _) = pixel_stats(&png);
+    let (colours, a_pixels, b_pixels) = pixel_stats(&png);
     assert!(
-        colours > 50 && a_pixels > 2000,
-        "3-D figures not drawn: {colours} colours, A {a_pixels}"
+        colours > 50 && a_pixels > 1000 && b_pixels > 1000,
+        "3-D figures not drawn: {colours} colours, A {a_pixels}, B {b_pixels}"
     );
+    b.click("#compare");
+    let run = wait_done(&b, run + 1)["run"].as_u64().unwrap();
     let (run, sea_ms) = check_3d_run(
         &b,
         &t,
