@@ -236,7 +236,7 @@ function newLane(index, info, sets) {
   const col = (name) => cols.indexOf(name);
   const plotted = ["t", "x", "z", "z_e", "F_u", "F_q",
     "d_u_hat", "d_w_hat", "d_q_hat", "d_v_hat", "d_u", "d_w", "d_q", "d_v",
-    "y", "y_e", "omega", "delta_cmd", "delta_r_cmd"];
+    "y", "y_e", "omega", "delta_cmd", "delta_r_cmd", "phi", "psi"];
   const series = {};
   for (const c of plotted) if (col(c) >= 0) series[c] = new Float64Array(capacity);
   return {
@@ -387,15 +387,18 @@ function layout(threeD) {
     set(plots.ze, { title: "Cross-track errors y_e (solid) and z_e (dashed)", xlabel: "t (s)", ylabel: "m", timeSeries: true });
     set(plots.fq, { title: "Depth along the path: z_F(ω) and z", xlabel: "ω (m along the path)", ylabel: "depth z (m)", invertY: true });
     set(plots.fu, { title: "Fin commands δ_s (stern plane, solid) and δ_r (rudder, dashed)", xlabel: "t (s)", ylabel: "rad", timeSeries: true });
+    set(plots.eso, { title: "Roll φ (solid) and yaw ψ (dashed)", xlabel: "t (s)", ylabel: "rad", timeSeries: true });
   } else {
     set(plots.path, { title: "Path and track", xlabel: "x (m)", ylabel: "depth z (m)", invertY: true });
     set(plots.ze, { title: "Cross-track error z_e", xlabel: "t (s)", ylabel: "z_e (m)", timeSeries: true });
     set(plots.fq, { title: "Pitch input F_q", xlabel: "t (s)", ylabel: "F_q (N·m)", timeSeries: true });
     set(plots.fu, { title: "Surge input F_u", xlabel: "t (s)", ylabel: "F_u (N)", timeSeries: true });
+    set(plots.eso, { title: "ESO estimate and truth", xlabel: "t (s)", ylabel: "", timeSeries: true });
   }
 }
 
-/** The 3-D figures (SPEC §17): plan view, depth along the path, y_e and z_e, fin commands. */
+/** The 3-D figures (SPEC §17): plan view, depth along the path, y_e and z_e, fin
+ * commands, roll and yaw. */
 function draw3d(lanes, name) {
   const duration = lanes[0]?.info.duration ?? 1;
   for (const p of [plots.ze, plots.fu]) p.o.xRange = [0, duration];
@@ -416,7 +419,11 @@ function draw3d(lanes, name) {
     line(l, "t", "delta_cmd", { label: `${tag(l)}δ_s cmd`, width: 1 }),
     line(l, "t", "delta_r_cmd", { label: `${tag(l)}δ_r cmd`, width: 1, dash: [5, 3] }),
   ]));
-  plots.eso.setSeries([]);
+  plots.eso.o.xRange = [0, duration];
+  plots.eso.setSeries(lanes.flatMap((l) => [
+    line(l, "t", "phi", { label: `${tag(l)}φ`, width: 1 }),
+    line(l, "t", "psi", { label: `${tag(l)}ψ`, width: 1, dash: [5, 3] }),
+  ]));
   for (const p of Object.values(plots)) if (p instanceof Plot) p.draw();
   showStatus();
 }

@@ -18,12 +18,13 @@
 //!    overrides and the native run with them;
 //! 8. runs the 3-D `remus-helix` (40 s, typed into the override box): its hash, its y_e
 //!    column and the last point of every 3-D figure (plan view, depth along the path,
-//!    y_e and z_e, the fin commands) equal the native run's bit for bit, the downloaded
-//!    trajectory.csv is the native writer's bytes and the CLI's `auvpf run` gives the
-//!    same file (byte for byte when the CLI is built with `portable-math`, else within
-//!    the last digits); compare mode runs B = pid-depth-heading beside it, equal to its
-//!    native run, drawn in the figures and the screenshot; then `remus-lawnmower-sea` (20 s: waves, current) likewise, and
-//!    the page's load and 3-D run times are printed;
+//!    y_e and z_e, the fin commands, roll and yaw) equal the native run's bit for bit,
+//!    the downloaded trajectory.csv is the native writer's bytes and the CLI's `auvpf
+//!    run` gives the same file (byte for byte when the CLI is built with
+//!    `portable-math`, else within the last digits); compare mode runs B =
+//!    pid-depth-heading beside it, equal to its native run, drawn in the figures and the
+//!    screenshot; then `remus-lawnmower-sea` (20 s: waves, current) likewise, and the
+//!    page's load and 3-D run times are printed;
 //! 9. edits the duration in the page's TOML editor: the run is that of `auvpf run
 //!    scenario.toml`, and of the built-in with the same `--set`;
 //!
@@ -315,6 +316,8 @@ fn check_3d_run(
     ends_at("ze", 1, "t", "z_e");
     ends_at("fu", 0, "t", "delta_cmd");
     ends_at("fu", 1, "t", "delta_r_cmd");
+    ends_at("eso", 0, "t", "phi");
+    ends_at("eso", 1, "t", "psi");
     // The path's depth along ω is the path's own (z_F at the first sample).
     let first = floats(&plotted["fq"][0]["first"]);
     assert_eq!(
