@@ -22,7 +22,7 @@ WASM="$TARGET_DIR/wasm32-unknown-unknown/release/auvpf_web.wasm"
 TMP="$OUT.tmp.$$"
 rm -rf "$TMP"
 mkdir -p "$TMP"
-cp web/index.html web/style.css web/app.js web/auvpf.js web/plot.js "$TMP"/
+cp web/index.html web/style.css web/app.js web/auvpf.js web/plot.js web/worker.js "$TMP"/
 cp "$WASM" "$TMP"/auvpf_web.wasm
 rm -rf "$OUT"
 mv "$TMP" "$OUT"

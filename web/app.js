@@ -295,8 +295,10 @@ function restart() {
   }
   if (a.info.warnings.length) showError(a.info.warnings.join("\n"));
   setState("running");
-  if (a.info.three_d) {
-    $("status").textContent = "computing the 3-D run (the whole loop first, then drawn at the speed chosen)…";
+  if (app.lanes.some((l) => l.info.three_d)) {
+    $("status").textContent = "computing the 3-D run in a worker (the whole loop first, then drawn at the speed chosen)…";
+    retireBusyWorker();
+    for (const lane of app.lanes) if (lane.info.three_d) compute3d(lane, run);
   }
   let last = performance.now();
   const started = last;
@@ -314,16 +316,12 @@ function restart() {
     }
   };
   const advance = (now) => {
-    for (const lane of app.lanes) {
-      if (lane.info.three_d && lane.computeMs === null) {
-        // The first step computes the whole 3-D run (crates/auvpf-web/src/lane.rs).
-        const t0 = performance.now();
-        stepLane(lane, 0);
-        lane.computeMs = performance.now() - t0;
-        lane.wall += lane.computeMs;
-        last = performance.now();
-        now = last;
-      }
+    if (app.lanes.some((l) => l.info.three_d && !l.replay && !l.done)) {
+      // The worker is computing a 3-D run: the clock starts when it has.
+      last = now;
+      draw();
+      requestAnimationFrame(frame);
+      return;
     }
     const speed = $("speed").value;
     const elapsed = Math.min(now - last, 100) / 1000;
@@ -332,7 +330,11 @@ function restart() {
     for (const lane of app.lanes) {
       if (lane.done) continue;
       const lt0 = performance.now();
-      if (speed === "max") {
+      if (lane.replay) {
+        // A computed 3-D run: its rows are drawn at the speed chosen.
+        const samples = speed === "max" ? Infinity : (Number(speed) * elapsed) / lane.info.sample_time;
+        replayLane(lane, Math.max(1, Math.round(samples)));
+      } else if (speed === "max") {
         // Step until this frame's share of ~14 ms is used.
         const budget = 14 / app.lanes.length;
         while (!lane.done && performance.now() - lt0 < budget) stepLane(lane, 4000);
@@ -344,7 +346,7 @@ function restart() {
     }
     app.frameMs = performance.now() - t0;
     if (app.lanes.every((l) => l.done)) {
-      for (const lane of app.lanes) lane.summary = app.m.request({ op: "summary", lane: lane.index });
+      for (const lane of app.lanes) lane.summary ??= app.m.request({ op: "summary", lane: lane.index });
       app.elapsed = performance.now() - started;
       draw();
       showMetrics();
@@ -355,9 +357,95 @@ function restart() {
     draw();
     requestAnimationFrame(frame);
   };
-  // Two frames for a 3-D run: the status above is painted before its loop runs.
-  if (a.info.three_d) requestAnimationFrame(() => requestAnimationFrame(frame));
-  else requestAnimationFrame(frame);
+  requestAnimationFrame(frame);
+}
+
+/** Samples per recorded row (`auvpf run`'s default `--every`, the module's too). */
+const EVERY = 10;
+
+// The 3-D worker (web/worker.js), its jobs in flight and the downloads it owes.
+let worker = null;
+let jobs = 0;
+const owed = new Map();
+
+/** Called as a run starts: a worker still busy with a replaced run is ended, so that
+ * the new run does not wait for it. */
+function retireBusyWorker() {
+  if (worker && jobs > 0) {
+    worker.terminate();
+    worker = null;
+    jobs = 0;
+    for (const [, reject] of owed.values()) reject(new Error("the run was replaced"));
+    owed.clear();
+  }
+}
+
+function theWorker() {
+  if (!worker) {
+    worker = new Worker("worker.js", { type: "module" });
+    worker.onmessage = onWorker;
+    worker.onerror = (e) => {
+      showError(`the 3-D worker failed: ${e.message}`);
+      setState("error");
+    };
+  }
+  return worker;
+}
+
+/** Has the worker compute lane's 3-D run (the page's lane stays unstepped). */
+function compute3d(lane, run) {
+  const from = app.toml !== null ? { toml: app.toml } : { scenario: $("scenario").value };
+  const w = theWorker();
+  jobs += 1;
+  w.postMessage({ kind: "run", run, lane: lane.index, req: { op: "load", lane: lane.index, ...from, sets: lane.sets } });
+  app.m.clear(lane.index);
+}
+
+function onWorker(e) {
+  const msg = e.data;
+  if (msg.kind === "csv" || (msg.kind === "error" && msg.token !== undefined)) {
+    const [resolve, reject] = owed.get(msg.token) ?? [];
+    owed.delete(msg.token);
+    if (msg.kind === "csv") resolve?.(msg.text);
+    else reject?.(new Error(msg.message));
+    return;
+  }
+  jobs = Math.max(0, jobs - 1);
+  if (msg.run !== app.run) return; // a newer run took over
+  if (msg.kind === "error") {
+    showError(msg.message);
+    setState("error");
+    return;
+  }
+  const lane = app.lanes.find((l) => l.index === msg.lane);
+  lane.replay = msg.rows;
+  lane.summary = msg.summary;
+  lane.computeMs = msg.ms;
+  lane.wall += msg.ms;
+  lane.samples = 0;
+}
+
+/** Hands out the rows of `samples` more samples of a computed 3-D run (as the module's
+ * lane does: sample k records a row when k % EVERY == 0). */
+function replayLane(lane, samples) {
+  const nc = lane.cols.length;
+  const total = lane.summary.samples;
+  lane.samples = Math.min(lane.samples + samples, total);
+  const rows = lane.samples === total ? lane.replay.length / nc : Math.ceil(lane.samples / EVERY);
+  if (rows > lane.n) append(lane, lane.replay.subarray(lane.n * nc, rows * nc));
+  lane.done = lane.samples === total;
+}
+
+/** Lane's trajectory.csv: from the module, or for a 3-D run from the worker that ran it. */
+function csvOf(lane) {
+  const l = app.lanes.find((x) => x.index === lane);
+  if (!l?.info.three_d) return Promise.resolve(app.m.csv(lane));
+  if (!worker) return Promise.reject(new Error(`lane ${lane} has no run`));
+  const token = Math.random();
+  return new Promise((resolve, reject) => {
+    owed.set(token, [resolve, reject]);
+    worker.postMessage({ kind: "csv", token, lane });
+  });
 }
 
 function stepLane(lane, samples) {
@@ -536,7 +624,7 @@ function download() {
 }
 
 function downloadCsv() {
-  save("trajectory.csv", app.m.csv(0), "text/csv");
+  csvOf(0).then((text) => save("trajectory.csv", text, "text/csv"), (e) => showError(e.message));
 }
 
 /** Runs `name` to the end in one go, `repeats` times: the page's speed, in ms. */

@@ -5,8 +5,9 @@
 //! A vertical-plane run is stepped by the simulator's own [`Stepper`]. A 3-D run (SPEC
 //! §17) is [`three_d::simulate`], the loop `auvpf run` calls, which has no resumable
 //! stepper: the first [`Lane::step`] computes the whole run (the rows `auvpf run`
-//! records), and the steps then hand its rows out a chunk of samples at a time, so the
-//! page draws a 3-D run at the speed asked for, as it draws a vertical one.
+//! records), and the steps then hand its rows out a chunk of samples at a time. The page
+//! runs that first step in a worker (`web/worker.js`) and draws the rows at the speed
+//! asked for, as it draws a vertical run.
 
 use crate::hash::TrajectoryHash;
 use auvpf_core::path3::Path3;

@@ -27,6 +27,8 @@
 //!    page's load and 3-D run times are printed;
 //! 9. edits the duration in the page's TOML editor: the run is that of `auvpf run
 //!    scenario.toml`, and of the built-in with the same `--set`;
+//! 10. starts the 30-minute `remus-mss-waypoints`: while its worker computes, the page
+//!     answers within 2 s (five polls), and picking `uncertain` replaces the run;
 //!
 //! and the console stays free of errors and warnings (a positive control first).
 //!
@@ -755,6 +757,46 @@ fn the_playground_runs_the_real_simulator_in_chromium() {
     assert_eq!(lane["summary"]["hash"], edited.hash().hex().as_str());
     assert_eq!(lane["summary"]["hash"], by_set.hash().hex().as_str());
     assert_eq!(lane["rows"], 1501);
+    let run = state["run"].as_u64().unwrap();
+
+    // 10. A long 3-D run (remus-mss-waypoints, 30 min: seconds of computing) is computed
+    // off the page's thread: the page answers meanwhile, and picking another scenario
+    // replaces the run (its busy worker is ended).
+    b.js(
+        "document.getElementById('editor').open = false; \
+         const s = document.getElementById('scenario'); s.value = 'remus-mss-waypoints'; \
+         s.dispatchEvent(new Event('change'));",
+        json!([]),
+    );
+    let mut slowest = Duration::ZERO;
+    for _ in 0..5 {
+        let t0 = std::time::Instant::now();
+        let state = b.js("return window.playground.state()", json!([]));
+        slowest = slowest.max(t0.elapsed());
+        assert_eq!(state["state"], "running", "{state}");
+        assert_eq!(
+            state["lanes"][0]["compute_ms"],
+            Value::Null,
+            "computed already?"
+        );
+        std::thread::sleep(Duration::from_millis(150));
+    }
+    assert!(
+        slowest < Duration::from_secs(2),
+        "the page took {slowest:?} to answer while the worker computed"
+    );
+    b.js(
+        "const s = document.getElementById('scenario'); s.value = 'uncertain'; \
+         s.dispatchEvent(new Event('change'));",
+        json!([]),
+    );
+    let state = wait_done(&b, run + 2);
+    assert_eq!(state["lanes"][0]["scenario"], "uncertain");
+    assert_eq!(state["lanes"][0]["summary"]["hash"], native(&[]).0.as_str());
+    let _ = writeln!(
+        std::io::stderr(),
+        "while the worker computed remus-mss-waypoints the page answered within {slowest:?}"
+    );
 
     let _ = writeln!(
         std::io::stderr(),
