@@ -1,7 +1,9 @@
-// The playground page: picks a scenario (vertical-plane or 3-D), turns sliders, switches
-// and typed overrides into the CLI's `--set KEY=VALUE` overrides, steps the simulation in
-// the WebAssembly module a chunk per animation frame and draws what it records. `window.playground` lets a test (and a
-// curious user's console) read what the page shows.
+// The playground page: picks a scenario (vertical-plane or 3-D), turns sliders, switches,
+// typed overrides and an edited TOML file into the CLI's `--set KEY=VALUE` overrides and
+// scenario file, steps the simulation in the WebAssembly module a chunk per animation
+// frame (a 3-D run: computed by web/worker.js, then drawn the same way) and draws what it
+// records. `window.playground` lets a test (and a curious user's console) read what the
+// page shows.
 
 import { loadAuvpf } from "./auvpf.js";
 import { Plot } from "./plot.js";
