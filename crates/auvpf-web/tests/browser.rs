@@ -11,10 +11,24 @@
 //!    CLI is built with `portable-math`; otherwise within the last digits, see README);
 //! 4. compares two controllers: B's run equals a native run of B;
 //! 5. saves a screenshot (to `AUVPF_WEB_SCREENSHOT` if set) checked not to be blank and
-//!    to show both tracks;
-//! 6. runs every built-in scenario from the picker: each equals its native run;
+//!    to show both tracks (and one of the 3-D page in 8, to `AUVPF_WEB_SCREENSHOT_3D`);
+//! 6. runs every built-in scenario from the picker (the 3-D ones shortened to 20 s with
+//!    the page's override box): each equals its native run;
 //! 7. turns the disturbance off, the sea and the real sensors on: each switch gives its
 //!    overrides and the native run with them;
+//! 8. runs the 3-D `remus-helix` (40 s, typed into the override box): its hash, its y_e
+//!    column and the last point of every 3-D figure (plan view, depth along the path,
+//!    y_e and z_e, the fin commands, roll and yaw) equal the native run's bit for bit,
+//!    the downloaded trajectory.csv is the native writer's bytes and the CLI's `auvpf
+//!    run` gives the same file (byte for byte when the CLI is built with
+//!    `portable-math`, else within the last digits); compare mode runs B =
+//!    pid-depth-heading beside it, equal to its native run, drawn in the figures and the
+//!    screenshot; then `remus-lawnmower-sea` (20 s: waves, current) likewise, and the
+//!    page's load and 3-D run times are printed;
+//! 9. edits the duration in the page's TOML editor: the run is that of `auvpf run
+//!    scenario.toml`, and of the built-in with the same `--set`;
+//! 10. starts the 30-minute `remus-mss-waypoints`: while its worker computes, the page
+//!     answers within 2 s (five polls), and picking `uncertain` replaces the run;
 //!
 //! and the console stays free of errors and warnings (a positive control first).
 //!
@@ -191,6 +205,170 @@ fn wait_done(b: &Browser, run: u64) -> Value {
     let state = b.js("return window.playground.state()", json!([]));
     assert_eq!(state["state"], "done", "the run failed: {state}");
     state
+}
+
+/// A native run of `name` through the page's own code, ended.
+fn native_lane(name: &str, sets: &[String]) -> Lane {
+    let mut lane = Lane::load(name, sets, 10).unwrap();
+    while !lane.is_done() {
+        lane.step(100_000);
+    }
+    lane
+}
+
+/// One column of a finished lane.
+fn column(lane: &Lane, name: &str) -> Vec<f64> {
+    let j = lane.columns().iter().position(|c| *c == name).unwrap();
+    lane.rows()
+        .chunks(lane.columns().len())
+        .map(|r| r[j])
+        .collect()
+}
+
+/// Waits for `name` in `dir` (Chromium renames a download when it is complete) and reads
+/// it, removing it so that the next download has the name.
+fn downloaded(dir: &Path, name: &str) -> Vec<u8> {
+    let file = dir.join(name);
+    let start = std::time::Instant::now();
+    while !file.is_file() {
+        assert!(
+            start.elapsed() < Duration::from_secs(30),
+            "no download of {name}"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    std::thread::sleep(Duration::from_millis(300));
+    let bytes = std::fs::read(&file).unwrap();
+    std::fs::remove_file(&file).unwrap();
+    bytes
+}
+
+/// Runs built-in `name` with `sets` through the page (the override box), checks the 3-D
+/// figures and the downloaded CSV against the native run and the CLI's; returns the
+/// page's run number and the page's 3-D loop time, ms.
+fn check_3d_run(
+    b: &Browser,
+    t: &Tools,
+    tmp: &Path,
+    downloads: &Path,
+    run: u64,
+    name: &str,
+    sets: &[String],
+) -> (u64, f64) {
+    b.js(
+        "document.getElementById('extra').value = arguments[1]; \
+         const s = document.getElementById('scenario'); s.value = arguments[0]; \
+         s.dispatchEvent(new Event('change'));",
+        json!([name, sets.join("\n")]),
+    );
+    let state = wait_done(b, run + 1);
+    let run = state["run"].as_u64().unwrap();
+    let lane = &state["lanes"][0];
+    assert_eq!(lane["scenario"], name);
+    assert_eq!(lane["three_d"], true, "{state}");
+    assert_eq!(lane["sets"], json!(sets));
+    let native = native_lane(name, sets);
+    let rows = native.rows_recorded();
+    assert_eq!(
+        lane["summary"]["hash"],
+        native.hash().hex().as_str(),
+        "{name}: page and native differ"
+    );
+    assert_eq!(lane["summary"]["status"], "ok", "{name}");
+    assert_eq!(lane["rows"], rows);
+    let page_y_e = floats(&b.js("return window.playground.series(0, 'y_e')", json!([])));
+    assert!(
+        same_bits(&page_y_e, &column(&native, "y_e")),
+        "{name}: y_e differs"
+    );
+    // Every figure draws every row, and ends where the native run ends.
+    let titles = b.js("return window.playground.titles()", json!([]));
+    assert!(
+        titles["path"]
+            .as_str()
+            .unwrap()
+            .starts_with("Plan view x–y"),
+        "{titles}"
+    );
+    assert!(
+        titles["fq"]
+            .as_str()
+            .unwrap()
+            .starts_with("Depth along the path"),
+        "{titles}"
+    );
+    let plotted = b.js("return window.playground.plotted()", json!([]));
+    let last = |c: &str| *column(&native, c).last().unwrap();
+    let ends_at = |plot: &str, i: usize, x: &str, y: &str| {
+        let s = &plotted[plot][i];
+        assert_eq!(s["n"], rows, "{plot}[{i}]: {plotted}");
+        let got = floats(&s["last"]);
+        assert!(
+            same_bits(&got, &[last(x), last(y)]),
+            "{plot}[{i}] ends at {got:?}, the run at ({}, {})",
+            last(x),
+            last(y)
+        );
+    };
+    assert_eq!(plotted["path"][0]["label"], "path");
+    assert_eq!(plotted["path"][0]["n"], 2000, "the path drawn");
+    ends_at("path", 1, "x", "y");
+    ends_at("fq", 1, "omega", "z");
+    ends_at("ze", 0, "t", "y_e");
+    ends_at("ze", 1, "t", "z_e");
+    ends_at("fu", 0, "t", "delta_cmd");
+    ends_at("fu", 1, "t", "delta_r_cmd");
+    ends_at("eso", 0, "t", "phi");
+    ends_at("eso", 1, "t", "psi");
+    // The path's depth along ω is the path's own (z_F at the first sample).
+    let first = floats(&plotted["fq"][0]["first"]);
+    assert_eq!(
+        first[1].to_bits(),
+        column(&native, "z_F")[0].to_bits(),
+        "{plotted}"
+    );
+    // The download is the native writer's bytes; the CLI's run writes the same file.
+    b.click("#download-csv");
+    let csv = downloaded(downloads, "trajectory.csv");
+    assert!(
+        csv == native.trajectory_csv(),
+        "{name}: the downloaded CSV differs"
+    );
+    let out = tmp.join(format!("cli-{name}"));
+    let mut cmd = Command::new(&t.auvpf);
+    cmd.args(["run", "--quiet", "--out"]).arg(&out).arg(name);
+    for s in sets {
+        cmd.args(["--set", s]);
+    }
+    let o = cmd.output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let cli = std::fs::read(out.join("trajectory.csv")).unwrap();
+    if cli == csv {
+        let _ = writeln!(
+            std::io::stderr(),
+            "{name}: the CLI's trajectory.csv equals the page's byte for byte ({} bytes)",
+            csv.len()
+        );
+    } else {
+        let (_, header, cli_rows) = csv_hash(&out.join("trajectory.csv"));
+        assert_eq!(header, native.columns(), "{name}");
+        assert_eq!(cli_rows.len() as u64, rows, "{name}");
+        let mut worst = 0.0f64;
+        for c in ["x", "y", "z", "y_e", "z_e"] {
+            let j = header.iter().position(|h| h == c).unwrap();
+            for (r, v) in cli_rows.iter().zip(column(&native, c)) {
+                worst = worst.max((r[j] - v).abs());
+            }
+        }
+        assert!(worst < 1e-6, "{name}: CLI and page differ by {worst:e} m");
+        let _ = writeln!(
+            std::io::stderr(),
+            "{name}: the CLI (platform libm) differs from the page (libm crate) by at most \
+             {worst:e} m in x y z y_e z_e"
+        );
+    }
+    let ms = lane["compute_ms"].as_f64().unwrap();
+    (run, ms)
 }
 
 /// The hash, header and rows of a `trajectory.csv` (the definition of `hash`).
@@ -422,17 +600,27 @@ fn the_playground_runs_the_real_simulator_in_chromium() {
         "the picker lists the built-in scenarios"
     );
     b.js("document.getElementById('speed').value = 'max'", json!([]));
+    let mut three_d = 0;
     for name in names {
+        // A 3-D scenario at 20 s (their full lengths are 120 s to 30 min at 1 kHz).
+        let sets: Vec<String> = if auvpf_web::api::is_3d(name) {
+            three_d += 1;
+            vec!["duration=20".into()]
+        } else {
+            vec![]
+        };
         b.js(
-            "const s = document.getElementById('scenario'); s.value = arguments[0]; \
+            "document.getElementById('extra').value = arguments[1]; \
+             const s = document.getElementById('scenario'); s.value = arguments[0]; \
              s.dispatchEvent(new Event('change'));",
-            json!([name]),
+            json!([name, sets.join("\n")]),
         );
         let state = wait_done(&b, run + 1);
         run = state["run"].as_u64().unwrap();
         let lane = &state["lanes"][0];
         assert_eq!(lane["scenario"], name);
-        let (hash, _, rows) = native_of(name, &[]);
+        assert_eq!(lane["sets"], json!(sets), "{name}");
+        let (hash, _, rows) = native_of(name, &sets);
         assert_eq!(
             lane["summary"]["hash"],
             hash.as_str(),
@@ -440,11 +628,13 @@ fn the_playground_runs_the_real_simulator_in_chromium() {
         );
         assert_eq!(lane["rows"], rows, "{name}");
     }
+    assert_eq!(three_d, 8, "the picker's 3-D scenarios");
 
     // 7. The switches, one after the other on `uncertain`: each adds its overrides, and
     // the run is the native one with them.
     b.js(
-        "const s = document.getElementById('scenario'); s.value = 'uncertain'; \
+        "document.getElementById('extra').value = ''; \
+         const s = document.getElementById('scenario'); s.value = 'uncertain'; \
          s.dispatchEvent(new Event('change'));",
         json!([]),
     );
@@ -473,6 +663,150 @@ fn the_playground_runs_the_real_simulator_in_chromium() {
         assert_eq!(lane["summary"]["hash"], hash.as_str(), "{switch}");
     }
 
+    // 8. The 3-D figures and the CSV, on the helix and at sea.
+    let timing = b.js("return window.playground.timing()", json!([]));
+    let wall = std::time::Instant::now();
+    let (run, helix_ms) = check_3d_run(
+        &b,
+        &t,
+        tmp.path(),
+        &downloads,
+        run,
+        "remus-helix",
+        &["duration=40".into()],
+    );
+    let helix_wall = wall.elapsed().as_secs_f64();
+    // Compare mode in 3-D: B is the other 3-D law, its run the native one, its figures
+    // drawn beside A's.
+    b.click("#compare");
+    let state = wait_done(&b, run + 1);
+    let run = state["run"].as_u64().unwrap();
+    let lanes = state["lanes"].as_array().unwrap();
+    assert_eq!(lanes.len(), 2, "{state}");
+    assert_eq!(lanes[1]["controller"], "pid-depth-heading");
+    let sets_b = [
+        "controller.kind=pid-depth-heading".to_string(),
+        "duration=40".into(),
+    ];
+    assert_eq!(lanes[1]["sets"], json!(sets_b));
+    let native_b = native_lane("remus-helix", &sets_b);
+    assert_eq!(lanes[1]["summary"]["hash"], native_b.hash().hex().as_str());
+    let plotted = b.js("return window.playground.plotted()", json!([]));
+    let b_y_e = &plotted["ze"][2];
+    assert_eq!(b_y_e["label"], "B y_e", "{plotted}");
+    assert_eq!(b_y_e["n"], native_b.rows_recorded());
+    assert_eq!(
+        b_y_e["last"][1].as_f64().unwrap().to_bits(),
+        column(&native_b, "y_e").last().unwrap().to_bits()
+    );
+    // The switches a 3-D loop refuses are off and greyed; the sensors one stays.
+    let disabled = b.js(
+        "return ['sw-disturbance', 'sw-sea', 'sw-sensors'].map(i => document.getElementById(i).disabled)",
+        json!([]),
+    );
+    assert_eq!(disabled, json!([true, true, false]));
+    let png = b.screenshot();
+    if let Some(p) = std::env::var_os("AUVPF_WEB_SCREENSHOT_3D") {
+        let p = repo().join(p);
+        std::fs::write(&p, &png).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    }
+    let (colours, a_pixels, b_pixels) = pixel_stats(&png);
+    assert!(
+        colours > 50 && a_pixels > 1000 && b_pixels > 1000,
+        "3-D figures not drawn: {colours} colours, A {a_pixels}, B {b_pixels}"
+    );
+    b.click("#compare");
+    let run = wait_done(&b, run + 1)["run"].as_u64().unwrap();
+    let (run, sea_ms) = check_3d_run(
+        &b,
+        &t,
+        tmp.path(),
+        &downloads,
+        run,
+        "remus-lawnmower-sea",
+        &["duration=20".into()],
+    );
+
+    // 9. The editor: the resolved file of remus-lawnmower-sea, its duration edited to
+    // 15 s, runs as `auvpf run scenario.toml` runs it.
+    let text = b.js(
+        "document.getElementById('extra').value = ''; \
+         document.getElementById('editor').open = true; \
+         const t = document.getElementById('toml'); \
+         t.value = t.value.replace('duration = 705.0', 'duration = 15.0'); \
+         return t.value",
+        json!([]),
+    );
+    let text = text.as_str().unwrap();
+    assert!(text.contains("duration = 15.0"), "{text}");
+    b.click("#run-toml");
+    let state = wait_done(&b, run + 1);
+    let lane = &state["lanes"][0];
+    assert_eq!(lane["edited"], true, "{state}");
+    assert_eq!(lane["command"], "auvpf run scenario.toml");
+    let mut edited = Lane::load_text(text, &[], 10).unwrap();
+    while !edited.is_done() {
+        edited.step(100_000);
+    }
+    let by_set = native_lane("remus-lawnmower-sea", &["duration=15".into()]);
+    assert_eq!(
+        edited.scenario(),
+        by_set.scenario(),
+        "the edit is the --set"
+    );
+    assert_eq!(lane["summary"]["hash"], edited.hash().hex().as_str());
+    assert_eq!(lane["summary"]["hash"], by_set.hash().hex().as_str());
+    assert_eq!(lane["rows"], 1501);
+    let run = state["run"].as_u64().unwrap();
+
+    // 10. A long 3-D run (remus-mss-waypoints, 30 min: seconds of computing) is computed
+    // off the page's thread: the page answers meanwhile, and picking another scenario
+    // replaces the run (its busy worker is ended).
+    b.js(
+        "document.getElementById('editor').open = false; \
+         const s = document.getElementById('scenario'); s.value = 'remus-mss-waypoints'; \
+         s.dispatchEvent(new Event('change'));",
+        json!([]),
+    );
+    let mut slowest = Duration::ZERO;
+    for _ in 0..5 {
+        let t0 = std::time::Instant::now();
+        let state = b.js("return window.playground.state()", json!([]));
+        slowest = slowest.max(t0.elapsed());
+        assert_eq!(state["state"], "running", "{state}");
+        assert_eq!(
+            state["lanes"][0]["compute_ms"],
+            Value::Null,
+            "computed already?"
+        );
+        std::thread::sleep(Duration::from_millis(150));
+    }
+    assert!(
+        slowest < Duration::from_secs(2),
+        "the page took {slowest:?} to answer while the worker computed"
+    );
+    b.js(
+        "const s = document.getElementById('scenario'); s.value = 'uncertain'; \
+         s.dispatchEvent(new Event('change'));",
+        json!([]),
+    );
+    let state = wait_done(&b, run + 2);
+    assert_eq!(state["lanes"][0]["scenario"], "uncertain");
+    assert_eq!(state["lanes"][0]["summary"]["hash"], native(&[]).0.as_str());
+    let _ = writeln!(
+        std::io::stderr(),
+        "while the worker computed remus-mss-waypoints the page answered within {slowest:?}"
+    );
+
+    let _ = writeln!(
+        std::io::stderr(),
+        "page timing: module ready at {} ms, the first run (uncertain, 150 s) done at {} ms \
+         after navigation; remus-helix 40 s: the 3-D loop {helix_ms:.0} ms, selection to \
+         checked {helix_wall:.1} s; remus-lawnmower-sea 20 s: the 3-D loop {sea_ms:.0} ms",
+        timing["module_ms"],
+        timing["first_run_ms"]
+    );
+
     let errors: Vec<_> = b
         .console()
         .into_iter()
@@ -500,9 +834,10 @@ fn pixel_stats(png_bytes: &[u8]) -> (usize, usize, usize) {
     (colours.len(), a, b)
 }
 
-/// The page's speed: `uncertain` run to the end in one go, `AUVPF_WEB_REPEAT` times
-/// (default 11), in Chromium; prints one JSON line. `scripts/web-numbers.sh` runs it (in
-/// release mode, beside the native example) for the README.
+/// The page's speed: a built-in scenario (`AUVPF_WEB_SCENARIO`, default `uncertain`; a
+/// 3-D one too) run to the end in one go, `AUVPF_WEB_REPEAT` times (default 11), in
+/// Chromium; prints one JSON line. `scripts/web-numbers.sh` runs it (in release mode,
+/// beside the native example) for the README.
 #[test]
 #[ignore = "a measurement, not a check: scripts/web-numbers.sh runs it"]
 fn page_speed() {
@@ -511,20 +846,21 @@ fn page_speed() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(11);
+    let name = std::env::var("AUVPF_WEB_SCENARIO").unwrap_or_else(|_| "uncertain".into());
     let tmp = tempfile::tempdir().unwrap();
     let server = serve(&t.auvpf, &t.dist);
     let b = Browser::start(&t.chromedriver, &t.chromium, tmp.path());
     b.goto(&server.url);
     wait_done(&b, 1);
     let r = b.js(
-        "return window.playground.benchmark('uncertain', arguments[0])",
-        json!([repeat]),
+        "return window.playground.benchmark(arguments[0], arguments[1])",
+        json!([name, repeat]),
     );
-    let (hash, _, _) = native(&[]);
+    let (hash, _, _) = native_of(&name, &[]);
     assert_eq!(r["hash"], hash.as_str(), "the timed run is the native one");
     println!(
         "{}",
-        json!({"scenario": "uncertain", "hash": r["hash"], "rows": r["rows"],
+        json!({"scenario": name, "hash": r["hash"], "rows": r["rows"],
                "median_ms": r["median_ms"], "runs": repeat, "times_ms": r["times"]})
     );
 }
