@@ -29,10 +29,10 @@ use auvpf_core::state::{ActuatorCommand, State};
 use auvpf_core::state3d::State3d;
 use auvpf_sim::build::{self, AnyController};
 use auvpf_sim::controllers::AnyController3d;
-use auvpf_sim::ocean::Current;
+use auvpf_sim::disturbance::Disturbance;
 use auvpf_sim::paths::AnyPath3;
 use auvpf_sim::plant::{Plant, PlantState};
-use auvpf_sim::plant::{SixDofPlant, SixDofPlantState};
+use auvpf_sim::plant::{SixDofOcean, SixDofPlant, SixDofPlantState};
 use auvpf_sim::three_d;
 use auvpf_sim::Scenario;
 
@@ -106,16 +106,14 @@ struct Controller3dRun {
     next: u64,
 }
 
-/// The 6-DOF plant while stepping, with its current (as `three_d::simulate` samples it:
-/// once per sample, at the state's depth, held over the sample).
+/// The 6-DOF plant while stepping, in its sea (current phases, waves, the floating
+/// hull) and under the paper's disturbance, as `three_d::simulate` steps it: the sea
+/// sampled once per sample at the state, held over the sample.
 struct Plant3dRun {
     plant: SixDofPlant,
     state: SixDofPlantState,
-    /// The current's phases (start time s, current).
-    currents: Vec<(f64, Current)>,
-    /// The phase in force.
-    phase: usize,
-    current_on: bool,
+    ocean: SixDofOcean,
+    disturbance: Disturbance,
     /// Index of the sample the state is at.
     k: u64,
 }
@@ -241,17 +239,13 @@ impl Instance {
                 ctrl: three_d::controller(&s).map_err(fail)?,
                 next: 0,
             })),
-            (Role::Plant, true) => {
-                let currents = three_d::currents(&s).map_err(fail)?;
-                Engine::Plant3d(Box::new(Plant3dRun {
-                    plant: three_d::plant(&s).map_err(fail)?,
-                    state: three_d::initial_state(&s),
-                    current_on: currents.iter().any(|(_, c)| !c.is_off()),
-                    currents,
-                    phase: 0,
-                    k: 0,
-                }))
-            }
+            (Role::Plant, true) => Engine::Plant3d(Box::new(Plant3dRun {
+                plant: three_d::plant(&s).map_err(fail)?,
+                state: three_d::initial_state(&s),
+                ocean: three_d::ocean(&s).map_err(fail)?,
+                disturbance: three_d::disturbance(&s).map_err(fail)?,
+                k: 0,
+            })),
             (role, false) => match role {
                 Role::Controller => {
                     let ctrl = build::controller(&s).map_err(|e| Failure::error(e.to_string()))?;
@@ -568,18 +562,13 @@ impl Instance {
                 };
                 let mut result = Ok(());
                 for _ in 0..samples {
-                    // The current as the run loop samples it (sample time k·T from 0).
-                    let tk = p.k as f64 * dt;
-                    while p.phase + 1 < p.currents.len() && tk >= p.currents[p.phase + 1].0 {
-                        p.phase += 1;
-                    }
-                    let v_c = if p.current_on {
-                        let c = p.currents[p.phase].1.sample_at(p.state.vehicle.z);
-                        Some([c.vx, c.vy, c.vz])
-                    } else {
-                        None
-                    };
-                    match p.plant.step_in(p.k, &p.state, &fins, v_c.as_ref()) {
+                    // The sea as the run loop samples it (sample time k·T from 0).
+                    let sea = p.ocean.sample(p.k, p.k as f64 * dt, &p.state.vehicle);
+                    let noise = p.disturbance.draw_noise();
+                    match p
+                        .plant
+                        .step_disturbed(p.k, &p.state, &fins, &sea, &p.disturbance, &noise)
+                    {
                         Ok(step) => {
                             p.state = step.next;
                             p.k += 1;

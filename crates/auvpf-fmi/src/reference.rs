@@ -108,35 +108,28 @@ pub fn co_simulation(s: &Scenario, tune: Option<&Tune>) -> Result<Vec<Row>, Stri
     Ok(rows)
 }
 
-/// [`co_simulation`] for a 3-D scenario (SPEC §17): the 6-DOF controller and plant with
-/// the current of `[ocean.current]` and `ocean.current_schedule`, sampled as
-/// `three_d::simulate` samples it. Without a tune it is `auvpf run` (`tests/loop.rs`).
+/// [`co_simulation`] for a 3-D scenario (SPEC §17): the 6-DOF controller and plant in
+/// the scenario's sea (the current of `[ocean.current]` and `ocean.current_schedule`,
+/// waves, the floating hull) and under its `[disturbance]`, sampled as
+/// `three_d::simulate` samples them. Without a tune it is `auvpf run` (`tests/loop.rs`).
 /// Errors name the key, or the sample where the plant failed.
 pub fn co_simulation_3d(s: &Scenario, tune: Option<&Tune>) -> Result<Vec<Row3d>, String> {
     let text = |e: &dyn std::fmt::Display| e.to_string();
     let mut ctrl = three_d::controller(s).map_err(|e| text(&e))?;
     let plant = three_d::plant(s).map_err(|e| text(&e))?;
-    let mut currents = three_d::currents(s).map_err(|e| text(&e))?;
-    let current_on = currents.iter().any(|(_, c)| !c.is_off());
+    let mut ocean = three_d::ocean(s).map_err(|e| text(&e))?;
+    let mut disturbance = three_d::disturbance(s).map_err(|e| text(&e))?;
     let mut state = three_d::initial_state(s);
     let tuned = tuned(s, tune)?;
     let (n, dt) = (s.steps(), s.sample_time);
     let mut rows = Vec::with_capacity(n as usize + 1);
-    let mut phase = 0;
     for k in 0..=n {
         if let (Some(t), Some(tuned)) = (tune, &tuned) {
             if k == t.sample {
                 three_d::retune(&mut ctrl, tuned).map_err(|e| text(&e))?;
             }
         }
-        let t = k as f64 * dt;
-        while phase + 1 < currents.len() && t >= currents[phase + 1].0 {
-            phase += 1;
-        }
-        let v_c = current_on.then(|| {
-            let c = currents[phase].1.sample_at(state.vehicle.z);
-            [c.vx, c.vy, c.vz]
-        });
+        let sea = ocean.sample(k, k as f64 * dt, &state.vehicle);
         let cmd = ctrl.step(&state.vehicle);
         let mut row = [0.0; 18];
         row[..12].copy_from_slice(&state.vehicle.values());
@@ -144,8 +137,9 @@ pub fn co_simulation_3d(s: &Scenario, tune: Option<&Tune>) -> Result<Vec<Row3d>,
         row[15..].copy_from_slice(&[cmd.f_u, cmd.f_q, cmd.f_r]);
         rows.push(row);
         if k < n {
+            let noise = disturbance.draw_noise();
             state = plant
-                .step_in(k, &state, &cmd.fins, v_c.as_ref())
+                .step_disturbed(k, &state, &cmd.fins, &sea, &disturbance, &noise)
                 .map_err(|e| format!("the plant failed after sample {k}: {e}"))?
                 .next;
         }

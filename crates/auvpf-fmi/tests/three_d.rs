@@ -128,12 +128,23 @@ fn assert_equals_run(fmu: &Table, s: &Scenario, what: &str) -> usize {
 #[test]
 fn the_3d_fmus_reproduce_the_run_bit_for_bit() {
     // Controller 1 on the helix; pid-depth-heading on the lawnmower, in its 0.3 m/s
-    // cross current (which the plant FMU samples as the run does).
+    // cross current (which the plant FMU samples as the run does); the plant in waves
+    // (the lawnmower at sea: its sensors are ideal, as the FMUs exchange the true state) and under
+    // the paper's Case 2 disturbance, which it steps as the run does.
     for (name, sets) in [
         ("remus-helix", &["duration=3"][..]),
         (
             "remus-lawnmower",
             &["duration=3", "controller.kind=pid-depth-heading"][..],
+        ),
+        ("remus-lawnmower-sea", &["duration=3"][..]),
+        (
+            "remus-helix",
+            &[
+                "duration=3",
+                "disturbance.kind=\"case2\"",
+                "disturbance.seed=3",
+            ][..],
         ),
     ] {
         let s = scenario(name, sets);
