@@ -46,6 +46,7 @@
 //! | [`remus100`] | REMUS 100 vertical-plane model and its paper-form nominal model | SPEC §10 |
 //! | [`allocation`] | forces → propeller speed and stern-plane angle | SPEC §10 |
 //! | [`navigation`] | multi-rate EKF with latency compensation between sensors and controller | SPEC §15 |
+//! | [`navigation3d`] | the same for the 6-DOF vehicle: η, ν and nine channel biases | SPEC §15, §17 |
 //! | [`state3d`], [`euler`] | 6-DOF state, zyx Euler kinematics η̇ = J(η)ν | SPEC §17 |
 //! | [`remus100_6dof`], [`horizontal`] | REMUS 100 in 6-DOF; the nominal horizontal-plane model | SPEC §17 |
 //! | [`path3`] | 3-D paths (helix, line, waypoints, lawnmower), path angles π_h, π_v | SPEC §17 |
@@ -127,6 +128,7 @@ pub mod euler;
 pub mod frenet3;
 pub mod guidance3d;
 pub mod horizontal;
+pub mod navigation3d;
 pub mod path3;
 pub mod remus100_6dof;
 

@@ -217,3 +217,47 @@ fn three_d_controller_steps_do_not_allocate() {
         "Controller 1 in 3-D on waypoints allocated"
     );
 }
+
+#[test]
+fn navigator_3d_steps_do_not_allocate() {
+    use auvpf_core::navigation3d::{Channel3d, Entry3d, Navigator3d, Navigator3dParams, Reading3d};
+    use auvpf_core::remus100_6dof::{Fins, Remus100SixDof};
+    use auvpf_core::state3d::State3d;
+    let params = Navigator3dParams::typical(0.001, Remus100SixDof::PRESTERO);
+    // The history is the caller's, made once before counting.
+    let mut nav = Navigator3d::new(params, vec![Entry3d::EMPTY; 128]).unwrap();
+    let before = thread_allocations();
+    let start = State3d {
+        z: 10.0,
+        u: 1.5,
+        ..State3d::default()
+    };
+    nav.reset(&start).unwrap();
+    for k in 0..3000u64 {
+        for c in Channel3d::ALL {
+            let (every, age) = match c {
+                Channel3d::U | Channel3d::V | Channel3d::W => (143, 100),
+                Channel3d::Z => (100, 0),
+                _ => (20, 0),
+            };
+            if k % every == 0 && k >= u64::from(age) {
+                let value = start.values()[c as usize];
+                nav.update(Reading3d {
+                    channel: c,
+                    value,
+                    age,
+                })
+                .unwrap();
+            }
+        }
+        std::hint::black_box(nav.estimate());
+        std::hint::black_box(nav.nees(&start));
+        nav.step(&Fins {
+            n: 120.0,
+            delta_s: 0.01,
+            delta_r: -0.02,
+        })
+        .unwrap();
+    }
+    assert_eq!(thread_allocations() - before, 0);
+}

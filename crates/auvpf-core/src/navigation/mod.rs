@@ -88,4 +88,7 @@ pub use params::{
 };
 pub use signals::NavSignals;
 
+/// The NEES's Cholesky, shared with [`crate::navigation3d`].
+pub(crate) use covariance::mahalanobis;
+
 pub use channel::{Channel, Reading, StateIndex, N, N_KEYED, N_WAVES};
