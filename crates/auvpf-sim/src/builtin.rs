@@ -9,7 +9,7 @@ use std::io::Read;
 pub const MAX_FILE_BYTES: u64 = 1 << 20;
 
 /// (name, TOML text) of every built-in scenario.
-pub const BUILTIN: [(&str, &str); 37] = [
+pub const BUILTIN: [(&str, &str); 38] = [
     ("nominal", include_str!("../../../scenarios/nominal.toml")),
     (
         "uncertain",
@@ -132,6 +132,11 @@ pub const BUILTIN: [(&str, &str); 37] = [
     (
         "remus-lawnmower-sea",
         include_str!("../../../scenarios/remus-lawnmower-sea.toml"),
+    ),
+    // Issue 25 item 5: the lawnmower at sea with typical sensors and the 3-D navigator.
+    (
+        "remus-lawnmower-nav",
+        include_str!("../../../scenarios/remus-lawnmower-nav.toml"),
     ),
     // SPEC §16 in 3-D: supervised faults on the 6-DOF REMUS 100.
     (

@@ -31,6 +31,7 @@ pub mod load;
 pub mod metrics;
 pub mod named;
 pub mod navigation;
+pub mod navigation3d;
 pub mod ocean;
 pub mod paths;
 pub mod plant;

@@ -131,6 +131,15 @@ fn defaults_for(table: &toml::Table) -> Result<toml::Table, ScenarioError> {
             t.insert("supervisor".into(), v);
         }
     }
+    // `[navigation.lateral]` likewise (the 3-D navigator's keys).
+    if keys::get(table, "navigation.lateral").is_some() {
+        if let (Some(toml::Value::Table(nav)), Ok(v)) = (
+            t.get_mut("navigation"),
+            toml::Value::try_from(crate::navigation::Lateral::default()),
+        ) {
+            nav.insert("lateral".into(), v);
+        }
+    }
     t.insert("faults".into(), toml::Value::Array(Vec::new()));
     if let Some(toml::Value::Table(ocean)) = t.get_mut("ocean") {
         ocean.insert("current_schedule".into(), toml::Value::Array(Vec::new()));

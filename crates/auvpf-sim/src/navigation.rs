@@ -84,6 +84,10 @@ pub struct NavigationConfig {
     /// The filter's keys (the core's [`FilterParams`]); the sensor keys 0 = from `[sensors]`.
     #[serde(flatten)]
     pub filter: FilterParams,
+    /// The 3-D channels' and states' keys (`[navigation.lateral]`, a 6-DOF vehicle
+    /// only; [`Lateral`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lateral: Option<Lateral>,
 }
 
 impl Default for NavigationConfig {
@@ -110,6 +114,7 @@ impl Default for NavigationConfig {
             history: 0,
             compensate_latency: true,
             filter,
+            lateral: None,
         }
     }
 }
@@ -362,6 +367,13 @@ impl InTheLoop {
         sensors: &Sensors,
         sea: &Sea,
     ) -> Result<Self, ScenarioError> {
+        if config.lateral.is_some() {
+            return Err(ScenarioError::invalid(
+                "navigation.lateral",
+                "the 3-D channels' navigation keys: the vertical-plane vehicle has none (it \
+                 needs vehicle.preset = \"remus100-6dof\")",
+            ));
+        }
         let nav = match config.kind {
             NavigationKind::None => None,
             NavigationKind::Ekf => {
@@ -458,7 +470,7 @@ pub struct PerChannel<T = f64> {
 }
 
 impl<T: Copy> PerChannel<T> {
-    fn from_values(v: [T; 6]) -> Self {
+    pub(crate) fn from_values(v: [T; 6]) -> Self {
         Self {
             x: v[0],
             z: v[1],
@@ -505,6 +517,10 @@ pub struct NavigationMetrics {
     pub dropped: PerChannel<u64>,
     /// Times the filter was restarted from the readings after a non-finite prediction.
     pub resets: u64,
+    /// A 3-D run's lateral channels (y, φ, ψ, v, p, r); the fields above are then its
+    /// vertical six, and the NEES that of the twelve vehicle states.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lateral: Option<LateralMetrics>,
 }
 
 impl NavigationMetrics {
@@ -613,8 +629,132 @@ impl Stats {
             reacquired: per(|c| c.reacquired),
             dropped: per(|c| c.dropped),
             resets: self.resets,
+            lateral: None,
         }
     }
+}
+
+// The 3-D navigator's keys and metrics (used by `crate::navigation3d`).
+
+/// One value per lateral channel (y, φ, ψ, v, p, r), in the channel's unit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct LateralChannels<T = f64> {
+    pub y: T,
+    pub phi: T,
+    pub psi: T,
+    pub v: T,
+    pub p: T,
+    pub r: T,
+}
+
+impl<T: Copy> LateralChannels<T> {
+    pub(crate) fn from_values(v: [T; 6]) -> Self {
+        let [y, phi, psi, v, p, r] = v;
+        Self {
+            y,
+            phi,
+            psi,
+            v,
+            p,
+            r,
+        }
+    }
+
+    /// Values in the order y, φ, ψ, v, p, r.
+    pub fn values(&self) -> [T; 6] {
+        [self.y, self.phi, self.psi, self.v, self.p, self.r]
+    }
+}
+
+/// One value per lateral state and bias (`navigation.lateral.process.*`, `initial.*`),
+/// in the state's unit (per √s for the process noise).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct LateralStates {
+    pub y: f64,
+    pub phi: f64,
+    pub psi: f64,
+    pub v: f64,
+    pub p: f64,
+    pub r: f64,
+    pub b_y: f64,
+    pub b_phi: f64,
+    pub b_psi: f64,
+    pub b_p: f64,
+    pub b_r: f64,
+    /// The current's y component (earth frame, with `navigation.estimate_current`).
+    #[serde(rename = "V_y")]
+    pub v_y: f64,
+    /// The lumped sway, roll and yaw accelerations (with `navigation.estimate_disturbance`).
+    pub d_v: f64,
+    pub d_p: f64,
+    pub d_r: f64,
+}
+
+/// `[navigation.lateral]`: the channels and states a 3-D vehicle adds (module doc).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Lateral {
+    /// Measurement noise sd per channel (0: from `[sensors]`).
+    pub noise: LateralChannels,
+    /// Process noise sd per √s per state (the biases' 0: from `[sensors]`).
+    pub process: LateralStates,
+    /// Initial sd per state (0: from `[sensors]`).
+    pub initial: LateralStates,
+}
+
+impl Default for Lateral {
+    fn default() -> Self {
+        let p = FilterParams::typical().process;
+        Self {
+            noise: LateralChannels::default(),
+            process: LateralStates {
+                y: p.x,
+                phi: p.theta,
+                psi: p.theta,
+                v: p.u,
+                p: p.q,
+                r: p.q,
+                v_y: p.v_x,
+                d_v: p.d_w,
+                d_p: p.d_q,
+                d_r: p.d_q,
+                ..LateralStates::default()
+            },
+            initial: {
+                let i = FilterParams::typical().initial;
+                LateralStates {
+                    v_y: i.v_x,
+                    d_v: i.d_w,
+                    d_p: i.d_q,
+                    d_r: i.d_q,
+                    ..LateralStates::default()
+                }
+            },
+        }
+    }
+}
+
+/// The lateral channels' part of `summary.json`'s `navigation` section in a 3-D run
+/// (the vertical six are in its own fields; there `nees_in_band` and `nees_mean` are
+/// of the twelve vehicle states, χ²₁₂, mean 12 for a consistent filter).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LateralMetrics {
+    /// RMS of estimate − truth per state (angles wrapped).
+    pub rms: LateralChannels,
+    /// RMS of reading − truth per channel (held, delayed, biased).
+    pub raw_rms: LateralChannels,
+    /// Mean NIS of each channel's gated readings (null without readings).
+    pub nis_mean: LateralChannels<Option<f64>>,
+    /// Readings accepted per channel.
+    pub accepted: LateralChannels<u64>,
+    /// Readings rejected by the gate per channel.
+    pub rejected: LateralChannels<u64>,
+    /// Readings older than the history per channel.
+    pub dropped: LateralChannels<u64>,
 }
 
 #[cfg(test)]

@@ -1040,6 +1040,21 @@ impl Sensors3d {
         })
     }
 
+    /// At sample `k` (after [`Sensors3d::measure`]), per channel ([`CHANNELS_6DOF`]
+    /// order) the sample the newest reading was taken at when it is new at this sample
+    /// ([`Sensors::arrivals`]), `None` when the channel holds an earlier reading; ideal
+    /// sensors have a new reading of every channel every sample.
+    pub fn arrivals(&self, k: u64) -> [Option<u64>; 12] {
+        if self.ideal {
+            return [Some(k); 12];
+        }
+        let vertical = self.vertical.arrivals();
+        core::array::from_fn(|i| match INDEX_6DOF[i] {
+            j @ 0..=5 => vertical[j],
+            j => self.extra[j - 6].arrived,
+        })
+    }
+
     /// Each channel's parameters, noise scaled, in [`CHANNELS_6DOF`] order.
     pub fn channel_params(&self) -> [ChannelParams; 12] {
         core::array::from_fn(|i| match INDEX_6DOF[i] {

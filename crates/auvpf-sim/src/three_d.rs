@@ -7,9 +7,16 @@
 //! in its horizontal `direction` (SPEC §14) and a `ocean.current_schedule` of (t, speed,
 //! direction) rows, the waves of `[ocean.waves]` on the 6-DOF plant (SPEC §14: their
 //! loads, orbital motion and pressure head, [`SixDofOcean`]), the free surface (SPEC §14)
-//! and the |θ| > 80° refusal (SPEC §17). What it refuses, naming the key: `[navigation]`
-//! (there is no 3-D navigator), `ocean.surface = "float"` (no emerged-volume buoyancy on
-//! the 6-DOF hull) and `[disturbance]` (the vertical-plane model is not extended to 3-D).
+//! and the |θ| > 80° refusal (SPEC §17). What it refuses, naming the key:
+//! `ocean.surface = "float"` (no emerged-volume buoyancy on the 6-DOF hull) and
+//! `[disturbance]` (the vertical-plane model is not extended to 3-D).
+//!
+//! Navigation (SPEC §15 in 3-D, [`InTheLoop3d`]): with `[navigation] kind = "ekf"` the
+//! controller and the supervisor get the 3-D navigator's estimate instead of the
+//! readings, the supervisor's channel ages include the navigator's staleness, and the
+//! trajectory ends with the navigator's columns (`x_nav` … `r_nav`, `P_*`, `nis_*`,
+//! `rejected_*`); `summary.json` gets the `navigation` section (the lateral channels in
+//! its `lateral`).
 //!
 //! Sensors (SPEC §11 on twelve channels, [`Sensors3d`]): `[sensors]` models x y z φ θ ψ u
 //! v w p q r (DVL: u v w; AHRS: φ θ ψ p q r; depth cell: z, in waves a pressure cell
@@ -41,6 +48,7 @@ use crate::controllers::AnyController3d;
 use crate::error::ScenarioError;
 use crate::faults::Faults;
 use crate::metrics::{ActuatorSample, MetricSample, Metrics3dAccumulator, MetricsAccumulator};
+use crate::navigation3d::InTheLoop3d;
 use crate::ocean::{Current, CurrentParams, WaveField, WaveLoads3d};
 use crate::paths::AnyPath3;
 use crate::plant::SixDofFailure;
@@ -57,6 +65,7 @@ use auvpf_core::controller3d::{
 use auvpf_core::frenet3::PathFrame;
 use auvpf_core::math::wrap_angle;
 use auvpf_core::path3::Path3;
+use auvpf_core::remus100_6dof::Remus100SixDof;
 use auvpf_core::signal::Signals;
 use auvpf_core::state3d::State3d;
 use auvpf_core::supervisor::{
@@ -264,6 +273,31 @@ fn true_errors(path: &AnyPath3, omega: f64, state: &State3d) -> [f64; 3] {
     [e.x_e, e.y_e, e.z_e]
 }
 
+/// The 3-D navigator of `s` between `sensors` (`None`: ideal) and the controller:
+/// `[navigation]` (off with `kind = "none"`).
+pub fn navigation(s: &Scenario, sensors: Option<&Sensors3d>) -> Result<InTheLoop3d, ScenarioError> {
+    InTheLoop3d::new(
+        &s.navigation,
+        s.sample_time,
+        &Remus100SixDof::PRESTERO,
+        &crate::navigation3d::channels(sensors),
+    )
+}
+
+/// The readings new at sample `k` for the navigator: each channel's arrival
+/// ([`Sensors3d::arrivals`]; every channel every sample without sensors), but none where
+/// a sensor fault made the channel's age (`ages`) exceed the sensor's own (`raw_ages`):
+/// a silenced channel delivers nothing new.
+fn new_readings(
+    sensors: Option<&Sensors3d>,
+    k: u64,
+    raw_ages: &[f64; 12],
+    ages: &[f64; 12],
+) -> [Option<u64>; 12] {
+    let arrivals = sensors.map_or([Some(k); 12], |se| se.arrivals(k));
+    core::array::from_fn(|i| arrivals[i].filter(|_| ages[i] <= raw_ages[i]))
+}
+
 /// The armed `[[faults]]` of a 3-D scenario (SPEC §16): every kind, the sensor kinds on
 /// any of the twelve channels.
 pub fn faults(s: &Scenario) -> Result<Option<Faults>, ScenarioError> {
@@ -423,10 +457,7 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
             format!("{what} is not extended to 3-D yet (SPEC §17); remove it for remus100-6dof"),
         ))
     };
-    sensors(s)?;
-    if s.navigation.kind != crate::navigation::NavigationKind::None {
-        return refuse("navigation", "the navigation estimator");
-    }
+    navigation(s, sensors(s)?.as_ref())?;
     faults(s)?;
     Supervision3d::of(s)?;
     if s.ocean.surface == crate::ocean::SurfaceMode::Float {
@@ -483,11 +514,13 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
     let mut faults = faults(s)?;
     let mut supervision = Supervision3d::of(s)?;
     let mut sensors = sensors(s)?;
+    let mut navigation = navigation(s, sensors.as_ref())?;
+    let nav_on = navigation.is_on();
     let faulted_sensors = faults.as_ref().is_some_and(Faults::touches_sensors);
     let measured = sensors.is_some() || faulted_sensors;
     // With sensors the recorded and measured errors are the truth's, as in the vertical
     // loop; the path is evaluated at the controller's virtual target.
-    let truth_path = measured.then(|| path(s)).transpose()?;
+    let truth_path = (measured || nav_on).then(|| path(s)).transpose()?;
     let at_errors = error_positions();
     if faults.as_ref().is_some_and(Faults::steps_current) {
         // A current step needs the current's columns even where `[ocean.current]` is off.
@@ -512,6 +545,9 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
     }
     if supervision.is_some() {
         names.extend(SupervisorSignals::SIGNALS.iter().map(|sig| sig.name));
+    }
+    if nav_on {
+        names.extend(crate::navigation3d::columns());
     }
     sink.begin(&names)?;
     let limits = (s.vehicle.limits().f_u, s.vehicle.limits().f_q);
@@ -549,18 +585,31 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
             ),
             None => (state.vehicle, [0.0; 12]),
         };
+        let raw_ages = ages;
         if faulted_sensors {
             if let Some(f) = faults.as_mut() {
                 f.sense_3d(t, &mut m, &mut ages);
             }
         }
-        let mut cmd = ctrl.step(&m);
+        let seen = if nav_on {
+            let new = new_readings(sensors.as_ref(), k, &raw_ages, &ages);
+            navigation.see(k, &state.vehicle, &m, &new)
+        } else {
+            m
+        };
+        let mut cmd = ctrl.step(&seen);
         if let Some(sv) = supervision.as_mut() {
-            let hold = sv.step(t, &m, &ages, &mut cmd, &state.vehicle);
+            let judged_ages = navigation.ages(&ages);
+            let hold = sv.step(t, &seen, &judged_ages, &mut cmd, &state.vehicle);
             ctrl.hold(hold);
         }
         if let Some(f) = faults.as_mut() {
             f.actuate_3d(t, &mut cmd.fins, &state.fins);
+        }
+        if nav_on {
+            // The propeller and fins as they stand (their feedback), not the commands:
+            // the actuators lag and rate-limit what the controller asks.
+            navigation.applied(&state.fins, &m);
         }
         let mut f = *ctrl.frame_signals();
         if let Some(p) = truth_path.as_ref() {
@@ -623,6 +672,11 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
                 let n = sv.telemetry().write(&mut v);
                 row.extend_from_slice(&v[..n]);
             }
+            if let Some(nav) = navigation.row() {
+                let mut v = [0.0; 48];
+                let n = nav.write(&mut v);
+                row.extend_from_slice(&v[..n]);
+            }
             sink.row(&row)?;
         }
         if k == n {
@@ -662,6 +716,7 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
     sink.finish()?;
     let mut m = metrics.finish();
     m.three_d = Some(three.finish());
+    m.navigation = navigation.finish();
     Ok(RunOutcome {
         scenario: s.name.clone(),
         controller: ctrl.name(),

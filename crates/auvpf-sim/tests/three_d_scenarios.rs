@@ -107,8 +107,15 @@ fn refused_combinations_name_their_key() {
     let (key, _) = refused("remus-tanh", &["initial.y=1"]);
     assert_eq!(key, "initial.y");
     // What the 3-D loop does not model yet is refused, not ignored.
-    let (key, text) = refused("remus-helix", &["navigation.kind=ekf"]);
-    assert_eq!(key, "navigation", "{text}");
+    // The vertical navigator's stages the 3-D one has not, and the 3-D navigator's
+    // keys on the vertical-plane vehicle.
+    let (key, text) = refused(
+        "remus-helix",
+        &["navigation.kind=ekf", "navigation.output_tau.u=1"],
+    );
+    assert_eq!(key, "navigation.output_tau.u", "{text}");
+    let (key, text) = refused("remus-tanh", &["navigation.lateral.noise.psi=0.01"]);
+    assert_eq!(key, "navigation.lateral", "{text}");
     let (key, _) = refused("remus-helix", &["disturbance.kind=case1"]);
     assert_eq!(key, "disturbance.kind");
     // A bad path parameter and a bad schedule row name their key.

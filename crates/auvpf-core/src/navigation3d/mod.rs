@@ -13,16 +13,21 @@
 //! ([`crate::navigation::CHI2_1_999`]) and the NEES's Cholesky, and keeps the same call
 //! sequence (`update` … `estimate` … `step`), so a caller drives both alike.
 //!
-//! **State** (21, [`STATE_NAMES`]): η and ν (m, rad, m/s, rad/s), then the biases
-//! b_x, b_y, b_z, b_φ, b_θ, b_ψ, b_p, b_q, b_r of the channels that read a state plus a
-//! bias (random walks; the DVL's u, v, w have none, as in the vertical filter). A bias
-//! whose process and initial sd are 0 stays 0 and changes nothing. Not estimated (not
-//! done): the current and the lumped disturbances of the vertical filter; the process
-//! noise on ν stands for what the nominal model misses.
+//! **State** (30, [`STATE_NAMES`]): η and ν over ground (m, rad, m/s, rad/s), the
+//! biases b_x, b_y, b_z, b_φ, b_θ, b_ψ, b_p, b_q, b_r of the channels that read a state
+//! plus a bias (random walks; the DVL's u, v, w have none, as in the vertical filter), and
+//! the current (V_x, V_y, V_z) in earth axes (random walks, m/s;
+//! [`Navigator3dParams::with_current`]). A state whose process and initial sd are 0 stays
+//! 0 and changes nothing (a current of exact zeros leaves ν_r = ν bit for bit); and the
+//! lumped accelerations d = (d_u, d_v, d_w, d_p, d_q, d_r) the nominal model misses, added
+//! to ν̇ (random walks, the vertical filter's d_u, d_w, d_q in six axes;
+//! [`Navigator3dParams::with_disturbance`]). Not estimated (not done): the vertical
+//! filter's wave states.
 //!
 //! **Prediction**, every sample T: the nominal 6-DOF model (SPEC §17, the controller's
 //! own [`Remus100SixDof`] coefficients) with the applied propeller speed and fin angles
-//! (n, δ_s, δ_r) held over the sample, forward Euler:
+//! (n, δ_s, δ_r) held over the sample, the hydrodynamics at the velocity relative to the
+//! estimated current as the simulator's plant (module `model`), forward Euler:
 //!
 //!   x_{k+1} = x_k + T f(x_k, a_k),    P_{k+1} = F_k P_k F_kᵀ + T·diag(σ_process²),
 //!
@@ -36,7 +41,9 @@
 //! ring of [`Entry3d`] (each sample's prior state and covariance, inputs and readings:
 //! a static array on a vehicle, a `Vec` made once in a simulator), then re-propagated to
 //! now, re-fusing every reading accepted since. **Gating**: ν²/S > `gate` (χ²₁ 99.9 % by
-//! default) is rejected and counted; **staleness**: a channel without an accepted
+//! default) is rejected and counted, and after `reacquire` rejections in a row the next
+//! one is fused with ν² added to its state's variance (re-acquisition, as the vertical
+//! filter); **staleness**: a channel without an accepted
 //! reading for `timeout` s is stale. A step or fusion whose result would not be finite
 //! is refused and leaves the filter as it was. No allocation, no panic on finite input.
 //!
@@ -63,6 +70,7 @@
 //! ```
 
 mod model;
+mod signals;
 #[cfg(test)]
 mod tests;
 
@@ -71,16 +79,25 @@ use crate::math::wrap_angle;
 use crate::navigation::{ChannelTelemetry, NavError, CHI2_1_999, NOISE_FLOOR};
 use crate::remus100_6dof::{Fins, Remus100SixDof};
 use crate::state3d::State3d;
-use model::{Model, NV};
+use model::{Model, NJ, NV};
+pub use signals::Nav3dSignals;
 
-/// Number of estimated states: η, ν and nine channel biases.
-pub const N3: usize = NV + 9;
+/// Number of estimated states: η, ν, nine channel biases, the current and the six
+/// lumped accelerations.
+pub const N3: usize = NV + 18;
+
+/// The index of the current's first state V_x (then V_y, V_z).
+const CURRENT: usize = NV + 9;
+
+/// The index of the first lumped acceleration d_u (then d_v, d_w, d_p, d_q, d_r).
+const DISTURBANCE: usize = NV + 12;
 
 /// The states' names, in their order in the state vector and the covariance (the
 /// `navigation.process.<name>` and `navigation.initial.<name>` keys).
 pub const STATE_NAMES: [&str; N3] = [
     "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r", "b_x", "b_y", "b_z",
-    "b_phi", "b_theta", "b_psi", "b_p", "b_q", "b_r",
+    "b_phi", "b_theta", "b_psi", "b_p", "b_q", "b_r", "V_x", "V_y", "V_z", "d_u", "d_v", "d_w",
+    "d_p", "d_q", "d_r",
 ];
 
 /// `navigation.process.<state>`, in [`STATE_NAMES`] order.
@@ -127,6 +144,15 @@ macro_rules! keys {
             concat!($prefix, "b_p"),
             concat!($prefix, "b_q"),
             concat!($prefix, "b_r"),
+            concat!($prefix, "V_x"),
+            concat!($prefix, "V_y"),
+            concat!($prefix, "V_z"),
+            concat!($prefix, "d_u"),
+            concat!($prefix, "d_v"),
+            concat!($prefix, "d_w"),
+            concat!($prefix, "d_p"),
+            concat!($prefix, "d_q"),
+            concat!($prefix, "d_r"),
         ]
     };
 }
@@ -218,6 +244,11 @@ pub struct Navigator3dParams {
     /// Seconds without an accepted reading after which a channel is stale
     /// (`navigation.timeout`, s).
     pub timeout: f64,
+    /// After this many rejections in a row of a channel, its next reading the gate
+    /// would reject is fused with its innovation squared added to its state's variance
+    /// first (`navigation.reacquire`; 0: never), as the vertical filter: a filter thrown
+    /// off by a manoeuvre its model misses recovers instead of coasting.
+    pub reacquire: u32,
     /// Measurement noise sd per channel ([`NOISE_KEYS_3D`]), the channel's unit.
     pub noise: [f64; 12],
     /// Process noise sd per √s per state ([`PROCESS_KEYS_3D`]), the state's unit per √s.
@@ -241,6 +272,7 @@ impl Navigator3dParams {
             vehicle,
             gate: CHI2_1_999,
             timeout: 1.0,
+            reacquire: 5,
             noise: [
                 NOISE_FLOOR,
                 NOISE_FLOOR,
@@ -258,6 +290,8 @@ impl Navigator3dParams {
             process: [
                 1e-3, 1e-3, 1e-3, 1e-4, 1e-4, 1e-4, 0.05, 0.05, 0.05, 0.01, 0.01, 0.01, ins, ins,
                 0.0, 0.0, 0.0, 0.0, gyro_drift, gyro_drift, gyro_drift,
+                // The current and the disturbances: off (`with_current`, `with_disturbance`).
+                0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
             ],
             initial: [
                 0.01,
@@ -281,8 +315,36 @@ impl Navigator3dParams {
                 0.0,
                 0.0,
                 0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
             ],
         }
+    }
+
+    /// These parameters with the current estimated: a random walk of `process` m/s/√s
+    /// per earth axis from 0 with sd `initial` m/s (the vertical filter's defaults are
+    /// 0.013 and 0.5).
+    pub fn with_current(mut self, process: f64, initial: f64) -> Self {
+        self.process[CURRENT..].fill(process);
+        self.initial[CURRENT..].fill(initial);
+        self
+    }
+
+    /// These parameters with the lumped accelerations (d_u, d_v, d_w, d_p, d_q, d_r)
+    /// estimated: random walks of `process` (m/s², rad/s² per √s) from 0 with sd
+    /// `initial` (the vertical filter's defaults are 0.2, 0.2, 0.1 and 0.5, 0.5, 0.2 for
+    /// d_u, d_w, d_q).
+    pub fn with_disturbance(mut self, process: [f64; 6], initial: [f64; 6]) -> Self {
+        self.process[DISTURBANCE..].copy_from_slice(&process);
+        self.initial[DISTURBANCE..].copy_from_slice(&initial);
+        self
     }
 
     /// Refuses what the filter cannot run, naming the key.
@@ -316,6 +378,8 @@ enum Status {
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Slot {
     value: f64,
+    /// The variance a re-acquired reading adds to its state's first (0: none).
+    inflation: f64,
     status: Status,
     /// The fusion that gated it.
     fusion: u32,
@@ -324,6 +388,7 @@ struct Slot {
 impl Slot {
     const EMPTY: Slot = Slot {
         value: 0.0,
+        inflation: 0.0,
         status: Status::Empty,
         fusion: 0,
     };
@@ -368,7 +433,7 @@ pub struct Nav3dTelemetry {
     pub state: [f64; N3],
     /// The diagonal of its covariance (variances, squared units).
     pub variance: [f64; N3],
-    /// Per channel, [`Channel3d`] order (`reacquired` is always 0: no re-acquisition).
+    /// Per channel, [`Channel3d`] order.
     pub channels: [ChannelTelemetry; 12],
 }
 
@@ -396,6 +461,7 @@ pub struct Navigator3d<H> {
     sample_time: f64,
     gate: f64,
     timeout: f64,
+    reacquire: u32,
     /// Measurement variances R per channel.
     noise_var: [f64; 12],
     /// Process noise variance per s per state, σ².
@@ -439,6 +505,7 @@ impl<H: AsMut<[Entry3d]>> Navigator3d<H> {
             sample_time: params.sample_time,
             gate: params.gate,
             timeout: params.timeout,
+            reacquire: params.reacquire,
             noise_var: params.noise.map(|s| s * s),
             process_var: params.process.map(|s| s * s),
             initial_var: params.initial.map(|s| s * s),
@@ -516,6 +583,7 @@ impl<H: AsMut<[Entry3d]>> Navigator3d<H> {
         }
         *slot = Slot {
             value: r.value,
+            inflation: 0.0,
             status: Status::Pending,
             fusion: 0,
         };
@@ -615,28 +683,34 @@ impl<H: AsMut<[Entry3d]>> Navigator3d<H> {
     #[allow(clippy::needless_range_loop)] // index loops read like the matrix algebra
     fn predict(&self, x: &mut [f64; N3], p: &mut [[f64; N3]; N3], a: &Fins) -> bool {
         let t = self.sample_time;
-        let mut jac = [[0.0; NV]; NV];
+        let mut jac = [[0.0; NJ]; NV];
         let mut v = [0.0; NV];
         v.copy_from_slice(&x[..NV]);
-        let rate = self.model.rate(&v, a, Some(&mut jac));
+        let current = [x[CURRENT], x[CURRENT + 1], x[CURRENT + 2]];
+        let mut d = [0.0; 6];
+        d.copy_from_slice(&x[DISTURBANCE..]);
+        let rate = self.model.rate(&v, &current, &d, a, Some(&mut jac));
         for (xi, ri) in x.iter_mut().zip(rate) {
             *xi += t * ri;
         }
-        // F's vehicle block, I + T A.
-        let f: [[f64; NV]; NV] = core::array::from_fn(|i| {
-            core::array::from_fn(|j| t * jac[i][j] + if i == j { 1.0 } else { 0.0 })
+        // F's vehicle rows, I + T A, over the columns η, ν, V_c, d (state `COLUMN[k]`).
+        const COLUMN: [usize; NJ] = [
+            0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 21, 22, 23, 24, 25, 26, 27, 28, 29,
+        ];
+        let f: [[f64; NJ]; NV] = core::array::from_fn(|i| {
+            core::array::from_fn(|k| t * jac[i][k] + if i == k { 1.0 } else { 0.0 })
         });
         // G = F P (rows 0..NV change; the others are P's), then G Fᵀ (columns 0..NV).
         let mut g = *p;
         for i in 0..NV {
             for j in 0..N3 {
-                g[i][j] = (0..NV).map(|k| f[i][k] * p[k][j]).sum();
+                g[i][j] = (0..NJ).map(|k| f[i][k] * p[COLUMN[k]][j]).sum();
             }
         }
         let mut out = g;
         for i in 0..N3 {
             for j in 0..NV {
-                out[i][j] = (0..NV).map(|k| g[i][k] * f[j][k]).sum();
+                out[i][j] = (0..NJ).map(|k| g[i][COLUMN[k]] * f[j][k]).sum();
             }
         }
         // Exactly symmetric, plus the process noise.
@@ -731,8 +805,12 @@ impl<H: AsMut<[Entry3d]>> Navigator3d<H> {
             }
             let (s, b) = (c.state(), c.bias());
             // H = e_s (+ e_b): P Hᵀ and S = H P Hᵀ + R.
-            let ph: [f64; N3] = core::array::from_fn(|k| p[k][s] + b.map_or(0.0, |b| p[k][b]));
-            let variance = ph[s] + b.map_or(0.0, |b| ph[b]) + self.noise_var[c as usize];
+            let gain_numerator = |p: &[[f64; N3]; N3]| -> [f64; N3] {
+                core::array::from_fn(|k| p[k][s] + b.map_or(0.0, |b| p[k][b]))
+            };
+            let mut ph = gain_numerator(p);
+            let r = self.noise_var[c as usize];
+            let mut variance = ph[s] + b.map_or(0.0, |b| ph[b]) + r;
             let mut innovation = slot.value - x[s] - b.map_or(0.0, |b| x[b]);
             if c.is_angle() {
                 innovation = wrap_angle(innovation);
@@ -747,6 +825,17 @@ impl<H: AsMut<[Entry3d]>> Navigator3d<H> {
                     t.rejected_in_a_row = 0;
                     slot.status = Status::Accepted;
                     self.last_accepted[c as usize] = self.telemetry.sample;
+                } else if self.reacquire > 0
+                    && t.rejected_in_a_row >= self.reacquire
+                    && nis.is_finite()
+                {
+                    // Re-acquisition: the estimate, not the readings, is taken to be lost.
+                    t.accepted += 1;
+                    t.reacquired += 1;
+                    t.rejected_in_a_row = 0;
+                    slot.status = Status::Accepted;
+                    slot.inflation = innovation * innovation;
+                    self.last_accepted[c as usize] = self.telemetry.sample;
                 } else {
                     t.rejected += 1;
                     t.rejected_in_a_row += 1;
@@ -757,6 +846,12 @@ impl<H: AsMut<[Entry3d]>> Navigator3d<H> {
                 if slot.status == Status::Rejected {
                     continue;
                 }
+            }
+            if slot.inflation != 0.0 {
+                // A re-acquired reading: the state's variance grows by ν² first.
+                p[s][s] += slot.inflation;
+                ph = gain_numerator(p);
+                variance = ph[s] + b.map_or(0.0, |b| ph[b]) + r;
             }
             // x += K ν, P −= K (P Hᵀ)ᵀ with K = P Hᵀ / S.
             for k in 0..N3 {

@@ -1,18 +1,27 @@
 //! The 3-D navigator's prediction: the nominal 6-DOF REMUS 100 (SPEC §17, the
 //! controller's own [`Remus100SixDof`] coefficients) with the applied propeller and fins
-//! held, its rate f(x, a) = (J(η)ν, M⁻¹τ(ν, η, a)) and the analytic Jacobian
-//! A = ∂f/∂(η, ν) (12 × 12: the bias states are random walks the dynamics never read).
+//! held, in an irrotational current V_c (earth axes) as the simulator's plant (Fossen
+//! 2021, Property 8.1): ν is over ground, the hydrodynamics see ν_r = ν − (Rᵀ(Θ)V_c, 0),
 //!
-//! The Jacobian is differentiated by hand term by term from SPEC §17's force listing
-//! (d(x|x|)/dx = 2|x|) and from J(η) = diag(R(Θ), T(Θ)) (Fossen 2021 §2.2.1); a test
-//! holds it against central differences of the rate.
+//!   f(x, a) = (J(η)ν, M⁻¹τ(ν_r, Θ, a) − (ω × Rᵀ(Θ)V_c, 0) + d),
+//!
+//! d the lumped accelerations the nominal model misses (the ESOs' extended states, in
+//! body axes), and the analytic Jacobian A = ∂f/∂(η, ν, V_c, d) (12 × 21: the bias
+//! states are random walks the dynamics never read). It is differentiated by hand term by term from
+//! SPEC §17's force listing (d(x|x|)/dx = 2|x|), from J(η) = diag(R(Θ), T(Θ)) (Fossen
+//! 2021 §2.2.1) and through ν_r by the chain rule; a test holds it against central
+//! differences of the rate.
 
 use crate::error::ParamError;
 use crate::euler::{kinematics, EulerTrig};
 use crate::remus100_6dof::{Fins, Remus100SixDof, Remus100SixDofDynamics};
 
-/// The vehicle states' count (η, ν): the rows and columns of the Jacobian.
+/// The vehicle states' count (η, ν): the rows of the Jacobian.
 pub(crate) const NV: usize = 12;
+
+/// The Jacobian's columns: η, ν, the current (V_x, V_y, V_z), then the lumped
+/// accelerations (d_u, d_v, d_w, d_p, d_q, d_r).
+pub(crate) const NJ: usize = NV + 9;
 
 /// The nominal model: the prepared dynamics and the constant sums the Jacobian needs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -60,29 +69,87 @@ impl Model {
     }
 
     /// f(x, a) = (η̇, ν̇) of the vehicle states `v` = (x, y, z, φ, θ, ψ, u, v, w, p, q, r)
-    /// (m, rad, m/s, rad/s) with propeller and fins `a`; with `jacobian`, also writes
-    /// A = ∂f/∂v into it (row = rate, column = state).
+    /// (m, rad, m/s, rad/s) in the current `current` (V_x, V_y, V_z m/s, earth axes) with
+    /// the lumped accelerations `d` (m/s², rad/s², body axes) and propeller and fins `a`;
+    /// with `jacobian`, also writes A = ∂f/∂(v, current, d) into it (row = rate, column =
+    /// state). With a current of exact zeros ν_r is ν bit for bit.
     #[inline]
     pub(crate) fn rate(
         &self,
         v: &[f64; NV],
+        current: &[f64; 3],
+        d: &[f64; 6],
         a: &Fins,
-        jacobian: Option<&mut [[f64; NV]; NV]>,
+        jacobian: Option<&mut [[f64; NJ]; NV]>,
     ) -> [f64; NV] {
         let trig = EulerTrig::new(v[3], v[4], v[5]);
         let nu = [v[6], v[7], v[8], v[9], v[10], v[11]];
         let eta_dot = kinematics(&trig, &nu);
-        let nu_dot = self.dynamics.accel(&nu, &trig, a);
+        let c = trig.to_body(*current);
+        let nu_r = [
+            nu[0] - c[0],
+            nu[1] - c[1],
+            nu[2] - c[2],
+            nu[3],
+            nu[4],
+            nu[5],
+        ];
+        let accel = self.dynamics.accel(&nu_r, &trig, a);
+        let (p, q, r) = (nu[3], nu[4], nu[5]);
+        // −ω × c, as the plant.
+        let dc = [
+            r * c[1] - q * c[2],
+            p * c[2] - r * c[0],
+            q * c[0] - p * c[1],
+        ];
         if let Some(j) = jacobian {
-            *j = [[0.0; NV]; NV];
-            self.kinematics_jacobian(&trig, &nu, j);
-            self.dynamics_jacobian(&trig, &nu, a, j);
+            *j = [[0.0; NJ]; NV];
+            let d = self.kinematics_jacobian(&trig, &nu, j);
+            self.dynamics_jacobian(&trig, &nu_r, a, j);
+            // Through ν_r = ν − (c, 0): ∂a/∂c = −∂a/∂(u, v, w) (columns 6–8 so far hold
+            // ∂a/∂ν_r). ∂c/∂Θ = (∂R/∂Θ)ᵀ V_c, ∂c/∂V_c = Rᵀ.
+            let rot = trig.rotation();
+            let dc_dtheta: [[f64; 3]; 3] = core::array::from_fn(|i| {
+                core::array::from_fn(|k| (0..3).map(|l| d[k][l][i] * current[l]).sum())
+            });
+            // ∂(−ω × c)/∂c.
+            let cross = [[0.0, r, -q], [-r, 0.0, p], [q, -p, 0.0]];
+            for row in 0..6 {
+                let a_lin = [j[6 + row][6], j[6 + row][7], j[6 + row][8]];
+                // The row's sensitivity to c: −∂a/∂ν_r (+ the cross term for u, v, w).
+                let s: [f64; 3] =
+                    core::array::from_fn(|i| -a_lin[i] + if row < 3 { cross[row][i] } else { 0.0 });
+                for k in 0..3 {
+                    j[6 + row][3 + k] += (0..3).map(|i| s[i] * dc_dtheta[i][k]).sum::<f64>();
+                    j[6 + row][NV + k] = (0..3).map(|i| s[i] * rot[k][i]).sum();
+                }
+            }
+            // ∂(−ω × c)/∂ω.
+            j[6][10] -= c[2];
+            j[6][11] += c[1];
+            j[7][9] += c[2];
+            j[7][11] -= c[0];
+            j[8][9] -= c[1];
+            j[8][10] += c[0];
+            for (i, row) in j[6..].iter_mut().enumerate() {
+                row[NV + 3 + i] = 1.0;
+            }
         }
-        core::array::from_fn(|i| if i < 6 { eta_dot[i] } else { nu_dot[i - 6] })
+        core::array::from_fn(|i| match i {
+            0..6 => eta_dot[i],
+            6..9 => accel[i - 6] + dc[i - 6] + d[i - 6],
+            _ => accel[i - 6] + d[i - 6],
+        })
     }
 
-    /// Rows 0–5 of A: ∂(J(η)ν)/∂(Θ, ν) (the position does not enter).
-    fn kinematics_jacobian(&self, t: &EulerTrig, nu: &[f64; 6], j: &mut [[f64; NV]; NV]) {
+    /// Rows 0–5 of A: ∂(J(η)ν)/∂(Θ, ν) (the position does not enter); returns
+    /// (∂R/∂φ, ∂R/∂θ, ∂R/∂ψ).
+    fn kinematics_jacobian(
+        &self,
+        t: &EulerTrig,
+        nu: &[f64; 6],
+        j: &mut [[f64; NJ]; NV],
+    ) -> [[[f64; 3]; 3]; 3] {
         let EulerTrig {
             s_phi: sf,
             c_phi: cf,
@@ -132,10 +199,11 @@ impl Model {
         j[5][4] = turn * st * sec * sec;
         j[5][10] = sf * sec;
         j[5][11] = cf * sec;
+        [d_phi, d_theta, d_psi]
     }
 
-    /// Rows 6–11 of A: M⁻¹ ∂τ/∂(φ, θ, ν) of SPEC §17's listing.
-    fn dynamics_jacobian(&self, t: &EulerTrig, nu: &[f64; 6], a: &Fins, j: &mut [[f64; NV]; NV]) {
+    /// Rows 6–11 of A: M⁻¹ ∂τ/∂(φ, θ, ν) of SPEC §17's listing at `nu` (= ν_r).
+    fn dynamics_jacobian(&self, t: &EulerTrig, nu: &[f64; 6], a: &Fins, j: &mut [[f64; NJ]; NV]) {
         let c = self.dynamics.coefficients();
         let [u, v, w, p, q, r] = *nu;
         let (sf, cf, st, ct) = (t.s_phi, t.c_phi, t.s_theta, t.c_theta);
@@ -218,6 +286,7 @@ impl Model {
 }
 
 #[cfg(test)]
+#[allow(clippy::needless_range_loop)] // index loops read like the matrix algebra
 mod tests {
     use super::*;
 
@@ -234,17 +303,30 @@ mod tests {
             delta_s: 0.07,
             delta_r: -0.12,
         };
-        for state in [STATE, STATE.map(|v| -v)] {
-            let mut a = [[0.0; NV]; NV];
-            model.rate(&state, &fins, Some(&mut a));
-            for col in 0..NV {
+        let currents = [[0.0; 3], [0.21, -0.33, 0.04]];
+        let d = [0.1, -0.2, 0.05, 0.3, -0.02, 0.04];
+        for (state, current) in [STATE, STATE.map(|v| -v)]
+            .into_iter()
+            .flat_map(|s| currents.map(|c| (s, c)))
+        {
+            let mut a = [[0.0; NJ]; NV];
+            model.rate(&state, &current, &d, &fins, Some(&mut a));
+            for col in 0..NJ {
                 let h = 1e-6;
-                let (mut plus, mut minus) = (state, state);
-                plus[col] += h;
-                minus[col] -= h;
+                let (mut plus, mut minus) = ((state, current, d), (state, current, d));
+                if col < NV {
+                    plus.0[col] += h;
+                    minus.0[col] -= h;
+                } else if col < NV + 3 {
+                    plus.1[col - NV] += h;
+                    minus.1[col - NV] -= h;
+                } else {
+                    plus.2[col - NV - 3] += h;
+                    minus.2[col - NV - 3] -= h;
+                }
                 let (fp, fm) = (
-                    model.rate(&plus, &fins, None),
-                    model.rate(&minus, &fins, None),
+                    model.rate(&plus.0, &plus.1, &plus.2, &fins, None),
+                    model.rate(&minus.0, &minus.1, &minus.2, &fins, None),
                 );
                 for row in 0..NV {
                     let numeric = (fp[row] - fm[row]) / (2.0 * h);
@@ -271,7 +353,7 @@ mod tests {
             delta_s: 0.03,
             delta_r: 0.02,
         };
-        let f = model.rate(&STATE, &fins, None);
+        let f = model.rate(&STATE, &[0.0; 3], &[0.0; 6], &fins, None);
         let trig = EulerTrig::new(STATE[3], STATE[4], STATE[5]);
         let nu = [STATE[6], STATE[7], STATE[8], STATE[9], STATE[10], STATE[11]];
         assert_eq!(f[..6], kinematics(&trig, &nu));

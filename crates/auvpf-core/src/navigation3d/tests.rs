@@ -69,7 +69,9 @@ const SPIKE_SAMPLE: u64 = 2000;
 const NEES_BAND: (f64, f64) = (4.403_788_5, 23.336_664);
 
 fn run(seed: u64, seconds: f64, o: Options) -> Outcome {
-    let params = Navigator3dParams::typical(T, Remus100SixDof::PRESTERO);
+    let params = Navigator3dParams::typical(T, Remus100SixDof::PRESTERO)
+        .with_current(0.013, 0.0)
+        .with_disturbance([0.02; 6], [0.0; 6]);
     let model = Model::new(&params.vehicle).unwrap();
     let trim = params.vehicle.dynamics().unwrap().level_trim(1.5).unwrap();
     let mut history = vec![Entry3d::EMPTY; 32];
@@ -168,7 +170,10 @@ fn run(seed: u64, seconds: f64, o: Options) -> Outcome {
         // The truth: the same Euler step, plus the process noise the filter assumes.
         let mut v = [0.0; NV];
         v.copy_from_slice(&truth[..NV]);
-        let rate = model.rate(&v, &fins, None);
+        let current = [truth[21], truth[22], truth[23]];
+        let mut d = [0.0; 6];
+        d.copy_from_slice(&truth[24..]);
+        let rate = model.rate(&v, &current, &d, &fins, None);
         for i in 0..N3 {
             let drift = if i < NV { T * rate[i] } else { 0.0 };
             truth[i] += drift + libm::sqrt(T) * params.process[i] * rng.draw();
