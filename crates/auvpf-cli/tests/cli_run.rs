@@ -390,6 +390,7 @@ fn scenarios_lists_and_shows_editable_files() {
         "remus-lawnmower",
         "remus-mss-waypoints",
         "remus-lawnmower-sea",
+        "remus-lawnmower-nav",
         "fault-remus3d-rudder-jam",
         "fault-remus3d-stern-jam",
         "fault-remus3d-dvl-bottom-lock-lost",

@@ -461,3 +461,41 @@ fn a_heading_reading_across_pi_is_a_small_innovation() {
     // Moved towards π (the reading, 0.002 rad ahead), not back across the circle.
     assert!(psi > pi - 0.001 && psi < pi + 0.001, "{psi}");
 }
+
+#[test]
+fn a_lasting_offset_is_reacquired_after_the_set_rejections() {
+    let params = Navigator3dParams::typical(T, Remus100SixDof::PRESTERO);
+    assert_eq!(params.reacquire, 5);
+    let mut history = vec![Entry3d::EMPTY; 4];
+    let mut nav = Navigator3d::new(params, &mut history[..]).unwrap();
+    nav.reset(&State3d {
+        z: 10.0,
+        ..State3d::default()
+    })
+    .unwrap();
+    let z = Channel3d::Z as usize;
+    let fins = Fins::default();
+    // The depth reads 0.5 m deeper from now on (the filter's z sd is ~1 cm).
+    for reading in 1..=8u32 {
+        nav.update(Reading3d {
+            channel: Channel3d::Z,
+            value: 10.5,
+            age: 0,
+        })
+        .unwrap();
+        let e = nav.estimate();
+        let t = nav.telemetry().channels[z];
+        if reading <= 5 {
+            assert_eq!((t.rejected, t.reacquired), (u64::from(reading), 0));
+            // Rejected: only the prediction moves it (the buoyant hull rises slowly).
+            assert!((e.z - 10.0).abs() < 0.05, "{}", e.z);
+        } else {
+            assert_eq!((t.rejected, t.reacquired), (5, 1), "reading {reading}");
+            // Re-acquired: the estimate moved most of the way to the readings.
+            assert!(e.z > 10.4, "reading {reading}: {}", e.z);
+        }
+        for _ in 0..10 {
+            nav.step(&fins).unwrap();
+        }
+    }
+}
