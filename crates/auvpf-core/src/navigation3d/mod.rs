@@ -13,6 +13,19 @@
 //! ([`crate::navigation::CHI2_1_999`]) and the NEES's Cholesky, and keeps the same call
 //! sequence (`update` … `estimate` … `step`), so a caller drives both alike.
 //!
+//! **Against the vertical filter**: in the vertical plane (v = p = r = φ = ψ = 0,
+//! K_Q = 0) this filter's (x, z, θ, u, w, q) cannot equal [`crate::navigation`]'s to
+//! round-off, because the two predict with different nominal models (that one Eq. (1)–(2)
+//! in the paper's form with (F_u, F_q) held, this one Prestero's coefficients with the
+//! fins) and that one has an output stage and wave states. What is tested instead is the
+//! decoupling: there the lateral estimate and its covariance with the vertical states
+//! stay exactly 0 whatever the vertical readings.
+//!
+//! **Memory**: an [`Entry3d`] holds a full 30 × 30 covariance (about 7.5 kB), so the
+//! 0.1 s DVL latency at T = 1 ms needs about 0.75 MB of history: fine in a simulator,
+//! too much for the 48 KiB probe (the vertical filter's strided history is not carried
+//! over).
+//!
 //! **State** (30, [`STATE_NAMES`]): η and ν over ground (m, rad, m/s, rad/s), the
 //! biases b_x, b_y, b_z, b_φ, b_θ, b_ψ, b_p, b_q, b_r of the channels that read a state
 //! plus a bias (random walks; the DVL's u, v, w have none, as in the vertical filter), and
