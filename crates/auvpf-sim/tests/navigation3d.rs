@@ -170,3 +170,34 @@ fn navigation_keys_in_3d_name_themselves() {
     );
     assert_eq!(key, "navigation.lateral");
 }
+
+/// The supervisor watches the navigator's staleness: a DVL without bottom lock from
+/// 30 to 33 s degrades the run when the raw channel's age does (the navigator's silence
+/// is at least the sensor's age), and the mode returns to nominal only once the
+/// navigator has accepted a DVL reading again (which arrives 0.1 s after it is taken).
+#[test]
+fn a_dvl_without_bottom_lock_degrades_through_the_navigator() {
+    let sup = |nav: &str| {
+        let s = scenario(
+            "fault-remus3d-dvl-bottom-lock-lost",
+            &[&format!("navigation.kind={nav}")],
+        );
+        run(&s, 1000).0.supervisor.expect("a supervised run")
+    };
+    let (raw, ekf) = (sup("none"), sup("ekf"));
+    println!(
+        "degraded at {:?} / {:?} s, nominal again at {} / {} s (raw / navigator)",
+        raw.degraded_t, ekf.degraded_t, raw.mode_t, ekf.mode_t
+    );
+    let degraded = ekf.degraded_t.expect("degraded");
+    assert!((30.0..31.2).contains(&degraded), "{degraded}");
+    assert!(degraded <= raw.degraded_t.unwrap());
+    assert_eq!((ekf.mode.as_str(), ekf.abort_t), ("nominal", None));
+    // Strictly later: the raw age clears when the reading is taken, the navigator's
+    // silence when it arrives and is accepted (the wiring, not only the sensor).
+    assert!(
+        ekf.mode_t > raw.mode_t && ekf.mode_t < 33.5,
+        "{}",
+        ekf.mode_t
+    );
+}
