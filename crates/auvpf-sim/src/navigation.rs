@@ -303,6 +303,14 @@ impl NavigationConfig {
             .map(|c| (latency(&channels[*c as usize]), c.name()))
             .max()
             .unwrap_or((0, "x"));
+        let history = self.history_length(worst, channel)?;
+        Ok((params, history))
+    }
+
+    /// The history length for readings at most `worst` samples late (`channel`'s, the
+    /// latest): `navigation.history`, or with 0 what they need; refused, naming the key,
+    /// when too short or too long. The vertical and the 3-D navigators' rule.
+    pub(crate) fn history_length(&self, worst: u32, channel: &str) -> Result<usize, ScenarioError> {
         let needed = if self.compensate_latency {
             worst + 1
         } else {
@@ -328,7 +336,7 @@ impl NavigationConfig {
                 format!("{history} samples exceed the limit of {MAX_HISTORY}"),
             ));
         }
-        Ok((params, history as usize))
+        Ok(history as usize)
     }
 }
 

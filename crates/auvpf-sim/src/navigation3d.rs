@@ -35,7 +35,7 @@
 use crate::error::ScenarioError;
 use crate::navigation::{
     LateralChannels, LateralMetrics, NavigationConfig, NavigationKind, NavigationMetrics,
-    PerChannel, MAX_HISTORY, NEES_AFTER,
+    PerChannel, NEES_AFTER,
 };
 use crate::sensors::{ChannelParams, Sensors3d};
 use auvpf_core::math::wrap_angle;
@@ -186,40 +186,19 @@ pub fn resolve(
         p.process[21..24].copy_from_slice(&[vp[13], lp.v_y, vp[14]]);
         p.initial[21..24].copy_from_slice(&[vi[13], li.v_y, vi[14]]);
     }
-    p.validate()
-        .map_err(|e| ScenarioError::invalid(lateral_key(e.key), e.to_string()))?;
+    p.validate().map_err(|e| {
+        let text = e.to_string();
+        let key = lateral_key(e.key);
+        // The message names the core's key: name the scenario's instead.
+        ScenarioError::invalid(&key, text.replace(e.key, &key))
+    })?;
     let latency = |c: &ChannelParams| (c.latency / sample_time).round() as u32;
     let (worst, channel) = Channel3d::ALL
         .iter()
         .map(|c| (latency(&channels[*c as usize]), c.name()))
         .max()
         .unwrap_or((0, "x"));
-    let needed = if config.compensate_latency {
-        worst + 1
-    } else {
-        1
-    };
-    let history = if config.history == 0 {
-        needed
-    } else {
-        config.history
-    };
-    if history < needed {
-        return Err(ScenarioError::invalid(
-            "navigation.history",
-            format!(
-                "{history} samples cannot hold the `sensors.{channel}` readings, which arrive \
-                 {worst} samples late: use at least {needed} (or 0 for that)"
-            ),
-        ));
-    }
-    if history > MAX_HISTORY {
-        return Err(ScenarioError::invalid(
-            "navigation.history",
-            format!("{history} samples exceed the limit of {MAX_HISTORY}"),
-        ));
-    }
-    Ok((p, history as usize))
+    Ok((p, config.history_length(worst, channel)?))
 }
 
 /// The state index of channel `c`'s bias in the core's state vector.
