@@ -288,7 +288,8 @@ impl Controller3d for Follower3d {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Observation3d {
     /// The measurement the controller reads (x y z m; φ θ ψ rad; u v w m/s; p q r rad/s):
-    /// the true state when the sensors are ideal.
+    /// the true state when the sensors are ideal, the navigator's estimate under
+    /// `[navigation]`.
     pub measured: Measurement3d,
     /// The 3-D guidance evaluated on it at ω_k: the errors x_e, y_e, z_e (m), the course
     /// errors v_e, χ_e and their LOS-relative ṽ_e = v_e − v_LOS, χ̃_e = χ_e − χ_LOS (rad)
@@ -406,7 +407,7 @@ impl ExternalRun3d {
         if self.status.terminated() {
             return None;
         }
-        let m = self.draw().m;
+        let m = self.draw().seen;
         Some(Observation3d {
             measured: m,
             guidance: self.ctrl.guidance_at(&m),

@@ -9,10 +9,16 @@
 //! loads, orbital motion and pressure head, [`SixDofOcean`]), the free surface (SPEC §14)
 //! and the |θ| > 80° refusal (SPEC §17). The paper's `[disturbance]` (SPEC §7: `case1`,
 //! `case2`; [`disturbance`]) acts on the surge, heave and pitch of the 6-DOF plant as on
-//! §10's REMUS (it has no sway, roll or yaw component; `eq35` is refused as on REMUS),
-//! and `ocean.surface = "float"` floats the 6-DOF hull ([`plant`],
-//! [`SixDofPlant::floating`]: the emerged spheroid's lost buoyancy). What it refuses,
-//! naming the key: `[navigation]` (there is no 3-D navigator).
+//! §10's REMUS (it has no sway, roll or yaw component; `eq35` is refused as on REMUS,
+//! naming the key), and `ocean.surface = "float"` floats the 6-DOF hull ([`plant`],
+//! [`SixDofPlant::floating`]: the emerged spheroid's lost buoyancy).
+//!
+//! Navigation (SPEC §15 in 3-D, [`InTheLoop3d`]): with `[navigation] kind = "ekf"` the
+//! controller and the supervisor get the 3-D navigator's estimate instead of the
+//! readings, the supervisor's channel ages include the navigator's staleness, and the
+//! trajectory ends with the navigator's columns (`x_nav` … `r_nav`, `P_*`, `nis_*`,
+//! `rejected_*`); `summary.json` gets the `navigation` section (the lateral channels in
+//! its `lateral`).
 //!
 //! Sensors (SPEC §11 on twelve channels, [`Sensors3d`]): `[sensors]` models x y z φ θ ψ u
 //! v w p q r (DVL: u v w; AHRS: φ θ ψ p q r; depth cell: z, in waves a pressure cell
@@ -45,6 +51,7 @@ use crate::disturbance::Disturbance;
 use crate::error::ScenarioError;
 use crate::faults::Faults;
 use crate::metrics::{ActuatorSample, MetricSample, Metrics3dAccumulator, MetricsAccumulator};
+use crate::navigation3d::InTheLoop3d;
 use crate::ocean::{Current, CurrentParams, WaveField, WaveLoads3d};
 use crate::paths::AnyPath3;
 use crate::plant::SixDofFailure;
@@ -62,6 +69,7 @@ use auvpf_core::controller3d::{
 use auvpf_core::frenet3::PathFrame;
 use auvpf_core::math::wrap_angle;
 use auvpf_core::path3::Path3;
+use auvpf_core::remus100_6dof::Remus100SixDof;
 use auvpf_core::signal::Signals;
 use auvpf_core::state3d::State3d;
 use auvpf_core::supervisor::{
@@ -304,6 +312,31 @@ fn true_errors(path: &AnyPath3, omega: f64, state: &State3d) -> [f64; 3] {
     [e.x_e, e.y_e, e.z_e]
 }
 
+/// The 3-D navigator of `s` between `sensors` (`None`: ideal) and the controller:
+/// `[navigation]` (off with `kind = "none"`).
+pub fn navigation(s: &Scenario, sensors: Option<&Sensors3d>) -> Result<InTheLoop3d, ScenarioError> {
+    InTheLoop3d::new(
+        &s.navigation,
+        s.sample_time,
+        &Remus100SixDof::PRESTERO,
+        &crate::navigation3d::channels(sensors),
+    )
+}
+
+/// The readings new at sample `k` for the navigator: each channel's arrival
+/// ([`Sensors3d::arrivals`]; every channel every sample without sensors), but none where
+/// a sensor fault made the channel's age (`ages`) exceed the sensor's own (`raw_ages`):
+/// a silenced channel delivers nothing new.
+fn new_readings(
+    sensors: Option<&Sensors3d>,
+    k: u64,
+    raw_ages: &[f64; 12],
+    ages: &[f64; 12],
+) -> [Option<u64>; 12] {
+    let arrivals = sensors.map_or([Some(k); 12], |se| se.arrivals(k));
+    core::array::from_fn(|i| arrivals[i].filter(|_| ages[i] <= raw_ages[i]))
+}
+
 /// The armed `[[faults]]` of a 3-D scenario (SPEC §16): every kind, the sensor kinds on
 /// any of the twelve channels.
 pub fn faults(s: &Scenario) -> Result<Option<Faults>, ScenarioError> {
@@ -457,16 +490,7 @@ pub(crate) fn check(s: &Scenario) -> Result<Vec<String>, ScenarioError> {
         &toml::Value::try_from(s).map_err(|e| ScenarioError::invalid("", e.to_string()))?,
     )?;
     crate::build::check_name(&s.name)?;
-    let refuse = |key: &str, what: &str| {
-        Err(ScenarioError::invalid(
-            key,
-            format!("{what} is not extended to 3-D yet (SPEC §17); remove it for remus100-6dof"),
-        ))
-    };
-    sensors(s)?;
-    if s.navigation.kind != crate::navigation::NavigationKind::None {
-        return refuse("navigation", "the navigation estimator");
-    }
+    navigation(s, sensors(s)?.as_ref())?;
     faults(s)?;
     Supervision3d::of(s)?;
     disturbance(s)?;
@@ -520,8 +544,10 @@ pub(crate) struct World3d {
     pub(crate) supervision: Option<Supervision3d>,
     sensors: Option<Sensors3d>,
     faulted_sensors: bool,
-    /// The path the true errors are taken on when the controller reads sensors (at its
-    /// virtual target).
+    /// The navigator between the readings and the controller (`[navigation]`).
+    pub(crate) navigation: InTheLoop3d,
+    /// The path the true errors are taken on when the controller reads sensors or the
+    /// navigator's estimate (at its virtual target).
     pub(crate) truth_path: Option<AnyPath3>,
     surface: FreeSurface,
     /// The true state at the coming sample (the last finite one after a failure).
@@ -529,12 +555,14 @@ pub(crate) struct World3d {
 }
 
 /// What sample k of a [`World3d`] shows the controller: the sea at the vehicle, the
-/// measurement and each channel's age, s.
+/// readings (`*_meas`) and each channel's age, s, and what the controller reads: the
+/// readings, or the navigator's estimate.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Sensed3d {
     pub(crate) sea: SixDofSea,
     pub(crate) m: Measurement3d,
     pub(crate) ages: [f64; 12],
+    pub(crate) seen: Measurement3d,
 }
 
 impl World3d {
@@ -543,8 +571,9 @@ impl World3d {
         let mut ocean = ocean(s)?;
         let faults = faults(s)?;
         let sensors = sensors(s)?;
+        let navigation = navigation(s, sensors.as_ref())?;
         let faulted_sensors = faults.as_ref().is_some_and(Faults::touches_sensors);
-        let truth_path = (sensors.is_some() || faulted_sensors)
+        let truth_path = (sensors.is_some() || faulted_sensors || navigation.is_on())
             .then(|| path(s))
             .transpose()?;
         if faults.as_ref().is_some_and(Faults::steps_current) {
@@ -559,15 +588,17 @@ impl World3d {
             supervision: Supervision3d::of(s)?,
             sensors,
             faulted_sensors,
+            navigation,
             truth_path,
             surface: FreeSurface::of(s),
             state: initial_state(s),
         })
     }
 
-    /// Whether the controller reads sensors (or faulted readings) rather than the truth.
+    /// Whether there are readings other than the truth (sensors, or faulted readings):
+    /// the `*_meas` columns.
     pub(crate) fn measured(&self) -> bool {
-        self.truth_path.is_some()
+        self.sensors.is_some() || self.faulted_sensors
     }
 
     /// The failure of a run that starts above the surface.
@@ -576,8 +607,9 @@ impl World3d {
             .broken(0.0, None, &self.state.vehicle.vertical())
     }
 
-    /// The sea at the vehicle at sample `k` (t = `t` s) with any current step, and what
-    /// the sensors and sensor faults make of the state.
+    /// The sea at the vehicle at sample `k` (t = `t` s) with any current step, what the
+    /// sensors and sensor faults make of the state, and the navigator's estimate from the
+    /// readings new at `k`.
     pub(crate) fn sense(&mut self, k: u64, t: f64) -> Sensed3d {
         let v = &self.state.vehicle;
         let mut sea = self.ocean.sample(k, t, v);
@@ -594,29 +626,44 @@ impl World3d {
             Some(se) => (se.measure_with_head(k, v, sea.pressure_head), se.ages(k)),
             None => (*v, [0.0; 12]),
         };
+        let raw_ages = ages;
         if self.faulted_sensors {
             if let Some(f) = self.faults.as_mut() {
                 f.sense_3d(t, &mut m, &mut ages);
             }
         }
-        Sensed3d { sea, m, ages }
+        let seen = if self.navigation.is_on() {
+            let new = new_readings(self.sensors.as_ref(), k, &raw_ages, &ages);
+            self.navigation.see(k, v, &m, &new)
+        } else {
+            m
+        };
+        Sensed3d { sea, m, ages, seen }
     }
 
     /// The controller's command for `sensed` at t s, after the supervisor (which may
-    /// tell `ctrl` to hold depth and heading) and the actuator faults.
+    /// tell `ctrl` to hold depth and heading; it judges the navigator's staleness too)
+    /// and the actuator faults; the navigator then predicts with the actuators as they
+    /// stand.
     pub(crate) fn govern<C: Controller3d + ?Sized>(
         &mut self,
         t: f64,
         sensed: &Sensed3d,
         ctrl: &mut C,
     ) -> Command3d {
-        let mut cmd = ctrl.step(&sensed.m);
+        let mut cmd = ctrl.step(&sensed.seen);
         if let Some(sv) = self.supervision.as_mut() {
-            let hold = sv.step(t, &sensed.m, &sensed.ages, &mut cmd, &self.state.vehicle);
+            let judged_ages = self.navigation.ages(&sensed.ages);
+            let hold = sv.step(t, &sensed.seen, &judged_ages, &mut cmd, &self.state.vehicle);
             ctrl.hold(hold);
         }
         if let Some(f) = self.faults.as_mut() {
             f.actuate_3d(t, &mut cmd.fins, &self.state.fins);
+        }
+        if self.navigation.is_on() {
+            // The propeller and fins as they stand (their feedback), not the commands:
+            // the actuators lag and rate-limit what the controller asks.
+            self.navigation.applied(&self.state.fins, &sensed.m);
         }
         cmd
     }
@@ -698,6 +745,8 @@ pub fn simulate_with<C: Controller3d + ?Sized, S: Sink>(
 ) -> Result<RunOutcome, RunError> {
     let mut world = World3d::of(s)?;
     let measured = world.measured();
+    let nav_on = world.navigation.is_on();
+    let truth_errors = world.truth_path.is_some();
     let at_errors = error_positions();
     let dt = s.sample_time;
     let every = every.max(1);
@@ -717,6 +766,9 @@ pub fn simulate_with<C: Controller3d + ?Sized, S: Sink>(
     }
     if world.supervision.is_some() {
         names.extend(SupervisorSignals::SIGNALS.iter().map(|sig| sig.name));
+    }
+    if nav_on {
+        names.extend(crate::navigation3d::columns());
     }
     sink.begin(&names)?;
     let limits = (s.vehicle.limits().f_u, s.vehicle.limits().f_q);
@@ -774,7 +826,7 @@ pub fn simulate_with<C: Controller3d + ?Sized, S: Sink>(
                 }
                 i += 1;
             });
-            if measured {
+            if truth_errors {
                 for (at, e) in at_errors.into_iter().zip([f.x_e, f.y_e, f.z_e]) {
                     values[at] = e;
                 }
@@ -794,6 +846,11 @@ pub fn simulate_with<C: Controller3d + ?Sized, S: Sink>(
                 let n = sv.telemetry().write(&mut v);
                 row.extend_from_slice(&v[..n]);
             }
+            if let Some(nav) = world.navigation.row() {
+                let mut v = [0.0; 48];
+                let n = nav.write(&mut v);
+                row.extend_from_slice(&v[..n]);
+            }
             sink.row(&row)?;
         }
         if k == n {
@@ -804,6 +861,7 @@ pub fn simulate_with<C: Controller3d + ?Sized, S: Sink>(
     sink.finish()?;
     let mut m = metrics.finish();
     m.three_d = Some(three.finish());
+    m.navigation = world.navigation.finish();
     Ok(RunOutcome {
         scenario: s.name.clone(),
         controller: ctrl.name(),

@@ -41,7 +41,8 @@ fn same(a: f64, b: f64) -> bool {
 }
 
 /// The three cases of the module's doc, 2 s each (the sea one reseeded as the gym does),
-/// and the paper's Case 2 disturbance on the 6-DOF plant (seeded noise drawn per step).
+/// the paper's Case 2 disturbance on the 6-DOF plant (seeded noise drawn per step), and
+/// the 3-D navigator between typical sensors and the controller.
 fn cases() -> Vec<(&'static str, Scenario)> {
     let mut sea = scenario("remus-lawnmower-sea", &["duration=2"]);
     external::reseed(&mut sea, 987_654_321);

@@ -297,7 +297,7 @@ mod tests {
             .filter(|s| s["three_d"] == true)
             .map(|s| s["name"].as_str().unwrap())
             .collect();
-        assert_eq!(flagged.len(), 8, "{flagged:?}");
+        assert_eq!(flagged.len(), 9, "{flagged:?}");
         for n in &flagged {
             let (s, _) = auvpf_sim::Scenario::load(&builtin::resolve(n).unwrap(), &[]).unwrap();
             assert!(auvpf_sim::three_d::is_3d(&s), "{n}");

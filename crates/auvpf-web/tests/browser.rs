@@ -628,7 +628,7 @@ fn the_playground_runs_the_real_simulator_in_chromium() {
         );
         assert_eq!(lane["rows"], rows, "{name}");
     }
-    assert_eq!(three_d, 8, "the picker's 3-D scenarios");
+    assert_eq!(three_d, 9, "the picker's 3-D scenarios");
 
     // 7. The switches, one after the other on `uncertain`: each adds its overrides, and
     // the run is the native one with them.
