@@ -298,7 +298,7 @@ pub struct Observation3d {
 }
 
 /// One 3-D scenario run with external commands, a sample at a time: the run's
-/// [`World3d`] (plant, sea, disturbance, sensors, faults, supervisor, surface) stepped as
+/// world (plant, sea, disturbance, sensors, navigator, faults, supervisor, surface) stepped as
 /// `auvpf run` steps it, around the follower of the [`Mode`].
 pub struct ExternalRun3d {
     ctrl: Follower3d,
