@@ -7,8 +7,9 @@
 //! command to apply. Its checks:
 //!
 //! - **Envelope** (abort): depth z outside [`depth_min`, `depth_max`] m, |θ| > `pitch_max`
-//!   rad, |ż| > `depth_rate_max` m/s with ż = −u sin θ + w cos θ (Eq. 1). A limit is only
-//!   checked on fresh channels (a stale reading proves nothing).
+//!   rad, |ż| > `depth_rate_max` m/s with ż = −u sin θ + w cos θ (Eq. 1; on a 3-D vehicle
+//!   ż = −u sθ + v cθ sφ + w cθ cφ, SPEC §17's zyx kinematics, [`Lateral`]). A limit is
+//!   only checked on fresh channels (a stale reading proves nothing).
 //! - **Stale channels**: a channel whose newest sample is older than `stale_timeout` s
 //!   degrades, older than `stale_abort` s aborts. The ages come from the raw sensor
 //!   timestamps, or from an estimator's staleness (SPEC §15) when there is one.
@@ -17,8 +18,8 @@
 //!   degrades.
 //! - **Frozen readings** (abort): a fresh depth or pitch reading that has not changed
 //!   while its rate, from the other channels, says it should have moved: |∫ż dt| above
-//!   `freeze_depth` m (ż from θ, u, w as above) or |∫q dt| above `freeze_pitch` rad since
-//!   the reading last changed. A stuck sensor keeps its timestamps fresh, so only its
+//!   `freeze_depth` m (ż from θ, u, w as above) or |∫θ̇ dt| above `freeze_pitch` rad
+//!   since the reading last changed (θ̇ = q; on a 3-D vehicle q cos φ − r sin φ). A stuck sensor keeps its timestamps fresh, so only its
 //!   disagreement with the kinematics betrays it.
 //! - A degraded mode that lasts `degraded_timeout` s aborts with its reason.
 //!
@@ -346,6 +347,37 @@ pub struct Inputs3d<'a> {
     pub rudder: Rudder,
     /// Age of the newest sample of the 3-D channels (y, φ, ψ, v, p, r), s: 0 when fresh.
     pub ages: &'a [f64; 6],
+    /// The lateral part of the same state, for ż and θ̇ in 3-D.
+    pub lateral: Lateral,
+}
+
+/// What the depth rate and the pitch rate of a 3-D vehicle take beyond the vertical
+/// plane's state (SPEC §17's zyx Euler kinematics): ż = −u sθ + v cθ sφ + w cθ cφ and
+/// θ̇ = q cφ − r sφ. Restricted to the vertical plane (all three 0) they are Eq. (1)'s.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Lateral {
+    /// Roll φ, rad.
+    pub phi: f64,
+    /// Sway v, m/s.
+    pub v: f64,
+    /// Yaw rate r, rad/s.
+    pub r: f64,
+}
+
+/// ż (m/s) and θ̇ (rad/s) of `s`: Eq. (1) in the vertical plane, with `lateral` the 3-D
+/// kinematics of [`Lateral`].
+fn rates(s: &State, lateral: Option<&Lateral>) -> (f64, f64) {
+    match lateral {
+        None => (crate::model::kinematics(s.theta, s.u, s.w).1, s.q),
+        Some(l) => {
+            let (st, ct) = crate::elementary::sin_cos(s.theta);
+            let (sp, cp) = crate::elementary::sin_cos(l.phi);
+            (
+                -s.u * st + l.v * ct * sp + s.w * ct * cp,
+                s.q * cp - l.r * sp,
+            )
+        }
+    }
 }
 
 /// The rudder command of a 3-D vehicle, checked with the rest of the command
@@ -541,10 +573,11 @@ impl Supervisor {
             (false, _) => None,
         };
         let saturated_for = self.saturated_since.map_or(0.0, |t0| i.t - t0);
-        self.watch_freeze(i, s);
+        let lateral = extra.map(|e| &e.lateral);
+        self.watch_freeze(i, s, lateral);
         if self.mode != Mode::Abort {
             let rudder_finite = rudder.is_none_or(Rudder::is_finite);
-            let (mode, reason) = match self.assess(i, ages_3d, s, saturated_for) {
+            let (mode, reason) = match self.assess(i, ages_3d, lateral, s, saturated_for) {
                 _ if !rudder_finite => (Mode::Abort, Reason::NonFinite),
                 assessed => assessed,
             };
@@ -591,12 +624,12 @@ impl Supervisor {
         }
     }
 
-    /// Integrates ż and q over the time each of the z and θ readings has stood still.
-    fn watch_freeze(&mut self, i: &Inputs<'_>, s: &State) {
+    /// Integrates ż and θ̇ over the time each of the z and θ readings has stood still.
+    fn watch_freeze(&mut self, i: &Inputs<'_>, s: &State, lateral: Option<&Lateral>) {
         let dt = self.last_t.map_or(0.0, |t0| i.t - t0);
         self.last_t = Some(i.t);
-        let (_, z_dot) = crate::model::kinematics(s.theta, s.u, s.w);
-        for (j, (value, rate)) in [(s.z, z_dot), (s.theta, s.q)].into_iter().enumerate() {
+        let (z_dot, theta_dot) = rates(s, lateral);
+        for (j, (value, rate)) in [(s.z, z_dot), (s.theta, theta_dot)].into_iter().enumerate() {
             if value == self.held[j] && dt > 0.0 {
                 self.missed[j] += rate * dt;
             } else {
@@ -611,6 +644,7 @@ impl Supervisor {
         &self,
         i: &Inputs<'_>,
         ages_3d: &[f64; 6],
+        lateral: Option<&Lateral>,
         s: &State,
         saturated_for: f64,
     ) -> (Mode, Reason) {
@@ -621,6 +655,10 @@ impl Supervisor {
             && c.actuators
                 .is_none_or(|a| a.n.is_finite() && a.delta.is_finite());
         let fresh = |ch: usize| i.ages[ch] <= p.stale_timeout;
+        // The 3-D channels a rate takes (φ 1, v 3, r 5 of y φ ψ v p r): always fresh in
+        // the vertical plane, where the rates do not read them.
+        let fresh_3d = |chs: &[usize]| chs.iter().all(|&ch| ages_3d[ch] <= p.stale_timeout);
+        let (z_dot, _) = rates(s, lateral);
         let values = s.values();
         let reading_finite = (0..6).all(|ch| !fresh(ch) || values[ch].is_finite());
         if !command_finite || !reading_finite || i.ages.iter().chain(ages_3d).any(|a| a.is_nan()) {
@@ -635,17 +673,15 @@ impl Supervisor {
         if fresh(2) && s.theta.abs() > p.pitch_max {
             return (Mode::Abort, Reason::Pitch);
         }
-        if fresh(2) && fresh(3) && fresh(4) {
-            let (_, z_dot) = crate::model::kinematics(s.theta, s.u, s.w);
-            if z_dot.abs() > p.depth_rate_max {
-                return (Mode::Abort, Reason::DepthRate);
-            }
+        let z_dot_fresh = fresh(2) && fresh(3) && fresh(4) && fresh_3d(&[1, 3]);
+        if z_dot_fresh && z_dot.abs() > p.depth_rate_max {
+            return (Mode::Abort, Reason::DepthRate);
         }
-        // Rates from fresh channels only: θ, u, w for ż; q for θ.
-        if fresh(1) && fresh(2) && fresh(3) && fresh(4) && self.missed[0].abs() > p.freeze_depth {
+        // Rates from fresh channels only: θ, u, w (φ, v) for ż; q (φ, r) for θ̇.
+        if fresh(1) && z_dot_fresh && self.missed[0].abs() > p.freeze_depth {
             return (Mode::Abort, Reason::Frozen(1));
         }
-        if fresh(2) && fresh(5) && self.missed[1].abs() > p.freeze_pitch {
+        if fresh(2) && fresh(5) && fresh_3d(&[1, 5]) && self.missed[1].abs() > p.freeze_pitch {
             return (Mode::Abort, Reason::Frozen(2));
         }
         // The stalest channel decides (the first of equal ages; the 3-D channels 6–11
@@ -929,8 +965,119 @@ mod tests {
             &Inputs3d {
                 rudder,
                 ages: &ages,
+                lateral: Lateral::default(),
             },
         )
+    }
+
+    /// One 3-D sample of the state `m` with the lateral part `lateral` and 3-D channel
+    /// ages `ages_3d`, a mild command.
+    fn rolled(
+        s: &mut Supervisor,
+        t: f64,
+        m: &State,
+        lateral: Lateral,
+        ages_3d: [f64; 6],
+    ) -> Decision {
+        let command = Command {
+            f_u: 10.0,
+            f_q: 1.0,
+            actuators: Some(ActuatorCommand {
+                n: 100.0,
+                delta: 0.01,
+            }),
+        };
+        let i = Inputs {
+            t,
+            measurement: m,
+            estimate: None,
+            ages: &FRESH,
+            command: &command,
+            limits: &FINS,
+        };
+        let x = Inputs3d {
+            rudder: RUDDER,
+            ages: &ages_3d,
+            lateral,
+        };
+        s.step_3d(&i, &x).0
+    }
+
+    const KNIFE_EDGE: Lateral = Lateral {
+        phi: core::f64::consts::FRAC_PI_2,
+        v: 0.0,
+        r: 0.0,
+    };
+
+    #[test]
+    fn in_3d_the_depth_rate_is_the_earth_frame_one_rolled_as_the_vehicle_is() {
+        let p = SupervisorParams::default();
+        // Rolled 90°, heave w points sideways: ż = w cθ cφ = 0, though Eq. (1) says w.
+        let sideways = State {
+            w: p.depth_rate_max + 0.5,
+            ..LEVEL
+        };
+        let d = rolled(&mut sup(), 0.0, &sideways, KNIFE_EDGE, [0.0; 6]);
+        assert_eq!((d.mode, d.reason), (Mode::Nominal, Reason::None));
+        let d = step(&mut sup(), 0.0, &sideways, FRESH, CMD);
+        assert_eq!((d.mode, d.reason), (Mode::Abort, Reason::DepthRate));
+        // And sway points down: ż = v cθ sφ = v.
+        let sway = Lateral {
+            v: p.depth_rate_max + 0.5,
+            ..KNIFE_EDGE
+        };
+        let d = rolled(&mut sup(), 0.0, &LEVEL, sway, [0.0; 6]);
+        assert_eq!((d.mode, d.reason), (Mode::Abort, Reason::DepthRate));
+        // Level (φ = 0, v = r = 0) the 3-D rate is Eq. (1)'s.
+        let level = rolled(&mut sup(), 0.0, &sideways, Lateral::default(), [0.0; 6]);
+        assert_eq!((level.mode, level.reason), (Mode::Abort, Reason::DepthRate));
+        // A stale roll channel proves nothing: the rate is not judged on it (the
+        // staleness itself degrades, by its own name).
+        let stale_roll = [0.0, p.stale_timeout + 0.1, 0.0, 0.0, 0.0, 0.0];
+        let d = rolled(&mut sup(), 0.0, &LEVEL, sway, stale_roll);
+        assert_eq!((d.mode, d.reason), (Mode::Degraded, Reason::Stale(7)));
+    }
+
+    #[test]
+    fn in_3d_a_held_pitch_reading_is_judged_by_the_pitch_rate_not_q() {
+        let p = SupervisorParams::default();
+        // Rolled 90° and pitching in body axes (q) the vehicle's θ does not move
+        // (θ̇ = q cφ − r sφ = 0): a pitch reading that stands still is right, for
+        // longer than |∫q dt| = freeze_pitch would allow.
+        let pitching = State { q: 0.1, ..LEVEL };
+        let span = 3.0 * p.freeze_pitch / pitching.q;
+        let (mut three_d, mut vertical) = (sup(), sup());
+        let (mut d3, mut dv) = (None, None);
+        for k in 0..=30 {
+            let t = span * k as f64 / 30.0;
+            d3 = Some(rolled(&mut three_d, t, &pitching, KNIFE_EDGE, [0.0; 6]));
+            dv = Some(step(&mut vertical, t, &pitching, FRESH, CMD));
+        }
+        assert_eq!(d3.unwrap().mode, Mode::Nominal);
+        assert_eq!(
+            (dv.unwrap().mode, dv.unwrap().reason),
+            (Mode::Abort, Reason::Frozen(2))
+        );
+        // The yaw rate does move θ when rolled: θ̇ = −r sφ.
+        let turning = Lateral {
+            r: -0.1,
+            ..KNIFE_EDGE
+        };
+        let mut s = sup();
+        let mut d = None;
+        for k in 0..=30 {
+            d = Some(rolled(
+                &mut s,
+                span * k as f64 / 30.0,
+                &LEVEL,
+                turning,
+                [0.0; 6],
+            ));
+        }
+        assert_eq!(
+            (d.unwrap().mode, d.unwrap().reason),
+            (Mode::Abort, Reason::Frozen(2))
+        );
     }
 
     #[test]
@@ -1247,7 +1394,7 @@ mod tests {
                         limits: &FINS,
                     };
                     let r = Rudder { delta_r: *delta_r, f_r: *f_r, delta_max: 0.2618 };
-                    let x = Inputs3d { rudder: r, ages: ages_3d };
+                    let x = Inputs3d { rudder: r, ages: ages_3d, lateral: Lateral::default() };
                     let d = a.step_3d(&i, &x);
                     let bits = |(d, r): &(Decision, f64)| (d.mode, d.reason, d.since.to_bits(),
                         d.command.f_u.to_bits(), d.command.f_q.to_bits(),

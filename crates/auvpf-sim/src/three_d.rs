@@ -73,7 +73,7 @@ use auvpf_core::remus100_6dof::Remus100SixDof;
 use auvpf_core::signal::Signals;
 use auvpf_core::state3d::State3d;
 use auvpf_core::supervisor::{
-    CommandLimits, Decision, Inputs, Inputs3d, Mode, Rudder, Supervisor, SupervisorSignals,
+    CommandLimits, Decision, Inputs, Inputs3d, Lateral, Mode, Rudder, Supervisor, SupervisorSignals,
 };
 
 /// Whether `s` is a 3-D scenario (its vehicle is the 6-DOF one).
@@ -410,6 +410,11 @@ pub fn supervise(
         &Inputs3d {
             rudder,
             ages: &[ages[1], ages[3], ages[5], ages[7], ages[9], ages[11]],
+            lateral: Lateral {
+                phi: m.phi,
+                v: m.v,
+                r: m.r,
+            },
         },
     );
     let a = d.command.actuators.unwrap_or_default();
