@@ -574,10 +574,11 @@ impl Supervisor {
         };
         let saturated_for = self.saturated_since.map_or(0.0, |t0| i.t - t0);
         let lateral = extra.map(|e| &e.lateral);
-        self.watch_freeze(i, s, lateral);
+        let (z_dot, theta_dot) = rates(s, lateral);
+        self.watch_freeze(i, s, z_dot, theta_dot);
         if self.mode != Mode::Abort {
             let rudder_finite = rudder.is_none_or(Rudder::is_finite);
-            let (mode, reason) = match self.assess(i, ages_3d, lateral, s, saturated_for) {
+            let (mode, reason) = match self.assess(i, ages_3d, z_dot, s, saturated_for) {
                 _ if !rudder_finite => (Mode::Abort, Reason::NonFinite),
                 assessed => assessed,
             };
@@ -624,11 +625,11 @@ impl Supervisor {
         }
     }
 
-    /// Integrates ż and θ̇ over the time each of the z and θ readings has stood still.
-    fn watch_freeze(&mut self, i: &Inputs<'_>, s: &State, lateral: Option<&Lateral>) {
+    /// Integrates ż and θ̇ (m/s, rad/s: [`rates`]) over the time each of the z and θ
+    /// readings has stood still.
+    fn watch_freeze(&mut self, i: &Inputs<'_>, s: &State, z_dot: f64, theta_dot: f64) {
         let dt = self.last_t.map_or(0.0, |t0| i.t - t0);
         self.last_t = Some(i.t);
-        let (z_dot, theta_dot) = rates(s, lateral);
         for (j, (value, rate)) in [(s.z, z_dot), (s.theta, theta_dot)].into_iter().enumerate() {
             if value == self.held[j] && dt > 0.0 {
                 self.missed[j] += rate * dt;
@@ -644,7 +645,7 @@ impl Supervisor {
         &self,
         i: &Inputs<'_>,
         ages_3d: &[f64; 6],
-        lateral: Option<&Lateral>,
+        z_dot: f64,
         s: &State,
         saturated_for: f64,
     ) -> (Mode, Reason) {
@@ -658,7 +659,6 @@ impl Supervisor {
         // The 3-D channels a rate takes (φ 1, v 3, r 5 of y φ ψ v p r): always fresh in
         // the vertical plane, where the rates do not read them.
         let fresh_3d = |chs: &[usize]| chs.iter().all(|&ch| ages_3d[ch] <= p.stale_timeout);
-        let (z_dot, _) = rates(s, lateral);
         let values = s.values();
         let reading_finite = (0..6).all(|ch| !fresh(ch) || values[ch].is_finite());
         if !command_finite || !reading_finite || i.ages.iter().chain(ages_3d).any(|a| a.is_nan()) {

@@ -615,6 +615,7 @@ impl World3d {
     /// The sea at the vehicle at sample `k` (t = `t` s) with any current step, what the
     /// sensors and sensor faults make of the state, and the navigator's estimate from the
     /// readings new at `k`.
+    #[inline]
     pub(crate) fn sense(&mut self, k: u64, t: f64) -> Sensed3d {
         let v = &self.state.vehicle;
         let mut sea = self.ocean.sample(k, t, v);
@@ -650,6 +651,7 @@ impl World3d {
     /// tell `ctrl` to hold depth and heading; it judges the navigator's staleness too)
     /// and the actuator faults; the navigator then predicts with the actuators as they
     /// stand.
+    #[inline]
     pub(crate) fn govern<C: Controller3d + ?Sized>(
         &mut self,
         t: f64,
@@ -675,6 +677,7 @@ impl World3d {
 
     /// `frame` with the true errors when the controller reads sensors (what the columns
     /// and metrics record), as it is otherwise.
+    #[inline]
     pub(crate) fn recorded(&self, mut frame: FrameSignals) -> FrameSignals {
         if let Some(p) = self.truth_path.as_ref() {
             [frame.x_e, frame.y_e, frame.z_e] = true_errors(p, frame.omega, &self.state.vehicle);
@@ -685,6 +688,7 @@ impl World3d {
     /// Integrates sample `k` (t s, step `dt` s) under `cmd` and the sensed sea to the
     /// next sample; returns the run's failure if it ends here (surfaced, |θ| > 80°,
     /// non-finite), which leaves the state the last finite one.
+    #[inline]
     pub(crate) fn advance(
         &mut self,
         k: u64,
