@@ -365,17 +365,25 @@ pub struct Lateral {
 }
 
 /// ż (m/s) and θ̇ (rad/s) of `s`: Eq. (1) in the vertical plane, with `lateral` the 3-D
-/// kinematics of [`Lateral`].
+/// kinematics η̇ = J(η)ν of [`crate::euler`] (ż the rotation's third row, θ̇ of
+/// T(Θ)); neither depends on the heading, so ψ = 0 stands in for it.
 fn rates(s: &State, lateral: Option<&Lateral>) -> (f64, f64) {
     match lateral {
         None => (crate::model::kinematics(s.theta, s.u, s.w).1, s.q),
         Some(l) => {
-            let (st, ct) = crate::elementary::sin_cos(s.theta);
-            let (sp, cp) = crate::elementary::sin_cos(l.phi);
-            (
-                -s.u * st + l.v * ct * sp + s.w * ct * cp,
-                s.q * cp - l.r * sp,
-            )
+            let (s_phi, c_phi) = crate::elementary::sin_cos(l.phi);
+            let (s_theta, c_theta) = crate::elementary::sin_cos(s.theta);
+            let trig = crate::euler::EulerTrig {
+                s_phi,
+                c_phi,
+                s_theta,
+                c_theta,
+                s_psi: 0.0,
+                c_psi: 1.0,
+            };
+            let [_, _, z_dot] = trig.to_earth([s.u, l.v, s.w]);
+            let [_, theta_dot, _] = trig.angle_rates(0.0, s.q, l.r);
+            (z_dot, theta_dot)
         }
     }
 }
