@@ -55,11 +55,15 @@ impl Disturbance {
     /// [`Disturbance::accel_at`] for any state at that time.
     #[inline]
     pub fn at(&self, t: f64) -> DisturbanceTime {
-        let eq35_f = match self {
-            Disturbance::Eq35 { .. } => eq35_profile(t),
-            _ => 0.0,
-        };
-        DisturbanceTime { t, eq35_f }
+        struct At(f64);
+        impl ForKind for At {
+            type Out = DisturbanceTime;
+            #[inline(always)]
+            fn run<K: Kind>(self, kind: K) -> DisturbanceTime {
+                kind.at(self.0)
+            }
+        }
+        self.with_kind(At(t))
     }
 
     /// [`Disturbance::accel`] at `time` = [`Disturbance::at`]`(t)`, for a caller that
@@ -73,13 +77,148 @@ impl Disturbance {
         sin_cos_theta: (f64, f64),
         n: &SampleNoise,
     ) -> Accel {
-        match self {
-            Disturbance::None => Accel::default(),
-            Disturbance::Eq35 { nominal, plant } => {
-                eq35(time.eq35_f, sin_cos_theta, nominal, plant)
+        struct AccelAt<'a>(
+            &'a DisturbanceTime,
+            &'a BodyState,
+            (f64, f64),
+            &'a SampleNoise,
+        );
+        impl ForKind for AccelAt<'_> {
+            type Out = Accel;
+            #[inline(always)]
+            fn run<K: Kind>(self, kind: K) -> Accel {
+                kind.accel_at(self.0, self.1, self.2, self.3)
             }
-            Disturbance::Case1 => case1(time.t, s),
-            Disturbance::Case2 { .. } => case2(time.t, s, n),
+        }
+        self.with_kind(AccelAt(time, s, sin_cos_theta, n))
+    }
+}
+
+/// One disturbance kind known at compile time: what [`Disturbance::at`] and
+/// [`Disturbance::accel_at`] do for that kind, without their `match`. A plant that
+/// integrates a whole sample takes the kind once ([`Disturbance::with_kind`]) and is
+/// compiled once per kind, so its RK4 stages call the kind's arithmetic directly (the
+/// match on the kind at every stage kept the stage out of line, its operands through
+/// memory). The arithmetic is the same functions' ([`eq35`], [`case1`], [`case2`]):
+/// every result is the same bits.
+pub(crate) trait Kind: Copy {
+    /// [`Disturbance::at`] for this kind.
+    fn at(&self, t: f64) -> DisturbanceTime;
+    /// [`Disturbance::accel_at`] for this kind.
+    fn accel_at(
+        &self,
+        time: &DisturbanceTime,
+        s: &BodyState,
+        sin_cos_theta: (f64, f64),
+        n: &SampleNoise,
+    ) -> Accel;
+}
+
+/// What runs once per [`Kind`]: [`Disturbance::with_kind`] calls [`ForKind::run`] with
+/// the disturbance's kind.
+pub(crate) trait ForKind {
+    /// What the run returns.
+    type Out;
+    /// Runs with the kind `kind`.
+    fn run<K: Kind>(self, kind: K) -> Self::Out;
+}
+
+/// [`Disturbance::None`] as a [`Kind`].
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct NoneKind;
+
+/// [`Disturbance::Eq35`] as a [`Kind`]: the nominal and the true parameters.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Eq35Kind<'a>(&'a VehicleParams, &'a VehicleParams);
+
+/// [`Disturbance::Case1`] as a [`Kind`].
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Case1Kind;
+
+/// [`Disturbance::Case2`] as a [`Kind`] (the sample's noise comes with each call).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Case2Kind;
+
+impl Kind for NoneKind {
+    #[inline(always)]
+    fn at(&self, t: f64) -> DisturbanceTime {
+        DisturbanceTime { t, eq35_f: 0.0 }
+    }
+    #[inline(always)]
+    fn accel_at(
+        &self,
+        _: &DisturbanceTime,
+        _: &BodyState,
+        _: (f64, f64),
+        _: &SampleNoise,
+    ) -> Accel {
+        Accel::default()
+    }
+}
+
+impl Kind for Eq35Kind<'_> {
+    #[inline(always)]
+    fn at(&self, t: f64) -> DisturbanceTime {
+        DisturbanceTime {
+            t,
+            eq35_f: eq35_profile(t),
+        }
+    }
+    #[inline(always)]
+    fn accel_at(
+        &self,
+        time: &DisturbanceTime,
+        _: &BodyState,
+        sin_cos_theta: (f64, f64),
+        _: &SampleNoise,
+    ) -> Accel {
+        eq35(time.eq35_f, sin_cos_theta, self.0, self.1)
+    }
+}
+
+impl Kind for Case1Kind {
+    #[inline(always)]
+    fn at(&self, t: f64) -> DisturbanceTime {
+        DisturbanceTime { t, eq35_f: 0.0 }
+    }
+    #[inline(always)]
+    fn accel_at(
+        &self,
+        time: &DisturbanceTime,
+        s: &BodyState,
+        _: (f64, f64),
+        _: &SampleNoise,
+    ) -> Accel {
+        case1(time.t, s)
+    }
+}
+
+impl Kind for Case2Kind {
+    #[inline(always)]
+    fn at(&self, t: f64) -> DisturbanceTime {
+        DisturbanceTime { t, eq35_f: 0.0 }
+    }
+    #[inline(always)]
+    fn accel_at(
+        &self,
+        time: &DisturbanceTime,
+        s: &BodyState,
+        _: (f64, f64),
+        n: &SampleNoise,
+    ) -> Accel {
+        case2(time.t, s, n)
+    }
+}
+
+impl Disturbance {
+    /// Runs `v` with this disturbance's [`Kind`] (one `match` for a whole sample).
+    #[inline(always)]
+    pub(crate) fn with_kind<V: ForKind>(&self, v: V) -> V::Out {
+        match self {
+            Disturbance::None => v.run(NoneKind),
+            Disturbance::Eq35 { nominal, plant } => v.run(Eq35Kind(nominal, plant)),
+            Disturbance::Case1 => v.run(Case1Kind),
+            Disturbance::Case2 { .. } => v.run(Case2Kind),
         }
     }
 }

@@ -3,7 +3,7 @@
 //! stays bit for bit what it was.
 
 use super::state::{Actuators, PlantState, PlantStep, TrueUncertainty};
-use crate::disturbance::{Disturbance, DisturbanceTime, SampleNoise};
+use crate::disturbance::{DisturbanceTime, Kind, SampleNoise};
 use crate::rk4;
 use auvpf_core::allocation::FinPropellerParams;
 use auvpf_core::math::sin_cos;
@@ -12,16 +12,16 @@ use auvpf_core::remus100::Remus100Dynamics;
 use auvpf_core::state::State;
 
 /// The paper's vehicle during one sample: Eq. (1)–(2) with the true parameters plus the
-/// disturbance, inputs held.
-pub(super) struct Paper<'a> {
+/// disturbance of kind `K`, inputs held (compiled once per kind: see [`Kind`]).
+pub(super) struct Paper<'a, K> {
     pub(super) dynamics: &'a Dynamics,
-    pub(super) disturbance: &'a Disturbance,
+    pub(super) disturbance: K,
     pub(super) noise: &'a SampleNoise,
     pub(super) sample_time: f64,
     pub(super) substeps: u32,
 }
 
-impl Paper<'_> {
+impl<K: Kind> Paper<'_, K> {
     #[inline]
     pub(super) fn step(
         &self,
@@ -122,17 +122,18 @@ impl Paper<'_> {
 }
 
 /// The REMUS 100 during one sample: its state y = (x, z, θ, u, w, q, n, δ) follows
-/// ẏ = (R(θ)(u, w), q, M⁻¹τ + disturbance, ṅ, δ̇) with the actuator commands held.
-pub(super) struct Remus<'a> {
+/// ẏ = (R(θ)(u, w), q, M⁻¹τ + disturbance, ṅ, δ̇) with the actuator commands held,
+/// the disturbance of kind `K` (compiled once per kind: see [`Kind`]).
+pub(super) struct Remus<'a, K> {
     pub(super) dynamics: &'a Remus100Dynamics,
     pub(super) actuators: &'a FinPropellerParams,
     /// (n_cmd rad/s, δ_cmd rad), held over the sample.
     pub(super) command: (f64, f64),
-    pub(super) disturbance: &'a Disturbance,
+    pub(super) disturbance: K,
     pub(super) noise: &'a SampleNoise,
 }
 
-impl Remus<'_> {
+impl<K: Kind> Remus<'_, K> {
     #[inline]
     fn derivative(&self, time: &DisturbanceTime, y: &[f64; 8]) -> [f64; 8] {
         let [_, _, theta, u, w, q, n, delta] = *y;

@@ -24,7 +24,7 @@ pub use state::{
 };
 
 use crate::actuators::Actuators as ForceLags;
-use crate::disturbance::Disturbance;
+use crate::disturbance::{Disturbance, ForKind, Kind, SampleNoise};
 use crate::ocean::{Current, HullGeometry, SurfaceMode, WaveField};
 use auvpf_core::allocation::FinPropellerParams;
 use auvpf_core::controller::Command;
@@ -228,32 +228,19 @@ impl Plant {
     ) -> PlantStep {
         let t = k as f64 * self.sample_time;
         let noise = self.disturbance.draw_noise();
-        let f = (applied.f_u, applied.f_q);
         if self.calm {
-            return match &self.vehicle {
-                Vehicle::Paper { dynamics, .. } => calm::Paper {
-                    dynamics,
-                    disturbance: &self.disturbance,
-                    noise: &noise,
-                    sample_time: self.sample_time,
-                    substeps: self.substeps,
-                }
-                .step(t, s, f, nominal),
-                Vehicle::Remus100 {
-                    dynamics,
-                    actuators,
-                } => {
-                    let command = applied.actuators.unwrap_or_default();
-                    calm::Remus {
-                        dynamics,
-                        actuators,
-                        command: (command.n, command.delta),
-                        disturbance: &self.disturbance,
-                        noise: &noise,
-                    }
-                    .step(t, s, f, nominal, self.sample_time, self.substeps)
-                }
-            };
+            // One match on the disturbance's kind for the whole sample: the step is
+            // compiled once per kind (`disturbance::Kind`).
+            return self.disturbance.with_kind(CalmStep {
+                vehicle: &self.vehicle,
+                noise: &noise,
+                sample_time: self.sample_time,
+                substeps: self.substeps,
+                t,
+                s,
+                applied,
+                nominal,
+            });
         }
         let v = &s.vehicle;
         let (waves, orbital) = match self.sea.waves.as_mut() {
@@ -291,6 +278,58 @@ impl Plant {
             float: self.float.map(|axes| (axes, buoyancy)),
         }
         .step(t, s, nominal, self.sample_time, self.substeps)
+    }
+}
+
+/// One calm-sea sample of [`Plant::step`], run with the disturbance's kind.
+struct CalmStep<'a> {
+    vehicle: &'a Vehicle,
+    noise: &'a SampleNoise,
+    sample_time: f64,
+    substeps: u32,
+    t: f64,
+    s: &'a PlantState,
+    applied: &'a Command,
+    nominal: &'a Dynamics,
+}
+
+impl ForKind for CalmStep<'_> {
+    type Out = PlantStep;
+
+    #[inline(always)]
+    fn run<K: Kind>(self, disturbance: K) -> PlantStep {
+        let f = (self.applied.f_u, self.applied.f_q);
+        match self.vehicle {
+            Vehicle::Paper { dynamics, .. } => calm::Paper {
+                dynamics,
+                disturbance,
+                noise: self.noise,
+                sample_time: self.sample_time,
+                substeps: self.substeps,
+            }
+            .step(self.t, self.s, f, self.nominal),
+            Vehicle::Remus100 {
+                dynamics,
+                actuators,
+            } => {
+                let command = self.applied.actuators.unwrap_or_default();
+                calm::Remus {
+                    dynamics,
+                    actuators,
+                    command: (command.n, command.delta),
+                    disturbance,
+                    noise: self.noise,
+                }
+                .step(
+                    self.t,
+                    self.s,
+                    f,
+                    self.nominal,
+                    self.sample_time,
+                    self.substeps,
+                )
+            }
+        }
     }
 }
 
