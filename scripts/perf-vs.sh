@@ -11,7 +11,9 @@
 #    pairs (default 9): CPU time (user + sys) from wait4, and wall time for the sweep;
 #    prints the median of each and the median and quartiles of the per-pair ratios:
 #    - `auvpf run uncertain --set duration=1500` (1.5·10⁶ samples, Part II off), tree
-#      against OLD and against the floor's `fused 10` (10 × 150 001 samples, one process);
+#      against OLD, against the floor's `fused 10` (10 × 150 001 samples, one process) and
+#      against the floor's `fused 1 duration=1500` (the same 1.5·10⁶ samples: like for
+#      like), and the floor's `simulate 1 duration=1500` against that;
 #    - a single 150-s `auvpf run uncertain`, tree against OLD, and against the floor's
 #      `fused 1`; the floor's `simulate 1` (the same run through `run::simulate`, no CLI,
 #      no files) against `fused 1`, and amortised, `simulate 10` against `fused 10`;
@@ -107,6 +109,14 @@ pair(f"`run uncertain --set duration=1500`: tree / {old}",
      run(new_bin, "uncertain", "n", *long), run(old_bin, "uncertain", "o", *long))
 pair("`run uncertain --set duration=1500`: tree / floor (`fused 10`)",
      run(new_bin, "uncertain", "n", *long), [floor, "fused", "10"])
+# The same samples on both sides: a 1500-s run spends most of its time on the converged
+# straight path, where the floor's transcendentals are cheaper per sample (tanh of a large
+# argument skips expm1) than over `fused 10`'s ten 150-s transients, so the row above
+# understates the frame's share; these two compare like with like.
+pair("`run uncertain --set duration=1500`: tree / floor (`fused 1 duration=1500`)",
+     run(new_bin, "uncertain", "n", *long), [floor, "fused", "1", "duration=1500"])
+pair("amortised, like for like: `simulate 1 duration=1500` / `fused 1 duration=1500`",
+     [floor, "simulate", "1", "duration=1500"], [floor, "fused", "1", "duration=1500"])
 pair(f"`run uncertain` (150 s): tree / {old}",
      run(new_bin, "uncertain", "n"), run(old_bin, "uncertain", "o"))
 pair("`run uncertain` (150 s): tree / floor (`fused 1`)",
