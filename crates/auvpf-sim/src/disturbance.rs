@@ -55,15 +55,11 @@ impl Disturbance {
     /// [`Disturbance::accel_at`] for any state at that time.
     #[inline]
     pub fn at(&self, t: f64) -> DisturbanceTime {
-        struct At(f64);
-        impl ForKind for At {
-            type Out = DisturbanceTime;
-            #[inline(always)]
-            fn run<K: Kind>(self, kind: K) -> DisturbanceTime {
-                kind.at(self.0)
-            }
-        }
-        self.with_kind(At(t))
+        let eq35_f = match self {
+            Disturbance::Eq35 { .. } => eq35_profile(t),
+            _ => 0.0,
+        };
+        DisturbanceTime { t, eq35_f }
     }
 
     /// [`Disturbance::accel`] at `time` = [`Disturbance::at`]`(t)`, for a caller that
@@ -77,20 +73,14 @@ impl Disturbance {
         sin_cos_theta: (f64, f64),
         n: &SampleNoise,
     ) -> Accel {
-        struct AccelAt<'a>(
-            &'a DisturbanceTime,
-            &'a BodyState,
-            (f64, f64),
-            &'a SampleNoise,
-        );
-        impl ForKind for AccelAt<'_> {
-            type Out = Accel;
-            #[inline(always)]
-            fn run<K: Kind>(self, kind: K) -> Accel {
-                kind.accel_at(self.0, self.1, self.2, self.3)
+        match self {
+            Disturbance::None => Accel::default(),
+            Disturbance::Eq35 { nominal, plant } => {
+                eq35(time.eq35_f, sin_cos_theta, nominal, plant)
             }
+            Disturbance::Case1 => case1(time.t, s),
+            Disturbance::Case2 { .. } => case2(time.t, s, n),
         }
-        self.with_kind(AccelAt(time, s, sin_cos_theta, n))
     }
 }
 
@@ -347,6 +337,55 @@ mod tests {
         let sd = (all.iter().map(|x| x * x).sum::<f64>() / all.len() as f64).sqrt();
         assert!((sd - CASE2_SIGMA).abs() < 0.0005, "{sd}");
         assert_eq!(Disturbance::Case1.draw_noise(), [0.0; 6]);
+    }
+
+    /// Each [`Kind`] (what the calm plant's step is compiled with) gives exactly the
+    /// bits of the dynamic [`Disturbance::at`] and [`Disturbance::accel_at`] (what the
+    /// sea and 6-DOF plants call), on both sides of the 75-s switch, with noise.
+    #[test]
+    fn each_kind_is_the_dynamic_disturbance_bit_for_bit() {
+        struct Check<'a> {
+            d: &'a Disturbance,
+        }
+        impl ForKind for Check<'_> {
+            type Out = usize;
+            fn run<K: Kind>(self, kind: K) -> usize {
+                let mut checked = 0;
+                let noise = [0.004, -0.002, 0.011, 0.0, -0.007, 0.003];
+                for t in [0.0, 0.005, 12.34, 74.995, 75.0, 80.0, 149.99] {
+                    let (a, b) = (self.d.at(t), kind.at(t));
+                    assert_eq!(a.t.to_bits(), b.t.to_bits());
+                    assert_eq!(a.eq35_f.to_bits(), b.eq35_f.to_bits(), "t = {t}");
+                    for (theta, u, w, q) in [(0.0, 0.0, 0.0, 0.0), (-0.3, 2.0, 0.1, 0.02)] {
+                        let s = BodyState { theta, u, w, q };
+                        let trig = auvpf_core::math::sin_cos(theta);
+                        let (x, y) = (
+                            self.d.accel_at(&a, &s, trig, &noise),
+                            kind.accel_at(&b, &s, trig, &noise),
+                        );
+                        for (x, y) in [(x.u, y.u), (x.w, y.w), (x.q, y.q)] {
+                            assert_eq!(x.to_bits(), y.to_bits(), "{:?} t = {t}", self.d);
+                        }
+                        checked += 1;
+                    }
+                }
+                checked
+            }
+        }
+        let nom = VehicleParams::table2();
+        let mut plant = nom;
+        plant.m22 *= 1.2;
+        for d in [
+            Disturbance::None,
+            Disturbance::Eq35 {
+                nominal: nom,
+                plant,
+            },
+            Disturbance::Case1,
+            Disturbance::Case2 { rng: Rng::seed(1) },
+        ] {
+            assert_eq!(d.with_kind(Check { d: &d }), 14);
+        }
     }
 
     #[test]
