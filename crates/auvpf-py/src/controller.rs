@@ -192,7 +192,8 @@ impl PyController {
             Law::Vertical(build::controller(&s.inner).map_err(|e| from_scenario(py, &e))?)
         };
         let navigator = match s.inner.navigation.kind {
-            NavigationKind::None => None,
+            // `truth` is the simulator's floor: no navigator to own.
+            NavigationKind::None | NavigationKind::Truth => None,
             NavigationKind::Ekf => {
                 let nav = of_scenario(&s.inner).map_err(|e| from_scenario(py, &e))?;
                 Some(Py::new(py, PyNavigator { inner: nav })?)

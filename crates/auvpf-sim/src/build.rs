@@ -138,6 +138,7 @@ pub fn navigation_sea<'a>(s: &'a Scenario, sensors: &Sensors) -> crate::navigati
         pressure_depth: sensors.reads_pressure(),
         depth: s.initial.z,
         speed: s.initial.u,
+        hull: s.vehicle.geometry(),
     }
 }
 

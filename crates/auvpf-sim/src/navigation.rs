@@ -7,6 +7,21 @@
 //! its age), unless `compensate_latency = false`, which fuses it as if it were current
 //! (to measure what the compensation is worth).
 //!
+//! `"truth"` is the floor an estimator is measured against (issue 23 item 4): the
+//! controller gets the simulator's true state every sample, whatever `[sensors]` say,
+//! and under waves whose orbital flow reaches the plant (`ocean.waves.kinematics`),
+//! with `waves.low_frequency = true` and `waves.mode` not `"off"`, the true
+//! **low-frequency** motion, the quantity the EKF's wave filtering estimates
+//! ([`Navigator`]'s output): depth z + h with h the pressure head of the sea's wave
+//! field at the hull centre (SPEC §14, [`crate::ocean::WaveKinematics::pressure_head`])
+//! and (u, w) − Rᵀ(θ)(v_x, v_z) with (v_x, v_z) that field's orbital velocity there. The
+//! field is the plant's own realisation ([`WaveField::new`] from the same `[ocean.waves]`
+//! and hull, sampled at the same samples and points), so h is what a pressure cell
+//! without noise reads and the velocity is the one the plant's hydrodynamics subtract.
+//! Its columns are the `*_nav` of what the controller gets, `P_*` 0 (known exactly),
+//! `nis_*` NaN and `rejected_*` 0 (no reading is fused); it has no `navigation`
+//! metrics (no estimator runs). The EKF's other keys are not used.
+//!
 //! **Keys that describe a sensor default to 0, meaning "from `[sensors]`"**: the
 //! measurement noise `noise.<ch>` (√(σ² + quantum²/12) of the channel, noise_scale
 //! included, at least [`NOISE_FLOOR`]), the bias random walks `process.b_<ch>` (the
@@ -26,7 +41,7 @@
 use crate::elementary;
 use crate::error::ScenarioError;
 use crate::named::{self, Named};
-use crate::ocean::{WaveParams, WaveSpectrum, GRAVITY};
+use crate::ocean::{earth_to_body, HullGeometry, WaveField, WaveParams, WaveSpectrum, GRAVITY};
 use crate::sensors::{ChannelParams, Sensors};
 use auvpf_core::controller::Command;
 use auvpf_core::math::wrap_angle;
@@ -56,16 +71,24 @@ pub enum NavigationKind {
     None,
     /// The multi-rate EKF's estimate every sample.
     Ekf,
+    /// The true state (under waves with `waves.low_frequency`, the true low-frequency
+    /// motion): the floor an estimator is measured against (module doc).
+    Truth,
 }
 
 impl Named for NavigationKind {
     const WHAT: &'static str = "navigation kind";
-    const ALL: &'static [Self] = &[NavigationKind::None, NavigationKind::Ekf];
+    const ALL: &'static [Self] = &[
+        NavigationKind::None,
+        NavigationKind::Ekf,
+        NavigationKind::Truth,
+    ];
 
     fn name(&self) -> &'static str {
         match self {
             NavigationKind::None => "none",
             NavigationKind::Ekf => "ekf",
+            NavigationKind::Truth => "truth",
         }
     }
 }
@@ -75,7 +98,7 @@ named::serde_by_name!(NavigationKind);
 /// `[navigation]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct NavigationConfig {
-    /// `none` or `ekf`.
+    /// `none`, `ekf` or `truth`.
     pub kind: NavigationKind,
     /// History length, samples (`navigation.history`; 0: the largest latency + 1).
     pub history: u32,
@@ -131,6 +154,8 @@ pub struct Sea<'a> {
     pub depth: f64,
     /// The initial surge speed, m/s (`initial.u`: `navigation.waves.speed = 0`).
     pub speed: f64,
+    /// The vehicle's hull (`kind = "truth"` realises the plant's wave field on it).
+    pub hull: &'a HullGeometry,
 }
 
 /// The sea's figures for the wave model at one depth and speed (see [`WaveModel`]):
@@ -352,6 +377,8 @@ fn reading_sd(p: &ChannelParams) -> f64 {
 #[derive(Debug)]
 pub struct InTheLoop {
     nav: Option<Navigator<Vec<Entry>>>,
+    /// `kind = "truth"`.
+    truth: Option<Truth>,
     compensate: bool,
     sample_time: f64,
     stats: Stats,
@@ -382,15 +409,20 @@ impl InTheLoop {
                  needs vehicle.preset = \"remus100-6dof\")",
             ));
         }
-        let nav = match config.kind {
-            NavigationKind::None => None,
+        let (nav, truth) = match config.kind {
+            NavigationKind::None => (None, None),
             NavigationKind::Ekf => {
                 let (params, history) = config.resolve(sample_time, vehicle, sensors, sea)?;
-                Some(Navigator::new(params, vec![Entry::EMPTY; history])?)
+                (
+                    Some(Navigator::new(params, vec![Entry::EMPTY; history])?),
+                    None,
+                )
             }
+            NavigationKind::Truth => (None, Some(Truth::new(config, sample_time, sea)?)),
         };
         Ok(Self {
             nav,
+            truth,
             compensate: config.compensate_latency,
             sample_time,
             stats: Stats::default(),
@@ -398,15 +430,27 @@ impl InTheLoop {
         })
     }
 
-    /// Whether the estimator runs.
+    /// Whether the controller gets something other than the readings (the estimator
+    /// runs, or `kind = "truth"`).
     pub fn is_on(&self) -> bool {
-        self.nav.is_some()
+        self.nav.is_some() || self.truth.is_some()
+    }
+
+    /// Whether `kind = "truth"` gives the controller the low-frequency motion (the
+    /// waves' orbital flow reaches the plant and `waves.low_frequency` is on).
+    pub fn truth_is_low_frequency(&self) -> bool {
+        self.truth.as_ref().is_some_and(|t| t.waves.is_some())
     }
 
     /// What the controller gets at sample `k`: the sensors' `measured` state, or the
     /// estimate after fusing the readings that arrived (`sensors.arrivals()`). `truth`
     /// only feeds the statistics.
     pub fn see(&mut self, k: u64, truth: &State, measured: &State, sensors: &Sensors) -> State {
+        if let Some(t) = &mut self.truth {
+            let seen = t.see(k, truth);
+            self.row = Truth::row(&seen);
+            return seen;
+        }
         let Some(nav) = &mut self.nav else {
             return *measured;
         };
@@ -455,13 +499,74 @@ impl InTheLoop {
 
     /// The signals ([`columns`]) at the last [`InTheLoop::see`], navigation on.
     pub fn row(&self) -> Option<&NavSignals> {
-        self.nav.as_ref().map(|_| &self.row)
+        self.is_on().then_some(&self.row)
     }
 
     /// The navigation metrics of the run, when the estimator ran.
     pub fn finish(&self) -> Option<NavigationMetrics> {
         let t = self.nav.as_ref()?.telemetry();
         Some(self.stats.finish(t))
+    }
+}
+
+/// `kind = "truth"`: the true state, or under waves the true low-frequency motion
+/// (module doc).
+#[derive(Debug)]
+struct Truth {
+    /// The plant's wave field, when the controller gets the low-frequency motion.
+    waves: Option<WaveField>,
+}
+
+impl Truth {
+    fn new(config: &NavigationConfig, sample_time: f64, sea: &Sea) -> Result<Self, ScenarioError> {
+        let m = &config.filter.waves;
+        let low_frequency = m.low_frequency
+            && m.mode != WaveMode::Off
+            && !sea.waves.is_calm()
+            && sea.waves.kinematics;
+        let waves = if low_frequency {
+            Some(WaveField::new(sea.waves, sea.hull, sample_time)?)
+        } else {
+            None
+        };
+        Ok(Self { waves })
+    }
+
+    /// What the controller gets at sample `k` for the true state `truth`.
+    #[inline]
+    fn see(&mut self, k: u64, truth: &State) -> State {
+        let Some(field) = &mut self.waves else {
+            return *truth;
+        };
+        // The plant's own call for this sample and point (`Plant::step`): the same bits.
+        let flow = field.sample_vertical_plane(k, truth.x, truth.z).kinematics;
+        let (vx, vz) = flow.velocity_xz();
+        let (ub, wb) = earth_to_body(elementary::sin_cos(truth.theta), (vx, vz));
+        State {
+            z: truth.z + flow.pressure_head,
+            u: truth.u - ub,
+            w: truth.w - wb,
+            ..*truth
+        }
+    }
+
+    /// The columns: what the controller gets, known exactly, no reading fused.
+    fn row(seen: &State) -> NavSignals {
+        NavSignals {
+            x_nav: seen.x,
+            z_nav: seen.z,
+            theta_nav: seen.theta,
+            u_nav: seen.u,
+            w_nav: seen.w,
+            q_nav: seen.q,
+            nis_x: f64::NAN,
+            nis_z: f64::NAN,
+            nis_theta: f64::NAN,
+            nis_u: f64::NAN,
+            nis_w: f64::NAN,
+            nis_q: f64::NAN,
+            ..NavSignals::default()
+        }
     }
 }
 

@@ -265,6 +265,13 @@ impl InTheLoop3d {
                 }
                 None
             }
+            NavigationKind::Truth => {
+                return Err(ScenarioError::invalid(
+                    "navigation.kind",
+                    "`truth` (the floor an estimator is measured against) is the vertical \
+                     plane's: a 6-DOF vehicle has `none` or `ekf`",
+                ))
+            }
             NavigationKind::Ekf => {
                 let (params, history) = resolve(config, sample_time, vehicle, channels)?;
                 Some(Navigator3d::new(params, vec![Entry3d::EMPTY; history])?)
