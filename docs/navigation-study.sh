@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The README's navigation study (SPEC §15): Controller 1 with the EKF between the typical
-# sensors and the controller, against the same sea with ideal sensors and with the raw
-# readings, over 40 realisations of every random source, on two seas: `ocean` as it is
+# sensors and the controller, against the floor (`navigation.kind = "truth"`: the exact
+# low-frequency motion), the same sea with ideal sensors and with the raw readings, over
+# 40 realisations of every random source, on two seas: `ocean` as it is
 # (SPEC §14: orbital velocities, pressure depth cell, free surface) and the SPEC §11 sea
 # it replaced (`ocean.waves.kinematics = false`, a geometric depth cell, no surface);
 # then the other controllers and the REMUS 100 at sea. Writes docs/study-navigation.md.
@@ -29,10 +30,39 @@ for sea in now legacy; do
   sweep ocean-nav "${c1[@]}" "${seeds[@]}" ${extra[@]+"${extra[@]}"} --out "$out/$sea-ekf"
   sweep ocean-nav "${c1[@]}" "${seeds[@]}" ${extra[@]+"${extra[@]}"} \
     --set navigation.compensate_latency=false --out "$out/$sea-late"
+  sweep ocean-nav "${c1[@]}" "${seeds[@]}" ${extra[@]+"${extra[@]}"} --set navigation.kind=truth \
+    --out "$out/$sea-truth"
   sweep ocean "${c1[@]}" "${seeds[@]}" ${extra[@]+"${extra[@]}"} --set sensors.preset=ideal \
     --out "$out/$sea-ideal"
   sweep ocean "${c1[@]}" "${seeds[@]}" ${extra[@]+"${extra[@]}"} --out "$out/$sea-raw"
 done
+# What costs the EKF against the floor on the SPEC §11 sea: ideal sensors with the EKF,
+# then one typical sensor limitation at a time (the typical preset's figures); and the
+# force-level actuators' pitch-torque lag, with ideal sensors and with the EKF.
+ideal=(--set sensors.preset=ideal)
+dvl=()
+for c in u w; do
+  dvl+=(--set sensors.$c.rate=7 --set sensors.$c.latency=0.1 --set sensors.$c.noise_sd=0.0075
+        --set sensors.$c.quantum=0.001)
+done
+diag() { name=$1; shift; sweep "$@" "${c1[@]}" "${seeds[@]}" "${legacy[@]}" --out "$out/diag-$name"; }
+diag ekf-ideal ocean-nav "${ideal[@]}"
+diag dvl ocean-nav "${ideal[@]}" "${dvl[@]}"
+diag dvl-rate ocean-nav "${ideal[@]}" --set sensors.u.rate=7 --set sensors.w.rate=7
+diag dvl-latency ocean-nav "${ideal[@]}" --set sensors.u.latency=0.1 --set sensors.w.latency=0.1
+diag dvl-noise ocean-nav "${ideal[@]}" --set sensors.u.noise_sd=0.0075 --set sensors.w.noise_sd=0.0075 \
+  --set sensors.u.quantum=0.001 --set sensors.w.quantum=0.001
+diag depth ocean-nav "${ideal[@]}" --set sensors.z.rate=10 --set sensors.z.noise_sd=0.01 \
+  --set sensors.z.quantum=0.001
+diag ahrs ocean-nav "${ideal[@]}" --set sensors.theta.rate=50 --set sensors.theta.noise_sd=0.003490658503988659 \
+  --set sensors.q.rate=50 --set sensors.q.noise_sd=0.0008726646259971648 \
+  --set sensors.q.bias_sd=0.000048481368110953604
+diag x ocean-nav "${ideal[@]}" --set sensors.x.rate=50 --set sensors.x.bias_sd=1
+diag typical-no-dvl-limits ocean-nav --set sensors.u.rate=1000 --set sensors.w.rate=1000 \
+  --set sensors.u.latency=0 --set sensors.w.latency=0
+nolag=(--set actuators.F_q.tau=0 --set actuators.F_q.rate_limit=0)
+diag nolag-ideal ocean "${ideal[@]}" "${nolag[@]}"
+diag nolag-ekf ocean-nav "${nolag[@]}"
 # On the sea as it is: the filter without its wave states (the 15-state filter of
 # before), and the two remedies tried on that one (the pressure head as white depth
 # noise, the current states); the output stage off.
@@ -49,6 +79,7 @@ sweep ocean-nav "${c1[@]}" "${seeds[@]}" --set navigation.waves.low_frequency=fa
   --out "$out/now-total"
 sweep ocean-nav --controllers pid-depth "${seeds[@]}" --out "$out/now-pid"
 sweep ocean --controllers pid-depth "${seeds[@]}" --set sensors.preset=ideal --out "$out/now-pid-ideal"
+sweep ocean-nav --controllers pid-depth "${seeds[@]}" --set navigation.kind=truth --out "$out/now-pid-truth"
 # The filter's consistency on the sea as it is, seed by seed (the sweeps' seeds): the
 # NEES of Controller 1's and pid-depth's runs, with and without the wave states.
 nees_seeds=${NAV_STUDY_NEES:-8}
@@ -89,7 +120,8 @@ def p95(v):
     return v[min(len(v) - 1, int(round(0.95 * (len(v) - 1))))]
 def g(x):
     return "surfaced" if math.isinf(x) else f"{x:.3g}"
-label = {"ideal": "ideal sensors (the floor)", "ekf": "typical sensors + EKF (`ocean-nav`)",
+label = {"truth": "the exact low-frequency motion (`navigation.kind = \"truth\"`: the floor)",
+         "ideal": "ideal sensors (the true total motion)", "ekf": "typical sensors + EKF (`ocean-nav`)",
          "late": "typical sensors + EKF, DVL fused as if current", "raw": "typical sensors, raw (`ocean`)"}
 title = {"now": "the `ocean` sea as it is (SPEC §14)",
          "legacy": "the SPEC §11 sea (`ocean.waves.kinematics = false`, `sensors.z.kind = \"ideal\"`, `ocean.surface = \"none\"`)"}
@@ -98,14 +130,45 @@ for sea in ["now", "legacy"]:
     print(f"**{title[sea]}**\n")
     print("| sensors | median (m) | p95 (m) | max (m) | within 0.2 m | surfaced |")
     print("|---|---:|---:|---:|---:|---:|")
-    for run in ["ideal", "ekf", "late", "raw"]:
+    for run in ["truth", "ideal", "ekf", "late", "raw"]:
         v = col(f"{sea}-{run}")
         print(f"| {label[run]} | {g(statistics.median(v))} | {g(p95(v))} | {g(v[-1])} | {sum(x <= 0.2 for x in v)} of {len(v)} | {surfaced(f'{sea}-{run}')} of {len(v)} |")
-    ideal, ekf = statistics.median(col(f"{sea}-ideal")), statistics.median(col(f"{sea}-ekf"))
-    if math.isfinite(ideal) and math.isfinite(ekf):
-        print(f"\nMedian ratio EKF / ideal: {ekf / ideal:.2f}.\n")
-    else:
-        print("\nMedian ratio EKF / ideal: undefined (a median run surfaced).\n")
+    print()
+    for stat, f in [("Median", statistics.median), ("p95", p95)]:
+        ekf = f(col(f"{sea}-ekf"))
+        parts = []
+        for ref, name in [("truth", "the floor"), ("ideal", "ideal sensors")]:
+            r = f(col(f"{sea}-{ref}"))
+            parts.append(f"EKF / {name} {ekf / r:.2f}" if math.isfinite(r) and math.isfinite(ekf)
+                         else f"EKF / {name} undefined (a run at that rank surfaced)")
+        print(f"{stat} ratio (target ≤ 1.5): " + "; ".join(parts) + ".\n")
+    # Seed by seed (both sweeps draw the same seeds in the same order).
+    def by_seed(run):
+        return [float(r["z_e.steady_max_abs"]) if r["status"] == "ok" and r["z_e.steady_max_abs"] not in ("", "nan")
+                else math.inf for r in rows(run)]
+    pairs = list(zip(by_seed(f"{sea}-ekf"), by_seed(f"{sea}-truth")))
+    within = sum(e <= 1.5 * f for e, f in pairs)
+    print(f"Seeds on which the EKF's run is within 1.5× the floor's run on the same seed: {within} of {len(pairs)}.\n")
+print("**What costs the EKF on the SPEC §11 sea** (Controller 1, the same seeds; a run off by more than 1 m has lost the path: Controller 1 under the pitch torque's lag tumbles on some seas whatever it is fed)\n")
+print("| sensors (EKF unless said) | median (m) | p95 (m) | off by > 1 m | median of the others (m) |")
+print("|---|---:|---:|---:|---:|")
+for run, name in [("legacy-truth", "the floor (`kind = \"truth\"`)"),
+                  ("diag-ekf-ideal", "ideal sensors, EKF"),
+                  ("diag-dvl", "ideal but the DVL (7 Hz, 0.1 s late, 7.5 mm/s, 1 mm quantum)"),
+                  ("diag-dvl-rate", "ideal but the DVL's rate (7 Hz)"),
+                  ("diag-dvl-latency", "ideal but the DVL's latency (0.1 s)"),
+                  ("diag-dvl-noise", "ideal but the DVL's noise and quantum"),
+                  ("diag-depth", "ideal but the depth cell (10 Hz, 1 cm, 1 mm quantum)"),
+                  ("diag-ahrs", "ideal but the AHRS (θ and q at 50 Hz, their noise, the gyro drift)"),
+                  ("diag-x", "ideal but x (50 Hz, dead-reckoned drift)"),
+                  ("legacy-ekf", "typical (`ocean-nav`)"),
+                  ("diag-typical-no-dvl-limits", "typical but the DVL at 1 kHz without latency"),
+                  ("diag-nolag-ideal", "no pitch-torque lag (`actuators.F_q.tau = 0`), ideal sensors, no EKF"),
+                  ("diag-nolag-ekf", "no pitch-torque lag, typical")]:
+    v = col(run)
+    held = [x for x in v if x <= 1.0]
+    print(f"| {name} | {g(statistics.median(v))} | {g(p95(v))} | {len(v) - len(held)} of {len(v)} | {g(statistics.median(held)) if held else '–'} |")
+print()
 print("**Variants on the sea as it is (typical sensors + EKF; pid-depth rows: that controller)**\n")
 print("| setting | median (m) | p95 (m) | within 0.2 m | surfaced |")
 print("|---|---:|---:|---:|---:|")
@@ -116,7 +179,8 @@ for run, name in [("now-ekf", "defaults (`ocean-nav`: the wave states on)"),
                   ("now-no-lag", "the wave states, no output stage (`output_tau.<θ, u, w, q> = 0`)"),
                   ("now-total", "the wave states, the total motion to the controller (`waves.low_frequency = false`)"),
                   ("now-pid", "pid-depth, typical sensors + EKF"),
-                  ("now-pid-ideal", "pid-depth, ideal sensors (its floor)")]:
+                  ("now-pid-ideal", "pid-depth, ideal sensors"),
+                  ("now-pid-truth", "pid-depth, the exact low-frequency motion (its floor, `kind = \"truth\"`)")]:
     v = col(run)
     print(f"| {name} | {g(statistics.median(v))} | {g(p95(v))} | {sum(x <= 0.2 for x in v)} of {len(v)} | {surfaced(run)} of {len(v)} |")
 print()
