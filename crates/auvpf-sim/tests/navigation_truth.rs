@@ -204,3 +204,73 @@ fn bad_uses_are_named() {
         .to_string();
     assert!(err.contains("truth") && err.contains("ekf"), "{err}");
 }
+
+/// Controller 1's steady max |z_e| (m) on `name` with `sets`, over the navigation
+/// study's seeds 1..=n (`docs/navigation-study.sh`: current 100 + i, waves 200 + i,
+/// sensors 300 + i, disturbance 400 + i); a run that stops early (surfaced), or has
+/// no steady error, is ∞.
+fn study(name: &str, sets: &[&str], n: u64) -> Vec<f64> {
+    (1..=n)
+        .map(|i| {
+            let seeds = [
+                format!("ocean.current.seed={}", 100 + i),
+                format!("ocean.waves.seed={}", 200 + i),
+                format!("sensors.seed={}", 300 + i),
+                format!("disturbance.seed={}", 400 + i),
+            ];
+            let mut all: Vec<&str> = vec!["controller.kind=eso-ntd-backstepping"];
+            all.extend(sets);
+            all.extend(seeds.iter().map(String::as_str));
+            let s = scenario(name, &all);
+            let mut sink = auvpf_sim::recorder::NullSink;
+            let o = simulate(&s, 1_000_000, &mut sink).unwrap();
+            match o.failure {
+                None => o.metrics.z_e.steady_max_abs.unwrap_or(f64::INFINITY),
+                Some(_) => f64::INFINITY,
+            }
+        })
+        .collect()
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    0.5 * (v[(n - 1) / 2] + v[n / 2])
+}
+
+/// Issue 23 item 4 on SPEC §14's sea (`ocean-nav`), over the study's 40 seeds: the
+/// EKF's median steady max |z_e| is within 1.5× the floor's (`kind = "truth"`, the
+/// exact low-frequency motion; 0.542 against 0.430 m when measured, 1.26×), and the
+/// floor holds every sea (none surfaces), which ideal sensors (the total motion) do
+/// not. A benchmark on fixed seeds, as the study's table: a change of the filter that
+/// costs the median more than 19 % fails it.
+#[test]
+fn on_the_spec_14_sea_the_ekf_is_within_one_and_a_half_times_the_floor() {
+    let n = 40;
+    let floor = study("ocean-nav", &["navigation.kind=truth"], n);
+    let ekf = study("ocean-nav", &[], n);
+    let (f, e) = (median(floor.clone()), median(ekf.clone()));
+    eprintln!("floor {f} EKF {e} ratio {}", e / f);
+    assert!(floor.iter().all(|v| v.is_finite()), "{floor:?}");
+    assert!(e <= 1.5 * f, "EKF median {e} m against the floor's {f} m");
+}
+
+/// The SPEC §11 sea over the study's 40 seeds: the EKF's median is within issue 23's
+/// 0.2 m (0.137 m when measured). The 1.5× target is not met there (2.9× the floor,
+/// which on that sea is ideal sensors: `on_the_spec_11_sea_truth_is_ideal_sensors`),
+/// so only the 0.2 m is asserted.
+#[test]
+fn on_the_spec_11_sea_the_ekf_holds_two_decimetres() {
+    let legacy = [
+        "ocean.waves.kinematics=false",
+        "sensors.z.kind=ideal",
+        "ocean.surface=none",
+    ];
+    let n = 40;
+    let mut truth = legacy.to_vec();
+    truth.push("navigation.kind=truth");
+    let f = median(study("ocean-nav", &truth, n));
+    let e = median(study("ocean-nav", &legacy, n));
+    eprintln!("floor {f} EKF {e} ratio {}", e / f);
+    assert!(e <= 0.2, "EKF median {e} m");
+}
