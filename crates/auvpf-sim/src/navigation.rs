@@ -436,15 +436,10 @@ impl InTheLoop {
         self.nav.is_some() || self.truth.is_some()
     }
 
-    /// Whether `kind = "truth"` gives the controller the low-frequency motion (the
-    /// waves' orbital flow reaches the plant and `waves.low_frequency` is on).
-    pub fn truth_is_low_frequency(&self) -> bool {
-        self.truth.as_ref().is_some_and(|t| t.waves.is_some())
-    }
-
     /// What the controller gets at sample `k`: the sensors' `measured` state, or the
-    /// estimate after fusing the readings that arrived (`sensors.arrivals()`). `truth`
-    /// only feeds the statistics.
+    /// estimate after fusing the readings that arrived (`sensors.arrivals()`), where
+    /// `truth` only feeds the statistics; with `kind = "truth"`, `truth` itself (under
+    /// waves its low-frequency motion).
     pub fn see(&mut self, k: u64, truth: &State, measured: &State, sensors: &Sensors) -> State {
         if let Some(t) = &mut self.truth {
             let seen = t.see(k, truth);
