@@ -149,10 +149,10 @@ impl Metrics3dAccumulator {
     ) {
         let steady = t >= self.steady_after;
         self.cross_track
-            .push(crate::elementary::hypot(y_e, z_e), steady);
-        self.y_e.push(y_e, steady);
-        self.chi_e_los.push(chi_e_los, steady);
-        self.roll.push(phi, steady);
+            .push::<true>(crate::elementary::hypot(y_e, z_e), steady);
+        self.y_e.push::<true>(y_e, steady);
+        self.chi_e_los.push::<true>(chi_e_los, steady);
+        self.roll.push::<true>(phi, steady);
         self.n += 1;
         self.steady_n += u64::from(steady);
         self.rudder_at_limit += u64::from(rudder_at_limit);
@@ -270,9 +270,21 @@ struct SafeSum {
 /// 2⁻⁵¹²: the factor of [`SafeSum`]'s scaled representation.
 const SUM_SCALE: f64 = 7.458340731200207e-155;
 
+/// Below this bound on every term's magnitude (and on the sample period) no plain sum of
+/// an accumulator can overflow, in as many samples as a `u64` counts: Σ e² < 2⁶⁴ ·
+/// 1e200 ≈ 1.8e219. While every sample of a run is that small the sums skip their
+/// overflow checks ([`MetricsAccumulator::push`]): the plain sums are the same adds.
+const SMALL: f64 = 1e100;
+
 impl SafeSum {
-    #[inline]
-    fn add(&mut self, term: f64) {
+    /// Adds `term`; `CHECKED = false` only where no overflow can happen (see [`SMALL`]):
+    /// the plain add alone, the same bits as the checked add then.
+    #[inline(always)]
+    fn add<const CHECKED: bool>(&mut self, term: f64) {
+        if !CHECKED {
+            self.plain += term;
+            return;
+        }
         let next = self.plain + term;
         if next < f64::INFINITY {
             self.plain = next;
@@ -292,11 +304,15 @@ impl SafeSum {
     }
 
     /// Adds |a − b|, also when that difference overflows although a and b are finite.
-    #[inline]
-    fn add_abs_diff(&mut self, a: f64, b: f64) {
+    #[inline(always)]
+    fn add_abs_diff<const CHECKED: bool>(&mut self, a: f64, b: f64) {
         let d = (a - b).abs();
+        if !CHECKED {
+            self.plain += d;
+            return;
+        }
         if d < f64::INFINITY {
-            self.add(d);
+            self.add::<true>(d);
         } else {
             self.add_slow((a * SUM_SCALE - b * SUM_SCALE).abs());
         }
@@ -327,8 +343,13 @@ struct SumSq {
 }
 
 impl SumSq {
-    #[inline]
-    fn add(&mut self, e: f64) {
+    /// Adds e²; `CHECKED = false` as for [`SafeSum::add`].
+    #[inline(always)]
+    fn add<const CHECKED: bool>(&mut self, e: f64) {
+        if !CHECKED {
+            self.plain += e * e;
+            return;
+        }
         let next = self.plain + e * e;
         if next < f64::INFINITY {
             self.plain = next;
@@ -393,14 +414,15 @@ struct SignalAcc {
 }
 
 impl SignalAcc {
-    #[inline]
-    fn push(&mut self, e: f64, steady: bool) {
+    /// One sample; `CHECKED = false` only when |e| < [`SMALL`] and every earlier one was.
+    #[inline(always)]
+    fn push<const CHECKED: bool>(&mut self, e: f64, steady: bool) {
         let a = e.abs();
-        self.sum_abs.add(a);
-        self.sum_sq.add(e);
+        self.sum_abs.add::<CHECKED>(a);
+        self.sum_sq.add::<CHECKED>(e);
         self.max_abs = raise(self.max_abs, a);
         if steady {
-            self.steady_sum_sq.add(e);
+            self.steady_sum_sq.add::<CHECKED>(e);
             self.steady_max_abs = raise(self.steady_max_abs, a);
         }
     }
@@ -474,6 +496,27 @@ pub struct MetricSample {
     pub actuators: Option<ActuatorSample>,
 }
 
+impl MetricSample {
+    /// Σ of the magnitudes of every value the sums add up (a NaN or ±∞ makes it so):
+    /// below [`SMALL`] each of them is.
+    #[inline(always)]
+    fn magnitude(&self) -> f64 {
+        let mut m = self.z_e.abs()
+            + self.x_e.abs()
+            + self.v_e_los.abs()
+            + self.u_err.abs()
+            + self.applied.0.abs()
+            + self.applied.1.abs();
+        if let Some(e) = self.eso_error {
+            m += e[0].abs() + e[1].abs() + e[2].abs() + e[3].abs();
+        }
+        if let Some(a) = &self.actuators {
+            m += a.delta.abs();
+        }
+        m
+    }
+}
+
 /// A vehicle's propeller and stern plane at one sample, as the metrics see them.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct ActuatorSample {
@@ -511,6 +554,9 @@ pub struct MetricsAccumulator {
     has_eso: bool,
     /// Samples with the fin command at its limit, ∫|δ| dt, Σ|Δδ| and the last δ.
     fin: Option<(u64, SafeSum, SafeSum, Option<f64>)>,
+    /// Whether the sample period and every sample so far were below [`SMALL`], so that
+    /// no sum can overflow yet and [`MetricsAccumulator::push`] may add without checks.
+    small: bool,
 }
 
 impl MetricsAccumulator {
@@ -538,6 +584,7 @@ impl MetricsAccumulator {
             eso_sq: [SumSq::default(); 4],
             has_eso,
             fin: None,
+            small: dt.abs() < SMALL,
         }
     }
 
@@ -560,10 +607,34 @@ impl MetricsAccumulator {
             _ => s.t,
         };
         let steady = since_change >= self.steady_after;
-        self.z_e.push(s.z_e, steady);
-        self.x_e.push(s.x_e, steady);
-        self.v_e_los.push(s.v_e_los, steady);
-        self.u_err.push(s.u_err, steady);
+        // The same adds either way; without the overflow checks while every sample (and
+        // the period) stays below `SMALL`, where no sum can overflow. The first larger
+        // sample switches the run to the checked adds for good.
+        self.small &= s.magnitude() < SMALL;
+        if self.small {
+            self.push_sums::<false>(s, steady);
+        } else {
+            self.push_checked(s, steady);
+        }
+    }
+
+    /// The checked adds, out of the run loop: only a run with a sample of |value| ≥
+    /// [`SMALL`] comes here (inlined, this second copy made the loop too large for the
+    /// plant's first RK4 stage to stay inlined in it).
+    #[cold]
+    #[inline(never)]
+    fn push_checked(&mut self, s: &MetricSample, steady: bool) {
+        self.push_sums::<true>(s, steady);
+    }
+
+    /// The sums, maxima and counts of one sample ([`MetricsAccumulator::push`]);
+    /// `CHECKED = false` only while `small` holds.
+    #[inline(always)]
+    fn push_sums<const CHECKED: bool>(&mut self, s: &MetricSample, steady: bool) {
+        self.z_e.push::<CHECKED>(s.z_e, steady);
+        self.x_e.push::<CHECKED>(s.x_e, steady);
+        self.v_e_los.push::<CHECKED>(s.v_e_los, steady);
+        self.u_err.push::<CHECKED>(s.u_err, steady);
         self.steady_n += u64::from(steady);
         self.settling.push(s.t, s.z_e);
         match s.past_step {
@@ -572,8 +643,8 @@ impl MetricsAccumulator {
             None => {}
         }
         self.n += 1;
-        self.effort.0.add(s.applied.0.abs() * self.dt);
-        self.effort.1.add(s.applied.1.abs() * self.dt);
+        self.effort.0.add::<CHECKED>(s.applied.0.abs() * self.dt);
+        self.effort.1.add::<CHECKED>(s.applied.1.abs() * self.dt);
         match &s.actuators {
             // A force is saturated when its command exceeds the limit; on a vehicle with
             // actuators when the allocation clipped it (the torque limit moves with u²).
@@ -587,22 +658,22 @@ impl MetricsAccumulator {
                 let dt = self.dt;
                 let (at_limit, effort, tv, last) = self.fin.get_or_insert_with(Default::default);
                 *at_limit += u64::from(a.delta_clipped);
-                effort.add(a.delta.abs() * dt);
+                effort.add::<CHECKED>(a.delta.abs() * dt);
                 if let Some(prev) = *last {
-                    tv.add_abs_diff(a.delta, prev);
+                    tv.add_abs_diff::<CHECKED>(a.delta, prev);
                 }
                 *last = Some(a.delta);
             }
         }
         if let Some(prev) = self.last_applied {
-            self.tv.0.add_abs_diff(s.applied.0, prev.0);
-            self.tv.1.add_abs_diff(s.applied.1, prev.1);
+            self.tv.0.add_abs_diff::<CHECKED>(s.applied.0, prev.0);
+            self.tv.1.add_abs_diff::<CHECKED>(s.applied.1, prev.1);
         }
         self.last_applied = Some(s.applied);
         if let (Some(e), true) = (s.eso_error, s.t >= ESO_WINDOW_START) {
             self.eso_n += 1;
             for (acc, x) in self.eso_sq.iter_mut().zip(e) {
-                acc.add(x);
+                acc.add::<CHECKED>(x);
             }
         }
     }
@@ -690,6 +761,76 @@ mod tests {
             z_e,
             ..MetricSample::default()
         }
+    }
+
+    /// A run of samples with every kind of sum (eso, fins, a step), from `t0`, with
+    /// values scaled by `scale` at sample `big_at`.
+    fn varied(n: u32, big_at: Option<u32>, scale: f64) -> Vec<MetricSample> {
+        (0..n)
+            .map(|k| {
+                let x = f64::from(k);
+                let g = if Some(k) == big_at { scale } else { 1.0 };
+                MetricSample {
+                    t: x * 0.1,
+                    z_e: (x * 0.37).sin() * 1.7 * g,
+                    x_e: (x * 0.11).cos() * 0.3,
+                    v_e_los: (x * 0.05).sin() * 0.2,
+                    u_err: -0.01 * x.sqrt(),
+                    cmd: (150.0 * (x * 0.2).sin(), -80.0 * (x * 0.3).cos()),
+                    applied: (140.0 * (x * 0.2).sin(), -75.0 * (x * 0.3).cos() * g),
+                    eso_error: Some([1e-3 * x.cos(), -2e-3, 0.5 * (x * 0.7).sin(), 1e-4 * x]),
+                    past_step: Some(k > n / 2),
+                    actuators: Some(ActuatorSample {
+                        n_clipped: k % 7 == 0,
+                        delta_clipped: k % 5 == 0,
+                        delta: 0.3 * (x * 0.13).sin(),
+                    }),
+                }
+            })
+            .collect()
+    }
+
+    /// The metrics of `samples`, with the unchecked adds allowed or not.
+    fn metrics_of(samples: &[MetricSample], allow_small: bool) -> String {
+        let mut m = MetricsAccumulator::new(0.1, 2.0, (100.0, 60.0), true);
+        m.small &= allow_small;
+        for s in samples {
+            m.push(s);
+        }
+        // Debug prints every f64 exactly (shortest round trip), so equal strings are
+        // equal bits (−0 included).
+        format!("{:?}", m.finish())
+    }
+
+    /// The adds without overflow checks give bit for bit the checked adds' metrics,
+    /// and one sample beyond `SMALL` switches the run to the checked adds for good.
+    #[test]
+    fn unchecked_small_sums_are_the_checked_sums() {
+        let plain = varied(400, None, 1.0);
+        let m = MetricsAccumulator::new(0.1, 2.0, (100.0, 60.0), true);
+        assert!(m.small, "a run starts on the unchecked adds");
+        assert_eq!(metrics_of(&plain, true), metrics_of(&plain, false));
+        // A huge sample in the middle: before it the unchecked adds, from it the checked
+        // ones, which the whole-run checked reference must match (their sums overflow
+        // into the scaled forms: z_e² and Σ|ΔF_q| of 1e300).
+        let huge = varied(400, Some(200), 1e300);
+        let mut m = MetricsAccumulator::new(0.1, 2.0, (100.0, 60.0), true);
+        for (k, s) in huge.iter().enumerate() {
+            m.push(s);
+            assert_eq!(m.small, k < 200, "sample {k}");
+        }
+        let (with, without) = (metrics_of(&huge, true), metrics_of(&huge, false));
+        assert_eq!(with, without);
+        assert!(
+            m.finish().z_e.rms.is_finite() && m.finish().z_e.rms > 1e298,
+            "{with}"
+        );
+        // A period at SMALL or above never takes the unchecked adds.
+        assert!(!MetricsAccumulator::new(SMALL, 0.0, (1.0, 1.0), false).small);
+        // NaN is not small.
+        let mut m = MetricsAccumulator::new(0.1, 0.0, (1.0, 1.0), false);
+        m.push(&sample(0.0, f64::NAN));
+        assert!(!m.small);
     }
 
     #[test]
