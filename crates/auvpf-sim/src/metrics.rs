@@ -614,17 +614,18 @@ impl MetricsAccumulator {
         if self.small {
             self.push_sums::<false>(s, steady);
         } else {
-            self.push_checked(s, steady);
+            self.push_checked(*s, steady);
         }
     }
 
     /// The checked adds, out of the run loop: only a run with a sample of |value| ≥
     /// [`SMALL`] comes here (inlined, this second copy made the loop too large for the
-    /// plant's first RK4 stage to stay inlined in it).
+    /// plant's first RK4 stage to stay inlined in it). The sample by value: by address,
+    /// the loop stored the whole sample to memory every time for this rare call.
     #[cold]
     #[inline(never)]
-    fn push_checked(&mut self, s: &MetricSample, steady: bool) {
-        self.push_sums::<true>(s, steady);
+    fn push_checked(&mut self, s: MetricSample, steady: bool) {
+        self.push_sums::<true>(&s, steady);
     }
 
     /// The sums, maxima and counts of one sample ([`MetricsAccumulator::push`]);
