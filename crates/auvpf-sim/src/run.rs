@@ -778,15 +778,18 @@ where
 /// The free surface of a run (SPEC §14): with `ocean.surface = "stop"` a hull that breaks
 /// the mean surface z = 0 ends the run with status `surfaced`.
 pub(crate) struct FreeSurface {
-    /// The hull's semi-axes (m) when the surface stops runs.
-    semi_axes: Option<(f64, f64)>,
+    /// The hull's semi-axes (m) when the surface stops runs, and the larger of them
+    /// (taken once: `f64::max` cost a dozen instructions a sample).
+    semi_axes: Option<((f64, f64), f64)>,
 }
 
 impl FreeSurface {
     pub(crate) fn of(s: &Scenario) -> Self {
         Self {
-            semi_axes: (s.ocean.surface == SurfaceMode::Stop)
-                .then(|| s.vehicle.geometry().semi_axes()),
+            semi_axes: (s.ocean.surface == SurfaceMode::Stop).then(|| {
+                let axes = s.vehicle.geometry().semi_axes();
+                (axes, axes.0.max(axes.1))
+            }),
         }
     }
 
@@ -797,14 +800,12 @@ impl FreeSurface {
     /// (it becomes non-finite a sample or two later).
     #[inline]
     pub(crate) fn broken(&self, t: f64, before: Option<&State>, v: &State) -> Option<Failure> {
-        let axes = self.semi_axes?;
+        let (axes, larger) = self.semi_axes?;
         // Deeper than the half-length, no attitude lifts the hull out: no trigonometry.
-        if v.z >= axes.0.max(axes.1) {
+        if v.z >= larger {
             return None;
         }
-        if before
-            .is_some_and(|b| elementary::hypot(v.x - b.x, v.z - b.z) > 2.0 * axes.0.max(axes.1))
-        {
+        if before.is_some_and(|b| elementary::hypot(v.x - b.x, v.z - b.z) > 2.0 * larger) {
             return None;
         }
         breaks_surface(axes, v.z, elementary::sin_cos(v.theta)).then(|| Failure {
