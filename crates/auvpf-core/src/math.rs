@@ -38,6 +38,25 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     crate::elementary::sin_cos(x)
 }
 
+/// tanh x from the laws' elementary functions (see [`sin_cos`]): for the simulator's
+/// batched runs, which must evaluate the tanh path exactly as the controllers do.
+#[inline]
+pub fn tanh(x: f64) -> f64 {
+    crate::elementary::tanh(x)
+}
+
+/// atan x from the laws' elementary functions (see [`tanh`]).
+#[inline]
+pub fn atan(x: f64) -> f64 {
+    crate::elementary::atan(x)
+}
+
+/// atan2(y, x) from the laws' elementary functions (see [`tanh`]).
+#[inline]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    crate::elementary::atan2(y, x)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

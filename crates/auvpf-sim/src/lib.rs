@@ -16,6 +16,7 @@
 
 pub mod actuators;
 pub mod admissible;
+pub mod batch;
 pub mod build;
 pub mod builtin;
 pub mod controllers;

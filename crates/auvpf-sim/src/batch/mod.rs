@@ -1,0 +1,578 @@
+//! Batched runs (issue 31, item 3): up to `L` runs of the paper's vertical-plane closed
+//! loop stepped in lock-step, one run per lane of a structure of arrays ([`lanes`]), each
+//! run's outcome bit for bit what [`crate::run::simulate`] gives it.
+//!
+//! # What the lanes run
+//! A scenario is in scope ([`scope`]) when it is the `uncertain` scenario (§5.2) up to
+//! numbers: the paper vehicle, Controller 1 (`eso-ntd-backstepping`, SPEC §5: Eq. 3–20
+//! with the LOS law of Eq. 8, the ESOs of Eq. 6, the NTD of Eq. 15), the tanh path of
+//! Eq. (36), the Eq. (35) disturbance or none, one RK4 step per sample, ideal sensors, no
+//! faults, supervisor, navigator, actuators or sea. Its initial state, plant scales,
+//! gains, ESO bandwidths, NTD parameters, path numbers, duration, sample time and steady
+//! window may be anything. Anything else runs the scalar [`crate::run::simulate`], per run.
+//!
+//! Lanes of one batch share the sample time T (s) and the number of samples, so every
+//! function of t alone (Eq. 35's f(t) = 1 + 0.1 sin 2t) is evaluated once per instant for
+//! all lanes, exactly as the scalar run evaluates it.
+//!
+//! # Exactness
+//! The step is the scalar loop's arithmetic written once over [`lanes::Lanes`], each
+//! expression in the scalar code's order (`benches/support/fused.rs` is the map; the
+//! scalar sources are `auvpf_core::controller::eso_ntd`, `frame`, `observers`,
+//! `differentiator`, `guidance::los`, `path::TanhPath`, `plant::calm` and
+//! `disturbance::eq35`). The transcendentals are the scalar functions lane by lane
+//! (`auvpf_core::math::{sin_cos, tanh, atan, atan2}`, Eq. 35's [`crate::elementary::sin`]
+//! once per instant): lane-exact by construction. The metrics are the scalar
+//! [`crate::metrics::MetricsAccumulator`], one per lane, fed the same [`MetricSample`].
+//! A lane that meets anything the batched loop does not model (a non-finite command or
+//! state, a hull within reach of the surface) is re-run by the scalar loop, so its
+//! failure (or surfacing) is reported exactly as the scalar run reports it.
+//! `tests/batch.rs` checks every metric's bits against the scalar run.
+
+pub mod lanes;
+
+use crate::metrics::{MetricSample, MetricsAccumulator};
+use crate::recorder::NullSink;
+use crate::run::{RunError, RunOutcome};
+use crate::scenario::{PathConfig, Scenario};
+use auvpf_core::math::{atan, atan2, sin_cos, tanh, wrap_angle};
+use auvpf_core::model::{attack_angle, VehicleParams};
+use lanes::Lanes;
+
+/// The lane counts a batch may have (`--lanes`).
+pub const LANE_CHOICES: [usize; 4] = [1, 2, 4, 8];
+
+/// Checks a lane count given as `key` (the option's name, for the message).
+pub fn check_lanes(key: &str, lanes: u64) -> Result<usize, String> {
+    LANE_CHOICES
+        .iter()
+        .copied()
+        .find(|&l| l as u64 == lanes)
+        .ok_or_else(|| format!("{key}: must be one of 1, 2, 4, 8 (runs per batch), got {lanes}"))
+}
+
+/// The keys of a scenario the lanes take from each run (everything else must be the
+/// `uncertain` scenario's).
+const LANE_KEYS: [&str; 29] = [
+    "name",
+    "description",
+    "duration",
+    "sample_time",
+    "steady_after",
+    "initial.x",
+    "initial.z",
+    "initial.theta",
+    "initial.u",
+    "initial.w",
+    "initial.q",
+    "initial.omega",
+    "plant.scale",
+    "path.z0",
+    "path.amplitude",
+    "path.center",
+    "path.width",
+    "controller.u_d",
+    "controller.delta",
+    "controller.k1",
+    "controller.k2",
+    "controller.k3",
+    "controller.k4",
+    "controller.eso.omega1",
+    "controller.eso.omega2",
+    "controller.eso.omega3",
+    "controller.eso.omega4",
+    "controller.ntd.r",
+    "controller.ntd.h",
+];
+
+/// The `uncertain` scenario with [`LANE_KEYS`] blanked: what an in-scope scenario blanks to.
+fn reference() -> &'static toml::Table {
+    static REF: std::sync::OnceLock<toml::Table> = std::sync::OnceLock::new();
+    REF.get_or_init(|| {
+        let source = crate::builtin::resolve("uncertain").expect("built-in uncertain");
+        let (s, _) = Scenario::load(&source, &[]).expect("built-in uncertain loads");
+        blanked(&s).expect("uncertain blanks")
+    })
+}
+
+/// The scenario's table with every [`LANE_KEYS`] key set to 0 and the disturbance kind
+/// and seed to `none`, 0 (when it is eq35 or none).
+fn blanked(s: &Scenario) -> Option<toml::Table> {
+    let toml::Value::Table(mut t) = toml::Value::try_from(s).ok()? else {
+        return None;
+    };
+    for key in LANE_KEYS {
+        crate::keys::set(&mut t, key, toml::Value::Integer(0)).ok()?;
+    }
+    crate::keys::set(&mut t, "disturbance.seed", toml::Value::Integer(0)).ok()?;
+    crate::keys::set(
+        &mut t,
+        "disturbance.kind",
+        toml::Value::String("none".into()),
+    )
+    .ok()?;
+    Some(t)
+}
+
+/// Whether the batched loop runs `s` (`Ok`), or why the scalar loop must (see the module
+/// documentation for the scope).
+pub fn scope(s: &Scenario) -> Result<(), &'static str> {
+    use crate::scenario::DisturbanceKind;
+    if !matches!(s.path, PathConfig::Tanh(_)) {
+        return Err("the lanes follow the tanh path only");
+    }
+    if !matches!(
+        s.disturbance.kind,
+        DisturbanceKind::Eq35 | DisturbanceKind::None
+    ) {
+        return Err("the lanes model the eq35 disturbance or none");
+    }
+    if s.rk4_substeps != 1 || s.sample_time <= 0.0 {
+        return Err("the lanes do one RK4 step per sample");
+    }
+    match blanked(s) {
+        Some(t) if &t == reference() => Ok(()),
+        _ => Err("not the uncertain scenario up to numbers (vehicle, controller, sea, sensors, faults, supervisor or navigation differ)"),
+    }
+}
+
+/// Runs every scenario (validated) and returns its outcome, in order: in-scope runs of
+/// equal sample time and length `lanes` at a time in lock-step, the others with
+/// [`crate::three_d::simulate_scenario`] (metrics only: nothing is recorded). Each outcome
+/// equals the scalar run's. `lanes` is one of [`LANE_CHOICES`] (1: all scalar).
+pub fn simulate_batch(scenarios: &[&Scenario], lanes: usize) -> Vec<Result<RunOutcome, RunError>> {
+    let scalar = |s: &Scenario| crate::three_d::simulate_scenario(s, u64::MAX, &mut NullSink);
+    let mut out: Vec<Option<Result<RunOutcome, RunError>>> =
+        scenarios.iter().map(|_| None).collect();
+    let mut pending: Vec<usize> = Vec::new();
+    for (i, s) in scenarios.iter().enumerate() {
+        if lanes > 1 && scope(s).is_ok() {
+            pending.push(i);
+        } else {
+            out[i] = Some(scalar(s));
+        }
+    }
+    // Groups of equal (T, samples), in order of first appearance.
+    while let Some(&first) = pending.first() {
+        let key = (
+            scenarios[first].sample_time.to_bits(),
+            scenarios[first].steps(),
+        );
+        let (group, rest): (Vec<usize>, Vec<usize>) = pending
+            .iter()
+            .partition(|&&i| (scenarios[i].sample_time.to_bits(), scenarios[i].steps()) == key);
+        pending = rest;
+        for chunk in group.chunks(lanes) {
+            let runs: Vec<&Scenario> = chunk.iter().map(|&i| scenarios[i]).collect();
+            let results = lock_step(&runs, lanes);
+            for (&i, r) in chunk.iter().zip(results) {
+                out[i] = Some(match r {
+                    Some(o) => Ok(o),
+                    None => scalar(scenarios[i]),
+                });
+            }
+        }
+    }
+    out.into_iter()
+        .map(|o| o.expect("every run has an outcome"))
+        .collect()
+}
+
+/// The lock-step loop alone: the outcomes of `runs` (at most `lanes` ≤ 8, each in
+/// [`scope`], all of the first one's sample time and length) stepped together, None
+/// for a run it does not take (out of scope, another T or length) or that the scalar
+/// loop must re-run (a non-finite value, a hull near the surface). [`simulate_batch`]
+/// runs those with the scalar loop.
+pub fn lock_step(runs: &[&Scenario], lanes: usize) -> Vec<Option<RunOutcome>> {
+    let Some(first) = runs.first() else {
+        return Vec::new();
+    };
+    let fits = |s: &&Scenario| {
+        scope(s).is_ok()
+            && s.sample_time.to_bits() == first.sample_time.to_bits()
+            && s.steps() == first.steps()
+            && s.disturbance.kind == first.disturbance.kind
+    };
+    if runs.len() > lanes || lanes > 8 || !runs.iter().all(fits) {
+        return runs.iter().map(|_| None).collect();
+    }
+    match lanes {
+        1 => run_lanes::<1>(runs),
+        2 => run_lanes::<2>(runs),
+        3 | 4 => run_lanes::<4>(runs),
+        _ => run_lanes::<8>(runs),
+    }
+}
+
+/// Per-lane constants of one run: the nominal and true models, the gains, the path.
+struct Params<const L: usize> {
+    /// Nominal Eq. (2) coefficients over the masses: F11 (m22/m11, d11/m11, du2/m11,
+    /// du3/m11), F12 (m11/m22, …), F13 ((m22 − m11)/m33, …); masses kg, kg·m²; B·L N·m.
+    nom: Model<L>,
+    /// The true plant's, likewise.
+    tru: Model<L>,
+    /// Eq. (35) force coefficients with nominal masses: −0.2 m11, 0.1 m22, −0.1 m33 (kg,
+    /// kg·m²).
+    eq35: [Lanes<L>; 3],
+    /// u_d m/s, Δ m, k1…k4 (1/s).
+    u_d: Lanes<L>,
+    delta: Lanes<L>,
+    k: [Lanes<L>; 4],
+    /// ESO bandwidths ω1…ω4, rad/s.
+    w: [Lanes<L>; 4],
+    /// NTD r (rad/s³) and h (s).
+    ntd: (Lanes<L>, Lanes<L>),
+    /// Force limits F_u (N), F_q (N·m).
+    lim: (Lanes<L>, Lanes<L>),
+    /// Tanh path z0 (m), A (–), centre (m), width (m).
+    path: [Lanes<L>; 4],
+}
+
+/// Eq. (2) of one parameter set per lane, as `auvpf_core::model::Dynamics` holds it.
+struct Model<const L: usize> {
+    f11: [Lanes<L>; 4],
+    f12: [Lanes<L>; 4],
+    f13: [Lanes<L>; 4],
+    m11: Lanes<L>,
+    m22: Lanes<L>,
+    m33: Lanes<L>,
+    bl: Lanes<L>,
+}
+
+impl<const L: usize> Model<L> {
+    fn of(p: &[VehicleParams; L]) -> Self {
+        let c = |f: &dyn Fn(&VehicleParams) -> f64| Lanes::from_fn(|i| f(&p[i]));
+        Self {
+            f11: [
+                c(&|p| p.m22 / p.m11),
+                c(&|p| p.d11 / p.m11),
+                c(&|p| p.du2 / p.m11),
+                c(&|p| p.du3 / p.m11),
+            ],
+            f12: [
+                c(&|p| p.m11 / p.m22),
+                c(&|p| p.d22 / p.m22),
+                c(&|p| p.dw2 / p.m22),
+                c(&|p| p.dw3 / p.m22),
+            ],
+            f13: [
+                c(&|p| (p.m22 - p.m11) / p.m33),
+                c(&|p| p.d33 / p.m33),
+                c(&|p| p.dq2 / p.m33),
+                c(&|p| p.dq3 / p.m33),
+            ],
+            m11: c(&|p| p.m11),
+            m22: c(&|p| p.m22),
+            m33: c(&|p| p.m33),
+            bl: c(&|p| p.b * p.l),
+        }
+    }
+
+    /// F11, F12, F13 (Eq. 2, `Dynamics::f11` …) at (u, w, q).
+    #[inline(always)]
+    fn f(&self, u: Lanes<L>, w: Lanes<L>, q: Lanes<L>) -> [Lanes<L>; 3] {
+        let [a, b, c, d] = self.f11;
+        let f11 = -a * w * q - b * u - c * u * u.abs() - d * u * u * u;
+        let [a, b, c, d] = self.f12;
+        let f12 = a * u * q - b * w - c * w * w.abs() - d * w * w * w;
+        let [a, b, c, d] = self.f13;
+        let f13 = a * u * w - b * q - c * q * q.abs() - d * q * q * q;
+        [f11, f12, f13]
+    }
+}
+
+/// Han's fhan (SPEC §4), as `auvpf_core::differentiator::fhan`, lane by lane.
+#[inline(always)]
+fn fhan<const L: usize>(x1: Lanes<L>, x2: Lanes<L>, r: Lanes<L>, h: Lanes<L>) -> Lanes<L> {
+    let fsg = |x: Lanes<L>, d: Lanes<L>| ((x + d).sign() - (x - d).sign()) / 2.0;
+    let d = r * h * h;
+    let a0 = h * x2;
+    let y = x1 + a0;
+    let a1 = (d * (d + 8.0 * y.abs())).sqrt();
+    let a2 = a0 + y.sign() * (a1 - d) / 2.0;
+    let a = (a0 + y - a2) * fsg(y, d) + a2;
+    -r * (a / d - a.sign()) * fsg(a, d) - r * a.sign()
+}
+
+/// Runs `runs` (1 ≤ len ≤ L, in scope, equal T and length) in lock-step; None for a lane
+/// the scalar loop must re-run. Missing lanes repeat the first run and are dropped.
+fn run_lanes<const L: usize>(runs: &[&Scenario]) -> Vec<Option<RunOutcome>> {
+    let s: [&Scenario; L] = core::array::from_fn(|i| *runs.get(i).unwrap_or(&runs[0]));
+    let Some(tru) = s
+        .iter()
+        .map(|s| s.vehicle.true_model(&s.plant.scale).ok().flatten())
+        .collect::<Option<Vec<VehicleParams>>>()
+    else {
+        return runs.iter().map(|_| None).collect();
+    };
+    let tru: [VehicleParams; L] = core::array::from_fn(|i| tru[i]);
+    let nom: [VehicleParams; L] = core::array::from_fn(|i| *s[i].vehicle.model());
+    let lane = |f: &dyn Fn(&Scenario) -> f64| Lanes::<L>::from_fn(|i| f(s[i]));
+    let eq35 = matches!(
+        s[0].disturbance.kind,
+        crate::scenario::DisturbanceKind::Eq35
+    );
+    let tanh_of = |s: &Scenario| match &s.path {
+        PathConfig::Tanh(p) => [p.z0, p.amplitude, p.center, p.width],
+        _ => [f64::NAN; 4],
+    };
+    let p = Params::<L> {
+        nom: Model::of(&nom),
+        tru: Model::of(&tru),
+        eq35: [
+            Lanes::from_fn(|i| -0.2 * nom[i].m11),
+            Lanes::from_fn(|i| 0.1 * nom[i].m22),
+            Lanes::from_fn(|i| -0.1 * nom[i].m33),
+        ],
+        u_d: lane(&|s| s.controller.gains.u_d),
+        delta: lane(&|s| s.controller.gains.delta),
+        k: [
+            lane(&|s| s.controller.gains.k1),
+            lane(&|s| s.controller.gains.k2),
+            lane(&|s| s.controller.gains.k3),
+            lane(&|s| s.controller.gains.k4),
+        ],
+        w: [
+            lane(&|s| s.controller.eso.omega1),
+            lane(&|s| s.controller.eso.omega2),
+            lane(&|s| s.controller.eso.omega3),
+            lane(&|s| s.controller.eso.omega4),
+        ],
+        ntd: (lane(&|s| s.controller.ntd.r), lane(&|s| s.controller.ntd.h)),
+        lim: (
+            lane(&|s| s.vehicle.limits().f_u),
+            lane(&|s| s.vehicle.limits().f_q),
+        ),
+        path: core::array::from_fn(|j| lane(&|s| tanh_of(s)[j])),
+    };
+    let mut metrics: [MetricsAccumulator; L] = core::array::from_fn(|i| {
+        let limits = (s[i].vehicle.limits().f_u, s[i].vehicle.limits().f_q);
+        MetricsAccumulator::new(s[i].sample_time, s[i].steady_after, limits, true)
+    });
+    // The hull's reach: above this depth the surface check could fire (SPEC §14), and the
+    // scalar loop re-runs the lane.
+    let reach = Lanes::<L>::from_fn(|i| {
+        let (a, b) = s[i].vehicle.geometry().semi_axes();
+        if s[i].ocean.surface == crate::ocean::surface::SurfaceMode::Stop {
+            a.max(b)
+        } else {
+            f64::NEG_INFINITY
+        }
+    });
+    let mut scalar = [false; L];
+    step_all(
+        &p,
+        s[0].sample_time,
+        s[0].steps(),
+        eq35,
+        &s,
+        &mut metrics,
+        reach,
+        &mut scalar,
+    );
+    (0..runs.len())
+        .map(|i| {
+            (!scalar[i]).then(|| RunOutcome {
+                scenario: s[i].name.clone(),
+                controller: s[i].controller.kind.name(),
+                metrics: metrics[i].finish(),
+                samples: s[i].steps() + 1,
+                failure: None,
+                supervisor: None,
+                faults: Vec::new(),
+            })
+        })
+        .collect()
+}
+
+/// The lock-step loop: samples 0 … n of every lane (Controller 1, the metrics, RK4 of
+/// the true plant), marking in `scalar` the lanes the scalar loop must re-run.
+#[allow(clippy::too_many_arguments)]
+#[inline(never)]
+fn step_all<const L: usize>(
+    p: &Params<L>,
+    dt: f64,
+    n: u64,
+    eq35: bool,
+    s: &[&Scenario; L],
+    metrics: &mut [MetricsAccumulator; L],
+    reach: Lanes<L>,
+    scalar: &mut [bool; L],
+) {
+    type V<const L: usize> = Lanes<L>;
+    let ini =
+        |f: &dyn Fn(&crate::scenario::InitialConfig) -> f64| V::<L>::from_fn(|i| f(&s[i].initial));
+    let (mut x, mut z, mut th) = (ini(&|i| i.x), ini(&|i| i.z), ini(&|i| i.theta));
+    let (mut u, mut w, mut q) = (ini(&|i| i.u), ini(&|i| i.w), ini(&|i| i.q));
+    let mut omega = ini(&|i| i.omega);
+    let zero = V::<L>::splat(0.0);
+    let (mut p_u, mut p_w, mut p_q, mut p_v) = (zero, zero, zero, zero);
+    let (mut q_c, mut q_c_dot) = (zero, zero);
+    let [k1, k2, k3, k4] = p.k;
+    let [w1, w2, w3, w4] = p.w;
+    let [pz0, pa, pc, pw] = p.path;
+    let (nom, tru) = (&p.nom, &p.tru);
+    let eq35_f = |t: f64| {
+        if eq35 {
+            1.0 + 0.1 * crate::elementary::sin(2.0 * t)
+        } else {
+            0.0
+        }
+    };
+    // True accelerations (Paper::accel_at: Eq. 2 with the true parameters plus the
+    // disturbance) for (sin θ, cos θ), f(t) and the inputs.
+    let true_accel = |u: V<L>, w: V<L>, q: V<L>, st: V<L>, ct: V<L>, f: f64, fu: V<L>, fq: V<L>| {
+        let [f11, f12, f13] = tru.f(u, w, q);
+        let au = f11 + fu / tru.m11;
+        let aw = f12;
+        let aq = f13 + (fq - tru.bl * st) / tru.m33;
+        if eq35 {
+            let [c_u, c_w, c_q] = p.eq35;
+            let df_u = (c_u * ct - c_w * st) * f;
+            let df_w = (c_u * st + c_w * ct) * f;
+            let df_q = c_q * f;
+            (
+                au + df_u / tru.m11,
+                aw + df_w / tru.m22,
+                aq + df_q / tru.m33,
+            )
+        } else {
+            (au + 0.0, aw + 0.0, aq + 0.0)
+        }
+    };
+    let clip =
+        |v: V<L>, bound: V<L>| v.zip(bound, |v, b| if v.is_nan() { 0.0 } else { v.clamp(-b, b) });
+    for k in 0..=n {
+        let t = k as f64 * dt;
+        let (st, ct) = th.map2(sin_cos);
+        for ((flag, z), r) in scalar.iter_mut().zip(z.0).zip(reach.0) {
+            *flag |= z < r;
+        }
+
+        // --- Controller 1 ---
+        let tanh_ = ((omega - pc) / pw).map(tanh);
+        let sech2 = 1.0 - tanh_ * tanh_;
+        let kp = pz0 * pa / pw;
+        let (x_f, z_f, dz, ddz) = (
+            omega,
+            pz0 * (1.0 + pa * tanh_),
+            kp * sech2,
+            -2.0 * kp * sech2 * tanh_ / pw,
+        );
+        let (dx, ddx) = (V::<L>::splat(1.0), zero);
+        let n2 = dx * dx + dz * dz;
+        let domega_ds = 1.0 / n2.sqrt();
+        let c_c = -(dx * ddz - dz * ddx) / n2 * domega_ds;
+        let v_f = -dz.zip(dx, atan2);
+        let alpha = u.zip(w, attack_angle);
+        let speed = (u * u + w * w).sqrt();
+        let (sf, cf) = v_f.map2(sin_cos);
+        let (ex, ez) = (x - x_f, z - z_f);
+        let x_e = ex * cf - ez * sf;
+        let z_e = ex * sf + ez * cf;
+        let v_e = (th - alpha - v_f).map(wrap_angle);
+        let (sve, cve) = v_e.map2(sin_cos);
+        let s_dot = speed * cve + k2 * x_e;
+        let z_e_dot = c_c * s_dot * x_e - speed * sve;
+        let v_los = (z_e / p.delta).map(atan);
+        let v_los_dot = p.delta * z_e_dot / (p.delta * p.delta + z_e * z_e);
+        let v_e_tilde = (v_e - v_los).map(wrap_angle);
+        if k == 0 {
+            (p_u, p_w, p_q, p_v) = (-w1 * u, -w2 * w, -w3 * q, -w4 * v_e);
+        }
+        let d_u_hat = w1 * u + p_u;
+        let d_w_hat = w2 * w + p_w;
+        let d_q_hat = w3 * q + p_q;
+        let d_v_hat = -(w4 * v_e + p_v);
+        let c_c_s_dot = c_c * s_dot;
+        let q_d = c_c_s_dot + v_los_dot + d_v_hat - k1 * v_e_tilde;
+        if k == 0 {
+            (q_c, q_c_dot) = (q_d, zero);
+        }
+        let [nf11, nf12, nf13] = nom.f(u, w, q);
+        let restoring = nom.bl * st;
+        let f_u_cmd = nom.m11 * (-k3 * (u - p.u_d) - d_u_hat - nf11);
+        let a_q = -k4 * (q - q_c) + q_c_dot - d_q_hat;
+        let f_q_cmd = nom.m33 * (a_q - nf13) + restoring;
+        let (f_u, f_q) = (clip(f_u_cmd, p.lim.0), clip(f_q_cmd, p.lim.1));
+        let nom_au = nf11 + f_u / nom.m11;
+        let nom_aw = nf12;
+        let nom_aq = nf13 + (f_q - restoring) / nom.m33;
+        p_u += dt * (-w1 * p_u - w1 * w1 * u - w1 * nom_au);
+        p_w += dt * (-w2 * p_w - w2 * w2 * w - w2 * nom_aw);
+        p_q += dt * (-w3 * p_q - w3 * w3 * q - w3 * nom_aq);
+        p_v += dt * (-w4 * p_v - w4 * w4 * v_e - w4 * (q - c_c_s_dot));
+        let fh = fhan(q_c - q_d, q_c_dot, p.ntd.0, p.ntd.1);
+        q_c += dt * q_c_dot;
+        q_c_dot += dt * fh;
+        omega += dt * s_dot * domega_ds;
+
+        // --- True uncertainties at t_k and metrics ---
+        let f0 = eq35_f(t);
+        let (tu, tw, tq) = true_accel(u, w, q, st, ct, f0, f_u, f_q);
+        let d_u = tu - nom_au;
+        let d_w = tw - nom_aw;
+        let d_q = tq - nom_aq;
+        let d_v = (u * tw - w * tu) / (u * u + w * w).max(V::splat(1e-9));
+        for i in 0..L {
+            if !(f_u_cmd.0[i].is_finite() && f_q_cmd.0[i].is_finite()) {
+                scalar[i] = true;
+            }
+            if scalar[i] {
+                continue;
+            }
+            metrics[i].push(&MetricSample {
+                t,
+                z_e: z_e.0[i],
+                x_e: x_e.0[i],
+                v_e_los: v_e_tilde.0[i],
+                u_err: u.0[i] - p.u_d.0[i],
+                cmd: (f_u_cmd.0[i], f_q_cmd.0[i]),
+                applied: (f_u.0[i], f_q.0[i]),
+                eso_error: Some([
+                    d_u.0[i] - d_u_hat.0[i],
+                    d_w.0[i] - d_w_hat.0[i],
+                    d_q.0[i] - d_q_hat.0[i],
+                    d_v.0[i] - d_v_hat.0[i],
+                ]),
+                past_step: None,
+                actuators: None,
+            });
+        }
+        if k == n {
+            break;
+        }
+
+        // --- RK4 step of the true plant, inputs held ---
+        let h = dt;
+        let deriv = |u: V<L>, w: V<L>, q: V<L>, st: V<L>, ct: V<L>, f: f64| {
+            let (au, aw, aq) = true_accel(u, w, q, st, ct, f, f_u, f_q);
+            [u * ct + w * st, -u * st + w * ct, q, au, aw, aq]
+        };
+        let y = [x, z, th, u, w, q];
+        let stage = |y: &[V<L>; 6], kk: &[V<L>; 6], c: f64| -> [V<L>; 6] {
+            core::array::from_fn(|j| y[j] + c * kk[j])
+        };
+        let f_half = eq35_f(t + h / 2.0);
+        let f_end = eq35_f(t + h);
+        let k1s = deriv(u, w, q, st, ct, f0);
+        let y2 = stage(&y, &k1s, h / 2.0);
+        let (s2, c2) = y2[2].map2(sin_cos);
+        let k2s = deriv(y2[3], y2[4], y2[5], s2, c2, f_half);
+        let y3 = stage(&y, &k2s, h / 2.0);
+        let (s3, c3) = y3[2].map2(sin_cos);
+        let k3s = deriv(y3[3], y3[4], y3[5], s3, c3, f_half);
+        let y4 = stage(&y, &k3s, h);
+        let (s4, c4) = y4[2].map2(sin_cos);
+        let k4s = deriv(y4[3], y4[4], y4[5], s4, c4, f_end);
+        let next: [V<L>; 6] = core::array::from_fn(|j| {
+            y[j] + h / 6.0 * (k1s[j] + 2.0 * k2s[j] + 2.0 * k3s[j] + k4s[j])
+        });
+        for (i, flag) in scalar.iter_mut().enumerate() {
+            if next.iter().any(|v| !v.0[i].is_finite()) {
+                *flag = true;
+            }
+        }
+        [x, z, th, u, w, q] = next;
+    }
+}
