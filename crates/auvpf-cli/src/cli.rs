@@ -286,6 +286,11 @@ pub struct SweepArgs {
     /// max(256, 32 per thread)]. Results do not depend on it.
     #[arg(long, hide = true, value_parser = at_least_one)]
     pub batch: Option<u64>,
+    /// Step N runs together in SIMD lanes (1, 2, 4 or 8): the paper vehicle with
+    /// Controller 1 on the tanh path (the `uncertain` family) only, every other run alone;
+    /// results are byte-identical to N = 1. Not with --keep-trajectories.
+    #[arg(long, default_value_t = 1, value_name = "N")]
+    pub lanes: u64,
 }
 
 #[derive(Debug, Args)]

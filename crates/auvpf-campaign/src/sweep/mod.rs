@@ -138,6 +138,11 @@ pub struct SweepOptions {
     pub resume: bool,
     /// Also write `runs.parquet` (needs the `parquet` feature).
     pub parquet: bool,
+    /// Runs stepped together in SIMD lanes (`--lanes`, one of
+    /// [`auvpf_sim::batch::LANE_CHOICES`]; 1: every run alone). Results do not depend on
+    /// it; runs the lanes do not model run alone. Ignored with `trajectories` (the
+    /// lanes record nothing).
+    pub lanes: usize,
 }
 
 impl SweepOptions {
@@ -149,6 +154,7 @@ impl SweepOptions {
             chunk: (32 * rayon::current_num_threads()).max(256),
             resume: false,
             parquet: false,
+            lanes: 1,
         }
     }
 }
@@ -292,14 +298,25 @@ pub fn run_sweep(
     let mut text = String::new();
     while indices.peek().is_some() {
         let batch: Vec<u64> = indices.by_ref().take(chunk).collect();
-        let rows = batch
-            .par_iter()
-            .map(|&i| {
-                let rec = plan.run(i, traj)?;
-                on_done(&rec);
-                Ok(layout.row(&rec))
-            })
-            .collect::<Result<Vec<String>, OutputError>>()?;
+        let rows = if opts.lanes > 1 && traj.is_none() {
+            batch
+                .par_chunks(opts.lanes)
+                .flat_map_iter(|group| {
+                    let records = plan.run_lanes(group, opts.lanes);
+                    records.iter().for_each(on_done);
+                    records.into_iter().map(|rec| layout.row(&rec))
+                })
+                .collect::<Vec<String>>()
+        } else {
+            batch
+                .par_iter()
+                .map(|&i| {
+                    let rec = plan.run(i, traj)?;
+                    on_done(&rec);
+                    Ok(layout.row(&rec))
+                })
+                .collect::<Result<Vec<String>, OutputError>>()?
+        };
         text.clear();
         for row in rows {
             text.push_str(&row);

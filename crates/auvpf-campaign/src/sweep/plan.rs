@@ -21,13 +21,14 @@ pub use super::sampler::ColumnType;
 use super::sampler::{coerce, key_type, uniform, KeyType, Sampler};
 use super::shard::Shard;
 use crate::output::{run_to_dir, OutputError, RunDirError};
-use auvpf_sim::keys;
 use auvpf_sim::metrics::Metrics;
 use auvpf_sim::recorder::NullSink;
 use auvpf_sim::rng::Rng;
+use auvpf_sim::run::RunOutcome;
 use auvpf_sim::scenario::{first_line, ControllerKind, Scenario};
 use auvpf_sim::three_d::simulate_scenario as simulate;
 use auvpf_sim::ScenarioError;
+use auvpf_sim::{batch, keys};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -483,22 +484,59 @@ impl Plan {
                 },
             },
         };
-        let (error, metrics) = match outcome {
-            Err(e) => (Some(e), None),
-            Ok(o) => match o.failure {
-                Some(f) => (Some(f.to_string()), None),
-                None => (None, Some(o.metrics)),
-            },
-        };
-        Ok(RunRecord {
-            params,
-            error,
-            metrics,
-        })
+        Ok(record(params, outcome))
+    }
+
+    /// Runs the `indices` (metrics only) with [`auvpf_sim::batch::simulate_batch`]:
+    /// `lanes` in-scope runs at a time in lock-step, the others one by one; each record
+    /// equals [`Plan::run`]'s (`tests/sweep_lanes.rs`). `lanes` is one of
+    /// [`auvpf_sim::batch::LANE_CHOICES`].
+    pub fn run_lanes(&self, indices: &[u64], lanes: usize) -> Vec<RunRecord> {
+        let params: Vec<RunParams> = indices.iter().map(|&i| self.params(i)).collect();
+        let scenarios: Vec<Result<Scenario, String>> = params
+            .iter()
+            .map(|p| {
+                self.scenario(p)
+                    .map_err(|e| format!("invalid parameters: {e}"))
+            })
+            .collect();
+        let valid: Vec<&Scenario> = scenarios.iter().filter_map(|s| s.as_ref().ok()).collect();
+        let mut outcomes = batch::simulate_batch(&valid, lanes).into_iter();
+        params
+            .into_iter()
+            .zip(scenarios)
+            .map(|(p, s)| {
+                let outcome = match s {
+                    Err(e) => Err(e),
+                    Ok(_) => outcomes
+                        .next()
+                        .expect("one outcome per valid scenario")
+                        .map_err(|e| e.to_string()),
+                };
+                record(p, outcome)
+            })
+            .collect()
     }
 
     /// Where the run directories of `--keep-trajectories` go.
     pub fn trajectories_dir(out: &Path) -> PathBuf {
         out.join("runs")
+    }
+}
+
+/// The record of a run from its outcome: a failed run (invalid, diverged, surfaced) has
+/// its reason and no metrics.
+fn record(params: RunParams, outcome: Result<RunOutcome, String>) -> RunRecord {
+    let (error, metrics) = match outcome {
+        Err(e) => (Some(e), None),
+        Ok(o) => match o.failure {
+            Some(f) => (Some(f.to_string()), None),
+            None => (None, Some(o.metrics)),
+        },
+    };
+    RunRecord {
+        params,
+        error,
+        metrics,
     }
 }

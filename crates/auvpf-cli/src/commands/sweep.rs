@@ -104,6 +104,12 @@ fn execute(plan: &Plan, opts: &SweepOptions, a: &SweepArgs) -> Result<sweep::Swe
 
 pub fn sweep(a: SweepArgs) -> Result<ExitCode, Report> {
     let parquet = parquet(&a.format)?;
+    let lanes = auvpf_sim::batch::check_lanes("--lanes", a.lanes).map_err(Report::input)?;
+    if lanes > 1 && a.keep_trajectories {
+        return Err(Report::input(
+            "--lanes: the lanes record no trajectories; use --lanes 1 with --keep-trajectories",
+        ));
+    }
     let (plan, warnings) = spec(&a)?.resolve().map_err(report)?;
     for w in warnings {
         errln!("warning: {w}");
@@ -114,6 +120,7 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode, Report> {
     opts.trajectories = a.keep_trajectories.then_some(a.every);
     opts.resume = a.resume;
     opts.parquet = parquet;
+    opts.lanes = lanes;
     let threads = a.threads.map_or(0, |t| t as usize);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
