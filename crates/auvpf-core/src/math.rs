@@ -38,6 +38,11 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     crate::elementary::sin_cos(x)
 }
 
+/// Whether the laws' elementary functions ([`sin_cos`], [`tanh`], [`atan`], [`atan2`])
+/// are the `libm` crate's (this crate without its `std` feature): a lane-by-lane port of
+/// `libm`'s algorithms (the simulator's batched runs) then equals them bit for bit.
+pub const ELEMENTARY_IS_LIBM: bool = cfg!(not(feature = "std"));
+
 /// tanh x from the laws' elementary functions (see [`sin_cos`]): for the simulator's
 /// batched runs, which must evaluate the tanh path exactly as the controllers do.
 #[inline]

@@ -26,20 +26,32 @@ impl<const L: usize> Lanes<L> {
 
     /// Lane i from `f(i)`.
     #[inline(always)]
-    pub fn from_fn(f: impl FnMut(usize) -> f64) -> Self {
-        Self(core::array::from_fn(f))
+    pub fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {
+        let mut r = [0.0; L];
+        for (i, v) in r.iter_mut().enumerate() {
+            *v = f(i);
+        }
+        Self(r)
     }
 
     /// `f` of each lane (a scalar function, e.g. a transcendental, lane by lane).
     #[inline(always)]
     pub fn map(self, f: impl Fn(f64) -> f64) -> Self {
-        Self(self.0.map(f))
+        let mut r = self.0;
+        for v in r.iter_mut() {
+            *v = f(*v);
+        }
+        Self(r)
     }
 
     /// `f` of each pair of lanes.
     #[inline(always)]
     pub fn zip(self, o: Self, f: impl Fn(f64, f64) -> f64) -> Self {
-        Self::from_fn(|i| f(self.0[i], o.0[i]))
+        let mut r = self.0;
+        for (v, w) in r.iter_mut().zip(o.0) {
+            *v = f(*v, w);
+        }
+        Self(r)
     }
 
     /// Two results of `f` per lane (sin and cos of one angle).
@@ -94,21 +106,21 @@ macro_rules! binary {
             type Output = Self;
             #[inline(always)]
             fn $f(self, o: Self) -> Self {
-                Self::from_fn(|i| self.0[i] $op o.0[i])
+                self.zip(o, |a, b| a $op b)
             }
         }
         impl<const L: usize> $tr<f64> for Lanes<L> {
             type Output = Self;
             #[inline(always)]
             fn $f(self, o: f64) -> Self {
-                Self::from_fn(|i| self.0[i] $op o)
+                self.map(|a| a $op o)
             }
         }
         impl<const L: usize> $tr<Lanes<L>> for f64 {
             type Output = Lanes<L>;
             #[inline(always)]
             fn $f(self, o: Lanes<L>) -> Lanes<L> {
-                Lanes::from_fn(|i| self $op o.0[i])
+                o.map(|b| self $op b)
             }
         }
     };
@@ -139,7 +151,7 @@ mod tests {
     use super::*;
 
     /// Each operator is the scalar one lane by lane, on both sides of a scalar, bit for bit
-    /// (including the signed zeros and NaN of the edge cases).
+    /// (including the signed zeros, subnormals and infinities of the edge cases).
     #[test]
     fn operators_are_the_scalar_ones_per_lane() {
         let xs = [1.5, -0.0, 3.0e-310, -7.25, f64::INFINITY, 1e300, 0.0, -2.0];
@@ -147,7 +159,11 @@ mod tests {
         let (a, b) = (Lanes(xs), Lanes(ys));
         let same = |l: Lanes<8>, f: &dyn Fn(f64, f64) -> f64| {
             for i in 0..8 {
-                assert_eq!(l.0[i].to_bits(), f(xs[i], ys[i]).to_bits(), "lane {i}");
+                let (got, want) = (l.0[i], f(xs[i], ys[i]));
+                // A NaN's sign and payload are not specified (a constant-folded 0/0 and
+                // the instruction's differ): NaN matches NaN.
+                let same = got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan());
+                assert!(same, "lane {i}: {got:e} vs {want:e}");
             }
         };
         same(a + b, &|x, y| x + y);

@@ -30,14 +30,16 @@
 //! `tests/batch.rs` checks every metric's bits against the scalar run.
 
 pub mod lanes;
+mod transcendental;
 
 use crate::metrics::{MetricSample, MetricsAccumulator};
 use crate::recorder::NullSink;
 use crate::run::{RunError, RunOutcome};
 use crate::scenario::{PathConfig, Scenario};
-use auvpf_core::math::{atan, atan2, sin_cos, tanh, wrap_angle};
-use auvpf_core::model::{attack_angle, VehicleParams};
+use auvpf_core::math::{atan2, tanh, wrap_angle, ELEMENTARY_IS_LIBM};
+use auvpf_core::model::VehicleParams;
 use lanes::Lanes;
+use transcendental::{atan, attack_angle, sin_cos};
 
 /// The lane counts a batch may have (`--lanes`).
 pub const LANE_CHOICES: [usize; 4] = [1, 2, 4, 8];
@@ -360,16 +362,21 @@ fn run_lanes<const L: usize>(runs: &[&Scenario]) -> Vec<Option<RunOutcome>> {
         }
     });
     let mut scalar = [false; L];
-    step_all(
-        &p,
-        s[0].sample_time,
-        s[0].steps(),
-        eq35,
-        &s,
-        &mut metrics,
-        reach,
-        &mut scalar,
-    );
+    let (dt, n) = (s[0].sample_time, s[0].steps());
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2, checked on the line above. (The one `unsafe` of the
+        // crate: calling a `target_feature` function needs it; the brief of issue 31
+        // item 3 asks for runtime-detected AVX2.)
+        #[allow(unsafe_code)]
+        unsafe {
+            step_all_avx2(&p, dt, n, eq35, &s, &mut metrics, reach, &mut scalar)
+        };
+    } else {
+        step_all(&p, dt, n, eq35, &s, &mut metrics, reach, &mut scalar);
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    step_all(&p, dt, n, eq35, &s, &mut metrics, reach, &mut scalar);
     (0..runs.len())
         .map(|i| {
             (!scalar[i]).then(|| RunOutcome {
@@ -385,10 +392,61 @@ fn run_lanes<const L: usize>(runs: &[&Scenario]) -> Vec<Option<RunOutcome>> {
         .collect()
 }
 
+/// True accelerations (`plant::calm::Paper::accel_at`: Eq. 2 with the true parameters
+/// plus the disturbance, m/s², rad/s²) at body velocities (u, w, q), (sin θ, cos θ),
+/// Eq. (35)'s f(t) and the inputs (F_u N, F_q N·m).
+#[inline(always)]
+fn true_accel<const L: usize>(
+    p: &Params<L>,
+    eq35: bool,
+    [u, w, q]: [Lanes<L>; 3],
+    (st, ct): (Lanes<L>, Lanes<L>),
+    f: f64,
+    (fu, fq): (Lanes<L>, Lanes<L>),
+) -> (Lanes<L>, Lanes<L>, Lanes<L>) {
+    let tru = &p.tru;
+    let [f11, f12, f13] = tru.f(u, w, q);
+    let au = f11 + fu / tru.m11;
+    let aw = f12;
+    let aq = f13 + (fq - tru.bl * st) / tru.m33;
+    if eq35 {
+        let [c_u, c_w, c_q] = p.eq35;
+        let df_u = (c_u * ct - c_w * st) * f;
+        let df_w = (c_u * st + c_w * ct) * f;
+        let df_q = c_q * f;
+        (
+            au + df_u / tru.m11,
+            aw + df_w / tru.m22,
+            aq + df_q / tru.m33,
+        )
+    } else {
+        (au + 0.0, aw + 0.0, aq + 0.0)
+    }
+}
+
+/// [`step_all`] compiled for AVX2 (4 f64 per instruction instead of SSE2's 2, and twice
+/// the register room). The same IEEE operations: AVX2 brings no fused multiply-add (that
+/// is the separate `fma` feature, not enabled), and Rust does not contract `a·b + c`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+fn step_all_avx2<const L: usize>(
+    p: &Params<L>,
+    dt: f64,
+    n: u64,
+    eq35: bool,
+    s: &[&Scenario; L],
+    metrics: &mut [MetricsAccumulator; L],
+    reach: Lanes<L>,
+    scalar: &mut [bool; L],
+) {
+    step_all(p, dt, n, eq35, s, metrics, reach, scalar);
+}
+
 /// The lock-step loop: samples 0 … n of every lane (Controller 1, the metrics, RK4 of
 /// the true plant), marking in `scalar` the lanes the scalar loop must re-run.
 #[allow(clippy::too_many_arguments)]
-#[inline(never)]
+#[inline(always)]
 fn step_all<const L: usize>(
     p: &Params<L>,
     dt: f64,
@@ -411,7 +469,7 @@ fn step_all<const L: usize>(
     let [k1, k2, k3, k4] = p.k;
     let [w1, w2, w3, w4] = p.w;
     let [pz0, pa, pc, pw] = p.path;
-    let (nom, tru) = (&p.nom, &p.tru);
+    let nom = &p.nom;
     let eq35_f = |t: f64| {
         if eq35 {
             1.0 + 0.1 * crate::elementary::sin(2.0 * t)
@@ -419,32 +477,11 @@ fn step_all<const L: usize>(
             0.0
         }
     };
-    // True accelerations (Paper::accel_at: Eq. 2 with the true parameters plus the
-    // disturbance) for (sin θ, cos θ), f(t) and the inputs.
-    let true_accel = |u: V<L>, w: V<L>, q: V<L>, st: V<L>, ct: V<L>, f: f64, fu: V<L>, fq: V<L>| {
-        let [f11, f12, f13] = tru.f(u, w, q);
-        let au = f11 + fu / tru.m11;
-        let aw = f12;
-        let aq = f13 + (fq - tru.bl * st) / tru.m33;
-        if eq35 {
-            let [c_u, c_w, c_q] = p.eq35;
-            let df_u = (c_u * ct - c_w * st) * f;
-            let df_w = (c_u * st + c_w * ct) * f;
-            let df_q = c_q * f;
-            (
-                au + df_u / tru.m11,
-                aw + df_w / tru.m22,
-                aq + df_q / tru.m33,
-            )
-        } else {
-            (au + 0.0, aw + 0.0, aq + 0.0)
-        }
-    };
     let clip =
         |v: V<L>, bound: V<L>| v.zip(bound, |v, b| if v.is_nan() { 0.0 } else { v.clamp(-b, b) });
     for k in 0..=n {
         let t = k as f64 * dt;
-        let (st, ct) = th.map2(sin_cos);
+        let (st, ct) = sin_cos(th);
         for ((flag, z), r) in scalar.iter_mut().zip(z.0).zip(reach.0) {
             *flag |= z < r;
         }
@@ -463,18 +500,23 @@ fn step_all<const L: usize>(
         let n2 = dx * dx + dz * dz;
         let domega_ds = 1.0 / n2.sqrt();
         let c_c = -(dx * ddz - dz * ddx) / n2 * domega_ds;
-        let v_f = -dz.zip(dx, atan2);
-        let alpha = u.zip(w, attack_angle);
+        // atan2(dz, 1) is atan(dz) in `libm` (its first test).
+        let v_f = if ELEMENTARY_IS_LIBM {
+            -atan(dz)
+        } else {
+            -dz.zip(dx, atan2)
+        };
+        let alpha = attack_angle(u, w);
         let speed = (u * u + w * w).sqrt();
-        let (sf, cf) = v_f.map2(sin_cos);
+        let (sf, cf) = sin_cos(v_f);
         let (ex, ez) = (x - x_f, z - z_f);
         let x_e = ex * cf - ez * sf;
         let z_e = ex * sf + ez * cf;
         let v_e = (th - alpha - v_f).map(wrap_angle);
-        let (sve, cve) = v_e.map2(sin_cos);
+        let (sve, cve) = sin_cos(v_e);
         let s_dot = speed * cve + k2 * x_e;
         let z_e_dot = c_c * s_dot * x_e - speed * sve;
-        let v_los = (z_e / p.delta).map(atan);
+        let v_los = atan(z_e / p.delta);
         let v_los_dot = p.delta * z_e_dot / (p.delta * p.delta + z_e * z_e);
         let v_e_tilde = (v_e - v_los).map(wrap_angle);
         if k == 0 {
@@ -509,7 +551,7 @@ fn step_all<const L: usize>(
 
         // --- True uncertainties at t_k and metrics ---
         let f0 = eq35_f(t);
-        let (tu, tw, tq) = true_accel(u, w, q, st, ct, f0, f_u, f_q);
+        let (tu, tw, tq) = true_accel(p, eq35, [u, w, q], (st, ct), f0, (f_u, f_q));
         let d_u = tu - nom_au;
         let d_w = tw - nom_aw;
         let d_q = tq - nom_aq;
@@ -545,29 +587,37 @@ fn step_all<const L: usize>(
 
         // --- RK4 step of the true plant, inputs held ---
         let h = dt;
-        let deriv = |u: V<L>, w: V<L>, q: V<L>, st: V<L>, ct: V<L>, f: f64| {
-            let (au, aw, aq) = true_accel(u, w, q, st, ct, f, f_u, f_q);
-            [u * ct + w * st, -u * st + w * ct, q, au, aw, aq]
+        // ẏ (Eq. 1, Eq. 2 with the true parameters, the disturbance) at a stage; the
+        // first stage's accelerations are the ones the uncertainties used.
+        let deriv = |[u, w, q]: [V<L>; 3], (st, ct): (V<L>, V<L>), a: (V<L>, V<L>, V<L>)| {
+            [u * ct + w * st, -u * st + w * ct, q, a.0, a.1, a.2]
         };
+        let accel =
+            |y: &[V<L>; 6], trig, f| true_accel(p, eq35, [y[3], y[4], y[5]], trig, f, (f_u, f_q));
         let y = [x, z, th, u, w, q];
         let stage = |y: &[V<L>; 6], kk: &[V<L>; 6], c: f64| -> [V<L>; 6] {
-            core::array::from_fn(|j| y[j] + c * kk[j])
+            let mut r = *y;
+            for (r, k) in r.iter_mut().zip(kk) {
+                *r += c * *k;
+            }
+            r
         };
         let f_half = eq35_f(t + h / 2.0);
         let f_end = eq35_f(t + h);
-        let k1s = deriv(u, w, q, st, ct, f0);
+        let k1s = deriv([u, w, q], (st, ct), (tu, tw, tq));
         let y2 = stage(&y, &k1s, h / 2.0);
-        let (s2, c2) = y2[2].map2(sin_cos);
-        let k2s = deriv(y2[3], y2[4], y2[5], s2, c2, f_half);
+        let t2 = sin_cos(y2[2]);
+        let k2s = deriv([y2[3], y2[4], y2[5]], t2, accel(&y2, t2, f_half));
         let y3 = stage(&y, &k2s, h / 2.0);
-        let (s3, c3) = y3[2].map2(sin_cos);
-        let k3s = deriv(y3[3], y3[4], y3[5], s3, c3, f_half);
+        let t3 = sin_cos(y3[2]);
+        let k3s = deriv([y3[3], y3[4], y3[5]], t3, accel(&y3, t3, f_half));
         let y4 = stage(&y, &k3s, h);
-        let (s4, c4) = y4[2].map2(sin_cos);
-        let k4s = deriv(y4[3], y4[4], y4[5], s4, c4, f_end);
-        let next: [V<L>; 6] = core::array::from_fn(|j| {
-            y[j] + h / 6.0 * (k1s[j] + 2.0 * k2s[j] + 2.0 * k3s[j] + k4s[j])
-        });
+        let t4 = sin_cos(y4[2]);
+        let k4s = deriv([y4[3], y4[4], y4[5]], t4, accel(&y4, t4, f_end));
+        let mut next = y;
+        for j in 0..6 {
+            next[j] = y[j] + h / 6.0 * (k1s[j] + 2.0 * k2s[j] + 2.0 * k3s[j] + k4s[j]);
+        }
         for (i, flag) in scalar.iter_mut().enumerate() {
             if next.iter().any(|v| !v.0[i].is_finite()) {
                 *flag = true;
