@@ -1,8 +1,8 @@
 //! `auvpf sweep --lanes N` (issue 31 item 3): a sweep whose runs are stepped in SIMD
 //! lanes writes the same bytes (runs.csv, stats.json, stats.md, sweep.toml) as the scalar
-//! sweep, on the in-scope `uncertain` family (perturbed plants, gains, paths, initial
-//! states, both disturbances, failed runs among them) and on scenarios the lanes do not
-//! model (which run alone).
+//! sweep, on the in-scope `uncertain`, `case1` and `case2` (perturbed plants, gains,
+//! paths, initial states, noise seeds, every disturbance, failed runs among them) and on
+//! `nominal`, which the lanes do not model (its runs run alone).
 
 use auvpf_campaign::sweep::{run_sweep, Plan, SweepOptions, SweepSpec};
 use std::fs;
@@ -83,7 +83,7 @@ fn uncertain_sweep_is_byte_identical_in_lanes() {
 }
 
 #[test]
-fn failures_and_out_of_scope_sweeps_are_byte_identical_in_lanes() {
+fn failures_case_sweeps_and_out_of_scope_sweeps_are_byte_identical_in_lanes() {
     // Some initial depths surface; some tiny pitch inertias diverge.
     let p = plan(
         "uncertain",

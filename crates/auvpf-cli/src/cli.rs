@@ -287,8 +287,9 @@ pub struct SweepArgs {
     #[arg(long, hide = true, value_parser = at_least_one)]
     pub batch: Option<u64>,
     /// Step N runs together in SIMD lanes (1, 2, 4 or 8): the paper vehicle with
-    /// Controller 1 on the tanh path (the `uncertain` family) only, every other run alone;
-    /// results are byte-identical to N = 1. Not with --keep-trajectories.
+    /// Controller 1 on the tanh or sine path in a calm sea (uncertain, case1, case2) only,
+    /// every other run alone; results are byte-identical to N = 1. Not with
+    /// --keep-trajectories.
     #[arg(long, default_value_t = 1, value_name = "N")]
     pub lanes: u64,
 }

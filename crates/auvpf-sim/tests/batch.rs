@@ -61,17 +61,20 @@ fn perturbed(rng: &mut Rng, duration: f64) -> Scenario {
 }
 
 #[test]
-fn uncertain_family_is_in_scope_and_the_rest_is_not() {
+fn paper_vehicle_controller1_family_is_in_scope_and_the_rest_is_not() {
     assert_eq!(scope(&load("uncertain", &[])), Ok(()));
     let none = load("uncertain", &["disturbance.kind=\"none\"".into()]);
     assert_eq!(scope(&none), Ok(()));
+    for name in ["case1", "case2", "high-bandwidth"] {
+        assert_eq!(scope(&load(name, &[])), Ok(()), "{name}");
+    }
     for name in [
         "nominal",
-        "case1",
-        "case2",
         "ocean",
+        "ocean-sensors",
         "remus-tanh",
         "fault-paper-fin-jam",
+        "fault-paper-sensor-dropout",
     ] {
         assert!(scope(&load(name, &[])).is_err(), "{name} is not in scope");
     }
@@ -87,6 +90,42 @@ fn lane_counts_are_checked() {
     let e = check_lanes("--lanes", 3).unwrap_err();
     assert!(e.contains("--lanes") && e.contains("1, 2, 4, 8"), "{e}");
     assert!(check_lanes("--lanes", 0).is_err());
+}
+
+/// §5.3's cases on the sine path with random plants, gains and (Case 2) noise seeds,
+/// across the 75-s switch of the disturbance: in lanes, every outcome is the scalar one.
+#[test]
+fn case1_and_case2_in_lanes_equal_scalar_runs_bit_for_bit() {
+    let mut rng = Rng::seed(52);
+    for case in ["case1", "case2"] {
+        let runs: Vec<Scenario> = (0..6)
+            .map(|i| {
+                let mut u = |lo: f64, hi: f64| lo + (hi - lo) * rng.uniform();
+                let set = vec![
+                    "duration=90".to_string(),
+                    format!("disturbance.seed={}", 3 + i),
+                    format!("plant.scale.m33={}", u(0.7, 1.3)),
+                    format!("plant.scale.d11={}", u(0.7, 1.3)),
+                    format!("controller.k1={}", u(3.0, 7.0)),
+                    format!("path.amplitude={}", u(0.5, 1.5)),
+                    format!("path.wavenumber={}", u(0.05, 0.15)),
+                    format!("initial.z={}", u(9.0, 12.0)),
+                ];
+                load(case, &set)
+            })
+            .collect();
+        let refs: Vec<&Scenario> = runs.iter().collect();
+        let expected: Vec<String> = runs.iter().map(scalar).collect();
+        for lanes in [2, 4, 8] {
+            let taken = lock_step(&refs[..lanes.min(6)], lanes);
+            assert!(taken.iter().all(Option::is_some), "{case}, {lanes} lanes");
+            let got: Vec<String> = simulate_batch(&refs, lanes)
+                .iter()
+                .map(fingerprint)
+                .collect();
+            assert_eq!(got, expected, "{case}, {lanes} lanes");
+        }
+    }
 }
 
 /// 24 perturbed `uncertain` runs of 40 s (and the `none` disturbance), in batches of 2,
@@ -155,7 +194,7 @@ fn full_length_and_mixed_batches_equal_scalar_runs() {
     assert!(taken.iter().all(Option::is_some));
     assert!(
         lock_step(&refs, 4).iter().all(Option::is_none),
-        "case2 is not in scope"
+        "a mix of paths and scopes is not one batch"
     );
     for (i, (g, s)) in got.iter().zip(&runs).enumerate() {
         assert_eq!(*g, scalar(s), "run {i}");

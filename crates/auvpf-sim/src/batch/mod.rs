@@ -3,13 +3,16 @@
 //! run's outcome bit for bit what [`crate::run::simulate`] gives it.
 //!
 //! # What the lanes run
-//! A scenario is in scope ([`scope`]) when it is the `uncertain` scenario (§5.2) up to
-//! numbers: the paper vehicle, Controller 1 (`eso-ntd-backstepping`, SPEC §5: Eq. 3–20
+//! A scenario is in scope ([`scope`]) when it is the paper's vertical-plane closed loop up
+//! to numbers: the paper vehicle, Controller 1 (`eso-ntd-backstepping`, SPEC §5: Eq. 3–20
 //! with the LOS law of Eq. 8, the ESOs of Eq. 6, the NTD of Eq. 15), the tanh path of
-//! Eq. (36), the Eq. (35) disturbance or none, one RK4 step per sample, ideal sensors, no
-//! faults, supervisor, navigator, actuators or sea. Its initial state, plant scales,
-//! gains, ESO bandwidths, NTD parameters, path numbers, duration, sample time and steady
-//! window may be anything. Anything else runs the scalar [`crate::run::simulate`], per run.
+//! Eq. (36) or the sine path of §5.3, any disturbance (none, Eq. 35, §5.3's Case 1 and
+//! Case 2), one RK4 step per sample, ideal sensors, no faults, supervisor, navigator,
+//! actuators or sea: `uncertain`, `case1`, `case2`, `high-bandwidth` and their sweeps.
+//! Its initial state, plant scales, gains, ESO bandwidths, NTD parameters, path numbers,
+//! disturbance seed, duration, sample time and steady window may be anything. Anything
+//! else (the step path of `nominal`, another controller or vehicle, the sea) runs the
+//! scalar [`crate::run::simulate`], per run.
 //!
 //! Lanes of one batch share the sample time T (s) and the number of samples, so every
 //! function of t alone (Eq. 35's f(t) = 1 + 0.1 sin 2t) is evaluated once per instant for
@@ -19,10 +22,12 @@
 //! The step is the scalar loop's arithmetic written once over [`lanes::Lanes`], each
 //! expression in the scalar code's order (`benches/support/fused.rs` is the map; the
 //! scalar sources are `auvpf_core::controller::eso_ntd`, `frame`, `observers`,
-//! `differentiator`, `guidance::los`, `path::TanhPath`, `plant::calm` and
-//! `disturbance::eq35`). The transcendentals are the scalar functions lane by lane
-//! (`auvpf_core::math::{sin_cos, tanh, atan, atan2}`, Eq. 35's [`crate::elementary::sin`]
-//! once per instant): lane-exact by construction. The metrics are the scalar
+//! `differentiator`, `guidance::los`, `path::{TanhPath, SinePath}`, `plant::calm` and
+//! `disturbance::eq35`; Case 1 and Case 2 are the scalar [`Disturbance::accel_at`] lane by
+//! lane, with each lane's own seeded noise). sin/cos (|x| ≤ π/4), atan and atan2 are
+//! `libm`'s algorithms ported to lanes (`transcendental`, tested bit for bit against
+//! `libm`); tanh and the rare arguments are the scalar functions lane by lane; Eq. 35's
+//! [`crate::elementary::sin`] is evaluated once per instant for all lanes. The metrics are the scalar
 //! [`crate::metrics::MetricsAccumulator`], one per lane, fed the same [`MetricSample`].
 //! A lane that meets anything the batched loop does not model (a non-finite command or
 //! state, a hull within reach of the surface) is re-run by the scalar loop, so its
@@ -32,12 +37,13 @@
 pub mod lanes;
 mod transcendental;
 
+use crate::disturbance::{Disturbance, SampleNoise};
 use crate::metrics::{MetricSample, MetricsAccumulator};
 use crate::recorder::NullSink;
 use crate::run::{RunError, RunOutcome};
 use crate::scenario::{PathConfig, Scenario};
 use auvpf_core::math::{atan2, tanh, wrap_angle, ELEMENTARY_IS_LIBM};
-use auvpf_core::model::VehicleParams;
+use auvpf_core::model::{BodyState, VehicleParams};
 use lanes::Lanes;
 use transcendental::{atan, attack_angle, sin_cos};
 
@@ -53,7 +59,8 @@ pub fn check_lanes(key: &str, lanes: u64) -> Result<usize, String> {
         .ok_or_else(|| format!("{key}: must be one of 1, 2, 4, 8 (runs per batch), got {lanes}"))
 }
 
-/// The keys of a scenario the lanes take from each run (everything else must be the
+/// The keys of a scenario the lanes take from each run, with the path and the disturbance
+/// (everything else must be the
 /// `uncertain` scenario's).
 const LANE_KEYS: [&str; 29] = [
     "name",
@@ -87,7 +94,7 @@ const LANE_KEYS: [&str; 29] = [
     "controller.ntd.h",
 ];
 
-/// The `uncertain` scenario with [`LANE_KEYS`] blanked: what an in-scope scenario blanks to.
+/// The `uncertain` scenario, [`blanked`]: what every in-scope scenario blanks to.
 fn reference() -> &'static toml::Table {
     static REF: std::sync::OnceLock<toml::Table> = std::sync::OnceLock::new();
     REF.get_or_init(|| {
@@ -97,8 +104,8 @@ fn reference() -> &'static toml::Table {
     })
 }
 
-/// The scenario's table with every [`LANE_KEYS`] key set to 0 and the disturbance kind
-/// and seed to `none`, 0 (when it is eq35 or none).
+/// The scenario's table with every [`LANE_KEYS`] key and the whole path set to 0 and the
+/// disturbance kind and seed to `none`, 0 ([`scope`] checks the path's kind).
 fn blanked(s: &Scenario) -> Option<toml::Table> {
     let toml::Value::Table(mut t) = toml::Value::try_from(s).ok()? else {
         return None;
@@ -107,6 +114,7 @@ fn blanked(s: &Scenario) -> Option<toml::Table> {
         crate::keys::set(&mut t, key, toml::Value::Integer(0)).ok()?;
     }
     crate::keys::set(&mut t, "disturbance.seed", toml::Value::Integer(0)).ok()?;
+    crate::keys::set(&mut t, "path", toml::Value::Integer(0)).ok()?;
     crate::keys::set(
         &mut t,
         "disturbance.kind",
@@ -120,21 +128,16 @@ fn blanked(s: &Scenario) -> Option<toml::Table> {
 /// documentation for the scope).
 pub fn scope(s: &Scenario) -> Result<(), &'static str> {
     use crate::scenario::DisturbanceKind;
-    if !matches!(s.path, PathConfig::Tanh(_)) {
-        return Err("the lanes follow the tanh path only");
+    if !matches!(s.path, PathConfig::Tanh(_) | PathConfig::Sine(_)) {
+        return Err("the lanes follow the tanh and sine paths only");
     }
-    if !matches!(
-        s.disturbance.kind,
-        DisturbanceKind::Eq35 | DisturbanceKind::None
-    ) {
-        return Err("the lanes model the eq35 disturbance or none");
-    }
+    let _: DisturbanceKind = s.disturbance.kind; // every kind (none, eq35, case1, case2)
     if s.rk4_substeps != 1 || s.sample_time <= 0.0 {
         return Err("the lanes do one RK4 step per sample");
     }
     match blanked(s) {
         Some(t) if &t == reference() => Ok(()),
-        _ => Err("not the uncertain scenario up to numbers (vehicle, controller, sea, sensors, faults, supervisor or navigation differ)"),
+        _ => Err("not the paper vehicle with Controller 1 in a calm sea (vehicle, controller, guidance, sea, sensors, faults, supervisor or navigation differ from uncertain's)"),
     }
 }
 
@@ -194,6 +197,7 @@ pub fn lock_step(runs: &[&Scenario], lanes: usize) -> Vec<Option<RunOutcome>> {
             && s.sample_time.to_bits() == first.sample_time.to_bits()
             && s.steps() == first.steps()
             && s.disturbance.kind == first.disturbance.kind
+            && core::mem::discriminant(&s.path) == core::mem::discriminant(&first.path)
     };
     if runs.len() > lanes || lanes > 8 || !runs.iter().all(fits) {
         return runs.iter().map(|_| None).collect();
@@ -226,8 +230,23 @@ struct Params<const L: usize> {
     ntd: (Lanes<L>, Lanes<L>),
     /// Force limits F_u (N), F_q (N·m).
     lim: (Lanes<L>, Lanes<L>),
-    /// Tanh path z0 (m), A (–), centre (m), width (m).
+    /// Tanh path z0 (m), A (–), centre (m), width (m); or (`sine`) the sine path's z0
+    /// (m), A (m), wavenumber k (rad/m) and an unused 1.
     path: [Lanes<L>; 4],
+    /// The path is the sine path z = z0 + A sin kx (else tanh, Eq. 36).
+    sine: bool,
+    /// Which disturbance (all lanes one kind).
+    kind: Kind,
+}
+
+/// The disturbance of a batch: Eq. (35) in lanes, none, or §5.3's Case 1 / Case 2 per
+/// lane through the scalar [`Disturbance::accel_at`] (their glibc sines of noisy
+/// per-lane phases stay the scalar calls).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    None,
+    Eq35,
+    PerLane,
 }
 
 /// Eq. (2) of one parameter set per lane, as `auvpf_core::model::Dynamics` holds it.
@@ -310,12 +329,23 @@ fn run_lanes<const L: usize>(runs: &[&Scenario]) -> Vec<Option<RunOutcome>> {
     let tru: [VehicleParams; L] = core::array::from_fn(|i| tru[i]);
     let nom: [VehicleParams; L] = core::array::from_fn(|i| *s[i].vehicle.model());
     let lane = |f: &dyn Fn(&Scenario) -> f64| Lanes::<L>::from_fn(|i| f(s[i]));
-    let eq35 = matches!(
-        s[0].disturbance.kind,
-        crate::scenario::DisturbanceKind::Eq35
-    );
-    let tanh_of = |s: &Scenario| match &s.path {
+    use crate::scenario::DisturbanceKind as D;
+    let kind = match s[0].disturbance.kind {
+        D::None => Kind::None,
+        D::Eq35 => Kind::Eq35,
+        D::Case1 | D::Case2 => Kind::PerLane,
+    };
+    // As `build::calm_plant` makes them (Case 2's generator seeded per run).
+    let mut ds: [Disturbance; L] = core::array::from_fn(|i| match s[i].disturbance.kind {
+        D::Case1 => Disturbance::Case1,
+        D::Case2 => Disturbance::Case2 {
+            rng: crate::rng::Rng::seed(s[i].disturbance.seed),
+        },
+        D::None | D::Eq35 => Disturbance::None,
+    });
+    let path_of = |s: &Scenario| match &s.path {
         PathConfig::Tanh(p) => [p.z0, p.amplitude, p.center, p.width],
+        PathConfig::Sine(p) => [p.z0, p.amplitude, p.wavenumber, 1.0],
         _ => [f64::NAN; 4],
     };
     let p = Params::<L> {
@@ -345,7 +375,9 @@ fn run_lanes<const L: usize>(runs: &[&Scenario]) -> Vec<Option<RunOutcome>> {
             lane(&|s| s.vehicle.limits().f_u),
             lane(&|s| s.vehicle.limits().f_q),
         ),
-        path: core::array::from_fn(|j| lane(&|s| tanh_of(s)[j])),
+        path: core::array::from_fn(|j| lane(&|s| path_of(s)[j])),
+        sine: matches!(s[0].path, PathConfig::Sine(_)),
+        kind,
     };
     let mut metrics: [MetricsAccumulator; L] = core::array::from_fn(|i| {
         let limits = (s[i].vehicle.limits().f_u, s[i].vehicle.limits().f_q);
@@ -370,13 +402,13 @@ fn run_lanes<const L: usize>(runs: &[&Scenario]) -> Vec<Option<RunOutcome>> {
         // item 3 asks for runtime-detected AVX2.)
         #[allow(unsafe_code)]
         unsafe {
-            step_all_avx2(&p, dt, n, eq35, &s, &mut metrics, reach, &mut scalar)
+            step_all_avx2(&p, dt, n, &mut ds, &s, &mut metrics, reach, &mut scalar)
         };
     } else {
-        step_all(&p, dt, n, eq35, &s, &mut metrics, reach, &mut scalar);
+        step_all(&p, dt, n, &mut ds, &s, &mut metrics, reach, &mut scalar);
     }
     #[cfg(not(target_arch = "x86_64"))]
-    step_all(&p, dt, n, eq35, &s, &mut metrics, reach, &mut scalar);
+    step_all(&p, dt, n, &mut ds, &s, &mut metrics, reach, &mut scalar);
     (0..runs.len())
         .map(|i| {
             (!scalar[i]).then(|| RunOutcome {
@@ -394,11 +426,14 @@ fn run_lanes<const L: usize>(runs: &[&Scenario]) -> Vec<Option<RunOutcome>> {
 
 /// True accelerations (`plant::calm::Paper::accel_at`: Eq. 2 with the true parameters
 /// plus the disturbance, m/s², rad/s²) at body velocities (u, w, q), (sin θ, cos θ),
-/// Eq. (35)'s f(t) and the inputs (F_u N, F_q N·m).
+/// Eq. (35)'s f(t), the inputs (F_u N, F_q N·m), and for Case 1 / 2 the lanes'
+/// disturbances, this sample's noise and the time t (s), with the pitch θ (rad).
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn true_accel<const L: usize>(
     p: &Params<L>,
-    eq35: bool,
+    (ds, noise, t): (&[Disturbance; L], &[SampleNoise; L], f64),
+    th: Lanes<L>,
     [u, w, q]: [Lanes<L>; 3],
     (st, ct): (Lanes<L>, Lanes<L>),
     f: f64,
@@ -409,7 +444,22 @@ fn true_accel<const L: usize>(
     let au = f11 + fu / tru.m11;
     let aw = f12;
     let aq = f13 + (fq - tru.bl * st) / tru.m33;
-    if eq35 {
+    if p.kind == Kind::PerLane {
+        let (mut au, mut aw, mut aq) = (au, aw, aq);
+        for i in 0..L {
+            let body = BodyState {
+                theta: th.0[i],
+                u: u.0[i],
+                w: w.0[i],
+                q: q.0[i],
+            };
+            let e = ds[i].accel_at(&ds[i].at(t), &body, (st.0[i], ct.0[i]), &noise[i]);
+            au.0[i] += e.u;
+            aw.0[i] += e.w;
+            aq.0[i] += e.q;
+        }
+        (au, aw, aq)
+    } else if p.kind == Kind::Eq35 {
         let [c_u, c_w, c_q] = p.eq35;
         let df_u = (c_u * ct - c_w * st) * f;
         let df_w = (c_u * st + c_w * ct) * f;
@@ -434,13 +484,13 @@ fn step_all_avx2<const L: usize>(
     p: &Params<L>,
     dt: f64,
     n: u64,
-    eq35: bool,
+    ds: &mut [Disturbance; L],
     s: &[&Scenario; L],
     metrics: &mut [MetricsAccumulator; L],
     reach: Lanes<L>,
     scalar: &mut [bool; L],
 ) {
-    step_all(p, dt, n, eq35, s, metrics, reach, scalar);
+    step_all(p, dt, n, ds, s, metrics, reach, scalar);
 }
 
 /// The lock-step loop: samples 0 … n of every lane (Controller 1, the metrics, RK4 of
@@ -451,7 +501,7 @@ fn step_all<const L: usize>(
     p: &Params<L>,
     dt: f64,
     n: u64,
-    eq35: bool,
+    ds: &mut [Disturbance; L],
     s: &[&Scenario; L],
     metrics: &mut [MetricsAccumulator; L],
     reach: Lanes<L>,
@@ -471,7 +521,7 @@ fn step_all<const L: usize>(
     let [pz0, pa, pc, pw] = p.path;
     let nom = &p.nom;
     let eq35_f = |t: f64| {
-        if eq35 {
+        if p.kind == Kind::Eq35 {
             1.0 + 0.1 * crate::elementary::sin(2.0 * t)
         } else {
             0.0
@@ -481,21 +531,35 @@ fn step_all<const L: usize>(
         |v: V<L>, bound: V<L>| v.zip(bound, |v, b| if v.is_nan() { 0.0 } else { v.clamp(-b, b) });
     for k in 0..=n {
         let t = k as f64 * dt;
+        // Plant::step draws the sample's noise (Case 2) once per sample.
+        let mut noise = [[0.0; 6]; L];
+        if p.kind == Kind::PerLane {
+            for (n, d) in noise.iter_mut().zip(ds.iter_mut()) {
+                *n = d.draw_noise();
+            }
+        }
+        let ds: &[Disturbance; L] = ds;
         let (st, ct) = sin_cos(th);
         for ((flag, z), r) in scalar.iter_mut().zip(z.0).zip(reach.0) {
             *flag |= z < r;
         }
 
         // --- Controller 1 ---
-        let tanh_ = ((omega - pc) / pw).map(tanh);
-        let sech2 = 1.0 - tanh_ * tanh_;
-        let kp = pz0 * pa / pw;
-        let (x_f, z_f, dz, ddz) = (
-            omega,
-            pz0 * (1.0 + pa * tanh_),
-            kp * sech2,
-            -2.0 * kp * sech2 * tanh_ / pw,
-        );
+        let (x_f, z_f, dz, ddz) = if p.sine {
+            // SinePath::point, with k = `pc`.
+            let (sk, ck) = sin_cos(pc * omega);
+            (omega, pz0 + pa * sk, pa * pc * ck, -pa * pc * pc * sk)
+        } else {
+            let tanh_ = ((omega - pc) / pw).map(tanh);
+            let sech2 = 1.0 - tanh_ * tanh_;
+            let kp = pz0 * pa / pw;
+            (
+                omega,
+                pz0 * (1.0 + pa * tanh_),
+                kp * sech2,
+                -2.0 * kp * sech2 * tanh_ / pw,
+            )
+        };
         let (dx, ddx) = (V::<L>::splat(1.0), zero);
         let n2 = dx * dx + dz * dz;
         let domega_ds = 1.0 / n2.sqrt();
@@ -551,7 +615,7 @@ fn step_all<const L: usize>(
 
         // --- True uncertainties at t_k and metrics ---
         let f0 = eq35_f(t);
-        let (tu, tw, tq) = true_accel(p, eq35, [u, w, q], (st, ct), f0, (f_u, f_q));
+        let (tu, tw, tq) = true_accel(p, (ds, &noise, t), th, [u, w, q], (st, ct), f0, (f_u, f_q));
         let d_u = tu - nom_au;
         let d_w = tw - nom_aw;
         let d_q = tq - nom_aq;
@@ -592,8 +656,17 @@ fn step_all<const L: usize>(
         let deriv = |[u, w, q]: [V<L>; 3], (st, ct): (V<L>, V<L>), a: (V<L>, V<L>, V<L>)| {
             [u * ct + w * st, -u * st + w * ct, q, a.0, a.1, a.2]
         };
-        let accel =
-            |y: &[V<L>; 6], trig, f| true_accel(p, eq35, [y[3], y[4], y[5]], trig, f, (f_u, f_q));
+        let accel = |y: &[V<L>; 6], trig, tt: f64, f| {
+            true_accel(
+                p,
+                (ds, &noise, tt),
+                y[2],
+                [y[3], y[4], y[5]],
+                trig,
+                f,
+                (f_u, f_q),
+            )
+        };
         let y = [x, z, th, u, w, q];
         let stage = |y: &[V<L>; 6], kk: &[V<L>; 6], c: f64| -> [V<L>; 6] {
             let mut r = *y;
@@ -607,13 +680,21 @@ fn step_all<const L: usize>(
         let k1s = deriv([u, w, q], (st, ct), (tu, tw, tq));
         let y2 = stage(&y, &k1s, h / 2.0);
         let t2 = sin_cos(y2[2]);
-        let k2s = deriv([y2[3], y2[4], y2[5]], t2, accel(&y2, t2, f_half));
+        let k2s = deriv(
+            [y2[3], y2[4], y2[5]],
+            t2,
+            accel(&y2, t2, t + h / 2.0, f_half),
+        );
         let y3 = stage(&y, &k2s, h / 2.0);
         let t3 = sin_cos(y3[2]);
-        let k3s = deriv([y3[3], y3[4], y3[5]], t3, accel(&y3, t3, f_half));
+        let k3s = deriv(
+            [y3[3], y3[4], y3[5]],
+            t3,
+            accel(&y3, t3, t + h / 2.0, f_half),
+        );
         let y4 = stage(&y, &k3s, h);
         let t4 = sin_cos(y4[2]);
-        let k4s = deriv([y4[3], y4[4], y4[5]], t4, accel(&y4, t4, f_end));
+        let k4s = deriv([y4[3], y4[4], y4[5]], t4, accel(&y4, t4, t + h, f_end));
         let mut next = y;
         for j in 0..6 {
             next[j] = y[j] + h / 6.0 * (k1s[j] + 2.0 * k2s[j] + 2.0 * k3s[j] + k4s[j]);
