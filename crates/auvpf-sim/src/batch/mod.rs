@@ -43,7 +43,7 @@ use crate::recorder::NullSink;
 use crate::run::{RunError, RunOutcome};
 use crate::scenario::{PathConfig, Scenario};
 use auvpf_core::math::{atan2, tanh, wrap_angle, ELEMENTARY_IS_LIBM};
-use auvpf_core::model::{BodyState, VehicleParams};
+use auvpf_core::model::VehicleParams;
 use lanes::Lanes;
 use transcendental::{atan, attack_angle, sin_cos};
 
@@ -239,14 +239,83 @@ struct Params<const L: usize> {
     kind: Kind,
 }
 
-/// The disturbance of a batch: Eq. (35) in lanes, none, or §5.3's Case 1 / Case 2 per
-/// lane through the scalar [`Disturbance::accel_at`] (their glibc sines of noisy
-/// per-lane phases stay the scalar calls).
+/// The disturbance of a batch (all lanes one kind): none, Eq. (35), §5.3's Case 1 or
+/// Case 2 (`disturbance::case1`, `case2`, restated over lanes in [`CaseAt`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Kind {
     None,
     Eq35,
-    PerLane,
+    Case1,
+    Case2,
+}
+
+/// §5.3's Case 1 / Case 2 at one instant t for every lane: what `disturbance::case1` and
+/// `case2` compute of t and the sample's noise, each term by the same expression, so the
+/// functions of t alone (sin 0.1t, cos 0.1t, sin 0.2t; Case 1's early terms) are evaluated
+/// once for all lanes, and Case 2's early terms (noisy phases) once per lane and instant.
+struct CaseAt<const L: usize> {
+    /// Before the switch (t < 75 s): the accelerations (u̇, ẇ, q̇), which do not depend
+    /// on the state, m/s², rad/s².
+    early: Option<[Lanes<L>; 3]>,
+    /// After it: cos 0.1t, sin 0.1t, sin 0.2t.
+    late: (f64, f64, f64),
+    /// After it, the last terms: Case 1's 0.03, 0.03, 0.03; Case 2's noise n0, n2, n4
+    /// (subtracted, subtracted, added).
+    tail: [Lanes<L>; 3],
+}
+
+impl<const L: usize> CaseAt<L> {
+    #[inline(always)]
+    fn new(kind: Kind, t: f64, noise: &[SampleNoise; L]) -> Self {
+        use crate::disturbance::CASE_SWITCH_TIME;
+        use crate::elementary::{cos, sin};
+        let n = |j: usize| Lanes::from_fn(|i| noise[i][j]);
+        let case2 = kind == Kind::Case2;
+        if t < CASE_SWITCH_TIME {
+            let early = if case2 {
+                [
+                    Lanes::from_fn(|i| (0.03 + noise[i][0]) * sin(0.1 * t - 0.1 + noise[i][1])),
+                    Lanes::from_fn(|i| (0.03 + noise[i][2]) * sin(0.1 * t - 0.2 + noise[i][3])),
+                    Lanes::from_fn(|i| (0.03 + noise[i][4]) * cos(0.1 * t + 0.1 + noise[i][5])),
+                ]
+            } else {
+                [
+                    Lanes::splat(0.03 * sin(0.1 * t - 0.1)),
+                    Lanes::splat(0.03 * sin(0.1 * t - 0.2)),
+                    Lanes::splat(0.03 * cos(0.1 * t + 0.1)),
+                ]
+            };
+            return Self {
+                early: Some(early),
+                late: (0.0, 0.0, 0.0),
+                tail: [Lanes::splat(0.0); 3],
+            };
+        }
+        Self {
+            early: None,
+            late: (cos(0.1 * t), sin(0.1 * t), sin(0.2 * t)),
+            tail: if case2 {
+                [n(0), n(2), n(4)]
+            } else {
+                [Lanes::splat(0.03); 3]
+            },
+        }
+    }
+
+    /// The accelerations at body velocities (u, w, q).
+    #[inline(always)]
+    fn accel(&self, u: Lanes<L>, w: Lanes<L>, q: Lanes<L>) -> [Lanes<L>; 3] {
+        if let Some(e) = self.early {
+            return e;
+        }
+        let (c1, s1, s2) = self.late;
+        let [tu, tw, tq] = self.tail;
+        [
+            0.03 * u * c1 + 0.04 * s2 + 0.03 * u * u - tu,
+            0.04 * w * s1 + 0.03 * c1 - 0.03 * w * w - tw,
+            0.03 * q * c1 + 0.04 * s2 - 0.03 * q * q + tq,
+        ]
+    }
 }
 
 /// Eq. (2) of one parameter set per lane, as `auvpf_core::model::Dynamics` holds it.
@@ -333,7 +402,8 @@ fn run_lanes<const L: usize>(runs: &[&Scenario]) -> Vec<Option<RunOutcome>> {
     let kind = match s[0].disturbance.kind {
         D::None => Kind::None,
         D::Eq35 => Kind::Eq35,
-        D::Case1 | D::Case2 => Kind::PerLane,
+        D::Case1 => Kind::Case1,
+        D::Case2 => Kind::Case2,
     };
     // As `build::calm_plant` makes them (Case 2's generator seeded per run).
     let mut ds: [Disturbance; L] = core::array::from_fn(|i| match s[i].disturbance.kind {
@@ -427,13 +497,11 @@ fn run_lanes<const L: usize>(runs: &[&Scenario]) -> Vec<Option<RunOutcome>> {
 /// True accelerations (`plant::calm::Paper::accel_at`: Eq. 2 with the true parameters
 /// plus the disturbance, m/s², rad/s²) at body velocities (u, w, q), (sin θ, cos θ),
 /// Eq. (35)'s f(t), the inputs (F_u N, F_q N·m), and for Case 1 / 2 the lanes'
-/// disturbances, this sample's noise and the time t (s), with the pitch θ (rad).
-#[allow(clippy::too_many_arguments)]
+/// the Case 1 / 2 disturbance at the instant.
 #[inline(always)]
 fn true_accel<const L: usize>(
     p: &Params<L>,
-    (ds, noise, t): (&[Disturbance; L], &[SampleNoise; L], f64),
-    th: Lanes<L>,
+    case: Option<&CaseAt<L>>,
     [u, w, q]: [Lanes<L>; 3],
     (st, ct): (Lanes<L>, Lanes<L>),
     f: f64,
@@ -444,21 +512,9 @@ fn true_accel<const L: usize>(
     let au = f11 + fu / tru.m11;
     let aw = f12;
     let aq = f13 + (fq - tru.bl * st) / tru.m33;
-    if p.kind == Kind::PerLane {
-        let (mut au, mut aw, mut aq) = (au, aw, aq);
-        for i in 0..L {
-            let body = BodyState {
-                theta: th.0[i],
-                u: u.0[i],
-                w: w.0[i],
-                q: q.0[i],
-            };
-            let e = ds[i].accel_at(&ds[i].at(t), &body, (st.0[i], ct.0[i]), &noise[i]);
-            au.0[i] += e.u;
-            aw.0[i] += e.w;
-            aq.0[i] += e.q;
-        }
-        (au, aw, aq)
+    if let Some(case) = case {
+        let [e_u, e_w, e_q] = case.accel(u, w, q);
+        (au + e_u, aw + e_w, aq + e_q)
     } else if p.kind == Kind::Eq35 {
         let [c_u, c_w, c_q] = p.eq35;
         let df_u = (c_u * ct - c_w * st) * f;
@@ -533,12 +589,11 @@ fn step_all<const L: usize>(
         let t = k as f64 * dt;
         // Plant::step draws the sample's noise (Case 2) once per sample.
         let mut noise = [[0.0; 6]; L];
-        if p.kind == Kind::PerLane {
+        if p.kind == Kind::Case2 {
             for (n, d) in noise.iter_mut().zip(ds.iter_mut()) {
                 *n = d.draw_noise();
             }
         }
-        let ds: &[Disturbance; L] = ds;
         let (st, ct) = sin_cos(th);
         for ((flag, z), r) in scalar.iter_mut().zip(z.0).zip(reach.0) {
             *flag |= z < r;
@@ -615,7 +670,9 @@ fn step_all<const L: usize>(
 
         // --- True uncertainties at t_k and metrics ---
         let f0 = eq35_f(t);
-        let (tu, tw, tq) = true_accel(p, (ds, &noise, t), th, [u, w, q], (st, ct), f0, (f_u, f_q));
+        let cases = matches!(p.kind, Kind::Case1 | Kind::Case2);
+        let case0 = cases.then(|| CaseAt::new(p.kind, t, &noise));
+        let (tu, tw, tq) = true_accel(p, case0.as_ref(), [u, w, q], (st, ct), f0, (f_u, f_q));
         let d_u = tu - nom_au;
         let d_w = tw - nom_aw;
         let d_q = tq - nom_aq;
@@ -656,16 +713,10 @@ fn step_all<const L: usize>(
         let deriv = |[u, w, q]: [V<L>; 3], (st, ct): (V<L>, V<L>), a: (V<L>, V<L>, V<L>)| {
             [u * ct + w * st, -u * st + w * ct, q, a.0, a.1, a.2]
         };
-        let accel = |y: &[V<L>; 6], trig, tt: f64, f| {
-            true_accel(
-                p,
-                (ds, &noise, tt),
-                y[2],
-                [y[3], y[4], y[5]],
-                trig,
-                f,
-                (f_u, f_q),
-            )
+        let case_mid = cases.then(|| CaseAt::new(p.kind, t + h / 2.0, &noise));
+        let case_end = cases.then(|| CaseAt::new(p.kind, t + h, &noise));
+        let accel = |y: &[V<L>; 6], trig, case: &Option<CaseAt<L>>, f| {
+            true_accel(p, case.as_ref(), [y[3], y[4], y[5]], trig, f, (f_u, f_q))
         };
         let y = [x, z, th, u, w, q];
         let stage = |y: &[V<L>; 6], kk: &[V<L>; 6], c: f64| -> [V<L>; 6] {
@@ -680,21 +731,13 @@ fn step_all<const L: usize>(
         let k1s = deriv([u, w, q], (st, ct), (tu, tw, tq));
         let y2 = stage(&y, &k1s, h / 2.0);
         let t2 = sin_cos(y2[2]);
-        let k2s = deriv(
-            [y2[3], y2[4], y2[5]],
-            t2,
-            accel(&y2, t2, t + h / 2.0, f_half),
-        );
+        let k2s = deriv([y2[3], y2[4], y2[5]], t2, accel(&y2, t2, &case_mid, f_half));
         let y3 = stage(&y, &k2s, h / 2.0);
         let t3 = sin_cos(y3[2]);
-        let k3s = deriv(
-            [y3[3], y3[4], y3[5]],
-            t3,
-            accel(&y3, t3, t + h / 2.0, f_half),
-        );
+        let k3s = deriv([y3[3], y3[4], y3[5]], t3, accel(&y3, t3, &case_mid, f_half));
         let y4 = stage(&y, &k3s, h);
         let t4 = sin_cos(y4[2]);
-        let k4s = deriv([y4[3], y4[4], y4[5]], t4, accel(&y4, t4, t + h, f_end));
+        let k4s = deriv([y4[3], y4[4], y4[5]], t4, accel(&y4, t4, &case_end, f_end));
         let mut next = y;
         for j in 0..6 {
             next[j] = y[j] + h / 6.0 * (k1s[j] + 2.0 * k2s[j] + 2.0 * k3s[j] + k4s[j]);
