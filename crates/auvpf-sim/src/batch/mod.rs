@@ -23,11 +23,12 @@
 //! expression in the scalar code's order (`benches/support/fused.rs` is the map; the
 //! scalar sources are `auvpf_core::controller::eso_ntd`, `frame`, `observers`,
 //! `differentiator`, `guidance::los`, `path::{TanhPath, SinePath}`, `plant::calm` and
-//! `disturbance::eq35`; Case 1 and Case 2 are the scalar [`Disturbance::accel_at`] lane by
-//! lane, with each lane's own seeded noise). sin/cos (|x| ≤ π/4), atan and atan2 are
-//! `libm`'s algorithms ported to lanes (`transcendental`, tested bit for bit against
-//! `libm`); tanh and the rare arguments are the scalar functions lane by lane; Eq. 35's
-//! [`crate::elementary::sin`] is evaluated once per instant for all lanes. The metrics are the scalar
+//! `disturbance::{eq35, case1, case2}`, Case 2 with each lane's own seeded noise drawn as
+//! `Plant::step` draws it). sin/cos (|x| ≤ π/4), atan and atan2 are `libm`'s algorithms
+//! ported to lanes (`transcendental`, tested bit for bit against `libm`); tanh and the
+//! rare arguments are the scalar functions lane by lane; the disturbances' glibc
+//! [`crate::elementary::sin`] and `cos` of t alone are evaluated once per instant for all
+//! lanes, Case 2's noisy phases once per lane and instant. The metrics are the scalar
 //! [`crate::metrics::MetricsAccumulator`], one per lane, fed the same [`MetricSample`].
 //! A lane that meets anything the batched loop does not model (a non-finite command or
 //! state, a hull within reach of the surface) is re-run by the scalar loop, so its
@@ -131,7 +132,13 @@ pub fn scope(s: &Scenario) -> Result<(), &'static str> {
     if !matches!(s.path, PathConfig::Tanh(_) | PathConfig::Sine(_)) {
         return Err("the lanes follow the tanh and sine paths only");
     }
-    let _: DisturbanceKind = s.disturbance.kind; // every kind (none, eq35, case1, case2)
+    // Every disturbance kind: a new one must be added to the lanes (`Kind`) or refused.
+    match s.disturbance.kind {
+        DisturbanceKind::None
+        | DisturbanceKind::Eq35
+        | DisturbanceKind::Case1
+        | DisturbanceKind::Case2 => {}
+    }
     if s.rk4_substeps != 1 || s.sample_time <= 0.0 {
         return Err("the lanes do one RK4 step per sample");
     }
