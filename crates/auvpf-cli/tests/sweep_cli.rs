@@ -442,3 +442,63 @@ fn parquet_output_matches_runs_csv() {
     );
     assert!(types[7..].iter().all(|t| *t == T::DOUBLE), "metrics");
 }
+
+/// `--lanes N` (runs stepped together in SIMD lanes): the same files as `--lanes 1`; a
+/// bad N, or lanes with `--keep-trajectories`, exit 2 naming `--lanes` and write nothing.
+#[test]
+fn lanes_give_the_scalar_sweep_and_bad_lanes_are_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let args = |lanes: &'static str, out: &'static str| {
+        vec![
+            "sweep",
+            "case2",
+            "--set",
+            "duration=3",
+            "--runs",
+            "6",
+            "--vary",
+            "disturbance.seed=seq:1",
+            "--lanes",
+            lanes,
+            "-q",
+            "--out",
+            out,
+        ]
+    };
+    for (lanes, out) in [("1", "one"), ("4", "four"), ("8", "eight")] {
+        let o = auvpf(&args(lanes, out), tmp.path());
+        assert_eq!(o.status.code(), Some(0), "{lanes}: {}", stderr(&o));
+    }
+    for f in ["runs.csv", "stats.json", "stats.md", "sweep.toml"] {
+        let one = fs::read(tmp.path().join("one").join(f)).unwrap();
+        for out in ["four", "eight"] {
+            assert!(
+                one == fs::read(tmp.path().join(out).join(f)).unwrap(),
+                "{out}/{f}"
+            );
+        }
+    }
+    for (extra, needle) in [
+        (vec!["--lanes", "3"], "must be one of 1, 2, 4, 8"),
+        (vec!["--lanes", "0"], "must be one of 1, 2, 4, 8"),
+        (
+            vec!["--lanes", "4", "--keep-trajectories"],
+            "no trajectories",
+        ),
+    ] {
+        let mut a = BASE.to_vec();
+        a.extend(extra.iter().copied());
+        a.extend(["--out", "bad"]);
+        let o = auvpf(&a, tmp.path());
+        assert_eq!(o.status.code(), Some(2), "{extra:?}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains("--lanes") && stderr(&o).contains(needle),
+            "{}",
+            stderr(&o)
+        );
+        assert!(
+            !tmp.path().join("bad").exists(),
+            "{extra:?}: output written"
+        );
+    }
+}
