@@ -29,8 +29,12 @@ differs on a 3-D scenario.
 **Action** (``Box(-1, 1, (2,), float64)``, clipped): ``a = (a_u, a_q)``.
 
 - ``residual=False``: the command itself, ``F_u = a_u·F̄_u`` (N), ``F_q = a_q·F̄_q`` (N·m),
-  with F̄ the vehicle's limits (``vehicle.limits``); then saturated (and on the REMUS 100
-  allocated to propeller and stern planes) as every controller's command.
+  with F̄ (``limits``) what the vehicle can apply at the desired speed u_d: its limits
+  (``vehicle.limits``), or less where its propeller and stern planes give less, on the
+  REMUS 100 the thrust at full propeller speed K_T·n_max² (10.8 N) and the planes'
+  torque at their angle limit |M_uuδ|·max(u_d, 0.5)²·δ_max (3.62 N·m at 1.5 m/s; it
+  grows as u²); then saturated (and on the REMUS 100 allocated to propeller and stern
+  planes) as every controller's command.
 - ``residual=True``: an offset on Controller 1's demand (Eq. 20, the scenario's gains,
   observers and guidance; ``controller.kind`` is ignored), ``ΔF = a·residual_scale·F̄``,
   added before the saturation; Controller 1's observers see the inputs applied. A zero
@@ -39,7 +43,7 @@ differs on a 3-D scenario.
 - **3-D**: ``Box(-1, 1, (3,), float64)``, ``a = (a_u, a_q, a_r)``: the yaw torque
   ``F_r = a_r·F̄_r`` (N·m) joins, F̄_r = |N_uuδr|·max(u_d, 0.5)²·δ_r,max the rudder's
   torque at its angle limit at the desired speed u_d (``limits[2]``; 3.62 N·m on the
-  REMUS 100); F_u and F_q are limited as in the plane, the three are allocated to
+  REMUS 100); F_u and F_q are scaled and limited as in the plane, the three are allocated to
   propeller, stern plane and rudder (whose angle limit bounds F_r). ``residual=True``
   offsets Controller 1 in 3-D (both planes, SPEC §17) by ``a·residual_scale·F̄``.
 

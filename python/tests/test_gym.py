@@ -123,6 +123,38 @@ def test_the_reward_is_the_documented_cost():
     assert_same_bits(obs_rep, steps[-1][0], "four samples later")
 
 
+def test_a_unit_action_is_what_the_remus_can_apply():
+    # F̄ is the propeller's thrust at n_max and the stern plane's torque at δ_max and u_d
+    # (SPEC §10's K_T, M_uuδ and REMUS 100 actuator limits), not the 2000 N, 2000 N·m
+    # clip of vehicle.limits, which the allocation saturates far below.
+    n_max = 2500.0 * 2.0 * np.pi / 60.0
+    f_u_bar = 1.5698e-4 * n_max**2
+    f_q_bar = 6.15 * 1.5**2 * np.radians(15.0)
+    env = ag.PathFollowingEnv("remus-tanh", set={"duration": 5.0})
+    assert env.limits == pytest.approx((f_u_bar, f_q_bar), rel=1e-12)
+    assert ag.PathFollowingEnv("uncertain", set=SHORT).limits == (2000.0, 2000.0)
+    hold = round(3.0 / env.sample_time)
+
+    def held(a: float) -> "tuple[tuple[float, ...], tuple[float, ...], float]":
+        rep = ag.PathFollowingEnv("remus-tanh", set={"duration": 5.0}, action_repeat=hold)
+        rep.reset(seed=1)
+        rep.step(np.array([a, -a]))
+        applied, demanded = rep.inputs()
+        assert demanded == (a * env.limits[0], -a * env.limits[1])
+        return applied, demanded, rep.truth()[0][3]
+
+    # Held for 3 s, propeller and plane have reached a part action's demand: none of it is
+    # lost to saturation (with the 2000 N, 2000 N·m scale both saturated at any |a| > 1 %).
+    for a in (0.25, 0.5):
+        applied, demanded, _ = held(a)
+        assert applied == pytest.approx(demanded, rel=1e-3), (a, applied, demanded)
+    # A unit action is the full propeller and the full plane, whose torque at the speed
+    # reached, u, is |M_uuδ| u² δ_max (F̄_q is it at u_d).
+    applied, _, u = held(1.0)
+    assert applied[0] == pytest.approx(f_u_bar, rel=1e-3)
+    assert applied[1] == pytest.approx(-6.15 * u**2 * np.radians(15.0), rel=1e-3)
+
+
 def test_truncation_at_the_duration_with_action_repeat():
     env = ag.PathFollowingEnv("uncertain", set={"duration": 0.05}, action_repeat=7)
     assert env.transitions == 50

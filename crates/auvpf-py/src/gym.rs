@@ -8,8 +8,9 @@
 //! [`ExternalRun3d`] (`auvpf_sim::external3d`), the 3-D loop's likewise.
 //! This module adds only what a learning environment needs around it:
 //! - the action, two numbers in [−1, 1] (three in 3-D; clipped), scaled to newtons:
-//!   (F_u, F_q) = a · (F̄_u, F̄_q), the vehicle's limits, (F_u, F_q, F_r) = a · (F̄_u, F̄_q,
-//!   F̄_r) in 3-D with F̄_r the rudder's torque at its angle limit and u_d
+//!   (F_u, F_q) = a · (F̄_u, F̄_q), what the vehicle can apply at u_d (its limits, or less
+//!   where the propeller and stern plane give less: `reach`), (F_u, F_q, F_r) = a · (F̄_u,
+//!   F̄_q, F̄_r) in 3-D with F̄_r the rudder's torque at its angle limit and u_d
 //!   ([`ExternalRun3d::rudder_limit`]), or a · `residual_scale` · F̄ on top of Controller
 //!   1's demand;
 //! - the observation [`OBSERVATION`] ([`OBSERVATION_3D`]): the measurement the controller
@@ -27,6 +28,7 @@
 
 use crate::errors::from_scenario;
 use crate::scenario::PyScenario;
+use auvpf_core::state3d::State3d;
 use auvpf_sim::external::{self, ExternalRun, Mode, Status};
 use auvpf_sim::external3d::ExternalRun3d;
 use auvpf_sim::Scenario;
@@ -56,27 +58,28 @@ pub const OBSERVATION: [&str; 10] = [
 /// of the measurement against the virtual target (x_e, y_e, z_e m, SPEC §17's ALOS3D
 /// frame), the vertical course error v_e and ṽ_e = v_e − v_LOS, the horizontal course
 /// error χ_e and χ̃_e = χ_e − χ_LOS (rad, wrapped).
-pub const OBSERVATION_3D: [&str; 19] = [
-    "x",
-    "y",
-    "z",
-    "phi",
-    "theta",
-    "psi",
-    "u",
-    "v",
-    "w",
-    "p",
-    "q",
-    "r",
-    "x_e",
-    "y_e",
-    "z_e",
-    "v_e",
-    "v_e_tilde",
-    "chi_e",
-    "chi_e_tilde",
-];
+pub const OBSERVATION_3D: [&str; 19] = {
+    const ERRORS: [&str; 7] = [
+        "x_e",
+        "y_e",
+        "z_e",
+        "v_e",
+        "v_e_tilde",
+        "chi_e",
+        "chi_e_tilde",
+    ];
+    let mut names = [""; 19];
+    let mut i = 0;
+    while i < State3d::NAMES.len() {
+        names[i] = State3d::NAMES[i];
+        i += 1;
+    }
+    while i < names.len() {
+        names[i] = ERRORS[i - State3d::NAMES.len()];
+        i += 1;
+    }
+    names
+};
 
 /// The longer observation.
 const OBS: usize = OBSERVATION_3D.len();
@@ -105,8 +108,9 @@ struct Config {
     three_d: bool,
     /// N, N·m and N·m per unit action.
     scale: [f64; 3],
-    /// F̄_r, N·m (3-D; else NaN).
-    rudder_limit: f64,
+    /// (F̄_u N, F̄_q N·m, F̄_r N·m): what the vehicle can apply at u_d (`reach`); F̄_r
+    /// NaN in the vertical plane.
+    reach: [f64; 3],
     repeat: u32,
     weights: Weights,
 }
@@ -174,7 +178,6 @@ impl Config {
         } else {
             (Mode::Direct, 1.0)
         };
-        let l = s.vehicle.limits();
         let three_d = auvpf_sim::three_d::is_3d(&s);
         // Builds once here, so that a bad scenario fails at construction.
         let rudder_limit = if three_d {
@@ -185,12 +188,13 @@ impl Config {
             ExternalRun::new(&s, mode).map_err(|e| from_scenario(py, &e))?;
             f64::NAN
         };
+        let reach = reach(&s, rudder_limit);
         Ok(Self {
-            scale: [fraction * l.f_u, fraction * l.f_q, fraction * rudder_limit],
+            scale: reach.map(|f| fraction * f),
+            reach,
             scenario: s,
             mode,
             three_d,
-            rudder_limit,
             repeat: action_repeat,
             weights,
         })
@@ -249,19 +253,17 @@ impl Config {
             let (error, effort);
             match &mut lane.run {
                 Run::Vertical(run) => {
-                    let l = run.limits();
                     status = run.step((input[0], input[1]));
                     let tel = run.telemetry();
-                    let (a, b) = (tel.f_u / l.f_u, tel.f_q / l.f_q);
+                    let (a, b) = (tel.f_u / self.reach[0], tel.f_q / self.reach[1]);
                     effort = w.f_u * a * a + w.f_q * b * b;
                     error = w.z_e * run.true_errors().z_e.abs();
                 }
                 Run::ThreeD(run) => {
-                    let l = run.limits();
                     status = run.step(input);
                     let tel = run.telemetry();
-                    let (a, b) = (tel.f_u / l.f_u, tel.f_q / l.f_q);
-                    let c = tel.f_r / self.rudder_limit;
+                    let (a, b) = (tel.f_u / self.reach[0], tel.f_q / self.reach[1]);
+                    let c = tel.f_r / self.reach[2];
                     effort = w.f_u * a * a + w.f_q * b * b + w.f_r * c * c;
                     let e = run.true_errors();
                     error = w.z_e * (e.y_e * e.y_e + e.z_e * e.z_e).sqrt();
@@ -367,12 +369,25 @@ fn finite_action(a: &[f64], lane: Option<usize>) -> PyResult<[f64; 3]> {
     )))
 }
 
+/// (F̄_u, F̄_q, F̄_r): the most the vehicle can apply at the desired speed u_d, what a
+/// unit action stands for. F̄_u and F̄_q are `vehicle.limits`, or less where the
+/// propeller and stern plane give less (`VehicleSpec::surge_authority`, K_T n_max², and
+/// `pitch_authority`, |M_uuδ| max(u_d, 0.5)² δ_max: 10.8 N and 3.62 N·m on the REMUS
+/// 100 against its 2000 N, 2000 N·m limits, which only clip the commands before the
+/// allocation); F̄_r the rudder's (`rudder_limit`, NaN in the vertical plane).
+fn reach(s: &Scenario, rudder_limit: f64) -> [f64; 3] {
+    [
+        s.vehicle.surge_authority(),
+        s.vehicle.pitch_authority(s.controller.gains.u_d),
+        rudder_limit,
+    ]
+}
+
 /// The description shared by both classes.
 fn describe(c: &Config) -> (f64, f64, f64, f64, u64) {
-    let l = c.scenario.vehicle.limits();
     (
-        l.f_u,
-        l.f_q,
+        c.reach[0],
+        c.reach[1],
         c.scenario.sample_time,
         c.scenario.duration,
         c.scenario.steps(),
@@ -384,7 +399,7 @@ fn describe(c: &Config) -> (f64, f64, f64, f64, u64) {
 fn layout(c: &Config) -> (Vec<&'static str>, Option<f64>) {
     (
         c.observation_names().to_vec(),
-        c.three_d.then_some(c.rudder_limit),
+        c.three_d.then_some(c.reach[2]),
     )
 }
 

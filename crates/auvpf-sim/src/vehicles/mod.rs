@@ -58,4 +58,9 @@ pub trait VehicleSpec {
     /// The most pitch torque the controller can command at surge speed `u`, N·m: the
     /// limit `vehicle.limits.F_q`, or less where the actuators give less.
     fn pitch_authority(&self, u: f64) -> f64;
+    /// The most surge force the controller can command, N: the limit
+    /// `vehicle.limits.F_u`, or less where the propeller gives less (K_T n_max², SPEC §10).
+    fn surge_authority(&self) -> f64 {
+        self.limits().f_u
+    }
 }

@@ -114,4 +114,9 @@ impl VehicleSpec for Remus100Vehicle {
         let fins = Remus100::PRESTERO.M_uudelta.abs() * u * u * self.actuators.delta_max;
         fins.min(self.limits.f_q)
     }
+
+    fn surge_authority(&self) -> f64 {
+        let n_max = self.actuators.n_max;
+        (Remus100::PRESTERO.K_T * n_max * n_max).min(self.limits.f_u)
+    }
 }

@@ -167,4 +167,9 @@ impl VehicleSpec for Remus100SixDofVehicle {
         let fins = Remus100SixDof::PRESTERO.M_uudelta_s.abs() * u * u * self.actuators.delta_max;
         fins.min(self.limits.f_q)
     }
+
+    fn surge_authority(&self) -> f64 {
+        let n_max = self.actuators.n_max;
+        (Remus100SixDof::PRESTERO.K_T * n_max * n_max).min(self.limits.f_u)
+    }
 }
