@@ -3,12 +3,13 @@
 # command, and what .ci/run calls after installing the tools.
 #   1. style: cargo fmt --check, clippy -D warnings, rustdoc -D warnings (workspace and
 #      the Python extension's own workspace);
-#   2. `cargo build --workspace --profile test --all-targets` (with the CLI's `ros2`
-#      feature: `auvpf ros2` and `auvpf sim-serve`), then cargo test
+#   2. `cargo build --workspace --profile test --lib --bins --tests --examples` (with the
+#      CLI's `ros2` feature: `auvpf ros2` and `auvpf sim-serve`), then cargo test
 #      --workspace, which finds everything built: the build also links what cargo test
 #      alone does not (libauvpf_c.{a,so}), so the `auvpf` binary and the C library that
 #      steps 3-6 use are the tests' own, at the test profile's opt-level 2, and nothing
-#      is compiled twice (--all-targets gives the build cargo test's features);
+#      is compiled twice (the targets cargo test builds, so the same features; the
+#      benchmarks, which it does not run, are only type-checked, by clippy);
 #   3. the C examples against libauvpf_c (examples/c/run.sh);
 #   4. the embedded build for the Cortex-M4F and its run under QEMU
 #      (scripts/embedded-build.sh --run);
@@ -57,7 +58,7 @@ cargo clippy --workspace --all-targets "${FEATURES[@]}" --quiet -- -D warnings
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace "${FEATURES[@]}" --no-deps --quiet
 
 step "cargo test --workspace"
-cargo build --workspace --profile test --all-targets "${FEATURES[@]}" --quiet
+cargo build --workspace --profile test --lib --bins --tests --examples "${FEATURES[@]}" --quiet
 TEST_LOG=$(mktemp)
 trap 'rm -f "$TEST_LOG"' EXIT
 cargo test --workspace "${FEATURES[@]}" 2>&1 | tee "$TEST_LOG"
@@ -76,7 +77,7 @@ export AUVPF_BIN="$AUVPF_BUILD_DIR/auvpf"
 for built in "$AUVPF_BIN" "$AUVPF_BUILD_DIR/libauvpf_c.a" "$AUVPF_BUILD_DIR/libauvpf_c.so" \
   "$AUVPF_BUILD_DIR/libauvpf_fmi.so" "$AUVPF_BUILD_DIR/auvpf-fmu"; do
   if [ ! -e "$built" ]; then
-    echo "error: $built was not built by cargo build --workspace --profile test --all-targets" >&2
+    echo "error: $built was not built by cargo build --workspace --profile test" >&2
     exit 1
   fi
 done
