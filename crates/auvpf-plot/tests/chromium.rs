@@ -11,7 +11,7 @@
 //! throws first proves the detection works with the installed Chromium, so a silent console
 //! on the report means something.
 
-mod common;
+use crate::common;
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -182,13 +182,10 @@ fn report_renders_in_headless_chromium() {
 /// pointed at a path that does not exist, and `CI` as given.
 fn run_without_browser(ci: Option<&str>) -> std::process::Output {
     let mut cmd = Command::new(std::env::current_exe().unwrap());
-    cmd.args([
-        "--exact",
-        "report_renders_in_headless_chromium",
-        "--test-threads=1",
-    ])
-    .env("AUVPF_CHROMIUM", "/nonexistent/auvpf-test/chromium")
-    .env_remove("CI");
+    let name = auvpf_testkit::test_name!("report_renders_in_headless_chromium");
+    cmd.args(["--exact", &name, "--test-threads=1"])
+        .env("AUVPF_CHROMIUM", "/nonexistent/auvpf-test/chromium")
+        .env_remove("CI");
     if let Some(v) = ci {
         cmd.env("CI", v);
     }

@@ -7,7 +7,7 @@
 //! reference's start; a tune's objective axis was set by two outliers. Each test checks the
 //! drawn SVG for the property that was missing.
 
-mod common;
+use crate::common;
 
 use std::fmt::Write as _;
 use std::fs;

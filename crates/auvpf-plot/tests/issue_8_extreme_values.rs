@@ -4,7 +4,7 @@
 //! Axis ranges are now bounded before they reach plotters and lines are clipped to the
 //! plot area. Each case must finish in seconds, with every figure written.
 
-mod common;
+use crate::common;
 
 use std::fmt::Write as _;
 use std::fs;

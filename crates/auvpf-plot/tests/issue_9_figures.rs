@@ -4,7 +4,7 @@
 //! estimation errors have their own panels; the inputs axis spans the applied inputs and
 //! the limits, with the clipped command marked at the edge with its peak.
 
-mod common;
+use crate::common;
 
 use std::fs;
 use std::path::Path;

@@ -3,7 +3,7 @@
 //! [`Envelope`] of every sample show sample-rate behaviour; figures drawn from a decimated
 //! `trajectory.csv` say so in their footer and caption, with how to get full rate.
 
-mod common;
+use crate::common;
 
 use std::fmt::Write as _;
 use std::fs;

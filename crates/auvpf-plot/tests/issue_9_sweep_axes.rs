@@ -3,7 +3,7 @@
 //! is now chosen from its values: log for more than two decades, else clipped to a robust
 //! range with the outliers drawn at the edge and counted; `--log` / `--linear` override.
 
-mod common;
+use crate::common;
 
 use std::fmt::Write as _;
 use std::fs;

@@ -1,6 +1,6 @@
 //! `plot_dir` on synthetic run, compare, baseline and sweep directories.
 
-mod common;
+use crate::common;
 
 use std::collections::HashSet;
 use std::fs;

@@ -1,6 +1,6 @@
 //! `write_report`: a self-contained, escaped HTML file with metrics and inline SVG figures.
 
-mod common;
+use crate::common;
 
 use std::fs;
 

@@ -2,7 +2,7 @@
 //! objective against the evaluation index with the best so far and the +∞ evaluations, and
 //! each tuned parameter against the evaluation index.
 
-mod common;
+use crate::common;
 
 use auvpf_campaign::tune::{run_tune, TuneSpec};
 use auvpf_plot::{plot_dir, write_report, Format, PlotOptions};

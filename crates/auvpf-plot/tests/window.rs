@@ -1,6 +1,6 @@
 //! `PlotOptions::window`: windowed figures and refused windows.
 
-mod common;
+use crate::common;
 
 use std::fs;
 use std::path::Path;

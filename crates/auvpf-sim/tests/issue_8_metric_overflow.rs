@@ -5,7 +5,7 @@
 //! `nominal`) e² is already infinite, the RMS became ∞ and JSON wrote it as `null`. The
 //! accumulators now switch to a scaled form when the plain sum would overflow.
 
-mod common;
+use crate::common;
 use common::{run, scenario};
 
 #[test]

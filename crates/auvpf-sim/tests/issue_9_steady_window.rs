@@ -3,7 +3,7 @@
 //! bold "winner" was noise. On step paths the window now restarts at the step: it holds
 //! 50 s ≤ t < t_step and t ≥ t_step + 50 s.
 
-mod common;
+use crate::common;
 use common::{run, scenario};
 
 #[test]

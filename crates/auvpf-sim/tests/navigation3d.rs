@@ -3,7 +3,7 @@
 //! lawnmower in calm water and at sea (`remus-lawnmower-nav`): consistency, accuracy
 //! against the raw readings, latency compensation, the columns and the summary.
 
-mod common;
+use crate::common;
 use auvpf_sim::navigation::NavigationMetrics;
 use auvpf_sim::recorder::MemorySink;
 use auvpf_sim::run::RunOutcome;

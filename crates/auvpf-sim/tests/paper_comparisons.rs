@@ -3,7 +3,7 @@
 //! ignored test with the measured numbers, and reported in the README; the baselines are
 //! not tuned to make a claim hold.
 
-mod common;
+use crate::common;
 use auvpf_sim::metrics::Metrics;
 use common::{run, scenario};
 

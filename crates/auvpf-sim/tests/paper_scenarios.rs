@@ -1,7 +1,7 @@
 //! The paper's scenarios (SPEC §7) with Controller 1: the closed-loop properties the
 //! paper reports, checked on every sample.
 
-mod common;
+use crate::common;
 use common::{max_abs_after, run, scenario};
 
 #[test]

@@ -15,7 +15,7 @@ use auvpf_core::state3d::{Fins, State3d};
 use auvpf_sim::plant::{SixDofPlant, SixDofPlantState};
 use std::path::{Path, PathBuf};
 
-mod support;
+use crate::support;
 use std::process::Command;
 
 const T: f64 = 0.001;

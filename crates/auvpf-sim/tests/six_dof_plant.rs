@@ -20,7 +20,7 @@ use auvpf_sim::disturbance::Disturbance;
 use auvpf_sim::plant::{Actuators, Plant, PlantState, SixDofPlant, SixDofPlantState, State};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
-mod support;
+use crate::support;
 
 const T: f64 = 0.001;
 

@@ -211,7 +211,8 @@ fn rust_simulator_matches_python_reference() {
 /// Runs this test binary's reference test alone with a Python that does not exist.
 fn run_without_python(ci: Option<&str>) -> std::process::Output {
     let mut cmd = Command::new(std::env::current_exe().unwrap());
-    cmd.args(["--exact", "rust_simulator_matches_python_reference"])
+    let name = auvpf_testkit::test_name!("rust_simulator_matches_python_reference");
+    cmd.args(["--exact", &name])
         .env("AUVPF_PYTHON", "/nonexistent/auvpf-test/python3")
         .env_remove("CI");
     if let Some(v) = ci {

@@ -29,7 +29,7 @@ use auvpf_core::state3d::{Fins, State3d};
 use auvpf_sim::disturbance::Disturbance;
 use auvpf_sim::plant::{Actuators, Plant, PlantState, SixDofPlant, SixDofPlantState, State};
 
-mod support;
+use crate::support;
 
 const T: f64 = 0.001;
 

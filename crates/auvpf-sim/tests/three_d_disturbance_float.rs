@@ -10,7 +10,7 @@
 //!   not; the lost buoyancy has no roll moment and is the vertical plane's at φ = 0;
 //!   restricted to the vertical plane a floating 3-D run is the vertical float model's.
 
-mod common;
+use crate::common;
 use auvpf_core::allocation3d::SixDofActuatorParams;
 use auvpf_core::euler::EulerTrig;
 use auvpf_core::remus100_6dof::Remus100SixDof;

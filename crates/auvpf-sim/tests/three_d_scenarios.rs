@@ -3,7 +3,7 @@
 //! run on a vertical-plane path is the 2-D run, and the 6-DOF plant's current is the
 //! water's motion.
 
-mod common;
+use crate::common;
 use auvpf_core::allocation3d::SixDofActuatorParams;
 use auvpf_core::euler::EulerTrig;
 use auvpf_core::remus100_6dof::Remus100SixDof;

@@ -12,7 +12,7 @@
 //! - the recorded orbital velocity and pressure head of a 3-D run are the direct sum's at
 //!   the vehicle, and `ocean.current.profile = "power"` reaches the 3-D plant.
 
-mod common;
+use crate::common;
 use auvpf_core::allocation3d::SixDofActuatorParams;
 use auvpf_core::euler::EulerTrig;
 use auvpf_core::remus100_6dof::Remus100SixDof;

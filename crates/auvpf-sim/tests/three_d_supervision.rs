@@ -2,7 +2,7 @@
 //! rudder jam, the supervisor's modes forced by scenarios, the degraded depth and heading
 //! hold, the abort's commands, and what a vertical-plane scenario refuses.
 
-mod common;
+use crate::common;
 use auvpf_core::controller3d::Controller3d;
 use auvpf_core::math::wrap_angle;
 use auvpf_sim::recorder::MemorySink;

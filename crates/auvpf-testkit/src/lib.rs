@@ -74,9 +74,34 @@ pub fn runs(program: &str, args: &[&str]) -> bool {
         .is_ok_and(|s| s.success())
 }
 
+/// The name libtest gives the test function `f` of the calling module, for `--exact`: its
+/// module path without the crate (`spec_reference::f` in a file that is a module of a
+/// merged `tests/integration.rs`, `f` in a test file built alone).
+#[macro_export]
+macro_rules! test_name {
+    ($f:expr) => {
+        $crate::test_name_in(module_path!(), $f)
+    };
+}
+
+/// [`test_name!`]'s work: `module` is the caller's `module_path!()`.
+pub fn test_name_in(module: &str, f: &str) -> String {
+    match module.split_once("::") {
+        Some((_, path)) => format!("{path}::{f}"),
+        None => f.to_string(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use std::process::Command;
+
+    #[test]
+    fn test_names_drop_the_crate_only() {
+        assert_eq!(test_name!("f"), "tests::f");
+        assert_eq!(super::test_name_in("integration", "f"), "f");
+        assert_eq!(super::test_name_in("integration::a::b", "f"), "a::b::f");
+    }
 
     /// Not a check of its own: the child that [`one_meaning_of_ci`] runs.
     #[test]
