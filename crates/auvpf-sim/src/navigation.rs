@@ -37,12 +37,6 @@
 //! left 0 then comes from the sea's spectrum at `depth` (0: the initial depth) and
 //! `speed` (0: the initial u) by [`SeaFigures`], and with `ocean.waves.kinematics =
 //! false` (no orbital flow in the plant) `along` and `heave` are 0.
-//!
-//! **The load model** `navigation.loads.*` (core [`auvpf_core::navigation::LoadModel`]):
-//! the waves' wave-frequency accelerations on the vehicle as narrow-band states, off by
-//! default; `mode = "auto"` turns them on when the sea has waves (either sea model:
-//! SPEC §11's loads or §14's), `omega = 0` takes the head's encounter frequency from
-//! [`SeaFigures`].
 
 use crate::elementary;
 use crate::error::ScenarioError;
@@ -286,38 +280,6 @@ fn resolve_waves(mut m: WaveModel, sea: &Sea) -> Result<WaveModel, ScenarioError
     Ok(m)
 }
 
-/// `navigation.loads` resolved against the sea: `auto` to `off` (a calm sea) or `on`,
-/// and `omega = 0` of a model that is on taken from the sea (the head's encounter
-/// frequency of [`SeaFigures`] at the initial depth and speed: the loads are the sea's
-/// narrow band met at the same frequencies).
-fn resolve_loads(
-    mut m: auvpf_core::navigation::LoadModel,
-    sea: &Sea,
-) -> Result<auvpf_core::navigation::LoadModel, ScenarioError> {
-    let waves = sea.waves;
-    let on = match m.mode {
-        WaveMode::Off => false,
-        WaveMode::On => true,
-        WaveMode::Auto => !waves.is_calm(),
-    };
-    if !on {
-        m.mode = WaveMode::Off;
-        return Ok(m);
-    }
-    if m.omega == 0.0 {
-        if waves.is_calm() {
-            return Err(ScenarioError::invalid(
-                "navigation.loads.mode",
-                "`on` in a calm sea needs `navigation.loads.omega` (> 0): there is no sea to \
-                 take it from",
-            ));
-        }
-        m.omega = SeaFigures::remembered(waves, sea.depth.max(0.0), sea.speed.max(0.0)).omega;
-    }
-    m.mode = WaveMode::On;
-    Ok(m)
-}
-
 impl NavigationConfig {
     /// The core's parameters for sample time `sample_time` s, the nominal model
     /// `vehicle`, `sensors` and the `sea`, every "from `[sensors]`" key and the wave
@@ -332,7 +294,6 @@ impl NavigationConfig {
         let channels = sensors.channel_params();
         let mut f = self.filter;
         f.waves = resolve_waves(f.waves, sea)?;
-        f.loads = resolve_loads(f.loads, sea)?;
         for c in Channel::ALL {
             let p = &channels[c as usize];
             let noise = f.noise.get_mut(c);

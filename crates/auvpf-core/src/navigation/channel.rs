@@ -1,10 +1,9 @@
 //! The estimator's state vector and its sensor channels (SPEC §15): the indices of the
-//! 15 states (23 with the feature `waves`: the pressure head h and its rate ḣ of the
-//! wave model, [`super::params::WaveModel`], and the wave-frequency accelerations
-//! a_u, a_w, a_q and their rates of the load model, [`super::params::LoadModel`]), the
-//! six channels with the state and bias each reads, and one reading.
+//! 15 states (17 with the feature `waves`: the pressure head h and its rate ḣ of the
+//! wave model, [`super::params::WaveModel`]), the six channels with the state and bias each
+//! reads, and one reading.
 
-/// Number of estimated states: the 15 keyed ones ([`N_KEYED`]), plus the eight wave
+/// Number of estimated states: the 15 keyed ones ([`N_KEYED`]), plus the two wave
 /// states with the feature `waves` (a compile-time choice: the probe's navigator on a
 /// 48 KiB Cortex-M4F builds without them).
 pub const N: usize = N_KEYED + N_WAVES;
@@ -13,9 +12,8 @@ pub const N: usize = N_KEYED + N_WAVES;
 /// ([`super::params::StateSd`]): x … V_z.
 pub const N_KEYED: usize = 15;
 
-/// The wave states (h, ḣ of the wave model; a_u, a_w, a_q, ȧ_u, ȧ_w, ȧ_q of the load
-/// model): 8 with the feature `waves`, else 0. They are the last states, all dynamic.
-pub const N_WAVES: usize = if cfg!(feature = "waves") { 8 } else { 0 };
+/// The wave model's states (h, ḣ): 2 with the feature `waves`, else 0.
+pub const N_WAVES: usize = if cfg!(feature = "waves") { 2 } else { 0 };
 
 /// The estimated states, in their order in the state vector and the covariance.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -42,25 +40,6 @@ pub enum StateIndex {
     /// Its rate along the vehicle's track ḣ, m/s (feature `waves`).
     #[cfg(feature = "waves")]
     HDot,
-    /// The wave-frequency surge acceleration of the load model a_u, m/s² (feature
-    /// `waves`; [`super::params::LoadModel`]).
-    #[cfg(feature = "waves")]
-    AU,
-    /// The wave-frequency heave acceleration a_w, m/s² (feature `waves`).
-    #[cfg(feature = "waves")]
-    AW,
-    /// The wave-frequency pitch acceleration a_q, rad/s² (feature `waves`).
-    #[cfg(feature = "waves")]
-    AQ,
-    /// ȧ_u, m/s³ (feature `waves`).
-    #[cfg(feature = "waves")]
-    AUDot,
-    /// ȧ_w, m/s³ (feature `waves`).
-    #[cfg(feature = "waves")]
-    AWDot,
-    /// ȧ_q, rad/s³ (feature `waves`).
-    #[cfg(feature = "waves")]
-    AQDot,
 }
 
 impl StateIndex {
@@ -85,18 +64,6 @@ impl StateIndex {
         StateIndex::H,
         #[cfg(feature = "waves")]
         StateIndex::HDot,
-        #[cfg(feature = "waves")]
-        StateIndex::AU,
-        #[cfg(feature = "waves")]
-        StateIndex::AW,
-        #[cfg(feature = "waves")]
-        StateIndex::AQ,
-        #[cfg(feature = "waves")]
-        StateIndex::AUDot,
-        #[cfg(feature = "waves")]
-        StateIndex::AWDot,
-        #[cfg(feature = "waves")]
-        StateIndex::AQDot,
     ];
 
     /// Names (the `navigation.process.<name>` keys of the first [`N_KEYED`]), in order.
@@ -120,18 +87,6 @@ impl StateIndex {
         "h",
         #[cfg(feature = "waves")]
         "h_dot",
-        #[cfg(feature = "waves")]
-        "a_u",
-        #[cfg(feature = "waves")]
-        "a_w",
-        #[cfg(feature = "waves")]
-        "a_q",
-        #[cfg(feature = "waves")]
-        "a_u_dot",
-        #[cfg(feature = "waves")]
-        "a_w_dot",
-        #[cfg(feature = "waves")]
-        "a_q_dot",
     ];
 
     /// The state's name.

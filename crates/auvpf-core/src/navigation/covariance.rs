@@ -318,14 +318,9 @@ mod tests {
                 heave: 0.8,
                 ..crate::navigation::WaveModel::OFF
             }),
-            super::super::prediction::Loads::of(&crate::navigation::LoadModel {
-                mode: crate::navigation::WaveMode::On,
-                omega: 0.8,
-                ..crate::navigation::LoadModel::OFF
-            }),
         );
         for (i, v) in x.iter_mut().enumerate().skip(N_KEYED) {
-            *v = 0.2 - 0.5 * (i - N_KEYED) as f64; // h, ḣ, the load states
+            *v = 0.2 - 0.5 * (i - N_KEYED) as f64; // h, ḣ
         }
         let mut a = Sparse::new();
         model.rate(&x, 500.0, -200.0, opt, Some(&mut a));

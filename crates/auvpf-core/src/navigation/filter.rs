@@ -4,7 +4,7 @@ use super::channel::{Channel, Reading, StateIndex, N, N_KEYED};
 use super::covariance::Covariance;
 use super::history::{Checkpoint, History, Slot, Status};
 use super::params::{empty_history, NavigatorParams};
-use super::prediction::{Loads, NominalModel, Options, Sparse, Waves};
+use super::prediction::{NominalModel, Options, Sparse, Waves};
 use crate::error::ParamError;
 use crate::math::wrap_angle;
 use crate::state::State;
@@ -160,7 +160,6 @@ impl<H: History> Navigator<H> {
             f.estimate_current,
             f.estimate_disturbance,
             Waves::of(&f.waves),
-            Loads::of(&f.loads),
         );
         let off = |i: usize| {
             let current = i == StateIndex::VX as usize || i == StateIndex::VZ as usize;
@@ -190,18 +189,6 @@ impl<H: History> Navigator<H> {
             process[d] = f.waves.forcing_sd();
             initial[h] = f.waves.head_sd;
             initial[d] = f.waves.omega * f.waves.head_sd;
-        }
-        // The load states: each a_i from its stationary sd, ȧ_i driven by the
-        // oscillator's forcing (see `LoadModel`).
-        #[cfg(feature = "waves")]
-        if options.loads().is_some() {
-            let (a, d) = super::prediction::LOAD_STATES;
-            let (sd, forcing) = (f.loads.sd(), f.loads.forcing_sd());
-            for k in 0..3 {
-                process[d + k] = forcing[k];
-                initial[a + k] = sd[k];
-                initial[d + k] = f.loads.omega * sd[k];
-            }
         }
         #[cfg(not(feature = "waves"))]
         let _ = (&mut process, &mut initial);

@@ -123,14 +123,7 @@ impl StateSd {
             StateIndex::VZ => &mut self.v_z,
             // The wave states have no keys of this table: `navigation.waves.*`.
             #[cfg(feature = "waves")]
-            StateIndex::H
-            | StateIndex::HDot
-            | StateIndex::AU
-            | StateIndex::AW
-            | StateIndex::AQ
-            | StateIndex::AUDot
-            | StateIndex::AWDot
-            | StateIndex::AQDot => &mut self.v_z,
+            StateIndex::H | StateIndex::HDot => &mut self.v_z,
         }
     }
 
@@ -260,123 +253,6 @@ pub struct FilterParams {
     /// The wave model (`navigation.waves.*`): the pressure head on the depth reading and
     /// the orbital velocity it implies in the prediction. Off by default.
     pub waves: WaveModel,
-    /// The load model (`navigation.loads.*`): the wave-frequency accelerations as
-    /// narrow-band states, so the prediction carries the waves' loads between DVL
-    /// pings. Off by default.
-    pub loads: LoadModel,
-}
-
-/// The load model (`navigation.loads`, feature `waves`; else only `mode = "off"` is
-/// accepted): the first-order wave loads' accelerations (a_u, a_w, a_q) on the vehicle,
-/// each a second-order linear wave model driven by white noise (the model of
-/// [`WaveModel`], Fossen 2021 §10.2.1, that a wave filter uses for the wave-frequency
-/// motion; here for the accelerations the loads give, whose spectrum is the sea's
-/// narrow band at the encounter frequency, SPEC §11):
-///
-///   ä_i = −ω₀² a_i − 2ζω₀ ȧ_i + σ_w,i w_i,   σ_w,i = √(4 ζ ω₀³) · σ_i,
-///
-/// so the stationary sd of a_i is σ_i (`u`, `w`, `q`). They add to the rates of u, w
-/// and q in the prediction, beside the random-walk disturbances d_u, d_w, d_q, which
-/// keep the slow part (the nominal model's errors, the current). Between two DVL pings
-/// the prediction then carries the waves' acceleration forward instead of holding it,
-/// so each ping corrects less. States a_i (m/s², rad/s²) and ȧ_i (m/s³, rad/s³).
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(default, deny_unknown_fields)
-)]
-pub struct LoadModel {
-    /// `off`, `on` or (in a scenario) `auto`: on when the sea has waves
-    /// (`navigation.loads.mode`).
-    pub mode: WaveMode,
-    /// ω₀, the loads' frequency as the vehicle meets them, rad/s
-    /// (`navigation.loads.omega`; 0 with `auto`: the sea's, as `navigation.waves.omega`).
-    pub omega: f64,
-    /// ζ, the relative damping (`navigation.loads.damping`, > 0 … 1; 0.1, as the wave
-    /// model's).
-    pub damping: f64,
-    /// σ of a_u, m/s² (`navigation.loads.u`).
-    pub u: f64,
-    /// σ of a_w, m/s² (`navigation.loads.w`).
-    pub w: f64,
-    /// σ of a_q, rad/s² (`navigation.loads.q`).
-    pub q: f64,
-}
-
-impl LoadModel {
-    /// Off; ζ 0.1 and the sd sized to `ocean`'s loads (the band-passed 0.05–1 Hz
-    /// accelerations of the vehicle there are 0.1 m/s², 0.1 m/s², 0.1 rad/s²).
-    pub const OFF: LoadModel = LoadModel {
-        mode: WaveMode::Off,
-        omega: 0.0,
-        damping: 0.1,
-        u: 0.15,
-        w: 0.15,
-        q: 0.1,
-    };
-
-    /// Whether the load states are estimated.
-    pub fn is_on(&self) -> bool {
-        self.mode == WaveMode::On
-    }
-
-    /// The sd of the accelerations (a_u, a_w, a_q).
-    pub fn sd(&self) -> [f64; 3] {
-        [self.u, self.w, self.q]
-    }
-
-    /// The process noise of ȧ_i, σ_w,i = √(4ζω₀³)·σ_i, per √s.
-    pub fn forcing_sd(&self) -> [f64; 3] {
-        let g = libm::sqrt(4.0 * self.damping * self.omega * self.omega * self.omega);
-        self.sd().map(|s| g * s)
-    }
-
-    /// Checks the keys; errors name them (`navigation.loads.<key>`).
-    pub fn validate(&self) -> Result<(), ParamError> {
-        if !cfg!(feature = "waves") {
-            return match self.mode {
-                WaveMode::Off => Ok(()),
-                _ => Err(ParamError::new(
-                    "navigation.loads.mode",
-                    1.0,
-                    Violation::Structure("needs auvpf-core's feature `waves`"),
-                )),
-            };
-        }
-        if self.mode == WaveMode::Auto {
-            return Err(ParamError::new(
-                "navigation.loads.mode",
-                0.0,
-                Violation::Structure("`auto` is resolved from the sea by the simulator"),
-            ));
-        }
-        checks!("navigation.loads", self => {
-            non_negative(omega),
-            non_negative(u),
-            non_negative(w),
-            non_negative(q),
-        });
-        if !(self.damping > 0.0 && self.damping <= 1.0) {
-            return Err(ParamError::new(
-                "navigation.loads.damping",
-                self.damping,
-                Violation::Other("must be > 0 and <= 1"),
-            ));
-        }
-        if self.is_on() {
-            checks!("navigation.loads", self => {
-                positive(omega),
-            });
-        }
-        Ok(())
-    }
-}
-
-impl Default for LoadModel {
-    fn default() -> Self {
-        Self::OFF
-    }
 }
 
 /// `navigation.waves.mode`.
@@ -605,7 +481,6 @@ impl FilterParams {
                 v_z: 0.5,
             },
             waves: WaveModel::OFF,
-            loads: LoadModel::OFF,
         }
     }
 
@@ -623,8 +498,7 @@ impl FilterParams {
         }
         self.process.validate(&PROCESS_KEYS)?;
         self.initial.validate(&INITIAL_KEYS)?;
-        self.waves.validate()?;
-        self.loads.validate()
+        self.waves.validate()
     }
 }
 

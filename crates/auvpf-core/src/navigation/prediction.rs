@@ -29,9 +29,8 @@ pub(crate) struct Sparse {
 }
 
 /// The Jacobian's entries at most: x and z rows 3 each, θ 1, u, w, q 7 each; with the
-/// wave states 11 more (u, w, q on h and ḣ, u and w again on θ, the oscillator's 3) and
-/// 12 for the load states (u, w, q on a_u, a_w, a_q; each oscillator's 3).
-pub(crate) const MAX_ENTRIES: usize = 28 + if cfg!(feature = "waves") { 23 } else { 0 };
+/// wave states 11 more (u, w, q on h and ḣ, u and w again on θ, the oscillator's 3).
+pub(crate) const MAX_ENTRIES: usize = 28 + if cfg!(feature = "waves") { 11 } else { 0 };
 
 impl Sparse {
     /// No entries.
@@ -63,9 +62,6 @@ pub(crate) struct Options {
     /// The wave model's coefficients when its states are on (feature `waves`).
     #[cfg(feature = "waves")]
     waves: Option<Waves>,
-    /// The load model's coefficients when its states are on (feature `waves`).
-    #[cfg(feature = "waves")]
-    loads: Option<Loads>,
 }
 
 impl Options {
@@ -79,61 +75,18 @@ impl Options {
         None
     }
 
-    /// The load model's coefficients when its states are on: always `None` without the
-    /// feature `waves`.
-    #[inline(always)]
-    pub(crate) fn loads(&self) -> Option<&Loads> {
-        #[cfg(feature = "waves")]
-        return self.loads.as_ref();
+    /// The options (`waves` is dropped without the feature `waves`).
+    pub(crate) fn new(current: bool, disturbance: bool, waves: Option<Waves>) -> Self {
         #[cfg(not(feature = "waves"))]
-        None
-    }
-
-    /// The options (`waves` and `loads` are dropped without the feature `waves`).
-    pub(crate) fn new(
-        current: bool,
-        disturbance: bool,
-        waves: Option<Waves>,
-        loads: Option<Loads>,
-    ) -> Self {
-        #[cfg(not(feature = "waves"))]
-        let _ = (waves, loads);
+        let _ = waves;
         Self {
             current,
             disturbance,
             #[cfg(feature = "waves")]
             waves,
-            #[cfg(feature = "waves")]
-            loads,
         }
     }
 }
-
-/// The load model's coefficients (see [`super::params::LoadModel`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Loads {
-    /// ω₀², 1/s².
-    pub(crate) omega2: f64,
-    /// 2ζω₀, 1/s.
-    pub(crate) two_zeta_omega: f64,
-}
-
-impl Loads {
-    /// The coefficients of `m` when it is on (and the build has the wave states).
-    pub(crate) fn of(m: &super::params::LoadModel) -> Option<Self> {
-        (cfg!(feature = "waves") && m.is_on()).then_some(Self {
-            omega2: m.omega * m.omega,
-            two_zeta_omega: 2.0 * m.damping * m.omega,
-        })
-    }
-}
-
-/// The indices of a_u and ȧ_u (a_w, a_q and their rates follow each); never used
-/// without the feature `waves` (no [`Loads`] then).
-#[cfg(feature = "waves")]
-pub(crate) const LOAD_STATES: (usize, usize) = (S::AU as usize, S::AUDot as usize);
-#[cfg(not(feature = "waves"))]
-pub(crate) const LOAD_STATES: (usize, usize) = (0, 0);
 
 /// The wave model's coefficients (see [`super::params::WaveModel`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -236,30 +189,10 @@ impl NominalModel {
             f[S::U as usize] += ax * c - az * s;
             f[S::W as usize] += ax * s + az * c;
         }
-        if let Some(l) = opt.loads() {
-            // ä_i = −ω₀² a_i − 2ζω₀ ȧ_i; a_i adds to the rate of u, w, q.
-            let (ia, id) = LOAD_STATES;
-            for (k, v) in [S::U, S::W, S::Q].into_iter().enumerate() {
-                f[v as usize] += x[ia + k];
-                f[ia + k] = x[id + k];
-                f[id + k] = -l.omega2 * x[ia + k] - l.two_zeta_omega * x[id + k];
-            }
-        }
         if let Some(jac) = jacobian {
             *jac = self.jacobian(&relative, (s, c), (u_c, w_c), (u, w), opt);
             if let Some(wv) = opt.waves() {
                 Self::wave_jacobian(jac, &self.jacobian_rows(&relative), x, (s, c), wv);
-            }
-            if let Some(l) = opt.loads() {
-                let (ia, id) = LOAD_STATES;
-                for (k, v) in [S::U, S::W, S::Q].into_iter().enumerate() {
-                    let (a, d) = ((ia + k) as u8, (id + k) as u8);
-                    jac.entries[jac.len] = (v as u8, a, 1.0);
-                    jac.entries[jac.len + 1] = (a, d, 1.0);
-                    jac.entries[jac.len + 2] = (d, a, -l.omega2);
-                    jac.entries[jac.len + 3] = (d, d, -l.two_zeta_omega);
-                    jac.len += 4;
-                }
             }
         }
         f
@@ -447,19 +380,12 @@ mod tests {
                 heave: 0.8,
                 ..crate::navigation::WaveModel::OFF
             }),
-            Loads::of(&crate::navigation::LoadModel {
-                mode: crate::navigation::WaveMode::On,
-                omega: 0.8,
-                damping: 0.15,
-                ..crate::navigation::LoadModel::OFF
-            }),
         );
         assert_eq!(all.waves().is_some(), cfg!(feature = "waves"));
-        assert_eq!(all.loads().is_some(), cfg!(feature = "waves"));
         const SCALES: [f64; 15] = [
             50.0, 20.0, 0.6, 2.5, 0.6, 0.3, 0.3, 0.3, 0.1, 1.0, 1.0, 0.1, 0.01, 0.8, 0.3,
         ];
-        // h and ḣ (m, m/s), the load states (m/s², m/s³) beyond the keyed states.
+        // h and ḣ (m, m/s) beyond the keyed states.
         let scales: [f64; N] = core::array::from_fn(|i| SCALES.get(i).copied().unwrap_or(0.4));
         let mut seed = 0x2545_f491_4f6c_dd1du64;
         let mut next = || {
@@ -507,7 +433,7 @@ mod tests {
         let m = NominalModel::new(&p);
         let mut x = [0.0; N];
         x[..6].copy_from_slice(&[3.0, 11.0, 0.1, 1.9, 0.05, -0.02]);
-        let none = Options::new(false, false, None, None);
+        let none = Options::new(false, false, None);
         let mut j = Sparse::new();
         let f = m.rate(&x, 300.0, -150.0, none, Some(&mut j));
         let body = BodyState {
