@@ -20,7 +20,10 @@
 //! without noise reads and the velocity is the one the plant's hydrodynamics subtract.
 //! Its columns are the `*_nav` of what the controller gets, `P_*` 0 (known exactly),
 //! `nis_*` NaN and `rejected_*` 0 (no reading is fused); it has no `navigation`
-//! metrics (no estimator runs). The EKF's other keys are not used.
+//! metrics (no estimator runs). It reads `waves.mode` and `waves.low_frequency` only:
+//! any other `[navigation]` key set to other than its default is refused, naming the
+//! key ([`unused_by_truth`]), as a key no kind reads would be, rather than silently
+//! ignored.
 //!
 //! **Keys that describe a sensor default to 0, meaning "from `[sensors]`"**: the
 //! measurement noise `noise.<ch>` (√(σ² + quantum²/12) of the channel, noise_scale
@@ -512,8 +515,53 @@ struct Truth {
     waves: Option<WaveField>,
 }
 
+/// The keys `kind = "truth"` reads besides `kind` (the low-frequency motion's switch).
+const TRUTH_KEYS: [&str; 3] = ["kind", "waves.mode", "waves.low_frequency"];
+
+/// The first `[navigation]` key (dotted, below `navigation.`) that `config` sets to
+/// other than its default and that `kind = "truth"` does not read, in key order: the
+/// EKF's tuning, `history`, `compensate_latency`. Compared on the keys' serialized
+/// values, so a key stated at its default value is accepted (as it changes nothing).
+pub fn unused_by_truth(config: &NavigationConfig) -> Option<String> {
+    fn flatten(prefix: &str, v: &toml::Value, out: &mut Vec<(String, toml::Value)>) {
+        match v {
+            toml::Value::Table(t) => {
+                for (k, v) in t {
+                    let key = if prefix.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{prefix}.{k}")
+                    };
+                    flatten(&key, v, out);
+                }
+            }
+            _ => out.push((prefix.to_string(), v.clone())),
+        }
+    }
+    let keys = |c: &NavigationConfig| {
+        let mut out = Vec::new();
+        if let Ok(v) = toml::Value::try_from(c) {
+            flatten("", &v, &mut out);
+        }
+        out
+    };
+    let default = keys(&NavigationConfig::default());
+    keys(config)
+        .into_iter()
+        .filter(|(k, _)| !TRUTH_KEYS.contains(&k.as_str()) && k != "lateral")
+        .find(|(k, v)| default.iter().find(|(d, _)| d == k).map(|(_, d)| d) != Some(v))
+        .map(|(k, _)| k)
+}
+
 impl Truth {
     fn new(config: &NavigationConfig, sample_time: f64, sea: &Sea) -> Result<Self, ScenarioError> {
+        if let Some(key) = unused_by_truth(config) {
+            return Err(ScenarioError::invalid(
+                format!("navigation.{key}"),
+                "not used with navigation.kind = \"truth\" (the controller gets the true \
+                 state; no estimator runs): remove it, or use kind = \"ekf\"",
+            ));
+        }
         let m = &config.filter.waves;
         let low_frequency = m.low_frequency
             && m.mode != WaveMode::Off

@@ -274,3 +274,61 @@ fn on_the_spec_11_sea_the_ekf_holds_two_decimetres() {
     eprintln!("floor {f} EKF {e} ratio {}", e / f);
     assert!(e <= 0.2, "EKF median {e} m");
 }
+
+/// `kind = "truth"` reads `waves.mode` and `waves.low_frequency` only: any other
+/// `[navigation]` key set to other than its default (the EKF's tuning, `history`,
+/// `compensate_latency`) is refused naming it, at load, instead of silently ignored;
+/// a key stated at its default changes nothing and is accepted, and so are the two
+/// keys it reads.
+#[test]
+fn truth_refuses_the_keys_it_does_not_read() {
+    let load = |sets: &[&str]| {
+        let source = Source {
+            origin: "t".into(),
+            text: auvpf_sim::builtin::builtin("ocean-nav").unwrap().into(),
+        };
+        let mut all = vec!["navigation.kind=truth".to_string()];
+        all.extend(sets.iter().map(|s| s.to_string()));
+        Scenario::load(&source, &all)
+    };
+    for (set, key) in [
+        ("navigation.gate=20", "navigation.gate"),
+        ("navigation.noise.u=0.02", "navigation.noise.u"),
+        ("navigation.process.d_q=1", "navigation.process.d_q"),
+        ("navigation.output_tau.q=0", "navigation.output_tau.q"),
+        ("navigation.history=500", "navigation.history"),
+        (
+            "navigation.compensate_latency=false",
+            "navigation.compensate_latency",
+        ),
+        ("navigation.waves.omega=0.9", "navigation.waves.omega"),
+        (
+            "navigation.estimate_current=true",
+            "navigation.estimate_current",
+        ),
+    ] {
+        let err = load(&[set]).unwrap_err().to_string();
+        assert!(err.starts_with(&format!("`{key}`")), "{set}: {err}");
+        assert!(
+            err.contains("not used with navigation.kind = \"truth\""),
+            "{set}: {err}"
+        );
+    }
+    for ok in [
+        &[][..],
+        &["navigation.waves.low_frequency=false"][..],
+        &["navigation.waves.mode=off"][..],
+        &[
+            "navigation.gate=10.827566170662733",
+            "navigation.compensate_latency=true",
+        ][..],
+    ] {
+        assert!(load(ok).is_ok(), "{ok:?}: {:?}", load(ok).err());
+    }
+    // The same keys with the EKF are its tuning, accepted.
+    let source = Source {
+        origin: "t".into(),
+        text: auvpf_sim::builtin::builtin("ocean-nav").unwrap().into(),
+    };
+    assert!(Scenario::load(&source, &["navigation.gate=20".to_string()]).is_ok());
+}
