@@ -76,7 +76,7 @@ impl Disturbance {
         match self {
             Disturbance::None => Accel::default(),
             Disturbance::Eq35 { nominal, plant } => {
-                eq35(time.eq35_f, sin_cos_theta, nominal, plant)
+                eq35(time.eq35_f, sin_cos_theta, &Eq35Kind::of(nominal, plant))
             }
             Disturbance::Case1 => case1(time.t, s),
             Disturbance::Case2 { .. } => case2(time.t, s, n),
@@ -117,9 +117,33 @@ pub(crate) trait ForKind {
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct NoneKind;
 
-/// [`Disturbance::Eq35`] as a [`Kind`]: the nominal and the true parameters.
+/// [`Disturbance::Eq35`] as a [`Kind`]: Eq. (35)'s force factors of the nominal
+/// masses, taken once for a whole sample instead of at every RK4 stage (the same
+/// products: `-0.2 * m11 * cos θ` is `(-0.2 * m11) * cos θ`), and the true masses.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Eq35Kind<'a>(&'a VehicleParams, &'a VehicleParams);
+pub(crate) struct Eq35Kind<'a> {
+    /// −0.2 m11 of the nominal model, kg.
+    surge: f64,
+    /// 0.1 m22 of the nominal model, kg.
+    heave: f64,
+    /// −0.1 m33 of the nominal model, kg·m².
+    pitch: f64,
+    /// The true parameters (their m11, m22, m33).
+    plant: &'a VehicleParams,
+}
+
+impl<'a> Eq35Kind<'a> {
+    /// The factors of the nominal parameters `nom` and the true ones `plant`.
+    #[inline(always)]
+    fn of(nom: &VehicleParams, plant: &'a VehicleParams) -> Self {
+        Self {
+            surge: -0.2 * nom.m11,
+            heave: 0.1 * nom.m22,
+            pitch: -0.1 * nom.m33,
+            plant,
+        }
+    }
+}
 
 /// [`Disturbance::Case1`] as a [`Kind`].
 #[derive(Debug, Clone, Copy)]
@@ -162,7 +186,7 @@ impl Kind for Eq35Kind<'_> {
         sin_cos_theta: (f64, f64),
         _: &SampleNoise,
     ) -> Accel {
-        eq35(time.eq35_f, sin_cos_theta, self.0, self.1)
+        eq35(time.eq35_f, sin_cos_theta, self)
     }
 }
 
@@ -206,7 +230,7 @@ impl Disturbance {
     pub(crate) fn with_kind<V: ForKind>(&self, v: V) -> V::Out {
         match self {
             Disturbance::None => v.run(NoneKind),
-            Disturbance::Eq35 { nominal, plant } => v.run(Eq35Kind(nominal, plant)),
+            Disturbance::Eq35 { nominal, plant } => v.run(Eq35Kind::of(nominal, plant)),
             Disturbance::Case1 => v.run(Case1Kind),
             Disturbance::Case2 { .. } => v.run(Case2Kind),
         }
@@ -229,17 +253,18 @@ fn eq35_profile(t: f64) -> f64 {
     1.0 + 0.1 * elementary::sin(2.0 * t)
 }
 
-/// Eq. (35): ΔF_u, ΔF_w, ΔF_q with nominal masses, as accelerations of the true plant,
-/// for f = f(t) ([`eq35_profile`]) and (sin θ, cos θ).
+/// Eq. (35): ΔF_u = (−0.2 m11 cos θ − 0.1 m22 sin θ) f, ΔF_w = (−0.2 m11 sin θ + 0.1 m22
+/// cos θ) f, ΔF_q = −0.1 m33 f with the nominal masses (N, N·m), as accelerations of the
+/// true plant (divided by its masses), for f = f(t) ([`eq35_profile`]) and (sin θ, cos θ).
 #[inline]
-fn eq35(f: f64, (s, c): (f64, f64), nom: &VehicleParams, plant: &VehicleParams) -> Accel {
-    let df_u = (-0.2 * nom.m11 * c - 0.1 * nom.m22 * s) * f;
-    let df_w = (-0.2 * nom.m11 * s + 0.1 * nom.m22 * c) * f;
-    let df_q = -0.1 * nom.m33 * f;
+fn eq35(f: f64, (s, c): (f64, f64), k: &Eq35Kind<'_>) -> Accel {
+    let df_u = (k.surge * c - k.heave * s) * f;
+    let df_w = (k.surge * s + k.heave * c) * f;
+    let df_q = k.pitch * f;
     Accel {
-        u: df_u / plant.m11,
-        w: df_w / plant.m22,
-        q: df_q / plant.m33,
+        u: df_u / k.plant.m11,
+        w: df_w / k.plant.m22,
+        q: df_q / k.plant.m33,
     }
 }
 

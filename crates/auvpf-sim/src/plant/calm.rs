@@ -104,6 +104,10 @@ impl<K: Kind> Paper<'_, K> {
 
     /// Integrates from `t` over one sample period with the plant's RK4 sub-steps, inputs
     /// held, given `rates` at (`t`, `s`), which are the first RK4 stage.
+    ///
+    /// One call of [`rk4::step_split`] for every sub-step, the first included (its first
+    /// stage is `rates`): with a second call for the first sub-step the step stayed out of
+    /// line, its arguments and its result through memory (issue 31).
     fn integrate_from(&self, t: f64, s: &State, rates: &[f64; 6], f: (f64, f64)) -> State {
         let h = self.sample_time / f64::from(self.substeps);
         let at = |tt: f64| self.disturbance.at(tt);
@@ -111,10 +115,12 @@ impl<K: Kind> Paper<'_, K> {
             let s = State::from_values(*yy);
             self.derivative_at(time, &s, sin_cos(s.theta), f)
         };
-        let mut y = rk4::step_split(at, rhs, t, &s.values(), rates, h);
-        for i in 1..self.substeps {
-            let ti = t + f64::from(i) * h;
-            let k1 = rhs(&at(ti), &y);
+        let (mut y, mut k1) = (s.values(), *rates);
+        for i in 0..self.substeps.max(1) {
+            let ti = if i == 0 { t } else { t + f64::from(i) * h };
+            if i > 0 {
+                k1 = rhs(&at(ti), &y);
+            }
             y = rk4::step_split(at, rhs, ti, &y, &k1, h);
         }
         State::from_values(y)
@@ -176,10 +182,13 @@ impl<K: Kind> Remus<'_, K> {
         };
         let uncertainty = TrueUncertainty::of(&truth, nominal, &s.vehicle, sin_cos(v[2]).0, f);
         let h = sample_time / f64::from(substeps);
-        let mut y = rk4::step_split(at, rhs, t, &y0, &k1, h);
-        for i in 1..substeps {
-            let ti = t + f64::from(i) * h;
-            let k = rhs(&at(ti), &y);
+        // One call of the step for every sub-step (see `Paper::integrate_from`).
+        let (mut y, mut k) = (y0, k1);
+        for i in 0..substeps.max(1) {
+            let ti = if i == 0 { t } else { t + f64::from(i) * h };
+            if i > 0 {
+                k = rhs(&at(ti), &y);
+            }
             y = rk4::step_split(at, rhs, ti, &y, &k, h);
         }
         PlantStep {
