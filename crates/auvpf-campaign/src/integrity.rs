@@ -7,15 +7,31 @@
 //! 1. [`DirWriter::begin`] removes temporary files left by dead processes, then atomically
 //!    replaces `manifest.json` by one whose `state` is `"writing"` (with the writer's run id
 //!    and PID). From this moment the directory is *visibly incomplete*.
-//! 2. Each file is written under a temporary name `.NAME.PID.tmp`, synced and renamed into
-//!    place; its length and SHA-256 are recorded.
-//! 3. [`DirWriter::commit`] atomically replaces `manifest.json` by the complete one, naming
-//!    every file with its length and hash (`state = "complete"`).
+//! 2. Each file is written under a temporary name `.NAME.PID.tmp`; its length and SHA-256
+//!    are recorded.
+//! 3. [`DirWriter::commit`] makes the `"writing"` manifest and every new file durable
+//!    together (one batch of `fsync`s, then one of the directory), renames the files into
+//!    place, and atomically replaces `manifest.json` by the complete one, naming every file
+//!    with its length and hash (`state = "complete"`), then syncs the directory again.
 //!
 //! Each step is one `rename(2)`, so after a kill at any moment the directory holds the
 //! complete old set (old complete manifest), the complete new set (new complete manifest)
 //! or a `"writing"` manifest: never a mix that looks complete. [`verify_dir`] tells these
 //! apart and also catches files changed after the fact (a length or hash that differs).
+//!
+//! # Power loss
+//! A kill needs no `fsync` (the page cache survives the process); a power cut does, and
+//! the order of the syncs is what keeps the three states: no file is renamed into place
+//! before the `"writing"` manifest and that file's contents are on the disk (else a
+//! directory without a manifest before could come back with some new files and no
+//! manifest, read as hand-made), and the complete manifest is renamed only after its own
+//! contents and every file it lists are. Nothing needs to be on the disk before the first
+//! rename, so the syncs wait for [`DirWriter::commit`] (or a [`DirWriter::rename_into_place`])
+//! and go as one batch: on Linux each file's write-out is started first
+//! (`sync_file_range(2)`), so that the `fsync`s that follow share the file system's
+//! journal commits instead of forcing one each. Each `fsync` still ends in a flush of the
+//! disk's write cache. The last directory sync makes the new set itself durable before
+//! the writer reports success.
 //! A directory without `manifest.json` was not written by this protocol (a hand-made
 //! directory, or auvpf before it); [`verify_dir`] reports it as [`DirState::Unmanaged`] and
 //! the readers take it as it is.
@@ -465,6 +481,48 @@ fn sync_dir(dir: &Path) {
     }
 }
 
+/// Starts the write-out of `f`'s dirty pages without waiting for it (Linux:
+/// `sync_file_range(2)` with `SYNC_FILE_RANGE_WRITE`), so that a batch of `fsync`s that
+/// follows finds every file's data already on its way and the file system can commit
+/// them in one journal transaction; elsewhere nothing. Durability comes from the `fsync`
+/// alone: this only changes how many journal commits it costs.
+#[cfg(target_os = "linux")]
+#[allow(unsafe_code)]
+fn start_writeback(f: &fs::File) {
+    use std::os::fd::AsRawFd;
+    // SAFETY: `f` is an open file descriptor for the whole call, and `sync_file_range`
+    // only reads its four integer arguments. A failure (an old kernel, a file system
+    // without it) is ignored: the `fsync` that follows writes the data anyway.
+    let _ = unsafe { libc::sync_file_range(f.as_raw_fd(), 0, 0, libc::SYNC_FILE_RANGE_WRITE) };
+}
+
+/// Without `sync_file_range(2)`: nothing (each `fsync` writes its own file).
+#[cfg(not(target_os = "linux"))]
+fn start_writeback(_f: &fs::File) {}
+
+/// `fsync`s `files` as one batch (every file's write-out started first,
+/// [`start_writeback`], so that they share the file system's journal commits), then
+/// `dir`.
+fn sync_batch(dir: &Path, files: &[(&fs::File, &Path)]) -> Result<(), OutputError> {
+    for (f, _) in files {
+        start_writeback(f);
+    }
+    for (f, path) in files {
+        f.sync_all().map_err(io_err(path))?;
+    }
+    sync_dir(dir);
+    Ok(())
+}
+
+/// A file of a [`DirWriter`] written under its temporary name, waiting for
+/// [`DirWriter::settle`] to sync it and rename it into place.
+#[derive(Debug)]
+struct Staged {
+    tmp: PathBuf,
+    name: String,
+    file: fs::File,
+}
+
 /// Writes `bytes` to `path` atomically (temporary file in the same directory, synced, then
 /// renamed). Outside a [`DirWriter`], for files that stand alone.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
@@ -482,6 +540,13 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
 
 impl Drop for DirWriter {
     fn drop(&mut self) {
+        // A writer dropped before its commit (an error): its staged files go, as a
+        // [`TempFile`]'s does.
+        for f in self.staged.drain(..) {
+            drop(f.file);
+            let _ = fs::remove_file(&f.tmp);
+            unregister(&f.tmp);
+        }
         WRITING.fetch_sub(1, Ordering::SeqCst);
     }
 }
@@ -493,26 +558,34 @@ pub struct DirWriter {
     kind: String,
     run_id: String,
     files: Vec<FileEntry>,
+    /// Files written under their temporary names, in order, not yet synced or renamed.
+    staged: Vec<Staged>,
+    /// The `"writing"` manifest while it is not yet known to be on the disk.
+    marker: Option<fs::File>,
     /// The directory's lock, held until the writer is dropped.
     _lock: crate::lock::DirLock,
 }
 
 impl DirWriter {
     /// Creates `dir` if needed, removes stale temporary files and marks the directory as
-    /// being written (from here until [`DirWriter::commit`] readers refuse it).
+    /// being written (from here until [`DirWriter::commit`] readers refuse it). The mark
+    /// is synced with the files, before the first of them is renamed into place (see the
+    /// module documentation, "Power loss").
     pub fn begin(dir: &Path, kind: &str) -> Result<Self, OutputError> {
         let lock = crate::lock::lock(dir).map_err(|e| io_err(dir)(e.into_io()))?;
         remove_stale_temporaries(dir);
         WRITING.fetch_add(1, Ordering::SeqCst);
-        let w = Self {
+        let mut w = Self {
             dir: dir.to_path_buf(),
             kind: kind.to_string(),
             run_id: new_run_id(),
             files: Vec::new(),
+            staged: Vec::new(),
+            marker: None,
             _lock: lock,
         };
-        w.write_manifest(State::Writing)?;
-        sync_dir(dir);
+        let marker = w.stage_bytes(MANIFEST, &w.manifest_json(State::Writing))?;
+        w.marker = Some(w.place(marker)?);
         kill_point("begin");
         Ok(w)
     }
@@ -527,7 +600,7 @@ impl DirWriter {
         &self.run_id
     }
 
-    fn write_manifest(&self, state: State) -> Result<(), OutputError> {
+    fn manifest_json(&self, state: State) -> Vec<u8> {
         let m = Manifest {
             format: FORMAT.into(),
             state,
@@ -542,7 +615,76 @@ impl DirWriter {
         };
         let mut json = serde_json::to_string_pretty(&m).unwrap_or_default();
         json.push('\n');
-        write_atomic(&self.dir.join(MANIFEST), json.as_bytes())
+        json.into_bytes()
+    }
+
+    /// Writes `bytes` to `name`'s temporary file (registered for [`interrupt`]), not
+    /// synced.
+    fn stage_bytes(&self, name: &str, bytes: &[u8]) -> Result<Staged, OutputError> {
+        let tmp = temp_name(&self.dir.join(name));
+        register(&tmp).map_err(io_err(&tmp))?;
+        let file = fs::File::create(&tmp).and_then(|mut f| f.write_all(bytes).map(|_| f));
+        match file {
+            Ok(file) => Ok(Staged {
+                tmp,
+                name: name.to_string(),
+                file,
+            }),
+            Err(e) => {
+                let _ = fs::remove_file(&tmp);
+                unregister(&tmp);
+                Err(io_err(&tmp)(e))
+            }
+        }
+    }
+
+    /// Renames a staged file into place (its temporary file is removed if that fails);
+    /// returns the open file.
+    fn place(&self, f: Staged) -> Result<fs::File, OutputError> {
+        let to = self.dir.join(&f.name);
+        let result = fs::rename(&f.tmp, &to);
+        if result.is_err() {
+            let _ = fs::remove_file(&f.tmp);
+        }
+        unregister(&f.tmp);
+        result.map_err(io_err(&to))?;
+        if f.name != MANIFEST {
+            kill_point(&format!("renamed:{}", f.name));
+        }
+        Ok(f.file)
+    }
+
+    /// Settles the staged files if one of them is `name`: a second file of that name
+    /// would share its temporary name, and the later one must win, as it did when each
+    /// file was renamed at once.
+    fn settle_if_staged(&mut self, name: &str) -> Result<(), OutputError> {
+        if self.staged.iter().any(|s| s.name == name) {
+            self.settle(None)?;
+        }
+        Ok(())
+    }
+
+    /// Makes the `"writing"` manifest, every staged file and `extra` durable in one batch
+    /// (then the directory), and renames the staged files into place in order.
+    fn settle(&mut self, extra: Option<&Staged>) -> Result<(), OutputError> {
+        if self.staged.is_empty() && self.marker.is_none() && extra.is_none() {
+            return Ok(());
+        }
+        let marker_path = self.dir.join(MANIFEST);
+        let mut batch: Vec<(&fs::File, &Path)> = Vec::with_capacity(self.staged.len() + 2);
+        if let Some(m) = &self.marker {
+            batch.push((m, &marker_path));
+        }
+        batch.extend(self.staged.iter().map(|f| (&f.file, f.tmp.as_path())));
+        batch.extend(extra.map(|f| (&f.file, f.tmp.as_path())));
+        sync_batch(&self.dir, &batch)?;
+        self.marker = None;
+        // One at a time from the front: on an error, Drop removes the rest.
+        while !self.staged.is_empty() {
+            let f = self.staged.remove(0);
+            self.place(f)?;
+        }
+        Ok(())
     }
 
     fn record(&mut self, entry: FileEntry) {
@@ -550,47 +692,53 @@ impl DirWriter {
         self.files.push(entry);
     }
 
-    /// Writes `name` (relative, may contain `/` into an existing subdirectory) atomically
-    /// and records it.
+    /// Writes `name` (relative, may contain `/` into an existing subdirectory) under its
+    /// temporary name and records it; it is synced and renamed into place, atomically,
+    /// by [`DirWriter::commit`] (or an earlier [`DirWriter::rename_into_place`]).
     pub fn write(&mut self, name: &str, bytes: &[u8]) -> Result<(), OutputError> {
-        write_atomic(&self.dir.join(name), bytes)?;
+        self.settle_if_staged(name)?;
+        let f = self.stage_bytes(name, bytes)?;
+        self.staged.push(f);
         self.record(FileEntry {
             path: name.to_string(),
             bytes: bytes.len() as u64,
             sha256: hex(&Sha256::digest(bytes)),
         });
-        kill_point(&format!("renamed:{name}"));
         Ok(())
     }
 
     /// Starts a streamed file; finish it with [`DirWriter::persist`].
-    pub fn create(&self, name: &str) -> Result<TempFile, OutputError> {
+    pub fn create(&mut self, name: &str) -> Result<TempFile, OutputError> {
+        self.settle_if_staged(name)?;
         TempFile::create(&self.dir, name)
     }
 
-    /// Flushes, syncs and renames a streamed file into place and records it.
+    /// Flushes a streamed file and records it; like [`DirWriter::write`], it is synced
+    /// and renamed into place by [`DirWriter::commit`].
     pub fn persist(&mut self, mut f: TempFile) -> Result<(), OutputError> {
         let out = f
             .out
             .take()
             .ok_or_else(|| io_err(&f.tmp)(io::Error::other("file already persisted")))?;
         let tmp = f.tmp.clone();
-        let result = out
-            .into_inner()
-            .map_err(|e| e.into_error())
-            .and_then(|file| file.sync_all())
-            .and_then(|_| fs::rename(&tmp, self.dir.join(&f.name)));
-        if result.is_err() {
-            let _ = fs::remove_file(&tmp);
-        }
-        unregister(&tmp);
-        result.map_err(io_err(&tmp))?;
+        let file = match out.into_inner().map_err(|e| e.into_error()) {
+            Ok(file) => file,
+            Err(e) => {
+                let _ = fs::remove_file(&tmp);
+                unregister(&tmp);
+                return Err(io_err(&tmp)(e));
+            }
+        };
         let entry = FileEntry {
             path: f.name.clone(),
             bytes: f.bytes,
             sha256: hex(&std::mem::take(&mut f.hasher).finalize()),
         };
-        kill_point(&format!("renamed:{}", entry.path));
+        self.staged.push(Staged {
+            tmp,
+            name: f.name.clone(),
+            file,
+        });
         self.record(entry);
         Ok(())
     }
@@ -608,7 +756,10 @@ impl DirWriter {
     }
 
     /// Renames `from` (inside the directory) to `name` and records it.
+    /// The files written before it are settled first (synced and renamed, with the
+    /// `"writing"` manifest: nothing is renamed before that is on the disk).
     pub fn rename_into_place(&mut self, from: &Path, name: &str) -> Result<(), OutputError> {
+        self.settle(None)?;
         let to = self.dir.join(name);
         fs::rename(from, &to).map_err(io_err(&to))?;
         kill_point(&format!("renamed:{name}"));
@@ -617,7 +768,7 @@ impl DirWriter {
 
     /// Writes the complete manifest: the directory is now the new complete set. Fails if
     /// another process started writing into the directory meanwhile.
-    pub fn commit(self) -> Result<(), OutputError> {
+    pub fn commit(mut self) -> Result<(), OutputError> {
         let path = self.dir.join(MANIFEST);
         if let Ok(m) = read_manifest(&path) {
             if m.run_id != self.run_id {
@@ -627,8 +778,16 @@ impl DirWriter {
                 ))));
             }
         }
+        let manifest = self.stage_bytes(MANIFEST, &self.manifest_json(State::Complete))?;
+        let settled = self.settle(Some(&manifest));
+        if let Err(e) = settled {
+            drop(manifest.file);
+            let _ = fs::remove_file(&manifest.tmp);
+            unregister(&manifest.tmp);
+            return Err(e);
+        }
         kill_point("before-commit");
-        self.write_manifest(State::Complete)?;
+        self.place(manifest)?;
         sync_dir(&self.dir);
         kill_point("committed");
         self.remove_unlisted();
