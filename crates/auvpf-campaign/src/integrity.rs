@@ -19,25 +19,28 @@
 //! or a `"writing"` manifest: never a mix that looks complete. [`verify_dir`] tells these
 //! apart and also catches files changed after the fact (a length or hash that differs).
 //!
-//! # Power loss
-//! A kill needs no `fsync` (the page cache survives the process); a power cut does, and
-//! the order of the syncs is what keeps the three states: no file is renamed into place
-//! before the `"writing"` manifest and that file's contents are on the disk (else a
-//! directory without a manifest before could come back with some new files and no
-//! manifest, read as hand-made), and the complete manifest is renamed only after its own
-//! contents and every file it lists are. Nothing needs to be on the disk before the first
-//! rename, so the syncs wait for [`DirWriter::commit`] (or a [`DirWriter::rename_into_place`])
-//! and go as one batch: on Linux each file's write-out is started first
-//! (`sync_file_range(2)`), so that the `fsync`s that follow share the file system's
-//! journal commits instead of forcing one each. Each `fsync` still ends in a flush of the
-//! disk's write cache. The last directory sync makes the new set itself durable before
-//! the writer reports success.
 //! A directory without `manifest.json` was not written by this protocol (a hand-made
 //! directory, or auvpf before it); [`verify_dir`] reports it as [`DirState::Unmanaged`] and
 //! the readers take it as it is.
 //!
 //! A manifest entry `SUB/manifest.json` (a comparison's run directories) makes
 //! [`verify_dir`] check that directory too.
+//!
+//! # Power loss
+//! A kill needs no `fsync` (the page cache survives the process); a power cut does, and
+//! the order of the syncs is what keeps the three states: no file is renamed into place
+//! before the `"writing"` manifest and that file's contents are on the disk (else a
+//! directory without a manifest before could come back with some new files and no
+//! manifest, read as hand-made), and the complete manifest is renamed only after its
+//! own contents and every file it lists are (the renames reach the disk in their order
+//! on a journaling file system; where one might not, the file that lost its rename
+//! fails its hash and the directory is refused as mixed, never taken for complete).
+//! Nothing needs to be on the disk before the first rename, so the syncs wait for
+//! [`DirWriter::commit`] (or a [`DirWriter::rename_into_place`]) and go as one batch:
+//! on Linux each file's write-out is started first (`sync_file_range(2)`), so that the
+//! `fsync`s that follow can share the file system's journal commits instead of forcing
+//! one each. Each `fsync` still ends in a flush of the disk's write cache. The last
+//! directory sync makes the new set itself durable before the writer reports success.
 //!
 //! # What readers trust (issue 20, items 6 and 7)
 //! Only the files a complete manifest lists: [`is_listed`] tells a reader whether a file
