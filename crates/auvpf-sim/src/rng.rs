@@ -102,6 +102,21 @@ impl Rng {
         r * c
     }
 
+    /// The inputs of the next Box–Muller pair of [`Rng::standard_normal`], drawn exactly
+    /// as it draws them: (r, φ) with r = √(−2 ln(1 − U₁)) and φ = 2π U₂, whose normals
+    /// are r·cos φ (the first draw) and r·sin φ (the second), for a caller that evaluates
+    /// the sine and cosine itself (the batched runs, in lanes). None, drawing nothing,
+    /// while a spare normal is pending (the pair's second value not yet taken).
+    pub fn box_muller_inputs(&mut self) -> Option<(f64, f64)> {
+        if self.spare_normal.is_some() {
+            return None;
+        }
+        let u1 = 1.0 - self.uniform();
+        let u2 = self.uniform();
+        let r = (-2.0 * elementary::ln(u1)).sqrt();
+        Some((r, 2.0 * std::f64::consts::PI * u2))
+    }
+
     /// Normal draw with mean `mean` and standard deviation `sd`.
     pub fn normal(&mut self, mean: f64, sd: f64) -> f64 {
         mean + sd * self.standard_normal()
@@ -157,6 +172,24 @@ mod tests {
         assert!((var.sqrt() - 0.5).abs() < 5e-3, "{var}");
         let within_1sd = xs.iter().filter(|x| (*x - 1.0).abs() < 0.5).count() as f64 / n as f64;
         assert!((within_1sd - 0.6827).abs() < 5e-3, "{within_1sd}");
+    }
+
+    /// [`Rng::box_muller_inputs`] draws what [`Rng::standard_normal`] draws: r·cos φ and
+    /// r·sin φ are its two normals bit for bit, the generators stay in step, and nothing
+    /// is drawn while a spare is pending.
+    #[test]
+    fn box_muller_inputs_are_the_normals_inputs() {
+        let (mut a, mut b) = (Rng::seed(5), Rng::seed(5));
+        for _ in 0..10_000 {
+            let (r, phi) = b.box_muller_inputs().expect("no spare pending");
+            let (s, c) = elementary::sin_cos(phi);
+            assert_eq!(a.standard_normal().to_bits(), (r * c).to_bits());
+            assert_eq!(a.standard_normal().to_bits(), (r * s).to_bits());
+        }
+        a.standard_normal();
+        assert_eq!(a.box_muller_inputs(), None);
+        b.standard_normal();
+        assert_eq!(a.next_u64(), b.next_u64());
     }
 
     #[test]

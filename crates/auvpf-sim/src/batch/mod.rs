@@ -35,7 +35,9 @@
 //! failure (or surfacing) is reported exactly as the scalar run reports it.
 //! `tests/batch.rs` checks every metric's bits against the scalar run.
 
+mod glibc;
 pub mod lanes;
+mod sincostab;
 mod transcendental;
 
 use crate::disturbance::{Disturbance, SampleNoise};
@@ -272,14 +274,18 @@ struct CaseAt<const L: usize> {
 }
 
 impl<const L: usize> CaseAt<L> {
+    /// `phases`: Case 2's noisy-phase sin/cos at t already evaluated for every lane
+    /// ([`early_phases`]), else (None) the scalar calls here, per lane.
     #[inline(always)]
-    fn new(kind: Kind, t: f64, noise: &[SampleNoise; L]) -> Self {
+    fn new(kind: Kind, t: f64, noise: &[SampleNoise; L], phases: Option<&[Lanes<L>; 3]>) -> Self {
         use crate::disturbance::CASE_SWITCH_TIME;
         use crate::elementary::{cos, sin};
         let n = |j: usize| Lanes::from_fn(|i| noise[i][j]);
         let case2 = kind == Kind::Case2;
         if t < CASE_SWITCH_TIME {
-            let early = if case2 {
+            let early = if let (true, Some([s1, s3, c5])) = (case2, phases) {
+                [(0.03 + n(0)) * *s1, (0.03 + n(2)) * *s3, (0.03 + n(4)) * *c5]
+            } else if case2 {
                 [
                     Lanes::from_fn(|i| (0.03 + noise[i][0]) * sin(0.1 * t - 0.1 + noise[i][1])),
                     Lanes::from_fn(|i| (0.03 + noise[i][2]) * sin(0.1 * t - 0.2 + noise[i][3])),
@@ -474,9 +480,9 @@ fn run_lanes<const L: usize>(runs: &[&Scenario]) -> Vec<Option<RunOutcome>> {
     let (dt, n) = (s[0].sample_time, s[0].steps());
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2, checked on the line above. (The one `unsafe` of the
-        // crate: calling a `target_feature` function needs it; the brief of issue 31
-        // item 3 asks for runtime-detected AVX2.)
+        // SAFETY: the CPU has AVX2, checked on the line above. (Calling a
+        // `target_feature` function needs `unsafe`; the brief of issue 31 item 3 asks
+        // for runtime-detected AVX2.)
         #[allow(unsafe_code)]
         unsafe {
             step_all_avx2(&p, dt, n, &mut ds, &s, &mut metrics, reach, &mut scalar)
@@ -556,6 +562,92 @@ fn step_all_avx2<const L: usize>(
     step_all(p, dt, n, ds, s, metrics, reach, scalar);
 }
 
+/// Case 2's noise of one sample for every lane, as `Disturbance::draw_noise` draws it
+/// (three Box–Muller pairs of each lane's own generator, `0 + σ·z`), with the pairs' sines
+/// and cosines through [`glibc::sin_or_cos`] (in lanes where it may); the logarithms
+/// stay the scalar calls (in [`crate::rng::Rng::box_muller_inputs`]). A lane whose
+/// generator has a spare normal pending (never, for Case 2's fresh generator and six
+/// draws a sample) draws alone.
+#[inline(always)]
+fn draw_noise_lanes<const L: usize>(ds: &mut [Disturbance; L]) -> [SampleNoise; L] {
+    use crate::disturbance::CASE2_SIGMA;
+    let mut inputs = [[(0.0, 0.0); 3]; L];
+    let mut alone = [false; L];
+    for ((d, inp), alone) in ds.iter_mut().zip(inputs.iter_mut()).zip(alone.iter_mut()) {
+        let Disturbance::Case2 { rng } = d else {
+            *alone = true;
+            continue;
+        };
+        // Left to right; with a spare pending all three are None and nothing is drawn.
+        match (
+            rng.box_muller_inputs(),
+            rng.box_muller_inputs(),
+            rng.box_muller_inputs(),
+        ) {
+            (Some(a), Some(b), Some(c)) => *inp = [a, b, c],
+            _ => *alone = true,
+        }
+    }
+    // cos φ then sin φ of the three pairs, lane-major: [cos φ_i0, sin φ_i0, cos φ_i1, …].
+    let mut trig = [0.0; 48];
+    let mut want_cos = [false; 48];
+    for i in 0..L {
+        for j in 0..3 {
+            trig[6 * i + 2 * j] = inputs[i][j].1;
+            trig[6 * i + 2 * j + 1] = inputs[i][j].1;
+            want_cos[6 * i + 2 * j] = true;
+        }
+    }
+    glibc::sin_or_cos(&mut trig[..6 * L], &want_cos[..6 * L]);
+    let mut noise = [[0.0; 6]; L];
+    for i in 0..L {
+        for j in 0..3 {
+            let r = inputs[i][j].0;
+            // `normal(0, σ)` = 0 + σ·z for z = r cos φ, then the spare r sin φ.
+            noise[i][2 * j] = 0.0 + CASE2_SIGMA * (r * trig[6 * i + 2 * j]);
+            noise[i][2 * j + 1] = 0.0 + CASE2_SIGMA * (r * trig[6 * i + 2 * j + 1]);
+        }
+    }
+    for i in 0..L {
+        if alone[i] {
+            noise[i] = ds[i].draw_noise();
+        }
+    }
+    noise
+}
+
+/// Case 2's noisy phases before the switch at each instant τ of `at` (t, t + h/2,
+/// t + h) for every lane: sin(0.1τ − 0.1 + n1), sin(0.1τ − 0.2 + n3), cos(0.1τ + 0.1 +
+/// n5), the arguments by `disturbance::case2`'s expressions, all through one
+/// [`glibc::sin_or_cos`]; None at an instant from the switch on (no phases there).
+#[inline(always)]
+fn early_phases<const L: usize>(at: [f64; 3], noise: &[SampleNoise; L]) -> [Option<[Lanes<L>; 3]>; 3] {
+    use crate::disturbance::CASE_SWITCH_TIME;
+    let mut x = [0.0; 72];
+    let mut want_cos = [false; 72];
+    let mut m = 0;
+    for &t in &at {
+        if t < CASE_SWITCH_TIME {
+            for n in noise {
+                x[m] = 0.1 * t - 0.1 + n[1];
+                x[m + 1] = 0.1 * t - 0.2 + n[3];
+                x[m + 2] = 0.1 * t + 0.1 + n[5];
+                want_cos[m + 2] = true;
+                m += 3;
+            }
+        }
+    }
+    glibc::sin_or_cos(&mut x[..m], &want_cos[..m]);
+    let mut m = 0;
+    at.map(|t| {
+        (t < CASE_SWITCH_TIME).then(|| {
+            let v: [Lanes<L>; 3] = core::array::from_fn(|j| Lanes::from_fn(|i| x[m + 3 * i + j]));
+            m += 3 * L;
+            v
+        })
+    })
+}
+
 /// The lock-step loop: samples 0 … n of every lane (Controller 1, the metrics, RK4 of
 /// the true plant), marking in `scalar` the lanes the scalar loop must re-run.
 #[allow(clippy::too_many_arguments)]
@@ -590,13 +682,20 @@ fn step_all<const L: usize>(
             0.0
         }
     };
+    let g = p.kind == Kind::Case2 && glibc::available();
     let clip =
         |v: V<L>, bound: V<L>| v.zip(bound, |v, b| if v.is_nan() { 0.0 } else { v.clamp(-b, b) });
     for k in 0..=n {
         let t = k as f64 * dt;
         // Plant::step draws the sample's noise (Case 2) once per sample.
         let mut noise = [[0.0; 6]; L];
-        if p.kind == Kind::Case2 {
+        // Case 2's trigonometry at t, t + h/2 and t + h (before the switch) for every
+        // lane at once, through the lane port of glibc's functions.
+        let mut phases = [None; 3];
+        if p.kind == Kind::Case2 && g {
+            noise = draw_noise_lanes(ds);
+            phases = early_phases([t, t + dt / 2.0, t + dt], &noise);
+        } else if p.kind == Kind::Case2 {
             for (n, d) in noise.iter_mut().zip(ds.iter_mut()) {
                 *n = d.draw_noise();
             }
@@ -678,7 +777,7 @@ fn step_all<const L: usize>(
         // --- True uncertainties at t_k and metrics ---
         let f0 = eq35_f(t);
         let cases = matches!(p.kind, Kind::Case1 | Kind::Case2);
-        let case0 = cases.then(|| CaseAt::new(p.kind, t, &noise));
+        let case0 = cases.then(|| CaseAt::new(p.kind, t, &noise, phases[0].as_ref()));
         let (tu, tw, tq) = true_accel(p, case0.as_ref(), [u, w, q], (st, ct), f0, (f_u, f_q));
         let d_u = tu - nom_au;
         let d_w = tw - nom_aw;
@@ -720,8 +819,8 @@ fn step_all<const L: usize>(
         let deriv = |[u, w, q]: [V<L>; 3], (st, ct): (V<L>, V<L>), a: (V<L>, V<L>, V<L>)| {
             [u * ct + w * st, -u * st + w * ct, q, a.0, a.1, a.2]
         };
-        let case_mid = cases.then(|| CaseAt::new(p.kind, t + h / 2.0, &noise));
-        let case_end = cases.then(|| CaseAt::new(p.kind, t + h, &noise));
+        let case_mid = cases.then(|| CaseAt::new(p.kind, t + h / 2.0, &noise, phases[1].as_ref()));
+        let case_end = cases.then(|| CaseAt::new(p.kind, t + h, &noise, phases[2].as_ref()));
         let accel = |y: &[V<L>; 6], trig, case: &Option<CaseAt<L>>, f| {
             true_accel(p, case.as_ref(), [y[3], y[4], y[5]], trig, f, (f_u, f_q))
         };
