@@ -229,11 +229,12 @@ fn do_cos(x: V4, dx: V4) -> V4 {
     cs.add(cor)
 }
 
-/// `reduce_sincos(x)`: (a, da, n) with x = n·π/2 + a + da, |x| < 105 414 350.
+/// `reduce_sincos(x)`: (a, da, t) with x = n·π/2 + a + da, |x| < 105 414 350, n the
+/// low bits of t.
 #[cfg(target_arch = "x86_64")]
 #[inline]
 #[target_feature(enable = "avx2,fma")]
-fn reduce(x: V4) -> ([f64; 4], [f64; 4], [u32; 4]) {
+fn reduce(x: V4) -> (V4, V4, V4) {
     let s = V4::splat;
     let t = fma(x, s(HPINV), s(TOINT));
     let xn = t.sub(s(TOINT));
@@ -242,61 +243,52 @@ fn reduce(x: V4) -> ([f64; 4], [f64; 4], [u32; 4]) {
     let db = fnma(xn, s(PP3), y.sub(t2));
     let b = fnma(xn, s(PP4), t2);
     let db = db.add(fnma(xn, s(PP4), t2.sub(b)));
-    let t = t.get();
-    (b.get(), db.get(), core::array::from_fn(|i| (t[i].to_bits() as u32) & 3))
+    (b, db, t)
 }
 
-/// glibc's `sin` of each lane, its `cos` where `want_cos`: each lane takes its own
-/// branch of glibc's (the kernel's argument (a, da), whether the kernel is `do_cos`, how
-/// the sign is set), and every lane computes both kernels. Every lane finite with
-/// |x| < 105 414 350 ([`ported`]).
+/// glibc's `sin` and `cos` of each lane, both from one evaluation of each kernel: each
+/// lane takes its own branch of each function (the kernels' arguments, which kernel
+/// each result is, how its sign is set) by selects, without a branch. Every lane finite
+/// with |x| < 105 414 350 ([`ported`]).
 #[cfg(target_arch = "x86_64")]
 #[inline]
 #[target_feature(enable = "avx2,fma")]
-fn glibc4(x: [f64; 4], want_cos: [bool; 4]) -> [f64; 4] {
-    let (ra, rda, n) = reduce(V4::new(x));
-    let mut a = x;
-    let mut da = [0.0; 4];
-    let mut cos_kernel = want_cos;
-    // 0: as is; 1: negate; 2: the sign of x (copysign).
-    let mut sign = [0u8; 4];
-    for i in 0..4 {
-        let sin = !want_cos[i];
-        let k = high_abs(x[i]);
-        if k < 0x3feb_6000 {
-            // Tiny lanes (selected below) and do_sin(x, 0) / do_cos(x, 0).
-        } else if k < 0x4003_68fd {
-            let y = HP0 - x[i].abs();
-            if sin {
-                (a[i], da[i], cos_kernel[i], sign[i]) = (y, HP1, true, 2);
-            } else {
-                let s = y + HP1;
-                (a[i], da[i], cos_kernel[i]) = (s, (y - s) + HP1, false);
-            }
-        } else {
-            let q = if sin { n[i] } else { n[i].wrapping_add(1) };
-            (a[i], da[i], cos_kernel[i]) = (ra[i], rda[i], q & 1 == 1);
-            sign[i] = u8::from(q & 2 == 2);
-        }
-    }
-    let (av, dav) = (V4::new(a), V4::new(da));
-    let ks = do_sin(av, dav).get();
-    let kc = do_cos(av, dav).get();
-    core::array::from_fn(|i| {
-        let k = high_abs(x[i]);
-        if !want_cos[i] && k < 0x3e50_0000 {
-            return x[i];
-        }
-        if want_cos[i] && k < 0x3e40_0000 {
-            return 1.0;
-        }
-        let r = if cos_kernel[i] { kc[i] } else { ks[i] };
-        match sign[i] {
-            0 => r,
-            1 => -r,
-            _ => r.copysign(x[i]),
-        }
-    })
+fn sin_cos4(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+    use core::arch::x86_64::*;
+    let s = V4::splat;
+    // A high-word bound H as |x| < H·2³² (the same comparison for |x| finite).
+    let below = |v: V4, h: u64| v.lt(s(f64::from_bits(h << 32)));
+    let xv = V4::new(x);
+    let ax = xv.abs();
+    let (ra, rda, t) = reduce(xv);
+    let small = below(ax, 0x3feb_6000);
+    let mid = below(ax, 0x4003_68fd);
+    // The middle range: sin x = ±do_cos(π/2 − |x|), cos x = do_sin of the same, split.
+    let y = s(HP0).sub(ax);
+    let ys = y.add(s(HP1));
+    let yds = y.sub(ys).add(s(HP1));
+    let zero = s(0.0);
+    let pick = |small_v: V4, mid_v: V4, red_v: V4| V4::select(small, small_v, V4::select(mid, mid_v, red_v));
+    let ks = do_sin(pick(xv, ys, ra), pick(zero, yds, rda));
+    let kc = do_cos(pick(xv, y, ra), pick(zero, s(HP1), rda));
+    // The reduced range's quadrant n (t's low bits): sin is do_cos for n odd, negated for
+    // n & 2; cos is sin's of n + 1.
+    let n = _mm256_castpd_si256(t.0);
+    let quadrant = |n: __m256i| {
+        let one = _mm256_set1_epi64x(1);
+        let odd = _mm256_castsi256_pd(_mm256_cmpeq_epi64(_mm256_and_si256(n, one), one));
+        let neg = _mm256_castsi256_pd(_mm256_slli_epi64::<62>(_mm256_and_si256(n, _mm256_set1_epi64x(2))));
+        V4(_mm256_xor_pd(V4::select(odd, kc, ks).0, neg))
+    };
+    let sin_red = quadrant(n);
+    let cos_red = quadrant(_mm256_add_epi64(n, _mm256_set1_epi64x(1)));
+    let sin = V4::select(
+        below(ax, 0x3e50_0000),
+        xv,
+        pick(ks, kc.copysign(xv), sin_red),
+    );
+    let cos = V4::select(below(ax, 0x3e40_0000), s(1.0), pick(kc, ks, cos_red));
+    (sin.get(), cos.get())
 }
 
 /// Whether every lane is on one of the ported paths (finite, |x| < 105 414 350).
@@ -305,55 +297,50 @@ fn ported(x: &[f64]) -> bool {
     x.iter().all(|&v| high_abs(v) < 0x4199_21fb)
 }
 
-/// glibc's sin of `x[i]` (its cos where `want_cos[i]`), in place, four at a time
-/// (AVX2 and FMA: [`available`] checks them; any vector with an argument off the ported
-/// paths, and the last partial one, through the scalar functions).
+/// glibc's sin and cos of every `x[i]` into `sin[i]`, `cos[i]`, four at a time (AVX2
+/// and FMA: [`available`] checks them; any vector with an argument off the ported paths,
+/// and the last partial one, through the scalar functions).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn sin_or_cos_fma(x: &mut [f64], want_cos: &[bool]) {
-    let mut xs = x.chunks_exact_mut(4);
-    let mut cs = want_cos.chunks_exact(4);
-    for (x, c) in (&mut xs).zip(&mut cs) {
+fn sin_cos_fma(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
+    let mut xs = x.chunks_exact(4);
+    let mut ss = sin.chunks_exact_mut(4);
+    let mut cs = cos.chunks_exact_mut(4);
+    for ((x, s), c) in (&mut xs).zip(&mut ss).zip(&mut cs) {
         let v = [x[0], x[1], x[2], x[3]];
-        let c = [c[0], c[1], c[2], c[3]];
-        let r = if ported(&v) {
-            glibc4(v, c)
+        if ported(&v) {
+            let (vs, vc) = sin_cos4(v);
+            s.copy_from_slice(&vs);
+            c.copy_from_slice(&vc);
         } else {
-            core::array::from_fn(|i| scalar(v[i], c[i]))
-        };
-        x.copy_from_slice(&r);
+            for i in 0..4 {
+                (s[i], c[i]) = separate(v[i]);
+            }
+        }
     }
-    for (x, &c) in xs.into_remainder().iter_mut().zip(cs.remainder()) {
-        *x = scalar(*x, c);
-    }
-}
-
-/// The scalar function itself ([`crate::elementary`]'s sin or cos).
-#[inline(always)]
-fn scalar(x: f64, want_cos: bool) -> f64 {
-    if want_cos {
-        crate::elementary::cos(x)
-    } else {
-        crate::elementary::sin(x)
+    let rest = xs.remainder().iter().zip(ss.into_remainder()).zip(cs.into_remainder());
+    for ((&x, s), c) in rest {
+        (*s, *c) = separate(x);
     }
 }
 
-/// glibc's sin of `x[i]` (its cos where `want_cos[i]`), in place: the lane port where
-/// [`available`], else the scalar functions. Every result is the scalar function's.
-pub fn sin_or_cos(x: &mut [f64], want_cos: &[bool]) {
-    assert_eq!(x.len(), want_cos.len(), "one flag per argument");
+/// glibc's sin and cos of every `x[i]` into `sin[i]`, `cos[i]` (slices of one length):
+/// the lane port where [`available`], else the scalar functions. Every result is the
+/// scalar function's ([`crate::elementary::sin`], `cos`) bit for bit.
+pub fn sin_cos(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
+    assert!(x.len() == sin.len() && x.len() == cos.len(), "one result per argument");
     #[cfg(target_arch = "x86_64")]
     if available() {
         // SAFETY: `available` holds only on a CPU with AVX2 and FMA, which it checks
         // with `is_x86_feature_detected!`.
         #[allow(unsafe_code)]
         unsafe {
-            sin_or_cos_fma(x, want_cos)
+            sin_cos_fma(x, sin, cos)
         };
         return;
     }
-    for (x, &c) in x.iter_mut().zip(want_cos) {
-        *x = scalar(*x, c);
+    for ((&x, s), c) in x.iter().zip(sin).zip(cos) {
+        (*s, *c) = separate(x);
     }
 }
 
@@ -362,10 +349,7 @@ pub fn sin_or_cos(x: &mut [f64], want_cos: &[bool]) {
 fn separate(x: f64) -> (f64, f64) {
     let (s, c): (fn(f64) -> f64, fn(f64) -> f64) =
         (crate::elementary::sin, crate::elementary::cos);
-    (
-        std::hint::black_box(s)(x),
-        std::hint::black_box(c)(x),
-    )
+    (std::hint::black_box(s)(x), std::hint::black_box(c)(x))
 }
 
 /// Arguments of every branch of [`sin`] and [`cos`] (their boundaries, the Taylor bound,
@@ -412,14 +396,13 @@ pub fn available() -> bool {
                 && !crate::elementary::PORTABLE
                 && {
                     let args = self_check_arguments();
-                    let mut s = args.clone();
-                    let mut c = args.clone();
+                    let mut s = vec![0.0; args.len()];
+                    let mut c = vec![0.0; args.len()];
                     // SAFETY: the CPU has AVX2 and FMA (checked just above).
                     #[allow(unsafe_code)]
                     unsafe {
-                        sin_or_cos_fma(&mut s, &vec![false; args.len()]);
-                        sin_or_cos_fma(&mut c, &vec![true; args.len()]);
-                    }
+                        sin_cos_fma(&args, &mut s, &mut c)
+                    };
                     args.iter().zip(s.iter().zip(&c)).all(|(&x, (s, c))| {
                         let (es, ec) = separate(x);
                         s.to_bits() == es.to_bits() && c.to_bits() == ec.to_bits()
@@ -436,16 +419,11 @@ pub fn available() -> bool {
 mod tests {
     use super::*;
 
-    /// The batch function on x as sines, as cosines and mixed, against glibc's separate
-    /// sin and cos calls and its `sincos` (what `f64::sin_cos` becomes), bit for bit.
+    /// The batch function on four arguments against glibc's separate sin and cos
+    /// calls and its `sincos` (what `f64::sin_cos` becomes), bit for bit.
     fn check(x: [f64; 4]) {
-        let mut s = x;
-        sin_or_cos(&mut s, &[false; 4]);
-        let mut c = x;
-        sin_or_cos(&mut c, &[true; 4]);
-        let mut m = x;
-        let mix = [true, false, false, true];
-        sin_or_cos(&mut m, &mix);
+        let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
+        sin_cos(&x, &mut s, &mut c);
         let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
         for i in 0..4 {
             let (es, ec) = separate(x[i]);
@@ -453,7 +431,20 @@ mod tests {
             assert!(same(s[i], es), "sin {:e} ({:?}): {:e} vs {:e}", x[i], x, s[i], es);
             assert!(same(c[i], ec), "cos {:e} ({:?}): {:e} vs {:e}", x[i], x, c[i], ec);
             assert!(same(s[i], ps) && same(c[i], pc), "sincos {:e}", x[i]);
-            assert!(same(m[i], if mix[i] { ec } else { es }), "mixed {:e}", x[i]);
+        }
+    }
+
+    /// Lengths that are not a multiple of four: the tail through the scalar functions.
+    #[test]
+    fn any_length_equals_glibc() {
+        let x: Vec<f64> = (0..23).map(|i| i as f64 * 0.37 - 2.0).collect();
+        for n in 0..x.len() {
+            let (mut s, mut c) = (vec![0.0; n], vec![0.0; n]);
+            sin_cos(&x[..n], &mut s, &mut c);
+            for i in 0..n {
+                let (es, ec) = separate(x[i]);
+                assert_eq!((s[i].to_bits(), c[i].to_bits()), (es.to_bits(), ec.to_bits()));
+            }
         }
     }
 

@@ -24,11 +24,15 @@
 //! scalar sources are `auvpf_core::controller::eso_ntd`, `frame`, `observers`,
 //! `differentiator`, `guidance::los`, `path::{TanhPath, SinePath}`, `plant::calm` and
 //! `disturbance::{eq35, case1, case2}`, Case 2 with each lane's own seeded noise drawn as
-//! `Plant::step` draws it). sin/cos (|x| ≤ π/4), atan and atan2 are `libm`'s algorithms
-//! ported to lanes (`transcendental`, tested bit for bit against `libm`); tanh and the
-//! rare arguments are the scalar functions lane by lane; the disturbances' glibc
-//! [`crate::elementary::sin`] and `cos` of t alone are evaluated once per instant for all
-//! lanes, Case 2's noisy phases once per lane and instant. The metrics are the scalar
+//! `Plant::step` draws it). sin/cos (with `libm`'s argument reduction up to 2²⁰·π/2),
+//! atan and atan2 are `libm`'s algorithms ported to lanes (`transcendental`, tested bit
+//! for bit against `libm`); tanh and the rare arguments are the scalar functions lane by
+//! lane; the disturbances' glibc [`crate::elementary::sin`] and `cos` of t alone are
+//! evaluated once per instant for all lanes. Case 2's noisy phases (at t, t + h/2 and
+//! t + h) and its Box–Muller sines and cosines go through `glibc`, a lane port of glibc's
+//! own sin and cos (its FMA build, where that is what the scalar calls get; else the
+//! scalar calls), all of a sample in one call; the Box–Muller logarithms stay scalar
+//! ([`crate::rng::Rng::box_muller_inputs`]). The metrics are the scalar
 //! [`crate::metrics::MetricsAccumulator`], one per lane, fed the same [`MetricSample`].
 //! A lane that meets anything the batched loop does not model (a non-finite command or
 //! state, a hull within reach of the surface) is re-run by the scalar loop, so its
@@ -564,7 +568,7 @@ fn step_all_avx2<const L: usize>(
 
 /// Case 2's noise of one sample for every lane, as `Disturbance::draw_noise` draws it
 /// (three Box–Muller pairs of each lane's own generator, `0 + σ·z`), with the pairs' sines
-/// and cosines through [`glibc::sin_or_cos`] (in lanes where it may); the logarithms
+/// and cosines through [`glibc::sin_cos`] (in lanes where it may); the logarithms
 /// stay the scalar calls (in [`crate::rng::Rng::box_muller_inputs`]). A lane whose
 /// generator has a spare normal pending (never, for Case 2's fresh generator and six
 /// draws a sample) draws alone.
@@ -588,24 +592,22 @@ fn draw_noise_lanes<const L: usize>(ds: &mut [Disturbance; L]) -> [SampleNoise; 
             _ => *alone = true,
         }
     }
-    // cos φ then sin φ of the three pairs, lane-major: [cos φ_i0, sin φ_i0, cos φ_i1, …].
-    let mut trig = [0.0; 48];
-    let mut want_cos = [false; 48];
+    // The three pairs' angles, lane-major: [φ_00, φ_01, φ_02, φ_10, …].
+    let mut phi = [0.0; 24];
     for i in 0..L {
         for j in 0..3 {
-            trig[6 * i + 2 * j] = inputs[i][j].1;
-            trig[6 * i + 2 * j + 1] = inputs[i][j].1;
-            want_cos[6 * i + 2 * j] = true;
+            phi[3 * i + j] = inputs[i][j].1;
         }
     }
-    glibc::sin_or_cos(&mut trig[..6 * L], &want_cos[..6 * L]);
+    let (mut sin, mut cos) = ([0.0; 24], [0.0; 24]);
+    glibc::sin_cos(&phi[..3 * L], &mut sin[..3 * L], &mut cos[..3 * L]);
     let mut noise = [[0.0; 6]; L];
     for i in 0..L {
         for j in 0..3 {
             let r = inputs[i][j].0;
             // `normal(0, σ)` = 0 + σ·z for z = r cos φ, then the spare r sin φ.
-            noise[i][2 * j] = 0.0 + CASE2_SIGMA * (r * trig[6 * i + 2 * j]);
-            noise[i][2 * j + 1] = 0.0 + CASE2_SIGMA * (r * trig[6 * i + 2 * j + 1]);
+            noise[i][2 * j] = 0.0 + CASE2_SIGMA * (r * cos[3 * i + j]);
+            noise[i][2 * j + 1] = 0.0 + CASE2_SIGMA * (r * sin[3 * i + j]);
         }
     }
     for i in 0..L {
@@ -619,12 +621,11 @@ fn draw_noise_lanes<const L: usize>(ds: &mut [Disturbance; L]) -> [SampleNoise; 
 /// Case 2's noisy phases before the switch at each instant τ of `at` (t, t + h/2,
 /// t + h) for every lane: sin(0.1τ − 0.1 + n1), sin(0.1τ − 0.2 + n3), cos(0.1τ + 0.1 +
 /// n5), the arguments by `disturbance::case2`'s expressions, all through one
-/// [`glibc::sin_or_cos`]; None at an instant from the switch on (no phases there).
+/// [`glibc::sin_cos`]; None at an instant from the switch on (no phases there).
 #[inline(always)]
 fn early_phases<const L: usize>(at: [f64; 3], noise: &[SampleNoise; L]) -> [Option<[Lanes<L>; 3]>; 3] {
     use crate::disturbance::CASE_SWITCH_TIME;
     let mut x = [0.0; 72];
-    let mut want_cos = [false; 72];
     let mut m = 0;
     for &t in &at {
         if t < CASE_SWITCH_TIME {
@@ -632,12 +633,17 @@ fn early_phases<const L: usize>(at: [f64; 3], noise: &[SampleNoise; L]) -> [Opti
                 x[m] = 0.1 * t - 0.1 + n[1];
                 x[m + 1] = 0.1 * t - 0.2 + n[3];
                 x[m + 2] = 0.1 * t + 0.1 + n[5];
-                want_cos[m + 2] = true;
                 m += 3;
             }
         }
     }
-    glibc::sin_or_cos(&mut x[..m], &want_cos[..m]);
+    let (mut sin, mut cos) = ([0.0; 72], [0.0; 72]);
+    glibc::sin_cos(&x[..m], &mut sin[..m], &mut cos[..m]);
+    // The third phase is a cosine.
+    for k in (2..m).step_by(3) {
+        sin[k] = cos[k];
+    }
+    let x = sin;
     let mut m = 0;
     at.map(|t| {
         (t < CASE_SWITCH_TIME).then(|| {

@@ -4,8 +4,11 @@
 //! lane's result is the scalar result bit for bit (`tests` below check this over millions
 //! of arguments and every branch boundary).
 //!
-//! A branch on the argument becomes both sides computed and a per-lane select. Arguments
-//! on the rare paths (sin/cos beyond |x| ≈ π/4, which need the argument reduction;
+//! A branch on the argument becomes both sides computed and a per-lane select. sin/cos
+//! beyond |x| ≈ π/4 reduce each lane's argument by `libm`'s `rem_pio2` (its hand-reduced
+//! cases and its medium path's first round) and evaluate `k_sin`/`k_cos` of the reduced
+//! pair in lanes. Arguments on the rare paths (sin/cos at |x| ≥ 2²⁰·π/2 or where
+//! `rem_pio2` needs a second round, within a few ulps of a multiple of π/2;
 //! non-finite values; atan2's axes and extreme ratios) send the whole vector to the scalar
 //! function lane by lane. When the laws' functions are not `libm`'s
 //! (`auvpf_core::math::ELEMENTARY_IS_LIBM` false: the core's `std` feature), every call
@@ -34,13 +37,76 @@ const C4: f64 = f64::from_bits(0xbe92_7e4f_809c_52ad);
 const C5: f64 = f64::from_bits(0x3e21_ee9e_bdb4_b1c4);
 const C6: f64 = f64::from_bits(0xbda8_fae9_be88_38d4);
 
+/// `rem_pio2`'s constants: 2/π, 1.5/ε, the first 33 bits of π/2 and the rest.
+const INV_PIO2: f64 = f64::from_bits(0x3fe4_5f30_6dc9_c883);
+const TO_INT: f64 = 1.5 / f64::EPSILON;
+const PIO2_1: f64 = f64::from_bits(0x3ff9_21fb_5440_0000);
+const PIO2_1T: f64 = f64::from_bits(0x3dd0_b461_1a62_6331);
+
+/// `libm`'s `rem_pio2` for |x| < 2²⁰·π/2 (finite) when one round of its reduction
+/// suffices: (n, y0, y1) with x = n·π/2 + y0 + y1; None where `libm` does a second round
+/// (x within a few ulps of a multiple of π/2, rare), which the caller leaves to `libm`.
+#[inline(always)]
+fn rem_pio2(x: f64) -> Option<(i32, f64, f64)> {
+    let ix = high_abs(x);
+    let neg = x.is_sign_negative();
+    // The hand-reduced cases |x| ~<= 9π/4 (libm's k·PIO2_1, k·PIO2_1T), one round.
+    let by = |k: f64| {
+        if neg {
+            let z = x + k * PIO2_1;
+            let y0 = z + k * PIO2_1T;
+            Some((-(k as i32), y0, (z - y0) + k * PIO2_1T))
+        } else {
+            let z = x - k * PIO2_1;
+            let y0 = z - k * PIO2_1T;
+            Some((k as i32, y0, (z - y0) - k * PIO2_1T))
+        }
+    };
+    let medium = || {
+        let f_n = x * INV_PIO2 + TO_INT - TO_INT;
+        let r = x - f_n * PIO2_1;
+        let w = f_n * PIO2_1T;
+        let y0 = r - w;
+        let ey = ((y0.to_bits() >> 52) & 0x7ff) as i32;
+        ((ix >> 20) as i32 - ey <= 16).then(|| (f_n as i32, y0, (r - y0) - w))
+    };
+    if ix <= 0x400f_6a7a {
+        if (ix & 0xfffff) == 0x921fb {
+            return medium();
+        }
+        return by(if ix <= 0x4002_d97c { 1.0 } else { 2.0 });
+    }
+    if ix <= 0x401c_463b {
+        if ix <= 0x4015_fdbc {
+            if ix == 0x4012_d97c {
+                return medium();
+            }
+            return by(3.0);
+        }
+        if ix == 0x4019_21fb {
+            return medium();
+        }
+        return by(4.0);
+    }
+    medium()
+}
+
 /// (sin x, cos x) per lane, bit for bit `auvpf_core::math::sin_cos` (`libm::sincos`).
 #[inline(always)]
 pub fn sin_cos<const L: usize>(x: Lanes<L>) -> (Lanes<L>, Lanes<L>) {
-    // |x| ~< π/4 in every lane: no argument reduction.
-    if !(ELEMENTARY_IS_LIBM && x.0.iter().all(|&v| high_abs(v) <= 0x3fe9_21fb)) {
+    if !ELEMENTARY_IS_LIBM {
         return x.map2(auvpf_core::math::sin_cos);
     }
+    // |x| ~< π/4 in every lane: no argument reduction.
+    if !x.0.iter().all(|&v| high_abs(v) <= 0x3fe9_21fb) {
+        return sin_cos_reduced(x);
+    }
+    sin_cos_small(x)
+}
+
+/// [`sin_cos`] where every lane is within |x| ~< π/4 (no argument reduction).
+#[inline(always)]
+fn sin_cos_small<const L: usize>(x: Lanes<L>) -> (Lanes<L>, Lanes<L>) {
     // k_sin(x, 0, 0) and k_cos(x, 0).
     let z = x * x;
     let w = z * z;
@@ -60,6 +126,59 @@ pub fn sin_cos<const L: usize>(x: Lanes<L>) -> (Lanes<L>, Lanes<L>) {
             cos.0[i] = 1.0;
         }
     }
+    (sin, cos)
+}
+
+/// [`sin_cos`] with `libm`'s argument reduction ([`rem_pio2`]) per lane and `k_sin`,
+/// `k_cos` of the reduced (y0, y1) in lanes, then `sincos`'s quadrant; lanes within π/4
+/// take the unreduced kernels. Any lane off those paths (|x| ≥ 2²⁰·π/2, non-finite, a
+/// second round of reduction) sends the vector to `libm` lane by lane.
+#[inline(always)]
+fn sin_cos_reduced<const L: usize>(x: Lanes<L>) -> (Lanes<L>, Lanes<L>) {
+    let mut n = [0i32; L];
+    let mut y0 = Lanes::<L>::splat(0.0);
+    let mut y1 = Lanes::<L>::splat(0.0);
+    let mut small = [false; L];
+    for i in 0..L {
+        let ix = high_abs(x.0[i]);
+        if ix <= 0x3fe9_21fb {
+            small[i] = true;
+        } else if ix < 0x4139_21fb {
+            match rem_pio2(x.0[i]) {
+                Some(r) => (n[i], y0.0[i], y1.0[i]) = r,
+                None => return x.map2(auvpf_core::math::sin_cos),
+            }
+        } else {
+            return x.map2(auvpf_core::math::sin_cos);
+        }
+    }
+    // k_sin(y0, y1, 1) and k_cos(y0, y1).
+    let z = y0 * y0;
+    let w = z * z;
+    let r = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
+    let v = z * y0;
+    let s = y0 - ((z * (0.5 * y1 - v * r) - y1) - v * S1);
+    let rc = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+    let hz = 0.5 * z;
+    let wc = 1.0 - hz;
+    let c = wc + (((1.0 - wc) - hz) + (z * rc - y0 * y1));
+    // The unreduced lanes (|x| ~< π/4): the small path of [`sin_cos`].
+    let xs = Lanes::<L>::from_fn(|i| if small[i] { x.0[i] } else { 0.0 });
+    let (ss, cs) = sin_cos_small(xs);
+    let sin = Lanes::from_fn(|i| match (small[i], n[i] & 3) {
+        (true, _) => ss.0[i],
+        (_, 0) => s.0[i],
+        (_, 1) => c.0[i],
+        (_, 2) => -s.0[i],
+        _ => -c.0[i],
+    });
+    let cos = Lanes::from_fn(|i| match (small[i], n[i] & 3) {
+        (true, _) => cs.0[i],
+        (_, 0) => c.0[i],
+        (_, 1) => -s.0[i],
+        (_, 2) => -c.0[i],
+        _ => s.0[i],
+    });
     (sin, cos)
 }
 
@@ -231,7 +350,7 @@ mod tests {
     /// infinities and NaN, in every lane position and mixed with ordinary arguments.
     #[test]
     fn edges_equal_libm_bit_for_bit() {
-        let highs: [u32; 9] = [
+        let highs: [u32; 18] = [
             0x3fe9_21fb,
             0x3e46_a09e,
             0x3fdc_0000,
@@ -241,6 +360,16 @@ mod tests {
             0x4410_0000,
             0x3e40_0000,
             0x0010_0000,
+            // rem_pio2's hand-reduced ranges and their special high words.
+            0x400f_6a7a,
+            0x4002_d97c,
+            0x401c_463b,
+            0x4015_fdbc,
+            0x4012_d97c,
+            0x4019_21fb,
+            0x3ff9_21fb,
+            0x4009_21fb,
+            0x4139_21fb,
         ];
         let mut edges = vec![
             0.0,
@@ -269,6 +398,20 @@ mod tests {
                 }
             }
         }
+        // Multiples of π/2 and their neighbours (a second round of reduction in libm),
+        // alone, with each other and with ordinary arguments.
+        let mut near = Vec::new();
+        for m in 1..300 {
+            let b = (m as f64 * core::f64::consts::FRAC_PI_2).to_bits();
+            for bits in [b - 2, b - 1, b, b + 1, b + 2] {
+                near.push(f64::from_bits(bits));
+                near.push(-f64::from_bits(bits));
+            }
+        }
+        for w in near.windows(4) {
+            check1([w[0], w[1], w[2], w[3]]);
+            check1([w[0], 31.0, 2.0, -17.5]);
+        }
         for (i, &e) in edges.iter().enumerate() {
             for &o in &edges {
                 check1([e, o, 0.3, -0.1]);
@@ -295,6 +438,11 @@ mod tests {
             let x: [f64; 4] = core::array::from_fn(|_| (unit() * 2.0 - 1.0) * 0.8);
             check1(x);
             let x: [f64; 4] = core::array::from_fn(|_| (unit() * 2.0 - 1.0) * 6.0);
+            check1(x);
+            // The sine path's k·ω (reduced in lanes), and across the reduction's ranges.
+            let x: [f64; 4] = core::array::from_fn(|_| unit() * 40.0);
+            check1(x);
+            let x: [f64; 4] = core::array::from_fn(|_| (unit() * 2.0 - 1.0) * 1.6e6);
             check1(x);
             let u: [f64; 4] = core::array::from_fn(|_| 0.05 + 3.0 * unit());
             let w: [f64; 4] = core::array::from_fn(|_| (unit() * 2.0 - 1.0) * 2.0);
