@@ -80,17 +80,17 @@ mod v4 {
 
     impl V4 {
         #[inline]
-#[target_feature(enable = "avx2,fma")]
+        #[target_feature(enable = "avx2,fma")]
         pub(super) fn splat(v: f64) -> Self {
             Self(_mm256_set1_pd(v))
         }
         #[inline]
-#[target_feature(enable = "avx2,fma")]
+        #[target_feature(enable = "avx2,fma")]
         pub(super) fn new(a: [f64; 4]) -> Self {
             Self(_mm256_setr_pd(a[0], a[1], a[2], a[3]))
         }
         #[inline]
-#[target_feature(enable = "avx2,fma")]
+        #[target_feature(enable = "avx2,fma")]
         pub(super) fn get(self) -> [f64; 4] {
             // SAFETY: __m256d and [f64; 4] are both 32 bytes of four f64, every bit
             // pattern valid for both.
@@ -100,60 +100,63 @@ mod v4 {
             }
         }
         #[inline]
-#[target_feature(enable = "avx2,fma")]
+        #[target_feature(enable = "avx2,fma")]
         pub(super) fn add(self, o: Self) -> Self {
             Self(_mm256_add_pd(self.0, o.0))
         }
         #[inline]
-#[target_feature(enable = "avx2,fma")]
+        #[target_feature(enable = "avx2,fma")]
         pub(super) fn sub(self, o: Self) -> Self {
             Self(_mm256_sub_pd(self.0, o.0))
         }
         #[inline]
-#[target_feature(enable = "avx2,fma")]
+        #[target_feature(enable = "avx2,fma")]
         pub(super) fn mul(self, o: Self) -> Self {
             Self(_mm256_mul_pd(self.0, o.0))
         }
         /// −x (the sign flipped, exact).
         #[inline]
-#[target_feature(enable = "avx2,fma")]
+        #[target_feature(enable = "avx2,fma")]
         pub(super) fn neg(self) -> Self {
             Self(_mm256_xor_pd(self.0, _mm256_set1_pd(-0.0)))
         }
         /// |x|.
         #[inline]
-#[target_feature(enable = "avx2,fma")]
+        #[target_feature(enable = "avx2,fma")]
         pub(super) fn abs(self) -> Self {
             Self(_mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0))
         }
         /// |self| with the sign of `o` (copysign).
         #[inline]
-#[target_feature(enable = "avx2,fma")]
+        #[target_feature(enable = "avx2,fma")]
         pub(super) fn copysign(self, o: Self) -> Self {
             let m = _mm256_set1_pd(-0.0);
-            Self(_mm256_or_pd(_mm256_andnot_pd(m, self.0), _mm256_and_pd(m, o.0)))
+            Self(_mm256_or_pd(
+                _mm256_andnot_pd(m, self.0),
+                _mm256_and_pd(m, o.0),
+            ))
         }
         /// self where `m` (a comparison's all-ones lanes), else `o`.
         #[inline]
-#[target_feature(enable = "avx2,fma")]
+        #[target_feature(enable = "avx2,fma")]
         pub(super) fn select(m: __m256d, a: Self, o: Self) -> Self {
             Self(_mm256_blendv_pd(o.0, a.0, m))
         }
         /// Lanes where self ≤ 0 (ordered).
         #[inline]
-#[target_feature(enable = "avx2,fma")]
+        #[target_feature(enable = "avx2,fma")]
         pub(super) fn le_zero(self) -> __m256d {
             _mm256_cmp_pd::<_CMP_LE_OQ>(self.0, _mm256_setzero_pd())
         }
         /// Lanes where self < 0 (ordered).
         #[inline]
-#[target_feature(enable = "avx2,fma")]
+        #[target_feature(enable = "avx2,fma")]
         pub(super) fn lt_zero(self) -> __m256d {
             _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, _mm256_setzero_pd())
         }
         /// Lanes where self < o (ordered).
         #[inline]
-#[target_feature(enable = "avx2,fma")]
+        #[target_feature(enable = "avx2,fma")]
         pub(super) fn lt(self, o: Self) -> __m256d {
             _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, o.0)
         }
@@ -161,14 +164,14 @@ mod v4 {
 
     /// a·b + c, one rounding.
     #[inline]
-#[target_feature(enable = "avx2,fma")]
+    #[target_feature(enable = "avx2,fma")]
     pub(super) fn fma(a: V4, b: V4, c: V4) -> V4 {
         V4(_mm256_fmadd_pd(a.0, b.0, c.0))
     }
 
     /// c − a·b, one rounding.
     #[inline]
-#[target_feature(enable = "avx2,fma")]
+    #[target_feature(enable = "avx2,fma")]
     pub(super) fn fnma(a: V4, b: V4, c: V4) -> V4 {
         V4(_mm256_fnmadd_pd(a.0, b.0, c.0))
     }
@@ -184,7 +187,11 @@ use v4::{fma, fnma, V4};
 fn lookup(u: V4) -> [V4; 4] {
     let u = u.get();
     let k: [usize; 4] = core::array::from_fn(|i| ((u[i].to_bits() as u32) as usize).min(109) * 4);
-    core::array::from_fn(|j| V4::new(core::array::from_fn(|i| f64::from_bits(SINCOSTAB[k[i] + j]))))
+    core::array::from_fn(|j| {
+        V4::new(core::array::from_fn(|i| {
+            f64::from_bits(SINCOSTAB[k[i] + j])
+        }))
+    })
 }
 
 /// `do_sin(x, dx)`: sin(x + dx) for |x| ≲ 0.86 (the Taylor form below 0.126).
@@ -195,7 +202,11 @@ fn do_sin(x: V4, dx: V4) -> V4 {
     let s = V4::splat;
     // TAYLOR_SIN(x·x, x, dx).
     let xx = x.mul(x);
-    let p = fma(fma(fma(fma(s(S5), xx, s(S4)), xx, s(S3)), xx, s(S2)), xx, s(S1));
+    let p = fma(
+        fma(fma(fma(s(S5), xx, s(S4)), xx, s(S3)), xx, s(S2)),
+        xx,
+        s(S1),
+    );
     let taylor = x.add(fma(xx, fma(p, x, s(0.5).mul(dx).neg()), dx));
     // The table form.
     let dx = V4::select(x.le_zero(), dx.neg(), dx);
@@ -268,7 +279,9 @@ fn sin_cos4(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
     let ys = y.add(s(HP1));
     let yds = y.sub(ys).add(s(HP1));
     let zero = s(0.0);
-    let pick = |small_v: V4, mid_v: V4, red_v: V4| V4::select(small, small_v, V4::select(mid, mid_v, red_v));
+    let pick = |small_v: V4, mid_v: V4, red_v: V4| {
+        V4::select(small, small_v, V4::select(mid, mid_v, red_v))
+    };
     let ks = do_sin(pick(xv, ys, ra), pick(zero, yds, rda));
     let kc = do_cos(pick(xv, y, ra), pick(zero, s(HP1), rda));
     // The reduced range's quadrant n (t's low bits): sin is do_cos for n odd, negated for
@@ -277,7 +290,10 @@ fn sin_cos4(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
     let quadrant = |n: __m256i| {
         let one = _mm256_set1_epi64x(1);
         let odd = _mm256_castsi256_pd(_mm256_cmpeq_epi64(_mm256_and_si256(n, one), one));
-        let neg = _mm256_castsi256_pd(_mm256_slli_epi64::<62>(_mm256_and_si256(n, _mm256_set1_epi64x(2))));
+        let neg = _mm256_castsi256_pd(_mm256_slli_epi64::<62>(_mm256_and_si256(
+            n,
+            _mm256_set1_epi64x(2),
+        )));
         V4(_mm256_xor_pd(V4::select(odd, kc, ks).0, neg))
     };
     let sin_red = quadrant(n);
@@ -318,7 +334,11 @@ fn sin_cos_fma(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
             }
         }
     }
-    let rest = xs.remainder().iter().zip(ss.into_remainder()).zip(cs.into_remainder());
+    let rest = xs
+        .remainder()
+        .iter()
+        .zip(ss.into_remainder())
+        .zip(cs.into_remainder());
     for ((&x, s), c) in rest {
         (*s, *c) = separate(x);
     }
@@ -328,7 +348,10 @@ fn sin_cos_fma(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
 /// the lane port where [`available`], else the scalar functions. Every result is the
 /// scalar function's ([`crate::elementary::sin`], `cos`) bit for bit.
 pub fn sin_cos(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
-    assert!(x.len() == sin.len() && x.len() == cos.len(), "one result per argument");
+    assert!(
+        x.len() == sin.len() && x.len() == cos.len(),
+        "one result per argument"
+    );
     #[cfg(target_arch = "x86_64")]
     if available() {
         // SAFETY: `available` holds only on a CPU with AVX2 and FMA, which it checks
@@ -347,16 +370,22 @@ pub fn sin_cos(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
 /// glibc's sin x and cos x as two separate calls (through `black_box`, so the compiler
 /// cannot merge them into one `sincos` call).
 fn separate(x: f64) -> (f64, f64) {
-    let (s, c): (fn(f64) -> f64, fn(f64) -> f64) =
-        (crate::elementary::sin, crate::elementary::cos);
+    type F = fn(f64) -> f64;
+    let (s, c): (F, F) = (crate::elementary::sin, crate::elementary::cos);
     (std::hint::black_box(s)(x), std::hint::black_box(c)(x))
 }
 
-/// Arguments of every branch of [`sin`] and [`cos`] (their boundaries, the Taylor bound,
+/// Arguments of every branch of glibc's sin and cos (their boundaries, the Taylor bound,
 /// table points and midpoints, multiples of π/2, the ranges the closed loop uses).
 fn self_check_arguments() -> Vec<f64> {
     let mut v = Vec::new();
-    for h in [0x3e40_0000u64, 0x3e50_0000, 0x3feb_6000, 0x4003_68fd, 0x4199_21fb] {
+    for h in [
+        0x3e40_0000u64,
+        0x3e50_0000,
+        0x3feb_6000,
+        0x4003_68fd,
+        0x4199_21fb,
+    ] {
         let b = h << 32;
         for bits in [b - 1, b, b + 1, b | 0xffff_ffff] {
             v.push(f64::from_bits(bits));
@@ -371,7 +400,15 @@ fn self_check_arguments() -> Vec<f64> {
     for m in 1..40 {
         v.push(m as f64 * core::f64::consts::FRAC_PI_2);
     }
-    v.extend([0.0, -0.0, TAYLOR_BOUND, -TAYLOR_BOUND, 1e-300, 7.4, 2.0 * core::f64::consts::PI]);
+    v.extend([
+        0.0,
+        -0.0,
+        TAYLOR_BOUND,
+        -TAYLOR_BOUND,
+        1e-300,
+        7.4,
+        2.0 * core::f64::consts::PI,
+    ]);
     let mut s = 0x2545_f491_4f6c_dd1du64;
     while v.len() < 2048 {
         s ^= s << 13;
@@ -428,8 +465,22 @@ mod tests {
         for i in 0..4 {
             let (es, ec) = separate(x[i]);
             let (ps, pc) = crate::elementary::sin_cos(std::hint::black_box(x[i]));
-            assert!(same(s[i], es), "sin {:e} ({:?}): {:e} vs {:e}", x[i], x, s[i], es);
-            assert!(same(c[i], ec), "cos {:e} ({:?}): {:e} vs {:e}", x[i], x, c[i], ec);
+            assert!(
+                same(s[i], es),
+                "sin {:e} ({:?}): {:e} vs {:e}",
+                x[i],
+                x,
+                s[i],
+                es
+            );
+            assert!(
+                same(c[i], ec),
+                "cos {:e} ({:?}): {:e} vs {:e}",
+                x[i],
+                x,
+                c[i],
+                ec
+            );
             assert!(same(s[i], ps) && same(c[i], pc), "sincos {:e}", x[i]);
         }
     }
@@ -443,7 +494,10 @@ mod tests {
             sin_cos(&x[..n], &mut s, &mut c);
             for i in 0..n {
                 let (es, ec) = separate(x[i]);
-                assert_eq!((s[i].to_bits(), c[i].to_bits()), (es.to_bits(), ec.to_bits()));
+                assert_eq!(
+                    (s[i].to_bits(), c[i].to_bits()),
+                    (es.to_bits(), ec.to_bits())
+                );
             }
         }
     }
@@ -460,14 +514,24 @@ mod tests {
         }
     }
 
-    /// Whether this machine runs the glibc function ported (else the tests check only
-    /// the scalar fallback, and say so).
+    /// Whether this machine runs the glibc function ported: on x86_64 with FMA and AVX2
+    /// and the platform libm it must (a failed self-check fails the test); anywhere else
+    /// the tests check nothing and say so.
     fn ported_here() -> bool {
-        let ok = available();
-        if !ok {
-            eprintln!("SKIPPED: glibc sin/cos lane port (needs x86_64 FMA+AVX2 glibc __sin_fma)");
+        #[cfg(target_arch = "x86_64")]
+        let cpu = std::arch::is_x86_feature_detected!("fma")
+            && std::arch::is_x86_feature_detected!("avx2");
+        #[cfg(not(target_arch = "x86_64"))]
+        let cpu = false;
+        if !cpu || crate::elementary::PORTABLE {
+            eprintln!("SKIPPED: glibc sin/cos lane port (needs x86_64 FMA+AVX2 and glibc)");
+            return false;
         }
-        ok
+        assert!(
+            available(),
+            "the self-check against glibc's sin and cos failed"
+        );
+        true
     }
 
     /// Every branch edge (each boundary's high word, neighbours, both signs), signed
@@ -525,7 +589,9 @@ mod tests {
         let mut next = stream(2026);
         let mut unit = move || (next() >> 11) as f64 / (1u64 << 53) as f64;
         for _ in 0..400_000 {
-            check(core::array::from_fn(|_| 2.0 * core::f64::consts::PI * unit()));
+            check(core::array::from_fn(|_| {
+                2.0 * core::f64::consts::PI * unit()
+            }));
             check(core::array::from_fn(|_| (unit() * 2.0 - 1.0) * 8.0));
             check(core::array::from_fn(|_| (unit() * 2.0 - 1.0) * 0.9));
             check(core::array::from_fn(|_| (unit() * 2.0 - 1.0) * 3.0));

@@ -288,7 +288,11 @@ impl<const L: usize> CaseAt<L> {
         let case2 = kind == Kind::Case2;
         if t < CASE_SWITCH_TIME {
             let early = if let (true, Some([s1, s3, c5])) = (case2, phases) {
-                [(0.03 + n(0)) * *s1, (0.03 + n(2)) * *s3, (0.03 + n(4)) * *c5]
+                [
+                    (0.03 + n(0)) * *s1,
+                    (0.03 + n(2)) * *s3,
+                    (0.03 + n(4)) * *c5,
+                ]
             } else if case2 {
                 [
                     Lanes::from_fn(|i| (0.03 + noise[i][0]) * sin(0.1 * t - 0.1 + noise[i][1])),
@@ -623,7 +627,10 @@ fn draw_noise_lanes<const L: usize>(ds: &mut [Disturbance; L]) -> [SampleNoise; 
 /// n5), the arguments by `disturbance::case2`'s expressions, all through one
 /// [`glibc::sin_cos`]; None at an instant from the switch on (no phases there).
 #[inline(always)]
-fn early_phases<const L: usize>(at: [f64; 3], noise: &[SampleNoise; L]) -> [Option<[Lanes<L>; 3]>; 3] {
+fn early_phases<const L: usize>(
+    at: [f64; 3],
+    noise: &[SampleNoise; L],
+) -> [Option<[Lanes<L>; 3]>; 3] {
     use crate::disturbance::CASE_SWITCH_TIME;
     let mut x = [0.0; 72];
     let mut m = 0;

@@ -68,7 +68,7 @@ fn rem_pio2(x: f64) -> Option<(i32, f64, f64)> {
         let w = f_n * PIO2_1T;
         let y0 = r - w;
         let ey = ((y0.to_bits() >> 52) & 0x7ff) as i32;
-        ((ix >> 20) as i32 - ey <= 16).then(|| (f_n as i32, y0, (r - y0) - w))
+        ((ix >> 20) as i32 - ey <= 16).then_some((f_n as i32, y0, (r - y0) - w))
     };
     if ix <= 0x400f_6a7a {
         if (ix & 0xfffff) == 0x921fb {
