@@ -43,23 +43,9 @@ mod three_d_supervision;
 /// must be a module above or a `[[test]]` of its own, or it would silently never run.
 #[test]
 fn every_test_file_is_built() {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests");
-    let here = include_str!("integration.rs");
-    let manifest = include_str!("../Cargo.toml");
-    let mut missing = Vec::new();
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let name = entry.unwrap().file_name().into_string().unwrap();
-        let Some(stem) = name.strip_suffix(".rs") else {
-            continue;
-        };
-        let as_module = format!("\nmod {stem};\n");
-        let as_target = format!("path = \"tests/{name}\"");
-        if stem != "integration" && !here.contains(&as_module) && !manifest.contains(&as_target) {
-            missing.push(name);
-        }
-    }
-    assert!(
-        missing.is_empty(),
-        "tests/{missing:?}: neither a module of integration.rs nor a [[test]] in Cargo.toml"
+    auvpf_testkit::merged::assert_every_test_file_is_built(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/tests"),
+        include_str!("integration.rs"),
+        include_str!("../Cargo.toml"),
     );
 }

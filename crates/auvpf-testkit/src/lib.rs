@@ -12,11 +12,13 @@
 //!   not capture) and returns, and `scripts/test-all.sh` counts those lines in its last
 //!   line;
 //! - [`auvpf!`] / [`cli`]: run the `auvpf` binary of the calling package's tests;
-//! - [`csv`]: a small CSV reader for the files the CLI writes.
+//! - [`csv`]: a small CSV reader for the files the CLI writes;
+//! - [`merged`]: the check that a crate's one merged test binary leaves no test file out.
 
 pub mod alloc;
 pub mod cli;
 pub mod csv;
+pub mod merged;
 
 use std::io::Write;
 
