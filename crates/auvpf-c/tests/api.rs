@@ -17,8 +17,7 @@ use core::mem::size_of;
 use core::ptr;
 use std::ffi::CStr;
 
-mod common;
-use common::*;
+use crate::common::*;
 
 /// Every controller kind.
 fn kinds() -> [AuvpfControllerKind; 4] {

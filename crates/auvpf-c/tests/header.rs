@@ -2,7 +2,7 @@
 //! whose struct layout is the Rust one.
 //!
 //! Regenerate the header after changing the API:
-//! `AUVPF_BLESS=1 cargo test -p auvpf-c --test header`.
+//! `AUVPF_BLESS=1 cargo test -p auvpf-c --test integration header::`.
 
 use auvpf_c::*;
 use core::mem::{offset_of, size_of};
@@ -50,7 +50,7 @@ fn committed_header_is_what_cbindgen_generates() {
             );
         panic!(
             "include/auvpf.h is out of date (first difference at line {line}); \
-             regenerate it with `AUVPF_BLESS=1 cargo test -p auvpf-c --test header` \
+             regenerate it with `AUVPF_BLESS=1 cargo test -p auvpf-c --test integration header::` \
              and commit it"
         );
     }

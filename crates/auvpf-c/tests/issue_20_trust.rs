@@ -5,10 +5,8 @@
 // Calling the C entry points is the point of these tests.
 #![allow(unsafe_code)]
 
-mod common;
-
+use crate::common::*;
 use auvpf_c::*;
-use common::*;
 use core::mem::size_of;
 use std::ffi::CStr;
 

@@ -6,10 +6,8 @@
 // Calling the C entry points is the point of these tests.
 #![allow(unsafe_code)]
 
-mod common;
-
+use crate::common::*;
 use auvpf_c::*;
-use common::*;
 use core::ptr;
 use std::ffi::{CStr, CString};
 

@@ -6,12 +6,10 @@
 // Calling the C entry points is the point of these tests.
 #![allow(unsafe_code)]
 
-mod common;
-
+use crate::common::*;
 use auvpf_c::*;
 use auvpf_core::navigation::{Channel, Entry, Navigator, Reading};
 use auvpf_core::state::State;
-use common::*;
 use core::ptr;
 use std::ffi::{CStr, CString};
 

@@ -5,12 +5,10 @@
 // Calling the C entry points is the point of these tests.
 #![allow(unsafe_code)]
 
-mod common;
-
+use crate::common::*;
 use auvpf_c::*;
 use auvpf_core::controller::{ActuatorCommand, Command, Measurement};
 use auvpf_core::supervisor::{CommandLimits, Inputs, Supervisor, SupervisorParams};
-use common::*;
 use core::ptr;
 use std::ffi::{CStr, CString};
 

@@ -7,13 +7,11 @@
 // Calling the C entry points is the point of these tests.
 #![allow(unsafe_code)]
 
-mod common;
-
+use crate::common::{last_error, last_key, rust_scenario, scenario};
 use auvpf_c::*;
 use auvpf_sim::ocean::current::Current;
 use auvpf_sim::recorder::MemorySink;
 use auvpf_sim::three_d;
-use common::{last_error, last_key, rust_scenario, scenario};
 use core::mem::size_of;
 use core::ptr;
 use std::ffi::{CStr, CString};

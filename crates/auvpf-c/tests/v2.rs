@@ -7,8 +7,7 @@
 // Calling the C entry points is the point of these tests.
 #![allow(unsafe_code)]
 
-mod common;
-use common::*;
+use crate::common::*;
 
 use auvpf_c::*;
 use auvpf_core::allocation::{FinPropeller, FinPropellerParams};

@@ -1,8 +1,7 @@
 //! Helpers shared by the tests that call the C entry points: defaults through the C
 //! functions, an owning handle, the last error, a measurement trajectory, and the
 //! bit-for-bit comparison with a core controller.
-// Each test binary uses a different part of this module.
-#![allow(dead_code)]
+#![allow(unsafe_code)] // These helpers call the C entry points.
 
 use auvpf_c::*;
 use auvpf_core::controller::{Controller, Measurement, Telemetry};
@@ -10,13 +9,6 @@ use auvpf_core::signal::Signals;
 use core::mem::size_of;
 use core::ptr;
 use std::ffi::CStr;
-
-/// The paper's three controllers.
-pub const PAPER_KINDS: [AuvpfControllerKind; 3] = [
-    AuvpfControllerKind::EsoNtdBackstepping,
-    AuvpfControllerKind::Backstepping,
-    AuvpfControllerKind::FuzzySmc,
-];
 
 /// `auvpf_config_default` for `kind` (the paper's vehicle).
 pub fn config(kind: AuvpfControllerKind) -> AuvpfConfig {
