@@ -8,8 +8,8 @@ out=docs/study-3d.md
 tests=$(mktemp)
 trap 'rm -f "$tests"' EXIT
 cargo test --release -q -p auvpf-core --lib level_trim_at_1_5 -- --nocapture >"$tests" 2>&1
-cargo test --release -q -p auvpf-sim --test six_dof_plant --test remus6dof_reference \
-  --test three_d_closed_loop -- --nocapture --test-threads 1 >>"$tests" 2>&1
+cargo test --release -q -p auvpf-sim --test integration -- --nocapture --test-threads 1 \
+  six_dof_plant:: remus6dof_reference:: three_d_closed_loop:: >>"$tests" 2>&1
 bench=$(cargo bench -q -p auvpf-sim --bench six_dof 2>&1 | grep -E 'time:|alternating')
 {
   echo "# 3-D: the measured numbers (\`docs/three-d.sh\`)"

@@ -27,14 +27,14 @@ for line in sys.stdin:
         print(m["executable"])
 ' "$1"
 }
-outputs_trust=$(test_bin outputs_trust)
-sweep_cli=$(test_bin sweep_cli)
-[ -x "$outputs_trust" ] && [ -x "$sweep_cli" ] || { echo "kill-stress: test binaries not found" >&2; exit 1; }
+# The CLI's integration tests are one binary (crates/auvpf-cli/tests/integration.rs).
+tests=$(test_bin integration)
+[ -x "$tests" ] || { echo "kill-stress: the CLI's test binary was not found" >&2; exit 1; }
 start=$SECONDS
 # As cargo test runs them: from the package's directory.
 cd crates/auvpf-cli
-KILLS=$run_kills timeout 60 "$outputs_trust" --quiet --exact \
-    random_kills_never_leave_a_mixed_directory --ignored --nocapture
-KILLS=$sweep_kills timeout 60 "$sweep_cli" --quiet --exact \
-    resume_after_random_kills_gives_identical_files --ignored --nocapture
+KILLS=$run_kills timeout 60 "$tests" --quiet --exact \
+    outputs_trust::random_kills_never_leave_a_mixed_directory --ignored --nocapture
+KILLS=$sweep_kills timeout 60 "$tests" --quiet --exact \
+    sweep_cli::resume_after_random_kills_gives_identical_files --ignored --nocapture
 echo "kill-stress: passed in $((SECONDS - start)) s"
