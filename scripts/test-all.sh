@@ -57,8 +57,9 @@ export AUVPF_TEST_FEATURES="${FEATURES[*]}"
 cargo clippy --workspace --all-targets "${FEATURES[@]}" --quiet -- -D warnings
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace "${FEATURES[@]}" --no-deps --quiet
 
-step "cargo test --workspace"
+step "cargo test --workspace: the build"
 cargo build --workspace --profile test --lib --bins --tests --examples "${FEATURES[@]}" --quiet
+step "cargo test --workspace: the tests"
 TEST_LOG=$(mktemp)
 trap 'rm -f "$TEST_LOG"' EXIT
 cargo test --workspace "${FEATURES[@]}" 2>&1 | tee "$TEST_LOG"
