@@ -346,6 +346,9 @@ pub struct Stepper<C> {
     nominal: Dynamics,
     state: PlantState,
     layout: Layout,
+    /// The paper's loop: ideal sensors, no faults, supervisor or estimator (the layout
+    /// has none of their columns), taken once from `layout`, which never changes.
+    plain: bool,
     metrics: MetricsAccumulator,
     /// ω of a step path's step.
     step_at: Option<f64>,
@@ -433,6 +436,7 @@ where
             path,
             nominal: s.vehicle.model().dynamics(),
             state: build::initial_state(s),
+            plain: !(layout.sensors || layout.faults || layout.supervisor || layout.navigation),
             layout,
             step_at: match &s.path {
                 PathConfig::Step(c) => Some(c.omega_step),
@@ -585,13 +589,13 @@ where
         if self.done {
             return Ok(false);
         }
-        let (k, dt, layout) = (self.k, self.dt, self.layout);
+        // The layout is read in place: a copy of it was stored to the stack every sample.
+        let (k, dt) = (self.k, self.dt);
         let t = k as f64 * dt;
-        // The paper's loop (ideal sensors; no faults, supervisor or estimator; nothing
-        // taken ahead): the reading is the true state, read in place rather than copied
-        // twice (what `measure` and `see` would return).
-        let plain = !(layout.sensors || layout.faults || layout.supervisor || layout.navigation)
-            && self.pending.is_none();
+        // The paper's loop (`plain`, nothing taken ahead): the reading is the true
+        // state, read in place rather than copied twice (what `measure` and `see` would
+        // return).
+        let plain = self.plain && self.pending.is_none();
         let (reading, seen_own);
         let (measured, seen): (&Measurement, &Measurement) = if plain {
             (&self.state.vehicle, &self.state.vehicle)
@@ -604,7 +608,7 @@ where
                 Some(e) => e,
                 // Without an estimator the controller sees the reading (`see` would
                 // return it): no call on the step's path.
-                None if !layout.navigation => reading,
+                None if !self.layout.navigation => reading,
                 None => self
                     .navigation
                     .see(k, &self.state.vehicle, &reading, &self.sensors),
@@ -619,7 +623,7 @@ where
                     t,
                     Refusal {
                         rejected,
-                        sensors: layout.sensors,
+                        sensors: self.layout.sensors,
                     },
                 ));
                 self.done = true;
@@ -630,7 +634,7 @@ where
             let d = sup.step(&Inputs {
                 t,
                 measurement: measured,
-                estimate: layout.navigation.then_some(seen),
+                estimate: self.layout.navigation.then_some(seen),
                 ages: &self.ages,
                 command: &cmd,
                 limits,
@@ -638,7 +642,11 @@ where
             watch.record(t, &d, &self.state.vehicle);
             cmd = d.command;
             // Degraded holds the depth it began at, from the next sample (SPEC §16).
-            let judged = if layout.navigation { seen } else { measured };
+            let judged = if self.layout.navigation {
+                seen
+            } else {
+                measured
+            };
             self.ctrl.hold_depth(d.depth_hold(judged.z));
         }
         if let Some(f) = self.faults.as_mut() {
@@ -648,14 +656,14 @@ where
             }
         }
         // Without an estimator `applied` does nothing: no call on the step's path.
-        if layout.navigation {
+        if self.layout.navigation {
             self.navigation.applied(&cmd, measured);
         }
         let tel = self.ctrl.telemetry();
         // Metrics and the error columns are the truth: with real sensors (or an
         // estimate) the controller's own errors are not; measure the true state against
         // the controller's virtual target.
-        let truth = if layout.sensors || layout.navigation {
+        let truth = if self.layout.sensors || self.layout.navigation {
             true_errors(&self.state.vehicle, &self.path, tel.omega)
         } else {
             FrenetErrors {
@@ -723,7 +731,7 @@ where
                 navigation: self.navigation.row(),
             };
             self.row.0.clear();
-            r.columns(&layout, &mut self.row);
+            r.columns(&self.layout, &mut self.row);
             sink.row(&self.row.0)?;
         }
         let surfaced_at_start = if k == 0 {

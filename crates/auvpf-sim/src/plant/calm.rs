@@ -4,7 +4,7 @@
 
 use super::state::{Actuators, PlantState, PlantStep, TrueUncertainty};
 use crate::disturbance::{DisturbanceTime, Kind, SampleNoise};
-use crate::rk4;
+use crate::rk4::{self, StepSize};
 use auvpf_core::allocation::FinPropellerParams;
 use auvpf_core::math::sin_cos;
 use auvpf_core::model::{kinematics_with, Accel, Dynamics};
@@ -17,7 +17,8 @@ pub(super) struct Paper<'a, K> {
     pub(super) dynamics: &'a Dynamics,
     pub(super) disturbance: K,
     pub(super) noise: &'a SampleNoise,
-    pub(super) sample_time: f64,
+    /// One RK4 step (T / `substeps`) and its fractions.
+    pub(super) step_size: &'a StepSize,
     pub(super) substeps: u32,
 }
 
@@ -109,7 +110,8 @@ impl<K: Kind> Paper<'_, K> {
     /// stage is `rates`): with a second call for the first sub-step the step stayed out of
     /// line, its arguments and its result through memory (issue 31).
     fn integrate_from(&self, t: f64, s: &State, rates: &[f64; 6], f: (f64, f64)) -> State {
-        let h = self.sample_time / f64::from(self.substeps);
+        let size = self.step_size;
+        let h = size.h;
         let at = |tt: f64| self.disturbance.at(tt);
         let rhs = |time: &DisturbanceTime, yy: &[f64; 6]| {
             let s = State::from_values(*yy);
@@ -121,7 +123,7 @@ impl<K: Kind> Paper<'_, K> {
             if i > 0 {
                 k1 = rhs(&at(ti), &y);
             }
-            y = rk4::step_split(at, rhs, ti, &y, &k1, h);
+            y = rk4::step_split_sized(at, rhs, ti, &y, &k1, size);
         }
         State::from_values(y)
     }
@@ -166,7 +168,7 @@ impl<K: Kind> Remus<'_, K> {
         s: &PlantState,
         f: (f64, f64),
         nominal: &Dynamics,
-        sample_time: f64,
+        size: &StepSize,
         substeps: u32,
     ) -> PlantStep {
         let a = s.fins().unwrap_or_default();
@@ -181,7 +183,7 @@ impl<K: Kind> Remus<'_, K> {
             q: k1[5],
         };
         let uncertainty = TrueUncertainty::of(&truth, nominal, &s.vehicle, sin_cos(v[2]).0, f);
-        let h = sample_time / f64::from(substeps);
+        let h = size.h;
         // One call of the step for every sub-step (see `Paper::integrate_from`).
         let (mut y, mut k) = (y0, k1);
         for i in 0..substeps.max(1) {
@@ -189,7 +191,7 @@ impl<K: Kind> Remus<'_, K> {
             if i > 0 {
                 k = rhs(&at(ti), &y);
             }
-            y = rk4::step_split(at, rhs, ti, &y, &k, h);
+            y = rk4::step_split_sized(at, rhs, ti, &y, &k, size);
         }
         PlantStep {
             uncertainty,

@@ -26,6 +26,7 @@ pub use state::{
 use crate::actuators::Actuators as ForceLags;
 use crate::disturbance::{Disturbance, ForKind, Kind, SampleNoise};
 use crate::ocean::{Current, HullGeometry, SurfaceMode, WaveField};
+use crate::rk4::StepSize;
 use auvpf_core::allocation::FinPropellerParams;
 use auvpf_core::controller::Command;
 use auvpf_core::model::{Dynamics, VehicleParams};
@@ -70,6 +71,9 @@ pub struct Plant {
     sample_time: f64,
     /// RK4 steps per sample period (≥ 1).
     substeps: u32,
+    /// One RK4 step's size T / `substeps` and its fractions, worked out once (the calm
+    /// sea's steps: see [`StepSize`]).
+    step_size: StepSize,
 }
 
 impl Plant {
@@ -97,6 +101,7 @@ impl Plant {
             float: None,
             sample_time,
             substeps: substeps.max(1),
+            step_size: StepSize::new(sample_time / f64::from(substeps.max(1))),
         }
     }
 
@@ -124,6 +129,7 @@ impl Plant {
             float: None,
             sample_time,
             substeps: substeps.max(1),
+            step_size: StepSize::new(sample_time / f64::from(substeps.max(1))),
         }
     }
 
@@ -234,7 +240,7 @@ impl Plant {
             return self.disturbance.with_kind(CalmStep {
                 vehicle: &self.vehicle,
                 noise: &noise,
-                sample_time: self.sample_time,
+                step_size: &self.step_size,
                 substeps: self.substeps,
                 t,
                 s,
@@ -285,7 +291,7 @@ impl Plant {
 struct CalmStep<'a> {
     vehicle: &'a Vehicle,
     noise: &'a SampleNoise,
-    sample_time: f64,
+    step_size: &'a StepSize,
     substeps: u32,
     t: f64,
     s: &'a PlantState,
@@ -304,7 +310,7 @@ impl ForKind for CalmStep<'_> {
                 dynamics,
                 disturbance,
                 noise: self.noise,
-                sample_time: self.sample_time,
+                step_size: self.step_size,
                 substeps: self.substeps,
             }
             .step(self.t, self.s, f, self.nominal),
@@ -325,7 +331,7 @@ impl ForKind for CalmStep<'_> {
                     self.s,
                     f,
                     self.nominal,
-                    self.sample_time,
+                    self.step_size,
                     self.substeps,
                 )
             }
