@@ -661,6 +661,72 @@ fn early_phases<const L: usize>(
     })
 }
 
+/// Eq. (35)'s f(t) = 1 + 0.1 sin 2t (the glibc sine, once for all lanes), 0 for the
+/// other kinds (unused there).
+#[inline(always)]
+fn eq35_f(kind: Kind, t: f64) -> f64 {
+    if kind == Kind::Eq35 {
+        1.0 + 0.1 * crate::elementary::sin(2.0 * t)
+    } else {
+        0.0
+    }
+}
+
+/// [`CaseAt::new`] when the batch's disturbance is Case 1 or 2 (`cases`), else None.
+/// (A plain function, not a closure: the compiler inlines it into the AVX2 loop, where a
+/// closure was left an out-of-line SSE2 call.)
+#[inline(always)]
+fn case_at<const L: usize>(
+    cases: bool,
+    kind: Kind,
+    t: f64,
+    noise: &[SampleNoise; L],
+    phases: Option<&[Lanes<L>; 3]>,
+) -> Option<CaseAt<L>> {
+    if cases {
+        Some(CaseAt::new(kind, t, noise, phases))
+    } else {
+        None
+    }
+}
+
+/// ẏ = (ẋ, ż, θ̇, u̇, ẇ, q̇) of an RK4 stage (Eq. 1; m/s, rad/s, m/s², rad/s²) from the
+/// body velocities (u, w, q), (sin θ, cos θ) and the accelerations.
+#[inline(always)]
+fn deriv<const L: usize>(
+    [u, w, q]: [Lanes<L>; 3],
+    (st, ct): (Lanes<L>, Lanes<L>),
+    a: (Lanes<L>, Lanes<L>, Lanes<L>),
+) -> [Lanes<L>; 6] {
+    [u * ct + w * st, -u * st + w * ct, q, a.0, a.1, a.2]
+}
+
+/// y + c·k, component by component (an RK4 stage's state; c in s).
+#[inline(always)]
+fn stage<const L: usize>(y: &[Lanes<L>; 6], k: &[Lanes<L>; 6], c: f64) -> [Lanes<L>; 6] {
+    let mut r = *y;
+    for (r, k) in r.iter_mut().zip(k) {
+        *r += c * *k;
+    }
+    r
+}
+
+/// ẏ at RK4 stage state `y` = (x, z, θ, u, w, q): Eq. (1), and Eq. (2) with the true
+/// parameters plus the disturbance ([`true_accel`]) at the stage's instant (`case`,
+/// Eq. 35's `f`), the inputs (F_u N, F_q N·m) held.
+#[inline(always)]
+fn rk4_stage<const L: usize>(
+    p: &Params<L>,
+    y: &[Lanes<L>; 6],
+    case: Option<&CaseAt<L>>,
+    f: f64,
+    inputs: (Lanes<L>, Lanes<L>),
+) -> [Lanes<L>; 6] {
+    let trig = sin_cos(y[2]);
+    let v = [y[3], y[4], y[5]];
+    deriv(v, trig, true_accel(p, case, v, trig, f, inputs))
+}
+
 /// The lock-step loop: samples 0 … n of every lane (Controller 1, the metrics, RK4 of
 /// the true plant), marking in `scalar` the lanes the scalar loop must re-run.
 #[allow(clippy::too_many_arguments)]
@@ -688,13 +754,6 @@ fn step_all<const L: usize>(
     let [w1, w2, w3, w4] = p.w;
     let [pz0, pa, pc, pw] = p.path;
     let nom = &p.nom;
-    let eq35_f = |t: f64| {
-        if p.kind == Kind::Eq35 {
-            1.0 + 0.1 * crate::elementary::sin(2.0 * t)
-        } else {
-            0.0
-        }
-    };
     let g = p.kind == Kind::Case2 && glibc::available();
     let clip =
         |v: V<L>, bound: V<L>| v.zip(bound, |v, b| if v.is_nan() { 0.0 } else { v.clamp(-b, b) });
@@ -788,9 +847,9 @@ fn step_all<const L: usize>(
         omega += dt * s_dot * domega_ds;
 
         // --- True uncertainties at t_k and metrics ---
-        let f0 = eq35_f(t);
+        let f0 = eq35_f(p.kind, t);
         let cases = matches!(p.kind, Kind::Case1 | Kind::Case2);
-        let case0 = cases.then(|| CaseAt::new(p.kind, t, &noise, phases[0].as_ref()));
+        let case0 = case_at(cases, p.kind, t, &noise, phases[0].as_ref());
         let (tu, tw, tq) = true_accel(p, case0.as_ref(), [u, w, q], (st, ct), f0, (f_u, f_q));
         let d_u = tu - nom_au;
         let d_w = tw - nom_aw;
@@ -827,36 +886,20 @@ fn step_all<const L: usize>(
 
         // --- RK4 step of the true plant, inputs held ---
         let h = dt;
-        // ẏ (Eq. 1, Eq. 2 with the true parameters, the disturbance) at a stage; the
-        // first stage's accelerations are the ones the uncertainties used.
-        let deriv = |[u, w, q]: [V<L>; 3], (st, ct): (V<L>, V<L>), a: (V<L>, V<L>, V<L>)| {
-            [u * ct + w * st, -u * st + w * ct, q, a.0, a.1, a.2]
-        };
-        let case_mid = cases.then(|| CaseAt::new(p.kind, t + h / 2.0, &noise, phases[1].as_ref()));
-        let case_end = cases.then(|| CaseAt::new(p.kind, t + h, &noise, phases[2].as_ref()));
-        let accel = |y: &[V<L>; 6], trig, case: &Option<CaseAt<L>>, f| {
-            true_accel(p, case.as_ref(), [y[3], y[4], y[5]], trig, f, (f_u, f_q))
-        };
+        // The first stage's accelerations are the ones the uncertainties used.
+        let case_mid = case_at(cases, p.kind, t + h / 2.0, &noise, phases[1].as_ref());
+        let case_end = case_at(cases, p.kind, t + h, &noise, phases[2].as_ref());
         let y = [x, z, th, u, w, q];
-        let stage = |y: &[V<L>; 6], kk: &[V<L>; 6], c: f64| -> [V<L>; 6] {
-            let mut r = *y;
-            for (r, k) in r.iter_mut().zip(kk) {
-                *r += c * *k;
-            }
-            r
-        };
-        let f_half = eq35_f(t + h / 2.0);
-        let f_end = eq35_f(t + h);
+        let f_half = eq35_f(p.kind, t + h / 2.0);
+        let f_end = eq35_f(p.kind, t + h);
+        let inputs = (f_u, f_q);
         let k1s = deriv([u, w, q], (st, ct), (tu, tw, tq));
         let y2 = stage(&y, &k1s, h / 2.0);
-        let t2 = sin_cos(y2[2]);
-        let k2s = deriv([y2[3], y2[4], y2[5]], t2, accel(&y2, t2, &case_mid, f_half));
+        let k2s = rk4_stage(p, &y2, case_mid.as_ref(), f_half, inputs);
         let y3 = stage(&y, &k2s, h / 2.0);
-        let t3 = sin_cos(y3[2]);
-        let k3s = deriv([y3[3], y3[4], y3[5]], t3, accel(&y3, t3, &case_mid, f_half));
+        let k3s = rk4_stage(p, &y3, case_mid.as_ref(), f_half, inputs);
         let y4 = stage(&y, &k3s, h);
-        let t4 = sin_cos(y4[2]);
-        let k4s = deriv([y4[3], y4[4], y4[5]], t4, accel(&y4, t4, &case_end, f_end));
+        let k4s = rk4_stage(p, &y4, case_end.as_ref(), f_end, inputs);
         let mut next = y;
         for j in 0..6 {
             next[j] = y[j] + h / 6.0 * (k1s[j] + 2.0 * k2s[j] + 2.0 * k3s[j] + k4s[j]);
