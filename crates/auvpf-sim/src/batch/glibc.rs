@@ -33,12 +33,7 @@
 //! branch and every table entry, bit for bit against glibc, with none different.
 
 use super::sincostab::SINCOSTAB;
-
-/// The high word of x without its sign.
-#[inline(always)]
-fn high_abs(x: f64) -> u32 {
-    ((x.to_bits() >> 32) as u32) & 0x7fff_ffff
-}
+use super::transcendental::high_abs;
 
 // Taylor coefficients of `TAYLOR_SIN` (usncs.h).
 const S1: f64 = f64::from_bits(0xbfc5_5555_5555_5555);

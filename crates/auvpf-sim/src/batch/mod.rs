@@ -29,9 +29,10 @@
 //! for bit against `libm`); tanh and the rare arguments are the scalar functions lane by
 //! lane; the disturbances' glibc [`crate::elementary::sin`] and `cos` of t alone are
 //! evaluated once per instant for all lanes. Case 2's noisy phases (at t, t + h/2 and
-//! t + h) and its Box–Muller sines and cosines go through `glibc`, a lane port of glibc's
-//! own sin and cos (its FMA build, where that is what the scalar calls get; else the
-//! scalar calls), all of a sample in one call; the Box–Muller logarithms stay scalar
+//! t + h; from the switch on its cos 0.1t, sin 0.1t, sin 0.2t at those instants) and
+//! its Box–Muller sines and cosines go through `glibc`, a lane port of glibc's own sin
+//! and cos (its FMA build, where that is what the scalar calls get; else the scalar
+//! calls), each sample's in two calls; the Box–Muller logarithms stay scalar
 //! ([`crate::rng::Rng::box_muller_inputs`]). The metrics are the scalar
 //! [`crate::metrics::MetricsAccumulator`], one per lane, fed the same [`MetricSample`].
 //! A lane that meets anything the batched loop does not model (a non-finite command or
@@ -277,22 +278,29 @@ struct CaseAt<const L: usize> {
     tail: [Lanes<L>; 3],
 }
 
+/// Case 2's trigonometry at one instant evaluated ahead for every lane ([`case2_trig`]):
+/// before the switch the noisy phases sin(0.1t − 0.1 + n1), sin(0.1t − 0.2 + n3),
+/// cos(0.1t + 0.1 + n5); from it on (cos 0.1t, sin 0.1t, sin 0.2t). None: not evaluated
+/// ahead ([`CaseAt::new`] calls the scalar functions).
+#[derive(Clone, Copy, Default)]
+struct CaseTrig<const L: usize> {
+    phases: Option<[Lanes<L>; 3]>,
+    late: Option<(f64, f64, f64)>,
+}
+
 impl<const L: usize> CaseAt<L> {
-    /// `phases`: Case 2's noisy-phase sin/cos at t already evaluated for every lane
-    /// ([`early_phases`]), else (None) the scalar calls here, per lane.
+    /// `trig`: Case 2's sines and cosines at t already evaluated ([`case2_trig`]): the
+    /// noisy phases for every lane before the switch, (cos 0.1t, sin 0.1t, sin 0.2t)
+    /// from it on; else (`CaseTrig::default()`) the scalar calls here.
     #[inline(always)]
-    fn new(kind: Kind, t: f64, noise: &[SampleNoise; L], phases: Option<&[Lanes<L>; 3]>) -> Self {
+    fn new(kind: Kind, t: f64, noise: &[SampleNoise; L], trig: CaseTrig<L>) -> Self {
         use crate::disturbance::CASE_SWITCH_TIME;
         use crate::elementary::{cos, sin};
         let n = |j: usize| Lanes::from_fn(|i| noise[i][j]);
         let case2 = kind == Kind::Case2;
         if t < CASE_SWITCH_TIME {
-            let early = if let (true, Some([s1, s3, c5])) = (case2, phases) {
-                [
-                    (0.03 + n(0)) * *s1,
-                    (0.03 + n(2)) * *s3,
-                    (0.03 + n(4)) * *c5,
-                ]
+            let early = if let (true, Some([s1, s3, c5])) = (case2, trig.phases) {
+                [(0.03 + n(0)) * s1, (0.03 + n(2)) * s3, (0.03 + n(4)) * c5]
             } else if case2 {
                 [
                     Lanes::from_fn(|i| (0.03 + noise[i][0]) * sin(0.1 * t - 0.1 + noise[i][1])),
@@ -314,7 +322,10 @@ impl<const L: usize> CaseAt<L> {
         }
         Self {
             early: None,
-            late: (cos(0.1 * t), sin(0.1 * t), sin(0.2 * t)),
+            late: match trig.late {
+                Some(late) => late,
+                None => (cos(0.1 * t), sin(0.1 * t), sin(0.2 * t)),
+            },
             tail: if case2 {
                 [n(0), n(2), n(4)]
             } else {
@@ -603,8 +614,10 @@ fn draw_noise_lanes<const L: usize>(ds: &mut [Disturbance; L]) -> [SampleNoise; 
             phi[3 * i + j] = inputs[i][j].1;
         }
     }
+    // Padded with zeros to a multiple of four (no scalar tail in `glibc::sin_cos`).
+    let m4 = (3 * L).next_multiple_of(4);
     let (mut sin, mut cos) = ([0.0; 24], [0.0; 24]);
-    glibc::sin_cos(&phi[..3 * L], &mut sin[..3 * L], &mut cos[..3 * L]);
+    glibc::sin_cos(&phi[..m4], &mut sin[..m4], &mut cos[..m4]);
     let mut noise = [[0.0; 6]; L];
     for i in 0..L {
         for j in 0..3 {
@@ -622,16 +635,16 @@ fn draw_noise_lanes<const L: usize>(ds: &mut [Disturbance; L]) -> [SampleNoise; 
     noise
 }
 
-/// Case 2's noisy phases before the switch at each instant τ of `at` (t, t + h/2,
-/// t + h) for every lane: sin(0.1τ − 0.1 + n1), sin(0.1τ − 0.2 + n3), cos(0.1τ + 0.1 +
-/// n5), the arguments by `disturbance::case2`'s expressions, all through one
-/// [`glibc::sin_cos`]; None at an instant from the switch on (no phases there).
+/// Case 2's trigonometry at each instant τ of `at` (t, t + h/2, t + h) for every lane,
+/// all through one [`glibc::sin_cos`]: before the switch the noisy phases sin(0.1τ −
+/// 0.1 + n1), sin(0.1τ − 0.2 + n3), cos(0.1τ + 0.1 + n5) of each lane, from it on
+/// (cos 0.1τ, sin 0.1τ, sin 0.2τ), once for all lanes; every argument by
+/// `disturbance::case2`'s expression. The arguments are padded with zeros to a multiple
+/// of four, so no result goes through the scalar tail of [`glibc::sin_cos`].
 #[inline(always)]
-fn early_phases<const L: usize>(
-    at: [f64; 3],
-    noise: &[SampleNoise; L],
-) -> [Option<[Lanes<L>; 3]>; 3] {
+fn case2_trig<const L: usize>(at: [f64; 3], noise: &[SampleNoise; L]) -> [CaseTrig<L>; 3] {
     use crate::disturbance::CASE_SWITCH_TIME;
+    // At most three instants of 3·L ≤ 24 phases each.
     let mut x = [0.0; 72];
     let mut m = 0;
     for &t in &at {
@@ -642,23 +655,45 @@ fn early_phases<const L: usize>(
                 x[m + 2] = 0.1 * t + 0.1 + n[5];
                 m += 3;
             }
+        } else {
+            x[m] = 0.1 * t;
+            x[m + 1] = 0.2 * t;
+            m += 2;
         }
     }
+    let m4 = m.next_multiple_of(4);
     let (mut sin, mut cos) = ([0.0; 72], [0.0; 72]);
-    glibc::sin_cos(&x[..m], &mut sin[..m], &mut cos[..m]);
-    // The third phase is a cosine.
-    for k in (2..m).step_by(3) {
-        sin[k] = cos[k];
-    }
-    let x = sin;
+    glibc::sin_cos(&x[..m4], &mut sin[..m4], &mut cos[..m4]);
     let mut m = 0;
-    at.map(|t| {
-        (t < CASE_SWITCH_TIME).then(|| {
-            let v: [Lanes<L>; 3] = core::array::from_fn(|j| Lanes::from_fn(|i| x[m + 3 * i + j]));
+    let mut trig = [CaseTrig::default(); 3];
+    for (trig, &t) in trig.iter_mut().zip(&at) {
+        *trig = if t < CASE_SWITCH_TIME {
+            // The third phase is a cosine.
+            let v: [Lanes<L>; 3] = core::array::from_fn(|j| {
+                Lanes::from_fn(|i| {
+                    let k = m + 3 * i + j;
+                    if j == 2 {
+                        cos[k]
+                    } else {
+                        sin[k]
+                    }
+                })
+            });
             m += 3 * L;
-            v
-        })
-    })
+            CaseTrig {
+                phases: Some(v),
+                late: None,
+            }
+        } else {
+            let late = (cos[m], sin[m], sin[m + 1]);
+            m += 2;
+            CaseTrig {
+                phases: None,
+                late: Some(late),
+            }
+        };
+    }
+    trig
 }
 
 /// Eq. (35)'s f(t) = 1 + 0.1 sin 2t (the glibc sine, once for all lanes), 0 for the
@@ -681,10 +716,10 @@ fn case_at<const L: usize>(
     kind: Kind,
     t: f64,
     noise: &[SampleNoise; L],
-    phases: Option<&[Lanes<L>; 3]>,
+    trig: CaseTrig<L>,
 ) -> Option<CaseAt<L>> {
     if cases {
-        Some(CaseAt::new(kind, t, noise, phases))
+        Some(CaseAt::new(kind, t, noise, trig))
     } else {
         None
     }
@@ -761,12 +796,12 @@ fn step_all<const L: usize>(
         let t = k as f64 * dt;
         // Plant::step draws the sample's noise (Case 2) once per sample.
         let mut noise = [[0.0; 6]; L];
-        // Case 2's trigonometry at t, t + h/2 and t + h (before the switch) for every
-        // lane at once, through the lane port of glibc's functions.
-        let mut phases = [None; 3];
+        // Case 2's trigonometry at t, t + h/2 and t + h for every lane at once, through
+        // the lane port of glibc's functions.
+        let mut trig = [CaseTrig::default(); 3];
         if p.kind == Kind::Case2 && g {
             noise = draw_noise_lanes(ds);
-            phases = early_phases([t, t + dt / 2.0, t + dt], &noise);
+            trig = case2_trig([t, t + dt / 2.0, t + dt], &noise);
         } else if p.kind == Kind::Case2 {
             for (n, d) in noise.iter_mut().zip(ds.iter_mut()) {
                 *n = d.draw_noise();
@@ -849,7 +884,7 @@ fn step_all<const L: usize>(
         // --- True uncertainties at t_k and metrics ---
         let f0 = eq35_f(p.kind, t);
         let cases = matches!(p.kind, Kind::Case1 | Kind::Case2);
-        let case0 = case_at(cases, p.kind, t, &noise, phases[0].as_ref());
+        let case0 = case_at(cases, p.kind, t, &noise, trig[0]);
         let (tu, tw, tq) = true_accel(p, case0.as_ref(), [u, w, q], (st, ct), f0, (f_u, f_q));
         let d_u = tu - nom_au;
         let d_w = tw - nom_aw;
@@ -887,8 +922,8 @@ fn step_all<const L: usize>(
         // --- RK4 step of the true plant, inputs held ---
         let h = dt;
         // The first stage's accelerations are the ones the uncertainties used.
-        let case_mid = case_at(cases, p.kind, t + h / 2.0, &noise, phases[1].as_ref());
-        let case_end = case_at(cases, p.kind, t + h, &noise, phases[2].as_ref());
+        let case_mid = case_at(cases, p.kind, t + h / 2.0, &noise, trig[1]);
+        let case_end = case_at(cases, p.kind, t + h, &noise, trig[2]);
         let y = [x, z, th, u, w, q];
         let f_half = eq35_f(p.kind, t + h / 2.0);
         let f_end = eq35_f(p.kind, t + h);

@@ -17,9 +17,9 @@
 use super::lanes::Lanes;
 use auvpf_core::math::ELEMENTARY_IS_LIBM;
 
-/// The high word of x without its sign.
+/// The high word of x without its sign (the word fdlibm's and glibc's branches compare).
 #[inline(always)]
-fn high_abs(x: f64) -> u32 {
+pub(super) fn high_abs(x: f64) -> u32 {
     ((x.to_bits() >> 32) as u32) & 0x7fff_ffff
 }
 
