@@ -8,6 +8,7 @@
 
 mod domains;
 mod navigation;
+mod navigation_inertial;
 mod navigation_strided;
 mod no_nan;
 mod rejection;

@@ -45,13 +45,14 @@ use crate::elementary;
 use crate::error::ScenarioError;
 use crate::named::{self, Named};
 use crate::ocean::{earth_to_body, HullGeometry, WaveField, WaveParams, WaveSpectrum, GRAVITY};
-use crate::sensors::{ChannelParams, Sensors};
+use crate::plant::TrueUncertainty;
+use crate::sensors::{specific_force, Accelerometers, ChannelParams, Sensors};
 use auvpf_core::controller::Command;
 use auvpf_core::math::wrap_angle;
-use auvpf_core::model::VehicleParams;
+use auvpf_core::model::{Dynamics, VehicleParams};
 use auvpf_core::navigation::{
-    Channel, Entry, FilterParams, NavSignals, Navigator, NavigatorParams, Reading, StateIndex,
-    WaveMode, WaveModel, NOISE_FLOOR,
+    Channel, Entry, FilterParams, NavSignals, Navigator, NavigatorParams, Prediction, Reading,
+    StateIndex, WaveMode, WaveModel, NOISE_FLOOR,
 };
 use auvpf_core::signal::Signals;
 use auvpf_core::state::State;
@@ -297,6 +298,37 @@ impl NavigationConfig {
         let channels = sensors.channel_params();
         let mut f = self.filter;
         f.waves = resolve_waves(f.waves, sea)?;
+        if f.prediction == Prediction::Inertial {
+            let acc = sensors.accelerometers().ok_or_else(|| {
+                ScenarioError::invalid(
+                    "navigation.prediction",
+                    "\"inertial\" needs accelerometer channels: state [sensors.acc_u] and \
+                     [sensors.acc_w]",
+                )
+            })?;
+            let [pu, pw] = acc.channel_params();
+            let a = &mut f.inertial;
+            // A reading of sd σ held over its period T_f: a velocity random walk σ √T_f.
+            let walk = |p: &ChannelParams| reading_sd(p) * (1.0 / p.rate).max(sample_time).sqrt();
+            for (key, p) in [(&mut a.walk_u, &pu), (&mut a.walk_w, &pw)] {
+                if *key == 0.0 {
+                    *key = walk(p);
+                }
+            }
+            if a.bias_walk == 0.0 {
+                let drift = |p: &ChannelParams| {
+                    if p.bias_sd > 0.0 {
+                        p.bias_sd * (2.0 / p.bias_tau).sqrt()
+                    } else {
+                        0.0
+                    }
+                };
+                a.bias_walk = drift(&pu).max(drift(&pw));
+            }
+            if a.bias_initial == 0.0 {
+                a.bias_initial = pu.bias.abs().max(pw.bias.abs());
+            }
+        }
         for c in Channel::ALL {
             let p = &channels[c as usize];
             let noise = f.noise.get_mut(c);
@@ -387,6 +419,8 @@ pub struct InTheLoop {
     stats: Stats,
     /// The signals at the last `see` (the telemetry moves on with `applied`).
     row: NavSignals,
+    /// The accelerometers the inertial prediction reads (`navigation.prediction`).
+    accelerometers: Option<Accelerometers>,
 }
 
 /// Trajectory columns when navigation is on (after every other group): the names of
@@ -412,6 +446,8 @@ impl InTheLoop {
                  needs vehicle.preset = \"remus100-6dof\")",
             ));
         }
+        let inertial =
+            config.kind == NavigationKind::Ekf && config.filter.prediction == Prediction::Inertial;
         let (nav, truth) = match config.kind {
             NavigationKind::None => (None, None),
             NavigationKind::Ekf => {
@@ -430,6 +466,11 @@ impl InTheLoop {
             sample_time,
             stats: Stats::default(),
             row: NavSignals::default(),
+            accelerometers: if inertial {
+                sensors.accelerometers().cloned()
+            } else {
+                None
+            },
         })
     }
 
@@ -483,9 +524,27 @@ impl InTheLoop {
         estimate
     }
 
-    /// The inputs the controller applies until the next sample.
-    pub fn applied(&mut self, cmd: &Command, measured: &State) {
+    /// The inputs the controller applies until the next sample, after the plant's step
+    /// from sample `k`: with the inertial prediction the accelerometers read the
+    /// [`specific_force`] of the `truth` at t_k and its true accelerations (the plant's
+    /// derivative there, RK4's first stage, from its `uncertainty` against the `nominal`
+    /// model), and their delivered reading drives the prediction from this sample on
+    /// (a reading with latency is used as it arrives).
+    pub fn applied(
+        &mut self,
+        k: u64,
+        cmd: &Command,
+        measured: &State,
+        truth: &State,
+        (uncertainty, nominal): (&TrueUncertainty, &Dynamics),
+    ) {
         if let Some(nav) = &mut self.nav {
+            if let Some(acc) = &mut self.accelerometers {
+                let a = uncertainty.accel(nominal, truth, (cmd.f_u, cmd.f_q));
+                let ((f_u, f_w), _) = acc.measure(k, specific_force(truth, a.u, a.w, GRAVITY));
+                // Finite for any finite plant state; a refusal leaves the last sample.
+                let _ = nav.specific_force(f_u, f_w);
+            }
             if nav.step(cmd.f_u, cmd.f_q).is_err() {
                 // Only inputs or states far outside any vehicle's range get here: start
                 // again from the readings rather than stop.

@@ -144,6 +144,10 @@ pub mod streams {
     pub const SENSOR_NOISE_3D: [u64; 6] = [22, 23, 24, 25, 26, 27];
     /// Gauss–Markov bias of the 3-D sensor channels (y, φ, ψ, v, p, r), `sensors.seed`.
     pub const SENSOR_BIAS_3D: [u64; 6] = [38, 39, 40, 41, 42, 43];
+    /// White noise of the accelerometer channels (acc_u, acc_w), `sensors.seed`.
+    pub const SENSOR_NOISE_ACC: [u64; 2] = [28, 29];
+    /// Gauss–Markov bias of the accelerometer channels (acc_u, acc_w), `sensors.seed`.
+    pub const SENSOR_BIAS_ACC: [u64; 2] = [44, 45];
     /// Fault event i of `[[faults]]` (its `seed`): FAULTS + i.
     pub const FAULTS: u64 = 64;
 }

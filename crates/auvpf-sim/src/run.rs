@@ -647,10 +647,6 @@ where
                 self.plant.step_current(f.current_step(t));
             }
         }
-        // Without an estimator `applied` does nothing: no call on the step's path.
-        if layout.navigation {
-            self.navigation.applied(&cmd, measured);
-        }
         let tel = self.ctrl.telemetry();
         // Metrics and the error columns are the truth: with real sensors (or an
         // estimate) the controller's own errors are not; measure the true state against
@@ -666,6 +662,13 @@ where
         };
         let step = self.plant.step(k, &self.state, &cmd, &self.nominal);
         let d = step.uncertainty;
+        // Without an estimator `applied` does nothing: no call on the step's path. After
+        // the plant's step: the accelerometers read its derivative at t_k.
+        if layout.navigation {
+            let v = &self.state.vehicle;
+            self.navigation
+                .applied(k, &cmd, measured, v, (&d, &self.nominal));
+        }
         self.samples += 1;
         let n_signals = self.ctrl.write_signals(&mut self.signal_values);
         let signal_values = &self.signal_values[..n_signals];

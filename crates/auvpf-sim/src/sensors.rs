@@ -94,24 +94,34 @@ pub const CHANNELS_6DOF: [&str; 12] = State3d::NAMES;
 /// 0–5 [`CHANNELS`], 6–11 [`CHANNELS_3D`].
 pub(crate) const INDEX_6DOF: [usize; 12] = [0, 6, 1, 7, 2, 8, 3, 9, 4, 10, 5, 11];
 
-/// The name of sensor channel `index` (0–5 [`CHANNELS`], 6–11 [`CHANNELS_3D`]).
+/// The accelerometer channels (`sensors.acc_u`, `sensors.acc_w`, [`Accelerometers`]): the
+/// specific force along the body's x and z axes, m/s². Named by the instrument, not by a
+/// state as the six channels are: what they read is no state's rate (f_u = u̇ + q w +
+/// g sin θ), and `f_u` would read as the surge force F_u of the trajectory columns.
+pub const CHANNELS_ACC: [&str; 2] = ["acc_u", "acc_w"];
+
+/// The name of sensor channel `index` (0–5 [`CHANNELS`], 6–11 [`CHANNELS_3D`], 12–13
+/// [`CHANNELS_ACC`]).
 fn channel_name(index: usize) -> &'static str {
-    if index < 6 {
-        CHANNELS[index]
-    } else {
-        CHANNELS_3D[index - 6]
+    match index {
+        0..=5 => CHANNELS[index],
+        6..=11 => CHANNELS_3D[index - 6],
+        _ => CHANNELS_ACC[index - 12],
     }
 }
 
 /// The noise and bias streams of sensor channel `index`.
 fn channel_streams(index: usize) -> (u64, u64) {
-    if index < 6 {
-        (streams::SENSOR_NOISE[index], streams::SENSOR_BIAS[index])
-    } else {
-        (
+    match index {
+        0..=5 => (streams::SENSOR_NOISE[index], streams::SENSOR_BIAS[index]),
+        6..=11 => (
             streams::SENSOR_NOISE_3D[index - 6],
             streams::SENSOR_BIAS_3D[index - 6],
-        )
+        ),
+        _ => (
+            streams::SENSOR_NOISE_ACC[index - 12],
+            streams::SENSOR_BIAS_ACC[index - 12],
+        ),
     }
 }
 
@@ -397,6 +407,14 @@ pub struct SensorsConfig {
     /// Yaw rate r, rad/s.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub r: Option<ChannelParams>,
+    /// The surge accelerometer (specific force f_u, m/s², [`Accelerometers`]); none
+    /// when not stated (the default: no scenario reads one unless it says so). A stated
+    /// table lays over [`SensorsConfig::preset_accelerometer`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub acc_u: Option<ChannelParams>,
+    /// The heave accelerometer (specific force f_w, m/s²).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub acc_w: Option<ChannelParams>,
 }
 
 impl Default for SensorsConfig {
@@ -426,6 +444,8 @@ impl SensorsConfig {
                 v: None,
                 p: None,
                 r: None,
+                acc_u: None,
+                acc_w: None,
             },
             SensorPreset::Typical => {
                 let deg = std::f64::consts::PI / 180.0;
@@ -489,6 +509,26 @@ impl SensorsConfig {
         [c.x, c.theta, heading, c.u, c.q, c.q]
     }
 
+    /// The accelerometer a stated `[sensors.acc_u]` or `[sensors.acc_w]` lays over:
+    /// ideal, or for `typical` a Movella Xsens MTi-300's (datasheet 2023: noise
+    /// density 60 µg/√Hz, in-run bias stability 15 µg) at the AHRS's 50 Hz: σ = 60 µg ·
+    /// √(25 Hz) = 2.9e-3 m/s² per sample, a drift σ_b 15 µg = 1.5e-4 m/s² with τ_b 100 s
+    /// (our assumption, as for the gyro), no latency. The preset's own channels never
+    /// include one (it adds no channel no scenario reads).
+    pub fn preset_accelerometer(preset: SensorPreset) -> ChannelParams {
+        const G: f64 = 9.81;
+        match preset {
+            SensorPreset::Ideal => ChannelParams::IDEAL,
+            SensorPreset::Typical => ChannelParams {
+                rate: 50.0,
+                noise_sd: 60e-6 * G * 25f64.sqrt(),
+                bias_sd: 15e-6 * G,
+                bias_tau: 100.0,
+                ..ChannelParams::IDEAL
+            },
+        }
+    }
+
     /// The 3-D channels in [`CHANNELS_3D`] order: each as stated, else the preset's.
     pub fn channels_3d(&self) -> [ChannelParams; 6] {
         let d = Self::preset_3d(self.preset);
@@ -538,7 +578,12 @@ impl SensorsConfig {
                 format!("must be a finite number >= 0 (got {})", self.noise_scale),
             ));
         }
-        for (name, c) in CHANNELS.iter().zip(self.channels()) {
+        let acc = [self.acc_u.as_ref(), self.acc_w.as_ref()];
+        let stated_acc = CHANNELS_ACC
+            .iter()
+            .zip(acc)
+            .filter_map(|(n, c)| Some((n, c?)));
+        for (name, c) in CHANNELS.iter().zip(self.channels()).chain(stated_acc) {
             c.validate(name, t)?;
             let sd = c.noise_sd * self.noise_scale;
             if !sd.is_finite() {
@@ -574,6 +619,8 @@ struct RawSensors {
     v: Option<RawChannel>,
     p: Option<RawChannel>,
     r: Option<RawChannel>,
+    acc_u: Option<RawChannel>,
+    acc_w: Option<RawChannel>,
 }
 
 impl From<RawSensors> for SensorsConfig {
@@ -598,6 +645,8 @@ impl From<RawSensors> for SensorsConfig {
             v: stated(r.v, d3[3]),
             p: stated(r.p, d3[4]),
             r: stated(r.r, d3[5]),
+            acc_u: stated(r.acc_u, SensorsConfig::preset_accelerometer(d.preset)),
+            acc_w: stated(r.acc_w, SensorsConfig::preset_accelerometer(d.preset)),
         }
     }
 }
@@ -800,6 +849,8 @@ pub struct Sensors {
     pressure: bool,
     /// The depth cell is a pressure cell (`sensors.z.kind`).
     pressure_kind: bool,
+    /// The accelerometers, when `[sensors.acc_u]` and `[sensors.acc_w]` are stated.
+    accelerometers: Option<Accelerometers>,
 }
 
 impl Sensors {
@@ -829,6 +880,7 @@ impl Sensors {
             last: 0,
             pressure: false,
             pressure_kind: config.z.kind == DepthKind::Pressure,
+            accelerometers: Accelerometers::new(config, sample_time)?,
         })
     }
 
@@ -921,6 +973,101 @@ impl Sensors {
     /// Each channel's parameters, noise scaled by `noise_scale` ([`CHANNELS`] order).
     pub fn channel_params(&self) -> [ChannelParams; 6] {
         core::array::from_fn(|i| self.channels[i].p)
+    }
+
+    /// The accelerometers, when the scenario states both (not read by
+    /// [`Sensors::measure`]: the navigator samples them after the plant's step).
+    pub fn accelerometers(&self) -> Option<&Accelerometers> {
+        self.accelerometers.as_ref()
+    }
+}
+
+/// The specific force (f_u, f_w) an accelerometer pair at the origin of the body axes
+/// reads, m/s² (SPEC §1 axes: x forward, z down, θ nose up; Fossen 2021 §14.1): the
+/// acceleration of the body relative to inertial space minus gravity, in body axes,
+///
+///   f = ν̇ + ω × ν − Rᵀ(θ) (0, g):  f_u = u̇ + q w + g sin θ,  f_w = ẇ − q u − g cos θ,
+///
+/// with ν̇ = (u̇, ẇ) the rates of the velocity over ground in body axes (the plant's) and
+/// ω × ν = (q w, −q u) in the vertical plane. At rest and level it is (0, −g).
+#[inline]
+pub fn specific_force(s: &State, u_dot: f64, w_dot: f64, g: f64) -> (f64, f64) {
+    let (sin, cos) = crate::elementary::sin_cos(s.theta);
+    (u_dot + s.q * s.w + g * sin, w_dot - s.q * s.u - g * cos)
+}
+
+/// The accelerometers (`[sensors.acc_u]`, `[sensors.acc_w]`): two channels with the
+/// model of the others (rate, latency, noise, bias constant + Gauss–Markov, quantum),
+/// reading the [`specific_force`] of each sample. A channel slower than the samples
+/// reads, at its update, the **mean** specific force of the samples since its last one
+/// (the first included on its first update): the velocity increment over its period,
+/// what a strapdown IMU's Δv output gives (Groves 2013, §4.1), so that no part of the
+/// motion between updates is lost or aliased. No allocation per sample.
+#[derive(Debug, Clone)]
+pub struct Accelerometers {
+    channels: [Channel; 2],
+    /// Per channel, Σ f since its last update and the samples summed.
+    sum: [f64; 2],
+    count: [u32; 2],
+}
+
+impl Accelerometers {
+    /// The accelerometers of `config`, when it states both; one without the other is
+    /// refused, naming the missing one.
+    pub fn new(config: &SensorsConfig, sample_time: f64) -> Result<Option<Self>, ScenarioError> {
+        let (u, w) = match (config.acc_u, config.acc_w) {
+            (None, None) => return Ok(None),
+            (Some(u), Some(w)) => (u, w),
+            (u, _) => {
+                let missing = CHANNELS_ACC[usize::from(u.is_some())];
+                return Err(ScenarioError::invalid(
+                    format!("sensors.{missing}"),
+                    "the accelerometers come as a pair: state [sensors.acc_u] and \
+                     [sensors.acc_w]",
+                ));
+            }
+        };
+        let make = |p: ChannelParams, i: usize| {
+            let scaled = ChannelParams {
+                noise_sd: p.noise_sd * config.noise_scale,
+                ..p
+            };
+            Channel::new(scaled, 12 + i, config.seed, sample_time)
+        };
+        Ok(Some(Self {
+            channels: [make(u, 0)?, make(w, 1)?],
+            sum: [0.0; 2],
+            count: [0; 2],
+        }))
+    }
+
+    /// The reading (f_u, f_w) delivered at sample `k` of the true specific force `f`
+    /// (call with k = 0, 1, 2, … once per sample; k = 0 restarts them), and whether
+    /// either is new at this sample (it then describes the sample its latency before).
+    #[inline]
+    pub fn measure(&mut self, k: u64, f: (f64, f64)) -> ((f64, f64), bool) {
+        let truth = [f.0, f.1];
+        let mut y = [0.0; 2];
+        let mut new = false;
+        for (i, c) in self.channels.iter_mut().enumerate() {
+            if k == 0 {
+                (self.sum[i], self.count[i]) = (0.0, 0);
+            }
+            self.sum[i] += truth[i];
+            self.count[i] += 1;
+            y[i] = c.measure(k, self.sum[i] / f64::from(self.count[i]));
+            // A channel updated at k (`read` stamps it) starts a new sum.
+            if c.ideal || c.last_update == k {
+                (self.sum[i], self.count[i]) = (0.0, 0);
+            }
+            new |= c.arrived.is_some();
+        }
+        ((y[0], y[1]), new)
+    }
+
+    /// The two channels' parameters, noise scaled ([`CHANNELS_ACC`] order).
+    pub fn channel_params(&self) -> [ChannelParams; 2] {
+        [self.channels[0].p, self.channels[1].p]
     }
 }
 

@@ -3,8 +3,9 @@
 use super::channel::{Channel, Reading, StateIndex, N, N_KEYED};
 use super::covariance::Covariance;
 use super::history::{Checkpoint, History, Slot, Status};
+use super::params::Prediction;
 use super::params::{empty_history, NavigatorParams};
-use super::prediction::{NominalModel, Options, Sparse, Waves};
+use super::prediction::{inertial_rows, NominalModel, Options, Sparse, Waves};
 use crate::error::ParamError;
 use crate::math::wrap_angle;
 use crate::state::State;
@@ -140,6 +141,9 @@ pub struct Navigator<H> {
     low_frequency: bool,
     /// The sample of each channel's last accepted reading.
     last_accepted: [u64; 6],
+    /// The latest accelerometer sample (f_u, f_w), m/s² (NaN before the first after a
+    /// reset), the inertial prediction's input.
+    specific_force: [f64; 2],
     telemetry: NavTelemetry,
 }
 
@@ -156,15 +160,22 @@ impl<H: History> Navigator<H> {
             return Err(empty_history());
         }
         let f = &params.filter;
-        let options = Options::new(
+        let mut options = Options::new(
             f.estimate_current,
             f.estimate_disturbance,
             Waves::of(&f.waves),
         );
+        let inertial = f.prediction == Prediction::Inertial;
+        if inertial {
+            options = options.with_inertial(f.inertial.gravity);
+        }
+        // With the inertial prediction d_u, d_w hold the accelerometer biases: always on.
+        let accel_bias =
+            |i: usize| inertial && (i == StateIndex::DU as usize || i == StateIndex::DW as usize);
         let off = |i: usize| {
             let current = i == StateIndex::VX as usize || i == StateIndex::VZ as usize;
             let disturbance = (StateIndex::DU as usize..=StateIndex::DQ as usize).contains(&i);
-            (current && !options.current) || (disturbance && !options.disturbance)
+            (current && !options.current) || (disturbance && !options.disturbance && !accel_bias(i))
         };
         let (process, initial) = (f.process.values(), f.initial.values());
         let mut process: [f64; N] = core::array::from_fn(|i| {
@@ -192,6 +203,16 @@ impl<H: History> Navigator<H> {
         }
         #[cfg(not(feature = "waves"))]
         let _ = (&mut process, &mut initial);
+        if inertial {
+            // The accelerometers' white noise drives u and w; their biases walk.
+            let a = &f.inertial;
+            process[StateIndex::U as usize] = a.walk_u;
+            process[StateIndex::W as usize] = a.walk_w;
+            for i in [StateIndex::DU as usize, StateIndex::DW as usize] {
+                process[i] = a.bias_walk;
+                initial[i] = a.bias_initial;
+            }
+        }
         Ok(Self {
             model: NominalModel::new(&params.vehicle),
             options,
@@ -223,6 +244,7 @@ impl<H: History> Navigator<H> {
             #[cfg(feature = "waves")]
             low_frequency: f.waves.low_frequency,
             last_accepted: [0; 6],
+            specific_force: [f64::NAN; 2],
             telemetry: NavTelemetry {
                 sample: 0,
                 state: [0.0; N],
@@ -258,6 +280,7 @@ impl<H: History> Navigator<H> {
         self.started = true;
         self.pending_from = None;
         self.last_accepted = [0; 6];
+        self.specific_force = [f64::NAN; 2];
         if let Some(first) = self.history.checkpoint(0) {
             store_prior(first, &x, &self.p);
         }
@@ -307,6 +330,26 @@ impl<H: History> Navigator<H> {
         Ok(())
     }
 
+    /// The accelerometers' latest sample, the specific force (f_u, f_w) in body axes,
+    /// m/s² (x forward, z down: (0, −g) at rest and level; see
+    /// [`Prediction::Inertial`]): the inertial prediction holds it from this sample on,
+    /// until the next (a step before the first after a reset is refused). The history
+    /// keeps it with each sample's inputs, so a re-propagation uses each past sample's
+    /// own. Ignored with the model's prediction.
+    pub fn specific_force(&mut self, f_u: f64, f_w: f64) -> Result<(), NavError> {
+        if !self.started {
+            return Err(NavError::NotStarted);
+        }
+        if !f_u.is_finite() {
+            return Err(NavError::NonFinite("f_u"));
+        }
+        if !f_w.is_finite() {
+            return Err(NavError::NonFinite("f_w"));
+        }
+        self.specific_force = [f_u, f_w];
+        Ok(())
+    }
+
     /// The estimate at the current sample, every reading given so far fused, through
     /// the output stage (`output_tau`): what the controller should be given now. Before
     /// the first reset, all zeros.
@@ -340,6 +383,12 @@ impl<H: History> Navigator<H> {
         if !f_q.is_finite() {
             return Err(NavError::NonFinite("F_q"));
         }
+        let [a_u, a_w] = self.specific_force;
+        if self.options.inertial.is_some() && !(a_u.is_finite() && a_w.is_finite()) {
+            // No accelerometer sample since the reset.
+            return Err(NavError::NonFinite("specific force"));
+        }
+        let input = [f_u, f_q, a_u, a_w];
         self.fuse_pending();
         let mut x = self.x;
         if !predict(
@@ -349,7 +398,7 @@ impl<H: History> Navigator<H> {
             &self.process,
             &mut x,
             &mut self.p,
-            [f_u, f_q],
+            input,
         ) {
             return Err(NavError::Diverged);
         }
@@ -360,7 +409,7 @@ impl<H: History> Navigator<H> {
             *o += next[i] - last[i];
         }
         self.output_current = false;
-        self.history.sample(self.head).input = [f_u, f_q];
+        self.history.sample(self.head).input = input;
         self.head = (self.head + 1) % self.capacity;
         self.filled = (self.filled + 1).min(self.capacity);
         let head = self.head;
@@ -637,7 +686,8 @@ const HEAD: usize = StateIndex::H as usize;
 const HEAD: usize = 0;
 
 /// x ← x + T f(x, F), P ← (I + T A) P (I + T A)ᵀ + Q T for the model and its options,
-/// sample time `t` s and process noise `process`; whether both are finite (a variance
+/// sample time `t` s, process noise `process` and `input` (F_u N, F_q N·m, and the
+/// specific force f_u, f_w m/s² the inertial prediction reads); whether both are finite (a variance
 /// also ≥ 0). When not, P is as it was and x is not to be used.
 #[inline]
 fn predict(
@@ -647,10 +697,13 @@ fn predict(
     process: &[f64; N],
     x: &mut [f64; N],
     p: &mut Covariance,
-    input: [f64; 2],
+    input: [f64; 4],
 ) -> bool {
     let mut jacobian = Sparse::new();
-    let rate = model.rate(x, input[0], input[1], options, Some(&mut jacobian));
+    let mut rate = model.rate(x, input[0], input[1], options, Some(&mut jacobian));
+    if let Some(g) = options.inertial {
+        inertial_rows(x, (input[2], input[3]), g, &mut rate, &mut jacobian);
+    }
     for (xi, ri) in x.iter_mut().zip(rate) {
         *xi += t * ri;
     }

@@ -64,15 +64,16 @@ impl Default for Checkpoint {
 /// The inputs held from one past sample to the next and its readings. 160 B.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
-    /// (F_u N, F_q N·m) held from this sample to the next.
-    pub(crate) input: [f64; 2],
+    /// (F_u N, F_q N·m) held from this sample to the next, and the accelerometers'
+    /// specific force (f_u, f_w) m/s² then (the inertial prediction's input).
+    pub(crate) input: [f64; 4],
     pub(crate) readings: [Slot; 6],
 }
 
 impl Sample {
     /// An unused sample, for initialising storage.
     pub const EMPTY: Sample = Sample {
-        input: [0.0; 2],
+        input: [0.0; 4],
         readings: [Slot::EMPTY; 6],
     };
 }

@@ -83,8 +83,8 @@ mod signals;
 pub use filter::{ChannelTelemetry, NavError, NavTelemetry, Navigator};
 pub use history::{Checkpoint, Entry, History, Sample, Strided};
 pub use params::{
-    ChannelSd, FilterParams, NavigatorParams, StateSd, WaveMode, WaveModel, CHI2_1_999,
-    INITIAL_KEYS, NOISE_FLOOR, NOISE_KEYS, OUTPUT_TAU_KEYS, PROCESS_KEYS,
+    ChannelSd, FilterParams, InertialParams, NavigatorParams, Prediction, StateSd, WaveMode,
+    WaveModel, CHI2_1_999, INITIAL_KEYS, NOISE_FLOOR, NOISE_KEYS, OUTPUT_TAU_KEYS, PROCESS_KEYS,
 };
 pub use signals::NavSignals;
 

@@ -253,6 +253,130 @@ pub struct FilterParams {
     /// The wave model (`navigation.waves.*`): the pressure head on the depth reading and
     /// the orbital velocity it implies in the prediction. Off by default.
     pub waves: WaveModel,
+    /// What drives the prediction of u and w (`navigation.prediction`): the nominal
+    /// model (default) or the accelerometers ([`Prediction::Inertial`]).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Prediction::is_model"))]
+    pub prediction: Prediction,
+    /// The inertial prediction's figures (`navigation.inertial.*`), read with
+    /// `prediction = "inertial"` only.
+    #[cfg_attr(
+        feature = "serde",
+        serde(skip_serializing_if = "InertialParams::is_default")
+    )]
+    pub inertial: InertialParams,
+}
+
+/// `navigation.prediction`: what drives the prediction of the body velocities u, w.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "lowercase")
+)]
+pub enum Prediction {
+    /// The nominal model of Eq. (1)–(2) with the applied inputs (F_u, F_q).
+    #[default]
+    Model,
+    /// Strapdown mechanisation of the 3-DOF body velocities from the latest
+    /// accelerometer sample ([`super::Navigator::specific_force`]), Fossen 2021 §14.1:
+    ///
+    ///   u̇ = f_u − b_fu − q w − g sin θ,   ẇ = f_w − b_fw + q u + g cos θ,
+    ///
+    /// f = (f_u, f_w) the specific force the accelerometers read in body axes (x
+    /// forward, z down: f = ν̇ + ω × ν − Rᵀ(θ)(0, g), so a vehicle at rest and level
+    /// reads (0, −g)); b_fu, b_fw their biases, random walks held in the states `d_u`,
+    /// `d_w` (the model's lumped accelerations have no role here). θ, q and the pitch
+    /// rate's prediction stay the nominal model's. The accelerometer's white noise
+    /// enters u̇, ẇ as process noise (`navigation.inertial.walk_u`, `walk_w`, the
+    /// velocity random walk σ_f √T_f of a sample of sd σ_f held over its period T_f),
+    /// replacing `navigation.process.u`, `w`.
+    Inertial,
+}
+
+impl Prediction {
+    /// The default, the nominal model.
+    pub fn is_model(&self) -> bool {
+        *self == Prediction::Model
+    }
+}
+
+/// `navigation.inertial.*`: the accelerometers' figures for the inertial prediction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(default, deny_unknown_fields)
+)]
+pub struct InertialParams {
+    /// Velocity random walk of the surge accelerometer, m/s per √s
+    /// (`navigation.inertial.walk_u`): the process noise of u.
+    pub walk_u: f64,
+    /// Velocity random walk of the heave accelerometer, m/s per √s
+    /// (`navigation.inertial.walk_w`).
+    pub walk_w: f64,
+    /// Random walk of each accelerometer bias b_fu, b_fw, m/s² per √s
+    /// (`navigation.inertial.bias_walk`).
+    pub bias_walk: f64,
+    /// Initial sd of each accelerometer bias, m/s² (`navigation.inertial.bias_initial`).
+    pub bias_initial: f64,
+    /// The gravity g the mechanisation subtracts, m/s² (`navigation.inertial.gravity`;
+    /// 9.81, the simulator's).
+    pub gravity: f64,
+}
+
+impl InertialParams {
+    /// Unset: every figure 0 (the simulator takes 0 from `[sensors.acc_u]`,
+    /// `[sensors.acc_w]`; the navigator refuses a walk of 0 with the inertial
+    /// prediction), g 9.81 m/s². The default.
+    pub const UNSET: InertialParams = InertialParams {
+        walk_u: 0.0,
+        walk_w: 0.0,
+        bias_walk: 0.0,
+        bias_initial: 0.0,
+        gravity: 9.81,
+    };
+
+    /// Figures for an accelerometer of the `ocean-nav` scenario's class (Movella Xsens
+    /// MTi-300, 60 µg/√Hz, in-run bias stability 15 µg: see auvpf-sim `sensors.rs`) at
+    /// 50 Hz: σ_f = 60 µg·√25 Hz held 20 ms gives 4.2e-4 m/s per √s; the bias drift
+    /// σ_b √(2/τ_b) with σ_b 15 µg and τ_b 100 s; initial bias sd 15 µg.
+    pub const TYPICAL: InertialParams = InertialParams {
+        walk_u: 4.2e-4,
+        walk_w: 4.2e-4,
+        bias_walk: 2.1e-5,
+        bias_initial: 1.5e-4,
+        gravity: 9.81,
+    };
+
+    /// Whether every figure is the default (so a scenario's output need not show it).
+    pub fn is_default(&self) -> bool {
+        *self == Self::UNSET
+    }
+
+    /// Checks every figure for `prediction`; errors name the key (the walks must be
+    /// > 0 with the inertial prediction: a perfect accelerometer is no model of one).
+    pub fn validate(&self, prediction: Prediction) -> Result<(), ParamError> {
+        if prediction == Prediction::Inertial {
+            checks!("navigation.inertial", self => {
+                positive(walk_u),
+                positive(walk_w),
+            });
+        }
+        checks!("navigation.inertial", self => {
+            non_negative(walk_u),
+            non_negative(walk_w),
+            non_negative(bias_walk),
+            non_negative(bias_initial),
+            positive(gravity),
+        });
+        Ok(())
+    }
+}
+
+impl Default for InertialParams {
+    fn default() -> Self {
+        Self::UNSET
+    }
 }
 
 /// `navigation.waves.mode`.
@@ -481,6 +605,8 @@ impl FilterParams {
                 v_z: 0.5,
             },
             waves: WaveModel::OFF,
+            prediction: Prediction::Model,
+            inertial: InertialParams::UNSET,
         }
     }
 
@@ -498,6 +624,7 @@ impl FilterParams {
         }
         self.process.validate(&PROCESS_KEYS)?;
         self.initial.validate(&INITIAL_KEYS)?;
+        self.inertial.validate(self.prediction)?;
         self.waves.validate()
     }
 }

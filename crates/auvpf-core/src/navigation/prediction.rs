@@ -59,6 +59,9 @@ impl Sparse {
 pub(crate) struct Options {
     pub(crate) current: bool,
     pub(crate) disturbance: bool,
+    /// The inertial prediction of u, w ([`super::Prediction::Inertial`]) with this
+    /// gravity, m/s²; `None`: the nominal model's.
+    pub(crate) inertial: Option<f64>,
     /// The wave model's coefficients when its states are on (feature `waves`).
     #[cfg(feature = "waves")]
     waves: Option<Waves>,
@@ -82,10 +85,64 @@ impl Options {
         Self {
             current,
             disturbance,
+            inertial: None,
             #[cfg(feature = "waves")]
             waves,
         }
     }
+
+    /// These options with the inertial prediction of u, w under gravity `g` m/s².
+    pub(crate) fn with_inertial(mut self, g: f64) -> Self {
+        self.inertial = Some(g);
+        self
+    }
+}
+
+/// The inertial prediction ([`super::Prediction::Inertial`]): replaces the u and w rows
+/// of the nominal model's `rate` and `jacobian` by the strapdown mechanisation of the
+/// 3-DOF body velocities from the specific force `(f_u, f_w)` (m/s², body axes) under
+/// gravity `g`, with the accelerometer biases in the d_u, d_w states:
+///
+///   u̇ = f_u − b_fu − q w − g sin θ,   ẇ = f_w − b_fw + q u + g cos θ
+///
+/// (ν̇ = f − ω × ν + Rᵀ(θ)(0, g) with ω × ν = (q w, −q u) in the vertical plane; Fossen
+/// 2021 §14.1). The velocities are over ground (what the accelerometers integrate), so
+/// the current and the wave model's orbital flow leave these rows.
+#[inline]
+pub(crate) fn inertial_rows(
+    x: &[f64; N],
+    (f_u, f_w): (f64, f64),
+    g: f64,
+    rate: &mut [f64; N],
+    jacobian: &mut Sparse,
+) {
+    let (theta, u, w, q) = (
+        x[S::Theta as usize],
+        x[S::U as usize],
+        x[S::W as usize],
+        x[S::Q as usize],
+    );
+    let (s, c) = crate::elementary::sin_cos(theta);
+    rate[S::U as usize] = f_u - x[S::DU as usize] - q * w - g * s;
+    rate[S::W as usize] = f_w - x[S::DW as usize] + q * u + g * c;
+    // Drop the model's u and w rows, keeping the others in their order.
+    let mut kept = 0;
+    for i in 0..jacobian.len {
+        let e = jacobian.entries[i];
+        if e.0 != S::U as u8 && e.0 != S::W as u8 {
+            jacobian.entries[kept] = e;
+            kept += 1;
+        }
+    }
+    jacobian.len = kept;
+    jacobian.push(S::U, S::Theta, -g * c);
+    jacobian.push(S::U, S::W, -q);
+    jacobian.push(S::U, S::Q, -w);
+    jacobian.push(S::U, S::DU, -1.0);
+    jacobian.push(S::W, S::Theta, -g * s);
+    jacobian.push(S::W, S::U, q);
+    jacobian.push(S::W, S::Q, u);
+    jacobian.push(S::W, S::DW, -1.0);
 }
 
 /// The wave model's coefficients (see [`super::params::WaveModel`]).
@@ -418,6 +475,57 @@ mod tests {
                     assert!(
                         (a[row][col] - numeric).abs() < tol,
                         "∂f[{row}]/∂x[{col}] = {} analytic, {numeric} numeric at {x:?}",
+                        a[row][col]
+                    );
+                }
+            }
+        }
+    }
+
+    /// The inertial rows' Jacobian against central differences of the rate they give,
+    /// with every optional state on, and at rest and level with the reading (0, −g)
+    /// the velocities' rates are 0.
+    #[test]
+    fn inertial_jacobian_is_the_derivative_of_its_rate() {
+        let m = NominalModel::new(&VehicleParams::table2());
+        let opt = Options::new(true, true, None).with_inertial(9.81);
+        let full = |x: &[f64; N], f: (f64, f64), j: Option<&mut Sparse>| {
+            let mut jac = Sparse::new();
+            let mut r = m.rate(x, 100.0, -50.0, opt, Some(&mut jac));
+            inertial_rows(x, f, 9.81, &mut r, &mut jac);
+            if let Some(j) = j {
+                *j = jac;
+            }
+            r
+        };
+        let mut rest = [0.0; N];
+        rest[S::Z as usize] = 10.0;
+        let r = full(&rest, (0.0, -9.81), None);
+        assert_eq!((r[S::U as usize], r[S::W as usize]), (0.0, 0.0));
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for _ in 0..100 {
+            let x: [f64; N] = core::array::from_fn(|_| 0.5 * next());
+            let f = (2.0 * next(), -9.81 + next());
+            let mut j = Sparse::new();
+            full(&x, f, Some(&mut j));
+            let a = dense(&j);
+            for col in 0..N {
+                let h = 1e-6;
+                let (mut up, mut down) = (x, x);
+                up[col] += h;
+                down[col] -= h;
+                let (fu, fd) = (full(&up, f, None), full(&down, f, None));
+                for row in [S::U as usize, S::W as usize] {
+                    let numeric = (fu[row] - fd[row]) / (2.0 * h);
+                    assert!(
+                        (a[row][col] - numeric).abs() < 1e-6 * (1.0 + numeric.abs()),
+                        "∂f[{row}]/∂x[{col}] = {} analytic, {numeric} numeric",
                         a[row][col]
                     );
                 }

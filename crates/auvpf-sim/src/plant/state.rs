@@ -189,6 +189,20 @@ impl TrueUncertainty {
         }
     }
 
+    /// The true accelerations back from these uncertainties: the `nominal` model's at
+    /// state `s` with the applied inputs `f` plus (d_u, d_w, d_q), the inverse of
+    /// [`TrueUncertainty::of`] (to rounding): what an accelerometer senses of the plant's
+    /// derivative at t_k (RK4's first stage) without a second evaluation of the plant.
+    pub fn accel(&self, nominal: &Dynamics, s: &State, f: (f64, f64)) -> Accel {
+        let sin = crate::elementary::sin_cos(s.theta).0;
+        let model = nominal.accel_with_sin(&s.body(), sin, f.0, f.1);
+        Accel {
+            u: model.u + self.d_u,
+            w: model.w + self.d_w,
+            q: model.q + self.d_q,
+        }
+    }
+
     /// Values in the order of [`TrueUncertainty::COLUMNS`].
     pub fn values(&self) -> [f64; 4] {
         [self.d_u, self.d_w, self.d_q, self.d_v]
