@@ -140,6 +140,31 @@ fn defaults_for(table: &toml::Table) -> Result<toml::Table, ScenarioError> {
             nav.insert("lateral".into(), v);
         }
     }
+    // The accelerometers and the inertial prediction likewise: absent unless stated, so
+    // every scenario without them serializes and resolves as before.
+    for name in crate::sensors::CHANNELS_ACC {
+        if keys::get(table, &format!("sensors.{name}")).is_some() {
+            let acc = SensorsConfig::preset_accelerometer(defaults.sensors.preset);
+            if let (Some(toml::Value::Table(sensors)), Ok(v)) =
+                (t.get_mut("sensors"), toml::Value::try_from(acc))
+            {
+                sensors.insert(name.into(), v);
+            }
+        }
+    }
+    if let Some(toml::Value::Table(nav)) = t.get_mut("navigation") {
+        let f = auvpf_core::navigation::FilterParams::default();
+        if keys::get(table, "navigation.prediction").is_some() {
+            if let Ok(v) = toml::Value::try_from(f.prediction) {
+                nav.insert("prediction".into(), v);
+            }
+        }
+        if keys::get(table, "navigation.inertial").is_some() {
+            if let Ok(v) = toml::Value::try_from(f.inertial) {
+                nav.insert("inertial".into(), v);
+            }
+        }
+    }
     t.insert("faults".into(), toml::Value::Array(Vec::new()));
     if let Some(toml::Value::Table(ocean)) = t.get_mut("ocean") {
         ocean.insert("current_schedule".into(), toml::Value::Array(Vec::new()));

@@ -577,6 +577,14 @@ struct Truth {
 /// The keys `kind = "truth"` reads besides `kind` (the low-frequency motion's switch).
 const TRUTH_KEYS: [&str; 3] = ["kind", "waves.mode", "waves.low_frequency"];
 
+/// Whether `key` chooses what drives the prediction (`prediction`, `inertial.*`): like the
+/// accelerometer tables of `[sensors]` it describes the vehicle's sensor suite, which
+/// the truth kind ignores as a whole, so a scenario with accelerometers (`ocean-nav`)
+/// still switches to its floor with one key.
+fn of_the_prediction(key: &str) -> bool {
+    key == "prediction" || key.starts_with("inertial.")
+}
+
 /// The first `[navigation]` key (dotted, below `navigation.`) that `config` sets to
 /// other than its default and that `kind = "truth"` does not read, in key order: the
 /// EKF's tuning, `history`, `compensate_latency`. Compared on the keys' serialized
@@ -607,7 +615,9 @@ pub fn unused_by_truth(config: &NavigationConfig) -> Option<String> {
     let default = keys(&NavigationConfig::default());
     keys(config)
         .into_iter()
-        .filter(|(k, _)| !TRUTH_KEYS.contains(&k.as_str()) && k != "lateral")
+        .filter(|(k, _)| {
+            !TRUTH_KEYS.contains(&k.as_str()) && k != "lateral" && !of_the_prediction(k)
+        })
         .find(|(k, v)| default.iter().find(|(d, _)| d == k).map(|(_, d)| d) != Some(v))
         .map(|(k, _)| k)
 }

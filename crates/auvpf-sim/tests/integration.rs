@@ -21,6 +21,7 @@ mod issue_8_metric_overflow;
 mod issue_9_steady_window;
 mod navigation;
 mod navigation3d;
+mod navigation_inertial;
 mod navigation_truth;
 mod navigation_waves;
 mod paper_comparisons;
