@@ -33,7 +33,7 @@ for sea in now legacy; do
     --set navigation.prediction=model --out "$out/$sea-model"
   sweep ocean-nav "${c1[@]}" "${seeds[@]}" ${extra[@]+"${extra[@]}"} \
     --set navigation.compensate_latency=false --out "$out/$sea-late"
-  sweep ocean-nav "${c1[@]}" "${seeds[@]}" ${extra[@]+"${extra[@]}"} --set navigation.kind=truth \
+  sweep ocean-nav "${c1[@]}" "${seeds[@]}" ${extra[@]+"${extra[@]}"} --set navigation.kind=truth --set navigation.prediction=model \
     --out "$out/$sea-truth"
   sweep ocean "${c1[@]}" "${seeds[@]}" ${extra[@]+"${extra[@]}"} --set sensors.preset=ideal \
     --out "$out/$sea-ideal"
@@ -86,7 +86,7 @@ sweep ocean-nav "${c1[@]}" "${seeds[@]}" --set navigation.waves.low_frequency=fa
   --out "$out/now-total"
 sweep ocean-nav --controllers pid-depth "${seeds[@]}" --out "$out/now-pid"
 sweep ocean --controllers pid-depth "${seeds[@]}" --set sensors.preset=ideal --out "$out/now-pid-ideal"
-sweep ocean-nav --controllers pid-depth "${seeds[@]}" --set navigation.kind=truth --out "$out/now-pid-truth"
+sweep ocean-nav --controllers pid-depth "${seeds[@]}" --set navigation.kind=truth --set navigation.prediction=model --out "$out/now-pid-truth"
 # The filter's consistency on the sea as it is, seed by seed (the sweeps' seeds): the
 # NEES of Controller 1's and pid-depth's runs, with and without the wave states.
 nees_seeds=${NAV_STUDY_NEES:-8}
