@@ -167,15 +167,19 @@ fn bad_keys_are_named() {
         origin: "t".into(),
         text: auvpf_sim::builtin::builtin("ocean").unwrap().into(),
     };
-    let err = |sets: &[&str]| {
+    // Refused at load, or else by the run (the navigator and the sensors are made then).
+    let err = |sets: &[&str]| -> String {
         let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-        Scenario::load(&source, &sets)
-            .and_then(|(s, _)| {
+        match Scenario::load(&source, &sets) {
+            Err(e) => e.to_string(),
+            Ok((s, _)) => {
                 let mut sink = MemorySink::default();
-                simulate(&s, 10, &mut sink).map(|_| ())
-            })
-            .unwrap_err()
-            .to_string()
+                simulate(&s, 10, &mut sink)
+                    .map(|_| ())
+                    .unwrap_err()
+                    .to_string()
+            }
+        }
     };
     let e = err(&["navigation.kind=ekf", "navigation.prediction=inertial"]);
     assert!(e.starts_with("`navigation.prediction`"), "{e}");
