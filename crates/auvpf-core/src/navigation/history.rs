@@ -1,7 +1,7 @@
 //! The estimator's history: what re-propagation from a past sample needs, in storage the
 //! caller provides.
 //!
-//! Every sample needs its inputs and its readings ([`Sample`], 160 B); re-propagation
+//! Every sample needs its inputs and its readings ([`Sample`], 176 B); re-propagation
 //! starts from a prior estimate and covariance ([`Checkpoint`], 1 080 B). A plain
 //! history ([`Entry`], both) keeps a checkpoint at every sample; a [`Strided`] history
 //! keeps one every `stride` samples and re-propagates from the checkpoint at or before
@@ -9,8 +9,8 @@
 //! sample is a deterministic function of the checkpoint before it, the inputs and the
 //! accepted readings between (the filter stores exactly that chain), so both give the
 //! same estimate bit for bit (test `strided_history_is_bit_identical`); the strided one
-//! needs under a quarter of the memory for a stride of 10 (268 B per sample against
-//! 1 240 B) at the price of up to `stride − 1` extra predictions per delayed reading.
+//! needs under a quarter of the memory for a stride of 10 (284 B per sample against
+//! 1 256 B) at the price of up to `stride − 1` extra predictions per delayed reading.
 
 use super::channel::N;
 use super::covariance::PACKED;
@@ -18,7 +18,7 @@ use crate::error::{ParamError, Violation};
 
 /// One past sample of a [`super::Navigator`] with its checkpoint: a plain history is a
 /// slice of these (`[Entry::EMPTY; 128]`, `vec![Entry::EMPTY; n]`); its length is the
-/// oldest reading it can fuse, in samples, plus one. 1 240 B each.
+/// oldest reading it can fuse, in samples, plus one. 1 256 B each (15 states).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Entry {
     pub(crate) checkpoint: Checkpoint,
@@ -61,7 +61,7 @@ impl Default for Checkpoint {
     }
 }
 
-/// The inputs held from one past sample to the next and its readings. 160 B.
+/// The inputs held from one past sample to the next and its readings. 176 B.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
     /// (F_u N, F_q N·m) held from this sample to the next, and the accelerometers'
@@ -87,8 +87,8 @@ impl Default for Sample {
 /// A history that keeps a [`Checkpoint`] every `stride` samples: `samples` (its
 /// length L) and `checkpoints` (L / stride of them) in storage you provide. The oldest
 /// reading it always fuses is L − stride samples old; for the DVL's 100 samples at
-/// T = 1 ms with a stride of 10: 110 samples and 11 checkpoints, 29.5 kB instead of the
-/// plain history's 125 kB.
+/// T = 1 ms with a stride of 10: 110 samples and 11 checkpoints, 31.2 kB instead of the
+/// plain history's 127 kB.
 #[derive(Debug, Clone)]
 pub struct Strided<S, C> {
     samples: S,
