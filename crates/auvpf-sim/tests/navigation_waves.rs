@@ -280,11 +280,13 @@ fn wave_states_make_the_filter_consistent_on_the_sea() {
 /// Controller 1 on `ocean-nav` (seed 1): the depth estimate is better than the raw
 /// pressure reading and than the filter without the wave states, and the velocities the
 /// filter predicts between DVL pings are better than the held readings (the orbital flow
-/// is in its ν_r).
+/// is in its ν_r). With the model's prediction (the one whose ν_r carries the flow;
+/// `ocean-nav` itself now predicts u, w from its accelerometers).
 #[test]
 fn controller_1_on_the_sea_gets_better_depth_and_velocities() {
-    let n = metrics("ocean-nav", &[]);
-    let off = metrics("ocean-nav", &sets(&["navigation.waves.mode=off"]));
+    let model = "navigation.prediction=model";
+    let n = metrics("ocean-nav", &[model.to_string()]);
+    let off = metrics("ocean-nav", &sets(&["navigation.waves.mode=off", model]));
     eprintln!(
         "on {:?}\noff {:?}\nraw {:?}",
         n.filter_rms, off.filter_rms, n.raw_rms
