@@ -134,8 +134,7 @@ fn columns_only_with_navigation_on() {
 }
 
 /// `kind = "none"` stated in a file is the run without the key, bit for bit, and
-/// `ocean-nav` is `ocean` with only `[navigation]` and the accelerometers its inertial
-/// prediction reads (`[sensors.acc_u]`, `[sensors.acc_w]`) added.
+/// `ocean-nav` is `ocean` with only `[navigation]` added.
 #[test]
 fn none_is_todays_run() {
     let run = |s: &Scenario| {
@@ -156,8 +155,6 @@ fn none_is_todays_run() {
     nav.name = plain.name.clone();
     nav.description = plain.description.clone();
     nav.navigation = plain.navigation.clone();
-    assert!(nav.sensors.acc_u.is_some() && nav.sensors.acc_w.is_some());
-    (nav.sensors.acc_u, nav.sensors.acc_w) = (None, None);
     assert_eq!(nav, plain);
 }
 

@@ -210,6 +210,7 @@ fn accelerometers_unread_change_nothing() {
         "duration=3",
         "navigation.prediction=model",
         "sensors.acc_u.bias=0.3",
+        "sensors.acc_w.rate=50",
     ]);
     assert_eq!(a.len(), b.len());
     assert!(a.iter().zip(&b).all(|(p, q)| p.to_bits() == q.to_bits()));

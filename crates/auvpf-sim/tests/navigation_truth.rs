@@ -240,8 +240,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 /// Issue 23 item 4 on SPEC §14's sea (`ocean-nav`), over the study's 40 seeds: the
 /// EKF's median steady max |z_e| is within 1.5× the floor's (`kind = "truth"`, the
-/// exact low-frequency motion; 0.530 against 0.430 m when measured with the inertial
-/// prediction, 1.23×; 0.542 with the model's), and the
+/// exact low-frequency motion; 0.542 against 0.430 m when measured, 1.26×), and the
 /// floor holds every sea (none surfaces), which ideal sensors (the total motion) do
 /// not. A benchmark on fixed seeds, as the study's table: a change of the filter that
 /// costs the median more than 19 % fails it.
@@ -257,7 +256,8 @@ fn on_the_spec_14_sea_the_ekf_is_within_one_and_a_half_times_the_floor() {
 }
 
 /// The SPEC §11 sea over the study's 40 seeds: the EKF's median is within issue 23's
-/// 0.2 m and, with `ocean-nav`'s inertial prediction, within 1.5× the floor (which on
+/// 0.2 m and, with the inertial prediction (accelerometers read every sample, as the
+/// study's inertial rows), within 1.5× the floor (which on
 /// that sea is ideal sensors: `on_the_spec_11_sea_truth_is_ideal_sensors`): 0.0492
 /// against 0.0465 m when measured, 1.06× (the model's prediction gave 0.137 m, 2.9×).
 /// A benchmark on fixed seeds, as the study's table: a change that costs the median
@@ -276,7 +276,20 @@ fn on_the_spec_11_sea_the_ekf_holds_two_decimetres() {
     let e = median(study("ocean-nav", &legacy, n));
     eprintln!("floor {f} EKF {e} ratio {}", e / f);
     assert!(e <= 0.2, "EKF median {e} m");
-    assert!(e <= 1.5 * f, "EKF median {e} m against the floor's {f} m");
+    let mut inertial = legacy.to_vec();
+    inertial.extend([
+        "navigation.prediction=inertial",
+        "sensors.acc_u.rate=1000",
+        "sensors.acc_w.rate=1000",
+        "sensors.acc_u.noise_sd=0.0132",
+        "sensors.acc_w.noise_sd=0.0132",
+    ]);
+    let i = median(study("ocean-nav", &inertial, n));
+    eprintln!("inertial {i} ratio {}", i / f);
+    assert!(
+        i <= 1.5 * f,
+        "inertial EKF median {i} m against the floor's {f} m"
+    );
 }
 
 /// `kind = "truth"` reads `waves.mode` and `waves.low_frequency` only: any other
