@@ -24,13 +24,15 @@ c1=(--controllers eso-ntd-backstepping)
 legacy=(--set ocean.waves.kinematics=false --set sensors.z.kind=ideal --set ocean.surface=none)
 # Failed (surfaced) runs are results here: a sweep or compare with failures exits non-zero.
 sweep() { "$auvpf" sweep "$@" || true; }
+acc=(--set navigation.prediction=inertial --set sensors.acc_u.rate=1000 --set sensors.acc_w.rate=1000
+     --set sensors.acc_u.noise_sd=0.0132 --set sensors.acc_w.noise_sd=0.0132)
 for sea in now legacy; do
   extra=()
   [ "$sea" = legacy ] && extra=("${legacy[@]}")
   sweep ocean-nav "${c1[@]}" "${seeds[@]}" ${extra[@]+"${extra[@]}"} --out "$out/$sea-ekf"
-  # The EKF as it was before the accelerometers (the nominal model's prediction of u, w).
-  sweep ocean-nav "${c1[@]}" "${seeds[@]}" ${extra[@]+"${extra[@]}"} \
-    --set navigation.prediction=model --out "$out/$sea-model"
+  # The inertial prediction: accelerometers read every sample (MTi-300 density over 500 Hz).
+  sweep ocean-nav "${c1[@]}" "${seeds[@]}" ${extra[@]+"${extra[@]}"} "${acc[@]}" \
+    --out "$out/$sea-inertial"
   sweep ocean-nav "${c1[@]}" "${seeds[@]}" ${extra[@]+"${extra[@]}"} \
     --set navigation.compensate_latency=false --out "$out/$sea-late"
   sweep ocean-nav "${c1[@]}" "${seeds[@]}" ${extra[@]+"${extra[@]}"} --set navigation.kind=truth --set navigation.prediction=model \
@@ -68,7 +70,7 @@ diag nolag-ideal ocean "${ideal[@]}" "${nolag[@]}"
 diag nolag-ekf ocean-nav "${nolag[@]}"
 # The inertial prediction with the accelerometers at the AHRS's 50 Hz (the preset's
 # figures: 2.9e-3 m/s² per reading), each reading the mean over its 20 ms, held.
-diag acc50 ocean-nav --set sensors.acc_u.rate=50 --set sensors.acc_w.rate=50 \
+diag acc50 ocean-nav --set navigation.prediction=inertial --set sensors.acc_u.rate=50 --set sensors.acc_w.rate=50 \
   --set sensors.acc_u.noise_sd=0.0029430000000000003 --set sensors.acc_w.noise_sd=0.0029430000000000003
 # On the sea as it is: the filter without its wave states (the 15-state filter of
 # before), and the two remedies tried on that one (the pressure head as white depth
@@ -129,8 +131,8 @@ def g(x):
     return "surfaced" if math.isinf(x) else f"{x:.3g}"
 label = {"truth": "the exact low-frequency motion (`navigation.kind = \"truth\"`: the floor)",
          "ideal": "ideal sensors (the true total motion)",
-         "ekf": "typical sensors + accelerometers + EKF, inertial prediction (`ocean-nav`)",
-         "model": "typical sensors + EKF, the model's prediction (`navigation.prediction = \"model\"`, before)",
+         "ekf": "typical sensors + EKF (`ocean-nav`: the model's prediction)",
+         "inertial": "typical sensors + accelerometers at 1 kHz + EKF, `navigation.prediction = \"inertial\"`",
          "late": "typical sensors + EKF, DVL fused as if current", "raw": "typical sensors, raw (`ocean`)"}
 title = {"now": "the `ocean` sea as it is (SPEC §14)",
          "legacy": "the SPEC §11 sea (`ocean.waves.kinematics = false`, `sensors.z.kind = \"ideal\"`, `ocean.surface = \"none\"`)"}
@@ -139,12 +141,12 @@ for sea in ["now", "legacy"]:
     print(f"**{title[sea]}**\n")
     print("| sensors | median (m) | p95 (m) | max (m) | within 0.2 m | surfaced |")
     print("|---|---:|---:|---:|---:|---:|")
-    for run in ["truth", "ideal", "ekf", "model", "late", "raw"]:
+    for run in ["truth", "ideal", "ekf", "inertial", "late", "raw"]:
         v = col(f"{sea}-{run}")
         print(f"| {label[run]} | {g(statistics.median(v))} | {g(p95(v))} | {g(v[-1])} | {sum(x <= 0.2 for x in v)} of {len(v)} | {surfaced(f'{sea}-{run}')} of {len(v)} |")
     print()
     for stat, f in [("Median", statistics.median), ("p95", p95)]:
-        for which, who in [("ekf", "EKF"), ("model", "EKF with the model's prediction")]:
+        for which, who in [("ekf", "EKF"), ("inertial", "EKF with the inertial prediction")]:
             ekf = f(col(f"{sea}-{which}"))
             parts = []
             for ref, name in [("truth", "the floor"), ("ideal", "ideal sensors")]:
@@ -156,17 +158,17 @@ for sea in ["now", "legacy"]:
     def by_seed(run):
         return [float(r["z_e.steady_max_abs"]) if r["status"] == "ok" and r["z_e.steady_max_abs"] not in ("", "nan")
                 else math.inf for r in rows(run)]
-    pairs = list(zip(by_seed(f"{sea}-ekf"), by_seed(f"{sea}-truth")))
+    pairs = list(zip(by_seed(f"{sea}-inertial"), by_seed(f"{sea}-truth")))
     within = sum(e <= 1.5 * f for e, f in pairs)
-    print(f"Seeds on which the EKF's run is within 1.5× the floor's run on the same seed: {within} of {len(pairs)}.\n")
+    print(f"Seeds on which the inertial EKF's run is within 1.5× the floor's run on the same seed: {within} of {len(pairs)}.\n")
     # The inertial prediction was chosen on seeds 1–8: the others are a fresh check.
     fresh = pairs[8:]
     if fresh:
         e = sorted(x for x, _ in fresh)
         t = sorted(y for _, y in fresh)
         m = statistics.median(e) / statistics.median(t)
-        print(f"On seeds 9–{len(pairs)} only (not used while choosing the accelerometers' settings): median {g(statistics.median(e))} m against the floor's {g(statistics.median(t))} m, ratio {m:.2f}.\n")
-print("**What costs the EKF on the SPEC §11 sea** (Controller 1, the same seeds; a run off by more than 1 m has lost the path: Controller 1 under the pitch torque's lag tumbles on some seas whatever it is fed; every EKF row has `ocean-nav`'s accelerometers and inertial prediction unless it says otherwise)\n")
+        print(f"Inertial, on seeds 9–{len(pairs)} only (not used while choosing the accelerometers' settings): median {g(statistics.median(e))} m against the floor's {g(statistics.median(t))} m, ratio {m:.2f}.\n")
+print("**What costs the EKF on the SPEC §11 sea** (Controller 1, the same seeds; a run off by more than 1 m has lost the path: Controller 1 under the pitch torque's lag tumbles on some seas whatever it is fed)\n")
 print("| sensors (EKF unless said) | median (m) | p95 (m) | off by > 1 m | median of the others (m) |")
 print("|---|---:|---:|---:|---:|")
 for run, name in [("legacy-truth", "the floor (`kind = \"truth\"`)"),
@@ -178,8 +180,8 @@ for run, name in [("legacy-truth", "the floor (`kind = \"truth\"`)"),
                   ("diag-depth", "ideal but the depth cell (10 Hz, 1 cm, 1 mm quantum)"),
                   ("diag-ahrs", "ideal but the AHRS (θ and q at 50 Hz, their noise, the gyro drift)"),
                   ("diag-x", "ideal but x (50 Hz, dead-reckoned drift)"),
-                  ("legacy-ekf", "typical + accelerometers at 1 kHz, inertial prediction (`ocean-nav`)"),
-                  ("legacy-model", "typical, the model's prediction (before)"),
+                  ("legacy-ekf", "typical (`ocean-nav`)"),
+                  ("legacy-inertial", "typical + accelerometers at 1 kHz, inertial prediction"),
                   ("diag-acc50", "typical + accelerometers at 50 Hz (each reading its 20 ms mean, held), inertial"),
                   ("diag-typical-no-dvl-limits", "typical but the DVL at 1 kHz without latency"),
                   ("diag-nolag-ideal", "no pitch-torque lag (`actuators.F_q.tau = 0`), ideal sensors, no EKF"),
