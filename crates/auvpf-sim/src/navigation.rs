@@ -213,31 +213,48 @@ impl SeaFigures {
 }
 
 impl SeaFigures {
-    /// [`SeaFigures::of`], remembered for the last sea asked: `Scenario::load` builds the
-    /// navigator to check it, so a key sweep or a campaign resolves one sea thousands of
-    /// times, and each `of` inverts the spectrum at 4 000 quantiles (about 20 ms). The
-    /// figures are a pure function of the inputs' bits, which are the memo's key, so the
-    /// result is the same bits either way.
+    /// [`SeaFigures::of`], remembered for the last [`REMEMBERED`] seas asked:
+    /// `Scenario::load` builds the navigator to check it, so a key sweep or a campaign
+    /// resolves one sea thousands of times, and each `of` inverts the spectrum at 4 000
+    /// quantiles (about 20 ms). More than one sea, because a key sweep alternates between
+    /// a scenario's sea and the sea one key changes (and tests running in parallel each
+    /// ask for their own). The figures are a pure function of the inputs' bits, which are
+    /// the memo's key, so the result is the same bits either way.
     fn remembered(waves: &WaveParams, depth: f64, speed: f64) -> Self {
         use std::sync::Mutex;
         type Key = (crate::ocean::SpectrumKind, [u64; 5]);
-        static LAST: Mutex<Option<(Key, SeaFigures)>> = Mutex::new(None);
+        // Most recently asked first.
+        static LAST: Mutex<[Option<(Key, SeaFigures)>; REMEMBERED]> =
+            Mutex::new([None; REMEMBERED]);
         let key = (
             waves.spectrum,
             [waves.hs, waves.tp, waves.heading, depth, speed].map(f64::to_bits),
         );
-        // A poisoned memo only lost its entry: the figures are recomputed.
-        let mut last = LAST.lock().unwrap_or_else(|p| p.into_inner());
-        if let Some((k, f)) = *last {
-            if k == key {
-                return f;
+        let remember = |last: &mut [Option<(Key, SeaFigures)>; REMEMBERED], at: usize, f| {
+            last[..=at].rotate_right(1);
+            last[0] = Some((key, f));
+            f
+        };
+        {
+            // A poisoned memo only lost its entries: the figures are recomputed.
+            let mut last = LAST.lock().unwrap_or_else(|p| p.into_inner());
+            let hit = last
+                .iter()
+                .position(|e| matches!(e, Some((k, _)) if *k == key));
+            if let Some(at) = hit {
+                let f = last[at].unwrap().1;
+                return remember(&mut last, at, f);
             }
         }
+        // Computed outside the lock, so loads of other seas in parallel do not wait.
         let f = Self::of(waves, depth, speed);
-        *last = Some((key, f));
-        f
+        let mut last = LAST.lock().unwrap_or_else(|p| p.into_inner());
+        remember(&mut last, REMEMBERED - 1, f)
     }
 }
+
+/// How many seas [`SeaFigures::remembered`] keeps.
+const REMEMBERED: usize = 8;
 
 /// `navigation.waves` resolved against the sea: `auto` to `off` or `on`, and every
 /// figure left 0 of a model that is on taken from the sea.
@@ -1000,14 +1017,25 @@ mod tests {
             spectrum: crate::ocean::SpectrumKind::Pm,
             ..a
         };
-        for (w, depth, speed) in [
+        // More seas than the memo keeps, then the first again (evicted by then).
+        let many: Vec<WaveParams> = (0..=REMEMBERED)
+            .map(|i| WaveParams {
+                tp: 10.0 + i as f64,
+                ..a
+            })
+            .collect();
+        let asked = [
             (&a, 10.0, 1.5),
             (&b, 10.0, 1.5),
             (&a, 10.0, 1.5),
             (&a, 11.0, 1.5),
             (&a, 11.0, 1.0),
             (&c, 11.0, 1.0),
-        ] {
+        ]
+        .into_iter()
+        .chain(many.iter().map(|w| (w, 10.0, 1.5)))
+        .chain([(&a, 10.0, 1.5), (&many[REMEMBERED], 10.0, 1.5)]);
+        for (w, depth, speed) in asked {
             let got = SeaFigures::remembered(w, depth, speed);
             let want = SeaFigures::of(w, depth, speed);
             let bits = |f: SeaFigures| [f.head_sd, f.omega, f.along, f.heave].map(f64::to_bits);
