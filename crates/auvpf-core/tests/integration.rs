@@ -8,6 +8,8 @@
 
 mod domains;
 mod navigation;
+// The inertial prediction exists with the feature `inertial` only.
+#[cfg(feature = "inertial")]
 mod navigation_inertial;
 mod navigation_strided;
 mod no_nan;

@@ -2,10 +2,10 @@
 
 use super::channel::{Channel, Reading, StateIndex, N, N_KEYED};
 use super::covariance::Covariance;
-use super::history::{Checkpoint, History, Slot, Status};
+use super::history::{Checkpoint, History, Slot, Status, INPUTS};
 use super::params::Prediction;
 use super::params::{empty_history, NavigatorParams};
-use super::prediction::{inertial_rows, NominalModel, Options, Sparse, Waves};
+use super::prediction::{NominalModel, Options, Sparse, Waves};
 use crate::error::ParamError;
 use crate::math::wrap_angle;
 use crate::state::State;
@@ -143,6 +143,7 @@ pub struct Navigator<H> {
     last_accepted: [u64; 6],
     /// The latest accelerometer sample (f_u, f_w), m/s² (NaN before the first after a
     /// reset), the inertial prediction's input.
+    #[cfg(feature = "inertial")]
     specific_force: [f64; 2],
     telemetry: NavTelemetry,
 }
@@ -160,15 +161,18 @@ impl<H: History> Navigator<H> {
             return Err(empty_history());
         }
         let f = &params.filter;
-        let mut options = Options::new(
+        let options = Options::new(
             f.estimate_current,
             f.estimate_disturbance,
             Waves::of(&f.waves),
         );
-        let inertial = f.prediction == Prediction::Inertial;
-        if inertial {
-            options = options.with_inertial(f.inertial.gravity);
-        }
+        // Without the feature `inertial` validate() has refused it.
+        let inertial = cfg!(feature = "inertial") && f.prediction == Prediction::Inertial;
+        #[cfg(feature = "inertial")]
+        let options = match inertial {
+            true => options.with_inertial(f.inertial.gravity),
+            false => options,
+        };
         // With the inertial prediction d_u, d_w hold the accelerometer biases: always on.
         let accel_bias =
             |i: usize| inertial && (i == StateIndex::DU as usize || i == StateIndex::DW as usize);
@@ -244,6 +248,7 @@ impl<H: History> Navigator<H> {
             #[cfg(feature = "waves")]
             low_frequency: f.waves.low_frequency,
             last_accepted: [0; 6],
+            #[cfg(feature = "inertial")]
             specific_force: [f64::NAN; 2],
             telemetry: NavTelemetry {
                 sample: 0,
@@ -280,7 +285,10 @@ impl<H: History> Navigator<H> {
         self.started = true;
         self.pending_from = None;
         self.last_accepted = [0; 6];
-        self.specific_force = [f64::NAN; 2];
+        #[cfg(feature = "inertial")]
+        {
+            self.specific_force = [f64::NAN; 2];
+        }
         if let Some(first) = self.history.checkpoint(0) {
             store_prior(first, &x, &self.p);
         }
@@ -346,7 +354,10 @@ impl<H: History> Navigator<H> {
         if !f_w.is_finite() {
             return Err(NavError::NonFinite("f_w"));
         }
-        self.specific_force = [f_u, f_w];
+        #[cfg(feature = "inertial")]
+        {
+            self.specific_force = [f_u, f_w];
+        }
         Ok(())
     }
 
@@ -383,12 +394,17 @@ impl<H: History> Navigator<H> {
         if !f_q.is_finite() {
             return Err(NavError::NonFinite("F_q"));
         }
-        let [a_u, a_w] = self.specific_force;
-        if self.options.inertial.is_some() && !(a_u.is_finite() && a_w.is_finite()) {
-            // No accelerometer sample since the reset.
-            return Err(NavError::NonFinite("specific force"));
-        }
-        let input = [f_u, f_q, a_u, a_w];
+        #[cfg(feature = "inertial")]
+        let input = {
+            let [a_u, a_w] = self.specific_force;
+            if self.options.inertial.is_some() && !(a_u.is_finite() && a_w.is_finite()) {
+                // No accelerometer sample since the reset.
+                return Err(NavError::NonFinite("specific force"));
+            }
+            [f_u, f_q, a_u, a_w]
+        };
+        #[cfg(not(feature = "inertial"))]
+        let input = [f_u, f_q];
         self.fuse_pending();
         let mut x = self.x;
         if !predict(
@@ -697,12 +713,14 @@ fn predict(
     process: &[f64; N],
     x: &mut [f64; N],
     p: &mut Covariance,
-    input: [f64; 4],
+    input: [f64; INPUTS],
 ) -> bool {
     let mut jacobian = Sparse::new();
+    #[cfg_attr(not(feature = "inertial"), allow(unused_mut))] // the inertial rows change it
     let mut rate = model.rate(x, input[0], input[1], options, Some(&mut jacobian));
+    #[cfg(feature = "inertial")]
     if let Some(g) = options.inertial {
-        inertial_rows(x, (input[2], input[3]), g, &mut rate, &mut jacobian);
+        super::prediction::inertial_rows(x, (input[2], input[3]), g, &mut rate, &mut jacobian);
     }
     for (xi, ri) in x.iter_mut().zip(rate) {
         *xi += t * ri;

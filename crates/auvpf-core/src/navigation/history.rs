@@ -61,19 +61,24 @@ impl Default for Checkpoint {
     }
 }
 
-/// The inputs held from one past sample to the next and its readings. 176 B.
+/// How many inputs a sample holds: (F_u N, F_q N·m), and with auvpf-core's feature
+/// `inertial` the accelerometers' specific force (f_u, f_w) m/s² (the inertial
+/// prediction's input).
+pub(crate) const INPUTS: usize = if cfg!(feature = "inertial") { 4 } else { 2 };
+
+/// The inputs held from one past sample to the next and its readings. 176 B (160 B
+/// without the feature `inertial`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
-    /// (F_u N, F_q N·m) held from this sample to the next, and the accelerometers'
-    /// specific force (f_u, f_w) m/s² then (the inertial prediction's input).
-    pub(crate) input: [f64; 4],
+    /// The [`INPUTS`] held from this sample to the next.
+    pub(crate) input: [f64; INPUTS],
     pub(crate) readings: [Slot; 6],
 }
 
 impl Sample {
     /// An unused sample, for initialising storage.
     pub const EMPTY: Sample = Sample {
-        input: [0.0; 4],
+        input: [0.0; INPUTS],
         readings: [Slot::EMPTY; 6],
     };
 }

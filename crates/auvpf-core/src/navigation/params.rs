@@ -624,7 +624,16 @@ impl FilterParams {
         }
         self.process.validate(&PROCESS_KEYS)?;
         self.initial.validate(&INITIAL_KEYS)?;
+        #[cfg(feature = "inertial")]
         self.inertial.validate(self.prediction)?;
+        #[cfg(not(feature = "inertial"))]
+        if self.prediction == Prediction::Inertial {
+            return Err(ParamError::new(
+                "navigation.prediction",
+                1.0,
+                Violation::Structure("`inertial` needs auvpf-core's feature `inertial`"),
+            ));
+        }
         self.waves.validate()
     }
 }

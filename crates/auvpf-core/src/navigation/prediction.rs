@@ -61,6 +61,7 @@ pub(crate) struct Options {
     pub(crate) disturbance: bool,
     /// The inertial prediction of u, w ([`super::Prediction::Inertial`]) with this
     /// gravity, m/s²; `None`: the nominal model's.
+    #[cfg(feature = "inertial")]
     pub(crate) inertial: Option<f64>,
     /// The wave model's coefficients when its states are on (feature `waves`).
     #[cfg(feature = "waves")]
@@ -85,6 +86,7 @@ impl Options {
         Self {
             current,
             disturbance,
+            #[cfg(feature = "inertial")]
             inertial: None,
             #[cfg(feature = "waves")]
             waves,
@@ -92,6 +94,7 @@ impl Options {
     }
 
     /// These options with the inertial prediction of u, w under gravity `g` m/s².
+    #[cfg(feature = "inertial")]
     pub(crate) fn with_inertial(mut self, g: f64) -> Self {
         self.inertial = Some(g);
         self
@@ -108,6 +111,7 @@ impl Options {
 /// (ν̇ = f − ω × ν + Rᵀ(θ)(0, g) with ω × ν = (q w, −q u) in the vertical plane; Fossen
 /// 2021 §14.1). The velocities are over ground (what the accelerometers integrate), so
 /// the current and the wave model's orbital flow leave these rows.
+#[cfg(feature = "inertial")]
 #[inline]
 pub(crate) fn inertial_rows(
     x: &[f64; N],
@@ -485,6 +489,7 @@ mod tests {
     /// The inertial rows' Jacobian against central differences of the rate they give,
     /// with every optional state on, and at rest and level with the reading (0, −g)
     /// the velocities' rates are 0.
+    #[cfg(feature = "inertial")]
     #[test]
     fn inertial_jacobian_is_the_derivative_of_its_rate() {
         let m = NominalModel::new(&VehicleParams::table2());
