@@ -191,7 +191,7 @@ impl TrueUncertainty {
 
     /// The true accelerations back from these uncertainties: the `nominal` model's at
     /// state `s` with the applied inputs `f` plus (d_u, d_w, d_q), the inverse of
-    /// [`TrueUncertainty::of`] (to rounding): what an accelerometer senses of the plant's
+    /// `TrueUncertainty::of` (to rounding): what an accelerometer senses of the plant's
     /// derivative at t_k (RK4's first stage) without a second evaluation of the plant.
     pub fn accel(&self, nominal: &Dynamics, s: &State, f: (f64, f64)) -> Accel {
         let sin = crate::elementary::sin_cos(s.theta).0;
