@@ -929,12 +929,20 @@ fn step_all<const L: usize>(
         let f_end = eq35_f(p.kind, t + h);
         let inputs = (f_u, f_q);
         let k1s = deriv([u, w, q], (st, ct), (tu, tw, tq));
-        let y2 = stage(&y, &k1s, h / 2.0);
-        let k2s = rk4_stage(p, &y2, case_mid.as_ref(), f_half, inputs);
-        let y3 = stage(&y, &k2s, h / 2.0);
-        let k3s = rk4_stage(p, &y3, case_mid.as_ref(), f_half, inputs);
-        let y4 = stage(&y, &k3s, h);
-        let k4s = rk4_stage(p, &y4, case_end.as_ref(), f_end, inputs);
+        // Stages 2 to 4 as one loop around one call, so that the inlined stage is
+        // compiled once per lane width and instruction set, not three times: written
+        // out, auvpf-sim's release build took 2.1× as long (390 s against 175 s at -j1),
+        // for the same sweep speed (0.995× the CPU time, case2, 8 lanes).
+        let mut ks = [k1s; 4];
+        for j in 1..4 {
+            let (c, case, f) = if j == 3 {
+                (h, case_end.as_ref(), f_end)
+            } else {
+                (h / 2.0, case_mid.as_ref(), f_half)
+            };
+            ks[j] = rk4_stage(p, &stage(&y, &ks[j - 1], c), case, f, inputs);
+        }
+        let [k1s, k2s, k3s, k4s] = ks;
         let mut next = y;
         for j in 0..6 {
             next[j] = y[j] + h / 6.0 * (k1s[j] + 2.0 * k2s[j] + 2.0 * k3s[j] + k4s[j]);
