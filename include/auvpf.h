@@ -259,8 +259,10 @@ typedef struct AuvpfController3d AuvpfController3d;
  * An opaque navigator: make it with `auvpf_navigator_from_scenario` or
  * `auvpf_navigator_from_toml`, start it with `auvpf_navigator_reset`, free it with
  * `auvpf_navigator_free`. Each sample: `auvpf_navigator_update` with every reading that
- * arrived, `auvpf_navigator_estimate`, then `auvpf_navigator_step` with the inputs
- * applied until the next sample. Update, estimate, step and the signals never allocate.
+ * arrived, `auvpf_navigator_estimate`, then (with the inertial prediction,
+ * `auvpf_navigator_specific_force` with the accelerometers' reading and)
+ * `auvpf_navigator_step` with the inputs applied until the next sample. Update,
+ * specific force, estimate, step and the signals never allocate.
  */
 typedef struct AuvpfNavigator AuvpfNavigator;
 
@@ -1232,8 +1234,28 @@ enum AuvpfStatus auvpf_navigator_estimate(struct AuvpfNavigator *navigator,
                                           struct AuvpfMeasurement *estimate);
 
 /**
+ * The accelerometers' latest sample, the specific force (`f_u`, `f_w`) in body axes,
+ * m/s² (x forward, z down: (0, −g) ≈ (0, −9.81) at rest and level; the acceleration
+ * relative to inertial space minus gravity, f = ν̇ + ω × ν − Rᵀ(θ)(0, g)), for the
+ * inertial prediction (`navigation.prediction = "inertial"`, SPEC §15). Call it each
+ * sample a new accelerometer reading arrived, before `auvpf_navigator_step`: the
+ * prediction holds the latest sample until the next, and a step of an inertial
+ * navigator with none since its reset is refused (key `specific_force`). With the
+ * model's prediction (the default) the call is accepted and changes nothing. Refused:
+ * a NULL navigator, one not reset yet (key `navigator`), a NaN or infinite `f_u` or
+ * `f_w` (named); a refusal leaves the navigator as it was.
+ *
+ * # Safety
+ * `navigator` is NULL or a live navigator.
+ */
+enum AuvpfStatus auvpf_navigator_specific_force(struct AuvpfNavigator *navigator,
+                                                double f_u,
+                                                double f_w);
+
+/**
  * Advances to the next sample with the inputs (F_u N, F_q N·m) applied until then. A
- * refused step (non-finite input or prediction) leaves the navigator as it was.
+ * refused step (non-finite input or prediction; with the inertial prediction, no
+ * `auvpf_navigator_specific_force` since the reset) leaves the navigator as it was.
  *
  * # Safety
  * `navigator` is NULL or a live navigator.

@@ -17,9 +17,17 @@
 //!     AuvpfMeasurement estimate;
 //!     auvpf_navigator_estimate(nav, &estimate);     /* give it to the controller */
 //!     auvpf_controller_step(ctrl, &estimate, &cmd);
+//!     /* navigation.prediction = "inertial" only: the accelerometers' sample, m/s² */
+//!     auvpf_navigator_specific_force(nav, acc_u, acc_w);
 //!     auvpf_navigator_step(nav, cmd.f_u, cmd.f_q);  /* the inputs held until t_{k+1} */
 //! }
 //! ```
+//!
+//! With `navigation.prediction = "inertial"` (SPEC §15) u and w are predicted from the
+//! accelerometers' specific force instead of the nominal model: give each sample's
+//! reading with `auvpf_navigator_specific_force` before `auvpf_navigator_step`, as the
+//! simulator does. A step of an inertial navigator that has had none since its reset is
+//! refused (key `specific_force`).
 
 use crate::error::{guard, guard_value, record, Failure};
 use crate::frozen::AuvpfMeasurement;
@@ -55,8 +63,10 @@ pub enum AuvpfChannel {
 /// An opaque navigator: make it with `auvpf_navigator_from_scenario` or
 /// `auvpf_navigator_from_toml`, start it with `auvpf_navigator_reset`, free it with
 /// `auvpf_navigator_free`. Each sample: `auvpf_navigator_update` with every reading that
-/// arrived, `auvpf_navigator_estimate`, then `auvpf_navigator_step` with the inputs
-/// applied until the next sample. Update, estimate, step and the signals never allocate.
+/// arrived, `auvpf_navigator_estimate`, then (with the inertial prediction,
+/// `auvpf_navigator_specific_force` with the accelerometers' reading and)
+/// `auvpf_navigator_step` with the inputs applied until the next sample. Update,
+/// specific force, estimate, step and the signals never allocate.
 pub struct AuvpfNavigator {
     nav: Navigator<Vec<Entry>>,
     /// Every signal's name and unit as C strings, made once.
@@ -99,6 +109,13 @@ fn navigator(s: &Scenario) -> Result<AuvpfNavigator, Failure<'static>> {
 /// A core refusal as a failure naming what was refused.
 fn refused(e: NavError) -> Failure<'static> {
     let (key, reason) = match e {
+        // The core's refusal of an inertial step with no accelerometer sample yet.
+        NavError::NonFinite("specific force") => (
+            "specific_force",
+            "has not been given since the reset: navigation.prediction = \"inertial\" \
+             needs auvpf_navigator_specific_force(navigator, f_u, f_w) before \
+             auvpf_navigator_step",
+        ),
         NavError::NonFinite(name) => (name, "is not a finite number"),
         NavError::NotStarted => (
             "navigator",
@@ -169,10 +186,12 @@ pub unsafe extern "C" fn auvpf_navigator_from_toml(
 /// `navigator` is NULL or a live navigator, not used afterwards.
 #[no_mangle]
 pub unsafe extern "C" fn auvpf_navigator_free(navigator: *mut AuvpfNavigator) {
-    if !navigator.is_null() {
-        // SAFETY: made by Box::into_raw in `give`, freed once (the caller's promise).
-        drop(unsafe { Box::from_raw(navigator) });
-    }
+    guard_value((), || {
+        if !navigator.is_null() {
+            // SAFETY: made by Box::into_raw in `give`, freed once (the caller's promise).
+            drop(unsafe { Box::from_raw(navigator) });
+        }
+    })
 }
 
 /// The live navigator behind `p`.
@@ -259,8 +278,35 @@ pub unsafe extern "C" fn auvpf_navigator_estimate(
     })
 }
 
+/// The accelerometers' latest sample, the specific force (`f_u`, `f_w`) in body axes,
+/// m/s² (x forward, z down: (0, −g) ≈ (0, −9.81) at rest and level; the acceleration
+/// relative to inertial space minus gravity, f = ν̇ + ω × ν − Rᵀ(θ)(0, g)), for the
+/// inertial prediction (`navigation.prediction = "inertial"`, SPEC §15). Call it each
+/// sample a new accelerometer reading arrived, before `auvpf_navigator_step`: the
+/// prediction holds the latest sample until the next, and a step of an inertial
+/// navigator with none since its reset is refused (key `specific_force`). With the
+/// model's prediction (the default) the call is accepted and changes nothing. Refused:
+/// a NULL navigator, one not reset yet (key `navigator`), a NaN or infinite `f_u` or
+/// `f_w` (named); a refusal leaves the navigator as it was.
+///
+/// # Safety
+/// `navigator` is NULL or a live navigator.
+#[no_mangle]
+pub unsafe extern "C" fn auvpf_navigator_specific_force(
+    navigator: *mut AuvpfNavigator,
+    f_u: f64,
+    f_w: f64,
+) -> crate::AuvpfStatus {
+    guard(|| {
+        // SAFETY: forwarded from the caller.
+        let n = unsafe { live(navigator) }?;
+        n.nav.specific_force(f_u, f_w).map_err(refused)
+    })
+}
+
 /// Advances to the next sample with the inputs (F_u N, F_q N·m) applied until then. A
-/// refused step (non-finite input or prediction) leaves the navigator as it was.
+/// refused step (non-finite input or prediction; with the inertial prediction, no
+/// `auvpf_navigator_specific_force` since the reset) leaves the navigator as it was.
 ///
 /// # Safety
 /// `navigator` is NULL or a live navigator.
@@ -316,7 +362,7 @@ pub unsafe extern "C" fn auvpf_navigator_stale(
 /// `[navigation]`).
 #[no_mangle]
 pub extern "C" fn auvpf_navigator_signal_count() -> usize {
-    NavSignals::SIGNALS.len()
+    guard_value(0, || NavSignals::SIGNALS.len())
 }
 
 /// The name (`unit == 0`) or SI unit (`unit != 0`) of signal `index`, valid while the

@@ -13,7 +13,7 @@ fn source(file: &str) -> String {
 #[test]
 fn every_extern_c_function_runs_under_the_panic_guard() {
     let mut names = Vec::new();
-    for file in ["api.rs", "keys.rs", "three_d.rs"] {
+    for file in ["api.rs", "keys.rs", "navigator.rs", "three_d.rs"] {
         let api = source(file);
         for (at, _) in api.match_indices("extern \"C\" fn ") {
             let rest = &api[at + "extern \"C\" fn ".len()..];
@@ -77,6 +77,18 @@ fn every_extern_c_function_runs_under_the_panic_guard() {
             "auvpf_controller_telemetry",
             "auvpf_last_error",
             "auvpf_last_error_key",
+            "auvpf_navigator_estimate",
+            "auvpf_navigator_free",
+            "auvpf_navigator_from_scenario",
+            "auvpf_navigator_from_toml",
+            "auvpf_navigator_reset",
+            "auvpf_navigator_signal_count",
+            "auvpf_navigator_signal_name",
+            "auvpf_navigator_signals",
+            "auvpf_navigator_specific_force",
+            "auvpf_navigator_stale",
+            "auvpf_navigator_step",
+            "auvpf_navigator_update",
             "auvpf_path_default",
             "auvpf_scenario_free",
             "auvpf_scenario_from_toml",

@@ -1,7 +1,9 @@
 //! The navigator through the C ABI (SPEC §15): made from a scenario's `[navigation]`
 //! and `[sensors]` keys it is the core's `Navigator` with the simulator's resolution of
 //! those keys, bit for bit; every refusal names its key; the signals are the
-//! trajectory columns; a silent DVL is reported stale.
+//! trajectory columns; a silent DVL is reported stale. With the inertial prediction the
+//! accelerometers' specific force reaches it through `auvpf_navigator_specific_force`,
+//! bit for bit as through the core's `Navigator::specific_force`.
 
 // Calling the C entry points is the point of these tests.
 #![allow(unsafe_code)]
@@ -9,6 +11,7 @@
 use crate::common::*;
 use auvpf_c::*;
 use auvpf_core::navigation::{Channel, Entry, Navigator, Reading};
+use auvpf_core::signal::Signals;
 use auvpf_core::state::State;
 use core::ptr;
 use std::ffi::{CStr, CString};
@@ -111,9 +114,46 @@ fn estimate(n: &Nav) -> AuvpfMeasurement {
     e
 }
 
-/// Drives the C navigator and the core's on the same readings and inputs; every
-/// estimate and every signal bit for bit.
+/// The accelerometers' reading of sample `k` (f_u, f_w), m/s², on a 50 Hz schedule
+/// (every 20th sample from the first, held between): gravity at the pitch the readings
+/// give (f = (g sin θ, −g cos θ) for u̇ = ẇ = q = 0) plus a small wobbling surge and
+/// heave acceleration.
+fn specific_force(k: u64) -> Option<(f64, f64)> {
+    let t = k as f64 * 1e-3;
+    let theta = -0.02 + 0.003 * (7.0 * t).sin();
+    (k % 20 == 1).then(|| {
+        (
+            9.81 * theta.sin() + 0.01 * (3.0 * t).sin(),
+            -9.81 * theta.cos() + 0.01 * (5.0 * t).cos(),
+        )
+    })
+}
+
+/// Who gets the accelerometers' readings in [`same_as_core`].
+#[derive(Clone, Copy, PartialEq)]
+enum Feed {
+    /// Neither navigator.
+    Neither,
+    /// Both, the same readings; the C one also gets refused (NaN, ∞) calls between,
+    /// which must change nothing.
+    Both,
+    /// The C navigator only (the model's prediction ignores them).
+    COnly,
+}
+
+/// Drives the C navigator and the core's on the same readings and inputs (and the
+/// accelerometers' readings as `feed` says); every estimate and every signal bit for
+/// bit.
 fn same_as_core(scenario: &str, sets: &[(&str, &str)]) -> AuvpfMeasurement {
+    same_as_core_fed(scenario, sets, Feed::Neither, 3000)
+}
+
+fn same_as_core_fed(
+    scenario: &str,
+    sets: &[(&str, &str)],
+    feed: Feed,
+    samples: u64,
+) -> AuvpfMeasurement {
     let n = from_scenario(scenario, sets).unwrap();
     let mut core = core_navigator(scenario, sets);
     // SAFETY: a live navigator and measurement.
@@ -124,7 +164,7 @@ fn same_as_core(scenario: &str, sets: &[(&str, &str)]) -> AuvpfMeasurement {
     core.reset(&State::from_values([2.0, 11.0, 0.0, 1.5, 0.0, 0.0]))
         .unwrap();
     let mut last = FIRST;
-    for k in 1..3000u64 {
+    for k in 1..samples {
         for (c, v, age) in readings(k) {
             // SAFETY: a live navigator.
             let s = unsafe { auvpf_navigator_update(n.0, c as u32, v, age) };
@@ -143,21 +183,158 @@ fn same_as_core(scenario: &str, sets: &[(&str, &str)]) -> AuvpfMeasurement {
             "sample {k}"
         );
         last = e;
+        if let (Some((a_u, a_w)), true) = (specific_force(k), feed != Feed::Neither) {
+            // SAFETY: a live navigator.
+            let s = unsafe { auvpf_navigator_specific_force(n.0, a_u, a_w) };
+            assert_eq!(s, AuvpfStatus::Ok, "{}", last_error());
+            if feed == Feed::Both {
+                core.specific_force(a_u, a_w).unwrap();
+                // Refused readings leave the C navigator as it was.
+                // SAFETY: a live navigator.
+                unsafe {
+                    let s = auvpf_navigator_specific_force(n.0, f64::NAN, a_w);
+                    assert_eq!(s, AuvpfStatus::InvalidArgument);
+                    let s = auvpf_navigator_specific_force(n.0, a_u, f64::NEG_INFINITY);
+                    assert_eq!(s, AuvpfStatus::InvalidArgument);
+                }
+            }
+        }
         let (f_u, f_q) = (300.0 + 10.0 * (k as f64 * 1e-3).cos(), -150.0);
         // SAFETY: a live navigator.
         assert_eq!(
             unsafe { auvpf_navigator_step(n.0, f_u, f_q) },
-            AuvpfStatus::Ok
+            AuvpfStatus::Ok,
+            "{}",
+            last_error()
         );
         core.step(f_u, f_q).unwrap();
         let mut values = [0.0; 24];
         // SAFETY: a live navigator and 24 writable doubles.
         let s = unsafe { auvpf_navigator_signals(n.0, values.as_mut_ptr(), values.len()) };
         assert_eq!(s, AuvpfStatus::Ok);
-        assert_eq!(values[1].to_bits(), core.telemetry().output[1].to_bits());
-        assert_eq!(values[9].to_bits(), core.telemetry().variance[3].to_bits());
+        let mut want = [0.0; 24];
+        core.telemetry().signals().write(&mut want);
+        assert_eq!(
+            values.map(f64::to_bits),
+            want.map(f64::to_bits),
+            "sample {k}"
+        );
     }
     last
+}
+
+/// `ocean-nav` with both accelerometers at the AHRS's 50 Hz (the `typical` preset's
+/// MTi-300) and the inertial prediction.
+const INERTIAL: [(&str, &str); 3] = [
+    ("sensors.acc_u.rate", "50"),
+    ("sensors.acc_w.rate", "50"),
+    ("navigation.prediction", "inertial"),
+];
+
+#[test]
+fn an_inertial_navigator_is_the_cores_bit_for_bit() {
+    let inertial = same_as_core_fed("ocean-nav", &INERTIAL, Feed::Both, 600);
+    // The specific force drives u: the same readings with the model's prediction give
+    // another estimate.
+    let model = same_as_core_fed("ocean-nav", &INERTIAL[..2], Feed::Both, 600);
+    assert_ne!(inertial.u.to_bits(), model.u.to_bits());
+    // It follows the readings (u = 1.5 ± 0.02 m/s from the DVL, the accelerometers
+    // consistent with them to 0.01 m/s²).
+    assert!((inertial.u - 1.5).abs() < 0.05, "{}", inertial.u);
+    assert!(inertial.w.abs() < 0.05, "{}", inertial.w);
+}
+
+#[test]
+fn with_the_models_prediction_the_specific_force_changes_nothing() {
+    // The C navigator fed the accelerometers, the core's not: bit for bit all the same.
+    same_as_core_fed("ocean-nav", &INERTIAL[..2], Feed::COnly, 600);
+}
+
+#[test]
+fn the_specific_force_refusals_name_their_argument() {
+    let n = from_scenario("ocean-nav", &INERTIAL).unwrap();
+    // SAFETY: a live navigator (and NULL where NULL is being tested).
+    unsafe {
+        assert_eq!(
+            auvpf_navigator_specific_force(ptr::null_mut(), 0.0, -9.81),
+            AuvpfStatus::NullPointer
+        );
+        assert_eq!(last_key(), "navigator");
+        assert_eq!(
+            auvpf_navigator_specific_force(n.0, 0.0, -9.81),
+            AuvpfStatus::InvalidArgument
+        );
+        assert_eq!(last_key(), "navigator", "before reset: {}", last_error());
+        assert!(
+            last_error().contains("auvpf_navigator_reset"),
+            "{}",
+            last_error()
+        );
+        assert_eq!(auvpf_navigator_reset(n.0, &FIRST), AuvpfStatus::Ok);
+        // An inertial step with no accelerometer sample since the reset: refused, named,
+        // and the navigator is still at sample 0.
+        assert_eq!(
+            auvpf_navigator_step(n.0, 300.0, 0.0),
+            AuvpfStatus::InvalidArgument
+        );
+        assert_eq!(last_key(), "specific_force", "{}", last_error());
+        assert!(
+            last_error().contains("auvpf_navigator_specific_force"),
+            "{}",
+            last_error()
+        );
+        for (f_u, f_w, key) in [
+            (f64::NAN, -9.81, "f_u"),
+            (f64::INFINITY, -9.81, "f_u"),
+            (0.0, f64::NAN, "f_w"),
+            (0.0, f64::NEG_INFINITY, "f_w"),
+        ] {
+            assert_eq!(
+                auvpf_navigator_specific_force(n.0, f_u, f_w),
+                AuvpfStatus::InvalidArgument
+            );
+            assert_eq!(last_key(), key, "({f_u}, {f_w}): {}", last_error());
+            assert!(last_error().contains("finite"), "{}", last_error());
+        }
+        // Refused readings are not a sample: the step is still refused.
+        assert_eq!(
+            auvpf_navigator_step(n.0, 300.0, 0.0),
+            AuvpfStatus::InvalidArgument
+        );
+        assert_eq!(last_key(), "specific_force");
+        assert_eq!(
+            auvpf_navigator_specific_force(n.0, 0.0, -9.81),
+            AuvpfStatus::Ok
+        );
+        assert_eq!(auvpf_navigator_step(n.0, 300.0, 0.0), AuvpfStatus::Ok);
+        // A new reset forgets the sample.
+        assert_eq!(auvpf_navigator_reset(n.0, &FIRST), AuvpfStatus::Ok);
+        assert_eq!(
+            auvpf_navigator_step(n.0, 300.0, 0.0),
+            AuvpfStatus::InvalidArgument
+        );
+        assert_eq!(last_key(), "specific_force");
+    }
+    // Level at rest but for u, reading (0, −g): after one step u and w are as they were;
+    // reading (0.5, −g): u gains T · 0.5 (no bias at the reset, θ = q = w = 0).
+    for (a_u, want_u) in [(0.0, 1.5), (0.5, 1.5 + 1e-3 * 0.5)] {
+        let n = from_scenario("ocean-nav", &INERTIAL).unwrap();
+        let mut values = [0.0; 24];
+        // SAFETY: a live navigator and 24 writable doubles.
+        unsafe {
+            assert_eq!(auvpf_navigator_reset(n.0, &FIRST), AuvpfStatus::Ok);
+            assert_eq!(
+                auvpf_navigator_specific_force(n.0, a_u, -9.81),
+                AuvpfStatus::Ok
+            );
+            assert_eq!(auvpf_navigator_step(n.0, 300.0, 0.0), AuvpfStatus::Ok);
+            let s = auvpf_navigator_signals(n.0, values.as_mut_ptr(), values.len());
+            assert_eq!(s, AuvpfStatus::Ok);
+        }
+        // u_nav, w_nav: the estimate (the output stage follows the prediction).
+        assert!((values[3] - want_u).abs() < 1e-12, "{a_u}: {}", values[3]);
+        assert!(values[4].abs() < 1e-12, "{a_u}: {}", values[4]);
+    }
 }
 
 #[test]

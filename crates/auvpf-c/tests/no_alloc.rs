@@ -118,7 +118,8 @@ fn only_creation_allocates() {
 }
 
 /// The navigator: only its creation allocates (the handle and its history); reset,
-/// update, estimate, step, the signals and their failures allocate nothing.
+/// update, estimate, specific force, step, the signals and their failures allocate
+/// nothing.
 #[test]
 fn navigator_steps_do_not_allocate() {
     let name = std::ffi::CString::new("ocean-nav").unwrap();
@@ -152,6 +153,9 @@ fn navigator_steps_do_not_allocate() {
             auvpf_navigator_update(nav, AuvpfChannel::Z as u32, 11.0, 100_000);
             auvpf_navigator_estimate(nav, &mut e);
             auvpf_navigator_signals(nav, values.as_mut_ptr(), values.len());
+            // The accelerometers' reading, and a refused one.
+            auvpf_navigator_specific_force(nav, 0.01, -9.81);
+            auvpf_navigator_specific_force(nav, f64::NAN, -9.81);
             auvpf_navigator_step(nav, 300.0, -100.0);
         }
         assert_eq!(allocations() - before, 0);
