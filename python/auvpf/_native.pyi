@@ -5,7 +5,7 @@ return raw tuples that ``auvpf/__init__.py`` wraps into result objects.
 """
 
 import os
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union, final
+from typing import Any, Dict, Iterable, List, Literal, Mapping, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -245,9 +245,15 @@ class Controller:
     @property
     def scenario(self) -> Scenario:
         """The scenario the controller was built from."""
-    def step_navigated(self) -> Tuple[float, float]:
+    def step_navigated(
+        self, *, specific_force: Optional[Tuple[float, float]] = None
+    ) -> Tuple[float, float]:
         """One sample through :attr:`navigator`: its estimate into the controller, the
-        saturated ``(F_u, F_q)`` into ``navigator.step``, and out."""
+        saturated ``(F_u, F_q)`` into ``navigator.step``, and out. ``specific_force``:
+        this sample's accelerometer reading ``(f_u, f_w)`` (m/s², body axes, ``(0, -g)``
+        at rest and level), given to ``navigator.specific_force`` first; an inertial
+        navigator (``navigation.prediction = "inertial"``) with none since its reset
+        raises ``ScenarioError`` (key ``"specific_force"``) before the controller steps."""
     @property
     def navigator(self) -> Optional["Navigator"]:
         """The scenario's :class:`Navigator` (``navigation.kind = "ekf"``), else None."""
@@ -291,7 +297,8 @@ class Navigator:
     """The navigation filter of a scenario with ``navigation.kind = "ekf"`` (SPEC §15):
     each sample, :meth:`update` with every reading that arrived (its ``age`` the
     sensor's latency in samples), :meth:`estimate` for the controller, :meth:`step` with
-    the inputs held until the next sample.
+    the inputs held until the next sample; with ``navigation.prediction = "inertial"``,
+    :meth:`specific_force` with the accelerometers' reading before :meth:`step`.
 
     >>> n = Navigator("ocean-nav")
     >>> n.reset(2.0, 11.0, 0.0, 1.5, 0.0, 0.0)
@@ -309,8 +316,19 @@ class Navigator:
         ``"q"``) that arrived now, describing the sample ``age`` samples ago."""
     def estimate(self) -> Tuple[float, float, float, float, float, float]:
         """``(x, z, theta, u, w, q)`` at the current sample, through the output stage."""
+    def specific_force(self, f_u: float, f_w: float) -> None:
+        """The accelerometers' latest reading, the specific force ``(f_u, f_w)`` in body
+        axes, m/s² (x forward, z down: ``(0, -g)`` at rest and level), for
+        ``navigation.prediction = "inertial"``: each sample a reading arrived, before
+        :meth:`step` (held until the next). Accepted and ignored with the model's
+        prediction; NaN or infinite raises ``ScenarioError`` (key ``"f_u"`` / ``"f_w"``)."""
     def step(self, f_u: float, f_q: float) -> None:
-        """Advances a sample with the inputs (N, N·m) held until then."""
+        """Advances a sample with the inputs (N, N·m) held until then; an inertial
+        navigator with no :meth:`specific_force` since its reset raises ``ScenarioError``
+        (key ``"specific_force"``)."""
+    @property
+    def prediction(self) -> Literal["model", "inertial"]:
+        """What drives the prediction of u and w (``navigation.prediction``)."""
     @property
     def telemetry(self) -> Dict[str, float]:
         """``x_nav`` … ``q_nav``, ``P_x`` … ``P_q``, ``nis_<ch>``, ``rejected_<ch>``."""

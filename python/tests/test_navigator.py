@@ -1,11 +1,21 @@
 """auvpf.Navigator (SPEC §15) from Python: fed readings of a simulated dive at each
 sensor's own rate, it estimates better than the raw readings, its latency compensation
 beats fusing the DVL as if current, refusals name their key, and a Controller of a
-scenario with ``navigation.kind = "ekf"`` owns one and steps through it."""
+scenario with ``navigation.kind = "ekf"`` owns one and steps through it.
+
+With ``navigation.prediction = "inertial"`` it takes the accelerometers' specific force
+(``Navigator.specific_force``, ``Controller.step_navigated(specific_force=...)``): fed
+synthetic accelerometers of the same dive it beats the readings and the model's
+prediction on w; one step adds T·f_u to u; with the model's prediction a specific force
+changes nothing, bit for bit. (Not compared with ``auvpf.run``'s ``*_nav`` columns: a run
+records neither the accelerometers' readings nor the sample each reading arrived at, only
+the held ``*_meas`` values, so no Python loop can be fed what the simulator's navigator
+was fed. The C ABI's tests compare the same navigator with the core's bit for bit.)"""
 
 from __future__ import annotations
 
 import math
+import struct
 
 import numpy as np
 import pytest
@@ -29,6 +39,15 @@ SETS = {
 }
 
 
+# `ocean-nav`'s `typical` AHRS accelerometers (an MTi-300 at 50 Hz: 2.9e-3 m/s² a
+# reading), stated so that the inertial prediction has its channels.
+ACC_EVERY = 20
+ACC_SD = 60e-6 * 9.81 * 25**0.5
+G = 9.81
+ACCELEROMETERS = {"sensors.acc_u.rate": 50, "sensors.acc_w.rate": 50}
+INERTIAL = {**ACCELEROMETERS, "navigation.prediction": "inertial"}
+
+
 def truth():
     """20 s of Controller 1 on `case2` (the nominal plant, Case 2's disturbance), every
     sample: the states and the applied inputs."""
@@ -37,11 +56,12 @@ def truth():
     return np.column_stack([t[c] for c in CHANNELS]), t["F_u"], t["F_q"]
 
 
-def navigate(states, f_u, f_q, compensate=True, seed=7):
+def navigate(states, f_u, f_q, compensate=True, seed=7, specific=None, sets=None):
     """The filter's estimate (its telemetry: no output lag) and the held raw readings
-    at every sample."""
+    at every sample; with ``specific`` (the accelerometers' readings, one row a sample)
+    every ``ACC_EVERY``-th row is given before the step (``sets``: more keys)."""
     rng = np.random.default_rng(seed)
-    nav = auvpf.Navigator("ocean-nav", set=SETS)
+    nav = auvpf.Navigator("ocean-nav", set={**SETS, **(sets or {})})
     held = states[0].copy()
     nav.reset(*states[0])
     est, raw = [states[0]], [held.copy()]
@@ -56,8 +76,23 @@ def navigate(states, f_u, f_q, compensate=True, seed=7):
         tel = nav.telemetry
         est.append([tel[f"{c}_nav"] for c in CHANNELS])
         raw.append(held.copy())
+        if specific is not None and (k - 1) % ACC_EVERY == 0:
+            # The motion from the navigator's sample k - 1 to k.
+            nav.specific_force(*specific[k - 1])
         nav.step(f_u[k], f_q[k])
     return np.array(est), np.array(raw)
+
+
+def accelerometers(states, seed=3):
+    """What a pair of accelerometers at the origin of the body axes read on ``states``
+    (one row a sample, T = 1 ms): f = ν̇ + ω × ν − Rᵀ(θ)(0, g), f_u = u̇ + q w + g sin θ,
+    f_w = ẇ − q u − g cos θ (crates/auvpf-sim/src/sensors.rs), ν̇ the forward difference
+    (the motion to the next sample), plus the MTi-300's white noise."""
+    _, _, theta, u, w, q = states.T
+    u_dot = np.append(np.diff(u), 0.0) / 1e-3
+    w_dot = np.append(np.diff(w), 0.0) / 1e-3
+    f = np.column_stack([u_dot + q * w + G * np.sin(theta), w_dot - q * u - G * np.cos(theta)])
+    return f + ACC_SD * np.random.default_rng(seed).standard_normal(f.shape)
 
 
 @pytest.fixture(scope="module")
@@ -87,6 +122,138 @@ def test_latency_compensation_beats_fusing_late_readings(dive):
     g, l = rms(good - states, 200), rms(late - states, 200)
     u = CHANNELS.index("u")
     assert g[u] < 0.75 * l[u], (g[u], l[u])
+
+
+def test_the_inertial_estimate_beats_the_readings_and_the_model_on_w(dive):
+    """The model's prediction knows w only through the heave dynamics and the 7 Hz DVL;
+    the accelerometers measure ẇ every 20 ms. Over 20 seeds of the readings' and the
+    accelerometers' noise (seeds 0-19, 10-29) the inertial w error was 0.20-0.61 of
+    the model's (median 0.34), and every channel beat the readings; here (seeds 7, 3)
+    0.50. (u is not better: the model knows the thrust, and the ratio's median was 1.02.)"""
+    states, f_u, f_q = dive
+    specific = accelerometers(states)
+    inertial, raw = navigate(states, f_u, f_q, specific=specific, sets=INERTIAL)
+    model, _ = navigate(states, f_u, f_q, sets=ACCELEROMETERS)
+    e, r, m = rms(inertial - states), rms(raw - states), rms(model - states)
+    for i, c in enumerate(CHANNELS):
+        assert e[i] < r[i], (c, e[i], r[i])
+    w = CHANNELS.index("w")
+    assert e[w] < 0.75 * m[w], (e[w], m[w])
+
+
+def test_one_inertial_step_integrates_the_specific_force():
+    """Level, q = w = 0, no accelerometer bias yet at the reset: u̇ = f_u, ẇ = f_w + g."""
+    for a_u, a_w in [(0.0, -G), (0.5, -G), (0.0, -G + 0.2)]:
+        n = auvpf.Navigator("ocean-nav", set=INERTIAL)
+        assert n.prediction == "inertial"
+        n.reset(2.0, 11.0, 0.0, 1.5, 0.0, 0.0)
+        n.specific_force(a_u, a_w)
+        n.step(300.0, 0.0)
+        tel = n.telemetry
+        assert tel["u_nav"] == pytest.approx(1.5 + 1e-3 * a_u, abs=1e-12), (a_u, a_w)
+        assert tel["w_nav"] == pytest.approx(1e-3 * (a_w + G), abs=1e-12), (a_u, a_w)
+
+
+def bits(tel):
+    return [struct.pack("<d", v) for v in tel.values()]
+
+
+def test_with_the_models_prediction_the_specific_force_changes_nothing(dive):
+    states, f_u, f_q = dive
+    fed, plain = (auvpf.Navigator("ocean-nav", set=ACCELEROMETERS) for _ in range(2))
+    assert fed.prediction == plain.prediction == "model"
+    for n in (fed, plain):
+        n.reset(*states[0])
+    specific = accelerometers(states)
+    for k in range(1, 1000):
+        for n in (fed, plain):
+            if k % 20 == 0:
+                n.update("theta", states[k, 2])
+            if k % 100 == 0:
+                n.update("z", states[k, 1])
+        assert fed.estimate() == plain.estimate(), k
+        fed.specific_force(*specific[k])
+        for n in (fed, plain):
+            n.step(f_u[k], f_q[k])
+        assert bits(fed.telemetry) == bits(plain.telemetry), k
+
+
+def test_the_specific_force_refusals_name_their_key():
+    n = auvpf.Navigator("ocean-nav", set=INERTIAL)
+    with pytest.raises(auvpf.ScenarioError) as info:
+        n.specific_force(0.0, -G)
+    assert info.value.key == "navigator"
+    n.reset(2.0, 11.0, 0.0, 1.5, 0.0, 0.0)
+    # An inertial step with no specific force since the reset: refused, naming what is
+    # missing and how to give it, and the navigator is still at its reset state.
+    before = bits(n.telemetry)
+    with pytest.raises(auvpf.ScenarioError) as info:
+        n.step(300.0, 0.0)
+    assert info.value.key == "specific_force"
+    assert "Navigator.specific_force(f_u, f_w)" in str(info.value), str(info.value)
+    assert "navigation.prediction" in str(info.value)
+    for args, key in [((math.nan, -G), "f_u"), ((math.inf, -G), "f_u"),
+                      ((0.0, math.nan), "f_w"), ((0.0, -math.inf), "f_w")]:
+        with pytest.raises(auvpf.ScenarioError) as info:
+            n.specific_force(*args)
+        assert info.value.key == key, args
+    # Refused readings are no sample: the step is still refused.
+    with pytest.raises(auvpf.ScenarioError) as info:
+        n.step(300.0, 0.0)
+    assert info.value.key == "specific_force"
+    assert bits(n.telemetry) == before
+    n.specific_force(0.0, -G)
+    n.step(300.0, 0.0)
+    # A reset forgets it.
+    n.reset(2.0, 11.0, 0.0, 1.5, 0.0, 0.0)
+    with pytest.raises(auvpf.ScenarioError) as info:
+        n.step(300.0, 0.0)
+    assert info.value.key == "specific_force"
+    assert repr(n).endswith("prediction='inertial')"), repr(n)
+
+
+def test_a_controller_steps_its_inertial_navigator_with_the_specific_force(dive):
+    states, _, _ = dive
+    specific = accelerometers(states)
+    a, b = (auvpf.Controller("ocean-nav", set=INERTIAL) for _ in range(2))
+    na, nb = a.navigator, auvpf.Navigator("ocean-nav", set=INERTIAL)
+    assert na.prediction == "inertial"
+    with pytest.raises(auvpf.ScenarioError) as info:
+        a.step_navigated(specific_force=(0.0, -G))
+    assert info.value.key == "navigator"
+    for n in (na, nb):
+        n.reset(*states[0])
+    # Without any specific force: refused before the controller steps (b, stepped by
+    # hand below, stays in step with a).
+    with pytest.raises(auvpf.ScenarioError) as info:
+        a.step_navigated()
+    assert info.value.key == "specific_force"
+    assert "step_navigated(specific_force=(f_u, f_w))" in str(info.value), str(info.value)
+    with pytest.raises(auvpf.ScenarioError) as info:
+        a.step_navigated(specific_force=(math.nan, -G))
+    assert info.value.key == "f_u"
+    for k in range(1, 500):
+        for n in (na, nb):
+            if k % 20 == 0:
+                n.update("theta", states[k, 2])
+            if k % 100 == 0:
+                n.update("z", states[k, 1])
+        # At 50 Hz: between readings the navigator holds the last one.
+        given = tuple(specific[k]) if k % ACC_EVERY == 1 else None
+        by_itself = a.step_navigated(specific_force=given)
+        by_hand = b.step(*nb.estimate())
+        if given is not None:
+            nb.specific_force(*given)
+        nb.step(*by_hand)
+        assert by_itself == by_hand, k
+        assert bits(na.telemetry) == bits(nb.telemetry), k
+    # The model's prediction takes one too, and ignores it.
+    c, d = (auvpf.Controller("ocean-nav", set=ACCELEROMETERS) for _ in range(2))
+    for n in (c.navigator, d.navigator):
+        n.reset(*states[0])
+    for k in range(1, 200):
+        assert c.step_navigated(specific_force=tuple(specific[k])) == d.step_navigated(), k
+    assert bits(c.navigator.telemetry) == bits(d.navigator.telemetry)
 
 
 def test_refusals_name_the_key():

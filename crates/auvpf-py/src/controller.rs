@@ -17,7 +17,7 @@
 
 pub use crate::command::{PyCommand, PyCommand3d};
 use crate::errors::from_scenario;
-use crate::navigator::{of_scenario, PyNavigator};
+use crate::navigator::PyNavigator;
 use crate::scenario::PyScenario;
 use crate::supervisor::PySupervisor;
 use auvpf_core::controller::{Command, Controller, Measurement, Telemetry};
@@ -195,8 +195,8 @@ impl PyController {
             // `truth` is the simulator's floor: no navigator to own.
             NavigationKind::None | NavigationKind::Truth => None,
             NavigationKind::Ekf => {
-                let nav = of_scenario(&s.inner).map_err(|e| from_scenario(py, &e))?;
-                Some(Py::new(py, PyNavigator { inner: nav })?)
+                let nav = PyNavigator::of_scenario(&s.inner).map_err(|e| from_scenario(py, &e))?;
+                Some(Py::new(py, nav)?)
             }
         };
         let supervisor = match s.inner.supervisor {
@@ -313,7 +313,22 @@ impl PyController {
     /// sample. The same as calling those three by hand. Raises ``ScenarioError`` (key
     /// ``"navigation.kind"``) without a navigator, and :class:`MeasurementError` when the
     /// controller refuses the estimate (the navigator is then not stepped).
-    fn step_navigated(&mut self, py: Python<'_>) -> PyResult<(f64, f64)> {
+    ///
+    /// ``specific_force``: the accelerometers' reading ``(f_u, f_w)`` of this sample,
+    /// m/s² in body axes (``(0, -g)`` at rest and level), given to
+    /// ``navigator.specific_force`` before anything else: what the inertial prediction
+    /// (``navigation.prediction = "inertial"``) runs on. ``None`` (the default) gives
+    /// none: the navigator keeps the last one it had, and an inertial navigator with none
+    /// since its reset raises ``ScenarioError`` (key ``"specific_force"``) before the
+    /// controller is stepped, as does one not reset (key ``"navigator"``) and a NaN or
+    /// infinite reading (key ``"f_u"`` or ``"f_w"``). With the model's prediction a
+    /// reading is accepted and changes nothing.
+    #[pyo3(signature = (*, specific_force=None))]
+    fn step_navigated(
+        &mut self,
+        py: Python<'_>,
+        specific_force: Option<(f64, f64)>,
+    ) -> PyResult<(f64, f64)> {
         let Some(nav) = &self.navigator else {
             let reason =
                 "the scenario has no navigator: set `navigation.kind = \"ekf\"`".to_string();
@@ -326,6 +341,13 @@ impl PyController {
         };
         let nav = nav.clone_ref(py);
         let mut nav = nav.borrow_mut(py);
+        // A 3-D controller has no navigated step: refused before the navigator is fed.
+        self.vertical(py, "step_navigated")?;
+        if let Some((f_u, f_w)) = specific_force {
+            nav.give_specific_force(py, f_u, f_w)?;
+        }
+        // What the navigator's step would refuse, before the controller steps.
+        nav.check_step(py)?;
         let estimate = nav.inner.estimate();
         let c = self
             .vertical(py, "step_navigated")?

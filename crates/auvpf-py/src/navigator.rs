@@ -2,11 +2,15 @@
 //! `[navigation]` (``kind = "ekf"``) and `[sensors]` keys exactly as the simulator
 //! builds it, fed one reading at a time at each sensor's own rate. A
 //! :class:`auvpf.Controller` of such a scenario owns one (``Controller.navigator``) and
-//! ``Controller.step_navigated`` closes the loop through it.
+//! ``Controller.step_navigated`` closes the loop through it. With
+//! ``navigation.prediction = "inertial"`` it also takes the accelerometers' specific
+//! force (``Navigator.specific_force``, or ``step_navigated(specific_force=...)``).
 
 use crate::errors::{from_scenario, scenario_error};
 use crate::scenario::PyScenario;
-use auvpf_core::navigation::{Channel, Entry, NavError, NavSignals, Navigator, Reading};
+use auvpf_core::navigation::{
+    Channel, Entry, NavError, NavSignals, Navigator, Prediction, Reading,
+};
 use auvpf_core::signal::Signals;
 use auvpf_core::state::State;
 use auvpf_sim::navigation::NavigationKind;
@@ -18,10 +22,58 @@ use pyo3::types::PyDict;
 #[pyclass(module = "auvpf", name = "Navigator")]
 pub struct PyNavigator {
     pub(crate) inner: Navigator<Vec<Entry>>,
+    /// `navigation.prediction = "inertial"`: a step needs a specific force first.
+    inertial: bool,
+    /// Whether it has been reset (only [`PyNavigator::reset`] resets the core's).
+    started: bool,
+    /// Whether a specific force was accepted since the last reset (the core holds it
+    /// until the next; its inertial step without one is refused).
+    specific_force_given: bool,
 }
 
+impl PyNavigator {
+    /// The navigator of a validated scenario with `navigation.kind = "ekf"`.
+    pub(crate) fn of_scenario(s: &Scenario) -> Result<Self, ScenarioError> {
+        Ok(Self {
+            inner: of_scenario(s)?,
+            inertial: s.navigation.filter.prediction == Prediction::Inertial,
+            started: false,
+            specific_force_given: false,
+        })
+    }
+
+    /// Gives the core the accelerometers' sample (f_u, f_w), m/s².
+    pub(crate) fn give_specific_force(
+        &mut self,
+        py: Python<'_>,
+        f_u: f64,
+        f_w: f64,
+    ) -> PyResult<()> {
+        self.inner
+            .specific_force(f_u, f_w)
+            .map_err(|e| refused(py, e))?;
+        self.specific_force_given = true;
+        Ok(())
+    }
+
+    /// The core's refusal of the next step that is known before stepping anything: not
+    /// reset yet, or inertial with no specific force since the reset.
+    pub(crate) fn check_step(&self, py: Python<'_>) -> PyResult<()> {
+        if !self.started {
+            return Err(refused(py, NavError::NotStarted));
+        }
+        if self.inertial && !self.specific_force_given {
+            return Err(refused(py, NavError::NonFinite(NO_SPECIFIC_FORCE)));
+        }
+        Ok(())
+    }
+}
+
+/// The core's name of the missing accelerometer sample in its step's refusal.
+const NO_SPECIFIC_FORCE: &str = "specific force";
+
 /// The navigator of a validated scenario with `navigation.kind = "ekf"`.
-pub(crate) fn of_scenario(s: &Scenario) -> Result<Navigator<Vec<Entry>>, ScenarioError> {
+fn of_scenario(s: &Scenario) -> Result<Navigator<Vec<Entry>>, ScenarioError> {
     if s.navigation.kind != NavigationKind::Ekf {
         return Err(ScenarioError::invalid(
             "navigation.kind",
@@ -41,6 +93,19 @@ pub(crate) fn of_scenario(s: &Scenario) -> Result<Navigator<Vec<Entry>>, Scenari
 /// A refusal of the core as a `ScenarioError` naming what was refused.
 pub(crate) fn refused(py: Python<'_>, e: NavError) -> PyErr {
     let key = match e {
+        NavError::NonFinite(NO_SPECIFIC_FORCE) => {
+            let reason = "the inertial prediction (navigation.prediction = \"inertial\") has \
+                          had no specific force since the reset: call \
+                          Navigator.specific_force(f_u, f_w) before step (or pass \
+                          Controller.step_navigated(specific_force=(f_u, f_w)))";
+            let key = "specific_force";
+            return scenario_error(
+                py,
+                format!("{key}: {reason}"),
+                Some(key.into()),
+                reason.into(),
+            );
+        }
         NavError::NonFinite(name) => name,
         NavError::TooOld { .. } => "age",
         NavError::Duplicate(_) => "channel",
@@ -65,8 +130,7 @@ impl PyNavigator {
         set: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let s = PyScenario::from_arg(py, scenario, set, 1)?;
-        let inner = of_scenario(&s.inner).map_err(|e| from_scenario(py, &e))?;
-        Ok(Self { inner })
+        Self::of_scenario(&s.inner).map_err(|e| from_scenario(py, &e))
     }
 
     /// Starts (again) from the state (x, z in m, θ in rad, u, w in m/s, q in rad/s),
@@ -86,7 +150,10 @@ impl PyNavigator {
     ) -> PyResult<()> {
         self.inner
             .reset(&State::from_values([x, z, theta, u, w, q]))
-            .map_err(|e| refused(py, e))
+            .map_err(|e| refused(py, e))?;
+        self.started = true;
+        self.specific_force_given = false;
+        Ok(())
     }
 
     /// A reading of ``channel`` (``"x"``, ``"z"``, ``"theta"``, ``"u"``, ``"w"``,
@@ -122,10 +189,38 @@ impl PyNavigator {
         (v[0], v[1], v[2], v[3], v[4], v[5])
     }
 
+    /// The accelerometers' latest sample, the specific force ``(f_u, f_w)`` in body
+    /// axes, m/s² (x forward, z down: ``(0, -g)`` ≈ ``(0, -9.81)`` at rest and level;
+    /// the acceleration relative to inertial space minus gravity), for the inertial
+    /// prediction (``navigation.prediction = "inertial"``, SPEC §15). Call it each
+    /// sample a new accelerometer reading arrived, before :meth:`step`: the prediction
+    /// holds the latest sample until the next, and an inertial :meth:`step` with none
+    /// since the :meth:`reset` raises ``ScenarioError`` (key ``"specific_force"``).
+    /// With the model's prediction (the default) it is accepted and changes nothing.
+    /// Raises ``ScenarioError`` before :meth:`reset` (key ``"navigator"``) and for a NaN
+    /// or infinite value (key ``"f_u"`` or ``"f_w"``); a refusal changes nothing.
+    fn specific_force(&mut self, py: Python<'_>, f_u: f64, f_w: f64) -> PyResult<()> {
+        self.give_specific_force(py, f_u, f_w)
+    }
+
     /// Advances to the next sample with the inputs (F_u in N, F_q in N·m) applied until
-    /// then. A refused step leaves the navigator as it was.
+    /// then. A refused step leaves the navigator as it was; with the inertial prediction
+    /// a step with no :meth:`specific_force` since the reset is refused (key
+    /// ``"specific_force"``).
     fn step(&mut self, py: Python<'_>, f_u: f64, f_q: f64) -> PyResult<()> {
         self.inner.step(f_u, f_q).map_err(|e| refused(py, e))
+    }
+
+    /// What drives the prediction of u and w (``navigation.prediction``): ``"model"``
+    /// (the nominal model with the applied inputs) or ``"inertial"`` (the
+    /// accelerometers: give :meth:`specific_force` each sample).
+    #[getter]
+    fn prediction(&self) -> &'static str {
+        if self.inertial {
+            "inertial"
+        } else {
+            "model"
+        }
     }
 
     /// The signals as of the last call, named as a run's trajectory columns: ``x_nav``
@@ -177,9 +272,10 @@ impl PyNavigator {
 
     fn __repr__(&self) -> String {
         format!(
-            "Navigator(sample_time={:?}, max_age={})",
+            "Navigator(sample_time={:?}, max_age={}, prediction='{}')",
             self.inner.sample_time(),
-            self.inner.max_age()
+            self.inner.max_age(),
+            self.prediction()
         )
     }
 }
