@@ -68,6 +68,8 @@ cargo test --workspace "${FEATURES[@]}" 2>&1 | tee "$TEST_LOG"
 while IFS= read -r line; do
   SKIPPED+=("test ${line#SKIPPED: }")
 done < <(grep -a '^SKIPPED: ' "$TEST_LOG" || true)
+# The core alone has no feature on (`inertial` came from auvpf-sim above): it refuses `navigation.prediction = "inertial"` by name.
+AUVPF_EXPECT_INERTIAL=0 cargo test -p auvpf-core --test inertial_feature
 
 TARGET_DIR=$(cargo metadata --format-version 1 --no-deps --offline \
   | python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
