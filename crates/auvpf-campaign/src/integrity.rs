@@ -760,9 +760,14 @@ impl DirWriter {
 
     /// Renames `from` (inside the directory) to `name` and records it.
     /// The files written before it are settled first (synced and renamed, with the
-    /// `"writing"` manifest: nothing is renamed before that is on the disk).
+    /// `"writing"` manifest: nothing is renamed before that is on the disk), and `from`'s
+    /// own data is synced before its rename, as a staged file's is: the manifest's hash of
+    /// it must not outlive its contents in a machine crash.
     pub fn rename_into_place(&mut self, from: &Path, name: &str) -> Result<(), OutputError> {
         self.settle(None)?;
+        fs::File::open(from)
+            .and_then(|f| f.sync_all())
+            .map_err(io_err(from))?;
         let to = self.dir.join(name);
         fs::rename(from, &to).map_err(io_err(&to))?;
         kill_point(&format!("renamed:{name}"));
