@@ -4,7 +4,7 @@
 //! family with perturbed plants, gains, paths and initial states, and on out-of-scope
 //! scenarios, which fall back to the scalar loop.
 
-use auvpf_sim::batch::{check_lanes, lock_step, scope, simulate_batch};
+use auvpf_sim::batch::{check_lanes, lock_step, lock_step_baseline, scope, simulate_batch};
 use auvpf_sim::recorder::NullSink;
 use auvpf_sim::rng::Rng;
 use auvpf_sim::{builtin, three_d, Scenario};
@@ -124,6 +124,38 @@ fn case1_and_case2_in_lanes_equal_scalar_runs_bit_for_bit() {
                 .map(fingerprint)
                 .collect();
             assert_eq!(got, expected, "{case}, {lanes} lanes");
+        }
+    }
+}
+
+/// The baseline compilation (SSE2 on x86-64, what a CPU without AVX2 runs; the AVX2 one
+/// is what the other tests exercise on this machine): 8 perturbed `uncertain` runs and 4
+/// Case 2 runs across the 75-s switch, on 2, 4 and 8 lanes, every outcome the scalar one.
+#[test]
+fn the_baseline_instruction_set_equals_scalar_runs_bit_for_bit() {
+    let mut rng = Rng::seed(77);
+    let uncertain: Vec<Scenario> = (0..8).map(|_| perturbed(&mut rng, 30.0)).collect();
+    let case2: Vec<Scenario> = (0..4)
+        .map(|i| {
+            let set = vec![
+                "duration=80".to_string(),
+                format!("disturbance.seed={}", 11 + i),
+                format!("plant.scale.m33={}", 0.8 + 0.1 * i as f64),
+            ];
+            load("case2", &set)
+        })
+        .collect();
+    for runs in [&uncertain, &case2] {
+        let expected: Vec<String> = runs.iter().map(scalar).collect();
+        for lanes in [2, 4, 8] {
+            for (chunk, want) in runs.chunks(lanes).zip(expected.chunks(lanes)) {
+                let refs: Vec<&Scenario> = chunk.iter().collect();
+                let got: Vec<String> = lock_step_baseline(&refs, lanes)
+                    .into_iter()
+                    .map(|o| fingerprint(&Ok(o.expect("in scope, all in lanes"))))
+                    .collect();
+                assert_eq!(got, want, "{} lanes", lanes);
+            }
         }
     }
 }

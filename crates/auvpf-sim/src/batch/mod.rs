@@ -203,6 +203,26 @@ pub fn simulate_batch(scenarios: &[&Scenario], lanes: usize) -> Vec<Result<RunOu
 /// loop must re-run (a non-finite value, a hull near the surface). [`simulate_batch`]
 /// runs those with the scalar loop.
 pub fn lock_step(runs: &[&Scenario], lanes: usize) -> Vec<Option<RunOutcome>> {
+    lock_step_on(runs, lanes, Isa::Detected)
+}
+
+/// [`lock_step`] compiled for the target's baseline instruction set (SSE2 on x86-64)
+/// whatever this CPU has: the loop a CPU without AVX2 runs, so that a test on an AVX2
+/// machine covers it too.
+pub fn lock_step_baseline(runs: &[&Scenario], lanes: usize) -> Vec<Option<RunOutcome>> {
+    lock_step_on(runs, lanes, Isa::Baseline)
+}
+
+/// Which compilation of the lock-step loop runs.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Isa {
+    /// AVX2 when the CPU has it (x86-64), else the baseline.
+    Detected,
+    /// The target's baseline (SSE2 on x86-64).
+    Baseline,
+}
+
+fn lock_step_on(runs: &[&Scenario], lanes: usize, isa: Isa) -> Vec<Option<RunOutcome>> {
     let Some(first) = runs.first() else {
         return Vec::new();
     };
@@ -217,10 +237,10 @@ pub fn lock_step(runs: &[&Scenario], lanes: usize) -> Vec<Option<RunOutcome>> {
         return runs.iter().map(|_| None).collect();
     }
     match lanes {
-        1 => run_lanes::<1>(runs),
-        2 => run_lanes::<2>(runs),
-        3 | 4 => run_lanes::<4>(runs),
-        _ => run_lanes::<8>(runs),
+        1 => run_lanes::<1>(runs, isa),
+        2 => run_lanes::<2>(runs, isa),
+        3 | 4 => run_lanes::<4>(runs, isa),
+        _ => run_lanes::<8>(runs, isa),
     }
 }
 
@@ -418,7 +438,7 @@ fn fhan<const L: usize>(x1: Lanes<L>, x2: Lanes<L>, r: Lanes<L>, h: Lanes<L>) ->
 
 /// Runs `runs` (1 ≤ len ≤ L, in scope, equal T and length) in lock-step; None for a lane
 /// the scalar loop must re-run. Missing lanes repeat the first run and are dropped.
-fn run_lanes<const L: usize>(runs: &[&Scenario]) -> Vec<Option<RunOutcome>> {
+fn run_lanes<const L: usize>(runs: &[&Scenario], isa: Isa) -> Vec<Option<RunOutcome>> {
     let s: [&Scenario; L] = core::array::from_fn(|i| *runs.get(i).unwrap_or(&runs[0]));
     let Some(tru) = s
         .iter()
@@ -498,7 +518,7 @@ fn run_lanes<const L: usize>(runs: &[&Scenario]) -> Vec<Option<RunOutcome>> {
     let mut scalar = [false; L];
     let (dt, n) = (s[0].sample_time, s[0].steps());
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
+    if isa == Isa::Detected && std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2, checked on the line above. (Calling a
         // `target_feature` function needs `unsafe`; the brief of issue 31 item 3 asks
         // for runtime-detected AVX2.)
@@ -510,7 +530,10 @@ fn run_lanes<const L: usize>(runs: &[&Scenario]) -> Vec<Option<RunOutcome>> {
         step_all(&p, dt, n, &mut ds, &s, &mut metrics, reach, &mut scalar);
     }
     #[cfg(not(target_arch = "x86_64"))]
-    step_all(&p, dt, n, &mut ds, &s, &mut metrics, reach, &mut scalar);
+    {
+        let _ = isa; // one compilation only
+        step_all(&p, dt, n, &mut ds, &s, &mut metrics, reach, &mut scalar);
+    }
     (0..runs.len())
         .map(|i| {
             (!scalar[i]).then(|| RunOutcome {
