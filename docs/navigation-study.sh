@@ -6,7 +6,7 @@
 # (SPEC §14: orbital velocities, pressure depth cell, free surface) and the SPEC §11 sea
 # it replaced (`ocean.waves.kinematics = false`, a geometric depth cell, no surface);
 # then the other controllers and the REMUS 100 at sea. Writes docs/study-navigation.md.
-# Usage: docs/navigation-study.sh (from the repository root; 12 minutes on 2 cores, measured 2026-12-25).
+# Usage: docs/navigation-study.sh (from the repository root; 13 minutes on 2 cores, measured 2026-12-25).
 # NAV_STUDY_RUNS=8 cuts the seeds for a quick look; the README's numbers are the
 # default's (40); NAV_STUDY_NEES=N the seeds of the consistency table (8). Re-run it after
 # the sea model or the filter changes.
@@ -89,6 +89,11 @@ sweep ocean-nav "${c1[@]}" "${seeds[@]}" --set navigation.waves.low_frequency=fa
 # The start: ocean-nav begins 3.5 m below the path's point (z_e = 3.5 m) while the filter's
 # wave states have yet to converge; the same runs begun on the path.
 sweep ocean-nav "${c1[@]}" "${seeds[@]}" --set initial.z=7.5 --out "$out/now-on-path"
+# The disturbance random walks halved (tuned when they had to absorb the orbital flow):
+# fewer seas surface, more are lost below the surface.
+walks=(--set navigation.process.d_u=0.1 --set navigation.process.d_w=0.1 --set navigation.process.d_q=0.05)
+sweep ocean-nav "${c1[@]}" "${seeds[@]}" "${walks[@]}" --out "$out/now-walks"
+sweep ocean-nav "${c1[@]}" "${seeds[@]}" "${walks[@]}" --set initial.z=7.5 --out "$out/now-walks-on-path"
 sweep ocean-nav --controllers pid-depth "${seeds[@]}" --out "$out/now-pid"
 sweep ocean --controllers pid-depth "${seeds[@]}" --set sensors.preset=ideal --out "$out/now-pid-ideal"
 sweep ocean-nav --controllers pid-depth "${seeds[@]}" --set navigation.kind=truth --set navigation.prediction=model --out "$out/now-pid-truth"
@@ -203,6 +208,8 @@ for run, name in [("now-ekf", "defaults (`ocean-nav`: the wave states on)"),
                   ("now-no-lag", "the wave states, no output stage (`output_tau.<θ, u, w, q> = 0`)"),
                   ("now-total", "the wave states, the total motion to the controller (`waves.low_frequency = false`)"),
                   ("now-on-path", "defaults, the run begun on the path (`initial.z = 7.5`: z_e = 0 at t = 0, not 3.5 m)"),
+                  ("now-walks", "the disturbance walks halved (`process.d_u = d_w = 0.1`, `d_q = 0.05`)"),
+                  ("now-walks-on-path", "the walks halved, begun on the path"),
                   ("now-pid", "pid-depth, typical sensors + EKF"),
                   ("now-pid-ideal", "pid-depth, ideal sensors"),
                   ("now-pid-truth", "pid-depth, the exact low-frequency motion (its floor, `kind = \"truth\"`)")]:
