@@ -94,6 +94,21 @@ sweep ocean-nav "${c1[@]}" "${seeds[@]}" --set initial.z=7.5 --out "$out/now-on-
 walks=(--set navigation.process.d_u=0.1 --set navigation.process.d_w=0.1 --set navigation.process.d_q=0.05)
 sweep ocean-nav "${c1[@]}" "${seeds[@]}" "${walks[@]}" --out "$out/now-walks"
 sweep ocean-nav "${c1[@]}" "${seeds[@]}" "${walks[@]}" --set initial.z=7.5 --out "$out/now-walks-on-path"
+# The lumped disturbances' initial uncertainty (`initial.d_u`, `d_w`, `d_q`; defaults 0.5,
+# 0.5, 0.2): at the start both inputs saturate and the force lag is unknown to the model,
+# and a wide prior lets the first readings throw that error into d_* as a force step.
+# On the study's seeds, then on 40 others (held out: not used while choosing the value).
+dinit() { echo --set navigation.initial.d_u="$1" --set navigation.initial.d_w="$1" --set navigation.initial.d_q="$1"; }
+for d in 0.1 0.05 0.02; do
+  sweep ocean-nav "${c1[@]}" "${seeds[@]}" $(dinit $d) --out "$out/now-dinit-$d"
+done
+sweep ocean-nav "${c1[@]}" "${seeds[@]}" "${legacy[@]}" $(dinit 0.05) --out "$out/legacy-dinit-0.05"
+held=(--runs "$runs" --vary ocean.current.seed=seq:1101 --vary ocean.waves.seed=seq:1201
+      --vary sensors.seed=seq:1301 --vary disturbance.seed=seq:1401 --seed 19 -q)
+sweep ocean-nav "${c1[@]}" "${held[@]}" --set navigation.kind=truth --set navigation.prediction=model \
+  --out "$out/held-truth"
+sweep ocean-nav "${c1[@]}" "${held[@]}" --out "$out/held-ekf"
+sweep ocean-nav "${c1[@]}" "${held[@]}" $(dinit 0.05) --out "$out/held-dinit-0.05"
 sweep ocean-nav --controllers pid-depth "${seeds[@]}" --out "$out/now-pid"
 sweep ocean --controllers pid-depth "${seeds[@]}" --set sensors.preset=ideal --out "$out/now-pid-ideal"
 sweep ocean-nav --controllers pid-depth "${seeds[@]}" --set navigation.kind=truth --set navigation.prediction=model --out "$out/now-pid-truth"
@@ -215,6 +230,30 @@ for run, name in [("now-ekf", "defaults (`ocean-nav`: the wave states on)"),
                   ("now-pid-truth", "pid-depth, the exact low-frequency motion (its floor, `kind = \"truth\"`)")]:
     v = col(run)
     print(f"| {name} | {g(statistics.median(v))} | {g(p95(v))} | {sum(x <= 0.2 for x in v)} of {len(v)} | {surfaced(run)} of {len(v)} |")
+print()
+print("**The disturbance states' initial uncertainty** (Controller 1, typical sensors + EKF; "
+      "`navigation.initial.d_u = d_w = d_q` set to one value, each in its state's unit; "
+      "the defaults 0.5, 0.5, 0.2; a run off by more than 1 m or surfaced counts as lost)\n")
+print("| seeds | setting | median (m) | p95 (m) | max (m) | lost | surfaced | median / floor | p95 / floor |")
+print("|---|---|---:|---:|---:|---:|---:|---:|---:|")
+def ratio(a, b):
+    return g(a / b) if math.isfinite(a) else "–"
+for seeds, floor, cases in [
+        ("the study's, sea as it is", "now-truth",
+         [("now-truth", "the floor (`kind = \"truth\"`)"), ("now-ekf", "defaults"),
+          ("now-dinit-0.1", "0.1"), ("now-dinit-0.05", "0.05"), ("now-dinit-0.02", "0.02")]),
+        ("40 others (held out), sea as it is", "held-truth",
+         [("held-truth", "the floor (`kind = \"truth\"`)"), ("held-ekf", "defaults"),
+          ("held-dinit-0.05", "0.05")]),
+        ("the study's, SPEC §11 sea", "legacy-truth",
+         [("legacy-truth", "the floor (`kind = \"truth\"`)"), ("legacy-ekf", "defaults"),
+          ("legacy-dinit-0.05", "0.05")])]:
+    f = col(floor)
+    for run, name in cases:
+        v = col(run)
+        print(f"| {seeds} | {name} | {g(statistics.median(v))} | {g(p95(v))} | {g(v[-1])} | "
+              f"{sum(x > 1 for x in v)} of {len(v)} | {surfaced(run)} of {len(v)} | "
+              f"{ratio(statistics.median(v), statistics.median(f))} | {ratio(p95(v), p95(f))} |")
 print()
 def table(path, title):
     rows = list(csv.DictReader(open(path)))
