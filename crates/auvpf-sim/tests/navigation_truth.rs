@@ -246,13 +246,47 @@ fn median(mut v: Vec<f64>) -> f64 {
 /// costs the median more than 19 % fails it.
 #[test]
 fn on_the_spec_14_sea_the_ekf_is_within_one_and_a_half_times_the_floor() {
-    let n = 40;
-    let floor = study("ocean-nav", &["navigation.kind=truth"], n);
-    let ekf = study("ocean-nav", &[], n);
+    let floor = spec_14_floor().to_vec();
+    let ekf = study("ocean-nav", &[], 40);
     let (f, e) = (median(floor.clone()), median(ekf.clone()));
     eprintln!("floor {f} EKF {e} ratio {}", e / f);
     assert!(floor.iter().all(|v| v.is_finite()), "{floor:?}");
     assert!(e <= 1.5 * f, "EKF median {e} m against the floor's {f} m");
+}
+
+/// The floor's runs on SPEC §14's sea over the study's 40 seeds, computed once for the
+/// tests that compare against them.
+fn spec_14_floor() -> &'static [f64] {
+    static FLOOR: std::sync::OnceLock<Vec<f64>> = std::sync::OnceLock::new();
+    FLOOR.get_or_init(|| study("ocean-nav", &["navigation.kind=truth"], 40))
+}
+
+/// The p95 of 40 runs as the navigation study reads it: the 38th smallest.
+fn p95(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[((0.95 * (v.len() - 1) as f64).round() as usize).min(v.len() - 1)]
+}
+
+/// Issue 23 item 4's p95 on SPEC §14's sea: with a narrower prior on the lumped
+/// disturbances (`initial.d_u = d_w = d_q = 0.05`, the study's table "The disturbance
+/// states' initial uncertainty") no sea surfaces and both the median and the p95 of
+/// Controller 1's steady max |z_e| are within 1.5× the floor's (1.17× and 1.07× when
+/// measured: 0.504 and 0.620 m against 0.429 and 0.579 m). With the defaults 8 of these
+/// 40 seas surface, so the p95 is lost. A change that costs the p95 more than 40 % fails.
+#[test]
+fn a_narrower_disturbance_prior_holds_the_p95_on_the_spec_14_sea() {
+    let floor = spec_14_floor().to_vec();
+    let narrow = [
+        "navigation.initial.d_u=0.05",
+        "navigation.initial.d_w=0.05",
+        "navigation.initial.d_q=0.05",
+    ];
+    let ekf = study("ocean-nav", &narrow, 40);
+    let (f, e) = (p95(floor.clone()), p95(ekf.clone()));
+    eprintln!("p95: floor {f} EKF {e} ratio {}", e / f);
+    assert!(ekf.iter().all(|v| v.is_finite()), "a run was lost: {ekf:?}");
+    assert!(e <= 1.5 * f, "EKF p95 {e} m against the floor's {f} m");
+    assert!(median(ekf.clone()) <= 1.5 * median(floor.clone()));
 }
 
 /// The SPEC §11 sea over the study's 40 seeds: the EKF's median is within issue 23's
