@@ -95,6 +95,16 @@ def accelerometers(states, seed=3):
     return f + ACC_SD * np.random.default_rng(seed).standard_normal(f.shape)
 
 
+def read_pitch_and_depth(navigators, states, k):
+    """Sample ``k``'s exact pitch (50 Hz) and depth (10 Hz) readings, to every one of
+    ``navigators`` alike."""
+    for n in navigators:
+        if k % 20 == 0:
+            n.update("theta", states[k, 2])
+        if k % 100 == 0:
+            n.update("z", states[k, 1])
+
+
 @pytest.fixture(scope="module")
 def dive():
     return truth()
@@ -166,11 +176,7 @@ def test_with_the_models_prediction_the_specific_force_changes_nothing(dive):
         n.reset(*states[0])
     specific = accelerometers(states)
     for k in range(1, 1000):
-        for n in (fed, plain):
-            if k % 20 == 0:
-                n.update("theta", states[k, 2])
-            if k % 100 == 0:
-                n.update("z", states[k, 1])
+        read_pitch_and_depth((fed, plain), states, k)
         assert fed.estimate() == plain.estimate(), k
         fed.specific_force(*specific[k])
         for n in (fed, plain):
@@ -233,11 +239,7 @@ def test_a_controller_steps_its_inertial_navigator_with_the_specific_force(dive)
         a.step_navigated(specific_force=(math.nan, -G))
     assert info.value.key == "f_u"
     for k in range(1, 500):
-        for n in (na, nb):
-            if k % 20 == 0:
-                n.update("theta", states[k, 2])
-            if k % 100 == 0:
-                n.update("z", states[k, 1])
+        read_pitch_and_depth((na, nb), states, k)
         # At 50 Hz: between readings the navigator holds the last one.
         given = tuple(specific[k]) if k % ACC_EVERY == 1 else None
         by_itself = a.step_navigated(specific_force=given)
