@@ -24,11 +24,6 @@ pub struct PyNavigator {
     pub(crate) inner: Navigator<Vec<Entry>>,
     /// `navigation.prediction = "inertial"`: a step needs a specific force first.
     inertial: bool,
-    /// Whether it has been reset (only [`PyNavigator::reset`] resets the core's).
-    started: bool,
-    /// Whether a specific force was accepted since the last reset (the core holds it
-    /// until the next; its inertial step without one is refused).
-    specific_force_given: bool,
 }
 
 impl PyNavigator {
@@ -37,8 +32,6 @@ impl PyNavigator {
         Ok(Self {
             inner: of_scenario(s)?,
             inertial: s.navigation.filter.prediction == Prediction::Inertial,
-            started: false,
-            specific_force_given: false,
         })
     }
 
@@ -51,21 +44,13 @@ impl PyNavigator {
     ) -> PyResult<()> {
         self.inner
             .specific_force(f_u, f_w)
-            .map_err(|e| refused(py, e))?;
-        self.specific_force_given = true;
-        Ok(())
+            .map_err(|e| refused(py, e))
     }
 
     /// The core's refusal of the next step that is known before stepping anything: not
     /// reset yet, or inertial with no specific force since the reset.
     pub(crate) fn check_step(&self, py: Python<'_>) -> PyResult<()> {
-        if !self.started {
-            return Err(refused(py, NavError::NotStarted));
-        }
-        if self.inertial && !self.specific_force_given {
-            return Err(refused(py, NavError::NonFinite(NO_SPECIFIC_FORCE)));
-        }
-        Ok(())
+        self.inner.ready().map_err(|e| refused(py, e))
     }
 }
 
@@ -150,10 +135,7 @@ impl PyNavigator {
     ) -> PyResult<()> {
         self.inner
             .reset(&State::from_values([x, z, theta, u, w, q]))
-            .map_err(|e| refused(py, e))?;
-        self.started = true;
-        self.specific_force_given = false;
-        Ok(())
+            .map_err(|e| refused(py, e))
     }
 
     /// A reading of ``channel`` (``"x"``, ``"z"``, ``"theta"``, ``"u"``, ``"w"``,

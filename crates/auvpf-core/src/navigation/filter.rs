@@ -382,6 +382,24 @@ impl<H: History> Navigator<H> {
         }
     }
 
+    /// The refusal [`Navigator::step`] makes whatever its inputs: not reset yet
+    /// ([`NavError::NotStarted`]), or the inertial prediction with no
+    /// [`Navigator::specific_force`] since the reset (`NonFinite("specific force")`). A
+    /// caller that steps something else first (a controller) asks here before it does.
+    pub fn ready(&self) -> Result<(), NavError> {
+        if !self.started {
+            return Err(NavError::NotStarted);
+        }
+        #[cfg(feature = "inertial")]
+        {
+            let [a_u, a_w] = self.specific_force;
+            if self.options.inertial.is_some() && !(a_u.is_finite() && a_w.is_finite()) {
+                return Err(NavError::NonFinite("specific force"));
+            }
+        }
+        Ok(())
+    }
+
     /// Advances to the next sample with the inputs (F_u N, F_q N·m) applied until then
     /// (fusing first any reading not yet fused).
     pub fn step(&mut self, f_u: f64, f_q: f64) -> Result<(), NavError> {
@@ -394,13 +412,10 @@ impl<H: History> Navigator<H> {
         if !f_q.is_finite() {
             return Err(NavError::NonFinite("F_q"));
         }
+        self.ready()?;
         #[cfg(feature = "inertial")]
         let input = {
             let [a_u, a_w] = self.specific_force;
-            if self.options.inertial.is_some() && !(a_u.is_finite() && a_w.is_finite()) {
-                // No accelerometer sample since the reset.
-                return Err(NavError::NonFinite("specific force"));
-            }
             [f_u, f_q, a_u, a_w]
         };
         #[cfg(not(feature = "inertial"))]
