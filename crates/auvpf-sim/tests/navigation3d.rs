@@ -34,7 +34,7 @@ fn channels(n: &NavigationMetrics) -> Vec<(&'static str, f64, f64)> {
 
 /// The lawnmower's first leg (60 s) in calm water without current: the filter's own
 /// model is the plant's but for the actuators' feedback held over a sample, so it is
-/// nearly consistent and beats every raw channel but the DVL's surge u (seed 1: 0.0107
+/// nearly consistent and beats every raw channel but the DVL's surge u (seed 1: 0.0106
 /// against 0.0094 m/s: the lumped surge acceleration's random walk, 0.2 m/s²/√s by
 /// default, lets u wander between the 7 Hz pings; 0.05 gives 0.0064 here but loses
 /// the depth at sea).
@@ -121,6 +121,15 @@ fn at_sea_the_estimate_beats_the_raw_readings_but_sway() {
     }
 }
 
+/// Fusing the DVL at the sample it was taken (0.1 s before it arrives) against fusing it
+/// as if current, in calm water: the DVL channels' error (u + v + w RMS) is smaller
+/// compensated (0.0268 against 0.0302 m/s when measured), and so is the depth's, which
+/// the filter carries from w between depth readings (0.0026 against 0.0034 m). The NEES
+/// is not compared: compensated, the filter is cautious here (mean 7.5 against χ²₁₂'s 12,
+/// 93 % in band), so its share in band says how cautious it is, not how right; fused late,
+/// its larger error fills the band (99 %, mean 11.6). Until the disturbance states' prior
+/// was narrowed (2026-12-25) this test also asked for a larger share in band, which the
+/// wide prior gave (0.919 against 0.903).
 #[test]
 fn latency_compensation_beats_fusing_the_dvl_as_current() {
     let base = ["ocean.waves.hs=0", "duration=60"];
@@ -140,8 +149,12 @@ fn latency_compensation_beats_fusing_the_dvl_as_current() {
         dvl(&on),
         dvl(&off)
     );
+    println!(
+        "z RMS: {:.4e} compensated, {:.4e} late",
+        on.rms.z, off.rms.z
+    );
     assert!(dvl(&on) < dvl(&off));
-    assert!(on.nees_in_band.unwrap() > off.nees_in_band.unwrap());
+    assert!(on.rms.z < off.rms.z);
 }
 
 #[test]

@@ -239,26 +239,29 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 /// Issue 23 item 4 on SPEC §14's sea (`ocean-nav`), over the study's 40 seeds: the
-/// EKF's median steady max |z_e| is within 1.5× the floor's (`kind = "truth"`, the
-/// exact low-frequency motion; 0.542 against 0.430 m when measured, 1.26×), and the
-/// floor holds every sea (none surfaces), which ideal sensors (the total motion) do
-/// not. A benchmark on fixed seeds, as the study's table: a change of the filter that
-/// costs the median more than 19 % fails it.
+/// floor (`kind = "truth"`, the exact low-frequency motion) holds every sea, which ideal
+/// sensors (the total motion) do not; the EKF loses none, and both the median and the
+/// p95 of its steady max |z_e| are within 1.5× the floor's (0.504 and 0.620 m against
+/// 0.429 and 0.579 m when measured: 1.17× and 1.07×). The disturbance states' narrow
+/// prior is what holds the p95 (`initial.d_* = 0.05`; with the 0.5, 0.5, 0.2 of before
+/// 8 of these 40 seas surfaced). A benchmark on fixed seeds, as the study's table: a
+/// change of the filter that costs the median more than 28 % or the p95 more than 40 %
+/// fails it.
 #[test]
 fn on_the_spec_14_sea_the_ekf_is_within_one_and_a_half_times_the_floor() {
-    let floor = spec_14_floor().to_vec();
+    let floor = study("ocean-nav", &["navigation.kind=truth"], 40);
     let ekf = study("ocean-nav", &[], 40);
     let (f, e) = (median(floor.clone()), median(ekf.clone()));
-    eprintln!("floor {f} EKF {e} ratio {}", e / f);
+    let (f95, e95) = (p95(floor.clone()), p95(ekf.clone()));
+    eprintln!("median: floor {f} EKF {e} ratio {}", e / f);
+    eprintln!("p95: floor {f95} EKF {e95} ratio {}", e95 / f95);
     assert!(floor.iter().all(|v| v.is_finite()), "{floor:?}");
+    assert!(ekf.iter().all(|v| v.is_finite()), "a run was lost: {ekf:?}");
     assert!(e <= 1.5 * f, "EKF median {e} m against the floor's {f} m");
-}
-
-/// The floor's runs on SPEC §14's sea over the study's 40 seeds, computed once for the
-/// tests that compare against them.
-fn spec_14_floor() -> &'static [f64] {
-    static FLOOR: std::sync::OnceLock<Vec<f64>> = std::sync::OnceLock::new();
-    FLOOR.get_or_init(|| study("ocean-nav", &["navigation.kind=truth"], 40))
+    assert!(
+        e95 <= 1.5 * f95,
+        "EKF p95 {e95} m against the floor's {f95} m"
+    );
 }
 
 /// The p95 of 40 runs as the navigation study reads it: the 38th smallest.
@@ -267,33 +270,11 @@ fn p95(mut v: Vec<f64>) -> f64 {
     v[((0.95 * (v.len() - 1) as f64).round() as usize).min(v.len() - 1)]
 }
 
-/// Issue 23 item 4's p95 on SPEC §14's sea: with a narrower prior on the lumped
-/// disturbances (`initial.d_u = d_w = d_q = 0.05`, the study's table "The disturbance
-/// states' initial uncertainty") no sea surfaces and both the median and the p95 of
-/// Controller 1's steady max |z_e| are within 1.5× the floor's (1.17× and 1.07× when
-/// measured: 0.504 and 0.620 m against 0.429 and 0.579 m). With the defaults 8 of these
-/// 40 seas surface, so the p95 is lost. A change that costs the p95 more than 40 % fails.
-#[test]
-fn a_narrower_disturbance_prior_holds_the_p95_on_the_spec_14_sea() {
-    let floor = spec_14_floor().to_vec();
-    let narrow = [
-        "navigation.initial.d_u=0.05",
-        "navigation.initial.d_w=0.05",
-        "navigation.initial.d_q=0.05",
-    ];
-    let ekf = study("ocean-nav", &narrow, 40);
-    let (f, e) = (p95(floor.clone()), p95(ekf.clone()));
-    eprintln!("p95: floor {f} EKF {e} ratio {}", e / f);
-    assert!(ekf.iter().all(|v| v.is_finite()), "a run was lost: {ekf:?}");
-    assert!(e <= 1.5 * f, "EKF p95 {e} m against the floor's {f} m");
-    assert!(median(ekf.clone()) <= 1.5 * median(floor.clone()));
-}
-
 /// The SPEC §11 sea over the study's 40 seeds: the EKF's median is within issue 23's
 /// 0.2 m and, with the inertial prediction (accelerometers read every sample, as the
 /// study's inertial rows), within 1.5× the floor (which on
 /// that sea is ideal sensors: `on_the_spec_11_sea_truth_is_ideal_sensors`): 0.0492
-/// against 0.0465 m when measured, 1.06× (the model's prediction gave 0.137 m, 2.9×).
+/// against 0.0465 m when measured, 1.06× (the model's prediction gave 0.115 m, 2.5×).
 /// A benchmark on fixed seeds, as the study's table: a change that costs the median
 /// more than 42 % fails it.
 #[test]

@@ -241,7 +241,7 @@ fn bad_wave_keys_are_named() {
 /// the regime the filter's model describes (`pid-depth`, which holds every one of them
 /// without saturating): the filter beats the raw readings on every channel, its NEES
 /// is not overconfident (mean ≤ 6, χ²₆'s) and lies in its χ²₆ 95 % band for ≥ 75 % of
-/// the samples after 10 s (measured: 0.79–1.00, mean NEES 2.5–5.3: the filter is
+/// the samples after 10 s (measured: 0.97–1.00, mean NEES 3.4–5.2: the filter is
 /// cautious, below the band rather than above it), where without the wave states it is
 /// in its band for under 20 % of them with a mean NEES above 10.
 #[test]

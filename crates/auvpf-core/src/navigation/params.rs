@@ -594,9 +594,14 @@ impl FilterParams {
                 u: 0.01,
                 w: 0.01,
                 q: 0.05 * deg,
-                d_u: 0.5,
-                d_w: 0.5,
-                d_q: 0.2,
+                // Narrow on purpose (README, "The disturbance states' initial
+                // uncertainty"): at the start both inputs saturate and the actuators'
+                // lag is not in the model; a wide prior lets the first readings throw
+                // that error into d_* as a force step, and Controller 1 then surfaces on
+                // 8 of 40 `ocean-nav` seas (0.5, 0.5, 0.2 before); with 0.05 none does.
+                d_u: 0.05,
+                d_w: 0.05,
+                d_q: 0.05,
                 b_x: 0.0,
                 b_z: 0.0,
                 b_theta: 0.0,

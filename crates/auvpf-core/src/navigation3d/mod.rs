@@ -352,8 +352,8 @@ impl Navigator3dParams {
 
     /// These parameters with the lumped accelerations (d_u, d_v, d_w, d_p, d_q, d_r)
     /// estimated: random walks of `process` (m/s², rad/s² per √s) from 0 with sd
-    /// `initial` (the vertical filter's defaults are 0.2, 0.2, 0.1 and 0.5, 0.5, 0.2 for
-    /// d_u, d_w, d_q).
+    /// `initial` (the vertical filter's defaults are 0.2, 0.2, 0.1 and 0.05, 0.05, 0.05
+    /// for d_u, d_w, d_q).
     pub fn with_disturbance(mut self, process: [f64; 6], initial: [f64; 6]) -> Self {
         self.process[DISTURBANCE..].copy_from_slice(&process);
         self.initial[DISTURBANCE..].copy_from_slice(&initial);
