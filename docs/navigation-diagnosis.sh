@@ -4,8 +4,9 @@
 # what the controller gets (`*_nav`, the output stage) against the truth, split in
 # frequency bands, beside the filter's own predicted sd; how the held median moves
 # when each channel's output stage is changed; and on the sea as it is (SPEC §14),
-# how the runs that surface lose the path. The navigation study's seeds
-# (docs/navigation-study.sh). Writes docs/navigation-diagnosis.md.
+# the start, and how the runs that the disturbance states' wide prior of before surfaced
+# lost the path. The navigation study's seeds (docs/navigation-study.sh). Writes
+# docs/navigation-diagnosis.md.
 # Usage: docs/navigation-diagnosis.sh (from the repository root; about two minutes once
 # built). NAV_DIAG_RUNS=N the seeds (16).
 set -euo pipefail
@@ -27,6 +28,12 @@ for i in $(seq 1 "$runs"); do
     --out "$out/legacy-truth-$i" >/dev/null 2>&1 || true
   # shellcheck disable=SC2046
   "$auvpf" run ocean-nav $(seeds "$i") --out "$out/now-ekf-$i" >/dev/null 2>&1 || true
+  # The disturbance states' wide prior of before 2026-12-25 (README, "The disturbance
+  # states' initial uncertainty"), whose runs surfaced on some of these seeds.
+  # shellcheck disable=SC2046
+  "$auvpf" run ocean-nav $(seeds "$i") --set navigation.initial.d_u=0.5 \
+    --set navigation.initial.d_w=0.5 --set navigation.initial.d_q=0.2 \
+    --out "$out/now-wide-$i" >/dev/null 2>&1 || true
   # shellcheck disable=SC2046
   "$auvpf" run ocean-nav $(seeds "$i") --set navigation.kind=truth \
     --out "$out/now-truth-$i" >/dev/null 2>&1 || true
@@ -120,11 +127,12 @@ for name, label in [("truth", "the floor (`kind = \"truth\"`)"), ("defaults", "E
     m, lost, mh, n = sweep(name)
     print(f"| {label} | {g(m)} | {lost} of {n} | {g(mh)} |")
 print()
-print(f"**The sea as it is (SPEC §14): the runs that surface**, seeds 1–{runs}: the pitch "
-      "torque's share of 0–10 s at its limit and the largest |θ| in 0–3 s, EKF against the "
-      "floor on the same seed\n")
-print("| seed | EKF | floor | F_q at its limit 0–10 s (EKF / floor) | max \\|θ\\| 0–3 s, rad (EKF / floor) |")
-print("|---:|---|---|---:|---:|")
+print(f"**The sea as it is (SPEC §14): the start**, seeds 1–{runs}: the pitch "
+      "torque's share of 0–10 s at its limit and the largest |θ| in 0–3 s, the EKF (the "
+      "defaults), the EKF with the wide disturbance prior of before (`initial.d_u, d_w, "
+      "d_q = 0.5, 0.5, 0.2`) and the floor on the same seed\n")
+print("| seed | EKF | EKF, wide prior | floor | F_q at its limit 0–10 s (EKF / wide / floor) | max \\|θ\\| 0–3 s, rad (EKF / wide / floor) |")
+print("|---:|---|---|---|---:|---:|")
 def early(run):
     r = load(run)
     first = [x for x in r if float(x["t"]) < 10]
@@ -132,7 +140,7 @@ def early(run):
     th = max(abs(float(x["theta"])) for x in r if float(x["t"]) < 3)
     return sat, th
 for i in range(1, runs + 1):
-    e, t = status(f"now-ekf-{i}"), status(f"now-truth-{i}")
-    (se, te), (sf, tf) = early(f"now-ekf-{i}"), early(f"now-truth-{i}")
-    print(f"| {i} | {e} | {t} | {se:.0%} / {sf:.0%} | {te:.2f} / {tf:.2f} |")
+    e, w, t = status(f"now-ekf-{i}"), status(f"now-wide-{i}"), status(f"now-truth-{i}")
+    (se, te), (sw, tw), (sf, tf) = early(f"now-ekf-{i}"), early(f"now-wide-{i}"), early(f"now-truth-{i}")
+    print(f"| {i} | {e} | {w} | {t} | {se:.0%} / {sw:.0%} / {sf:.0%} | {te:.2f} / {tw:.2f} / {tf:.2f} |")
 PY

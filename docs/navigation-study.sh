@@ -86,29 +86,33 @@ sweep ocean-nav "${c1[@]}" "${seeds[@]}" --set navigation.output_tau.theta=0 \
   --set navigation.output_tau.q=0 --out "$out/now-no-lag"
 sweep ocean-nav "${c1[@]}" "${seeds[@]}" --set navigation.waves.low_frequency=false \
   --out "$out/now-total"
-# The start: ocean-nav begins 3.5 m below the path's point (z_e = 3.5 m) while the filter's
-# wave states have yet to converge; the same runs begun on the path.
-sweep ocean-nav "${c1[@]}" "${seeds[@]}" --set initial.z=7.5 --out "$out/now-on-path"
-# The disturbance random walks halved (tuned when they had to absorb the orbital flow):
-# fewer seas surface, more are lost below the surface.
-walks=(--set navigation.process.d_u=0.1 --set navigation.process.d_w=0.1 --set navigation.process.d_q=0.05)
-sweep ocean-nav "${c1[@]}" "${seeds[@]}" "${walks[@]}" --out "$out/now-walks"
-sweep ocean-nav "${c1[@]}" "${seeds[@]}" "${walks[@]}" --set initial.z=7.5 --out "$out/now-walks-on-path"
-# The lumped disturbances' initial uncertainty (`initial.d_u`, `d_w`, `d_q`; defaults 0.5,
-# 0.5, 0.2): at the start both inputs saturate and the force lag is unknown to the model,
-# and a wide prior lets the first readings throw that error into d_* as a force step.
-# On the study's seeds, then on 40 others (held out: not used while choosing the value).
-dinit() { echo --set navigation.initial.d_u="$1" --set navigation.initial.d_w="$1" --set navigation.initial.d_q="$1"; }
-for d in 0.1 0.05 0.02; do
-  sweep ocean-nav "${c1[@]}" "${seeds[@]}" $(dinit $d) --out "$out/now-dinit-$d"
+# The lumped disturbances' initial uncertainty (`initial.d_u`, `d_w`, `d_q`; defaults 0.05
+# each, 0.5, 0.5, 0.2 before 2026-12-25: the wide prior): at the start both inputs
+# saturate and the force lag is unknown to the model, and a wide prior lets the first
+# readings throw that error into d_* as a force step. On the study's seeds, then on 40
+# others (held out: not used while choosing the value).
+dinit() { echo --set navigation.initial.d_u="$1" --set navigation.initial.d_w="$1" --set navigation.initial.d_q="$2"; }
+wide=($(dinit 0.5 0.2))
+for d in 0.1 0.02; do
+  sweep ocean-nav "${c1[@]}" "${seeds[@]}" $(dinit $d $d) --out "$out/now-dinit-$d"
 done
-sweep ocean-nav "${c1[@]}" "${seeds[@]}" "${legacy[@]}" $(dinit 0.05) --out "$out/legacy-dinit-0.05"
+sweep ocean-nav "${c1[@]}" "${seeds[@]}" "${wide[@]}" --out "$out/now-wide"
+sweep ocean-nav "${c1[@]}" "${seeds[@]}" "${legacy[@]}" "${wide[@]}" --out "$out/legacy-wide"
 held=(--runs "$runs" --vary ocean.current.seed=seq:1101 --vary ocean.waves.seed=seq:1201
       --vary sensors.seed=seq:1301 --vary disturbance.seed=seq:1401 --seed 19 -q)
 sweep ocean-nav "${c1[@]}" "${held[@]}" --set navigation.kind=truth --set navigation.prediction=model \
   --out "$out/held-truth"
 sweep ocean-nav "${c1[@]}" "${held[@]}" --out "$out/held-ekf"
-sweep ocean-nav "${c1[@]}" "${held[@]}" $(dinit 0.05) --out "$out/held-dinit-0.05"
+sweep ocean-nav "${c1[@]}" "${held[@]}" "${wide[@]}" --out "$out/held-wide"
+# What the wide prior's surfaced seas were made of. The start: ocean-nav begins 3.5 m
+# below the path's point (z_e = 3.5 m) while the filter's wave states have yet to
+# converge; the same runs begun on the path. The disturbance random walks halved (tuned
+# when they had to absorb the orbital flow): fewer seas surface, more are lost below.
+sweep ocean-nav "${c1[@]}" "${seeds[@]}" "${wide[@]}" --set initial.z=7.5 --out "$out/now-wide-on-path"
+walks=(--set navigation.process.d_u=0.1 --set navigation.process.d_w=0.1 --set navigation.process.d_q=0.05)
+sweep ocean-nav "${c1[@]}" "${seeds[@]}" "${wide[@]}" "${walks[@]}" --out "$out/now-wide-walks"
+sweep ocean-nav "${c1[@]}" "${seeds[@]}" "${wide[@]}" "${walks[@]}" --set initial.z=7.5 \
+  --out "$out/now-wide-walks-on-path"
 sweep ocean-nav --controllers pid-depth "${seeds[@]}" --out "$out/now-pid"
 sweep ocean --controllers pid-depth "${seeds[@]}" --set sensors.preset=ideal --out "$out/now-pid-ideal"
 sweep ocean-nav --controllers pid-depth "${seeds[@]}" --set navigation.kind=truth --set navigation.prediction=model --out "$out/now-pid-truth"
@@ -222,9 +226,10 @@ for run, name in [("now-ekf", "defaults (`ocean-nav`: the wave states on)"),
                   ("now-current", "without them, `estimate_current = true`"),
                   ("now-no-lag", "the wave states, no output stage (`output_tau.<θ, u, w, q> = 0`)"),
                   ("now-total", "the wave states, the total motion to the controller (`waves.low_frequency = false`)"),
-                  ("now-on-path", "defaults, the run begun on the path (`initial.z = 7.5`: z_e = 0 at t = 0, not 3.5 m)"),
-                  ("now-walks", "the disturbance walks halved (`process.d_u = d_w = 0.1`, `d_q = 0.05`)"),
-                  ("now-walks-on-path", "the walks halved, begun on the path"),
+                  ("now-wide", "the wide prior of before (`initial.d_u, d_w, d_q = 0.5, 0.5, 0.2`)"),
+                  ("now-wide-on-path", "the wide prior, the run begun on the path (`initial.z = 7.5`: z_e = 0 at t = 0, not 3.5 m)"),
+                  ("now-wide-walks", "the wide prior, the disturbance walks halved (`process.d_u = d_w = 0.1`, `d_q = 0.05`)"),
+                  ("now-wide-walks-on-path", "the wide prior, the walks halved, begun on the path"),
                   ("now-pid", "pid-depth, typical sensors + EKF"),
                   ("now-pid-ideal", "pid-depth, ideal sensors"),
                   ("now-pid-truth", "pid-depth, the exact low-frequency motion (its floor, `kind = \"truth\"`)")]:
@@ -233,21 +238,21 @@ for run, name in [("now-ekf", "defaults (`ocean-nav`: the wave states on)"),
 print()
 print("**The disturbance states' initial uncertainty** (Controller 1, typical sensors + EKF; "
       "`navigation.initial.d_u = d_w = d_q` set to one value, each in its state's unit; "
-      "the defaults 0.5, 0.5, 0.2; a run off by more than 1 m or surfaced counts as lost)\n")
+      "the defaults 0.05, chosen on the study's seeds; before, 0.5, 0.5, 0.2; a run off by more than 1 m or surfaced counts as lost)\n")
 print("| seeds | setting | median (m) | p95 (m) | max (m) | lost | surfaced | median / floor | p95 / floor |")
 print("|---|---|---:|---:|---:|---:|---:|---:|---:|")
 def ratio(a, b):
     return g(a / b) if math.isfinite(a) else "–"
 for seeds, floor, cases in [
         ("the study's, sea as it is", "now-truth",
-         [("now-truth", "the floor (`kind = \"truth\"`)"), ("now-ekf", "defaults"),
-          ("now-dinit-0.1", "0.1"), ("now-dinit-0.05", "0.05"), ("now-dinit-0.02", "0.02")]),
+         [("now-truth", "the floor (`kind = \"truth\"`)"), ("now-wide", "0.5, 0.5, 0.2 (before)"),
+          ("now-dinit-0.1", "0.1"), ("now-ekf", "0.05 (the defaults)"), ("now-dinit-0.02", "0.02")]),
         ("40 others (held out), sea as it is", "held-truth",
-         [("held-truth", "the floor (`kind = \"truth\"`)"), ("held-ekf", "defaults"),
-          ("held-dinit-0.05", "0.05")]),
+         [("held-truth", "the floor (`kind = \"truth\"`)"), ("held-wide", "0.5, 0.5, 0.2 (before)"),
+          ("held-ekf", "0.05 (the defaults)")]),
         ("the study's, SPEC §11 sea", "legacy-truth",
-         [("legacy-truth", "the floor (`kind = \"truth\"`)"), ("legacy-ekf", "defaults"),
-          ("legacy-dinit-0.05", "0.05")])]:
+         [("legacy-truth", "the floor (`kind = \"truth\"`)"), ("legacy-wide", "0.5, 0.5, 0.2 (before)"),
+          ("legacy-ekf", "0.05 (the defaults)")])]:
     f = col(floor)
     for run, name in cases:
         v = col(run)
