@@ -6,7 +6,7 @@
 # (SPEC §14: orbital velocities, pressure depth cell, free surface) and the SPEC §11 sea
 # it replaced (`ocean.waves.kinematics = false`, a geometric depth cell, no surface);
 # then the other controllers and the REMUS 100 at sea. Writes docs/study-navigation.md.
-# Usage: docs/navigation-study.sh (from the repository root; 13 minutes on 2 cores, measured 2026-12-25).
+# Usage: docs/navigation-study.sh (from the repository root; 13–16 minutes on 2 cores, measured 2026-12-25).
 # NAV_STUDY_RUNS=8 cuts the seeds for a quick look; the README's numbers are the
 # default's (40); NAV_STUDY_NEES=N the seeds of the consistency table (8). Re-run it after
 # the sea model or the filter changes.
