@@ -6,9 +6,9 @@
 # (SPEC §14: orbital velocities, pressure depth cell, free surface) and the SPEC §11 sea
 # it replaced (`ocean.waves.kinematics = false`, a geometric depth cell, no surface);
 # then the other controllers and the REMUS 100 at sea. Writes docs/study-navigation.md.
-# Usage: docs/navigation-study.sh (from the repository root; 13–16 minutes on 2 cores, measured 2026-12-25).
+# Usage: docs/navigation-study.sh (from the repository root; 11–16 minutes on 2 cores, measured 2026-12-25).
 # NAV_STUDY_RUNS=8 cuts the seeds for a quick look; the README's numbers are the
-# default's (40); NAV_STUDY_NEES=N the seeds of the consistency table (8). Re-run it after
+# default's (40); NAV_STUDY_NEES=N the seeds of the consistency table (40). Re-run it after
 # the sea model or the filter changes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -118,15 +118,18 @@ sweep ocean --controllers pid-depth "${seeds[@]}" --set sensors.preset=ideal --o
 sweep ocean-nav --controllers pid-depth "${seeds[@]}" --set navigation.kind=truth --set navigation.prediction=model --out "$out/now-pid-truth"
 # The filter's consistency on the sea as it is, seed by seed (the sweeps' seeds): the
 # NEES of Controller 1's and pid-depth's runs, with and without the wave states.
-nees_seeds=${NAV_STUDY_NEES:-8}
+# Two runs at a time (the sweeps use both cores too).
+nees_seeds=${NAV_STUDY_NEES:-40}
 for c in eso-ntd-backstepping pid-depth; do
   for mode in auto off; do
     for i in $(seq 1 "$nees_seeds"); do
       "$auvpf" run ocean-nav --controller "$c" --set navigation.waves.mode=$mode \
         --set ocean.current.seed=$((100 + i)) --set ocean.waves.seed=$((200 + i)) \
         --set sensors.seed=$((300 + i)) --set disturbance.seed=$((400 + i)) \
-        --out "$out/nees-$c-$mode-$i" >/dev/null 2>&1 || true
+        --out "$out/nees-$c-$mode-$i" >/dev/null 2>&1 &
+      if (( i % 2 == 0 )); then wait; fi
     done
+    wait
   done
 done
 all=eso-ntd-backstepping,backstepping,fuzzy-smc,pid-depth
@@ -291,19 +294,22 @@ def nav(c, mode, i):
         return None
     return d["status"], (d["metrics"] or {}).get("navigation")
 print(f"\n**The filter's consistency on the sea as it is, seeds 1–{nees_seeds}** (NEES of the six vehicle states in its χ²₆ 95 % band, share of the samples after 10 s, and its mean; "
-      "channels on which the filter's RMS error is below the raw reading's)\n")
-print("| controller | wave states | in band (min–max) | in band (median) | mean NEES (median) | channels better than raw (min of the seeds) | surfaced |")
-print("|---|---|---:|---:|---:|---:|---:|")
+      "channels on which the filter's RMS error is below the raw reading's; the runs that hold, counted)\n")
+print("| controller | wave states | in band (min–max) | in band (median) | in band ≥ 90 % (SPEC §15) | mean NEES (median) | mean NEES > 6 (overconfident) | channels better than raw (min of the seeds) | surfaced |")
+print("|---|---|---:|---:|---:|---:|---:|---:|---:|")
 for c in ["eso-ntd-backstepping", "pid-depth"]:
     for mode, name in [("auto", "on"), ("off", "off")]:
         got = [nav(c, mode, i) for i in range(1, nees_seeds + 1)]
         ok = [n for s, n in filter(None, got) if n and s == "ok"]
         lost = sum(1 for x in got if x and x[0] != "ok")
         if not ok:
-            print(f"| {c} | {name} | – | – | – | – | {lost} of {nees_seeds} |")
+            print(f"| {c} | {name} | – | – | – | – | – | – | {lost} of {nees_seeds} |")
             continue
         band = sorted(n["nees_in_band"] for n in ok)
         mean = statistics.median(n["nees_mean"] for n in ok)
         better = min(sum(n["filter_rms"][k] < n["raw_rms"][k] for k in n["raw_rms"]) for n in ok)
-        print(f"| {c} | {name} | {band[0]:.1%}–{band[-1]:.1%} | {statistics.median(band):.1%} | {mean:.3g} | {better} of 6 | {lost} of {nees_seeds} |")
+        held = f"of {len(ok)}"
+        over = sum(n["nees_mean"] > 6 for n in ok)
+        print(f"| {c} | {name} | {band[0]:.1%}–{band[-1]:.1%} | {statistics.median(band):.1%} | "
+              f"{sum(b >= 0.9 for b in band)} {held} | {mean:.3g} | {over} {held} | {better} of 6 | {lost} of {nees_seeds} |")
 PY
