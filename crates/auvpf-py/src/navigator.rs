@@ -22,7 +22,8 @@ use pyo3::types::PyDict;
 #[pyclass(module = "auvpf", name = "Navigator")]
 pub struct PyNavigator {
     pub(crate) inner: Navigator<Vec<Entry>>,
-    /// `navigation.prediction = "inertial"`: a step needs a specific force first.
+    /// `navigation.prediction = "inertial"`, for the `prediction` getter (the core refuses
+    /// a step without a specific force: `Navigator::ready`).
     inertial: bool,
 }
 
