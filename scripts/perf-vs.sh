@@ -20,7 +20,8 @@
 #    - a 32-run `uncertain` sweep on 2 threads, tree against OLD (CPU and wall time);
 #    - per scenario kind, ns of CPU time per closed-loop sample of a whole process and
 #      runs/s of a sweep of 16 runs of the scenario as it is on 1 and 2 threads (`uncertain` paper, `remus-tanh`
-#      REMUS 100, `ocean` at sea, `helix-3d` 3-D when the tree has it).
+#      REMUS 100, `ocean` at sea, `helix-3d` 3-D when the tree has it), and for the kinds
+#      with a hand-fused floor (the paper vehicle, REMUS 100) the amortised ratio to it.
 # States the CPU model and the load average before and after. The machine is shared:
 # only ratios measured within one call mean anything, never compare two calls' times.
 set -euo pipefail
@@ -141,9 +142,25 @@ def samples(scenario):
     import tomllib
     sc = tomllib.load(open(f"{out('probe')}/scenario.toml", "rb"))
     return round(sc["duration"] / sc["sample_time"]) + 1, sc["duration"]
+# The kinds with a hand-fused floor (examples/floor.rs): the frame's cost amortised,
+# `simulate 10` against `fused 10` of the same scenario in one binary, paired.
+floors = {"uncertain": ("simulate", "fused"), "remus-tanh": ("simulate-remus", "fused-remus")}
+def floor_ratio(scenario):
+    if scenario not in floors:
+        return "no floor"
+    sim, fused = floors[scenario]
+    a, b = [floor, sim, "10"], [floor, fused, "10"]
+    timed(a), timed(b)
+    r = []
+    for _ in range(pairs):
+        x, y = timed(a)[0], timed(b)[0]
+        r.append(x / y)
+    q = statistics.quantiles(r, n=4)
+    return f"{statistics.median(r):.3f} ({q[0]:.3f}–{q[2]:.3f})"
 print("| scenario kind | scenario | samples | ns per sample (whole process, CPU) | "
-      "runs/s, 16-run sweep, 1 thread | runs/s, 2 threads | 2 threads / 1 |")
-print("|---|---|---:|---:|---:|---:|---:|")
+      "runs/s, 16-run sweep, 1 thread | runs/s, 2 threads | 2 threads / 1 | "
+      "to the floor, amortised (`simulate 10` / `fused 10`) |")
+print("|---|---|---:|---:|---:|---:|---:|---:|")
 for kind, s in kinds:
     n, duration = samples(s)
     same = ["--vary", f"duration=list:{duration}"]  # 16 runs of the scenario as it is
@@ -154,7 +171,7 @@ for kind, s in kinds:
         j2.append(timed(sweep(new_bin, s, 16, 2, "s2", same))[1])
     r1, r2 = 16 / statistics.median(j1), 16 / statistics.median(j2)
     print(f"| {kind} | `{s}` | {n} | {statistics.median(one) / n * 1e9:.0f} | "
-          f"{r1:.1f} | {r2:.1f} | {r2 / r1:.2f} |")
+          f"{r1:.1f} | {r2:.1f} | {r2 / r1:.2f} | {floor_ratio(s)} |")
 print()
 print(f"load average {os.getloadavg()[0]:.2f} at the end")
 PY
