@@ -142,11 +142,11 @@ pub(super) struct Remus<'a, K> {
 }
 
 impl<K: Kind> Remus<'_, K> {
+    /// The rates at `y`, with (sin θ, cos θ) of its θ = y[2] given.
     #[inline]
-    fn derivative(&self, time: &DisturbanceTime, y: &[f64; 8]) -> [f64; 8] {
+    fn derivative(&self, time: &DisturbanceTime, y: &[f64; 8], trig: (f64, f64)) -> [f64; 8] {
         let [_, _, theta, u, w, q, n, delta] = *y;
         let s = auvpf_core::state::BodyState { theta, u, w, q };
-        let trig = sin_cos(theta);
         let a = self.dynamics.accel(&s, trig, n, delta);
         let d = self.disturbance.accel_at(time, &s, trig, self.noise);
         let (xd, zd) = kinematics_with(trig.0, trig.1, u, w);
@@ -175,14 +175,17 @@ impl<K: Kind> Remus<'_, K> {
         let v = s.vehicle.values();
         let y0 = [v[0], v[1], v[2], v[3], v[4], v[5], a.n, a.delta];
         let at = |tt: f64| self.disturbance.at(tt);
-        let rhs = |time: &DisturbanceTime, y: &[f64; 8]| self.derivative(time, y);
-        let k1 = rhs(&at(t), &y0);
+        let rhs = |time: &DisturbanceTime, y: &[f64; 8]| self.derivative(time, y, sin_cos(y[2]));
+        // One sin θ, cos θ at t_k for the first stage and the true uncertainties (issue
+        // 31: the uncertainties evaluated them a second time).
+        let trig = sin_cos(v[2]);
+        let k1 = self.derivative(&at(t), &y0, trig);
         let truth = Accel {
             u: k1[3],
             w: k1[4],
             q: k1[5],
         };
-        let uncertainty = TrueUncertainty::of(&truth, nominal, &s.vehicle, sin_cos(v[2]).0, f);
+        let uncertainty = TrueUncertainty::of(&truth, nominal, &s.vehicle, trig.0, f);
         let h = size.h;
         // One call of the step for every sub-step (see `Paper::integrate_from`).
         let (mut y, mut k) = (y0, k1);
