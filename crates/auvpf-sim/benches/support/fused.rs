@@ -59,82 +59,100 @@ pub fn fhan(x1: f64, x2: f64, r: f64, h: f64) -> f64 {
     -r * (a / d - sign(a)) * fsg(a, d) - r * sign(a)
 }
 
-/// Runs the scenario `s`, which must be `uncertain` with `--set` changes of numbers
-/// only (Controller 1, tanh path, Eq. 35 disturbance, one RK4 step per sample).
-pub fn run(s: &Scenario) -> FusedOutcome {
-    assert_eq!(
-        s.rk4_substeps, 1,
-        "the fused loop does one RK4 step per sample"
-    );
-    let nom: VehicleParams = *s.vehicle.model();
-    let tru: VehicleParams = s.plant.scale.apply(&nom).unwrap();
-    let c = &s.controller;
-    let g = &c.gains;
-    let (u_d, delta, k1, k2, k3, k4) = (g.u_d, g.delta, g.k1, g.k2, g.k3, g.k4);
-    let (w1, w2, w3, w4) = (c.eso.omega1, c.eso.omega2, c.eso.omega3, c.eso.omega4);
-    let (ntd_r, ntd_h) = (c.ntd.r, c.ntd.h);
-    let (lim_u, lim_q) = (s.vehicle.limits().f_u, s.vehicle.limits().f_q);
-    let auvpf_sim::scenario::PathConfig::Tanh(path) = &s.path else {
-        panic!("the fused loop follows the tanh path");
-    };
-    let (pz0, pa, pc, pw) = (path.z0, path.amplitude, path.center, path.width);
-    let dt = s.sample_time;
-    let n = s.steps();
-
-    // Eq. (35) forces (nominal masses) as accelerations of the true plant.
-    let (fu_c, fu_s) = (-0.2 * nom.m11, 0.1 * nom.m22);
-    let (fw_s, fw_c) = (-0.2 * nom.m11, 0.1 * nom.m22);
-    let fq = -0.1 * nom.m33;
-
-    // Plant state.
-    let i = &s.initial;
-    let (mut x, mut z, mut th, mut u, mut w, mut q) = (i.x, i.z, i.theta, i.u, i.w, i.q);
-    // Controller state: ω, ESO auxiliaries p, NTD (q_c, q̇_c).
-    let mut omega = i.omega;
-    let (mut p_u, mut p_w, mut p_q, mut p_v) = (0.0, 0.0, 0.0, 0.0);
-    let (mut q_c, mut q_c_dot) = (0.0, 0.0);
-    // Metrics.
-    let (mut ze_abs, mut ze_sq, mut ze_max) = (0.0, 0.0, 0.0f64);
-    let mut eso_sq = [0.0; 4];
-    let mut eso_n = 0u64;
-    let mut samples = 0;
-
-    // Model terms of Eq. (2) for parameters `p` without inputs and restoring moment.
-    let f11 = |p: &VehicleParams, u: f64, w: f64, q: f64| {
+/// Eq. (2)'s model terms of `p` without inputs and restoring moment, as the core's
+/// `Dynamics` evaluates them (each coefficient over its mass first).
+#[inline(always)]
+pub fn model_terms(p: &VehicleParams, u: f64, w: f64, q: f64) -> (f64, f64, f64) {
+    (
         -(p.m22 / p.m11) * w * q
             - (p.d11 / p.m11) * u
             - (p.du2 / p.m11) * u * u.abs()
-            - (p.du3 / p.m11) * u * u * u
-    };
-    let f12 = |p: &VehicleParams, u: f64, w: f64, q: f64| {
+            - (p.du3 / p.m11) * u * u * u,
         (p.m11 / p.m22) * u * q
             - (p.d22 / p.m22) * w
             - (p.dw2 / p.m22) * w * w.abs()
-            - (p.dw3 / p.m22) * w * w * w
-    };
-    let f13 = |p: &VehicleParams, u: f64, w: f64, q: f64| {
+            - (p.dw3 / p.m22) * w * w * w,
         ((p.m22 - p.m11) / p.m33) * u * w
             - (p.d33 / p.m33) * q
             - (p.dq2 / p.m33) * q * q.abs()
-            - (p.dq3 / p.m33) * q * q * q
-    };
-    // True accelerations (plant model + Eq. 35) for sin θ, cos θ and f(t).
-    let true_accel = |u: f64, w: f64, q: f64, st: f64, ct: f64, f: f64, fu: f64, fqq: f64| {
-        let au = f11(&tru, u, w, q) + fu / tru.m11;
-        let aw = f12(&tru, u, w, q);
-        let aq = f13(&tru, u, w, q) + (fqq - tru.b * tru.l * st) / tru.m33;
-        (
-            au + (fu_c * ct - fu_s * st) * f / tru.m11,
-            aw + (fw_s * st + fw_c * ct) * f / tru.m22,
-            aq + fq * f / tru.m33,
-        )
-    };
+            - (p.dq3 / p.m33) * q * q * q,
+    )
+}
 
-    for k in 0..=n {
-        let t = k as f64 * dt;
-        let (st, ct) = libm::sincos(th);
+/// Controller 1 (SPEC §5) as the floors step it: its gains, the tanh path, the nominal
+/// model, and its state (ω, the ESO auxiliaries p, the NTD's q_c, q̇_c), in locals the
+/// compiler keeps in registers once [`Law::command`] and [`Law::advance`] are inlined.
+#[derive(Debug, Clone, Copy)]
+pub struct Law {
+    nom: VehicleParams,
+    u_d: f64,
+    delta: f64,
+    k: [f64; 4],
+    w: [f64; 4],
+    ntd: (f64, f64),
+    /// The tanh path: z0, amplitude, centre, width.
+    path: [f64; 4],
+    dt: f64,
+    omega: f64,
+    p: [f64; 4],
+    q_c: f64,
+    q_c_dot: f64,
+}
 
-        // --- Controller 1 (SPEC §5) ---
+/// What a sample's commands leave for the advance, the true uncertainties and the
+/// metrics.
+#[derive(Debug, Clone, Copy)]
+pub struct Commanded {
+    /// z_e, m.
+    pub z_e: f64,
+    /// The commands before saturation, N and N·m.
+    pub f_u: f64,
+    pub f_q: f64,
+    /// The ESOs' estimates (d̂_u, d̂_w, d̂_q, d̂_v).
+    pub d_hat: [f64; 4],
+    /// The nominal model's terms and its restoring moment.
+    nf: (f64, f64, f64),
+    restoring: f64,
+    v_e: f64,
+    c_c_s_dot: f64,
+    q_d: f64,
+    s_dot: f64,
+    domega_ds: f64,
+}
+
+impl Law {
+    /// Controller 1 of `s` (the tanh path) at its initial ω.
+    pub fn new(s: &Scenario) -> Self {
+        let c = &s.controller;
+        let g = &c.gains;
+        let auvpf_sim::scenario::PathConfig::Tanh(path) = &s.path else {
+            panic!("the fused loop follows the tanh path");
+        };
+        Self {
+            nom: *s.vehicle.model(),
+            u_d: g.u_d,
+            delta: g.delta,
+            k: [g.k1, g.k2, g.k3, g.k4],
+            w: [c.eso.omega1, c.eso.omega2, c.eso.omega3, c.eso.omega4],
+            ntd: (c.ntd.r, c.ntd.h),
+            path: [path.z0, path.amplitude, path.center, path.width],
+            dt: s.sample_time,
+            omega: s.initial.omega,
+            p: [0.0; 4],
+            q_c: 0.0,
+            q_c_dot: 0.0,
+        }
+    }
+
+    /// The commands at sample `k` of the state y = (x, z, θ, u, w, q) with sin θ `st`
+    /// (the ESOs and the NTD start on the first sample).
+    #[inline(always)]
+    pub fn command(&mut self, k: u64, [x, z, th, u, w, q]: [f64; 6], st: f64) -> Commanded {
+        let (nom, delta) = (&self.nom, self.delta);
+        let [k1, k2, k3, k4] = self.k;
+        let [w1, w2, w3, w4] = self.w;
+        let [pz0, pa, pc, pw] = self.path;
+        let omega = self.omega;
         // Virtual target on the tanh path and its geometry (Remark 9).
         let tanh = libm::tanh((omega - pc) / pw);
         let sech2 = 1.0 - tanh * tanh;
@@ -170,9 +188,10 @@ pub fn run(s: &Scenario) -> FusedOutcome {
         let v_los_dot = delta * z_e_dot / (delta * delta + z_e * z_e);
         let v_e_tilde = wrap_angle(v_e - v_los);
         if k == 0 {
-            (p_u, p_w, p_q, p_v) = (-w1 * u, -w2 * w, -w3 * q, -w4 * v_e);
+            self.p = [-w1 * u, -w2 * w, -w3 * q, -w4 * v_e];
         }
         // ESO estimates (Eq. 6), q_d (Eq. 12), NTD (Eq. 15).
+        let [p_u, p_w, p_q, p_v] = self.p;
         let d_u_hat = w1 * u + p_u;
         let d_w_hat = w2 * w + p_w;
         let d_q_hat = w3 * q + p_q;
@@ -180,16 +199,152 @@ pub fn run(s: &Scenario) -> FusedOutcome {
         let c_c_s_dot = c_c * s_dot;
         let q_d = c_c_s_dot + v_los_dot + d_v_hat - k1 * v_e_tilde;
         if k == 0 {
-            (q_c, q_c_dot) = (q_d, 0.0);
+            (self.q_c, self.q_c_dot) = (q_d, 0.0);
         }
-        // Inputs (Eq. 17, 19) and saturation.
-        let nf11 = f11(&nom, u, w, q);
-        let nf12 = f12(&nom, u, w, q);
-        let nf13 = f13(&nom, u, w, q);
+        // Inputs (Eq. 17, 19) before saturation.
+        let nf = model_terms(nom, u, w, q);
         let restoring = nom.b * nom.l * st;
-        let f_u_cmd = nom.m11 * (-k3 * (u - u_d) - d_u_hat - nf11);
-        let a_q = -k4 * (q - q_c) + q_c_dot - d_q_hat;
-        let f_q_cmd = nom.m33 * (a_q - nf13) + restoring;
+        let f_u = nom.m11 * (-k3 * (u - self.u_d) - d_u_hat - nf.0);
+        let a_q = -k4 * (q - self.q_c) + self.q_c_dot - d_q_hat;
+        let f_q = nom.m33 * (a_q - nf.2) + restoring;
+        Commanded {
+            z_e,
+            f_u,
+            f_q,
+            d_hat: [d_u_hat, d_w_hat, d_q_hat, d_v_hat],
+            nf,
+            restoring,
+            v_e,
+            c_c_s_dot,
+            q_d,
+            s_dot,
+            domega_ds,
+        }
+    }
+
+    /// Advances the ESOs, the NTD and ω with the applied inputs (`f_u`, `f_q`) at the
+    /// body state (u, w, q); returns the nominal model's accelerations with them, which
+    /// drive the ESOs (the true uncertainties are measured against them).
+    #[inline(always)]
+    pub fn advance(
+        &mut self,
+        c: &Commanded,
+        (f_u, f_q): (f64, f64),
+        [u, w, q]: [f64; 3],
+    ) -> [f64; 3] {
+        let (nom, dt) = (&self.nom, self.dt);
+        let [w1, w2, w3, w4] = self.w;
+        let nom_au = c.nf.0 + f_u / nom.m11;
+        let nom_aw = c.nf.1;
+        let nom_aq = c.nf.2 + (f_q - c.restoring) / nom.m33;
+        let [p_u, p_w, p_q, p_v] = &mut self.p;
+        *p_u += dt * (-w1 * *p_u - w1 * w1 * u - w1 * nom_au);
+        *p_w += dt * (-w2 * *p_w - w2 * w2 * w - w2 * nom_aw);
+        *p_q += dt * (-w3 * *p_q - w3 * w3 * q - w3 * nom_aq);
+        *p_v += dt * (-w4 * *p_v - w4 * w4 * c.v_e - w4 * (q - c.c_c_s_dot));
+        let fh = fhan(self.q_c - c.q_d, self.q_c_dot, self.ntd.0, self.ntd.1);
+        self.q_c += dt * self.q_c_dot;
+        self.q_c_dot += dt * fh;
+        self.omega += dt * c.s_dot * c.domega_ds;
+        [nom_au, nom_aw, nom_aq]
+    }
+}
+
+/// The metrics the floors keep: ∫|z_e|, Σ z_e², max |z_e| and the ESOs' squared
+/// errors for t ≥ 5 s.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct FloorMetrics {
+    ze_abs: f64,
+    ze_sq: f64,
+    ze_max: f64,
+    eso_sq: [f64; 4],
+    eso_n: u64,
+    samples: u64,
+}
+
+impl FloorMetrics {
+    /// One sample at `t` of z_e and of the ESOs' errors (true − estimated).
+    #[inline(always)]
+    pub fn push(&mut self, t: f64, z_e: f64, eso_error: [f64; 4]) {
+        self.samples += 1;
+        let a = z_e.abs();
+        self.ze_abs += a;
+        self.ze_sq += z_e * z_e;
+        self.ze_max = self.ze_max.max(a);
+        if t >= 5.0 {
+            self.eso_n += 1;
+            for (acc, v) in self.eso_sq.iter_mut().zip(eso_error) {
+                *acc += v * v;
+            }
+        }
+    }
+
+    /// The outcome with the final plant state, sample period `dt` s.
+    pub fn finish(&self, state: [f64; 6], dt: f64) -> FusedOutcome {
+        let eso = |i: usize| (self.eso_sq[i] / self.eso_n.max(1) as f64).sqrt();
+        FusedOutcome {
+            state,
+            z_e_iae: self.ze_abs * dt,
+            z_e_rms: (self.ze_sq / self.samples as f64).sqrt(),
+            z_e_max_abs: self.ze_max,
+            eso_rms: [eso(0), eso(1), eso(2), eso(3)],
+            samples: self.samples,
+        }
+    }
+}
+
+/// The true uncertainties d = (d_u, d_w, d_q, d_v) from the true accelerations
+/// (`tu`, `tw`, `tq`) and the nominal ones at body velocities (u, w): what the
+/// metrics compare the ESOs' estimates with.
+#[inline(always)]
+pub fn uncertainties([u, w]: [f64; 2], [tu, tw, tq]: [f64; 3], nominal: [f64; 3]) -> [f64; 4] {
+    let d_v = (u * tw - w * tu) / (u * u + w * w).max(1e-9);
+    [tu - nominal[0], tw - nominal[1], tq - nominal[2], d_v]
+}
+
+/// Runs the scenario `s`, which must be `uncertain` with `--set` changes of numbers
+/// only (Controller 1, tanh path, Eq. 35 disturbance, one RK4 step per sample).
+pub fn run(s: &Scenario) -> FusedOutcome {
+    assert_eq!(
+        s.rk4_substeps, 1,
+        "the fused loop does one RK4 step per sample"
+    );
+    let nom: VehicleParams = *s.vehicle.model();
+    let tru: VehicleParams = s.plant.scale.apply(&nom).unwrap();
+    let (lim_u, lim_q) = (s.vehicle.limits().f_u, s.vehicle.limits().f_q);
+    let dt = s.sample_time;
+    let n = s.steps();
+    let mut law = Law::new(s);
+
+    // Eq. (35) forces (nominal masses) as accelerations of the true plant.
+    let (fu_c, fu_s) = (-0.2 * nom.m11, 0.1 * nom.m22);
+    let (fw_s, fw_c) = (-0.2 * nom.m11, 0.1 * nom.m22);
+    let fq = -0.1 * nom.m33;
+
+    // Plant state.
+    let i = &s.initial;
+    let (mut x, mut z, mut th, mut u, mut w, mut q) = (i.x, i.z, i.theta, i.u, i.w, i.q);
+    let mut metrics = FloorMetrics::default();
+
+    // True accelerations (plant model + Eq. 35) for sin θ, cos θ and f(t).
+    let true_accel = |u: f64, w: f64, q: f64, st: f64, ct: f64, f: f64, fu: f64, fqq: f64| {
+        let (t11, t12, t13) = model_terms(&tru, u, w, q);
+        let au = t11 + fu / tru.m11;
+        let aw = t12;
+        let aq = t13 + (fqq - tru.b * tru.l * st) / tru.m33;
+        (
+            au + (fu_c * ct - fu_s * st) * f / tru.m11,
+            aw + (fw_s * st + fw_c * ct) * f / tru.m22,
+            aq + fq * f / tru.m33,
+        )
+    };
+
+    for k in 0..=n {
+        let t = k as f64 * dt;
+        let (st, ct) = libm::sincos(th);
+
+        // --- Controller 1 (SPEC §5) and saturation ---
+        let c = law.command(k, [x, z, th, u, w, q], st);
         let clip = |v: f64, bound: f64| {
             if v.is_nan() {
                 0.0
@@ -197,39 +352,15 @@ pub fn run(s: &Scenario) -> FusedOutcome {
                 v.clamp(-bound, bound)
             }
         };
-        let (f_u, f_q) = (clip(f_u_cmd, lim_u), clip(f_q_cmd, lim_q));
+        let (f_u, f_q) = (clip(c.f_u, lim_u), clip(c.f_q, lim_q));
         // The model's prediction drives the ESOs.
-        let nom_au = nf11 + f_u / nom.m11;
-        let nom_aw = nf12;
-        let nom_aq = nf13 + (f_q - restoring) / nom.m33;
-        p_u += dt * (-w1 * p_u - w1 * w1 * u - w1 * nom_au);
-        p_w += dt * (-w2 * p_w - w2 * w2 * w - w2 * nom_aw);
-        p_q += dt * (-w3 * p_q - w3 * w3 * q - w3 * nom_aq);
-        p_v += dt * (-w4 * p_v - w4 * w4 * v_e - w4 * (q - c_c_s_dot));
-        let fh = fhan(q_c - q_d, q_c_dot, ntd_r, ntd_h);
-        q_c += dt * q_c_dot;
-        q_c_dot += dt * fh;
-        omega += dt * s_dot * domega_ds;
+        let nominal = law.advance(&c, (f_u, f_q), [u, w, q]);
 
         // --- True uncertainties at t_k and metrics ---
         let f0 = 1.0 + 0.1 * (2.0 * t).sin();
         let (tu, tw, tq) = true_accel(u, w, q, st, ct, f0, f_u, f_q);
-        let d_u = tu - nom_au;
-        let d_w = tw - nom_aw;
-        let d_q = tq - nom_aq;
-        let d_v = (u * tw - w * tu) / (u * u + w * w).max(1e-9);
-        samples += 1;
-        let a = z_e.abs();
-        ze_abs += a;
-        ze_sq += z_e * z_e;
-        ze_max = ze_max.max(a);
-        if t >= 5.0 {
-            eso_n += 1;
-            let e = [d_u - d_u_hat, d_w - d_w_hat, d_q - d_q_hat, d_v - d_v_hat];
-            for (acc, v) in eso_sq.iter_mut().zip(e) {
-                *acc += v * v;
-            }
-        }
+        let d = uncertainties([u, w], [tu, tw, tq], nominal);
+        metrics.push(t, c.z_e, core::array::from_fn(|j| d[j] - c.d_hat[j]));
         if k == n {
             break;
         }
@@ -261,13 +392,5 @@ pub fn run(s: &Scenario) -> FusedOutcome {
         });
         [x, z, th, u, w, q] = next;
     }
-    let eso = |i: usize| (eso_sq[i] / eso_n.max(1) as f64).sqrt();
-    FusedOutcome {
-        state: [x, z, th, u, w, q],
-        z_e_iae: ze_abs * dt,
-        z_e_rms: (ze_sq / samples as f64).sqrt(),
-        z_e_max_abs: ze_max,
-        eso_rms: [eso(0), eso(1), eso(2), eso(3)],
-        samples,
-    }
+    metrics.finish([x, z, th, u, w, q], dt)
 }
