@@ -2,7 +2,8 @@
 //! the tanh path of Eq. 36, LOS, ESOs and NTD), the true plant integrated by RK4 with
 //! the Eq. (35) disturbance, the true uncertainties and a few running metrics.
 //!
-//! No enums, traits, telemetry or sample structs: only the arithmetic that
+//! No enums, traits, dispatch, telemetry or contract (its few plain structs, `Law` and
+//! its sample, are inlined into the loop's locals): only the arithmetic that
 //! `auvpf_sim::run::simulate` does for this scenario, in the same order, so that both
 //! give the same numbers. It is the yardstick for the cost of the abstraction layers
 //! (`benches/closed_loop.rs`) and is checked against `simulate` (`tests/fused_loop.rs`).

@@ -3,7 +3,8 @@
 //! NTD) through the propeller and stern-plane allocation, and the 8-state REMUS plant
 //! (Prestero's coupled model, the propeller's and the fin's lags) integrated by RK4.
 //!
-//! No enums, traits, telemetry or sample structs: only the arithmetic that
+//! No enums, traits, dispatch, telemetry or contract (its few plain structs, `Law` and
+//! its sample, are inlined into the loop's locals): only the arithmetic that
 //! `auvpf_sim::run::simulate` does for this scenario, in the same order, so that both
 //! give the same bits (`tests/fused_loop.rs`). Controller 1 is `fused.rs`'s [`Law`],
 //! with the REMUS nominal model; the vehicle's own physics are called where the core
