@@ -73,13 +73,18 @@ def timed(cmd):
         sys.exit(f"failed (status {status}): {' '.join(cmd)}")
     return usage.ru_utime + usage.ru_stime, wall
 
-def pair(name, a, b, wall=False):
-    """Alternating pairs of a and b (one warm-up pair): medians and per-pair ratios a/b."""
+def alternate(a, b):
+    """(CPU, wall) times of `pairs` alternating runs of a and b, after one warm-up pair."""
     timed(a), timed(b)
     ta, tb = [], []
     for _ in range(pairs):
         ta.append(timed(a))
         tb.append(timed(b))
+    return ta, tb
+
+def pair(name, a, b, wall=False):
+    """Alternating pairs of a and b (one warm-up pair): medians and per-pair ratios a/b."""
+    ta, tb = alternate(a, b)
     for i, what in ((0, "CPU"), (1, "wall")) if wall else ((0, "CPU"),):
         r = [x[i] / y[i] for x, y in zip(ta, tb)]
         q = statistics.quantiles(r, n=4) if len(r) > 1 else [r[0], r[0], r[0]]
@@ -149,12 +154,8 @@ def floor_ratio(scenario):
     if scenario not in floors:
         return "no floor"
     sim, fused = floors[scenario]
-    a, b = [floor, sim, "10"], [floor, fused, "10"]
-    timed(a), timed(b)
-    r = []
-    for _ in range(pairs):
-        x, y = timed(a)[0], timed(b)[0]
-        r.append(x / y)
+    ta, tb = alternate([floor, sim, "10"], [floor, fused, "10"])
+    r = [x[0] / y[0] for x, y in zip(ta, tb)]
     q = statistics.quantiles(r, n=4)
     return f"{statistics.median(r):.3f} ({q[0]:.3f}–{q[2]:.3f})"
 print("| scenario kind | scenario | samples | ns per sample (whole process, CPU) | "

@@ -50,7 +50,7 @@ fn fsg(x: f64, d: f64) -> f64 {
 }
 
 /// Han's fhan (SPEC §4), as in `auvpf_core::differentiator::fhan`.
-pub fn fhan(x1: f64, x2: f64, r: f64, h: f64) -> f64 {
+fn fhan(x1: f64, x2: f64, r: f64, h: f64) -> f64 {
     let d = r * h * h;
     let a0 = h * x2;
     let y = x1 + a0;
