@@ -14,6 +14,8 @@
 //!
 //! `cargo bench -p auvpf-sim --bench closed_loop`
 
+// The floors' shared parts that only the 3-D and REMUS floors use are unused here.
+#[allow(dead_code)]
 #[path = "support/fused.rs"]
 mod fused;
 
@@ -136,9 +138,11 @@ fn closed_loop(c: &mut Criterion) {
     });
     // Same arithmetic, checked here (and in tests/fused_loop.rs) against `simulate`.
     let reference = run::simulate(&s, 1000, &mut NullSink).unwrap().metrics;
-    let f = fused::run(&s);
-    let rel = (f.z_e_iae - reference.z_e.iae).abs() / reference.z_e.iae;
-    assert!(rel <= 1e-9, "fused loop disagrees with simulate: {rel:e}");
+    assert_eq!(
+        fused::run(&s).metrics,
+        reference,
+        "the fused loop disagrees with simulate"
+    );
     g.bench_function("fused_loop", |b| b.iter(|| fused::run(black_box(&s))));
     g.finish();
 }

@@ -7,21 +7,26 @@
 //!
 //! MODE `simulate` or `fused` runs `uncertain` (the paper vehicle,
 //! `benches/support/fused.rs`); `simulate-remus` or `fused-remus` runs `remus-tanh` (the
-//! REMUS 100, `benches/support/fused_remus.rs`). Prints the sum of the runs' ∫|z_e| dt
+//! REMUS 100, `benches/support/fused_remus.rs`); `simulate-helix` or `fused-helix` runs
+//! `remus-helix` (the 6-DOF REMUS 100 in 3-D through `three_d::simulate`,
+//! `benches/support/fused_3d.rs`: a flat loop around the core's controller step, so its
+//! ratio is the simulator's frame only). Prints the sum of the runs' ∫|z_e| dt
 //! (m·s) so that no run can be optimised away and both modes can be seen to agree.
 
 #[path = "../benches/support/fused.rs"]
 mod fused;
+#[path = "../benches/support/fused_3d.rs"]
+mod fused_3d;
 #[path = "../benches/support/fused_remus.rs"]
 mod fused_remus;
 
 use auvpf_sim::recorder::NullSink;
-use auvpf_sim::{builtin, run, Scenario};
+use auvpf_sim::{builtin, run, three_d, Scenario};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let usage = "usage: floor simulate|fused|simulate-remus|fused-remus N [KEY=VALUE ...]";
+    let usage = "usage: floor simulate|fused|simulate-remus|fused-remus|simulate-helix|fused-helix N [KEY=VALUE ...]";
     let (Some(mode), Some(n)) = (args.first(), args.get(1)) else {
         eprintln!("{usage}");
         return ExitCode::from(2);
@@ -33,6 +38,7 @@ fn main() -> ExitCode {
     let (scenario, fused_run): (&str, fn(&Scenario) -> fused::FusedOutcome) = match mode.as_str() {
         "simulate" | "fused" => ("uncertain", fused::run),
         "simulate-remus" | "fused-remus" => ("remus-tanh", fused_remus::run),
+        "simulate-helix" | "fused-helix" => ("remus-helix", fused_3d::run),
         _ => {
             eprintln!("{usage}: no mode `{mode}`");
             return ExitCode::from(2);
@@ -50,7 +56,12 @@ fn main() -> ExitCode {
     let mut iae = 0.0;
     for _ in 0..n {
         iae += if simulate {
-            match run::simulate(&s, u64::MAX, &mut NullSink) {
+            let simulate = if mode == "simulate-helix" {
+                three_d::simulate
+            } else {
+                run::simulate
+            };
+            match simulate(&s, u64::MAX, &mut NullSink) {
                 Ok(out) => out.metrics.z_e.iae,
                 Err(e) => {
                     eprintln!("floor: {e}");
@@ -58,7 +69,7 @@ fn main() -> ExitCode {
                 }
             }
         } else {
-            fused_run(&s).z_e_iae
+            fused_run(&s).metrics.z_e.iae
         };
     }
     println!("{iae:e}");

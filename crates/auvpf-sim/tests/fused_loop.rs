@@ -1,79 +1,98 @@
-//! The hand-fused loop of `benches/closed_loop.rs` does the same arithmetic as
-//! `run::simulate` for the `uncertain` scenario: same final state and metrics (to 1e-9
-//! relative here; with auvpf-core's default `libm` math they are in fact bit-identical).
+//! The hand-fused floors (`benches/support/fused.rs`, `fused_remus.rs`) do the same
+//! arithmetic as `simulate` (`run::simulate`, `three_d::simulate`): the same final state and every metric of
+//! `summary.json`, bit for bit (the floors are the yardstick of issue 31's ratios, so a
+//! floor that skipped a metric, or computed one differently, would flatter the frame).
 
 #[path = "../benches/support/fused.rs"]
 mod fused;
-
-use auvpf_sim::recorder::MemorySink;
-use auvpf_sim::{builtin, run, Scenario};
-
-fn close(a: f64, b: f64) -> bool {
-    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1e-12)
-}
-
-#[test]
-fn fused_loop_matches_simulate() {
-    let (s, _) = Scenario::load(&builtin::resolve("uncertain").unwrap(), &[]).unwrap();
-    let n = s.steps();
-    let mut sink = MemorySink::default();
-    let out = run::simulate(&s, n, &mut sink).unwrap();
-    let f = fused::run(&s);
-    assert_eq!(out.samples, f.samples);
-    assert_eq!(sink.len(), 2, "rows at t = 0 and t = duration");
-    let last: Vec<f64> = ["x", "z", "theta", "u", "w", "q"]
-        .iter()
-        .map(|c| sink.column(c).unwrap()[1])
-        .collect();
-    for (a, b) in last.iter().zip(f.state) {
-        assert!(close(*a, b), "final state {a} vs {b}");
-    }
-    let m = &out.metrics;
-    let eso = m.eso_rms.unwrap();
-    let pairs = [
-        (m.z_e.iae, f.z_e_iae),
-        (m.z_e.rms, f.z_e_rms),
-        (m.z_e.max_abs, f.z_e_max_abs),
-        (eso.d_u, f.eso_rms[0]),
-        (eso.d_w, f.eso_rms[1]),
-        (eso.d_q, f.eso_rms[2]),
-        (eso.d_v, f.eso_rms[3]),
-    ];
-    for (a, b) in pairs {
-        assert!(close(a, b), "metric {a} vs {b}");
-    }
-}
-
+#[path = "../benches/support/fused_3d.rs"]
+mod fused_3d;
 #[path = "../benches/support/fused_remus.rs"]
 mod fused_remus;
 
-/// The REMUS 100's floor (`remus-tanh`) against `simulate`: the same bits, not only
-/// close (its controller lines are the paper floor's, its physics the core's functions).
-#[test]
-fn fused_remus_loop_is_simulate_bit_for_bit() {
-    let (s, _) = Scenario::load(&builtin::resolve("remus-tanh").unwrap(), &[]).unwrap();
+use auvpf_sim::metrics::Metrics;
+use auvpf_sim::recorder::MemorySink;
+use auvpf_sim::{builtin, three_d, Scenario};
+
+/// `floor` on the built-in `scenario` with `sets` against `simulate`: final state and
+/// every scalar metric, bit for bit, and the same list of metrics.
+fn floor_is_simulate_bit_for_bit(
+    scenario: &str,
+    sets: &[&str],
+    floor: fn(&Scenario) -> fused::FusedOutcome,
+) -> Metrics {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let (s, _) = Scenario::load(&builtin::resolve(scenario).unwrap(), &sets).unwrap();
     let n = s.steps();
     let mut sink = MemorySink::default();
-    let out = run::simulate(&s, n, &mut sink).unwrap();
-    let f = fused_remus::run(&s);
+    let out = three_d::simulate_scenario(&s, n, &mut sink).unwrap();
+    let f = floor(&s);
     assert_eq!(out.samples, f.samples);
     assert_eq!(sink.len(), 2, "rows at t = 0 and t = duration");
     for (c, b) in ["x", "z", "theta", "u", "w", "q"].iter().zip(f.state) {
         let a = sink.column(c).unwrap()[1];
-        assert_eq!(a.to_bits(), b.to_bits(), "final {c}: {a} vs {b}");
+        assert_eq!(
+            a.to_bits(),
+            b.to_bits(),
+            "{scenario} {sets:?}: final {c}: {a} vs {b}"
+        );
     }
-    let m = &out.metrics;
-    let eso = m.eso_rms.unwrap();
-    let pairs = [
-        ("z_e.iae", m.z_e.iae, f.z_e_iae),
-        ("z_e.rms", m.z_e.rms, f.z_e_rms),
-        ("z_e.max_abs", m.z_e.max_abs, f.z_e_max_abs),
-        ("eso d_u", eso.d_u, f.eso_rms[0]),
-        ("eso d_w", eso.d_w, f.eso_rms[1]),
-        ("eso d_q", eso.d_q, f.eso_rms[2]),
-        ("eso d_v", eso.d_v, f.eso_rms[3]),
+    let (want, got) = (out.metrics.scalars(), f.metrics.scalars());
+    let names = |m: &[(String, f64)]| m.iter().map(|(k, _)| k.clone()).collect::<Vec<_>>();
+    assert_eq!(names(&want), names(&got), "{scenario}: the same metrics");
+    for ((name, a), (_, b)) in want.iter().zip(&got) {
+        assert_eq!(
+            a.to_bits(),
+            b.to_bits(),
+            "{scenario} {sets:?}: {name}: {a} vs {b}"
+        );
+    }
+    out.metrics
+}
+
+#[test]
+fn paper_floor_is_simulate_bit_for_bit() {
+    // Not vacuous: each run reaches the branches of the metrics it is here for.
+    let m = floor_is_simulate_bit_for_bit("uncertain", &[], fused::run);
+    assert!(m.settling_time_z_e.is_some() && m.z_e.steady_rms.is_some());
+    assert!(m.saturation_f_q > 0.0 && m.tv_f_u > 0.0);
+    // Both inputs saturated, a steady window that is empty (steady_after = 50 s).
+    let m = floor_is_simulate_bit_for_bit(
+        "uncertain",
+        &["controller.k3=40", "duration=30"],
+        fused::run,
+    );
+    assert!(m.saturation_f_u > 0.0 && m.saturation_f_q > 0.0);
+    assert_eq!(m.z_e.steady_rms, None);
+    // Not settled at the end: no settling time.
+    let m = floor_is_simulate_bit_for_bit("uncertain", &["duration=3"], fused::run);
+    assert_eq!(m.settling_time_z_e, None);
+}
+
+/// The REMUS 100's floor (`remus-tanh`): its controller lines are the paper floor's,
+/// its physics the core's functions.
+#[test]
+fn remus_floor_is_simulate_bit_for_bit() {
+    let m = floor_is_simulate_bit_for_bit("remus-tanh", &[], fused_remus::run);
+    assert!(m.saturation_delta.is_some_and(|s| s > 0.0) && m.tv_delta.is_some_and(|v| v > 0.0));
+}
+
+/// The 3-D floor (`remus-helix`): the core's `PathFollower3d` on the concrete helix and
+/// the 6-DOF plant's rates in a flat RK4 loop; here also every one of the 15 states.
+#[test]
+fn helix_floor_is_simulate_bit_for_bit() {
+    let m = floor_is_simulate_bit_for_bit("remus-helix", &[], fused_3d::run);
+    let d = m.three_d.expect("3-D metrics");
+    assert!(d.cross_track.steady_rms.is_some() && m.tv_delta.is_some_and(|v| v > 0.0));
+    let (s, _) = Scenario::load(&builtin::resolve("remus-helix").unwrap(), &[]).unwrap();
+    let mut sink = MemorySink::default();
+    three_d::simulate_scenario(&s, s.steps(), &mut sink).unwrap();
+    let (_, y) = fused_3d::run3d(&s);
+    let names = [
+        "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r", "n", "delta", "delta_r",
     ];
-    for (name, a, b) in pairs {
-        assert_eq!(a.to_bits(), b.to_bits(), "{name}: {a} vs {b}");
+    for (c, b) in names.iter().zip(y) {
+        let a = sink.column(c).unwrap()[1];
+        assert_eq!(a.to_bits(), b.to_bits(), "final {c}: {a} vs {b}");
     }
 }

@@ -1,11 +1,13 @@
 //! The `uncertain` scenario (§5.2) written as one flat loop: Controller 1 (Eq. 20, with
 //! the tanh path of Eq. 36, LOS, ESOs and NTD), the true plant integrated by RK4 with
-//! the Eq. (35) disturbance, the true uncertainties and a few running metrics.
+//! the Eq. (35) disturbance, the true uncertainties and every metric of `summary.json`
+//! (plain sums, [`FloorMetrics`]; until 2026-12-25 only z_e's three and the ESOs' four,
+//! which made the floor cheaper than the work it stands for).
 //!
 //! No enums, traits, dispatch, telemetry or contract (its few plain structs, `Law` and
 //! its sample, are inlined into the loop's locals): only the arithmetic that
 //! `auvpf_sim::run::simulate` does for this scenario, in the same order, so that both
-//! give the same numbers. It is the yardstick for the cost of the abstraction layers
+//! give the same bits. It is the yardstick for the cost of the abstraction layers
 //! (`benches/closed_loop.rs`) and is checked against `simulate` (`tests/fused_loop.rs`).
 //!
 //! Every transcendental that `simulate` evaluates several times on the same argument
@@ -16,21 +18,17 @@
 
 use auvpf_core::math::wrap_angle;
 use auvpf_core::model::VehicleParams;
+use auvpf_sim::metrics::{EsoRms, Metrics, SignalMetrics};
 use auvpf_sim::Scenario;
 
-/// What the fused loop reports: final state and metrics comparable with `simulate`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// What the fused loop reports: the final state and every metric, comparable with
+/// `simulate`'s bit for bit.
+#[derive(Debug, Clone, PartialEq)]
 pub struct FusedOutcome {
     /// Final plant state (x, z, θ, u, w, q) at t = duration.
     pub state: [f64; 6],
-    /// ∫|z_e| dt, m·s.
-    pub z_e_iae: f64,
-    /// RMS of z_e, m.
-    pub z_e_rms: f64,
-    /// max |z_e|, m.
-    pub z_e_max_abs: f64,
-    /// RMS of d − d̂ for t ≥ 5 s, (d_u, d_w, d_q, d_v).
-    pub eso_rms: [f64; 4],
+    /// The run's metrics, as `summary.json` reports them.
+    pub metrics: Metrics,
     /// Samples simulated.
     pub samples: u64,
 }
@@ -86,7 +84,8 @@ pub fn model_terms(p: &VehicleParams, u: f64, w: f64, q: f64) -> (f64, f64, f64)
 #[derive(Debug, Clone, Copy)]
 pub struct Law {
     nom: VehicleParams,
-    u_d: f64,
+    /// The surge speed reference u_d, m/s.
+    pub u_d: f64,
     delta: f64,
     k: [f64; 4],
     w: [f64; 4],
@@ -104,8 +103,11 @@ pub struct Law {
 /// metrics.
 #[derive(Debug, Clone, Copy)]
 pub struct Commanded {
-    /// z_e, m.
+    /// z_e and x_e, m.
     pub z_e: f64,
+    pub x_e: f64,
+    /// v_e − v_LOS (wrapped), rad.
+    pub v_e_tilde: f64,
     /// The commands before saturation, N and N·m.
     pub f_u: f64,
     pub f_q: f64,
@@ -210,6 +212,8 @@ impl Law {
         let f_q = nom.m33 * (a_q - nf.2) + restoring;
         Commanded {
             z_e,
+            x_e,
+            v_e_tilde,
             f_u,
             f_q,
             d_hat: [d_u_hat, d_w_hat, d_q_hat, d_v_hat],
@@ -251,45 +255,203 @@ impl Law {
     }
 }
 
-/// The metrics the floors keep: ∫|z_e|, Σ z_e², max |z_e| and the ESOs' squared
-/// errors for t ≥ 5 s.
+/// One signal's sums as `summary.json` reports them (`metrics::SignalMetrics`): Σ|e|,
+/// Σe², max |e|, and over the steady window Σe² and max |e|.
 #[derive(Debug, Clone, Copy, Default)]
+pub struct Signal {
+    abs: f64,
+    sq: f64,
+    max: f64,
+    steady_sq: f64,
+    steady_max: f64,
+}
+
+impl Signal {
+    /// One sample of the signal, `steady` if it lies in the steady window.
+    #[inline(always)]
+    pub fn push(&mut self, e: f64, steady: bool) {
+        let (a, e2) = (e.abs(), e * e);
+        self.abs += a;
+        self.sq += e2;
+        // A running maximum from 0 of |e| (never −0): `f64::max`'s bits in one select.
+        self.max = if a > self.max { a } else { self.max };
+        if steady {
+            self.steady_sq += e2;
+            self.steady_max = if a > self.steady_max {
+                a
+            } else {
+                self.steady_max
+            };
+        }
+    }
+
+    /// The statistics of `n` samples, `steady_n` of them steady, period `dt` s.
+    pub fn finish(&self, dt: f64, n: u64, steady_n: u64) -> SignalMetrics {
+        let steady = steady_n > 0;
+        SignalMetrics {
+            iae: self.abs * dt,
+            rms: (self.sq / n.max(1) as f64).sqrt(),
+            max_abs: self.max,
+            steady_rms: steady.then(|| (self.steady_sq / steady_n as f64).sqrt()),
+            steady_max_abs: steady.then_some(self.steady_max),
+        }
+    }
+}
+
+/// A sample as the floors' metrics see it: the errors (m, rad, m/s), the applied
+/// inputs (N, N·m), whether each command was saturated, and true − estimated
+/// uncertainty (None: the controller estimates none, as `simulate` reports for 3-D).
+#[derive(Debug, Clone, Copy)]
+pub struct FloorSample {
+    pub t: f64,
+    pub z_e: f64,
+    pub x_e: f64,
+    pub v_e_los: f64,
+    pub u_err: f64,
+    pub applied: (f64, f64),
+    pub saturated: (bool, bool),
+    pub eso_error: Option<[f64; 4]>,
+}
+
+/// Every metric `simulate` reports for a calm-sea run of these scenarios
+/// (`metrics::Metrics`: z_e, x_e, v_e − v_LOS and u − u_d with their steady window,
+/// z_e's settling time, the inputs' effort, saturation and total variation, the ESOs'
+/// RMS for t ≥ 5 s, and on a vehicle with stern planes the fin's), as plain sums: the
+/// adds `simulate`'s accumulator makes while its samples stay small (< 1e100, where no
+/// sum can overflow and it skips its overflow checks), so the same bits.
+#[derive(Debug, Clone, Copy)]
 pub struct FloorMetrics {
-    ze_abs: f64,
-    ze_sq: f64,
-    ze_max: f64,
+    dt: f64,
+    steady_after: f64,
+    signals: [Signal; 4],
+    n: u64,
+    steady_n: u64,
+    /// The settling band's last sample outside (None: none yet), and whether the last
+    /// sample was inside.
+    last_outside: Option<f64>,
+    last_inside: bool,
+    effort: (f64, f64),
+    saturated: (u64, u64),
+    tv: (f64, f64),
+    last_applied: Option<(f64, f64)>,
     eso_sq: [f64; 4],
     eso_n: u64,
-    samples: u64,
+    /// Samples with the fin command at its limit, Σ|δ| dt, Σ|Δδ| and the last δ.
+    fin: Option<(u64, f64, f64, Option<f64>)>,
 }
 
 impl FloorMetrics {
-    /// One sample at `t` of z_e and of the ESOs' errors (true − estimated).
+    /// For sample period `dt` s and the steady window from `steady_after` s.
+    pub fn new(dt: f64, steady_after: f64) -> Self {
+        Self {
+            dt,
+            steady_after,
+            signals: [Signal::default(); 4],
+            n: 0,
+            steady_n: 0,
+            last_outside: None,
+            last_inside: false,
+            effort: (0.0, 0.0),
+            saturated: (0, 0),
+            tv: (0.0, 0.0),
+            last_applied: None,
+            eso_sq: [0.0; 4],
+            eso_n: 0,
+            fin: None,
+        }
+    }
+
+    /// One sample.
     #[inline(always)]
-    pub fn push(&mut self, t: f64, z_e: f64, eso_error: [f64; 4]) {
-        self.samples += 1;
-        let a = z_e.abs();
-        self.ze_abs += a;
-        self.ze_sq += z_e * z_e;
-        self.ze_max = self.ze_max.max(a);
-        if t >= 5.0 {
+    pub fn push(&mut self, s: &FloorSample) {
+        let steady = s.t >= self.steady_after;
+        for (acc, e) in self
+            .signals
+            .iter_mut()
+            .zip([s.z_e, s.x_e, s.v_e_los, s.u_err])
+        {
+            acc.push(e, steady);
+        }
+        self.n += 1;
+        self.steady_n += u64::from(steady);
+        let inside = s.z_e.abs() <= auvpf_sim::metrics::SETTLING_BAND;
+        if !inside {
+            self.last_outside = Some(s.t);
+        }
+        self.last_inside = inside;
+        self.effort.0 += s.applied.0.abs() * self.dt;
+        self.effort.1 += s.applied.1.abs() * self.dt;
+        self.saturated.0 += u64::from(s.saturated.0);
+        self.saturated.1 += u64::from(s.saturated.1);
+        if let Some(prev) = self.last_applied {
+            self.tv.0 += (s.applied.0 - prev.0).abs();
+            self.tv.1 += (s.applied.1 - prev.1).abs();
+        }
+        self.last_applied = Some(s.applied);
+        if let (Some(e), true) = (s.eso_error, s.t >= auvpf_sim::metrics::ESO_WINDOW_START) {
             self.eso_n += 1;
-            for (acc, v) in self.eso_sq.iter_mut().zip(eso_error) {
+            for (acc, v) in self.eso_sq.iter_mut().zip(e) {
                 *acc += v * v;
             }
         }
     }
 
-    /// The outcome with the final plant state, sample period `dt` s.
-    pub fn finish(&self, state: [f64; 6], dt: f64) -> FusedOutcome {
+    /// The stern plane at the sample just pushed: whether its command is at ±δ_max and
+    /// its angle δ (rad).
+    #[inline(always)]
+    pub fn push_fin(&mut self, at_limit: bool, delta: f64) {
+        let (at, effort, tv, last) = self.fin.get_or_insert((0, 0.0, 0.0, None));
+        *at += u64::from(at_limit);
+        *effort += delta.abs() * self.dt;
+        if let Some(prev) = *last {
+            *tv += (delta - prev).abs();
+        }
+        *last = Some(delta);
+    }
+
+    /// Samples pushed in the steady window.
+    pub fn steady_samples(&self) -> u64 {
+        self.steady_n
+    }
+
+    /// The outcome with the final plant state.
+    pub fn finish(&self, state: [f64; 6]) -> FusedOutcome {
+        let (dt, n) = (self.dt, self.n.max(1) as f64);
+        let signal = |i: usize| self.signals[i].finish(dt, self.n, self.steady_n);
         let eso = |i: usize| (self.eso_sq[i] / self.eso_n.max(1) as f64).sqrt();
+        let metrics = Metrics {
+            z_e: signal(0),
+            x_e: signal(1),
+            v_e_los: signal(2),
+            u_err: signal(3),
+            settling_time_z_e: match (self.n, self.last_inside) {
+                (0, _) | (_, false) => None,
+                _ => Some(self.last_outside.map_or(0.0, |t| t + dt)),
+            },
+            settling_time_z_e_pre_step: None,
+            settling_time_z_e_post_step: None,
+            effort_f_u: self.effort.0,
+            effort_f_q: self.effort.1,
+            saturation_f_u: self.saturated.0 as f64 / n,
+            saturation_f_q: self.saturated.1 as f64 / n,
+            tv_f_u: self.tv.0,
+            tv_f_q: self.tv.1,
+            eso_rms: (self.eso_n > 0).then(|| EsoRms {
+                d_u: eso(0),
+                d_w: eso(1),
+                d_q: eso(2),
+                d_v: eso(3),
+            }),
+            saturation_delta: self.fin.map(|f| f.0 as f64 / n),
+            effort_delta: self.fin.map(|f| f.1),
+            tv_delta: self.fin.map(|f| f.2),
+            navigation: None,
+            three_d: None,
+        };
         FusedOutcome {
             state,
-            z_e_iae: self.ze_abs * dt,
-            z_e_rms: (self.ze_sq / self.samples as f64).sqrt(),
-            z_e_max_abs: self.ze_max,
-            eso_rms: [eso(0), eso(1), eso(2), eso(3)],
-            samples: self.samples,
+            metrics,
+            samples: self.n,
         }
     }
 }
@@ -325,7 +487,7 @@ pub fn run(s: &Scenario) -> FusedOutcome {
     // Plant state.
     let i = &s.initial;
     let (mut x, mut z, mut th, mut u, mut w, mut q) = (i.x, i.z, i.theta, i.u, i.w, i.q);
-    let mut metrics = FloorMetrics::default();
+    let mut metrics = FloorMetrics::new(dt, s.steady_after);
 
     // True accelerations (plant model + Eq. 35) for sin θ, cos θ and f(t).
     let true_accel = |u: f64, w: f64, q: f64, st: f64, ct: f64, f: f64, fu: f64, fqq: f64| {
@@ -361,7 +523,16 @@ pub fn run(s: &Scenario) -> FusedOutcome {
         let f0 = 1.0 + 0.1 * (2.0 * t).sin();
         let (tu, tw, tq) = true_accel(u, w, q, st, ct, f0, f_u, f_q);
         let d = uncertainties([u, w], [tu, tw, tq], nominal);
-        metrics.push(t, c.z_e, core::array::from_fn(|j| d[j] - c.d_hat[j]));
+        metrics.push(&FloorSample {
+            t,
+            z_e: c.z_e,
+            x_e: c.x_e,
+            v_e_los: c.v_e_tilde,
+            u_err: u - law.u_d,
+            applied: (f_u, f_q),
+            saturated: (c.f_u.abs() > lim_u, c.f_q.abs() > lim_q),
+            eso_error: Some(core::array::from_fn(|j| d[j] - c.d_hat[j])),
+        });
         if k == n {
             break;
         }
@@ -393,5 +564,5 @@ pub fn run(s: &Scenario) -> FusedOutcome {
         });
         [x, z, th, u, w, q] = next;
     }
-    metrics.finish([x, z, th, u, w, q], dt)
+    metrics.finish([x, z, th, u, w, q])
 }

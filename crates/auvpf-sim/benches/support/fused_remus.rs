@@ -11,10 +11,11 @@
 //! defines them once (`Remus100Dynamics::accel`, `FinPropeller::allocate`, the actuator
 //! rates): pure functions the compiler inlines, the same arithmetic without the frame.
 //! What the frame adds on top (the controller's trait and registry dispatch, the
-//! measurement contract, the stepper's switches, every metric) is what the ratio of
+//! measurement contract, the stepper's switches, the metrics' overflow-safe generality;
+//! the floor computes every metric too, as plain sums) is what the ratio of
 //! `simulate` to this loop measures (`examples/floor.rs`, `scripts/perf-vs.sh`).
 
-use super::fused::{FloorMetrics, FusedOutcome, Law};
+use super::fused::{FloorMetrics, FloorSample, FusedOutcome, Law};
 use auvpf_core::remus100::Remus100;
 use auvpf_core::saturation::clip;
 use auvpf_core::state::BodyState;
@@ -52,7 +53,7 @@ pub fn run(s: &Scenario) -> FusedOutcome {
     // RK4's step and its fractions, worked out once as the plant does (`rk4::StepSize`).
     let (h, half, sixth) = (dt, dt / 2.0, dt / 6.0);
     let mut law = Law::new(s);
-    let mut metrics = FloorMetrics::default();
+    let mut metrics = FloorMetrics::new(dt, s.steady_after);
 
     // Plant state: (x, z, θ, u, w, q, n, δ).
     let i = &s.initial;
@@ -100,7 +101,18 @@ pub fn run(s: &Scenario) -> FusedOutcome {
 
         // --- True uncertainties at t_k and metrics ---
         let d = super::fused::uncertainties([u, w], [k1s[3], k1s[4], k1s[5]], nominal);
-        metrics.push(t, c.z_e, core::array::from_fn(|j| d[j] - c.d_hat[j]));
+        let (n_clipped, delta_clipped) = (a.n.abs() >= act.n_max, a.delta.abs() >= act.delta_max);
+        metrics.push(&FloorSample {
+            t,
+            z_e: c.z_e,
+            x_e: c.x_e,
+            v_e_los: c.v_e_tilde,
+            u_err: u - law.u_d,
+            applied: (applied.f_u, applied.f_q),
+            saturated: (n_clipped, delta_clipped),
+            eso_error: Some(core::array::from_fn(|j| d[j] - c.d_hat[j])),
+        });
+        metrics.push_fin(delta_clipped, y[7]);
         if k == n {
             break;
         }
@@ -118,5 +130,5 @@ pub fn run(s: &Scenario) -> FusedOutcome {
             y[j] + sixth * (k1s[j] + 2.0 * k2s[j] + 2.0 * k3s[j] + k4s[j])
         });
     }
-    metrics.finish([y[0], y[1], y[2], y[3], y[4], y[5]], dt)
+    metrics.finish([y[0], y[1], y[2], y[3], y[4], y[5]])
 }
