@@ -402,7 +402,7 @@ impl Remus100SixDofDynamics {
 
     /// τ for body velocities ν = (u, v, w, p, q, r) at attitude `trig` with propeller and
     /// fins `a`, exactly SPEC §17's listing.
-    #[inline]
+    #[inline(always)]
     pub fn loads(&self, nu: &[f64; 6], trig: &EulerTrig, a: &Fins) -> Loads6 {
         let c = &self.c;
         let [u, v, w, p, q, r] = *nu;
