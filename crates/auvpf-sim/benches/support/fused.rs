@@ -1,8 +1,8 @@
 //! The `uncertain` scenario (§5.2) written as one flat loop: Controller 1 (Eq. 20, with
 //! the tanh path of Eq. 36, LOS, ESOs and NTD), the true plant integrated by RK4 with
 //! the Eq. (35) disturbance, the true uncertainties and every metric of `summary.json`
-//! (plain sums, [`FloorMetrics`]; until 2026-12-25 only z_e's three and the ESOs' four,
-//! which made the floor cheaper than the work it stands for).
+//! (plain sums, [`FloorMetrics`]: a floor that skipped metrics would be cheaper than
+//! the work it stands for).
 //!
 //! No enums, traits, dispatch, telemetry or contract (its few plain structs, `Law` and
 //! its sample, are inlined into the loop's locals): only the arithmetic that
