@@ -56,12 +56,12 @@ fn main() -> ExitCode {
     let mut iae = 0.0;
     for _ in 0..n {
         iae += if simulate {
-            let simulate = if mode == "simulate-helix" {
+            let through = if mode == "simulate-helix" {
                 three_d::simulate
             } else {
                 run::simulate
             };
-            match simulate(&s, u64::MAX, &mut NullSink) {
+            match through(&s, u64::MAX, &mut NullSink) {
                 Ok(out) => out.metrics.z_e.iae,
                 Err(e) => {
                     eprintln!("floor: {e}");

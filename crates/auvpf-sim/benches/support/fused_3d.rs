@@ -38,7 +38,7 @@ struct Floor3dMetrics {
 /// Runs the scenario `s`, which must be `remus-helix` with `--set` changes of numbers
 /// only (the 6-DOF REMUS 100, Controller 1, a helix, calm water, no disturbance, ideal
 /// sensors, no faults, supervisor or navigator). The state reported is the vertical
-/// plane's (x, z, θ, u, w, q); `state3d` the whole of η and ν.
+/// plane's (x, z, θ, u, w, q); [`run3d`] gives all 15 states too.
 pub fn run(s: &Scenario) -> FusedOutcome {
     run3d(s).0
 }
@@ -58,10 +58,10 @@ pub fn run3d(s: &Scenario) -> (FusedOutcome, [f64; 15]) {
             s.initial.omega,
         )
         .expect("valid controller parameters");
-    let AnyController3d::EsoNtdBackstepping(mut ctrl) = built else {
-        panic!("the 3-D floor runs Controller 1 (eso-ntd-backstepping)");
+    let mut ctrl: EsoNtd3d<Helix> = match built {
+        AnyController3d::EsoNtdBackstepping(c) => c,
+        _ => panic!("the 3-D floor runs Controller 1 (eso-ntd-backstepping)"),
     };
-    let _: &EsoNtd3d<Helix> = &ctrl;
     let plant = three_d::plant(s).expect("a valid 6-DOF plant");
     let (dynamics, act) = (plant.dynamics(), plant.actuators());
     let (n_max, delta_max) = (act.stern().n_max, act.stern().delta_max);
@@ -69,11 +69,12 @@ pub fn run3d(s: &Scenario) -> (FusedOutcome, [f64; 15]) {
     let u_d = s.controller.gains.u_d;
     let dt = s.sample_time;
     let n = s.steps();
-    let h = dt / f64::from(s.rk4_substeps);
     assert_eq!(
         s.rk4_substeps, 1,
         "the 3-D floor does one RK4 step per sample"
     );
+    // RK4's step and its fractions as the plant works them out (`rk4::StepSize`).
+    let h = dt / f64::from(s.rk4_substeps);
     let (half, sixth) = (h / 2.0, h / 6.0);
     let mut metrics = FloorMetrics::new(dt, s.steady_after);
     let mut three = Floor3dMetrics::default();
