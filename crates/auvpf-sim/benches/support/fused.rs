@@ -424,10 +424,11 @@ impl FloorMetrics {
             x_e: signal(1),
             v_e_los: signal(2),
             u_err: signal(3),
-            settling_time_z_e: match (self.n, self.last_inside) {
-                (0, _) | (_, false) => None,
-                _ => Some(self.last_outside.map_or(0.0, |t| t + dt)),
-            },
+            // Settled at the end: from the sample after the last one outside the band,
+            // or from the first sample (t = 0) if none was.
+            settling_time_z_e: self
+                .last_inside
+                .then(|| self.last_outside.map_or(0.0, |t| t + dt)),
             settling_time_z_e_pre_step: None,
             settling_time_z_e_post_step: None,
             effort_f_u: self.effort.0,
