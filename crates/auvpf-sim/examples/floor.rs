@@ -38,7 +38,7 @@ fn main() -> ExitCode {
     let (scenario, fused_run): (&str, fn(&Scenario) -> fused::FusedOutcome) = match mode.as_str() {
         "simulate" | "fused" => ("uncertain", fused::run),
         "simulate-remus" | "fused-remus" => ("remus-tanh", fused_remus::run),
-        "simulate-helix" | "fused-helix" => ("remus-helix", fused_3d::run),
+        "simulate-helix" | "fused-helix" => ("remus-helix", |s| fused_3d::run(s).0),
         _ => {
             eprintln!("{usage}: no mode `{mode}`");
             return ExitCode::from(2);

@@ -15,12 +15,13 @@ use auvpf_sim::recorder::MemorySink;
 use auvpf_sim::{builtin, three_d, Scenario};
 
 /// `floor` on the built-in `scenario` with `sets` against `simulate`: final state and
-/// every scalar metric, bit for bit, and the same list of metrics.
+/// every scalar metric, bit for bit, and the same list of metrics. Returns `simulate`'s
+/// metrics and its record (the first and the last sample).
 fn floor_is_simulate_bit_for_bit(
     scenario: &str,
     sets: &[&str],
-    floor: fn(&Scenario) -> fused::FusedOutcome,
-) -> Metrics {
+    floor: impl Fn(&Scenario) -> fused::FusedOutcome,
+) -> (Metrics, MemorySink) {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
     let (s, _) = Scenario::load(&builtin::resolve(scenario).unwrap(), &sets).unwrap();
     let n = s.steps();
@@ -47,17 +48,17 @@ fn floor_is_simulate_bit_for_bit(
             "{scenario} {sets:?}: {name}: {a} vs {b}"
         );
     }
-    out.metrics
+    (out.metrics, sink)
 }
 
 #[test]
 fn paper_floor_is_simulate_bit_for_bit() {
     // Not vacuous: each run reaches the branches of the metrics it is here for.
-    let m = floor_is_simulate_bit_for_bit("uncertain", &[], fused::run);
+    let (m, _) = floor_is_simulate_bit_for_bit("uncertain", &[], fused::run);
     assert!(m.settling_time_z_e.is_some() && m.z_e.steady_rms.is_some());
     assert!(m.saturation_f_q > 0.0 && m.tv_f_u > 0.0);
     // Both inputs saturated, a steady window that is empty (steady_after = 50 s).
-    let m = floor_is_simulate_bit_for_bit(
+    let (m, _) = floor_is_simulate_bit_for_bit(
         "uncertain",
         &["controller.k3=40", "duration=30"],
         fused::run,
@@ -65,7 +66,7 @@ fn paper_floor_is_simulate_bit_for_bit() {
     assert!(m.saturation_f_u > 0.0 && m.saturation_f_q > 0.0);
     assert_eq!(m.z_e.steady_rms, None);
     // Not settled at the end: no settling time.
-    let m = floor_is_simulate_bit_for_bit("uncertain", &["duration=3"], fused::run);
+    let (m, _) = floor_is_simulate_bit_for_bit("uncertain", &["duration=3"], fused::run);
     assert_eq!(m.settling_time_z_e, None);
 }
 
@@ -73,7 +74,7 @@ fn paper_floor_is_simulate_bit_for_bit() {
 /// its physics the core's functions.
 #[test]
 fn remus_floor_is_simulate_bit_for_bit() {
-    let m = floor_is_simulate_bit_for_bit("remus-tanh", &[], fused_remus::run);
+    let (m, _) = floor_is_simulate_bit_for_bit("remus-tanh", &[], fused_remus::run);
     assert!(m.saturation_delta.is_some_and(|s| s > 0.0) && m.tv_delta.is_some_and(|v| v > 0.0));
 }
 
@@ -81,17 +82,18 @@ fn remus_floor_is_simulate_bit_for_bit() {
 /// the 6-DOF plant's rates in a flat RK4 loop; here also every one of the 15 states.
 #[test]
 fn helix_floor_is_simulate_bit_for_bit() {
-    let m = floor_is_simulate_bit_for_bit("remus-helix", &[], fused_3d::run);
+    let last = std::cell::Cell::new([0.0; 15]);
+    let (m, sink) = floor_is_simulate_bit_for_bit("remus-helix", &[], |s| {
+        let (out, y) = fused_3d::run(s);
+        last.set(y);
+        out
+    });
     let d = m.three_d.expect("3-D metrics");
     assert!(d.cross_track.steady_rms.is_some() && m.tv_delta.is_some_and(|v| v > 0.0));
-    let (s, _) = Scenario::load(&builtin::resolve("remus-helix").unwrap(), &[]).unwrap();
-    let mut sink = MemorySink::default();
-    three_d::simulate_scenario(&s, s.steps(), &mut sink).unwrap();
-    let (_, y) = fused_3d::run3d(&s);
     let names = [
         "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r", "n", "delta", "delta_r",
     ];
-    for (c, b) in names.iter().zip(y) {
+    for (c, b) in names.iter().zip(last.get()) {
         let a = sink.column(c).unwrap()[1];
         assert_eq!(a.to_bits(), b.to_bits(), "final {c}: {a} vs {b}");
     }

@@ -37,14 +37,9 @@ struct Floor3dMetrics {
 
 /// Runs the scenario `s`, which must be `remus-helix` with `--set` changes of numbers
 /// only (the 6-DOF REMUS 100, Controller 1, a helix, calm water, no disturbance, ideal
-/// sensors, no faults, supervisor or navigator). The state reported is the vertical
-/// plane's (x, z, θ, u, w, q); [`run3d`] gives all 15 states too.
-pub fn run(s: &Scenario) -> FusedOutcome {
-    run3d(s).0
-}
-
-/// [`run`] and the final 12-state (η, ν) with the actuators (n, δ_s, δ_r).
-pub fn run3d(s: &Scenario) -> (FusedOutcome, [f64; 15]) {
+/// sensors, no faults, supervisor or navigator). The outcome's state is the vertical
+/// plane's (x, z, θ, u, w, q); the 15 final states (η, ν, n, δ_s, δ_r) come beside it.
+pub fn run(s: &Scenario) -> (FusedOutcome, [f64; 15]) {
     let AnyPath3::Helix(helix) = three_d::path(s).expect("a valid path") else {
         panic!("the 3-D floor follows the helix");
     };
