@@ -84,6 +84,7 @@ pub fn run(s: &Scenario) -> (FusedOutcome, [f64; 15]) {
         let cmd = ctrl.step(&m);
         let f = ctrl.frame_signals();
         let steady = t >= s.steady_after;
+        let fin_at_limit = cmd.fins.delta_s.abs() >= delta_max;
         metrics.push(&FloorSample {
             t,
             z_e: f.z_e,
@@ -91,13 +92,10 @@ pub fn run(s: &Scenario) -> (FusedOutcome, [f64; 15]) {
             v_e_los: wrap_angle(f.v_e - f.v_los),
             u_err: m.u - u_d,
             applied: (f.f_u, f.f_q),
-            saturated: (
-                cmd.fins.n.abs() >= n_max,
-                cmd.fins.delta_s.abs() >= delta_max,
-            ),
+            saturated: (cmd.fins.n.abs() >= n_max, fin_at_limit),
             eso_error: None,
         });
-        metrics.push_fin(cmd.fins.delta_s.abs() >= delta_max, y[13]);
+        metrics.push_fin(fin_at_limit, y[13]);
         let chi_e_los = wrap_angle(f.chi_e - f.chi_los);
         let cross_track = auvpf_sim::elementary::hypot(f.y_e, f.z_e);
         for (acc, e) in three
