@@ -10,6 +10,14 @@
 //! or the scalar function lane by lane; the transcendentals (`sin`, `cos`, `tanh`, `atan`,
 //! `atan2`) are the scalar `libm` functions lane by lane through [`Lanes::map`], the same
 //! calls the scalar run makes.
+//!
+//! The operations are `#[inline]`, not `#[inline(always)]`: always-inlined, rustc pasted
+//! each one's loop over the lanes into the batched step before LLVM had unrolled it, and
+//! LLVM's loop passes then worked through hundreds of loops in one function, once per
+//! lane width and instruction set. auvpf-sim's release build took 218 s, 173 s of it in
+//! LLVM's passes over the batched step alone; with `#[inline]` each operation is
+//! unrolled in its own small body first and inlined afterwards, and the build takes
+//! 83 s, with the same bits and a faster sweep (README, Performance).
 
 use core::ops::{Add, AddAssign, Div, Mul, Neg, Sub};
 
@@ -19,13 +27,13 @@ pub struct Lanes<const L: usize>(pub [f64; L]);
 
 impl<const L: usize> Lanes<L> {
     /// Every lane `x`.
-    #[inline(always)]
+    #[inline]
     pub fn splat(x: f64) -> Self {
         Self([x; L])
     }
 
     /// Lane i from `f(i)`.
-    #[inline(always)]
+    #[inline]
     pub fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {
         let mut r = [0.0; L];
         for (i, v) in r.iter_mut().enumerate() {
@@ -35,7 +43,7 @@ impl<const L: usize> Lanes<L> {
     }
 
     /// `f` of each lane (a scalar function, e.g. a transcendental, lane by lane).
-    #[inline(always)]
+    #[inline]
     pub fn map(self, f: impl Fn(f64) -> f64) -> Self {
         let mut r = self.0;
         for v in r.iter_mut() {
@@ -45,7 +53,7 @@ impl<const L: usize> Lanes<L> {
     }
 
     /// `f` of each pair of lanes.
-    #[inline(always)]
+    #[inline]
     pub fn zip(self, o: Self, f: impl Fn(f64, f64) -> f64) -> Self {
         let mut r = self.0;
         for (v, w) in r.iter_mut().zip(o.0) {
@@ -55,7 +63,7 @@ impl<const L: usize> Lanes<L> {
     }
 
     /// Two results of `f` per lane (sin and cos of one angle).
-    #[inline(always)]
+    #[inline]
     pub fn map2(self, f: impl Fn(f64) -> (f64, f64)) -> (Self, Self) {
         let mut a = [0.0; L];
         let mut b = [0.0; L];
@@ -66,25 +74,25 @@ impl<const L: usize> Lanes<L> {
     }
 
     /// |x| per lane.
-    #[inline(always)]
+    #[inline]
     pub fn abs(self) -> Self {
         self.map(f64::abs)
     }
 
     /// √x per lane (IEEE, correctly rounded).
-    #[inline(always)]
+    #[inline]
     pub fn sqrt(self) -> Self {
         self.map(f64::sqrt)
     }
 
     /// `f64::max` per lane.
-    #[inline(always)]
+    #[inline]
     pub fn max(self, o: Self) -> Self {
         self.zip(o, f64::max)
     }
 
     /// sign(x) with sign(0) = 0 (and sign(NaN) = 0), as `auvpf_core::math::sign`.
-    #[inline(always)]
+    #[inline]
     pub fn sign(self) -> Self {
         self.map(|x| {
             let p = if x > 0.0 { 1.0 } else { 0.0 };
@@ -94,7 +102,7 @@ impl<const L: usize> Lanes<L> {
     }
 
     /// Whether every lane is finite.
-    #[inline(always)]
+    #[inline]
     pub fn all_finite(self) -> bool {
         self.0.iter().all(|x| x.is_finite())
     }
@@ -104,21 +112,21 @@ macro_rules! binary {
     ($tr:ident, $f:ident, $op:tt) => {
         impl<const L: usize> $tr for Lanes<L> {
             type Output = Self;
-            #[inline(always)]
+            #[inline]
             fn $f(self, o: Self) -> Self {
                 self.zip(o, |a, b| a $op b)
             }
         }
         impl<const L: usize> $tr<f64> for Lanes<L> {
             type Output = Self;
-            #[inline(always)]
+            #[inline]
             fn $f(self, o: f64) -> Self {
                 self.map(|a| a $op o)
             }
         }
         impl<const L: usize> $tr<Lanes<L>> for f64 {
             type Output = Lanes<L>;
-            #[inline(always)]
+            #[inline]
             fn $f(self, o: Lanes<L>) -> Lanes<L> {
                 o.map(|b| self $op b)
             }
@@ -133,14 +141,14 @@ binary!(Div, div, /);
 
 impl<const L: usize> Neg for Lanes<L> {
     type Output = Self;
-    #[inline(always)]
+    #[inline]
     fn neg(self) -> Self {
         self.map(|x| -x)
     }
 }
 
 impl<const L: usize> AddAssign for Lanes<L> {
-    #[inline(always)]
+    #[inline]
     fn add_assign(&mut self, o: Self) {
         *self = *self + o;
     }
