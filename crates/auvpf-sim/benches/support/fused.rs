@@ -113,6 +113,13 @@ pub struct Commanded {
     pub f_q: f64,
     /// The ESOs' estimates (d̂_u, d̂_w, d̂_q, d̂_v).
     pub d_hat: [f64; 4],
+    /// The virtual target (x_F, z_F) at the ω of this sample, m, the path's angle v_F
+    /// and its (sin, cos), rad, and v_LOS, rad: what the at-sea floor measures the true
+    /// state's errors against (the controller sees the sensors' reading).
+    pub target: (f64, f64),
+    pub v_f: f64,
+    pub sin_cos_v_f: (f64, f64),
+    pub v_los: f64,
     /// The nominal model's terms and its restoring moment.
     nf: (f64, f64, f64),
     restoring: f64,
@@ -217,6 +224,10 @@ impl Law {
             f_u,
             f_q,
             d_hat: [d_u_hat, d_w_hat, d_q_hat, d_v_hat],
+            target: (x_f, z_f),
+            v_f,
+            sin_cos_v_f: (sf, cf),
+            v_los,
             nf,
             restoring,
             v_e,
