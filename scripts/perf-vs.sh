@@ -20,9 +20,9 @@
 #    - a 32-run `uncertain` sweep on 2 threads, tree against OLD (CPU and wall time);
 #    - per scenario kind, ns of CPU time per closed-loop sample of a whole process and
 #      runs/s of a sweep of 16 runs of the scenario as it is on 1 and 2 threads (`uncertain` paper, `remus-tanh`
-#      REMUS 100, `ocean` at sea, `remus-helix` 3-D when the tree has it), and for the kinds
-#      with a floor (the paper vehicle and REMUS 100 hand-fused; 3-D a flat loop around
-#      the core's controller step) the amortised ratio to it.
+#      REMUS 100, `ocean` at sea, `remus-helix` 3-D when the tree has it), and for each
+#      kind the amortised ratio to its floor (the paper vehicle, REMUS 100 and the sea
+#      hand-fused; 3-D a flat loop around the core's controller step).
 # States the CPU model and the load average before and after. The machine is shared:
 # only ratios measured within one call mean anything, never compare two calls' times.
 set -euo pipefail
@@ -151,9 +151,11 @@ def samples(scenario):
 # The kinds with a hand-fused floor (examples/floor.rs): the frame's cost amortised,
 # `simulate 10` against `fused 10` of the same scenario in one binary, paired.
 # The 3-D floor steps the core's controller itself (fused_3d.rs): its ratio is the
-# simulator's frame only. `ocean` has none.
+# simulator's frame only. The sea's (fused_ocean.rs) is Controller 1 by hand, as the
+# paper vehicle's, with the current, waves, sensors and force lags of `ocean`.
 floors = {"uncertain": ("simulate", "fused"), "remus-tanh": ("simulate-remus", "fused-remus"),
-          "remus-helix": ("simulate-helix", "fused-helix")}
+          "remus-helix": ("simulate-helix", "fused-helix"),
+          "ocean": ("simulate-ocean", "fused-ocean")}
 def floor_ratio(scenario):
     if scenario not in floors:
         return "no floor"

@@ -10,13 +10,17 @@
 //! REMUS 100, `benches/support/fused_remus.rs`); `simulate-helix` or `fused-helix` runs
 //! `remus-helix` (the 6-DOF REMUS 100 in 3-D through `three_d::simulate`,
 //! `benches/support/fused_3d.rs`: a flat loop around the core's controller step, so its
-//! ratio is the simulator's frame only). Prints the sum of the runs' ∫|z_e| dt
+//! ratio is the simulator's frame only); `simulate-ocean` or `fused-ocean` runs `ocean`
+//! (the paper vehicle at sea: current, waves, typical sensors, force lags,
+//! `benches/support/fused_ocean.rs`). Prints the sum of the runs' ∫|z_e| dt
 //! (m·s) so that no run can be optimised away and both modes can be seen to agree.
 
 #[path = "../benches/support/fused.rs"]
 mod fused;
 #[path = "../benches/support/fused_3d.rs"]
 mod fused_3d;
+#[path = "../benches/support/fused_ocean.rs"]
+mod fused_ocean;
 #[path = "../benches/support/fused_remus.rs"]
 mod fused_remus;
 
@@ -26,7 +30,7 @@ use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let usage = "usage: floor simulate|fused|simulate-remus|fused-remus|simulate-helix|fused-helix N [KEY=VALUE ...]";
+    let usage = "usage: floor simulate|fused|simulate-remus|fused-remus|simulate-helix|fused-helix|simulate-ocean|fused-ocean N [KEY=VALUE ...]";
     let (Some(mode), Some(n)) = (args.first(), args.get(1)) else {
         eprintln!("{usage}");
         return ExitCode::from(2);
@@ -39,6 +43,7 @@ fn main() -> ExitCode {
         "simulate" | "fused" => ("uncertain", fused::run),
         "simulate-remus" | "fused-remus" => ("remus-tanh", fused_remus::run),
         "simulate-helix" | "fused-helix" => ("remus-helix", |s| fused_3d::run(s).0),
+        "simulate-ocean" | "fused-ocean" => ("ocean", fused_ocean::run),
         _ => {
             eprintln!("{usage}: no mode `{mode}`");
             return ExitCode::from(2);
