@@ -234,15 +234,6 @@ impl Waves {
     /// or rebuilt from e^{iω_jT} and the order-6 series in ζ; then P_j ← P_j·Q_j.
     #[inline(always)]
     fn advance(&mut self, zeta: (f64, f64)) -> [f64; 3] {
-        let powers = |v: (f64, f64)| {
-            let mut p = [(0.0, 0.0); 6];
-            p[0] = v;
-            for n in 1..6 {
-                let (a, b) = p[n - 1];
-                p[n] = (a * v.0 - b * v.1, a * v.1 + b * v.0);
-            }
-            p
-        };
         let last = if self.since_exact.is_multiple_of(REBUILD) {
             None
         } else {
@@ -353,6 +344,19 @@ impl Waves {
             pressure_head: head,
         }
     }
+}
+
+/// v, v², …, v⁶ of the complex number v = (Re, Im), for the Taylor series of e^{−k ζ}
+/// (a function, not a closure: the closure stayed out of line).
+#[inline(always)]
+fn powers(v: (f64, f64)) -> [(f64, f64); 6] {
+    let mut p = [(0.0, 0.0); 6];
+    p[0] = v;
+    for n in 1..6 {
+        let (a, b) = p[n - 1];
+        p[n] = (a * v.0 - b * v.1, a * v.1 + b * v.0);
+    }
+    p
 }
 
 /// (φ, σ√(1 − φ²)) of a Gauss–Markov process (σ = `sd`, τ = `tau`) over `dt` s, as
