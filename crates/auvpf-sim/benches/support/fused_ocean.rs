@@ -28,9 +28,11 @@
 //! `elementary`'s functions, `ocean::kinematics::diffraction`. The random streams are
 //! only reachable through the simulator's smallest concrete type, [`Rng`]
 //! (`Rng::stream`, `standard_normal`: its xoshiro256++ and Box–Muller); the
-//! Gauss–Markov updates around it (the current's speed, the x and q channels' bias
-//! drift) are written out. The wave recurrence's thresholds are restated here (they are
-//! private to `waves.rs`): a change there fails `tests/fused_loop.rs`.
+//! Gauss–Markov updates around it (the current's speed, the channels' bias drift: x and
+//! q in `typical`) are written out. The loop keeps its state in plain structs of its
+//! own (`Waves`, the sensor `Channel`s, the plant's `Held` sample). The wave
+//! recurrence's thresholds are restated here (they are private to `waves.rs`): a change
+//! there fails `tests/fused_loop.rs`.
 //!
 //! What it leaves out is what the frame adds on top: the controller's trait and registry
 //! dispatch and its measurement contract (the finite checks), the stepper's switches
