@@ -63,10 +63,10 @@ pub(super) struct AtSea<'a> {
 }
 
 impl AtSea<'_> {
+    /// The state's derivative at `y` with `trig` = (sin θ, cos θ) of its θ = y[2].
     #[inline(always)]
-    fn derivative(&self, time: &DisturbanceTime, y: &[f64; 8]) -> [f64; 8] {
+    fn derivative(&self, time: &DisturbanceTime, y: &[f64; 8], trig: (f64, f64)) -> [f64; 8] {
         let [_, z, theta, u, w, q, a, b] = *y;
-        let trig = sin_cos(theta);
         let ((u_c, w_c), (u_c_dot, w_c_dot)) = match (&self.sea.current, &self.sea.orbital) {
             (Some(c), None) => (c.body(trig), c.body_rate(trig, q)),
             (None, None) => ((0.0, 0.0), (0.0, 0.0)),
@@ -167,15 +167,18 @@ impl AtSea<'_> {
         };
         let y0 = [v[0], v[1], v[2], v[3], v[4], v[5], a, b];
         let at = |tt: f64| self.disturbance.at(tt);
-        let rhs = |time: &DisturbanceTime, y: &[f64; 8]| self.derivative(time, y);
-        let k1 = rhs(&at(t), &y0);
+        let rhs = |time: &DisturbanceTime, y: &[f64; 8]| self.derivative(time, y, sin_cos(y[2]));
+        // One sin θ, cos θ at t_k for the first stage and the true uncertainties (issue
+        // 31: the uncertainties evaluated them a second time), as the calm REMUS does.
+        let trig = sin_cos(v[2]);
+        let k1 = self.derivative(&at(t), &y0, trig);
         let truth = Accel {
             u: k1[3],
             w: k1[4],
             q: k1[5],
         };
         let f = (self.command.f_u, self.command.f_q);
-        let uncertainty = TrueUncertainty::of(&truth, nominal, &s.vehicle, sin_cos(v[2]).0, f);
+        let uncertainty = TrueUncertainty::of(&truth, nominal, &s.vehicle, trig.0, f);
         let h = sample_time / f64::from(substeps);
         let mut y = rk4::step_split(at, rhs, t, &y0, &k1, h);
         for i in 1..substeps {
