@@ -57,6 +57,13 @@ pub struct PathFrame {
     cv: f64,
 }
 
+impl Default for PathFrame {
+    /// The frame of [`PathGeometry3::default`]: the earth frame at the origin.
+    fn default() -> Self {
+        Self::new(&PathGeometry3::default())
+    }
+}
+
 impl PathFrame {
     /// The frame of `g`.
     #[inline]

@@ -42,6 +42,9 @@ use crate::KeyedValue;
 pub struct Guidance3dState {
     /// Virtual-target geometry at ω_k.
     pub geometry: PathGeometry3,
+    /// The path frame of `geometry` the errors are measured in, kept for measuring
+    /// another state against the same target.
+    pub frame: PathFrame,
     /// The 3-D errors.
     pub errors: Errors3,
     /// (ẋ_e, ẏ_e, ż_e), m/s.
@@ -126,7 +129,9 @@ impl Guidance3d {
     }
 
     /// SPEC §5 step 2 in 3-D for measurement `m` with attitude trigonometry `trig`.
-    #[inline]
+    /// Inlined always (once a step): as a call it returned its state, the path frame
+    /// included, through memory.
+    #[inline(always)]
     pub fn evaluate<P: Path3>(
         &self,
         path: &P,
@@ -157,6 +162,7 @@ impl Guidance3d {
         let (chi_los, chi_los_dot) = (-h.angle, -h.rate);
         Guidance3dState {
             geometry,
+            frame,
             errors,
             error_rates,
             v_path,

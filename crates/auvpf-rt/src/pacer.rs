@@ -10,6 +10,7 @@
 
 use crate::{next_deadline, os};
 use auvpf_core::controller3d::{Command3d, Controller3d, FrameSignals, Measurement3d};
+use auvpf_core::frenet3::PathFrame;
 use auvpf_core::signal::Signal;
 
 /// The clock of a paced loop (see the module's doc).
@@ -109,6 +110,14 @@ impl<C: Controller3d> Controller3d for Paced<C> {
 
     fn frame_signals(&self) -> &FrameSignals {
         self.inner.frame_signals()
+    }
+
+    fn path_frame(&self) -> Option<&PathFrame> {
+        self.inner.path_frame()
+    }
+
+    fn keep_path_frame(&mut self, keep: bool) {
+        self.inner.keep_path_frame(keep)
     }
 
     fn visit_signals(&self, f: &mut dyn FnMut(&'static Signal, f64)) {

@@ -24,6 +24,7 @@ use auvpf_core::controller3d::{
     PidDepthHeadingParams,
 };
 use auvpf_core::frenet::FrenetFrame;
+use auvpf_core::frenet3::PathFrame;
 use auvpf_core::guidance::GuidanceParams;
 use auvpf_core::param::{Key, Keyed};
 use auvpf_core::path::Path;
@@ -424,6 +425,15 @@ impl<P: Path3> Controller3d for AnyController3d<P> {
 
     fn frame_signals(&self) -> &FrameSignals {
         each3d!(self, c => c.frame_signals())
+    }
+
+    #[inline]
+    fn path_frame(&self) -> Option<&PathFrame> {
+        each3d!(self, c => c.path_frame())
+    }
+
+    fn keep_path_frame(&mut self, keep: bool) {
+        each3d!(self, c => c.keep_path_frame(keep))
     }
 
     fn visit_signals(&self, f: &mut dyn FnMut(&'static Signal, f64)) {

@@ -259,6 +259,15 @@ impl Controller3d for Follower3d {
         each!(self, c => c.frame_signals())
     }
 
+    #[inline]
+    fn path_frame(&self) -> Option<&PathFrame> {
+        each!(self, c => c.path_frame())
+    }
+
+    fn keep_path_frame(&mut self, keep: bool) {
+        each!(self, c => c.keep_path_frame(keep))
+    }
+
     fn visit_signals(&self, f: &mut dyn FnMut(&'static Signal, f64)) {
         each!(self, c => c.visit_signals(f))
     }
@@ -330,8 +339,9 @@ impl ExternalRun3d {
                 "not a 3-D vehicle: the vertical-plane run is auvpf_sim::external",
             ));
         }
-        let ctrl = Follower3d::new(s, mode)?;
+        let mut ctrl = Follower3d::new(s, mode)?;
         let world = World3d::of(s)?;
+        world.prepare(&mut ctrl);
         let transitions = s.steps();
         let common = three_d::common_params(s)?;
         let u = common.gains.u_d;
@@ -461,7 +471,9 @@ impl ExternalRun3d {
         let t = k as f64 * dt;
         self.ctrl.hold_input(input);
         let cmd = self.world.govern(t, &sensed, &mut self.ctrl);
-        self.frame = self.world.recorded(*self.ctrl.frame_signals());
+        self.frame = self
+            .world
+            .recorded(*self.ctrl.frame_signals(), self.ctrl.path_frame());
         self.command = cmd;
         self.status = match self.world.advance(k, t, dt, &cmd, &sensed.sea) {
             None => {

@@ -306,10 +306,40 @@ fn error_positions() -> [usize; 3] {
 }
 
 /// The true errors (x_e, y_e, z_e) of the vehicle at `state` against `path`'s virtual
-/// target at `omega` (what metrics and columns record when the controller reads sensors).
-fn true_errors(path: &AnyPath3, omega: f64, state: &State3d) -> [f64; 3] {
-    let e = PathFrame::new(&path.geometry(omega)).errors([state.x, state.y, state.z]);
+/// target at `omega` (what metrics and columns record when the controller reads sensors):
+/// in `frame`, the controller's frame of that target when it reports one (the path
+/// evaluated once per sample, issue 31), else in the frame of `path` evaluated here.
+#[inline(always)]
+fn true_errors(
+    path: &AnyPath3,
+    omega: f64,
+    state: &State3d,
+    frame: Option<&PathFrame>,
+) -> [f64; 3] {
+    let p = [state.x, state.y, state.z];
+    let e = match frame {
+        Some(f) => {
+            // The controller must follow the scenario's path: its frame is then this one
+            // bit for bit (a debug build checks it; a release build skips the evaluation).
+            debug_assert!(
+                same_target(f, &PathFrame::new(&path.geometry(omega))),
+                "the controller's path is not the scenario's"
+            );
+            f.errors(p)
+        }
+        None => PathFrame::new(&path.geometry(omega)).errors(p),
+    };
     [e.x_e, e.y_e, e.z_e]
+}
+
+/// Whether two frames are the same bits (NaN included): their geometries are, and a
+/// frame's sines and cosines are made from its angles alone.
+fn same_target(a: &PathFrame, b: &PathFrame) -> bool {
+    let bits = |f: &PathFrame| {
+        let g = &f.geometry;
+        [g.p_f[0], g.p_f[1], g.p_f[2], g.pi_h, g.pi_v].map(f64::to_bits)
+    };
+    bits(a) == bits(b)
 }
 
 /// The 3-D navigator of `s` between `sensors` (`None`: ideal) and the controller:
@@ -676,13 +706,28 @@ impl World3d {
     }
 
     /// `frame` with the true errors when the controller reads sensors (what the columns
-    /// and metrics record), as it is otherwise.
+    /// and metrics record), as it is otherwise; `path_frame` is the controller's
+    /// ([`Controller3d::path_frame`]), if it reports one.
     #[inline]
-    pub(crate) fn recorded(&self, mut frame: FrameSignals) -> FrameSignals {
+    pub(crate) fn recorded(
+        &self,
+        mut frame: FrameSignals,
+        path_frame: Option<&PathFrame>,
+    ) -> FrameSignals {
         if let Some(p) = self.truth_path.as_ref() {
-            [frame.x_e, frame.y_e, frame.z_e] = true_errors(p, frame.omega, &self.state.vehicle);
+            [frame.x_e, frame.y_e, frame.z_e] =
+                true_errors(p, frame.omega, &self.state.vehicle, path_frame);
         }
         frame
+    }
+
+    /// Asks `ctrl` to keep its path frame when the true errors are measured apart (the
+    /// controller reads sensors or an estimate); one that reports it follows the
+    /// scenario's path.
+    pub(crate) fn prepare<C: Controller3d + ?Sized>(&self, ctrl: &mut C) {
+        if self.truth_path.is_some() {
+            ctrl.keep_path_frame(true);
+        }
     }
 
     /// Integrates sample `k` (t s, step `dt` s) under `cmd` and the sensed sea to the
@@ -745,7 +790,10 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
 
 /// [`simulate`] with `ctrl` stepping in place of the scenario's own controller (a
 /// controller on the other side of a bus, `auvpf sim-serve`): the same loop, columns
-/// from `ctrl`'s signal lists.
+/// from `ctrl`'s signal lists. When the true errors are measured apart (sensors or an
+/// estimate), `ctrl` is asked to keep its path frame ([`Controller3d::keep_path_frame`]);
+/// one that reports it must follow the scenario's path, as that frame is taken for the
+/// scenario path's (a debug build checks it).
 pub fn simulate_with<C: Controller3d + ?Sized, S: Sink>(
     s: &Scenario,
     ctrl: &mut C,
@@ -753,6 +801,7 @@ pub fn simulate_with<C: Controller3d + ?Sized, S: Sink>(
     sink: &mut S,
 ) -> Result<RunOutcome, RunError> {
     let mut world = World3d::of(s)?;
+    world.prepare(ctrl);
     let measured = world.measured();
     let nav_on = world.navigation.is_on();
     let truth_errors = world.truth_path.is_some();
@@ -796,7 +845,7 @@ pub fn simulate_with<C: Controller3d + ?Sized, S: Sink>(
         let t = k as f64 * dt;
         let sensed = world.sense(k, t);
         let cmd = world.govern(t, &sensed, ctrl);
-        let f = world.recorded(*ctrl.frame_signals());
+        let f = world.recorded(*ctrl.frame_signals(), ctrl.path_frame());
         let state = &world.state;
         samples += 1;
         metrics.push(&MetricSample {

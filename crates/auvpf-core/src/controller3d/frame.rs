@@ -14,6 +14,7 @@ use super::hold::{DepthHeadingHold, Followed3d};
 use super::interface::{Controller3d, FrameSignals};
 use crate::error::{ParamError, Violation};
 use crate::euler::EulerTrig;
+use crate::frenet3::PathFrame;
 use crate::guidance3d::{Guidance3d, Guidance3dState};
 use crate::horizontal::HorizontalDynamics;
 use crate::key::{key, keyed};
@@ -123,6 +124,11 @@ pub struct PathFollower3d<L: Law3d, P> {
     states: Option<[(&'static str, f64); 2]>,
     /// The depth and heading hold in force, if any ([`Controller3d::hold`]).
     hold: Option<DepthHeadingHold>,
+    /// The frame of `path` at the last step's ω, when that step followed the path (no
+    /// hold) and `keep_path_frame` was set: [`Controller3d::path_frame`].
+    path_frame: Option<PathFrame>,
+    /// Whether a step keeps its frame ([`Controller3d::keep_path_frame`]).
+    keep_path_frame: bool,
 }
 
 impl<L: Law3d, P: Path3> PathFollower3d<L, P> {
@@ -147,6 +153,8 @@ impl<L: Law3d, P: Path3> PathFollower3d<L, P> {
             signals: L::Signals::default(),
             states: None,
             hold: None,
+            path_frame: None,
+            keep_path_frame: false,
         })
     }
 
@@ -298,11 +306,31 @@ impl<L: Law3d, P: Path3> Controller3d for PathFollower3d<L, P> {
             omega,
         };
         self.signals = d.signals;
+        // Only when asked, as the vertical plane's frame; under a hold the frame is the
+        // level line's, not the path's.
+        if self.keep_path_frame {
+            self.path_frame = match self.hold {
+                None => Some(s.g.frame),
+                Some(_) => None,
+            };
+        }
         applied
     }
 
     fn frame_signals(&self) -> &FrameSignals {
         &self.frame
+    }
+
+    #[inline]
+    fn path_frame(&self) -> Option<&PathFrame> {
+        self.path_frame.as_ref()
+    }
+
+    fn keep_path_frame(&mut self, keep: bool) {
+        self.keep_path_frame = keep;
+        if !keep {
+            self.path_frame = None;
+        }
     }
 
     fn visit_signals(&self, f: &mut dyn FnMut(&'static Signal, f64)) {
@@ -338,9 +366,59 @@ impl<L: Law3d, P: Path3> Controller3d for PathFollower3d<L, P> {
         self.frame = FrameSignals::default();
         self.signals = L::Signals::default();
         self.states = None;
+        self.path_frame = None;
     }
 
     fn name(&self) -> &'static str {
         L::NAME
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::controller3d::{EsoNtd3d, EsoNtd3dParams};
+    use crate::path3::Helix;
+
+    /// The kept frame is the path's at the step's ω (its telemetry's), bit for bit the
+    /// frame a caller would evaluate there; under a hold and unasked there is none.
+    #[test]
+    fn the_kept_frame_is_the_paths_at_the_steps_omega() {
+        let path = Helix::remus();
+        let mut c = EsoNtd3d::new(EsoNtd3dParams::remus100(), path, 0.0).unwrap();
+        let m = |y: f64| Measurement3d {
+            y,
+            z: 10.0,
+            u: 1.5,
+            r: 0.02,
+            ..Measurement3d::default()
+        };
+        c.step(&m(-2.0));
+        assert_eq!(c.path_frame(), None, "kept without being asked");
+        c.keep_path_frame(true);
+        for k in 0..3 {
+            c.step(&m(-1.9 + 0.1 * f64::from(k)));
+            let own = PathFrame::new(&path.geometry(c.frame_signals().omega));
+            let kept = *c.path_frame().expect("kept");
+            let p = [0.3, -1.2, 10.4];
+            let e = |f: PathFrame| {
+                let e = f.errors(p);
+                [e.x_e, e.y_e, e.z_e].map(f64::to_bits)
+            };
+            assert_eq!(e(kept), e(own));
+        }
+        c.hold(Some((10.0, 0.0)));
+        assert!(
+            c.path_frame().is_some(),
+            "a hold asked after a step took its frame"
+        );
+        c.step(&m(-1.5));
+        assert_eq!(
+            c.path_frame(),
+            None,
+            "the hold's level line is not the path"
+        );
+        c.keep_path_frame(false);
+        assert_eq!(c.path_frame(), None);
     }
 }

@@ -1,5 +1,6 @@
 //! The interface of every 3-D controller and the frame's signals.
 
+use crate::frenet3::PathFrame;
 use crate::signal::Signal;
 use crate::state3d::{Command3d, Measurement3d};
 
@@ -51,6 +52,28 @@ pub trait Controller3d {
 
     /// The frame's telemetry of the last step.
     fn frame_signals(&self) -> &FrameSignals;
+
+    /// The path frame of the controller's own path at the last step's virtual target
+    /// (ω = [`FrameSignals::omega`]), exactly as that step evaluated it: for a caller
+    /// measuring another state against the same target (the simulator's true errors)
+    /// without evaluating the path again. Kept only once asked for
+    /// ([`Controller3d::keep_path_frame`]). `None` when the step followed something else
+    /// (a hold's level line, [`Controller3d::hold`]), before the first step kept one, or
+    /// for a controller that does not report it (the default): the caller then
+    /// evaluates the path at [`FrameSignals::omega`] itself.
+    #[inline]
+    fn path_frame(&self) -> Option<&PathFrame> {
+        None
+    }
+
+    /// From the next step on, keeps the step's path frame for
+    /// [`Controller3d::path_frame`] (`keep`), or stops keeping it and forgets the last
+    /// one. Off until asked: a caller that never reads the frame does not pay for its
+    /// copy. A controller that reports no frame ignores it (the default).
+    #[inline]
+    fn keep_path_frame(&mut self, keep: bool) {
+        let _ = keep;
+    }
 
     /// Every signal of the last step with its value: the frame's, then the law's.
     fn visit_signals(&self, f: &mut dyn FnMut(&'static Signal, f64));
