@@ -479,7 +479,6 @@ impl<L: Law, P: Path> Controller for PathFollower<L, P> {
             omega,
         };
         self.signals = demand.signals;
-        // Under a hold the frame is the level line's, not the path's.
         // Only when asked: the copy cost an ideal-sensor loop, which needs none, ~15
         // instructions a sample. Under a hold the frame is the level line's, not the path's.
         if self.keep_path_frame {
