@@ -16,11 +16,16 @@ pub struct FrenetErrors {
 }
 
 impl FrenetErrors {
-    /// Eq. (3) for a vehicle at (x, z) m with course angle `course` = θ − α, rad
-    /// ([`FrenetFrame::errors`] in the frame of `g`).
+    /// Eq. (3) for a vehicle at (x, z) m with course angle `course` = θ − α, rad.
     #[inline]
     pub fn new(x: f64, z: f64, course: f64, g: &PathGeometry) -> Self {
-        FrenetFrame::new(g).errors(x, z, course)
+        let (s, c) = crate::elementary::sin_cos(g.v_f);
+        let (dx, dz) = (x - g.x_f, z - g.z_f);
+        Self {
+            x_e: dx * c - dz * s,
+            z_e: dx * s + dz * c,
+            v_e: wrap_angle(course - g.v_f),
+        }
     }
 
     /// Eq. (4), second row: ż_e = c_c ṡ x_e − U sin v_e, m/s.
@@ -33,56 +38,6 @@ impl FrenetErrors {
     #[inline]
     pub fn z_e_rate_with_sin(&self, c_c: f64, s_dot: f64, speed: f64, sin_v_e: f64) -> f64 {
         c_c * s_dot * self.x_e - speed * sin_v_e
-    }
-}
-
-/// The Serret–Frenet frame at the virtual target P (Eq. 3): its origin (x_F, z_F) and
-/// its rotation by v_F, whose sine and cosine are taken once for every state measured in
-/// it (the controller's measurement, then the true state: issue 31).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FrenetFrame {
-    /// Virtual target x_F, m.
-    pub x_f: f64,
-    /// Virtual target z_F, m.
-    pub z_f: f64,
-    /// Elevation angle v_F of the path's tangent, rad.
-    pub v_f: f64,
-    /// sin v_F and cos v_F (private: they are always those of `v_f`).
-    sin_v_f: f64,
-    cos_v_f: f64,
-}
-
-impl FrenetFrame {
-    /// The frame at the virtual target of geometry `g`.
-    #[inline]
-    pub fn new(g: &PathGeometry) -> Self {
-        let (sin_v_f, cos_v_f) = crate::elementary::sin_cos(g.v_f);
-        Self {
-            x_f: g.x_f,
-            z_f: g.z_f,
-            v_f: g.v_f,
-            sin_v_f,
-            cos_v_f,
-        }
-    }
-
-    /// Eq. (3) for a vehicle at (x, z) m with course angle `course` = θ − α, rad.
-    #[inline]
-    pub fn errors(&self, x: f64, z: f64, course: f64) -> FrenetErrors {
-        let (s, c) = (self.sin_v_f, self.cos_v_f);
-        let (dx, dz) = (x - self.x_f, z - self.z_f);
-        FrenetErrors {
-            x_e: dx * c - dz * s,
-            z_e: dx * s + dz * c,
-            v_e: wrap_angle(course - self.v_f),
-        }
-    }
-}
-
-impl Default for FrenetFrame {
-    /// The frame of [`PathGeometry::default`]: the earth frame at the origin.
-    fn default() -> Self {
-        Self::new(&PathGeometry::default())
     }
 }
 

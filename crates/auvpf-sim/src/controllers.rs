@@ -23,7 +23,6 @@ use auvpf_core::controller3d::{
     HorizontalParams, Law3d, Measurement3d, PathFollower3d, PidDepthHeadingLaw,
     PidDepthHeadingParams,
 };
-use auvpf_core::frenet::FrenetFrame;
 use auvpf_core::frenet3::PathFrame;
 use auvpf_core::guidance::GuidanceParams;
 use auvpf_core::param::{Key, Keyed};
@@ -469,15 +468,6 @@ impl<P: Path> Controller for AnyController<P> {
 
     fn telemetry(&self) -> &Telemetry {
         each!(self, c => c.telemetry())
-    }
-
-    #[inline]
-    fn path_frame(&self) -> Option<&FrenetFrame> {
-        each!(self, c => c.path_frame())
-    }
-
-    fn keep_path_frame(&mut self, keep: bool) {
-        each!(self, c => c.keep_path_frame(keep))
     }
 
     fn signals(&self) -> Signals {

@@ -30,7 +30,7 @@ use auvpf_core::controller::{
     CommonParams, Controller, Demand, EsoNtdLaw, Gains, Law, Measurement, PathFollower, Rejected,
     Sample, Signals as Declared, Telemetry,
 };
-use auvpf_core::frenet::{FrenetErrors, FrenetFrame};
+use auvpf_core::frenet::FrenetErrors;
 use auvpf_core::guidance::{Guidance, GuidanceState};
 use auvpf_core::model::Dynamics;
 use auvpf_core::path::Path;
@@ -282,15 +282,6 @@ impl Controller for Follower {
 
     fn telemetry(&self) -> &Telemetry {
         each!(self, c => c.telemetry())
-    }
-
-    #[inline]
-    fn path_frame(&self) -> Option<&FrenetFrame> {
-        each!(self, c => c.path_frame())
-    }
-
-    fn keep_path_frame(&mut self, keep: bool) {
-        each!(self, c => c.keep_path_frame(keep))
     }
 
     fn signals(&self) -> Declared {

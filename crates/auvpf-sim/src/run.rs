@@ -14,7 +14,7 @@ use crate::sensors::Sensors;
 use auvpf_core::allocation::FinPropellerParams;
 use auvpf_core::controller::{Command, Measurement};
 use auvpf_core::controller::{Controller, Rejected, Signals as Declared, Telemetry};
-use auvpf_core::frenet::{FrenetErrors, FrenetFrame};
+use auvpf_core::frenet::FrenetErrors;
 use auvpf_core::math::wrap_angle;
 use auvpf_core::model::{attack_angle, Dynamics};
 use auvpf_core::navigation::NavSignals;
@@ -318,11 +318,6 @@ pub fn simulate<S: Sink>(s: &Scenario, every: u64, sink: &mut S) -> Result<RunOu
 }
 
 /// Runs a validated scenario with a given controller (any [`Controller`], e.g. your own).
-///
-/// The true errors (metrics, error columns) measure the true state against the
-/// scenario's path at the controller's ω; a controller that reports its
-/// [`Controller::path_frame`] must follow the scenario's path, as that frame is taken for
-/// the scenario path's (a debug build checks it).
 pub fn simulate_with<C: Controller, S: Sink>(
     s: &Scenario,
     ctrl: &mut C,
@@ -401,11 +396,8 @@ where
     C::Target: Controller,
 {
     /// Builds the plant, sensors and path of a validated scenario around `ctrl`; the
-    /// run records every `every`-th sample (the first always). When the controller reads
-    /// anything but the true state, `ctrl` is asked to keep its path frame
-    /// ([`Controller::keep_path_frame`]); one that reports it follows the scenario's path
-    /// (see [`simulate_with`]).
-    pub fn new(s: &Scenario, mut ctrl: C, every: u64) -> Result<Self, ScenarioError> {
+    /// run records every `every`-th sample (the first always).
+    pub fn new(s: &Scenario, ctrl: C, every: u64) -> Result<Self, ScenarioError> {
         let plant = build::plant(s)?;
         let sensors = build::sensors(s)?;
         let navigation = build::navigation(s, &sensors)?;
@@ -427,10 +419,6 @@ where
             supervisor: supervisor.is_some(),
             navigation: navigation.is_on(),
         };
-        if layout.sensors || layout.navigation {
-            // The true errors are then measured apart, in the controller's frame.
-            ctrl.keep_path_frame(true);
-        }
         let signals = ctrl.signals();
         let estimates = Estimates::of(&signals);
         let limits = (s.vehicle.limits().f_u, s.vehicle.limits().f_q);
@@ -672,8 +660,7 @@ where
         // estimate) the controller's own errors are not; measure the true state against
         // the controller's virtual target.
         let truth = if self.layout.sensors || self.layout.navigation {
-            let frame = self.ctrl.path_frame();
-            true_errors(&self.state.vehicle, &self.path, tel.omega, frame)
+            true_errors(&self.state.vehicle, &self.path, tel.omega)
         } else {
             FrenetErrors {
                 x_e: tel.x_e,
@@ -912,36 +899,10 @@ impl Columns for Values {
     }
 }
 
-/// The Serret–Frenet errors of the true state `v` against `path`'s virtual target at
-/// `omega`: in `frame`, the controller's frame of that target when it reports one (the
-/// path evaluated once per sample, issue 31), else in the frame of `path` evaluated here.
-#[inline(always)]
-fn true_errors<P: Path>(
-    v: &State,
-    path: &P,
-    omega: f64,
-    frame: Option<&FrenetFrame>,
-) -> FrenetErrors {
-    let course = v.theta - attack_angle(v.u, v.w);
-    match frame {
-        Some(f) => {
-            // The controller must follow the scenario's path: its frame is then this one
-            // bit for bit (a debug build checks it; a release build skips the evaluation).
-            debug_assert!(
-                same_target(f, &FrenetFrame::new(&path.geometry(omega))),
-                "the controller's path is not the scenario's"
-            );
-            f.errors(v.x, v.z, course)
-        }
-        None => FrenetFrame::new(&path.geometry(omega)).errors(v.x, v.z, course),
-    }
-}
-
-/// Whether two frames are the same bits (NaN included): their targets and angles are,
-/// and a frame's sin v_F and cos v_F are made from its v_F alone.
-fn same_target(a: &FrenetFrame, b: &FrenetFrame) -> bool {
-    let bits = |f: &FrenetFrame| [f.x_f, f.z_f, f.v_f].map(f64::to_bits);
-    bits(a) == bits(b)
+/// The Serret–Frenet errors of the true state `v` against the virtual target at `omega`.
+fn true_errors<P: Path>(v: &State, path: &P, omega: f64) -> FrenetErrors {
+    let g = path.geometry(omega);
+    FrenetErrors::new(v.x, v.z, v.theta - attack_angle(v.u, v.w), &g)
 }
 
 /// Everything one recorded row is made of.

@@ -21,7 +21,6 @@ use super::interface::{Controller, Signals as DeclaredSignals};
 use super::rejected::Rejected;
 use super::telemetry::Telemetry;
 use crate::error::{ParamError, Violation};
-use crate::frenet::FrenetFrame;
 use crate::guidance::{Guidance, GuidanceState};
 use crate::key::key;
 use crate::model::Dynamics;
@@ -185,11 +184,6 @@ pub struct PathFollower<L: Law, P> {
     guidance_state: f64,
     /// The depth hold in force, if any ([`PathFollower::hold_depth`]).
     hold: Option<DepthHold>,
-    /// The frame of `path` at the last step's ω, when that step followed the path (no
-    /// hold) and `keep_path_frame` was set: [`Controller::path_frame`].
-    path_frame: Option<FrenetFrame>,
-    /// Whether a step keeps its frame ([`Controller::keep_path_frame`]).
-    keep_path_frame: bool,
 }
 
 impl<L: Law, P: Path> PathFollower<L, P> {
@@ -208,8 +202,6 @@ impl<L: Law, P: Path> PathFollower<L, P> {
             signals: L::Signals::default(),
             guidance_state: 0.0,
             hold: None,
-            path_frame: None,
-            keep_path_frame: false,
         })
     }
 
@@ -479,31 +471,11 @@ impl<L: Law, P: Path> Controller for PathFollower<L, P> {
             omega,
         };
         self.signals = demand.signals;
-        // Only when asked: the copy cost an ideal-sensor loop, which needs none, ~15
-        // instructions a sample. Under a hold the frame is the level line's, not the path's.
-        if self.keep_path_frame {
-            self.path_frame = match self.hold {
-                None => Some(s.g.frame),
-                Some(_) => None,
-            };
-        }
         Ok(applied)
     }
 
     fn telemetry(&self) -> &Telemetry {
         &self.telemetry
-    }
-
-    #[inline]
-    fn path_frame(&self) -> Option<&FrenetFrame> {
-        self.path_frame.as_ref()
-    }
-
-    fn keep_path_frame(&mut self, keep: bool) {
-        self.keep_path_frame = keep;
-        if !keep {
-            self.path_frame = None;
-        }
     }
 
     fn signals(&self) -> DeclaredSignals {
@@ -526,7 +498,6 @@ impl<L: Law, P: Path> Controller for PathFollower<L, P> {
         self.telemetry = Telemetry::default();
         self.signals = L::Signals::default();
         self.guidance_state = 0.0;
-        self.path_frame = None;
     }
 
     fn hold_depth(&mut self, depth: Option<f64>) {
@@ -535,70 +506,5 @@ impl<L: Law, P: Path> Controller for PathFollower<L, P> {
 
     fn name(&self) -> &'static str {
         L::NAME
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::controller::{Backstepping, BacksteppingParams};
-    use crate::frenet::FrenetErrors;
-    use crate::path::TanhPath;
-    use crate::state::State;
-
-    fn measurement(x: f64) -> Measurement {
-        State {
-            x,
-            z: 10.7,
-            theta: 0.05,
-            u: 1.4,
-            w: 0.02,
-            q: 0.01,
-        }
-    }
-
-    /// The kept frame is the path's at the step's ω (its telemetry's), bit for bit the
-    /// frame a caller would evaluate there; under a hold, before a step and unasked
-    /// there is none.
-    #[test]
-    fn the_kept_frame_is_the_paths_at_the_steps_omega() {
-        let path = TanhPath::paper();
-        let mut c = Backstepping::new(BacksteppingParams::table4(), path, 2.0).unwrap();
-        c.step(&measurement(2.0)).unwrap();
-        assert_eq!(c.path_frame(), None, "kept without being asked");
-        c.keep_path_frame(true);
-        assert_eq!(c.path_frame(), None, "a frame before a step kept one");
-        for k in 0..3 {
-            c.step(&measurement(2.1 + 0.1 * f64::from(k))).unwrap();
-            let omega = c.telemetry().omega;
-            let own = FrenetFrame::new(&path.geometry(omega));
-            let kept = *c.path_frame().expect("kept");
-            let bits = |f: FrenetFrame| [f.x_f, f.z_f, f.v_f].map(f64::to_bits);
-            assert_eq!(bits(kept), bits(own));
-            let (x, z, course) = (3.0, 11.2, 0.03);
-            let e = |e: FrenetErrors| [e.x_e, e.z_e, e.v_e].map(f64::to_bits);
-            assert_eq!(
-                e(kept.errors(x, z, course)),
-                e(FrenetErrors::new(x, z, course, &path.geometry(omega)))
-            );
-        }
-        // A hold asked after a step leaves that step's frame; the held step keeps none.
-        c.hold_depth(Some(12.0));
-        assert!(c.path_frame().is_some());
-        c.step(&measurement(2.5)).unwrap();
-        assert_eq!(
-            c.path_frame(),
-            None,
-            "the hold's level line is not the path"
-        );
-        c.hold_depth(None);
-        c.step(&measurement(2.6)).unwrap();
-        assert!(c.path_frame().is_some());
-        c.keep_path_frame(false);
-        assert_eq!(c.path_frame(), None, "kept after being told to stop");
-        c.keep_path_frame(true);
-        c.step(&measurement(2.7)).unwrap();
-        c.reset(0.0);
-        assert_eq!(c.path_frame(), None, "kept across a reset");
     }
 }

@@ -3,7 +3,6 @@
 
 use super::rejected::Rejected;
 use super::telemetry::Telemetry;
-use crate::frenet::FrenetFrame;
 use crate::signal::Signal;
 use crate::state::{Command, Measurement};
 
@@ -22,28 +21,6 @@ pub trait Controller {
 
     /// The frame's telemetry of the last [`Controller::step`].
     fn telemetry(&self) -> &Telemetry;
-
-    /// The Serret–Frenet frame of the controller's own path at the last step's virtual
-    /// target (ω = [`Telemetry::omega`]), exactly as that step evaluated it: for a caller
-    /// measuring another state against the same target (the simulator's true errors)
-    /// without evaluating the path again. Kept only once asked for
-    /// ([`Controller::keep_path_frame`]). `None` when the step followed something else (a
-    /// depth hold's level line, [`Controller::hold_depth`]), before the first step kept
-    /// one, or for a controller that does not report it (the default): the caller then
-    /// evaluates the path at [`Telemetry::omega`] itself.
-    #[inline]
-    fn path_frame(&self) -> Option<&FrenetFrame> {
-        None
-    }
-
-    /// From the next step on, keeps the step's path frame for [`Controller::path_frame`]
-    /// (`keep`), or stops keeping it and forgets the last one. Off until asked: a caller
-    /// that never reads the frame does not pay for its copy. A controller that reports
-    /// no frame ignores it (the default).
-    #[inline]
-    fn keep_path_frame(&mut self, keep: bool) {
-        let _ = keep;
-    }
 
     /// The signals this controller reports beyond [`Telemetry`], in the order
     /// [`Controller::write_signals`] writes them: the guidance law's state (ILOS `z_int`,

@@ -19,7 +19,7 @@ use crate::error::{finite, non_negative, positive, ParamError, Violation};
 use crate::key::{checks, key, keyed};
 use crate::KeyedValue;
 
-use crate::frenet::{FrenetErrors, FrenetFrame};
+use crate::frenet::FrenetErrors;
 use crate::math::wrap_angle;
 use crate::model::attack_angle;
 use crate::path::{Path, PathGeometry};
@@ -31,9 +31,6 @@ use crate::state::Measurement;
 pub struct GuidanceState {
     /// Virtual-target geometry at ω_k.
     pub geometry: PathGeometry,
-    /// The Serret–Frenet frame of `geometry` the errors are measured in (x_F, z_F m, v_F
-    /// rad), kept for measuring another state against the same target.
-    pub frame: FrenetFrame,
     /// Serret–Frenet errors (Eq. 3).
     pub errors: FrenetErrors,
     /// Attack angle α, rad.
@@ -334,8 +331,7 @@ impl Guidance {
         let geometry = path.geometry(self.target.omega);
         let alpha = attack_angle(m.u, m.w);
         let speed = crate::elementary::sqrt(m.u * m.u + m.w * m.w);
-        let frame = FrenetFrame::new(&geometry);
-        let errors = frame.errors(m.x, m.z, m.theta - alpha);
+        let errors = FrenetErrors::new(m.x, m.z, m.theta - alpha, &geometry);
         // One sin_cos for Eq. (9)'s cos v_e and Eq. (4)'s sin v_e: the same bits as sin
         // and cos apart (tests/sin_cos_bits.rs), a reduction and a call fewer.
         let (sin_v_e, cos_v_e) = crate::elementary::sin_cos(errors.v_e);
@@ -344,7 +340,6 @@ impl Guidance {
         let los = self.line_of_sight(errors.z_e, z_e_dot);
         GuidanceState {
             geometry,
-            frame,
             errors,
             alpha,
             speed,
